@@ -1,0 +1,24 @@
+//! Pure, deterministic simulation of an aerial-supported ground search-and-rescue team.
+//!
+//! # Layout
+//! - [`scenario`]: the serde model of a scenario (arena, obstacles, victims, start poses,
+//!   waypoint lists), its validation, the built-in study scenarios and a seeded generator.
+//! - [`mission`]: mission options, the step-wise [`Mission`] runner, and what a mission
+//!   records ([`MissionResult`], [`Frame`], [`Event`]).
+//!
+//! `sim-core` knows nothing of HTTP, tokio, SQL or wall clocks: it takes a scenario,
+//! options and a seed, and returns results and frames. Same inputs, same outputs, bit for bit.
+#![deny(missing_docs)]
+
+pub mod mission;
+pub mod scenario;
+
+pub use mission::{
+    Detector, Event, Frame, Mission, MissionError, MissionOptions, MissionResult, Outcome,
+    RadioOptions, RadioStats, STEP_S, StepClock, StepPart, Team, UavFrame, UgvFrame, UgvStart,
+    VictimFrame, VictimSummary, run,
+};
+pub use scenario::{Scenario, ScenarioError};
+
+/// The code version recorded in every result, so a run can be replayed exactly.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
