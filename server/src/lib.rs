@@ -11,6 +11,7 @@ use axum::{Router, routing::get};
 use tokio::net::TcpListener;
 
 pub mod config;
+pub mod stats;
 
 /// Build the HTTP router. A function so tests can drive the real app.
 pub fn router() -> Router {

@@ -1,0 +1,403 @@
+//! Statistics of mission times, shared by the CLI (`sar compare`) and the service
+//! (`GET /api/comparisons`, batches).
+//!
+//! # What is computed, and why this way
+//! - [`summarize`]: n, mean, median, sample standard deviation (Bessel's n − 1) and the
+//!   two-sided 95 % Student-t confidence interval of the mean,
+//!   `mean ± t(0.975, n − 1) · s / √n`. Mission times of a few dozen seeds are far from
+//!   "large n", so the t quantile (from `statrs`), not 1.96, is used.
+//! - [`ratio_of_means`]: the ratio `R = mean(a) / mean(b)` (e.g. UAV/SLAM mission time)
+//!   and its 95 % CI by the **delta method on the log scale**. For independent samples,
+//!   `Var(ln R) ≈ s_a²/(n_a·ā²) + s_b²/(n_b·b̄²)` (the squared coefficients of variation of
+//!   the two means). The interval is `exp(ln R ± t · √Var)` with the t quantile at the
+//!   Welch–Satterthwaite degrees of freedom of the two terms. Working on the log scale
+//!   keeps the interval positive and asymmetric, as a ratio of positive times should be.
+//!   The two teams are treated as independent samples: a mission time exists only for
+//!   successful runs, so the two teams' successes are generally not the same seeds and a
+//!   paired analysis would silently drop data.
+//! - Nothing here returns NaN or infinity: what cannot be computed is `None` (JSON
+//!   `null`): the mean and median of no values, the standard deviation and interval of
+//!   fewer than two, the ratio when either side has no values or a mean ≤ 0.
+//! - Non-finite inputs (NaN, ±∞) are ignored: they are not measurements.
+
+use serde::{Deserialize, Serialize};
+use sim_core::{MissionResult, Outcome, Team};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+use statrs::statistics::{Data, Median, Statistics};
+
+/// Confidence level of every interval in this module.
+pub const CONFIDENCE: f64 = 0.95;
+
+/// Descriptive statistics of one sample (e.g. the mission times of one team).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Number of (finite) values.
+    pub n: usize,
+    /// Arithmetic mean; `None` when `n == 0`.
+    pub mean: Option<f64>,
+    /// Median (mean of the two middle values for even `n`); `None` when `n == 0`.
+    pub median: Option<f64>,
+    /// Sample standard deviation (n − 1 in the denominator); `None` when `n < 2`.
+    pub std: Option<f64>,
+    /// 95 % Student-t confidence interval of the mean, `[low, high]`; `None` when `n < 2`.
+    pub ci95: Option<[f64; 2]>,
+}
+
+/// The ratio of two means with its confidence interval, see [`ratio_of_means`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Ratio {
+    /// `mean(a) / mean(b)`.
+    pub ratio: f64,
+    /// 95 % CI by the log-scale delta method; `None` when either sample has fewer than
+    /// two values (no variance to propagate).
+    pub ci95: Option<[f64; 2]>,
+}
+
+/// Two-sided t quantile `t(1 − (1 − CONFIDENCE)/2, df)`; `None` for `df` not > 0.
+pub fn t_quantile(df: f64) -> Option<f64> {
+    if !(df.is_finite() && df > 0.0) {
+        return None;
+    }
+    let t = StudentsT::new(0.0, 1.0, df).ok()?;
+    let q = t.inverse_cdf(1.0 - (1.0 - CONFIDENCE) / 2.0);
+    q.is_finite().then_some(q)
+}
+
+fn finite(values: &[f64]) -> Vec<f64> {
+    values.iter().copied().filter(|v| v.is_finite()).collect()
+}
+
+/// Summarise a sample; see the module docs for the definitions.
+///
+/// ```
+/// let s = sar_server::stats::summarize(&[1.0, 2.0, 3.0, 4.0]);
+/// assert_eq!((s.n, s.mean, s.median), (4, Some(2.5), Some(2.5)));
+/// assert!(sar_server::stats::summarize(&[]).ci95.is_none());
+/// ```
+pub fn summarize(values: &[f64]) -> Summary {
+    let v = finite(values);
+    let n = v.len();
+    if n == 0 {
+        return Summary {
+            n,
+            mean: None,
+            median: None,
+            std: None,
+            ci95: None,
+        };
+    }
+    let mean = v.iter().mean();
+    let median = Data::new(v.clone()).median();
+    let (std, ci95) = if n >= 2 {
+        let std = v.iter().std_dev();
+        let half = t_quantile((n - 1) as f64).map(|t| t * std / (n as f64).sqrt());
+        (Some(std), half.map(|h| [mean - h, mean + h]))
+    } else {
+        (None, None)
+    };
+    Summary {
+        n,
+        mean: Some(mean),
+        median: Some(median),
+        std,
+        ci95,
+    }
+}
+
+/// `mean(a) / mean(b)` with a 95 % CI by the delta method on the log scale (module docs).
+///
+/// `None` when either sample is empty or either mean is ≤ 0 (a ratio of times needs
+/// positive times). When both samples have zero variance the interval is the point itself.
+///
+/// ```
+/// let r = sar_server::stats::ratio_of_means(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.0]).unwrap();
+/// assert!((r.ratio - 0.5).abs() < 1e-12);
+/// let [lo, hi] = r.ci95.unwrap();
+/// assert!(lo < 0.5 && 0.5 < hi);
+/// ```
+pub fn ratio_of_means(a: &[f64], b: &[f64]) -> Option<Ratio> {
+    let (a, b) = (summarize(a), summarize(b));
+    let (ma, mb) = (a.mean?, b.mean?);
+    if ma <= 0.0 || mb <= 0.0 {
+        return None;
+    }
+    let ratio = ma / mb;
+    let ci95 = match (a.std, b.std) {
+        (Some(sa), Some(sb)) => {
+            // Squared coefficients of variation of the two means.
+            let va = sa * sa / (a.n as f64 * ma * ma);
+            let vb = sb * sb / (b.n as f64 * mb * mb);
+            let var = va + vb;
+            if var == 0.0 {
+                Some([ratio, ratio])
+            } else {
+                let df = var * var / (va * va / (a.n as f64 - 1.0) + vb * vb / (b.n as f64 - 1.0));
+                t_quantile(df).map(|t| {
+                    let half = t * var.sqrt();
+                    [ratio * (-half).exp(), ratio * half.exp()]
+                })
+            }
+        }
+        _ => None,
+    };
+    Some(Ratio { ratio, ci95 })
+}
+
+/// What one team achieved over a set of runs: the figures of `sar compare` and of the
+/// service's comparisons.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TeamStats {
+    /// The team.
+    pub team: Team,
+    /// Runs counted (every outcome, cancelled runs excluded).
+    pub n: usize,
+    /// Runs with outcome `success`.
+    pub successes: usize,
+    /// `successes / n`; `None` when `n == 0`.
+    pub success_rate: Option<f64>,
+    /// Mission time, s, over the successful runs (only they have one).
+    pub mission_time_s: Summary,
+    /// Search time, s, over every run that finished its search phase.
+    pub search_time_s: Summary,
+    /// Rescue time (mission − search), s, over the successful runs that have one.
+    pub rescue_time_s: Summary,
+}
+
+/// Statistics of `team`'s runs among `results` (other teams' runs and cancelled runs are
+/// ignored: a cancelled run says nothing about the team).
+pub fn team_stats<'a>(
+    team: Team,
+    results: impl IntoIterator<Item = &'a MissionResult>,
+) -> TeamStats {
+    let runs: Vec<&MissionResult> = results
+        .into_iter()
+        .filter(|r| r.team == team && r.outcome != Outcome::Cancelled)
+        .collect();
+    let n = runs.len();
+    let successes = runs
+        .iter()
+        .filter(|r| r.outcome == Outcome::Success)
+        .count();
+    let pick = |f: fn(&MissionResult) -> Option<f64>| -> Vec<f64> {
+        runs.iter().filter_map(|r| f(r)).collect()
+    };
+    TeamStats {
+        team,
+        n,
+        successes,
+        success_rate: (n > 0).then(|| successes as f64 / n as f64),
+        mission_time_s: summarize(&pick(|r| {
+            (r.outcome == Outcome::Success)
+                .then_some(r.mission_time_s)
+                .flatten()
+        })),
+        search_time_s: summarize(&pick(|r| r.search_time_s)),
+        rescue_time_s: summarize(&pick(|r| {
+            (r.outcome == Outcome::Success)
+                .then_some(r.rescue_time_s)
+                .flatten()
+        })),
+    }
+}
+
+/// Both teams on the same runs, with the UAV/SLAM ratio of mean mission times.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TeamComparison {
+    /// The drone-assisted team (`uav_ugv`).
+    pub uav_ugv: TeamStats,
+    /// The ground robot alone (`slam_ugv`).
+    pub slam_ugv: TeamStats,
+    /// mean mission time of `uav_ugv` / mean mission time of `slam_ugv` (< 1: the drone
+    /// team is faster); `None` when either team has no success.
+    pub uav_slam_ratio: Option<Ratio>,
+}
+
+/// Compare the two teams over `results` (any mix of both teams' runs).
+pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
+    let times = |team: Team| -> Vec<f64> {
+        results
+            .iter()
+            .filter(|r| r.team == team && r.outcome == Outcome::Success)
+            .filter_map(|r| r.mission_time_s)
+            .collect()
+    };
+    TeamComparison {
+        uav_ugv: team_stats(Team::UavUgv, results),
+        slam_ugv: team_stats(Team::SlamUgv, results),
+        uav_slam_ratio: ratio_of_means(&times(Team::UavUgv), &times(Team::SlamUgv)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol
+    }
+
+    #[test]
+    fn t_quantiles_match_tables() {
+        // Standard two-sided 95 % table values.
+        assert!(close(t_quantile(1.0).unwrap(), 12.706, 1e-3));
+        assert!(close(t_quantile(2.0).unwrap(), 4.303, 1e-3));
+        assert!(close(t_quantile(9.0).unwrap(), 2.262, 1e-3));
+        assert!(close(t_quantile(1e6).unwrap(), 1.960, 1e-3));
+        assert_eq!(t_quantile(0.0), None);
+        assert_eq!(t_quantile(f64::NAN), None);
+    }
+
+    #[test]
+    fn summary_of_three_values_by_hand() {
+        // mean 2, s² = ((−1)² + 0 + 1²)/2 = 1, half width = 4.3027 · 1/√3 = 2.4841.
+        let s = summarize(&[3.0, 1.0, 2.0]);
+        assert_eq!(s.n, 3);
+        assert_eq!(s.mean, Some(2.0));
+        assert_eq!(s.median, Some(2.0));
+        assert!(close(s.std.unwrap(), 1.0, 1e-12));
+        let [lo, hi] = s.ci95.unwrap();
+        assert!(close(lo, 2.0 - 2.48414, 1e-4), "{lo}");
+        assert!(close(hi, 2.0 + 2.48414, 1e-4), "{hi}");
+    }
+
+    #[test]
+    fn median_of_even_count_is_mean_of_middle_pair() {
+        let s = summarize(&[10.0, 1.0, 4.0, 2.0]);
+        assert_eq!(s.median, Some(3.0));
+        assert_eq!(s.mean, Some(4.25));
+    }
+
+    #[test]
+    fn small_samples_give_none_not_nan() {
+        let empty = summarize(&[]);
+        assert_eq!(
+            empty,
+            Summary {
+                n: 0,
+                mean: None,
+                median: None,
+                std: None,
+                ci95: None
+            }
+        );
+        let one = summarize(&[7.5]);
+        assert_eq!((one.n, one.mean, one.median), (1, Some(7.5), Some(7.5)));
+        assert_eq!((one.std, one.ci95), (None, None));
+        let json = serde_json::to_string(&one).unwrap();
+        assert_eq!(
+            json,
+            r#"{"n":1,"mean":7.5,"median":7.5,"std":null,"ci95":null}"#
+        );
+    }
+
+    #[test]
+    fn non_finite_values_are_ignored() {
+        let s = summarize(&[1.0, f64::NAN, 3.0, f64::INFINITY]);
+        assert_eq!((s.n, s.mean), (2, Some(2.0)));
+    }
+
+    #[test]
+    fn constant_sample_has_zero_width_interval() {
+        let s = summarize(&[5.0, 5.0, 5.0]);
+        assert_eq!(s.std, Some(0.0));
+        assert_eq!(s.ci95, Some([5.0, 5.0]));
+    }
+
+    #[test]
+    fn ratio_ci_by_hand() {
+        // a = [1, 2, 3]: mean 2, s 1, n 3 → va = 1/(3·4) = 1/12.
+        // b = [2, 4, 6]: mean 4, s 2, n 3 → vb = 4/(3·16) = 1/12.
+        // var = 1/6; df = (1/6)² / (2 · (1/12)² / 2) = 4; t(0.975, 4) = 2.77645.
+        // half = 2.77645 · √(1/6) = 1.13348; CI = 0.5 · e^(∓1.13348) = [0.16094, 1.55330].
+        let r = ratio_of_means(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.0]).unwrap();
+        assert!(close(r.ratio, 0.5, 1e-12));
+        let [lo, hi] = r.ci95.unwrap();
+        assert!(close(lo, 0.16094, 1e-4), "{lo}");
+        assert!(close(hi, 1.55330, 1e-4), "{hi}");
+        // The log-scale interval is symmetric in ln R.
+        assert!(close((hi / r.ratio).ln(), (r.ratio / lo).ln(), 1e-12));
+    }
+
+    #[test]
+    fn ratio_edge_cases() {
+        assert_eq!(ratio_of_means(&[], &[1.0, 2.0]), None);
+        assert_eq!(ratio_of_means(&[1.0], &[]), None);
+        assert_eq!(ratio_of_means(&[0.0, 0.0], &[1.0, 2.0]), None);
+        let single = ratio_of_means(&[2.0], &[4.0, 4.0]).unwrap();
+        assert_eq!((single.ratio, single.ci95), (0.5, None));
+        let exact = ratio_of_means(&[2.0, 2.0], &[4.0, 4.0]).unwrap();
+        assert_eq!(exact.ci95, Some([0.5, 0.5]));
+        // One side without variance: df = n of the other side − 1.
+        let half = ratio_of_means(&[1.0, 2.0, 3.0], &[4.0, 4.0]).unwrap();
+        let t = t_quantile(2.0).unwrap();
+        let h = t * (1.0f64 / 12.0).sqrt();
+        let [lo, hi] = half.ci95.unwrap();
+        assert!(close(lo, 0.5 * (-h).exp(), 1e-12) && close(hi, 0.5 * h.exp(), 1e-12));
+    }
+
+    fn run(
+        team: Team,
+        outcome: Outcome,
+        mission: Option<f64>,
+        search: Option<f64>,
+    ) -> MissionResult {
+        MissionResult {
+            outcome,
+            mission_time_s: mission,
+            search_time_s: search,
+            rescue_time_s: mission.zip(search).map(|(m, s)| m - s),
+            sim_time_s: mission.unwrap_or(600.0),
+            wall_time_s: 0.1,
+            real_time_factor: 1000.0,
+            steps: 1,
+            victims: Vec::new(),
+            uav_path_m: 0.0,
+            ugv_path_m: 0.0,
+            ugv_collisions: 0,
+            radio: Default::default(),
+            scenario: "scenario-1".into(),
+            team,
+            detector: sim_core::Detector::Frame,
+            seed: 0,
+            version: sim_core::VERSION.into(),
+            options: Default::default(),
+        }
+    }
+
+    #[test]
+    fn team_stats_count_successes_and_use_only_their_times() {
+        use Outcome::*;
+        use Team::*;
+        let results = vec![
+            run(UavUgv, Success, Some(100.0), Some(80.0)),
+            run(UavUgv, Success, Some(120.0), Some(80.0)),
+            run(UavUgv, Timeout, None, Some(80.0)),
+            run(UavUgv, Cancelled, None, None),
+            run(SlamUgv, Success, Some(300.0), Some(200.0)),
+            run(SlamUgv, Incomplete, None, Some(250.0)),
+        ];
+        let c = compare_teams(&results);
+        assert_eq!((c.uav_ugv.n, c.uav_ugv.successes), (3, 2));
+        assert_eq!(c.uav_ugv.success_rate, Some(2.0 / 3.0));
+        assert_eq!(c.uav_ugv.mission_time_s.mean, Some(110.0));
+        assert_eq!(c.uav_ugv.search_time_s.n, 3);
+        assert_eq!(c.uav_ugv.rescue_time_s.mean, Some(30.0));
+        assert_eq!((c.slam_ugv.n, c.slam_ugv.successes), (2, 1));
+        assert_eq!(c.slam_ugv.search_time_s.mean, Some(225.0));
+        assert_eq!(c.slam_ugv.rescue_time_s.mean, Some(100.0));
+        let r = c.uav_slam_ratio.unwrap();
+        assert!(close(r.ratio, 110.0 / 300.0, 1e-12));
+        // SLAM has a single success: no variance, no interval.
+        assert_eq!(r.ci95, None);
+    }
+
+    #[test]
+    fn no_runs_no_rates() {
+        let c = compare_teams(&[]);
+        assert_eq!((c.uav_ugv.n, c.uav_ugv.success_rate), (0, None));
+        assert_eq!(c.uav_slam_ratio, None);
+        let json = serde_json::to_value(&c).unwrap();
+        assert!(json["uav_slam_ratio"].is_null());
+        assert!(json["slam_ugv"]["mission_time_s"]["mean"].is_null());
+    }
+}
