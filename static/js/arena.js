@@ -1,0 +1,589 @@
+// Top-down arena view on a <canvas>, drawn at the arena's true scale (one metre is the
+// same number of pixels along x and y; +y points up, as in the simulation's world frame).
+//
+// What it draws, back to front: floor and walls, the SLAM occupancy grid (optional
+// overlay), obstacles (rocks as rough convex outlines of the spec's footprint, boxes such
+// as the take-off pad as rectangles), the UAV's planned coverage path, victims (green
+// until tagged by the UAV, then vermillion; a check mark once the UGV reached them; the
+// 0.25 m reach radius dashed), reported victim positions (×), the UGV's path, target and
+// detour point, the UGV with its heading, the UAV's path, camera footprint and body, and
+// radio messages as pulses flying from UAV to UGV.
+//
+// For tests and tools the last drawn poses are mirrored on the canvas as data attributes
+// (`data-uav-x`, `data-uav-y`, `data-ugv-x`, `data-ugv-y`, `data-t`, `data-frames`).
+
+import { COLORS } from './util.js';
+
+/** Rock outline at scale 1, normalised to its half-extents (0.0665 × 0.0555 m). */
+const ROCK_OUTLINE = [
+  [1, 0.2], [0.7, 0.9], [0, 1], [-0.6, 0.85], [-1, 0.1], [-0.8, -0.7], [-0.1, -1], [0.6, -0.8],
+];
+const ROCK_HALF = [0.0665, 0.0555];
+/** UGV body incl. tracks, m (SPEC §5: 0.114 long, tracks 0.0792 apart). */
+const UGV_LEN = 0.114;
+const UGV_WID = 0.0792 + 0.02;
+const VICTIM_R = 0.075;
+const REACH_R = 0.25;
+const MARGIN_M = 0.25;
+const RADIO_MS = 900;
+
+/** Arena bounds [xmin, xmax, ymin, ymax] of a scenario. */
+export function arenaBounds(scenario) {
+  const [cx, cy] = scenario.arena.center;
+  const [sx, sy] = scenario.arena.size;
+  return [cx - sx / 2, cx + sx / 2, cy - sy / 2, cy + sy / 2];
+}
+
+/** A canvas that shows one scenario and, optionally, the live state of a mission. */
+export class ArenaView {
+  /**
+   * @param {HTMLCanvasElement} canvas
+   * @param {{maxHeightPx?: number, compact?: boolean}} opts compact: a small preview
+   *   without labels or scale bar.
+   */
+  constructor(canvas, opts = {}) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.opts = opts;
+    this.scenario = null;
+    this.frame = null;
+    this.uavPath = [];
+    this.ugvPath = [];
+    this.grid = null;
+    this.showGrid = true;
+    this.reports = [];
+    this.pulses = [];
+    this.framesDrawn = 0;
+    this.animating = false;
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(canvas.parentElement);
+  }
+
+  /** Stop observing the layout (call when the page goes away). */
+  destroy() {
+    this.resizeObserver.disconnect();
+    this.pulses = [];
+  }
+
+  /** Show a scenario (resets everything mission-specific). */
+  setScenario(scenario) {
+    this.scenario = scenario;
+    this.clearMission();
+    this.resize();
+  }
+
+  /** Forget paths, grid, reports and the current frame. */
+  clearMission() {
+    this.frame = null;
+    this.uavPath = [];
+    this.ugvPath = [];
+    this.grid = null;
+    this.reports = [];
+    this.pulses = [];
+    this.framesDrawn = 0;
+  }
+
+  /**
+   * Show a frame. `appendPath` adds its poses to the drawn paths (live view); the replay
+   * rebuilds paths itself with `setPaths`.
+   */
+  setFrame(frame, appendPath = true) {
+    this.frame = frame;
+    if (appendPath) {
+      if (frame.uav) pushPoint(this.uavPath, frame.uav.position);
+      if (frame.ugv) pushPoint(this.ugvPath, frame.ugv.position);
+    }
+    if (frame.grid) this.grid = frame.grid;
+    this.framesDrawn += 1;
+    this.draw();
+  }
+
+  /** Replace the drawn paths (replay scrubbing). */
+  setPaths(uavPath, ugvPath) {
+    this.uavPath = uavPath;
+    this.ugvPath = ugvPath;
+  }
+
+  /** Remember a reported victim position (drawn as ×). */
+  addReport(position) {
+    this.reports.push(position);
+  }
+
+  /** Animate a radio message from the UAV to the UGV. */
+  radio(text) {
+    const f = this.frame;
+    if (!f || !f.ugv) return;
+    const from = f.uav ? f.uav.position.slice(0, 2) : f.ugv.position;
+    this.pulses.push({ from, to: f.ugv.position.slice(0, 2), start: performance.now(), text });
+    this.animate();
+  }
+
+  animate() {
+    if (this.animating) return;
+    this.animating = true;
+    const tick = () => {
+      this.draw();
+      if (this.pulses.length) {
+        requestAnimationFrame(tick);
+      } else {
+        this.animating = false;
+      }
+    };
+    requestAnimationFrame(tick);
+  }
+
+  resize() {
+    if (!this.scenario) return;
+    const [xmin, xmax, ymin, ymax] = arenaBounds(this.scenario);
+    const wM = xmax - xmin + 2 * MARGIN_M;
+    const hM = ymax - ymin + 2 * MARGIN_M;
+    const parentW = this.canvas.parentElement.clientWidth || 300;
+    const maxH = this.opts.maxHeightPx || window.innerHeight * 0.8;
+    let cssW = parentW;
+    if (cssW * (hM / wM) > maxH) cssW = maxH * (wM / hM);
+    cssW = Math.max(120, Math.floor(cssW));
+    const cssH = Math.floor(cssW * (hM / wM));
+    const dpr = window.devicePixelRatio || 1;
+    this.canvas.style.width = `${cssW}px`;
+    this.canvas.style.height = `${cssH}px`;
+    this.canvas.width = Math.round(cssW * dpr);
+    this.canvas.height = Math.round(cssH * dpr);
+    this.pxPerM = (cssW / wM) * dpr;
+    this.dpr = dpr;
+    this.origin = [xmin - MARGIN_M, ymax + MARGIN_M];
+    this.draw();
+  }
+
+  /** World (x, y) → canvas pixels. */
+  px(x, y) {
+    return [(x - this.origin[0]) * this.pxPerM, (this.origin[1] - y) * this.pxPerM];
+  }
+
+  draw() {
+    const s = this.scenario;
+    if (!s || !this.pxPerM) return;
+    const ctx = this.ctx;
+    const k = this.pxPerM;
+    const lw = this.dpr;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, this.canvas.width, this.canvas.height);
+    ctx.fillStyle = '#1b1d20';
+    ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
+
+    // Floor and walls.
+    const [xmin, xmax, ymin, ymax] = arenaBounds(s);
+    const [fx, fy] = this.px(xmin, ymax);
+    ctx.fillStyle = '#3b3e42';
+    ctx.fillRect(fx, fy, (xmax - xmin) * k, (ymax - ymin) * k);
+    this.drawMetreGrid(xmin, xmax, ymin, ymax);
+    if (this.showGrid && this.grid) this.drawOccupancy(this.grid);
+    ctx.strokeStyle = '#d7d9dc';
+    ctx.lineWidth = Math.max(3 * lw, (s.arena.wall_thickness || 0.01) * k);
+    ctx.strokeRect(fx, fy, (xmax - xmin) * k, (ymax - ymin) * k);
+
+    // Obstacles.
+    for (const o of s.obstacles || []) {
+      if (o.kind === 'rock') this.drawRock(o);
+      else if (o.kind === 'box') this.drawBox(o);
+    }
+
+    // Planned UAV coverage path.
+    const f = this.frame;
+    const hasUav = !f || f.uav;
+    if (hasUav && s.uav_waypoints && !this.opts.compact) {
+      ctx.setLineDash([4 * lw, 6 * lw]);
+      ctx.strokeStyle = 'rgba(86,180,233,0.35)';
+      ctx.lineWidth = lw;
+      this.polyline(s.uav_waypoints);
+      ctx.setLineDash([]);
+    }
+
+    // Victims.
+    const vstate = new Map((f ? f.victims : []).map((v) => [v.id, v]));
+    for (const v of s.victims || []) this.drawVictim(v, vstate.get(v.id));
+    for (const r of this.reports) this.drawCross(r, COLORS.tagged, 0.05);
+
+    // UGV path, target, detour, body.
+    ctx.strokeStyle = COLORS.ugv;
+    ctx.lineWidth = 2 * lw;
+    this.polyline(this.ugvPath);
+    const ugv = f ? f.ugv : { position: s.ugv_start.position, yaw: s.ugv_start.yaw || 0 };
+    if (ugv) {
+      if (ugv.target) {
+        this.dashedLink(ugv.position, ugv.target, COLORS.target);
+        this.drawTarget(ugv.target);
+      }
+      if (ugv.detour) {
+        this.dashedLink(ugv.position, ugv.detour, COLORS.detour);
+        this.drawDiamond(ugv.detour, COLORS.detour);
+      }
+      this.drawUgv(ugv.position, ugv.yaw || 0);
+      this.canvas.dataset.ugvX = ugv.position[0].toFixed(3);
+      this.canvas.dataset.ugvY = ugv.position[1].toFixed(3);
+    }
+
+    // UAV path, footprint, body.
+    ctx.strokeStyle = COLORS.uav;
+    ctx.lineWidth = 2 * lw;
+    this.polyline(this.uavPath);
+    const uav = f ? f.uav : s.uav_start ? { position: s.uav_start.position, rpy: [0, 0, s.uav_start.yaw || 0] } : null;
+    if (uav && (f || !this.opts.hideUavAtStart)) {
+      const yaw = uav.rpy ? uav.rpy[2] : 0;
+      if (uav.footprint_half) this.drawFootprint(uav.position, yaw, uav.footprint_half);
+      if (f && s.uav_waypoints && Number.isInteger(uav.waypoint) && s.uav_waypoints[uav.waypoint]) {
+        this.drawCross(s.uav_waypoints[uav.waypoint], COLORS.uav, 0.06);
+      }
+      this.drawUav(uav.position, yaw);
+      this.canvas.dataset.uavX = uav.position[0].toFixed(3);
+      this.canvas.dataset.uavY = uav.position[1].toFixed(3);
+    } else {
+      delete this.canvas.dataset.uavX;
+      delete this.canvas.dataset.uavY;
+    }
+
+    this.drawPulses();
+    if (!this.opts.compact) this.drawScaleBar();
+    if (f) this.canvas.dataset.t = f.t.toFixed(3);
+    this.canvas.dataset.frames = String(this.framesDrawn);
+  }
+
+  drawMetreGrid(xmin, xmax, ymin, ymax) {
+    const ctx = this.ctx;
+    ctx.strokeStyle = 'rgba(255,255,255,0.06)';
+    ctx.lineWidth = this.dpr;
+    ctx.beginPath();
+    for (let x = Math.ceil(xmin); x <= xmax; x += 1) {
+      const [a, b] = this.px(x, ymin);
+      const [, d] = this.px(x, ymax);
+      ctx.moveTo(a, b);
+      ctx.lineTo(a, d);
+    }
+    for (let y = Math.ceil(ymin); y <= ymax; y += 1) {
+      const [a, b] = this.px(xmin, y);
+      const [c] = this.px(xmax, y);
+      ctx.moveTo(a, b);
+      ctx.lineTo(c, b);
+    }
+    ctx.stroke();
+    if (this.opts.compact) return;
+    ctx.fillStyle = '#9aa0a6';
+    ctx.font = `${11 * this.dpr}px system-ui, sans-serif`;
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    for (let x = Math.ceil(xmin); x <= xmax; x += 1) {
+      const [a, b] = this.px(x, ymin);
+      ctx.fillText(`${x}`, a, b + 6 * this.dpr);
+    }
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'middle';
+    for (let y = Math.ceil(ymin); y <= ymax; y += 1) {
+      const [a, b] = this.px(xmin, y);
+      ctx.fillText(`${y}`, a - 6 * this.dpr, b);
+    }
+  }
+
+  drawOccupancy(g) {
+    const ctx = this.ctx;
+    const [gx0, gx1, gy0, gy1] = g.bounds;
+    const cw = (gx1 - gx0) / g.n;
+    const ch = (gy1 - gy0) / g.n;
+    for (let i = 0; i < g.n; i += 1) {
+      for (let j = 0; j < g.n; j += 1) {
+        const v = g.cells[i * g.n + j];
+        if (!(v >= 0)) continue; // unknown: leave the floor visible
+        const [x, y] = this.px(gx0 + i * cw, gy0 + (j + 1) * ch);
+        ctx.fillStyle =
+          v > 0.6
+            ? `rgba(204,121,167,${0.35 + 0.5 * v})`
+            : `rgba(240,240,240,${0.08 + 0.25 * (1 - v)})`;
+        ctx.fillRect(x, y, cw * this.pxPerM + 0.5, ch * this.pxPerM + 0.5);
+      }
+    }
+  }
+
+  drawRock(o) {
+    const ctx = this.ctx;
+    const sc = o.scale || 1;
+    const yaw = o.yaw || 0;
+    const c = Math.cos(yaw);
+    const sn = Math.sin(yaw);
+    ctx.beginPath();
+    ROCK_OUTLINE.forEach(([u, v], idx) => {
+      const lx = u * ROCK_HALF[0] * sc;
+      const ly = v * ROCK_HALF[1] * sc;
+      const [x, y] = this.px(o.position[0] + c * lx - sn * ly, o.position[1] + sn * lx + c * ly);
+      if (idx === 0) ctx.moveTo(x, y);
+      else ctx.lineTo(x, y);
+    });
+    ctx.closePath();
+    ctx.fillStyle = '#8d8f91';
+    ctx.fill();
+    ctx.strokeStyle = '#b9bbbd';
+    ctx.lineWidth = this.dpr;
+    ctx.stroke();
+  }
+
+  drawBox(o) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(o.position[0], o.position[1]);
+    ctx.save();
+    ctx.translate(x, y);
+    ctx.rotate(-(o.yaw || 0));
+    const w = o.size[0] * this.pxPerM;
+    const h = o.size[1] * this.pxPerM;
+    const pad = /pad/i.test(o.name || '');
+    ctx.fillStyle = pad ? 'rgba(120,130,145,0.55)' : '#7a7f85';
+    ctx.fillRect(-w / 2, -h / 2, w, h);
+    ctx.strokeStyle = '#c8ccd0';
+    ctx.lineWidth = this.dpr;
+    ctx.strokeRect(-w / 2, -h / 2, w, h);
+    if (pad && !this.opts.compact) {
+      ctx.fillStyle = '#e8eaed';
+      ctx.font = `bold ${Math.max(10, 0.25 * this.pxPerM)}px system-ui, sans-serif`;
+      ctx.textAlign = 'center';
+      ctx.textBaseline = 'middle';
+      ctx.fillText('H', 0, 0);
+    }
+    ctx.restore();
+  }
+
+  drawVictim(v, state) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(v.position[0], v.position[1]);
+    const r = Math.max(4 * this.dpr, VICTIM_R * this.pxPerM);
+    if (!this.opts.compact) {
+      ctx.setLineDash([3 * this.dpr, 4 * this.dpr]);
+      ctx.strokeStyle = 'rgba(0,158,115,0.45)';
+      ctx.lineWidth = this.dpr;
+      ctx.beginPath();
+      ctx.arc(x, y, REACH_R * this.pxPerM, 0, 2 * Math.PI);
+      ctx.stroke();
+      ctx.setLineDash([]);
+    }
+    const tagged = state && state.tagged;
+    ctx.beginPath();
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    ctx.fillStyle = tagged ? COLORS.tagged : COLORS.victim;
+    ctx.fill();
+    ctx.strokeStyle = tagged ? '#fff' : '#0b3d2e';
+    ctx.lineWidth = (tagged ? 2 : 1) * this.dpr;
+    ctx.stroke();
+    if (state && state.reached) {
+      ctx.strokeStyle = '#fff';
+      ctx.lineWidth = 2.5 * this.dpr;
+      ctx.beginPath();
+      ctx.moveTo(x - r * 0.5, y);
+      ctx.lineTo(x - r * 0.1, y + r * 0.45);
+      ctx.lineTo(x + r * 0.55, y - r * 0.45);
+      ctx.stroke();
+    }
+    if (!this.opts.compact) {
+      ctx.fillStyle = '#e8eaed';
+      ctx.font = `${11 * this.dpr}px system-ui, sans-serif`;
+      ctx.textAlign = 'left';
+      ctx.textBaseline = 'bottom';
+      ctx.fillText(v.id, x + r + 2 * this.dpr, y - r * 0.3);
+    }
+  }
+
+  drawCross(p, color, halfM) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    const h = Math.max(4 * this.dpr, halfM * this.pxPerM);
+    ctx.strokeStyle = color;
+    ctx.lineWidth = 2 * this.dpr;
+    ctx.beginPath();
+    ctx.moveTo(x - h, y - h);
+    ctx.lineTo(x + h, y + h);
+    ctx.moveTo(x - h, y + h);
+    ctx.lineTo(x + h, y - h);
+    ctx.stroke();
+  }
+
+  drawTarget(p) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    const r = 6 * this.dpr;
+    ctx.strokeStyle = COLORS.target;
+    ctx.lineWidth = 2 * this.dpr;
+    ctx.beginPath();
+    ctx.arc(x, y, r, 0, 2 * Math.PI);
+    ctx.moveTo(x - 1.6 * r, y);
+    ctx.lineTo(x + 1.6 * r, y);
+    ctx.moveTo(x, y - 1.6 * r);
+    ctx.lineTo(x, y + 1.6 * r);
+    ctx.stroke();
+  }
+
+  drawDiamond(p, color) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    const r = 6 * this.dpr;
+    ctx.fillStyle = color;
+    ctx.beginPath();
+    ctx.moveTo(x, y - r);
+    ctx.lineTo(x + r, y);
+    ctx.lineTo(x, y + r);
+    ctx.lineTo(x - r, y);
+    ctx.closePath();
+    ctx.fill();
+  }
+
+  dashedLink(a, b, color) {
+    const ctx = this.ctx;
+    const [x0, y0] = this.px(a[0], a[1]);
+    const [x1, y1] = this.px(b[0], b[1]);
+    ctx.setLineDash([5 * this.dpr, 5 * this.dpr]);
+    ctx.strokeStyle = color;
+    ctx.lineWidth = 1.5 * this.dpr;
+    ctx.beginPath();
+    ctx.moveTo(x0, y0);
+    ctx.lineTo(x1, y1);
+    ctx.stroke();
+    ctx.setLineDash([]);
+  }
+
+  drawUgv(p, yaw) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    const k = this.pxPerM;
+    const len = Math.max(12 * this.dpr, UGV_LEN * k);
+    const wid = Math.max(9 * this.dpr, UGV_WID * k);
+    ctx.save();
+    ctx.translate(x, y);
+    ctx.rotate(-yaw);
+    ctx.fillStyle = COLORS.ugv;
+    ctx.fillRect(-len / 2, -wid / 2, len, wid);
+    ctx.fillStyle = '#3a2a00';
+    ctx.fillRect(-len / 2, -wid / 2, len, wid * 0.2);
+    ctx.fillRect(-len / 2, wid * 0.3, len, wid * 0.2);
+    // Heading arrow.
+    ctx.strokeStyle = '#fff';
+    ctx.fillStyle = '#fff';
+    ctx.lineWidth = 2 * this.dpr;
+    ctx.beginPath();
+    ctx.moveTo(0, 0);
+    ctx.lineTo(len * 1.1, 0);
+    ctx.stroke();
+    ctx.beginPath();
+    ctx.moveTo(len * 1.35, 0);
+    ctx.lineTo(len * 1.05, -wid * 0.3);
+    ctx.lineTo(len * 1.05, wid * 0.3);
+    ctx.closePath();
+    ctx.fill();
+    ctx.restore();
+  }
+
+  drawFootprint(p, yaw, half) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    ctx.save();
+    ctx.translate(x, y);
+    ctx.rotate(-yaw);
+    const w = half[0] * 2 * this.pxPerM;
+    const h = half[1] * 2 * this.pxPerM;
+    ctx.fillStyle = 'rgba(86,180,233,0.12)';
+    ctx.fillRect(-w / 2, -h / 2, w, h);
+    ctx.strokeStyle = 'rgba(86,180,233,0.8)';
+    ctx.lineWidth = this.dpr;
+    ctx.strokeRect(-w / 2, -h / 2, w, h);
+    ctx.restore();
+  }
+
+  drawUav(p, yaw) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    const arm = Math.max(8 * this.dpr, 0.15 * this.pxPerM);
+    ctx.save();
+    ctx.translate(x, y);
+    ctx.rotate(-yaw);
+    ctx.strokeStyle = COLORS.uav;
+    ctx.lineWidth = 3 * this.dpr;
+    ctx.beginPath();
+    for (const a of [Math.PI / 4, (3 * Math.PI) / 4]) {
+      ctx.moveTo(-Math.cos(a) * arm, -Math.sin(a) * arm);
+      ctx.lineTo(Math.cos(a) * arm, Math.sin(a) * arm);
+    }
+    ctx.stroke();
+    ctx.fillStyle = COLORS.uav;
+    for (const a of [Math.PI / 4, (3 * Math.PI) / 4, (5 * Math.PI) / 4, (7 * Math.PI) / 4]) {
+      ctx.beginPath();
+      ctx.arc(Math.cos(a) * arm, Math.sin(a) * arm, arm * 0.35, 0, 2 * Math.PI);
+      ctx.globalAlpha = 0.5;
+      ctx.fill();
+      ctx.globalAlpha = 1;
+    }
+    ctx.fillStyle = '#fff';
+    ctx.beginPath();
+    ctx.moveTo(arm * 0.6, 0);
+    ctx.lineTo(-arm * 0.2, -arm * 0.25);
+    ctx.lineTo(-arm * 0.2, arm * 0.25);
+    ctx.closePath();
+    ctx.fill();
+    ctx.restore();
+  }
+
+  drawPulses() {
+    const now = performance.now();
+    this.pulses = this.pulses.filter((p) => now - p.start < RADIO_MS);
+    const ctx = this.ctx;
+    for (const p of this.pulses) {
+      const u = (now - p.start) / RADIO_MS;
+      const [x0, y0] = this.px(p.from[0], p.from[1]);
+      const [x1, y1] = this.px(p.to[0], p.to[1]);
+      ctx.globalAlpha = 1 - u * 0.6;
+      this.dashedLink(p.from, p.to, COLORS.radio);
+      const x = x0 + (x1 - x0) * u;
+      const y = y0 + (y1 - y0) * u;
+      ctx.fillStyle = COLORS.radio;
+      ctx.beginPath();
+      ctx.arc(x, y, 5 * this.dpr, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.font = `${11 * this.dpr}px system-ui, sans-serif`;
+      ctx.textAlign = 'left';
+      ctx.textBaseline = 'bottom';
+      ctx.fillText(`“${p.text}”`, x + 8 * this.dpr, y - 4 * this.dpr);
+      ctx.globalAlpha = 1;
+    }
+  }
+
+  drawScaleBar() {
+    const ctx = this.ctx;
+    const [xmin, , , ymax] = arenaBounds(this.scenario);
+    const [x, y] = this.px(xmin + 0.1, ymax + MARGIN_M * 0.5);
+    const len = this.pxPerM;
+    ctx.strokeStyle = '#e8eaed';
+    ctx.fillStyle = '#e8eaed';
+    ctx.lineWidth = 2 * this.dpr;
+    ctx.beginPath();
+    ctx.moveTo(x, y);
+    ctx.lineTo(x + len, y);
+    ctx.moveTo(x, y - 4 * this.dpr);
+    ctx.lineTo(x, y + 4 * this.dpr);
+    ctx.moveTo(x + len, y - 4 * this.dpr);
+    ctx.lineTo(x + len, y + 4 * this.dpr);
+    ctx.stroke();
+    ctx.font = `${11 * this.dpr}px system-ui, sans-serif`;
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'middle';
+    ctx.fillText('1 m', x + len + 6 * this.dpr, y);
+  }
+
+  polyline(points) {
+    if (!points || points.length < 2) return;
+    const ctx = this.ctx;
+    ctx.beginPath();
+    points.forEach((p, i) => {
+      const [x, y] = this.px(p[0], p[1]);
+      if (i === 0) ctx.moveTo(x, y);
+      else ctx.lineTo(x, y);
+    });
+    ctx.stroke();
+  }
+}
+
+/** Append a pose to a path unless it is within 5 mm of the last point (keeps paths short). */
+export function pushPoint(path, p) {
+  const last = path[path.length - 1];
+  if (!last || Math.hypot(last[0] - p[0], last[1] - p[1]) > 0.005) path.push([p[0], p[1]]);
+}

@@ -1,0 +1,187 @@
+// Hand-drawn SVG charts for the Compare page (no chart library: the page must work offline
+// and stay small). Every chart takes plain numbers and returns an <svg> element whose
+// viewBox scales to its container.
+
+import { svg, quantile, COLORS, TEAM_LABEL } from './util.js';
+
+// Width of the charts in user units = CSS pixels: set by the page from its layout so that
+// text stays 12 px at every screen width.
+let W = 640;
+let LEFT = 96;
+const RIGHT = 20;
+
+/** Draw the next charts `width` CSS pixels wide (clamped to 300–760). */
+export function setChartWidth(width) {
+  W = Math.max(300, Math.min(760, Math.floor(width)));
+  LEFT = W < 420 ? 78 : 96;
+}
+
+/** About five "nice" ticks covering [lo, hi]. */
+export function niceTicks(lo, hi, count = 5) {
+  if (!(hi > lo)) {
+    hi = lo + 1;
+  }
+  const raw = (hi - lo) / count;
+  const mag = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((s) => s >= raw) || 10 * mag;
+  const ticks = [];
+  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9 && ticks.length < 50; v += step) ticks.push(+v.toFixed(10));
+  return ticks;
+}
+
+function axis(x, y0, ticks, unit, height) {
+  return svg(
+    'g',
+    { class: 'axis' },
+    ticks.map((t) =>
+      svg(
+        'g',
+        {},
+        svg('line', { x1: x(t), x2: x(t), y1: 10, y2: y0, stroke: '#e3e6ea' }),
+        svg('text', { x: x(t), y: y0 + 16, 'text-anchor': 'middle' }, `${t}`),
+      ),
+    ),
+    svg('text', { x: W - RIGHT, y: height - 4, 'text-anchor': 'end', fill: '#555' }, unit),
+  );
+}
+
+/** Deterministic jitter in [-1, 1] for point i (so redraws do not shuffle the strip). */
+function jitter(i) {
+  const s = Math.sin((i + 1) * 12.9898) * 43758.5453;
+  return (s - Math.floor(s)) * 2 - 1;
+}
+
+/**
+ * Box + strip plot of mission times, one row per team, with the mean and its 95 % CI.
+ * @param {{team: string, times: number[], mean?: number, ci95?: [number, number]}[]} rows
+ */
+export function distributionChart(rows) {
+  const rowH = 70;
+  const height = rows.length * rowH + 44;
+  const all = rows.flatMap((r) => [...r.times, ...(r.ci95 || [])]).filter(Number.isFinite);
+  const lo = all.length ? Math.min(...all) : 0;
+  const hi = all.length ? Math.max(...all) : 1;
+  const pad = (hi - lo) * 0.08 || Math.max(1, hi * 0.1);
+  const ticks = niceTicks(Math.max(0, lo - pad), hi + pad);
+  const x0 = ticks[0];
+  const x1 = ticks[ticks.length - 1];
+  const x = (v) => LEFT + ((v - x0) / (x1 - x0 || 1)) * (W - LEFT - RIGHT);
+  const y0 = rows.length * rowH + 16;
+  const g = svg(
+    'svg',
+    { class: 'chart', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': 'Mission time distribution per team, box and strip plot with mean and 95 % confidence interval' },
+    axis(x, y0, ticks, 'mission time, s', height),
+  );
+  rows.forEach((r, k) => {
+    const cy = 16 + k * rowH + rowH / 2;
+    const color = COLORS[r.team] || '#777';
+    g.append(svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, TEAM_LABEL[r.team] || r.team));
+    const s = [...r.times].filter(Number.isFinite).sort((a, b) => a - b);
+    if (!s.length) {
+      g.append(svg('text', { x: LEFT + 8, y: cy + 4, fill: '#666' }, 'no successful runs'));
+      return;
+    }
+    const q1 = quantile(s, 0.25);
+    const q2 = quantile(s, 0.5);
+    const q3 = quantile(s, 0.75);
+    const iqr = q3 - q1;
+    const wlo = s.find((v) => v >= q1 - 1.5 * iqr);
+    const whi = [...s].reverse().find((v) => v <= q3 + 1.5 * iqr);
+    g.append(
+      svg('line', { x1: x(wlo), x2: x(whi), y1: cy, y2: cy, stroke: color, 'stroke-width': 1.5 }),
+      svg('rect', { x: x(q1), y: cy - 14, width: Math.max(1, x(q3) - x(q1)), height: 28, fill: color, 'fill-opacity': 0.18, stroke: color, 'stroke-width': 1.5 }),
+      svg('line', { x1: x(q2), x2: x(q2), y1: cy - 14, y2: cy + 14, stroke: color, 'stroke-width': 3 }),
+    );
+    s.forEach((v, i) => {
+      g.append(svg('circle', { cx: x(v), cy: cy + jitter(i) * 10, r: 3, fill: color, 'fill-opacity': 0.75, stroke: '#fff', 'stroke-width': 0.5 }, svg('title', {}, `${v.toFixed(1)} s`)));
+    });
+    if (Number.isFinite(r.mean)) {
+      const my = cy + 22;
+      if (r.ci95) {
+        g.append(
+          svg('line', { x1: x(r.ci95[0]), x2: x(r.ci95[1]), y1: my, y2: my, stroke: '#222', 'stroke-width': 2 }),
+          svg('line', { x1: x(r.ci95[0]), x2: x(r.ci95[0]), y1: my - 4, y2: my + 4, stroke: '#222', 'stroke-width': 2 }),
+          svg('line', { x1: x(r.ci95[1]), x2: x(r.ci95[1]), y1: my - 4, y2: my + 4, stroke: '#222', 'stroke-width': 2 }),
+        );
+      }
+      const mx = x(r.mean);
+      g.append(svg('path', { d: `M${mx} ${my - 5}L${mx + 5} ${my}L${mx} ${my + 5}L${mx - 5} ${my}Z`, fill: '#222' }, svg('title', {}, `mean ${r.mean.toFixed(1)} s`)));
+    }
+  });
+  return g;
+}
+
+/**
+ * Stacked horizontal bars: mean search time + mean rescue time per team.
+ * @param {{team: string, search?: number, rescue?: number}[]} rows
+ */
+export function stackedBars(rows) {
+  const rowH = 40;
+  const height = rows.length * rowH + 60;
+  const totals = rows.map((r) => (r.search || 0) + (r.rescue || 0));
+  const ticks = niceTicks(0, Math.max(1, ...totals) * 1.05);
+  const x1 = ticks[ticks.length - 1];
+  const x = (v) => LEFT + (v / x1) * (W - LEFT - RIGHT);
+  const y0 = rows.length * rowH + 14;
+  const g = svg(
+    'svg',
+    { class: 'chart', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': 'Mean search time and mean rescue time per team, stacked' },
+    svg(
+      'defs',
+      {},
+      Object.entries({ uav_ugv: COLORS.uav_ugv, slam_ugv: COLORS.slam_ugv }).map(([team, c]) =>
+        svg(
+          'pattern',
+          { id: `hatch-${team}`, width: 6, height: 6, patternUnits: 'userSpaceOnUse', patternTransform: 'rotate(45)' },
+          svg('rect', { width: 6, height: 6, fill: c, 'fill-opacity': 0.25 }),
+          svg('line', { x1: 0, y1: 0, x2: 0, y2: 6, stroke: c, 'stroke-width': 3 }),
+        ),
+      ),
+    ),
+    axis(x, y0, ticks, 'seconds', height - 20),
+  );
+  rows.forEach((r, k) => {
+    const cy = 14 + k * rowH + rowH / 2;
+    const color = COLORS[r.team] || '#777';
+    g.append(svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, TEAM_LABEL[r.team] || r.team));
+    const s = Number.isFinite(r.search) ? r.search : 0;
+    const q = Number.isFinite(r.rescue) ? r.rescue : 0;
+    if (!Number.isFinite(r.search) && !Number.isFinite(r.rescue)) {
+      g.append(svg('text', { x: LEFT + 8, y: cy + 4, fill: '#666' }, 'no data'));
+      return;
+    }
+    g.append(
+      svg('rect', { x: x(0), y: cy - 12, width: x(s) - x(0), height: 24, fill: color }, svg('title', {}, `search ${s.toFixed(1)} s`)),
+      svg('rect', { x: x(s), y: cy - 12, width: x(s + q) - x(s), height: 24, fill: `url(#hatch-${r.team})`, stroke: color }, svg('title', {}, `rescue ${q.toFixed(1)} s`)),
+      svg('text', { x: x(s + q) + 6, y: cy + 4 }, `${s.toFixed(1)} + ${q.toFixed(1)} s`),
+    );
+  });
+  const ly = height - 12;
+  g.append(
+    svg('rect', { x: LEFT, y: ly - 10, width: 14, height: 12, fill: '#666' }),
+    svg('text', { x: LEFT + 20, y: ly }, 'search (solid)'),
+    svg('rect', { x: LEFT + 130, y: ly - 10, width: 14, height: 12, fill: '#fff', stroke: '#666' }),
+    svg('text', { x: LEFT + 150, y: ly }, 'rescue (hatched)'),
+  );
+  return g;
+}
+
+/** The UAV/SLAM ratio of mean mission times with its CI, against the line ratio = 1. */
+export function ratioChart(ratio, ci95) {
+  const height = 60;
+  const hi = Math.max(2, ...(ci95 || [ratio]).map((v) => v * 1.1));
+  const ticks = niceTicks(0, hi, 4);
+  const x1 = ticks[ticks.length - 1];
+  const x = (v) => LEFT + (v / x1) * (W - LEFT - RIGHT);
+  const cy = 22;
+  const g = svg(
+    'svg',
+    { class: 'chart', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': 'UAV to SLAM ratio of mean mission times with 95 % confidence interval' },
+    axis(x, 38, ticks, '', height),
+    svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, 'UAV / SLAM'),
+    svg('line', { x1: x(1), x2: x(1), y1: 6, y2: 38, stroke: '#999', 'stroke-dasharray': '4 3' }),
+  );
+  if (ci95) g.append(svg('line', { x1: x(ci95[0]), x2: x(ci95[1]), y1: cy, y2: cy, stroke: '#222', 'stroke-width': 2.5 }));
+  g.append(svg('circle', { cx: x(ratio), cy, r: 5, fill: COLORS.uav_ugv, stroke: '#222' }));
+  return g;
+}

@@ -1,0 +1,43 @@
+// Hash router of the dashboard: #/launch, #/live/{id}, #/replay/{id}, #/missions, #/compare.
+// Each page module exports `mount(root, {arg, params})` returning a cleanup function that
+// closes its sockets and timers when the user navigates away.
+
+import { parseHash } from './util.js';
+import * as launch from './pages/launch.js';
+import * as live from './pages/live.js';
+import * as replay from './pages/replay.js';
+import * as missions from './pages/missions.js';
+import * as compare from './pages/compare.js';
+
+const PAGES = { launch, live, replay, missions, compare };
+const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare' };
+
+let cleanup = null;
+let generation = 0;
+
+function route() {
+  const { page, arg, params } = parseHash(location.hash);
+  const name = PAGES[page] ? page : 'launch';
+  if (cleanup) {
+    try {
+      cleanup();
+    } catch (e) {
+      console.warn('cleanup failed', e);
+    }
+    cleanup = null;
+  }
+  generation += 1;
+  const root = document.getElementById('main');
+  root.replaceChildren();
+  document.body.dataset.page = name;
+  for (const a of document.querySelectorAll('header nav a')) {
+    if (a.dataset.page === NAV_OF[name]) a.setAttribute('aria-current', 'page');
+    else a.removeAttribute('aria-current');
+  }
+  const mine = generation;
+  const c = PAGES[name].mount(root, { arg, params, isCurrent: () => mine === generation });
+  cleanup = typeof c === 'function' ? c : null;
+}
+
+window.addEventListener('hashchange', route);
+route();

@@ -1,0 +1,206 @@
+// Pieces shared by the live view and the replay: the side panel, the event log and the
+// result summary of a finished mission.
+
+import { el, fmtN, fmtS, DETECTOR_LABEL, TEAM_LABEL, COLORS } from '../util.js';
+
+/** One line of text for an event of the live stream (or one derived from frames). */
+export function describeEvent(e, victimName = (id) => id) {
+  const pos = (p) => (p ? `(${fmtN(p[0])}, ${fmtN(p[1])})` : '');
+  switch (e.kind) {
+    case 'victim_detected':
+      return `${(e.by || '?').toUpperCase()} detected ${e.victim_id ? victimName(e.victim_id) : 'a victim'} at ${pos(e.position)}`;
+    case 'message_sent':
+      return `radio sent “${e.text}”`;
+    case 'message_received':
+      return `radio received “${e.text}”`;
+    case 'message_rejected':
+      return `radio REJECTED “${e.text}”`;
+    case 'victim_reached':
+      return `UGV reached ${victimName(e.victim_id)}`;
+    case 'phase_changed':
+      return `${(e.agent || '?').toUpperCase()} → ${e.phase}`;
+    case 'collision':
+      return 'UGV collision';
+    default:
+      return `${e.kind}${e.text ? ` ${e.text}` : ''}`;
+  }
+}
+
+/** A scrolling event log that sticks to the bottom unless the user scrolled up. */
+export class EventLog {
+  constructor(limit = 2000) {
+    this.node = el('div', { class: 'log', role: 'log', 'aria-live': 'polite', 'aria-label': 'Event log', tabindex: 0 });
+    this.limit = limit;
+    this.count = 0;
+  }
+
+  add(t, text) {
+    const stick = this.node.scrollTop + this.node.clientHeight >= this.node.scrollHeight - 4;
+    this.node.append(el('div', {}, el('span', { class: 't' }, `${fmtN(t, 2).padStart(7)} s `), text));
+    this.count += 1;
+    while (this.node.childElementCount > this.limit) this.node.firstElementChild.remove();
+    if (stick) this.node.scrollTop = this.node.scrollHeight;
+  }
+
+  clear() {
+    this.node.replaceChildren();
+    this.count = 0;
+  }
+}
+
+/** The side panel: clock, progress, controller states, victims. */
+export class StatePanel {
+  constructor() {
+    this.clock = el('div', { class: 'clock', 'aria-label': 'simulated time', id: 'sim-clock' }, '0.0 s');
+    this.progress = el('progress', { max: 1, value: 0, id: 'sim-progress', 'aria-label': 'mission progress' });
+    this.status = el('span', { class: 'pill status-queued', id: 'mission-status' }, 'connecting');
+    this.uavState = el('dd', { id: 'uav-state' }, '–');
+    this.ugvState = el('dd', { id: 'ugv-state' }, '–');
+    this.ugvGoal = el('dd', {}, '–');
+    this.victims = el('dd', {}, '–');
+    this.node = el(
+      'section',
+      { class: 'panel stack', 'aria-label': 'Mission state' },
+      el('div', { style: 'display:flex;justify-content:space-between;align-items:center' }, this.clock, this.status),
+      this.progress,
+      el(
+        'dl',
+        { class: 'kv' },
+        el('dt', {}, 'UAV'),
+        this.uavState,
+        el('dt', {}, 'UGV'),
+        this.ugvState,
+        el('dt', {}, 'UGV goal'),
+        this.ugvGoal,
+        el('dt', {}, 'Victims'),
+        this.victims,
+      ),
+    );
+  }
+
+  setStatus(status) {
+    this.status.textContent = status;
+    this.status.className = `pill status-${status}`;
+  }
+
+  update(frame, timeLimit) {
+    this.clock.textContent = fmtS(frame.t);
+    if (timeLimit > 0) this.progress.value = Math.min(1, frame.t / timeLimit);
+    const u = frame.uav;
+    this.uavState.textContent = u
+      ? `${u.state}, waypoint ${u.waypoint}, alt ${fmtN(u.position[2])} m`
+      : 'none (SLAM team)';
+    const g = frame.ugv;
+    this.ugvState.textContent = g ? `${g.state} at (${fmtN(g.position[0])}, ${fmtN(g.position[1])})` : '–';
+    const p = (q) => `(${fmtN(q[0])}, ${fmtN(q[1])})`;
+    this.ugvGoal.textContent = g && (g.detour || g.target)
+      ? [g.target ? `target ${p(g.target)}` : null, g.detour ? `detour ${p(g.detour)}` : null].filter(Boolean).join(', ')
+      : 'none';
+    const vs = frame.victims || [];
+    this.victims.textContent = `${vs.filter((v) => v.tagged).length}/${vs.length} tagged, ${vs.filter((v) => v.reached).length}/${vs.length} reached`;
+  }
+}
+
+/** Legend of the arena symbols. */
+export function legend() {
+  const item = (color, text) => el('span', {}, el('i', { style: `background:${color}` }), text);
+  return el(
+    'div',
+    { class: 'legend', 'aria-label': 'Legend' },
+    item(COLORS.uav, 'UAV, path, camera footprint'),
+    item(COLORS.ugv, 'UGV, path'),
+    item(COLORS.target, 'UGV target / radio'),
+    item(COLORS.detour, 'detour / occupied cell'),
+    item(COLORS.victim, 'victim'),
+    item(COLORS.tagged, 'tagged victim (× = reported position), ✓ reached'),
+  );
+}
+
+/** Summary of a `MissionResult`. */
+export function resultSummary(r) {
+  const victims = el(
+    'table',
+    {},
+    el(
+      'thead',
+      {},
+      el(
+        'tr',
+        {},
+        ['victim', 'detected by', 'detected', 'report error', 'reached'].map((h, i) =>
+          el('th', { class: i > 1 ? 'num' : null, scope: 'col' }, h),
+        ),
+      ),
+    ),
+    el(
+      'tbody',
+      {},
+      (r.victims || []).map((v) =>
+        el(
+          'tr',
+          {},
+          el('td', {}, v.id),
+          el('td', {}, v.detected_by || '–'),
+          el('td', { class: 'num' }, fmtS(v.detected_at_s)),
+          el('td', { class: 'num' }, Number.isFinite(v.report_error_m) ? `${fmtN(v.report_error_m, 3)} m` : '–'),
+          el('td', { class: 'num' }, fmtS(v.reached_at_s)),
+        ),
+      ),
+    ),
+  );
+  const radio = r.radio || {};
+  const oracle = r.detector === 'supervisor';
+  return el(
+    'section',
+    { class: 'panel result', id: 'result-summary', 'aria-labelledby': 'result-title', 'data-outcome': r.outcome },
+    el('h2', { id: 'result-title' }, 'Result: ', el('span', { class: `outcome outcome-${r.outcome}` }, r.outcome)),
+    el(
+      'dl',
+      { class: 'kv' },
+      el('dt', {}, 'mission time'),
+      el('dd', { id: 'result-mission-time' }, fmtS(r.mission_time_s)),
+      el('dt', {}, 'search time'),
+      el('dd', {}, fmtS(r.search_time_s)),
+      el('dt', {}, 'rescue time'),
+      el('dd', {}, fmtS(r.rescue_time_s)),
+      el('dt', {}, 'simulated'),
+      el('dd', {}, `${fmtS(r.sim_time_s)} in ${r.steps ?? '–'} steps`),
+      el('dt', {}, 'wall clock'),
+      el('dd', {}, `${fmtS(r.wall_time_s, 2)} (${fmtN(r.real_time_factor, 1)}× real time)`),
+      el('dt', {}, 'team'),
+      el('dd', {}, TEAM_LABEL[r.team] || r.team),
+      el('dt', {}, 'detector'),
+      el('dd', {}, DETECTOR_LABEL[r.detector] || r.detector, oracle ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
+      el('dt', {}, 'seed'),
+      el('dd', {}, String(r.seed)),
+      el('dt', {}, 'paths'),
+      el('dd', {}, `UAV ${fmtN(r.uav_path_m)} m, UGV ${fmtN(r.ugv_path_m)} m`),
+      el('dt', {}, 'UGV collisions'),
+      el('dd', {}, String(r.ugv_collisions ?? '–')),
+      el('dt', {}, 'radio'),
+      el('dd', {}, `${radio.sent ?? 0} sent, ${radio.received ?? 0} received, ${radio.rejected ?? 0} rejected, ${radio.dropped ?? 0} lost`),
+      el('dt', {}, 'version'),
+      el('dd', {}, r.version || '–'),
+    ),
+    el('h3', {}, 'Victims'),
+    el('div', { class: 'table-wrap' }, victims),
+  );
+}
+
+/** Events implied by consecutive frames: [{index, t, text}]. */
+export function deriveEvents(frames) {
+  const out = [];
+  let prev = null;
+  frames.forEach((f, index) => {
+    const pv = new Map(prev ? prev.victims.map((v) => [v.id, v]) : []);
+    for (const v of f.victims || []) {
+      const p = pv.get(v.id);
+      if (v.tagged && !(p && p.tagged)) out.push({ index, t: f.t, text: `${v.id} tagged (reported by the UAV)` });
+      if (v.reached && !(p && p.reached)) out.push({ index, t: f.t, text: `UGV reached ${v.id}` });
+    }
+    if (f.uav && (!prev || !prev.uav || prev.uav.state !== f.uav.state)) out.push({ index, t: f.t, text: `UAV → ${f.uav.state}` });
+    if (f.ugv && (!prev || prev.ugv.state !== f.ugv.state)) out.push({ index, t: f.t, text: `UGV → ${f.ugv.state}` });
+    prev = f;
+  });
+  return out;
+}

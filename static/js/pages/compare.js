@@ -1,0 +1,237 @@
+// Compare page: per scenario × detector, the two teams side by side — mission-time
+// distribution (box + strip plot of the successful runs), mean with its 95 % CI, success
+// rate, mean search vs rescue time (stacked bars), and the UAV/SLAM ratio of mean mission
+// times with its CI. Numbers come from GET /api/comparisons (computed by the service);
+// the individual times of the strip plot from GET /api/missions.
+// With `?batch=ID` it follows that batch's progress and refreshes until it is done.
+
+import { el, fmtN, fmtPct, fmtS, query, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
+import { get, listAll, listScenarios } from '../api.js';
+import { distributionChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
+
+const TEAMS = ['uav_ugv', 'slam_ugv'];
+const REFRESH_MS = 2000;
+
+const num = (v) => (Number.isFinite(v) ? v : null);
+
+/** A CI as [lo, hi] from either an interval or a half-width around `mean`. */
+function interval(ci, mean) {
+  if (Array.isArray(ci) && ci.length === 2 && ci.every(Number.isFinite)) return ci;
+  if (Number.isFinite(ci) && Number.isFinite(mean)) return [mean - ci, mean + ci];
+  return null;
+}
+
+/**
+ * One team's figures, from either the nested form (`mission_time_s: {n, mean, median,
+ * std, ci95}`, `successes`) or the flat one (`mean_s`, `median_s`, `std_s`, `ci95`,
+ * `succeeded`, `mean_search_s`, `mean_rescue_s`).
+ */
+export function normTeam(t) {
+  if (!t) return null;
+  const mt = typeof t.mission_time_s === 'object' && t.mission_time_s ? t.mission_time_s : {};
+  const st = typeof t.search_time_s === 'object' && t.search_time_s ? t.search_time_s : {};
+  const rt = typeof t.rescue_time_s === 'object' && t.rescue_time_s ? t.rescue_time_s : {};
+  const mean = num(t.mean_s ?? mt.mean);
+  const n = num(t.n) ?? 0;
+  const succeeded = num(t.succeeded ?? t.successes) ?? 0;
+  return {
+    n,
+    succeeded,
+    success_rate: num(t.success_rate) ?? (n ? succeeded / n : null),
+    mean,
+    median: num(t.median_s ?? mt.median),
+    std: num(t.std_s ?? mt.std),
+    ci95: interval(t.ci95 ?? t.ci95_s ?? mt.ci95, mean),
+    search: num(t.mean_search_s ?? st.mean),
+    rescue: num(t.mean_rescue_s ?? rt.mean),
+  };
+}
+
+/** Normalise one scenario × detector group of the comparisons answer. */
+export function normGroup(g) {
+  const c = g.comparison || g.teams || g;
+  const pick = (team) => {
+    if (Array.isArray(c)) return c.find((t) => t.team === team);
+    return c[team];
+  };
+  const r = g.uav_slam_ratio ?? g.ratio ?? c.uav_slam_ratio ?? null;
+  let ratio = null;
+  if (r && typeof r === 'object') {
+    const v = num(r.ratio ?? r.value ?? r.mean);
+    if (v !== null) ratio = { value: v, ci95: interval(r.ci95, v) };
+  } else if (Number.isFinite(r)) {
+    ratio = { value: r, ci95: interval(g.ratio_ci95, r) };
+  }
+  return {
+    scenario: g.scenario,
+    detector: g.detector || 'frame',
+    teams: Object.fromEntries(TEAMS.map((t) => [t, normTeam(pick(t))])),
+    ratio,
+  };
+}
+
+function groupsOf(r) {
+  const arr = Array.isArray(r) ? r : r.items || r.groups || r.comparisons || [];
+  return arr.map(normGroup);
+}
+
+function teamCard(team, s) {
+  const color = COLORS[team];
+  const meanText = s && s.mean !== null ? fmtS(s.mean) : '–';
+  const ciText = s && s.ci95 ? `95 % CI ${fmtN(s.ci95[0], 1)} – ${fmtN(s.ci95[1], 1)} s` : 'CI needs ≥ 2 successes';
+  return el(
+    'div',
+    { class: 'cmp-team', style: `border-color:${color}`, 'data-team': team, 'data-n': s ? s.n : 0, 'data-mean': s && s.mean !== null ? s.mean : '' },
+    el('h3', {}, el('span', { class: 'team-dot', style: `background:${color}` }), TEAM_LABEL[team]),
+    el('div', { class: 'big', 'aria-label': 'mean mission time' }, meanText),
+    el('div', { class: 'small muted' }, ciText),
+    el(
+      'dl',
+      { class: 'kv small' },
+      el('dt', {}, 'runs'),
+      el('dd', { class: 'n' }, s ? String(s.n) : '0'),
+      el('dt', {}, 'success'),
+      el('dd', { class: 'success' }, s ? `${s.succeeded}/${s.n} (${fmtPct(s.success_rate)})` : '–'),
+      el('dt', {}, 'median'),
+      el('dd', {}, fmtS(s && s.median)),
+      el('dt', {}, 'std'),
+      el('dd', {}, fmtS(s && s.std)),
+      el('dt', {}, 'search (mean)'),
+      el('dd', {}, fmtS(s && s.search)),
+      el('dt', {}, 'rescue (mean)'),
+      el('dd', {}, fmtS(s && s.rescue)),
+    ),
+  );
+}
+
+function ratioText(ratio) {
+  if (!ratio) return 'UAV/SLAM ratio: needs at least one successful run of each team.';
+  const [lo, hi] = ratio.ci95 || [NaN, NaN];
+  const ci = ratio.ci95 ? ` (95 % CI ${fmtN(lo)} – ${fmtN(hi)})` : ' (no CI: needs ≥ 2 successes per team)';
+  let verdict = '';
+  if (ratio.ci95) {
+    if (hi < 1) verdict = ': the drone-assisted team is faster.';
+    else if (lo > 1) verdict = ': the ground robot alone is faster.';
+    else verdict = ': no clear difference at this sample size.';
+  }
+  return `UAV/SLAM mean mission time = ${fmtN(ratio.value)}${ci}${verdict}`;
+}
+
+function groupCard(g, times) {
+  const rows = TEAMS.map((team) => ({ team, times: times.get(`${g.scenario}|${g.detector}|${team}`) || [], mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
+  const oracle = g.detector === 'supervisor';
+  return el(
+    'section',
+    { class: 'panel cmp-group', 'data-scenario': g.scenario, 'data-detector': g.detector },
+    el('h2', {}, `${g.scenario} · detector ${DETECTOR_LABEL[g.detector] || g.detector}`, oracle ? [' ', el('span', { class: 'oracle', title: 'reports true victim positions' }, 'ORACLE')] : null),
+    el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t]))),
+    el('h3', {}, 'Mission time of successful runs'),
+    distributionChart(rows),
+    el('h3', {}, 'Search vs rescue time (means)'),
+    stackedBars(TEAMS.map((team) => ({ team, search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue }))),
+    el('h3', {}, 'Ratio'),
+    el('p', { class: 'ratio', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
+    g.ratio ? ratioChart(g.ratio.value, g.ratio.ci95) : null,
+  );
+}
+
+/** Mount the page. */
+export function mount(root, { params }) {
+  const f = { scenario: params.get('scenario') || '', detector: params.get('detector') || '', batch: params.get('batch') || '' };
+  const scenarioSel = el('select', { id: 'cmp-scenario', name: 'scenario' }, el('option', { value: '' }, 'all'), f.scenario ? el('option', { value: f.scenario, selected: true }, f.scenario) : null);
+  const detectorSel = el('select', { id: 'cmp-detector', name: 'detector' }, el('option', { value: '' }, 'all'), Object.entries(DETECTOR_LABEL).map(([v, t]) => el('option', { value: v, selected: v === f.detector }, t)));
+  const batchIn = el('input', { type: 'text', id: 'cmp-batch', name: 'batch', value: f.batch, placeholder: 'batch id', size: 14 });
+  const csv = el('a', { class: 'btn', href: `/api/comparisons.csv${query(f)}`, download: 'comparisons.csv' }, 'Download CSV');
+  const form = el(
+    'form',
+    { class: 'filters', 'aria-label': 'Filters' },
+    el('div', { class: 'field' }, el('label', { for: 'cmp-scenario' }, 'Scenario'), scenarioSel),
+    el('div', { class: 'field' }, el('label', { for: 'cmp-detector' }, 'Detector'), detectorSel),
+    el('div', { class: 'field' }, el('label', { for: 'cmp-batch' }, 'Batch'), batchIn),
+    el('button', { type: 'submit' }, 'Apply'),
+    csv,
+  );
+  const batchBox = el('div', { id: 'batch-progress', class: 'small', role: 'status' });
+  const body = el('div', { class: 'cmp-grid', id: 'compare-body' }, el('p', { class: 'muted' }, 'Loading…'));
+  root.append(el('h1', {}, 'Compare the teams'), el('section', { class: 'panel stack' }, form, batchBox), body);
+
+  listScenarios()
+    .then((list) => scenarioSel.replaceChildren(el('option', { value: '' }, 'all'), list.map((s) => el('option', { value: s.name, selected: s.name === f.scenario }, s.name))))
+    .catch(() => {});
+
+  form.addEventListener('submit', (ev) => {
+    ev.preventDefault();
+    location.hash = `#/compare${query({ scenario: scenarioSel.value, detector: detectorSel.value, batch: batchIn.value.trim() })}`;
+  });
+
+  let closed = false;
+  let timer = 0;
+
+  async function batchDone() {
+    if (!f.batch) return true;
+    try {
+      const b = await get(`/api/batches/${encodeURIComponent(f.batch)}`);
+      const ms = b.missions || [];
+      const done = ms.filter((m) => ['succeeded', 'failed', 'cancelled'].includes(m.status)).length;
+      const total = ms.length || (b.progress && b.progress.total) || 0;
+      const running = ms.filter((m) => m.status === 'running').length;
+      batchBox.replaceChildren(
+        `Batch ${f.batch.slice(0, 8)}: ${done}/${total} missions finished${running ? `, ${running} running` : ''}. `,
+        el('progress', { max: total || 1, value: done, style: 'max-width:300px', 'aria-label': 'batch progress' }),
+        ' ',
+        el('a', { href: `#/missions${query({ batch: f.batch })}` }, 'its missions'),
+      );
+      return total > 0 && done === total;
+    } catch (e) {
+      batchBox.textContent = `Batch ${f.batch}: ${e.message}`;
+      return true;
+    }
+  }
+
+  async function load() {
+    const done = await batchDone();
+    try {
+      const [r, missions] = await Promise.all([
+        get(`/api/comparisons${query(f)}`),
+        listAll('/api/missions', { ...(f.scenario && { scenario: f.scenario }), ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'succeeded' }),
+      ]);
+      if (closed) return;
+      const times = new Map();
+      for (const m of missions) {
+        const res = m.result;
+        if (!res || res.outcome !== 'success' || !Number.isFinite(res.mission_time_s)) continue;
+        const key = `${m.scenario || res.scenario}|${m.detector || res.detector}|${m.team || res.team}`;
+        if (!times.has(key)) times.set(key, []);
+        times.get(key).push(res.mission_time_s);
+      }
+      const groups = groupsOf(r).filter((g) => TEAMS.some((t) => g.teams[t] && g.teams[t].n > 0));
+      if (!groups.length) {
+        body.replaceChildren(
+          el(
+            'div',
+            { class: 'panel empty', id: 'compare-empty' },
+            f.batch && !done
+              ? 'The batch is still running: numbers appear here as its missions finish.'
+              : [
+                  'No finished missions for these filters yet. On the ',
+                  el('a', { href: '#/launch' }, 'Launch'),
+                  ' page choose team “both”, a number of repeats, and launch a batch; then come back here.',
+                ],
+          ),
+        );
+      } else {
+        setChartWidth(body.clientWidth - 36);
+        body.replaceChildren(...groups.map((g) => groupCard(g, times)));
+      }
+    } catch (e) {
+      body.replaceChildren(el('div', { class: 'panel form-error' }, `Could not load the comparison: ${e.message}`));
+    }
+    if (!done && !closed) timer = setTimeout(load, REFRESH_MS);
+  }
+  load();
+
+  return () => {
+    closed = true;
+    clearTimeout(timer);
+  };
+}

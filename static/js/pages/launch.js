@@ -1,0 +1,321 @@
+// Launch page: one mission, or a batch when repeats > 1 or both teams are chosen.
+// Validation is the API's: its `{"error": {field, message}}` is shown next to the field
+// it names (a dotted path such as `scenario_spec.victims[0].position` is shown at the
+// field of its first segment).
+
+import { el, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
+import { ApiError, getScenario, listScenarios, post } from '../api.js';
+import { ArenaView } from '../arena.js';
+
+const CUSTOM = '__custom__';
+
+/** Which form field shows an API error about `field`. */
+function fieldOf(apiField) {
+  const head = String(apiField || '').split(/[.[]/)[0];
+  return (
+    {
+      scenario: 'scenario',
+      scenarios: 'scenario',
+      scenario_spec: 'scenario_spec',
+      team: 'team',
+      teams: 'team',
+      detector: 'detector',
+      ugv_start: 'ugv_start',
+      seed: 'seed',
+      seeds: 'seed',
+      seed_start: 'seed',
+      count: 'repeats',
+      noise: 'noise',
+      time_limit_s: 'time_limit_s',
+      pace: 'pace',
+    }[head] || null
+  );
+}
+
+function field(name, label, control, hint) {
+  control.id = control.id || `f-${name}`;
+  const err = el('div', { class: 'field-error', id: `err-${name}`, role: 'alert', 'data-field': name });
+  control.setAttribute('aria-describedby', `err-${name}${hint ? ` hint-${name}` : ''}`);
+  return el(
+    'div',
+    { class: 'field', 'data-field': name },
+    el('label', { for: control.id }, label),
+    control,
+    hint ? el('div', { class: 'hint', id: `hint-${name}` }, hint) : null,
+    err,
+  );
+}
+
+function radioGroup(name, label, options, checked) {
+  const err = el('div', { class: 'field-error', id: `err-${name}`, role: 'alert', 'data-field': name });
+  return el(
+    'fieldset',
+    { class: 'field', 'data-field': name, style: 'border:0;padding:0;margin:0 0 12px' },
+    el('legend', { class: 'label', style: 'font-weight:600;padding:0' }, label),
+    el(
+      'div',
+      { class: 'radios' },
+      options.map(([value, text]) =>
+        el(
+          'label',
+          {},
+          el('input', {
+            type: 'radio',
+            name,
+            value,
+            checked: value === checked,
+            'aria-describedby': `err-${name}`,
+          }),
+          text,
+        ),
+      ),
+    ),
+    err,
+  );
+}
+
+/** Mount the page. */
+export function mount(root) {
+  const scenarioSel = el('select', { name: 'scenario' }, el('option', { value: '' }, 'loading…'));
+  const specArea = el('textarea', {
+    name: 'scenario_spec',
+    spellcheck: 'false',
+    placeholder: '{"name": "my-arena", "arena": {...}, "victims": [...], ...}',
+  });
+  const specField = field('scenario_spec', 'Custom scenario (JSON)', specArea, 'The same format as GET /api/scenarios/{name}.');
+  specField.hidden = true;
+
+  const detectorSel = el(
+    'select',
+    { name: 'detector' },
+    el('option', { value: 'frame' }, DETECTOR_LABEL.frame),
+    el('option', { value: 'center_pixel' }, DETECTOR_LABEL.center_pixel),
+    el('option', { value: 'supervisor' }, 'supervisor — ORACLE: reports true positions'),
+  );
+  const ugvStartSel = el(
+    'select',
+    { name: 'ugv_start' },
+    el('option', { value: 'on_report' }, 'on first report'),
+    el('option', { value: 'after_search' }, 'after the UAV search (study protocol)'),
+  );
+  const seedIn = el('input', { type: 'text', name: 'seed', inputmode: 'numeric', placeholder: 'random', autocomplete: 'off' });
+  const repeatsIn = el('input', { type: 'number', name: 'repeats', min: 1, max: 1000, step: 1, value: 1 });
+  const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, step: 'any', value: 600 });
+  const noiseIn = el('input', { type: 'checkbox', name: 'noise', id: 'f-noise' });
+  const submit = el('button', { type: 'submit', class: 'primary' }, 'Launch mission');
+  const formError = el('div', { class: 'form-error', role: 'alert', id: 'form-error' });
+  const oracleNote = el(
+    'div',
+    { class: 'hint', hidden: true, id: 'oracle-note' },
+    el('span', { class: 'oracle' }, 'ORACLE'),
+    ' The supervisor detector reproduces the reference code: on any centre-pixel hit it reports the ',
+    el('em', {}, 'true'),
+    ' positions of all unreported victims. Use it only to reproduce the published numbers.',
+  );
+
+  const form = el(
+    'form',
+    { class: 'panel', novalidate: true, 'aria-labelledby': 'launch-title' },
+    el('h1', { id: 'launch-title' }, 'Launch a mission'),
+    field('scenario', 'Scenario', scenarioSel),
+    specField,
+    radioGroup(
+      'team',
+      'Team',
+      [
+        ['uav_ugv', TEAM_LABEL.uav_ugv],
+        ['slam_ugv', TEAM_LABEL.slam_ugv],
+        ['both', 'both (comparison batch)'],
+      ],
+      'uav_ugv',
+    ),
+    el('div', { class: 'row' }, field('detector', 'UAV victim detector', detectorSel), field('ugv_start', 'UGV sets off', ugvStartSel)),
+    oracleNote,
+    el(
+      'div',
+      { class: 'row' },
+      field('seed', 'Seed', seedIn, 'Blank: random for one mission; a batch starts at 0.'),
+      field('repeats', 'Repeats', repeatsIn, '> 1: a batch with consecutive seeds.'),
+    ),
+    radioGroup(
+      'pace',
+      'Pace',
+      [
+        ['', 'as fast as possible'],
+        ['1', '1× real time'],
+        ['10', '10×'],
+      ],
+      '',
+    ),
+    el(
+      'div',
+      { class: 'row' },
+      field('time_limit_s', 'Time limit (simulated s)', limitIn),
+      el(
+        'div',
+        { class: 'field', 'data-field': 'noise' },
+        el('span', { class: 'label' }, 'Sensor noise'),
+        el('label', { for: 'f-noise', style: 'display:flex;gap:6px;align-items:center' }, noiseIn, 'seeded noise on'),
+        el('div', { class: 'field-error', id: 'err-noise', role: 'alert' }),
+      ),
+    ),
+    formError,
+    el('div', {}, submit),
+  );
+
+  const previewCanvas = el('canvas', { class: 'arena', role: 'img', 'aria-label': 'Map preview of the selected scenario' });
+  const previewInfo = el('div', { class: 'muted small' });
+  const preview = el(
+    'section',
+    { class: 'panel', 'aria-labelledby': 'preview-title' },
+    el('h2', { id: 'preview-title' }, 'Map preview'),
+    el('div', { class: 'canvas-wrap' }, previewCanvas),
+    previewInfo,
+  );
+  root.append(el('div', { class: 'launch' }, form, preview));
+  const view = new ArenaView(previewCanvas, { maxHeightPx: 520 });
+
+  let alive = true;
+  const team = () => form.querySelector('input[name="team"]:checked').value;
+  const pace = () => form.querySelector('input[name="pace"]:checked').value;
+
+  function clearErrors() {
+    formError.textContent = '';
+    for (const e of form.querySelectorAll('.field-error')) e.textContent = '';
+    for (const e of form.querySelectorAll('[aria-invalid]')) e.removeAttribute('aria-invalid');
+  }
+
+  function showError(err) {
+    const name = err instanceof ApiError ? fieldOf(err.field) : null;
+    const slot = name && form.querySelector(`#err-${name}`);
+    if (slot && !slot.closest('[hidden]')) {
+      slot.textContent = err.message;
+      const ctl = form.querySelector(`[name="${name}"]`);
+      if (ctl) {
+        ctl.setAttribute('aria-invalid', 'true');
+        ctl.focus();
+      }
+    } else {
+      formError.textContent = err.field ? `${err.field}: ${err.message}` : err.message;
+    }
+  }
+
+  function updateSubmitLabel() {
+    const n = Number(repeatsIn.value) || 1;
+    const t = team();
+    const batch = n > 1 || t === 'both';
+    const total = n * (t === 'both' ? 2 : 1);
+    submit.textContent = batch ? `Launch batch of ${total} missions` : 'Launch mission';
+  }
+
+  async function showPreview() {
+    const name = scenarioSel.value;
+    specField.hidden = name !== CUSTOM;
+    if (name === CUSTOM) {
+      try {
+        const spec = JSON.parse(specArea.value);
+        if (spec && spec.arena) {
+          view.setScenario(spec);
+          previewInfo.textContent = describe(spec);
+        }
+      } catch {
+        previewInfo.textContent = 'Paste a scenario as JSON to see it here.';
+      }
+      return;
+    }
+    if (!name) return;
+    try {
+      const s = await getScenario(name);
+      if (!alive || scenarioSel.value !== name) return;
+      view.setScenario(s);
+      previewInfo.textContent = describe(s);
+    } catch (e) {
+      previewInfo.textContent = `Could not load ${name}: ${e.message}`;
+    }
+  }
+
+  listScenarios()
+    .then((list) => {
+      if (!alive) return;
+      scenarioSel.replaceChildren(
+        ...list.map((s) => el('option', { value: s.name }, s.builtin === false ? `${s.name} (stored)` : s.name)),
+        el('option', { value: CUSTOM }, 'Custom (paste JSON)…'),
+      );
+      showPreview();
+    })
+    .catch((e) => {
+      scenarioSel.replaceChildren(el('option', { value: CUSTOM }, 'Custom (paste JSON)…'));
+      formError.textContent = `Could not list scenarios: ${e.message}`;
+      showPreview();
+    });
+
+  scenarioSel.addEventListener('change', showPreview);
+  specArea.addEventListener('input', showPreview);
+  detectorSel.addEventListener('change', () => {
+    oracleNote.hidden = detectorSel.value !== 'supervisor';
+  });
+  repeatsIn.addEventListener('input', updateSubmitLabel);
+  form.addEventListener('change', updateSubmitLabel);
+
+  form.addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    clearErrors();
+    const body = {};
+    if (scenarioSel.value === CUSTOM) {
+      try {
+        body.scenario_spec = JSON.parse(specArea.value);
+      } catch (e) {
+        showError(new ApiError(0, 'invalid_json', `Not valid JSON: ${e.message}`, 'scenario_spec'));
+        return;
+      }
+    } else {
+      body.scenario = scenarioSel.value;
+    }
+    body.detector = detectorSel.value;
+    if (ugvStartSel.value !== 'on_report') body.ugv_start = ugvStartSel.value;
+    if (noiseIn.checked) body.noise = true;
+    const limit = limitIn.value.trim();
+    if (limit !== '') body.time_limit_s = Number(limit);
+    if (pace()) body.pace = Number(pace());
+    // The seed goes to the API as typed (a number when it is an integer literal) so that
+    // the API, not the page, decides what is valid and says so.
+    const seedText = seedIn.value.trim();
+    const seed = /^-?\d+$/.test(seedText) && Number.isSafeInteger(Number(seedText)) ? Number(seedText) : seedText;
+    const n = Math.max(1, Math.floor(Number(repeatsIn.value) || 1));
+    const t = team();
+    submit.disabled = true;
+    try {
+      if (n === 1 && t !== 'both') {
+        if (seedText !== '') body.seed = seed;
+        const m = await post('/api/missions', { ...body, team: t });
+        location.hash = `#/live/${m.id}`;
+      } else {
+        // A batch has no pace (batches run as fast as possible) and runs consecutive
+        // seeds from `seed_start` (the API's default, 0, when the seed is blank).
+        const { pace: _pace, ...common } = body;
+        const batch = { ...common, teams: t === 'both' ? ['uav_ugv', 'slam_ugv'] : [t], count: n };
+        if (seedText !== '') batch.seed_start = seed;
+        const b = await post('/api/batches', batch);
+        location.hash = `#/compare?batch=${encodeURIComponent(b.id)}`;
+      }
+    } catch (e) {
+      showError(e);
+    } finally {
+      submit.disabled = false;
+    }
+  });
+
+  return () => {
+    alive = false;
+    view.destroy();
+  };
+}
+
+function describe(s) {
+  const rocks = (s.obstacles || []).filter((o) => o.kind === 'rock').length;
+  const boxes = (s.obstacles || []).filter((o) => o.kind === 'box').length;
+  const [w, h] = s.arena.size;
+  const plural = (n, one, many) => `${n} ${n === 1 ? one : many}`;
+  const nv = (s.victims || []).length;
+  return `${s.description || s.name} — ${w} × ${h} m, ${plural(rocks, 'rock', 'rocks')}, ${plural(boxes, 'box', 'boxes')}, ${plural(nv, 'victim', 'victims')}.`;
+}

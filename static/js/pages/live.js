@@ -1,0 +1,245 @@
+// Live view of one mission: follows GET /api/missions/{id}/live (WebSocket).
+// Messages: first `snapshot` {scenario, state}, then `frame` / `event`, last `result`.
+// Joining a finished mission gives snapshot + result; the page then loads the recorded
+// frames once so the paths of the whole run are drawn.
+//
+// For tests: `window.sarLive` = {id, frames, events, lastFrame, result, uavPositions}
+// (uavPositions: the distinct UAV positions drawn so far, at most 50).
+
+import { el, fmtN, shortId, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
+import { get, post, liveUrl, scenarioOfMission } from '../api.js';
+import { ArenaView } from '../arena.js';
+import { EventLog, StatePanel, deriveEvents, describeEvent, legend, resultSummary } from './common.js';
+
+const MAX_RECONNECTS = 5;
+
+/** Mount the page for mission `arg`. */
+export function mount(root, { arg: id }) {
+  if (!id) {
+    root.append(el('p', { class: 'empty' }, 'No mission selected. Pick one on the ', el('a', { href: '#/missions' }, 'Missions'), ' page.'));
+    return () => {};
+  }
+  const title = el('h1', {}, `Mission ${shortId(id)}`);
+  const subtitle = el('div', { class: 'muted small' }, '');
+  const cancelBtn = el('button', { type: 'button', hidden: true }, 'Cancel mission');
+  const replayLink = el('a', { class: 'btn', href: `#/replay/${id}`, hidden: true }, 'Replay');
+  const gridToggle = el('input', { type: 'checkbox', id: 'grid-toggle', checked: true });
+  const canvas = el('canvas', { class: 'arena', id: 'live-canvas', role: 'img', 'aria-label': 'Top-down live view of the arena' });
+  const banner = el('div', { class: 'form-error', role: 'status', id: 'live-banner' });
+  const panel = new StatePanel();
+  const log = new EventLog();
+  const resultSlot = el('div', { id: 'result-slot' });
+
+  root.append(
+    el('div', { class: 'toolbar' }, el('div', { style: 'flex:1' }, title, subtitle), replayLink, cancelBtn),
+    banner,
+    el(
+      'div',
+      { class: 'live' },
+      el(
+        'section',
+        { class: 'panel', 'aria-label': 'Arena' },
+        el('div', { class: 'toolbar' }, el('label', { for: 'grid-toggle', style: 'display:flex;gap:6px;align-items:center' }, gridToggle, 'SLAM occupancy grid overlay')),
+        el('div', { class: 'canvas-wrap' }, canvas),
+        legend(),
+      ),
+      el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Event log'), log.node), resultSlot),
+    ),
+  );
+
+  const view = new ArenaView(canvas);
+  const state = { id, frames: 0, events: 0, lastFrame: null, result: null, uavPositions: [] };
+  window.sarLive = state;
+  let mission = null;
+  let timeLimit = 600;
+  let ws = null;
+  let closed = false;
+  let reconnects = 0;
+  let scenarioReady = false;
+  const pending = [];
+  let victimNames = (v) => v;
+
+  gridToggle.addEventListener('change', () => {
+    view.showGrid = gridToggle.checked;
+    view.draw();
+  });
+
+  cancelBtn.addEventListener('click', async () => {
+    cancelBtn.disabled = true;
+    try {
+      await post(`/api/missions/${encodeURIComponent(id)}/cancel`);
+    } catch (e) {
+      banner.textContent = e.message;
+    } finally {
+      cancelBtn.disabled = false;
+    }
+  });
+
+  get(`/api/missions/${encodeURIComponent(id)}`)
+    .then((m) => {
+      if (closed) return;
+      mission = m;
+      const req = m.request || {};
+      timeLimit = req.time_limit_s || 600;
+      const scen = req.scenario || (req.scenario_spec && req.scenario_spec.name) || '';
+      subtitle.replaceChildren(
+        `${TEAM_LABEL[req.team] || req.team} · ${scen} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,
+        req.detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : '',
+        ` · seed ${req.seed ?? m.seed ?? '?'} · pace ${req.pace ? `${req.pace}×` : 'as fast as possible'}`,
+      );
+      panel.setStatus(m.status);
+      cancelBtn.hidden = !(m.status === 'queued' || m.status === 'running');
+      if (!scenarioReady) {
+        scenarioOfMission(m)
+          .then((s) => {
+            if (!scenarioReady && !closed) setScenario(s);
+          })
+          .catch(() => {});
+      }
+    })
+    .catch((e) => {
+      banner.textContent = `Mission ${id}: ${e.message}`;
+    });
+
+  function setScenario(s) {
+    view.setScenario(s);
+    scenarioReady = true;
+    const names = new Map((s.victims || []).map((v) => [v.id, v.id]));
+    victimNames = (v) => names.get(v) || v;
+    for (const m of pending.splice(0)) handle(m);
+  }
+
+  function onFrame(f) {
+    view.setFrame(f);
+    panel.update(f, timeLimit);
+    state.frames += 1;
+    state.lastFrame = f;
+    if (f.uav) {
+      const p = [Number(canvas.dataset.uavX), Number(canvas.dataset.uavY)];
+      const last = state.uavPositions[state.uavPositions.length - 1];
+      if ((!last || last[0] !== p[0] || last[1] !== p[1]) && state.uavPositions.length < 50) state.uavPositions.push(p);
+    }
+  }
+
+  function onEvent(e, animate = true) {
+    state.events += 1;
+    log.add(e.t, describeEvent(e, victimNames));
+    if (e.kind === 'message_sent' && animate) view.radio(e.text);
+    if (e.kind === 'victim_detected' && e.position) {
+      view.addReport(e.position);
+      view.draw();
+    }
+  }
+
+  async function onResult(r, status) {
+    state.result = r;
+    panel.setStatus(status || (r.outcome === 'cancelled' ? 'cancelled' : 'succeeded'));
+    cancelBtn.hidden = true;
+    replayLink.hidden = false;
+    resultSlot.replaceChildren(resultSummary(r));
+    panel.clock.textContent = `${fmtN(r.sim_time_s, 1)} s`;
+    if (state.frames < 2) {
+      // Joined after the end: draw the whole run from the recorded frames.
+      try {
+        const frames = await get(`/api/missions/${encodeURIComponent(id)}/frames`);
+        const list = Array.isArray(frames) ? frames : frames.frames || [];
+        if (closed) return;
+        for (const f of list) {
+          if (f.uav) view.uavPath.push(f.uav.position.slice(0, 2));
+          if (f.ugv) view.ugvPath.push(f.ugv.position.slice(0, 2));
+          if (f.grid) view.grid = f.grid;
+        }
+        if (list.length) onFrame(list[list.length - 1]);
+        if (log.count === 0) for (const e of deriveEvents(list)) log.add(e.t, e.text);
+      } catch {
+        // Frames are optional for the summary; the banner stays quiet.
+      }
+    }
+    get(`/api/missions/${encodeURIComponent(id)}`)
+      .then((m) => {
+        if (!closed) panel.setStatus(m.status);
+      })
+      .catch(() => {});
+  }
+
+  function handle(msg) {
+    if (!scenarioReady && msg.type !== 'snapshot') {
+      pending.push(msg);
+      return;
+    }
+    switch (msg.type) {
+      case 'snapshot': {
+        if (msg.scenario && !scenarioReady) setScenario(msg.scenario);
+        const status = (msg.mission && msg.mission.status) || msg.status;
+        if (status) panel.setStatus(status);
+        for (const e of msg.events || []) onEvent(e, false);
+        const f = msg.frame || msg.state;
+        if (f) onFrame(f);
+        break;
+      }
+      case 'frame':
+        panel.setStatus('running');
+        onFrame(msg);
+        break;
+      case 'event':
+        onEvent(msg);
+        break;
+      case 'result':
+        if (msg.result) {
+          onResult(msg.result, msg.status);
+        } else {
+          // No result: the mission failed (or was cancelled before it ran).
+          state.result = { outcome: msg.status || 'failed' };
+          panel.setStatus(msg.status || 'failed');
+          cancelBtn.hidden = true;
+          const err = msg.error && (msg.error.message || msg.error);
+          banner.textContent = `Mission ${msg.status || 'failed'}${err ? `: ${err}` : ''}.`;
+        }
+        break;
+      case 'error':
+        banner.textContent = msg.message || 'The live stream reported an error.';
+        break;
+      default:
+        break;
+    }
+  }
+
+  function connect() {
+    ws = new WebSocket(liveUrl(id));
+    ws.addEventListener('message', (ev) => {
+      let msg;
+      try {
+        msg = JSON.parse(ev.data);
+      } catch {
+        return;
+      }
+      handle(msg);
+    });
+    ws.addEventListener('open', () => {
+      banner.textContent = '';
+    });
+    ws.addEventListener('close', () => {
+      if (closed || state.result) return;
+      if (reconnects < MAX_RECONNECTS) {
+        reconnects += 1;
+        banner.textContent = `Live stream closed; reconnecting (${reconnects}/${MAX_RECONNECTS})…`;
+        setTimeout(() => {
+          if (!closed) {
+            view.clearMission();
+            connect();
+          }
+        }, 1000 * reconnects);
+      } else {
+        banner.textContent = 'Live stream closed. The mission may have failed; see the Missions page.';
+        if (mission) panel.setStatus(mission.status);
+      }
+    });
+  }
+  connect();
+
+  return () => {
+    closed = true;
+    if (ws) ws.close();
+    view.destroy();
+  };
+}

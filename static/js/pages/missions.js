@@ -1,0 +1,187 @@
+// Mission history: GET /api/missions with filters (scenario, team, detector, status,
+// batch), newest first, cursor pagination ("Load more"), live progress bars for queued
+// and running missions (refreshed every 2 s while any is unfinished), links to the live
+// view and the replay, cancel, and the CSV download of the same filter.
+
+import { el, fmtS, fmtTime, query, shortId, statusCell, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
+import { get, post, listScenarios } from '../api.js';
+
+const PAGE = 50;
+const REFRESH_MS = 2000;
+
+function select(name, label, options, value) {
+  return el(
+    'div',
+    { class: 'field' },
+    el('label', { for: `flt-${name}` }, label),
+    el(
+      'select',
+      { id: `flt-${name}`, name },
+      el('option', { value: '' }, 'any'),
+      options.map(([v, t]) => el('option', { value: v, selected: v === value }, t)),
+    ),
+  );
+}
+
+/** Mount the page; filters come from and go to the hash query (`#/missions?team=…`). */
+export function mount(root, { params }) {
+  const filters = {};
+  for (const k of ['scenario', 'team', 'detector', 'status', 'batch']) filters[k] = params.get(k) || '';
+
+  const scenarioBox = select('scenario', 'Scenario', filters.scenario ? [[filters.scenario, filters.scenario]] : [], filters.scenario);
+  const batchIn = el('input', { type: 'text', id: 'flt-batch', name: 'batch', value: filters.batch, placeholder: 'batch id', size: 12 });
+  const csv = el('a', { class: 'btn', download: 'missions.csv' }, 'Download CSV');
+  const form = el(
+    'form',
+    { class: 'filters', 'aria-label': 'Filters' },
+    scenarioBox,
+    select('team', 'Team', Object.entries(TEAM_LABEL), filters.team),
+    select('detector', 'Detector', Object.entries(DETECTOR_LABEL), filters.detector),
+    select('status', 'Status', ['queued', 'running', 'succeeded', 'failed', 'cancelled'].map((s) => [s, s]), filters.status),
+    el('div', { class: 'field' }, el('label', { for: 'flt-batch' }, 'Batch'), batchIn),
+    el('button', { type: 'submit' }, 'Apply'),
+    csv,
+  );
+  const tbody = el('tbody', { id: 'missions-body' });
+  const more = el('button', { type: 'button', hidden: true }, 'Load more');
+  const info = el('div', { class: 'muted small', role: 'status' });
+  const table = el(
+    'table',
+    { id: 'missions-table' },
+    el(
+      'thead',
+      {},
+      el(
+        'tr',
+        {},
+        ['mission', 'created', 'scenario', 'team', 'detector', 'seed', 'status', 'outcome', 'mission', 'search', 'rescue', ''].map((h, i) =>
+          el('th', { scope: 'col', class: i >= 8 && i <= 10 ? 'num' : null }, i >= 8 && i <= 10 ? `${h} time` : h),
+        ),
+      ),
+    ),
+    tbody,
+  );
+  root.append(
+    el('h1', {}, 'Missions'),
+    el('section', { class: 'panel' }, form, el('div', { class: 'table-wrap' }, table), info, more),
+  );
+
+  let closed = false;
+  let next = null;
+  let rows = [];
+  let timer = 0;
+
+  listScenarios()
+    .then((list) => {
+      const sel = scenarioBox.querySelector('select');
+      sel.replaceChildren(el('option', { value: '' }, 'any'), list.map((s) => el('option', { value: s.name, selected: s.name === filters.scenario }, s.name)));
+    })
+    .catch(() => {});
+
+  function apiParams(extra = {}) {
+    return { ...filters, ...extra };
+  }
+  csv.href = `/api/missions.csv${query(apiParams())}`;
+
+  function row(m) {
+    const req = m.request || {};
+    const r = m.result || {};
+    const team = req.team || m.team;
+    const detector = req.detector || m.detector || 'frame';
+    const cancel =
+      m.status === 'queued' || m.status === 'running'
+        ? el(
+            'button',
+            {
+              type: 'button',
+              onclick: async (ev) => {
+                ev.target.disabled = true;
+                try {
+                  await post(`/api/missions/${encodeURIComponent(m.id)}/cancel`);
+                  refresh();
+                } catch (e) {
+                  info.textContent = e.message;
+                }
+              },
+            },
+            'Cancel',
+          )
+        : null;
+    const finished = !(m.status === 'queued' || m.status === 'running');
+    return el(
+      'tr',
+      { 'data-id': m.id, 'data-status': m.status },
+      el('td', {}, el('a', { href: finished ? `#/replay/${m.id}` : `#/live/${m.id}`, title: m.id }, shortId(m.id))),
+      el('td', { class: 'small' }, fmtTime(m.created_at)),
+      el('td', {}, req.scenario || (req.scenario_spec && req.scenario_spec.name) || m.scenario || r.scenario || '–'),
+      el('td', {}, el('span', { class: 'team-dot', style: `background:${COLORS[team] || '#999'}` }), TEAM_LABEL[team] || team || '–'),
+      el('td', {}, DETECTOR_LABEL[detector] || detector, detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
+      el('td', {}, String(req.seed ?? m.seed ?? r.seed ?? '–')),
+      el('td', {}, statusCell(m), m.error ? el('div', { class: 'small form-error' }, m.error.message || String(m.error)) : null),
+      el('td', {}, r.outcome ? el('span', { class: `outcome outcome-${r.outcome}` }, r.outcome) : '–'),
+      el('td', { class: 'num' }, fmtS(r.mission_time_s)),
+      el('td', { class: 'num' }, fmtS(r.search_time_s)),
+      el('td', { class: 'num' }, fmtS(r.rescue_time_s)),
+      el('td', {}, el('a', { href: `#/live/${m.id}` }, 'live'), ' · ', el('a', { href: `#/replay/${m.id}` }, 'replay'), cancel ? [' ', cancel] : null),
+    );
+  }
+
+  function render() {
+    tbody.replaceChildren(...rows.map(row));
+    if (!rows.length) {
+      tbody.append(
+        el('tr', {}, el('td', { colspan: 12, class: 'empty' }, 'No missions match. ', el('a', { href: '#/launch' }, 'Launch one'), '.')),
+      );
+    }
+    more.hidden = !next;
+    info.textContent = rows.length ? `${rows.length} mission${rows.length === 1 ? '' : 's'} shown, newest first.` : '';
+  }
+
+  async function load(append) {
+    try {
+      const r = await get(`/api/missions${query(apiParams({ limit: PAGE, next: append ? next : '' }))}`);
+      if (closed) return;
+      rows = append ? rows.concat(r.items || []) : r.items || [];
+      next = r.next || null;
+      render();
+    } catch (e) {
+      info.textContent = e.message;
+    }
+    schedule();
+  }
+
+  /** Re-read the rows already shown (same count) to update progress. */
+  async function refresh() {
+    try {
+      const r = await get(`/api/missions${query(apiParams({ limit: Math.max(PAGE, rows.length) }))}`);
+      if (closed) return;
+      rows = r.items || [];
+      next = r.next || null;
+      render();
+    } catch (e) {
+      info.textContent = e.message;
+    }
+    schedule();
+  }
+
+  function schedule() {
+    clearTimeout(timer);
+    if (closed) return;
+    if (rows.some((m) => m.status === 'queued' || m.status === 'running')) timer = setTimeout(refresh, REFRESH_MS);
+  }
+
+  form.addEventListener('submit', (ev) => {
+    ev.preventDefault();
+    const data = new FormData(form);
+    const q = {};
+    for (const k of ['scenario', 'team', 'detector', 'status', 'batch']) q[k] = (data.get(k) || '').toString().trim();
+    location.hash = `#/missions${query(q)}`;
+  });
+  more.addEventListener('click', () => load(true));
+  load(false);
+
+  return () => {
+    closed = true;
+    clearTimeout(timer);
+  };
+}

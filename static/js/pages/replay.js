@@ -1,0 +1,197 @@
+// Replay of a finished mission from its recorded frames (GET /api/missions/{id}/frames):
+// play/pause, speed, a scrubber. The event log is derived from the frames themselves
+// (victims tagged and reached, controller state changes), so it works for every stored run.
+//
+// For tests: `window.sarReplay` = {id, frames, index, t, playing}.
+
+import { el, fmtS, shortId, TEAM_LABEL, DETECTOR_LABEL } from '../util.js';
+import { get, scenarioOfMission } from '../api.js';
+import { ArenaView } from '../arena.js';
+import { EventLog, StatePanel, deriveEvents, legend, resultSummary } from './common.js';
+
+
+/** Mount the page for mission `arg`. */
+export function mount(root, { arg: id }) {
+  if (!id) {
+    root.append(el('p', { class: 'empty' }, 'No mission selected. Pick a finished one on the ', el('a', { href: '#/missions' }, 'Missions'), ' page.'));
+    return () => {};
+  }
+  const subtitle = el('div', { class: 'muted small' });
+  const banner = el('div', { class: 'form-error', role: 'status' });
+  const playBtn = el('button', { type: 'button', id: 'replay-play', class: 'primary', disabled: true }, 'Play');
+  const speedSel = el(
+    'select',
+    { id: 'replay-speed', 'aria-label': 'Replay speed' },
+    [0.5, 1, 2, 5, 10, 20, 50].map((s) => el('option', { value: s, selected: s === 5 }, `${s}×`)),
+  );
+  const scrub = el('input', { type: 'range', id: 'replay-scrub', min: 0, max: 0, value: 0, step: 1, 'aria-label': 'Replay position', disabled: true });
+  const timeLabel = el('span', { class: 'small', style: 'font-variant-numeric:tabular-nums;min-width:9em' }, '–');
+  const gridToggle = el('input', { type: 'checkbox', id: 'grid-toggle', checked: true });
+  const canvas = el('canvas', { class: 'arena', id: 'replay-canvas', role: 'img', 'aria-label': 'Top-down replay of the arena' });
+  const panel = new StatePanel();
+  const log = new EventLog();
+  const resultSlot = el('div');
+
+  root.append(
+    el('div', { class: 'toolbar' }, el('div', { style: 'flex:1' }, el('h1', {}, `Replay of mission ${shortId(id)}`), subtitle), el('a', { class: 'btn', href: `#/live/${id}` }, 'Live view')),
+    banner,
+    el(
+      'div',
+      { class: 'live' },
+      el(
+        'section',
+        { class: 'panel', 'aria-label': 'Arena' },
+        el('div', { class: 'toolbar' }, playBtn, el('label', { for: 'replay-speed' }, 'Speed'), speedSel, scrub, timeLabel),
+        el('div', { class: 'toolbar' }, el('label', { for: 'grid-toggle', style: 'display:flex;gap:6px;align-items:center' }, gridToggle, 'SLAM occupancy grid overlay')),
+        el('div', { class: 'canvas-wrap' }, canvas),
+        legend(),
+      ),
+      el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Events (from frames)'), log.node), resultSlot),
+    ),
+  );
+
+  const view = new ArenaView(canvas);
+  const state = { id, frames: 0, index: 0, t: 0, playing: false };
+  window.sarReplay = state;
+  let frames = [];
+  let events = [];
+  let uavPts = [];
+  let ugvPts = [];
+  let gridAt = [];
+  let shownIndex = -1;
+  let timeLimit = 600;
+  let playT = 0;
+  let raf = 0;
+  let lastTs = 0;
+  let closed = false;
+
+  function show(index) {
+    index = Math.max(0, Math.min(frames.length - 1, index));
+    const f = frames[index];
+    view.setPaths(uavPts.slice(0, index + 1).filter(Boolean), ugvPts.slice(0, index + 1));
+    view.grid = gridAt[index] >= 0 ? frames[gridAt[index]].grid : null;
+    view.setFrame(f, false);
+    panel.update(f, timeLimit);
+    if (index < shownIndex) {
+      log.clear();
+      shownIndex = -1;
+    }
+    for (const e of events) if (e.index > shownIndex && e.index <= index) log.add(e.t, e.text);
+    shownIndex = index;
+    scrub.value = String(index);
+    timeLabel.textContent = `${fmtS(f.t)} / ${fmtS(frames[frames.length - 1].t)}`;
+    state.index = index;
+    state.t = f.t;
+  }
+
+  function indexAt(t) {
+    let lo = 0;
+    let hi = frames.length - 1;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (frames[mid].t <= t) lo = mid;
+      else hi = mid - 1;
+    }
+    return lo;
+  }
+
+  function tick(ts) {
+    if (!state.playing || closed) return;
+    const dt = lastTs ? Math.min(0.25, (ts - lastTs) / 1000) : 0;
+    lastTs = ts;
+    playT += dt * Number(speedSel.value);
+    const end = frames[frames.length - 1].t;
+    if (playT >= end) {
+      playT = end;
+      show(frames.length - 1);
+      setPlaying(false);
+      return;
+    }
+    const i = indexAt(playT);
+    if (i !== state.index) show(i);
+    raf = requestAnimationFrame(tick);
+  }
+
+  function setPlaying(on) {
+    state.playing = on;
+    playBtn.textContent = on ? 'Pause' : 'Play';
+    playBtn.setAttribute('aria-pressed', on ? 'true' : 'false');
+    cancelAnimationFrame(raf);
+    if (on) {
+      if (state.index >= frames.length - 1) {
+        show(0);
+      }
+      playT = frames[state.index].t;
+      lastTs = 0;
+      raf = requestAnimationFrame(tick);
+    }
+  }
+
+  playBtn.addEventListener('click', () => setPlaying(!state.playing));
+  scrub.addEventListener('input', () => {
+    show(Number(scrub.value));
+    playT = frames[state.index].t;
+  });
+  gridToggle.addEventListener('change', () => {
+    view.showGrid = gridToggle.checked;
+    view.draw();
+  });
+  const onKey = (ev) => {
+    if (ev.key === ' ' && !['INPUT', 'SELECT', 'BUTTON', 'TEXTAREA', 'A'].includes(document.activeElement.tagName) && frames.length) {
+      ev.preventDefault();
+      setPlaying(!state.playing);
+    }
+  };
+  document.addEventListener('keydown', onKey);
+
+  (async () => {
+    try {
+      const m = await get(`/api/missions/${encodeURIComponent(id)}`);
+      const req = m.request || {};
+      timeLimit = req.time_limit_s || 600;
+      subtitle.replaceChildren(
+        `${TEAM_LABEL[req.team] || req.team} · ${req.scenario || (req.scenario_spec && req.scenario_spec.name) || ''} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,
+        req.detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : '',
+        ` · seed ${req.seed ?? '?'}`,
+      );
+      panel.setStatus(m.status);
+      const scenario = await scenarioOfMission(m);
+      if (closed) return;
+      view.setScenario(scenario);
+      if (m.result) resultSlot.replaceChildren(resultSummary(m.result));
+      if (m.status === 'queued' || m.status === 'running') {
+        banner.replaceChildren('This mission has not finished yet: watch it in the ', el('a', { href: `#/live/${id}` }, 'live view'), '.');
+        return;
+      }
+      const r = await get(`/api/missions/${encodeURIComponent(id)}/frames`);
+      if (closed) return;
+      frames = Array.isArray(r) ? r : r.frames || [];
+      if (!frames.length) {
+        banner.textContent = 'This mission recorded no frames.';
+        return;
+      }
+      events = deriveEvents(frames);
+      uavPts = frames.map((f) => (f.uav ? f.uav.position.slice(0, 2) : null));
+      ugvPts = frames.map((f) => f.ugv.position.slice(0, 2));
+      let g = -1;
+      gridAt = frames.map((f, i) => {
+        if (f.grid) g = i;
+        return g;
+      });
+      state.frames = frames.length;
+      scrub.max = String(frames.length - 1);
+      scrub.disabled = false;
+      playBtn.disabled = false;
+      show(0);
+    } catch (e) {
+      banner.textContent = `Cannot replay mission ${id}: ${e.message}`;
+    }
+  })();
+
+  return () => {
+    closed = true;
+    cancelAnimationFrame(raf);
+    document.removeEventListener('keydown', onKey);
+    view.destroy();
+  };
+}

@@ -1,0 +1,145 @@
+// Small DOM, SVG and formatting helpers shared by every page. No dependencies.
+
+/** Okabe–Ito colours: distinguishable with the common colour-vision deficiencies. */
+export const COLORS = {
+  uav_ugv: '#0072B2', // blue: the drone-assisted team
+  slam_ugv: '#E69F00', // orange: the ground robot alone
+  uav: '#56B4E9', // sky blue: the UAV in the arena view
+  ugv: '#E69F00', // orange: the UGV in the arena view
+  victim: '#009E73', // bluish green: an untagged victim (green shirt)
+  tagged: '#D55E00', // vermillion: a victim the UAV has reported (red shirt)
+  target: '#F0E442', // yellow: the UGV's current goal
+  detour: '#CC79A7', // reddish purple: the UGV's detour point
+  radio: '#F0E442',
+};
+
+/** Human names of the teams and detectors, used in every select, legend and table. */
+export const TEAM_LABEL = { uav_ugv: 'UAV + UGV', slam_ugv: 'SLAM UGV' };
+export const DETECTOR_LABEL = {
+  frame: 'frame (all pixels)',
+  center_pixel: 'centre pixel',
+  supervisor: 'supervisor (oracle)',
+};
+
+/**
+ * Create an element: `el('a', {href: '#/x', class: 'btn'}, 'text', child)`.
+ * Attributes starting with `on` become listeners; `null`/`false` attributes are skipped.
+ */
+export function el(tag, attrs = {}, ...children) {
+  const node = document.createElement(tag);
+  setAttrs(node, attrs);
+  append(node, children);
+  return node;
+}
+
+const SVG_NS = 'http://www.w3.org/2000/svg';
+
+/** Same as `el` for SVG elements. */
+export function svg(tag, attrs = {}, ...children) {
+  const node = document.createElementNS(SVG_NS, tag);
+  setAttrs(node, attrs);
+  append(node, children);
+  return node;
+}
+
+function setAttrs(node, attrs) {
+  for (const [k, v] of Object.entries(attrs || {})) {
+    if (v === null || v === undefined || v === false) continue;
+    if (k.startsWith('on') && typeof v === 'function') {
+      node.addEventListener(k.slice(2), v);
+    } else if (k === 'dataset') {
+      Object.assign(node.dataset, v);
+    } else {
+      node.setAttribute(k, v === true ? '' : String(v));
+    }
+  }
+}
+
+function append(node, children) {
+  for (const c of children.flat(Infinity)) {
+    if (c === null || c === undefined || c === false) continue;
+    node.append(c instanceof Node ? c : document.createTextNode(String(c)));
+  }
+}
+
+/** Seconds with one decimal and a unit, or an en dash when absent. */
+export function fmtS(v, digits = 1) {
+  return Number.isFinite(v) ? `${v.toFixed(digits)} s` : '–';
+}
+
+/** A plain number, or an en dash. */
+export function fmtN(v, digits = 2) {
+  return Number.isFinite(v) ? v.toFixed(digits) : '–';
+}
+
+/** A fraction as a percentage. */
+export function fmtPct(v) {
+  return Number.isFinite(v) ? `${Math.round(v * 100)} %` : '–';
+}
+
+/** A timestamp (RFC 3339 string or epoch seconds) in the viewer's local time. */
+export function fmtTime(v) {
+  if (v === null || v === undefined) return '–';
+  const d = typeof v === 'number' ? new Date(v * 1000) : new Date(v);
+  if (Number.isNaN(d.getTime())) return String(v);
+  const p = (n) => String(n).padStart(2, '0');
+  return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
+}
+
+/** The first eight characters of an id: enough to tell missions apart in a table. */
+export function shortId(id) {
+  return String(id ?? '').slice(0, 8);
+}
+
+/** Parse `#/page/arg?x=1` into {page, arg, params}. */
+export function parseHash(hash) {
+  const h = (hash || '').replace(/^#\/?/, '');
+  const [path, query = ''] = h.split('?');
+  const [page = '', ...rest] = path.split('/');
+  return { page, arg: rest.join('/') || null, params: new URLSearchParams(query) };
+}
+
+/** A `?a=b` query string from an object, skipping empty values. */
+export function query(obj) {
+  const p = new URLSearchParams();
+  for (const [k, v] of Object.entries(obj)) {
+    if (v !== null && v !== undefined && v !== '') p.set(k, v);
+  }
+  const s = p.toString();
+  return s ? `?${s}` : '';
+}
+
+/** Mean of finite numbers, NaN when there are none. */
+export function mean(xs) {
+  const f = xs.filter(Number.isFinite);
+  return f.length ? f.reduce((a, b) => a + b, 0) / f.length : NaN;
+}
+
+/** Linear-interpolated quantile of a sorted array. */
+export function quantile(sorted, q) {
+  if (!sorted.length) return NaN;
+  const pos = (sorted.length - 1) * q;
+  const lo = Math.floor(pos);
+  const hi = Math.ceil(pos);
+  return sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo);
+}
+
+/** A status pill with a progress bar for queued and running missions. */
+export function statusCell(m) {
+  const status = m.status || 'unknown';
+  const frac = m.progress && Number.isFinite(m.progress.fraction) ? m.progress.fraction : 0;
+  const pill = el('span', { class: `pill status-${status}` }, status);
+  if (status === 'running' || status === 'queued') {
+    return el(
+      'span',
+      { class: 'status-cell' },
+      pill,
+      el('progress', {
+        max: 1,
+        value: frac,
+        'aria-label': `progress ${Math.round(frac * 100)} %`,
+      }),
+    );
+  }
+  return pill;
+}
