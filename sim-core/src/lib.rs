@@ -10,15 +10,22 @@
 //! options and a seed, and returns results and frames. Same inputs, same outputs, bit for bit.
 #![deny(missing_docs)]
 
+pub mod ir;
 pub mod mission;
+pub mod radio;
 pub mod scenario;
+pub mod ugv;
+pub mod uav;
+pub mod world;
 
 pub use mission::{
     Detector, Event, Frame, Mission, MissionError, MissionOptions, MissionResult, Outcome,
     RadioOptions, RadioStats, STEP_S, StepClock, StepPart, Team, UavFrame, UgvFrame, UgvStart,
     VictimFrame, VictimSummary, run,
 };
+pub use radio::{Delivery, RadioLink};
 pub use scenario::{Scenario, ScenarioError};
+pub use ugv::{DriveLaw, TrackCommand, UgvSensors};
 
 /// The code version recorded in every result, so a run can be replayed exactly.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

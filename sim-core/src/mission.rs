@@ -444,7 +444,7 @@ impl Mission {
         let every = (1.0 / (self.options.frame_rate_hz * STEP_S))
             .round()
             .max(1.0) as u64;
-        if self.steps % every == 0 {
+        if self.steps.is_multiple_of(every) {
             self.frames.push(self.frame());
         }
         if self.time_s() >= self.options.time_limit_s {

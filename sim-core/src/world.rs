@@ -1,0 +1,859 @@
+//! The physical world (SPEC §2): a rapier3d world with the floor, walls, rocks and boxes,
+//! the UAV and UGV rigid bodies, plus an analytic copy of the static scene used for
+//! cheap ray casts (IR sensors, camera occlusion).
+//!
+//! # Choices where the spec is silent
+//! - rapier3d is single precision (`f32`); our own maths is `f64` (nalgebra) and we
+//!   convert at the boundary.
+//! - Walls stand just outside the floor rectangle (their inner faces are the floor edges).
+//! - The floor is a thin fixed cuboid below z = 0 for physics and the plane z = 0 for rays.
+//! - Rocks: the convex hull of the scenario module's rough point cloud
+//!   ([`crate::scenario::rock_points`], 0.133 × 0.111 × 0.105 m at scale 1), centred at the
+//!   translation and yawed, so validation, generator and physics agree on the shape.
+//! - UGV: a dynamic box (0.114 × 0.0535 × 0.045 m, 0.324 kg) whose translation along z and
+//!   rotations about x and y are **locked** (it drives on a flat floor; roll/pitch are not
+//!   modelled). Its velocity is set each step from the two track speeds, so contact with
+//!   rocks and walls still stops or deflects it. It has no damping (the commanded track speed
+//!   is what it drives at) and it does not touch the floor (collision groups), which saves
+//!   solver work without changing anything in the plane.
+//! - UAV: the rigid body's origin is the centre of mass, which SPEC §3 puts at the centroid of
+//!   the four thrust centres; GPS reads that point. Collider: a 0.30 × 0.24 × 0.06 m box
+//!   whose bottom is 0.065 m below the centre of mass (so the start pose rests on the pad).
+//! - Ray casts against the static scene are done analytically on our own copy of each
+//!   static convex solid (planes), culled by bounding spheres; a test checks them against
+//!   rapier's own `QueryPipeline` with `QueryFilter::only_fixed()`.
+
+use std::sync::atomic::{AtomicU32, Ordering};
+
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+use crate::scenario::{Obstacle, Scenario};
+
+/// Physics step, s (SPEC §2).
+pub const DT: f64 = 0.008;
+/// Gravity, m/s².
+pub const GRAVITY: f64 = 9.81;
+/// Linear and angular damping of free bodies (SPEC §2).
+pub const DAMPING: f64 = 0.5;
+
+/// UAV mass, kg (SPEC §3).
+pub const UAV_MASS: f64 = 0.5066;
+/// UAV diagonal body inertia, kg·m² (SPEC §3 allows 0.001–0.01 per axis; we take the
+/// spec's example, which is also a plausible ratio for a 0.32 × 0.24 m airframe).
+pub const UAV_INERTIA: [f64; 3] = [0.004, 0.006, 0.009];
+
+/// UGV body size, m (SPEC §5).
+pub const UGV_SIZE: [f64; 3] = [0.114, 0.0535, 0.045];
+/// UGV mass, kg.
+pub const UGV_MASS: f64 = 0.324;
+/// Distance between the two tracks, m.
+pub const TRACK_GAUGE: f64 = 0.0792;
+/// Maximum track speed, m/s.
+pub const MAX_TRACK_SPEED: f64 = 0.25;
+/// Height of the IR sensors above the floor, m.
+pub const IR_HEIGHT: f64 = crate::ir::SENSOR_HEIGHT;
+/// Aperture over which a sensor's four rays are spread, rad.
+pub const IR_APERTURE: f64 = crate::ir::APERTURE;
+/// How far IR rays are cast, m (the table ends at 0.4 m).
+pub const IR_CAST_RANGE: f64 = 0.5;
+
+/// What a static solid is, for colours and reporting.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolidKind {
+    /// A rock.
+    Rock,
+    /// A box obstacle (e.g. the take-off pad).
+    Box,
+    /// An arena wall.
+    Wall,
+}
+
+/// A static convex solid as the intersection of half-spaces `n·x ≤ d`, with a bounding
+/// sphere for culling. Used for IR and camera ray casts.
+#[derive(Debug, Clone)]
+pub struct ConvexSolid {
+    /// Outward unit normals and offsets: inside when `n·x ≤ d` for every plane.
+    pub planes: Vec<(Vector3<f64>, f64)>,
+    /// Bounding-sphere centre.
+    pub center: Vector3<f64>,
+    /// Bounding-sphere radius.
+    pub radius: f64,
+    /// Surface colour, RGB in [0, 1].
+    pub color: [f64; 3],
+    /// Rock, box or wall.
+    pub kind: SolidKind,
+}
+
+impl ConvexSolid {
+    /// A solid from its vertices and triangles (a convex hull); planes of coplanar
+    /// triangles are merged.
+    fn from_hull(
+        vertices: &[Vector3<f64>],
+        triangles: &[[u32; 3]],
+        color: [f64; 3],
+        kind: SolidKind,
+    ) -> Self {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for v in vertices {
+            lo = lo.inf(v);
+            hi = hi.sup(v);
+        }
+        let center = (lo + hi) / 2.0;
+        let radius = vertices
+            .iter()
+            .map(|v| (v - center).norm())
+            .fold(0.0, f64::max);
+        let mut planes: Vec<(Vector3<f64>, f64)> = Vec::new();
+        for t in triangles {
+            let (a, b, c) = (
+                vertices[t[0] as usize],
+                vertices[t[1] as usize],
+                vertices[t[2] as usize],
+            );
+            let n = (b - a).cross(&(c - a));
+            let len = n.norm();
+            if len < 1e-12 {
+                continue;
+            }
+            let mut n = n / len;
+            let mut d = n.dot(&a);
+            // Make the normal point away from the centre.
+            if n.dot(&center) > d {
+                n = -n;
+                d = -d;
+            }
+            if !planes
+                .iter()
+                .any(|(m, e)| m.dot(&n) > 1.0 - 1e-9 && (e - d).abs() < 1e-9)
+            {
+                planes.push((n, d));
+            }
+        }
+        Self {
+            planes,
+            center,
+            radius,
+            color,
+            kind,
+        }
+    }
+
+    /// An oriented box: centre, yaw about z, full size.
+    fn from_box(
+        center: Vector3<f64>,
+        yaw: f64,
+        size: [f64; 3],
+        color: [f64; 3],
+        kind: SolidKind,
+    ) -> Self {
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
+        let h = Vector3::new(size[0], size[1], size[2]) / 2.0;
+        let mut planes = Vec::with_capacity(6);
+        for k in 0..3 {
+            let axis = r * Vector3::ith(k, 1.0);
+            planes.push((axis, axis.dot(&center) + h[k]));
+            planes.push((-axis, -axis.dot(&center) + h[k]));
+        }
+        Self {
+            planes,
+            center,
+            radius: h.norm(),
+            color,
+            kind,
+        }
+    }
+
+    /// Nearest entry of the ray `o + t·dir` with `0 ≤ t ≤ t_max`: `(t, outward normal)`.
+    /// A ray starting inside hits at `t = 0` with the normal `−dir`.
+    #[inline]
+    pub fn cast_ray(
+        &self,
+        o: &Vector3<f64>,
+        dir: &Vector3<f64>,
+        t_max: f64,
+    ) -> Option<(f64, Vector3<f64>)> {
+        let mut t0 = 0.0;
+        let mut t1 = t_max;
+        let mut normal = -dir;
+        for (n, d) in &self.planes {
+            let denom = n.dot(dir);
+            let dist = d - n.dot(o);
+            if denom.abs() < 1e-15 {
+                if dist < 0.0 {
+                    return None;
+                }
+                continue;
+            }
+            let t = dist / denom;
+            if denom < 0.0 {
+                if t > t0 {
+                    t0 = t;
+                    normal = *n;
+                }
+            } else if t < t1 {
+                t1 = t;
+            }
+            if t0 > t1 {
+                return None;
+            }
+        }
+        Some((t0, normal))
+    }
+
+    /// Does the ray's line pass within the bounding sphere before `t_max`? (cheap cull)
+    #[inline]
+    pub fn sphere_hit(&self, o: &Vector3<f64>, dir_unit: &Vector3<f64>, t_max: f64) -> bool {
+        let oc = self.center - o;
+        let t = oc.dot(dir_unit).clamp(0.0, t_max);
+        (oc - dir_unit * t).norm_squared() <= self.radius * self.radius
+    }
+}
+
+/// The static scene as analytic solids plus the floor plane z = 0.
+#[derive(Debug, Clone)]
+pub struct StaticScene {
+    /// Rocks, boxes and walls.
+    pub solids: Vec<ConvexSolid>,
+    /// Floor colour (dark asphalt grey).
+    pub floor_color: [f64; 3],
+}
+
+/// Rock colour (grey).
+pub const ROCK_COLOR: [f64; 3] = [0.5, 0.5, 0.48];
+/// Box colour (light grey).
+pub const BOX_COLOR: [f64; 3] = [0.6, 0.6, 0.6];
+/// Wall colour.
+pub const WALL_COLOR: [f64; 3] = [0.75, 0.75, 0.75];
+/// Floor colour: dark asphalt grey.
+pub const FLOOR_COLOR: [f64; 3] = [0.22, 0.22, 0.23];
+
+impl StaticScene {
+    /// Nearest hit of a ray against the solids (not the floor) within `t_max`, with the
+    /// solid's index and outward normal. `dir` must be a unit vector.
+    #[inline]
+    pub fn cast_solids(
+        &self,
+        o: &Vector3<f64>,
+        dir: &Vector3<f64>,
+        t_max: f64,
+    ) -> Option<(f64, usize, Vector3<f64>)> {
+        let mut best: Option<(f64, usize, Vector3<f64>)> = None;
+        let mut limit = t_max;
+        for (i, s) in self.solids.iter().enumerate() {
+            if !s.sphere_hit(o, dir, limit) {
+                continue;
+            }
+            if let Some((t, n)) = s.cast_ray(o, dir, limit) {
+                limit = t;
+                best = Some((t, i, n));
+            }
+        }
+        best
+    }
+}
+
+/// Counts collision starts between the UGV and the static scene (rapier events).
+struct CollisionCounter {
+    ugv: ColliderHandle,
+    starts: AtomicU32,
+}
+
+impl EventHandler for CollisionCounter {
+    fn handle_collision_event(
+        &self,
+        _bodies: &RigidBodySet,
+        colliders: &ColliderSet,
+        event: CollisionEvent,
+        _contact_pair: Option<&ContactPair>,
+    ) {
+        if let CollisionEvent::Started(a, b, _) = event {
+            let other = if a == self.ugv {
+                b
+            } else if b == self.ugv {
+                a
+            } else {
+                return;
+            };
+            if is_static(colliders, other) {
+                self.starts.fetch_add(1, Ordering::Relaxed);
+            }
+        }
+    }
+
+    fn handle_contact_force_event(
+        &self,
+        _dt: Real,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        _contact_pair: &ContactPair,
+        _total_force_magnitude: Real,
+    ) {
+    }
+
+    fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
+}
+
+fn is_static(colliders: &ColliderSet, h: ColliderHandle) -> bool {
+    colliders
+        .get(h)
+        .is_some_and(|c| c.collision_groups().memberships.contains(GROUP_STATIC))
+}
+
+const GROUP_STATIC: Group = Group::GROUP_1;
+const GROUP_FLOOR: Group = Group::GROUP_2;
+const GROUP_UAV: Group = Group::GROUP_3;
+const GROUP_UGV: Group = Group::GROUP_4;
+
+/// A 2-D pose of the UGV.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundPose {
+    /// Position (x, y), m.
+    pub position: [f64; 2],
+    /// Heading, rad.
+    pub heading: f64,
+}
+
+/// Kinematic state of the UAV read from the physics body (ground truth).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UavState {
+    /// Centre-of-mass position, m.
+    pub position: Vector3<f64>,
+    /// Orientation.
+    pub rotation: UnitQuaternion<f64>,
+    /// Angular velocity in the body frame, rad/s.
+    pub body_rates: Vector3<f64>,
+}
+
+/// The rapier world plus our analytic static scene.
+pub struct World {
+    physics: PhysicsWorld,
+    uav: Option<RigidBodyHandle>,
+    ugv: RigidBodyHandle,
+    counter: CollisionCounter,
+    /// Analytic copy of the static scene for ray casts.
+    pub scene: StaticScene,
+}
+
+fn v3(v: Vector3<f64>) -> Vec3 {
+    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+fn n3(v: Vec3) -> Vector3<f64> {
+    Vector3::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+fn quat_n(q: Rotation) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+        q.w as f64, q.x as f64, q.y as f64, q.z as f64,
+    ))
+}
+
+impl World {
+    /// Build the world of a scenario. `with_uav` adds the quadrotor (team `uav_ugv`).
+    pub fn new(scenario: &Scenario, with_uav: bool) -> Self {
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vec3::new(0.0, 0.0, -GRAVITY as f32);
+        physics.integration_parameters.dt = DT as f32;
+        let mut solids = Vec::new();
+
+        // Floor.
+        let a = &scenario.arena;
+        let (cx, cy) = (a.center[0], a.center[1]);
+        let (sx, sy) = (a.size[0], a.size[1]);
+        physics.insert_collider(
+            ColliderBuilder::cuboid((sx / 2.0 + 0.5) as f32, (sy / 2.0 + 0.5) as f32, 0.05)
+                .translation(Vec3::new(cx as f32, cy as f32, -0.05))
+                .collision_groups(InteractionGroups::new(
+                    GROUP_FLOOR,
+                    Group::ALL,
+                    InteractionTestMode::And,
+                )),
+            None,
+        );
+
+        // Walls, inner faces on the floor edges.
+        let (h, t) = (a.wall_height, a.wall_thickness);
+        let walls = [
+            (
+                Vector3::new(cx - sx / 2.0 - t / 2.0, cy, h / 2.0),
+                [t, sy + 2.0 * t, h],
+            ),
+            (
+                Vector3::new(cx + sx / 2.0 + t / 2.0, cy, h / 2.0),
+                [t, sy + 2.0 * t, h],
+            ),
+            (
+                Vector3::new(cx, cy - sy / 2.0 - t / 2.0, h / 2.0),
+                [sx + 2.0 * t, t, h],
+            ),
+            (
+                Vector3::new(cx, cy + sy / 2.0 + t / 2.0, h / 2.0),
+                [sx + 2.0 * t, t, h],
+            ),
+        ];
+        for (c, size) in walls {
+            solids.push(ConvexSolid::from_box(
+                c,
+                0.0,
+                size,
+                WALL_COLOR,
+                SolidKind::Wall,
+            ));
+        }
+
+        let static_groups =
+            InteractionGroups::new(GROUP_STATIC, Group::ALL, InteractionTestMode::And);
+        for o in &scenario.obstacles {
+            match o {
+                Obstacle::Rock(r) => {
+                    let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), r.yaw);
+                    let c = Vector3::from(r.position);
+                    let pts: Vec<Vector3<f64>> = crate::scenario::rock_points(r.scale)
+                        .into_iter()
+                        .map(|p| c + rot * Vector3::from(p))
+                        .collect();
+                    let pts32: Vec<Vec3> = pts.iter().map(|p| v3(*p)).collect();
+                    let (hv, hi) = rapier3d::parry::transformation::convex_hull(&pts32);
+                    let hv64: Vec<Vector3<f64>> = hv.iter().map(|p| n3(*p)).collect();
+                    solids.push(ConvexSolid::from_hull(
+                        &hv64,
+                        &hi,
+                        ROCK_COLOR,
+                        SolidKind::Rock,
+                    ));
+                    if let Some(cb) = ColliderBuilder::convex_hull(&pts32) {
+                        physics.insert_collider(cb.collision_groups(static_groups), None);
+                    }
+                }
+                Obstacle::Box(b) => {
+                    solids.push(ConvexSolid::from_box(
+                        Vector3::from(b.position),
+                        b.yaw,
+                        b.size,
+                        BOX_COLOR,
+                        SolidKind::Box,
+                    ));
+                }
+            }
+        }
+        // Boxes and walls as rapier cuboids (rocks were inserted above).
+        for s in &solids {
+            if s.kind == SolidKind::Rock {
+                continue;
+            }
+            let (c, yaw, half) = box_params(s);
+            physics.insert_collider(
+                ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32)
+                    .translation(v3(c))
+                    .rotation(Vec3::new(0.0, 0.0, yaw as f32))
+                    .collision_groups(static_groups),
+                None,
+            );
+        }
+
+        // UGV.
+        let us = &scenario.ugv_start;
+        let ugv = physics.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vec3::new(
+                    us.position[0] as f32,
+                    us.position[1] as f32,
+                    (UGV_SIZE[2] / 2.0 + 0.001) as f32,
+                ))
+                .rotation(Vec3::new(0.0, 0.0, us.yaw as f32))
+                .locked_axes(
+                    LockedAxes::TRANSLATION_LOCKED_Z
+                        | LockedAxes::ROTATION_LOCKED_X
+                        | LockedAxes::ROTATION_LOCKED_Y,
+                )
+                .linear_damping(0.0)
+                .angular_damping(0.0)
+                .gravity_scale(0.0),
+        );
+        let ugv_vol = UGV_SIZE[0] * UGV_SIZE[1] * UGV_SIZE[2];
+        let ugv_col = physics.insert_collider(
+            ColliderBuilder::cuboid(
+                (UGV_SIZE[0] / 2.0) as f32,
+                (UGV_SIZE[1] / 2.0) as f32,
+                (UGV_SIZE[2] / 2.0) as f32,
+            )
+            .density((UGV_MASS / ugv_vol) as f32)
+            .friction(0.3)
+            .active_events(ActiveEvents::COLLISION_EVENTS)
+            .collision_groups(InteractionGroups::new(
+                GROUP_UGV,
+                GROUP_STATIC | GROUP_UAV,
+                InteractionTestMode::And,
+            )),
+            Some(ugv),
+        );
+
+        // UAV.
+        let uav = with_uav.then(|| {
+            let s = &scenario.uav_start;
+            let h = physics.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .translation(Vec3::new(
+                        s.position[0] as f32,
+                        s.position[1] as f32,
+                        s.position[2] as f32,
+                    ))
+                    .rotation(Vec3::new(0.0, 0.0, s.yaw as f32))
+                    .linear_damping(DAMPING as f32)
+                    .angular_damping(DAMPING as f32)
+                    .additional_mass_properties(MassProperties::new(
+                        Vec3::ZERO,
+                        UAV_MASS as f32,
+                        Vec3::new(
+                            UAV_INERTIA[0] as f32,
+                            UAV_INERTIA[1] as f32,
+                            UAV_INERTIA[2] as f32,
+                        ),
+                    ))
+                    .can_sleep(false),
+            );
+            physics.insert_collider(
+                ColliderBuilder::cuboid(0.15, 0.12, 0.03)
+                    .translation(Vec3::new(0.0, 0.0, -0.035))
+                    .density(0.0)
+                    .collision_groups(InteractionGroups::new(
+                        GROUP_UAV,
+                        Group::ALL,
+                        InteractionTestMode::And,
+                    )),
+                Some(h),
+            );
+            h
+        });
+
+        Self {
+            physics,
+            uav,
+            ugv,
+            counter: CollisionCounter {
+                ugv: ugv_col,
+                starts: AtomicU32::new(0),
+            },
+            scene: StaticScene {
+                solids,
+                floor_color: FLOOR_COLOR,
+            },
+        }
+    }
+
+    /// Number of solver iterations rapier uses (default 4); fewer is cheaper.
+    pub fn set_solver_iterations(&mut self, n: usize) {
+        self.physics.integration_parameters.num_solver_iterations = n.max(1);
+    }
+
+    /// Advance rapier by one 8 ms step.
+    pub fn step(&mut self) {
+        let PhysicsWorld {
+            gravity,
+            integration_parameters,
+            physics_pipeline,
+            islands,
+            broad_phase,
+            narrow_phase,
+            bodies,
+            colliders,
+            impulse_joints,
+            multibody_joints,
+            soft_bodies,
+            ccd_solver,
+            ..
+        } = &mut self.physics;
+        physics_pipeline.step(
+            *gravity,
+            integration_parameters,
+            islands,
+            broad_phase,
+            narrow_phase,
+            bodies,
+            colliders,
+            impulse_joints,
+            multibody_joints,
+            soft_bodies,
+            ccd_solver,
+            &(),
+            &self.counter,
+        );
+    }
+
+    /// Collision starts of the UGV with rocks, boxes and walls so far.
+    pub fn ugv_collisions(&self) -> u32 {
+        self.counter.starts.load(Ordering::Relaxed)
+    }
+
+    /// The UAV's ground-truth state, if there is a UAV.
+    pub fn uav_state(&self) -> Option<UavState> {
+        let rb = &self.physics.bodies[self.uav?];
+        let rotation = quat_n(*rb.rotation());
+        let w = n3(rb.angvel());
+        Some(UavState {
+            position: n3(rb.translation()),
+            rotation,
+            body_rates: rotation.inverse() * w,
+        })
+    }
+
+    /// Apply a body-frame force and torque (about the centre of mass) to the UAV for the
+    /// next step (replacing the previous step's).
+    pub fn apply_uav_wrench(&mut self, force_body: Vector3<f64>, torque_body: Vector3<f64>) {
+        let Some(h) = self.uav else { return };
+        let rb = &mut self.physics.bodies[h];
+        let r = quat_n(*rb.rotation());
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        rb.add_force(v3(r * force_body), true);
+        rb.add_torque(v3(r * torque_body), true);
+    }
+
+    /// The UGV's ground-truth pose.
+    pub fn ugv_pose(&self) -> GroundPose {
+        let rb = &self.physics.bodies[self.ugv];
+        let t = rb.translation();
+        let (_, _, yaw) = quat_n(*rb.rotation()).euler_angles();
+        GroundPose {
+            position: [t.x as f64, t.y as f64],
+            heading: yaw,
+        }
+    }
+
+    /// Set the UGV's velocity from its two track speeds (m/s, clamped to ±0.25).
+    pub fn drive_ugv(&mut self, left: f64, right: f64) {
+        let l = left.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
+        let r = right.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
+        let v = (l + r) / 2.0;
+        let w = (r - l) / TRACK_GAUGE;
+        let heading = self.ugv_pose().heading;
+        let rb = &mut self.physics.bodies[self.ugv];
+        let moving = v != 0.0 || w != 0.0;
+        rb.set_linvel(
+            Vec3::new((v * heading.cos()) as f32, (v * heading.sin()) as f32, 0.0),
+            moving,
+        );
+        rb.set_angvel(Vec3::new(0.0, 0.0, w as f32), moving);
+    }
+
+    /// Distances of the 16 IR rays, `[sensor][ray]`, sensors front, left, back, right,
+    /// rays spread evenly over [`IR_APERTURE`] from −a/2 to +a/2; `f64::INFINITY` when
+    /// nothing static is within [`IR_CAST_RANGE`]. Rays start at the body's edge in the
+    /// sensor's direction at [`IR_HEIGHT`]; victims are invisible to IR.
+    pub fn ir_ray_distances(&self, pose: &GroundPose) -> [[f64; 4]; 4] {
+        let mut out = [[f64::INFINITY; 4]; 4];
+        let o = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
+        // Cull once per step: only solids whose bounding sphere is within reach.
+        let reach = IR_CAST_RANGE + UGV_SIZE[0];
+        let mut near = [0usize; 16];
+        let mut n_near = 0;
+        for (i, s) in self.scene.solids.iter().enumerate() {
+            if (s.center.z - IR_HEIGHT).abs() > s.radius {
+                continue;
+            }
+            let d2 = (s.center - o).xy().norm_squared();
+            if d2 <= (reach + s.radius).powi(2) && n_near < near.len() {
+                near[n_near] = i;
+                n_near += 1;
+            }
+        }
+        if n_near == 0 {
+            return out;
+        }
+        for (k, sensor) in out.iter_mut().enumerate() {
+            let base = pose.heading + k as f64 * std::f64::consts::FRAC_PI_2;
+            let edge = if k % 2 == 0 {
+                UGV_SIZE[0] / 2.0
+            } else {
+                UGV_SIZE[1] / 2.0
+            };
+            let so = o + Vector3::new(base.cos(), base.sin(), 0.0) * edge;
+            for (j, ray) in sensor.iter_mut().enumerate() {
+                let a = base + ir_ray_offset(j);
+                let dir = Vector3::new(a.cos(), a.sin(), 0.0);
+                let mut limit = IR_CAST_RANGE;
+                for &i in &near[..n_near] {
+                    let s = &self.scene.solids[i];
+                    if !s.sphere_hit(&so, &dir, limit) {
+                        continue;
+                    }
+                    if let Some((t, _)) = s.cast_ray(&so, &dir, limit) {
+                        limit = t;
+                        *ray = t;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The same 16 distances computed by rapier's `QueryPipeline` against fixed colliders
+    /// only (the reference for [`World::ir_ray_distances`] in tests; slower).
+    pub fn ir_ray_distances_rapier(&self, pose: &GroundPose) -> [[f64; 4]; 4] {
+        let mut out = [[f64::INFINITY; 4]; 4];
+        let qp =
+            self.physics
+                .query_pipeline_with_filter(QueryFilter::only_fixed().groups(
+                    InteractionGroups::new(Group::ALL, GROUP_STATIC, InteractionTestMode::And),
+                ));
+        let o = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
+        for (k, sensor) in out.iter_mut().enumerate() {
+            let base = pose.heading + k as f64 * std::f64::consts::FRAC_PI_2;
+            let edge = if k % 2 == 0 {
+                UGV_SIZE[0] / 2.0
+            } else {
+                UGV_SIZE[1] / 2.0
+            };
+            let so = o + Vector3::new(base.cos(), base.sin(), 0.0) * edge;
+            for (j, ray) in sensor.iter_mut().enumerate() {
+                let a = base + ir_ray_offset(j);
+                let dir = Vector3::new(a.cos(), a.sin(), 0.0);
+                let r = Ray::new(v3(so), v3(dir));
+                if let Some((_, t)) = qp.cast_ray(&r, IR_CAST_RANGE as f32, true) {
+                    *ray = t as f64;
+                }
+            }
+        }
+        out
+    }
+}
+
+/// Angle of IR ray `j` (0..4) relative to its sensor's axis: evenly over the aperture.
+pub fn ir_ray_offset(j: usize) -> f64 {
+    -IR_APERTURE / 2.0 + IR_APERTURE * j as f64 / 3.0
+}
+
+/// Centre, yaw and half extents of a box solid built by `from_box`.
+fn box_params(s: &ConvexSolid) -> (Vector3<f64>, f64, Vector3<f64>) {
+    let ax = s.planes[0].0;
+    let yaw = ax.y.atan2(ax.x);
+    let mut half = Vector3::zeros();
+    for k in 0..3 {
+        let (n, d) = s.planes[2 * k];
+        let (_, d2) = s.planes[2 * k + 1];
+        half[k] = (d + d2) / 2.0;
+        let _ = n;
+    }
+    (s.center, yaw, half)
+}
+
+/// A rotation matrix from an axis-angle (axis normalised; zero axis → identity).
+pub fn axis_angle(axis: [f64; 3], angle: f64) -> Matrix3<f64> {
+    let a = Vector3::from(axis);
+    let n = a.norm();
+    if n < 1e-12 || !n.is_finite() {
+        return Matrix3::identity();
+    }
+    *Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(a / n), angle).matrix()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenario1() -> Scenario {
+        serde_json::from_str(include_str!("../../../shared/scenarios/scenario-1.json")).unwrap()
+    }
+
+    #[test]
+    fn rock_spans_the_spec_size_at_scale_three() {
+        let w = World::new(&scenario1(), false);
+        let rock = w
+            .scene
+            .solids
+            .iter()
+            .find(|s| s.kind == SolidKind::Rock)
+            .unwrap();
+        // Extent along x: cast rays from both sides through the centre.
+        let c = rock.center;
+        let far = 1.0;
+        let (t1, _) = rock
+            .cast_ray(&(c - Vector3::x() * far), &Vector3::x(), 2.0)
+            .unwrap();
+        let (t2, _) = rock
+            .cast_ray(&(c + Vector3::x() * far), &-Vector3::x(), 2.0)
+            .unwrap();
+        let span = 2.0 * far - t1 - t2;
+        assert!(span > 0.25 && span <= 0.40 + 1e-9, "x span {span}");
+        assert!(rock.radius < 0.35);
+    }
+
+    #[test]
+    fn analytic_ir_matches_rapier_query_pipeline() {
+        let s = scenario1();
+        let mut w = World::new(&s, false);
+        // rapier's query BVH is built by the first step.
+        w.step();
+        let mut compared = 0;
+        for i in 0..60 {
+            let x = 0.2 + (i % 10) as f64 * 0.38;
+            let y = 0.1 + (i / 10) as f64 * 0.63;
+            let pose = GroundPose {
+                position: [x, y],
+                heading: i as f64 * 0.7,
+            };
+            let a = w.ir_ray_distances(&pose);
+            let b = w.ir_ray_distances_rapier(&pose);
+            for k in 0..4 {
+                for j in 0..4 {
+                    if a[k][j].is_finite() || b[k][j].is_finite() {
+                        compared += 1;
+                        assert!(
+                            (a[k][j] - b[k][j]).abs() < 1e-3,
+                            "pose {pose:?} ray {k},{j}: {} vs {}",
+                            a[k][j],
+                            b[k][j]
+                        );
+                    }
+                }
+            }
+        }
+        assert!(compared > 20, "only {compared} rays hit anything");
+    }
+
+    #[test]
+    fn ugv_drives_straight_at_track_speed() {
+        let s = scenario1();
+        let mut w = World::new(&s, false);
+        let p0 = w.ugv_pose();
+        for _ in 0..125 {
+            w.drive_ugv(0.2, 0.2);
+            w.step();
+        }
+        let p1 = w.ugv_pose();
+        let dx = p1.position[0] - p0.position[0];
+        // 1 s at 0.2 m/s, heading 0.
+        assert!((dx - 0.2).abs() < 0.005, "dx {dx}");
+        assert!((p1.position[1] - p0.position[1]).abs() < 1e-3);
+    }
+
+    #[test]
+    fn ugv_pivots_at_track_difference_over_gauge() {
+        let s = scenario1();
+        let mut w = World::new(&s, false);
+        for _ in 0..25 {
+            w.drive_ugv(-0.1, 0.1);
+            w.step();
+        }
+        // 0.2 s at 0.2/0.0792 rad/s.
+        let expect = 0.2 * 0.2 / TRACK_GAUGE;
+        let got = w.ugv_pose().heading;
+        assert!((got - expect).abs() < 0.01, "{got} vs {expect}");
+    }
+
+    #[test]
+    fn ugv_is_stopped_by_a_rock_and_counts_one_collision() {
+        let s = scenario1();
+        let mut w = World::new(&s, false);
+        // Start (1.11, 3.32) heading 0; rock at (1.77, 3.29): drive into it.
+        for _ in 0..1000 {
+            w.drive_ugv(0.25, 0.25);
+            w.step();
+        }
+        let p = w.ugv_pose();
+        assert!(p.position[0] < 1.77 - 0.1, "drove through the rock: {p:?}");
+        assert_eq!(w.ugv_collisions(), 1);
+    }
+}
