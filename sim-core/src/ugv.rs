@@ -1,0 +1,417 @@
+//! The UGV's controllers (SPEC §5) as pure functions of sensor readings: what the robot
+//! senses ([`UgvSensors`]), what it commands ([`TrackCommand`]), the shared drive-to-target
+//! law ([`DriveLaw`]), and the two finite-state machines.
+//!
+//! No physics here: the world (`world.rs`) fills [`UgvSensors`] each 8 ms step, calls the
+//! controller's `step`, and applies the returned track speeds to the rapier body.
+
+use std::f64::consts::PI;
+
+/// Largest track speed, m/s (SPEC §5).
+pub const MAX_TRACK_SPEED: f64 = 0.25;
+
+/// Distance between the two tracks, m (SPEC §5): ω = (right − left) / TRACK_WIDTH.
+pub const TRACK_WIDTH: f64 = 0.0792;
+
+/// What the UGV's controller sees in one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UgvSensors {
+    /// GPS position (x, y), m (noise already applied when on).
+    pub position: [f64; 2],
+    /// Compass heading, rad from +x counter-clockwise.
+    pub heading: f64,
+    /// Per sensor (front, left, back, right; see [`crate::ir::SENSOR_HEADINGS`]) and ray
+    /// (see [`crate::ir::ray_angles`]): hit distance in metres, `f64::INFINITY` when the
+    /// ray hits nothing within range. Ground truth, for logging and tests; the controllers
+    /// use the raw values, as the real robot does.
+    pub ir_ray_distance: [[f64; 4]; 4],
+    /// Per sensor and ray: the raw value (lookup table, noise applied when on).
+    pub ir_ray_raw: [[f64; 4]; 4],
+    /// Per sensor: the mean of its rays' raw values.
+    pub ir_raw: [f64; 4],
+    /// SLAM front camera: more than 10 % of the centred window is green.
+    pub camera_green: bool,
+}
+
+impl UgvSensors {
+    /// Readings of a robot at `position`/`heading` that sees nothing.
+    pub fn clear(position: [f64; 2], heading: f64) -> Self {
+        Self {
+            position,
+            heading,
+            ir_ray_distance: [[f64::INFINITY; 4]; 4],
+            ir_ray_raw: [[0.0; 4]; 4],
+            ir_raw: [0.0; 4],
+            camera_green: false,
+        }
+    }
+}
+
+/// Track speeds to apply this step, m/s; positive drives forward. |v| ≤ [`MAX_TRACK_SPEED`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TrackCommand {
+    /// Left track, m/s.
+    pub left: f64,
+    /// Right track, m/s.
+    pub right: f64,
+}
+
+impl TrackCommand {
+    /// Both tracks stopped.
+    pub const STOP: TrackCommand = TrackCommand {
+        left: 0.0,
+        right: 0.0,
+    };
+
+    /// Both tracks at `v`, clamped to ±[`MAX_TRACK_SPEED`].
+    pub fn straight(v: f64) -> Self {
+        let v = v.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
+        Self { left: v, right: v }
+    }
+
+    /// Turn in place at track speed `v` (> 0): counter-clockwise (left) when `ccw`.
+    pub fn pivot(v: f64, ccw: bool) -> Self {
+        let v = v.abs().min(MAX_TRACK_SPEED);
+        if ccw {
+            Self { left: -v, right: v }
+        } else {
+            Self { left: v, right: -v }
+        }
+    }
+
+    /// Forward speed of the body centre, m/s.
+    pub fn forward(&self) -> f64 {
+        0.5 * (self.left + self.right)
+    }
+
+    /// Yaw rate of an ideal skid-steer body, rad/s (positive = counter-clockwise).
+    pub fn yaw_rate(&self) -> f64 {
+        (self.right - self.left) / TRACK_WIDTH
+    }
+}
+
+/// Wrap an angle to (−π, π].
+pub fn normalize_angle(a: f64) -> f64 {
+    if !a.is_finite() {
+        return a;
+    }
+    let mut a = a % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    } else if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// The drive-to-target law of SPEC §5 as a plain parameter struct (defaults = the spec).
+///
+/// Heading error α = atan2(Δy, Δx) − θ, normalised. Speed v = `max_speed`, scaled by
+/// (`min_scale` + (1 − `min_scale`)·d/`slow_radius`) when d < `slow_radius`. If
+/// |α| > `pivot_threshold` the robot pivots in place at v/2 towards the target (half of
+/// the distance-scaled speed); otherwise left = v·(1 − k·α), right = v·(1 + k·α).
+///
+/// Each track is clipped to ±0.25 m/s (the motors' limit, as the reference simulator clips
+/// motor speeds), so at full speed the outer track saturates and only the inner one slows.
+///
+/// Sign check: yaw is counter-clockwise-positive, so α > 0 means the target is to the
+/// left; the formula then makes the right track faster, which turns the robot left
+/// (ω = (right − left)/track > 0). The spec's formula is right as written for our frame.
+///
+/// ```
+/// use sim_core::ugv::{DriveLaw, TrackCommand};
+/// let law = DriveLaw::default();
+/// // 2 m straight ahead: full speed, no steering
+/// let out = law.command([0.0, 0.0], 0.0, [2.0, 0.0]);
+/// assert_eq!(out.command, TrackCommand { left: 0.25, right: 0.25 });
+/// assert!(!out.arrived);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveLaw {
+    /// Cruise track speed, m/s (0.25).
+    pub max_speed: f64,
+    /// Distance below which the speed is scaled down, m (1.0).
+    pub slow_radius: f64,
+    /// Speed scale at zero distance (0.3).
+    pub min_scale: f64,
+    /// Heading error above which the robot pivots in place, rad (0.15).
+    pub pivot_threshold: f64,
+    /// Differential steering gain, 1/rad (0.12).
+    pub steer_gain: f64,
+    /// Distance at which the target counts as reached, m (0.05).
+    pub arrival_tolerance: f64,
+}
+
+impl Default for DriveLaw {
+    fn default() -> Self {
+        Self {
+            max_speed: MAX_TRACK_SPEED,
+            slow_radius: 1.0,
+            min_scale: 0.3,
+            pivot_threshold: 0.15,
+            steer_gain: 0.12,
+            arrival_tolerance: 0.05,
+        }
+    }
+}
+
+/// One evaluation of the [`DriveLaw`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveOutput {
+    /// The tracks' speeds (stopped on arrival).
+    pub command: TrackCommand,
+    /// Within the arrival tolerance.
+    pub arrived: bool,
+    /// Distance to the target, m.
+    pub distance: f64,
+    /// Normalised heading error α, rad.
+    pub alpha: f64,
+}
+
+impl DriveLaw {
+    /// The command that drives a robot at `position` with `heading` towards `target`.
+    pub fn command(&self, position: [f64; 2], heading: f64, target: [f64; 2]) -> DriveOutput {
+        let dx = target[0] - position[0];
+        let dy = target[1] - position[1];
+        let distance = dx.hypot(dy);
+        let alpha = normalize_angle(dy.atan2(dx) - heading);
+        if distance < self.arrival_tolerance {
+            return DriveOutput {
+                command: TrackCommand::STOP,
+                arrived: true,
+                distance,
+                alpha,
+            };
+        }
+        let mut v = self.max_speed;
+        if distance < self.slow_radius {
+            v *= self.min_scale + (1.0 - self.min_scale) * distance / self.slow_radius;
+        }
+        let command = if alpha.abs() > self.pivot_threshold {
+            TrackCommand::pivot(0.5 * v, alpha > 0.0)
+        } else {
+            let clamp = |s: f64| s.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
+            TrackCommand {
+                left: clamp(v * (1.0 - self.steer_gain * alpha)),
+                right: clamp(v * (1.0 + self.steer_gain * alpha)),
+            }
+        };
+        DriveOutput {
+            command,
+            arrived: false,
+            distance,
+            alpha,
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod testkit {
+    //! A tiny kinematic double of the robot for controller tests: integrates track speeds
+    //! as an ideal skid-steer body and fakes IR from a list of circular obstacles.
+
+    use super::*;
+    use crate::ir;
+
+    /// Kinematic robot among circular obstacles (centre, radius).
+    pub struct KinematicWorld {
+        pub position: [f64; 2],
+        pub heading: f64,
+        pub circles: Vec<([f64; 2], f64)>,
+        /// Disc victims that the fake front camera sees as green (centre, radius).
+        pub green: Vec<([f64; 2], f64)>,
+        /// Closest approach to any circle's surface so far (negative = penetration).
+        pub min_clearance: f64,
+    }
+
+    impl KinematicWorld {
+        pub fn new(position: [f64; 2], heading: f64) -> Self {
+            Self {
+                position,
+                heading,
+                circles: Vec::new(),
+                green: Vec::new(),
+                min_clearance: f64::INFINITY,
+            }
+        }
+
+        fn ray(&self, origin: [f64; 2], angle: f64) -> f64 {
+            let (dx, dy) = (angle.cos(), angle.sin());
+            let mut best = f64::INFINITY;
+            for &(c, r) in &self.circles {
+                let (ox, oy) = (origin[0] - c[0], origin[1] - c[1]);
+                let b = ox * dx + oy * dy;
+                let cc = ox * ox + oy * oy - r * r;
+                let disc = b * b - cc;
+                if disc >= 0.0 {
+                    let t = -b - disc.sqrt();
+                    let t = if t >= 0.0 { t } else { -b + disc.sqrt() };
+                    if t >= 0.0 && t < best {
+                        best = t;
+                    }
+                }
+            }
+            if best <= ir::MAX_RANGE {
+                best
+            } else {
+                f64::INFINITY
+            }
+        }
+
+        pub fn sense(&self) -> UgvSensors {
+            let mut s = UgvSensors::clear(self.position, self.heading);
+            for sensor in 0..4 {
+                let angles = ir::ray_angles(sensor);
+                for (k, a) in angles.iter().enumerate() {
+                    let d = self.ray(self.position, self.heading + a);
+                    s.ir_ray_distance[sensor][k] = d;
+                    s.ir_ray_raw[sensor][k] = ir::raw_from_distance(d);
+                }
+                s.ir_raw[sensor] = ir::sensor_raw(&s.ir_ray_raw[sensor]);
+            }
+            // Camera: a victim counts as seen when it lies 0.05–0.5 m ahead within ±0.2 rad.
+            s.camera_green = self.green.iter().any(|&(c, r)| {
+                let (dx, dy) = (c[0] - self.position[0], c[1] - self.position[1]);
+                let d = dx.hypot(dy);
+                let a = normalize_angle(dy.atan2(dx) - self.heading).abs();
+                d > 0.05 && d < 0.5 + r && a < 0.2
+            });
+            s
+        }
+
+        pub fn apply(&mut self, cmd: TrackCommand, dt: f64) {
+            assert!(cmd.left.abs() <= MAX_TRACK_SPEED + 1e-12);
+            assert!(cmd.right.abs() <= MAX_TRACK_SPEED + 1e-12);
+            let v = cmd.forward();
+            let w = cmd.yaw_rate();
+            let mid = self.heading + 0.5 * w * dt;
+            let next = [
+                self.position[0] + v * mid.cos() * dt,
+                self.position[1] + v * mid.sin() * dt,
+            ];
+            // rigid obstacles: refuse to move into one (a crude contact)
+            let blocked = self
+                .circles
+                .iter()
+                .any(|&(c, r)| (next[0] - c[0]).hypot(next[1] - c[1]) < r + 0.03);
+            if !blocked {
+                self.position = next;
+            }
+            self.heading = normalize_angle(self.heading + w * dt);
+            for &(c, r) in &self.circles {
+                let gap = (self.position[0] - c[0]).hypot(self.position[1] - c[1]) - r;
+                self.min_clearance = self.min_clearance.min(gap);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::testkit::KinematicWorld;
+    use super::*;
+
+    #[test]
+    fn normalize_wraps() {
+        assert!((normalize_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
+        assert!((normalize_angle(-3.0 * PI / 2.0) - PI / 2.0).abs() < 1e-12);
+        assert_eq!(normalize_angle(PI), PI);
+        assert_eq!(normalize_angle(-PI), PI);
+        assert_eq!(normalize_angle(0.1), 0.1);
+    }
+
+    #[test]
+    fn drive_full_speed_far_away() {
+        let out = DriveLaw::default().command([0.0, 0.0], 0.0, [3.0, 0.0]);
+        assert_eq!(out.command, TrackCommand::straight(0.25));
+        assert_eq!(out.distance, 3.0);
+    }
+
+    #[test]
+    fn drive_slows_inside_one_metre() {
+        // d = 0.5: v = 0.25 · (0.3 + 0.35) = 0.1625
+        let out = DriveLaw::default().command([0.0, 0.0], 0.0, [0.5, 0.0]);
+        assert!((out.command.left - 0.1625).abs() < 1e-12);
+        assert!((out.command.right - 0.1625).abs() < 1e-12);
+    }
+
+    #[test]
+    fn drive_steers_left_for_positive_alpha() {
+        // target at bearing 0.1 rad, 2 m: left = 0.25 · (1 − 0.012) = 0.247; right =
+        // 0.25 · 1.012 = 0.253 exceeds the motors' 0.25 m/s and is clipped, as Webots does
+        let t = [2.0 * 0.1f64.cos(), 2.0 * 0.1f64.sin()];
+        let out = DriveLaw::default().command([0.0, 0.0], 0.0, t);
+        assert!((out.alpha - 0.1).abs() < 1e-12);
+        assert!((out.command.left - 0.247).abs() < 1e-9);
+        assert_eq!(out.command.right, 0.25);
+        assert!(out.command.yaw_rate() > 0.0, "must turn left (ccw)");
+    }
+
+    #[test]
+    fn drive_pivots_when_heading_error_large() {
+        // target straight left, 2 m away: pivot ccw at 0.125
+        let out = DriveLaw::default().command([0.0, 0.0], 0.0, [0.0, 2.0]);
+        assert_eq!(
+            out.command,
+            TrackCommand {
+                left: -0.125,
+                right: 0.125
+            }
+        );
+        // target to the right, 0.5 m: v = 0.1625, pivot cw at 0.08125
+        let out = DriveLaw::default().command([0.0, 0.0], 0.0, [0.0, -0.5]);
+        assert!((out.command.left - 0.08125).abs() < 1e-12);
+        assert!((out.command.right + 0.08125).abs() < 1e-12);
+        // across the ±π seam: heading 3.0, target at bearing −3.0 → α = 2π − 6 ≈ 0.283 > 0
+        let t = [2.0 * (-3.0f64).cos(), 2.0 * (-3.0f64).sin()];
+        let out = DriveLaw::default().command([0.0, 0.0], 3.0, t);
+        assert!((out.alpha - (2.0 * PI - 6.0)).abs() < 1e-9);
+        assert!(out.command.yaw_rate() > 0.0);
+    }
+
+    #[test]
+    fn drive_arrival() {
+        let out = DriveLaw::default().command([0.0, 0.0], 0.0, [0.049, 0.0]);
+        assert!(out.arrived);
+        assert_eq!(out.command, TrackCommand::STOP);
+        assert!(
+            !DriveLaw::default()
+                .command([0.0, 0.0], 0.0, [0.051, 0.0])
+                .arrived
+        );
+    }
+
+    #[test]
+    fn kinematic_double_senses_circles() {
+        let mut w = KinematicWorld::new([0.0, 0.0], 0.0);
+        w.circles.push(([0.3, 0.0], 0.1)); // surface 0.2 m ahead
+        w.green.push(([0.0, 0.3], 0.05)); // to the left: not seen by the camera
+        let s = w.sense();
+        // ray 1 at −a/6: t = 0.3·cos(a/6) − √(0.1² − (0.3·sin(a/6))²)
+        let off = crate::ir::APERTURE / 6.0;
+        let t = 0.3 * off.cos() - (0.01 - (0.3 * off.sin()).powi(2)).sqrt();
+        assert!((s.ir_ray_distance[0][1] - t).abs() < 1e-12);
+        assert!(s.ir_raw[0] > 1.0);
+        assert_eq!(s.ir_raw[1], 0.0);
+        assert!(!s.camera_green);
+        w.heading = std::f64::consts::FRAC_PI_2;
+        assert!(w.sense().camera_green);
+    }
+
+    #[test]
+    fn kinematic_double_reaches_target_behind() {
+        let law = DriveLaw::default();
+        let mut w = KinematicWorld::new([0.0, 0.0], 0.0);
+        let target = [-1.0, 1.5];
+        let mut arrived = false;
+        for _ in 0..10_000 {
+            let out = law.command(w.position, w.heading, target);
+            if out.arrived {
+                arrived = true;
+                break;
+            }
+            w.apply(out.command, 0.008);
+        }
+        assert!(arrived);
+    }
+}
