@@ -10,6 +10,7 @@ use std::future::Future;
 use axum::{Router, routing::get};
 use tokio::net::TcpListener;
 
+pub mod cli;
 pub mod config;
 pub mod stats;
 

@@ -1,15 +1,23 @@
 //! `sar`: the SAR Mission Control service (default) and its headless CLI.
-//! Thin: parse flags, set up tracing, hand over to the library.
+//! Thin: parse flags, set up tracing, hand over to the library ([`sar_server::cli`] for the
+//! CLI commands, [`sar_server::run_service`] for `sar serve` and a bare `sar`).
 use clap::{Parser, Subcommand};
+use sar_server::cli;
 use sar_server::config::ServeConfig;
 
 #[derive(Parser)]
 #[command(
     name = "sar",
     version,
-    about = "SAR Mission Control: simulate, serve and compare search-and-rescue missions"
+    about = "SAR Mission Control: simulate, serve and compare search-and-rescue missions",
+    // `sar` alone serves: the service flags (and their environment variables) apply to it,
+    // and they cannot be mixed with a subcommand.
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
+    /// Service flags for `sar` with no subcommand (same as `sar serve`).
+    #[command(flatten)]
+    serve: ServeConfig,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -18,18 +26,43 @@ struct Cli {
 enum Command {
     /// Run the HTTP service (API + dashboard). The default when no subcommand is given.
     Serve(ServeConfig),
+    #[command(flatten)]
+    Cli(cli::Command),
 }
 
-#[tokio::main]
-async fn main() -> anyhow::Result<()> {
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "info".into()),
-        )
-        .init();
-    let cli = Cli::parse();
-    match cli.command {
-        Some(Command::Serve(config)) => sar_server::run_service(config).await,
-        None => sar_server::run_service(ServeConfig::default()).await,
+fn main() {
+    let parsed = Cli::try_parse().unwrap_or_else(|e| cli::exit_on_parse_error(e));
+    match parsed.command {
+        Some(Command::Cli(command)) => {
+            // Logs to stderr, quiet by default: stdout carries the results (`--json`).
+            init_tracing("warn", true);
+            if let Err(e) = command.execute() {
+                cli::exit_with(&e);
+            }
+        }
+        Some(Command::Serve(config)) => serve(config),
+        None => serve(parsed.serve),
+    }
+}
+
+fn serve(config: ServeConfig) {
+    init_tracing("info", false);
+    let result = tokio::runtime::Runtime::new()
+        .map_err(anyhow::Error::from)
+        .and_then(|rt| rt.block_on(sar_server::run_service(config)));
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}
+
+fn init_tracing(default: &str, to_stderr: bool) {
+    let filter =
+        tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| default.into());
+    let builder = tracing_subscriber::fmt().with_env_filter(filter);
+    if to_stderr {
+        builder.with_writer(std::io::stderr).init();
+    } else {
+        builder.init();
     }
 }

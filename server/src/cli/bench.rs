@@ -1,0 +1,238 @@
+//! `sar bench`: how fast whole missions run on ONE thread, per scenario, team and detector,
+//! and how a step's time splits between rapier's own `step` and ours (sensors, cameras,
+//! detection, radio, controllers).
+//!
+//! # Method
+//! For each case, whole missions (set-up included, seed 0, default options) are run back to
+//! back with [`Mission::step`] until `--seconds-per-case` of wall time have passed (at
+//! least one mission); the real-time factor is total simulated time / total wall time and
+//! steps/s is total steps / total wall time. Then ONE more mission is run with
+//! [`Mission::step_profiled`] and a [`StepClock`] that reads [`Instant`], which attributes
+//! each lap to rapier or to us; that split is reported per step. It is measured apart from
+//! the real-time factor so that the clock reads (about 20–40 ns each) do not inflate it.
+//!
+//! `slam_ugv` has no UAV, so the UAV detector does not change its run: it is benchmarked
+//! once per scenario, with the detector shown as `n/a`.
+
+use std::fmt::Write;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use serde::Serialize;
+use sim_core::{Detector, Mission, MissionOptions, Outcome, Scenario, StepClock, StepPart, Team};
+
+use super::CliError;
+use super::report::num;
+use super::run::{mission_error, parse_positive};
+
+/// Most missions run per case, whatever `--seconds-per-case` says (bounds the loop).
+pub const MAX_MISSIONS_PER_CASE: u32 = 10_000;
+
+/// Flags of `sar bench`.
+#[derive(Debug, Clone, Args)]
+pub struct BenchArgs {
+    /// Wall-clock budget per case, s (at least one whole mission is always run).
+    #[arg(long, value_name = "N", default_value_t = 1.0, allow_negative_numbers = true,
+          value_parser = parse_positive)]
+    pub seconds_per_case: f64,
+    /// Print the rows as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One row of the benchmark table.
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchRow {
+    /// Scenario name.
+    pub scenario: String,
+    /// Team.
+    pub team: Team,
+    /// UAV detector; `None` for `slam_ugv` (no UAV).
+    pub detector: Option<Detector>,
+    /// Outcome of the mission.
+    pub outcome: Outcome,
+    /// Mission time, s, if it succeeded.
+    pub mission_time_s: Option<f64>,
+    /// Whole missions run for the timing.
+    pub missions: u32,
+    /// Simulated time of one mission, s.
+    pub sim_time_s: f64,
+    /// Mean wall-clock time of one mission, s (set-up included).
+    pub wall_time_s: f64,
+    /// Simulated time / wall time.
+    pub real_time_factor: f64,
+    /// Physics steps per wall-clock second.
+    pub steps_per_s: f64,
+    /// Mean time per step in rapier's own `step`, µs (profiled run).
+    pub rapier_us_per_step: f64,
+    /// Mean time per step in our code (sensors, cameras, controllers…), µs (profiled run).
+    pub ours_us_per_step: f64,
+    /// `ours / rapier` (≤ 1 is the target); `None` if rapier took no measurable time.
+    pub ours_over_rapier: Option<f64>,
+}
+
+/// A [`StepClock`] on [`Instant`]: each lap's time goes to the part that just ended.
+#[derive(Debug)]
+pub struct InstantClock {
+    last: Instant,
+    /// Time attributed to our code.
+    pub ours: Duration,
+    /// Time attributed to rapier's own step.
+    pub physics: Duration,
+}
+
+impl InstantClock {
+    /// A clock whose first lap counts from now.
+    pub fn start() -> Self {
+        Self {
+            last: Instant::now(),
+            ours: Duration::ZERO,
+            physics: Duration::ZERO,
+        }
+    }
+}
+
+impl StepClock for InstantClock {
+    fn lap(&mut self, part: StepPart) {
+        let now = Instant::now();
+        let d = now - self.last;
+        self.last = now;
+        match part {
+            StepPart::Ours => self.ours += d,
+            StepPart::Physics => self.physics += d,
+        }
+    }
+}
+
+/// Benchmark one case (see the module docs).
+pub fn bench_case(
+    scenario: &Scenario,
+    options: &MissionOptions,
+    budget: Duration,
+) -> Result<BenchRow, CliError> {
+    let mut missions = 0u32;
+    let mut steps = 0u64;
+    let mut sim = 0.0f64;
+    let mut last = None;
+    let start = Instant::now();
+    while missions == 0 || (start.elapsed() < budget && missions < MAX_MISSIONS_PER_CASE) {
+        let mut m = Mission::new(scenario, options).map_err(mission_error)?;
+        while m.step() {}
+        let r = m.result();
+        steps += r.steps;
+        sim += r.sim_time_s;
+        missions += 1;
+        last = Some(r);
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let Some(r) = last else {
+        return Err(CliError::input("no mission ran"));
+    };
+
+    let mut m = Mission::new(scenario, options).map_err(mission_error)?;
+    let mut clock = InstantClock::start();
+    let mut profiled_steps = 0u64;
+    while m.step_profiled(&mut clock) {
+        profiled_steps += 1;
+    }
+    let per_step = |d: Duration| d.as_secs_f64() * 1e6 / (profiled_steps.max(1) as f64);
+    let (rapier, ours) = (per_step(clock.physics), per_step(clock.ours));
+    Ok(BenchRow {
+        scenario: scenario.name.clone(),
+        team: options.team,
+        detector: (options.team == Team::UavUgv).then_some(options.detector),
+        outcome: r.outcome,
+        mission_time_s: r.mission_time_s,
+        missions,
+        sim_time_s: r.sim_time_s,
+        wall_time_s: wall / f64::from(missions),
+        real_time_factor: sim / wall,
+        steps_per_s: steps as f64 / wall,
+        rapier_us_per_step: rapier,
+        ours_us_per_step: ours,
+        ours_over_rapier: (rapier > 0.0).then(|| ours / rapier),
+    })
+}
+
+/// `sar bench`: every case on both built-in scenarios, as a table or JSON.
+pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
+    let budget = Duration::from_secs_f64(args.seconds_per_case);
+    let mut rows = Vec::new();
+    for name in sim_core::scenario::builtin_names() {
+        let scenario = super::scenarios::builtin(name)?;
+        for &team in Team::ALL {
+            let detectors: &[Detector] = match team {
+                Team::UavUgv => Detector::ALL,
+                Team::SlamUgv => &[Detector::Frame],
+            };
+            for &detector in detectors {
+                let options = MissionOptions {
+                    team,
+                    detector,
+                    ..MissionOptions::default()
+                };
+                let row = bench_case(&scenario, &options, budget)?;
+                if !args.json {
+                    let shown = row.detector.map_or("n/a", Detector::as_str);
+                    eprintln!(
+                        "  {} {team} {shown}: {}x real time",
+                        row.scenario,
+                        num(Some(row.real_time_factor), 0)
+                    );
+                }
+                rows.push(row);
+            }
+        }
+    }
+    if args.json {
+        let mut s = serde_json::to_string_pretty(&rows)
+            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
+        s.push('\n');
+        return Ok(s);
+    }
+    Ok(format_table(&rows))
+}
+
+/// The benchmark table (also pasted into the README).
+pub fn format_table(rows: &[BenchRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| scenario | team | detector | outcome | mission s | sim s | wall ms | real-time factor | steps/s | rapier µs/step | ours µs/step | ours/rapier |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|");
+    for r in rows {
+        let detector = match r.detector {
+            Some(Detector::Supervisor) => "supervisor (oracle)".to_owned(),
+            Some(d) => d.to_string(),
+            None => "n/a".to_owned(),
+        };
+        let outcome = match r.outcome {
+            Outcome::Success => "success",
+            Outcome::Incomplete => "incomplete",
+            Outcome::Timeout => "timeout",
+            Outcome::Cancelled => "cancelled",
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0} | {:.0} | {:.2} | {:.2} | {} |",
+            r.scenario,
+            r.team,
+            detector,
+            outcome,
+            num(r.mission_time_s, 1),
+            r.sim_time_s,
+            r.wall_time_s * 1e3,
+            r.real_time_factor,
+            r.steps_per_s,
+            r.rapier_us_per_step,
+            r.ours_us_per_step,
+            num(r.ours_over_rapier, 2)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nOne thread; whole missions with set-up, seed 0, default options; the rapier/ours split is from one extra profiled mission per row."
+    );
+    s
+}

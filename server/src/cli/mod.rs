@@ -1,0 +1,165 @@
+//! The headless commands of the `sar` binary: `run`, `compare`, `bench`, `scenarios` and
+//! `scenario generate|validate|show`.
+//!
+//! # Layout
+//! - [`run`]: one mission, as a readable mission report or as the `MissionResult` JSON.
+//! - [`compare`]: both teams over a seed range in parallel, with statistics
+//!   ([`crate::stats`]).
+//! - [`bench`]: real-time factor, steps/s and the rapier-vs-ours split of a step.
+//! - [`scenarios`]: listing, generating, validating and loading scenarios.
+//! - [`report`]: text formatting shared by the commands.
+//!
+//! # Conventions
+//! - Option names and values are those of the API (snake_case values such as `uav_ugv`).
+//! - Results go to stdout (`--json`: JSON alone on stdout); progress and errors to stderr.
+//! - Bad input exits non-zero with exactly one line on stderr naming what was wrong:
+//!   exit code 2 for flags clap rejects (clap's convention), 1 for everything found
+//!   after parsing (unknown scenario, unreadable or invalid scenario file, …).
+
+use std::fmt;
+use std::io::Write;
+
+use clap::Subcommand;
+
+pub mod bench;
+pub mod compare;
+pub mod report;
+pub mod run;
+pub mod scenarios;
+
+/// The CLI commands (everything but `serve`, which the binary dispatches to the service).
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one mission and print a mission report (or, with --json, the MissionResult).
+    Run(run::RunArgs),
+    /// Run both teams over a seed range in parallel and compare their times.
+    Compare(compare::CompareArgs),
+    /// Measure real-time factor and steps/s per team and detector on the built-in scenarios.
+    Bench(bench::BenchArgs),
+    /// List the built-in scenarios.
+    Scenarios(scenarios::ListArgs),
+    /// Generate, validate or show a scenario.
+    Scenario {
+        /// What to do with a scenario.
+        #[command(subcommand)]
+        command: scenarios::ScenarioCommand,
+    },
+}
+
+/// A failed command: a one-line message for stderr and the exit code.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CliError {
+    /// What was wrong, naming the flag or field (no `error:` prefix, no newline).
+    pub message: String,
+    /// Process exit code (non-zero).
+    pub code: i32,
+}
+
+impl CliError {
+    /// Bad input found after parsing (exit code 1).
+    pub fn input(message: impl Into<String>) -> Self {
+        Self {
+            message: one_line(&message.into()),
+            code: 1,
+        }
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for CliError {}
+
+/// Collapse a message onto one line (some underlying errors span several).
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+impl Command {
+    /// Run the command, writing its output to stdout.
+    pub fn execute(self) -> Result<(), CliError> {
+        let out = match self {
+            Command::Run(a) => run::execute(&a)?,
+            Command::Compare(a) => compare::execute(&a)?,
+            Command::Bench(a) => bench::execute(&a)?,
+            Command::Scenarios(a) => scenarios::list(&a)?,
+            Command::Scenario { command } => scenarios::execute(&command)?,
+        };
+        write_stdout(&out)
+    }
+}
+
+/// Write all of `text` to stdout; a closed pipe (`sar run --json | head -1`) is not an
+/// error worth reporting.
+fn write_stdout(text: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::input(format!("writing to stdout: {e}"))),
+    }
+}
+
+/// Print `error: <message>` on one line of stderr and exit with its code.
+pub fn exit_with(e: &CliError) -> ! {
+    eprintln!("error: {}", e.message);
+    std::process::exit(e.code)
+}
+
+/// Turn a clap parse error into the CLI's one-line form: `--help` and `--version` print
+/// as usual and exit 0; any other error prints one line naming the flag and exits 2,
+/// e.g. `error: --team: unknown value 'x', expected one of: uav_ugv, slam_ugv`.
+pub fn exit_on_parse_error(e: clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
+        _ => exit_with(&CliError {
+            message: parse_error_line(&e),
+            code: 2,
+        }),
+    }
+}
+
+/// The one-line message of a clap error (see [`exit_on_parse_error`]).
+pub fn parse_error_line(e: &clap::Error) -> String {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if matches!(
+        e.kind(),
+        ErrorKind::InvalidValue | ErrorKind::ValueValidation
+    ) {
+        let flag = match e.get(ContextKind::InvalidArg) {
+            Some(ContextValue::String(s)) => s.split_whitespace().next().map(str::to_owned),
+            _ => None,
+        };
+        let value = match e.get(ContextKind::InvalidValue) {
+            Some(ContextValue::String(s)) => Some(s.clone()),
+            _ => None,
+        };
+        let reason = std::error::Error::source(e)
+            .map(|s| s.to_string())
+            .or_else(|| match e.get(ContextKind::ValidValue) {
+                Some(ContextValue::Strings(v)) => Some(format!(
+                    "unknown value '{}', expected one of: {}",
+                    value.clone().unwrap_or_default(),
+                    v.join(", ")
+                )),
+                _ => None,
+            });
+        if let (Some(flag), Some(reason)) = (flag, reason) {
+            return one_line(&format!("{flag}: {reason}"));
+        }
+    }
+    // Generic: the error's text up to the usage line, on one line, without the prefix.
+    let text = e.render().to_string();
+    let head: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .collect();
+    let line = one_line(&head.join(" "));
+    line.strip_prefix("error: ").unwrap_or(&line).to_owned()
+}

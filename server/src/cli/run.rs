@@ -1,0 +1,143 @@
+//! `sar run`: one mission, as a readable mission report or (`--json`) the `MissionResult`.
+
+use std::time::Instant;
+
+use clap::Args;
+use sim_core::{
+    Detector, MissionError, MissionOptions, MissionResult, RadioOptions, Scenario, Team, UgvStart,
+};
+
+use super::CliError;
+use super::scenarios::ScenarioSource;
+
+/// Flags of `sar run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Which scenario.
+    #[command(flatten)]
+    pub source: ScenarioSource,
+    /// Which team: uav_ugv (drone + ground robot) or slam_ugv (ground robot alone).
+    #[arg(long)]
+    pub team: Team,
+    /// Seed of every random choice and noise source. Default 0, so that a bare `sar run`
+    /// is reproducible (the API draws a random seed when none is given).
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    pub seed: u64,
+    /// Mission options shared with `sar compare`.
+    #[command(flatten)]
+    pub mission: MissionFlags,
+    /// Print the MissionResult as JSON on stdout instead of the report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Mission options common to `sar run` and `sar compare` (names as in the API).
+#[derive(Debug, Clone, Args)]
+pub struct MissionFlags {
+    /// UAV victim detector: frame (default), center_pixel, or supervisor (an ORACLE that
+    /// reports true positions, kept to reproduce the reference code).
+    #[arg(long, default_value_t = Detector::Frame)]
+    pub detector: Detector,
+    /// When the drone-guided UGV sets off: on_report (default) or after_search (the
+    /// study's protocol).
+    #[arg(long, default_value_t = UgvStart::OnReport)]
+    pub ugv_start: UgvStart,
+    /// Seeded sensor noise on (GPS, IMU, gyro, IR, compass).
+    #[arg(long)]
+    pub noise: bool,
+    /// Simulated-time limit, s.
+    #[arg(long, value_name = "S", default_value_t = 600.0, allow_negative_numbers = true,
+          value_parser = parse_positive)]
+    pub time_limit: f64,
+    /// Radio range, m (default: unlimited).
+    #[arg(long, value_name = "M", allow_negative_numbers = true, value_parser = parse_positive)]
+    pub radio_range: Option<f64>,
+    /// Radio delivery latency in 8 ms physics steps.
+    #[arg(long, value_name = "STEPS", default_value_t = 1)]
+    pub radio_latency_steps: u32,
+    /// Probability in [0, 1] that a radio message is lost.
+    #[arg(long, value_name = "P", default_value_t = 0.0, allow_negative_numbers = true,
+          value_parser = parse_probability)]
+    pub radio_loss: f64,
+}
+
+impl MissionFlags {
+    /// The API's mission options for `team` and `seed` with these flags.
+    pub fn options(&self, team: Team, seed: u64) -> MissionOptions {
+        MissionOptions {
+            team,
+            detector: self.detector,
+            ugv_start: self.ugv_start,
+            seed,
+            noise: self.noise,
+            time_limit_s: self.time_limit,
+            radio: RadioOptions {
+                range_m: self.radio_range,
+                latency_steps: self.radio_latency_steps,
+                loss: self.radio_loss,
+            },
+            ..MissionOptions::default()
+        }
+    }
+}
+
+/// A finite number > 0.
+pub fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("must be a finite number > 0, got '{s}'")),
+    }
+}
+
+/// A probability in [0, 1].
+pub fn parse_probability(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("must be a number in [0, 1], got '{s}'")),
+    }
+}
+
+/// The CLI flag that sets a `MissionOptions` field, to name it in errors.
+fn flag_of(field: &str) -> String {
+    match field {
+        "time_limit_s" => "--time-limit".into(),
+        "radio.range_m" | "range_m" => "--radio-range".into(),
+        "radio.latency_steps" | "latency_steps" => "--radio-latency-steps".into(),
+        "radio.loss" | "loss" => "--radio-loss".into(),
+        other => format!("--{}", other.replace('_', "-")),
+    }
+}
+
+/// A `MissionError` as a CLI error naming the flag (options) or the scenario field.
+pub fn mission_error(e: MissionError) -> CliError {
+    match e {
+        MissionError::Option(field, msg) => CliError::input(format!("{}: {msg}", flag_of(&field))),
+        MissionError::Scenario(e) => CliError::input(format!("invalid scenario: {e}")),
+    }
+}
+
+/// Run one whole mission and record its wall-clock time (sim-core reads no clock).
+pub fn run_mission(
+    scenario: &Scenario,
+    options: &MissionOptions,
+) -> Result<MissionResult, CliError> {
+    let start = Instant::now();
+    let mut result = sim_core::run(scenario, options).map_err(mission_error)?;
+    result.set_wall_time(start.elapsed().as_secs_f64());
+    Ok(result)
+}
+
+/// `sar run`: the report or JSON text to print.
+pub fn execute(args: &RunArgs) -> Result<String, CliError> {
+    let scenario = args.source.load()?;
+    let options = args.mission.options(args.team, args.seed);
+    let result = run_mission(&scenario, &options)?;
+    if args.json {
+        let mut s = serde_json::to_string_pretty(&result)
+            .map_err(|e| CliError::input(format!("serialising the result: {e}")))?;
+        s.push('\n');
+        Ok(s)
+    } else {
+        Ok(super::report::mission_report(&result))
+    }
+}

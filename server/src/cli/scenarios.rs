@@ -1,0 +1,202 @@
+//! `sar scenarios` and `sar scenario generate|validate|show`, and how the other commands
+//! load the scenario they are given (`--scenario NAME` or `--scenario-file FILE`).
+
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Subcommand};
+use serde::Serialize;
+use sim_core::Scenario;
+use sim_core::scenario::{self, GeneratorParams, Obstacle};
+
+use super::CliError;
+
+/// Where a command's scenario comes from: exactly one of a built-in name or a JSON file.
+#[derive(Debug, Clone, Args)]
+#[group(required = true, multiple = false)]
+pub struct ScenarioSource {
+    /// A built-in scenario (see `sar scenarios`): scenario-1 or scenario-2.
+    #[arg(long, value_name = "NAME")]
+    pub scenario: Option<String>,
+    /// A scenario JSON file (the format of the built-ins; validated before use).
+    #[arg(long, value_name = "FILE")]
+    pub scenario_file: Option<PathBuf>,
+}
+
+impl ScenarioSource {
+    /// Load and validate the scenario, naming the flag (and field) on failure.
+    pub fn load(&self) -> Result<Scenario, CliError> {
+        match (&self.scenario, &self.scenario_file) {
+            (Some(name), _) => builtin(name),
+            (None, Some(path)) => load_file(path)
+                .map_err(|e| CliError::input(format!("--scenario-file {}", e.message))),
+            (None, None) => Err(CliError::input(
+                "one of --scenario or --scenario-file is required",
+            )),
+        }
+    }
+}
+
+/// A built-in scenario by name, or an error naming `--scenario` and the valid names.
+pub fn builtin(name: &str) -> Result<Scenario, CliError> {
+    scenario::builtin(name).ok_or_else(|| {
+        CliError::input(format!(
+            "--scenario: unknown scenario '{name}', expected one of: {}",
+            scenario::builtin_names().join(", ")
+        ))
+    })
+}
+
+/// Read, parse and validate a scenario file. The error message starts with the path and
+/// names the offending field, e.g. `s.json: victims[1].position: outside the arena`.
+pub fn load_file(path: &Path) -> Result<Scenario, CliError> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("{shown}: cannot read: {e}")))?;
+    // `from_json` also validates.
+    scenario::from_json(&text).map_err(|e| CliError::input(format!("{shown}: {e}")))
+}
+
+/// Flags of `sar scenarios`.
+#[derive(Debug, Clone, Args)]
+pub struct ListArgs {
+    /// Print the list as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `sar scenario` subcommands.
+#[derive(Debug, Clone, Subcommand)]
+pub enum ScenarioCommand {
+    /// Print a random, valid scenario as JSON (deterministic per seed).
+    Generate(GenerateArgs),
+    /// Check a scenario file; exit 1 with the offending field named if it is invalid.
+    Validate {
+        /// The scenario JSON file.
+        file: PathBuf,
+    },
+    /// Print a built-in scenario's full data as JSON.
+    Show {
+        /// Built-in scenario name.
+        name: String,
+    },
+}
+
+/// Flags of `sar scenario generate`.
+#[derive(Debug, Clone, Args)]
+pub struct GenerateArgs {
+    /// Seed of the generator.
+    #[arg(long)]
+    pub seed: u64,
+    /// Number of rocks.
+    #[arg(long, default_value_t = GeneratorParams::default().rocks)]
+    pub rocks: usize,
+    /// Number of victims.
+    #[arg(long, default_value_t = GeneratorParams::default().victims)]
+    pub victims: usize,
+}
+
+/// One line of `sar scenarios`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScenarioInfo {
+    /// Name to pass to `--scenario`.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// Floor size (x, y), m.
+    pub arena_size: [f64; 2],
+    /// Number of victims.
+    pub victims: usize,
+    /// Number of rocks.
+    pub rocks: usize,
+    /// Number of boxes (the take-off pad is one).
+    pub boxes: usize,
+}
+
+impl ScenarioInfo {
+    /// Summarise a scenario.
+    pub fn of(s: &Scenario) -> Self {
+        let rocks = s
+            .obstacles
+            .iter()
+            .filter(|o| matches!(o, Obstacle::Rock(_)))
+            .count();
+        Self {
+            name: s.name.clone(),
+            description: s.description.clone(),
+            arena_size: s.arena.size,
+            victims: s.victims.len(),
+            rocks,
+            boxes: s.obstacles.len() - rocks,
+        }
+    }
+}
+
+fn to_json<T: Serialize>(value: &T) -> Result<String, CliError> {
+    let mut s = serde_json::to_string_pretty(value)
+        .map_err(|e| CliError::input(format!("serialising: {e}")))?;
+    s.push('\n');
+    Ok(s)
+}
+
+/// `sar scenarios`: the built-ins as a table or JSON.
+pub fn list(args: &ListArgs) -> Result<String, CliError> {
+    let infos: Vec<ScenarioInfo> = scenario::builtin_names()
+        .iter()
+        .map(|n| builtin(n).map(|s| ScenarioInfo::of(&s)))
+        .collect::<Result<_, _>>()?;
+    if args.json {
+        return to_json(&infos);
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:<12} {:>9} {:>7} {:>5} {:>5}  description",
+        "name", "arena m", "victims", "rocks", "boxes"
+    );
+    for i in &infos {
+        let _ = writeln!(
+            s,
+            "{:<12} {:>9} {:>7} {:>5} {:>5}  {}",
+            i.name,
+            format!("{}x{}", i.arena_size[0], i.arena_size[1]),
+            i.victims,
+            i.rocks,
+            i.boxes,
+            i.description
+        );
+    }
+    Ok(s)
+}
+
+/// `sar scenario …`.
+pub fn execute(command: &ScenarioCommand) -> Result<String, CliError> {
+    match command {
+        ScenarioCommand::Generate(a) => {
+            let params = GeneratorParams {
+                seed: a.seed,
+                rocks: a.rocks,
+                victims: a.victims,
+                ..GeneratorParams::default()
+            };
+            let s = scenario::generate(&params);
+            // The generator promises validity; never print a scenario that is not.
+            s.validate()
+                .map_err(|e| CliError::input(format!("generated scenario is invalid: {e}")))?;
+            to_json(&s)
+        }
+        ScenarioCommand::Validate { file } => {
+            let s = load_file(file)?;
+            let i = ScenarioInfo::of(&s);
+            Ok(format!(
+                "{}: valid scenario '{}' ({} victims, {} rocks, {} boxes)\n",
+                file.display(),
+                i.name,
+                i.victims,
+                i.rocks,
+                i.boxes
+            ))
+        }
+        ScenarioCommand::Show { name } => to_json(&builtin(name)?),
+    }
+}

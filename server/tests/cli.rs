@@ -1,0 +1,619 @@
+//! The `sar` CLI end to end: the real binary, its stdout (reports and JSON), its exit codes
+//! and its one-line errors. No mission times are asserted (the simulation evolves); the
+//! structure and internal consistency of what is printed are.
+
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn sar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sar"))
+        .args(args)
+        .env_remove("RUST_LOG")
+        .output()
+        .expect("run the sar binary")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).expect("utf-8 stdout")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("utf-8 stderr")
+}
+
+/// Succeeds, or panics showing stderr.
+fn ok(args: &[&str]) -> String {
+    let o = sar(args);
+    assert!(o.status.success(), "sar {args:?} failed: {}", stderr(&o));
+    stdout(&o)
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = ok(args);
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("sar {args:?}: not JSON ({e}): {out}"))
+}
+
+/// Fails with a non-zero exit, nothing on stdout and exactly one line on stderr, which
+/// is returned.
+fn one_line_error(args: &[&str]) -> String {
+    let o = sar(args);
+    assert!(!o.status.success(), "sar {args:?} should fail");
+    assert_eq!(stdout(&o), "", "sar {args:?} printed on stdout");
+    let err = stderr(&o);
+    assert_eq!(
+        err.lines().count(),
+        1,
+        "sar {args:?}: not one line: {err:?}"
+    );
+    assert!(err.starts_with("error: "), "{err}");
+    err
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+}
+
+fn opt_f64(v: &Value) -> Option<f64> {
+    assert!(
+        v.is_null() || v.is_f64() || v.is_u64(),
+        "not a number or null: {v}"
+    );
+    v.as_f64()
+}
+
+fn scenario_victims(name: &str) -> usize {
+    sim_core::scenario::builtin(name).unwrap().victims.len()
+}
+
+/// Every field of issue #3 item 7 is present, and the figures agree with each other.
+fn check_result(r: &Value, scenario: &str, team: &str, detector: &str, seed: u64) {
+    for key in [
+        "outcome",
+        "mission_time_s",
+        "search_time_s",
+        "rescue_time_s",
+        "sim_time_s",
+        "wall_time_s",
+        "real_time_factor",
+        "steps",
+        "victims",
+        "uav_path_m",
+        "ugv_path_m",
+        "ugv_collisions",
+        "radio",
+        "scenario",
+        "team",
+        "detector",
+        "seed",
+        "version",
+    ] {
+        assert!(r.get(key).is_some(), "missing field {key}: {r}");
+    }
+    for key in ["sent", "received", "rejected", "dropped"] {
+        assert!(r["radio"][key].is_u64(), "radio.{key}: {r}");
+    }
+    assert_eq!(r["scenario"], scenario);
+    assert_eq!(r["team"], team);
+    assert_eq!(r["detector"], detector);
+    assert_eq!(r["seed"], seed);
+    assert_eq!(r["version"], sim_core::VERSION);
+
+    let outcome = r["outcome"].as_str().unwrap();
+    assert!(
+        ["success", "incomplete", "timeout", "cancelled"].contains(&outcome),
+        "{outcome}"
+    );
+    let steps = r["steps"].as_u64().unwrap();
+    let sim = r["sim_time_s"].as_f64().unwrap();
+    assert!(
+        close(sim, steps as f64 * sim_core::STEP_S),
+        "{sim} vs {steps} steps"
+    );
+    let wall = r["wall_time_s"].as_f64().unwrap();
+    assert!(wall > 0.0, "the CLI measures wall time");
+    assert!(close(r["real_time_factor"].as_f64().unwrap(), sim / wall));
+    assert!(r["uav_path_m"].as_f64().unwrap() >= 0.0);
+    assert!(r["ugv_path_m"].as_f64().unwrap() >= 0.0);
+    if team == "slam_ugv" {
+        assert_eq!(r["uav_path_m"].as_f64().unwrap(), 0.0);
+    }
+
+    let mission = opt_f64(&r["mission_time_s"]);
+    let search = opt_f64(&r["search_time_s"]);
+    let rescue = opt_f64(&r["rescue_time_s"]);
+    assert_eq!(mission.is_some(), outcome == "success", "{r}");
+    if let (Some(m), Some(s)) = (mission, search) {
+        let rescue = rescue.expect("rescue time when mission and search times exist");
+        assert!((rescue - (m - s)).abs() < 1e-9, "rescue = mission − search");
+    }
+    if let Some(m) = mission {
+        assert!(m <= sim + 1e-9);
+    }
+
+    let victims = r["victims"].as_array().unwrap();
+    let mut reached = 0;
+    for v in victims {
+        for key in [
+            "id",
+            "position",
+            "detected_by",
+            "detected_at_s",
+            "reported_position",
+            "report_error_m",
+            "reached_at_s",
+        ] {
+            assert!(v.get(key).is_some(), "victim field {key} missing: {v}");
+        }
+        assert!(v["id"].is_string());
+        assert_eq!(v["position"].as_array().unwrap().len(), 2);
+        let detected = opt_f64(&v["detected_at_s"]);
+        assert_eq!(detected.is_some(), !v["detected_by"].is_null(), "{v}");
+        assert_eq!(
+            v["reported_position"].is_null(),
+            v["report_error_m"].is_null(),
+            "{v}"
+        );
+        if let (Some(p), Some(err)) = (
+            v["reported_position"].as_array(),
+            v["report_error_m"].as_f64(),
+        ) {
+            let (px, py) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+            let (tx, ty) = (
+                v["position"][0].as_f64().unwrap(),
+                v["position"][1].as_f64().unwrap(),
+            );
+            assert!(
+                ((px - tx).hypot(py - ty) - err).abs() < 1e-6,
+                "report error is the distance reported → true: {v}"
+            );
+        }
+        if let Some(t) = opt_f64(&v["reached_at_s"]) {
+            reached += 1;
+            assert!(t <= sim + 1e-9);
+            if let Some(m) = mission {
+                assert!(t <= m + 1e-9, "reached before the mission ended");
+            }
+        }
+    }
+    if outcome == "success" {
+        assert_eq!(reached, victims.len(), "success = every victim reached");
+        let latest = victims
+            .iter()
+            .filter_map(|v| v["reached_at_s"].as_f64())
+            .fold(0.0, f64::max);
+        assert!(close(latest, mission.unwrap()), "mission time = last reach");
+    }
+}
+
+#[test]
+fn run_json_has_every_field_and_consistent_figures() {
+    let r = json(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--json",
+    ]);
+    check_result(&r, "scenario-1", "uav_ugv", "frame", 0);
+    let r = json(&[
+        "run",
+        "--scenario",
+        "scenario-2",
+        "--team",
+        "slam_ugv",
+        "--seed",
+        "5",
+        "--detector",
+        "center_pixel",
+        "--time-limit",
+        "60",
+        "--json",
+    ]);
+    check_result(&r, "scenario-2", "slam_ugv", "center_pixel", 5);
+    assert_eq!(r["options"]["time_limit_s"], 60.0);
+    assert!(r["sim_time_s"].as_f64().unwrap() <= 60.0 + 1e-9);
+}
+
+#[test]
+fn run_is_deterministic_but_for_wall_time() {
+    let args = [
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--seed",
+        "3",
+        "--noise",
+        "--time-limit",
+        "120",
+        "--json",
+    ];
+    let mut a = json(&args);
+    let mut b = json(&args);
+    for r in [&mut a, &mut b] {
+        let o = r.as_object_mut().unwrap();
+        o.remove("wall_time_s");
+        o.remove("real_time_factor");
+    }
+    assert_eq!(a, b);
+    assert_eq!(a["options"]["noise"], true);
+}
+
+#[test]
+fn run_report_is_readable_and_labels_the_oracle() {
+    let out = ok(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--detector",
+        "supervisor",
+    ]);
+    for needle in [
+        "SAR mission report",
+        "Outcome",
+        "Mission time",
+        "Search time",
+        "Rescue time",
+        "Victims",
+        "Radio",
+        "real time",
+    ] {
+        assert!(out.contains(needle), "report lacks {needle}: {out}");
+    }
+    assert!(
+        out.contains("ORACLE"),
+        "supervisor must be labelled an oracle: {out}"
+    );
+}
+
+#[test]
+fn bad_team_is_one_line_naming_team() {
+    let err = one_line_error(&["run", "--scenario", "scenario-1", "--team", "x"]);
+    assert_eq!(
+        err.trim_end(),
+        "error: --team: unknown value 'x', expected one of: uav_ugv, slam_ugv"
+    );
+}
+
+#[test]
+fn bad_inputs_are_one_line_naming_what_was_wrong() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["run", "--scenario", "scenario-9", "--team", "uav_ugv"],
+            "--scenario",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "scenario-1",
+                "--team",
+                "uav_ugv",
+                "--detector",
+                "eyes",
+            ],
+            "--detector",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "scenario-1",
+                "--team",
+                "uav_ugv",
+                "--ugv-start",
+                "now",
+            ],
+            "--ugv-start",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "scenario-1",
+                "--team",
+                "uav_ugv",
+                "--time-limit",
+                "-5",
+            ],
+            "--time-limit",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "scenario-1",
+                "--team",
+                "uav_ugv",
+                "--time-limit",
+                "nan",
+            ],
+            "--time-limit",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "scenario-1",
+                "--team",
+                "uav_ugv",
+                "--seed",
+                "-1",
+            ],
+            "--seed",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "scenario-1",
+                "--team",
+                "uav_ugv",
+                "--radio-loss",
+                "2",
+            ],
+            "--radio-loss",
+        ),
+        (&["run", "--team", "uav_ugv"], "--scenario"),
+        (&["run", "--scenario", "scenario-1"], "--team"),
+        (
+            &[
+                "run",
+                "--scenario-file",
+                "/nonexistent/s.json",
+                "--team",
+                "uav_ugv",
+            ],
+            "/nonexistent/s.json",
+        ),
+        (
+            &["compare", "--scenario", "scenario-1", "--seeds", "4..2"],
+            "--seeds",
+        ),
+        (
+            &["compare", "--scenario", "scenario-1", "--seeds", "x"],
+            "--seeds",
+        ),
+        (&["bench", "--seconds-per-case", "0"], "--seconds-per-case"),
+        (&["frobnicate"], "frobnicate"),
+    ];
+    for (args, named) in cases {
+        let err = one_line_error(args);
+        assert!(
+            err.contains(named),
+            "sar {args:?}: {err:?} does not name {named}"
+        );
+    }
+}
+
+#[test]
+fn invalid_scenario_file_names_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s: Value = json(&["scenario", "show", "scenario-1"]);
+    s["victims"][1]["position"][0] = Value::from(99.0);
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, serde_json::to_string(&s).unwrap()).unwrap();
+    let bad = bad.to_str().unwrap();
+
+    let err = one_line_error(&["scenario", "validate", bad]);
+    assert!(err.contains("victims[1].position"), "{err}");
+    let o = sar(&["scenario", "validate", bad]);
+    assert_eq!(o.status.code(), Some(1));
+
+    let err = one_line_error(&["run", "--scenario-file", bad, "--team", "uav_ugv"]);
+    assert!(
+        err.contains("--scenario-file") && err.contains("victims[1].position"),
+        "{err}"
+    );
+
+    let unknown = dir.path().join("unknown.json");
+    s["victims"][1]["position"][0] = Value::from(1.0);
+    s["arena"]["colour"] = Value::from("red");
+    std::fs::write(&unknown, serde_json::to_string(&s).unwrap()).unwrap();
+    let err = one_line_error(&["scenario", "validate", unknown.to_str().unwrap()]);
+    assert!(err.contains("colour"), "{err}");
+}
+
+#[test]
+fn scenario_file_runs_like_the_builtin() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s1.json");
+    std::fs::write(&file, ok(&["scenario", "show", "scenario-1"])).unwrap();
+    let file = file.to_str().unwrap();
+    assert!(ok(&["scenario", "validate", file]).contains("valid scenario 'scenario-1'"));
+    let args = |src: &[&str]| {
+        let mut a = vec!["run", "--team", "uav_ugv", "--time-limit", "30", "--json"];
+        a.extend_from_slice(src);
+        let mut r = json(&a);
+        r.as_object_mut().unwrap().remove("wall_time_s");
+        r.as_object_mut().unwrap().remove("real_time_factor");
+        r
+    };
+    assert_eq!(
+        args(&["--scenario-file", file]),
+        args(&["--scenario", "scenario-1"])
+    );
+}
+
+#[test]
+fn generated_scenario_validates_with_sim_core() {
+    let out = ok(&[
+        "scenario",
+        "generate",
+        "--seed",
+        "11",
+        "--rocks",
+        "6",
+        "--victims",
+        "4",
+    ]);
+    let s = sim_core::scenario::from_json(&out).expect("generated JSON loads and validates");
+    s.validate().unwrap();
+    assert_eq!(s.victims.len(), 4);
+    assert_eq!(s.rocks().count(), 6);
+    assert_eq!(
+        out,
+        ok(&[
+            "scenario",
+            "generate",
+            "--seed",
+            "11",
+            "--rocks",
+            "6",
+            "--victims",
+            "4"
+        ])
+    );
+    assert_ne!(
+        out,
+        ok(&[
+            "scenario",
+            "generate",
+            "--seed",
+            "12",
+            "--rocks",
+            "6",
+            "--victims",
+            "4"
+        ])
+    );
+
+    // And the CLI accepts what it generated.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("g.json");
+    std::fs::write(&file, &out).unwrap();
+    let r = json(&[
+        "run",
+        "--scenario-file",
+        file.to_str().unwrap(),
+        "--team",
+        "slam_ugv",
+        "--time-limit",
+        "20",
+        "--json",
+    ]);
+    assert_eq!(r["scenario"], s.name.as_str());
+}
+
+#[test]
+fn scenarios_lists_both_builtins() {
+    let out = ok(&["scenarios"]);
+    assert!(
+        out.contains("scenario-1") && out.contains("scenario-2"),
+        "{out}"
+    );
+    let list = json(&["scenarios", "--json"]);
+    let names: Vec<&str> = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["scenario-1", "scenario-2"]);
+    for s in list.as_array().unwrap() {
+        let name = s["name"].as_str().unwrap();
+        assert_eq!(
+            s["victims"].as_u64().unwrap() as usize,
+            scenario_victims(name)
+        );
+    }
+}
+
+#[test]
+fn compare_on_two_seeds_prints_both_teams() {
+    let out = ok(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..2",
+        "--time-limit",
+        "60",
+    ]);
+    assert!(out.contains("uav_ugv") && out.contains("slam_ugv"), "{out}");
+    assert!(out.contains("UAV/SLAM ratio"), "{out}");
+    for metric in ["mission", "search", "rescue"] {
+        assert!(out.matches(metric).count() >= 2, "{metric} per team: {out}");
+    }
+}
+
+#[test]
+fn compare_json_agrees_with_its_runs() {
+    let c = json(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..=2",
+        "--json",
+    ]);
+    assert_eq!(c["seeds"], serde_json::json!([0, 3]));
+    let runs = c["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 6);
+    for team in ["uav_ugv", "slam_ugv"] {
+        let mine: Vec<&Value> = runs.iter().filter(|r| r["team"] == team).collect();
+        let mut seeds: Vec<u64> = mine.iter().map(|r| r["seed"].as_u64().unwrap()).collect();
+        seeds.sort_unstable();
+        assert_eq!(seeds, [0, 1, 2]);
+        let t = &c["comparison"][team];
+        assert_eq!(t["n"], 3);
+        let times: Vec<f64> = mine
+            .iter()
+            .filter(|r| r["outcome"] == "success")
+            .map(|r| r["mission_time_s"].as_f64().unwrap())
+            .collect();
+        assert_eq!(t["successes"].as_u64().unwrap() as usize, times.len());
+        let m = &t["mission_time_s"];
+        assert_eq!(m["n"].as_u64().unwrap() as usize, times.len());
+        if times.is_empty() {
+            assert!(m["mean"].is_null() && m["ci95"].is_null());
+        } else {
+            let mean = times.iter().sum::<f64>() / times.len() as f64;
+            assert!(close(m["mean"].as_f64().unwrap(), mean), "{m}");
+        }
+        if times.len() >= 2 {
+            let [lo, hi] = [
+                m["ci95"][0].as_f64().unwrap(),
+                m["ci95"][1].as_f64().unwrap(),
+            ];
+            let mean = m["mean"].as_f64().unwrap();
+            assert!(lo <= mean && mean <= hi);
+        }
+    }
+    let ratio = &c["comparison"]["uav_slam_ratio"];
+    let means =
+        ["uav_ugv", "slam_ugv"].map(|t| c["comparison"][t]["mission_time_s"]["mean"].as_f64());
+    match means {
+        [Some(a), Some(b)] => assert!(close(ratio["ratio"].as_f64().unwrap(), a / b)),
+        _ => assert!(ratio.is_null()),
+    }
+}
+
+#[test]
+fn bench_has_a_row_per_team_and_detector() {
+    let rows = json(&["bench", "--seconds-per-case", "0.001", "--json"]);
+    let rows = rows.as_array().unwrap();
+    // Per built-in scenario: uav_ugv × 3 detectors + slam_ugv once (no UAV, no detector).
+    assert_eq!(rows.len(), 2 * 4);
+    for r in rows {
+        assert!(r["missions"].as_u64().unwrap() >= 1);
+        assert!(r["real_time_factor"].as_f64().unwrap() > 0.0);
+        assert!(r["steps_per_s"].as_f64().unwrap() > 0.0);
+        assert!(r["rapier_us_per_step"].as_f64().unwrap() >= 0.0);
+        assert!(r["ours_us_per_step"].as_f64().unwrap() >= 0.0);
+        assert_eq!(r["detector"].is_null(), r["team"] == "slam_ugv");
+    }
+}
+
+#[test]
+fn help_and_version_exit_zero() {
+    assert!(ok(&["--help"]).contains("compare"));
+    assert!(ok(&["serve", "--help"]).contains("--bind"));
+    assert!(ok(&["run", "--help"]).contains("--scenario-file"));
+    assert!(ok(&["--version"]).contains(env!("CARGO_PKG_VERSION")));
+}
