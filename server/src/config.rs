@@ -1,19 +1,124 @@
-//! Service configuration: every flag also from an environment variable.
+//! Service configuration: every flag also from an environment variable (`sar serve --help`).
 
 use std::net::SocketAddr;
+use std::path::PathBuf;
 
 /// Flags of `sar serve` (and of `sar` with no subcommand).
+///
+/// Defaults are chosen for one researcher's machine: loopback only, a SQLite file under
+/// `./data`, one simulation worker per core.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ServeConfig {
-    /// Address to bind (loopback by default).
+    /// Address to bind (loopback by default; bind 0.0.0.0 only behind a token).
     #[arg(long, env = "SAR_BIND", default_value = "127.0.0.1:8080")]
     pub bind: SocketAddr,
+
+    /// SQLite database file; its directory is created when missing.
+    #[arg(long, env = "SAR_DB", default_value = "./data/sar.db")]
+    pub db: PathBuf,
+
+    /// Simulation workers (missions run at the same time); default one per CPU core;
+    /// 0 = accept and store missions without running any (an API-only node).
+    #[arg(long, env = "SAR_WORKERS", default_value_t = default_workers())]
+    pub workers: usize,
+
+    /// Most missions waiting in the queue; beyond it submissions get 429 + Retry-After.
+    #[arg(long, env = "SAR_QUEUE_CAPACITY", default_value_t = 10_000)]
+    pub queue_capacity: usize,
+
+    /// Default rate of recorded frames (replay and live view), Hz, when a request gives none.
+    #[arg(long, env = "SAR_FRAME_RATE", default_value_t = 10.0)]
+    pub frame_rate: f64,
+
+    /// Largest accepted request body, bytes (413 beyond).
+    #[arg(long, env = "SAR_MAX_BODY_BYTES", default_value_t = 1 << 20)]
+    pub max_body_bytes: usize,
+
+    /// Per-request timeout of the HTTP API, seconds (WebSocket streams are not limited).
+    #[arg(long, env = "SAR_REQUEST_TIMEOUT_S", default_value_t = 30.0)]
+    pub request_timeout_s: f64,
+
+    /// On SIGINT/SIGTERM: how long running missions may go on before they are stopped
+    /// and put back in the queue (they re-run from the start on the next start-up).
+    #[arg(long, env = "SAR_SHUTDOWN_GRACE_S", default_value_t = 5.0)]
+    pub shutdown_grace_s: f64,
+
+    /// Directory served at `/` (the dashboard).
+    #[arg(long, env = "SAR_STATIC_DIR", default_value = "static")]
+    pub static_dir: PathBuf,
+
+    /// Token required (as `Authorization: Bearer <token>`) on every mutating request when
+    /// set; hook for the reliability work (issue 6). Absent = open.
+    #[arg(long, env = "SAR_API_TOKEN", hide_env_values = true)]
+    pub api_token: Option<String>,
 }
 
 impl Default for ServeConfig {
     fn default() -> Self {
         Self {
             bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
+            db: PathBuf::from("./data/sar.db"),
+            workers: default_workers(),
+            queue_capacity: 10_000,
+            frame_rate: 10.0,
+            max_body_bytes: 1 << 20,
+            request_timeout_s: 30.0,
+            shutdown_grace_s: 5.0,
+            static_dir: PathBuf::from("static"),
+            api_token: None,
         }
+    }
+}
+
+/// One worker per CPU core.
+pub fn default_workers() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
+impl ServeConfig {
+    /// Reject values that cannot work, naming the flag.
+    pub fn validate(&self) -> anyhow::Result<()> {
+        if !(self.frame_rate.is_finite() && self.frame_rate > 0.0 && self.frame_rate <= 125.0) {
+            anyhow::bail!("--frame-rate must be in (0, 125] Hz (one frame per 8 ms step at most)");
+        }
+        if self.queue_capacity == 0 {
+            anyhow::bail!("--queue-capacity must be at least 1");
+        }
+        if !(self.request_timeout_s.is_finite() && self.request_timeout_s > 0.0) {
+            anyhow::bail!("--request-timeout-s must be > 0");
+        }
+        if !(self.shutdown_grace_s.is_finite() && self.shutdown_grace_s >= 0.0) {
+            anyhow::bail!("--shutdown-grace-s must be >= 0");
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_loopback() {
+        let c = ServeConfig::default();
+        c.validate().unwrap();
+        assert!(c.bind.ip().is_loopback());
+        assert!(c.workers >= 1);
+    }
+
+    #[test]
+    fn bad_frame_rate_is_rejected() {
+        let c = ServeConfig {
+            frame_rate: 0.0,
+            ..Default::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("--frame-rate")
+        );
     }
 }

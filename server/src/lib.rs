@@ -1,36 +1,143 @@
 //! SAR Mission Control service and CLI.
 //!
 //! # Layout
-//! - [`config`]: flags and environment of the service.
-//! - [`router`] / [`serve`]: the HTTP service on an injected listener and shutdown future.
+//! - [`config`]: flags and environment of the service (`sar serve --help`).
+//! - [`routes`]: the HTTP API, one module per resource, on one [`router`]; thin handlers.
+//! - [`extract`] / [`error`]: request parsing that names the bad field; the one JSON error
+//!   shape of every answer.
+//! - [`model`]: request, stored and answered types; [`catalog`]: scenarios by name.
+//! - [`store`]: the narrow queue + history interface; [`repo`]: its SQLite implementation
+//!   (all SQL); [`live`]: the per-mission broadcast of frames to WebSocket viewers;
+//!   [`frames`]: compact replay storage.
+//! - [`worker`]: the worker pool running simulations off the async executor.
+//! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
+//! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
 //! - `main.rs` (binary `sar`): parses flags and calls into this library.
 
 use std::future::Future;
+use std::ops::Deref;
+use std::sync::Arc;
+use std::time::Duration;
 
-use axum::{Router, routing::get};
 use tokio::net::TcpListener;
+use tokio::sync::watch;
 
+pub mod catalog;
 pub mod cli;
+pub mod comparisons;
 pub mod config;
+pub mod error;
+pub mod extract;
+pub mod frames;
+pub mod live;
+pub mod metrics;
+pub mod model;
+pub mod repo;
+pub mod routes;
 pub mod stats;
+pub mod store;
+pub mod worker;
 
-/// Build the HTTP router. A function so tests can drive the real app.
-pub fn router() -> Router {
-    Router::new().route("/healthz", get(healthz))
+pub use routes::router;
+
+/// Everything a handler or worker needs, cheap to clone.
+#[derive(Clone)]
+pub struct AppState(Arc<AppInner>);
+
+/// The shared state behind [`AppState`].
+pub struct AppInner {
+    /// Queue and history.
+    pub store: Arc<dyn store::MissionStore>,
+    /// Live frames of running missions.
+    pub hub: live::LiveHub,
+    /// Wake-ups and run controls of the workers.
+    pub workers: worker::WorkerPool,
+    /// Prometheus metrics.
+    pub metrics: metrics::Metrics,
+    /// The configuration it was started with.
+    pub config: config::ServeConfig,
+    /// Turns true when shutdown begins (workers stop claiming, viewers are closed, new
+    /// submissions get 503).
+    pub shutdown: watch::Receiver<bool>,
 }
 
-async fn healthz() -> &'static str {
-    "ok"
+impl Deref for AppState {
+    type Target = AppInner;
+    fn deref(&self) -> &AppInner {
+        &self.0
+    }
 }
 
-/// Serve on an already bound listener until `shutdown` resolves.
+impl AppState {
+    /// Assemble the state around a store.
+    pub fn new(
+        store: Arc<dyn store::MissionStore>,
+        config: config::ServeConfig,
+        shutdown: watch::Receiver<bool>,
+    ) -> Self {
+        Self(Arc::new(AppInner {
+            store,
+            hub: live::LiveHub::default(),
+            workers: worker::WorkerPool::default(),
+            metrics: metrics::Metrics::new(),
+            config,
+            shutdown,
+        }))
+    }
+}
+
+/// Run the whole service on an already bound listener until `shutdown` resolves: open and
+/// migrate the database, put missions left `running` by a previous process back in the
+/// queue, start the workers, serve; then stop accepting, close viewers, give running
+/// missions `shutdown_grace_s` to finish (the rest are re-queued) and close the database.
+///
+/// Tests call this with a listener on `127.0.0.1:0` and a temporary database.
 pub async fn serve(
+    config: config::ServeConfig,
     listener: TcpListener,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
-    axum::serve(listener, router())
-        .with_graceful_shutdown(shutdown)
-        .await?;
+    config.validate()?;
+    let sqlite = repo::SqliteStore::open(&config.db).await?;
+    let requeued = store::MissionStore::recover_running(&sqlite).await?;
+    if requeued > 0 {
+        tracing::info!(
+            requeued,
+            "missions left running by a previous process are queued again"
+        );
+    }
+    let pool = sqlite.pool().clone();
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let state = AppState::new(Arc::new(sqlite), config.clone(), stop_rx.clone());
+    let workers = worker::spawn_workers(&state, config.workers, stop_rx);
+    let app = router(state.clone());
+    tracing::info!(
+        addr = %listener.local_addr()?,
+        workers = config.workers,
+        db = %config.db.display(),
+        "SAR Mission Control serving"
+    );
+    let signal = {
+        let stop_tx = stop_tx.clone();
+        async move {
+            shutdown.await;
+            tracing::info!("shutting down: no new missions; closing viewers");
+            let _ = stop_tx.send(true);
+        }
+    };
+    let served = axum::serve(listener, app)
+        .with_graceful_shutdown(signal)
+        .await;
+    let _ = stop_tx.send(true);
+    let wait = Duration::from_secs_f64(config.shutdown_grace_s) + Duration::from_secs(30);
+    if tokio::time::timeout(wait, futures::future::join_all(workers))
+        .await
+        .is_err()
+    {
+        tracing::warn!("workers did not stop in time; their missions re-run on the next start");
+    }
+    pool.close().await;
+    served?;
     Ok(())
 }
 
@@ -38,7 +145,7 @@ pub async fn serve(
 pub async fn run_service(config: config::ServeConfig) -> anyhow::Result<()> {
     let listener = TcpListener::bind(config.bind).await?;
     tracing::info!("serving on http://{}", listener.local_addr()?);
-    serve(listener, shutdown_signal()).await
+    serve(config, listener, shutdown_signal()).await
 }
 
 /// Resolves on SIGINT or SIGTERM.

@@ -1,0 +1,158 @@
+//! Prometheus metrics of the service (`GET /metrics`, text exposition format).
+
+use prometheus::{
+    Encoder, Histogram, HistogramOpts, IntCounter, IntCounterVec, IntGauge, Opts, Registry,
+    TextEncoder,
+};
+
+/// Every metric the service exports, registered in its own registry (no globals, so tests
+/// can run many apps in one process).
+pub struct Metrics {
+    registry: Registry,
+    /// `sar_queue_depth`: missions waiting (set from the store at each scrape).
+    pub queue_depth: IntGauge,
+    /// `sar_missions_running`: missions being simulated now.
+    pub running: IntGauge,
+    /// `sar_workers`: simulation workers of this process.
+    pub workers: IntGauge,
+    /// `sar_missions_finished_total{outcome}`: `success`, `incomplete`, `timeout`,
+    /// `cancelled` (from results) and `failed` (no result).
+    pub finished: IntCounterVec,
+    /// `sar_missions_accepted_total`.
+    pub accepted: IntCounter,
+    /// `sar_missions_rejected_total`: submissions refused with 429 (queue full).
+    pub rejected: IntCounter,
+    /// `sar_mission_wall_seconds`: wall-clock duration of each simulated mission.
+    pub wall_seconds: Histogram,
+    /// `sar_mission_sim_seconds`: simulated duration of each mission.
+    pub sim_seconds: Histogram,
+    /// `sar_mission_real_time_factor`: simulated / wall seconds of each mission.
+    pub real_time_factor: Histogram,
+    /// `sar_live_viewers`: WebSocket viewers connected now.
+    pub viewers: IntGauge,
+    /// `sar_live_lagged_messages_total`: messages slow viewers skipped.
+    pub lagged: IntCounter,
+}
+
+impl Metrics {
+    /// Create and register every metric.
+    pub fn new() -> Self {
+        let registry = Registry::new();
+        let queue_depth =
+            IntGauge::new("sar_queue_depth", "Missions waiting in the queue").unwrap();
+        let running =
+            IntGauge::new("sar_missions_running", "Missions being simulated now").unwrap();
+        let workers = IntGauge::new("sar_workers", "Simulation workers of this process").unwrap();
+        let finished = IntCounterVec::new(
+            Opts::new(
+                "sar_missions_finished_total",
+                "Missions finished, by outcome",
+            ),
+            &["outcome"],
+        )
+        .unwrap();
+        let accepted = IntCounter::new("sar_missions_accepted_total", "Missions accepted").unwrap();
+        let rejected = IntCounter::new(
+            "sar_missions_rejected_total",
+            "Missions refused because the queue was full",
+        )
+        .unwrap();
+        let wall_seconds = Histogram::with_opts(
+            HistogramOpts::new(
+                "sar_mission_wall_seconds",
+                "Wall-clock duration of missions",
+            )
+            .buckets(vec![
+                0.01, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 10.0, 30.0, 60.0, 300.0, 900.0,
+            ]),
+        )
+        .unwrap();
+        let sim_seconds = Histogram::with_opts(
+            HistogramOpts::new("sar_mission_sim_seconds", "Simulated duration of missions")
+                .buckets(vec![
+                    10.0, 30.0, 60.0, 90.0, 120.0, 180.0, 300.0, 450.0, 600.0, 1200.0, 3600.0,
+                ]),
+        )
+        .unwrap();
+        let real_time_factor = Histogram::with_opts(
+            HistogramOpts::new(
+                "sar_mission_real_time_factor",
+                "Simulated seconds per wall-clock second of missions",
+            )
+            .buckets(vec![
+                0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 5000.0,
+            ]),
+        )
+        .unwrap();
+        let viewers = IntGauge::new("sar_live_viewers", "WebSocket viewers connected").unwrap();
+        let lagged = IntCounter::new(
+            "sar_live_lagged_messages_total",
+            "Live messages skipped by slow viewers",
+        )
+        .unwrap();
+        for c in [
+            Box::new(queue_depth.clone()) as Box<dyn prometheus::core::Collector>,
+            Box::new(running.clone()),
+            Box::new(workers.clone()),
+            Box::new(finished.clone()),
+            Box::new(accepted.clone()),
+            Box::new(rejected.clone()),
+            Box::new(wall_seconds.clone()),
+            Box::new(sim_seconds.clone()),
+            Box::new(real_time_factor.clone()),
+            Box::new(viewers.clone()),
+            Box::new(lagged.clone()),
+        ] {
+            registry.register(c).expect("metric names are unique");
+        }
+        Self {
+            registry,
+            queue_depth,
+            running,
+            workers,
+            finished,
+            accepted,
+            rejected,
+            wall_seconds,
+            sim_seconds,
+            real_time_factor,
+            viewers,
+            lagged,
+        }
+    }
+
+    /// The text exposition of every metric.
+    pub fn render(&self) -> String {
+        let mut buf = Vec::new();
+        let _ = TextEncoder::new().encode(&self.registry.gather(), &mut buf);
+        String::from_utf8(buf).unwrap_or_default()
+    }
+}
+
+impl Default for Metrics {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn renders_every_family() {
+        let m = Metrics::new();
+        m.finished.with_label_values(&["success"]).inc();
+        m.wall_seconds.observe(0.2);
+        let text = m.render();
+        for name in [
+            "sar_queue_depth",
+            "sar_missions_running",
+            "sar_missions_finished_total{outcome=\"success\"} 1",
+            "sar_mission_wall_seconds_bucket",
+            "sar_mission_real_time_factor",
+        ] {
+            assert!(text.contains(name), "{name} missing in\n{text}");
+        }
+    }
+}

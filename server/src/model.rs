@@ -1,0 +1,605 @@
+//! The service's domain and wire types: what clients send (requests, parsed and validated
+//! at the edge), what is stored (normalised [`MissionSpec`]s and [`MissionRecord`]s), and
+//! what is answered ([`MissionView`] and friends). Field names are the API's (snake_case,
+//! values as in the CLI) and are mirrored exactly by `openapi.yaml`.
+
+use serde::{Deserialize, Serialize};
+use sim_core::mission::RadioOptions;
+use sim_core::{Detector, MissionOptions, MissionResult, Scenario, Team, UgvStart};
+use uuid::Uuid;
+
+use crate::error::AppError;
+
+/// Longest simulated-time limit a request may ask for, s (one simulated hour: ten times
+/// the study's default; longer runs are almost surely a typo and would tie up a worker).
+pub const MAX_TIME_LIMIT_S: f64 = 3600.0;
+/// Largest `pace` (real-time factor for watching). Beyond ~1000× pacing is meaningless.
+pub const MAX_PACE: f64 = 1000.0;
+/// Highest frame rate: one frame per 8 ms physics step.
+pub const MAX_FRAME_RATE_HZ: f64 = 125.0;
+/// Most missions one batch may expand into.
+pub const MAX_BATCH_MISSIONS: usize = 10_000;
+/// Random seeds drawn for requests without one stay below 2^53, so that JavaScript
+/// clients (the dashboard) read them back exactly.
+pub const RANDOM_SEED_BOUND: u64 = 1 << 53;
+
+/// Lifecycle of a mission job (not the mission's outcome, which is in its result).
+///
+/// `succeeded` means the simulation ran to its end and its result is stored, whatever the
+/// outcome (`success`, `incomplete`, `timeout`); `failed` means it could not run (see
+/// `error`); `cancelled` means a user stopped it (a running one keeps its partial result).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MissionStatus {
+    /// Accepted and waiting for a worker.
+    Queued,
+    /// A worker is simulating it.
+    Running,
+    /// Ran to its end; `result` is set.
+    Succeeded,
+    /// Could not run; `error` says why.
+    Failed,
+    /// Stopped by a user.
+    Cancelled,
+}
+
+impl MissionStatus {
+    /// Every status, in lifecycle order.
+    pub const ALL: [MissionStatus; 5] = [
+        Self::Queued,
+        Self::Running,
+        Self::Succeeded,
+        Self::Failed,
+        Self::Cancelled,
+    ];
+
+    /// The name used in the API and in the database.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Queued => "queued",
+            Self::Running => "running",
+            Self::Succeeded => "succeeded",
+            Self::Failed => "failed",
+            Self::Cancelled => "cancelled",
+        }
+    }
+
+    /// Parse the API/database name.
+    pub fn parse(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.as_str() == s)
+    }
+
+    /// Finished for good: no worker will touch it again.
+    pub fn is_terminal(self) -> bool {
+        matches!(self, Self::Succeeded | Self::Failed | Self::Cancelled)
+    }
+}
+
+/// `POST /api/missions` body.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionRequest {
+    /// A built-in or stored scenario name (exactly one of `scenario` / `scenario_spec`).
+    pub scenario: Option<String>,
+    /// An inline scenario, validated like a stored one.
+    pub scenario_spec: Option<Scenario>,
+    /// Which team.
+    pub team: Team,
+    /// UAV detector (default `frame`).
+    pub detector: Option<Detector>,
+    /// When the drone-guided UGV leaves (default `on_report`).
+    pub ugv_start: Option<UgvStart>,
+    /// Seed; random (below 2^53) when absent, and stored.
+    pub seed: Option<u64>,
+    /// Seeded sensor noise (default off).
+    pub noise: Option<bool>,
+    /// Simulated-time limit, s (default 600).
+    pub time_limit_s: Option<f64>,
+    /// Real-time factor for watching (1 = real time); absent = as fast as possible.
+    pub pace: Option<f64>,
+    /// Frame rate of the recorded trajectory, Hz (default: the server's `--frame-rate`).
+    pub frame_rate_hz: Option<f64>,
+    /// Radio link model (defaults: unlimited range, one-step latency, no loss).
+    pub radio: Option<RadioOptions>,
+}
+
+/// Options shared by single missions and batches, validated; field names as in requests.
+#[derive(Debug, Clone)]
+pub struct CommonOptions {
+    /// Detector.
+    pub detector: Detector,
+    /// UGV departure protocol.
+    pub ugv_start: UgvStart,
+    /// Noise on.
+    pub noise: bool,
+    /// Time limit, s.
+    pub time_limit_s: f64,
+    /// Frame rate, Hz.
+    pub frame_rate_hz: f64,
+    /// Radio model.
+    pub radio: RadioOptions,
+}
+
+impl CommonOptions {
+    /// Apply defaults and check ranges; errors name the request field.
+    pub fn parse(
+        detector: Option<Detector>,
+        ugv_start: Option<UgvStart>,
+        noise: Option<bool>,
+        time_limit_s: Option<f64>,
+        frame_rate_hz: Option<f64>,
+        radio: Option<RadioOptions>,
+        default_frame_rate: f64,
+    ) -> Result<Self, AppError> {
+        let time_limit_s = time_limit_s.unwrap_or(600.0);
+        if !(time_limit_s.is_finite() && time_limit_s > 0.0 && time_limit_s <= MAX_TIME_LIMIT_S) {
+            return Err(AppError::invalid(
+                "time_limit_s",
+                format!("must be > 0 and <= {MAX_TIME_LIMIT_S} s"),
+            ));
+        }
+        let frame_rate_hz = frame_rate_hz.unwrap_or(default_frame_rate);
+        if !(frame_rate_hz.is_finite() && frame_rate_hz > 0.0 && frame_rate_hz <= MAX_FRAME_RATE_HZ)
+        {
+            return Err(AppError::invalid(
+                "frame_rate_hz",
+                format!("must be > 0 and <= {MAX_FRAME_RATE_HZ} Hz"),
+            ));
+        }
+        let radio = radio.unwrap_or_default();
+        if let Some(r) = radio.range_m
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(AppError::invalid(
+                "radio.range_m",
+                "must be > 0 m (or null)",
+            ));
+        }
+        if !(radio.loss.is_finite() && (0.0..=1.0).contains(&radio.loss)) {
+            return Err(AppError::invalid("radio.loss", "must be in [0, 1]"));
+        }
+        if radio.latency_steps > 125_000 {
+            return Err(AppError::invalid(
+                "radio.latency_steps",
+                "must be <= 125000 steps (1000 s)",
+            ));
+        }
+        Ok(Self {
+            detector: detector.unwrap_or_default(),
+            ugv_start: ugv_start.unwrap_or_default(),
+            noise: noise.unwrap_or(false),
+            time_limit_s,
+            frame_rate_hz,
+            radio,
+        })
+    }
+}
+
+/// Check an optional `pace`.
+pub fn parse_pace(pace: Option<f64>) -> Result<Option<f64>, AppError> {
+    match pace {
+        Some(p) if !(p.is_finite() && p > 0.0 && p <= MAX_PACE) => Err(AppError::invalid(
+            "pace",
+            format!("must be > 0 and <= {MAX_PACE} (or absent: as fast as possible)"),
+        )),
+        p => Ok(p),
+    }
+}
+
+/// A random seed below [`RANDOM_SEED_BOUND`].
+pub fn random_seed() -> u64 {
+    Uuid::new_v4().as_u64_pair().0 % RANDOM_SEED_BOUND
+}
+
+/// The normalised, stored request of one mission: every default filled in, so that the
+/// mission can be re-run exactly (also after a restart).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MissionSpec {
+    /// Scenario name (for an inline scenario: its own `name`).
+    pub scenario: String,
+    /// Team.
+    pub team: Team,
+    /// Detector.
+    pub detector: Detector,
+    /// UGV departure protocol.
+    pub ugv_start: UgvStart,
+    /// Seed.
+    pub seed: u64,
+    /// Noise on.
+    pub noise: bool,
+    /// Time limit, s.
+    pub time_limit_s: f64,
+    /// Frame rate, Hz.
+    pub frame_rate_hz: f64,
+    /// Radio model.
+    pub radio: RadioOptions,
+    /// Real-time factor; `null` = as fast as possible.
+    pub pace: Option<f64>,
+}
+
+impl MissionSpec {
+    /// Build from validated parts.
+    pub fn new(
+        scenario: String,
+        team: Team,
+        seed: u64,
+        common: &CommonOptions,
+        pace: Option<f64>,
+    ) -> Self {
+        Self {
+            scenario,
+            team,
+            detector: common.detector,
+            ugv_start: common.ugv_start,
+            seed,
+            noise: common.noise,
+            time_limit_s: common.time_limit_s,
+            frame_rate_hz: common.frame_rate_hz,
+            radio: common.radio.clone(),
+            pace,
+        }
+    }
+
+    /// The sim-core options of this mission.
+    pub fn options(&self) -> MissionOptions {
+        MissionOptions {
+            team: self.team,
+            detector: self.detector,
+            ugv_start: self.ugv_start,
+            seed: self.seed,
+            noise: self.noise,
+            time_limit_s: self.time_limit_s,
+            frame_rate_hz: self.frame_rate_hz,
+            radio: self.radio.clone(),
+        }
+    }
+}
+
+/// A mission to be put in the queue.
+#[derive(Debug, Clone)]
+pub struct NewMission {
+    /// Its id (UUID v7: time-ordered).
+    pub id: Uuid,
+    /// The batch it belongs to.
+    pub batch_id: Option<Uuid>,
+    /// Higher runs first; single missions (1) overtake batches (0) so that a user who
+    /// submits one mission to watch it does not wait behind a thousand-seed batch.
+    pub priority: i64,
+    /// What to run.
+    pub spec: MissionSpec,
+    /// The inline scenario, when the request carried one.
+    pub scenario_spec: Option<Scenario>,
+    /// Acceptance time, Unix ms.
+    pub created_at: i64,
+}
+
+/// A batch to be stored with its missions.
+#[derive(Debug, Clone)]
+pub struct NewBatch {
+    /// Its id.
+    pub id: Uuid,
+    /// The normalised request, as answered by `GET /api/batches/{id}`.
+    pub request: BatchSpec,
+    /// Acceptance time, Unix ms.
+    pub created_at: i64,
+}
+
+/// One mission as stored.
+#[derive(Debug, Clone)]
+pub struct MissionRecord {
+    /// Id.
+    pub id: Uuid,
+    /// Batch, if any.
+    pub batch_id: Option<Uuid>,
+    /// Lifecycle status.
+    pub status: MissionStatus,
+    /// Normalised request.
+    pub spec: MissionSpec,
+    /// Whether the scenario came inline with the request.
+    pub inline_scenario: bool,
+    /// Simulated seconds reached (last progress report, or the end).
+    pub sim_time_s: f64,
+    /// Times a worker has started it (> 1 after a crash or a graceful-stop re-queue).
+    pub attempts: i64,
+    /// A cancel was asked for while running.
+    pub cancel_requested: bool,
+    /// Unix ms.
+    pub created_at: i64,
+    /// Unix ms of the (latest) start.
+    pub started_at: Option<i64>,
+    /// Unix ms of the end.
+    pub finished_at: Option<i64>,
+    /// Why it failed.
+    pub error: Option<String>,
+    /// The result, when finished (also for a cancelled running mission: partial).
+    pub result: Option<MissionResult>,
+}
+
+/// Progress of a mission.
+#[derive(Debug, Clone, Serialize)]
+pub struct Progress {
+    /// Simulated seconds so far.
+    pub sim_time_s: f64,
+    /// `sim_time_s / time_limit_s` in [0, 1] (1 once finished).
+    pub fraction: f64,
+}
+
+/// The JSON of one mission (`GET /api/missions/{id}` and list items).
+#[derive(Debug, Clone, Serialize)]
+pub struct MissionView {
+    /// Id.
+    pub id: Uuid,
+    /// Batch id or null.
+    pub batch_id: Option<Uuid>,
+    /// Lifecycle status.
+    pub status: MissionStatus,
+    /// Scenario name.
+    pub scenario: String,
+    /// Team.
+    pub team: Team,
+    /// Detector.
+    pub detector: Detector,
+    /// Seed.
+    pub seed: u64,
+    /// True when the scenario was sent inline (`scenario_spec`).
+    pub inline_scenario: bool,
+    /// The normalised request.
+    pub request: MissionSpec,
+    /// Progress.
+    pub progress: Progress,
+    /// Worker starts so far.
+    pub attempts: i64,
+    /// A cancel was asked for.
+    pub cancel_requested: bool,
+    /// RFC 3339.
+    pub created_at: String,
+    /// RFC 3339 or null.
+    pub started_at: Option<String>,
+    /// RFC 3339 or null.
+    pub finished_at: Option<String>,
+    /// Why it failed, or null.
+    pub error: Option<String>,
+    /// The `MissionResult` once finished, or null.
+    pub result: Option<MissionResult>,
+}
+
+/// Unix ms → RFC 3339 (UTC, millisecond precision).
+pub fn rfc3339(ms: i64) -> String {
+    use time::format_description::well_known::Rfc3339;
+    time::OffsetDateTime::from_unix_timestamp_nanos(ms as i128 * 1_000_000)
+        .ok()
+        .and_then(|t| t.format(&Rfc3339).ok())
+        .unwrap_or_default()
+}
+
+/// Now, Unix ms.
+pub fn now_ms() -> i64 {
+    (time::OffsetDateTime::now_utc().unix_timestamp_nanos() / 1_000_000) as i64
+}
+
+impl From<MissionRecord> for MissionView {
+    fn from(r: MissionRecord) -> Self {
+        let fraction = if r.status == MissionStatus::Succeeded {
+            1.0
+        } else {
+            (r.sim_time_s / r.spec.time_limit_s).clamp(0.0, 1.0)
+        };
+        Self {
+            id: r.id,
+            batch_id: r.batch_id,
+            status: r.status,
+            scenario: r.spec.scenario.clone(),
+            team: r.spec.team,
+            detector: r.spec.detector,
+            seed: r.spec.seed,
+            inline_scenario: r.inline_scenario,
+            progress: Progress {
+                sim_time_s: r.sim_time_s,
+                fraction,
+            },
+            request: r.spec,
+            attempts: r.attempts,
+            cancel_requested: r.cancel_requested,
+            created_at: rfc3339(r.created_at),
+            started_at: r.started_at.map(rfc3339),
+            finished_at: r.finished_at.map(rfc3339),
+            error: r.error,
+            result: r.result,
+        }
+    }
+}
+
+/// Filters of `GET /api/missions` (and of `missions.csv`).
+#[derive(Debug, Clone, Default)]
+pub struct MissionFilter {
+    /// Scenario name.
+    pub scenario: Option<String>,
+    /// Team.
+    pub team: Option<Team>,
+    /// Detector.
+    pub detector: Option<Detector>,
+    /// Status.
+    pub status: Option<MissionStatus>,
+    /// Batch id.
+    pub batch: Option<Uuid>,
+}
+
+/// A page of missions, newest first.
+#[derive(Debug, Clone)]
+pub struct MissionPage {
+    /// The missions.
+    pub missions: Vec<MissionRecord>,
+    /// Cursor of the next (older) page, or `None` at the end.
+    pub next: Option<String>,
+}
+
+/// `POST /api/batches` body: scenarios × teams × seeds.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatchRequest {
+    /// One scenario name (or use `scenarios`).
+    pub scenario: Option<String>,
+    /// Several scenario names.
+    pub scenarios: Option<Vec<String>>,
+    /// Teams (default both).
+    pub teams: Option<Vec<Team>>,
+    /// Detector (default `frame`).
+    pub detector: Option<Detector>,
+    /// UGV departure protocol.
+    pub ugv_start: Option<UgvStart>,
+    /// Noise on.
+    pub noise: Option<bool>,
+    /// Time limit, s.
+    pub time_limit_s: Option<f64>,
+    /// Frame rate, Hz.
+    pub frame_rate_hz: Option<f64>,
+    /// Radio model.
+    pub radio: Option<RadioOptions>,
+    /// Explicit seeds (or use `seed_start` + `count`).
+    pub seeds: Option<Vec<u64>>,
+    /// First seed of a range (default 0).
+    pub seed_start: Option<u64>,
+    /// Number of seeds of a range.
+    pub count: Option<u64>,
+}
+
+/// The normalised batch request, stored and answered.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchSpec {
+    /// Scenario names.
+    pub scenarios: Vec<String>,
+    /// Teams.
+    pub teams: Vec<Team>,
+    /// Detector.
+    pub detector: Detector,
+    /// UGV departure protocol.
+    pub ugv_start: UgvStart,
+    /// Noise on.
+    pub noise: bool,
+    /// Time limit, s.
+    pub time_limit_s: f64,
+    /// Frame rate, Hz.
+    pub frame_rate_hz: f64,
+    /// Radio model.
+    pub radio: RadioOptions,
+    /// Every seed, run for every scenario × team (the same seeds for both teams).
+    pub seeds: Vec<u64>,
+}
+
+/// A stored batch with its missions' short form.
+#[derive(Debug, Clone)]
+pub struct BatchRecord {
+    /// Id.
+    pub id: Uuid,
+    /// Normalised request.
+    pub request: BatchSpec,
+    /// Unix ms.
+    pub created_at: i64,
+    /// Its missions, in submission order.
+    pub missions: Vec<MissionBrief>,
+}
+
+/// A mission in short (batch listings).
+#[derive(Debug, Clone, Serialize)]
+pub struct MissionBrief {
+    /// Id.
+    pub id: Uuid,
+    /// Scenario.
+    pub scenario: String,
+    /// Team.
+    pub team: Team,
+    /// Detector.
+    pub detector: Detector,
+    /// Seed.
+    pub seed: u64,
+    /// Status.
+    pub status: MissionStatus,
+    /// Outcome (`success`, `incomplete`, `timeout`, `cancelled`) once there is a result.
+    pub outcome: Option<String>,
+    /// Mission time, s, when successful.
+    pub mission_time_s: Option<f64>,
+}
+
+/// A stored custom scenario or a built-in, in short.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScenarioBrief {
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// Shipped with sim-core (true) or stored by a user (false).
+    pub builtin: bool,
+    /// Number of victims.
+    pub victims: usize,
+    /// Number of obstacles.
+    pub obstacles: usize,
+    /// Floor size (x, y), m.
+    pub arena_size: [f64; 2],
+}
+
+impl ScenarioBrief {
+    /// Summarise a scenario.
+    pub fn of(s: &Scenario, builtin: bool) -> Self {
+        Self {
+            name: s.name.clone(),
+            description: s.description.clone(),
+            builtin,
+            victims: s.victims.len(),
+            obstacles: s.obstacles.len(),
+            arena_size: s.arena.size,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_names_round_trip() {
+        for s in MissionStatus::ALL {
+            assert_eq!(MissionStatus::parse(s.as_str()), Some(s));
+            assert_eq!(serde_json::to_value(s).unwrap(), s.as_str());
+        }
+        assert_eq!(MissionStatus::parse("done"), None);
+    }
+
+    #[test]
+    fn common_options_name_the_bad_field() {
+        let bad = |tl: Option<f64>, fr: Option<f64>, radio: Option<RadioOptions>| {
+            CommonOptions::parse(None, None, None, tl, fr, radio, 10.0)
+                .unwrap_err()
+                .field()
+                .map(str::to_owned)
+        };
+        assert_eq!(bad(Some(0.0), None, None).as_deref(), Some("time_limit_s"));
+        assert_eq!(bad(Some(1e9), None, None).as_deref(), Some("time_limit_s"));
+        assert_eq!(
+            bad(None, Some(-1.0), None).as_deref(),
+            Some("frame_rate_hz")
+        );
+        let radio = RadioOptions {
+            loss: 1.5,
+            ..Default::default()
+        };
+        assert_eq!(bad(None, None, Some(radio)).as_deref(), Some("radio.loss"));
+        let ok = CommonOptions::parse(None, None, None, None, None, None, 10.0).unwrap();
+        assert_eq!((ok.time_limit_s, ok.frame_rate_hz), (600.0, 10.0));
+        assert!(parse_pace(Some(0.0)).is_err());
+        assert_eq!(parse_pace(Some(10.0)).unwrap(), Some(10.0));
+    }
+
+    #[test]
+    fn random_seeds_fit_in_a_javascript_number() {
+        for _ in 0..100 {
+            assert!(random_seed() < RANDOM_SEED_BOUND);
+        }
+    }
+
+    #[test]
+    fn timestamps_are_rfc3339() {
+        assert_eq!(rfc3339(0), "1970-01-01T00:00:00Z");
+        assert_eq!(rfc3339(1_500), "1970-01-01T00:00:01.5Z");
+    }
+}

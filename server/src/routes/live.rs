@@ -1,0 +1,176 @@
+//! `GET /api/missions/{id}/live`: watch a mission over a WebSocket.
+//!
+//! Messages (JSON text):
+//! 1. `{"type":"snapshot", "mission": <Mission>, "scenario": <Scenario>, "frame":
+//!    <Frame|null>, "events": [<Event>…]}`: the geometry and the state at joining time;
+//! 2. `{"type":"frame", "t": …, "uav": …, "ugv": …, "victims": […], "grid"?: …}` and
+//!    `{"type":"event", "kind": …, "t": …, …}` as the simulation records them, in time
+//!    order; a viewer that reads too slowly skips the oldest ones;
+//! 3. `{"type":"result", "status": …, "result": <MissionResult|null>, "error": …}`, then the
+//!    server closes the socket (code 1000).
+//!
+//! Joining a finished mission gives the snapshot and the result at once. A mission that
+//! goes back to the queue (server shutdown) closes with code 1012 (service restart); a
+//! server shutdown closes with 1001 (going away). Messages sent by the client are not
+//! commands: each gets an `{"type":"error", …}` reply and is otherwise ignored.
+
+use axum::extract::ws::{CloseFrame, Message, Utf8Bytes, WebSocket, WebSocketUpgrade, close_code};
+use axum::extract::{Path, State};
+use axum::response::Response;
+use serde::Serialize;
+use sim_core::{Event, Frame, Scenario};
+use tokio::sync::broadcast::error::RecvError;
+use uuid::Uuid;
+
+use crate::AppState;
+use crate::catalog;
+use crate::error::AppError;
+use crate::extract::parse_id;
+use crate::live::LiveKind;
+use crate::model::MissionView;
+use crate::worker::ResultMessage;
+
+/// `GET /api/missions/{id}/live`: 404 for an unknown mission, 400 without a WebSocket
+/// upgrade, else 101 and the stream.
+pub async fn live(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ws: Result<WebSocketUpgrade, axum::extract::ws::rejection::WebSocketUpgradeRejection>,
+) -> Result<Response, AppError> {
+    let id = parse_id(&id)?;
+    if state.store.mission(id).await?.is_none() {
+        return Err(AppError::NotFound(format!("no mission {id}")));
+    }
+    let ws = ws.map_err(|e| AppError::BadRequest {
+        code: "websocket_required",
+        message: format!("this route is a WebSocket: {}", e.body_text()),
+        field: None,
+    })?;
+    Ok(ws.on_upgrade(move |socket| async move {
+        state.metrics.viewers.inc();
+        if let Err(e) = watch(&state, id, socket).await {
+            tracing::debug!(mission = %id, error = %e, "viewer left");
+        }
+        state.metrics.viewers.dec();
+        state.hub.release(id);
+    }))
+}
+
+#[derive(Serialize)]
+struct Snapshot<'a> {
+    #[serde(rename = "type")]
+    kind: &'static str,
+    mission: &'a MissionView,
+    scenario: Option<Scenario>,
+    frame: Option<Frame>,
+    events: Vec<Event>,
+}
+
+fn text<T: Serialize>(v: &T) -> Message {
+    Message::Text(Utf8Bytes::from(
+        serde_json::to_string(v).unwrap_or_default(),
+    ))
+}
+
+fn result_text(view: &MissionView) -> Message {
+    #[derive(Serialize)]
+    struct Tagged<'a> {
+        #[serde(rename = "type")]
+        kind: &'static str,
+        #[serde(flatten)]
+        body: &'a ResultMessage,
+    }
+    text(&Tagged {
+        kind: "result",
+        body: &ResultMessage::from(view),
+    })
+}
+
+async fn close(socket: &mut WebSocket, code: u16, reason: &'static str) -> Result<(), axum::Error> {
+    socket
+        .send(Message::Close(Some(CloseFrame {
+            code,
+            reason: Utf8Bytes::from_static(reason),
+        })))
+        .await
+}
+
+async fn scenario_of(state: &AppState, id: Uuid, view: &MissionView) -> Option<Scenario> {
+    if view.inline_scenario {
+        state.store.mission_scenario_spec(id).await.ok().flatten()
+    } else {
+        catalog::lookup(state.store.as_ref(), &view.scenario)
+            .await
+            .ok()
+            .flatten()
+            .map(|(s, _)| s)
+    }
+}
+
+async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), axum::Error> {
+    // Subscribe before reading the stored state: nothing published in between is lost.
+    let channel = state.hub.channel(id);
+    let (mut rx, snap) = channel.join();
+    drop(channel);
+    let Ok(Some(rec)) = state.store.mission(id).await else {
+        return close(&mut socket, close_code::ERROR, "mission unavailable").await;
+    };
+    let view = MissionView::from(rec);
+    let snapshot = Snapshot {
+        kind: "snapshot",
+        mission: &view,
+        scenario: scenario_of(state, id, &view).await,
+        frame: snap.frame,
+        events: snap.events,
+    };
+    socket.send(text(&snapshot)).await?;
+    if view.status.is_terminal() {
+        socket.send(result_text(&view)).await?;
+        return close(&mut socket, close_code::NORMAL, "mission finished").await;
+    }
+    let mut shutdown = state.shutdown.clone();
+    loop {
+        tokio::select! {
+            msg = rx.recv() => match msg {
+                Ok(m) if m.seq <= snap.seq => {}
+                Ok(m) => {
+                    socket.send(Message::Text(m.text)).await?;
+                    if m.kind == LiveKind::Result {
+                        return close(&mut socket, close_code::NORMAL, "mission finished").await;
+                    }
+                }
+                Err(RecvError::Lagged(n)) => {
+                    state.metrics.lagged.inc_by(n);
+                }
+                Err(RecvError::Closed) => {
+                    // The channel ended without a result for us: look at the store.
+                    return match state.store.mission(id).await {
+                        Ok(Some(rec)) if rec.status.is_terminal() => {
+                            socket.send(result_text(&MissionView::from(rec))).await?;
+                            close(&mut socket, close_code::NORMAL, "mission finished").await
+                        }
+                        _ => close(&mut socket, close_code::RESTART, "mission re-queued").await,
+                    };
+                }
+            },
+            incoming = socket.recv() => match incoming {
+                None | Some(Err(_)) | Some(Ok(Message::Close(_))) => return Ok(()),
+                Some(Ok(Message::Ping(_) | Message::Pong(_))) => {}
+                Some(Ok(_)) => {
+                    let reply = serde_json::json!({
+                        "type": "error",
+                        "error": {
+                            "code": "unexpected_message",
+                            "message": "this stream is read-only; client messages are ignored",
+                            "field": null
+                        }
+                    });
+                    socket.send(text(&reply)).await?;
+                }
+            },
+            _ = shutdown.changed() => {
+                return close(&mut socket, close_code::AWAY, "server shutting down").await;
+            }
+        }
+    }
+}

@@ -1,0 +1,353 @@
+//! `/api/missions…`: submit, read, list, cancel, replay frames, CSV export.
+
+use std::time::Duration;
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use sim_core::{Detector, Team};
+use uuid::Uuid;
+
+use crate::AppState;
+use crate::catalog;
+use crate::comparisons::missions_csv;
+use crate::error::AppError;
+use crate::extract::{ApiJson, QueryParams, parse_id};
+use crate::frames;
+use crate::model::{
+    CommonOptions, MissionFilter, MissionRecord, MissionRequest, MissionSpec, MissionStatus,
+    MissionView, NewMission, now_ms, parse_pace, random_seed,
+};
+use crate::routes::ensure_accepting;
+use crate::store::{CancelOutcome, StoreError};
+use crate::worker::ResultMessage;
+
+/// Default page size of `GET /api/missions`.
+pub const DEFAULT_LIMIT: usize = 50;
+/// Largest page size.
+pub const MAX_LIMIT: usize = 500;
+/// How long `POST …/cancel` waits for a running mission to stop before answering 202.
+pub const CANCEL_WAIT: Duration = Duration::from_secs(3);
+
+/// Resolve and validate a single-mission request into what the queue stores.
+pub async fn build_mission(state: &AppState, req: MissionRequest) -> Result<NewMission, AppError> {
+    let (name, inline) = match (req.scenario, req.scenario_spec) {
+        (Some(_), Some(_)) => {
+            return Err(AppError::invalid(
+                "scenario_spec",
+                "give either `scenario` (a name) or `scenario_spec` (inline), not both",
+            ));
+        }
+        (None, None) => {
+            return Err(AppError::invalid(
+                "scenario",
+                "required: a built-in or stored scenario name (or give `scenario_spec`)",
+            ));
+        }
+        (Some(name), None) => {
+            catalog::require(state.store.as_ref(), &name, "scenario").await?;
+            (name, None)
+        }
+        (None, Some(spec)) => {
+            catalog::validate_client(&spec, "scenario_spec")?;
+            if let Some((known, _)) = catalog::lookup(state.store.as_ref(), &spec.name).await?
+                && known != spec
+            {
+                return Err(AppError::invalid(
+                    "scenario_spec.name",
+                    format!(
+                        "'{}' names another scenario; rename the inline one so results are not mixed",
+                        spec.name
+                    ),
+                ));
+            }
+            (spec.name.clone(), Some(spec))
+        }
+    };
+    let common = CommonOptions::parse(
+        req.detector,
+        req.ugv_start,
+        req.noise,
+        req.time_limit_s,
+        req.frame_rate_hz,
+        req.radio,
+        state.config.frame_rate,
+    )?;
+    let pace = parse_pace(req.pace)?;
+    let seed = req.seed.unwrap_or_else(random_seed);
+    Ok(NewMission {
+        id: Uuid::now_v7(),
+        batch_id: None,
+        priority: 1,
+        spec: MissionSpec::new(name, req.team, seed, &common, pace),
+        scenario_spec: inline,
+        created_at: now_ms(),
+    })
+}
+
+fn queued_record(m: &NewMission) -> MissionRecord {
+    MissionRecord {
+        id: m.id,
+        batch_id: m.batch_id,
+        status: MissionStatus::Queued,
+        spec: m.spec.clone(),
+        inline_scenario: m.scenario_spec.is_some(),
+        sim_time_s: 0.0,
+        attempts: 0,
+        cancel_requested: false,
+        created_at: m.created_at,
+        started_at: None,
+        finished_at: None,
+        error: None,
+        result: None,
+    }
+}
+
+/// Map a store error on enqueue, counting refusals.
+pub fn enqueue_error(state: &AppState, e: StoreError) -> AppError {
+    if matches!(e, StoreError::QueueFull { .. }) {
+        state.metrics.rejected.inc();
+    }
+    e.into()
+}
+
+/// `POST /api/missions` → 202 + `Location` + the queued mission.
+pub async fn create(
+    State(state): State<AppState>,
+    ApiJson(req): ApiJson<MissionRequest>,
+) -> Result<Response, AppError> {
+    ensure_accepting(&state)?;
+    let mission = build_mission(&state, req).await?;
+    state
+        .store
+        .enqueue(
+            None,
+            std::slice::from_ref(&mission),
+            state.config.queue_capacity,
+        )
+        .await
+        .map_err(|e| enqueue_error(&state, e))?;
+    state.metrics.accepted.inc();
+    state.workers.wake();
+    let location = format!("/api/missions/{}", mission.id);
+    Ok((
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, location)],
+        Json(MissionView::from(queued_record(&mission))),
+    )
+        .into_response())
+}
+
+/// `GET /api/missions/{id}`.
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<MissionView>, AppError> {
+    let id = parse_id(&id)?;
+    let rec = state
+        .store
+        .mission(id)
+        .await?
+        .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+    Ok(Json(rec.into()))
+}
+
+/// Parse the shared filters of the list and CSV routes.
+pub fn parse_filter(q: &QueryParams) -> Result<MissionFilter, AppError> {
+    let status = q
+        .get("status")
+        .map(|s| {
+            MissionStatus::parse(s).ok_or_else(|| {
+                AppError::bad_parameter(
+                    "status",
+                    format!("'{s}': expected one of queued, running, succeeded, failed, cancelled"),
+                )
+            })
+        })
+        .transpose()?;
+    let batch = q
+        .get("batch")
+        .map(|b| {
+            Uuid::parse_str(b)
+                .map_err(|_| AppError::bad_parameter("batch", format!("'{b}' is not a UUID")))
+        })
+        .transpose()?;
+    Ok(MissionFilter {
+        scenario: q.get("scenario").map(str::to_owned),
+        team: q.parse::<Team>("team")?,
+        detector: q.parse::<Detector>("detector")?,
+        status,
+        batch,
+    })
+}
+
+/// `GET /api/missions` body.
+#[derive(Serialize)]
+pub struct MissionList {
+    /// Newest first.
+    pub missions: Vec<MissionView>,
+    /// Pass as `next` for the following (older) page; null on the last page.
+    pub next: Option<String>,
+}
+
+/// `GET /api/missions?scenario&team&detector&status&batch&limit&next`.
+pub async fn list(
+    State(state): State<AppState>,
+    q: QueryParams,
+) -> Result<Json<MissionList>, AppError> {
+    q.check(&[
+        "scenario", "team", "detector", "status", "batch", "limit", "next",
+    ])?;
+    let filter = parse_filter(&q)?;
+    let limit = q.parse::<usize>("limit")?.unwrap_or(DEFAULT_LIMIT);
+    if !(1..=MAX_LIMIT).contains(&limit) {
+        return Err(AppError::bad_parameter(
+            "limit",
+            format!("must be 1 to {MAX_LIMIT}"),
+        ));
+    }
+    let page = state
+        .store
+        .list(&filter, q.get("next"), limit)
+        .await
+        .map_err(|e| match e {
+            StoreError::BadCursor => {
+                AppError::bad_parameter("next", "not a cursor this API returned")
+            }
+            other => other.into(),
+        })?;
+    Ok(Json(MissionList {
+        missions: page.missions.into_iter().map(MissionView::from).collect(),
+        next: page.next,
+    }))
+}
+
+/// `GET /api/missions.csv?scenario&team&detector&status&batch`: every matching mission,
+/// oldest first.
+pub async fn csv(State(state): State<AppState>, q: QueryParams) -> Result<Response, AppError> {
+    q.check(&["scenario", "team", "detector", "status", "batch"])?;
+    let filter = parse_filter(&q)?;
+    let missions = state.store.all_missions(&filter).await?;
+    Ok(csv_response(missions_csv(&missions), "missions.csv"))
+}
+
+/// A `text/csv` attachment.
+pub fn csv_response(body: String, filename: &str) -> Response {
+    (
+        [
+            (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
+            (
+                header::CONTENT_DISPOSITION,
+                format!("attachment; filename=\"{filename}\""),
+            ),
+        ],
+        body,
+    )
+        .into_response()
+}
+
+/// `POST /api/missions/{id}/cancel`: a queued mission is cancelled at once (200); a
+/// running one is asked to stop, and the answer waits up to 3 s for it (200 once
+/// cancelled, 202 if it is still stopping). 409 when already finished.
+pub async fn cancel(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, AppError> {
+    let id = parse_id(&id)?;
+    match state.store.cancel(id).await? {
+        CancelOutcome::NotFound => Err(AppError::NotFound(format!("no mission {id}"))),
+        CancelOutcome::Finished(status) => Err(AppError::Conflict {
+            code: "already_finished",
+            message: format!("mission {id} has already finished ({})", status.as_str()),
+        }),
+        CancelOutcome::Cancelled(rec) => {
+            let view = MissionView::from(*rec);
+            state.hub.finish(id, &ResultMessage::from(&view));
+            state
+                .metrics
+                .finished
+                .with_label_values(&["cancelled"])
+                .inc();
+            Ok((StatusCode::OK, Json(view)).into_response())
+        }
+        CancelOutcome::Requested => {
+            state.workers.signal_cancel(id);
+            let deadline = tokio::time::Instant::now() + CANCEL_WAIT;
+            loop {
+                let rec = state
+                    .store
+                    .mission(id)
+                    .await?
+                    .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+                if rec.status.is_terminal() || tokio::time::Instant::now() >= deadline {
+                    let code = if rec.status.is_terminal() {
+                        StatusCode::OK
+                    } else {
+                        StatusCode::ACCEPTED
+                    };
+                    return Ok((code, Json(MissionView::from(rec))).into_response());
+                }
+                tokio::time::sleep(Duration::from_millis(20)).await;
+            }
+        }
+    }
+}
+
+/// `GET /api/missions/{id}/frames`: the recorded frames and events of a finished mission
+/// (gzip'd as stored when the client accepts gzip). 409 while queued or running; 404 when
+/// it never ran (failed, or cancelled while queued).
+pub async fn frames(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    headers: HeaderMap,
+) -> Result<Response, AppError> {
+    let id = parse_id(&id)?;
+    let Some(blob) = state.store.frames(id).await? else {
+        let rec = state
+            .store
+            .mission(id)
+            .await?
+            .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+        return Err(if rec.status.is_terminal() {
+            AppError::NotFound(format!(
+                "mission {id} recorded no frames ({})",
+                rec.status.as_str()
+            ))
+        } else {
+            AppError::Conflict {
+                code: "not_finished",
+                message: format!(
+                    "mission {id} is {}; frames are stored when it ends (watch it live instead)",
+                    rec.status.as_str()
+                ),
+            }
+        });
+    };
+    let gzip_ok = headers
+        .get_all(header::ACCEPT_ENCODING)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .any(|v| {
+            v.split(',')
+                .any(|e| e.split(';').next().unwrap_or("").trim() == "gzip")
+        });
+    if gzip_ok && blob.encoding == frames::ENCODING {
+        return Ok((
+            [
+                (
+                    header::CONTENT_TYPE,
+                    HeaderValue::from_static("application/json"),
+                ),
+                (header::CONTENT_ENCODING, HeaderValue::from_static("gzip")),
+                (header::VARY, HeaderValue::from_static("accept-encoding")),
+            ],
+            blob.data,
+        )
+            .into_response());
+    }
+    let json = frames::decode(&blob)
+        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
+    Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
+}

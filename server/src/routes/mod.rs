@@ -1,0 +1,109 @@
+//! HTTP routes: thin handlers, one file per resource, all on one [`router`].
+
+use std::time::Duration;
+
+use axum::Router;
+use axum::extract::{DefaultBodyLimit, Request, State};
+use axum::http::{Method, StatusCode, header};
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use tower_http::compression::CompressionLayer;
+use tower_http::limit::RequestBodyLimitLayer;
+use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
+use tower_http::services::ServeDir;
+use tower_http::timeout::TimeoutLayer;
+use tower_http::trace::TraceLayer;
+
+use crate::AppState;
+use crate::error::{AppError, json_errors};
+
+pub mod batches;
+pub mod comparisons;
+pub mod live;
+pub mod missions;
+pub mod ops;
+pub mod scenarios;
+
+/// Build the whole HTTP service on `state`: the API, `/healthz`, `/metrics`,
+/// `/openapi.yaml` and the dashboard (`ServeDir` of the static directory at `/`).
+///
+/// Layers, outermost first: request id (`x-request-id`, set when absent and echoed),
+/// tracing (one span per request with its id), compression (gzip), the JSON error shape
+/// for every error answer below it, timeout (408), body limit (413), the API-token check.
+pub fn router(state: AppState) -> Router {
+    let static_dir = ServeDir::new(&state.config.static_dir).append_index_html_on_directories(true);
+    let timeout = Duration::from_secs_f64(state.config.request_timeout_s);
+    let limit = state.config.max_body_bytes;
+    Router::new()
+        .route("/api/missions", post(missions::create).get(missions::list))
+        .route("/api/missions.csv", get(missions::csv))
+        .route("/api/missions/{id}", get(missions::get))
+        .route("/api/missions/{id}/cancel", post(missions::cancel))
+        .route("/api/missions/{id}/frames", get(missions::frames))
+        .route("/api/missions/{id}/live", get(live::live))
+        .route("/api/batches", post(batches::create))
+        .route("/api/batches/{id}", get(batches::get))
+        .route("/api/comparisons", get(comparisons::get))
+        .route("/api/comparisons.csv", get(comparisons::csv))
+        .route("/api/scenarios", get(scenarios::list).post(scenarios::create))
+        .route("/api/scenarios/{name}", get(scenarios::get))
+        .route("/healthz", get(ops::healthz))
+        .route("/metrics", get(ops::metrics))
+        .route("/openapi.yaml", get(ops::openapi))
+        .fallback_service(static_dir)
+        .layer(middleware::from_fn_with_state(state.clone(), require_token))
+        .layer(DefaultBodyLimit::max(limit))
+        .layer(RequestBodyLimitLayer::new(limit))
+        .layer(TimeoutLayer::with_status_code(StatusCode::REQUEST_TIMEOUT, timeout))
+        .layer(middleware::map_response(json_errors))
+        .layer(CompressionLayer::new())
+        .layer(
+            TraceLayer::new_for_http().make_span_with(|req: &Request| {
+                let id = req
+                    .headers()
+                    .get("x-request-id")
+                    .and_then(|v| v.to_str().ok())
+                    .unwrap_or("-");
+                tracing::info_span!("request", method = %req.method(), uri = %req.uri(), request_id = %id)
+            }),
+        )
+        .layer(PropagateRequestIdLayer::x_request_id())
+        .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
+        .with_state(state)
+}
+
+/// When `--api-token` is set, every mutating request (not GET/HEAD/OPTIONS) must carry
+/// `Authorization: Bearer <token>`; 401 otherwise. Compared in constant time.
+async fn require_token(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    if let Some(token) = state.config.api_token.as_deref()
+        && !matches!(*req.method(), Method::GET | Method::HEAD | Method::OPTIONS)
+    {
+        let given = req
+            .headers()
+            .get(header::AUTHORIZATION)
+            .and_then(|v| v.to_str().ok())
+            .and_then(|v| v.strip_prefix("Bearer "))
+            .unwrap_or("");
+        let same = given.len() == token.len()
+            && given
+                .bytes()
+                .zip(token.bytes())
+                .fold(0u8, |acc, (a, b)| acc | (a ^ b))
+                == 0;
+        if !same {
+            return AppError::Unauthorized.into_response();
+        }
+    }
+    next.run(req).await
+}
+
+/// Refuse new work while shutting down (503).
+pub(crate) fn ensure_accepting(state: &AppState) -> Result<(), AppError> {
+    if *state.shutdown.borrow() {
+        return Err(AppError::Unavailable(
+            "shutting down; not accepting missions".into(),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,40 @@
+//! `/healthz`, `/metrics` and `/openapi.yaml`.
+
+use axum::extract::State;
+use axum::http::header;
+use axum::response::IntoResponse;
+
+use crate::AppState;
+use crate::error::AppError;
+
+/// The API contract, served verbatim.
+pub const OPENAPI_YAML: &str = include_str!("../../../openapi.yaml");
+
+/// `GET /healthz`: `ok` while the service and its database answer (503 otherwise).
+pub async fn healthz(State(state): State<AppState>) -> Result<&'static str, AppError> {
+    state
+        .store
+        .queue_depth()
+        .await
+        .map_err(|e| AppError::Unavailable(format!("database unavailable: {e}")))?;
+    Ok("ok")
+}
+
+/// `GET /metrics`: Prometheus text format.
+pub async fn metrics(State(state): State<AppState>) -> Result<impl IntoResponse, AppError> {
+    let depth = state.store.queue_depth().await?;
+    state.metrics.queue_depth.set(depth as i64);
+    state.metrics.running.set(state.workers.running() as i64);
+    Ok((
+        [(
+            header::CONTENT_TYPE,
+            "text/plain; version=0.0.4; charset=utf-8",
+        )],
+        state.metrics.render(),
+    ))
+}
+
+/// `GET /openapi.yaml`.
+pub async fn openapi() -> impl IntoResponse {
+    ([(header::CONTENT_TYPE, "application/yaml")], OPENAPI_YAML)
+}

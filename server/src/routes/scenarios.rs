@@ -1,0 +1,71 @@
+//! `/api/scenarios…`: the built-in and stored scenarios; store a custom one.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use sim_core::Scenario;
+
+use crate::AppState;
+use crate::catalog;
+use crate::error::AppError;
+use crate::extract::ApiJson;
+use crate::model::ScenarioBrief;
+
+/// `GET /api/scenarios` body.
+#[derive(Serialize)]
+pub struct ScenarioList {
+    /// Built-ins first, then stored ones by name.
+    pub scenarios: Vec<ScenarioBrief>,
+}
+
+/// `GET /api/scenarios`.
+pub async fn list(State(state): State<AppState>) -> Result<Json<ScenarioList>, AppError> {
+    let mut scenarios: Vec<ScenarioBrief> = catalog::builtin_names()
+        .iter()
+        .filter_map(|n| catalog::builtin(n))
+        .map(|s| ScenarioBrief::of(&s, true))
+        .collect();
+    scenarios.extend(
+        state
+            .store
+            .scenarios()
+            .await?
+            .iter()
+            .map(|s| ScenarioBrief::of(s, false)),
+    );
+    Ok(Json(ScenarioList { scenarios }))
+}
+
+/// `GET /api/scenarios/{name}`: the full scenario.
+pub async fn get(
+    State(state): State<AppState>,
+    Path(name): Path<String>,
+) -> Result<Json<Scenario>, AppError> {
+    match catalog::lookup(state.store.as_ref(), &name).await? {
+        Some((s, _)) => Ok(Json(s)),
+        None => Err(AppError::NotFound(format!("no scenario '{name}'"))),
+    }
+}
+
+/// `POST /api/scenarios`: validate and store → 201 + `Location`; 409 on a taken name.
+pub async fn create(
+    State(state): State<AppState>,
+    ApiJson(s): ApiJson<Scenario>,
+) -> Result<Response, AppError> {
+    catalog::validate_client(&s, "")?;
+    if catalog::builtin(&s.name).is_some() {
+        return Err(AppError::Conflict {
+            code: "name_taken",
+            message: format!("'{}' is a built-in scenario", s.name),
+        });
+    }
+    state.store.insert_scenario(&s).await?;
+    Ok((
+        StatusCode::CREATED,
+        [(header::LOCATION, format!("/api/scenarios/{}", s.name))],
+        Json(s),
+    )
+        .into_response())
+}

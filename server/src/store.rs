@@ -1,0 +1,249 @@
+//! The queue and the history behind one narrow interface, [`MissionStore`].
+//!
+//! Everything the rest of the service needs from persistence goes through this trait:
+//! the queue (enqueue, claim, report progress, finish / fail / re-queue, cancel, recover
+//! after a crash) and the history (missions, frames, results, batches, scenarios). The
+//! only implementation today is [`crate::repo::SqliteStore`]; a PostgreSQL one (workers on
+//! many machines sharing one queue, `FOR UPDATE SKIP LOCKED` claims) implements the same
+//! trait and nothing outside `store`/`repo` changes. Live frames are the other half of the
+//! interface: [`crate::live::LiveHub`] (in-process broadcast; a multi-node deployment puts
+//! a pub/sub relay behind the same `publish`/`subscribe` methods).
+//!
+//! # Exactly-once results
+//! A claim hands out a fresh random token; `finish`, `fail`, `requeue` and progress
+//! reports only take effect while the row is still `running` under that token, so a
+//! worker that lost its claim (a re-queue after a restart) can never store a second result.
+
+use futures::future::BoxFuture;
+use sim_core::{Detector, MissionResult, Scenario};
+use uuid::Uuid;
+
+use crate::model::{
+    BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus, NewBatch,
+    NewMission,
+};
+
+/// What can go wrong in the store.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    /// Accepting the missions would exceed the queue capacity.
+    #[error("queue full: {depth} queued, capacity {capacity}")]
+    QueueFull {
+        /// Missions queued now.
+        depth: usize,
+        /// The capacity.
+        capacity: usize,
+    },
+    /// A scenario with this name already exists.
+    #[error("scenario name taken: {0}")]
+    NameTaken(String),
+    /// The pagination cursor is not one we issued.
+    #[error("invalid cursor")]
+    BadCursor,
+    /// The database stayed locked beyond the busy timeout.
+    #[error("database busy: {0}")]
+    Busy(sqlx::Error),
+    /// Any other database error.
+    #[error("database error: {0}")]
+    Db(sqlx::Error),
+    /// A stored document does not parse (corruption or an incompatible writer).
+    #[error("corrupt stored data: {0}")]
+    Corrupt(String),
+}
+
+impl From<sqlx::Error> for StoreError {
+    fn from(e: sqlx::Error) -> Self {
+        let busy = e
+            .as_database_error()
+            .and_then(|d| d.code())
+            .and_then(|c| c.parse::<i32>().ok())
+            // SQLITE_BUSY (5) / SQLITE_LOCKED (6) and their extended codes.
+            .is_some_and(|c| matches!(c & 0xff, 5 | 6));
+        if busy { Self::Busy(e) } else { Self::Db(e) }
+    }
+}
+
+/// A worker's hold on a running mission.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Claim {
+    /// The mission.
+    pub id: Uuid,
+    /// Random per claim; only its holder can finish the mission.
+    pub token: String,
+}
+
+/// A mission handed to a worker.
+#[derive(Debug, Clone)]
+pub struct ClaimedMission {
+    /// The hold.
+    pub claim: Claim,
+    /// What to run.
+    pub spec: MissionSpec,
+    /// The inline scenario, if the request had one.
+    pub scenario_spec: Option<Scenario>,
+    /// 1 for the first start, more after re-queues.
+    pub attempt: i64,
+}
+
+/// Answer to a progress report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ProgressAck {
+    /// Someone asked to cancel the mission: stop and finish as `cancelled`.
+    pub cancel_requested: bool,
+    /// The claim is still ours (false: stop without storing anything).
+    pub owned: bool,
+}
+
+/// What `cancel` did.
+#[derive(Debug, Clone)]
+pub enum CancelOutcome {
+    /// It was queued and is now cancelled (no result).
+    Cancelled(Box<MissionRecord>),
+    /// It is running; its worker has been asked to stop.
+    Requested,
+    /// It had already finished with this status.
+    Finished(MissionStatus),
+    /// No such mission.
+    NotFound,
+}
+
+/// Recorded frames and events of one mission, compressed.
+#[derive(Debug, Clone)]
+pub struct FramesBlob {
+    /// How `data` is encoded (`gzip+json`).
+    pub encoding: String,
+    /// Frames in it.
+    pub frame_count: i64,
+    /// Events in it.
+    pub event_count: i64,
+    /// Size before compression, bytes.
+    pub raw_bytes: i64,
+    /// The encoded document.
+    pub data: Vec<u8>,
+}
+
+/// A finished run to store.
+#[derive(Debug, Clone)]
+pub struct Completion {
+    /// `succeeded` or `cancelled`.
+    pub status: MissionStatus,
+    /// The result (wall time set).
+    pub result: MissionResult,
+    /// Its frames and events.
+    pub frames: FramesBlob,
+}
+
+/// Which stored results a comparison uses.
+#[derive(Debug, Clone, Default)]
+pub struct ResultFilter {
+    /// Scenario name.
+    pub scenario: Option<String>,
+    /// Detector.
+    pub detector: Option<Detector>,
+    /// Batch.
+    pub batch: Option<Uuid>,
+}
+
+/// The persistence interface of the service; see the module docs.
+pub trait MissionStore: Send + Sync + 'static {
+    // ---- queue ----
+
+    /// Store a batch (optional) and its missions as `queued`, atomically, unless the queue
+    /// would then hold more than `capacity` missions. Durable when this returns.
+    fn enqueue<'a>(
+        &'a self,
+        batch: Option<&'a NewBatch>,
+        missions: &'a [NewMission],
+        capacity: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>>;
+
+    /// Take the next queued mission (highest priority, oldest first) for `worker`.
+    fn claim<'a>(
+        &'a self,
+        worker: &'a str,
+    ) -> BoxFuture<'a, Result<Option<ClaimedMission>, StoreError>>;
+
+    /// Record simulated progress; learn whether a cancel was asked for.
+    fn report_progress<'a>(
+        &'a self,
+        claim: &'a Claim,
+        sim_time_s: f64,
+    ) -> BoxFuture<'a, Result<ProgressAck, StoreError>>;
+
+    /// Store the result, victims and frames once; `false` if the claim was lost.
+    fn finish<'a>(
+        &'a self,
+        claim: &'a Claim,
+        done: &'a Completion,
+    ) -> BoxFuture<'a, Result<bool, StoreError>>;
+
+    /// Mark the mission failed with `error`; `false` if the claim was lost.
+    fn fail<'a>(
+        &'a self,
+        claim: &'a Claim,
+        error: &'a str,
+    ) -> BoxFuture<'a, Result<bool, StoreError>>;
+
+    /// Put a running mission back in the queue (graceful shutdown); `false` if lost.
+    fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>>;
+
+    /// At start-up: every mission left `running` by a previous process goes back to
+    /// `queued` (single-node semantics: no other process can hold it). Returns how many.
+    fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
+
+    /// Cancel a queued mission, or ask the worker of a running one to stop.
+    fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>>;
+
+    /// Missions waiting.
+    fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>>;
+
+    // ---- history ----
+
+    /// One mission.
+    fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>>;
+
+    /// The inline scenario of a mission (`None` if it used a named one or does not exist).
+    fn mission_scenario_spec(
+        &self,
+        id: Uuid,
+    ) -> BoxFuture<'_, Result<Option<Scenario>, StoreError>>;
+
+    /// A page of missions, newest first; `cursor` is a previous page's `next`.
+    fn list<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+        cursor: Option<&'a str>,
+        limit: usize,
+    ) -> BoxFuture<'a, Result<MissionPage, StoreError>>;
+
+    /// Every mission matching `filter`, oldest first (CSV export).
+    fn all_missions<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+    ) -> BoxFuture<'a, Result<Vec<MissionRecord>, StoreError>>;
+
+    /// The recorded frames of a finished mission.
+    fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>>;
+
+    /// Results of `succeeded` missions matching `filter` (comparisons).
+    fn results<'a>(
+        &'a self,
+        filter: &'a ResultFilter,
+    ) -> BoxFuture<'a, Result<Vec<MissionResult>, StoreError>>;
+
+    /// A batch and its missions in short.
+    fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>>;
+
+    /// Store a custom scenario (already validated); `NameTaken` if the name exists.
+    fn insert_scenario<'a>(
+        &'a self,
+        scenario: &'a Scenario,
+    ) -> BoxFuture<'a, Result<(), StoreError>>;
+
+    /// A stored custom scenario.
+    fn scenario<'a>(&'a self, name: &'a str)
+    -> BoxFuture<'a, Result<Option<Scenario>, StoreError>>;
+
+    /// All stored custom scenarios, by name.
+    fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>>;
+}

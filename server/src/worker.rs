@@ -1,0 +1,412 @@
+//! The worker pool: N workers, each claiming the next queued mission from the store and
+//! simulating it on a blocking thread (`spawn_blocking`), never on the async executor.
+//!
+//! While a mission runs, its simulation thread publishes every newly recorded frame and
+//! event to the mission's live channel, paces itself when the request asked for a `pace`,
+//! and checks its [`RunControl`] flags between steps. The async half of the worker reports
+//! progress to the store every [`PROGRESS_EVERY`] and learns from the answer whether a
+//! cancel was requested (so a cancel given to another process's API would reach it too).
+//!
+//! On shutdown the workers stop claiming; running missions get the configured grace
+//! period to finish, then are interrupted and put back in the queue. Determinism makes a
+//! re-run from the start give the same result as the interrupted run would have.
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+use sim_core::{Mission, MissionResult, Outcome, Scenario};
+use tokio::sync::{Notify, watch};
+use tokio::task::JoinHandle;
+use uuid::Uuid;
+
+use crate::AppState;
+use crate::frames::{self, Replay};
+use crate::live::LiveChannel;
+use crate::model::{MissionSpec, MissionStatus, MissionView};
+use crate::store::{ClaimedMission, Completion, FramesBlob, StoreError};
+
+/// How often a running mission's progress is written to the store.
+pub const PROGRESS_EVERY: Duration = Duration::from_millis(300);
+/// How often an idle worker looks at the queue even without a wake-up (missions enqueued
+/// by another process sharing the database).
+pub const IDLE_POLL: Duration = Duration::from_millis(1000);
+
+/// Flags between the API, the async worker and the simulation thread of one mission.
+#[derive(Debug, Default)]
+pub struct RunControl {
+    cancel: AtomicBool,
+    interrupt: AtomicBool,
+    sim_time_bits: AtomicU64,
+}
+
+impl RunControl {
+    /// Ask the mission to stop and finish as `cancelled` (its partial result is kept).
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Stop without storing anything (shutdown re-queue, or a lost claim).
+    pub fn interrupt(&self) {
+        self.interrupt.store(true, Ordering::Relaxed);
+    }
+
+    fn sim_time_s(&self) -> f64 {
+        f64::from_bits(self.sim_time_bits.load(Ordering::Relaxed))
+    }
+}
+
+/// The workers' shared state: wake-ups and the controls of running missions.
+#[derive(Default)]
+pub struct WorkerPool {
+    controls: Mutex<HashMap<Uuid, Arc<RunControl>>>,
+    wake: Notify,
+}
+
+impl WorkerPool {
+    /// New missions are queued: wake idle workers.
+    pub fn wake(&self) {
+        self.wake.notify_waiters();
+    }
+
+    /// Cancel a mission running in this process; `false` if it does not run here.
+    pub fn signal_cancel(&self, id: Uuid) -> bool {
+        let map = self.controls.lock().unwrap_or_else(|p| p.into_inner());
+        match map.get(&id) {
+            Some(c) => {
+                c.cancel();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Missions running in this process.
+    pub fn running(&self) -> usize {
+        self.controls
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .len()
+    }
+}
+
+/// The last live message of a mission: `{"type":"result", "status", "result", "error"}`.
+#[derive(Debug, Serialize)]
+pub struct ResultMessage {
+    /// Final status.
+    pub status: MissionStatus,
+    /// The result (null for `failed` and for missions cancelled while queued).
+    pub result: Option<MissionResult>,
+    /// Why it failed.
+    pub error: Option<String>,
+}
+
+impl From<&MissionView> for ResultMessage {
+    fn from(v: &MissionView) -> Self {
+        Self {
+            status: v.status,
+            result: v.result.clone(),
+            error: v.error.clone(),
+        }
+    }
+}
+
+enum SimEnd {
+    Finished {
+        result: Box<MissionResult>,
+        frames: FramesBlob,
+    },
+    Interrupted,
+    Failed(String),
+}
+
+/// Start `n` workers; they run until `stop` turns true.
+pub fn spawn_workers(
+    state: &AppState,
+    n: usize,
+    stop: watch::Receiver<bool>,
+) -> Vec<JoinHandle<()>> {
+    state.metrics.workers.set(n as i64);
+    (0..n)
+        .map(|i| {
+            let state = state.clone();
+            let stop = stop.clone();
+            tokio::spawn(async move { worker_loop(state, i, stop).await })
+        })
+        .collect()
+}
+
+async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bool>) {
+    let name = format!("pid{}-w{index}", std::process::id());
+    loop {
+        if *stop.borrow() {
+            break;
+        }
+        // Register for wake-ups before looking at the queue, so none is missed.
+        let notified = state.workers.wake.notified();
+        tokio::pin!(notified);
+        notified.as_mut().enable();
+        match state.store.claim(&name).await {
+            Ok(Some(job)) => run_job(&state, job, stop.clone()).await,
+            Ok(None) => {
+                tokio::select! {
+                    _ = &mut notified => {}
+                    _ = tokio::time::sleep(IDLE_POLL) => {}
+                    _ = stop.changed() => {}
+                }
+            }
+            Err(e) => {
+                tracing::warn!(worker = %name, error = %e, "claiming a mission failed; retrying");
+                tokio::time::sleep(IDLE_POLL).await;
+            }
+        }
+    }
+    tracing::debug!(worker = %name, "worker stopped");
+}
+
+/// Retry a store write a few times on a busy database (the busy timeout already waited).
+async fn with_retry<T, F, Fut>(what: &str, mut f: F) -> Result<T, StoreError>
+where
+    F: FnMut() -> Fut,
+    Fut: std::future::Future<Output = Result<T, StoreError>>,
+{
+    let mut attempt = 0;
+    loop {
+        match f().await {
+            Err(StoreError::Busy(e)) if attempt < 5 => {
+                attempt += 1;
+                tracing::warn!(error = %e, attempt, "{what}: database busy, retrying");
+                tokio::time::sleep(Duration::from_millis(100 * attempt)).await;
+            }
+            other => return other,
+        }
+    }
+}
+
+async fn resolve_scenario(state: &AppState, job: &ClaimedMission) -> Result<Scenario, String> {
+    if let Some(s) = &job.scenario_spec {
+        return Ok(s.clone());
+    }
+    match crate::catalog::lookup(state.store.as_ref(), &job.spec.scenario).await {
+        Ok(Some((s, _))) => Ok(s),
+        Ok(None) => Err(format!("scenario '{}' no longer exists", job.spec.scenario)),
+        Err(e) => Err(format!("looking up scenario '{}': {e}", job.spec.scenario)),
+    }
+}
+
+async fn run_job(state: &AppState, job: ClaimedMission, mut stop: watch::Receiver<bool>) {
+    let id = job.claim.id;
+    let claim = job.claim.clone();
+    tracing::info!(mission = %id, attempt = job.attempt, scenario = %job.spec.scenario, team = %job.spec.team, "mission started");
+    let scenario = match resolve_scenario(state, &job).await {
+        Ok(s) => s,
+        Err(msg) => {
+            finish_failed(state, &job, &msg).await;
+            return;
+        }
+    };
+    let control = Arc::new(RunControl::default());
+    state
+        .workers
+        .controls
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .insert(id, control.clone());
+    let channel = state.hub.channel(id);
+    channel.set_running(true);
+    state.metrics.running.inc();
+
+    let sim = {
+        let (control, channel, spec) = (control.clone(), channel.clone(), job.spec.clone());
+        tokio::task::spawn_blocking(move || simulate(id, &scenario, &spec, &control, &channel))
+    };
+    tokio::pin!(sim);
+    let grace = Duration::from_secs_f64(state.config.shutdown_grace_s);
+    let mut grace_deadline: Option<tokio::time::Instant> = None;
+    let mut tick = tokio::time::interval(PROGRESS_EVERY);
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    let end = loop {
+        let deadline = grace_deadline;
+        tokio::select! {
+            res = &mut sim => break res,
+            _ = tick.tick() => {
+                match state.store.report_progress(&claim, control.sim_time_s()).await {
+                    Ok(ack) => {
+                        if ack.cancel_requested { control.cancel(); }
+                        if !ack.owned { control.interrupt(); }
+                    }
+                    Err(e) => tracing::warn!(mission = %id, error = %e, "progress report failed"),
+                }
+            }
+            _ = stop.changed(), if deadline.is_none() => {
+                grace_deadline = Some(tokio::time::Instant::now() + grace);
+            }
+            _ = async { tokio::time::sleep_until(deadline.unwrap()).await }, if deadline.is_some() => {
+                tracing::info!(mission = %id, "shutdown grace over: interrupting to re-queue");
+                control.interrupt();
+                grace_deadline = Some(tokio::time::Instant::now() + Duration::from_secs(3600));
+            }
+        }
+    };
+
+    state
+        .workers
+        .controls
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .remove(&id);
+    channel.set_running(false);
+    state.metrics.running.dec();
+
+    match end {
+        Ok(SimEnd::Finished { result, frames }) => {
+            let status = if result.outcome == Outcome::Cancelled {
+                MissionStatus::Cancelled
+            } else {
+                MissionStatus::Succeeded
+            };
+            let done = Completion {
+                status,
+                result: *result,
+                frames,
+            };
+            match with_retry("storing result", || state.store.finish(&claim, &done)).await {
+                Ok(true) => {
+                    let r = &done.result;
+                    let outcome = serde_json::to_value(r.outcome)
+                        .ok()
+                        .and_then(|v| v.as_str().map(str::to_owned))
+                        .unwrap_or_default();
+                    state.metrics.finished.with_label_values(&[&outcome]).inc();
+                    state.metrics.wall_seconds.observe(r.wall_time_s);
+                    state.metrics.sim_seconds.observe(r.sim_time_s);
+                    if r.real_time_factor.is_finite() {
+                        state.metrics.real_time_factor.observe(r.real_time_factor);
+                    }
+                    tracing::info!(mission = %id, outcome = %outcome, sim_s = r.sim_time_s, wall_s = r.wall_time_s, "mission finished");
+                    publish_final(state, id).await;
+                }
+                Ok(false) => {
+                    tracing::warn!(mission = %id, "claim lost before the result was stored; result dropped");
+                    state.hub.close(id);
+                }
+                Err(e) => {
+                    tracing::error!(mission = %id, error = %e, "storing the result failed; re-queueing");
+                    let _ = state.store.requeue(&claim).await;
+                    state.hub.close(id);
+                }
+            }
+        }
+        Ok(SimEnd::Interrupted) => {
+            match with_retry("re-queueing", || state.store.requeue(&claim)).await {
+                Ok(true) => tracing::info!(mission = %id, "mission re-queued"),
+                Ok(false) => tracing::info!(mission = %id, "interrupted mission no longer ours"),
+                Err(e) => {
+                    tracing::error!(mission = %id, error = %e, "re-queue failed; recovered on restart")
+                }
+            }
+            state.hub.close(id);
+        }
+        Ok(SimEnd::Failed(msg)) => finish_failed(state, &job, &msg).await,
+        Err(join) => {
+            let msg = if join.is_panic() {
+                "the simulation panicked (a bug: please report it with the request)".to_string()
+            } else {
+                format!("the simulation task ended abnormally: {join}")
+            };
+            tracing::error!(mission = %id, error = %join, "simulation task failed");
+            finish_failed(state, &job, &msg).await;
+        }
+    }
+}
+
+async fn finish_failed(state: &AppState, job: &ClaimedMission, msg: &str) {
+    let id = job.claim.id;
+    tracing::warn!(mission = %id, error = %msg, "mission failed");
+    match with_retry("storing failure", || state.store.fail(&job.claim, msg)).await {
+        Ok(true) => {
+            state.metrics.finished.with_label_values(&["failed"]).inc();
+            publish_final(state, id).await;
+        }
+        Ok(false) => state.hub.close(id),
+        Err(e) => {
+            tracing::error!(mission = %id, error = %e, "storing the failure failed");
+            state.hub.close(id);
+        }
+    }
+}
+
+/// Send the stored final state to the viewers and drop the channel.
+pub async fn publish_final(state: &AppState, id: Uuid) {
+    match state.store.mission(id).await {
+        Ok(Some(rec)) => {
+            let view = MissionView::from(rec);
+            state.hub.finish(id, &ResultMessage::from(&view));
+        }
+        _ => state.hub.close(id),
+    }
+}
+
+/// The blocking half: step the mission, publish, pace, obey the flags.
+fn simulate(
+    id: Uuid,
+    scenario: &Scenario,
+    spec: &MissionSpec,
+    control: &RunControl,
+    channel: &LiveChannel,
+) -> SimEnd {
+    let started = Instant::now();
+    let mut mission = match Mission::new(scenario, &spec.options()) {
+        Ok(m) => m,
+        Err(e) => return SimEnd::Failed(e.to_string()),
+    };
+    let (mut frames_sent, mut events_sent) = (0usize, 0usize);
+    loop {
+        if control.interrupt.load(Ordering::Relaxed) {
+            return SimEnd::Interrupted;
+        }
+        if control.cancel.load(Ordering::Relaxed) {
+            mission.cancel();
+        }
+        let going = mission.step();
+        let frames = mission.frames();
+        for f in &frames[frames_sent..] {
+            channel.frame(f);
+        }
+        frames_sent = frames.len();
+        let events = mission.events();
+        for e in &events[events_sent..] {
+            channel.event(e);
+        }
+        events_sent = events.len();
+        let t = mission.time_s();
+        control.sim_time_bits.store(t.to_bits(), Ordering::Relaxed);
+        if !going {
+            break;
+        }
+        if let Some(pace) = spec.pace {
+            // Keep simulated time at wall time × pace: sleep when ahead by more than 2 ms,
+            // in slices of at most 50 ms so that flags are still seen promptly.
+            let ahead = t / pace - started.elapsed().as_secs_f64();
+            if ahead > 0.002 {
+                std::thread::sleep(Duration::from_secs_f64(ahead.min(0.05)));
+            }
+        }
+    }
+    let mut result = mission.result();
+    result.set_wall_time(started.elapsed().as_secs_f64());
+    match frames::encode(&Replay {
+        mission_id: id,
+        frame_rate_hz: spec.frame_rate_hz,
+        frames: mission.frames(),
+        events: mission.events(),
+    }) {
+        Ok(frames) => SimEnd::Finished {
+            result: Box::new(result),
+            frames,
+        },
+        Err(e) => SimEnd::Failed(format!("encoding frames: {e}")),
+    }
+}
