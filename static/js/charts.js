@@ -24,8 +24,11 @@ export function niceTicks(lo, hi, count = 5) {
   const raw = (hi - lo) / count;
   const mag = 10 ** Math.floor(Math.log10(raw));
   const step = [1, 2, 2.5, 5, 10].map((m) => m * mag).find((s) => s >= raw) || 10 * mag;
+  // From the last step at or below lo to the first at or above hi, so the ticks cover
+  // every value drawn.
   const ticks = [];
-  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9 && ticks.length < 50; v += step) ticks.push(+v.toFixed(10));
+  const end = Math.ceil(hi / step - 1e-9) * step;
+  for (let v = Math.floor(lo / step + 1e-9) * step; v <= end + step * 1e-9 && ticks.length < 50; v += step) ticks.push(+v.toFixed(10));
   return ticks;
 }
 
@@ -41,7 +44,7 @@ function axis(x, y0, ticks, unit, height) {
         svg('text', { x: x(t), y: y0 + 16, 'text-anchor': 'middle' }, `${t}`),
       ),
     ),
-    svg('text', { x: W - RIGHT, y: height - 4, 'text-anchor': 'end', fill: '#555' }, unit),
+    unit ? svg('text', { x: LEFT + (W - LEFT - RIGHT) / 2, y: y0 + 32, 'text-anchor': 'middle', fill: '#555' }, unit) : null,
   );
 }
 
@@ -57,7 +60,7 @@ function jitter(i) {
  */
 export function distributionChart(rows) {
   const rowH = 70;
-  const height = rows.length * rowH + 44;
+  const height = rows.length * rowH + 56;
   const all = rows.flatMap((r) => [...r.times, ...(r.ci95 || [])]).filter(Number.isFinite);
   const lo = all.length ? Math.min(...all) : 0;
   const hi = all.length ? Math.max(...all) : 1;
@@ -117,7 +120,7 @@ export function distributionChart(rows) {
  */
 export function stackedBars(rows) {
   const rowH = 40;
-  const height = rows.length * rowH + 60;
+  const height = rows.length * rowH + 72;
   const totals = rows.map((r) => (r.search || 0) + (r.rescue || 0));
   const ticks = niceTicks(0, Math.max(1, ...totals) * 1.05);
   const x1 = ticks[ticks.length - 1];
@@ -138,7 +141,7 @@ export function stackedBars(rows) {
         ),
       ),
     ),
-    axis(x, y0, ticks, 'seconds', height - 20),
+    axis(x, y0, ticks, 'seconds', height),
   );
   rows.forEach((r, k) => {
     const cy = 14 + k * rowH + rowH / 2;
@@ -156,7 +159,7 @@ export function stackedBars(rows) {
       svg('text', { x: x(s + q) + 6, y: cy + 4 }, `${s.toFixed(1)} + ${q.toFixed(1)} s`),
     );
   });
-  const ly = height - 12;
+  const ly = height - 4;
   g.append(
     svg('rect', { x: LEFT, y: ly - 10, width: 14, height: 12, fill: '#666' }),
     svg('text', { x: LEFT + 20, y: ly }, 'search (solid)'),

@@ -78,6 +78,22 @@ export class StatePanel {
     );
   }
 
+  /** One line with the outcome once the mission has ended (details in the summary). */
+  showOutcome(r) {
+    const line = el(
+      'div',
+      { class: 'outcome-line', id: 'outcome-line' },
+      'Ended: ',
+      el('span', { class: `outcome outcome-${r.outcome}` }, r.outcome),
+      Number.isFinite(r.mission_time_s) ? ` — all victims reached at ${fmtS(r.mission_time_s)}` : ` at ${fmtS(r.sim_time_s)}`,
+      ' ',
+      el('a', { href: '#result-summary', onclick: (ev) => { ev.preventDefault(); document.getElementById('result-summary').scrollIntoView(); } }, 'details'),
+    );
+    const old = this.node.querySelector('#outcome-line');
+    if (old) old.replaceWith(line);
+    else this.node.append(line);
+  }
+
   setStatus(status) {
     this.status.textContent = status;
     this.status.className = `pill status-${status}`;

@@ -124,14 +124,25 @@ function groupCard(g, times) {
     'section',
     { class: 'panel cmp-group', 'data-scenario': g.scenario, 'data-detector': g.detector },
     el('h2', {}, `${g.scenario} · detector ${DETECTOR_LABEL[g.detector] || g.detector}`, oracle ? [' ', el('span', { class: 'oracle', title: 'reports true victim positions' }, 'ORACLE')] : null),
-    el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t]))),
-    el('h3', {}, 'Mission time of successful runs'),
-    distributionChart(rows),
-    el('h3', {}, 'Search vs rescue time (means)'),
-    stackedBars(TEAMS.map((team) => ({ team, search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue }))),
-    el('h3', {}, 'Ratio'),
-    el('p', { class: 'ratio', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
-    g.ratio ? ratioChart(g.ratio.value, g.ratio.ci95) : null,
+    el(
+      'div',
+      { class: 'cmp-body' },
+      el(
+        'div',
+        {},
+        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t]))),
+        el('p', { class: 'ratio', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
+      ),
+      el(
+        'div',
+        { class: 'cmp-charts' },
+        el('h3', {}, 'Mission time of successful runs'),
+        distributionChart(rows),
+        el('h3', {}, 'Search vs rescue time (means)'),
+        stackedBars(TEAMS.map((team) => ({ team, search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue }))),
+        g.ratio ? [el('h3', {}, 'UAV/SLAM ratio of mean mission times'), ratioChart(g.ratio.value, g.ratio.ci95)] : null,
+      ),
+    ),
   );
 }
 
@@ -220,7 +231,7 @@ export function mount(root, { params }) {
           ),
         );
       } else {
-        setChartWidth(body.clientWidth - 36);
+        setChartWidth(window.innerWidth >= 1100 ? Math.min(760, body.clientWidth * 0.58) : body.clientWidth - 36);
         body.replaceChildren(...groups.map((g) => groupCard(g, times)));
       }
     } catch (e) {

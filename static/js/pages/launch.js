@@ -155,7 +155,7 @@ export function mount(root) {
         'div',
         { class: 'field', 'data-field': 'noise' },
         el('span', { class: 'label' }, 'Sensor noise'),
-        el('label', { for: 'f-noise', style: 'display:flex;gap:6px;align-items:center' }, noiseIn, 'seeded noise on'),
+        el('label', { for: 'f-noise', class: 'check' }, noiseIn, 'seeded noise on'),
         el('div', { class: 'field-error', id: 'err-noise', role: 'alert' }),
       ),
     ),

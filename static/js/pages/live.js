@@ -43,8 +43,9 @@ export function mount(root, { arg: id }) {
         el('div', { class: 'canvas-wrap' }, canvas),
         legend(),
       ),
-      el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Event log'), log.node), resultSlot),
+      el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Event log'), log.node)),
     ),
+    resultSlot,
   );
 
   const view = new ArenaView(canvas);
@@ -137,6 +138,7 @@ export function mount(root, { arg: id }) {
     cancelBtn.hidden = true;
     replayLink.hidden = false;
     resultSlot.replaceChildren(resultSummary(r));
+    panel.showOutcome(r);
     panel.clock.textContent = `${fmtN(r.sim_time_s, 1)} s`;
     if (state.frames < 2) {
       // Joined after the end: draw the whole run from the recorded frames.

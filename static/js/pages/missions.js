@@ -54,8 +54,8 @@ export function mount(root, { params }) {
       el(
         'tr',
         {},
-        ['mission', 'created', 'scenario', 'team', 'detector', 'seed', 'status', 'outcome', 'mission', 'search', 'rescue', ''].map((h, i) =>
-          el('th', { scope: 'col', class: i >= 8 && i <= 10 ? 'num' : null }, i >= 8 && i <= 10 ? `${h} time` : h),
+        ['mission', 'status', 'outcome', 'mission time', 'team', 'scenario', 'detector', 'seed', 'search time', 'rescue time', 'created', ''].map((h) =>
+          el('th', { scope: 'col', class: h.endsWith(' time') ? 'num' : null }, h),
         ),
       ),
     ),
@@ -112,16 +112,16 @@ export function mount(root, { params }) {
       'tr',
       { 'data-id': m.id, 'data-status': m.status },
       el('td', {}, el('a', { href: finished ? `#/replay/${m.id}` : `#/live/${m.id}`, title: m.id }, shortId(m.id))),
-      el('td', { class: 'small' }, fmtTime(m.created_at)),
-      el('td', {}, req.scenario || (req.scenario_spec && req.scenario_spec.name) || m.scenario || r.scenario || '–'),
-      el('td', {}, el('span', { class: 'team-dot', style: `background:${COLORS[team] || '#999'}` }), TEAM_LABEL[team] || team || '–'),
-      el('td', {}, DETECTOR_LABEL[detector] || detector, detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
-      el('td', {}, String(req.seed ?? m.seed ?? r.seed ?? '–')),
       el('td', {}, statusCell(m), m.error ? el('div', { class: 'small form-error' }, m.error.message || String(m.error)) : null),
       el('td', {}, r.outcome ? el('span', { class: `outcome outcome-${r.outcome}` }, r.outcome) : '–'),
       el('td', { class: 'num' }, fmtS(r.mission_time_s)),
+      el('td', {}, el('span', { class: 'team-dot', style: `background:${COLORS[team] || '#999'}` }), TEAM_LABEL[team] || team || '–'),
+      el('td', {}, req.scenario || (req.scenario_spec && req.scenario_spec.name) || m.scenario || r.scenario || '–'),
+      el('td', {}, DETECTOR_LABEL[detector] || detector, detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
+      el('td', {}, String(req.seed ?? m.seed ?? r.seed ?? '–')),
       el('td', { class: 'num' }, fmtS(r.search_time_s)),
       el('td', { class: 'num' }, fmtS(r.rescue_time_s)),
+      el('td', { class: 'small' }, fmtTime(m.created_at)),
       el('td', {}, el('a', { href: `#/live/${m.id}` }, 'live'), ' · ', el('a', { href: `#/replay/${m.id}` }, 'replay'), cancel ? [' ', cancel] : null),
     );
   }

@@ -46,8 +46,9 @@ export function mount(root, { arg: id }) {
         el('div', { class: 'canvas-wrap' }, canvas),
         legend(),
       ),
-      el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Events (from frames)'), log.node), resultSlot),
+      el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Events (from frames)'), log.node)),
     ),
+    resultSlot,
   );
 
   const view = new ArenaView(canvas);
