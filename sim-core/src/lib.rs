@@ -11,6 +11,7 @@
 #![deny(missing_docs)]
 
 pub mod ir;
+pub mod mapping;
 pub mod mission;
 pub mod radio;
 pub mod scenario;

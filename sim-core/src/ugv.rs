@@ -7,6 +7,12 @@
 
 use std::f64::consts::PI;
 
+mod drone_guided;
+mod slam;
+
+pub use drone_guided::{DroneGuidedConfig, DroneGuidedController, State as DroneGuidedState};
+pub use slam::{AfterPause, Leg, SlamConfig, SlamController, State as SlamState, StoredVictim};
+
 /// Largest track speed, m/s (SPEC §5).
 pub const MAX_TRACK_SPEED: f64 = 0.25;
 
@@ -205,6 +211,70 @@ impl DriveLaw {
     }
 }
 
+/// The reactive front-sensor obstacle test of SPEC §5.1 (also used by the SLAM robot):
+/// an obstacle reading is a front raw value above `raw_threshold` whose change since the
+/// previous step is at most `spike_limit` (a spike filter); it counts only while the
+/// target is more than `min_target_distance` away, and is confirmed after
+/// `confirm_steps` consecutive readings. Then a blind detour point `detour_offset` to the
+/// right of the heading is driven to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrontObstacleCheck {
+    /// Front raw value above which something is ahead (1.0 ≈ within 0.4 m).
+    pub raw_threshold: f64,
+    /// Largest accepted change of the front reading in one step.
+    pub spike_limit: f64,
+    /// The check only runs while the target is farther than this, m.
+    pub min_target_distance: f64,
+    /// Consecutive obstacle readings needed.
+    pub confirm_steps: u32,
+    /// Lateral offset of the blind detour point to the right, m.
+    pub detour_offset: f64,
+    /// Longest time spent driving to a blind detour point before giving up on it, steps
+    /// (not in the spec: a detour point inside a rock would otherwise trap the robot
+    /// forever; 1000 steps = 8 s, four times what 0.3 m takes).
+    pub max_detour_steps: u32,
+}
+
+impl Default for FrontObstacleCheck {
+    fn default() -> Self {
+        Self {
+            raw_threshold: 1.0,
+            spike_limit: 70.0,
+            min_target_distance: 0.5,
+            confirm_steps: 5,
+            detour_offset: 0.3,
+            max_detour_steps: 1000,
+        }
+    }
+}
+
+impl FrontObstacleCheck {
+    /// Is `front` (this step's front raw value) an obstacle reading, given the previous
+    /// step's `prev` (`None` on the first step: no change)?
+    pub fn reading(&self, front: f64, prev: Option<f64>) -> bool {
+        let delta = prev.map_or(0.0, |p| (front - p).abs());
+        front > self.raw_threshold && delta <= self.spike_limit
+    }
+
+    /// The blind detour point to the right of heading θ: (x + o·sin θ, y − o·cos θ).
+    pub fn detour(&self, position: [f64; 2], heading: f64) -> [f64; 2] {
+        [
+            position[0] + self.detour_offset * heading.sin(),
+            position[1] - self.detour_offset * heading.cos(),
+        ]
+    }
+}
+
+/// The front sensor's raw value.
+pub(crate) fn ir_front(s: &UgvSensors) -> f64 {
+    s.ir_raw[crate::ir::FRONT]
+}
+
+/// Euclidean distance in the plane.
+pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
 #[cfg(test)]
 pub(crate) mod testkit {
     //! A tiny kinematic double of the robot for controller tests: integrates track speeds
@@ -269,12 +339,12 @@ pub(crate) mod testkit {
                 }
                 s.ir_raw[sensor] = ir::sensor_raw(&s.ir_ray_raw[sensor]);
             }
-            // Camera: a victim counts as seen when it lies 0.05–0.5 m ahead within ±0.2 rad.
+            // Camera: a victim counts as seen when it lies 0.05–0.3 m ahead within ±0.2 rad.
             s.camera_green = self.green.iter().any(|&(c, r)| {
                 let (dx, dy) = (c[0] - self.position[0], c[1] - self.position[1]);
                 let d = dx.hypot(dy);
                 let a = normalize_angle(dy.atan2(dx) - self.heading).abs();
-                d > 0.05 && d < 0.5 + r && a < 0.2
+                d > 0.05 && d < 0.3 + r && a < 0.2
             });
             s
         }
@@ -379,6 +449,25 @@ mod tests {
                 .command([0.0, 0.0], 0.0, [0.051, 0.0])
                 .arrived
         );
+    }
+
+    #[test]
+    fn front_check_reading_and_spike_filter() {
+        let c = FrontObstacleCheck::default();
+        assert!(c.reading(1.5, None));
+        assert!(!c.reading(1.0, None), "strictly above 1.0");
+        assert!(c.reading(80.0, Some(10.0)), "change 70 is accepted");
+        assert!(!c.reading(80.1, Some(10.0)), "change above 70 is a spike");
+        assert!(!c.reading(0.5, Some(0.0)));
+    }
+
+    #[test]
+    fn blind_detour_is_to_the_right() {
+        let c = FrontObstacleCheck::default();
+        let d = c.detour([1.0, 1.0], 0.0);
+        assert!((d[0] - 1.0).abs() < 1e-12 && (d[1] - 0.7).abs() < 1e-12);
+        let d = c.detour([1.0, 1.0], PI / 2.0); // facing +y: right is +x
+        assert!((d[0] - 1.3).abs() < 1e-12 && (d[1] - 1.0).abs() < 1e-12);
     }
 
     #[test]

@@ -1,0 +1,361 @@
+//! The SLAM robot's occupancy grid (SPEC §5.2): IR ray integration, the path check and
+//! the detour candidates.
+//!
+//! ```
+//! use sim_core::mapping::OccupancyGrid;
+//! use sim_core::scenario::Arena;
+//! let mut g = OccupancyGrid::for_arena(&Arena::builtin());
+//! assert_eq!(g.n(), 20);
+//! // a ray from (1.0, 1.0) along +x that hits something 0.2 m away
+//! g.integrate_ray([1.0, 1.0], 0.0, 0.2);
+//! assert_eq!(g.value([1.2, 1.0]), 1.0);
+//! assert!(g.value([1.0, 1.0]) < 0.5);
+//! ```
+
+use crate::mission::GridFrame;
+use crate::scenario::Arena;
+
+/// Cell size, m: the study's 3.9 m / 20.
+pub const CELL_SIZE: f64 = 0.195;
+
+/// Cells per side for the built-in arena.
+pub const BUILTIN_N: usize = 20;
+
+/// The study's grid bounds for the built-in arena: x ∈ [0.1, 4.0], y ∈ [0.0, 3.9].
+pub const BUILTIN_BOUNDS: [f64; 4] = [0.1, 4.0, 0.0, 3.9];
+
+/// Value of a cell never observed.
+pub const UNKNOWN: f32 = -1.0;
+
+/// Cells above this are occupied (path check, detour clearance).
+pub const OCCUPIED_THRESHOLD: f32 = 0.6;
+
+/// Ray integration step, m.
+pub const RAY_STEP: f64 = 0.05;
+
+/// Longest distance integrated along a ray, m (the IR range).
+pub const RAY_MAX: f64 = 0.4;
+
+/// How much a cell a ray passes through is lowered, per sample.
+pub const FREE_DECREMENT: f32 = 0.05;
+
+/// Value an unknown cell counts as before it is first lowered.
+pub const UNKNOWN_PRIOR: f32 = 0.5;
+
+/// Path check: first sample, step and farthest sample along the path, m.
+pub const PATH_CHECK: (f64, f64, f64) = (0.1, 0.05, 0.5);
+
+/// Detour candidates' lateral offset from the blocking point, m.
+pub const DETOUR_OFFSET: f64 = 0.3;
+
+/// Tolerance for float loop bounds.
+const EPS: f64 = 1e-9;
+
+/// An N × N occupancy grid: −1 unknown, 0 free … 1 occupied.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccupancyGrid {
+    /// Cells per side.
+    n: usize,
+    /// x_min, x_max, y_min, y_max.
+    bounds: [f64; 4],
+    /// `cells[i * n + j]`, i along x, j along y.
+    cells: Vec<f32>,
+}
+
+impl OccupancyGrid {
+    /// An all-unknown grid of `n` × `n` cells over `bounds` (`[x_min, x_max, y_min, y_max]`).
+    ///
+    /// # Panics
+    /// If `n == 0` or the bounds are empty or not finite.
+    pub fn new(n: usize, bounds: [f64; 4]) -> Self {
+        assert!(n > 0, "grid needs at least one cell");
+        assert!(
+            bounds.iter().all(|b| b.is_finite()) && bounds[1] > bounds[0] && bounds[3] > bounds[2],
+            "bad grid bounds {bounds:?}"
+        );
+        Self {
+            n,
+            bounds,
+            cells: vec![UNKNOWN; n * n],
+        }
+    }
+
+    /// The grid the SLAM robot uses in `arena`: the study's 20 × 20 over
+    /// x ∈ [0.1, 4.0], y ∈ [0.0, 3.9] in the built-in arena; elsewhere a square grid of
+    /// 0.195 m cells from the floor's south-west corner, N = ⌈longer side / 0.195⌉, so it
+    /// covers the whole floor (a non-square floor leaves the cells beyond its shorter
+    /// side unknown, and the IR marks the wall there as occupied).
+    pub fn for_arena(arena: &Arena) -> Self {
+        if arena.is_builtin() {
+            return Self::new(BUILTIN_N, BUILTIN_BOUNDS);
+        }
+        let [x0, x1, y0, y1] = arena.bounds();
+        let side = (x1 - x0).max(y1 - y0);
+        let n = ((side / CELL_SIZE) - EPS).ceil().max(1.0) as usize;
+        let len = n as f64 * CELL_SIZE;
+        Self::new(n, [x0, x0 + len, y0, y0 + len])
+    }
+
+    /// Cells per side.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// `[x_min, x_max, y_min, y_max]`.
+    pub fn bounds(&self) -> [f64; 4] {
+        self.bounds
+    }
+
+    /// All cells, `cells()[i * n + j]`, i along x, j along y.
+    pub fn cells(&self) -> &[f32] {
+        &self.cells
+    }
+
+    /// A snapshot for a recorded frame.
+    pub fn to_frame(&self) -> GridFrame {
+        GridFrame {
+            n: self.n,
+            bounds: self.bounds,
+            cells: self.cells.clone(),
+        }
+    }
+
+    /// Is `p` inside the grid's bounds (edges included)?
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        let [x0, x1, y0, y1] = self.bounds;
+        (x0..=x1).contains(&p[0]) && (y0..=y1).contains(&p[1])
+    }
+
+    /// Cell index of `p`: i = ⌊(x − X_min)/(X_max − X_min) · N⌋ clamped to [0, N − 1],
+    /// the same for j (NaN clamps to 0).
+    pub fn index(&self, p: [f64; 2]) -> (usize, usize) {
+        let [x0, x1, y0, y1] = self.bounds;
+        let n = self.n as f64;
+        let f = |v: f64, lo: f64, hi: f64| {
+            let k = ((v - lo) / (hi - lo) * n).floor();
+            if k.is_nan() {
+                0
+            } else {
+                k.clamp(0.0, n - 1.0) as usize
+            }
+        };
+        (f(p[0], x0, x1), f(p[1], y0, y1))
+    }
+
+    /// The cell at index (i, j).
+    pub fn get(&self, i: usize, j: usize) -> f32 {
+        self.cells[i * self.n + j]
+    }
+
+    /// The value of the (clamped) cell under `p`.
+    pub fn value(&self, p: [f64; 2]) -> f32 {
+        let (i, j) = self.index(p);
+        self.get(i, j)
+    }
+
+    fn cell_mut(&mut self, p: [f64; 2]) -> &mut f32 {
+        let (i, j) = self.index(p);
+        &mut self.cells[i * self.n + j]
+    }
+
+    /// Integrate one IR ray from `origin` along `angle` that measured `d` m (∞ or NaN:
+    /// nothing): samples at 0, 0.05, … strictly below min(d, 0.4) lower their cell to
+    /// max(0, v − 0.05), an unknown cell counting as 0.5 first (so a cell is lowered once
+    /// per sample that falls in it); if d < 0.4 the cell at distance d is set to 1.0.
+    /// Points off the grid fall in the clamped border cell, as in the reference.
+    pub fn integrate_ray(&mut self, origin: [f64; 2], angle: f64, d: f64) {
+        let d = if d.is_nan() { RAY_MAX } else { d.max(0.0) };
+        let lim = d.min(RAY_MAX);
+        let (s, c) = angle.sin_cos();
+        let samples = (lim / RAY_STEP - EPS).ceil().max(0.0) as usize;
+        for k in 0..samples {
+            let t = k as f64 * RAY_STEP;
+            let cell = self.cell_mut([origin[0] + t * c, origin[1] + t * s]);
+            let v = if *cell < 0.0 { UNKNOWN_PRIOR } else { *cell };
+            *cell = (v - FREE_DECREMENT).max(0.0);
+        }
+        if d < RAY_MAX {
+            *self.cell_mut([origin[0] + d * c, origin[1] + d * s]) = 1.0;
+        }
+    }
+
+    /// The path check: sample from 0.1 m to min(0.5 m, |to − from|) in 0.05 m steps along
+    /// the unit vector from `from` to `to`; the first sample outside the grid or on a
+    /// cell > 0.6 blocks, and is returned. `None`: the path ahead is clear (also when the
+    /// target is closer than 0.1 m).
+    pub fn path_check(&self, from: [f64; 2], to: [f64; 2]) -> Option<[f64; 2]> {
+        let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+        let dist = dx.hypot(dy);
+        if dist.is_nan() || dist <= 0.0 {
+            return None;
+        }
+        let u = [dx / dist, dy / dist];
+        let (first, step, far) = PATH_CHECK;
+        let end = far.min(dist);
+        let mut k = 0;
+        loop {
+            let t = first + k as f64 * step;
+            if t > end + EPS {
+                return None;
+            }
+            let p = [from[0] + t * u[0], from[1] + t * u[1]];
+            if !self.contains(p) || self.value(p) > OCCUPIED_THRESHOLD {
+                return Some(p);
+            }
+            k += 1;
+        }
+    }
+
+    /// The two detour candidates from blocking point `p0` for a path along unit vector
+    /// `u`: (D_L, D_R) = (p₀ + 0.3·(−u_y, u_x), p₀ + 0.3·(u_y, −u_x)).
+    pub fn detour_candidates(p0: [f64; 2], u: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        (
+            [p0[0] - DETOUR_OFFSET * u[1], p0[1] + DETOUR_OFFSET * u[0]],
+            [p0[0] + DETOUR_OFFSET * u[1], p0[1] - DETOUR_OFFSET * u[0]],
+        )
+    }
+
+    /// A detour candidate is clear when it lies on the grid and no cell of the 3 × 3
+    /// neighbourhood of its cell (cut at the grid's edge) is occupied (> 0.6). Unknown
+    /// cells do not block.
+    pub fn is_clear(&self, p: [f64; 2]) -> bool {
+        if !self.contains(p) {
+            return false;
+        }
+        let (i, j) = self.index(p);
+        let lo = |k: usize| k.saturating_sub(1);
+        let hi = |k: usize| (k + 1).min(self.n - 1);
+        (lo(i)..=hi(i)).all(|a| (lo(j)..=hi(j)).all(|b| self.get(a, b) <= OCCUPIED_THRESHOLD))
+    }
+
+    /// Set a cell directly (tests and replays).
+    pub fn set(&mut self, i: usize, j: usize, v: f32) {
+        self.cells[i * self.n + j] = v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn builtin() -> OccupancyGrid {
+        OccupancyGrid::for_arena(&Arena::builtin())
+    }
+
+    #[test]
+    fn builtin_grid_shape() {
+        let g = builtin();
+        assert_eq!(g.n(), 20);
+        assert_eq!(g.bounds(), [0.1, 4.0, 0.0, 3.9]);
+        assert!(g.cells().iter().all(|&c| c == -1.0));
+        assert_eq!(g.cells().len(), 400);
+    }
+
+    #[test]
+    fn other_arena_grid_covers_floor() {
+        let a = Arena {
+            center: [0.0, 0.0],
+            size: [3.0, 2.0],
+            wall_height: 0.6,
+            wall_thickness: 0.01,
+        };
+        let g = OccupancyGrid::for_arena(&a);
+        // ⌈3.0 / 0.195⌉ = 16 cells of 0.195 m from (−1.5, −1.0)
+        assert_eq!(g.n(), 16);
+        let b = g.bounds();
+        assert_eq!(b[0], -1.5);
+        assert!((b[1] - (-1.5 + 16.0 * 0.195)).abs() < 1e-12);
+        assert!(g.contains([1.5, 1.0]));
+    }
+
+    #[test]
+    fn index_formula_and_clamp() {
+        let g = builtin();
+        // i = ⌊(1.0 − 0.1)/3.9 · 20⌋ = ⌊4.615⌋ = 4; j = ⌊2.0/3.9 · 20⌋ = ⌊10.26⌋ = 10
+        assert_eq!(g.index([1.0, 2.0]), (4, 10));
+        assert_eq!(g.index([0.0, -0.03]), (0, 0));
+        assert_eq!(g.index([4.03, 3.97]), (19, 19));
+        assert_eq!(g.index([f64::NAN, 1.0]), (0, 5));
+    }
+
+    #[test]
+    fn ray_frees_passed_cells_and_marks_end() {
+        let mut g = builtin();
+        // origin (1.0, 1.0) is in cell i = ⌊0.9/3.9·20⌋ = 4 (x ∈ [0.88, 1.075)),
+        // j = ⌊1/3.9·20⌋ = 5. Ray along +x, d = 0.3: samples at 0, 0.05 in cell 4 (x 1.0,
+        // 1.05), at 0.10, 0.15, 0.20, 0.25 in cell 5 (x 1.10 … 1.25; [1.075, 1.27)).
+        g.integrate_ray([1.0, 1.0], 0.0, 0.3);
+        assert!((g.get(4, 5) - (0.5 - 0.05 - 0.05)).abs() < 1e-6);
+        // cell 6 ([1.27, 1.465)) holds the end point x = 1.3 → 1.0
+        assert_eq!(g.get(6, 5), 1.0);
+        assert!((g.get(5, 5) - (0.5 - 4.0 * 0.05)).abs() < 1e-6);
+        // a second ray lowers a known cell without the prior
+        g.integrate_ray([1.0, 1.0], 0.0, 0.05);
+        // samples: only t = 0 (strictly below 0.05); end at x 1.05, same cell 4 → 1.0
+        assert_eq!(g.get(4, 5), 1.0);
+    }
+
+    #[test]
+    fn ray_without_hit_marks_nothing_occupied() {
+        let mut g = builtin();
+        g.integrate_ray([2.0, 2.0], 1.0, f64::INFINITY);
+        assert!(g.cells().iter().all(|&c| c <= 0.5));
+        assert!(g.cells().iter().any(|&c| c >= 0.0));
+        let mut h = builtin();
+        h.integrate_ray([2.0, 2.0], 1.0, 0.4);
+        assert_eq!(g, h, "d = 0.4 is 'nothing seen'");
+        // free lowering saturates at 0
+        for _ in 0..100 {
+            g.integrate_ray([2.0, 2.0], 0.0, f64::INFINITY);
+        }
+        assert_eq!(g.value([2.0, 2.0]), 0.0);
+    }
+
+    #[test]
+    fn path_check_blocks_on_occupied_or_outside() {
+        let mut g = builtin();
+        assert_eq!(g.path_check([1.0, 1.0], [3.0, 1.0]), None);
+        // occupy cell (6, 5): x ∈ [1.27, 1.465)
+        g.set(6, 5, 0.61);
+        let p = g.path_check([1.0, 1.0], [3.0, 1.0]).unwrap();
+        // samples at 1.1, 1.15, 1.2, 1.25, 1.3 → blocks at 1.3
+        assert!((p[0] - 1.3).abs() < 1e-9 && (p[1] - 1.0).abs() < 1e-12);
+        // 0.6 exactly does not block
+        g.set(6, 5, 0.6);
+        assert_eq!(g.path_check([1.0, 1.0], [3.0, 1.0]), None);
+        // target within 0.25 m: only samples up to 0.25 are checked
+        g.set(6, 5, 1.0);
+        assert_eq!(g.path_check([1.0, 1.0], [1.25, 1.0]), None);
+        // leaving the grid blocks: from (0.2, 2) westwards, 0.1 m → x = 0.1 is on the
+        // edge (inside), 0.15 → 0.05 is outside
+        let p = g.path_check([0.2, 2.0], [-1.0, 2.0]).unwrap();
+        assert!((p[0] - 0.05).abs() < 1e-9);
+    }
+
+    #[test]
+    fn detour_candidates_left_and_right() {
+        let (l, r) = OccupancyGrid::detour_candidates([1.0, 1.0], [1.0, 0.0]);
+        assert_eq!(l, [1.0, 1.3]);
+        assert_eq!(r, [1.0, 0.7]);
+        let (l, r) = OccupancyGrid::detour_candidates([0.0, 0.0], [0.0, 1.0]);
+        assert!((l[0] + 0.3).abs() < 1e-12 && (r[0] - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn clearance_uses_three_by_three() {
+        let mut g = builtin();
+        let p = [2.0, 2.0];
+        let (i, j) = g.index(p);
+        assert!(g.is_clear(p));
+        g.set(i + 1, j + 1, 0.9);
+        assert!(!g.is_clear(p));
+        g.set(i + 1, j + 1, 0.2);
+        g.set(i + 2, j, 0.9);
+        assert!(g.is_clear(p));
+        assert!(!g.is_clear([5.0, 2.0]), "off the grid is never clear");
+        // at the corner the neighbourhood is cut, not wrapped
+        g.set(19, 0, 1.0);
+        assert!(!g.is_clear([3.99, 0.01]));
+        assert!(g.is_clear([0.11, 3.89]));
+    }
+}
