@@ -1,0 +1,1046 @@
+openapi: 3.1.0
+info:
+  title: SAR Mission Control API
+  version: 0.1.0
+  summary: Submit, watch and compare simulated search-and-rescue missions.
+  description: |
+    JSON in and out (snake_case; enum values as in the `sar` CLI). Every error answer has
+    one shape, `Error`: `{"error": {"code", "message", "field"}}`, where `field` names the
+    request field that is wrong (a JSON path such as `scenario_spec.victims[1].position`,
+    a query parameter, or `id` for a path parameter) or is null.
+
+    Status codes: 400 malformed JSON, bad query or path parameter; 401 missing API token
+    (only when the server runs with `--api-token`, for POST requests); 404 unknown
+    resource or route; 405 wrong method; 408 request timeout; 409 state conflict; 413 body
+    too large; 415 body not `application/json`; 422 well-formed body with a wrong,
+    unknown, missing or out-of-range field; 429 queue full (with `Retry-After`); 503
+    shutting down or database unavailable.
+
+    Objects defined by the simulation library (`MissionResult`, `Frame`, `Event`,
+    `Scenario` and their parts) may gain fields in later versions; clients must ignore
+    unknown fields there. The service's own objects are closed.
+  license:
+    name: MIT
+servers:
+  - url: http://127.0.0.1:8080
+paths:
+  /api/missions:
+    post:
+      operationId: createMission
+      summary: Submit one mission
+      description: |
+        The mission is stored in SQLite (queued) before the answer is sent. Single missions
+        are claimed before batch missions. Give exactly one of `scenario` and
+        `scenario_spec`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/MissionRequest' }
+      responses:
+        '202':
+          description: Accepted and queued.
+          headers:
+            Location:
+              description: URL of the mission.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Mission' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    get:
+      operationId: listMissions
+      summary: List missions, newest first, with cursor pagination
+      parameters:
+        - { $ref: '#/components/parameters/scenario' }
+        - { $ref: '#/components/parameters/team' }
+        - { $ref: '#/components/parameters/detector' }
+        - { $ref: '#/components/parameters/status' }
+        - { $ref: '#/components/parameters/batch' }
+        - name: limit
+          in: query
+          description: Page size.
+          schema: { type: integer, minimum: 1, maximum: 500, default: 50 }
+        - name: next
+          in: query
+          description: The `next` cursor of the previous page (opaque).
+          schema: { type: string }
+      responses:
+        '200':
+          description: A page of missions.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/MissionList' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+  /api/missions.csv:
+    get:
+      operationId: exportMissions
+      summary: Every matching mission as CSV, oldest first
+      parameters:
+        - { $ref: '#/components/parameters/scenario' }
+        - { $ref: '#/components/parameters/team' }
+        - { $ref: '#/components/parameters/detector' }
+        - { $ref: '#/components/parameters/status' }
+        - { $ref: '#/components/parameters/batch' }
+      responses:
+        '200':
+          description: |
+            Header `id,batch_id,status,scenario,team,detector,ugv_start,seed,noise,time_limit_s,outcome,mission_time_s,search_time_s,rescue_time_s,sim_time_s,wall_time_s,real_time_factor,steps,victims,victims_reached,ugv_collisions,uav_path_m,ugv_path_m,radio_sent,radio_received,radio_rejected,created_at,finished_at,error`,
+            one row per mission; empty cells for values a mission does not have.
+          content:
+            text/csv:
+              schema: { type: string }
+        '400': { $ref: '#/components/responses/BadRequest' }
+  /api/missions/{id}:
+    get:
+      operationId: getMission
+      summary: One mission with its status, progress and (once finished) result
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: The mission.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Mission' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '404': { $ref: '#/components/responses/NotFound' }
+  /api/missions/{id}/cancel:
+    post:
+      operationId: cancelMission
+      summary: Stop a queued or running mission
+      description: |
+        A queued mission is cancelled at once (200, no result). A running one is asked to
+        stop; the answer waits up to 3 s: 200 once it is cancelled (its partial result is
+        kept, outcome `cancelled`), 202 if it is still stopping. No request body.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: Cancelled.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Mission' }
+        '202':
+          description: Cancel requested; the mission is still stopping.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Mission' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+  /api/missions/{id}/frames:
+    get:
+      operationId: getMissionFrames
+      summary: The recorded frames and events of a finished mission (replay)
+      description: Sent gzip-encoded as stored when the client accepts gzip.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: The replay.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Replay' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+  /api/missions/{id}/live:
+    get:
+      operationId: watchMission
+      summary: Watch a mission live over a WebSocket
+      description: |
+        Upgrade to a WebSocket (101). Server messages are JSON text, in this order: one
+        `LiveSnapshot`; then `LiveFrame` and `LiveEvent` messages as the simulation records
+        them (frames in time order; a viewer that reads too slowly skips the oldest ones);
+        last one `LiveResult`, after which the server closes with code 1000. Joining a
+        finished mission gives the snapshot and the result at once. A server shutdown
+        closes with 1001; a mission put back in the queue closes with 1012. Client messages
+        are not commands: each gets a `LiveError` reply.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '101':
+          description: Switching to the WebSocket protocol.
+          content:
+            application/json:
+              schema:
+                oneOf:
+                  - { $ref: '#/components/schemas/LiveSnapshot' }
+                  - { $ref: '#/components/schemas/LiveFrame' }
+                  - { $ref: '#/components/schemas/LiveEvent' }
+                  - { $ref: '#/components/schemas/LiveResult' }
+                  - { $ref: '#/components/schemas/LiveError' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '404': { $ref: '#/components/responses/NotFound' }
+  /api/batches:
+    post:
+      operationId: createBatch
+      summary: Submit scenarios × teams × seeds at once
+      description: |
+        Give exactly one of `scenario` / `scenarios`, and exactly one of `seeds` / `count`
+        (with an optional `seed_start`, default 0). Every scenario runs with every team
+        (default both) on the same seeds, at most 10,000 missions per batch.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/BatchRequest' }
+      responses:
+        '202':
+          description: Accepted; every mission is queued.
+          headers:
+            Location:
+              description: URL of the batch.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchAccepted' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/batches/{id}:
+    get:
+      operationId: getBatch
+      summary: A batch's progress and the comparison of its finished missions
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: The batch.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Batch' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '404': { $ref: '#/components/responses/NotFound' }
+  /api/comparisons:
+    get:
+      operationId: getComparisons
+      summary: Team comparison per scenario × detector over stored results
+      parameters:
+        - { $ref: '#/components/parameters/scenario' }
+        - { $ref: '#/components/parameters/detector' }
+        - { $ref: '#/components/parameters/batch' }
+      responses:
+        '200':
+          description: One group per scenario × detector with results.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Comparisons' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+  /api/comparisons.csv:
+    get:
+      operationId: exportComparisons
+      summary: The comparison as CSV, one row per group × team
+      parameters:
+        - { $ref: '#/components/parameters/scenario' }
+        - { $ref: '#/components/parameters/detector' }
+        - { $ref: '#/components/parameters/batch' }
+      responses:
+        '200':
+          description: |
+            Header `scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high`;
+            empty cells for values that cannot be computed.
+          content:
+            text/csv:
+              schema: { type: string }
+        '400': { $ref: '#/components/responses/BadRequest' }
+  /api/scenarios:
+    get:
+      operationId: listScenarios
+      summary: Built-in and stored scenarios
+      responses:
+        '200':
+          description: Built-ins first, then stored ones by name.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ScenarioList' }
+    post:
+      operationId: createScenario
+      summary: Store a custom, validated scenario
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/Scenario' }
+      responses:
+        '201':
+          description: Stored.
+          headers:
+            Location:
+              description: URL of the scenario.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Scenario' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+  /api/scenarios/{name}:
+    get:
+      operationId: getScenario
+      summary: A scenario's full data
+      parameters:
+        - name: name
+          in: path
+          required: true
+          schema: { type: string }
+      responses:
+        '200':
+          description: The scenario.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Scenario' }
+        '404': { $ref: '#/components/responses/NotFound' }
+  /healthz:
+    get:
+      operationId: healthz
+      summary: Liveness and database check
+      responses:
+        '200':
+          description: The text `ok`.
+          content:
+            text/plain:
+              schema: { type: string, const: ok }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus metrics (text exposition format 0.0.4)
+      description: |
+        `sar_queue_depth`, `sar_missions_running`, `sar_workers`,
+        `sar_missions_finished_total{outcome}`, `sar_missions_accepted_total`,
+        `sar_missions_rejected_total`, `sar_mission_wall_seconds` (histogram),
+        `sar_mission_sim_seconds` (histogram), `sar_mission_real_time_factor` (histogram),
+        `sar_live_viewers`, `sar_live_lagged_messages_total`.
+      responses:
+        '200':
+          description: Metrics.
+          content:
+            text/plain:
+              schema: { type: string }
+  /openapi.yaml:
+    get:
+      operationId: openapi
+      summary: This document
+      responses:
+        '200':
+          description: OpenAPI 3.1 YAML.
+          content:
+            application/yaml:
+              schema: { type: string }
+components:
+  parameters:
+    id:
+      name: id
+      in: path
+      required: true
+      description: A UUID (400 naming `id` otherwise).
+      schema: { type: string, format: uuid }
+    scenario:
+      name: scenario
+      in: query
+      schema: { type: string }
+    team:
+      name: team
+      in: query
+      schema: { $ref: '#/components/schemas/Team' }
+    detector:
+      name: detector
+      in: query
+      schema: { $ref: '#/components/schemas/Detector' }
+    status:
+      name: status
+      in: query
+      schema: { $ref: '#/components/schemas/MissionStatus' }
+    batch:
+      name: batch
+      in: query
+      schema: { type: string, format: uuid }
+  responses:
+    BadRequest:
+      description: Malformed JSON, or a bad query or path parameter (named in `field`).
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Unauthorized:
+      description: The server requires `Authorization Bearer <token>` on mutating requests.
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    NotFound:
+      description: No such resource.
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Conflict:
+      description: The request conflicts with the resource's state (`already_finished`, `not_finished`, `name_taken`).
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    PayloadTooLarge:
+      description: The body exceeds the server's limit (`--max-body-bytes`, default 1 MiB).
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    UnsupportedMediaType:
+      description: The body is not `application/json`.
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Invalid:
+      description: A field has a wrong type, is unknown, missing or out of range (named in `field`).
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    QueueFull:
+      description: The queue is full; retry after `Retry-After` seconds.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Unavailable:
+      description: Shutting down, or the database is unavailable.
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+  schemas:
+    Error:
+      type: object
+      additionalProperties: false
+      required: [error]
+      properties:
+        error:
+          type: object
+          additionalProperties: false
+          required: [code, message, field]
+          properties:
+            code:
+              type: string
+              description: |
+                `invalid_json`, `invalid_body`, `invalid_parameter`, `invalid_field`,
+                `websocket_required`, `unauthorized`, `not_found`, `method_not_allowed`,
+                `timeout`, `already_finished`, `not_finished`, `name_taken`,
+                `payload_too_large`, `unsupported_media_type`, `queue_full`, `unavailable`,
+                `bad_request`, `internal`.
+            message: { type: string }
+            field: { type: [string, 'null'] }
+    Team:
+      type: string
+      enum: [uav_ugv, slam_ugv]
+    Detector:
+      type: string
+      enum: [frame, center_pixel, supervisor]
+      description: '`supervisor` is an oracle (true positions on any centre-pixel hit).'
+    UgvStart:
+      type: string
+      enum: [on_report, after_search]
+    Outcome:
+      type: string
+      enum: [success, incomplete, timeout, cancelled]
+    MissionStatus:
+      type: string
+      enum: [queued, running, succeeded, failed, cancelled]
+      description: |
+        The job's lifecycle. `succeeded`: the simulation ran to its end and the result is
+        stored, whatever its outcome; `failed`: it could not run (`error`); `cancelled`:
+        stopped by a user.
+    Timestamp:
+      type: string
+      format: date-time
+      description: RFC 3339, UTC.
+    Vec2:
+      type: array
+      items: { type: number }
+      minItems: 2
+      maxItems: 2
+    Vec3:
+      type: array
+      items: { type: number }
+      minItems: 3
+      maxItems: 3
+    RadioOptions:
+      type: object
+      additionalProperties: false
+      description: Radio link model. Every field optional in requests.
+      properties:
+        range_m:
+          type: [number, 'null']
+          exclusiveMinimum: 0
+          description: Maximum range, m; null = unlimited (default).
+        latency_steps:
+          type: integer
+          minimum: 0
+          maximum: 125000
+          description: Delivery latency in 8 ms steps (default 1).
+        loss:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: Probability a message is lost (default 0).
+    MissionRequest:
+      type: object
+      additionalProperties: false
+      required: [team]
+      properties:
+        scenario: { type: string, description: A built-in or stored scenario name. }
+        scenario_spec: { $ref: '#/components/schemas/Scenario' }
+        team: { $ref: '#/components/schemas/Team' }
+        detector: { $ref: '#/components/schemas/Detector' }
+        ugv_start: { $ref: '#/components/schemas/UgvStart' }
+        seed:
+          type: integer
+          minimum: 0
+          maximum: 18446744073709551615
+          description: Random below 2^53 when absent, and stored.
+        noise: { type: boolean, default: false }
+        time_limit_s: { type: number, exclusiveMinimum: 0, maximum: 3600, default: 600 }
+        pace:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000
+          description: Real-time factor for watching (1 = real time); absent = as fast as possible.
+        frame_rate_hz:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 125
+          description: Frame rate of the recording; default the server's `--frame-rate` (10).
+        radio: { $ref: '#/components/schemas/RadioOptions' }
+    MissionSpec:
+      type: object
+      additionalProperties: false
+      description: The normalised request, every default filled in.
+      required: [scenario, team, detector, ugv_start, seed, noise, time_limit_s, frame_rate_hz, radio, pace]
+      properties:
+        scenario: { type: string }
+        team: { $ref: '#/components/schemas/Team' }
+        detector: { $ref: '#/components/schemas/Detector' }
+        ugv_start: { $ref: '#/components/schemas/UgvStart' }
+        seed: { type: integer, minimum: 0 }
+        noise: { type: boolean }
+        time_limit_s: { type: number }
+        frame_rate_hz: { type: number }
+        radio: { $ref: '#/components/schemas/RadioOptionsFull' }
+        pace: { type: [number, 'null'] }
+    RadioOptionsFull:
+      type: object
+      additionalProperties: false
+      required: [range_m, latency_steps, loss]
+      properties:
+        range_m: { type: [number, 'null'] }
+        latency_steps: { type: integer, minimum: 0 }
+        loss: { type: number }
+    Progress:
+      type: object
+      additionalProperties: false
+      required: [sim_time_s, fraction]
+      properties:
+        sim_time_s: { type: number, minimum: 0 }
+        fraction: { type: number, minimum: 0, maximum: 1 }
+    Mission:
+      type: object
+      additionalProperties: false
+      required: [id, batch_id, status, scenario, team, detector, seed, inline_scenario, request, progress, attempts, cancel_requested, created_at, started_at, finished_at, error, result]
+      properties:
+        id: { type: string, format: uuid }
+        batch_id: { type: [string, 'null'], format: uuid }
+        status: { $ref: '#/components/schemas/MissionStatus' }
+        scenario: { type: string }
+        team: { $ref: '#/components/schemas/Team' }
+        detector: { $ref: '#/components/schemas/Detector' }
+        seed: { type: integer, minimum: 0 }
+        inline_scenario: { type: boolean, description: The scenario came inline (`scenario_spec`). }
+        request: { $ref: '#/components/schemas/MissionSpec' }
+        progress: { $ref: '#/components/schemas/Progress' }
+        attempts: { type: integer, minimum: 0, description: Worker starts (more than 1 after a restart re-ran it). }
+        cancel_requested: { type: boolean }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        started_at:
+          oneOf:
+            - { $ref: '#/components/schemas/Timestamp' }
+            - { type: 'null' }
+        finished_at:
+          oneOf:
+            - { $ref: '#/components/schemas/Timestamp' }
+            - { type: 'null' }
+        error: { type: [string, 'null'] }
+        result:
+          oneOf:
+            - { $ref: '#/components/schemas/MissionResult' }
+            - { type: 'null' }
+    MissionList:
+      type: object
+      additionalProperties: false
+      required: [missions, next]
+      properties:
+        missions:
+          type: array
+          items: { $ref: '#/components/schemas/Mission' }
+        next:
+          type: [string, 'null']
+          description: Cursor of the next (older) page; null on the last page.
+    MissionBrief:
+      type: object
+      additionalProperties: false
+      required: [id, scenario, team, detector, seed, status, outcome, mission_time_s]
+      properties:
+        id: { type: string, format: uuid }
+        scenario: { type: string }
+        team: { $ref: '#/components/schemas/Team' }
+        detector: { $ref: '#/components/schemas/Detector' }
+        seed: { type: integer, minimum: 0 }
+        status: { $ref: '#/components/schemas/MissionStatus' }
+        outcome:
+          oneOf:
+            - { $ref: '#/components/schemas/Outcome' }
+            - { type: 'null' }
+        mission_time_s: { type: [number, 'null'] }
+    BatchRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        scenario: { type: string }
+        scenarios:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: { type: string }
+        teams:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: { $ref: '#/components/schemas/Team' }
+          default: [uav_ugv, slam_ugv]
+        detector: { $ref: '#/components/schemas/Detector' }
+        ugv_start: { $ref: '#/components/schemas/UgvStart' }
+        noise: { type: boolean }
+        time_limit_s: { type: number, exclusiveMinimum: 0, maximum: 3600 }
+        frame_rate_hz: { type: number, exclusiveMinimum: 0, maximum: 125 }
+        radio: { $ref: '#/components/schemas/RadioOptions' }
+        seeds:
+          type: array
+          minItems: 1
+          uniqueItems: true
+          items: { type: integer, minimum: 0 }
+        seed_start: { type: integer, minimum: 0, default: 0 }
+        count: { type: integer, minimum: 1, maximum: 10000 }
+    BatchSpec:
+      type: object
+      additionalProperties: false
+      required: [scenarios, teams, detector, ugv_start, noise, time_limit_s, frame_rate_hz, radio, seeds]
+      properties:
+        scenarios: { type: array, items: { type: string } }
+        teams: { type: array, items: { $ref: '#/components/schemas/Team' } }
+        detector: { $ref: '#/components/schemas/Detector' }
+        ugv_start: { $ref: '#/components/schemas/UgvStart' }
+        noise: { type: boolean }
+        time_limit_s: { type: number }
+        frame_rate_hz: { type: number }
+        radio: { $ref: '#/components/schemas/RadioOptionsFull' }
+        seeds: { type: array, items: { type: integer, minimum: 0 } }
+    BatchAccepted:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, request, mission_count, missions]
+      properties:
+        id: { type: string, format: uuid }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        request: { $ref: '#/components/schemas/BatchSpec' }
+        mission_count: { type: integer, minimum: 1 }
+        missions:
+          type: array
+          items: { $ref: '#/components/schemas/MissionBrief' }
+    StatusCounts:
+      type: object
+      additionalProperties: false
+      required: [queued, running, succeeded, failed, cancelled]
+      properties:
+        queued: { type: integer, minimum: 0 }
+        running: { type: integer, minimum: 0 }
+        succeeded: { type: integer, minimum: 0 }
+        failed: { type: integer, minimum: 0 }
+        cancelled: { type: integer, minimum: 0 }
+    Batch:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, request, mission_count, counts, progress, done, missions, comparison]
+      properties:
+        id: { type: string, format: uuid }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        request: { $ref: '#/components/schemas/BatchSpec' }
+        mission_count: { type: integer, minimum: 0 }
+        counts: { $ref: '#/components/schemas/StatusCounts' }
+        progress: { type: number, minimum: 0, maximum: 1, description: Finished missions / all. }
+        done: { type: boolean }
+        missions:
+          type: array
+          items: { $ref: '#/components/schemas/MissionBrief' }
+        comparison:
+          type: array
+          items: { $ref: '#/components/schemas/ComparisonGroup' }
+    Interval:
+      type: array
+      items: { type: number }
+      minItems: 2
+      maxItems: 2
+      description: '[low, high], 95 %.'
+    TeamSummary:
+      type: object
+      additionalProperties: false
+      description: |
+        `n` counts finished runs (cancelled excluded); mission-time statistics are over the
+        successful runs (only they have a mission time); 95 % Student-t CI of the mean.
+      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s]
+      properties:
+        n: { type: integer, minimum: 0 }
+        succeeded: { type: integer, minimum: 0 }
+        success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
+        mean_s: { type: [number, 'null'] }
+        median_s: { type: [number, 'null'] }
+        std_s: { type: [number, 'null'] }
+        ci95:
+          oneOf:
+            - { $ref: '#/components/schemas/Interval' }
+            - { type: 'null' }
+        mean_search_s: { type: [number, 'null'] }
+        mean_rescue_s: { type: [number, 'null'] }
+    Ratio:
+      type: object
+      additionalProperties: false
+      description: mean uav_ugv mission time / mean slam_ugv mission time, 95 % CI by the log-scale delta method.
+      required: [ratio, ci95]
+      properties:
+        ratio: { type: number, exclusiveMinimum: 0 }
+        ci95:
+          oneOf:
+            - { $ref: '#/components/schemas/Interval' }
+            - { type: 'null' }
+    ComparisonGroup:
+      type: object
+      additionalProperties: false
+      required: [scenario, detector, teams, uav_slam_ratio]
+      properties:
+        scenario: { type: string }
+        detector: { $ref: '#/components/schemas/Detector' }
+        teams:
+          type: object
+          additionalProperties: false
+          required: [uav_ugv, slam_ugv]
+          properties:
+            uav_ugv: { $ref: '#/components/schemas/TeamSummary' }
+            slam_ugv: { $ref: '#/components/schemas/TeamSummary' }
+        uav_slam_ratio:
+          oneOf:
+            - { $ref: '#/components/schemas/Ratio' }
+            - { type: 'null' }
+    Comparisons:
+      type: object
+      additionalProperties: false
+      required: [groups]
+      properties:
+        groups:
+          type: array
+          items: { $ref: '#/components/schemas/ComparisonGroup' }
+    ScenarioBrief:
+      type: object
+      additionalProperties: false
+      required: [name, description, builtin, victims, obstacles, arena_size]
+      properties:
+        name: { type: string }
+        description: { type: string }
+        builtin: { type: boolean }
+        victims: { type: integer, minimum: 0 }
+        obstacles: { type: integer, minimum: 0 }
+        arena_size: { $ref: '#/components/schemas/Vec2' }
+    ScenarioList:
+      type: object
+      additionalProperties: false
+      required: [scenarios]
+      properties:
+        scenarios:
+          type: array
+          items: { $ref: '#/components/schemas/ScenarioBrief' }
+    Scenario:
+      type: object
+      description: |
+        A scenario (SPEC §6). Validated on submission: errors name the field (e.g.
+        `victims[1].position` for a victim inside a rock or outside the arena). Names
+        usable here are 1–64 of `[A-Za-z0-9._-]`.
+      required: [name, arena, uav_start, ugv_start, victims]
+      properties:
+        name: { type: string }
+        description: { type: string }
+        arena:
+          type: object
+          required: [center, size, wall_height, wall_thickness]
+          properties:
+            center: { $ref: '#/components/schemas/Vec2' }
+            size: { $ref: '#/components/schemas/Vec2' }
+            wall_height: { type: number }
+            wall_thickness: { type: number }
+        uav_start:
+          type: object
+          required: [position]
+          properties:
+            position: { $ref: '#/components/schemas/Vec3' }
+            yaw: { type: number }
+        ugv_start:
+          type: object
+          required: [position]
+          properties:
+            position: { $ref: '#/components/schemas/Vec2' }
+            yaw: { type: number }
+        uav_waypoints:
+          type: array
+          items: { $ref: '#/components/schemas/Vec3' }
+        ugv_scan_waypoints:
+          type: array
+          items: { $ref: '#/components/schemas/Vec2' }
+        obstacles:
+          type: array
+          items:
+            oneOf:
+              - type: object
+                required: [kind, position, scale]
+                properties:
+                  kind: { const: rock }
+                  position: { $ref: '#/components/schemas/Vec3' }
+                  scale: { type: number }
+                  yaw: { type: number }
+              - type: object
+                required: [kind, position, size]
+                properties:
+                  kind: { const: box }
+                  position: { $ref: '#/components/schemas/Vec3' }
+                  size: { $ref: '#/components/schemas/Vec3' }
+                  name: { type: string }
+                  yaw: { type: number }
+        victims:
+          type: array
+          items:
+            type: object
+            required: [id, posture, position, rotation, scale, shirt_color]
+            properties:
+              id: { type: string }
+              posture: { type: string, enum: [face_up, sitting] }
+              position: { $ref: '#/components/schemas/Vec3' }
+              rotation:
+                type: object
+                required: [axis, angle]
+                properties:
+                  axis: { $ref: '#/components/schemas/Vec3' }
+                  angle: { type: number }
+              scale: { type: number }
+              shirt_color: { $ref: '#/components/schemas/Vec3' }
+    MissionOptions:
+      type: object
+      required: [team, detector, ugv_start, seed, noise, time_limit_s, frame_rate_hz, radio]
+      properties:
+        team: { $ref: '#/components/schemas/Team' }
+        detector: { $ref: '#/components/schemas/Detector' }
+        ugv_start: { $ref: '#/components/schemas/UgvStart' }
+        seed: { type: integer, minimum: 0 }
+        noise: { type: boolean }
+        time_limit_s: { type: number }
+        frame_rate_hz: { type: number }
+        radio: { $ref: '#/components/schemas/RadioOptionsFull' }
+    VictimSummary:
+      type: object
+      required: [id, position, detected_by, detected_at_s, reported_position, report_error_m, reached_at_s]
+      properties:
+        id: { type: string }
+        position: { $ref: '#/components/schemas/Vec2' }
+        detected_by: { type: [string, 'null'], description: '`uav`, `ugv` or null.' }
+        detected_at_s: { type: [number, 'null'] }
+        reported_position:
+          oneOf:
+            - { $ref: '#/components/schemas/Vec2' }
+            - { type: 'null' }
+        report_error_m: { type: [number, 'null'] }
+        reached_at_s: { type: [number, 'null'] }
+    RadioStats:
+      type: object
+      required: [sent, received, rejected, dropped]
+      properties:
+        sent: { type: integer, minimum: 0 }
+        received: { type: integer, minimum: 0 }
+        rejected: { type: integer, minimum: 0 }
+        dropped: { type: integer, minimum: 0 }
+    MissionResult:
+      type: object
+      description: What a finished mission records (SPEC §7), as the CLI prints with `--json`.
+      required: [outcome, mission_time_s, search_time_s, rescue_time_s, sim_time_s, wall_time_s, real_time_factor, steps, victims, uav_path_m, ugv_path_m, ugv_collisions, radio, scenario, team, detector, seed, version, options]
+      properties:
+        outcome: { $ref: '#/components/schemas/Outcome' }
+        mission_time_s: { type: [number, 'null'] }
+        search_time_s: { type: [number, 'null'] }
+        rescue_time_s: { type: [number, 'null'] }
+        sim_time_s: { type: number, minimum: 0 }
+        wall_time_s: { type: number, minimum: 0 }
+        real_time_factor: { type: [number, 'null'], description: null only when the wall time was 0. }
+        steps: { type: integer, minimum: 0 }
+        victims:
+          type: array
+          items: { $ref: '#/components/schemas/VictimSummary' }
+        uav_path_m: { type: number, minimum: 0 }
+        ugv_path_m: { type: number, minimum: 0 }
+        ugv_collisions: { type: integer, minimum: 0 }
+        radio: { $ref: '#/components/schemas/RadioStats' }
+        scenario: { type: string }
+        team: { $ref: '#/components/schemas/Team' }
+        detector: { $ref: '#/components/schemas/Detector' }
+        seed: { type: integer, minimum: 0 }
+        version: { type: string }
+        options: { $ref: '#/components/schemas/MissionOptions' }
+    UavFrame:
+      type: object
+      required: [position, rpy, waypoint, state, footprint_half]
+      properties:
+        position: { $ref: '#/components/schemas/Vec3' }
+        rpy: { $ref: '#/components/schemas/Vec3' }
+        waypoint: { type: integer, minimum: 0 }
+        state: { type: string }
+        footprint_half: { $ref: '#/components/schemas/Vec2' }
+    UgvFrame:
+      type: object
+      required: [position, yaw, state, target, detour]
+      properties:
+        position: { $ref: '#/components/schemas/Vec2' }
+        yaw: { type: number }
+        state: { type: string }
+        target:
+          oneOf:
+            - { $ref: '#/components/schemas/Vec2' }
+            - { type: 'null' }
+        detour:
+          oneOf:
+            - { $ref: '#/components/schemas/Vec2' }
+            - { type: 'null' }
+    VictimFrame:
+      type: object
+      required: [id, tagged, reached]
+      properties:
+        id: { type: string }
+        tagged: { type: boolean }
+        reached: { type: boolean }
+    GridFrame:
+      type: object
+      required: [n, bounds, cells]
+      properties:
+        n: { type: integer, minimum: 1 }
+        bounds:
+          type: array
+          items: { type: number }
+          minItems: 4
+          maxItems: 4
+        cells:
+          type: array
+          items: { type: number }
+          description: '`cells[i * n + j]`, i along x; -1 unknown, 0 free … 1 occupied.'
+    Frame:
+      type: object
+      description: One recorded frame (occupancy `grid` only for `slam_ugv`, every 10th frame).
+      required: [t, uav, ugv, victims]
+      properties:
+        t: { type: number, minimum: 0 }
+        uav:
+          oneOf:
+            - { $ref: '#/components/schemas/UavFrame' }
+            - { type: 'null' }
+        ugv: { $ref: '#/components/schemas/UgvFrame' }
+        victims:
+          type: array
+          items: { $ref: '#/components/schemas/VictimFrame' }
+        grid: { $ref: '#/components/schemas/GridFrame' }
+    Event:
+      type: object
+      description: |
+        Something that happened, tagged by `kind`: `victim_detected` (`by`, `victim_id`,
+        `position`), `message_sent` / `message_received` / `message_rejected` (`text`),
+        `victim_reached` (`victim_id`), `phase_changed` (`agent`, `phase`), `collision`.
+      required: [kind, t]
+      properties:
+        kind:
+          type: string
+          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, phase_changed, collision]
+        t: { type: number, minimum: 0 }
+    Replay:
+      type: object
+      additionalProperties: false
+      required: [mission_id, frame_rate_hz, frames, events]
+      properties:
+        mission_id: { type: string, format: uuid }
+        frame_rate_hz: { type: number }
+        frames:
+          type: array
+          items: { $ref: '#/components/schemas/Frame' }
+        events:
+          type: array
+          items: { $ref: '#/components/schemas/Event' }
+    LiveSnapshot:
+      type: object
+      additionalProperties: false
+      required: [type, mission, scenario, frame, events]
+      properties:
+        type: { const: snapshot }
+        mission: { $ref: '#/components/schemas/Mission' }
+        scenario:
+          oneOf:
+            - { $ref: '#/components/schemas/Scenario' }
+            - { type: 'null' }
+        frame:
+          oneOf:
+            - { $ref: '#/components/schemas/Frame' }
+            - { type: 'null' }
+        events:
+          type: array
+          items: { $ref: '#/components/schemas/Event' }
+    LiveFrame:
+      allOf:
+        - { $ref: '#/components/schemas/Frame' }
+        - type: object
+          required: [type]
+          properties:
+            type: { const: frame }
+    LiveEvent:
+      allOf:
+        - { $ref: '#/components/schemas/Event' }
+        - type: object
+          required: [type]
+          properties:
+            type: { const: event }
+    LiveResult:
+      type: object
+      additionalProperties: false
+      required: [type, status, result, error]
+      properties:
+        type: { const: result }
+        status: { $ref: '#/components/schemas/MissionStatus' }
+        result:
+          oneOf:
+            - { $ref: '#/components/schemas/MissionResult' }
+            - { type: 'null' }
+        error: { type: [string, 'null'] }
+    LiveError:
+      type: object
+      additionalProperties: false
+      required: [type, error]
+      properties:
+        type: { const: error }
+        error: { $ref: '#/components/schemas/Error/properties/error' }

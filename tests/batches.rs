@@ -1,0 +1,265 @@
+//! Batches and comparisons: a batch expands into scenarios × teams × seeds, runs to the
+//! end, and its comparison numbers (and `/api/comparisons`, and the CSV) agree with the
+//! stored results recomputed here; batch validation names the field; custom scenarios are
+//! stored, listed, used and protected against name clashes; `/metrics` counts the runs.
+use sar_e2e::spawn_app;
+use sar_server::stats::{ratio_of_means, summarize};
+use serde_json::{Value, json};
+
+fn close(a: &Value, b: Option<f64>) {
+    match (a.as_f64(), b) {
+        (Some(x), Some(y)) => assert!((x - y).abs() <= 1e-9 * y.abs().max(1.0), "{x} vs {y}"),
+        (None, None) => assert!(a.is_null(), "{a}"),
+        other => panic!("mismatch {other:?}"),
+    }
+}
+
+#[tokio::test]
+async fn a_batch_runs_and_its_comparison_matches_the_stored_results() {
+    let app = spawn_app().await;
+    let resp = app
+        .client
+        .post(app.url("/api/batches"))
+        .json(&json!({"scenario": "scenario-1", "count": 3, "seed_start": 10, "time_limit_s": 2.0}))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 202);
+    let location = resp.headers()["location"].to_str().unwrap().to_string();
+    let accepted: Value = resp.json().await.unwrap();
+    let id = accepted["id"].as_str().unwrap().to_string();
+    assert_eq!(location, format!("/api/batches/{id}"));
+    assert_eq!(accepted["mission_count"], 6);
+    assert_eq!(accepted["request"]["seeds"], json!([10, 11, 12]));
+    assert_eq!(accepted["request"]["teams"], json!(["uav_ugv", "slam_ugv"]));
+    let missions = accepted["missions"].as_array().unwrap();
+    assert_eq!(missions.len(), 6);
+    assert!(missions.iter().all(|m| m["status"] == "queued"));
+
+    let batch = app.wait_batch(&id).await;
+    assert_eq!(batch["counts"]["succeeded"], 6);
+    assert_eq!(batch["progress"], 1.0);
+
+    // Recompute from the stored missions of the batch.
+    let (_, list) = app
+        .get_json(&format!("/api/missions?batch={id}&limit=100"))
+        .await;
+    let list = list["missions"].as_array().unwrap().clone();
+    assert_eq!(list.len(), 6);
+    assert!(list.iter().all(|m| m["batch_id"] == id.as_str()));
+    let times = |team: &str| -> Vec<f64> {
+        list.iter()
+            .filter(|m| m["team"] == team && m["result"]["outcome"] == "success")
+            .filter_map(|m| m["result"]["mission_time_s"].as_f64())
+            .collect()
+    };
+    let groups = batch["comparison"].as_array().unwrap();
+    assert_eq!(groups.len(), 1);
+    let g = &groups[0];
+    assert_eq!(g["scenario"], "scenario-1");
+    assert_eq!(g["detector"], "frame");
+    for team in ["uav_ugv", "slam_ugv"] {
+        let t = &g["teams"][team];
+        let ours = summarize(&times(team));
+        assert_eq!(t["n"], 3);
+        let successes = list
+            .iter()
+            .filter(|m| m["team"] == team && m["result"]["outcome"] == "success")
+            .count();
+        assert_eq!(t["succeeded"], successes);
+        close(&t["success_rate"], Some(successes as f64 / 3.0));
+        close(&t["mean_s"], ours.mean);
+        close(&t["median_s"], ours.median);
+        close(&t["std_s"], ours.std);
+        match ours.ci95 {
+            Some([lo, hi]) => {
+                close(&t["ci95"][0], Some(lo));
+                close(&t["ci95"][1], Some(hi));
+            }
+            None => assert!(t["ci95"].is_null()),
+        }
+    }
+    match ratio_of_means(&times("uav_ugv"), &times("slam_ugv")) {
+        Some(r) => close(&g["uav_slam_ratio"]["ratio"], Some(r.ratio)),
+        None => assert!(g["uav_slam_ratio"].is_null()),
+    }
+
+    // The same figures from /api/comparisons filtered by batch, and in the CSV.
+    let (status, cmp) = app.get_json(&format!("/api/comparisons?batch={id}")).await;
+    assert_eq!(status, 200);
+    assert_eq!(cmp["groups"][0], *g);
+    let csv = app
+        .client
+        .get(app.url(&format!("/api/comparisons.csv?batch={id}")))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(lines[0].starts_with("scenario,detector,team,n,succeeded"));
+    assert!(lines[1].starts_with("scenario-1,frame,uav_ugv,3,"));
+    assert!(lines[2].starts_with("scenario-1,frame,slam_ugv,3,"));
+
+    let (_, cmp) = app.get_json("/api/comparisons?scenario=scenario-2").await;
+    assert_eq!(cmp["groups"], json!([]));
+
+    let metrics = app
+        .client
+        .get(app.url("/metrics"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(metrics.contains("sar_queue_depth 0"), "{metrics}");
+    assert!(
+        metrics.contains("sar_mission_wall_seconds_count 6"),
+        "{metrics}"
+    );
+    assert!(
+        metrics.contains("sar_missions_accepted_total 6"),
+        "{metrics}"
+    );
+}
+
+#[tokio::test]
+async fn batch_requests_are_validated_field_by_field() {
+    let app = spawn_app().await;
+    for (body, field) in [
+        (json!({"count": 2}), "scenarios"),
+        (json!({"scenario": "scenario-1"}), "count"),
+        (json!({"scenario": "scenario-1", "count": 0}), "count"),
+        (json!({"scenario": "scenario-1", "count": 1000000}), "count"),
+        (json!({"scenario": "nowhere", "count": 2}), "scenario"),
+        (
+            json!({"scenarios": ["scenario-1", "nowhere"], "count": 2}),
+            "scenarios[1]",
+        ),
+        (json!({"scenarios": [], "count": 2}), "scenarios"),
+        (
+            json!({"scenario": "scenario-1", "teams": [], "count": 2}),
+            "teams",
+        ),
+        (
+            json!({"scenario": "scenario-1", "teams": ["uav_ugv", "uav_ugv"], "count": 2}),
+            "teams[1]",
+        ),
+        (
+            json!({"scenario": "scenario-1", "teams": ["walkers"], "count": 2}),
+            "teams[0]",
+        ),
+        (
+            json!({"scenario": "scenario-1", "seeds": [1, 1]}),
+            "seeds[1]",
+        ),
+        (
+            json!({"scenario": "scenario-1", "seeds": [1], "count": 1}),
+            "count",
+        ),
+        (
+            json!({"scenario": "scenario-1", "count": 2, "pace": 1}),
+            "pace",
+        ),
+        (
+            json!({"scenario": "scenario-1", "count": 2, "seed_start": 18446744073709551615u64}),
+            "seed_start",
+        ),
+    ] {
+        let (status, answer) = app.post_json("/api/batches", &body).await;
+        assert_eq!(status, 422, "{body} → {answer}");
+        assert_eq!(answer["error"]["field"], field, "{body} → {answer}");
+    }
+    let (status, _) = app
+        .get_json("/api/batches/0190b8a0-0000-7000-8000-000000000000")
+        .await;
+    assert_eq!(status, 404);
+}
+
+#[tokio::test]
+async fn a_thousand_mission_batch_is_accepted_at_once() {
+    let app = spawn_app_with_no_workers().await;
+    let (status, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenarios": ["scenario-1", "scenario-2"], "count": 250}),
+        )
+        .await;
+    assert_eq!(status, 202, "{b}");
+    assert_eq!(b["mission_count"], 1000);
+    let (_, batch) = app
+        .get_json(&format!("/api/batches/{}", b["id"].as_str().unwrap()))
+        .await;
+    assert_eq!(batch["counts"]["queued"], 1000);
+    assert_eq!(batch["done"], false);
+}
+
+async fn spawn_app_with_no_workers() -> sar_e2e::TestApp {
+    sar_e2e::spawn_app_with(|c| c.workers = 0).await
+}
+
+#[tokio::test]
+async fn custom_scenarios_are_stored_listed_and_used() {
+    let app = spawn_app().await;
+    let (_, mut spec) = app.get_json("/api/scenarios/scenario-1").await;
+    spec["name"] = json!("my-arena");
+    spec["description"] = json!("scenario-1 with a moved victim");
+    spec["victims"][0]["position"][0] = json!(1.25);
+    let resp = app
+        .client
+        .post(app.url("/api/scenarios"))
+        .json(&spec)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 201);
+    assert_eq!(resp.headers()["location"], "/api/scenarios/my-arena");
+    let (status, again) = app.post_json("/api/scenarios", &spec).await;
+    assert_eq!(status, 409, "{again}");
+    assert_eq!(again["error"]["code"], "name_taken");
+    let mut builtin_clash = spec.clone();
+    builtin_clash["name"] = json!("scenario-2");
+    let (status, _) = app.post_json("/api/scenarios", &builtin_clash).await;
+    assert_eq!(status, 409);
+
+    let (_, list) = app.get_json("/api/scenarios").await;
+    let names: Vec<&str> = list["scenarios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["scenario-1", "scenario-2", "my-arena"]);
+    let (status, got) = app.get_json("/api/scenarios/my-arena").await;
+    assert_eq!(status, 200);
+    assert_eq!(got, spec);
+    let (status, _) = app.get_json("/api/scenarios/nope").await;
+    assert_eq!(status, 404);
+
+    let (status, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "my-arena", "team": "uav_ugv", "time_limit_s": 1.0}),
+        )
+        .await;
+    assert_eq!(status, 202, "{m}");
+    let done = app.wait_finished(m["id"].as_str().unwrap()).await;
+    assert_eq!(done["result"]["scenario"], "my-arena");
+
+    // Invalid scenarios are rejected naming the field.
+    let mut bad = spec.clone();
+    bad["name"] = json!("bad-one");
+    bad["arena"]["size"][0] = json!(-4.0);
+    let (status, e) = app.post_json("/api/scenarios", &bad).await;
+    assert_eq!(status, 422);
+    assert_eq!(e["error"]["field"], "arena.size");
+    let mut unknown = spec.clone();
+    unknown["name"] = json!("unknown-field");
+    unknown["obstacles"][0]["scael"] = json!(3);
+    let (status, e) = app.post_json("/api/scenarios", &unknown).await;
+    assert_eq!(status, 422);
+    assert_eq!(e["error"]["field"], "obstacles[0].scael");
+}

@@ -1,0 +1,478 @@
+//! `openapi.yaml` is exact: every documented route exists and is exercised here, every
+//! answer's status is documented for its operation, and every JSON body (including each
+//! WebSocket message) validates against the documented schema with `jsonschema`.
+use std::collections::BTreeSet;
+use std::sync::Mutex;
+use std::time::Duration;
+
+use futures::StreamExt;
+use sar_e2e::{TestApp, spawn_app};
+use serde_json::{Value, json};
+use tokio_tungstenite::tungstenite::Message;
+
+struct Contract {
+    doc: Value,
+    seen: Mutex<BTreeSet<(String, String)>>,
+}
+
+impl Contract {
+    fn load() -> Self {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../openapi.yaml");
+        let text = std::fs::read_to_string(path).expect("openapi.yaml");
+        let doc: Value = serde_yaml::from_str(&text).expect("openapi.yaml is YAML");
+        assert_eq!(doc["openapi"], "3.1.0");
+        Self {
+            doc,
+            seen: Mutex::new(BTreeSet::new()),
+        }
+    }
+
+    fn operations(&self) -> BTreeSet<(String, String)> {
+        let mut ops = BTreeSet::new();
+        for (path, item) in self.doc["paths"].as_object().unwrap() {
+            for method in item.as_object().unwrap().keys() {
+                ops.insert((path.clone(), method.clone()));
+            }
+        }
+        ops
+    }
+
+    fn validate_against(&self, schema: &Value, body: &Value, what: &str) {
+        let root = json!({
+            "$schema": "https://json-schema.org/draft/2020-12/schema",
+            "components": self.doc["components"],
+            "allOf": [schema],
+        });
+        let validator = jsonschema::validator_for(&root).expect("schema compiles");
+        let errors: Vec<String> = validator
+            .iter_errors(body)
+            .map(|e| format!("{} at {}", e, e.instance_path()))
+            .collect();
+        assert!(
+            errors.is_empty(),
+            "{what}: body does not match the contract:\n{}\n{body:#}",
+            errors.join("\n")
+        );
+    }
+
+    /// Check one answer: documented status, content type, and JSON body schema.
+    fn check(&self, path: &str, method: &str, status: u16, content_type: &str, body: &[u8]) {
+        self.seen
+            .lock()
+            .unwrap()
+            .insert((path.to_string(), method.to_string()));
+        let op = &self.doc["paths"][path][method];
+        assert!(op.is_object(), "{method} {path} is not in openapi.yaml");
+        let resp = &op["responses"][status.to_string()];
+        assert!(
+            resp.is_object(),
+            "{method} {path} answered {status}, which is not documented"
+        );
+        let resp = match resp["$ref"].as_str() {
+            Some(r) => &self.doc["components"]["responses"][r.rsplit('/').next().unwrap()],
+            None => resp,
+        };
+        let mime = content_type.split(';').next().unwrap().trim();
+        let media = &resp["content"][mime];
+        assert!(
+            media.is_object(),
+            "{method} {path} {status}: content type {mime} not documented"
+        );
+        if mime == "application/json" {
+            let v: Value = serde_json::from_slice(body).expect("JSON body");
+            self.validate_against(&media["schema"], &v, &format!("{method} {path} {status}"));
+        }
+    }
+
+    /// Send a request, check the answer, return (status, JSON or Null, headers).
+    async fn call(
+        &self,
+        app: &TestApp,
+        method: &str,
+        template: &str,
+        path: &str,
+        body: Option<&Value>,
+    ) -> (u16, Value) {
+        let url = app.url(path);
+        let req = match method {
+            "get" => app.client.get(url),
+            "post" => app.client.post(url),
+            _ => unreachable!(),
+        };
+        let req = match body {
+            Some(b) => req.json(b),
+            None => req,
+        };
+        let resp = req.send().await.expect("request");
+        let status = resp.status().as_u16();
+        let ct = resp
+            .headers()
+            .get("content-type")
+            .map(|v| v.to_str().unwrap().to_string())
+            .unwrap_or_default();
+        let bytes = resp.bytes().await.unwrap();
+        self.check(template, method, status, &ct, &bytes);
+        (
+            status,
+            serde_json::from_slice(&bytes).unwrap_or(Value::Null),
+        )
+    }
+}
+
+#[tokio::test]
+async fn every_route_exists_and_every_answer_matches_the_contract() {
+    let c = Contract::load();
+    let app = spawn_app().await;
+
+    // Scenarios.
+    let (s, list) = c
+        .call(&app, "get", "/api/scenarios", "/api/scenarios", None)
+        .await;
+    assert_eq!(s, 200);
+    assert!(list["scenarios"].as_array().unwrap().len() >= 2);
+    let (s, mut spec) = c
+        .call(
+            &app,
+            "get",
+            "/api/scenarios/{name}",
+            "/api/scenarios/scenario-1",
+            None,
+        )
+        .await;
+    assert_eq!(s, 200);
+    spec["name"] = json!("contract-arena");
+    let (s, _) = c
+        .call(
+            &app,
+            "post",
+            "/api/scenarios",
+            "/api/scenarios",
+            Some(&spec),
+        )
+        .await;
+    assert_eq!(s, 201);
+    let (s, _) = c
+        .call(
+            &app,
+            "post",
+            "/api/scenarios",
+            "/api/scenarios",
+            Some(&spec),
+        )
+        .await;
+    assert_eq!(s, 409);
+    let (s, _) = c
+        .call(
+            &app,
+            "get",
+            "/api/scenarios/{name}",
+            "/api/scenarios/none-such",
+            None,
+        )
+        .await;
+    assert_eq!(s, 404);
+
+    // Missions: both teams, one inline scenario.
+    let mut ids = Vec::new();
+    for body in [
+        json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1, "time_limit_s": 1.5}),
+        json!({"scenario": "scenario-2", "team": "slam_ugv", "seed": 2, "time_limit_s": 1.5, "detector": "supervisor", "radio": {"loss": 0.1}}),
+        json!({"scenario_spec": spec, "team": "uav_ugv", "time_limit_s": 1.0, "pace": 100.0}),
+    ] {
+        let (s, m) = c
+            .call(&app, "post", "/api/missions", "/api/missions", Some(&body))
+            .await;
+        assert_eq!(s, 202, "{m}");
+        ids.push(m["id"].as_str().unwrap().to_string());
+    }
+    for id in &ids {
+        app.wait_finished(id).await;
+        let (s, m) = c
+            .call(
+                &app,
+                "get",
+                "/api/missions/{id}",
+                &format!("/api/missions/{id}"),
+                None,
+            )
+            .await;
+        assert_eq!(s, 200);
+        assert_eq!(m["status"], "succeeded");
+        let (s, _) = c
+            .call(
+                &app,
+                "get",
+                "/api/missions/{id}/frames",
+                &format!("/api/missions/{id}/frames"),
+                None,
+            )
+            .await;
+        assert_eq!(s, 200);
+        let (s, _) = c
+            .call(
+                &app,
+                "post",
+                "/api/missions/{id}/cancel",
+                &format!("/api/missions/{id}/cancel"),
+                None,
+            )
+            .await;
+        assert_eq!(s, 409);
+    }
+    let (s, page) = c
+        .call(&app, "get", "/api/missions", "/api/missions?limit=2", None)
+        .await;
+    assert_eq!(s, 200);
+    let next = page["next"].as_str().unwrap().to_string();
+    let (s, _) = c
+        .call(
+            &app,
+            "get",
+            "/api/missions",
+            &format!("/api/missions?limit=2&next={next}"),
+            None,
+        )
+        .await;
+    assert_eq!(s, 200);
+    let (s, _) = c
+        .call(
+            &app,
+            "get",
+            "/api/missions.csv",
+            "/api/missions.csv?team=uav_ugv",
+            None,
+        )
+        .await;
+    assert_eq!(s, 200);
+
+    // A mission watched live: every WebSocket message matches the documented union.
+    let (s, m) = c
+        .call(
+            &app,
+            "post",
+            "/api/missions",
+            "/api/missions",
+            Some(&json!({"scenario": "scenario-1", "team": "slam_ugv", "seed": 4, "time_limit_s": 2.0, "pace": 10.0})),
+        )
+        .await;
+    assert_eq!(s, 202);
+    let live_id = m["id"].as_str().unwrap().to_string();
+    let (mut ws, resp) =
+        tokio_tungstenite::connect_async(app.ws_url(&format!("/api/missions/{live_id}/live")))
+            .await
+            .unwrap();
+    assert_eq!(resp.status().as_u16(), 101);
+    assert!(c.doc["paths"]["/api/missions/{id}/live"]["get"]["responses"]["101"].is_object());
+    let live_schema = c.doc["paths"]["/api/missions/{id}/live"]["get"]["responses"]["101"]["content"]
+        ["application/json"]["schema"]
+        .clone();
+    let mut kinds = Vec::new();
+    loop {
+        let msg = tokio::time::timeout(Duration::from_secs(60), ws.next())
+            .await
+            .expect("live message in time");
+        match msg {
+            Some(Ok(Message::Text(t))) => {
+                let v: Value = serde_json::from_str(t.as_str()).unwrap();
+                c.validate_against(&live_schema, &v, "live message");
+                kinds.push(v["type"].as_str().unwrap().to_string());
+            }
+            Some(Ok(Message::Close(_))) | None | Some(Err(_)) => break,
+            Some(Ok(_)) => {}
+        }
+    }
+    assert_eq!(kinds.first().map(String::as_str), Some("snapshot"));
+    assert_eq!(kinds.last().map(String::as_str), Some("result"));
+    let (s, _) = c
+        .call(
+            &app,
+            "get",
+            "/api/missions/{id}/live",
+            &format!("/api/missions/{live_id}/live"),
+            None,
+        )
+        .await;
+    assert_eq!(s, 400);
+
+    // Batches and comparisons.
+    let (s, b) = c
+        .call(
+            &app,
+            "post",
+            "/api/batches",
+            "/api/batches",
+            Some(&json!({"scenarios": ["scenario-1", "contract-arena"], "seeds": [5, 6], "time_limit_s": 1.0})),
+        )
+        .await;
+    assert_eq!(s, 202, "{b}");
+    let bid = b["id"].as_str().unwrap().to_string();
+    app.wait_batch(&bid).await;
+    let (s, _) = c
+        .call(
+            &app,
+            "get",
+            "/api/batches/{id}",
+            &format!("/api/batches/{bid}"),
+            None,
+        )
+        .await;
+    assert_eq!(s, 200);
+    let (s, cmp) = c
+        .call(&app, "get", "/api/comparisons", "/api/comparisons", None)
+        .await;
+    assert_eq!(s, 200);
+    assert!(!cmp["groups"].as_array().unwrap().is_empty());
+    let (s, _) = c
+        .call(
+            &app,
+            "get",
+            "/api/comparisons.csv",
+            &format!("/api/comparisons.csv?batch={bid}"),
+            None,
+        )
+        .await;
+    assert_eq!(s, 200);
+
+    // Operations.
+    for path in ["/healthz", "/metrics", "/openapi.yaml"] {
+        let (s, _) = c.call(&app, "get", path, path, None).await;
+        assert_eq!(s, 200);
+    }
+
+    // Documented errors keep the Error schema.
+    let zero = "/api/missions/00000000-0000-0000-0000-000000000000";
+    for (method, template, path, body, status) in [
+        (
+            "get",
+            "/api/missions",
+            "/api/missions?limit=0".to_string(),
+            None,
+            400,
+        ),
+        ("get", "/api/missions/{id}", zero.to_string(), None, 404),
+        (
+            "get",
+            "/api/missions/{id}",
+            "/api/missions/nope".to_string(),
+            None,
+            400,
+        ),
+        (
+            "get",
+            "/api/missions/{id}/frames",
+            format!("{zero}/frames"),
+            None,
+            404,
+        ),
+        (
+            "post",
+            "/api/missions/{id}/cancel",
+            format!("{zero}/cancel"),
+            None,
+            404,
+        ),
+        (
+            "get",
+            "/api/missions/{id}/live",
+            format!("{zero}/live"),
+            None,
+            404,
+        ),
+        (
+            "post",
+            "/api/missions",
+            "/api/missions".to_string(),
+            Some(json!({"team": "uav_ugv"})),
+            422,
+        ),
+        (
+            "post",
+            "/api/batches",
+            "/api/batches".to_string(),
+            Some(json!({"scenario": "scenario-1"})),
+            422,
+        ),
+        (
+            "get",
+            "/api/batches/{id}",
+            "/api/batches/00000000-0000-0000-0000-000000000000".to_string(),
+            None,
+            404,
+        ),
+        (
+            "get",
+            "/api/comparisons",
+            "/api/comparisons?detector=eyes".to_string(),
+            None,
+            400,
+        ),
+        (
+            "get",
+            "/api/comparisons.csv",
+            "/api/comparisons.csv?bogus=1".to_string(),
+            None,
+            400,
+        ),
+        (
+            "get",
+            "/api/missions.csv",
+            "/api/missions.csv?status=x".to_string(),
+            None,
+            400,
+        ),
+        (
+            "post",
+            "/api/scenarios",
+            "/api/scenarios".to_string(),
+            Some(json!({"name": "x"})),
+            422,
+        ),
+    ] {
+        let (s, e) = c.call(&app, method, template, &path, body.as_ref()).await;
+        assert_eq!(s, status, "{method} {path}: {e}");
+    }
+    let resp = app
+        .client
+        .post(app.url("/api/missions"))
+        .body("not json")
+        .send()
+        .await
+        .unwrap();
+    let ct = resp.headers()["content-type"].to_str().unwrap().to_string();
+    let status = resp.status().as_u16();
+    assert_eq!(status, 415);
+    c.check(
+        "/api/missions",
+        "post",
+        status,
+        &ct,
+        &resp.bytes().await.unwrap(),
+    );
+
+    // Every documented operation was exercised (so each route exists).
+    let seen = c.seen.lock().unwrap().clone();
+    let missing: Vec<_> = c.operations().difference(&seen).cloned().collect();
+    assert!(missing.is_empty(), "not exercised: {missing:?}");
+}
+
+#[test]
+fn the_contract_rejects_bodies_that_do_not_match() {
+    let c = Contract::load();
+    let mission = json!({"$ref": "#/components/schemas/Mission"});
+    let root = |schema: &Value| {
+        json!({
+            "$schema": "https://json-schema.org/draft/2020-12/schema",
+            "components": c.doc["components"],
+            "allOf": [schema],
+        })
+    };
+    let v = jsonschema::validator_for(&root(&mission)).unwrap();
+    assert!(!v.is_valid(&json!({"id": "x"})), "missing fields must fail");
+    let err =
+        jsonschema::validator_for(&root(&json!({"$ref": "#/components/schemas/Error"}))).unwrap();
+    assert!(err.is_valid(&json!({"error": {"code": "not_found", "message": "m", "field": null}})));
+    assert!(!err.is_valid(&json!({"error": {"code": 1, "message": "m", "field": null}})));
+    assert!(
+        !err.is_valid(&json!({"error": {"code": "x", "message": "m", "field": null, "extra": 1}}))
+    );
+}
