@@ -48,9 +48,19 @@ pub struct ServeConfig {
     pub static_dir: PathBuf,
 
     /// Token required (as `Authorization: Bearer <token>`) on every mutating request when
-    /// set; hook for the reliability work (issue 6). Absent = open.
+    /// set (see [`crate::auth`]). Absent = open.
     #[arg(long, env = "SAR_API_TOKEN", hide_env_values = true)]
     pub api_token: Option<String>,
+
+    /// Guard reads of `/api/…` and `/metrics` with the token too (needs `--api-token`);
+    /// see [`crate::auth`].
+    #[arg(long, env = "SAR_PRIVATE")]
+    pub private: bool,
+
+    /// Browser origin allowed to call the API cross-site (repeatable; env: comma-separated).
+    /// None by default: no CORS headers are sent. See [`crate::auth`].
+    #[arg(long, env = "SAR_CORS_ORIGIN", value_delimiter = ',')]
+    pub cors_origin: Vec<String>,
 }
 
 impl Default for ServeConfig {
@@ -66,6 +76,8 @@ impl Default for ServeConfig {
             shutdown_grace_s: 5.0,
             static_dir: PathBuf::from("static"),
             api_token: None,
+            private: false,
+            cors_origin: Vec::new(),
         }
     }
 }
@@ -92,6 +104,7 @@ impl ServeConfig {
         if !(self.shutdown_grace_s.is_finite() && self.shutdown_grace_s >= 0.0) {
             anyhow::bail!("--shutdown-grace-s must be >= 0");
         }
+        crate::auth::check(self)?;
         Ok(())
     }
 }

@@ -2,6 +2,7 @@
 //!
 //! # Layout
 //! - [`config`]: flags and environment of the service (`sar serve --help`).
+//! - [`auth`]: the optional API token, `--private` reads, CORS (off by default).
 //! - [`routes`]: the HTTP API, one module per resource, on one [`router`]; thin handlers.
 //! - [`extract`] / [`error`]: request parsing that names the bad field; the one JSON error
 //!   shape of every answer.
@@ -22,6 +23,7 @@ use std::time::Duration;
 use tokio::net::TcpListener;
 use tokio::sync::watch;
 
+pub mod auth;
 pub mod catalog;
 pub mod cli;
 pub mod comparisons;
@@ -111,6 +113,7 @@ pub async fn serve(
     let state = AppState::new(Arc::new(sqlite), config.clone(), stop_rx.clone());
     let workers = worker::spawn_workers(&state, config.workers, stop_rx);
     let app = router(state.clone());
+    auth::warn_if_exposed(&config, listener.local_addr()?);
     tracing::info!(
         addr = %listener.local_addr()?,
         workers = config.workers,

@@ -3,17 +3,16 @@
 use std::time::Duration;
 
 use axum::Router;
-use axum::extract::{DefaultBodyLimit, Request, State};
-use axum::http::{Method, StatusCode, header};
-use axum::middleware::{self, Next};
-use axum::response::{IntoResponse, Response};
+use axum::extract::{DefaultBodyLimit, Request};
+use axum::http::StatusCode;
+use axum::middleware;
 use axum::routing::{get, post};
 use tower_http::compression::CompressionLayer;
 use tower_http::limit::RequestBodyLimitLayer;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
 use tower_http::services::ServeDir;
 use tower_http::timeout::TimeoutLayer;
-use tower_http::trace::TraceLayer;
+use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
 use crate::AppState;
 use crate::error::{AppError, json_errors};
@@ -30,12 +29,13 @@ pub mod scenarios;
 ///
 /// Layers, outermost first: request id (`x-request-id`, set when absent and echoed),
 /// tracing (one span per request with its id), compression (gzip), the JSON error shape
-/// for every error answer below it, timeout (408), body limit (413), the API-token check.
+/// for every error answer below it, timeout (408), body limit (413), the API-token check
+/// ([`crate::auth`]); CORS around all of it when configured.
 pub fn router(state: AppState) -> Router {
     let static_dir = ServeDir::new(&state.config.static_dir).append_index_html_on_directories(true);
     let timeout = Duration::from_secs_f64(state.config.request_timeout_s);
     let limit = state.config.max_body_bytes;
-    Router::new()
+    let app = Router::new()
         .route("/api/missions", post(missions::create).get(missions::list))
         .route("/api/missions.csv", get(missions::csv))
         .route("/api/missions/{id}", get(missions::get))
@@ -52,7 +52,10 @@ pub fn router(state: AppState) -> Router {
         .route("/metrics", get(ops::metrics))
         .route("/openapi.yaml", get(ops::openapi))
         .fallback_service(static_dir)
-        .layer(middleware::from_fn_with_state(state.clone(), require_token))
+        .layer(middleware::from_fn_with_state(
+            state.clone(),
+            crate::auth::require_token,
+        ))
         .layer(DefaultBodyLimit::max(limit))
         .layer(RequestBodyLimitLayer::new(limit))
         .layer(TimeoutLayer::with_status_code(StatusCode::REQUEST_TIMEOUT, timeout))
@@ -66,36 +69,20 @@ pub fn router(state: AppState) -> Router {
                     .and_then(|v| v.to_str().ok())
                     .unwrap_or("-");
                 tracing::info_span!("request", method = %req.method(), uri = %req.uri(), request_id = %id)
-            }),
+            })
+            // The access log: one INFO line per answer (status, latency) in the span
+            // above, so every line carries the request id.
+            .on_response(DefaultOnResponse::new().level(tracing::Level::INFO)),
         )
         .layer(PropagateRequestIdLayer::x_request_id())
         .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))
-        .with_state(state)
-}
-
-/// When `--api-token` is set, every mutating request (not GET/HEAD/OPTIONS) must carry
-/// `Authorization: Bearer <token>`; 401 otherwise. Compared in constant time.
-async fn require_token(State(state): State<AppState>, req: Request, next: Next) -> Response {
-    if let Some(token) = state.config.api_token.as_deref()
-        && !matches!(*req.method(), Method::GET | Method::HEAD | Method::OPTIONS)
-    {
-        let given = req
-            .headers()
-            .get(header::AUTHORIZATION)
-            .and_then(|v| v.to_str().ok())
-            .and_then(|v| v.strip_prefix("Bearer "))
-            .unwrap_or("");
-        let same = given.len() == token.len()
-            && given
-                .bytes()
-                .zip(token.bytes())
-                .fold(0u8, |acc, (a, b)| acc | (a ^ b))
-                == 0;
-        if !same {
-            return AppError::Unauthorized.into_response();
-        }
+        .with_state(state.clone());
+    // CORS only when configured (`--cors-origin`); outermost, so that error answers
+    // (401, 413, 429) carry the headers too and a browser can read them.
+    match crate::auth::cors_layer(&state.config) {
+        Some(cors) => app.layer(cors),
+        None => app,
     }
-    next.run(req).await
 }
 
 /// Refuse new work while shutting down (503).
