@@ -122,10 +122,10 @@ export async function listAll(path, params, max = 2000) {
   let next = null;
   for (let page = 0; page < 50 && items.length < max; page += 1) {
     const p = new URLSearchParams(params);
-    p.set('limit', '200');
+    p.set('limit', '500');
     if (next) p.set('next', next);
     const r = await get(`${path}?${p}`);
-    items.push(...(r.items || []));
+    items.push(...(r.missions || r.items || []));
     next = r.next;
     if (!next) break;
   }

@@ -8,6 +8,8 @@ use std::time::Duration;
 use sar_server::config::ServeConfig;
 use serde_json::Value;
 
+pub mod browser;
+
 /// Upper bound of any single wait in these helpers.
 pub const WAIT: Duration = Duration::from_secs(120);
 

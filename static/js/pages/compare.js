@@ -183,16 +183,17 @@ export function mount(root, { params }) {
     try {
       const b = await get(`/api/batches/${encodeURIComponent(f.batch)}`);
       const ms = b.missions || [];
-      const done = ms.filter((m) => ['succeeded', 'failed', 'cancelled'].includes(m.status)).length;
-      const total = ms.length || (b.progress && b.progress.total) || 0;
-      const running = ms.filter((m) => m.status === 'running').length;
+      const c = b.counts;
+      const total = b.mission_count ?? ms.length;
+      const done = c ? c.succeeded + c.failed + c.cancelled : ms.filter((m) => ['succeeded', 'failed', 'cancelled'].includes(m.status)).length;
+      const running = c ? c.running : ms.filter((m) => m.status === 'running').length;
       batchBox.replaceChildren(
         `Batch ${f.batch.slice(0, 8)}: ${done}/${total} missions finished${running ? `, ${running} running` : ''}. `,
         el('progress', { max: total || 1, value: done, style: 'max-width:300px', 'aria-label': 'batch progress' }),
         ' ',
         el('a', { href: `#/missions${query({ batch: f.batch })}` }, 'its missions'),
       );
-      return total > 0 && done === total;
+      return b.done ?? (total > 0 && done === total);
     } catch (e) {
       batchBox.textContent = `Batch ${f.batch}: ${e.message}`;
       return true;

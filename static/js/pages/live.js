@@ -24,6 +24,8 @@ export function mount(root, { arg: id }) {
   const cancelBtn = el('button', { type: 'button', hidden: true }, 'Cancel mission');
   const replayLink = el('a', { class: 'btn', href: `#/replay/${id}`, hidden: true }, 'Replay');
   const gridToggle = el('input', { type: 'checkbox', id: 'grid-toggle', checked: true });
+  // Shown once a frame carries an occupancy grid (slam_ugv missions only).
+  const gridBar = el('div', { class: 'toolbar', hidden: true }, el('label', { for: 'grid-toggle', style: 'display:flex;gap:6px;align-items:center' }, gridToggle, 'SLAM occupancy grid overlay'));
   const canvas = el('canvas', { class: 'arena', id: 'live-canvas', role: 'img', 'aria-label': 'Top-down live view of the arena' });
   const banner = el('div', { class: 'form-error', role: 'status', id: 'live-banner' });
   const panel = new StatePanel();
@@ -39,7 +41,7 @@ export function mount(root, { arg: id }) {
       el(
         'section',
         { class: 'panel', 'aria-label': 'Arena' },
-        el('div', { class: 'toolbar' }, el('label', { for: 'grid-toggle', style: 'display:flex;gap:6px;align-items:center' }, gridToggle, 'SLAM occupancy grid overlay')),
+        gridBar,
         el('div', { class: 'canvas-wrap' }, canvas),
         legend(),
       ),
@@ -111,6 +113,7 @@ export function mount(root, { arg: id }) {
   }
 
   function onFrame(f) {
+    if (f.grid) gridBar.hidden = false;
     view.setFrame(f);
     panel.update(f, timeLimit);
     state.frames += 1;
@@ -149,7 +152,10 @@ export function mount(root, { arg: id }) {
         for (const f of list) {
           if (f.uav) view.uavPath.push(f.uav.position.slice(0, 2));
           if (f.ugv) view.ugvPath.push(f.ugv.position.slice(0, 2));
-          if (f.grid) view.grid = f.grid;
+          if (f.grid) {
+            view.grid = f.grid;
+            gridBar.hidden = false;
+          }
         }
         if (list.length) onFrame(list[list.length - 1]);
         if (log.count === 0) for (const e of deriveEvents(list)) log.add(e.t, e.text);

@@ -63,6 +63,9 @@ export function mount(root, { params }) {
   );
   root.append(
     el('h1', {}, 'Missions'),
+    filters.batch
+      ? el('p', {}, `Showing batch ${filters.batch.slice(0, 8)}. `, el('a', { href: `#/compare${query({ batch: filters.batch })}` }, 'Compare the teams of this batch'), '.')
+      : null,
     el('section', { class: 'panel' }, form, el('div', { class: 'table-wrap' }, table), info, more),
   );
 
@@ -141,7 +144,7 @@ export function mount(root, { params }) {
     try {
       const r = await get(`/api/missions${query(apiParams({ limit: PAGE, next: append ? next : '' }))}`);
       if (closed) return;
-      rows = append ? rows.concat(r.items || []) : r.items || [];
+      rows = append ? rows.concat(r.missions || r.items || []) : r.missions || r.items || [];
       next = r.next || null;
       render();
     } catch (e) {
@@ -153,9 +156,9 @@ export function mount(root, { params }) {
   /** Re-read the rows already shown (same count) to update progress. */
   async function refresh() {
     try {
-      const r = await get(`/api/missions${query(apiParams({ limit: Math.max(PAGE, rows.length) }))}`);
+      const r = await get(`/api/missions${query(apiParams({ limit: Math.min(500, Math.max(PAGE, rows.length)) }))}`);
       if (closed) return;
-      rows = r.items || [];
+      rows = r.missions || r.items || [];
       next = r.next || null;
       render();
     } catch (e) {

@@ -27,6 +27,8 @@ export function mount(root, { arg: id }) {
   const scrub = el('input', { type: 'range', id: 'replay-scrub', min: 0, max: 0, value: 0, step: 1, 'aria-label': 'Replay position', disabled: true });
   const timeLabel = el('span', { class: 'small', style: 'font-variant-numeric:tabular-nums;min-width:9em' }, '–');
   const gridToggle = el('input', { type: 'checkbox', id: 'grid-toggle', checked: true });
+  // Shown once a frame carries an occupancy grid (slam_ugv missions only).
+  const gridBar = el('div', { class: 'toolbar', hidden: true }, el('label', { for: 'grid-toggle', style: 'display:flex;gap:6px;align-items:center' }, gridToggle, 'SLAM occupancy grid overlay'));
   const canvas = el('canvas', { class: 'arena', id: 'replay-canvas', role: 'img', 'aria-label': 'Top-down replay of the arena' });
   const panel = new StatePanel();
   const log = new EventLog();
@@ -42,7 +44,7 @@ export function mount(root, { arg: id }) {
         'section',
         { class: 'panel', 'aria-label': 'Arena' },
         el('div', { class: 'toolbar' }, playBtn, el('label', { for: 'replay-speed' }, 'Speed'), speedSel, scrub, timeLabel),
-        el('div', { class: 'toolbar' }, el('label', { for: 'grid-toggle', style: 'display:flex;gap:6px;align-items:center' }, gridToggle, 'SLAM occupancy grid overlay')),
+        gridBar,
         el('div', { class: 'canvas-wrap' }, canvas),
         legend(),
       ),
@@ -175,6 +177,7 @@ export function mount(root, { arg: id }) {
       uavPts = frames.map((f) => (f.uav ? f.uav.position.slice(0, 2) : null));
       ugvPts = frames.map((f) => f.ugv.position.slice(0, 2));
       let g = -1;
+      gridBar.hidden = !frames.some((f) => f.grid);
       gridAt = frames.map((f, i) => {
         if (f.grid) g = i;
         return g;

@@ -1,0 +1,301 @@
+//! The dashboard works in a real browser against the real server: a `uav_ugv` mission
+//! launched from the form streams live frames (the drawn UAV moves) and shows its result;
+//! a small two-team batch fills the Compare page with both teams' numbers; a bad seed gets
+//! the API's message next to the seed field; no page logs a console error.
+//! Headless Chromium via chromedriver; skipped with a message when they are missing, unless
+//! `SAR_REQUIRE_BROWSER=1`. Screenshots of every page go to `target/screenshots/`.
+
+use std::time::Duration;
+
+use fantoccini::Locator;
+use sar_e2e::browser::{Browser, ConsoleEntry};
+use sar_e2e::spawn_app;
+
+/// One Chromium at a time (2 cores are shared by everyone): tests take this lock.
+static ONE_BROWSER: tokio::sync::Mutex<()> = tokio::sync::Mutex::const_new(());
+
+const SHORT: Duration = Duration::from_secs(15);
+
+/// Base URL of the service under test: the real app on 127.0.0.1:0.
+struct Service {
+    _app: sar_e2e::TestApp,
+    base: String,
+}
+
+async fn service() -> Service {
+    let app = spawn_app().await;
+    let base = app.url("");
+    Service { _app: app, base }
+}
+
+fn no_errors(errors: &[ConsoleEntry]) {
+    assert!(errors.is_empty(), "browser console errors: {:#?}", errors);
+}
+
+/// Set an input's value as a user would (clear, then type).
+async fn type_into(b: &Browser, css: &str, text: &str) -> anyhow::Result<()> {
+    let e = b.wait_css(css, SHORT).await?;
+    e.clear().await?;
+    e.send_keys(text).await?;
+    Ok(())
+}
+
+async fn open_launch(b: &Browser, s: &Service) -> anyhow::Result<()> {
+    b.goto(&format!("{}/#/launch", s.base)).await?;
+    b.wait_js(
+        "scenarios listed in the launch form",
+        "return [...document.querySelectorAll('select[name=scenario] option')].some(o => o.value === 'scenario-1');",
+        SHORT,
+    )
+    .await?;
+    b.wait_css("select[name=scenario]", SHORT)
+        .await?
+        .select_by_value("scenario-1")
+        .await?;
+    Ok(())
+}
+
+#[tokio::test]
+async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    open_launch(&b, &s).await?;
+    b.wait_js(
+        "the map preview drawn",
+        "return document.querySelector('canvas.arena').width > 0;",
+        SHORT,
+    )
+    .await?;
+    b.screenshot("launch").await?;
+
+    b.client
+        .find(Locator::Css("input[name=team][value=uav_ugv]"))
+        .await?
+        .click()
+        .await?;
+    b.client
+        .find(Locator::Css("input[name=pace][value='10']"))
+        .await?
+        .click()
+        .await?;
+    type_into(&b, "input[name=time_limit_s]", "30").await?;
+    type_into(&b, "input[name=seed]", "7").await?;
+    b.client
+        .find(Locator::Css("form button[type=submit]"))
+        .await?
+        .click()
+        .await?;
+
+    // The live view follows the WebSocket: frames arrive and the drawn UAV moves.
+    b.wait_js(
+        "the live view",
+        "return location.hash.startsWith('#/live/');",
+        SHORT,
+    )
+    .await?;
+    let moved = b
+        .wait_js(
+            "two different drawn UAV positions",
+            "const s = window.sarLive; return s && s.frames >= 2 && s.uavPositions.length >= 2 && s.uavPositions;",
+            Duration::from_secs(60),
+        )
+        .await?;
+    let pts = moved.as_array().expect("an array of positions");
+    assert_ne!(
+        pts[0],
+        pts[pts.len() - 1],
+        "the UAV was drawn at one place only"
+    );
+    // The canvas mirrors what it drew.
+    let drawn_x = b
+        .js("return Number(document.getElementById('live-canvas').dataset.uavX);")
+        .await?;
+    assert!(
+        drawn_x.as_f64().is_some_and(f64::is_finite),
+        "data-uav-x: {drawn_x}"
+    );
+    b.screenshot("live").await?;
+
+    // The result summary replaces nothing and appears when the mission ends.
+    let outcome = b
+        .wait_js(
+            "the result summary",
+            "const r = document.getElementById('result-summary'); return r && r.dataset.outcome;",
+            Duration::from_secs(120),
+        )
+        .await?;
+    let outcome = outcome.as_str().unwrap_or_default().to_owned();
+    assert!(
+        ["success", "incomplete", "timeout"].contains(&outcome.as_str()),
+        "outcome {outcome}"
+    );
+    let frames = b.js("return window.sarLive.frames;").await?;
+    assert!(frames.as_u64().unwrap_or(0) >= 2, "frames {frames}");
+    b.js("document.getElementById('result-summary').scrollIntoView();")
+        .await?;
+    b.screenshot("live-result").await?;
+
+    // Replay of the same mission from its frames.
+    let id = b.js("return window.sarLive.id;").await?;
+    let id = id.as_str().unwrap_or_default().to_owned();
+    b.goto(&format!("{}/#/replay/{id}", s.base)).await?;
+    b.wait_js(
+        "replay frames loaded",
+        "return window.sarReplay && window.sarReplay.frames > 1;",
+        SHORT,
+    )
+    .await?;
+    b.client
+        .find(Locator::Css("#replay-play"))
+        .await?
+        .click()
+        .await?;
+    b.wait_js(
+        "the replay advancing",
+        "return window.sarReplay.index > 0;",
+        SHORT,
+    )
+    .await?;
+    b.screenshot("replay").await?;
+
+    // The history table lists it, linked.
+    b.goto(&format!("{}/#/missions", s.base)).await?;
+    b.wait_css(&format!("#missions-body tr[data-id='{id}']"), SHORT)
+        .await?;
+    b.screenshot("missions").await?;
+    b.resize(390, 844).await?;
+    b.screenshot("missions-390").await?;
+
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}
+
+#[tokio::test]
+async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+
+    // Before any mission the Compare page says what to do.
+    b.goto(&format!("{}/#/compare", s.base)).await?;
+    let empty = b.wait_css("#compare-empty", SHORT).await?.text().await?;
+    assert!(empty.contains("Launch"), "empty state: {empty}");
+    b.screenshot("compare-empty").await?;
+
+    open_launch(&b, &s).await?;
+    b.client
+        .find(Locator::Css("input[name=team][value=both]"))
+        .await?
+        .click()
+        .await?;
+    type_into(&b, "input[name=repeats]", "2").await?;
+    type_into(&b, "input[name=time_limit_s]", "20").await?;
+    let label = b
+        .client
+        .find(Locator::Css("form button[type=submit]"))
+        .await?
+        .text()
+        .await?;
+    assert_eq!(label, "Launch batch of 4 missions");
+    b.client
+        .find(Locator::Css("form button[type=submit]"))
+        .await?
+        .click()
+        .await?;
+    b.wait_js(
+        "the compare page of the batch",
+        "return location.hash.startsWith('#/compare?batch=');",
+        SHORT,
+    )
+    .await?;
+    let counts = b
+        .wait_js(
+            "both teams' numbers",
+            "const n = t => Number((document.querySelector(`.cmp-team[data-team=${t}]`) || {dataset: {}}).dataset.n);\
+             const a = n('uav_ugv'), c = n('slam_ugv'); return a >= 2 && c >= 2 && [a, c];",
+            Duration::from_secs(120),
+        )
+        .await?;
+    assert_eq!(counts, serde_json::json!([2, 2]));
+    for team in ["uav_ugv", "slam_ugv"] {
+        let text = b
+            .client
+            .find(Locator::Css(&format!(
+                ".cmp-team[data-team={team}] .success"
+            )))
+            .await?
+            .text()
+            .await?;
+        assert!(text.contains("/2 ("), "{team}: {text}");
+    }
+    b.screenshot("compare").await?;
+    b.resize(390, 844).await?;
+    b.screenshot("compare-390").await?;
+
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}
+
+#[tokio::test]
+async fn a_bad_seed_gets_the_api_message_next_to_the_seed_field() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    open_launch(&b, &s).await?;
+    type_into(&b, "input[name=seed]", "-5").await?;
+    b.client
+        .find(Locator::Css("form button[type=submit]"))
+        .await?
+        .click()
+        .await?;
+    let msg = b
+        .wait_js(
+            "the seed field error",
+            "return document.getElementById('err-seed').textContent;",
+            SHORT,
+        )
+        .await?;
+    assert!(!msg.as_str().unwrap_or_default().is_empty());
+    let invalid = b
+        .js("return document.querySelector('input[name=seed]').getAttribute('aria-invalid');")
+        .await?;
+    assert_eq!(invalid, "true");
+    let hash = b.js("return location.hash;").await?;
+    assert_eq!(hash, "#/launch", "a rejected launch stays on the form");
+    b.screenshot("launch-seed-error").await?;
+    b.resize(390, 844).await?;
+    b.screenshot("launch-390").await?;
+
+    // The only console error allowed is the browser's own note of the 4xx answer.
+    let errors = b
+        .console_errors(|e| {
+            e.source == "network"
+                && e.message.contains("/api/missions")
+                && e.message.contains("status of 4")
+        })
+        .await?;
+    no_errors(&errors);
+
+    // The console check is not vacuous: an uncaught error in the page is seen.
+    b.js("setTimeout(() => { throw new Error('sar-console-probe'); }, 0); return true;")
+        .await?;
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let probe = b.console_errors(|_| false).await?;
+    assert!(
+        probe
+            .iter()
+            .any(|e| e.message.contains("sar-console-probe")),
+        "the console capture missed an uncaught error: {probe:#?}"
+    );
+    b.close().await;
+    Ok(())
+}
