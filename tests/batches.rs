@@ -206,8 +206,8 @@ async fn custom_scenarios_are_stored_listed_and_used() {
     let app = spawn_app().await;
     let (_, mut spec) = app.get_json("/api/scenarios/scenario-1").await;
     spec["name"] = json!("my-arena");
-    spec["description"] = json!("scenario-1 with a moved victim");
-    spec["victims"][0]["position"][0] = json!(1.25);
+    spec["description"] = json!("scenario-1 with its UGV starting further left");
+    spec["ugv_start"]["position"][0] = json!(1.0);
     let resp = app
         .client
         .post(app.url("/api/scenarios"))

@@ -319,7 +319,7 @@ async fn invalid_bodies_get_the_documented_4xx_naming_the_field() {
         "scenario_spec.name",
     ));
     let mut clash = spec.clone();
-    clash["victims"][0]["position"][0] = json!(1.5);
+    clash["description"] = json!("not the built-in any more");
     cases.push((
         json!({"scenario_spec": clash, "team": "uav_ugv"}),
         422,
