@@ -10,8 +10,34 @@ export class ApiError extends Error {
   }
 }
 
+const TOKEN_KEY = 'sar-api-token';
+
+/**
+ * The API token of a server started with `--api-token` (sent as `Authorization: Bearer`);
+ * kept for this browser tab only (sessionStorage), never in the page's URL.
+ */
+export function apiToken() {
+  try {
+    return sessionStorage.getItem(TOKEN_KEY) || '';
+  } catch {
+    return '';
+  }
+}
+
+/** Remember (or, with '', forget) the API token for this tab. */
+export function setApiToken(token) {
+  try {
+    if (token) sessionStorage.setItem(TOKEN_KEY, token);
+    else sessionStorage.removeItem(TOKEN_KEY);
+  } catch {
+    // Storage disabled: the token lasts until the page is reloaded.
+  }
+}
+
 async function request(method, path, body) {
   const init = { method, headers: { accept: 'application/json' } };
+  const token = apiToken();
+  if (token) init.headers.authorization = `Bearer ${token}`;
   if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);

@@ -75,7 +75,12 @@ function groupsOf(r) {
   return arr.map(normGroup);
 }
 
-function teamCard(team, s) {
+function outcomeText(counts) {
+  const parts = Object.entries(counts || {}).sort((a, b) => b[1] - a[1]).map(([o, n]) => `${n} ${o}`);
+  return parts.length ? parts.join(', ') : '–';
+}
+
+function teamCard(team, s, outcomes) {
   const color = COLORS[team];
   const meanText = s && s.mean !== null ? fmtS(s.mean) : '–';
   const ciText = s && s.ci95 ? `95 % CI ${fmtN(s.ci95[0], 1)} – ${fmtN(s.ci95[1], 1)} s` : 'CI needs ≥ 2 successes';
@@ -92,6 +97,8 @@ function teamCard(team, s) {
       el('dd', { class: 'n' }, s ? String(s.n) : '0'),
       el('dt', {}, 'success'),
       el('dd', { class: 'success' }, s ? `${s.succeeded}/${s.n} (${fmtPct(s.success_rate)})` : '–'),
+      el('dt', {}, 'outcomes'),
+      el('dd', { class: 'outcomes' }, outcomeText(outcomes)),
       el('dt', {}, 'median'),
       el('dd', {}, fmtS(s && s.median)),
       el('dt', {}, 'std'),
@@ -117,9 +124,12 @@ function ratioText(ratio) {
   return `UAV/SLAM mean mission time = ${fmtN(ratio.value)}${ci}${verdict}`;
 }
 
-function groupCard(g, times) {
-  const rows = TEAMS.map((team) => ({ team, times: times.get(`${g.scenario}|${g.detector}|${team}`) || [], mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
+function groupCard(g, times, outcomes) {
+  const key = (team) => `${g.scenario}|${g.detector}|${team}`;
+  const rows = TEAMS.map((team) => ({ team, times: times.get(key(team)) || [], mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
   const oracle = g.detector === 'supervisor';
+  const anySuccess = TEAMS.some((t) => g.teams[t] && g.teams[t].succeeded > 0);
+  const anySearch = TEAMS.some((t) => g.teams[t] && (g.teams[t].search !== null || g.teams[t].rescue !== null));
   return el(
     'section',
     { class: 'panel cmp-group', 'data-scenario': g.scenario, 'data-detector': g.detector },
@@ -130,16 +140,20 @@ function groupCard(g, times) {
       el(
         'div',
         {},
-        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t]))),
+        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(key(t))))),
         el('p', { class: 'ratio', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
       ),
       el(
         'div',
         { class: 'cmp-charts' },
         el('h3', {}, 'Mission time of successful runs'),
-        distributionChart(rows),
+        anySuccess
+          ? distributionChart(rows)
+          : el('p', { class: 'muted' }, 'No run has reached every victim yet, so there is no mission time to plot. Runs that time out may need a longer time limit.'),
         el('h3', {}, 'Search vs rescue time (means)'),
-        stackedBars(TEAMS.map((team) => ({ team, search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue }))),
+        anySearch
+          ? stackedBars(TEAMS.map((team) => ({ team, search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue })))
+          : el('p', { class: 'muted' }, 'No run has finished its search phase yet.'),
         g.ratio ? [el('h3', {}, 'UAV/SLAM ratio of mean mission times'), ratioChart(g.ratio.value, g.ratio.ci95)] : null,
       ),
     ),
@@ -209,10 +223,15 @@ export function mount(root, { params }) {
       ]);
       if (closed) return;
       const times = new Map();
+      const outcomes = new Map();
       for (const m of missions) {
         const res = m.result;
-        if (!res || res.outcome !== 'success' || !Number.isFinite(res.mission_time_s)) continue;
+        if (!res) continue;
         const key = `${m.scenario || res.scenario}|${m.detector || res.detector}|${m.team || res.team}`;
+        if (!outcomes.has(key)) outcomes.set(key, {});
+        const oc = outcomes.get(key);
+        oc[res.outcome] = (oc[res.outcome] || 0) + 1;
+        if (res.outcome !== 'success' || !Number.isFinite(res.mission_time_s)) continue;
         if (!times.has(key)) times.set(key, []);
         times.get(key).push(res.mission_time_s);
       }
@@ -233,7 +252,7 @@ export function mount(root, { params }) {
         );
       } else {
         setChartWidth(window.innerWidth >= 1100 ? Math.min(760, body.clientWidth * 0.58) : body.clientWidth - 36);
-        body.replaceChildren(...groups.map((g) => groupCard(g, times)));
+        body.replaceChildren(...groups.map((g) => groupCard(g, times, outcomes)));
       }
     } catch (e) {
       body.replaceChildren(el('div', { class: 'panel form-error' }, `Could not load the comparison: ${e.message}`));

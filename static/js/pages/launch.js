@@ -4,7 +4,7 @@
 // field of its first segment).
 
 import { el, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
-import { ApiError, getScenario, listScenarios, post } from '../api.js';
+import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } from '../api.js';
 import { ArenaView } from '../arena.js';
 
 const CUSTOM = '__custom__';
@@ -102,6 +102,9 @@ export function mount(root) {
   const repeatsIn = el('input', { type: 'number', name: 'repeats', min: 1, max: 1000, step: 1, value: 1 });
   const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, step: 'any', value: 600 });
   const noiseIn = el('input', { type: 'checkbox', name: 'noise', id: 'f-noise' });
+  const tokenIn = el('input', { type: 'password', name: 'api_token', autocomplete: 'off', value: apiToken() });
+  const tokenField = field('api_token', 'API token', tokenIn, 'This server was started with --api-token: launching needs it (kept for this tab only).');
+  tokenField.hidden = !apiToken();
   const submit = el('button', { type: 'submit', class: 'primary' }, 'Launch mission');
   const formError = el('div', { class: 'form-error', role: 'alert', id: 'form-error' });
   const oracleNote = el(
@@ -159,6 +162,7 @@ export function mount(root) {
         el('div', { class: 'field-error', id: 'err-noise', role: 'alert' }),
       ),
     ),
+    tokenField,
     formError,
     el('div', {}, submit),
   );
@@ -186,6 +190,13 @@ export function mount(root) {
   }
 
   function showError(err) {
+    if (err instanceof ApiError && err.status === 401) {
+      tokenField.hidden = false;
+      form.querySelector('#err-api_token').textContent = apiToken() ? `${err.message} (the token was not accepted)` : err.message;
+      tokenIn.setAttribute('aria-invalid', 'true');
+      tokenIn.focus();
+      return;
+    }
     const name = err instanceof ApiError ? fieldOf(err.field) : null;
     const slot = name && form.querySelector(`#err-${name}`);
     if (slot && !slot.closest('[hidden]')) {
@@ -260,6 +271,7 @@ export function mount(root) {
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
     clearErrors();
+    if (!tokenField.hidden) setApiToken(tokenIn.value.trim());
     const body = {};
     if (scenarioSel.value === CUSTOM) {
       try {

@@ -72,7 +72,7 @@ export function mount(root, { arg: id }) {
     try {
       await post(`/api/missions/${encodeURIComponent(id)}/cancel`);
     } catch (e) {
-      banner.textContent = e.message;
+      banner.textContent = e.status === 401 ? 'Cancelling needs the API token: enter it on the Launch page.' : e.message;
     } finally {
       cancelBtn.disabled = false;
     }

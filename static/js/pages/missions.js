@@ -103,7 +103,8 @@ export function mount(root, { params }) {
                   await post(`/api/missions/${encodeURIComponent(m.id)}/cancel`);
                   refresh();
                 } catch (e) {
-                  info.textContent = e.message;
+                  info.textContent = e.status === 401 ? 'Cancelling needs the API token: enter it on the Launch page.' : e.message;
+                  ev.target.disabled = false;
                 }
               },
             },
