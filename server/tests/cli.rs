@@ -550,6 +550,8 @@ fn compare_json_agrees_with_its_runs() {
         "scenario-1",
         "--seeds",
         "0..=2",
+        "--time-limit",
+        "150",
         "--json",
     ]);
     assert_eq!(c["seeds"], serde_json::json!([0, 3]));
@@ -616,4 +618,85 @@ fn help_and_version_exit_zero() {
     assert!(ok(&["serve", "--help"]).contains("--bind"));
     assert!(ok(&["run", "--help"]).contains("--scenario-file"));
     assert!(ok(&["--version"]).contains(env!("CARGO_PKG_VERSION")));
+}
+
+#[test]
+fn bad_service_flag_or_environment_is_one_line() {
+    let err = one_line_error(&["--bind", "nowhere"]);
+    assert!(err.contains("--bind"), "{err}");
+    let o = Command::new(env!("CARGO_BIN_EXE_sar"))
+        .env("SAR_BIND", "nowhere")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("--bind"), "{err}");
+    // Service flags do not mix with a subcommand.
+    one_line_error(&["--bind", "127.0.0.1:0", "scenarios"]);
+}
+
+/// `sar` alone serves, configured from the environment (here: port 0, a temp database).
+#[test]
+fn bare_sar_serves_with_environment_config() {
+    use std::io::{BufRead, BufReader, Read, Write};
+    use std::process::Stdio;
+    use std::time::Duration;
+
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sar"))
+        .env("SAR_BIND", "127.0.0.1:0")
+        .env("SAR_DB", dir.path().join("sar.db"))
+        .env("RUST_LOG", "info")
+        .env("NO_COLOR", "1")
+        .current_dir(dir.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    for pipe in [
+        Box::new(child.stdout.take().unwrap()) as Box<dyn Read + Send>,
+        Box::new(child.stderr.take().unwrap()),
+    ] {
+        let tx = tx.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(pipe).lines().map_while(Result::ok) {
+                let _ = tx.send(line);
+            }
+        });
+    }
+    let mut addr = None;
+    let mut seen = Vec::new();
+    while let Ok(line) = rx.recv_timeout(Duration::from_secs(60)) {
+        if let Some(rest) = line.split("serving on http://").nth(1) {
+            addr = Some(
+                rest.chars()
+                    .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == ':')
+                    .collect::<String>(),
+            );
+            break;
+        }
+        seen.push(line);
+        if seen.len() > 1000 {
+            break;
+        }
+    }
+    let answer = addr.map(|addr| {
+        let mut s = std::net::TcpStream::connect(&addr).unwrap();
+        s.set_read_timeout(Some(Duration::from_secs(30))).unwrap();
+        s.write_all(b"GET /healthz HTTP/1.0\r\nHost: localhost\r\n\r\n")
+            .unwrap();
+        let mut body = String::new();
+        let _ = s.read_to_string(&mut body);
+        (addr, body)
+    });
+    let _ = child.kill();
+    let _ = child.wait();
+    let (addr, body) = answer.unwrap_or_else(|| panic!("no 'serving on' line: {seen:?}"));
+    assert!(addr.starts_with("127.0.0.1:"), "{addr}");
+    assert!(
+        body.starts_with("HTTP/1.0 200") || body.starts_with("HTTP/1.1 200"),
+        "{body}"
+    );
 }

@@ -1,0 +1,174 @@
+//! Crash safety: `kill -9` the real `sar` binary in the middle of a batch; after a restart
+//! on the same database every accepted mission completes exactly once (one row, one
+//! result, one set of victim rows, one frames blob, nothing lost) and the stored results
+//! are identical, field for field except wall-clock time, to a clean run of the same
+//! seeds.
+use std::collections::{BTreeMap, HashSet};
+use std::time::Duration;
+
+use sar_e2e::process;
+use sar_e2e::spawn_app;
+use serde_json::{Value, json};
+
+/// The batch both runs execute: 2 teams × 5 seeds. `slam_ugv` runs take long enough
+/// (about a second each at 12 s simulated) that the kill lands mid-batch.
+fn batch() -> Value {
+    json!({
+        "scenario": "scenario-1",
+        "teams": ["uav_ugv", "slam_ugv"],
+        "count": 5,
+        "seed_start": 41,
+        "time_limit_s": 12.0
+    })
+}
+
+/// A result without the fields that legitimately differ between identical runs.
+fn comparable(result: &Value) -> Value {
+    let mut r = result.clone();
+    let o = r.as_object_mut().expect("result is an object");
+    o.remove("wall_time_s");
+    o.remove("real_time_factor");
+    r
+}
+
+/// Every mission of a batch, by (team, seed) → (id, status, result, attempts).
+async fn batch_missions(
+    get: impl AsyncFn(&str) -> (u16, Value),
+    batch_id: &str,
+) -> BTreeMap<(String, u64), (String, String, Value, i64)> {
+    let (status, page) = get(&format!("/api/missions?batch={batch_id}&limit=500")).await;
+    assert_eq!(status, 200, "{page}");
+    let mut out = BTreeMap::new();
+    for m in page["missions"].as_array().expect("missions") {
+        let key = (
+            m["team"].as_str().unwrap().to_string(),
+            m["seed"].as_u64().unwrap(),
+        );
+        let value = (
+            m["id"].as_str().unwrap().to_string(),
+            m["status"].as_str().unwrap().to_string(),
+            m["result"].clone(),
+            m["attempts"].as_i64().unwrap(),
+        );
+        assert!(
+            out.insert(key.clone(), value).is_none(),
+            "{key:?} listed twice"
+        );
+    }
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("sar.db");
+
+    // 1. Run until some missions are stored and others are queued or running, then SIGKILL.
+    let mut server = process::start(&db, &["--workers", "1"]).await;
+    let (status, accepted) = server.post_json("/api/batches", &batch()).await;
+    assert_eq!(status, 202, "{accepted}");
+    let batch_id = accepted["id"].as_str().unwrap().to_string();
+    let total = accepted["mission_count"].as_u64().unwrap();
+    assert_eq!(total, 10);
+    let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
+    let before = loop {
+        let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
+        let c = &b["counts"];
+        if c["succeeded"].as_u64().unwrap() >= 2 && c["running"].as_u64().unwrap() == 1 {
+            break c.clone();
+        }
+        assert!(b["done"] == false, "the batch ended before the kill: {c}");
+        assert!(tokio::time::Instant::now() < deadline, "no progress: {c}");
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    };
+    server.kill9();
+    drop(server);
+    let done_before = before["succeeded"].as_u64().unwrap();
+    assert!(done_before < total, "{before}");
+
+    // 2. Restart on the same file: the running one is re-queued, everything completes.
+    let server = process::start(&db, &["--workers", "2"]).await;
+    assert!(
+        server
+            .logs()
+            .contains("missions left running by a previous process are queued again"),
+        "{}",
+        server.logs()
+    );
+    let deadline = tokio::time::Instant::now() + Duration::from_secs(120);
+    loop {
+        let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
+        if b["done"] == true {
+            assert_eq!(b["counts"]["succeeded"], total, "{}", b["counts"]);
+            break;
+        }
+        assert!(tokio::time::Instant::now() < deadline, "{}", b["counts"]);
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    let get = async |p: &str| server.get_json(p).await;
+    let recovered = batch_missions(get, &batch_id).await;
+    assert_eq!(recovered.len() as u64, total);
+    assert!(
+        recovered.values().any(|(_, _, _, attempts)| *attempts == 2),
+        "the mission running at the kill re-ran: {recovered:?}"
+    );
+    let ids: HashSet<&String> = recovered.values().map(|(id, ..)| id).collect();
+    assert_eq!(ids.len() as u64, total, "mission ids are unique");
+    drop(server);
+
+    // 3. Exactly once in the database itself: one row, one frames blob, one row per victim.
+    let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}?mode=ro", db.display()))
+        .await
+        .unwrap();
+    let rows: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE batch_id = ?1")
+        .bind(&batch_id)
+        .fetch_one(&pool)
+        .await
+        .unwrap();
+    assert_eq!(rows as u64, total);
+    let frames: i64 = sqlx::query_scalar(
+        "SELECT COUNT(*) FROM mission_frames f JOIN missions m ON m.id = f.mission_id \
+         WHERE m.batch_id = ?1",
+    )
+    .bind(&batch_id)
+    .fetch_one(&pool)
+    .await
+    .unwrap();
+    assert_eq!(frames as u64, total, "one frames blob per mission");
+    let victim_rows: i64 = sqlx::query_scalar(
+        "SELECT COUNT(*) FROM mission_victims v JOIN missions m ON m.id = v.mission_id \
+         WHERE m.batch_id = ?1",
+    )
+    .bind(&batch_id)
+    .fetch_one(&pool)
+    .await
+    .unwrap();
+    let victims_in_results: usize = recovered
+        .values()
+        .map(|(_, _, r, _)| r["victims"].as_array().map_or(0, Vec::len))
+        .sum();
+    assert_eq!(victim_rows as usize, victims_in_results);
+    pool.close().await;
+
+    // 4. The same batch on a clean server gives the same results, seed for seed.
+    let clean = spawn_app().await;
+    let (status, accepted) = clean.post_json("/api/batches", &batch()).await;
+    assert_eq!(status, 202, "{accepted}");
+    let clean_id = accepted["id"].as_str().unwrap().to_string();
+    clean.wait_batch(&clean_id).await;
+    let get = async |p: &str| clean.get_json(p).await;
+    let reference = batch_missions(get, &clean_id).await;
+    assert_eq!(
+        reference.keys().collect::<Vec<_>>(),
+        recovered.keys().collect::<Vec<_>>()
+    );
+    for (key, (_, status, result, _)) in &recovered {
+        let (_, ref_status, ref_result, _) = &reference[key];
+        assert_eq!(status, ref_status, "{key:?}");
+        assert_eq!(
+            comparable(result),
+            comparable(ref_result),
+            "{key:?}: the recovered result differs from a clean run"
+        );
+    }
+}
