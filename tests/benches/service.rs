@@ -1,0 +1,240 @@
+//! Service benchmarks (not tests): `cargo bench -p sar-e2e --bench service`.
+//!
+//! Starts the real service in-process on `127.0.0.1:0` with a temporary SQLite file and
+//! measures, printing one line per figure:
+//! 1. mission throughput with 1 worker and with one worker per core (and their ratio
+//!    against cores × the single-worker rate);
+//! 2. `GET /api/missions/{id}` requests/s and latency percentiles with `wrk` (Debian
+//!    package `wrk`; skipped when absent) while the workers run a batch;
+//! 3. the time to accept a 1,000-mission batch (`POST /api/batches`);
+//! 4. the wall time of one unpaced mission with 0 and with 100 WebSocket viewers (frames
+//!    at 10 Hz), i.e. how much the viewers slow the simulation;
+//! 5. the stored frame blob of one full mission per team (gzip'd and raw bytes).
+//!
+//! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
+//! default 60), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
+//! 4), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_WRK_SECONDS` (default 10).
+use std::time::{Duration, Instant};
+
+use futures::StreamExt;
+use sar_e2e::{TestApp, spawn_app_with};
+use serde_json::{Value, json};
+
+fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+async fn run_batch(app: &TestApp, count: u64, time_limit_s: f64) -> (Value, f64) {
+    let t0 = Instant::now();
+    let (status, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "count": count, "time_limit_s": time_limit_s}),
+        )
+        .await;
+    assert_eq!(status, 202, "{b}");
+    let done = app.wait_batch(b["id"].as_str().unwrap()).await;
+    (done, t0.elapsed().as_secs_f64())
+}
+
+async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
+    let app = spawn_app_with(|c| c.workers = workers).await;
+    // `count` seeds × 2 teams.
+    let seeds = (missions / 2).max(1);
+    let (done, wall) = run_batch(&app, seeds, time_limit_s).await;
+    let n = done["mission_count"].as_u64().unwrap() as f64;
+    let rate = n / wall;
+    println!(
+        "throughput: {workers} worker(s): {n} missions of {time_limit_s} s simulated in {wall:.2} s wall = {rate:.3} missions/s"
+    );
+    app.stop().await;
+    rate
+}
+
+fn wrk(url: &str, seconds: u64) -> Option<String> {
+    let out = std::process::Command::new("wrk")
+        .args(["-t2", "-c32", &format!("-d{seconds}s"), "--latency", url])
+        .output()
+        .ok()?;
+    Some(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+async fn mission_wall_with_viewers(viewers: usize) -> (f64, usize) {
+    let app = spawn_app_with(|c| c.workers = 1).await;
+    // A short paced mission holds the only worker for ~1 s, so the viewers are all
+    // connected before the measured mission starts; its own wall time (measured by the
+    // worker around the simulation) is what is compared.
+    let (status, _) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "slam_ugv", "seed": 9, "time_limit_s": 10.0, "pace": 10.0}),
+        )
+        .await;
+    assert_eq!(status, 202);
+    let (status, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1, "time_limit_s": 120.0}),
+        )
+        .await;
+    assert_eq!(status, 202);
+    let id = m["id"].as_str().unwrap().to_string();
+    let watchers: Vec<_> = (0..viewers)
+        .map(|_| {
+            let url = app.ws_url(&format!("/api/missions/{id}/live"));
+            tokio::spawn(async move {
+                let (mut ws, _) = tokio_tungstenite::connect_async(url)
+                    .await
+                    .expect("connect");
+                let mut n = 0usize;
+                while let Ok(Some(Ok(_))) =
+                    tokio::time::timeout(Duration::from_secs(300), ws.next()).await
+                {
+                    n += 1;
+                }
+                n
+            })
+        })
+        .collect();
+    let mut received = 0;
+    for w in watchers {
+        received += w.await.unwrap_or(0);
+    }
+    let done = app.wait_finished(&id).await;
+    let wall = done["result"]["wall_time_s"].as_f64().unwrap();
+    app.stop().await;
+    (wall, received)
+}
+
+#[tokio::main(flavor = "multi_thread")]
+async fn main() {
+    let time_limit_s: f64 = env_or("SAR_BENCH_TIME_LIMIT_S", 60.0);
+    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 4);
+    let viewers: usize = env_or("SAR_BENCH_VIEWERS", 100);
+    let wrk_seconds: u64 = env_or("SAR_BENCH_WRK_SECONDS", 10);
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    println!("machine: {cores} cores");
+
+    // 1. Throughput.
+    let single = throughput(1, per_worker, time_limit_s).await;
+    let pool = throughput(cores, per_worker * cores as u64, time_limit_s).await;
+    println!(
+        "throughput: pool / (cores × single) = {:.3} ({pool:.3} vs {:.3} missions/s)",
+        pool / (cores as f64 * single),
+        cores as f64 * single
+    );
+
+    // 2. GET /api/missions/{id} under load while missions run.
+    let app = spawn_app_with(|c| c.workers = cores).await;
+    let (_, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1, "time_limit_s": 5.0}),
+        )
+        .await;
+    let id = m["id"].as_str().unwrap().to_string();
+    app.wait_finished(&id).await;
+    let (_, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "count": 200, "time_limit_s": 600.0}),
+        )
+        .await;
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let (_, running) = app.get_json("/api/missions?status=running").await;
+    println!(
+        "load: {} missions running during the wrk run",
+        running["missions"].as_array().map_or(0, |a| a.len())
+    );
+    let url = app.url(&format!("/api/missions/{id}"));
+    match wrk(&url, wrk_seconds) {
+        Some(out) => {
+            println!("load: wrk -t2 -c32 -d{wrk_seconds}s --latency GET /api/missions/{{id}}:");
+            for line in out.lines() {
+                println!("  {line}");
+            }
+        }
+        None => println!("load: wrk not installed (apt-get install wrk); skipped"),
+    }
+    assert!(b["id"].is_string());
+    app.stop().await;
+
+    // 3. 1,000-mission batch accept time (no workers, so only the API and SQLite count).
+    let app = spawn_app_with(|c| c.workers = 0).await;
+    let mut times = Vec::new();
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        let (status, b) = app
+            .post_json(
+                "/api/batches",
+                &json!({"scenarios": ["scenario-1", "scenario-2"], "count": 250}),
+            )
+            .await;
+        times.push(t0.elapsed().as_secs_f64());
+        assert_eq!(status, 202);
+        assert_eq!(b["mission_count"], 1000);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "batch accept: 1000 missions: median {:.1} ms, max {:.1} ms (5 runs)",
+        times[2] * 1e3,
+        times[4] * 1e3
+    );
+    app.stop().await;
+
+    // 4. Viewers.
+    let (alone, _) = mission_wall_with_viewers(0).await;
+    let (watched, msgs) = mission_wall_with_viewers(viewers).await;
+    println!(
+        "viewers: one 120 s mission: {alone:.3} s wall alone, {watched:.3} s with {viewers} viewers ({msgs} messages delivered) = {:+.1} %",
+        (watched / alone - 1.0) * 100.0
+    );
+
+    // 5. Frame storage per full mission.
+    let app = spawn_app_with(|c| c.workers = cores).await;
+    for team in ["uav_ugv", "slam_ugv"] {
+        let (_, m) = app
+            .post_json(
+                "/api/missions",
+                &json!({"scenario": "scenario-1", "team": team, "seed": 1}),
+            )
+            .await;
+        let id = m["id"].as_str().unwrap().to_string();
+        let done = app.wait_finished(&id).await;
+        let gz = app
+            .client
+            .get(app.url(&format!("/api/missions/{id}/frames")))
+            .header("accept-encoding", "gzip")
+            .send()
+            .await
+            .unwrap()
+            .bytes()
+            .await
+            .unwrap()
+            .len();
+        let raw = app
+            .client
+            .get(app.url(&format!("/api/missions/{id}/frames")))
+            .send()
+            .await
+            .unwrap()
+            .bytes()
+            .await
+            .unwrap();
+        let frames = serde_json::from_slice::<Value>(&raw).unwrap()["frames"]
+            .as_array()
+            .map_or(0, |a| a.len());
+        println!(
+            "frames: {team}: {:.1} s simulated ({}), {frames} frames: {gz} bytes stored (gzip), {} bytes raw JSON",
+            done["result"]["sim_time_s"].as_f64().unwrap_or(0.0),
+            done["result"]["outcome"].as_str().unwrap_or("?"),
+            raw.len()
+        );
+    }
+    app.stop().await;
+}
