@@ -144,20 +144,29 @@ fn wait_bounded(child: &mut Child, limit: Duration) -> Option<ExitStatus> {
 }
 
 /// Lines read so far from a child's stdout and stderr.
+#[derive(Default)]
+struct Lines {
+    stdout: Vec<String>,
+    stderr: Vec<String>,
+    /// Streams that reached end of file (2 = both).
+    closed: usize,
+}
+
+/// Shared handle on the [`Lines`] of one child.
 #[derive(Clone, Default)]
 struct Output {
-    lines: Arc<Mutex<(Vec<String>, Vec<String>, usize)>>,
+    lines: Arc<Mutex<Lines>>,
 }
 
 impl Output {
     fn stdout(&self) -> String {
-        self.lines.lock().unwrap().0.join("\n")
+        self.lines.lock().unwrap().stdout.join("\n")
     }
     fn stderr(&self) -> String {
-        self.lines.lock().unwrap().1.join("\n")
+        self.lines.lock().unwrap().stderr.join("\n")
     }
     fn done(&self) -> bool {
-        self.lines.lock().unwrap().2 == 2
+        self.lines.lock().unwrap().closed == 2
     }
 }
 
@@ -174,9 +183,13 @@ fn collect(child: &mut Child) -> Output {
             for line in BufReader::new(stream).lines() {
                 let Ok(line) = line else { break };
                 let mut g = out.lines.lock().unwrap();
-                if k == 0 { &mut g.0 } else { &mut g.1 }.push(line);
+                if k == 0 {
+                    g.stdout.push(line);
+                } else {
+                    g.stderr.push(line);
+                }
             }
-            out.lines.lock().unwrap().2 += 1;
+            out.lines.lock().unwrap().closed += 1;
         });
     }
     out
