@@ -906,6 +906,26 @@ mod tests {
     }
 
     #[test]
+    fn unknown_field_in_pretty_file_text() {
+        // the shipped files are pretty-printed with `kind` first: edit the text itself
+        let text = include_str!("../data/scenario-1.json");
+        let first = text.find("\"kind\": \"rock\",").unwrap();
+        let bad = format!("{}\"colour\": 1, {}", &text[..first], &text[first..]);
+        let e = from_json(&bad).unwrap_err();
+        assert_eq!(e.field, "obstacles[0]", "{e}");
+        assert!(e.message.contains("colour"));
+        // the last obstacle (the pad box), right before the array's `]`
+        let pad = text.find("\"name\": \"takeoff_pad\"").unwrap();
+        let bad = format!("{}\"mass\": 1, {}", &text[..pad], &text[pad..]);
+        let e = from_json(&bad).unwrap_err();
+        assert_eq!(e.field, "obstacles[12]", "{e}");
+        // a victim field (not an enum): named exactly
+        let v = text.find("\"posture\": \"face_up\"").unwrap();
+        let bad = format!("{}\"age\": 3, {}", &text[..v], &text[v..]);
+        assert_eq!(from_json(&bad).unwrap_err().field, "victims[1].age");
+    }
+
+    #[test]
     fn type_errors_and_syntax_are_named() {
         let text = include_str!("../data/scenario-1.json");
         let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
