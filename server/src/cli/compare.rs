@@ -232,6 +232,12 @@ pub fn format_report(r: &CompareReport) -> String {
         s,
         "Mission and rescue times are over successful runs only; search time over runs that finished their search."
     );
+    if !r.noise {
+        let _ = writeln!(
+            s,
+            "Noise is off: seeds change only seeded choices (e.g. SLAM detours), so runs may coincide; add --noise for sensor noise."
+        );
+    }
     s
 }
 
