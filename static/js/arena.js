@@ -295,7 +295,7 @@ export class ArenaView {
         ctx.fillStyle =
           v > 0.6
             ? `rgba(204,121,167,${0.35 + 0.5 * v})`
-            : `rgba(240,240,240,${0.08 + 0.25 * (1 - v)})`;
+            : `rgba(240,240,240,${0.04 + 0.14 * (1 - v)})`;
         ctx.fillRect(x, y, cw * this.pxPerM + 0.5, ch * this.pxPerM + 0.5);
       }
     }

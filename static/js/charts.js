@@ -153,10 +153,16 @@ export function stackedBars(rows) {
       g.append(svg('text', { x: LEFT + 8, y: cy + 4, fill: '#666' }, 'no data'));
       return;
     }
+    const label = Number.isFinite(r.rescue)
+      ? `${Number.isFinite(r.search) ? s.toFixed(1) : '–'} + ${q.toFixed(1)} s`
+      : `search ${s.toFixed(1)} s, no rescue time`;
+    // Outside the bar when there is room, else inside it in white.
+    const end = x(s + q);
+    const inside = end + 8 + label.length * 6.5 > W;
     g.append(
       svg('rect', { x: x(0), y: cy - 12, width: x(s) - x(0), height: 24, fill: color }, svg('title', {}, `search ${s.toFixed(1)} s`)),
       svg('rect', { x: x(s), y: cy - 12, width: x(s + q) - x(s), height: 24, fill: `url(#hatch-${r.team})`, stroke: color }, svg('title', {}, `rescue ${q.toFixed(1)} s`)),
-      svg('text', { x: x(s + q) + 6, y: cy + 4 }, `${s.toFixed(1)} + ${q.toFixed(1)} s`),
+      svg('text', inside ? { x: end - 6, y: cy + 4, 'text-anchor': 'end', style: 'fill:#fff;font-weight:600' } : { x: end + 6, y: cy + 4 }, label),
     );
   });
   const ly = height - 4;

@@ -142,7 +142,25 @@ export function mount(root, { arg: id }) {
     replayLink.hidden = false;
     resultSlot.replaceChildren(resultSummary(r));
     panel.showOutcome(r);
-    panel.clock.textContent = `${fmtN(r.sim_time_s, 1)} s`;
+    const finish = () => {
+      // The result is the authority on the end state: the last recorded frame may
+      // precede the step in which the last victim was reached.
+      const f = state.lastFrame;
+      if (f && Array.isArray(r.victims)) {
+        const byId = new Map(r.victims.map((v) => [v.id, v]));
+        const victims = f.victims.map((v) => {
+          const rv = byId.get(v.id);
+          return rv ? { ...v, tagged: v.tagged || rv.detected_by === 'uav', reached: v.reached || Number.isFinite(rv.reached_at_s) } : v;
+        });
+        const last = { ...f, victims };
+        view.setFrame(last, false);
+        panel.update(last, 0);
+        state.lastFrame = last;
+      }
+      panel.clock.textContent = `${fmtN(r.sim_time_s, 1)} s`;
+      panel.progress.value = 1;
+    };
+    finish();
     if (state.frames < 2) {
       // Joined after the end: draw the whole run from the recorded frames.
       try {
@@ -159,6 +177,7 @@ export function mount(root, { arg: id }) {
         }
         if (list.length) onFrame(list[list.length - 1]);
         if (log.count === 0) for (const e of deriveEvents(list)) log.add(e.t, e.text);
+        finish();
       } catch {
         // Frames are optional for the summary; the banner stays quiet.
       }

@@ -57,6 +57,7 @@ export function mount(root, { arg: id }) {
   const state = { id, frames: 0, index: 0, t: 0, playing: false };
   window.sarReplay = state;
   let frames = [];
+  let reports = [];
   let events = [];
   let uavPts = [];
   let ugvPts = [];
@@ -73,6 +74,8 @@ export function mount(root, { arg: id }) {
     const f = frames[index];
     view.setPaths(uavPts.slice(0, index + 1).filter(Boolean), ugvPts.slice(0, index + 1));
     view.grid = gridAt[index] >= 0 ? frames[gridAt[index]].grid : null;
+    // Reported positions (×) from the result, shown from the time each was reported.
+    view.reports = reports.filter((r) => r.t <= f.t).map((r) => r.position);
     view.setFrame(f, false);
     panel.update(f, timeLimit);
     if (index < shownIndex) {
@@ -161,7 +164,12 @@ export function mount(root, { arg: id }) {
       const scenario = await scenarioOfMission(m);
       if (closed) return;
       view.setScenario(scenario);
-      if (m.result) resultSlot.replaceChildren(resultSummary(m.result));
+      if (m.result) {
+        resultSlot.replaceChildren(resultSummary(m.result));
+        reports = (m.result.victims || [])
+          .filter((v) => v.reported_position && Number.isFinite(v.detected_at_s))
+          .map((v) => ({ t: v.detected_at_s, position: v.reported_position }));
+      }
       if (m.status === 'queued' || m.status === 'running') {
         banner.replaceChildren('This mission has not finished yet: watch it in the ', el('a', { href: `#/live/${id}` }, 'live view'), '.');
         return;
