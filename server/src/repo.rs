@@ -717,3 +717,156 @@ impl MissionStore for SqliteStore {
         Box::pin(self.do_scenarios())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{CommonOptions, MissionSpec};
+    use crate::store::{Completion, FramesBlob};
+    use sim_core::{Outcome, Team};
+
+    fn new_mission(priority: i64, seed: u64) -> NewMission {
+        let common = CommonOptions::parse(None, None, None, Some(1.0), None, None, 10.0).unwrap();
+        NewMission {
+            id: Uuid::now_v7(),
+            batch_id: None,
+            priority,
+            spec: MissionSpec::new("scenario-1".into(), Team::UavUgv, seed, &common, None),
+            scenario_spec: None,
+            created_at: now_ms(),
+        }
+    }
+
+    fn completion(id: Uuid) -> Completion {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        let mut m = sim_core::Mission::new(
+            &scenario,
+            &sim_core::MissionOptions {
+                time_limit_s: 0.1,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        while m.step() {}
+        let result = m.result();
+        assert_ne!(result.outcome, Outcome::Cancelled);
+        let frames = crate::frames::encode(&crate::frames::Replay {
+            mission_id: id,
+            frame_rate_hz: 10.0,
+            frames: m.frames(),
+            events: m.events(),
+        })
+        .unwrap();
+        Completion {
+            status: MissionStatus::Succeeded,
+            result,
+            frames: FramesBlob { ..frames },
+        }
+    }
+
+    async fn store() -> (tempfile::TempDir, SqliteStore) {
+        let dir = tempfile::tempdir().unwrap();
+        let s = SqliteStore::open(&dir.path().join("nested/dir/t.db"))
+            .await
+            .unwrap();
+        (dir, s)
+    }
+
+    #[tokio::test]
+    async fn results_are_stored_exactly_once_per_claim() {
+        let (_dir, s) = store().await;
+        let m = new_mission(0, 1);
+        s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
+        let job = s.claim("w").await.unwrap().expect("claimable");
+        assert_eq!((job.claim.id, job.attempt), (m.id, 1));
+        assert!(s.claim("w").await.unwrap().is_none(), "claimed twice");
+        let done = completion(m.id);
+        let stale = Claim {
+            id: m.id,
+            token: "not-the-token".into(),
+        };
+        assert!(!s.finish(&stale, &done).await.unwrap());
+        assert!(s.finish(&job.claim, &done).await.unwrap());
+        assert!(!s.finish(&job.claim, &done).await.unwrap(), "stored twice");
+        assert!(!s.requeue(&job.claim).await.unwrap());
+        let rec = s.mission(m.id).await.unwrap().unwrap();
+        assert_eq!(rec.status, MissionStatus::Succeeded);
+        assert_eq!(rec.result.as_ref(), Some(&done.result));
+        let victims: i64 =
+            sqlx::query_scalar("SELECT COUNT(*) FROM mission_victims WHERE mission_id = ?1")
+                .bind(m.id.to_string())
+                .fetch_one(s.pool())
+                .await
+                .unwrap();
+        assert_eq!(victims as usize, done.result.victims.len());
+        assert!(s.frames(m.id).await.unwrap().is_some());
+    }
+
+    #[tokio::test]
+    async fn recovery_requeues_running_and_priority_orders_claims() {
+        let (_dir, s) = store().await;
+        let batch = new_mission(0, 1);
+        let single = new_mission(1, 2);
+        s.enqueue(None, &[batch.clone(), single.clone()], 10)
+            .await
+            .unwrap();
+        // The single mission (priority 1) overtakes the older batch mission.
+        let first = s.claim("w").await.unwrap().unwrap();
+        assert_eq!(first.claim.id, single.id);
+        // A crash: the row stays `running`; recovery puts it back.
+        assert_eq!(s.recover_running().await.unwrap(), 1);
+        let ack = s.report_progress(&first.claim, 0.5).await.unwrap();
+        assert!(!ack.owned, "the old claim is void after recovery");
+        let again = s.claim("w").await.unwrap().unwrap();
+        assert_eq!((again.claim.id, again.attempt), (single.id, 2));
+        // Queue capacity counts queued missions only.
+        let err = s
+            .enqueue(None, &[new_mission(0, 3), new_mission(0, 4)], 2)
+            .await
+            .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                StoreError::QueueFull {
+                    depth: 1,
+                    capacity: 2
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[tokio::test]
+    async fn cancel_covers_every_state() {
+        let (_dir, s) = store().await;
+        let a = new_mission(0, 1);
+        let b = new_mission(0, 2);
+        s.enqueue(None, &[a.clone(), b.clone()], 10).await.unwrap();
+        let job = s.claim("w").await.unwrap().unwrap();
+        assert_eq!(job.claim.id, a.id);
+        assert!(matches!(
+            s.cancel(a.id).await.unwrap(),
+            CancelOutcome::Requested
+        ));
+        let ack = s.report_progress(&job.claim, 0.2).await.unwrap();
+        assert!(ack.cancel_requested && ack.owned);
+        match s.cancel(b.id).await.unwrap() {
+            CancelOutcome::Cancelled(rec) => assert_eq!(rec.status, MissionStatus::Cancelled),
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(
+            s.cancel(b.id).await.unwrap(),
+            CancelOutcome::Finished(MissionStatus::Cancelled)
+        ));
+        assert!(matches!(
+            s.cancel(Uuid::now_v7()).await.unwrap(),
+            CancelOutcome::NotFound
+        ));
+        // A cancel asked for before a crash still holds after recovery.
+        assert_eq!(s.recover_running().await.unwrap(), 0);
+        assert_eq!(
+            s.mission(a.id).await.unwrap().unwrap().status,
+            MissionStatus::Cancelled
+        );
+    }
+}
