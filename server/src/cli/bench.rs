@@ -236,3 +236,45 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     );
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_lap_goes_to_the_part_that_ended() {
+        let mut c = InstantClock::start();
+        c.lap(StepPart::Physics);
+        c.lap(StepPart::Physics);
+        assert_eq!(c.ours, Duration::ZERO, "no Ours lap, no Ours time");
+        let physics = c.physics;
+        c.lap(StepPart::Ours);
+        assert_eq!(c.physics, physics, "an Ours lap leaves Physics alone");
+    }
+
+    #[test]
+    fn table_labels_the_oracle_and_missing_detector() {
+        let row = |team, detector| BenchRow {
+            scenario: "scenario-1".into(),
+            team,
+            detector,
+            outcome: Outcome::Success,
+            mission_time_s: Some(60.0),
+            missions: 3,
+            sim_time_s: 60.0,
+            wall_time_s: 0.05,
+            real_time_factor: 1200.0,
+            steps_per_s: 150_000.0,
+            rapier_us_per_step: 4.0,
+            ours_us_per_step: 2.0,
+            ours_over_rapier: Some(0.5),
+        };
+        let t = format_table(&[
+            row(Team::UavUgv, Some(Detector::Supervisor)),
+            row(Team::SlamUgv, None),
+        ]);
+        assert!(t.contains("| supervisor (oracle) |"), "{t}");
+        assert!(t.contains("| slam_ugv | n/a |"), "{t}");
+        assert!(t.contains("| 1200 | 150000 | 4.00 | 2.00 | 0.50 |"), "{t}");
+    }
+}
