@@ -75,6 +75,11 @@ const ATTEMPTS: usize = 2000;
 /// scenario (at most 1,000 in all). The
 /// waypoint lists are left out: they are generated from the arena on use.
 ///
+/// Reachability: rocks are disjoint convex bodies at least ≈ 0.23 m apart and ≈ 0.14 m
+/// from the walls (centre clearances minus the 0.26 m half-diagonal), both wider than
+/// the 0.0535 m-wide UGV, so the free floor is connected and every victim (≥ 0.5 m from a
+/// rock centre) can be reached within the 0.25 m criterion.
+///
 /// ```
 /// use sim_core::scenario::{GeneratorParams, generate};
 /// let s = generate(&GeneratorParams { seed: 7, ..Default::default() });
@@ -338,6 +343,31 @@ mod tests {
         });
         tiny.validate().unwrap();
         assert!(tiny.victims.is_empty());
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        #[test]
+        fn any_params_give_a_valid_scenario(
+            seed in proptest::prelude::any::<u64>(),
+            rocks in 0usize..40,
+            victims in 0usize..12,
+            sx in 0.3f64..12.0,
+            sy in 0.3f64..12.0,
+            cx in -50.0f64..50.0,
+            cy in -50.0f64..50.0,
+        ) {
+            let p = GeneratorParams {
+                seed,
+                rocks,
+                victims,
+                arena: Arena { center: [cx, cy], size: [sx, sy], wall_height: 0.6, wall_thickness: 0.01 },
+            };
+            let s = generate(&p);
+            proptest::prop_assert!(s.validate().is_ok(), "{:?}", s.validate());
+            proptest::prop_assert!(s.rocks().count() <= rocks && s.victims.len() <= victims);
+            proptest::prop_assert_eq!(&s, &generate(&p));
+        }
     }
 
     #[test]
