@@ -16,6 +16,8 @@ pub mod mission;
 pub mod radio;
 pub mod scenario;
 pub mod ugv;
+pub mod camera;
+pub mod detection;
 pub mod uav;
 pub mod world;
 

@@ -374,19 +374,6 @@ pub enum MissionError {
     Option(String, String),
 }
 
-/// A mission in progress, advanced step by step; the caller observes it between steps.
-///
-/// PLACEHOLDER implementation until the sim-core work lands: it only advances time.
-pub struct Mission {
-    scenario_name: String,
-    options: MissionOptions,
-    steps: u64,
-    victims: Vec<String>,
-    frames: Vec<Frame>,
-    events: Vec<Event>,
-    finished: Option<Outcome>,
-}
-
 /// Which part of a step just ended, for [`Mission::step_profiled`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StepPart {
@@ -405,23 +392,191 @@ pub trait StepClock {
 /// Physics step, s (SPEC §2).
 pub const STEP_S: f64 = 0.008;
 
+/// Sensor noise standard deviations used when `options.noise` is on (SPEC is silent on
+/// values; these are typical of a consumer GPS/IMU after filtering, scaled to an indoor
+/// 4 m arena): UAV GPS 0.01 m per axis, inertial unit 0.002 rad, gyro 0.005 rad/s; UGV
+/// GPS 0.005 m, compass 0.005 rad; IR uses the table's relative noise column.
+pub mod noise {
+    /// UAV GPS σ per axis, m.
+    pub const UAV_GPS: f64 = 0.01;
+    /// UAV inertial unit σ per angle, rad.
+    pub const UAV_IMU: f64 = 0.002;
+    /// UAV gyro σ per axis, rad/s.
+    pub const UAV_GYRO: f64 = 0.005;
+    /// UGV GPS σ per axis, m.
+    pub const UGV_GPS: f64 = 0.005;
+    /// UGV compass σ, rad.
+    pub const UGV_COMPASS: f64 = 0.005;
+}
+
+/// The UGV radius within which a victim counts as reached, m (SPEC §1).
+pub const REACH_RADIUS: f64 = 0.25;
+
+/// Per-victim ground truth and what was recorded about it.
+#[derive(Debug, Clone)]
+struct VictimTrack {
+    id: String,
+    position: [f64; 2],
+    detected_by: Option<&'static str>,
+    detected_at_s: Option<f64>,
+    reported_position: Option<[f64; 2]>,
+    reached_at_s: Option<f64>,
+}
+
+/// The team-specific agents (one per mission, so the size difference does not matter).
+#[allow(clippy::large_enum_variant)]
+enum Agents {
+    /// Quadrotor + drone-guided UGV.
+    UavUgv {
+        flight: crate::uav::FlightController,
+        detector: crate::detection::UavDetector,
+        ugv: crate::ugv::DroneGuidedController,
+        radio: crate::radio::RadioLink,
+        sightings: Vec<crate::detection::Sighting>,
+        deliveries: Vec<crate::radio::Delivery>,
+        last_uav: [f64; 3],
+    },
+    /// SLAM UGV alone.
+    SlamUgv {
+        slam: Box<crate::ugv::SlamController>,
+        camera: crate::camera::FrontCamera,
+        stored_seen: usize,
+    },
+}
+
+/// A mission in progress, advanced step by step; the caller observes it between steps.
+///
+/// Each [`Mission::step`] is one 8 ms physics step: sensors are read from the world
+/// (with seeded noise when `options.noise`), the cameras and detectors look, radio
+/// messages are sent and delivered, the controllers run and their commands are applied,
+/// rapier steps, and then ground truth (victims reached, path lengths, collisions),
+/// events, frames and the outcome are updated.
+///
+/// ```
+/// use sim_core::{Mission, MissionOptions, Outcome};
+/// let s = sim_core::scenario::builtin("scenario-1").unwrap();
+/// let opts = MissionOptions { time_limit_s: 2.0, ..Default::default() };
+/// let mut m = Mission::new(&s, &opts).unwrap();
+/// while m.step() {}
+/// assert_eq!(m.outcome(), Some(Outcome::Timeout));
+/// assert_eq!(m.frames().len(), 20); // 10 Hz
+/// ```
+pub struct Mission {
+    scenario_name: String,
+    options: MissionOptions,
+    steps: u64,
+    world: crate::world::World,
+    victims: Vec<crate::camera::VictimModel>,
+    tagged: Vec<bool>,
+    tracks: Vec<VictimTrack>,
+    agents: Agents,
+    rng: rand_chacha::ChaCha8Rng,
+    frames: Vec<Frame>,
+    events: Vec<Event>,
+    finished: Option<Outcome>,
+    mission_time_s: Option<f64>,
+    search_time_s: Option<f64>,
+    uav_path_m: f64,
+    ugv_path_m: f64,
+    last_ugv: [f64; 2],
+    collisions: u32,
+    uav_state_name: &'static str,
+    ugv_state_name: &'static str,
+    reached_count: usize,
+}
+
 impl Mission {
     /// Set up a mission; validates the scenario and options.
     pub fn new(scenario: &Scenario, options: &MissionOptions) -> Result<Self, MissionError> {
+        use rand::SeedableRng;
         if !(options.time_limit_s.is_finite() && options.time_limit_s > 0.0) {
             return Err(MissionError::Option(
                 "time_limit_s".into(),
-                "must be > 0".into(),
+                "must be a finite number > 0".into(),
             ));
         }
+        if !(options.frame_rate_hz.is_finite()
+            && options.frame_rate_hz > 0.0
+            && options.frame_rate_hz <= 1.0 / STEP_S)
+        {
+            return Err(MissionError::Option(
+                "frame_rate_hz".into(),
+                format!(
+                    "must be > 0 and at most {} (one frame per step)",
+                    1.0 / STEP_S
+                ),
+            ));
+        }
+        crate::radio::check_options(&options.radio).map_err(|(f, m)| MissionError::Option(f, m))?;
+        scenario.validate()?;
+
+        let team = options.team;
+        let mut world = crate::world::World::new(scenario, team == Team::UavUgv);
+        world.set_solver_iterations(crate::world::SOLVER_ITERATIONS);
+        let victims: Vec<crate::camera::VictimModel> = scenario
+            .victims
+            .iter()
+            .map(crate::camera::VictimModel::new)
+            .collect();
+        let tracks: Vec<VictimTrack> = scenario
+            .victims
+            .iter()
+            .map(|v| VictimTrack {
+                id: v.id.clone(),
+                position: [v.position[0], v.position[1]],
+                detected_by: None,
+                detected_at_s: None,
+                reported_position: None,
+                reached_at_s: None,
+            })
+            .collect();
+        let truth: Vec<[f64; 2]> = tracks.iter().map(|t| t.position).collect();
+        let agents = match team {
+            Team::UavUgv => Agents::UavUgv {
+                flight: crate::uav::FlightController::new(
+                    scenario.uav_path(),
+                    scenario.uav_start.position,
+                ),
+                detector: crate::detection::UavDetector::new(options.detector, truth),
+                ugv: crate::ugv::DroneGuidedController::new(options.ugv_start),
+                radio: crate::radio::RadioLink::new(&options.radio, options.seed),
+                sightings: Vec::with_capacity(8),
+                deliveries: Vec::with_capacity(8),
+                last_uav: scenario.uav_start.position,
+            },
+            Team::SlamUgv => Agents::SlamUgv {
+                slam: Box::new(crate::ugv::SlamController::new(
+                    &scenario.ugv_scan_path(),
+                    crate::mapping::OccupancyGrid::for_arena(&scenario.arena),
+                    options.seed,
+                )),
+                camera: crate::camera::FrontCamera::new(),
+                stored_seen: 0,
+            },
+        };
+        let n = victims.len();
         Ok(Self {
             scenario_name: scenario.name.clone(),
             options: options.clone(),
             steps: 0,
-            victims: scenario.victims.iter().map(|v| v.id.clone()).collect(),
+            world,
+            victims,
+            tagged: vec![false; n],
+            tracks,
+            agents,
+            rng: rand_chacha::ChaCha8Rng::seed_from_u64(options.seed ^ 0x5e45_0000_0000_0001),
             frames: Vec::new(),
             events: Vec::new(),
             finished: None,
+            mission_time_s: None,
+            search_time_s: None,
+            uav_path_m: 0.0,
+            ugv_path_m: 0.0,
+            last_ugv: scenario.ugv_start.position,
+            collisions: 0,
+            uav_state_name: "flying",
+            ugv_state_name: "init",
+            reached_count: 0,
         })
     }
 
@@ -437,31 +592,292 @@ impl Mission {
 
     /// Advance one physics step. Returns `true` while the mission goes on.
     pub fn step(&mut self) -> bool {
-        if self.finished.is_some() {
-            return false;
-        }
-        self.steps += 1;
-        let every = (1.0 / (self.options.frame_rate_hz * STEP_S))
-            .round()
-            .max(1.0) as u64;
-        if self.steps.is_multiple_of(every) {
-            self.frames.push(self.frame());
-        }
-        if self.time_s() >= self.options.time_limit_s {
-            self.finished = Some(Outcome::Timeout);
-        }
-        self.finished.is_none()
+        self.step_profiled(&mut NoClock)
     }
 
     /// Advance one step like [`Mission::step`], calling `clock.lap(part)` after each part
     /// of the step so a caller with a clock (the CLI's `bench`) can attribute time to
     /// rapier's own `step` versus our sensors, cameras and controllers. sim-core itself
-    /// reads no clock.
+    /// reads no clock. Laps: `Ours` (sensors, detection, radio, controllers), `Physics`
+    /// (rapier's step alone), `Ours` (ground truth, events, frames).
     pub fn step_profiled(&mut self, clock: &mut impl StepClock) -> bool {
+        if self.finished.is_some() {
+            return false;
+        }
+        self.sense_and_control();
         clock.lap(StepPart::Ours);
-        let going = self.step();
+        self.world.step();
         clock.lap(StepPart::Physics);
-        going
+        self.steps += 1;
+        self.record();
+        clock.lap(StepPart::Ours);
+        self.finished.is_none()
+    }
+
+    fn gauss(rng: &mut rand_chacha::ChaCha8Rng, sigma: f64) -> f64 {
+        use rand::Rng;
+        let n: f64 = rng.sample(rand_distr::StandardNormal);
+        n * sigma
+    }
+
+    fn ugv_sensors(&mut self, pose: &crate::world::GroundPose) -> crate::ugv::UgvSensors {
+        let dist = self.world.ir_ray_distances(pose);
+        let noisy = self.options.noise;
+        let mut ray_raw = [[0.0; 4]; 4];
+        let mut raw = [0.0; 4];
+        for k in 0..4 {
+            for j in 0..4 {
+                ray_raw[k][j] = if noisy {
+                    crate::ir::noisy_raw(dist[k][j], &mut self.rng)
+                } else {
+                    crate::ir::raw_from_distance(dist[k][j])
+                };
+            }
+            raw[k] = crate::ir::sensor_raw(&ray_raw[k]);
+        }
+        let (mut position, mut heading) = (pose.position, pose.heading);
+        if noisy {
+            position[0] += Self::gauss(&mut self.rng, noise::UGV_GPS);
+            position[1] += Self::gauss(&mut self.rng, noise::UGV_GPS);
+            heading += Self::gauss(&mut self.rng, noise::UGV_COMPASS);
+        }
+        crate::ugv::UgvSensors {
+            position,
+            heading,
+            ir_ray_distance: dist,
+            ir_ray_raw: ray_raw,
+            ir_raw: raw,
+            camera_green: false,
+        }
+    }
+
+    /// First part of a step: sensors → detection/radio → controllers → commands.
+    fn sense_and_control(&mut self) {
+        let t = self.time_s();
+        let step = self.steps;
+        let pose = self.world.ugv_pose();
+        let mut sensors = self.ugv_sensors(&pose);
+        let noisy = self.options.noise;
+        match &mut self.agents {
+            Agents::UavUgv {
+                flight,
+                detector,
+                ugv,
+                radio,
+                sightings,
+                deliveries,
+                ..
+            } => {
+                let st = self.world.uav_state().expect("uav_ugv has a UAV");
+                let (roll, pitch, yaw) = st.rotation.euler_angles();
+                let mut fs = crate::uav::FlightSensors {
+                    position: st.position.into(),
+                    rpy: [roll, pitch, yaw],
+                    rates: [st.body_rates.x, st.body_rates.y],
+                };
+                if noisy {
+                    for p in &mut fs.position {
+                        *p += Self::gauss(&mut self.rng, noise::UAV_GPS);
+                    }
+                    for a in &mut fs.rpy {
+                        *a += Self::gauss(&mut self.rng, noise::UAV_IMU);
+                    }
+                    for r in &mut fs.rates {
+                        *r += Self::gauss(&mut self.rng, noise::UAV_GYRO);
+                    }
+                }
+                // Camera (ground-truth pose: the gimbal is mechanically stabilised).
+                let cam = crate::camera::down_camera_pose(&st.position, yaw);
+                sightings.clear();
+                let scene = crate::camera::RenderScene {
+                    statics: &self.world.scene,
+                    victims: &self.victims,
+                    tagged: &self.tagged,
+                };
+                detector.update(&cam, &scene, sightings);
+                for s in sightings.iter() {
+                    self.tagged[s.victim] = true;
+                    if let Some(p) = s.report {
+                        let tr = &mut self.tracks[s.victim];
+                        if tr.detected_at_s.is_none() {
+                            tr.detected_by = Some("uav");
+                            tr.detected_at_s = Some(t);
+                            tr.reported_position = Some(p);
+                        }
+                        self.events.push(Event::VictimDetected {
+                            t,
+                            by: "uav".into(),
+                            victim_id: Some(tr.id.clone()),
+                            position: p,
+                        });
+                        let msg = crate::radio::format_message(p[0], p[1]);
+                        radio.send(
+                            step,
+                            &msg,
+                            [st.position.x, st.position.y],
+                            crate::radio::RECEIVER_CHANNEL,
+                        );
+                        let text = msg.strip_suffix(b"\0").unwrap_or(&msg);
+                        self.events.push(Event::MessageSent {
+                            t,
+                            text: String::from_utf8_lossy(text).into_owned(),
+                        });
+                    }
+                }
+                let (f, tq, finished) = flight.step(&fs);
+                if finished && self.search_time_s.is_none() {
+                    self.search_time_s = Some(t);
+                    ugv.search_finished();
+                }
+                self.world.apply_uav_wrench(f, tq);
+                // Radio → UGV.
+                deliveries.clear();
+                radio.deliver(step, pose.position, deliveries);
+                for d in deliveries.drain(..) {
+                    match d {
+                        crate::radio::Delivery::Accepted { x, y, text } => {
+                            ugv.receive(x, y);
+                            self.events.push(Event::MessageReceived { t, text });
+                        }
+                        crate::radio::Delivery::Rejected { text } => {
+                            self.events.push(Event::MessageRejected { t, text });
+                        }
+                        crate::radio::Delivery::Dropped => {
+                            self.events.push(Event::MessageRejected {
+                                t,
+                                text: "(lost)".into(),
+                            });
+                        }
+                    }
+                }
+                let cmd = ugv.step(&sensors);
+                self.world.drive_ugv(cmd.left, cmd.right);
+            }
+            Agents::SlamUgv {
+                slam,
+                camera,
+                stored_seen,
+            } => {
+                let scene = crate::camera::RenderScene {
+                    statics: &self.world.scene,
+                    victims: &self.victims,
+                    tagged: &self.tagged,
+                };
+                let cam = camera.pose(pose.position, pose.heading);
+                let n = camera.green_count_fast(&cam, &scene);
+                sensors.camera_green = crate::camera::FrontCamera::sees_victim(n);
+                let cmd = slam.step(&sensors);
+                self.world.drive_ugv(cmd.left, cmd.right);
+                let stored = slam.stored_victims();
+                while *stored_seen < stored.len() {
+                    let p = stored[*stored_seen].estimate;
+                    *stored_seen += 1;
+                    let nearest = nearest_victim(&self.tracks, p);
+                    let mut victim_id = None;
+                    if let Some(i) = nearest {
+                        let tr = &mut self.tracks[i];
+                        victim_id = Some(tr.id.clone());
+                        if tr.detected_at_s.is_none() {
+                            tr.detected_by = Some("ugv");
+                            tr.detected_at_s = Some(t);
+                            tr.reported_position = Some(p);
+                        }
+                    }
+                    self.events.push(Event::VictimDetected {
+                        t,
+                        by: "ugv".into(),
+                        victim_id,
+                        position: p,
+                    });
+                }
+                if slam.scan_finished() && self.search_time_s.is_none() {
+                    self.search_time_s = Some(t);
+                }
+            }
+        }
+    }
+
+    /// Second part of a step: ground truth, events, frames, outcome.
+    fn record(&mut self) {
+        let t = self.time_s();
+        let pose = self.world.ugv_pose();
+        self.ugv_path_m +=
+            (pose.position[0] - self.last_ugv[0]).hypot(pose.position[1] - self.last_ugv[1]);
+        self.last_ugv = pose.position;
+        let c = self.world.ugv_collisions();
+        while self.collisions < c {
+            self.collisions += 1;
+            self.events.push(Event::Collision { t });
+        }
+        for tr in &mut self.tracks {
+            if tr.reached_at_s.is_none()
+                && (tr.position[0] - pose.position[0]).hypot(tr.position[1] - pose.position[1])
+                    < REACH_RADIUS
+            {
+                tr.reached_at_s = Some(t);
+                self.reached_count += 1;
+                self.events.push(Event::VictimReached {
+                    t,
+                    victim_id: tr.id.clone(),
+                });
+            }
+        }
+        let (uav_name, ugv_name, controllers_done) = match &mut self.agents {
+            Agents::UavUgv {
+                flight,
+                ugv,
+                radio,
+                last_uav,
+                ..
+            } => {
+                if let Some(st) = self.world.uav_state() {
+                    let p: [f64; 3] = st.position.into();
+                    self.uav_path_m += ((p[0] - last_uav[0]).powi(2)
+                        + (p[1] - last_uav[1]).powi(2)
+                        + (p[2] - last_uav[2]).powi(2))
+                    .sqrt();
+                    *last_uav = p;
+                }
+                let done = self.search_time_s.is_some() && radio.in_flight() == 0 && ugv.is_idle();
+                (flight.follower.state_name(), ugv.state_name(), done)
+            }
+            Agents::SlamUgv { slam, .. } => ("", slam.state_name(), slam.done()),
+        };
+        if !uav_name.is_empty() && uav_name != self.uav_state_name {
+            self.uav_state_name = uav_name;
+            self.events.push(Event::PhaseChanged {
+                t,
+                agent: "uav".into(),
+                phase: uav_name.into(),
+            });
+        }
+        if ugv_name != self.ugv_state_name {
+            self.ugv_state_name = ugv_name;
+            self.events.push(Event::PhaseChanged {
+                t,
+                agent: "ugv".into(),
+                phase: ugv_name.into(),
+            });
+        }
+        // Frame k is recorded at the first step with t ≥ k / rate (a fixed simulated rate
+        // even when 1 / rate is not a whole number of steps).
+        let due = (self.steps as f64 * STEP_S * self.options.frame_rate_hz + 1e-9).floor() as u64;
+        if due > self.frames.len() as u64 {
+            let with_grid = (self.frames.len() as u64).is_multiple_of(10);
+            let mut f = self.frame();
+            if !with_grid {
+                f.grid = None;
+            }
+            self.frames.push(f);
+        }
+        if self.reached_count == self.tracks.len() {
+            self.mission_time_s = Some(t);
+            self.finished = Some(Outcome::Success);
+        } else if controllers_done {
+            self.finished = Some(Outcome::Incomplete);
+        } else if t >= self.options.time_limit_s - 1e-9 {
+            self.finished = Some(Outcome::Timeout);
+        }
     }
 
     /// Stop early (the result's outcome becomes `cancelled`).
@@ -469,28 +885,57 @@ impl Mission {
         self.finished.get_or_insert(Outcome::Cancelled);
     }
 
-    /// The current state as a frame.
+    /// The current state as a frame (with the occupancy grid for `slam_ugv`).
     pub fn frame(&self) -> Frame {
+        let pose = self.world.ugv_pose();
+        let (uav, ugv_state, target, detour, grid) = match &self.agents {
+            Agents::UavUgv {
+                flight,
+                detector,
+                ugv,
+                ..
+            } => {
+                let uav = self.world.uav_state().map(|st| {
+                    let (r, p, y) = st.rotation.euler_angles();
+                    UavFrame {
+                        position: st.position.into(),
+                        rpy: [r, p, y],
+                        waypoint: flight.follower.index(),
+                        state: flight.follower.state_name().into(),
+                        footprint_half: detector.camera().footprint_half(st.position.z.max(0.0)),
+                    }
+                });
+                (uav, ugv.state_name(), ugv.target(), ugv.detour(), None)
+            }
+            Agents::SlamUgv { slam, .. } => (
+                None,
+                slam.state_name(),
+                slam.target(),
+                slam.detour(),
+                Some(slam.grid().to_frame()),
+            ),
+        };
         Frame {
             t: self.time_s(),
-            uav: None,
+            uav,
             ugv: UgvFrame {
-                position: [0.0; 2],
-                yaw: 0.0,
-                state: "idle".into(),
-                target: None,
-                detour: None,
+                position: pose.position,
+                yaw: pose.heading,
+                state: ugv_state.into(),
+                target,
+                detour,
             },
             victims: self
-                .victims
+                .tracks
                 .iter()
-                .map(|id| VictimFrame {
-                    id: id.clone(),
-                    tagged: false,
-                    reached: false,
+                .zip(&self.tagged)
+                .map(|(tr, tagged)| VictimFrame {
+                    id: tr.id.clone(),
+                    tagged: *tagged,
+                    reached: tr.reached_at_s.is_some(),
                 })
                 .collect(),
-            grid: None,
+            grid,
         }
     }
 
@@ -506,20 +951,42 @@ impl Mission {
 
     /// The result (call after the mission has ended, or to summarise it as it stands).
     pub fn result(&self) -> MissionResult {
+        let radio = match &self.agents {
+            Agents::UavUgv { radio, .. } => radio.stats().clone(),
+            Agents::SlamUgv { .. } => RadioStats::default(),
+        };
+        let rescue = match (self.mission_time_s, self.search_time_s) {
+            (Some(m), Some(s)) => Some(m - s),
+            _ => None,
+        };
         MissionResult {
             outcome: self.finished.unwrap_or(Outcome::Cancelled),
-            mission_time_s: None,
-            search_time_s: None,
-            rescue_time_s: None,
+            mission_time_s: self.mission_time_s,
+            search_time_s: self.search_time_s,
+            rescue_time_s: rescue,
             sim_time_s: self.time_s(),
             wall_time_s: 0.0,
             real_time_factor: 0.0,
             steps: self.steps,
-            victims: Vec::new(),
-            uav_path_m: 0.0,
-            ugv_path_m: 0.0,
-            ugv_collisions: 0,
-            radio: RadioStats::default(),
+            victims: self
+                .tracks
+                .iter()
+                .map(|tr| VictimSummary {
+                    id: tr.id.clone(),
+                    position: tr.position,
+                    detected_by: tr.detected_by.map(str::to_string),
+                    detected_at_s: tr.detected_at_s,
+                    reported_position: tr.reported_position,
+                    report_error_m: tr
+                        .reported_position
+                        .map(|p| (p[0] - tr.position[0]).hypot(p[1] - tr.position[1])),
+                    reached_at_s: tr.reached_at_s,
+                })
+                .collect(),
+            uav_path_m: self.uav_path_m,
+            ugv_path_m: self.ugv_path_m,
+            ugv_collisions: self.collisions,
+            radio,
             scenario: self.scenario_name.clone(),
             team: self.options.team,
             detector: self.options.detector,
@@ -528,6 +995,24 @@ impl Mission {
             options: self.options.clone(),
         }
     }
+}
+
+/// A clock that ignores laps ([`Mission::step`]).
+struct NoClock;
+
+impl StepClock for NoClock {
+    #[inline]
+    fn lap(&mut self, _part: StepPart) {}
+}
+
+/// Index of the true victim nearest to `p`.
+fn nearest_victim(tracks: &[VictimTrack], p: [f64; 2]) -> Option<usize> {
+    tracks
+        .iter()
+        .enumerate()
+        .map(|(i, tr)| (i, (tr.position[0] - p[0]).hypot(tr.position[1] - p[1])))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
 }
 
 /// Run a whole mission to its end.

@@ -37,6 +37,10 @@ pub const GRAVITY: f64 = 9.81;
 /// Linear and angular damping of free bodies (SPEC §2).
 pub const DAMPING: f64 = 0.5;
 
+/// rapier solver iterations used by missions (rapier's default is 4). Our contacts are
+/// simple (the UAV on its pad at take-off, the UGV against static rocks and walls).
+pub const SOLVER_ITERATIONS: usize = 4;
+
 /// UAV mass, kg (SPEC §3).
 pub const UAV_MASS: f64 = 0.5066;
 /// UAV diagonal body inertia, kg·m² (SPEC §3 allows 0.001–0.01 per axis; we take the

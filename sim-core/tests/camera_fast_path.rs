@@ -1,0 +1,112 @@
+//! The cameras' fast path (render only where an untagged victim can appear, against the
+//! culled scene) gives exactly the brute-force render's green pixels, blobs and SLAM
+//! window counts, on many poses over both study scenarios, with and without tags.
+use nalgebra::Vector3;
+use sim_core::camera::{Blob, DownCamera, FrontCamera, RenderScene, VictimModel, down_camera_pose};
+use sim_core::world::World;
+
+fn scenes() -> Vec<(sim_core::Scenario, World, Vec<VictimModel>)> {
+    ["scenario-1", "scenario-2"]
+        .iter()
+        .map(|n| {
+            let s = sim_core::scenario::builtin(n).unwrap();
+            let w = World::new(&s, false);
+            let v = s.victims.iter().map(VictimModel::new).collect();
+            (s, w, v)
+        })
+        .collect()
+}
+
+#[test]
+fn down_camera_fast_mask_equals_brute_force() {
+    let mut fast = DownCamera::new(2);
+    let mut brute = DownCamera::new(2);
+    let mut poses_with_green = 0;
+    let mut poses = 0;
+    for (_, w, victims) in scenes() {
+        for tag_mask in 0..2u32 {
+            let tagged: Vec<bool> = (0..victims.len())
+                .map(|i| tag_mask == 1 && i == 0)
+                .collect();
+            let scene = RenderScene {
+                statics: &w.scene,
+                victims: &victims,
+                tagged: &tagged,
+            };
+            for (vi, v) in victims.iter().enumerate() {
+                for k in 0..9 {
+                    let dx = (k % 3) as f64 * 0.45 - 0.45;
+                    let dy = (k / 3) as f64 * 0.7 - 0.7;
+                    let alt = 1.6 + 0.1 * (k as f64) + 0.05 * vi as f64;
+                    let yaw = -0.3 + 0.08 * k as f64;
+                    let p = Vector3::new(v.center.x + dx, v.center.y + dy, alt);
+                    let pose = down_camera_pose(&p, yaw);
+                    poses += 1;
+                    let any = fast.green_mask_fast(&pose, &scene);
+                    brute.green_mask_brute(&pose, &scene);
+                    let mut n_brute = 0;
+                    for y in 0..brute.height {
+                        for x in 0..brute.width {
+                            let b = brute.is_green(x, y);
+                            let f = any && fast.is_green(x, y);
+                            assert_eq!(f, b, "pixel ({x},{y}) at pose {p:?} yaw {yaw}");
+                            n_brute += b as usize;
+                        }
+                    }
+                    if n_brute > 0 {
+                        poses_with_green += 1;
+                        let (mut bf, mut bb): (Vec<Blob>, Vec<Blob>) = (vec![], vec![]);
+                        fast.blobs(&mut bf);
+                        brute.blobs(&mut bb);
+                        let key = |b: &Blob| (b.centroid[0].to_bits(), b.centroid[1].to_bits());
+                        bf.sort_by_key(key);
+                        bb.sort_by_key(key);
+                        assert_eq!(bf, bb);
+                    }
+                }
+            }
+        }
+    }
+    assert!(poses >= 100);
+    assert!(
+        poses_with_green > poses / 3,
+        "only {poses_with_green} of {poses} poses saw green"
+    );
+}
+
+#[test]
+fn front_camera_fast_window_equals_brute_force() {
+    let mut cam = FrontCamera::new();
+    let mut seen = 0;
+    let mut n = 0;
+    for (_, w, victims) in scenes() {
+        let tagged = vec![false; victims.len()];
+        let scene = RenderScene {
+            statics: &w.scene,
+            victims: &victims,
+            tagged: &tagged,
+        };
+        for v in &victims {
+            for k in 0..24 {
+                // Around the victim at 0.15–0.6 m, looking at it with a small offset.
+                let ang = k as f64 * 0.2618;
+                let r = 0.15 + 0.02 * k as f64;
+                let pos = [v.center.x - r * ang.cos(), v.center.y - r * ang.sin()];
+                let heading = ang + (k % 5) as f64 * 0.03 - 0.06;
+                let pose = cam.pose(pos, heading);
+                let a = cam.green_count_fast(&pose, &scene);
+                let b = cam.green_count_brute(&pose, &scene);
+                assert_eq!(a, b, "pose {pos:?} heading {heading}");
+                n += 1;
+                seen += FrontCamera::sees_victim(b) as usize;
+            }
+        }
+        // Far from everything: nothing.
+        let pose = cam.pose([0.3, 3.7], 0.0);
+        assert_eq!(
+            cam.green_count_fast(&pose, &scene),
+            cam.green_count_brute(&pose, &scene)
+        );
+    }
+    assert!(seen > 5 && seen < n, "seen {seen} of {n}");
+}

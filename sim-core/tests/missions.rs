@@ -1,0 +1,94 @@
+//! Whole missions: the study's scenario-1 is solved by `uav_ugv` with the `frame`
+//! detector (all three victims detected by the UAV and reached by the UGV), identical
+//! inputs give identical results, frames and events, and the drone-guided UGV gets round
+//! a rock to a target behind it.
+use sim_core::ugv::{DroneGuidedController, UgvSensors};
+use sim_core::world::{DT, World};
+use sim_core::{Detector, Mission, MissionOptions, Outcome, Team, UgvStart};
+
+#[test]
+fn scenario1_uav_ugv_frame_finds_and_reaches_all_three() {
+    let s = sim_core::scenario::builtin("scenario-1").unwrap();
+    let r = sim_core::run(&s, &MissionOptions::default()).unwrap();
+    assert_eq!(r.outcome, Outcome::Success, "{r:#?}");
+    assert_eq!(r.victims.len(), 3);
+    for v in &r.victims {
+        assert_eq!(v.detected_by.as_deref(), Some("uav"), "{v:?}");
+        assert!(v.report_error_m.unwrap() < 0.25, "{v:?}");
+        assert!(v.reached_at_s.unwrap() <= r.mission_time_s.unwrap());
+    }
+    assert_eq!(r.radio.sent, 3);
+    assert_eq!(r.radio.received, 3);
+    let m = r.mission_time_s.unwrap();
+    assert!(m > 20.0 && m < 300.0, "mission time {m}");
+    assert!(r.ugv_path_m > 3.0);
+    assert!(r.uav_path_m > 10.0);
+}
+
+#[test]
+fn identical_inputs_give_identical_results_frames_and_events() {
+    let s = sim_core::scenario::builtin("scenario-2").unwrap();
+    let o = MissionOptions {
+        team: Team::UavUgv,
+        detector: Detector::Frame,
+        ugv_start: UgvStart::OnReport,
+        seed: 7,
+        noise: true,
+        time_limit_s: 60.0,
+        ..Default::default()
+    };
+    let go = || {
+        let mut m = Mission::new(&s, &o).unwrap();
+        while m.step() {}
+        (m.result(), m.frames().to_vec(), m.events().to_vec())
+    };
+    let a = go();
+    let b = go();
+    assert_eq!(a.0, b.0);
+    assert_eq!(a.1, b.1);
+    assert_eq!(a.2, b.2);
+    assert!(a.1.len() >= 590);
+    // A different seed changes the noisy run.
+    let mut m = Mission::new(
+        &s,
+        &MissionOptions {
+            seed: 8,
+            ..o.clone()
+        },
+    )
+    .unwrap();
+    while m.step() {}
+    assert_ne!(m.frames().to_vec(), a.1);
+}
+
+#[test]
+fn drone_guided_ugv_reaches_a_target_behind_a_rock() {
+    // scenario-1: the UGV starts at (1.11, 3.32) facing +x; a rock sits at (1.77, 3.29).
+    let s = sim_core::scenario::builtin("scenario-1").unwrap();
+    let mut w = World::new(&s, false);
+    let mut c = DroneGuidedController::new(UgvStart::OnReport);
+    let target = [2.2, 3.3];
+    c.receive(target[0], target[1]);
+    let mut best = f64::INFINITY;
+    for _ in 0..(90.0 / DT) as usize {
+        let pose = w.ugv_pose();
+        let d = w.ir_ray_distances(&pose);
+        let mut sensors = UgvSensors::clear(pose.position, pose.heading);
+        sensors.ir_ray_distance = d;
+        for k in 0..4 {
+            for j in 0..4 {
+                sensors.ir_ray_raw[k][j] = sim_core::ir::raw_from_distance(d[k][j]);
+            }
+            sensors.ir_raw[k] = sim_core::ir::sensor_raw(&sensors.ir_ray_raw[k]);
+        }
+        let cmd = c.step(&sensors);
+        w.drive_ugv(cmd.left, cmd.right);
+        w.step();
+        let p = w.ugv_pose().position;
+        best = best.min((p[0] - target[0]).hypot(p[1] - target[1]));
+        if best < 0.1 {
+            break;
+        }
+    }
+    assert!(best < 0.1, "closest approach {best} m");
+}
