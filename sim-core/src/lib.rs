@@ -5,20 +5,30 @@
 //!   waypoint lists), its validation, the built-in study scenarios and a seeded generator.
 //! - [`mission`]: mission options, the step-wise [`Mission`] runner, and what a mission
 //!   records ([`MissionResult`], [`Frame`], [`Event`]).
+//! - [`world`]: the rapier3d world (floor, walls, rocks, boxes, UAV and UGV bodies) and an
+//!   analytic copy of the static scene for cheap ray casts (IR sensors, camera occlusion).
+//! - [`uav`]: the quadrotor's cascaded flight controller, mixer, propeller wrench and
+//!   waypoint follower.
+//! - [`camera`]: victims' visual geometry, lighting, and the ray-cast downward and front
+//!   cameras with their exact fast paths.
+//! - [`detection`]: the UAV's three detectors (`frame`, `center_pixel`, `supervisor`),
+//!   de-duplication and tagging.
+//! - [`ir`], [`radio`], [`mapping`], [`ugv`]: IR lookup table, the channel-1 radio link,
+//!   the occupancy grid, and the UGV's drive law and controllers.
 //!
 //! `sim-core` knows nothing of HTTP, tokio, SQL or wall clocks: it takes a scenario,
 //! options and a seed, and returns results and frames. Same inputs, same outputs, bit for bit.
 #![deny(missing_docs)]
 
+pub mod camera;
+pub mod detection;
 pub mod ir;
 pub mod mapping;
 pub mod mission;
 pub mod radio;
 pub mod scenario;
-pub mod ugv;
-pub mod camera;
-pub mod detection;
 pub mod uav;
+pub mod ugv;
 pub mod world;
 
 pub use mission::{
