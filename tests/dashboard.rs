@@ -1,13 +1,15 @@
 //! The dashboard works in a real browser against the real server: a `uav_ugv` mission
 //! launched from the form streams live frames (the drawn UAV moves) and shows its result;
 //! a small two-team batch fills the Compare page with both teams' numbers; a bad seed gets
-//! the API's message next to the seed field; no page logs a console error.
+//! the API's message next to the seed field (submitted with the keyboard only); no page
+//! logs a console error.
 //! Headless Chromium via chromedriver; skipped with a message when they are missing, unless
 //! `SAR_REQUIRE_BROWSER=1`. Screenshots of every page go to `target/screenshots/`.
 
 use std::time::Duration;
 
 use fantoccini::Locator;
+use fantoccini::key::Key;
 use sar_e2e::browser::{Browser, ConsoleEntry};
 use sar_e2e::spawn_app;
 
@@ -137,6 +139,10 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
     b.js("document.getElementById('result-summary').scrollIntoView();")
         .await?;
     b.screenshot("live-result").await?;
+    b.resize(390, 844).await?;
+    b.js("window.scrollTo(0, 0);").await?;
+    b.screenshot("live-390").await?;
+    b.resize(1280, 800).await?;
 
     // Replay of the same mission from its frames.
     let id = b.js("return window.sarLive.id;").await?;
@@ -252,10 +258,27 @@ async fn a_bad_seed_gets_the_api_message_next_to_the_seed_field() -> anyhow::Res
     let s = service().await;
     open_launch(&b, &s).await?;
     type_into(&b, "input[name=seed]", "-5").await?;
+    // Keyboard only: Tab from the seed field to the launch button, then Enter.
+    let mut on_submit = false;
+    for _ in 0..30 {
+        b.client
+            .active_element()
+            .await?
+            .send_keys(&Key::Tab)
+            .await?;
+        let here = b
+            .js("return document.activeElement.matches('form button[type=submit]');")
+            .await?;
+        if here == true {
+            on_submit = true;
+            break;
+        }
+    }
+    assert!(on_submit, "the launch button is not reachable with Tab");
     b.client
-        .find(Locator::Css("form button[type=submit]"))
+        .active_element()
         .await?
-        .click()
+        .send_keys(&Key::Enter)
         .await?;
     let msg = b
         .wait_js(
