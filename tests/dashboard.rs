@@ -34,6 +34,17 @@ fn no_errors(errors: &[ConsoleEntry]) {
     assert!(errors.is_empty(), "browser console errors: {:#?}", errors);
 }
 
+/// Screenshot the page as `name`, after checking that no JavaScript placeholder value
+/// (`null`, `undefined`, `NaN`, `[object Object]`) leaked into the visible text.
+async fn shot(b: &Browser, name: &str) -> anyhow::Result<()> {
+    let leaked = b
+        .js(r"return (document.body.innerText.match(/\b(null|undefined|NaN)\b|\[object Object\]/) || [''])[0];")
+        .await?;
+    assert_eq!(leaked, "", "page {name} shows a placeholder value");
+    b.screenshot(name).await?;
+    Ok(())
+}
+
 /// Set an input's value as a user would (clear, then type).
 async fn type_into(b: &Browser, css: &str, text: &str) -> anyhow::Result<()> {
     let e = b.wait_css(css, SHORT).await?;
@@ -71,7 +82,7 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         SHORT,
     )
     .await?;
-    b.screenshot("launch").await?;
+    shot(&b, "launch").await?;
 
     b.client
         .find(Locator::Css("input[name=team][value=uav_ugv]"))
@@ -119,7 +130,7 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         drawn_x.as_f64().is_some_and(f64::is_finite),
         "data-uav-x: {drawn_x}"
     );
-    b.screenshot("live").await?;
+    shot(&b, "live").await?;
 
     // The result summary replaces nothing and appears when the mission ends.
     let outcome = b
@@ -138,10 +149,10 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
     assert!(frames.as_u64().unwrap_or(0) >= 2, "frames {frames}");
     b.js("document.getElementById('result-summary').scrollIntoView();")
         .await?;
-    b.screenshot("live-result").await?;
+    shot(&b, "live-result").await?;
     b.resize(390, 844).await?;
     b.js("window.scrollTo(0, 0);").await?;
-    b.screenshot("live-390").await?;
+    shot(&b, "live-390").await?;
     b.resize(1280, 800).await?;
 
     // Replay of the same mission from its frames.
@@ -165,15 +176,15 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         SHORT,
     )
     .await?;
-    b.screenshot("replay").await?;
+    shot(&b, "replay").await?;
 
     // The history table lists it, linked.
     b.goto(&format!("{}/#/missions", s.base)).await?;
     b.wait_css(&format!("#missions-body tr[data-id='{id}']"), SHORT)
         .await?;
-    b.screenshot("missions").await?;
+    shot(&b, "missions").await?;
     b.resize(390, 844).await?;
-    b.screenshot("missions-390").await?;
+    shot(&b, "missions-390").await?;
 
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;
@@ -192,7 +203,7 @@ async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<(
     b.goto(&format!("{}/#/compare", s.base)).await?;
     let empty = b.wait_css("#compare-empty", SHORT).await?.text().await?;
     assert!(empty.contains("Launch"), "empty state: {empty}");
-    b.screenshot("compare-empty").await?;
+    shot(&b, "compare-empty").await?;
 
     open_launch(&b, &s).await?;
     b.client
@@ -201,7 +212,9 @@ async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<(
         .click()
         .await?;
     type_into(&b, "input[name=repeats]", "2").await?;
-    type_into(&b, "input[name=time_limit_s]", "20").await?;
+    // 120 s: long enough for the drone team to succeed on scenario-1 (about 60 s), short
+    // enough that the SLAM runs end quickly whatever they achieve.
+    type_into(&b, "input[name=time_limit_s]", "120").await?;
     let label = b
         .client
         .find(Locator::Css("form button[type=submit]"))
@@ -229,7 +242,19 @@ async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<(
         )
         .await?;
     assert_eq!(counts, serde_json::json!([2, 2]));
+    // What the page shows is what the API computed, team by team.
+    let batch = b
+        .js("return new URLSearchParams(location.hash.split('?')[1]).get('batch');")
+        .await?;
+    let batch = batch.as_str().unwrap_or_default().to_owned();
+    let api: serde_json::Value = reqwest::get(format!("{}/api/comparisons?batch={batch}", s.base))
+        .await?
+        .json()
+        .await?;
+    let group = &api["groups"][0];
     for team in ["uav_ugv", "slam_ugv"] {
+        let t = &group["teams"][team];
+        let succeeded = t["succeeded"].as_u64().expect("succeeded");
         let text = b
             .client
             .find(Locator::Css(&format!(
@@ -238,11 +263,36 @@ async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<(
             .await?
             .text()
             .await?;
-        assert!(text.contains("/2 ("), "{team}: {text}");
+        assert!(
+            text.starts_with(&format!("{succeeded}/2 (")),
+            "{team}: {text} vs {t}"
+        );
+        let points = b
+            .js(&format!(
+                "return document.querySelectorAll('circle.pt[data-team={team}]').length;"
+            ))
+            .await?;
+        assert_eq!(
+            points.as_u64(),
+            Some(succeeded),
+            "{team}: one strip-plot point per success"
+        );
+        let mean = b
+            .js(&format!(
+                "return document.querySelector('.cmp-team[data-team={team}]').dataset.mean;"
+            ))
+            .await?;
+        match t["mean_s"].as_f64() {
+            Some(m) => {
+                let shown: f64 = mean.as_str().unwrap_or_default().parse()?;
+                assert!((shown - m).abs() < 1e-9, "{team}: mean {shown} vs API {m}");
+            }
+            None => assert_eq!(mean, "", "{team}: no mean without a success"),
+        }
     }
-    b.screenshot("compare").await?;
+    shot(&b, "compare").await?;
     b.resize(390, 844).await?;
-    b.screenshot("compare-390").await?;
+    shot(&b, "compare-390").await?;
 
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;
@@ -294,9 +344,9 @@ async fn a_bad_seed_gets_the_api_message_next_to_the_seed_field() -> anyhow::Res
     assert_eq!(invalid, "true");
     let hash = b.js("return location.hash;").await?;
     assert_eq!(hash, "#/launch", "a rejected launch stays on the form");
-    b.screenshot("launch-seed-error").await?;
+    shot(&b, "launch-seed-error").await?;
     b.resize(390, 844).await?;
-    b.screenshot("launch-390").await?;
+    shot(&b, "launch-390").await?;
 
     // The only console error allowed is the browser's own note of the 4xx answer.
     let errors = b

@@ -96,7 +96,7 @@ export function distributionChart(rows) {
       svg('line', { x1: x(q2), x2: x(q2), y1: cy - 14, y2: cy + 14, stroke: color, 'stroke-width': 3 }),
     );
     s.forEach((v, i) => {
-      g.append(svg('circle', { cx: x(v), cy: cy + jitter(i) * 10, r: 3, fill: color, 'fill-opacity': 0.75, stroke: '#fff', 'stroke-width': 0.5 }, svg('title', {}, `${v.toFixed(1)} s`)));
+      g.append(svg('circle', { class: 'pt', 'data-team': r.team, 'data-value': v, cx: x(v), cy: cy + jitter(i) * 10, r: 3, fill: color, 'fill-opacity': 0.75, stroke: '#fff', 'stroke-width': 0.5 }, svg('title', {}, `${v.toFixed(1)} s`)));
     });
     if (Number.isFinite(r.mean)) {
       const my = cy + 22;

@@ -29,7 +29,9 @@ export function describeEvent(e, victimName = (id) => id) {
 /** A scrolling event log that sticks to the bottom unless the user scrolled up. */
 export class EventLog {
   constructor(limit = 2000) {
-    this.node = el('div', { class: 'log', role: 'log', 'aria-live': 'polite', 'aria-label': 'Event log', tabindex: 0 });
+    // Not a live region: at 10 Hz it would flood a screen reader; it is focusable so
+    // that keyboard users can scroll it.
+    this.node = el('div', { class: 'log', role: 'log', 'aria-live': 'off', 'aria-label': 'Event log', tabindex: 0 });
     this.limit = limit;
     this.count = 0;
   }

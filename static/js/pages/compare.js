@@ -214,13 +214,23 @@ export function mount(root, { params }) {
     }
   }
 
+  let polls = 0;
+  let missions = [];
+
   async function load() {
     const done = await batchDone();
     try {
-      const [r, missions] = await Promise.all([
+      // While a batch runs, the (large) mission list behind the strip plot is re-read on
+      // every fifth poll only; the comparison numbers on every poll.
+      const refreshMissions = done || polls % 5 === 0;
+      polls += 1;
+      const [r, ms] = await Promise.all([
         get(`/api/comparisons${query(f)}`),
-        listAll('/api/missions', { ...(f.scenario && { scenario: f.scenario }), ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'succeeded' }),
+        refreshMissions
+          ? listAll('/api/missions', { ...(f.scenario && { scenario: f.scenario }), ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'succeeded' })
+          : Promise.resolve(missions),
       ]);
+      missions = ms;
       if (closed) return;
       const times = new Map();
       const outcomes = new Map();

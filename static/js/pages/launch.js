@@ -142,13 +142,13 @@ export function mount(root) {
     ),
     radioGroup(
       'pace',
-      'Pace',
+      'Pace (for watching one mission; batches run as fast as possible)',
       [
         ['', 'as fast as possible'],
         ['1', '1× real time'],
         ['10', '10×'],
       ],
-      '',
+      '10',
     ),
     el(
       'div',

@@ -62,11 +62,15 @@ export function mount(root, { params }) {
     tbody,
   );
   root.append(
-    el('h1', {}, 'Missions'),
-    filters.batch
-      ? el('p', {}, `Showing batch ${filters.batch.slice(0, 8)}. `, el('a', { href: `#/compare${query({ batch: filters.batch })}` }, 'Compare the teams of this batch'), '.')
-      : null,
-    el('section', { class: 'panel' }, form, el('div', { class: 'table-wrap' }, table), info, more),
+    el(
+      'div',
+      {},
+      el('h1', {}, 'Missions'),
+      filters.batch
+        ? el('p', {}, `Showing batch ${filters.batch.slice(0, 8)}. `, el('a', { href: `#/compare${query({ batch: filters.batch })}` }, 'Compare the teams of this batch'), '.')
+        : null,
+      el('section', { class: 'panel' }, form, el('div', { class: 'table-wrap' }, table), info, more),
+    ),
   );
 
   let closed = false;
@@ -121,7 +125,7 @@ export function mount(root, { params }) {
       el('td', { class: 'num' }, fmtS(r.mission_time_s)),
       el('td', {}, el('span', { class: 'team-dot', style: `background:${COLORS[team] || '#999'}` }), TEAM_LABEL[team] || team || '–'),
       el('td', {}, req.scenario || (req.scenario_spec && req.scenario_spec.name) || m.scenario || r.scenario || '–'),
-      el('td', {}, DETECTOR_LABEL[detector] || detector, detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
+      el('td', { title: DETECTOR_LABEL[detector] || detector }, detector, detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
       el('td', {}, String(req.seed ?? m.seed ?? r.seed ?? '–')),
       el('td', { class: 'num' }, fmtS(r.search_time_s)),
       el('td', { class: 'num' }, fmtS(r.rescue_time_s)),
