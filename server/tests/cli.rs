@@ -132,6 +132,11 @@ fn check_result(r: &Value, scenario: &str, team: &str, detector: &str, seed: u64
     }
 
     let victims = r["victims"].as_array().unwrap();
+    assert_eq!(
+        victims.len(),
+        scenario_victims(scenario),
+        "one entry per victim"
+    );
     let mut reached = 0;
     for v in victims {
         for key in [
@@ -197,6 +202,16 @@ fn run_json_has_every_field_and_consistent_figures() {
         "--json",
     ]);
     check_result(&r, "scenario-1", "uav_ugv", "frame", 0);
+    // Issue #3 "done when": this exact command reaches all three victims.
+    assert_eq!(r["outcome"], "success", "{r}");
+    assert!(
+        r["victims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|v| v["reached_at_s"].is_f64() && v["detected_by"] == "uav"),
+        "{r}"
+    );
     let r = json(&[
         "run",
         "--scenario",
@@ -269,6 +284,9 @@ fn run_report_is_readable_and_labels_the_oracle() {
         out.contains("ORACLE"),
         "supervisor must be labelled an oracle: {out}"
     );
+    for v in &sim_core::scenario::builtin("scenario-1").unwrap().victims {
+        assert!(out.contains(&v.id), "report lacks victim {}", v.id);
+    }
 }
 
 #[test]
@@ -498,6 +516,7 @@ fn generated_scenario_validates_with_sim_core() {
         "--json",
     ]);
     assert_eq!(r["scenario"], s.name.as_str());
+    assert_eq!(r["victims"].as_array().unwrap().len(), 4);
 }
 
 #[test]
