@@ -372,3 +372,107 @@ async fn a_bad_seed_gets_the_api_message_next_to_the_seed_field() -> anyhow::Res
     b.close().await;
     Ok(())
 }
+
+#[tokio::test]
+async fn a_pasted_scenario_is_validated_by_the_api_then_stored_and_launchable() -> anyhow::Result<()>
+{
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    let mut spec: serde_json::Value = reqwest::get(format!("{}/api/scenarios/scenario-1", s.base))
+        .await?
+        .json()
+        .await?;
+    spec["name"] = "h5-pasted".into();
+    let mut bad = spec.clone();
+    bad["victims"][0]["position"] = serde_json::json!([40.0, 1.0, 0.0]);
+
+    open_launch(&b, &s).await?;
+    b.wait_css("select[name=scenario]", SHORT)
+        .await?
+        .select_by_value("__custom__")
+        .await?;
+    // Paste (set the value and fire `input`, as a paste does).
+    let paste = |v: &serde_json::Value| {
+        format!(
+            "const t = document.querySelector('textarea[name=scenario_spec]'); t.value = {}; \
+             t.dispatchEvent(new Event('input')); return true;",
+            serde_json::to_string(&v.to_string()).expect("a JSON string literal")
+        )
+    };
+    b.js(&paste(&bad)).await?;
+    b.client
+        .find(Locator::Css("#store-scenario"))
+        .await?
+        .click()
+        .await?;
+    let msg = b
+        .wait_js(
+            "the scenario error under the JSON box",
+            "return document.getElementById('err-scenario_spec').textContent;",
+            SHORT,
+        )
+        .await?;
+    let msg = msg.as_str().unwrap_or_default().to_owned();
+    assert!(
+        msg.contains("victims[0]"),
+        "the message names the victim: {msg}"
+    );
+    shot(&b, "launch-scenario-error").await?;
+
+    b.js(&paste(&spec)).await?;
+    b.client
+        .find(Locator::Css("#store-scenario"))
+        .await?
+        .click()
+        .await?;
+    b.wait_js(
+        "the stored scenario selected",
+        "return document.querySelector('select[name=scenario]').value === 'h5-pasted' \
+         && [...document.querySelectorAll('select[name=scenario] option')].some(o => o.textContent === 'h5-pasted (stored)');",
+        SHORT,
+    )
+    .await?;
+    let listed = reqwest::get(format!("{}/api/scenarios/h5-pasted", s.base)).await?;
+    assert_eq!(listed.status(), 200, "the scenario is stored on the server");
+
+    // And it runs: a short mission on it reaches its result in the live view.
+    type_into(&b, "input[name=time_limit_s]", "5").await?;
+    b.client
+        .find(Locator::Css("input[name=pace][value='']"))
+        .await?
+        .click()
+        .await?;
+    b.client
+        .find(Locator::Css("form button[type=submit]"))
+        .await?
+        .click()
+        .await?;
+    b.wait_js(
+        "the stored scenario's mission result",
+        "const r = document.getElementById('result-summary'); return r && r.dataset.outcome;",
+        Duration::from_secs(60),
+    )
+    .await?;
+    let subtitle = b
+        .js("return document.querySelector('main .muted.small').textContent;")
+        .await?;
+    assert!(
+        subtitle.as_str().unwrap_or_default().contains("h5-pasted"),
+        "the live view names the scenario: {subtitle}"
+    );
+
+    // The only console errors allowed are the browser's notes of the 4xx answer.
+    let errors = b
+        .console_errors(|e| {
+            e.source == "network"
+                && e.message.contains("/api/scenarios")
+                && e.message.contains("status of 4")
+        })
+        .await?;
+    no_errors(&errors);
+    b.close().await;
+    Ok(())
+}

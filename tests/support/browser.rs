@@ -92,7 +92,13 @@ impl Browser {
                 if browser_required() {
                     bail!("{why}; SAR_REQUIRE_BROWSER=1 makes this a failure");
                 }
-                eprintln!("SKIPPED: {why}. Set SAR_REQUIRE_BROWSER=1 to make this fail.");
+                // Straight to stderr, past libtest's capture, so the skip is visible in a
+                // plain `cargo test` run and not only with `--nocapture`.
+                use std::io::Write as _;
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "SKIPPED: {why}. Set SAR_REQUIRE_BROWSER=1 to make this fail."
+                );
                 return Ok(None);
             }
         };

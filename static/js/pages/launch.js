@@ -82,7 +82,10 @@ export function mount(root) {
     spellcheck: 'false',
     placeholder: '{"name": "my-arena", "arena": {...}, "victims": [...], ...}',
   });
-  const specField = field('scenario_spec', 'Custom scenario (JSON)', specArea, 'The same format as GET /api/scenarios/{name}.');
+  const specField = field('scenario_spec', 'Custom scenario (JSON)', specArea, 'The same format as GET /api/scenarios/{name}. Launch it as it is, or store it under its name for later runs.');
+  const storeBtn = el('button', { type: 'button', id: 'store-scenario' }, 'Store as a named scenario');
+  const storeNote = el('span', { class: 'small muted', role: 'status', id: 'store-note' });
+  specField.append(el('div', { class: 'toolbar', style: 'margin-top:6px' }, storeBtn, storeNote));
   specField.hidden = true;
 
   const detectorSel = el(
@@ -200,7 +203,9 @@ export function mount(root) {
     const name = err instanceof ApiError ? fieldOf(err.field) : null;
     const slot = name && form.querySelector(`#err-${name}`);
     if (slot && !slot.closest('[hidden]')) {
-      slot.textContent = err.message;
+      // A nested path (`scenario_spec.victims[0].position`) keeps its inner part.
+      const inner = String(err.field || '').replace(/^[^.[]+\.?/, '');
+      slot.textContent = inner ? `${inner}: ${err.message}` : err.message;
       const ctl = form.querySelector(`[name="${name}"]`);
       if (ctl) {
         ctl.setAttribute('aria-invalid', 'true');
@@ -245,20 +250,57 @@ export function mount(root) {
     }
   }
 
-  listScenarios()
-    .then((list) => {
-      if (!alive) return;
-      scenarioSel.replaceChildren(
-        ...list.map((s) => el('option', { value: s.name }, s.builtin === false ? `${s.name} (stored)` : s.name)),
-        el('option', { value: CUSTOM }, 'Custom (paste JSON)…'),
-      );
-      showPreview();
-    })
-    .catch((e) => {
-      scenarioSel.replaceChildren(el('option', { value: CUSTOM }, 'Custom (paste JSON)…'));
-      formError.textContent = `Could not list scenarios: ${e.message}`;
-      showPreview();
-    });
+  function loadScenarios(select) {
+    return listScenarios()
+      .then((list) => {
+        if (!alive) return;
+        scenarioSel.replaceChildren(
+          ...list.map((s) => el('option', { value: s.name }, s.builtin === false ? `${s.name} (stored)` : s.name)),
+          el('option', { value: CUSTOM }, 'Custom (paste JSON)…'),
+        );
+        if (select) scenarioSel.value = select;
+        showPreview();
+      })
+      .catch((e) => {
+        scenarioSel.replaceChildren(el('option', { value: CUSTOM }, 'Custom (paste JSON)…'));
+        formError.textContent = `Could not list scenarios: ${e.message}`;
+        showPreview();
+      });
+  }
+  loadScenarios();
+
+  // POST /api/scenarios: validated by the service; its error names a path inside the
+  // scenario (e.g. `victims[0].position`), shown under the JSON box.
+  storeBtn.addEventListener('click', async () => {
+    clearErrors();
+    storeNote.textContent = '';
+    if (!tokenField.hidden) setApiToken(tokenIn.value.trim());
+    const slot = form.querySelector('#err-scenario_spec');
+    let spec;
+    try {
+      spec = JSON.parse(specArea.value);
+    } catch (e) {
+      slot.textContent = `Not valid JSON: ${e.message}`;
+      specArea.setAttribute('aria-invalid', 'true');
+      return;
+    }
+    storeBtn.disabled = true;
+    try {
+      await post('/api/scenarios', spec);
+      storeNote.textContent = `Stored as “${spec.name}”.`;
+      await loadScenarios(spec.name);
+    } catch (e) {
+      if (e instanceof ApiError && e.status === 401) {
+        showError(e);
+      } else {
+        slot.textContent = e.field ? `${e.field}: ${e.message}` : e.message;
+        specArea.setAttribute('aria-invalid', 'true');
+        specArea.focus();
+      }
+    } finally {
+      storeBtn.disabled = false;
+    }
+  });
 
   scenarioSel.addEventListener('change', showPreview);
   specArea.addEventListener('input', showPreview);

@@ -58,6 +58,7 @@ export function mount(root, { arg: id }) {
   let ws = null;
   let closed = false;
   let reconnects = 0;
+  let noStream = false;
   let scenarioReady = false;
   const pending = [];
   let victimNames = (v) => v;
@@ -102,6 +103,11 @@ export function mount(root, { arg: id }) {
     })
     .catch((e) => {
       banner.textContent = `Mission ${id}: ${e.message}`;
+      // An unknown mission has no stream: do not open one (it would only fail).
+      if (e.status === 404 || e.status === 400) noStream = true;
+    })
+    .finally(() => {
+      if (!closed && !noStream) connect();
     });
 
   function setScenario(s) {
@@ -262,8 +268,6 @@ export function mount(root, { arg: id }) {
       }
     });
   }
-  connect();
-
   return () => {
     closed = true;
     if (ws) ws.close();
