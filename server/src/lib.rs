@@ -10,6 +10,7 @@
 //! - [`store`]: the narrow queue + history interface; [`repo`]: its SQLite implementation
 //!   (all SQL); [`live`]: the per-mission broadcast of frames to WebSocket viewers;
 //!   [`frames`]: compact replay storage.
+//! - [`startup`]: clear start-up errors for an unusable database file.
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
 //! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
@@ -36,6 +37,7 @@ pub mod metrics;
 pub mod model;
 pub mod repo;
 pub mod routes;
+pub mod startup;
 pub mod stats;
 pub mod store;
 pub mod worker;
@@ -100,7 +102,10 @@ pub async fn serve(
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
     config.validate()?;
-    let sqlite = repo::SqliteStore::open(&config.db).await?;
+    let sqlite = repo::SqliteStore::open(&config.db)
+        .await
+        .map_err(|e| startup::explain_db_error(e, &config.db))?;
+    startup::check_writable(sqlite.pool(), &config.db).await?;
     let requeued = store::MissionStore::recover_running(&sqlite).await?;
     if requeued > 0 {
         tracing::info!(
@@ -114,6 +119,8 @@ pub async fn serve(
     let workers = worker::spawn_workers(&state, config.workers, stop_rx);
     let app = router(state.clone());
     auth::warn_if_exposed(&config, listener.local_addr()?);
+    // Logged once the database is open and migrated: from here on the service answers.
+    tracing::info!("serving on http://{}", listener.local_addr()?);
     tracing::info!(
         addr = %listener.local_addr()?,
         workers = config.workers,
@@ -147,7 +154,6 @@ pub async fn serve(
 /// Run the service as the `sar serve` command does: bind, serve until SIGINT/SIGTERM.
 pub async fn run_service(config: config::ServeConfig) -> anyhow::Result<()> {
     let listener = TcpListener::bind(config.bind).await?;
-    tracing::info!("serving on http://{}", listener.local_addr()?);
     serve(config, listener, shutdown_signal()).await
 }
 
