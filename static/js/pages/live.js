@@ -208,6 +208,9 @@ export function mount(root, { arg: id }) {
         for (const e of msg.events || []) onEvent(e, false);
         const f = msg.frame || msg.state;
         if (f) onFrame(f);
+        if (f && f.t > 0.5 && status === 'running') {
+          log.add(f.t, 'joined here: paths are drawn from now on (the replay has the whole run)');
+        }
         break;
       }
       case 'frame':
@@ -258,7 +261,10 @@ export function mount(root, { arg: id }) {
         banner.textContent = `Live stream closed; reconnecting (${reconnects}/${MAX_RECONNECTS})…`;
         setTimeout(() => {
           if (!closed) {
+            // The new snapshot carries the state and the events so far: start afresh.
             view.clearMission();
+            log.clear();
+            state.uavPositions = [];
             connect();
           }
         }, 1000 * reconnects);
