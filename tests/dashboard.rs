@@ -476,3 +476,106 @@ async fn a_pasted_scenario_is_validated_by_the_api_then_stored_and_launchable() 
     b.close().await;
     Ok(())
 }
+
+#[tokio::test]
+async fn page_helpers_match_hand_computed_values() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    b.goto(&format!("{}/#/launch", s.base)).await?;
+    // The page's own modules, imported in the page.
+    let r = b
+        .client
+        .execute_async(
+            r#"const done = arguments[arguments.length - 1];
+            Promise.all([import('/js/charts.js'), import('/js/util.js'), import('/js/pages/compare.js'),
+                         import('/js/pages/common.js'), import('/js/arena.js')])
+              .then(([charts, util, compare, common, arena]) => {
+                const flat = compare.normTeam({n: 4, succeeded: 3, success_rate: 0.75, mean_s: 10, median_s: 9,
+                  std_s: 1, ci95: [8, 12], mean_search_s: 6, mean_rescue_s: 4});
+                const nested = compare.normTeam({n: 4, successes: 3, mission_time_s: {mean: 10, ci95: [8, 12]},
+                  search_time_s: {mean: 6}, rescue_time_s: {mean: 4}});
+                const group = compare.normGroup({scenario: 's', detector: 'frame',
+                  teams: {uav_ugv: {n: 1}, slam_ugv: {n: 2}}, uav_slam_ratio: {ratio: 0.5, ci95: [0.4, 0.6]}});
+                const frames = [
+                  {t: 0, uav: {state: 'flying'}, ugv: {state: 'idle'}, victims: [{id: 'v', tagged: false, reached: false}]},
+                  {t: 1, uav: {state: 'flying'}, ugv: {state: 'navigate'}, victims: [{id: 'v', tagged: true, reached: false}]},
+                ];
+                const c = document.createElement('canvas');
+                const holder = document.createElement('div');
+                holder.style.width = '500px';
+                holder.append(c);
+                document.body.append(holder);
+                const view = new arena.ArenaView(c);
+                view.setScenario({arena: {center: [2, 2], size: [4, 2], wall_height: 0.6, wall_thickness: 0.01},
+                  obstacles: [], victims: [], uav_start: {position: [0, 0, 0]}, ugv_start: {position: [1, 1]}});
+                const [x0, y0] = view.px(0, 0), [x1] = view.px(1, 0), [, y1] = view.px(0, 1);
+                done({
+                  ticks: charts.niceTicks(0, 275),
+                  ticksCover: (() => { const t = charts.niceTicks(55.3, 70.2); return t[0] <= 55.3 && t[t.length - 1] >= 70.2; })(),
+                  q: [util.quantile([1, 2, 3, 4], 0.5), util.quantile([1, 2, 3, 4], 0.25)],
+                  flat, nested,
+                  halfWidth: compare.interval(2, 10),
+                  ratio: group.ratio, slamN: group.teams.slam_ugv.n,
+                  events: common.deriveEvents(frames).map((e) => `${e.index} ${e.text}`),
+                  scale: [x1 - x0, y0 - y1],
+                });
+              })
+              .catch((e) => done({error: String(e)}));"#,
+            vec![],
+        )
+        .await?;
+    assert_eq!(r["error"], serde_json::Value::Null, "{r}");
+    assert_eq!(r["ticks"], serde_json::json!([0, 100, 200, 300]));
+    assert_eq!(r["ticksCover"], true);
+    assert_eq!(r["q"], serde_json::json!([2.5, 1.75]));
+    for form in ["flat", "nested"] {
+        let t = &r[form];
+        assert_eq!(
+            (&t["n"], &t["succeeded"], &t["success_rate"], &t["mean"]),
+            (
+                &serde_json::json!(4),
+                &serde_json::json!(3),
+                &serde_json::json!(0.75),
+                &serde_json::json!(10)
+            ),
+            "{form}: {t}"
+        );
+        assert_eq!(t["ci95"], serde_json::json!([8, 12]), "{form}");
+        assert_eq!(
+            (&t["search"], &t["rescue"]),
+            (&serde_json::json!(6), &serde_json::json!(4))
+        );
+    }
+    assert_eq!(
+        r["halfWidth"],
+        serde_json::json!([8, 12]),
+        "a half-width CI around the mean"
+    );
+    assert_eq!(
+        r["ratio"],
+        serde_json::json!({"value": 0.5, "ci95": [0.4, 0.6]})
+    );
+    assert_eq!(r["slamN"], 2);
+    assert_eq!(
+        r["events"],
+        serde_json::json!([
+            "0 UAV → flying",
+            "0 UGV → idle",
+            "1 v tagged (reported by the UAV)",
+            "1 UGV → navigate"
+        ])
+    );
+    // True scale: one metre is as many pixels along x as along y.
+    let scale = r["scale"].as_array().expect("two lengths");
+    let (sx, sy) = (scale[0].as_f64().unwrap(), scale[1].as_f64().unwrap());
+    assert!(
+        sx > 0.0 && (sx - sy).abs() < 1e-9,
+        "px per metre x {sx}, y {sy}"
+    );
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}

@@ -15,7 +15,7 @@ const REFRESH_MS = 2000;
 const num = (v) => (Number.isFinite(v) ? v : null);
 
 /** A CI as [lo, hi] from either an interval or a half-width around `mean`. */
-function interval(ci, mean) {
+export function interval(ci, mean) {
   if (Array.isArray(ci) && ci.length === 2 && ci.every(Number.isFinite)) return ci;
   if (Number.isFinite(ci) && Number.isFinite(mean)) return [mean - ci, mean + ci];
   return null;
@@ -177,8 +177,13 @@ export function mount(root, { params }) {
     csv,
   );
   const batchBox = el('div', { id: 'batch-progress', class: 'small', role: 'status' });
+  const pooled = el(
+    'p',
+    { class: 'small muted', style: 'margin:0' },
+    'Groups are scenario × detector: runs that differ in UGV start, noise or time limit are pooled. Filter by a batch to compare exactly one protocol. Mission time exists only for successful runs (every victim reached).',
+  );
   const body = el('div', { class: 'cmp-grid', id: 'compare-body' }, el('p', { class: 'muted' }, 'Loading…'));
-  root.append(el('h1', {}, 'Compare the teams'), el('section', { class: 'panel stack' }, form, batchBox), body);
+  root.append(el('h1', {}, 'Compare the teams'), el('section', { class: 'panel stack' }, form, pooled, batchBox), body);
 
   listScenarios()
     .then((list) => scenarioSel.replaceChildren(el('option', { value: '' }, 'all'), list.map((s) => el('option', { value: s.name, selected: s.name === f.scenario }, s.name))))
