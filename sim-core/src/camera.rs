@@ -372,6 +372,66 @@ impl RenderScene<'_> {
     }
 }
 
+impl RenderScene<'_> {
+    /// Is the pixel along this ray green by `test`, and whose shirt is it? Exactly
+    /// equivalent to `trace` followed by `test` on a victim hit, but cheaper: only an
+    /// untagged shirt can pass either green test, so we first find the nearest victim part;
+    /// only if it is an untagged shirt whose shaded colour passes do we look for anything
+    /// (floor, solids) strictly nearer that would hide it (ties go to the victim, as in
+    /// `trace`).
+    #[inline]
+    pub fn green_at(
+        &self,
+        o: &Vector3<f64>,
+        d: &Vector3<f64>,
+        victims: &[usize],
+        solids: &[usize],
+        test: fn([u8; 3]) -> bool,
+    ) -> Option<usize> {
+        let mut t_best = f64::INFINITY;
+        let mut best: Option<(Material, Vector3<f64>, usize)> = None;
+        for &vi in victims {
+            let v = &self.victims[vi];
+            if !ray_near_sphere(o, d, &v.center, v.radius, t_best) {
+                continue;
+            }
+            for p in &v.parts {
+                if !ray_near_sphere(o, d, &p.bc, p.br, t_best) {
+                    continue;
+                }
+                let hit = match &p.shape {
+                    Shape::Box { c, r, half } => ray_box(o, d, c, r, half, t_best),
+                    Shape::Sphere { c, r } => ray_sphere(o, d, c, *r, t_best),
+                };
+                if let Some((t, n)) = hit {
+                    t_best = t;
+                    best = Some((p.material, n, vi));
+                }
+            }
+        }
+        let (material, n, vi) = best?;
+        if material != Material::Shirt
+            || self.tagged[vi]
+            || !test(shade(self.victims[vi].shirt, &n))
+        {
+            return None;
+        }
+        if d.z < 0.0 && o.z > 0.0 && -o.z / d.z < t_best {
+            return None;
+        }
+        for &i in solids {
+            let s = &self.statics.solids[i];
+            if s.sphere_hit(o, d, t_best)
+                && let Some((t, _)) = s.cast_ray(o, d, t_best)
+                && t < t_best
+            {
+                return None;
+            }
+        }
+        Some(vi)
+    }
+}
+
 /// An image rectangle of pixels, half-open: `x0..x1`, `y0..y1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Rect {
@@ -558,7 +618,7 @@ impl DownCamera {
         self.buf.stamp
     }
 
-    fn trace_rects(&mut self, pose: &CameraPose, scene: &RenderScene, stamp: u32) {
+    fn trace_rects(&mut self, pose: &CameraPose, scene: &RenderScene, stamp: u32, brute: bool) {
         let buf = std::mem::take(&mut self.buf);
         let mut buf = buf;
         for r in &buf.rects {
@@ -570,10 +630,14 @@ impl DownCamera {
                     }
                     buf.visited[i] = stamp;
                     let d = self.ray(pose, x as f64 + 0.5, y as f64 + 0.5);
-                    if let Some(h) = scene.trace(&pose.origin, &d, &buf.victims, &buf.solids)
-                        && let Some(v) = h.victim
-                        && uav_green(h.rgb)
-                    {
+                    let green = if brute {
+                        scene
+                            .trace(&pose.origin, &d, &buf.victims, &buf.solids)
+                            .and_then(|h| h.victim.filter(|_| uav_green(h.rgb)))
+                    } else {
+                        scene.green_at(&pose.origin, &d, &buf.victims, &buf.solids, uav_green)
+                    };
+                    if let Some(v) = green {
                         buf.green[i] = stamp;
                         buf.victim[i] = v as u8;
                     }
@@ -611,7 +675,7 @@ impl DownCamera {
             }
         }
         let stamp = self.new_stamp();
-        self.trace_rects(pose, scene, stamp);
+        self.trace_rects(pose, scene, stamp, false);
         true
     }
 
@@ -629,7 +693,7 @@ impl DownCamera {
         self.buf.solids.clear();
         self.buf.solids.extend(0..scene.statics.solids.len());
         let stamp = self.new_stamp();
-        self.trace_rects(pose, scene, stamp);
+        self.trace_rects(pose, scene, stamp, true);
     }
 
     /// Is pixel (x, y) green in the last rendered mask?
@@ -717,14 +781,18 @@ pub const FRONT_OFFSET: [f64; 3] = [0.058, 0.0, 0.037];
 pub const FRONT_HFOV: f64 = 0.9948;
 /// Reference width, px.
 pub const FRONT_WIDTH: usize = 960;
-/// Window side, px (at the reference resolution, which we render at).
+/// Window side at the reference resolution, px.
 pub const FRONT_WINDOW: usize = 31;
+/// Rays per side we sample the window with: the same angular window (31 reference pixels
+/// wide) sampled on an 11 × 11 grid of cell centres, i.e. rendering at 11/31 of the
+/// reference resolution (≈ 340 px wide instead of 960), as SPEC §5 allows.
+pub const FRONT_SAMPLES: usize = 11;
 /// Roll of the reference camera about its optical axis, rad.
 pub const FRONT_ROLL: f64 = 0.15;
 
-/// The UGV's front camera, reduced to the SLAM detector's centred 31 × 31 window, rendered
-/// at the reference's own angular resolution (960 px over 0.9948 rad), with the reference's
-/// 0.15 rad roll about the optical axis.
+/// The UGV's front camera, reduced to the SLAM detector's centred window (31 × 31
+/// reference pixels of 960 over 0.9948 rad), sampled with [`FRONT_SAMPLES`]² rays, with
+/// the reference's 0.15 rad roll about the optical axis.
 #[derive(Debug, Clone)]
 pub struct FrontCamera {
     /// Focal length, px.
@@ -747,6 +815,7 @@ impl FrontCamera {
         let focal = (FRONT_WIDTH as f64 / 2.0) / (FRONT_HFOV / 2.0).tan();
         let h = FRONT_WINDOW as f64 / 2.0;
         let cone = (h * std::f64::consts::SQRT_2 / focal).atan() * 1.01;
+        debug_assert!(cone < 0.1);
         Self {
             focal,
             cone,
@@ -797,20 +866,26 @@ impl FrontCamera {
         scene: &RenderScene,
         victims: &[usize],
         solids: &[usize],
+        brute: bool,
     ) -> usize {
-        let h = (FRONT_WINDOW as f64 - 1.0) / 2.0;
+        let w = FRONT_WINDOW as f64;
+        let cell = w / FRONT_SAMPLES as f64;
         let mut n = 0;
-        for j in 0..FRONT_WINDOW {
-            for i in 0..FRONT_WINDOW {
-                let x = (i as f64 - h) / self.focal;
-                let y = (j as f64 - h) / self.focal;
+        for j in 0..FRONT_SAMPLES {
+            for i in 0..FRONT_SAMPLES {
+                let x = ((i as f64 + 0.5) * cell - w / 2.0) / self.focal;
+                let y = ((j as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let d = (pose.forward + pose.right * x + pose.down * y).normalize();
-                if let Some(hit) = scene.trace(&pose.origin, &d, victims, solids)
-                    && hit.victim.is_some()
-                    && slam_green(hit.rgb)
-                {
-                    n += 1;
-                }
+                let green = if brute {
+                    scene
+                        .trace(&pose.origin, &d, victims, solids)
+                        .is_some_and(|h| h.victim.is_some() && slam_green(h.rgb))
+                } else {
+                    scene
+                        .green_at(&pose.origin, &d, victims, solids, slam_green)
+                        .is_some()
+                };
+                n += green as usize;
             }
         }
         n
@@ -842,7 +917,7 @@ impl FrontCamera {
                     solids.push(i);
                 }
             }
-            n = self.window_count(pose, scene, &victims, &solids);
+            n = self.window_count(pose, scene, &victims, &solids, false);
             self.solids = solids;
         }
         self.victims = victims;
@@ -853,12 +928,12 @@ impl FrontCamera {
     pub fn green_count_brute(&self, pose: &CameraPose, scene: &RenderScene) -> usize {
         let victims: Vec<usize> = (0..scene.victims.len()).collect();
         let solids: Vec<usize> = (0..scene.statics.solids.len()).collect();
-        self.window_count(pose, scene, &victims, &solids)
+        self.window_count(pose, scene, &victims, &solids, true)
     }
 
-    /// The SLAM detector: more than 10 % of the window green.
+    /// The SLAM detector: more than 10 % of the window's samples green.
     pub fn sees_victim(count: usize) -> bool {
-        count * 10 > FRONT_WINDOW * FRONT_WINDOW
+        count * 10 > FRONT_SAMPLES * FRONT_SAMPLES
     }
 }
 

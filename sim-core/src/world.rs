@@ -336,6 +336,8 @@ pub struct World {
     uav: Option<RigidBodyHandle>,
     ugv: RigidBodyHandle,
     counter: CollisionCounter,
+    /// (cos, sin) of each IR ray's offset from its sensor axis.
+    ray_offsets: [[f64; 2]; 4],
     /// Analytic copy of the static scene for ray casts.
     pub scene: StaticScene,
 }
@@ -536,6 +538,10 @@ impl World {
             physics,
             uav,
             ugv,
+            ray_offsets: std::array::from_fn(|j| {
+                let (s, c) = ir_ray_offset(j).sin_cos();
+                [c, s]
+            }),
             counter: CollisionCounter {
                 ugv: ugv_col,
                 starts: AtomicU32::new(0),
@@ -649,16 +655,23 @@ impl World {
     pub fn ir_ray_distances(&self, pose: &GroundPose) -> [[f64; 4]; 4] {
         let mut out = [[f64::INFINITY; 4]; 4];
         let o = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
-        // Cull once per step: only solids whose bounding sphere is within reach.
+        // Cull once per step: only solids that can be within reach of a sensor. The largest
+        // signed plane distance of a convex solid is a lower bound of the distance to it.
         let reach = IR_CAST_RANGE + UGV_SIZE[0];
         let mut near = [0usize; 16];
         let mut n_near = 0;
         for (i, s) in self.scene.solids.iter().enumerate() {
-            if (s.center.z - IR_HEIGHT).abs() > s.radius {
+            if (s.center.z - IR_HEIGHT).abs() > s.radius
+                || (s.center - o).xy().norm_squared() > (reach + s.radius).powi(2)
+            {
                 continue;
             }
-            let d2 = (s.center - o).xy().norm_squared();
-            if d2 <= (reach + s.radius).powi(2) && n_near < near.len() {
+            let lower = s
+                .planes
+                .iter()
+                .map(|(n, d)| n.dot(&o) - d)
+                .fold(f64::NEG_INFINITY, f64::max);
+            if lower <= reach && n_near < near.len() {
                 near[n_near] = i;
                 n_near += 1;
             }
@@ -666,17 +679,21 @@ impl World {
         if n_near == 0 {
             return out;
         }
+        // One sin/cos per step: sensor axes are the heading turned by multiples of 90°,
+        // rays are those axes turned by the fixed offsets.
+        let (sh, ch) = pose.heading.sin_cos();
+        let axes = [[ch, sh], [-sh, ch], [-ch, -sh], [sh, -ch]];
         for (k, sensor) in out.iter_mut().enumerate() {
-            let base = pose.heading + k as f64 * std::f64::consts::FRAC_PI_2;
+            let [ax, ay] = axes[k];
             let edge = if k % 2 == 0 {
                 UGV_SIZE[0] / 2.0
             } else {
                 UGV_SIZE[1] / 2.0
             };
-            let so = o + Vector3::new(base.cos(), base.sin(), 0.0) * edge;
+            let so = o + Vector3::new(ax, ay, 0.0) * edge;
             for (j, ray) in sensor.iter_mut().enumerate() {
-                let a = base + ir_ray_offset(j);
-                let dir = Vector3::new(a.cos(), a.sin(), 0.0);
+                let [oc, os] = self.ray_offsets[j];
+                let dir = Vector3::new(ax * oc - ay * os, ax * os + ay * oc, 0.0);
                 let mut limit = IR_CAST_RANGE;
                 for &i in &near[..n_near] {
                     let s = &self.scene.solids[i];

@@ -75,12 +75,8 @@ fn drone_guided_ugv_reaches_a_target_behind_a_rock() {
         let d = w.ir_ray_distances(&pose);
         let mut sensors = UgvSensors::clear(pose.position, pose.heading);
         sensors.ir_ray_distance = d;
-        for k in 0..4 {
-            for j in 0..4 {
-                sensors.ir_ray_raw[k][j] = sim_core::ir::raw_from_distance(d[k][j]);
-            }
-            sensors.ir_raw[k] = sim_core::ir::sensor_raw(&sensors.ir_ray_raw[k]);
-        }
+        sensors.ir_ray_raw = d.map(|rays| rays.map(sim_core::ir::raw_from_distance));
+        sensors.ir_raw = sensors.ir_ray_raw.map(|r| sim_core::ir::sensor_raw(&r));
         let cmd = c.step(&sensors);
         w.drive_ugv(cmd.left, cmd.right);
         w.step();
