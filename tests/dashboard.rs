@@ -94,7 +94,8 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         .await?
         .click()
         .await?;
-    type_into(&b, "input[name=time_limit_s]", "30").await?;
+    // 60 s at 10×: six seconds of live stream, ample time for the page to join it.
+    type_into(&b, "input[name=time_limit_s]", "60").await?;
     type_into(&b, "input[name=seed]", "7").await?;
     b.client
         .find(Locator::Css("form button[type=submit]"))
