@@ -131,6 +131,13 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         drawn_x.as_f64().is_some_and(f64::is_finite),
         "data-uav-x: {drawn_x}"
     );
+    // A more telling picture once the run is under way (or over).
+    b.wait_js(
+        "20 simulated seconds",
+        "const s = window.sarLive; return s.result || (s.lastFrame && s.lastFrame.t >= 20);",
+        Duration::from_secs(60),
+    )
+    .await?;
     shot(&b, "live").await?;
 
     // The result summary replaces nothing and appears when the mission ends.
