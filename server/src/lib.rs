@@ -11,6 +11,7 @@
 //!   (all SQL); [`live`]: the per-mission broadcast of frames to WebSocket viewers;
 //!   [`frames`]: compact replay storage.
 //! - [`startup`]: clear start-up errors for an unusable database file.
+//! - [`cache`]: finished missions' JSON for the hottest read.
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
 //! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
@@ -25,6 +26,7 @@ use tokio::net::TcpListener;
 use tokio::sync::watch;
 
 pub mod auth;
+pub mod cache;
 pub mod catalog;
 pub mod cli;
 pub mod comparisons;
@@ -58,6 +60,8 @@ pub struct AppInner {
     pub workers: worker::WorkerPool,
     /// Prometheus metrics.
     pub metrics: metrics::Metrics,
+    /// Serialised views of finished missions (immutable, so safe to keep).
+    pub finished: cache::FinishedCache,
     /// The configuration it was started with.
     pub config: config::ServeConfig,
     /// Turns true when shutdown begins (workers stop claiming, viewers are closed, new
@@ -84,6 +88,7 @@ impl AppState {
             hub: live::LiveHub::default(),
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
+            finished: cache::FinishedCache::default(),
             config,
             shutdown,
         }))

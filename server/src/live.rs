@@ -169,6 +169,18 @@ impl LiveHub {
             .clone()
     }
 
+    /// The channel of mission `id` for the worker about to run it, marked running under
+    /// the map's lock (so a viewer leaving at that moment cannot drop it from the map).
+    pub fn open_run(&self, id: Uuid) -> Arc<LiveChannel> {
+        let mut map = self.channels.lock().unwrap_or_else(|p| p.into_inner());
+        let ch = map
+            .entry(id)
+            .or_insert_with(|| Arc::new(LiveChannel::new()))
+            .clone();
+        ch.set_running(true);
+        ch
+    }
+
     /// Publish the result to the viewers of `id` (if any) and drop the channel: their
     /// receivers then end after the result.
     pub fn finish(&self, id: Uuid, body: &impl Serialize) {

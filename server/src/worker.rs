@@ -214,8 +214,7 @@ async fn run_job(state: &AppState, job: ClaimedMission, mut stop: watch::Receive
         .lock()
         .unwrap_or_else(|p| p.into_inner())
         .insert(id, control.clone());
-    let channel = state.hub.channel(id);
-    channel.set_running(true);
+    let channel = state.hub.open_run(id);
     state.metrics.running.inc();
 
     let sim = {

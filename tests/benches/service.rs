@@ -7,13 +7,16 @@
 //! 2. `GET /api/missions/{id}` requests/s and latency percentiles with `wrk` (Debian
 //!    package `wrk`; skipped when absent) while the workers run a batch;
 //! 3. the time to accept a 1,000-mission batch (`POST /api/batches`);
-//! 4. the wall time of one unpaced mission with 0 and with 100 WebSocket viewers (frames
-//!    at 10 Hz), i.e. how much the viewers slow the simulation;
+//! 4. how much 100 WebSocket viewers slow the simulation: at 10 Hz (viewers of a mission
+//!    paced at real time, while unpaced probe missions run on the other worker: the
+//!    probes' wall time with and without the viewers), and in the worst case (viewers of
+//!    an unpaced mission, receiving every frame as fast as it is recorded);
 //! 5. the stored frame blob of one full mission per team (gzip'd and raw bytes).
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
-//! default 60), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 4), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_WRK_SECONDS` (default 10).
+//! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
+//! 6), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10),
+//! `SAR_BENCH_WRK_SECONDS` (default 10).
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
@@ -62,7 +65,30 @@ fn wrk(url: &str, seconds: u64) -> Option<String> {
     Some(String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
-async fn mission_wall_with_viewers(viewers: usize) -> (f64, usize) {
+fn spawn_viewers(app: &TestApp, id: &str, n: usize) -> Vec<tokio::task::JoinHandle<usize>> {
+    (0..n)
+        .map(|_| {
+            let url = app.ws_url(&format!("/api/missions/{id}/live"));
+            tokio::spawn(async move {
+                let (mut ws, _) = tokio_tungstenite::connect_async(url)
+                    .await
+                    .expect("connect");
+                let mut n = 0usize;
+                while let Ok(Some(Ok(_))) =
+                    tokio::time::timeout(Duration::from_secs(300), ws.next()).await
+                {
+                    n += 1;
+                }
+                n
+            })
+        })
+        .collect()
+}
+
+/// Worst case: `viewers` watch one unpaced mission, so frames arrive as fast as the
+/// simulation records them (thousands per second). Returns its wall time and the
+/// messages delivered.
+async fn unpaced_mission_with_viewers(viewers: usize) -> (f64, usize) {
     let app = spawn_app_with(|c| c.workers = 1).await;
     // A short paced mission holds the only worker for ~1 s, so the viewers are all
     // connected before the measured mission starts; its own wall time (measured by the
@@ -82,25 +108,8 @@ async fn mission_wall_with_viewers(viewers: usize) -> (f64, usize) {
         .await;
     assert_eq!(status, 202);
     let id = m["id"].as_str().unwrap().to_string();
-    let watchers: Vec<_> = (0..viewers)
-        .map(|_| {
-            let url = app.ws_url(&format!("/api/missions/{id}/live"));
-            tokio::spawn(async move {
-                let (mut ws, _) = tokio_tungstenite::connect_async(url)
-                    .await
-                    .expect("connect");
-                let mut n = 0usize;
-                while let Ok(Some(Ok(_))) =
-                    tokio::time::timeout(Duration::from_secs(300), ws.next()).await
-                {
-                    n += 1;
-                }
-                n
-            })
-        })
-        .collect();
     let mut received = 0;
-    for w in watchers {
+    for w in spawn_viewers(&app, &id, viewers) {
         received += w.await.unwrap_or(0);
     }
     let done = app.wait_finished(&id).await;
@@ -109,10 +118,62 @@ async fn mission_wall_with_viewers(viewers: usize) -> (f64, usize) {
     (wall, received)
 }
 
+/// The 10 Hz case: `viewers` watch a mission paced at real time with frames at 10 Hz,
+/// while the other worker runs `probes` unpaced 600 s missions one after the other.
+/// Returns the probes' mean wall time and the viewers' mean message rate (per second).
+async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64) {
+    let app = spawn_app_with(|c| c.workers = 2).await;
+    let (status, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1, "time_limit_s": 600.0, "pace": 1.0}),
+        )
+        .await;
+    assert_eq!(status, 202);
+    let id = m["id"].as_str().unwrap().to_string();
+    let t0 = Instant::now();
+    let watchers = spawn_viewers(&app, &id, viewers);
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let (status, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "teams": ["slam_ugv"], "count": probes, "time_limit_s": 600.0}),
+        )
+        .await;
+    assert_eq!(status, 202, "{b}");
+    let bid = b["id"].as_str().unwrap().to_string();
+    app.wait_batch(&bid).await;
+    let (_, list) = app
+        .get_json(&format!("/api/missions?batch={bid}&limit=500"))
+        .await;
+    let walls: Vec<f64> = list["missions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| m["result"]["wall_time_s"].as_f64())
+        .collect();
+    let (status, _) = app
+        .post_json(&format!("/api/missions/{id}/cancel"), &json!({}))
+        .await;
+    assert!(status == 200 || status == 202);
+    let watched_s = t0.elapsed().as_secs_f64();
+    let mut received = 0;
+    for w in watchers {
+        received += w.await.unwrap_or(0);
+    }
+    app.stop().await;
+    let rate = if viewers > 0 {
+        received as f64 / viewers as f64 / watched_s
+    } else {
+        0.0
+    };
+    (walls.iter().sum::<f64>() / walls.len() as f64, rate)
+}
+
 #[tokio::main(flavor = "multi_thread")]
 async fn main() {
-    let time_limit_s: f64 = env_or("SAR_BENCH_TIME_LIMIT_S", 60.0);
-    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 4);
+    let time_limit_s: f64 = env_or("SAR_BENCH_TIME_LIMIT_S", 600.0);
+    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 6);
     let viewers: usize = env_or("SAR_BENCH_VIEWERS", 100);
     let wrk_seconds: u64 = env_or("SAR_BENCH_WRK_SECONDS", 10);
     let cores = std::thread::available_parallelism()
@@ -188,10 +249,17 @@ async fn main() {
     app.stop().await;
 
     // 4. Viewers.
-    let (alone, _) = mission_wall_with_viewers(0).await;
-    let (watched, msgs) = mission_wall_with_viewers(viewers).await;
+    let probes: u64 = env_or("SAR_BENCH_PROBES", 10);
+    let (alone, _) = probes_beside_watched_mission(0, probes).await;
+    let (watched, rate) = probes_beside_watched_mission(viewers, probes).await;
     println!(
-        "viewers: one 120 s mission: {alone:.3} s wall alone, {watched:.3} s with {viewers} viewers ({msgs} messages delivered) = {:+.1} %",
+        "viewers at 10 Hz: probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {alone:.3} s wall each with 0 viewers, {watched:.3} s with {viewers} viewers receiving {rate:.1} msg/s each = {:+.1} %",
+        (watched / alone - 1.0) * 100.0
+    );
+    let (alone, _) = unpaced_mission_with_viewers(0).await;
+    let (watched, msgs) = unpaced_mission_with_viewers(viewers).await;
+    println!(
+        "viewers, worst case: one unpaced 120 s mission: {alone:.3} s wall alone, {watched:.3} s with {viewers} viewers ({msgs} messages delivered) = {:+.1} %",
         (watched / alone - 1.0) * 100.0
     );
 

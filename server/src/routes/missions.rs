@@ -3,6 +3,7 @@
 use std::time::Duration;
 
 use axum::Json;
+use axum::body::Bytes;
 use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
@@ -140,18 +141,31 @@ pub async fn create(
         .into_response())
 }
 
-/// `GET /api/missions/{id}`.
+/// `GET /api/missions/{id}`. Finished missions are served from [`crate::cache`].
 pub async fn get(
     State(state): State<AppState>,
     Path(id): Path<String>,
-) -> Result<Json<MissionView>, AppError> {
+) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
-    let rec = state
-        .store
-        .mission(id)
-        .await?
-        .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
-    Ok(Json(rec.into()))
+    let json = match state.finished.get(id) {
+        Some(json) => json,
+        None => {
+            let rec = state
+                .store
+                .mission(id)
+                .await?
+                .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+            let terminal = rec.status.is_terminal();
+            let json = Bytes::from(serde_json::to_vec(&MissionView::from(rec)).map_err(|e| {
+                AppError::Internal(anyhow::anyhow!("serialising mission {id}: {e}"))
+            })?);
+            if terminal {
+                state.finished.put(id, json.clone());
+            }
+            json
+        }
+    };
+    Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
 }
 
 /// Parse the shared filters of the list and CSV routes.
