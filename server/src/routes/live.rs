@@ -5,7 +5,8 @@
 //!    <Frame|null>, "events": [<Event>…]}`: the geometry and the state at joining time;
 //! 2. `{"type":"frame", "t": …, "uav": …, "ugv": …, "victims": […], "grid"?: …}` and
 //!    `{"type":"event", "kind": …, "t": …, …}` as the simulation records them, in time
-//!    order; a viewer that reads too slowly skips the oldest ones;
+//!    order; a viewer that reads too slowly skips the oldest ones, and one that takes no
+//!    data at all for [`VIEWER_SEND_TIMEOUT`] is disconnected;
 //! 3. `{"type":"result", "status": …, "result": <MissionResult|null>, "error": …}`, then the
 //!    server closes the socket (code 1000).
 //!
@@ -87,12 +88,31 @@ fn result_text(view: &MissionView) -> Message {
 }
 
 async fn close(socket: &mut WebSocket, code: u16, reason: &'static str) -> Result<(), axum::Error> {
-    socket
-        .send(Message::Close(Some(CloseFrame {
+    send_within(
+        socket,
+        Message::Close(Some(CloseFrame {
             code,
             reason: Utf8Bytes::from_static(reason),
-        })))
-        .await
+        })),
+    )
+    .await
+}
+
+/// Longest a single send to a viewer may wait for the viewer's connection to take it.
+/// A viewer that reads nothing for that long (gone without a FIN, or stalled) is
+/// dropped, so that it cannot hold its server task and buffers forever. Other viewers
+/// and the simulation never wait for it either way (the broadcast does not block).
+pub const VIEWER_SEND_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// `socket.send(msg)`, failing after [`VIEWER_SEND_TIMEOUT`].
+async fn send_within(socket: &mut WebSocket, msg: Message) -> Result<(), axum::Error> {
+    match tokio::time::timeout(VIEWER_SEND_TIMEOUT, socket.send(msg)).await {
+        Ok(sent) => sent,
+        Err(_) => Err(axum::Error::new(std::io::Error::new(
+            std::io::ErrorKind::TimedOut,
+            "viewer took no data for the send timeout; dropped",
+        ))),
+    }
 }
 
 async fn scenario_of(state: &AppState, id: Uuid, view: &MissionView) -> Option<Scenario> {
@@ -123,9 +143,9 @@ async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), 
         frame: snap.frame,
         events: snap.events,
     };
-    socket.send(text(&snapshot)).await?;
+    send_within(&mut socket, text(&snapshot)).await?;
     if view.status.is_terminal() {
-        socket.send(result_text(&view)).await?;
+        send_within(&mut socket, result_text(&view)).await?;
         return close(&mut socket, close_code::NORMAL, "mission finished").await;
     }
     let mut shutdown = state.shutdown.clone();
@@ -134,7 +154,7 @@ async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), 
             msg = rx.recv() => match msg {
                 Ok(m) if m.seq <= snap.seq => {}
                 Ok(m) => {
-                    socket.send(Message::Text(m.text)).await?;
+                    send_within(&mut socket, Message::Text(m.text)).await?;
                     if m.kind == LiveKind::Result {
                         return close(&mut socket, close_code::NORMAL, "mission finished").await;
                     }
@@ -146,7 +166,7 @@ async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), 
                     // The channel ended without a result for us: look at the store.
                     return match state.store.mission(id).await {
                         Ok(Some(rec)) if rec.status.is_terminal() => {
-                            socket.send(result_text(&MissionView::from(rec))).await?;
+                            send_within(&mut socket, result_text(&MissionView::from(rec))).await?;
                             close(&mut socket, close_code::NORMAL, "mission finished").await
                         }
                         _ => close(&mut socket, close_code::RESTART, "mission re-queued").await,
@@ -165,7 +185,7 @@ async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), 
                             "field": null
                         }
                     });
-                    socket.send(text(&reply)).await?;
+                    send_within(&mut socket, text(&reply)).await?;
                 }
             },
             _ = shutdown.changed() => {
