@@ -109,10 +109,18 @@ export class ArenaView {
     this.reports.push(position);
   }
 
-  /** Animate a radio message from the UAV to the UGV. */
+  /**
+   * Animate a radio message from the UAV to the UGV (a still link instead of a moving dot
+   * when the viewer asked for reduced motion).
+   */
   radio(text) {
     const f = this.frame;
     if (!f || !f.ugv) return;
+    if (window.matchMedia && window.matchMedia('(prefers-reduced-motion: reduce)').matches) {
+      this.pulses.push({ from: f.uav ? f.uav.position.slice(0, 2) : f.ugv.position, to: f.ugv.position.slice(0, 2), start: performance.now(), text, still: true });
+      this.animate();
+      return;
+    }
     const from = f.uav ? f.uav.position.slice(0, 2) : f.ugv.position;
     this.pulses.push({ from, to: f.ugv.position.slice(0, 2), start: performance.now(), text });
     this.animate();
@@ -528,7 +536,7 @@ export class ArenaView {
     this.pulses = this.pulses.filter((p) => now - p.start < RADIO_MS);
     const ctx = this.ctx;
     for (const p of this.pulses) {
-      const u = (now - p.start) / RADIO_MS;
+      const u = p.still ? 1 : (now - p.start) / RADIO_MS;
       const [x0, y0] = this.px(p.from[0], p.from[1]);
       const [x1, y1] = this.px(p.to[0], p.to[1]);
       ctx.globalAlpha = 1 - u * 0.6;
