@@ -7,6 +7,7 @@ import { el, fmtS, fmtTime, query, shortId, statusCell, COLORS, DETECTOR_LABEL, 
 import { get, post, listScenarios } from '../api.js';
 
 const PAGE = 50;
+const COLUMNS = ['mission', 'status', 'outcome', 'mission time', 'team', 'scenario', 'detector', 'seed', 'search time', 'rescue time', 'created', ''];
 const REFRESH_MS = 2000;
 
 function select(name, label, options, value) {
@@ -54,7 +55,7 @@ export function mount(root, { params }) {
       el(
         'tr',
         {},
-        ['mission', 'status', 'outcome', 'mission time', 'team', 'scenario', 'detector', 'seed', 'search time', 'rescue time', 'created', ''].map((h) =>
+        COLUMNS.map((h) =>
           el('th', { scope: 'col', class: h.endsWith(' time') ? 'num' : null }, h),
         ),
       ),
@@ -116,7 +117,7 @@ export function mount(root, { params }) {
           )
         : null;
     const finished = !(m.status === 'queued' || m.status === 'running');
-    return el(
+    const tr = el(
       'tr',
       { 'data-id': m.id, 'data-status': m.status },
       el('td', {}, el('a', { href: finished ? `#/replay/${m.id}` : `#/live/${m.id}`, title: m.id }, shortId(m.id))),
@@ -132,6 +133,9 @@ export function mount(root, { params }) {
       el('td', { class: 'small' }, fmtTime(m.created_at)),
       el('td', {}, el('a', { href: `#/live/${m.id}` }, 'live'), ' · ', el('a', { href: `#/replay/${m.id}` }, 'replay'), cancel ? [' ', cancel] : null),
     );
+    // Column names on the cells, for the stacked phone layout.
+    [...tr.children].forEach((td, i) => td.setAttribute('data-label', COLUMNS[i]));
+    return tr;
   }
 
   function render() {
