@@ -39,5 +39,14 @@ function route() {
   cleanup = typeof c === 'function' ? c : null;
 }
 
-window.addEventListener('hashchange', route);
+window.addEventListener('hashchange', () => {
+  route();
+  // Keyboard and screen-reader users land on the new page's content, not on the old link.
+  document.getElementById('main').focus({ preventScroll: false });
+});
+// The skip link moves focus without touching the hash (the hash is the route).
+document.querySelector('a.skip').addEventListener('click', (ev) => {
+  ev.preventDefault();
+  document.getElementById('main').focus();
+});
 route();
