@@ -301,6 +301,44 @@ async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<(
     shot(&b, "compare").await?;
     b.resize(390, 844).await?;
     shot(&b, "compare-390").await?;
+    b.resize(1280, 800).await?;
+
+    // The SLAM run of the batch replays with its occupancy grid; the scrubber answers the
+    // keyboard (End jumps to the last frame).
+    let list: serde_json::Value = reqwest::get(format!(
+        "{}/api/missions?batch={batch}&team=slam_ugv&limit=1",
+        s.base
+    ))
+    .await?
+    .json()
+    .await?;
+    let slam = list["missions"][0]["id"]
+        .as_str()
+        .expect("a slam_ugv mission in the batch")
+        .to_owned();
+    b.goto(&format!("{}/#/replay/{slam}", s.base)).await?;
+    let n = b
+        .wait_js(
+            "the SLAM replay loaded",
+            "const r = window.sarReplay; return r && r.frames > 1 && r.frames;",
+            SHORT,
+        )
+        .await?;
+    let visible = b
+        .js("return !document.getElementById('grid-toggle').closest('[hidden]');")
+        .await?;
+    assert_eq!(visible, true, "a slam_ugv replay offers the grid overlay");
+    let scrub = b.wait_css("#replay-scrub", SHORT).await?;
+    scrub.send_keys(&Key::End).await?;
+    let last = b
+        .wait_js(
+            "the last frame after End",
+            &format!("return window.sarReplay.index === {} - 1;", n),
+            SHORT,
+        )
+        .await?;
+    assert_eq!(last, true);
+    shot(&b, "replay-slam").await?;
 
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;

@@ -53,7 +53,8 @@ export function mount(root, { arg: id }) {
     resultSlot,
   );
 
-  const view = new ArenaView(canvas);
+  // Shorter than the live view: the replay has two toolbars above the canvas.
+  const view = new ArenaView(canvas, { maxHeightPx: window.innerHeight * 0.68 });
   const state = { id, frames: 0, index: 0, t: 0, playing: false };
   window.sarReplay = state;
   let frames = [];
