@@ -867,12 +867,13 @@ impl FrontCamera {
         victims: &[usize],
         solids: &[usize],
         brute: bool,
+        rect: [usize; 4],
     ) -> usize {
         let w = FRONT_WINDOW as f64;
         let cell = w / FRONT_SAMPLES as f64;
         let mut n = 0;
-        for j in 0..FRONT_SAMPLES {
-            for i in 0..FRONT_SAMPLES {
+        for j in rect[2]..rect[3] {
+            for i in rect[0]..rect[1] {
                 let x = ((i as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let y = ((j as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let d = (pose.forward + pose.right * x + pose.down * y).normalize();
@@ -902,7 +903,19 @@ impl FrontCamera {
             }
         }
         let mut n = 0;
-        if !victims.is_empty() {
+        // Samples outside every untagged victim's projected bounding sphere cannot be green.
+        let mut rect = [FRONT_SAMPLES, 0, FRONT_SAMPLES, 0];
+        for &i in &victims {
+            let v = &scene.victims[i];
+            let r = self.sample_rect(pose, &v.center, v.radius);
+            rect = [
+                rect[0].min(r[0]),
+                rect[1].max(r[1]),
+                rect[2].min(r[2]),
+                rect[3].max(r[3]),
+            ];
+        }
+        if !victims.is_empty() && rect[0] < rect[1] && rect[2] < rect[3] {
             // Tagged victims can still occlude.
             victims.clear();
             for (i, v) in scene.victims.iter().enumerate() {
@@ -917,7 +930,7 @@ impl FrontCamera {
                     solids.push(i);
                 }
             }
-            n = self.window_count(pose, scene, &victims, &solids, false);
+            n = self.window_count(pose, scene, &victims, &solids, false, rect);
             self.solids = solids;
         }
         self.victims = victims;
@@ -928,7 +941,38 @@ impl FrontCamera {
     pub fn green_count_brute(&self, pose: &CameraPose, scene: &RenderScene) -> usize {
         let victims: Vec<usize> = (0..scene.victims.len()).collect();
         let solids: Vec<usize> = (0..scene.statics.solids.len()).collect();
-        self.window_count(pose, scene, &victims, &solids, true)
+        let all = [0, FRONT_SAMPLES, 0, FRONT_SAMPLES];
+        self.window_count(pose, scene, &victims, &solids, true, all)
+    }
+
+    /// Conservative range of window samples `[i0, i1, j0, j1]` (half-open) whose rays can
+    /// pass through the sphere; empty when none can.
+    fn sample_rect(&self, pose: &CameraPose, c: &Vector3<f64>, r: f64) -> [usize; 4] {
+        let n = FRONT_SAMPLES;
+        let rel = c - pose.origin;
+        let s = rel.dot(&pose.forward);
+        if s - r <= 1e-6 {
+            return if s + r <= 0.0 {
+                [n, 0, n, 0]
+            } else {
+                [0, n, 0, n]
+            };
+        }
+        let w = FRONT_WINDOW as f64;
+        let cell = w / n as f64;
+        let range = |a: f64| {
+            let lo = ((a - r) / (s - r)).min((a - r) / (s + r));
+            let hi = ((a + r) / (s - r)).max((a + r) / (s + r));
+            let i0 = ((lo * self.focal + w / 2.0) / cell - 0.5).floor();
+            let i1 = ((hi * self.focal + w / 2.0) / cell - 0.5).ceil() + 1.0;
+            (
+                i0.clamp(0.0, n as f64) as usize,
+                i1.clamp(0.0, n as f64) as usize,
+            )
+        };
+        let (i0, i1) = range(rel.dot(&pose.right));
+        let (j0, j1) = range(rel.dot(&pose.down));
+        [i0, i1, j0, j1]
     }
 
     /// The SLAM detector: more than 10 % of the window's samples green.

@@ -625,7 +625,15 @@ impl World {
     pub fn ugv_pose(&self) -> GroundPose {
         let rb = &self.physics.bodies[self.ugv];
         let t = rb.translation();
-        let (_, _, yaw) = quat_n(*rb.rotation()).euler_angles();
+        // Roll and pitch are locked, so the rotation is about z alone: q = (cos ψ/2, 0, 0,
+        // sin ψ/2).
+        let q = rb.rotation();
+        let mut yaw = 2.0 * (q.z as f64).atan2(q.w as f64);
+        if yaw > std::f64::consts::PI {
+            yaw -= std::f64::consts::TAU;
+        } else if yaw <= -std::f64::consts::PI {
+            yaw += std::f64::consts::TAU;
+        }
         GroundPose {
             position: [t.x as f64, t.y as f64],
             heading: yaw,
