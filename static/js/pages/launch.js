@@ -6,6 +6,7 @@
 import { el, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } from '../api.js';
 import { ArenaView } from '../arena.js';
+import { legend } from './common.js';
 
 const CUSTOM = '__custom__';
 
@@ -178,6 +179,7 @@ export function mount(root) {
     el('h2', { id: 'preview-title' }, 'Map preview'),
     el('div', { class: 'canvas-wrap' }, previewCanvas),
     previewInfo,
+    legend(),
   );
   root.append(el('div', { class: 'launch' }, form, preview));
   const view = new ArenaView(previewCanvas, { maxHeightPx: 520 });
