@@ -60,6 +60,9 @@ pub struct OccupancyGrid {
     bounds: [f64; 4],
     /// `cells[i * n + j]`, i along x, j along y.
     cells: Vec<f32>,
+    /// N / (x_max − x_min) and N / (y_max − y_min): index scale factors, so indexing
+    /// multiplies instead of divides (it runs ~130 times per SLAM step).
+    scale: [f64; 2],
 }
 
 impl OccupancyGrid {
@@ -77,6 +80,10 @@ impl OccupancyGrid {
             n,
             bounds,
             cells: vec![UNKNOWN; n * n],
+            scale: [
+                n as f64 / (bounds[1] - bounds[0]),
+                n as f64 / (bounds[3] - bounds[2]),
+            ],
         }
     }
 
@@ -164,9 +171,16 @@ impl OccupancyGrid {
     /// per sample that falls in it); if d < 0.4 the cell at distance d is set to 1.0.
     /// Points off the grid fall in the clamped border cell, as in the reference.
     pub fn integrate_ray(&mut self, origin: [f64; 2], angle: f64, d: f64) {
+        let (s, c) = angle.sin_cos();
+        self.integrate_ray_dir(origin, [c, s], d);
+    }
+
+    /// [`OccupancyGrid::integrate_ray`] with the ray's unit direction (cos, sin) given,
+    /// for callers that rotate precomputed directions instead of calling `sin_cos`.
+    pub fn integrate_ray_dir(&mut self, origin: [f64; 2], dir: [f64; 2], d: f64) {
         let d = if d.is_nan() { RAY_MAX } else { d.max(0.0) };
         let lim = d.min(RAY_MAX);
-        let (s, c) = angle.sin_cos();
+        let [c, s] = dir;
         let samples = (lim / RAY_STEP - EPS).ceil().max(0.0) as usize;
         for k in 0..samples {
             let t = k as f64 * RAY_STEP;

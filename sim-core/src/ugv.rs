@@ -276,6 +276,54 @@ pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
 }
 
 #[cfg(test)]
+pub(crate) mod alloc_count {
+    //! A counting allocator for this crate's unit-test binary, so tests can assert that
+    //! a controller's steady-state step does not allocate. It forwards to the system
+    //! allocator and counts per thread (tests run on parallel threads).
+
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    thread_local! {
+        static COUNT: Cell<u64> = const { Cell::new(0) };
+    }
+
+    pub struct Counting;
+
+    fn bump() {
+        let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+    }
+
+    // SAFETY: every call forwards unchanged to `System`; the counter is a const-initialised
+    // thread-local `Cell`, which never allocates.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            bump();
+            unsafe { System.alloc(layout) }
+        }
+        unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+            bump();
+            unsafe { System.alloc_zeroed(layout) }
+        }
+        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+            bump();
+            unsafe { System.realloc(ptr, layout, new_size) }
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            unsafe { System.dealloc(ptr, layout) }
+        }
+    }
+
+    #[global_allocator]
+    static ALLOCATOR: Counting = Counting;
+
+    /// Allocations made by this thread so far.
+    pub fn allocations() -> u64 {
+        COUNT.with(|c| c.get())
+    }
+}
+
+#[cfg(test)]
 pub(crate) mod testkit {
     //! A tiny kinematic double of the robot for controller tests: integrates track speeds
     //! as an ideal skid-steer body and fakes IR from a list of circular obstacles.
@@ -485,6 +533,43 @@ mod tests {
         assert!(!s.camera_green);
         w.heading = std::f64::consts::FRAC_PI_2;
         assert!(w.sense().camera_green);
+    }
+
+    #[test]
+    fn steady_state_steps_do_not_allocate() {
+        use super::alloc_count::allocations;
+        use crate::mapping::OccupancyGrid;
+        use crate::scenario::Arena;
+        let mut w = KinematicWorld::new([0.5, 1.0], 0.0);
+        w.circles.push(([1.8, 1.45], 0.15));
+        let sensors: Vec<UgvSensors> = (0..50)
+            .map(|k| {
+                w.position = [0.5 + 0.03 * k as f64, 1.0];
+                w.sense()
+            })
+            .collect();
+        let mut slam = SlamController::new(
+            &[[3.0, 1.0], [3.0, 2.0]],
+            OccupancyGrid::for_arena(&Arena::builtin()),
+            1,
+        );
+        let mut guided = DroneGuidedController::new(crate::UgvStart::OnReport);
+        guided.receive(3.0, 1.0);
+        let mut link = crate::RadioLink::new(&crate::RadioOptions::default(), 0);
+        let mut out = Vec::new();
+        let before = allocations();
+        for (k, s) in sensors.iter().cycle().take(2000).enumerate() {
+            slam.step(s);
+            guided.step(s);
+            link.deliver(k as u64, [0.0, 0.0], &mut out);
+        }
+        assert_eq!(allocations() - before, 0);
+        assert!(out.is_empty());
+        // the counter does count (so the zero above means something)
+        let a = allocations();
+        let v = std::hint::black_box(vec![1u8; 3]);
+        assert!(allocations() > a);
+        drop(v);
     }
 
     #[test]

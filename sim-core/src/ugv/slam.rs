@@ -248,8 +248,9 @@ pub struct SlamController {
     scan_finished_at: Option<u64>,
     /// Previous front raw value (spike filter).
     prev_front: Option<f64>,
-    /// Ray directions relative to the heading, per sensor.
-    ray_offsets: [[f64; 4]; 4],
+    /// Ray directions relative to the heading, per sensor, as (cos, sin): rotated by the
+    /// heading each step instead of 16 `sin_cos` calls.
+    ray_offsets: [[[f64; 2]; 4]; 4],
 }
 
 impl SlamController {
@@ -278,18 +279,24 @@ impl SlamController {
             steps: 0,
             scan_finished_at: None,
             prev_front: None,
-            ray_offsets: std::array::from_fn(ir::ray_angles),
+            ray_offsets: std::array::from_fn(|sensor| {
+                ir::ray_angles(sensor).map(|a| {
+                    let (s, c) = a.sin_cos();
+                    [c, s]
+                })
+            }),
         }
     }
 
     /// One 8 ms step: map, maybe change state, return the track speeds.
     pub fn step(&mut self, sensors: &UgvSensors) -> TrackCommand {
         self.steps += 1;
+        let (hs, hc) = sensors.heading.sin_cos();
         for (sensor, offsets) in self.ray_offsets.iter().enumerate() {
-            for (k, off) in offsets.iter().enumerate() {
+            for (k, &[oc, os]) in offsets.iter().enumerate() {
                 let d = ir::distance_from_raw(sensors.ir_ray_raw[sensor][k]);
-                self.grid
-                    .integrate_ray(sensors.position, sensors.heading + off, d);
+                let dir = [hc * oc - hs * os, hs * oc + hc * os];
+                self.grid.integrate_ray_dir(sensors.position, dir, d);
             }
         }
         let front = ir_front(sensors);
