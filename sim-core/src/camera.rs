@@ -478,7 +478,8 @@ pub struct PixelBuffers {
     stamp: u32,
     green: Vec<u32>,
     visited: Vec<u32>,
-    victim: Vec<u8>,
+    victim: Vec<u32>,
+    ids: Vec<u32>,
     stack: Vec<u32>,
     rects: Vec<Rect>,
     victims: Vec<usize>,
@@ -496,6 +497,25 @@ pub struct Blob {
     pub on_border: bool,
     /// The victim most of its pixels belong to (renderer ground truth, used for tagging).
     pub victim: usize,
+}
+
+/// The most frequent value (the smallest among equals); 0 for an empty list.
+fn majority(ids: &mut [u32]) -> usize {
+    ids.sort_unstable();
+    let (mut best, mut best_n) = (0u32, 0usize);
+    let mut k = 0;
+    while k < ids.len() {
+        let mut e = k;
+        while e < ids.len() && ids[e] == ids[k] {
+            e += 1;
+        }
+        if e - k > best_n {
+            best = ids[k];
+            best_n = e - k;
+        }
+        k = e;
+    }
+    best as usize
 }
 
 /// The UAV's downward camera (SPEC §4): 400 × 240, hfov 0.7854 rad, rendered at
@@ -639,7 +659,7 @@ impl DownCamera {
                     };
                     if let Some(v) = green {
                         buf.green[i] = stamp;
-                        buf.victim[i] = v as u8;
+                        buf.victim[i] = v as u32;
                     }
                 }
             }
@@ -716,7 +736,8 @@ impl DownCamera {
                     if self.buf.green[i] != stamp || self.buf.visited[i] == mark {
                         continue;
                     }
-                    let mut counts = [0u32; 256];
+                    let mut ids = std::mem::take(&mut self.buf.ids);
+                    ids.clear();
                     let (mut n, mut sx, mut sy, mut border) = (0u32, 0.0, 0.0, false);
                     self.buf.visited[i] = mark;
                     stack.clear();
@@ -727,7 +748,7 @@ impl DownCamera {
                         n += 1;
                         sx += px as f64 + 0.5;
                         sy += py as f64 + 0.5;
-                        counts[self.buf.victim[j] as usize] += 1;
+                        ids.push(self.buf.victim[j]);
                         border |= px == 0 || py == 0 || px + 1 == w || py + 1 == h;
                         let mut push = |k: usize, stack: &mut Vec<u32>| {
                             if self.buf.green[k] == stamp && self.buf.visited[k] != mark {
@@ -748,9 +769,8 @@ impl DownCamera {
                             push(j + w, &mut stack);
                         }
                     }
-                    let victim = (0..256)
-                        .max_by_key(|&k| (counts[k], usize::MAX - k))
-                        .unwrap_or(0);
+                    let victim = majority(&mut ids);
+                    self.buf.ids = ids;
                     out.push(Blob {
                         pixels: n,
                         centroid: [sx / n as f64, sy / n as f64],
@@ -984,6 +1004,14 @@ impl FrontCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blob_owner_is_the_majority_victim() {
+        assert_eq!(majority(&mut [3, 1, 3, 2, 3, 1]), 3);
+        assert_eq!(majority(&mut [300, 2, 300]), 300);
+        assert_eq!(majority(&mut [5, 4]), 4);
+        assert_eq!(majority(&mut []), 0);
+    }
 
     #[test]
     fn green_tests_follow_the_spec_thresholds() {
