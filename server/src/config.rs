@@ -43,6 +43,12 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_SHUTDOWN_GRACE_S", default_value_t = 5.0)]
     pub shutdown_grace_s: f64,
 
+    /// Nice value of the simulation threads (Linux; 0 = as the service). Positive values
+    /// let the API and live viewers win the CPU over batch simulations, so reads stay fast
+    /// while every core simulates; simulations still use all otherwise idle CPU.
+    #[arg(long, env = "SAR_WORKER_NICE", default_value_t = 10)]
+    pub worker_nice: i32,
+
     /// Directory served at `/` (the dashboard).
     #[arg(long, env = "SAR_STATIC_DIR", default_value = "static")]
     pub static_dir: PathBuf,
@@ -74,6 +80,7 @@ impl Default for ServeConfig {
             max_body_bytes: 1 << 20,
             request_timeout_s: 30.0,
             shutdown_grace_s: 5.0,
+            worker_nice: 10,
             static_dir: PathBuf::from("static"),
             api_token: None,
             private: false,
@@ -103,6 +110,9 @@ impl ServeConfig {
         }
         if !(self.shutdown_grace_s.is_finite() && self.shutdown_grace_s >= 0.0) {
             anyhow::bail!("--shutdown-grace-s must be >= 0");
+        }
+        if !(0..=19).contains(&self.worker_nice) {
+            anyhow::bail!("--worker-nice must be 0 to 19");
         }
         crate::auth::check(self)?;
         Ok(())

@@ -1,5 +1,7 @@
 //! The worker pool: N workers, each claiming the next queued mission from the store and
-//! simulating it on a blocking thread (`spawn_blocking`), never on the async executor.
+//! simulating it on a dedicated OS thread, never on the async executor. Simulation
+//! threads run at a lower CPU priority (`--worker-nice`, default 10) so that the API and
+//! the live viewers stay responsive while every core simulates.
 //!
 //! While a mission runs, its simulation thread publishes every newly recorded frame and
 //! event to the mission's live channel, paces itself when the request asked for a `pace`,
@@ -219,7 +221,10 @@ async fn run_job(state: &AppState, job: ClaimedMission, mut stop: watch::Receive
 
     let sim = {
         let (control, channel, spec) = (control.clone(), channel.clone(), job.spec.clone());
-        tokio::task::spawn_blocking(move || simulate(id, &scenario, &spec, &control, &channel))
+        let nice = state.config.worker_nice;
+        spawn_simulation(id, nice, move || {
+            simulate(id, &scenario, &spec, &control, &channel)
+        })
     };
     tokio::pin!(sim);
     let grace = Duration::from_secs_f64(state.config.shutdown_grace_s);
@@ -309,14 +314,15 @@ async fn run_job(state: &AppState, job: ClaimedMission, mut stop: watch::Receive
             state.hub.close(id);
         }
         Ok(SimEnd::Failed(msg)) => finish_failed(state, &job, &msg).await,
-        Err(join) => {
-            let msg = if join.is_panic() {
-                "the simulation panicked (a bug: please report it with the request)".to_string()
-            } else {
-                format!("the simulation task ended abnormally: {join}")
-            };
-            tracing::error!(mission = %id, error = %join, "simulation task failed");
+        Err(SimThreadError::Spawn(e)) => {
+            let msg = format!("could not start a simulation thread: {e}");
+            tracing::error!(mission = %id, error = %e, "simulation thread not started");
             finish_failed(state, &job, &msg).await;
+        }
+        Err(SimThreadError::Panicked) => {
+            let msg = "the simulation panicked (a bug: please report it with the request)";
+            tracing::error!(mission = %id, "simulation thread panicked");
+            finish_failed(state, &job, msg).await;
         }
     }
 }
@@ -346,6 +352,48 @@ pub async fn publish_final(state: &AppState, id: Uuid) {
         }
         _ => state.hub.close(id),
     }
+}
+
+/// Why a simulation thread gave no answer.
+enum SimThreadError {
+    /// The OS refused a new thread.
+    Spawn(std::io::Error),
+    /// The simulation panicked (its thread unwound without answering).
+    Panicked,
+}
+
+/// Run `f` on a dedicated OS thread (never on the async executor), at nice `nice` on
+/// Linux, and await its answer. One thread per mission: creating it costs microseconds
+/// against a mission's tenths of seconds, and lowering its priority needs no undo (a
+/// pooled thread could not get its priority back without privileges).
+async fn spawn_simulation<F>(id: Uuid, nice: i32, f: F) -> Result<SimEnd, SimThreadError>
+where
+    F: FnOnce() -> SimEnd + Send + 'static,
+{
+    let (tx, rx) = tokio::sync::oneshot::channel();
+    let name = format!("sim-{}", &id.simple().to_string()[..12]);
+    std::thread::Builder::new()
+        .name(name)
+        .spawn(move || {
+            lower_priority(nice);
+            let _ = tx.send(f());
+        })
+        .map_err(SimThreadError::Spawn)?;
+    rx.await.map_err(|_| SimThreadError::Panicked)
+}
+
+/// Set the calling thread's nice value (Linux threads have their own).
+fn lower_priority(nice: i32) {
+    #[cfg(target_os = "linux")]
+    if nice > 0 {
+        // SAFETY: setpriority only reads its integer arguments; `who = 0` is this thread.
+        let rc = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, nice) };
+        if rc != 0 {
+            tracing::debug!(nice, "could not lower the simulation thread's priority");
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = nice;
 }
 
 /// The blocking half: step the mission, publish, pace, obey the flags.
@@ -407,5 +455,29 @@ fn simulate(
             frames,
         },
         Err(e) => SimEnd::Failed(format!("encoding frames: {e}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test]
+    async fn a_panicking_simulation_is_reported_not_propagated() {
+        let r = spawn_simulation(Uuid::new_v4(), 10, || panic!("simulated bug")).await;
+        assert!(matches!(r, Err(SimThreadError::Panicked)));
+        let r = spawn_simulation(Uuid::new_v4(), 0, || SimEnd::Interrupted).await;
+        assert!(matches!(r, Ok(SimEnd::Interrupted)));
+    }
+
+    #[test]
+    fn run_control_flags() {
+        let c = RunControl::default();
+        assert!(!c.cancel.load(Ordering::Relaxed));
+        c.cancel();
+        c.interrupt();
+        assert!(c.cancel.load(Ordering::Relaxed) && c.interrupt.load(Ordering::Relaxed));
+        c.sim_time_bits.store(2.5f64.to_bits(), Ordering::Relaxed);
+        assert_eq!(c.sim_time_s(), 2.5);
     }
 }

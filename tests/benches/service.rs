@@ -50,8 +50,21 @@ async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
     let (done, wall) = run_batch(&app, seeds, time_limit_s).await;
     let n = done["mission_count"].as_u64().unwrap() as f64;
     let rate = n / wall;
+    let (_, list) = app
+        .get_json(&format!(
+            "/api/missions?batch={}&limit=500",
+            done["id"].as_str().unwrap()
+        ))
+        .await;
+    let sims: Vec<f64> = list["missions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| m["result"]["wall_time_s"].as_f64())
+        .collect();
+    let mean_sim = sims.iter().sum::<f64>() / sims.len().max(1) as f64;
     println!(
-        "throughput: {workers} worker(s): {n} missions of {time_limit_s} s simulated in {wall:.2} s wall = {rate:.3} missions/s"
+        "throughput: {workers} worker(s): {n} missions of {time_limit_s} s simulated in {wall:.2} s wall = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
     );
     app.stop().await;
     rate
@@ -250,11 +263,20 @@ async fn main() {
 
     // 4. Viewers.
     let probes: u64 = env_or("SAR_BENCH_PROBES", 10);
-    let (alone, _) = probes_beside_watched_mission(0, probes).await;
-    let (watched, rate) = probes_beside_watched_mission(viewers, probes).await;
+    // Alternate the two cases so warm-up and drift do not favour either.
+    let (mut alone, mut watched, mut rate) = (Vec::new(), Vec::new(), 0.0);
+    for _ in 0..2 {
+        alone.push(probes_beside_watched_mission(0, probes).await.0);
+        let (w, r) = probes_beside_watched_mission(viewers, probes).await;
+        watched.push(w);
+        rate = r;
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     println!(
-        "viewers at 10 Hz: probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {alone:.3} s wall each with 0 viewers, {watched:.3} s with {viewers} viewers receiving {rate:.1} msg/s each = {:+.1} %",
-        (watched / alone - 1.0) * 100.0
+        "viewers at 10 Hz: probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each = {:+.1} %",
+        mean(&alone),
+        mean(&watched),
+        (mean(&watched) / mean(&alone) - 1.0) * 100.0
     );
     let (alone, _) = unpaced_mission_with_viewers(0).await;
     let (watched, msgs) = unpaced_mission_with_viewers(viewers).await;
