@@ -190,6 +190,10 @@ impl ScenarioError {
 /// Most objects (obstacles + victims) a scenario may hold.
 pub const MAX_OBJECTS: usize = 1000;
 
+/// Height of the UGV body's centre above the floor, m (half its 0.045 m height plus
+/// clearance): a UGV start inside a box at this height is rejected.
+pub const UGV_BODY_CENTRE_Z: f64 = 0.03;
+
 /// Most waypoints in either list.
 pub const MAX_WAYPOINTS: usize = 10_000;
 
@@ -408,7 +412,8 @@ impl Scenario {
     /// included; altitudes in (0, 100] m, the UAV start's z in [0, 100]); an empty
     /// waypoint list (omit it to have it generated); a victim whose ground position lies
     /// inside a rock's plan footprint (0.133 × 0.111 m × scale, yaw-rotated), or whose
-    /// origin lies inside a box's volume (a victim under the floating take-off pad is
+    /// origin lies inside a box's volume (the same for the UGV start, at its body's
+    /// height) (a victim under the floating take-off pad is
     /// fine: the UGV passes beneath it).
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let name = self.name.trim();
@@ -493,6 +498,18 @@ impl Scenario {
             || "ugv_start.yaw".into(),
             "must be finite",
         )?;
+        for (k, o) in self.obstacles.iter().enumerate() {
+            let inside = match o {
+                Obstacle::Rock(r) => in_rock_footprint(r, g.position),
+                Obstacle::Box(b) => in_box(b, [g.position[0], g.position[1], UGV_BODY_CENTRE_Z]),
+            };
+            if inside {
+                return Err(ScenarioError::new(
+                    "ugv_start.position",
+                    format!("inside obstacles[{k}]"),
+                ));
+            }
+        }
 
         if let Some(wps) = &self.uav_waypoints {
             check(
@@ -855,6 +872,26 @@ mod tests {
         s.validate().unwrap();
         s.victims[0].position = [0.97, 1.79 + 0.19, 0.0];
         assert_eq!(field_of(&s), "victims[0].position");
+    }
+
+    #[test]
+    fn ugv_start_inside_a_rock_or_box() {
+        let mut s = s1();
+        s.ugv_start.position = [1.77, 3.29]; // rock 0's centre
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field, "ugv_start.position");
+        assert!(e.message.contains("obstacles[0]"));
+        // under the floating pad is fine; inside a floor-standing box is not
+        s.ugv_start.position = [0.55, 3.48];
+        s.validate().unwrap();
+        s.obstacles.push(Obstacle::Box(BoxObstacle {
+            position: [2.0, 2.0, 0.05],
+            size: [0.2, 0.2, 0.1],
+            name: None,
+            yaw: 0.0,
+        }));
+        s.ugv_start.position = [2.05, 1.95];
+        assert_eq!(field_of(&s), "ugv_start.position");
     }
 
     #[test]
