@@ -628,6 +628,10 @@ fn bench_has_a_row_per_team_and_detector() {
         assert!(r["rapier_us_per_step"].as_f64().unwrap() >= 0.0);
         assert!(r["ours_us_per_step"].as_f64().unwrap() >= 0.0);
         assert_eq!(r["detector"].is_null(), r["team"] == "slam_ugv");
+        if let Some(share) = r["cpu_share"].as_f64() {
+            // A thread cannot run longer than the wall clock (5 % for clock granularity).
+            assert!(share > 0.0 && share <= 1.05, "{r}");
+        }
     }
 }
 

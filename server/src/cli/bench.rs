@@ -11,6 +11,12 @@
 //! each lap to rapier or to us; that split is reported per step. It is measured apart from
 //! the real-time factor so that the clock reads (about 20–40 ns each) do not inflate it.
 //!
+//! On a shared machine wall time also counts time this thread waited for a core, so the
+//! CPU time of the benchmarking thread is measured too (Linux: the on-CPU nanoseconds of
+//! `/proc/thread-self/schedstat`), giving a second real-time factor, `sim / CPU time`, that
+//! other processes do not depress; `cpu_share` = CPU / wall shows how contended the run
+//! was (1.0 = it had a core to itself). Both are reported; neither is hidden.
+//!
 //! `slam_ugv` has no UAV, so the UAV detector does not change its run: it is benchmarked
 //! once per scenario, with the detector shown as `n/a`.
 
@@ -61,6 +67,12 @@ pub struct BenchRow {
     pub wall_time_s: f64,
     /// Simulated time / wall time.
     pub real_time_factor: f64,
+    /// Mean CPU time of this thread per mission, s; `None` where it cannot be read.
+    pub cpu_time_s: Option<f64>,
+    /// Simulated time / CPU time: the speed with a core to itself.
+    pub cpu_real_time_factor: Option<f64>,
+    /// CPU time / wall time of the timing loop (1.0 = no contention).
+    pub cpu_share: Option<f64>,
     /// Physics steps per wall-clock second.
     pub steps_per_s: f64,
     /// Mean time per step in rapier's own `step`, µs (profiled run).
@@ -104,6 +116,14 @@ impl StepClock for InstantClock {
     }
 }
 
+/// CPU time consumed by the calling thread so far (Linux `/proc/thread-self/schedstat`,
+/// nanosecond resolution); `None` on other systems.
+pub fn thread_cpu_time() -> Option<Duration> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
+
 /// Benchmark one case (see the module docs).
 pub fn bench_case(
     scenario: &Scenario,
@@ -114,6 +134,7 @@ pub fn bench_case(
     let mut steps = 0u64;
     let mut sim = 0.0f64;
     let mut last = None;
+    let cpu_start = thread_cpu_time();
     let start = Instant::now();
     while missions == 0 || (start.elapsed() < budget && missions < MAX_MISSIONS_PER_CASE) {
         let mut m = Mission::new(scenario, options).map_err(mission_error)?;
@@ -125,6 +146,10 @@ pub fn bench_case(
         last = Some(r);
     }
     let wall = start.elapsed().as_secs_f64();
+    let cpu = cpu_start
+        .zip(thread_cpu_time())
+        .map(|(a, b)| b.saturating_sub(a).as_secs_f64())
+        .filter(|&c| c > 0.0);
     let Some(r) = last else {
         return Err(CliError::input("no mission ran"));
     };
@@ -147,6 +172,9 @@ pub fn bench_case(
         sim_time_s: r.sim_time_s,
         wall_time_s: wall / f64::from(missions),
         real_time_factor: sim / wall,
+        cpu_time_s: cpu.map(|c| c / f64::from(missions)),
+        cpu_real_time_factor: cpu.map(|c| sim / c),
+        cpu_share: cpu.map(|c| c / wall),
         steps_per_s: steps as f64 / wall,
         rapier_us_per_step: rapier,
         ours_us_per_step: ours,
@@ -175,9 +203,10 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
                 if !args.json {
                     let shown = row.detector.map_or("n/a", Detector::as_str);
                     eprintln!(
-                        "  {} {team} {shown}: {}x real time",
+                        "  {} {team} {shown}: {}x real time ({}x per CPU second)",
                         row.scenario,
-                        num(Some(row.real_time_factor), 0)
+                        num(Some(row.real_time_factor), 0),
+                        num(row.cpu_real_time_factor, 0)
                     );
                 }
                 rows.push(row);
@@ -198,9 +227,12 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| scenario | team | detector | outcome | mission s | sim s | wall ms | real-time factor | steps/s | rapier µs/step | ours µs/step | ours/rapier |"
+        "| scenario | team | detector | outcome | mission s | sim s | wall ms | real-time factor | real-time factor (CPU) | CPU share | steps/s | rapier µs/step | ours µs/step | ours/rapier |"
     );
-    let _ = writeln!(s, "|---|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|");
+    let _ = writeln!(
+        s,
+        "|---|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|"
+    );
     for r in rows {
         let detector = match r.detector {
             Some(Detector::Supervisor) => "supervisor (oracle)".to_owned(),
@@ -215,7 +247,7 @@ pub fn format_table(rows: &[BenchRow]) -> String {
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0} | {:.0} | {:.2} | {:.2} | {} |",
+            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0} | {} | {} | {:.0} | {:.2} | {:.2} | {} |",
             r.scenario,
             r.team,
             detector,
@@ -224,6 +256,8 @@ pub fn format_table(rows: &[BenchRow]) -> String {
             r.sim_time_s,
             r.wall_time_s * 1e3,
             r.real_time_factor,
+            num(r.cpu_real_time_factor, 0),
+            num(r.cpu_share, 2),
             r.steps_per_s,
             r.rapier_us_per_step,
             r.ours_us_per_step,
@@ -232,7 +266,7 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nOne thread; whole missions with set-up, seed 0, default options; the rapier/ours split is from one extra profiled mission per row."
+        "\nOne thread; whole missions with set-up, seed 0, default options; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from one extra profiled mission per row."
     );
     s
 }
@@ -264,6 +298,9 @@ mod tests {
             sim_time_s: 60.0,
             wall_time_s: 0.05,
             real_time_factor: 1200.0,
+            cpu_time_s: Some(0.04),
+            cpu_real_time_factor: Some(1500.0),
+            cpu_share: Some(0.8),
             steps_per_s: 150_000.0,
             rapier_us_per_step: 4.0,
             ours_us_per_step: 2.0,
@@ -275,6 +312,9 @@ mod tests {
         ]);
         assert!(t.contains("| supervisor (oracle) |"), "{t}");
         assert!(t.contains("| slam_ugv | n/a |"), "{t}");
-        assert!(t.contains("| 1200 | 150000 | 4.00 | 2.00 | 0.50 |"), "{t}");
+        assert!(
+            t.contains("| 1200 | 1500 | 0.80 | 150000 | 4.00 | 2.00 | 0.50 |"),
+            "{t}"
+        );
     }
 }
