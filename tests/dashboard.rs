@@ -625,3 +625,65 @@ async fn page_helpers_match_hand_computed_values() -> anyhow::Result<()> {
     b.close().await;
     Ok(())
 }
+
+#[tokio::test]
+async fn a_server_with_an_api_token_asks_for_it_and_then_launches() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let app = sar_e2e::spawn_app_with(|c| c.api_token = Some("h5-secret-token".into())).await;
+    let s = Service {
+        base: app.url(""),
+        _app: app,
+    };
+    open_launch(&b, &s).await?;
+    let hidden = b
+        .js("return document.querySelector('input[name=api_token]').closest('[hidden]') !== null;")
+        .await?;
+    assert_eq!(hidden, true, "no token field until the server asks for one");
+    type_into(&b, "input[name=time_limit_s]", "5").await?;
+    let submit = || async {
+        b.client
+            .find(Locator::Css("form button[type=submit]"))
+            .await?
+            .click()
+            .await
+    };
+    submit().await?;
+    let msg = b
+        .wait_js(
+            "the token field with the API's 401 message",
+            "const f = document.querySelector('input[name=api_token]'); \
+             return !f.closest('[hidden]') && document.getElementById('err-api_token').textContent;",
+            SHORT,
+        )
+        .await?;
+    assert!(!msg.as_str().unwrap_or_default().is_empty());
+    shot(&b, "launch-token").await?;
+
+    type_into(&b, "input[name=api_token]", "h5-secret-token").await?;
+    submit().await?;
+    b.wait_js(
+        "the live view of the launched mission",
+        "return location.hash.startsWith('#/live/');",
+        SHORT,
+    )
+    .await?;
+    b.wait_js(
+        "its result",
+        "const r = document.getElementById('result-summary'); return r && r.dataset.outcome;",
+        Duration::from_secs(60),
+    )
+    .await?;
+    let errors = b
+        .console_errors(|e| {
+            e.source == "network"
+                && e.message.contains("/api/missions")
+                && e.message.contains("401")
+        })
+        .await?;
+    no_errors(&errors);
+    b.close().await;
+    Ok(())
+}
