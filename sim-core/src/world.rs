@@ -87,6 +87,32 @@ pub struct ConvexSolid {
     pub color: [f64; 3],
     /// Rock, box or wall.
     pub kind: SolidKind,
+    /// The solid's cross-section at the IR sensors' height [`IR_HEIGHT`] as 2-D
+    /// half-planes `n·p ≤ d` (only the faces that cross that height: the others are
+    /// redundant in the slice), or `None` when the solid does not reach that height.
+    pub ir_slice: Option<Vec<([f64; 2], f64)>>,
+}
+
+/// The 2-D half-planes of the faces (plane, z-range) that cross height `h`.
+fn slice_at(
+    planes: &[(Vector3<f64>, f64)],
+    z_ranges: &[(f64, f64)],
+    h: f64,
+    z_lo: f64,
+    z_hi: f64,
+) -> Option<Vec<([f64; 2], f64)>> {
+    if h < z_lo || h > z_hi {
+        return None;
+    }
+    let eps = 1e-9;
+    Some(
+        planes
+            .iter()
+            .zip(z_ranges)
+            .filter(|((n, _), (lo, hi))| *lo <= h + eps && *hi >= h - eps && n.xy().norm() > 1e-9)
+            .map(|((n, d), _)| ([n.x, n.y], d - n.z * h))
+            .collect(),
+    )
 }
 
 impl ConvexSolid {
@@ -110,6 +136,7 @@ impl ConvexSolid {
             .map(|v| (v - center).norm())
             .fold(0.0, f64::max);
         let mut planes: Vec<(Vector3<f64>, f64)> = Vec::new();
+        let mut z_ranges: Vec<(f64, f64)> = Vec::new();
         for t in triangles {
             let (a, b, c) = (
                 vertices[t[0] as usize],
@@ -128,19 +155,30 @@ impl ConvexSolid {
                 n = -n;
                 d = -d;
             }
-            if !planes
+            let zlo = a.z.min(b.z).min(c.z);
+            let zhi = a.z.max(b.z).max(c.z);
+            match planes
                 .iter()
-                .any(|(m, e)| m.dot(&n) > 1.0 - 1e-9 && (e - d).abs() < 1e-9)
+                .position(|(m, e)| m.dot(&n) > 1.0 - 1e-9 && (e - d).abs() < 1e-9)
             {
-                planes.push((n, d));
+                Some(k) => {
+                    z_ranges[k].0 = z_ranges[k].0.min(zlo);
+                    z_ranges[k].1 = z_ranges[k].1.max(zhi);
+                }
+                None => {
+                    planes.push((n, d));
+                    z_ranges.push((zlo, zhi));
+                }
             }
         }
+        let ir_slice = slice_at(&planes, &z_ranges, IR_HEIGHT, lo.z, hi.z);
         Self {
             planes,
             center,
             radius,
             color,
             kind,
+            ir_slice,
         }
     }
 
@@ -160,12 +198,16 @@ impl ConvexSolid {
             planes.push((axis, axis.dot(&center) + h[k]));
             planes.push((-axis, -axis.dot(&center) + h[k]));
         }
+        let (z_lo, z_hi) = (center.z - h.z, center.z + h.z);
+        let z_ranges = vec![(z_lo, z_hi); 6];
+        let ir_slice = slice_at(&planes, &z_ranges, IR_HEIGHT, z_lo, z_hi);
         Self {
             planes,
             center,
             radius: h.norm(),
             color,
             kind,
+            ir_slice,
         }
     }
 
@@ -204,6 +246,35 @@ impl ConvexSolid {
             }
         }
         Some((t0, normal))
+    }
+
+    /// Like [`ConvexSolid::cast_ray`] for a horizontal ray at [`IR_HEIGHT`], on the 2-D
+    /// cross-section (same result, fewer planes). `None` if the solid is not at that height.
+    #[inline]
+    pub fn cast_ir_ray(&self, o: [f64; 2], dir: [f64; 2], t_max: f64) -> Option<f64> {
+        let slice = self.ir_slice.as_ref()?;
+        let mut t0 = 0.0;
+        let mut t1 = t_max;
+        for (n, d) in slice {
+            let denom = n[0] * dir[0] + n[1] * dir[1];
+            let dist = d - (n[0] * o[0] + n[1] * o[1]);
+            if denom.abs() < 1e-15 {
+                if dist < 0.0 {
+                    return None;
+                }
+                continue;
+            }
+            let t = dist / denom;
+            if denom < 0.0 {
+                t0 = f64::max(t0, t);
+            } else {
+                t1 = f64::min(t1, t);
+            }
+            if t0 > t1 {
+                return None;
+            }
+        }
+        Some(t0)
     }
 
     /// Does the ray's line pass within the bounding sphere before `t_max`? (cheap cull)
@@ -669,7 +740,7 @@ impl World {
         let mut near = [0usize; 16];
         let mut n_near = 0;
         for (i, s) in self.scene.solids.iter().enumerate() {
-            if (s.center.z - IR_HEIGHT).abs() > s.radius
+            if s.ir_slice.is_none()
                 || (s.center - o).xy().norm_squared() > (reach + s.radius).powi(2)
             {
                 continue;
@@ -708,7 +779,7 @@ impl World {
                     if !s.sphere_hit(&so, &dir, limit) {
                         continue;
                     }
-                    if let Some((t, _)) = s.cast_ray(&so, &dir, limit) {
+                    if let Some(t) = s.cast_ir_ray([so.x, so.y], [dir.x, dir.y], limit) {
                         limit = t;
                         *ray = t;
                     }
@@ -816,13 +887,24 @@ mod tests {
         // rapier's query BVH is built by the first step.
         w.step();
         let mut compared = 0;
-        for i in 0..60 {
-            let x = 0.2 + (i % 10) as f64 * 0.38;
-            let y = 0.1 + (i / 10) as f64 * 0.63;
-            let pose = GroundPose {
-                position: [x, y],
+        let mut poses: Vec<GroundPose> = (0..60)
+            .map(|i| GroundPose {
+                position: [0.2 + (i % 10) as f64 * 0.38, 0.1 + (i / 10) as f64 * 0.63],
                 heading: i as f64 * 0.7,
-            };
+            })
+            .collect();
+        // Around every rock, facing it and sideways, 0.3–0.5 m from its centre.
+        for r in w.scene.solids.iter().filter(|s| s.kind == SolidKind::Rock) {
+            for k in 0..12 {
+                let a = k as f64 * 0.5236;
+                let d = 0.3 + 0.02 * k as f64;
+                poses.push(GroundPose {
+                    position: [r.center.x - d * a.cos(), r.center.y - d * a.sin()],
+                    heading: a + (k % 3) as f64 * 0.6,
+                });
+            }
+        }
+        for pose in poses {
             let a = w.ir_ray_distances(&pose);
             let b = w.ir_ray_distances_rapier(&pose);
             for k in 0..4 {
@@ -839,7 +921,7 @@ mod tests {
                 }
             }
         }
-        assert!(compared > 20, "only {compared} rays hit anything");
+        assert!(compared > 500, "only {compared} rays hit anything");
     }
 
     #[test]
