@@ -88,13 +88,9 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
 
     // 2. Restart on the same file: the running one is re-queued, everything completes.
     let server = process::start(&db, &["--workers", "2"]).await;
-    assert!(
-        server
-            .logs()
-            .contains("missions left running by a previous process are queued again"),
-        "{}",
-        server.logs()
-    );
+    let requeued = server
+        .logs()
+        .contains("missions left running by a previous process are queued again");
     let deadline = tokio::time::Instant::now() + Duration::from_secs(120);
     loop {
         let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
@@ -108,10 +104,14 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
     let get = async |p: &str| server.get_json(p).await;
     let recovered = batch_missions(get, &batch_id).await;
     assert_eq!(recovered.len() as u64, total);
+    // With one worker at most one mission was running at the kill; it ran again (unless
+    // the kill fell in the instant between two missions, when none was running).
+    let reruns = recovered.values().filter(|(.., a)| *a == 2).count();
     assert!(
-        recovered.values().any(|(_, _, _, attempts)| *attempts == 2),
-        "the mission running at the kill re-ran: {recovered:?}"
+        recovered.values().all(|(.., a)| (1..=2).contains(a)),
+        "{recovered:?}"
     );
+    assert_eq!(reruns, usize::from(requeued), "{recovered:?}");
     let ids: HashSet<&String> = recovered.values().map(|(id, ..)| id).collect();
     assert_eq!(ids.len() as u64, total, "mission ids are unique");
     drop(server);

@@ -209,7 +209,17 @@ pub struct ServerProcess {
 
 /// Start `sar serve --bind 127.0.0.1:0 --db <db> <extra>` and wait until it is healthy.
 pub async fn start(db: &Path, extra: &[&str]) -> ServerProcess {
-    let mut child = sar_command()
+    start_with_env(db, extra, &[]).await
+}
+
+/// Like [`start`], with extra environment variables (e.g. a quieter `RUST_LOG`; keep
+/// `sar_server=info`, whose "serving on" line gives the port).
+pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> ServerProcess {
+    let mut cmd = sar_command();
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    let mut child = cmd
         .arg("serve")
         .args(["--bind", "127.0.0.1:0", "--db"])
         .arg(db)
