@@ -10,7 +10,8 @@ info:
     a query parameter, or `id` for a path parameter) or is null.
 
     Status codes: 400 malformed JSON, bad query or path parameter; 401 missing API token
-    (only when the server runs with `--api-token`, for POST requests); 404 unknown
+    (only when the server runs with `--api-token`: for POST requests, and with `--private`
+    also for GET of `/api/...` and `/metrics`; `WWW-Authenticate: Bearer`); 404 unknown
     resource or route; 405 wrong method; 408 request timeout; 409 state conflict; 413 body
     too large; 415 body not `application/json`; 422 well-formed body with a wrong,
     unknown, missing or out-of-range field; 429 queue full (with `Retry-After`); 503
