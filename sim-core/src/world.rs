@@ -896,7 +896,7 @@ mod tests {
         // Around every rock, facing it and sideways, 0.3–0.5 m from its centre.
         for r in w.scene.solids.iter().filter(|s| s.kind == SolidKind::Rock) {
             for k in 0..12 {
-                let a = k as f64 * 0.5236;
+                let a = k as f64 * std::f64::consts::FRAC_PI_6;
                 let d = 0.3 + 0.02 * k as f64;
                 poses.push(GroundPose {
                     position: [r.center.x - d * a.cos(), r.center.y - d * a.sin()],
