@@ -4,6 +4,18 @@
 //!
 //! No physics here: the world (`world.rs`) fills [`UgvSensors`] each 8 ms step, calls the
 //! controller's `step`, and applies the returned track speeds to the rapier body.
+//!
+//! # Layout
+//! - [`DriveLaw`]: the drive-to-target law shared by both teams (SPEC §5).
+//! - [`FrontObstacleCheck`]: the reactive front-sensor test and blind detour (§5.1).
+//! - [`DroneGuidedController`]: the `uav_ugv` robot's FSM (§5.1), states
+//!   [`DroneGuidedState`].
+//! - [`SlamController`]: the `slam_ugv` robot's FSM (§5.2) with its
+//!   [`crate::mapping::OccupancyGrid`], states [`SlamState`].
+//!
+//! Both controllers are deterministic (the SLAM detour coin is a seeded ChaCha8 stream),
+//! allocate nothing in a steady-state step (tested with a counting allocator), and keep
+//! their states in an `enum` whose transition function names every variant.
 
 use std::f64::consts::PI;
 
