@@ -6,10 +6,12 @@
 //! For each case, whole missions (set-up included, seed 0, default options) are run back to
 //! back with [`Mission::step`] until `--seconds-per-case` of wall time have passed (at
 //! least one mission); the real-time factor is total simulated time / total wall time and
-//! steps/s is total steps / total wall time. Then ONE more mission is run with
-//! [`Mission::step_profiled`] and a [`StepClock`] that reads [`Instant`], which attributes
-//! each lap to rapier or to us; that split is reported per step. It is measured apart from
-//! the real-time factor so that the clock reads (about 20–40 ns each) do not inflate it.
+//! steps/s is total steps / total wall time. Then missions are run again for the same
+//! budget (at least one) with [`Mission::step_profiled`] and a [`StepClock`] that reads
+//! [`Instant`], which attributes each lap to rapier or to us; that split is reported per
+//! step. It is measured apart from the real-time factor so that the clock reads (about
+//! 20–40 ns each) do not inflate it, and over many missions so that a preemption by
+//! another process, which lands in whichever lap is running, averages out in proportion.
 //!
 //! On a shared machine wall time also counts time this thread waited for a core, so the
 //! CPU time of the benchmarking thread is measured too (Linux: the on-CPU nanoseconds of
@@ -37,7 +39,8 @@ pub const MAX_MISSIONS_PER_CASE: u32 = 10_000;
 /// Flags of `sar bench`.
 #[derive(Debug, Clone, Args)]
 pub struct BenchArgs {
-    /// Wall-clock budget per case, s (at least one whole mission is always run).
+    /// Wall-clock budget per case, s, spent twice: on plain missions for the real-time
+    /// factor, then on profiled ones for the rapier/ours split (at least one mission each).
     #[arg(long, value_name = "N", default_value_t = 1.0, allow_negative_numbers = true,
           value_parser = parse_positive)]
     pub seconds_per_case: f64,
@@ -154,11 +157,17 @@ pub fn bench_case(
         return Err(CliError::input("no mission ran"));
     };
 
-    let mut m = Mission::new(scenario, options).map_err(mission_error)?;
     let mut clock = InstantClock::start();
     let mut profiled_steps = 0u64;
-    while m.step_profiled(&mut clock) {
-        profiled_steps += 1;
+    let mut profiled = 0u32;
+    let start = Instant::now();
+    while profiled == 0 || (start.elapsed() < budget && profiled < MAX_MISSIONS_PER_CASE) {
+        let mut m = Mission::new(scenario, options).map_err(mission_error)?;
+        // Set-up is not a step: start the laps at the first step.
+        clock.last = Instant::now();
+        while m.step_profiled(&mut clock) {}
+        profiled_steps += m.result().steps;
+        profiled += 1;
     }
     let per_step = |d: Duration| d.as_secs_f64() * 1e6 / (profiled_steps.max(1) as f64);
     let (rapier, ours) = (per_step(clock.physics), per_step(clock.ours));
@@ -266,7 +275,7 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nOne thread; whole missions with set-up, seed 0, default options; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from one extra profiled mission per row."
+        "\nOne thread; whole missions with set-up, seed 0, default options; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from profiled missions run apart for the same budget."
     );
     s
 }
