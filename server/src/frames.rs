@@ -37,10 +37,10 @@ pub struct Replay<'a> {
 /// Serialise and compress a replay.
 pub fn encode(replay: &Replay<'_>) -> std::io::Result<FramesBlob> {
     let json = serde_json::to_vec(replay)?;
-    let mut gz = GzEncoder::new(
-        Vec::with_capacity(json.len() / 8 + 64),
-        Compression::default(),
-    );
+    // Level 1: several times faster than the default level 6 on these repetitive
+    // documents for a modestly larger blob; encoding runs on the worker after every
+    // mission, so its time is throughput lost (see the README's measurements).
+    let mut gz = GzEncoder::new(Vec::with_capacity(json.len() / 8 + 64), Compression::fast());
     gz.write_all(&json)?;
     let data = gz.finish()?;
     Ok(FramesBlob {

@@ -2,8 +2,9 @@
 //!
 //! Starts the real service in-process on `127.0.0.1:0` with a temporary SQLite file and
 //! measures, printing one line per figure:
-//! 1. mission throughput with 1 worker and with one worker per core (and their ratio
-//!    against cores × the single-worker rate);
+//! 1. mission throughput: plain `sim_core::run` on 1 and on all cores (the single-run
+//!    speed and what the machine itself scales to), then the service with 1 worker and
+//!    with one worker per core, and the pool's ratio to cores × the single-run speed;
 //! 2. `GET /api/missions/{id}` requests/s and latency percentiles with `wrk` (Debian
 //!    package `wrk`; skipped when absent) while the workers run a batch;
 //! 3. the time to accept a 1,000-mission batch (`POST /api/batches`);
@@ -41,6 +42,35 @@ async fn run_batch(app: &TestApp, count: u64, time_limit_s: f64) -> (Value, f64)
     assert_eq!(status, 202, "{b}");
     let done = app.wait_batch(b["id"].as_str().unwrap()).await;
     (done, t0.elapsed().as_secs_f64())
+}
+
+/// Missions per second of plain `sim_core::run` on `threads` threads, each running
+/// `per_thread` missions (alternating teams, seeds 0..), no service involved.
+fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> f64 {
+    let scenario = sim_core::scenario::builtin("scenario-1").expect("built-in");
+    let t0 = Instant::now();
+    std::thread::scope(|s| {
+        for t in 0..threads {
+            let scenario = &scenario;
+            s.spawn(move || {
+                for i in 0..per_thread {
+                    let options = sim_core::MissionOptions {
+                        team: if i % 2 == 0 {
+                            sim_core::Team::UavUgv
+                        } else {
+                            sim_core::Team::SlamUgv
+                        },
+                        seed: (t as u64) * 1000 + i / 2,
+                        time_limit_s,
+                        ..Default::default()
+                    };
+                    let r = sim_core::run(scenario, &options).expect("runs");
+                    assert!(r.sim_time_s > 0.0);
+                }
+            });
+        }
+    });
+    (threads as u64 * per_thread) as f64 / t0.elapsed().as_secs_f64()
 }
 
 async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
@@ -194,13 +224,22 @@ async fn main() {
         .unwrap_or(1);
     println!("machine: {cores} cores");
 
-    // 1. Throughput.
+    // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the
+    // service with 1 and `cores` workers, on the same missions.
+    let bare1 = bare_rate(1, per_worker, time_limit_s);
+    let bare_n = bare_rate(cores, per_worker, time_limit_s);
+    println!(
+        "throughput: bare sim-core: 1 thread {bare1:.3} missions/s, {cores} threads {bare_n:.3} missions/s (machine scaling {:.3} of ideal)",
+        bare_n / (cores as f64 * bare1)
+    );
     let single = throughput(1, per_worker, time_limit_s).await;
     let pool = throughput(cores, per_worker * cores as u64, time_limit_s).await;
     println!(
-        "throughput: pool / (cores × single) = {:.3} ({pool:.3} vs {:.3} missions/s)",
-        pool / (cores as f64 * single),
-        cores as f64 * single
+        "throughput: pool / (cores × single-run speed) = {:.3} ({pool:.3} vs {:.3} missions/s); pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}",
+        pool / (cores as f64 * bare1),
+        cores as f64 * bare1,
+        pool / bare_n,
+        single / bare1
     );
 
     // 2. GET /api/missions/{id} under load while missions run.
