@@ -97,9 +97,9 @@ pub fn generate(params: &GeneratorParams) -> Scenario {
             p[1].clamp(y0 + 0.05 * (y1 - y0), y1 - 0.05 * (y1 - y0)),
         ]
     };
-    let pad = inset([x0 + 0.52, y1 - 0.49]);
-    let uav = inset([x0 + 0.56, y1 - 0.40]);
-    let ugv = inset([x0 + 1.08, y1 - 0.65]);
+    let pad = inset([x0 + 0.52, y1 - 0.49]).map(r6);
+    let uav = inset([x0 + 0.56, y1 - 0.40]).map(r6);
+    let ugv = inset([x0 + 1.08, y1 - 0.65]).map(r6);
     let far = |p: [f64; 2], q: [f64; 2], d: f64| (p[0] - q[0]).hypot(p[1] - q[1]) >= d;
 
     let total = params.rocks.saturating_add(params.victims);
@@ -116,8 +116,8 @@ pub fn generate(params: &GeneratorParams) -> Scenario {
             return None;
         }
         Some([
-            rng.random_range(x0 + margin..x1 - margin),
-            rng.random_range(y0 + margin..y1 - margin),
+            r6(rng.random_range(x0 + margin..x1 - margin)),
+            r6(rng.random_range(y0 + margin..y1 - margin)),
         ])
     };
 
@@ -134,7 +134,7 @@ pub fn generate(params: &GeneratorParams) -> Scenario {
                 && far(p, uav, ROCK_PAD)
                 && rock_xy.iter().all(|&q| far(p, q, ROCK_ROCK))
             {
-                let yaw = rng.random_range(-PI..PI);
+                let yaw = r6(rng.random_range(-PI..PI));
                 rock_xy.push(p);
                 obstacles.push(Obstacle::Rock(Rock {
                     position: [p[0], p[1], 0.1],
@@ -171,7 +171,7 @@ pub fn generate(params: &GeneratorParams) -> Scenario {
                 && victim_xy.iter().all(|&q| far(p, q, VICTIM_VICTIM))
             {
                 let sitting = rng.random_bool(0.5);
-                let yaw = rng.random_range(-PI..PI);
+                let yaw = r6(rng.random_range(-PI..PI));
                 let (posture, rotation, z) = if sitting {
                     (Posture::Sitting, upright_rotation(yaw), 0.02)
                 } else {
@@ -235,9 +235,16 @@ fn upright_rotation(yaw: f64) -> AxisAngle {
     let (w, v) = (cz * cx, [cz * sx, sz * sx, sz * cx]);
     let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     AxisAngle {
-        axis: [v[0] / n, v[1] / n, v[2] / n],
-        angle: 2.0 * w.clamp(-1.0, 1.0).acos(),
+        axis: [r6(v[0] / n), r6(v[1] / n), r6(v[2] / n)],
+        angle: r6(2.0 * w.clamp(-1.0, 1.0).acos()),
     }
+}
+
+/// Round to 1e-6 (µm, µrad). Such values print as at most ~7 significant digits, which
+/// serde_json parses back exactly (its default float parser is exact only on that fast
+/// path), so a generated scenario written as JSON and read back is bit-identical.
+fn r6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
 }
 
 #[cfg(test)]
@@ -265,6 +272,18 @@ mod tests {
             s.validate().unwrap_or_else(|e| panic!("seed {seed}: {e}"));
             assert_eq!(s.rocks().count(), 10, "seed {seed}");
             assert_eq!(s.victims.len(), 3, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn generated_scenarios_round_trip_through_json() {
+        for seed in 0..20 {
+            let s = generate(&GeneratorParams {
+                seed,
+                ..Default::default()
+            });
+            let text = serde_json::to_string_pretty(&s).unwrap();
+            assert_eq!(crate::scenario::from_json(&text).unwrap(), s, "seed {seed}");
         }
     }
 
@@ -375,10 +394,10 @@ mod tests {
         for yaw in [-3.0, -1.0, 0.0, 0.5, 2.9] {
             let r = upright_rotation(yaw);
             let up = rotate(&r, [0.0, 1.0, 0.0]);
-            assert!((up[2] - 1.0).abs() < 1e-9, "{up:?}");
+            assert!((up[2] - 1.0).abs() < 1e-5, "{up:?}");
             // local z (where the legs point) turns with yaw: Rx(π/2) z = −y, then Rz(yaw)
             let fwd = rotate(&r, [0.0, 0.0, 1.0]);
-            assert!((fwd[0] - yaw.sin()).abs() < 1e-9 && (fwd[1] + yaw.cos()).abs() < 1e-9);
+            assert!((fwd[0] - yaw.sin()).abs() < 1e-5 && (fwd[1] + yaw.cos()).abs() < 1e-5);
         }
     }
 }
