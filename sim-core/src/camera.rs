@@ -801,6 +801,8 @@ pub const FRONT_OFFSET: [f64; 3] = [0.058, 0.0, 0.037];
 pub const FRONT_HFOV: f64 = 0.9948;
 /// Reference width, px.
 pub const FRONT_WIDTH: usize = 960;
+/// Fewest green samples that are more than 10 % of the window.
+pub const SEEN_MIN: usize = FRONT_SAMPLES * FRONT_SAMPLES / 10 + 1;
 /// Window side at the reference resolution, px.
 pub const FRONT_WINDOW: usize = 31;
 /// Rays per side we sample the window with: the same angular window (31 reference pixels
@@ -888,12 +890,21 @@ impl FrontCamera {
         solids: &[usize],
         brute: bool,
         rect: [usize; 4],
+        stop: Option<usize>,
     ) -> usize {
         let w = FRONT_WINDOW as f64;
         let cell = w / FRONT_SAMPLES as f64;
         let mut n = 0;
+        let mut left = (rect[1] - rect[0]) * (rect[3] - rect[2]);
         for j in rect[2]..rect[3] {
             for i in rect[0]..rect[1] {
+                // Early exits when only the threshold matters: reached, or out of reach.
+                if let Some(k) = stop
+                    && (n >= k || n + left < k)
+                {
+                    return n;
+                }
+                left -= 1;
                 let x = ((i as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let y = ((j as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let d = (pose.forward + pose.right * x + pose.down * y).normalize();
@@ -915,6 +926,16 @@ impl FrontCamera {
     /// Number of green pixels in the window, fast path (0 without tracing when no victim
     /// can be in the window).
     pub fn green_count_fast(&mut self, pose: &CameraPose, scene: &RenderScene) -> usize {
+        self.fast(pose, scene, None)
+    }
+
+    /// The SLAM detector's answer (more than 10 % green), fast path with early exits;
+    /// equal to `sees_victim(green_count_brute(..))`.
+    pub fn sees_victim_fast(&mut self, pose: &CameraPose, scene: &RenderScene) -> bool {
+        self.fast(pose, scene, Some(SEEN_MIN)) >= SEEN_MIN
+    }
+
+    fn fast(&mut self, pose: &CameraPose, scene: &RenderScene, stop: Option<usize>) -> usize {
         let mut victims = std::mem::take(&mut self.victims);
         victims.clear();
         for (i, v) in scene.victims.iter().enumerate() {
@@ -950,7 +971,7 @@ impl FrontCamera {
                     solids.push(i);
                 }
             }
-            n = self.window_count(pose, scene, &victims, &solids, false, rect);
+            n = self.window_count(pose, scene, &victims, &solids, false, rect, stop);
             self.solids = solids;
         }
         self.victims = victims;
@@ -962,7 +983,7 @@ impl FrontCamera {
         let victims: Vec<usize> = (0..scene.victims.len()).collect();
         let solids: Vec<usize> = (0..scene.statics.solids.len()).collect();
         let all = [0, FRONT_SAMPLES, 0, FRONT_SAMPLES];
-        self.window_count(pose, scene, &victims, &solids, true, all)
+        self.window_count(pose, scene, &victims, &solids, true, all, None)
     }
 
     /// Conservative range of window samples `[i0, i1, j0, j1]` (half-open) whose rays can
@@ -997,13 +1018,19 @@ impl FrontCamera {
 
     /// The SLAM detector: more than 10 % of the window's samples green.
     pub fn sees_victim(count: usize) -> bool {
-        count * 10 > FRONT_SAMPLES * FRONT_SAMPLES
+        count >= SEEN_MIN
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn seen_threshold_is_more_than_ten_percent() {
+        assert_eq!(SEEN_MIN, 13); // 13 of 121 = 10.7 %, 12 = 9.9 %
+        assert!(FrontCamera::sees_victim(13) && !FrontCamera::sees_victim(12));
+    }
 
     #[test]
     fn blob_owner_is_the_majority_victim() {

@@ -764,8 +764,7 @@ impl Mission {
                     tagged: &self.tagged,
                 };
                 let cam = camera.pose(pose.position, pose.heading);
-                let n = camera.green_count_fast(&cam, &scene);
-                sensors.camera_green = crate::camera::FrontCamera::sees_victim(n);
+                sensors.camera_green = camera.sees_victim_fast(&cam, &scene);
                 let cmd = slam.step(&sensors);
                 self.world.drive_ugv(cmd.left, cmd.right);
                 let stored = slam.stored_victims();

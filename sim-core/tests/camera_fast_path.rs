@@ -97,6 +97,10 @@ fn front_camera_fast_window_equals_brute_force() {
                 let a = cam.green_count_fast(&pose, &scene);
                 let b = cam.green_count_brute(&pose, &scene);
                 assert_eq!(a, b, "pose {pos:?} heading {heading}");
+                assert_eq!(
+                    cam.sees_victim_fast(&pose, &scene),
+                    FrontCamera::sees_victim(b)
+                );
                 n += 1;
                 seen += FrontCamera::sees_victim(b) as usize;
             }
