@@ -1,8 +1,9 @@
 //! SQLite robustness: a database locked by another connection is waited for (the request
-//! succeeds once the lock goes, it does not fail); a database file from an older schema is
-//! migrated on start with its contents kept; a corrupt, unopenable or newer-schema file
-//! stops start-up of the real binary with a clear one-line message and exit code 1 — no
-//! panic, no "serving on" line, and the bad file left exactly as it was.
+//! succeeds once the lock goes, it does not fail), and a lock held beyond the busy
+//! timeout gives a temporary 503 with `Retry-After`, storing nothing; a database file from
+//! an older schema is migrated on start with its contents kept; a corrupt, unopenable or
+//! newer-schema file stops start-up of the real binary with a clear one-line message and
+//! exit code 1 — no panic, no "serving on" line, and the bad file left exactly as it was.
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -52,6 +53,33 @@ async fn a_locked_database_is_waited_for_not_failed() {
     assert_eq!(status, 202, "{body}");
     let (_, list) = app.get_json("/api/missions").await;
     assert_eq!(list["missions"].as_array().unwrap().len(), 1);
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_lock_held_beyond_the_busy_timeout_answers_503_with_retry_after_and_stores_nothing() {
+    let app = spawn_app_with(|c| c.workers = 0).await;
+    let mut other = connect(&app.db).await;
+    sqlx::query("BEGIN EXCLUSIVE")
+        .execute(&mut other)
+        .await
+        .unwrap();
+    // The busy timeout (sar_server::repo::BUSY_TIMEOUT, 10 s) runs out: a temporary 503.
+    let resp = app
+        .client
+        .post(app.url("/api/missions"))
+        .json(&mission())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 503);
+    assert_eq!(resp.headers()["retry-after"], "2");
+    let body: serde_json::Value = resp.json().await.unwrap();
+    assert_eq!(body["error"]["code"], "unavailable", "{body}");
+    sqlx::query("COMMIT").execute(&mut other).await.unwrap();
+    let (_, list) = app.get_json("/api/missions").await;
+    assert_eq!(list["missions"], json!([]), "nothing half-stored");
+    let (status, body) = app.post_json("/api/missions", &mission()).await;
+    assert_eq!(status, 202, "{body}");
 }
 
 /// The repository's migrations, in order.

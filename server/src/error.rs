@@ -17,6 +17,9 @@ use serde::Serialize;
 
 use crate::store::StoreError;
 
+/// `Retry-After` of a 503 answer, s.
+pub const UNAVAILABLE_RETRY_AFTER_S: u64 = 2;
+
 /// Everything a request can fail with.
 #[derive(Debug, thiserror::Error)]
 pub enum AppError {
@@ -205,6 +208,14 @@ impl IntoResponse for AppError {
             resp.headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from(retry_after_s));
         }
+        // 503 is temporary (a database locked beyond the busy timeout, or a restart):
+        // tell clients when to try again rather than leave them guessing.
+        if status == StatusCode::SERVICE_UNAVAILABLE {
+            resp.headers_mut().insert(
+                header::RETRY_AFTER,
+                HeaderValue::from(UNAVAILABLE_RETRY_AFTER_S),
+            );
+        }
         resp
     }
 }
@@ -281,6 +292,13 @@ mod tests {
         .into_response();
         assert_eq!(resp.status(), StatusCode::TOO_MANY_REQUESTS);
         assert_eq!(resp.headers()[header::RETRY_AFTER], "5");
+    }
+
+    #[tokio::test]
+    async fn unavailable_sets_retry_after() {
+        let resp = AppError::Unavailable("database busy; retry shortly".into()).into_response();
+        assert_eq!(resp.status(), StatusCode::SERVICE_UNAVAILABLE);
+        assert_eq!(resp.headers()[header::RETRY_AFTER], "2");
     }
 
     #[tokio::test]
