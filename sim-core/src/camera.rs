@@ -882,6 +882,8 @@ impl FrontCamera {
         q <= s.max(0.0) * self.cone.tan() + r / self.cone.cos()
     }
 
+    // Private helper shared by the fast, threshold and brute-force paths.
+    #[allow(clippy::too_many_arguments)]
     fn window_count(
         &self,
         pose: &CameraPose,
