@@ -723,3 +723,76 @@ fn bare_sar_serves_with_environment_config() {
         "{body}"
     );
 }
+
+#[test]
+fn trace_file_holds_result_events_and_frames_in_time_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("trace.json");
+    let path = file.to_str().unwrap();
+    let mut printed = json(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--time-limit",
+        "40",
+        "--frame-rate",
+        "5",
+        "--trace",
+        path,
+        "--json",
+    ]);
+    let mut trace: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    for r in [&mut printed, &mut trace["result"]] {
+        let o = r.as_object_mut().unwrap();
+        assert!(o.remove("wall_time_s").is_some());
+        o.remove("real_time_factor");
+    }
+    assert_eq!(
+        trace["result"], printed,
+        "the trace's result is the printed one"
+    );
+    assert_eq!(printed["options"]["frame_rate_hz"], 5.0);
+    let times = |key: &str| -> Vec<f64> {
+        trace[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x["t"].as_f64().unwrap())
+            .collect()
+    };
+    let frames = times("frames");
+    assert!(!frames.is_empty());
+    assert!(
+        frames.windows(2).all(|w| (w[1] - w[0] - 0.2).abs() < 1e-6),
+        "5 Hz"
+    );
+    assert!(*frames.last().unwrap() <= printed["sim_time_s"].as_f64().unwrap() + 1e-9);
+    let events = times("events");
+    assert!(
+        events.windows(2).all(|w| w[0] <= w[1]),
+        "events in time order"
+    );
+
+    let err = one_line_error(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--trace",
+        "/nonexistent/t.json",
+    ]);
+    assert!(err.contains("--trace"), "{err}");
+    let err = one_line_error(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--frame-rate",
+        "1000",
+    ]);
+    assert!(err.contains("--frame-rate"), "{err}");
+}

@@ -29,6 +29,22 @@ pub struct RunArgs {
     /// Print the MissionResult as JSON on stdout instead of the report.
     #[arg(long)]
     pub json: bool,
+    /// Also write the run's replay trace to FILE as JSON: `{"result", "events", "frames"}`
+    /// (frames at --frame-rate), for plotting or offline replay.
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<std::path::PathBuf>,
+    /// Rate of the recorded frames, Hz (what --trace writes).
+    #[arg(long, value_name = "HZ", default_value_t = 10.0, allow_negative_numbers = true,
+          value_parser = parse_positive)]
+    pub frame_rate: f64,
+}
+
+/// What `sar run --trace FILE` writes.
+#[derive(serde::Serialize)]
+struct Trace<'a> {
+    result: &'a MissionResult,
+    events: &'a [sim_core::Event],
+    frames: &'a [sim_core::Frame],
 }
 
 /// Mission options common to `sar run` and `sar compare` (names as in the API).
@@ -101,6 +117,7 @@ pub fn parse_probability(s: &str) -> Result<f64, String> {
 fn flag_of(field: &str) -> String {
     match field {
         "time_limit_s" => "--time-limit".into(),
+        "frame_rate_hz" => "--frame-rate".into(),
         "radio.range_m" | "range_m" => "--radio-range".into(),
         "radio.latency_steps" | "latency_steps" => "--radio-latency-steps".into(),
         "radio.loss" | "loss" => "--radio-loss".into(),
@@ -130,8 +147,35 @@ pub fn run_mission(
 /// `sar run`: the report or JSON text to print.
 pub fn execute(args: &RunArgs) -> Result<String, CliError> {
     let scenario = args.source.load()?;
-    let options = args.mission.options(args.team, args.seed);
-    let result = run_mission(&scenario, &options)?;
+    let options = MissionOptions {
+        frame_rate_hz: args.frame_rate,
+        ..args.mission.options(args.team, args.seed)
+    };
+    let result = match &args.trace {
+        None => run_mission(&scenario, &options)?,
+        Some(path) => {
+            let start = Instant::now();
+            let mut m = sim_core::Mission::new(&scenario, &options).map_err(mission_error)?;
+            while m.step() {}
+            let mut result = m.result();
+            result.set_wall_time(start.elapsed().as_secs_f64());
+            let trace = Trace {
+                result: &result,
+                events: m.events(),
+                frames: m.frames(),
+            };
+            let write = || -> Result<(), String> {
+                let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+                let mut w = std::io::BufWriter::new(file);
+                serde_json::to_writer(&mut w, &trace).map_err(|e| e.to_string())?;
+                std::io::Write::flush(&mut w).map_err(|e| e.to_string())
+            };
+            write().map_err(|e| {
+                CliError::input(format!("--trace: cannot write '{}': {e}", path.display()))
+            })?;
+            result
+        }
+    };
     if args.json {
         let mut s = serde_json::to_string_pretty(&result)
             .map_err(|e| CliError::input(format!("serialising the result: {e}")))?;
