@@ -73,6 +73,8 @@ paths:
           description: The `next` cursor of the previous page (opaque).
           schema: { type: string }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: A page of missions.
           content:
@@ -90,6 +92,8 @@ paths:
         - { $ref: '#/components/parameters/status' }
         - { $ref: '#/components/parameters/batch' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: |
             Header `id,batch_id,status,scenario,team,detector,ugv_start,seed,noise,time_limit_s,outcome,mission_time_s,search_time_s,rescue_time_s,sim_time_s,wall_time_s,real_time_factor,steps,victims,victims_reached,ugv_collisions,uav_path_m,ugv_path_m,radio_sent,radio_received,radio_rejected,created_at,finished_at,error`,
@@ -105,6 +109,8 @@ paths:
       parameters:
         - { $ref: '#/components/parameters/id' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: The mission.
           content:
@@ -123,6 +129,7 @@ paths:
       parameters:
         - { $ref: '#/components/parameters/id' }
       responses:
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: Cancelled.
           content:
@@ -145,6 +152,8 @@ paths:
       parameters:
         - { $ref: '#/components/parameters/id' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: The replay.
           content:
@@ -168,6 +177,8 @@ paths:
       parameters:
         - { $ref: '#/components/parameters/id' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '101':
           description: Switching to the WebSocket protocol.
           content:
@@ -218,6 +229,8 @@ paths:
       parameters:
         - { $ref: '#/components/parameters/id' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: The batch.
           content:
@@ -234,6 +247,8 @@ paths:
         - { $ref: '#/components/parameters/detector' }
         - { $ref: '#/components/parameters/batch' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: One group per scenario × detector with results.
           content:
@@ -249,6 +264,8 @@ paths:
         - { $ref: '#/components/parameters/detector' }
         - { $ref: '#/components/parameters/batch' }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: |
             Header `scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high`;
@@ -262,6 +279,8 @@ paths:
       operationId: listScenarios
       summary: Built-in and stored scenarios
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: Built-ins first, then stored ones by name.
           content:
@@ -301,6 +320,8 @@ paths:
           required: true
           schema: { type: string }
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: The scenario.
           content:
@@ -329,6 +350,8 @@ paths:
         `sar_mission_sim_seconds` (histogram), `sar_mission_real_time_factor` (histogram),
         `sar_live_viewers`, `sar_live_lagged_messages_total`.
       responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: Metrics.
           content:
@@ -379,7 +402,9 @@ components:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
     Unauthorized:
-      description: The server requires `Authorization Bearer <token>` on mutating requests.
+      description: |
+        The server runs with `--api-token` and the request lacks `Authorization: Bearer <token>`:
+        every mutating request, and with `--private` also reads of `/api/…` and `/metrics`.
       content:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
@@ -417,7 +442,7 @@ components:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
     Unavailable:
-      description: Shutting down, or the database is unavailable.
+      description: Shutting down, or the database is unavailable or locked beyond the busy timeout (then with `Retry-After`).
       content:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
