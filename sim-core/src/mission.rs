@@ -3,6 +3,29 @@
 //! CONTRACT shared with `server/` and the dashboard: the serde shapes of
 //! [`MissionOptions`], [`MissionResult`], [`Frame`] and [`Event`] are the JSON the API
 //! serves. Extend with new fields freely; do not rename or remove.
+//!
+//! # Choices where the spec is silent
+//! - Order inside a step: sensors are read at the step's start time `t`; detections, radio
+//!   sends and deliveries and controller state changes are stamped `t`; rapier then steps,
+//!   and ground truth (victims reached, collisions) is stamped `t + 8 ms`.
+//! - The downward camera and both detectors update every physics step (8 ms); the camera
+//!   pose is ground truth (a mechanically stabilised gimbal), the controller reads the
+//!   (optionally noisy) sensors.
+//! - A victim's `detected_by`/`detected_at_s`/`reported_position` come from the first
+//!   report attributed to it: for the UAV the victim the camera actually saw (renderer
+//!   ground truth, the one that gets tagged), for the SLAM UGV the true victim nearest to
+//!   the stored estimate. `VictimDetected.victim_id` follows the same rule.
+//! - `search_time_s` is `None` when the mission ended before the search did (with
+//!   `on_report` the UGV can reach every victim before the UAV finishes its coverage
+//!   path); `rescue_time_s` is then `None` too.
+//! - `incomplete` for `uav_ugv`: the UAV has finished its coverage path, no message is in
+//!   flight, and the drone-guided UGV is idle with nothing queued; for `slam_ugv`: the SLAM
+//!   controller is done. Success is checked first, then incomplete, then the time limit.
+//! - Radio `Dropped` deliveries are recorded as `MessageRejected` events with the text
+//!   `(lost)` (the event enum has no separate variant); the counters keep them apart.
+//! - Frames: frame k is taken at the first step with t ≥ k / `frame_rate_hz` (so the
+//!   first at t = 0.104 s at 10 Hz); `slam_ugv` frames carry the grid on every 10th frame
+//!   (frames 0, 10, 20, …), `Mission::frame()` always does.
 
 use serde::{Deserialize, Serialize};
 
@@ -863,10 +886,7 @@ impl Mission {
         let due = (self.steps as f64 * STEP_S * self.options.frame_rate_hz + 1e-9).floor() as u64;
         if due > self.frames.len() as u64 {
             let with_grid = (self.frames.len() as u64).is_multiple_of(10);
-            let mut f = self.frame();
-            if !with_grid {
-                f.grid = None;
-            }
+            let f = self.frame_with(with_grid);
             self.frames.push(f);
         }
         if self.reached_count == self.tracks.len() {
@@ -886,6 +906,10 @@ impl Mission {
 
     /// The current state as a frame (with the occupancy grid for `slam_ugv`).
     pub fn frame(&self) -> Frame {
+        self.frame_with(true)
+    }
+
+    fn frame_with(&self, with_grid: bool) -> Frame {
         let pose = self.world.ugv_pose();
         let (uav, ugv_state, target, detour, grid) = match &self.agents {
             Agents::UavUgv {
@@ -911,7 +935,7 @@ impl Mission {
                 slam.state_name(),
                 slam.target(),
                 slam.detour(),
-                Some(slam.grid().to_frame()),
+                with_grid.then(|| slam.grid().to_frame()),
             ),
         };
         Frame {
