@@ -381,6 +381,24 @@ mod tests {
     }
 
     #[test]
+    fn new_coordinate_does_not_preempt_the_current_target() {
+        let mut c = in_state(UgvStart::OnReport, State::Navigate { target: [3.0, 0.0] });
+        c.receive(0.0, 3.0);
+        c.step(&sensors([0.0; 2], 0.0, 0.0));
+        assert_eq!(c.target(), Some([3.0, 0.0]));
+        assert_eq!(c.queued(), 1);
+        // arrive, pause, idle, then the queued one
+        c.step(&sensors([3.0, 0.0], 0.0, 0.0));
+        for _ in 0..50 {
+            c.step(&sensors([3.0, 0.0], 0.0, 0.0));
+        }
+        assert_eq!(c.state, State::Idle);
+        c.step(&sensors([3.0, 0.0], 0.0, 0.0));
+        assert_eq!(c.state, State::Navigate { target: [0.0, 3.0] });
+        assert!(!c.is_idle());
+    }
+
+    #[test]
     fn after_search_waits_for_the_uav() {
         let mut c = in_state(UgvStart::AfterSearch, State::Idle);
         let s = sensors([0.0; 2], 0.0, 0.0);
