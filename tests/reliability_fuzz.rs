@@ -1,8 +1,9 @@
 //! Fuzzing, bounded (proptest; `PROPTEST_CASES` raises the case count for a longer run):
 //! the scenario parser + validator, the radio message parser and the service's request
-//! parser never panic, whatever the input; every rejection names a field; every accepted
-//! scenario round-trips and builds a mission that steps without panicking. Inputs that
-//! once broke something are kept below as named regression tests.
+//! parser never panic, whatever the input, and the running service never answers 500 to
+//! a mutated body; every rejection names a field; every accepted scenario round-trips and
+//! builds a mission that steps without panicking. Inputs that once broke something are
+//! kept below as named regression tests.
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 use sar_server::extract::parse_json;
@@ -263,6 +264,81 @@ proptest! {
             }
         }
     }
+}
+
+/// End to end: mutated mission, batch and scenario bodies posted to the running service
+/// only ever get a documented answer with the one error shape; never a 500.
+#[test]
+fn the_http_api_never_answers_500_to_mutated_bodies() {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .unwrap();
+    let app = rt.block_on(sar_e2e::spawn_app_with(|c| c.workers = 0));
+    let mut scenario = builtin("scenario-2");
+    scenario["name"] = json!("fuzzed-arena");
+    let bases = vec![
+        (
+            "/api/missions",
+            json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1,
+            "time_limit_s": 1.0, "radio": {"loss": 0.1}}),
+        ),
+        (
+            "/api/missions",
+            json!({"scenario_spec": scenario.clone(), "team": "slam_ugv"}),
+        ),
+        (
+            "/api/batches",
+            json!({"scenario": "scenario-1", "teams": ["uav_ugv"], "count": 2,
+            "time_limit_s": 1.0}),
+        ),
+        ("/api/scenarios", scenario),
+    ];
+    let strategy = (
+        prop::sample::select(bases),
+        proptest::collection::vec((any::<prop::sample::Index>(), mutation()), 1..4),
+    );
+    let mut runner = proptest::test_runner::TestRunner::new(config(96));
+    runner
+        .run(&strategy, |((route, base), edits)| {
+            let body = serde_json::to_vec(&mutate(base, &edits)).unwrap();
+            let (status, answer) = rt.block_on(async {
+                let resp = app
+                    .client
+                    .post(app.url(route))
+                    .header("content-type", "application/json")
+                    .body(body)
+                    .send()
+                    .await
+                    .unwrap();
+                let status = resp.status().as_u16();
+                (status, resp.json::<Value>().await.unwrap_or(Value::Null))
+            });
+            prop_assert!(
+                [201, 202, 400, 409, 413, 422, 429].contains(&status),
+                "{route}: {status} {answer}"
+            );
+            if status >= 400 {
+                let e = &answer["error"];
+                prop_assert!(
+                    e["code"].is_string() && e["message"].is_string(),
+                    "{answer}"
+                );
+                prop_assert!(e["field"].is_string() || e["field"].is_null(), "{answer}");
+                if status == 422 {
+                    prop_assert!(
+                        e["field"].as_str().is_some_and(|f| !f.is_empty()),
+                        "{answer}"
+                    );
+                }
+            }
+            Ok(())
+        })
+        .unwrap();
+    let (status, _) = rt.block_on(app.get_json("/healthz"));
+    assert_eq!(status, 200);
+    rt.block_on(app.stop());
 }
 
 // ---- regressions found by the fuzzers above (keep each as a named test) ----
