@@ -501,6 +501,17 @@ fn generated_scenario_validates_with_sim_core() {
         ])
     );
 
+    // A crowded request gives fewer objects, still valid, with a warning on stderr.
+    let o = sar(&["scenario", "generate", "--seed", "1", "--rocks", "5000"]);
+    assert!(o.status.success());
+    let crowded = sim_core::scenario::from_json(&stdout(&o)).expect("still valid");
+    assert!(crowded.rocks().count() < 5000);
+    assert!(
+        stderr(&o).starts_with("warning: the floor is full"),
+        "{}",
+        stderr(&o)
+    );
+
     // And the CLI accepts what it generated.
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("g.json");

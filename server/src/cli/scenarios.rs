@@ -183,6 +183,15 @@ pub fn execute(command: &ScenarioCommand) -> Result<String, CliError> {
             // The generator promises validity; never print a scenario that is not.
             s.validate()
                 .map_err(|e| CliError::input(format!("generated scenario is invalid: {e}")))?;
+            // A crowded request yields fewer objects rather than an invalid scenario: say so
+            // on stderr (stdout stays the scenario alone).
+            let got = ScenarioInfo::of(&s);
+            if got.rocks < a.rocks || got.victims < a.victims {
+                eprintln!(
+                    "warning: the floor is full: placed {} of {} rocks and {} of {} victims",
+                    got.rocks, a.rocks, got.victims, a.victims
+                );
+            }
             to_json(&s)
         }
         ScenarioCommand::Validate { file } => {
