@@ -854,7 +854,7 @@ mod tests {
     use super::*;
 
     fn scenario1() -> Scenario {
-        serde_json::from_str(include_str!("../../../shared/scenarios/scenario-1.json")).unwrap()
+        crate::scenario::builtin("scenario-1").expect("built-in scenario-1")
     }
 
     #[test]
