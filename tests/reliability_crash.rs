@@ -1,8 +1,8 @@
-//! Crash safety: `kill -9` the real `sar` binary in the middle of a batch; after a restart
-//! on the same database every accepted mission completes exactly once (one row, one
-//! result, one set of victim rows, one frames blob, nothing lost) and the stored results
-//! are identical, field for field except wall-clock time, to a clean run of the same
-//! seeds.
+//! Crash safety: `kill -9` the real `sar` binary in the middle of a batch, twice (the
+//! second time while it runs recovered missions); after a restart on the same database
+//! every accepted mission completes exactly once (one row, one result, one set of victim
+//! rows, one frames blob, nothing lost) and the stored results are identical, field for
+//! field except wall-clock time, to a clean run of the same seeds.
 use std::collections::{BTreeMap, HashSet};
 use std::time::Duration;
 
@@ -21,6 +21,9 @@ fn batch() -> Value {
         "time_limit_s": 12.0
     })
 }
+
+/// What the server logs at start-up when it re-queues missions a killed process left.
+const REQUEUED: &str = "missions left running by a previous process are queued again";
 
 /// A result without the fields that legitimately differ between identical runs.
 fn comparable(result: &Value) -> Value {
@@ -63,34 +66,43 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("sar.db");
 
-    // 1. Run until some missions are stored and others are queued or running, then SIGKILL.
+    // 1. Twice: run until more missions are stored while others are queued and one is
+    //    running, then SIGKILL (the second kill lands during a recovered run).
     let mut server = process::start(&db, &["--workers", "1"]).await;
     let (status, accepted) = server.post_json("/api/batches", &batch()).await;
     assert_eq!(status, 202, "{accepted}");
     let batch_id = accepted["id"].as_str().unwrap().to_string();
     let total = accepted["mission_count"].as_u64().unwrap();
     assert_eq!(total, 10);
-    let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
-    let before = loop {
-        let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
-        let c = &b["counts"];
-        if c["succeeded"].as_u64().unwrap() >= 2 && c["running"].as_u64().unwrap() == 1 {
-            break c.clone();
+    let mut requeued = 0;
+    let mut stored = 0;
+    for round in 0..2 {
+        if round > 0 {
+            server = process::start(&db, &["--workers", "1"]).await;
+            requeued += usize::from(server.logs().contains(REQUEUED));
         }
-        assert!(b["done"] == false, "the batch ended before the kill: {c}");
-        assert!(tokio::time::Instant::now() < deadline, "no progress: {c}");
-        tokio::time::sleep(Duration::from_millis(5)).await;
-    };
-    server.kill9();
-    drop(server);
-    let done_before = before["succeeded"].as_u64().unwrap();
-    assert!(done_before < total, "{before}");
+        let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
+        loop {
+            let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
+            let c = &b["counts"];
+            let succeeded = c["succeeded"].as_u64().unwrap();
+            if succeeded >= stored + 2 && c["running"] == 1 && c["queued"].as_u64().unwrap() > 0 {
+                stored = succeeded;
+                break;
+            }
+            assert!(
+                b["done"] == false,
+                "the batch ended before kill {round}: {c}"
+            );
+            assert!(tokio::time::Instant::now() < deadline, "no progress: {c}");
+            tokio::time::sleep(Duration::from_millis(5)).await;
+        }
+        server.kill9();
+    }
 
     // 2. Restart on the same file: the running one is re-queued, everything completes.
     let server = process::start(&db, &["--workers", "2"]).await;
-    let requeued = server
-        .logs()
-        .contains("missions left running by a previous process are queued again");
+    requeued += usize::from(server.logs().contains(REQUEUED));
     let deadline = tokio::time::Instant::now() + Duration::from_secs(120);
     loop {
         let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
@@ -104,14 +116,15 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
     let get = async |p: &str| server.get_json(p).await;
     let recovered = batch_missions(get, &batch_id).await;
     assert_eq!(recovered.len() as u64, total);
-    // With one worker at most one mission was running at the kill; it ran again (unless
-    // the kill fell in the instant between two missions, when none was running).
-    let reruns = recovered.values().filter(|(.., a)| *a == 2).count();
+    // With one worker at most one mission was running at each kill; it ran again (unless
+    // a kill fell in the instant between two missions, when none was running).
+    let reruns: i64 = recovered.values().map(|(.., a)| a - 1).sum();
     assert!(
-        recovered.values().all(|(.., a)| (1..=2).contains(a)),
+        recovered.values().all(|(.., a)| (1..=3).contains(a)),
         "{recovered:?}"
     );
-    assert_eq!(reruns, usize::from(requeued), "{recovered:?}");
+    assert_eq!(reruns, requeued as i64, "{recovered:?}");
+    assert!(requeued >= 1, "at least one kill hit a running mission");
     let ids: HashSet<&String> = recovered.values().map(|(id, ..)| id).collect();
     assert_eq!(ids.len() as u64, total, "mission ids are unique");
     drop(server);
