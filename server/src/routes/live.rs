@@ -18,16 +18,17 @@
 use axum::extract::ws::{CloseFrame, Message, Utf8Bytes, WebSocket, WebSocketUpgrade, close_code};
 use axum::extract::{Path, State};
 use axum::response::Response;
+use futures::SinkExt;
 use serde::Serialize;
 use sim_core::{Event, Frame, Scenario};
-use tokio::sync::broadcast::error::RecvError;
+use tokio::sync::broadcast::error::{RecvError, TryRecvError};
 use uuid::Uuid;
 
 use crate::AppState;
 use crate::catalog;
 use crate::error::AppError;
 use crate::extract::parse_id;
-use crate::live::LiveKind;
+use crate::live::{LiveKind, LiveMessage};
 use crate::model::MissionView;
 use crate::worker::ResultMessage;
 
@@ -115,6 +116,37 @@ async fn send_within(socket: &mut WebSocket, msg: Message) -> Result<(), axum::E
     }
 }
 
+/// Most live messages written to one viewer per flush.
+const SEND_BATCH: usize = 64;
+
+/// Feed `batch` (skipping messages the snapshot already holds) and flush once, within
+/// [`VIEWER_SEND_TIMEOUT`]; `true` when the result was among them (nothing after it).
+async fn send_batch(
+    socket: &mut WebSocket,
+    batch: Vec<LiveMessage>,
+    after: u64,
+) -> Result<bool, axum::Error> {
+    let write = async {
+        let mut finished = false;
+        for m in batch.into_iter().filter(|m| m.seq > after) {
+            socket.feed(Message::Text(m.text)).await?;
+            if m.kind == LiveKind::Result {
+                finished = true;
+                break;
+            }
+        }
+        socket.flush().await?;
+        Ok::<bool, axum::Error>(finished)
+    };
+    match tokio::time::timeout(VIEWER_SEND_TIMEOUT, write).await {
+        Ok(done) => done,
+        Err(_) => Err(axum::Error::new(std::io::Error::new(
+            std::io::ErrorKind::TimedOut,
+            "viewer took no data for the send timeout; dropped",
+        ))),
+    }
+}
+
 async fn scenario_of(state: &AppState, id: Uuid, view: &MissionView) -> Option<Scenario> {
     if view.inline_scenario {
         state.store.mission_scenario_spec(id).await.ok().flatten()
@@ -154,8 +186,19 @@ async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), 
             msg = rx.recv() => match msg {
                 Ok(m) if m.seq <= snap.seq => {}
                 Ok(m) => {
-                    send_within(&mut socket, Message::Text(m.text)).await?;
-                    if m.kind == LiveKind::Result {
+                    // Take whatever else is already waiting too, and write it all with one
+                    // flush: a viewer that fell behind catches up in one system call
+                    // instead of one per message.
+                    let mut batch = vec![m];
+                    while batch.len() < SEND_BATCH {
+                        match rx.try_recv() {
+                            Ok(m) => batch.push(m),
+                            Err(TryRecvError::Lagged(n)) => state.metrics.lagged.inc_by(n),
+                            Err(_) => break,
+                        }
+                    }
+                    let finished = send_batch(&mut socket, batch, snap.seq).await?;
+                    if finished {
                         return close(&mut socket, close_code::NORMAL, "mission finished").await;
                     }
                 }
