@@ -9,7 +9,11 @@
 //!   each 2 × 2 block: the same pixel test on a coarser grid). A blob that touches the image
 //!   border is not reported yet (its centroid would be biased towards the border); with
 //!   0.5 m lanes and a ~1.0 × 1.66 m footprint every victim is later fully in view.
-//! - The tagged victim is the one most of the blob's pixels belong to (the renderer knows);
+//! - Blobs whose projected centroids lie within the de-duplication radius of a larger
+//!   blob in the same image are one victim (at 200 × 120 the torso and the two arms are
+//!   often separate blobs); the report is the projected pixel-weighted centroid of the
+//!   group, and a group with any blob on the border waits.
+//! - The tagged victim is the one most of the largest blob's pixels belong to (the renderer knows);
 //!   a detection that de-duplicates onto an earlier report still tags the victim it saw:
 //!   the UAV believes it has reported it, so the shirt no longer looks like a new victim.
 //! - `center_pixel` uses the ray along the optical axis; the reported position is the
@@ -43,6 +47,8 @@ pub struct UavDetector {
     blobs: Vec<crate::camera::Blob>,
     all: Vec<usize>,
     truth: Vec<[f64; 2]>,
+    ground: Vec<Option<[f64; 2]>>,
+    taken: Vec<bool>,
 }
 
 impl UavDetector {
@@ -60,6 +66,8 @@ impl UavDetector {
             blobs: Vec::new(),
             all: Vec::new(),
             truth,
+            ground: Vec::new(),
+            taken: Vec::new(),
         }
     }
 
@@ -95,26 +103,64 @@ impl UavDetector {
         let mut blobs = std::mem::take(&mut self.blobs);
         blobs.clear();
         self.camera.blobs(&mut blobs);
-        for b in &blobs {
-            if b.on_border {
-                continue;
-            }
-            let Some(p) = self.camera.ground_point(pose, b.centroid[0], b.centroid[1]) else {
+        // Largest first (ties by position, so the order is deterministic).
+        blobs.sort_by(|a, b| {
+            b.pixels
+                .cmp(&a.pixels)
+                .then(a.centroid[0].total_cmp(&b.centroid[0]))
+                .then(a.centroid[1].total_cmp(&b.centroid[1]))
+        });
+        let mut ground = std::mem::take(&mut self.ground);
+        ground.clear();
+        ground.extend(
+            blobs
+                .iter()
+                .map(|b| self.camera.ground_point(pose, b.centroid[0], b.centroid[1])),
+        );
+        let mut taken = std::mem::take(&mut self.taken);
+        taken.clear();
+        taken.resize(blobs.len(), false);
+        for i in 0..blobs.len() {
+            let (true, Some(gi)) = (!taken[i], ground[i]) else {
                 continue;
             };
-            if self.is_duplicate(p) {
-                out.push(Sighting {
-                    report: None,
-                    victim: b.victim,
-                });
+            // One victim per cluster of blobs within the de-duplication radius of the
+            // largest (torso and arms are separate blobs at this resolution).
+            let (mut n, mut su, mut sv, mut border) = (0.0, 0.0, 0.0, false);
+            for j in i..blobs.len() {
+                if taken[j] {
+                    continue;
+                }
+                let Some(gj) = ground[j] else { continue };
+                if (gj[0] - gi[0]).hypot(gj[1] - gi[1]) < DEDUP_RADIUS {
+                    taken[j] = true;
+                    let w = blobs[j].pixels as f64;
+                    n += w;
+                    su += w * blobs[j].centroid[0];
+                    sv += w * blobs[j].centroid[1];
+                    border |= blobs[j].on_border;
+                }
+            }
+            if border {
+                // Partly out of the image: the centroid would be biased. Wait.
+                continue;
+            }
+            let Some(p) = self.camera.ground_point(pose, su / n, sv / n) else {
+                continue;
+            };
+            let report = if self.is_duplicate(p) {
+                None
             } else {
                 self.reported.push(p);
-                out.push(Sighting {
-                    report: Some(p),
-                    victim: b.victim,
-                });
-            }
+                Some(p)
+            };
+            out.push(Sighting {
+                report,
+                victim: blobs[i].victim,
+            });
         }
+        self.taken = taken;
+        self.ground = ground;
         self.blobs = blobs;
     }
 
@@ -174,5 +220,120 @@ impl UavDetector {
             };
             out.push(Sighting { report, victim: v });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::{VictimModel, down_camera_pose};
+    use crate::scenario::{AxisAngle, Posture, Victim};
+    use crate::world::StaticScene;
+    use nalgebra::Vector3;
+
+    fn victim(x: f64, y: f64) -> Victim {
+        Victim {
+            id: format!("v{x}"),
+            posture: Posture::FaceUp,
+            position: [x, y, 0.01],
+            rotation: AxisAngle {
+                axis: [0.0, 0.0, 1.0],
+                angle: 0.0,
+            },
+            scale: 0.25,
+            shirt_color: [0.0, 0.8, 0.0],
+        }
+    }
+
+    fn empty_scene() -> StaticScene {
+        StaticScene {
+            solids: Vec::new(),
+            floor_color: crate::world::FLOOR_COLOR,
+        }
+    }
+
+    fn look(
+        det: &mut UavDetector,
+        models: &[VictimModel],
+        tagged: &[bool],
+        p: [f64; 3],
+    ) -> Vec<Sighting> {
+        let statics = empty_scene();
+        let scene = RenderScene {
+            statics: &statics,
+            victims: models,
+            tagged,
+        };
+        let mut out = Vec::new();
+        det.update(&down_camera_pose(&Vector3::from(p), 0.0), &scene, &mut out);
+        out
+    }
+
+    #[test]
+    fn frame_reports_the_blob_centroid_once_and_dedups() {
+        let models = [VictimModel::new(&victim(1.0, 1.0))];
+        let mut det = UavDetector::new(Detector::Frame, vec![[1.0, 1.0]]);
+        // Straight above, 0.3 m off-centre: the whole shirt is in view.
+        let out = look(&mut det, &models, &[false], [1.3, 1.1, 2.06]);
+        assert_eq!(out.len(), 1);
+        let p = out[0].report.unwrap();
+        // Torso centre is at the victim origin; arms are symmetric: centroid ≈ (1, 1).
+        assert!((p[0] - 1.0).hypot(p[1] - 1.0) < 0.03, "{p:?}");
+        assert_eq!(out[0].victim, 0);
+        // Not yet tagged (the mission tags): a second look de-duplicates, tag only.
+        let out = look(&mut det, &models, &[false], [1.25, 1.05, 2.06]);
+        assert_eq!(
+            out,
+            vec![Sighting {
+                report: None,
+                victim: 0
+            }]
+        );
+        // Tagged: nothing green any more.
+        assert!(look(&mut det, &models, &[true], [1.25, 1.05, 2.06]).is_empty());
+    }
+
+    #[test]
+    fn frame_waits_while_the_blob_touches_the_border() {
+        let models = [VictimModel::new(&victim(1.0, 1.0))];
+        let mut det = UavDetector::new(Detector::Frame, vec![[1.0, 1.0]]);
+        // Footprint half-height along x is ≈ 0.48 m at 1.94 m: the victim straddles the
+        // image's bottom edge (behind the UAV).
+        assert!(look(&mut det, &models, &[false], [1.5, 1.0, 2.0]).is_empty());
+        assert!(det.reported().is_empty());
+    }
+
+    #[test]
+    fn center_pixel_reports_the_point_under_the_camera() {
+        let models = [VictimModel::new(&victim(1.0, 1.0))];
+        let mut det = UavDetector::new(Detector::CenterPixel, vec![[1.0, 1.0]]);
+        // Off the shirt: nothing.
+        assert!(look(&mut det, &models, &[false], [1.2, 1.0, 2.0]).is_empty());
+        // Over the torso (0.075 × 0.125 m), 2 cm off its centre.
+        let out = look(&mut det, &models, &[false], [1.02, 0.99, 2.0]);
+        assert_eq!(out.len(), 1);
+        assert_eq!(out[0].report, Some([1.02, 0.99]));
+    }
+
+    #[test]
+    fn supervisor_reports_every_untagged_victim_at_its_true_position() {
+        let models = [
+            VictimModel::new(&victim(1.0, 1.0)),
+            VictimModel::new(&victim(3.0, 2.0)),
+            VictimModel::new(&victim(2.0, 3.0)),
+        ];
+        let truth = vec![[1.0, 1.0], [3.0, 2.0], [2.0, 3.0]];
+        let mut det = UavDetector::new(Detector::Supervisor, truth);
+        let out = look(&mut det, &models, &[false, true, false], [1.0, 1.0, 2.0]);
+        let reports: Vec<_> = out.iter().map(|s| (s.victim, s.report)).collect();
+        assert_eq!(reports, vec![(0, Some([1.0, 1.0])), (2, Some([2.0, 3.0]))]);
+    }
+
+    #[test]
+    fn dedup_radius_is_point_three_metres() {
+        let mut det = UavDetector::new(Detector::CenterPixel, vec![]);
+        det.reported.push([1.0, 1.0]);
+        assert!(det.is_duplicate([1.29, 1.0]));
+        assert!(!det.is_duplicate([1.0, 1.31]));
     }
 }
