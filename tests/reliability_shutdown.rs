@@ -1,11 +1,14 @@
-//! Graceful stop of the real `sar` binary: on SIGTERM it stops accepting, lets a mission
-//! that ends within `--shutdown-grace-s` finish and store its result, interrupts the one
-//! that would not and puts it back in the queue, and exits 0 within the grace period plus
-//! a margin; on the next start the re-queued mission is there to run again.
+//! Graceful stop of the real `sar` binary: on SIGTERM it closes live viewers with 1001
+//! (going away), stops accepting, lets a mission that ends within `--shutdown-grace-s`
+//! finish and store its result, interrupts the one that would not and puts it back in the
+//! queue, and exits 0 within the grace period plus a margin; on the next start the
+//! re-queued mission is there to run again.
 use std::time::Duration;
 
+use futures::StreamExt;
 use sar_e2e::process;
 use serde_json::json;
+use tokio_tungstenite::tungstenite::Message;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn sigterm_finishes_or_requeues_running_missions_and_exits_0() {
@@ -40,7 +43,25 @@ async fn sigterm_finishes_or_requeues_running_missions_and_exits_0() {
         tokio::time::sleep(Duration::from_millis(10)).await;
     }
 
+    // A viewer of the long mission: told the server is going away (1001) on SIGTERM.
+    let (mut viewer, _) =
+        tokio_tungstenite::connect_async(server.ws_url(&format!("/api/missions/{long}/live")))
+            .await
+            .expect("viewer connects");
     server.sigterm();
+    let close = tokio::time::timeout(Duration::from_secs(30), async {
+        while let Some(msg) = viewer.next().await {
+            match msg {
+                Ok(Message::Close(f)) => return f.map(|f| u16::from(f.code)),
+                Ok(_) => {}
+                Err(_) => return None,
+            }
+        }
+        None
+    })
+    .await
+    .expect("the viewer is closed in time");
+    assert_eq!(close, Some(1001), "going away");
     // From now on nothing new is accepted: the listener closes (connection refused) or,
     // in the instant before, the API answers 503.
     let mut late = None;
