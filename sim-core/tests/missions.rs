@@ -88,3 +88,31 @@ fn drone_guided_ugv_reaches_a_target_behind_a_rock() {
     }
     assert!(best < 0.1, "closest approach {best} m");
 }
+
+#[test]
+fn after_search_ugv_waits_for_the_coverage_path_on_report_does_not() {
+    let s = sim_core::scenario::builtin("scenario-1").unwrap();
+    let start = s.ugv_start.position;
+    let moved_before = |o: &MissionOptions| {
+        let mut m = Mission::new(&s, o).unwrap();
+        while m.step() {}
+        let r = m.result();
+        let search = r.search_time_s.unwrap_or(f64::INFINITY);
+        let moved = m.frames().iter().any(|f| {
+            f.t < search
+                && (f.ugv.position[0] - start[0]).hypot(f.ugv.position[1] - start[1]) > 0.01
+        });
+        (r, moved)
+    };
+    let after = MissionOptions {
+        ugv_start: UgvStart::AfterSearch,
+        ..Default::default()
+    };
+    let (r, moved) = moved_before(&after);
+    assert_eq!(r.outcome, Outcome::Success);
+    assert!(!moved, "the after_search UGV moved before the search ended");
+    assert!(r.rescue_time_s.unwrap() > 0.0);
+    let (r, moved) = moved_before(&MissionOptions::default());
+    assert_eq!(r.outcome, Outcome::Success);
+    assert!(moved, "the on_report UGV waited");
+}
