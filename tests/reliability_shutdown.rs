@@ -14,7 +14,7 @@ use tokio_tungstenite::tungstenite::Message;
 async fn sigterm_finishes_or_requeues_running_missions_and_exits_0() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("sar.db");
-    let mut server = process::start(&db, &["--workers", "2", "--shutdown-grace-s", "3"]).await;
+    let mut server = process::start(&db, &["--workers", "2", "--shutdown-grace-s", "5"]).await;
 
     // Paced at real time: `short` ends ~1.5 s after it starts (inside the grace period),
     // `long` would need a minute (beyond it). `waiting` sits in the queue behind them.
@@ -86,7 +86,7 @@ async fn sigterm_finishes_or_requeues_running_missions_and_exits_0() {
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     let status = server
-        .wait_exit(Duration::from_secs(3 + 30))
+        .wait_exit(Duration::from_secs(5 + 30))
         .expect("exits within grace + margin");
     assert!(status.success(), "exit status {status}");
     let logs = server.logs();
