@@ -16,7 +16,7 @@
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 6), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10),
+//! 6), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3),
 //! `SAR_BENCH_WRK_SECONDS` (default 10).
 use std::time::{Duration, Instant};
 
@@ -304,7 +304,8 @@ async fn main() {
     let probes: u64 = env_or("SAR_BENCH_PROBES", 10);
     // Alternate the two cases so warm-up and drift do not favour either.
     let (mut alone, mut watched, mut rate) = (Vec::new(), Vec::new(), 0.0);
-    for _ in 0..2 {
+    let rounds: usize = env_or("SAR_BENCH_VIEWER_ROUNDS", 3);
+    for _ in 0..rounds {
         alone.push(probes_beside_watched_mission(0, probes).await.0);
         let (w, r) = probes_beside_watched_mission(viewers, probes).await;
         watched.push(w);
