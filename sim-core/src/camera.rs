@@ -95,6 +95,37 @@ pub struct VictimModel {
     pub radius: f64,
     /// Shirt colour before tagging.
     pub shirt: [f64; 3],
+    /// Bounding-sphere centre of the shirt parts (torso, arms): where green can appear.
+    pub shirt_center: Vector3<f64>,
+    /// Bounding-sphere radius of the shirt parts.
+    pub shirt_radius: f64,
+}
+
+/// Bounding sphere (centre of the box around the parts' spheres, radius) of some parts.
+fn parts_sphere<'a>(parts: impl Iterator<Item = &'a Part> + Clone) -> (Vector3<f64>, f64) {
+    let mut lo = Vector3::repeat(f64::INFINITY);
+    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+    for p in parts.clone() {
+        lo = lo.inf(&(p.bc - Vector3::repeat(p.br)));
+        hi = hi.sup(&(p.bc + Vector3::repeat(p.br)));
+    }
+    let center = (lo + hi) / 2.0;
+    let radius = parts
+        .map(|p| (p.bc - center).norm() + p.br)
+        .fold(0.0, f64::max);
+    (center, radius)
+}
+
+/// What [`DownCamera::green_mask_fast_unless_on_border`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MaskOutcome {
+    /// No untagged victim can be in view: nothing green, nothing rendered.
+    Empty,
+    /// The only victim in view shows green on the image border: the frame detector would
+    /// wait, so nothing was rendered.
+    Deferred,
+    /// The mask was rendered (read it with [`DownCamera::blobs`]).
+    Rendered,
 }
 
 fn rot_x(a: f64) -> Matrix3<f64> {
@@ -165,22 +196,16 @@ impl VictimModel {
                 }
             })
             .collect();
-        let mut lo = Vector3::repeat(f64::INFINITY);
-        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-        for p in &parts {
-            lo = lo.inf(&(p.bc - Vector3::repeat(p.br)));
-            hi = hi.sup(&(p.bc + Vector3::repeat(p.br)));
-        }
-        let center = (lo + hi) / 2.0;
-        let radius = parts
-            .iter()
-            .map(|p| (p.bc - center).norm() + p.br)
-            .fold(0.0, f64::max);
+        let (center, radius) = parts_sphere(parts.iter());
+        let (shirt_center, shirt_radius) =
+            parts_sphere(parts.iter().filter(|p| p.material == Material::Shirt));
         Self {
             parts,
             center,
             radius,
             shirt: v.shirt_color,
+            shirt_center,
+            shirt_radius,
         }
     }
 }
@@ -682,6 +707,99 @@ impl DownCamera {
         if self.buf.rects.is_empty() {
             return false;
         }
+        self.fill_lists(pose, scene);
+        let stamp = self.new_stamp();
+        self.trace_rects(pose, scene, stamp, false);
+        true
+    }
+
+    /// Like [`DownCamera::green_mask_fast`], with one more exact shortcut for the `frame`
+    /// detector, which waits while a victim's blobs touch the image border: when exactly one
+    /// untagged victim can be in view, its pixel rectangle reaches the image border, and the
+    /// ground projection of its shirt is smaller than `max_spread` (so all its blobs form one
+    /// group for the detector), only the rectangle's pixels on the image border are traced
+    /// first; if any is green the detector would report nothing this update, so the rest is
+    /// not rendered ([`MaskOutcome::Deferred`]).
+    pub fn green_mask_fast_unless_on_border(
+        &mut self,
+        pose: &CameraPose,
+        scene: &RenderScene,
+        max_spread: f64,
+    ) -> MaskOutcome {
+        let mut only = None;
+        let mut count = 0;
+        for (i, v) in scene.victims.iter().enumerate() {
+            if !scene.tagged[i] && self.sphere_rect(pose, &v.center, v.radius).is_some() {
+                only = Some(i);
+                count += 1;
+            }
+        }
+        if count == 1
+            && let Some(vi) = only
+            && let Some(r) =
+                self.sphere_rect(pose, &scene.victims[vi].center, scene.victims[vi].radius)
+            && (r.x0 == 0 || r.y0 == 0 || r.x1 == self.width || r.y1 == self.height)
+            && self.shirt_spread(pose, &scene.victims[vi]) < max_spread
+        {
+            self.fill_lists(pose, scene);
+            let (w, h) = (self.width, self.height);
+            let mut border = false;
+            let mut check = |x: usize, y: usize, cam: &Self| {
+                if !border {
+                    let d = cam.ray(pose, x as f64 + 0.5, y as f64 + 0.5);
+                    border = scene
+                        .green_at(
+                            &pose.origin,
+                            &d,
+                            &cam.buf.victims,
+                            &cam.buf.solids,
+                            uav_green,
+                        )
+                        .is_some();
+                }
+            };
+            for y in r.y0..r.y1 {
+                if r.x0 == 0 {
+                    check(0, y, self);
+                }
+                if r.x1 == w {
+                    check(w - 1, y, self);
+                }
+            }
+            for x in r.x0..r.x1 {
+                if r.y0 == 0 {
+                    check(x, 0, self);
+                }
+                if r.y1 == h {
+                    check(x, h - 1, self);
+                }
+            }
+            if border {
+                return MaskOutcome::Deferred;
+            }
+        }
+        if self.green_mask_fast(pose, scene) {
+            MaskOutcome::Rendered
+        } else {
+            MaskOutcome::Empty
+        }
+    }
+
+    /// Upper bound of the distance between the ground points of any two image points on
+    /// the victim's shirt: the shirt sphere's diameter, magnified by the perspective of its
+    /// highest point and by the obliquity at the image corner (1 / cos²).
+    fn shirt_spread(&self, pose: &CameraPose, v: &VictimModel) -> f64 {
+        let h = pose.origin.z;
+        let top = v.shirt_center.z + v.shirt_radius;
+        if h - top <= 1e-6 {
+            return f64::INFINITY;
+        }
+        let half_diag = ((self.width as f64).powi(2) + (self.height as f64).powi(2)).sqrt() / 2.0;
+        let tan2 = (half_diag / self.focal).powi(2);
+        2.0 * v.shirt_radius * h / (h - top) * (1.0 + tan2)
+    }
+
+    fn fill_lists(&mut self, pose: &CameraPose, scene: &RenderScene) {
         self.buf.victims.clear();
         for (i, v) in scene.victims.iter().enumerate() {
             if self.sphere_rect(pose, &v.center, v.radius).is_some() {
@@ -694,9 +812,6 @@ impl DownCamera {
                 self.buf.solids.push(i);
             }
         }
-        let stamp = self.new_stamp();
-        self.trace_rects(pose, scene, stamp, false);
-        true
     }
 
     /// Render the green mask by brute force: every pixel against everything.

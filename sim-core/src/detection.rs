@@ -21,7 +21,7 @@
 //! - `supervisor` is the reference code's **oracle**: on a centre hit it reports the true
 //!   positions of all victims not yet tagged.
 
-use crate::camera::{CameraPose, DownCamera, RenderScene, uav_green};
+use crate::camera::{CameraPose, DownCamera, MaskOutcome, RenderScene, uav_green};
 use crate::mission::Detector;
 
 /// De-duplication radius, m.
@@ -49,6 +49,7 @@ pub struct UavDetector {
     truth: Vec<[f64; 2]>,
     ground: Vec<Option<[f64; 2]>>,
     taken: Vec<bool>,
+    brute_force: bool,
 }
 
 impl UavDetector {
@@ -68,6 +69,16 @@ impl UavDetector {
             truth,
             ground: Vec::new(),
             taken: Vec::new(),
+            brute_force: false,
+        }
+    }
+
+    /// The same detector rendering every pixel against everything each update (the
+    /// reference the fast path is tested against; far too slow for missions).
+    pub fn new_brute_force(kind: Detector, truth: Vec<[f64; 2]>) -> Self {
+        Self {
+            brute_force: true,
+            ..Self::new(kind, truth)
         }
     }
 
@@ -97,8 +108,16 @@ impl UavDetector {
     }
 
     fn update_frame(&mut self, pose: &CameraPose, scene: &RenderScene, out: &mut Vec<Sighting>) {
-        if !self.camera.green_mask_fast(pose, scene) {
-            return;
+        if self.brute_force {
+            self.camera.green_mask_brute(pose, scene);
+        } else {
+            match self
+                .camera
+                .green_mask_fast_unless_on_border(pose, scene, DEDUP_RADIUS)
+            {
+                MaskOutcome::Empty | MaskOutcome::Deferred => return,
+                MaskOutcome::Rendered => {}
+            }
         }
         let mut blobs = std::mem::take(&mut self.blobs);
         blobs.clear();

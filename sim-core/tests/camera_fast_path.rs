@@ -114,3 +114,69 @@ fn front_camera_fast_window_equals_brute_force() {
     }
     assert!(seen > 5 && seen < n, "seen {seen} of {n}");
 }
+
+/// Idealised UAV poses along the built-in coverage path at 2 m, every 1 cm, yaw wobbling.
+fn path_poses(s: &sim_core::Scenario) -> Vec<(Vector3<f64>, f64)> {
+    let wps = s.uav_path();
+    let mut out = Vec::new();
+    for w in wps.windows(2).skip(1) {
+        let (a, b) = (Vector3::from(w[0]), Vector3::from(w[1]));
+        let n = ((b - a).norm() / 0.01).ceil() as usize;
+        for k in 0..n {
+            let p = a + (b - a) * (k as f64 / n as f64);
+            out.push((p, 0.02 * ((out.len() as f64) * 0.01).sin()));
+        }
+    }
+    out
+}
+
+#[test]
+fn frame_detector_fast_equals_brute_force_along_the_coverage_path() {
+    use sim_core::detection::UavDetector;
+    let mut compared = 0;
+    let mut reports = 0;
+    for (s, w, victims) in scenes() {
+        let truth: Vec<[f64; 2]> = s
+            .victims
+            .iter()
+            .map(|v| [v.position[0], v.position[1]])
+            .collect();
+        let mut fast = UavDetector::new(sim_core::Detector::Frame, truth.clone());
+        let mut brute = UavDetector::new_brute_force(sim_core::Detector::Frame, truth);
+        let mut tagged = vec![false; victims.len()];
+        let probe = DownCamera::new(2);
+        for (p, yaw) in path_poses(&s) {
+            let pose = down_camera_pose(&p, yaw);
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            {
+                let scene = RenderScene {
+                    statics: &w.scene,
+                    victims: &victims,
+                    tagged: &tagged,
+                };
+                fast.update(&pose, &scene, &mut a);
+                // The brute-force render only where the culling says a victim may be (the
+                // mask test above covers the rest).
+                if probe.any_untagged_in_view(&pose, &scene) {
+                    brute.update(&pose, &scene, &mut b);
+                    compared += 1;
+                } else {
+                    assert!(a.is_empty());
+                    continue;
+                }
+            }
+            assert_eq!(a, b, "at {p:?}");
+            for sg in &a {
+                tagged[sg.victim] = true;
+                reports += sg.report.is_some() as usize;
+            }
+        }
+        assert!(
+            tagged.iter().all(|t| *t),
+            "not every victim seen in {}",
+            s.name
+        );
+    }
+    assert!(compared > 100, "compared {compared}");
+    assert_eq!(reports, 6);
+}
