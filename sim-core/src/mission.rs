@@ -464,6 +464,9 @@ enum Agents {
         slam: Box<crate::ugv::SlamController>,
         camera: crate::camera::FrontCamera,
         stored_seen: usize,
+        /// Last camera answer and the pose it was computed at (victims are never tagged
+        /// in this team, so an unmoved robot sees the same).
+        camera_cache: Option<(crate::world::GroundPose, bool)>,
     },
 }
 
@@ -506,6 +509,8 @@ pub struct Mission {
     uav_state_name: &'static str,
     ugv_state_name: &'static str,
     reached_count: usize,
+    /// IR distances and the pose they were cast from.
+    ir_cache: Option<(crate::world::GroundPose, [[f64; 4]; 4])>,
 }
 
 impl Mission {
@@ -575,6 +580,7 @@ impl Mission {
                 )),
                 camera: crate::camera::FrontCamera::new(),
                 stored_seen: 0,
+                camera_cache: None,
             },
         };
         let n = victims.len();
@@ -600,6 +606,7 @@ impl Mission {
             uav_state_name: "flying",
             ugv_state_name: "init",
             reached_count: 0,
+            ir_cache: None,
         })
     }
 
@@ -644,7 +651,15 @@ impl Mission {
     }
 
     fn ugv_sensors(&mut self, pose: &crate::world::GroundPose) -> crate::ugv::UgvSensors {
-        let dist = self.world.ir_ray_distances(pose);
+        // The scene is static: an unmoved robot sees the same distances (exact cache).
+        let dist = match self.ir_cache {
+            Some((p, d)) if p == *pose => d,
+            _ => {
+                let d = self.world.ir_ray_distances(pose);
+                self.ir_cache = Some((*pose, d));
+                d
+            }
+        };
         let noisy = self.options.noise;
         let mut ray_raw = [[0.0; 4]; 4];
         let mut raw = [0.0; 4];
@@ -780,14 +795,22 @@ impl Mission {
                 slam,
                 camera,
                 stored_seen,
+                camera_cache,
             } => {
                 let scene = crate::camera::RenderScene {
                     statics: &self.world.scene,
                     victims: &self.victims,
                     tagged: &self.tagged,
                 };
-                let cam = camera.pose(pose.position, pose.heading);
-                sensors.camera_green = camera.sees_victim_fast(&cam, &scene);
+                sensors.camera_green = match *camera_cache {
+                    Some((p, seen)) if p == pose => seen,
+                    _ => {
+                        let cam = camera.pose(pose.position, pose.heading);
+                        let seen = camera.sees_victim_fast(&cam, &scene);
+                        *camera_cache = Some((pose, seen));
+                        seen
+                    }
+                };
                 let cmd = slam.step(&sensors);
                 self.world.drive_ugv(cmd.left, cmd.right);
                 let stored = slam.stored_victims();
