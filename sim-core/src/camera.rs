@@ -457,6 +457,57 @@ impl RenderScene<'_> {
     }
 }
 
+impl RenderScene<'_> {
+    /// [`RenderScene::green_at`] over an explicit list of candidate victim parts
+    /// `(victim, part)` — those that can be hit at all by the rays being traced (culled per
+    /// camera update); same answer as `green_at` for such rays.
+    #[inline]
+    pub fn green_at_parts(
+        &self,
+        o: &Vector3<f64>,
+        d: &Vector3<f64>,
+        parts: &[(usize, Part)],
+        solids: &[usize],
+        test: fn([u8; 3]) -> bool,
+    ) -> Option<usize> {
+        let mut t_best = f64::INFINITY;
+        let mut best: Option<(Material, Vector3<f64>, usize)> = None;
+        for (vi, p) in parts {
+            if !ray_near_sphere(o, d, &p.bc, p.br, t_best) {
+                continue;
+            }
+            let hit = match &p.shape {
+                Shape::Box { c, r, half } => ray_box(o, d, c, r, half, t_best),
+                Shape::Sphere { c, r } => ray_sphere(o, d, c, *r, t_best),
+            };
+            if let Some((t, n)) = hit {
+                t_best = t;
+                best = Some((p.material, n, *vi));
+            }
+        }
+        let (material, n, vi) = best?;
+        if material != Material::Shirt
+            || self.tagged[vi]
+            || !test(shade(self.victims[vi].shirt, &n))
+        {
+            return None;
+        }
+        if d.z < 0.0 && o.z > 0.0 && -o.z / d.z < t_best {
+            return None;
+        }
+        for &i in solids {
+            let s = &self.statics.solids[i];
+            if s.sphere_hit(o, d, t_best)
+                && let Some((t, _)) = s.cast_ray(o, d, t_best)
+                && t < t_best
+            {
+                return None;
+            }
+        }
+        Some(vi)
+    }
+}
+
 /// An image rectangle of pixels, half-open: `x0..x1`, `y0..y1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Rect {
@@ -938,6 +989,7 @@ pub struct FrontCamera {
     cone: f64,
     victims: Vec<usize>,
     solids: Vec<usize>,
+    parts: Vec<(usize, Part)>,
 }
 
 impl Default for FrontCamera {
@@ -958,6 +1010,7 @@ impl FrontCamera {
             cone,
             victims: Vec::new(),
             solids: Vec::new(),
+            parts: Vec::new(),
         }
     }
 
@@ -1005,7 +1058,7 @@ impl FrontCamera {
         scene: &RenderScene,
         victims: &[usize],
         solids: &[usize],
-        brute: bool,
+        parts: Option<&[(usize, Part)]>,
         rect: [usize; 4],
         stop: Option<usize>,
     ) -> usize {
@@ -1025,14 +1078,13 @@ impl FrontCamera {
                 let x = ((i as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let y = ((j as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let d = (pose.forward + pose.right * x + pose.down * y).normalize();
-                let green = if brute {
-                    scene
+                let green = match parts {
+                    None => scene
                         .trace(&pose.origin, &d, victims, solids)
-                        .is_some_and(|h| h.victim.is_some() && slam_green(h.rgb))
-                } else {
-                    scene
-                        .green_at(&pose.origin, &d, victims, solids, slam_green)
-                        .is_some()
+                        .is_some_and(|h| h.victim.is_some() && slam_green(h.rgb)),
+                    Some(parts) => scene
+                        .green_at_parts(&pose.origin, &d, parts, solids, slam_green)
+                        .is_some(),
                 };
                 n += green as usize;
             }
@@ -1088,7 +1140,18 @@ impl FrontCamera {
                     solids.push(i);
                 }
             }
-            n = self.window_count(pose, scene, &victims, &solids, false, rect, stop);
+            // Only parts whose bounding sphere meets the window cone can be hit.
+            let mut parts = std::mem::take(&mut self.parts);
+            parts.clear();
+            for &vi in &victims {
+                for p in &scene.victims[vi].parts {
+                    if self.sphere_in_cone(pose, &p.bc, p.br) {
+                        parts.push((vi, *p));
+                    }
+                }
+            }
+            n = self.window_count(pose, scene, &victims, &solids, Some(&parts), rect, stop);
+            self.parts = parts;
             self.solids = solids;
         }
         self.victims = victims;
@@ -1100,7 +1163,7 @@ impl FrontCamera {
         let victims: Vec<usize> = (0..scene.victims.len()).collect();
         let solids: Vec<usize> = (0..scene.statics.solids.len()).collect();
         let all = [0, FRONT_SAMPLES, 0, FRONT_SAMPLES];
-        self.window_count(pose, scene, &victims, &solids, true, all, None)
+        self.window_count(pose, scene, &victims, &solids, None, all, None)
     }
 
     /// Conservative range of window samples `[i0, i1, j0, j1]` (half-open) whose rays can
