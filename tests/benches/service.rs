@@ -16,8 +16,10 @@
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 6), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3),
-//! `SAR_BENCH_WRK_SECONDS` (default 10).
+//! 6), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_NICE` (the
+//! `--worker-nice` of the 10 Hz viewer case, default 10),
+//! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
+//! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
@@ -165,7 +167,12 @@ async fn unpaced_mission_with_viewers(viewers: usize) -> (f64, usize) {
 /// while the other worker runs `probes` unpaced 600 s missions one after the other.
 /// Returns the probes' mean wall time and the viewers' mean message rate (per second).
 async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64) {
-    let app = spawn_app_with(|c| c.workers = 2).await;
+    let nice: i32 = env_or("SAR_BENCH_WORKER_NICE", 10);
+    let app = spawn_app_with(|c| {
+        c.workers = 2;
+        c.worker_nice = nice;
+    })
+    .await;
     let (status, m) = app
         .post_json(
             "/api/missions",
@@ -219,152 +226,165 @@ async fn main() {
     let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 6);
     let viewers: usize = env_or("SAR_BENCH_VIEWERS", 100);
     let wrk_seconds: u64 = env_or("SAR_BENCH_WRK_SECONDS", 10);
+    let only = std::env::var("SAR_BENCH_ONLY").unwrap_or_default();
+    let want = |section: &str| only.is_empty() || only.split(',').any(|s| s.trim() == section);
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
     println!("machine: {cores} cores");
 
-    // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the
-    // service with 1 and `cores` workers, on the same missions.
-    let bare1 = bare_rate(1, per_worker, time_limit_s);
-    let bare_n = bare_rate(cores, per_worker, time_limit_s);
-    println!(
-        "throughput: bare sim-core: 1 thread {bare1:.3} missions/s, {cores} threads {bare_n:.3} missions/s (machine scaling {:.3} of ideal)",
-        bare_n / (cores as f64 * bare1)
-    );
-    let single = throughput(1, per_worker, time_limit_s).await;
-    let pool = throughput(cores, per_worker * cores as u64, time_limit_s).await;
-    println!(
-        "throughput: pool / (cores × single-run speed) = {:.3} ({pool:.3} vs {:.3} missions/s); pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}",
-        pool / (cores as f64 * bare1),
-        cores as f64 * bare1,
-        pool / bare_n,
-        single / bare1
-    );
-
-    // 2. GET /api/missions/{id} under load while missions run.
-    let app = spawn_app_with(|c| c.workers = cores).await;
-    let (_, m) = app
-        .post_json(
-            "/api/missions",
-            &json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1, "time_limit_s": 5.0}),
-        )
-        .await;
-    let id = m["id"].as_str().unwrap().to_string();
-    app.wait_finished(&id).await;
-    let (_, b) = app
-        .post_json(
-            "/api/batches",
-            &json!({"scenario": "scenario-1", "count": 200, "time_limit_s": 600.0}),
-        )
-        .await;
-    tokio::time::sleep(Duration::from_millis(500)).await;
-    let (_, running) = app.get_json("/api/missions?status=running").await;
-    println!(
-        "load: {} missions running during the wrk run",
-        running["missions"].as_array().map_or(0, |a| a.len())
-    );
-    let url = app.url(&format!("/api/missions/{id}"));
-    match wrk(&url, wrk_seconds) {
-        Some(out) => {
-            println!("load: wrk -t2 -c32 -d{wrk_seconds}s --latency GET /api/missions/{{id}}:");
-            for line in out.lines() {
-                println!("  {line}");
-            }
-        }
-        None => println!("load: wrk not installed (apt-get install wrk); skipped"),
+    if want("throughput") {
+        // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the
+        // service with 1 and `cores` workers, on the same missions.
+        let bare1 = bare_rate(1, per_worker, time_limit_s);
+        let bare_n = bare_rate(cores, per_worker, time_limit_s);
+        println!(
+            "throughput: bare sim-core: 1 thread {bare1:.3} missions/s, {cores} threads {bare_n:.3} missions/s (machine scaling {:.3} of ideal)",
+            bare_n / (cores as f64 * bare1)
+        );
+        let single = throughput(1, per_worker, time_limit_s).await;
+        let pool = throughput(cores, per_worker * cores as u64, time_limit_s).await;
+        println!(
+            "throughput: pool / (cores × single-run speed) = {:.3} ({pool:.3} vs {:.3} missions/s); pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}",
+            pool / (cores as f64 * bare1),
+            cores as f64 * bare1,
+            pool / bare_n,
+            single / bare1
+        );
     }
-    assert!(b["id"].is_string());
-    app.stop().await;
 
-    // 3. 1,000-mission batch accept time (no workers, so only the API and SQLite count).
-    let app = spawn_app_with(|c| c.workers = 0).await;
-    let mut times = Vec::new();
-    for _ in 0..5 {
-        let t0 = Instant::now();
-        let (status, b) = app
-            .post_json(
-                "/api/batches",
-                &json!({"scenarios": ["scenario-1", "scenario-2"], "count": 250}),
-            )
-            .await;
-        times.push(t0.elapsed().as_secs_f64());
-        assert_eq!(status, 202);
-        assert_eq!(b["mission_count"], 1000);
-    }
-    times.sort_by(f64::total_cmp);
-    println!(
-        "batch accept: 1000 missions: median {:.1} ms, max {:.1} ms (5 runs)",
-        times[2] * 1e3,
-        times[4] * 1e3
-    );
-    app.stop().await;
-
-    // 4. Viewers.
-    let probes: u64 = env_or("SAR_BENCH_PROBES", 10);
-    // Alternate the two cases so warm-up and drift do not favour either.
-    let (mut alone, mut watched, mut rate) = (Vec::new(), Vec::new(), 0.0);
-    let rounds: usize = env_or("SAR_BENCH_VIEWER_ROUNDS", 3);
-    for _ in 0..rounds {
-        alone.push(probes_beside_watched_mission(0, probes).await.0);
-        let (w, r) = probes_beside_watched_mission(viewers, probes).await;
-        watched.push(w);
-        rate = r;
-    }
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    println!(
-        "viewers at 10 Hz: probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each = {:+.1} %",
-        mean(&alone),
-        mean(&watched),
-        (mean(&watched) / mean(&alone) - 1.0) * 100.0
-    );
-    let (alone, _) = unpaced_mission_with_viewers(0).await;
-    let (watched, msgs) = unpaced_mission_with_viewers(viewers).await;
-    println!(
-        "viewers, worst case: one unpaced 120 s mission: {alone:.3} s wall alone, {watched:.3} s with {viewers} viewers ({msgs} messages delivered) = {:+.1} %",
-        (watched / alone - 1.0) * 100.0
-    );
-
-    // 5. Frame storage per full mission.
-    let app = spawn_app_with(|c| c.workers = cores).await;
-    for team in ["uav_ugv", "slam_ugv"] {
+    if want("load") {
+        // 2. GET /api/missions/{id} under load while missions run.
+        let app = spawn_app_with(|c| c.workers = cores).await;
         let (_, m) = app
             .post_json(
                 "/api/missions",
-                &json!({"scenario": "scenario-1", "team": team, "seed": 1}),
+                &json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 1, "time_limit_s": 5.0}),
             )
             .await;
         let id = m["id"].as_str().unwrap().to_string();
-        let done = app.wait_finished(&id).await;
-        let gz = app
-            .client
-            .get(app.url(&format!("/api/missions/{id}/frames")))
-            .header("accept-encoding", "gzip")
-            .send()
-            .await
-            .unwrap()
-            .bytes()
-            .await
-            .unwrap()
-            .len();
-        let raw = app
-            .client
-            .get(app.url(&format!("/api/missions/{id}/frames")))
-            .send()
-            .await
-            .unwrap()
-            .bytes()
-            .await
-            .unwrap();
-        let frames = serde_json::from_slice::<Value>(&raw).unwrap()["frames"]
-            .as_array()
-            .map_or(0, |a| a.len());
+        app.wait_finished(&id).await;
+        let (_, b) = app
+            .post_json(
+                "/api/batches",
+                &json!({"scenario": "scenario-1", "count": 200, "time_limit_s": 600.0}),
+            )
+            .await;
+        tokio::time::sleep(Duration::from_millis(500)).await;
+        let (_, running) = app.get_json("/api/missions?status=running").await;
         println!(
-            "frames: {team}: {:.1} s simulated ({}), {frames} frames: {gz} bytes stored (gzip), {} bytes raw JSON",
-            done["result"]["sim_time_s"].as_f64().unwrap_or(0.0),
-            done["result"]["outcome"].as_str().unwrap_or("?"),
-            raw.len()
+            "load: {} missions running during the wrk run",
+            running["missions"].as_array().map_or(0, |a| a.len())
+        );
+        let url = app.url(&format!("/api/missions/{id}"));
+        match wrk(&url, wrk_seconds) {
+            Some(out) => {
+                println!("load: wrk -t2 -c32 -d{wrk_seconds}s --latency GET /api/missions/{{id}}:");
+                for line in out.lines() {
+                    println!("  {line}");
+                }
+            }
+            None => println!("load: wrk not installed (apt-get install wrk); skipped"),
+        }
+        assert!(b["id"].is_string());
+        app.stop().await;
+    }
+
+    if want("batch") {
+        // 3. 1,000-mission batch accept time (no workers, so only the API and SQLite count).
+        let app = spawn_app_with(|c| c.workers = 0).await;
+        let mut times = Vec::new();
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            let (status, b) = app
+                .post_json(
+                    "/api/batches",
+                    &json!({"scenarios": ["scenario-1", "scenario-2"], "count": 250}),
+                )
+                .await;
+            times.push(t0.elapsed().as_secs_f64());
+            assert_eq!(status, 202);
+            assert_eq!(b["mission_count"], 1000);
+        }
+        times.sort_by(f64::total_cmp);
+        println!(
+            "batch accept: 1000 missions: median {:.1} ms, max {:.1} ms (5 runs)",
+            times[2] * 1e3,
+            times[4] * 1e3
+        );
+        app.stop().await;
+    }
+
+    if want("viewers") {
+        // 4. Viewers.
+        let probes: u64 = env_or("SAR_BENCH_PROBES", 10);
+        // Alternate the two cases so warm-up and drift do not favour either.
+        let (mut alone, mut watched, mut rate) = (Vec::new(), Vec::new(), 0.0);
+        let rounds: usize = env_or("SAR_BENCH_VIEWER_ROUNDS", 3);
+        for _ in 0..rounds {
+            alone.push(probes_beside_watched_mission(0, probes).await.0);
+            let (w, r) = probes_beside_watched_mission(viewers, probes).await;
+            watched.push(w);
+            rate = r;
+        }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        println!(
+            "viewers at 10 Hz (worker nice {}): probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each = {:+.1} %",
+            env_or::<i32>("SAR_BENCH_WORKER_NICE", 10),
+            mean(&alone),
+            mean(&watched),
+            (mean(&watched) / mean(&alone) - 1.0) * 100.0
+        );
+        let (alone, _) = unpaced_mission_with_viewers(0).await;
+        let (watched, msgs) = unpaced_mission_with_viewers(viewers).await;
+        println!(
+            "viewers, worst case: one unpaced 120 s mission: {alone:.3} s wall alone, {watched:.3} s with {viewers} viewers ({msgs} messages delivered) = {:+.1} %",
+            (watched / alone - 1.0) * 100.0
         );
     }
-    app.stop().await;
+
+    if want("frames") {
+        // 5. Frame storage per full mission.
+        let app = spawn_app_with(|c| c.workers = cores).await;
+        for team in ["uav_ugv", "slam_ugv"] {
+            let (_, m) = app
+                .post_json(
+                    "/api/missions",
+                    &json!({"scenario": "scenario-1", "team": team, "seed": 1}),
+                )
+                .await;
+            let id = m["id"].as_str().unwrap().to_string();
+            let done = app.wait_finished(&id).await;
+            let gz = app
+                .client
+                .get(app.url(&format!("/api/missions/{id}/frames")))
+                .header("accept-encoding", "gzip")
+                .send()
+                .await
+                .unwrap()
+                .bytes()
+                .await
+                .unwrap()
+                .len();
+            let raw = app
+                .client
+                .get(app.url(&format!("/api/missions/{id}/frames")))
+                .send()
+                .await
+                .unwrap()
+                .bytes()
+                .await
+                .unwrap();
+            let frames = serde_json::from_slice::<Value>(&raw).unwrap()["frames"]
+                .as_array()
+                .map_or(0, |a| a.len());
+            println!(
+                "frames: {team}: {:.1} s simulated ({}), {frames} frames: {gz} bytes stored (gzip), {} bytes raw JSON",
+                done["result"]["sim_time_s"].as_f64().unwrap_or(0.0),
+                done["result"]["outcome"].as_str().unwrap_or("?"),
+                raw.len()
+            );
+        }
+        app.stop().await;
+    }
 }
