@@ -87,6 +87,17 @@ async fn two_viewers_get_snapshot_frames_in_order_then_result() {
     // The live result is the stored one.
     let stored = app.wait_finished(&id).await;
     assert_eq!(a.last().unwrap()["result"], stored["result"]);
+    // Pacing holds simulated time at or behind wall time × pace (a lower bound on the
+    // wall time only: a slow machine can make it longer, never shorter).
+    let r = &stored["result"];
+    let (sim, wall) = (
+        r["sim_time_s"].as_f64().unwrap(),
+        r["wall_time_s"].as_f64().unwrap(),
+    );
+    assert!(
+        wall >= sim / 10.0 - 0.01,
+        "paced ×10 yet {sim} s simulated in {wall} s"
+    );
 }
 
 #[tokio::test]
