@@ -183,6 +183,22 @@ async fn cancel_queued_and_running_missions() {
         tokio::time::sleep(std::time::Duration::from_millis(25)).await;
     }
 
+    // Progress is reported while it runs (simulated seconds and fraction of the limit).
+    let mut progressed = false;
+    for _ in 0..400 {
+        let (_, m) = app.get_json(&format!("/api/missions/{running_id}")).await;
+        let p = &m["progress"];
+        if m["status"] == "running" && p["sim_time_s"].as_f64().unwrap() > 0.0 {
+            let f = p["fraction"].as_f64().unwrap();
+            assert!(f > 0.0 && f < 1.0, "{p}");
+            assert!((f - p["sim_time_s"].as_f64().unwrap() / 600.0).abs() < 1e-9);
+            progressed = true;
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(25)).await;
+    }
+    assert!(progressed, "no progress reported while running");
+
     let (status, body) = app
         .post_json(&format!("/api/missions/{queued_id}/cancel"), &json!({}))
         .await;
