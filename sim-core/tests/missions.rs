@@ -59,6 +59,17 @@ fn identical_inputs_give_identical_results_frames_and_events() {
     .unwrap();
     while m.step() {}
     assert_ne!(m.frames().to_vec(), a.1);
+    // The SLAM team too (noise and its detour choices draw from the seed).
+    let slam = MissionOptions {
+        team: Team::SlamUgv,
+        ..o.clone()
+    };
+    let go = || {
+        let mut m = Mission::new(&s, &slam).unwrap();
+        while m.step() {}
+        (m.result(), m.frames().to_vec(), m.events().to_vec())
+    };
+    assert_eq!(go(), go());
 }
 
 #[test]
