@@ -19,6 +19,9 @@
 //! - UAV: the rigid body's origin is the centre of mass, which SPEC §3 puts at the centroid of
 //!   the four thrust centres; GPS reads that point. Collider: a 0.30 × 0.24 × 0.06 m box
 //!   whose bottom is 0.065 m below the centre of mass (so the start pose rests on the pad).
+//! - UGV collisions are rapier `CollisionEvent::Started` events between the UGV's collider
+//!   and a static collider (rock, box, wall); a contact that breaks and re-forms counts
+//!   again. The floor is not in the UGV's collision groups.
 //! - Ray casts against the static scene are done analytically on our own copy of each
 //!   static convex solid (planes), culled by bounding spheres; a test checks them against
 //!   rapier's own `QueryPipeline` with `QueryFilter::only_fixed()`.
