@@ -232,6 +232,17 @@ pub fn format_report(r: &CompareReport) -> String {
         s,
         "Mission and rescue times are over successful runs only; search time over runs that finished their search."
     );
+    if let (Some(a), Some(b)) = (c.uav_ugv.success_rate, c.slam_ugv.success_rate)
+        && c.uav_slam_ratio.is_some()
+        && a != b
+    {
+        let _ = writeln!(
+            s,
+            "Caution: the success rates differ ({:.0} % vs {:.0} %), so the ratio compares each team's successful runs only.",
+            a * 100.0,
+            b * 100.0
+        );
+    }
     if !r.noise {
         let _ = writeln!(
             s,
