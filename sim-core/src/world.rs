@@ -114,8 +114,9 @@ fn slice_at(
             .zip(z_ranges)
             .filter(|((n, _), (lo, hi))| *lo <= h + eps && *hi >= h - eps && n.xy().norm() > 1e-9)
             .map(|((n, d), _)| ([n.x, n.y], d - n.z * h))
-            .collect(),
+            .collect::<Vec<_>>(),
     )
+    .filter(|v| !v.is_empty())
 }
 
 impl ConvexSolid {
@@ -738,20 +739,19 @@ impl World {
         let mut out = [[f64::INFINITY; 4]; 4];
         let o = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
         // Cull once per step: only solids that can be within reach of a sensor. The largest
-        // signed plane distance of a convex solid is a lower bound of the distance to it.
+        // signed plane distance of a convex region is a lower bound of the distance to it.
         let reach = IR_CAST_RANGE + UGV_SIZE[0];
         let mut near = [0usize; 16];
         let mut n_near = 0;
         for (i, s) in self.scene.solids.iter().enumerate() {
-            if s.ir_slice.is_none()
-                || (s.center - o).xy().norm_squared() > (reach + s.radius).powi(2)
-            {
+            let Some(slice) = &s.ir_slice else { continue };
+            if (s.center - o).xy().norm_squared() > (reach + s.radius).powi(2) {
                 continue;
             }
-            let lower = s
-                .planes
+            // On the cross-section (normals of length ≤ 1, so still a lower bound).
+            let lower = slice
                 .iter()
-                .map(|(n, d)| n.dot(&o) - d)
+                .map(|(n, d)| n[0] * o.x + n[1] * o.y - d)
                 .fold(f64::NEG_INFINITY, f64::max);
             if lower <= reach && n_near < near.len() {
                 near[n_near] = i;
