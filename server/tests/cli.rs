@@ -639,9 +639,15 @@ fn bench_has_a_row_per_team_and_detector() {
         assert!(r["rapier_us_per_step"].as_f64().unwrap() >= 0.0);
         assert!(r["ours_us_per_step"].as_f64().unwrap() >= 0.0);
         assert_eq!(r["detector"].is_null(), r["team"] == "slam_ugv");
-        if let Some(share) = r["cpu_share"].as_f64() {
-            // A thread cannot run longer than the wall clock (5 % for clock granularity).
-            assert!(share > 0.0 && share <= 1.05, "{r}");
+        if let (Some(share), Some(cpu), Some(wall)) = (
+            r["cpu_share"].as_f64(),
+            r["cpu_time_s"].as_f64(),
+            r["wall_time_s"].as_f64(),
+        ) {
+            // A thread cannot run longer than the wall clock; schedstat is only brought up
+            // to date at scheduler ticks (up to ~4 ms late), so allow 5 % plus 10 ms.
+            assert!(share > 0.0, "{r}");
+            assert!(cpu <= wall * 1.05 + 0.010, "{r}");
         }
     }
 }
