@@ -49,7 +49,10 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_WORKER_NICE", default_value_t = 10)]
     pub worker_nice: i32,
 
-    /// Directory served at `/` (the dashboard).
+    /// Directory served at `/` (the dashboard). When the default `static` is not found
+    /// under the working directory, the checkout's own `static/` (where this binary was
+    /// built) is served instead, so `sar` works from any directory; see
+    /// [`ServeConfig::dashboard_dir`].
     #[arg(long, env = "SAR_STATIC_DIR", default_value = "static")]
     pub static_dir: PathBuf,
 
@@ -143,5 +146,21 @@ mod tests {
                 .to_string()
                 .contains("--frame-rate")
         );
+    }
+}
+
+impl ServeConfig {
+    /// The dashboard directory actually served: `static_dir` if it exists, else (for the
+    /// relative default only) the workspace's `static/` next to this crate's sources.
+    pub fn dashboard_dir(&self) -> PathBuf {
+        if self.static_dir.is_dir() || self.static_dir.is_absolute() {
+            return self.static_dir.clone();
+        }
+        let built_in = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../static");
+        if built_in.is_dir() {
+            built_in
+        } else {
+            self.static_dir.clone()
+        }
     }
 }

@@ -32,7 +32,8 @@ pub mod scenarios;
 /// for every error answer below it, timeout (408), body limit (413), the API-token check
 /// ([`crate::auth`]); CORS around all of it when configured.
 pub fn router(state: AppState) -> Router {
-    let static_dir = ServeDir::new(&state.config.static_dir).append_index_html_on_directories(true);
+    let static_dir =
+        ServeDir::new(state.config.dashboard_dir()).append_index_html_on_directories(true);
     let timeout = Duration::from_secs_f64(state.config.request_timeout_s);
     let limit = state.config.max_body_bytes;
     let app = Router::new()
