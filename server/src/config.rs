@@ -122,8 +122,38 @@ impl ServeConfig {
     }
 }
 
+impl ServeConfig {
+    /// The dashboard directory actually served: `static_dir` if it exists, else (for the
+    /// relative default only) the workspace's `static/` next to this crate's sources.
+    pub fn dashboard_dir(&self) -> PathBuf {
+        if self.static_dir.is_dir() || self.static_dir.is_absolute() {
+            return self.static_dir.clone();
+        }
+        let built_in = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../static");
+        if built_in.is_dir() {
+            built_in
+        } else {
+            self.static_dir.clone()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn dashboard_dir_falls_back_to_the_checkouts_static() {
+        let mut c = ServeConfig {
+            static_dir: "no-such-dir-here".into(),
+            ..ServeConfig::default()
+        };
+        assert!(c.dashboard_dir().join("index.html").is_file());
+        c.static_dir = "/definitely/not/here".into();
+        assert_eq!(
+            c.dashboard_dir(),
+            std::path::PathBuf::from("/definitely/not/here")
+        );
+    }
+
     use super::*;
 
     #[test]
@@ -146,21 +176,5 @@ mod tests {
                 .to_string()
                 .contains("--frame-rate")
         );
-    }
-}
-
-impl ServeConfig {
-    /// The dashboard directory actually served: `static_dir` if it exists, else (for the
-    /// relative default only) the workspace's `static/` next to this crate's sources.
-    pub fn dashboard_dir(&self) -> PathBuf {
-        if self.static_dir.is_dir() || self.static_dir.is_absolute() {
-            return self.static_dir.clone();
-        }
-        let built_in = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../static");
-        if built_in.is_dir() {
-            built_in
-        } else {
-            self.static_dir.clone()
-        }
     }
 }
