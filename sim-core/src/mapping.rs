@@ -135,17 +135,18 @@ impl OccupancyGrid {
 
     /// Cell index of `p`: i = ⌊(x − X_min)/(X_max − X_min) · N⌋ clamped to [0, N − 1],
     /// the same for j (NaN clamps to 0).
+    ///
+    /// Hot: 16 rays × up to 8 samples every step. Truncation then clamping equals floor
+    /// then clamping for every input — x ≥ 0 truncates to ⌊x⌋; x < 0 truncates to a value
+    /// ≤ 0 and floors to one < 0, both clamping to 0; NaN casts to 0; ±∞ saturate — so the
+    /// cast replaces `floor` (a libm call on the baseline x86-64 target) exactly.
+    #[inline]
     pub fn index(&self, p: [f64; 2]) -> (usize, usize) {
         let [x0, x1, y0, y1] = self.bounds;
         let n = self.n as f64;
-        let f = |v: f64, lo: f64, hi: f64| {
-            let k = ((v - lo) / (hi - lo) * n).floor();
-            if k.is_nan() {
-                0
-            } else {
-                k.clamp(0.0, n - 1.0) as usize
-            }
-        };
+        let last = self.n as i64 - 1;
+        let f =
+            |v: f64, lo: f64, hi: f64| (((v - lo) / (hi - lo) * n) as i64).clamp(0, last) as usize;
         (f(p[0], x0, x1), f(p[1], y0, y1))
     }
 
@@ -160,6 +161,7 @@ impl OccupancyGrid {
         self.get(i, j)
     }
 
+    #[inline]
     fn cell_mut(&mut self, p: [f64; 2]) -> &mut f32 {
         let (i, j) = self.index(p);
         &mut self.cells[i * self.n + j]
