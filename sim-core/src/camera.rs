@@ -398,6 +398,44 @@ impl RenderScene<'_> {
 }
 
 impl RenderScene<'_> {
+    /// The second half of [`RenderScene::green_at`] and [`RenderScene::green_at_parts`]:
+    /// the nearest victim hit (at `t_best`, on `material` with normal `n`, of victim `vi`)
+    /// counts only if it is an untagged shirt whose shaded colour passes `test` and
+    /// nothing (floor, solids) is strictly nearer along the ray.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn visible_green_shirt(
+        &self,
+        o: &Vector3<f64>,
+        d: &Vector3<f64>,
+        t_best: f64,
+        material: Material,
+        n: &Vector3<f64>,
+        vi: usize,
+        solids: &[usize],
+        test: fn([u8; 3]) -> bool,
+    ) -> Option<usize> {
+        if material != Material::Shirt || self.tagged[vi] || !test(shade(self.victims[vi].shirt, n))
+        {
+            return None;
+        }
+        if d.z < 0.0 && o.z > 0.0 && -o.z / d.z < t_best {
+            return None;
+        }
+        for &i in solids {
+            let s = &self.statics.solids[i];
+            if s.sphere_hit(o, d, t_best)
+                && let Some((t, _)) = s.cast_ray(o, d, t_best)
+                && t < t_best
+            {
+                return None;
+            }
+        }
+        Some(vi)
+    }
+}
+
+impl RenderScene<'_> {
     /// Is the pixel along this ray green by `test`, and whose shirt is it? Exactly
     /// equivalent to `trace` followed by `test` on a victim hit, but cheaper: only an
     /// untagged shirt can pass either green test, so we first find the nearest victim part;
@@ -435,25 +473,7 @@ impl RenderScene<'_> {
             }
         }
         let (material, n, vi) = best?;
-        if material != Material::Shirt
-            || self.tagged[vi]
-            || !test(shade(self.victims[vi].shirt, &n))
-        {
-            return None;
-        }
-        if d.z < 0.0 && o.z > 0.0 && -o.z / d.z < t_best {
-            return None;
-        }
-        for &i in solids {
-            let s = &self.statics.solids[i];
-            if s.sphere_hit(o, d, t_best)
-                && let Some((t, _)) = s.cast_ray(o, d, t_best)
-                && t < t_best
-            {
-                return None;
-            }
-        }
-        Some(vi)
+        self.visible_green_shirt(o, d, t_best, material, &n, vi, solids, test)
     }
 }
 
@@ -486,25 +506,7 @@ impl RenderScene<'_> {
             }
         }
         let (material, n, vi) = best?;
-        if material != Material::Shirt
-            || self.tagged[vi]
-            || !test(shade(self.victims[vi].shirt, &n))
-        {
-            return None;
-        }
-        if d.z < 0.0 && o.z > 0.0 && -o.z / d.z < t_best {
-            return None;
-        }
-        for &i in solids {
-            let s = &self.statics.solids[i];
-            if s.sphere_hit(o, d, t_best)
-                && let Some((t, _)) = s.cast_ray(o, d, t_best)
-                && t < t_best
-            {
-                return None;
-            }
-        }
-        Some(vi)
+        self.visible_green_shirt(o, d, t_best, material, &n, vi, solids, test)
     }
 }
 
