@@ -148,7 +148,7 @@ paths:
     get:
       operationId: getMissionFrames
       summary: The recorded frames and events of a finished mission (replay)
-      description: Sent gzip-encoded as stored when the client accepts gzip.
+      description: Decoded from the stored blob (zstd-compressed MessagePack); compressed with gzip when the client accepts it.
       parameters:
         - { $ref: '#/components/parameters/id' }
       responses:

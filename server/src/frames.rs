@@ -1,25 +1,32 @@
-//! Compact storage of a mission's recorded frames and events: one JSON document,
-//! gzip-compressed, in one BLOB per mission (`mission_frames`).
+//! Compact storage of a mission's recorded frames and events: one document per mission in
+//! one BLOB (`mission_frames`), MessagePack compressed with zstd (`zstd+msgpack`).
 //!
-//! The stored document is exactly the body of `GET /api/missions/{id}/frames`, so a client
-//! that accepts gzip gets the stored bytes as they are (`Content-Encoding: gzip`), with no
-//! decompression or re-serialisation on the server. Frames at 10 Hz compress well (poses
-//! change little between frames; names and victim lists repeat): see the README for the
-//! measured bytes per mission.
+//! Encoding runs on the simulation thread after every mission, so its time is throughput
+//! lost; reading a replay is rare. The stored form is therefore the one cheapest to write:
+//! MessagePack (self-describing, so the tagged events and optional grid fields round-trip)
+//! is twice as fast to produce as JSON, and zstd level 1 compresses it faster and
+//! smaller than gzip compresses the JSON (on a 600 s `slam_ugv` mission: 5 ms and 126 kB
+//! against 13 ms and 319 kB for gzip level 1 JSON; see the README). `GET
+//! /api/missions/{id}/frames` decodes the blob and answers the same JSON document as
+//! before, identical byte for byte (tested).
+//!
+//! Blobs written by earlier versions (`gzip+json`, the JSON body gzip'd) are still read.
 
-use std::io::{Read, Write};
+use std::io::Read;
 
-use flate2::Compression;
 use flate2::read::GzDecoder;
-use flate2::write::GzEncoder;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sim_core::{Event, Frame};
 use uuid::Uuid;
 
 use crate::store::FramesBlob;
 
 /// The `encoding` of blobs written by [`encode`].
-pub const ENCODING: &str = "gzip+json";
+pub const ENCODING: &str = "zstd+msgpack";
+/// The `encoding` of blobs written before `zstd+msgpack` (read only).
+pub const LEGACY_GZIP_JSON: &str = "gzip+json";
+/// zstd level: 1 is the fastest of the standard levels and already 26× on these blobs.
+const ZSTD_LEVEL: i32 = 1;
 
 /// The replay document (`GET /api/missions/{id}/frames`).
 #[derive(Serialize)]
@@ -34,45 +41,64 @@ pub struct Replay<'a> {
     pub events: &'a [Event],
 }
 
+/// [`Replay`] read back from a blob.
+#[derive(Deserialize)]
+struct StoredReplay {
+    mission_id: Uuid,
+    frame_rate_hz: f64,
+    frames: Vec<Frame>,
+    events: Vec<Event>,
+}
+
 /// Serialise and compress a replay.
 pub fn encode(replay: &Replay<'_>) -> std::io::Result<FramesBlob> {
-    let json = serde_json::to_vec(replay)?;
-    // Level 1: several times faster than the default level 6 on these repetitive
-    // documents for a modestly larger blob; encoding runs on the worker after every
-    // mission, so its time is throughput lost (see the README's measurements).
-    let mut gz = GzEncoder::new(Vec::with_capacity(json.len() / 8 + 64), Compression::fast());
-    gz.write_all(&json)?;
-    let data = gz.finish()?;
+    // Named fields (maps), so that the document is self-describing like the JSON.
+    let packed = rmp_serde::to_vec_named(replay).map_err(std::io::Error::other)?;
+    let data = zstd::bulk::compress(&packed, ZSTD_LEVEL)?;
     Ok(FramesBlob {
         encoding: ENCODING.into(),
         frame_count: replay.frames.len() as i64,
         event_count: replay.events.len() as i64,
-        raw_bytes: json.len() as i64,
+        raw_bytes: packed.len() as i64,
         data,
     })
 }
 
-/// Decompress a stored blob back to its JSON text.
+/// Decode a stored blob to the JSON text of the replay document.
 pub fn decode(blob: &FramesBlob) -> std::io::Result<Vec<u8>> {
-    if blob.encoding != ENCODING {
-        return Err(std::io::Error::other(format!(
-            "unknown frames encoding '{}'",
-            blob.encoding
-        )));
+    let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
+    match blob.encoding.as_str() {
+        ENCODING => {
+            let packed = zstd::bulk::decompress(&blob.data, raw)?;
+            let r: StoredReplay = rmp_serde::from_slice(&packed).map_err(std::io::Error::other)?;
+            serde_json::to_vec(&Replay {
+                mission_id: r.mission_id,
+                frame_rate_hz: r.frame_rate_hz,
+                frames: &r.frames,
+                events: &r.events,
+            })
+            .map_err(std::io::Error::other)
+        }
+        LEGACY_GZIP_JSON => {
+            let mut out = Vec::with_capacity(raw);
+            GzDecoder::new(&blob.data[..]).read_to_end(&mut out)?;
+            Ok(out)
+        }
+        other => Err(std::io::Error::other(format!(
+            "unknown frames encoding '{other}'"
+        ))),
     }
-    let mut out = Vec::with_capacity(blob.raw_bytes.max(0) as usize);
-    GzDecoder::new(&blob.data[..]).read_to_end(&mut out)?;
-    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use sim_core::UgvFrame;
+    use std::io::Write;
 
-    #[test]
-    fn round_trip_and_compresses() {
-        let frames: Vec<Frame> = (0..600)
+    use super::*;
+    use sim_core::{MissionOptions, Team, UgvFrame};
+
+    fn synthetic(n: usize) -> Vec<Frame> {
+        (0..n)
             .map(|i| Frame {
                 t: i as f64 * 0.1,
                 uav: None,
@@ -86,7 +112,12 @@ mod tests {
                 victims: vec![],
                 grid: None,
             })
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn round_trip_and_compresses() {
+        let frames = synthetic(600);
         let id = Uuid::new_v4();
         let blob = encode(&Replay {
             mission_id: id,
@@ -95,6 +126,7 @@ mod tests {
             events: &[],
         })
         .unwrap();
+        assert_eq!(blob.encoding, ENCODING);
         assert_eq!(blob.frame_count, 600);
         assert!(
             blob.data.len() * 4 < blob.raw_bytes as usize,
@@ -105,5 +137,84 @@ mod tests {
         let v: serde_json::Value = serde_json::from_slice(&decode(&blob).unwrap()).unwrap();
         assert_eq!(v["frames"].as_array().unwrap().len(), 600);
         assert_eq!(v["mission_id"], id.to_string());
+    }
+
+    /// Whole missions of both teams (UAV poses, events, occupancy grids): the decoded JSON
+    /// is byte for byte what serialising the recording directly gives.
+    #[test]
+    fn real_missions_decode_to_the_exact_json() {
+        let scenario = sim_core::scenario::builtin("scenario-2").unwrap();
+        for team in [Team::UavUgv, Team::SlamUgv] {
+            let options = MissionOptions {
+                team,
+                noise: true,
+                time_limit_s: 60.0,
+                ..Default::default()
+            };
+            let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+            while m.step() {}
+            let replay = Replay {
+                mission_id: Uuid::new_v4(),
+                frame_rate_hz: 10.0,
+                frames: m.frames(),
+                events: m.events(),
+            };
+            assert!(!replay.events.is_empty(), "{team:?} recorded no events");
+            if team == Team::SlamUgv {
+                assert!(replay.frames.iter().any(|f| f.grid.is_some()));
+            }
+            let direct = serde_json::to_vec(&replay).unwrap();
+            let blob = encode(&replay).unwrap();
+            assert!(
+                blob.data.len() * 5 < direct.len(),
+                "{team:?}: {} B",
+                blob.data.len()
+            );
+            assert_eq!(decode(&blob).unwrap(), direct, "{team:?}");
+        }
+    }
+
+    #[test]
+    fn legacy_gzip_json_blobs_are_still_read() {
+        let json = br#"{"mission_id":"00000000-0000-0000-0000-000000000000","frame_rate_hz":10.0,"frames":[],"events":[]}"#;
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        gz.write_all(json).unwrap();
+        let blob = FramesBlob {
+            encoding: LEGACY_GZIP_JSON.into(),
+            frame_count: 0,
+            event_count: 0,
+            raw_bytes: json.len() as i64,
+            data: gz.finish().unwrap(),
+        };
+        assert_eq!(decode(&blob).unwrap(), json);
+    }
+
+    #[test]
+    fn unknown_or_damaged_blobs_are_errors_not_panics() {
+        let blob = encode(&Replay {
+            mission_id: Uuid::nil(),
+            frame_rate_hz: 10.0,
+            frames: &synthetic(10),
+            events: &[],
+        })
+        .unwrap();
+        let other = FramesBlob {
+            encoding: "brotli+cbor".into(),
+            ..blob.clone()
+        };
+        assert!(
+            decode(&other)
+                .unwrap_err()
+                .to_string()
+                .contains("brotli+cbor")
+        );
+        let mut cut = blob.clone();
+        cut.data.truncate(cut.data.len() / 2);
+        assert!(decode(&cut).is_err());
+        let wrong_size = FramesBlob {
+            raw_bytes: 3,
+            ..blob
+        };
+        assert!(decode(&wrong_size).is_err());
     }
 }

@@ -110,13 +110,13 @@ pub enum CancelOutcome {
 /// Recorded frames and events of one mission, compressed.
 #[derive(Debug, Clone)]
 pub struct FramesBlob {
-    /// How `data` is encoded (`gzip+json`).
+    /// How `data` is encoded (`zstd+msgpack`; `gzip+json` in databases of earlier versions).
     pub encoding: String,
     /// Frames in it.
     pub frame_count: i64,
     /// Events in it.
     pub event_count: i64,
-    /// Size before compression, bytes.
+    /// Size of the serialised document before compression, bytes.
     pub raw_bytes: i64,
     /// The encoded document.
     pub data: Vec<u8>,

@@ -309,8 +309,8 @@ pub async fn cancel(
     }
 }
 
-/// `GET /api/missions/{id}/frames`: the recorded frames and events of a finished mission
-/// (gzip'd as stored when the client accepts gzip). 409 while queued or running; 404 when
+/// `GET /api/missions/{id}/frames`: the recorded frames and events of a finished mission,
+/// decoded from the stored blob (see [`frames`](crate::frames)). 409 while queued or running; 404 when
 /// it never ran (failed, or cancelled while queued).
 pub async fn frames(
     State(state): State<AppState>,
@@ -339,15 +339,10 @@ pub async fn frames(
             }
         });
     };
-    let gzip_ok = headers
-        .get_all(header::ACCEPT_ENCODING)
-        .iter()
-        .filter_map(|v| v.to_str().ok())
-        .any(|v| {
-            v.split(',')
-                .any(|e| e.split(';').next().unwrap_or("").trim() == "gzip")
-        });
-    if gzip_ok && blob.encoding == frames::ENCODING {
+    // Blobs of earlier versions are the gzip'd JSON body: sent as they are to a client
+    // that accepts gzip. Current blobs are decoded to JSON (the compression layer then
+    // compresses the answer as the client asks).
+    if blob.encoding == frames::LEGACY_GZIP_JSON && accepts_gzip(&headers) {
         return Ok((
             [
                 (
@@ -364,4 +359,15 @@ pub async fn frames(
     let json = frames::decode(&blob)
         .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
     Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
+}
+
+fn accepts_gzip(headers: &HeaderMap) -> bool {
+    headers
+        .get_all(header::ACCEPT_ENCODING)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .any(|v| {
+            v.split(',')
+                .any(|e| e.split(';').next().unwrap_or("").trim() == "gzip")
+        })
 }
