@@ -4,9 +4,12 @@
 //! measures, printing one line per figure:
 //! 1. mission throughput: plain `sim_core::run` on 1 and on all cores (the single-run
 //!    speed and what the machine itself scales to), then the service with 1 worker and
-//!    with one worker per core, and the pool's ratio to cores × the single-run speed;
-//! 2. `GET /api/missions/{id}` requests/s and latency percentiles with `wrk` (Debian
-//!    package `wrk`; skipped when absent) while the workers run a batch;
+//!    with one worker per core, and the pool's ratio to cores × the single-run speed
+//!    (the four in turn, over several rounds; medians);
+//! 2. `GET /api/missions/{id}` while the workers run a batch: the most requests/s and
+//!    their latency with `wrk` (closed loop, saturating; Debian package `wrk`, skipped
+//!    when absent), then the latency at the target rate of 10,000 requests/s with the
+//!    open-loop generator `sar_e2e::open_loop` (`SAR_BENCH_OPEN_LOOP_RATE`);
 //! 3. the time to accept a 1,000-mission batch (`POST /api/batches`);
 //! 4. how much 100 WebSocket viewers slow the simulation: at 10 Hz (viewers of a mission
 //!    paced at real time, while unpaced probe missions run on the other worker: the
@@ -16,7 +19,7 @@
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 6), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_NICE` (the
+//! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_NICE` (the
 //! `--worker-nice` of the 10 Hz viewer case, default 10),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
 //! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
@@ -26,24 +29,24 @@ use futures::StreamExt;
 use sar_e2e::{TestApp, spawn_app_with};
 use serde_json::{Value, json};
 
+fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
     std::env::var(name)
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(default)
-}
-
-async fn run_batch(app: &TestApp, count: u64, time_limit_s: f64) -> (Value, f64) {
-    let t0 = Instant::now();
-    let (status, b) = app
-        .post_json(
-            "/api/batches",
-            &json!({"scenario": "scenario-1", "count": count, "time_limit_s": time_limit_s}),
-        )
-        .await;
-    assert_eq!(status, 202, "{b}");
-    let done = app.wait_batch(b["id"].as_str().unwrap()).await;
-    (done, t0.elapsed().as_secs_f64())
 }
 
 /// Missions per second of plain `sim_core::run` on `threads` threads, each running
@@ -75,28 +78,71 @@ fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> f64 {
     (threads as u64 * per_thread) as f64 / t0.elapsed().as_secs_f64()
 }
 
+/// Wait for a batch with cheap polls (is any of its missions still queued or running?),
+/// so that waiting takes next to no CPU from the workers being measured.
+async fn wait_batch_quietly(app: &TestApp, batch: &str) {
+    let deadline = Instant::now() + Duration::from_secs(1800);
+    for status in ["queued", "running"] {
+        loop {
+            let (code, page) = app
+                .get_json(&format!(
+                    "/api/missions?batch={batch}&status={status}&limit=1"
+                ))
+                .await;
+            assert_eq!(code, 200, "{page}");
+            if page["missions"].as_array().is_some_and(|a| a.is_empty()) {
+                break;
+            }
+            assert!(Instant::now() < deadline, "batch {batch} not done");
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    }
+}
+
+fn unix_s(rfc3339: &Value) -> Option<f64> {
+    let t = time::OffsetDateTime::parse(
+        rfc3339.as_str()?,
+        &time::format_description::well_known::Rfc3339,
+    )
+    .ok()?;
+    Some(t.unix_timestamp_nanos() as f64 * 1e-9)
+}
+
+/// Missions per second of the service with `workers` workers: from the first mission's
+/// start to the last one's end as stored (so the time to accept the batch and to notice
+/// its end are not counted).
 async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
     let app = spawn_app_with(|c| c.workers = workers).await;
     // `count` seeds × 2 teams.
     let seeds = (missions / 2).max(1);
-    let (done, wall) = run_batch(&app, seeds, time_limit_s).await;
-    let n = done["mission_count"].as_u64().unwrap() as f64;
-    let rate = n / wall;
-    let (_, list) = app
-        .get_json(&format!(
-            "/api/missions?batch={}&limit=500",
-            done["id"].as_str().unwrap()
-        ))
+    let t0 = Instant::now();
+    let (status, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "count": seeds, "time_limit_s": time_limit_s}),
+        )
         .await;
-    let sims: Vec<f64> = list["missions"]
-        .as_array()
-        .unwrap()
+    assert_eq!(status, 202, "{b}");
+    let batch = b["id"].as_str().unwrap().to_string();
+    wait_batch_quietly(&app, &batch).await;
+    let wall = t0.elapsed().as_secs_f64();
+    let (_, list) = app
+        .get_json(&format!("/api/missions?batch={batch}&limit=500"))
+        .await;
+    let list = list["missions"].as_array().unwrap();
+    assert!(list.iter().all(|m| m["status"] == "succeeded"));
+    let n = list.len() as f64;
+    let first = list.iter().filter_map(|m| unix_s(&m["started_at"]));
+    let last = list.iter().filter_map(|m| unix_s(&m["finished_at"]));
+    let busy = last.fold(f64::MIN, f64::max) - first.fold(f64::MAX, f64::min);
+    let rate = n / busy;
+    let sims: Vec<f64> = list
         .iter()
         .filter_map(|m| m["result"]["wall_time_s"].as_f64())
         .collect();
     let mean_sim = sims.iter().sum::<f64>() / sims.len().max(1) as f64;
     println!(
-        "throughput: {workers} worker(s): {n} missions of {time_limit_s} s simulated in {wall:.2} s wall = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
+        "throughput: {workers} worker(s): {n} missions of {time_limit_s} s simulated in {busy:.2} s from first start to last end ({wall:.2} s from the POST to noticing the end) = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
     );
     app.stop().await;
     rate
@@ -223,7 +269,7 @@ async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64
 #[tokio::main(flavor = "multi_thread")]
 async fn main() {
     let time_limit_s: f64 = env_or("SAR_BENCH_TIME_LIMIT_S", 600.0);
-    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 6);
+    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 20);
     let viewers: usize = env_or("SAR_BENCH_VIEWERS", 100);
     let wrk_seconds: u64 = env_or("SAR_BENCH_WRK_SECONDS", 10);
     let only = std::env::var("SAR_BENCH_ONLY").unwrap_or_default();
@@ -235,17 +281,46 @@ async fn main() {
 
     if want("throughput") {
         // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the
-        // service with 1 and `cores` workers, on the same missions.
-        let bare1 = bare_rate(1, per_worker, time_limit_s);
-        let bare_n = bare_rate(cores, per_worker, time_limit_s);
+        // service with 1 and `cores` workers, on the same missions. The four are measured
+        // in turn in each of several rounds (after a warm-up), so that drift in the
+        // machine's speed does not favour any; the figures are the medians over rounds.
+        let rounds: usize = env_or("SAR_BENCH_THROUGHPUT_ROUNDS", 5);
+        bare_rate(1, 2, time_limit_s);
+        let (mut bare1, mut bare_n, mut single, mut pool) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for round in 1..=rounds {
+            bare1.push(bare_rate(1, per_worker, time_limit_s));
+            bare_n.push(bare_rate(cores, per_worker, time_limit_s));
+            single.push(throughput(1, per_worker, time_limit_s).await);
+            pool.push(throughput(cores, per_worker * cores as u64, time_limit_s).await);
+            let i = round - 1;
+            println!(
+                "throughput: round {round}: bare 1 thread {:.3}, bare {cores} threads {:.3}, 1 worker {:.3}, {cores} workers {:.3} missions/s: pool / (cores × single-run speed) = {:.3}",
+                bare1[i],
+                bare_n[i],
+                single[i],
+                pool[i],
+                pool[i] / (cores as f64 * bare1[i])
+            );
+        }
+        let ratios: Vec<f64> = pool
+            .iter()
+            .zip(&bare1)
+            .map(|(p, b)| p / (cores as f64 * b))
+            .collect();
+        let (bare1, bare_n, single, pool) = (
+            median(&bare1),
+            median(&bare_n),
+            median(&single),
+            median(&pool),
+        );
         println!(
-            "throughput: bare sim-core: 1 thread {bare1:.3} missions/s, {cores} threads {bare_n:.3} missions/s (machine scaling {:.3} of ideal)",
+            "throughput: medians over {rounds} rounds: bare sim-core 1 thread {bare1:.3} missions/s, {cores} threads {bare_n:.3} missions/s (machine scaling {:.3} of ideal); service 1 worker {single:.3}, {cores} workers {pool:.3} missions/s",
             bare_n / (cores as f64 * bare1)
         );
-        let single = throughput(1, per_worker, time_limit_s).await;
-        let pool = throughput(cores, per_worker * cores as u64, time_limit_s).await;
         println!(
-            "throughput: pool / (cores × single-run speed) = {:.3} ({pool:.3} vs {:.3} missions/s); pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}",
+            "throughput: pool / (cores × single-run speed) = {:.3} (median of the rounds' ratios; {:.3} from the medians: {pool:.3} vs {:.3} missions/s); pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}",
+            median(&ratios),
             pool / (cores as f64 * bare1),
             cores as f64 * bare1,
             pool / bare_n,
@@ -267,7 +342,7 @@ async fn main() {
         let (_, b) = app
             .post_json(
                 "/api/batches",
-                &json!({"scenario": "scenario-1", "count": 200, "time_limit_s": 600.0}),
+                &json!({"scenario": "scenario-1", "count": 500, "time_limit_s": 600.0}),
             )
             .await;
         tokio::time::sleep(Duration::from_millis(500)).await;
@@ -286,7 +361,42 @@ async fn main() {
             }
             None => println!("load: wrk not installed (apt-get install wrk); skipped"),
         }
-        assert!(b["id"].is_string());
+        // The same route at the target rate, open loop (see `sar_e2e::open_loop`):
+        // latency counted from each request's scheduled time, for a finished mission
+        // (served from the read cache) and for a queued one (read from SQLite).
+        let (_, queued) = app
+            .get_json(&format!(
+                "/api/missions?batch={}&status=queued&limit=1",
+                b["id"].as_str().unwrap()
+            ))
+            .await;
+        let queued_id = queued["missions"][0]["id"].as_str().unwrap().to_string();
+        let rate: f64 = env_or("SAR_BENCH_OPEN_LOOP_RATE", 10_000.0);
+        for (what, mid) in [("finished", &id), ("queued", &queued_id)] {
+            let (addr, path) = (app.addr, format!("/api/missions/{mid}"));
+            let secs = wrk_seconds;
+            let r = tokio::task::spawn_blocking(move || {
+                sar_e2e::open_loop::run(addr, &path, rate, Duration::from_secs(secs), 32)
+            })
+            .await
+            .unwrap()
+            .expect("open-loop run");
+            let (_, running) = app.get_json("/api/missions?status=running").await;
+            println!(
+                "load: open loop, GET /api/missions/{{id}} of a {what} mission at {rate:.0} req/s for {secs} s over 32 connections ({} missions running at the end): {} answers ({} not 200) = {:.0} req/s; latency from the scheduled time p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, max {:.2} ms; from the send p50 {:.2} ms, p99 {:.2} ms",
+                running["missions"].as_array().map_or(0, |a| a.len()),
+                r.ok + r.not_ok,
+                r.not_ok,
+                r.achieved_rate(),
+                r.scheduled_ms(0.5),
+                r.scheduled_ms(0.9),
+                r.scheduled_ms(0.99),
+                r.scheduled_ms(0.999),
+                r.scheduled_ms(1.0),
+                r.sent_ms(0.5),
+                r.sent_ms(0.99),
+            );
+        }
         app.stop().await;
     }
 

@@ -9,6 +9,7 @@ use sar_server::config::ServeConfig;
 use serde_json::Value;
 
 pub mod browser;
+pub mod open_loop;
 pub mod process;
 
 /// Upper bound of any single wait in these helpers.
