@@ -43,9 +43,17 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_SHUTDOWN_GRACE_S", default_value_t = 5.0)]
     pub shutdown_grace_s: f64,
 
-    /// Nice value of the simulation threads (Linux; 0 = as the service). Positive values
-    /// let the API and live viewers win the CPU over batch simulations, so reads stay fast
-    /// while every core simulates; simulations still use all otherwise idle CPU.
+    /// CPU scheduling of the simulation threads (Linux). `idle` (default): simulations
+    /// run only on CPU time no other thread wants (SCHED_IDLE), so a request or a live
+    /// viewer never waits behind a simulation's time slice. `nice`: they run at
+    /// `--worker-nice` beside the other threads, sharing the CPU by weight. Either way
+    /// simulations use every otherwise idle core.
+    #[arg(long, env = "SAR_WORKER_POLICY", value_enum, default_value_t = WorkerPolicy::Idle)]
+    pub worker_policy: WorkerPolicy,
+
+    /// Nice value of the simulation threads with `--worker-policy nice` (Linux; 0 = as
+    /// the service). Positive values let the API and live viewers win the CPU over batch
+    /// simulations.
     #[arg(long, env = "SAR_WORKER_NICE", default_value_t = 10)]
     pub worker_nice: i32,
 
@@ -83,6 +91,7 @@ impl Default for ServeConfig {
             max_body_bytes: 1 << 20,
             request_timeout_s: 30.0,
             shutdown_grace_s: 5.0,
+            worker_policy: WorkerPolicy::Idle,
             worker_nice: 10,
             static_dir: PathBuf::from("static"),
             api_token: None,
@@ -90,6 +99,15 @@ impl Default for ServeConfig {
             cors_origin: Vec::new(),
         }
     }
+}
+
+/// How simulation threads share the CPU with the rest of the service (`--worker-policy`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum WorkerPolicy {
+    /// SCHED_IDLE: only CPU time nothing else wants.
+    Idle,
+    /// The normal policy at `--worker-nice`.
+    Nice,
 }
 
 /// One worker per CPU core.

@@ -37,6 +37,7 @@ pub mod frames;
 pub mod live;
 pub mod metrics;
 pub mod model;
+pub mod record_cache;
 pub mod repo;
 pub mod routes;
 pub mod startup;
@@ -120,7 +121,8 @@ pub async fn serve(
     }
     let pool = sqlite.pool().clone();
     let (stop_tx, stop_rx) = watch::channel(false);
-    let state = AppState::new(Arc::new(sqlite), config.clone(), stop_rx.clone());
+    let store = record_cache::CachedStore::new(Arc::new(sqlite));
+    let state = AppState::new(Arc::new(store), config.clone(), stop_rx.clone());
     let workers = worker::spawn_workers(&state, config.workers, stop_rx);
     let app = router(state.clone());
     auth::warn_if_exposed(&config, listener.local_addr()?);

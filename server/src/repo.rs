@@ -719,13 +719,13 @@ impl MissionStore for SqliteStore {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::model::{CommonOptions, MissionSpec};
     use crate::store::{Completion, FramesBlob};
     use sim_core::{Outcome, Team};
 
-    fn new_mission(priority: i64, seed: u64) -> NewMission {
+    pub(crate) fn new_mission(priority: i64, seed: u64) -> NewMission {
         let common = CommonOptions::parse(None, None, None, Some(1.0), None, None, 10.0).unwrap();
         NewMission {
             id: Uuid::now_v7(),
@@ -737,7 +737,7 @@ mod tests {
         }
     }
 
-    fn completion(id: Uuid) -> Completion {
+    pub(crate) fn completion(id: Uuid) -> Completion {
         let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
         let mut m = sim_core::Mission::new(
             &scenario,
@@ -764,7 +764,7 @@ mod tests {
         }
     }
 
-    async fn store() -> (tempfile::TempDir, SqliteStore) {
+    pub(crate) async fn store() -> (tempfile::TempDir, SqliteStore) {
         let dir = tempfile::tempdir().unwrap();
         let s = SqliteStore::open(&dir.path().join("nested/dir/t.db"))
             .await

@@ -1,7 +1,7 @@
 //! The worker pool: N workers, each claiming the next queued mission from the store and
 //! simulating it on a dedicated OS thread, never on the async executor. Simulation
-//! threads run at a lower CPU priority (`--worker-nice`, default 10) so that the API and
-//! the live viewers stay responsive while every core simulates.
+//! threads run at the lowest CPU priority (`--worker-policy`, default SCHED_IDLE) so that
+//! the API and the live viewers stay responsive while every core simulates.
 //!
 //! While a mission runs, its simulation thread publishes every newly recorded frame and
 //! event to the mission's live channel, paces itself when the request asked for a `pace`,
@@ -27,6 +27,7 @@ use tokio::task::JoinHandle;
 use uuid::Uuid;
 
 use crate::AppState;
+use crate::config::WorkerPolicy;
 use crate::frames::{self, Replay};
 use crate::live::LiveChannel;
 use crate::model::{MissionSpec, MissionStatus, MissionView};
@@ -264,8 +265,12 @@ async fn run_job(
     let sim = async move {
         if sim_thread.is_none() {
             *sim_thread = Some(
-                SimThread::spawn(format!("sim-{worker}"), state.config.worker_nice)
-                    .map_err(SimThreadError::Spawn)?,
+                SimThread::spawn(
+                    format!("sim-{worker}"),
+                    state.config.worker_policy,
+                    state.config.worker_nice,
+                )
+                .map_err(SimThreadError::Spawn)?,
             );
         }
         let thread = sim_thread.as_ref().expect("just set");
@@ -418,7 +423,7 @@ enum SimThreadError {
 type SimTask = Box<dyn FnOnce() + Send>;
 
 /// A worker's simulation thread: one long-lived OS thread per worker (never the async
-/// executor), at nice `--worker-nice` on Linux, running the worker's missions one after
+/// executor), at the `--worker-policy` priority on Linux, running the worker's missions one after
 /// the other. A fresh thread per mission measured 10–20 % slower on short missions: its
 /// allocator arena and caches start cold every time.
 struct SimThread {
@@ -426,10 +431,10 @@ struct SimThread {
 }
 
 impl SimThread {
-    fn spawn(name: String, nice: i32) -> std::io::Result<Self> {
+    fn spawn(name: String, policy: WorkerPolicy, nice: i32) -> std::io::Result<Self> {
         let (tx, rx) = std::sync::mpsc::channel::<SimTask>();
         std::thread::Builder::new().name(name).spawn(move || {
-            lower_priority(nice);
+            lower_priority(policy, nice);
             // Ends when the worker drops its sender.
             while let Ok(task) = rx.recv() {
                 task();
@@ -459,18 +464,44 @@ impl SimThread {
     }
 }
 
-/// Set the calling thread's nice value (Linux threads have their own).
-fn lower_priority(nice: i32) {
+/// Lower the calling thread's CPU priority (Linux threads have their own; lowering needs
+/// no privilege). A simulation thread holds a lock only for the microseconds of
+/// publishing a frame, and no API request waits on it (a joining viewer's snapshot
+/// does), so the lowest priority cannot stall the service.
+fn lower_priority(policy: WorkerPolicy, nice: i32) {
     #[cfg(target_os = "linux")]
-    if nice > 0 {
-        // SAFETY: setpriority only reads its integer arguments; `who = 0` is this thread.
-        let rc = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, nice) };
-        if rc != 0 {
-            tracing::debug!(nice, "could not lower the simulation thread's priority");
+    match policy {
+        WorkerPolicy::Idle => {
+            let param = libc::sched_param { sched_priority: 0 };
+            // SAFETY: sched_setscheduler reads `param` only; pid 0 is this thread.
+            let rc = unsafe { libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) };
+            if rc != 0 {
+                tracing::warn!("could not give the simulation thread the idle policy");
+            }
         }
+        WorkerPolicy::Nice if nice > 0 => {
+            // SAFETY: setpriority only reads its integer arguments; `who = 0` is this thread.
+            let rc = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, nice) };
+            if rc != 0 {
+                tracing::warn!(nice, "could not lower the simulation thread's priority");
+            }
+        }
+        WorkerPolicy::Nice => {}
     }
     #[cfg(not(target_os = "linux"))]
-    let _ = nice;
+    let _ = (policy, nice);
+}
+
+/// This thread's scheduling policy and nice value (Linux), for tests.
+#[cfg(all(test, target_os = "linux"))]
+fn current_priority() -> (i32, i32) {
+    // SAFETY: plain queries about the calling thread.
+    unsafe {
+        (
+            libc::sched_getscheduler(0),
+            libc::getpriority(libc::PRIO_PROCESS, 0),
+        )
+    }
 }
 
 /// The blocking half: step the mission, publish, pace, obey the flags.
@@ -541,12 +572,36 @@ mod tests {
 
     #[tokio::test]
     async fn a_panicking_simulation_is_reported_not_propagated() {
-        let thread = SimThread::spawn("sim-test".into(), 10).unwrap();
+        let thread = SimThread::spawn("sim-test".into(), WorkerPolicy::Nice, 10).unwrap();
         let r = thread.run(|| panic!("simulated bug")).await;
         assert!(matches!(r, Err(SimThreadError::Panicked)));
         // The same thread runs the next simulation.
         let r = thread.run(|| SimEnd::Interrupted).await;
         assert!(matches!(r, Ok(SimEnd::Interrupted)));
+    }
+
+    #[cfg(target_os = "linux")]
+    #[tokio::test]
+    async fn simulation_threads_get_the_configured_priority() {
+        async fn priority_of(policy: WorkerPolicy, nice: i32) -> (i32, i32) {
+            let thread = SimThread::spawn("sim-priority".into(), policy, nice).unwrap();
+            let (tx, rx) = std::sync::mpsc::channel();
+            let _ = thread
+                .run(move || {
+                    tx.send(current_priority()).unwrap();
+                    SimEnd::Interrupted
+                })
+                .await;
+            rx.recv().unwrap()
+        }
+        assert_eq!(
+            priority_of(WorkerPolicy::Idle, 10).await.0,
+            libc::SCHED_IDLE
+        );
+        assert_eq!(
+            priority_of(WorkerPolicy::Nice, 7).await,
+            (libc::SCHED_OTHER, 7)
+        );
     }
 
     #[test]

@@ -20,13 +20,15 @@
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
 //! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_NICE` (the
-//! `--worker-nice` of the 10 Hz viewer case, default 10),
+//! `--worker-nice` of the 10 Hz viewer case, default 10; applies with
+//! `SAR_BENCH_WORKER_POLICY=nice`, default `idle`),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
 //! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
 use sar_e2e::{TestApp, spawn_app_with};
+use sar_server::config::WorkerPolicy;
 use serde_json::{Value, json};
 
 fn median(v: &[f64]) -> f64 {
@@ -39,6 +41,14 @@ fn median(v: &[f64]) -> f64 {
         v[n / 2]
     } else {
         (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
+/// `SAR_BENCH_WORKER_POLICY`: `idle` (the service's default) or `nice`.
+fn bench_worker_policy() -> WorkerPolicy {
+    match std::env::var("SAR_BENCH_WORKER_POLICY").as_deref() {
+        Ok("nice") => WorkerPolicy::Nice,
+        _ => WorkerPolicy::Idle,
     }
 }
 
@@ -214,9 +224,11 @@ async fn unpaced_mission_with_viewers(viewers: usize) -> (f64, usize) {
 /// Returns the probes' mean wall time and the viewers' mean message rate (per second).
 async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64) {
     let nice: i32 = env_or("SAR_BENCH_WORKER_NICE", 10);
+    let policy = bench_worker_policy();
     let app = spawn_app_with(|c| {
         c.workers = 2;
         c.worker_nice = nice;
+        c.worker_policy = policy;
     })
     .await;
     let (status, m) = app
@@ -439,7 +451,8 @@ async fn main() {
         }
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
         println!(
-            "viewers at 10 Hz (worker nice {}): probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each = {:+.1} %",
+            "viewers at 10 Hz (worker policy {:?}, nice {}): probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each = {:+.1} %",
+            bench_worker_policy(),
             env_or::<i32>("SAR_BENCH_WORKER_NICE", 10),
             mean(&alone),
             mean(&watched),

@@ -8,17 +8,18 @@
 //! and its latency is counted from that time, so a stall is charged to every request it
 //! delays. The latency from the actual send is recorded too.
 //!
-//! It runs on an OS thread of its own with a single-threaded runtime, so it never shares
-//! the executor of a server started in the same process; requests are written and
-//! answers parsed by hand (one request in flight per keep-alive connection), which keeps
-//! the generator's own CPU use small on a 2-core machine. Only for 127.0.0.1 targets.
+//! Each connection is an OS thread of its own with a blocking socket that sleeps until
+//! its next request is due (the kernel's high-resolution timers wake it within tens of
+//! microseconds, where an async runtime's millisecond timer would add up to 1 ms to every
+//! latency counted from the schedule). Requests are written and answers parsed by hand
+//! (one request in flight per keep-alive connection), which keeps the generator's own CPU
+//! use small on a 2-core machine. Only for 127.0.0.1 targets.
 
-use std::net::SocketAddr;
-use std::time::Duration;
+use std::io::{Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
-use tokio::net::TcpStream;
 
 /// What a run measured.
 #[derive(Debug, Clone)]
@@ -82,60 +83,38 @@ pub fn run(
     }
     let request =
         format!("GET {path} HTTP/1.1\r\nHost: {addr}\r\nUser-Agent: sar-open-loop\r\n\r\n");
-    std::thread::Builder::new()
-        .name("open-loop".into())
-        .spawn(move || {
-            let rt = tokio::runtime::Builder::new_current_thread()
-                .enable_all()
-                .build()?;
-            rt.block_on(drive(addr, request, rate, duration, connections))
-        })?
-        .join()
-        .map_err(|_| anyhow::anyhow!("the load generator panicked"))?
-}
-
-struct Sample {
-    from_schedule_us: u64,
-    from_send_us: u64,
-    ok: bool,
-}
-
-async fn drive(
-    addr: SocketAddr,
-    request: String,
-    rate: f64,
-    duration: Duration,
-    connections: usize,
-) -> anyhow::Result<OpenLoopReport> {
     let mut streams = Vec::with_capacity(connections);
     for _ in 0..connections {
-        let s = TcpStream::connect(addr).await.context("connecting")?;
+        let s = TcpStream::connect_timeout(&addr, Duration::from_secs(5)).context("connecting")?;
         s.set_nodelay(true)?;
+        s.set_read_timeout(Some(Duration::from_secs(30)))?;
         streams.push(s);
     }
-    let start = tokio::time::Instant::now() + Duration::from_millis(20);
     let total = (rate * duration.as_secs_f64()).round() as usize;
     let period = Duration::from_secs_f64(1.0 / rate);
-    let mut tasks = Vec::with_capacity(connections);
-    for (c, stream) in streams.into_iter().enumerate() {
-        let request = request.clone();
-        tasks.push(tokio::spawn(async move {
-            connection(
-                stream,
-                request.as_bytes(),
-                start,
-                period,
-                c,
-                connections,
-                total,
-            )
-            .await
-        }));
-    }
-    let mut samples = Vec::with_capacity(total);
-    for t in tasks {
-        samples.extend(t.await.context("a connection task failed")??);
-    }
+    let start = Instant::now() + Duration::from_millis(20);
+    let samples = std::thread::scope(|scope| {
+        let handles: Vec<_> = streams
+            .into_iter()
+            .enumerate()
+            .map(|(c, stream)| {
+                let request = request.as_bytes();
+                std::thread::Builder::new()
+                    .name(format!("open-loop-{c}"))
+                    .spawn_scoped(scope, move || {
+                        connection(stream, request, start, period, c, connections, total)
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        let mut samples = Vec::with_capacity(total);
+        for h in handles {
+            samples.extend(
+                h.join()
+                    .map_err(|_| anyhow::anyhow!("a connection thread panicked"))??,
+            );
+        }
+        anyhow::Ok(samples)
+    })?;
     let elapsed_s = start.elapsed().as_secs_f64();
     let mut from_schedule_us: Vec<u64> = samples.iter().map(|s| s.from_schedule_us).collect();
     let mut from_send_us: Vec<u64> = samples.iter().map(|s| s.from_send_us).collect();
@@ -153,11 +132,17 @@ async fn drive(
     })
 }
 
+struct Sample {
+    from_schedule_us: u64,
+    from_send_us: u64,
+    ok: bool,
+}
+
 /// Connection `c` of `n` sends requests `c, c + n, c + 2n, …` of the schedule.
-async fn connection(
+fn connection(
     mut stream: TcpStream,
     request: &[u8],
-    start: tokio::time::Instant,
+    start: Instant,
     period: Duration,
     c: usize,
     n: usize,
@@ -166,12 +151,15 @@ async fn connection(
     let mut samples = Vec::with_capacity(total / n + 1);
     let mut buf = vec![0u8; 64 * 1024];
     for k in (c..total).step_by(n) {
-        let due = start + period * k as u32;
-        tokio::time::sleep_until(due).await;
-        let sent = tokio::time::Instant::now();
-        stream.write_all(request).await.context("sending")?;
-        let status = read_response(&mut stream, &mut buf).await?;
-        let done = tokio::time::Instant::now();
+        let due = start + period.mul_f64(k as f64);
+        let now = Instant::now();
+        if due > now {
+            std::thread::sleep(due - now);
+        }
+        let sent = Instant::now();
+        stream.write_all(request).context("sending")?;
+        let status = read_response(&mut stream, &mut buf)?;
+        let done = Instant::now();
         samples.push(Sample {
             from_schedule_us: done.saturating_duration_since(due).as_micros() as u64,
             from_send_us: done.saturating_duration_since(sent).as_micros() as u64,
@@ -182,13 +170,13 @@ async fn connection(
 }
 
 /// Read one answer with a `Content-Length` body; its status code.
-async fn read_response(stream: &mut TcpStream, buf: &mut Vec<u8>) -> anyhow::Result<u16> {
+fn read_response(stream: &mut TcpStream, buf: &mut Vec<u8>) -> anyhow::Result<u16> {
     let mut len = 0;
     let head_end = loop {
         if len == buf.len() {
             buf.resize(buf.len() * 2, 0);
         }
-        let n = stream.read(&mut buf[len..]).await.context("reading")?;
+        let n = stream.read(&mut buf[len..]).context("reading")?;
         if n == 0 {
             bail!("the server closed the connection");
         }
@@ -214,7 +202,7 @@ async fn read_response(stream: &mut TcpStream, buf: &mut Vec<u8>) -> anyhow::Res
     let mut have = len - head_end;
     while have < body_len {
         let want = (body_len - have).min(buf.len());
-        let n = stream.read(&mut buf[..want]).await.context("reading")?;
+        let n = stream.read(&mut buf[..want]).context("reading")?;
         if n == 0 {
             bail!("the server closed the connection mid-body");
         }
