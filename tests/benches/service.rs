@@ -15,13 +15,14 @@
 //!    paced at real time, while unpaced probe missions run on the other worker: the
 //!    probes' wall time with and without the viewers), and in the worst case (viewers of
 //!    an unpaced mission, receiving every frame as fast as it is recorded);
-//! 5. the stored frame blob of one full mission per team (gzip'd and raw bytes).
+//! 5. the stored frame blob of one full mission per team (stored and uncompressed bytes,
+//!    and the size of the replay's JSON answer).
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_NICE` (the
-//! `--worker-nice` of the 10 Hz viewer case, default 10; applies with
-//! `SAR_BENCH_WORKER_POLICY=nice`, default `idle`),
+//! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_POLICY`
+//! (`--worker-policy` of the throughput and 10 Hz viewer cases: `idle`, the default, or
+//! `nice`), `SAR_BENCH_WORKER_NICE` (its `--worker-nice`, default 10),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
 //! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
 use std::time::{Duration, Instant};
@@ -122,7 +123,11 @@ fn unix_s(rfc3339: &Value) -> Option<f64> {
 /// start to the last one's end as stored (so the time to accept the batch and to notice
 /// its end are not counted).
 async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
-    let app = spawn_app_with(|c| c.workers = workers).await;
+    let app = spawn_app_with(|c| {
+        c.workers = workers;
+        c.worker_policy = bench_worker_policy();
+    })
+    .await;
     // `count` seeds × 2 teams.
     let seeds = (missions / 2).max(1);
     let t0 = Instant::now();
@@ -342,7 +347,11 @@ async fn main() {
 
     if want("load") {
         // 2. GET /api/missions/{id} under load while missions run.
-        let app = spawn_app_with(|c| c.workers = cores).await;
+        let app = spawn_app_with(|c| {
+            c.workers = cores;
+            c.worker_policy = bench_worker_policy();
+        })
+        .await;
         let (_, m) = app
             .post_json(
                 "/api/missions",
@@ -501,8 +510,19 @@ async fn main() {
             let frames = serde_json::from_slice::<Value>(&raw).unwrap()["frames"]
                 .as_array()
                 .map_or(0, |a| a.len());
+            let pool = sqlx::SqlitePool::connect(&format!("sqlite://{}?mode=ro", app.db.display()))
+                .await
+                .unwrap();
+            let (encoding, stored, packed): (String, i64, i64) = sqlx::query_as(
+                "SELECT encoding, length(data), raw_bytes FROM mission_frames WHERE mission_id = ?1",
+            )
+            .bind(&id)
+            .fetch_one(&pool)
+            .await
+            .unwrap();
+            pool.close().await;
             println!(
-                "frames: {team}: {:.1} s simulated ({}), {frames} frames: {gz} bytes stored (gzip), {} bytes raw JSON",
+                "frames: {team}: {:.1} s simulated ({}), {frames} frames: {stored} bytes stored ({encoding}, {packed} bytes before compression); GET /frames answers {} bytes of JSON, {gz} with gzip",
                 done["result"]["sim_time_s"].as_f64().unwrap_or(0.0),
                 done["result"]["outcome"].as_str().unwrap_or("?"),
                 raw.len()
