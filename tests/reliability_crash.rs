@@ -25,6 +25,29 @@ fn batch() -> Value {
 /// What the server logs at start-up when it re-queues missions a killed process left.
 const REQUEUED: &str = "missions left running by a previous process are queued again";
 
+/// How many missions a start-up put back in the queue (its `requeued` log field; 0 when
+/// it logged no recovery).
+fn requeued_at_start(logs: &str) -> usize {
+    let Some(line) = logs.lines().find(|l| l.contains(REQUEUED)) else {
+        return 0;
+    };
+    let at = line
+        .find("requeued=")
+        .map(|i| i + "requeued=".len())
+        .or_else(|| {
+            line.find("\"requeued\":")
+                .map(|i| i + "\"requeued\":".len())
+        })
+        .unwrap_or_else(|| panic!("no requeued count in: {line}"));
+    let digits: String = line[at..]
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    digits
+        .parse()
+        .unwrap_or_else(|_| panic!("bad requeued count in: {line}"))
+}
+
 /// A result without the fields that legitimately differ between identical runs.
 fn comparable(result: &Value) -> Value {
     let mut r = result.clone();
@@ -79,7 +102,7 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
     for round in 0..2 {
         if round > 0 {
             server = process::start(&db, &["--workers", "1"]).await;
-            requeued += usize::from(server.logs().contains(REQUEUED));
+            requeued += requeued_at_start(&server.logs());
         }
         let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
         loop {
@@ -102,7 +125,7 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
 
     // 2. Restart on the same file: the running one is re-queued, everything completes.
     let server = process::start(&db, &["--workers", "2"]).await;
-    requeued += usize::from(server.logs().contains(REQUEUED));
+    requeued += requeued_at_start(&server.logs());
     let deadline = tokio::time::Instant::now() + Duration::from_secs(120);
     loop {
         let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
@@ -116,8 +139,9 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
     let get = async |p: &str| server.get_json(p).await;
     let recovered = batch_missions(get, &batch_id).await;
     assert_eq!(recovered.len() as u64, total);
-    // With one worker at most one mission was running at each kill; it ran again (unless
-    // a kill fell in the instant between two missions, when none was running).
+    // Every mission found running at a start-up ran again: with one worker that is the one
+    // simulating at the kill, plus the one before it if its result was not stored yet
+    // (results are stored while the next mission runs).
     let reruns: i64 = recovered.values().map(|(.., a)| a - 1).sum();
     assert!(
         recovered.values().all(|(.., a)| (1..=3).contains(a)),

@@ -43,12 +43,13 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_SHUTDOWN_GRACE_S", default_value_t = 5.0)]
     pub shutdown_grace_s: f64,
 
-    /// CPU scheduling of the simulation threads (Linux). `idle` (default): simulations
-    /// run only on CPU time no other thread wants (SCHED_IDLE), so a request or a live
-    /// viewer never waits behind a simulation's time slice. `nice`: they run at
-    /// `--worker-nice` beside the other threads, sharing the CPU by weight. Either way
-    /// simulations use every otherwise idle core.
-    #[arg(long, env = "SAR_WORKER_POLICY", value_enum, default_value_t = WorkerPolicy::Idle)]
+    /// CPU scheduling of the simulation threads (Linux). `nice` (default): they run at
+    /// `--worker-nice` beside the other threads, sharing the CPU by weight. `idle`:
+    /// simulations run only on CPU time no other thread wants (SCHED_IDLE), so a request
+    /// or a live viewer never waits behind a simulation's time slice — the lowest API
+    /// latency, but simulations stall entirely while anything else on the machine is busy
+    /// (a build, say). Either way simulations use every otherwise idle core.
+    #[arg(long, env = "SAR_WORKER_POLICY", value_enum, default_value_t = WorkerPolicy::Nice)]
     pub worker_policy: WorkerPolicy,
 
     /// Nice value of the simulation threads with `--worker-policy nice` (Linux; 0 = as
@@ -91,7 +92,7 @@ impl Default for ServeConfig {
             max_body_bytes: 1 << 20,
             request_timeout_s: 30.0,
             shutdown_grace_s: 5.0,
-            worker_policy: WorkerPolicy::Idle,
+            worker_policy: WorkerPolicy::Nice,
             worker_nice: 10,
             static_dir: PathBuf::from("static"),
             api_token: None,

@@ -1,15 +1,17 @@
 //! The worker pool: N workers, each claiming the next queued mission from the store and
 //! simulating it on a dedicated OS thread, never on the async executor. Simulation
-//! threads run at the lowest CPU priority (`--worker-policy`, default SCHED_IDLE) so that
-//! the API and the live viewers stay responsive while every core simulates.
+//! threads run at a lower CPU priority (`--worker-policy`: nice 10 by default, or
+//! SCHED_IDLE) so that the API and the live viewers stay responsive while every core
+//! simulates.
 //!
 //! While a mission runs, its simulation thread publishes every newly recorded frame and
 //! event to the mission's live channel, paces itself when the request asked for a `pace`,
 //! and checks its [`RunControl`] flags between steps. The async half of the worker reports
 //! progress to the store every [`PROGRESS_EVERY`] and learns from the answer whether a
 //! cancel was requested (so a cancel given to another process's API would reach it too).
-//! When the simulation ends, its result is stored by a task of its own while the worker
-//! already claims and simulates the next mission, so the core never waits on SQLite.
+//! When the simulation ends, the worker first claims the next mission, then hands the
+//! result to a task of its own that stores it while the next mission simulates, so the
+//! core never waits on SQLite.
 //!
 //! On shutdown the workers stop claiming; running missions get the configured grace
 //! period to finish, then are interrupted and put back in the queue. Determinism makes a
@@ -145,10 +147,13 @@ pub fn spawn_workers(
 
 async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bool>) {
     let name = format!("pid{}-w{index}", std::process::id());
-    // The previous mission's result, still being stored while the next one simulates: the
-    // store and the claim are milliseconds of waiting on SQLite per mission, which would
-    // otherwise leave this worker's core idle (a tenth of a short mission's time).
+    // The previous mission's result is stored by a task of its own while the next one
+    // simulates: the store and the claim are milliseconds of waiting on SQLite per
+    // mission, which would otherwise leave this worker's core idle (a tenth of a short
+    // mission's time). It is handed to that task only after the next claim, so the two
+    // writes never wait for each other's lock (SQLite's busy handler sleeps ≥ 1 ms).
     let mut storing: Option<JoinHandle<()>> = None;
+    let mut ended: Option<Ended> = None;
     // Started with the first mission, kept for the next ones.
     let mut sim_thread: Option<SimThread> = None;
     loop {
@@ -159,16 +164,17 @@ async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bo
         let notified = state.workers.wake.notified();
         tokio::pin!(notified);
         notified.as_mut().enable();
-        match state.store.claim(&name).await {
+        let claimed = state.store.claim(&name).await;
+        if let Some(end) = ended.take() {
+            // At most one store in flight per worker (the last one is long done: it had
+            // a whole simulation's time).
+            settle_previous(&mut storing).await;
+            let state = state.clone();
+            storing = Some(tokio::spawn(async move { settle(&state, end).await }));
+        }
+        match claimed {
             Ok(Some(job)) => {
-                let ended = run_job(&state, &name, &mut sim_thread, job, stop.clone()).await;
-                // At most one store in flight per worker (it is long done by now: it had
-                // a whole simulation's time).
-                settle_previous(&mut storing).await;
-                if let Some(ended) = ended {
-                    let state = state.clone();
-                    storing = Some(tokio::spawn(async move { settle(&state, ended).await }));
-                }
+                ended = run_job(&state, &name, &mut sim_thread, job, stop.clone()).await;
             }
             Ok(None) => {
                 settle_previous(&mut storing).await;
@@ -185,6 +191,9 @@ async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bo
         }
     }
     settle_previous(&mut storing).await;
+    if let Some(end) = ended.take() {
+        settle(&state, end).await;
+    }
     tracing::debug!(worker = %name, "worker stopped");
 }
 
@@ -281,7 +290,10 @@ async fn run_job(
     tokio::pin!(sim);
     let grace = Duration::from_secs_f64(state.config.shutdown_grace_s);
     let mut grace_deadline: Option<tokio::time::Instant> = None;
-    let mut tick = tokio::time::interval(PROGRESS_EVERY);
+    // First report after one period (a report at 0 s says nothing; short missions end
+    // before any).
+    let mut tick =
+        tokio::time::interval_at(tokio::time::Instant::now() + PROGRESS_EVERY, PROGRESS_EVERY);
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
     let end = loop {
         let deadline = grace_deadline;

@@ -20,9 +20,10 @@
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_POLICY`
-//! (`--worker-policy` of the throughput and 10 Hz viewer cases: `idle`, the default, or
-//! `nice`), `SAR_BENCH_WORKER_NICE` (its `--worker-nice`, default 10),
+//! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_THROUGHPUT_POLICIES` (e.g.
+//! `idle,nice`: measure the service with each), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_POLICY`
+//! (`--worker-policy` of the throughput, load and 10 Hz viewer cases: `nice`, the
+//! default, or `idle`), `SAR_BENCH_WORKER_NICE` (its `--worker-nice`, default 10),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
 //! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
 use std::time::{Duration, Instant};
@@ -45,12 +46,33 @@ fn median(v: &[f64]) -> f64 {
     }
 }
 
-/// `SAR_BENCH_WORKER_POLICY`: `idle` (the service's default) or `nice`.
+/// `SAR_BENCH_WORKER_POLICY`: `nice` (the service's default) or `idle`.
 fn bench_worker_policy() -> WorkerPolicy {
     match std::env::var("SAR_BENCH_WORKER_POLICY").as_deref() {
-        Ok("nice") => WorkerPolicy::Nice,
-        _ => WorkerPolicy::Idle,
+        Ok("idle") => WorkerPolicy::Idle,
+        _ => WorkerPolicy::Nice,
     }
+}
+
+/// `SAR_BENCH_THROUGHPUT_POLICIES`: comma-separated worker policies to measure the
+/// throughput with (default: `SAR_BENCH_WORKER_POLICY`'s).
+fn throughput_policies() -> Vec<WorkerPolicy> {
+    match std::env::var("SAR_BENCH_THROUGHPUT_POLICIES") {
+        Ok(list) => list
+            .split(',')
+            .map(|p| match p.trim() {
+                "nice" => WorkerPolicy::Nice,
+                "idle" => WorkerPolicy::Idle,
+                other => panic!("SAR_BENCH_THROUGHPUT_POLICIES: unknown policy '{other}'"),
+            })
+            .collect(),
+        Err(_) => vec![bench_worker_policy()],
+    }
+}
+
+/// `a[i] / (k × b[i])` for each round.
+fn ratio(a: &[f64], b: &[f64], k: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(a, b)| a / (k * b)).collect()
 }
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
@@ -122,10 +144,10 @@ fn unix_s(rfc3339: &Value) -> Option<f64> {
 /// Missions per second of the service with `workers` workers: from the first mission's
 /// start to the last one's end as stored (so the time to accept the batch and to notice
 /// its end are not counted).
-async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
+async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: WorkerPolicy) -> f64 {
     let app = spawn_app_with(|c| {
         c.workers = workers;
-        c.worker_policy = bench_worker_policy();
+        c.worker_policy = policy;
     })
     .await;
     // `count` seeds × 2 teams.
@@ -157,7 +179,7 @@ async fn throughput(workers: usize, missions: u64, time_limit_s: f64) -> f64 {
         .collect();
     let mean_sim = sims.iter().sum::<f64>() / sims.len().max(1) as f64;
     println!(
-        "throughput: {workers} worker(s): {n} missions of {time_limit_s} s simulated in {busy:.2} s from first start to last end ({wall:.2} s from the POST to noticing the end) = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
+        "throughput: {workers} worker(s) ({policy:?}): {n} missions of {time_limit_s} s simulated in {busy:.2} s from first start to last end ({wall:.2} s from the POST to noticing the end) = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
     );
     app.stop().await;
     rate
@@ -298,51 +320,49 @@ async fn main() {
 
     if want("throughput") {
         // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the
-        // service with 1 and `cores` workers, on the same missions. The four are measured
-        // in turn in each of several rounds (after a warm-up), so that drift in the
-        // machine's speed does not favour any; the figures are the medians over rounds.
+        // service with 1 and `cores` workers (for each worker policy asked for), on the
+        // same missions, in turn in each of several rounds (after a warm-up), so that
+        // drift in the machine's speed does not favour any; medians over rounds.
         let rounds: usize = env_or("SAR_BENCH_THROUGHPUT_ROUNDS", 5);
+        let policies = throughput_policies();
         bare_rate(1, 2, time_limit_s);
-        let (mut bare1, mut bare_n, mut single, mut pool) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut bare1, mut bare_n) = (Vec::new(), Vec::new());
+        let mut single = vec![Vec::new(); policies.len()];
+        let mut pool = vec![Vec::new(); policies.len()];
         for round in 1..=rounds {
-            bare1.push(bare_rate(1, per_worker, time_limit_s));
-            bare_n.push(bare_rate(cores, per_worker, time_limit_s));
-            single.push(throughput(1, per_worker, time_limit_s).await);
-            pool.push(throughput(cores, per_worker * cores as u64, time_limit_s).await);
-            let i = round - 1;
-            println!(
-                "throughput: round {round}: bare 1 thread {:.3}, bare {cores} threads {:.3}, 1 worker {:.3}, {cores} workers {:.3} missions/s: pool / (cores × single-run speed) = {:.3}",
-                bare1[i],
-                bare_n[i],
-                single[i],
-                pool[i],
-                pool[i] / (cores as f64 * bare1[i])
-            );
+            let b1 = bare_rate(1, per_worker, time_limit_s);
+            let bn = bare_rate(cores, per_worker, time_limit_s);
+            bare1.push(b1);
+            bare_n.push(bn);
+            for (k, &policy) in policies.iter().enumerate() {
+                let one = throughput(1, per_worker, time_limit_s, policy).await;
+                let all = throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
+                single[k].push(one);
+                pool[k].push(all);
+                println!(
+                    "throughput: round {round} ({policy:?}): bare 1 thread {b1:.3}, bare {cores} threads {bn:.3}, 1 worker {one:.3}, {cores} workers {all:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}",
+                    all / (cores as f64 * b1),
+                    all / (cores as f64 * one)
+                );
+            }
         }
-        let ratios: Vec<f64> = pool
-            .iter()
-            .zip(&bare1)
-            .map(|(p, b)| p / (cores as f64 * b))
-            .collect();
-        let (bare1, bare_n, single, pool) = (
+        println!(
+            "throughput: medians over {rounds} rounds: bare sim-core 1 thread {:.3} missions/s, {cores} threads {:.3} missions/s (machine scaling {:.3} of ideal, median of the rounds)",
             median(&bare1),
             median(&bare_n),
-            median(&single),
-            median(&pool),
+            median(&ratio(&bare_n, &bare1, cores as f64)),
         );
-        println!(
-            "throughput: medians over {rounds} rounds: bare sim-core 1 thread {bare1:.3} missions/s, {cores} threads {bare_n:.3} missions/s (machine scaling {:.3} of ideal); service 1 worker {single:.3}, {cores} workers {pool:.3} missions/s",
-            bare_n / (cores as f64 * bare1)
-        );
-        println!(
-            "throughput: pool / (cores × single-run speed) = {:.3} (median of the rounds' ratios; {:.3} from the medians: {pool:.3} vs {:.3} missions/s); pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}",
-            median(&ratios),
-            pool / (cores as f64 * bare1),
-            cores as f64 * bare1,
-            pool / bare_n,
-            single / bare1
-        );
+        for (k, policy) in policies.iter().enumerate() {
+            println!(
+                "throughput ({policy:?}): service 1 worker {:.3}, {cores} workers {:.3} missions/s; medians of the rounds' ratios: pool / (cores × single-run speed) = {:.3}; pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}; pool / (cores × 1 worker) = {:.3}",
+                median(&single[k]),
+                median(&pool[k]),
+                median(&ratio(&pool[k], &bare1, cores as f64)),
+                median(&ratio(&pool[k], &bare_n, 1.0)),
+                median(&ratio(&single[k], &bare1, 1.0)),
+                median(&ratio(&pool[k], &single[k], cores as f64)),
+            );
+        }
     }
 
     if want("load") {
