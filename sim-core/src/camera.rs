@@ -338,7 +338,53 @@ pub fn slam_green(rgb: [u8; 3]) -> bool {
     g > 80 && g > r + 15 && g > b + 15
 }
 
+impl Part {
+    /// This part's hit by the ray (unit `d`) nearer than `t_max`: distance and normal.
+    #[inline]
+    fn ray_hit(
+        &self,
+        o: &Vector3<f64>,
+        d: &Vector3<f64>,
+        t_max: f64,
+    ) -> Option<(f64, Vector3<f64>)> {
+        if !ray_near_sphere(o, d, &self.bc, self.br, t_max) {
+            return None;
+        }
+        match &self.shape {
+            Shape::Box { c, r, half } => ray_box(o, d, c, r, half, t_max),
+            Shape::Sphere { c, r } => ray_sphere(o, d, c, *r, t_max),
+        }
+    }
+}
+
 impl RenderScene<'_> {
+    /// The nearest part of the victims listed in `victims` hit by the ray nearer than
+    /// `t_max`: distance, normal, victim index and the part.
+    #[inline]
+    fn nearest_victim_part(
+        &self,
+        o: &Vector3<f64>,
+        d: &Vector3<f64>,
+        victims: &[usize],
+        t_max: f64,
+    ) -> Option<(f64, Vector3<f64>, usize, &Part)> {
+        let mut t_best = t_max;
+        let mut best = None;
+        for &vi in victims {
+            let v = &self.victims[vi];
+            if !ray_near_sphere(o, d, &v.center, v.radius, t_best) {
+                continue;
+            }
+            for p in &v.parts {
+                if let Some((t, n)) = p.ray_hit(o, d, t_best) {
+                    t_best = t;
+                    best = Some((t, n, vi, p));
+                }
+            }
+        }
+        best
+    }
+
     /// Trace one ray (unit `d`) against the victims listed in `victims` and the solids
     /// listed in `solids` (indices; pass all for a brute-force render) and the floor.
     pub fn trace(
@@ -364,30 +410,15 @@ impl RenderScene<'_> {
                 best = Some((s.color, n, None));
             }
         }
-        for &vi in victims {
-            let v = &self.victims[vi];
-            if !ray_near_sphere(o, d, &v.center, v.radius, t_best) {
-                continue;
-            }
-            for p in &v.parts {
-                if !ray_near_sphere(o, d, &p.bc, p.br, t_best) {
-                    continue;
-                }
-                let hit = match &p.shape {
-                    Shape::Box { c, r, half } => ray_box(o, d, c, r, half, t_best),
-                    Shape::Sphere { c, r } => ray_sphere(o, d, c, *r, t_best),
-                };
-                if let Some((t, n)) = hit {
-                    t_best = t;
-                    let color = match p.material {
-                        Material::Shirt if self.tagged[vi] => TAGGED_SHIRT,
-                        Material::Shirt => v.shirt,
-                        Material::Skin => SKIN,
-                        Material::Pants => PANTS,
-                    };
-                    best = Some((color, n, Some(vi)));
-                }
-            }
+        if let Some((t, n, vi, p)) = self.nearest_victim_part(o, d, victims, t_best) {
+            t_best = t;
+            let color = match p.material {
+                Material::Shirt if self.tagged[vi] => TAGGED_SHIRT,
+                Material::Shirt => self.victims[vi].shirt,
+                Material::Skin => SKIN,
+                Material::Pants => PANTS,
+            };
+            best = Some((color, n, Some(vi)));
         }
         best.map(|(c, n, victim)| Hit {
             t: t_best,
@@ -451,29 +482,8 @@ impl RenderScene<'_> {
         solids: &[usize],
         test: fn([u8; 3]) -> bool,
     ) -> Option<usize> {
-        let mut t_best = f64::INFINITY;
-        let mut best: Option<(Material, Vector3<f64>, usize)> = None;
-        for &vi in victims {
-            let v = &self.victims[vi];
-            if !ray_near_sphere(o, d, &v.center, v.radius, t_best) {
-                continue;
-            }
-            for p in &v.parts {
-                if !ray_near_sphere(o, d, &p.bc, p.br, t_best) {
-                    continue;
-                }
-                let hit = match &p.shape {
-                    Shape::Box { c, r, half } => ray_box(o, d, c, r, half, t_best),
-                    Shape::Sphere { c, r } => ray_sphere(o, d, c, *r, t_best),
-                };
-                if let Some((t, n)) = hit {
-                    t_best = t;
-                    best = Some((p.material, n, vi));
-                }
-            }
-        }
-        let (material, n, vi) = best?;
-        self.visible_green_shirt(o, d, t_best, material, &n, vi, solids, test)
+        let (t, n, vi, p) = self.nearest_victim_part(o, d, victims, f64::INFINITY)?;
+        self.visible_green_shirt(o, d, t, p.material, &n, vi, solids, test)
     }
 }
 
@@ -493,14 +503,7 @@ impl RenderScene<'_> {
         let mut t_best = f64::INFINITY;
         let mut best: Option<(Material, Vector3<f64>, usize)> = None;
         for (vi, p) in parts {
-            if !ray_near_sphere(o, d, &p.bc, p.br, t_best) {
-                continue;
-            }
-            let hit = match &p.shape {
-                Shape::Box { c, r, half } => ray_box(o, d, c, r, half, t_best),
-                Shape::Sphere { c, r } => ray_sphere(o, d, c, *r, t_best),
-            };
-            if let Some((t, n)) = hit {
+            if let Some((t, n)) = p.ray_hit(o, d, t_best) {
                 t_best = t;
                 best = Some((p.material, n, *vi));
             }
