@@ -71,6 +71,14 @@ impl CachedStore {
             .remove(&id);
     }
 
+    /// Run `write` for mission `id`, then drop its entry (whatever the outcome: a failed
+    /// write may still have changed the row).
+    async fn forgetting<T>(&self, id: Uuid, write: BoxFuture<'_, T>) -> T {
+        let out = write.await;
+        self.forget(id);
+        out
+    }
+
     fn forget_all(&self) {
         self.generation.fetch_add(1, Ordering::SeqCst);
         self.entries
@@ -140,11 +148,7 @@ impl MissionStore for CachedStore {
         claim: &'a Claim,
         sim_time_s: f64,
     ) -> BoxFuture<'a, Result<ProgressAck, StoreError>> {
-        Box::pin(async move {
-            let ack = self.inner.report_progress(claim, sim_time_s).await;
-            self.forget(claim.id);
-            ack
-        })
+        Box::pin(self.forgetting(claim.id, self.inner.report_progress(claim, sim_time_s)))
     }
 
     fn finish<'a>(
@@ -152,11 +156,7 @@ impl MissionStore for CachedStore {
         claim: &'a Claim,
         done: &'a Completion,
     ) -> BoxFuture<'a, Result<bool, StoreError>> {
-        Box::pin(async move {
-            let stored = self.inner.finish(claim, done).await;
-            self.forget(claim.id);
-            stored
-        })
+        Box::pin(self.forgetting(claim.id, self.inner.finish(claim, done)))
     }
 
     fn fail<'a>(
@@ -164,19 +164,11 @@ impl MissionStore for CachedStore {
         claim: &'a Claim,
         error: &'a str,
     ) -> BoxFuture<'a, Result<bool, StoreError>> {
-        Box::pin(async move {
-            let stored = self.inner.fail(claim, error).await;
-            self.forget(claim.id);
-            stored
-        })
+        Box::pin(self.forgetting(claim.id, self.inner.fail(claim, error)))
     }
 
     fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>> {
-        Box::pin(async move {
-            let done = self.inner.requeue(claim).await;
-            self.forget(claim.id);
-            done
-        })
+        Box::pin(self.forgetting(claim.id, self.inner.requeue(claim)))
     }
 
     fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
@@ -188,11 +180,7 @@ impl MissionStore for CachedStore {
     }
 
     fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
-        Box::pin(async move {
-            let outcome = self.inner.cancel(id).await;
-            self.forget(id);
-            outcome
-        })
+        Box::pin(self.forgetting(id, self.inner.cancel(id)))
     }
 
     fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {

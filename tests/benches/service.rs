@@ -34,16 +34,7 @@ use sar_server::config::WorkerPolicy;
 use serde_json::{Value, json};
 
 fn median(v: &[f64]) -> f64 {
-    let mut v = v.to_vec();
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
-    }
+    sar_server::stats::summarize(v).median.unwrap_or(f64::NAN)
 }
 
 /// `SAR_BENCH_WORKER_POLICY`: `nice` (the service's default) or `idle`.
