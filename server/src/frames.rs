@@ -50,18 +50,49 @@ struct StoredReplay {
     events: Vec<Event>,
 }
 
-/// Serialise and compress a replay.
+/// Serialise and compress a replay (with a fresh [`Encoder`]).
 pub fn encode(replay: &Replay<'_>) -> std::io::Result<FramesBlob> {
-    // Named fields (maps), so that the document is self-describing like the JSON.
-    let packed = rmp_serde::to_vec_named(replay).map_err(std::io::Error::other)?;
-    let data = zstd::bulk::compress(&packed, ZSTD_LEVEL)?;
-    Ok(FramesBlob {
-        encoding: ENCODING.into(),
-        frame_count: replay.frames.len() as i64,
-        event_count: replay.events.len() as i64,
-        raw_bytes: packed.len() as i64,
-        data,
-    })
+    Encoder::new()?.encode(replay)
+}
+
+/// Encodes replays into blobs, keeping its buffers and its zstd context from one replay
+/// to the next. A simulation thread keeps one: a 600 s `slam_ugv` replay is 2.6 MB of
+/// MessagePack, and growing fresh buffers to that size (page faults included) cost as
+/// much again as the encoding itself.
+pub struct Encoder {
+    packed: Vec<u8>,
+    compressed: Vec<u8>,
+    zstd: zstd::bulk::Compressor<'static>,
+}
+
+impl Encoder {
+    /// A new encoder at [`ZSTD_LEVEL`].
+    pub fn new() -> std::io::Result<Self> {
+        Ok(Self {
+            packed: Vec::new(),
+            compressed: Vec::new(),
+            zstd: zstd::bulk::Compressor::new(ZSTD_LEVEL)?,
+        })
+    }
+
+    /// Serialise and compress a replay.
+    pub fn encode(&mut self, replay: &Replay<'_>) -> std::io::Result<FramesBlob> {
+        self.packed.clear();
+        // Named fields (maps), so that the document is self-describing like the JSON.
+        rmp_serde::encode::write_named(&mut self.packed, replay).map_err(std::io::Error::other)?;
+        self.compressed.clear();
+        self.compressed
+            .reserve(zstd::zstd_safe::compress_bound(self.packed.len()));
+        self.zstd
+            .compress_to_buffer(&self.packed, &mut self.compressed)?;
+        Ok(FramesBlob {
+            encoding: ENCODING.into(),
+            frame_count: replay.frames.len() as i64,
+            event_count: replay.events.len() as i64,
+            raw_bytes: self.packed.len() as i64,
+            data: self.compressed.clone(),
+        })
+    }
 }
 
 /// Decode a stored blob to the JSON text of the replay document.
@@ -137,6 +168,28 @@ mod tests {
         let v: serde_json::Value = serde_json::from_slice(&decode(&blob).unwrap()).unwrap();
         assert_eq!(v["frames"].as_array().unwrap().len(), 600);
         assert_eq!(v["mission_id"], id.to_string());
+    }
+
+    /// One encoder used for a long replay, then a short one, then the long one again gives
+    /// the blobs fresh encoders give: nothing of one replay is left in the next.
+    #[test]
+    fn a_reused_encoder_gives_what_a_fresh_one_gives() {
+        let (long, short) = (synthetic(900), synthetic(7));
+        let replay = |frames| Replay {
+            mission_id: Uuid::nil(),
+            frame_rate_hz: 10.0,
+            frames,
+            events: &[],
+        };
+        let mut encoder = Encoder::new().unwrap();
+        for frames in [&long[..], &short[..], &long[..]] {
+            let reused = encoder.encode(&replay(frames)).unwrap();
+            let fresh = encode(&replay(frames)).unwrap();
+            assert_eq!(reused.data, fresh.data);
+            assert_eq!(reused.raw_bytes, fresh.raw_bytes);
+            let v: serde_json::Value = serde_json::from_slice(&decode(&reused).unwrap()).unwrap();
+            assert_eq!(v["frames"].as_array().unwrap().len(), frames.len());
+        }
     }
 
     /// Whole missions of both teams (UAV poses, events, occupancy grids): the decoded JSON

@@ -9,9 +9,11 @@
 //! and checks its [`RunControl`] flags between steps. The async half of the worker reports
 //! progress to the store every [`PROGRESS_EVERY`] and learns from the answer whether a
 //! cancel was requested (so a cancel given to another process's API would reach it too).
-//! When the simulation ends, the worker first claims the next mission, then hands the
-//! result to a task of its own that stores it while the next mission simulates, so the
-//! core never waits on SQLite.
+//! As soon as a simulation's last step is taken, the worker claims the next mission
+//! (while the simulation thread still encodes the replay) and queues it on the same
+//! thread; the ended mission goes to a task of its own that awaits its encoded result and
+//! stores it while the next mission simulates. So the core never waits on SQLite, nor on
+//! the hand-offs between the threads.
 //!
 //! On shutdown the workers stop claiming; running missions get the configured grace
 //! period to finish, then are interrupted and put back in the queue. Determinism makes a
@@ -150,8 +152,10 @@ async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bo
     // The previous mission's result is stored by a task of its own while the next one
     // simulates: the store and the claim are milliseconds of waiting on SQLite per
     // mission, which would otherwise leave this worker's core idle (a tenth of a short
-    // mission's time). It is handed to that task only after the next claim, so the two
-    // writes never wait for each other's lock (SQLite's busy handler sleeps ≥ 1 ms).
+    // mission's time). The claim is made as soon as the last step is taken, while the
+    // simulation thread still encodes the replay, and the ended mission is handed to its
+    // store task only after that claim, so the two writes never wait for each other's
+    // lock (SQLite's busy handler sleeps ≥ 1 ms).
     let mut storing: Option<JoinHandle<()>> = None;
     let mut ended: Option<Ended> = None;
     // Started with the first mission, kept for the next ones.
@@ -235,14 +239,15 @@ async fn resolve_scenario(state: &AppState, job: &ClaimedMission) -> Result<Scen
     }
 }
 
-/// A simulation that has ended, to be stored.
+/// A simulation that has taken its last step, to be stored once its end is encoded.
 struct Ended {
     job: ClaimedMission,
-    end: Result<SimEnd, SimThreadError>,
+    end: PendingEnd,
 }
 
-/// Simulate a claimed mission to its end; `None` when it failed before simulating (the
-/// failure is already stored).
+/// Simulate a claimed mission until its last step is taken (the simulation thread then
+/// encodes the result while the caller claims the next one); `None` when it failed before
+/// simulating (the failure is already stored).
 async fn run_job(
     state: &AppState,
     worker: &str,
@@ -271,23 +276,38 @@ async fn run_job(
     state.metrics.running.inc();
 
     let (sim_control, sim_channel, spec) = (control.clone(), channel.clone(), job.spec.clone());
-    let sim = async move {
-        if sim_thread.is_none() {
-            *sim_thread = Some(
-                SimThread::spawn(
-                    format!("sim-{worker}"),
-                    state.config.worker_policy,
-                    state.config.worker_nice,
-                )
-                .map_err(SimThreadError::Spawn)?,
-            );
-        }
-        let thread = sim_thread.as_ref().expect("just set");
-        thread
-            .run(move || simulate(id, &scenario, &spec, &sim_control, &sim_channel))
-            .await
+    // Dropped by the simulation thread after the last step (or when the task is dropped
+    // unrun, or unwinds).
+    let (stepped_tx, stepped_rx) = tokio::sync::oneshot::channel::<()>();
+    let task = move |encoder: &mut frames::Encoder| {
+        simulate(
+            id,
+            &scenario,
+            &spec,
+            &sim_control,
+            &sim_channel,
+            stepped_tx,
+            encoder,
+        )
     };
-    tokio::pin!(sim);
+    if sim_thread.is_none() {
+        match SimThread::spawn(
+            format!("sim-{worker}"),
+            state.config.worker_policy,
+            state.config.worker_nice,
+        ) {
+            Ok(t) => *sim_thread = Some(t),
+            Err(e) => tracing::error!(worker, error = %e, "could not start a simulation thread"),
+        }
+    }
+    let end = match sim_thread.as_ref() {
+        Some(thread) => thread.start(task),
+        None => PendingEnd::failed(SimThreadError::Spawn),
+    };
+    let stepped = async {
+        let _ = stepped_rx.await;
+    };
+    tokio::pin!(stepped);
     let grace = Duration::from_secs_f64(state.config.shutdown_grace_s);
     let mut grace_deadline: Option<tokio::time::Instant> = None;
     // First report after one period (a report at 0 s says nothing; short missions end
@@ -295,10 +315,10 @@ async fn run_job(
     let mut tick =
         tokio::time::interval_at(tokio::time::Instant::now() + PROGRESS_EVERY, PROGRESS_EVERY);
     tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
-    let end = loop {
+    loop {
         let deadline = grace_deadline;
         tokio::select! {
-            res = &mut sim => break res,
+            _ = &mut stepped => break,
             _ = tick.tick() => {
                 match state.store.report_progress(&claim, control.sim_time_s()).await {
                     Ok(ack) => {
@@ -317,7 +337,7 @@ async fn run_job(
                 grace_deadline = Some(tokio::time::Instant::now() + Duration::from_secs(3600));
             }
         }
-    };
+    }
 
     state
         .workers
@@ -333,7 +353,7 @@ async fn run_job(
 /// Store how a simulation ended and tell the viewers.
 async fn settle(state: &AppState, Ended { job, end }: Ended) {
     let (id, claim) = (job.claim.id, &job.claim);
-    match end {
+    match end.wait().await {
         Ok(SimEnd::Finished { result, frames }) => {
             let status = if result.outcome == Outcome::Cancelled {
                 MissionStatus::Cancelled
@@ -383,10 +403,9 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
             state.hub.close(id);
         }
         Ok(SimEnd::Failed(msg)) => finish_failed(state, &job, &msg).await,
-        Err(SimThreadError::Spawn(e)) => {
-            let msg = format!("could not start a simulation thread: {e}");
-            tracing::error!(mission = %id, error = %e, "simulation thread not started");
-            finish_failed(state, &job, &msg).await;
+        Err(SimThreadError::Spawn) => {
+            let msg = "could not start a simulation thread (see the server log)";
+            finish_failed(state, &job, msg).await;
         }
         Err(SimThreadError::Panicked) => {
             let msg = "the simulation panicked (a bug: please report it with the request)";
@@ -425,19 +444,20 @@ pub async fn publish_final(state: &AppState, id: Uuid) {
 
 /// Why a simulation thread gave no answer.
 enum SimThreadError {
-    /// The OS refused a new thread.
-    Spawn(std::io::Error),
+    /// The OS refused a new thread (logged where it happened).
+    Spawn,
     /// The simulation panicked (caught on its thread, which carries on).
     Panicked,
 }
 
-/// A job for a simulation thread.
-type SimTask = Box<dyn FnOnce() + Send>;
+/// A job for a simulation thread, given the thread's replay encoder.
+type SimTask = Box<dyn FnOnce(&mut frames::Encoder) + Send>;
 
 /// A worker's simulation thread: one long-lived OS thread per worker (never the async
 /// executor), at the `--worker-policy` priority on Linux, running the worker's missions one after
-/// the other. A fresh thread per mission measured 10–20 % slower on short missions: its
-/// allocator arena and caches start cold every time.
+/// the other, with one replay [`frames::Encoder`] for all of them. A fresh thread per
+/// mission measured 10–20 % slower on short missions: its allocator arena and caches
+/// start cold every time.
 struct SimThread {
     tx: std::sync::mpsc::Sender<SimTask>,
 }
@@ -445,34 +465,54 @@ struct SimThread {
 impl SimThread {
     fn spawn(name: String, policy: WorkerPolicy, nice: i32) -> std::io::Result<Self> {
         let (tx, rx) = std::sync::mpsc::channel::<SimTask>();
+        let mut encoder = frames::Encoder::new()?;
         std::thread::Builder::new().name(name).spawn(move || {
             lower_priority(policy, nice);
             // Ends when the worker drops its sender.
             while let Ok(task) = rx.recv() {
-                task();
+                task(&mut encoder);
             }
         })?;
         Ok(Self { tx })
     }
 
-    /// Run `f` on this thread and await its answer. A panic in `f` is caught here and
-    /// reported as [`SimThreadError::Panicked`]; the thread stays usable.
-    async fn run<F>(&self, f: F) -> Result<SimEnd, SimThreadError>
+    /// Queue `f` on this thread (after what it is running now); its answer comes through
+    /// the returned [`PendingEnd`]. A panic in `f` is caught here and reported as
+    /// [`SimThreadError::Panicked`]; the thread stays usable.
+    fn start<F>(&self, f: F) -> PendingEnd
     where
-        F: FnOnce() -> SimEnd + Send + 'static,
+        F: FnOnce(&mut frames::Encoder) -> SimEnd + Send + 'static,
     {
         let (tx, rx) = tokio::sync::oneshot::channel();
-        let task: SimTask = Box::new(move || {
-            // Nothing outlives the task but its answer, so unwinding cannot leave state
-            // half-updated for anyone else.
-            if let Ok(end) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        let task: SimTask = Box::new(move |encoder: &mut frames::Encoder| {
+            // Nothing outlives the task but its answer and the encoder (whose buffers
+            // every encoding clears first), so unwinding cannot leave state half-updated
+            // for anyone else.
+            let run = || f(encoder);
+            if let Ok(end) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
                 let _ = tx.send(end);
             }
         });
         if self.tx.send(task).is_err() {
-            return Err(SimThreadError::Panicked);
+            return PendingEnd::failed(SimThreadError::Panicked);
         }
-        rx.await.map_err(|_| SimThreadError::Panicked)
+        PendingEnd(Ok(rx))
+    }
+}
+
+/// A simulation's end on its way from the simulation thread.
+struct PendingEnd(Result<tokio::sync::oneshot::Receiver<SimEnd>, SimThreadError>);
+
+impl PendingEnd {
+    fn failed(e: SimThreadError) -> Self {
+        Self(Err(e))
+    }
+
+    async fn wait(self) -> Result<SimEnd, SimThreadError> {
+        match self.0 {
+            Ok(rx) => rx.await.map_err(|_| SimThreadError::Panicked),
+            Err(e) => Err(e),
+        }
     }
 }
 
@@ -523,6 +563,8 @@ fn simulate(
     spec: &MissionSpec,
     control: &RunControl,
     channel: &LiveChannel,
+    stepped: tokio::sync::oneshot::Sender<()>,
+    encoder: &mut frames::Encoder,
 ) -> SimEnd {
     let started = Instant::now();
     let mut mission = match Mission::new(scenario, &spec.options()) {
@@ -564,7 +606,9 @@ fn simulate(
     }
     let mut result = mission.result();
     result.set_wall_time(started.elapsed().as_secs_f64());
-    match frames::encode(&Replay {
+    // The worker claims the next mission while this thread encodes.
+    drop(stepped);
+    match encoder.encode(&Replay {
         mission_id: id,
         frame_rate_hz: spec.frame_rate_hz,
         frames: mission.frames(),
@@ -585,10 +629,10 @@ mod tests {
     #[tokio::test]
     async fn a_panicking_simulation_is_reported_not_propagated() {
         let thread = SimThread::spawn("sim-test".into(), WorkerPolicy::Nice, 10).unwrap();
-        let r = thread.run(|| panic!("simulated bug")).await;
+        let r = thread.start(|_| panic!("simulated bug")).wait().await;
         assert!(matches!(r, Err(SimThreadError::Panicked)));
         // The same thread runs the next simulation.
-        let r = thread.run(|| SimEnd::Interrupted).await;
+        let r = thread.start(|_| SimEnd::Interrupted).wait().await;
         assert!(matches!(r, Ok(SimEnd::Interrupted)));
     }
 
@@ -599,10 +643,11 @@ mod tests {
             let thread = SimThread::spawn("sim-priority".into(), policy, nice).unwrap();
             let (tx, rx) = std::sync::mpsc::channel();
             let _ = thread
-                .run(move || {
+                .start(move |_| {
                     tx.send(current_priority()).unwrap();
                     SimEnd::Interrupted
                 })
+                .wait()
                 .await;
             rx.recv().unwrap()
         }

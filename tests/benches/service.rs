@@ -73,23 +73,31 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-/// Missions per second of plain `sim_core::run` on `threads` threads, each running
-/// `per_thread` missions (alternating teams, seeds 0..), no service involved.
+/// Missions per second of plain `sim_core::run` on `threads` threads taking
+/// `threads × per_thread` missions from one shared counter, in the order the service's
+/// batch queues them (seeds 0.., each with `uav_ugv` then `slam_ugv`), no service
+/// involved.
 fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> f64 {
     let scenario = sim_core::scenario::builtin("scenario-1").expect("built-in");
+    let total = threads as u64 * per_thread;
+    let next = std::sync::atomic::AtomicU64::new(0);
     let t0 = Instant::now();
     std::thread::scope(|s| {
-        for t in 0..threads {
-            let scenario = &scenario;
+        for _ in 0..threads {
+            let (scenario, next) = (&scenario, &next);
             s.spawn(move || {
-                for i in 0..per_thread {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if i >= total {
+                        break;
+                    }
                     let options = sim_core::MissionOptions {
                         team: if i % 2 == 0 {
                             sim_core::Team::UavUgv
                         } else {
                             sim_core::Team::SlamUgv
                         },
-                        seed: (t as u64) * 1000 + i / 2,
+                        seed: i / 2,
                         time_limit_s,
                         ..Default::default()
                     };
@@ -99,7 +107,7 @@ fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> f64 {
             });
         }
     });
-    (threads as u64 * per_thread) as f64 / t0.elapsed().as_secs_f64()
+    total as f64 / t0.elapsed().as_secs_f64()
 }
 
 /// Wait for a batch with cheap polls (is any of its missions still queued or running?),
@@ -299,7 +307,10 @@ async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64
 #[tokio::main(flavor = "multi_thread")]
 async fn main() {
     let time_limit_s: f64 = env_or("SAR_BENCH_TIME_LIMIT_S", 600.0);
-    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 20);
+    // Per worker (and per bare thread). A finite batch ends with some workers idle while
+    // the last missions finish (up to one 600 s `slam_ugv` mission, ~0.4 s here), so
+    // batches must be long for that tail not to weigh on the rate: 40 each.
+    let per_worker: u64 = env_or("SAR_BENCH_MISSIONS", 40);
     let viewers: usize = env_or("SAR_BENCH_VIEWERS", 100);
     let wrk_seconds: u64 = env_or("SAR_BENCH_WRK_SECONDS", 10);
     let only = std::env::var("SAR_BENCH_ONLY").unwrap_or_default();
