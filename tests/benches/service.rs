@@ -332,6 +332,7 @@ async fn main() {
         let mut single = vec![Vec::new(); policies.len()];
         let mut pool = vec![Vec::new(); policies.len()];
         for round in 1..=rounds {
+            let steal = sar_e2e::steal::StealMonitor::start();
             let b1 = bare_rate(1, per_worker, time_limit_s);
             let bn = bare_rate(cores, per_worker, time_limit_s);
             bare1.push(b1);
@@ -347,6 +348,10 @@ async fn main() {
                     all / (cores as f64 * one)
                 );
             }
+            println!(
+                "throughput: round {round}{}",
+                sar_e2e::steal::describe(steal.stop())
+            );
         }
         println!(
             "throughput: medians over {rounds} rounds: bare sim-core 1 thread {:.3} missions/s, {cores} threads {:.3} missions/s (machine scaling {:.3} of ideal, median of the rounds)",
@@ -418,15 +423,17 @@ async fn main() {
         for (what, mid) in [("finished", &id), ("queued", &queued_id)] {
             let (addr, path) = (app.addr, format!("/api/missions/{mid}"));
             let secs = wrk_seconds;
+            let steal = sar_e2e::steal::StealMonitor::start();
             let r = tokio::task::spawn_blocking(move || {
                 sar_e2e::open_loop::run(addr, &path, rate, Duration::from_secs(secs), 32)
             })
             .await
             .unwrap()
             .expect("open-loop run");
+            let steal = sar_e2e::steal::describe(steal.stop());
             let (_, running) = app.get_json("/api/missions?status=running").await;
             println!(
-                "load: open loop, GET /api/missions/{{id}} of a {what} mission at {rate:.0} req/s for {secs} s over 32 connections ({} missions running at the end): {} answers ({} not 200) = {:.0} req/s; latency from the scheduled time p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, max {:.2} ms; from the send p50 {:.2} ms, p99 {:.2} ms",
+                "load: open loop, GET /api/missions/{{id}} of a {what} mission at {rate:.0} req/s for {secs} s over 32 connections ({} missions running at the end): {} answers ({} not 200) = {:.0} req/s; latency from the scheduled time p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, max {:.2} ms; from the send p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms{steal}",
                 running["missions"].as_array().map_or(0, |a| a.len()),
                 r.ok + r.not_ok,
                 r.not_ok,
@@ -438,6 +445,7 @@ async fn main() {
                 r.scheduled_ms(1.0),
                 r.sent_ms(0.5),
                 r.sent_ms(0.99),
+                r.sent_ms(1.0),
             );
         }
         app.stop().await;

@@ -11,6 +11,7 @@ use serde_json::Value;
 pub mod browser;
 pub mod open_loop;
 pub mod process;
+pub mod steal;
 
 /// Upper bound of any single wait in these helpers.
 pub const WAIT: Duration = Duration::from_secs(120);
