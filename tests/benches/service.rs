@@ -73,41 +73,68 @@ fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-/// Missions per second of plain `sim_core::run` on `threads` threads taking
+/// One throughput measurement.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    /// Missions per second over the span.
+    rate: f64,
+    /// Mean wall time of one simulation, s.
+    mean_sim_s: f64,
+    /// Σ simulation wall / (threads × span): the share of the span the threads spent
+    /// simulating. What the service adds shows here, apart from the machine's speed.
+    busy: f64,
+}
+
+/// Plain `sim_core::run` on `threads` threads taking
 /// `threads × per_thread` missions from one shared counter, in the order the service's
 /// batch queues them (seeds 0.., each with `uav_ugv` then `slam_ugv`), no service
 /// involved.
-fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> f64 {
+fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> Run {
     let scenario = sim_core::scenario::builtin("scenario-1").expect("built-in");
     let total = threads as u64 * per_thread;
     let next = std::sync::atomic::AtomicU64::new(0);
     let t0 = Instant::now();
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            let (scenario, next) = (&scenario, &next);
-            s.spawn(move || {
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    if i >= total {
-                        break;
+    let sim_s: f64 = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                let (scenario, next) = (&scenario, &next);
+                s.spawn(move || {
+                    let mut sim_s = 0.0;
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if i >= total {
+                            break;
+                        }
+                        let options = sim_core::MissionOptions {
+                            team: if i % 2 == 0 {
+                                sim_core::Team::UavUgv
+                            } else {
+                                sim_core::Team::SlamUgv
+                            },
+                            seed: i / 2,
+                            time_limit_s,
+                            ..Default::default()
+                        };
+                        let t = Instant::now();
+                        let r = sim_core::run(scenario, &options).expect("runs");
+                        sim_s += t.elapsed().as_secs_f64();
+                        assert!(r.sim_time_s > 0.0);
                     }
-                    let options = sim_core::MissionOptions {
-                        team: if i % 2 == 0 {
-                            sim_core::Team::UavUgv
-                        } else {
-                            sim_core::Team::SlamUgv
-                        },
-                        seed: i / 2,
-                        time_limit_s,
-                        ..Default::default()
-                    };
-                    let r = sim_core::run(scenario, &options).expect("runs");
-                    assert!(r.sim_time_s > 0.0);
-                }
-            });
-        }
+                    sim_s
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("bare thread"))
+            .sum()
     });
-    total as f64 / t0.elapsed().as_secs_f64()
+    let span = t0.elapsed().as_secs_f64();
+    Run {
+        rate: total as f64 / span,
+        mean_sim_s: sim_s / total as f64,
+        busy: sim_s / (threads as f64 * span),
+    }
 }
 
 /// Wait for a batch with cheap polls (is any of its missions still queued or running?),
@@ -143,7 +170,7 @@ fn unix_s(rfc3339: &Value) -> Option<f64> {
 /// Missions per second of the service with `workers` workers: from the first mission's
 /// start to the last one's end as stored (so the time to accept the batch and to notice
 /// its end are not counted).
-async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: WorkerPolicy) -> f64 {
+async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: WorkerPolicy) -> Run {
     let app = spawn_app_with(|c| {
         c.workers = workers;
         c.worker_policy = policy;
@@ -181,7 +208,11 @@ async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: Wo
         "throughput: {workers} worker(s) ({policy:?}): {n} missions of {time_limit_s} s simulated in {busy:.2} s from first start to last end ({wall:.2} s from the POST to noticing the end) = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
     );
     app.stop().await;
-    rate
+    Run {
+        rate,
+        mean_sim_s: mean_sim,
+        busy: sims.iter().sum::<f64>() / (workers as f64 * busy),
+    }
 }
 
 fn wrk(url: &str, seconds: u64) -> Option<String> {
@@ -327,25 +358,38 @@ async fn main() {
         // drift in the machine's speed does not favour any; medians over rounds.
         let rounds: usize = env_or("SAR_BENCH_THROUGHPUT_ROUNDS", 5);
         let policies = throughput_policies();
-        bare_rate(1, 2, time_limit_s);
+        let _warm_up = bare_rate(1, 2, time_limit_s);
         let (mut bare1, mut bare_n) = (Vec::new(), Vec::new());
         let mut single = vec![Vec::new(); policies.len()];
         let mut pool = vec![Vec::new(); policies.len()];
+        // Per round: busy fractions and per-mission simulation walls of each run.
+        let (mut bare_runs, mut service_runs) = (Vec::new(), vec![Vec::new(); policies.len()]);
         for round in 1..=rounds {
             let steal = sar_e2e::steal::StealMonitor::start();
-            let b1 = bare_rate(1, per_worker, time_limit_s);
-            let bn = bare_rate(cores, per_worker, time_limit_s);
+            let (b1_run, bn_run) = (
+                bare_rate(1, per_worker, time_limit_s),
+                bare_rate(cores, per_worker, time_limit_s),
+            );
+            let (b1, bn) = (b1_run.rate, bn_run.rate);
             bare1.push(b1);
             bare_n.push(bn);
+            bare_runs.push((b1_run, bn_run));
             for (k, &policy) in policies.iter().enumerate() {
-                let one = throughput(1, per_worker, time_limit_s, policy).await;
-                let all = throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
+                let one_run = throughput(1, per_worker, time_limit_s, policy).await;
+                let all_run =
+                    throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
+                let (one, all) = (one_run.rate, all_run.rate);
                 single[k].push(one);
                 pool[k].push(all);
+                service_runs[k].push((one_run, all_run));
                 println!(
-                    "throughput: round {round} ({policy:?}): bare 1 thread {b1:.3}, bare {cores} threads {bn:.3}, 1 worker {one:.3}, {cores} workers {all:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}",
+                    "throughput: round {round} ({policy:?}): bare 1 thread {b1:.3}, bare {cores} threads {bn:.3}, 1 worker {one:.3}, {cores} workers {all:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}; busy: bare {:.3} / {:.3}, service {:.3} / {:.3}",
                     all / (cores as f64 * b1),
-                    all / (cores as f64 * one)
+                    all / (cores as f64 * one),
+                    b1_run.busy,
+                    bn_run.busy,
+                    one_run.busy,
+                    all_run.busy,
                 );
             }
             println!(
@@ -359,7 +403,34 @@ async fn main() {
             median(&bare_n),
             median(&ratio(&bare_n, &bare1, cores as f64)),
         );
+        let med = |runs: &[(Run, Run)], f: &dyn Fn(&(Run, Run)) -> f64| {
+            median(&runs.iter().map(f).collect::<Vec<_>>())
+        };
+        println!(
+            "throughput: bare sim-core, medians: busy {:.3} on 1 thread, {:.3} on {cores}; simulation wall {:.4} s alone, {:.4} s {cores} at once ({:.3}×)",
+            med(&bare_runs, &|r| r.0.busy),
+            med(&bare_runs, &|r| r.1.busy),
+            med(&bare_runs, &|r| r.0.mean_sim_s),
+            med(&bare_runs, &|r| r.1.mean_sim_s),
+            med(&bare_runs, &|r| r.1.mean_sim_s / r.0.mean_sim_s),
+        );
         for (k, policy) in policies.iter().enumerate() {
+            let runs = &service_runs[k];
+            println!(
+                "throughput ({policy:?}): service, medians: busy {:.3} with 1 worker, {:.3} with {cores}; simulation wall {:.4} s alone, {:.4} s {cores} at once ({:.3}×); {cores}-worker simulation wall / bare {cores}-thread one {:.3}",
+                med(runs, &|r| r.0.busy),
+                med(runs, &|r| r.1.busy),
+                med(runs, &|r| r.0.mean_sim_s),
+                med(runs, &|r| r.1.mean_sim_s),
+                med(runs, &|r| r.1.mean_sim_s / r.0.mean_sim_s),
+                median(
+                    &runs
+                        .iter()
+                        .zip(&bare_runs)
+                        .map(|(s, b)| s.1.mean_sim_s / b.1.mean_sim_s)
+                        .collect::<Vec<_>>()
+                ),
+            );
             println!(
                 "throughput ({policy:?}): service 1 worker {:.3}, {cores} workers {:.3} missions/s; medians of the rounds' ratios: pool / (cores × single-run speed) = {:.3}; pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}; pool / (cores × 1 worker) = {:.3}",
                 median(&single[k]),
