@@ -550,23 +550,31 @@ async fn main() {
     if want("viewers") {
         // 4. Viewers.
         let probes: u64 = env_or("SAR_BENCH_PROBES", 10);
-        // Alternate the two cases so warm-up and drift do not favour either.
+        // Alternate the two cases so warm-up and drift do not favour either; the machine's
+        // drift moves single rounds by ±10 %, as much as the target, so 7 rounds and the
+        // median of their ratios.
         let (mut alone, mut watched, mut rate) = (Vec::new(), Vec::new(), 0.0);
-        let rounds: usize = env_or("SAR_BENCH_VIEWER_ROUNDS", 3);
+        let rounds: usize = env_or("SAR_BENCH_VIEWER_ROUNDS", 7);
         for _ in 0..rounds {
             alone.push(probes_beside_watched_mission(0, probes).await.0);
             let (w, r) = probes_beside_watched_mission(viewers, probes).await;
             watched.push(w);
             rate = r;
         }
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let slowdown: Vec<f64> = ratio(&watched, &alone, 1.0)
+            .iter()
+            .map(|r| (r - 1.0) * 100.0)
+            .collect();
+        let (lo, hi) = slowdown
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
         println!(
-            "viewers at 10 Hz (worker policy {:?}, nice {}): probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each = {:+.1} %",
+            "viewers at 10 Hz (worker policy {:?}, nice {}): probe missions (600 s slam_ugv, unpaced) beside a real-time mission: {:.3} s wall each with 0 viewers {alone:.3?}, {:.3} s with {viewers} viewers {watched:.3?} receiving {rate:.1} msg/s each; slowdown median of the rounds {:+.1} % (rounds {lo:+.1} to {hi:+.1} %)",
             bench_worker_policy(),
             env_or::<i32>("SAR_BENCH_WORKER_NICE", 10),
-            mean(&alone),
-            mean(&watched),
-            (mean(&watched) / mean(&alone) - 1.0) * 100.0
+            median(&alone),
+            median(&watched),
+            median(&slowdown),
         );
         let (alone, _) = unpaced_mission_with_viewers(0).await;
         let (watched, msgs) = unpaced_mission_with_viewers(viewers).await;
