@@ -290,19 +290,19 @@ async fn run_job(
             encoder,
         )
     };
-    if sim_thread.is_none() {
-        match SimThread::spawn(
+    let end = match sim_thread {
+        Some(thread) => thread.start(task),
+        None => match SimThread::spawn(
             format!("sim-{worker}"),
             state.config.worker_policy,
             state.config.worker_nice,
         ) {
-            Ok(t) => *sim_thread = Some(t),
-            Err(e) => tracing::error!(worker, error = %e, "could not start a simulation thread"),
-        }
-    }
-    let end = match sim_thread.as_ref() {
-        Some(thread) => thread.start(task),
-        None => PendingEnd::failed(SimThreadError::Spawn),
+            Ok(thread) => sim_thread.insert(thread).start(task),
+            Err(e) => {
+                tracing::error!(worker, error = %e, "could not start a simulation thread");
+                PendingEnd::failed(SimThreadError::Spawn(e.to_string()))
+            }
+        },
     };
     let stepped = async {
         let _ = stepped_rx.await;
@@ -403,9 +403,9 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
             state.hub.close(id);
         }
         Ok(SimEnd::Failed(msg)) => finish_failed(state, &job, &msg).await,
-        Err(SimThreadError::Spawn) => {
-            let msg = "could not start a simulation thread (see the server log)";
-            finish_failed(state, &job, msg).await;
+        Err(SimThreadError::Spawn(e)) => {
+            let msg = format!("could not start a simulation thread: {e}");
+            finish_failed(state, &job, &msg).await;
         }
         Err(SimThreadError::Panicked) => {
             let msg = "the simulation panicked (a bug: please report it with the request)";
@@ -444,8 +444,8 @@ pub async fn publish_final(state: &AppState, id: Uuid) {
 
 /// Why a simulation thread gave no answer.
 enum SimThreadError {
-    /// The OS refused a new thread (logged where it happened).
-    Spawn,
+    /// The OS refused a new thread: why.
+    Spawn(String),
     /// The simulation panicked (caught on its thread, which carries on).
     Panicked,
 }
