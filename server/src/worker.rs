@@ -304,10 +304,7 @@ async fn run_job(
             }
         },
     };
-    let stepped = async {
-        let _ = stepped_rx.await;
-    };
-    tokio::pin!(stepped);
+    tokio::pin!(stepped_rx);
     let grace = Duration::from_secs_f64(state.config.shutdown_grace_s);
     let mut grace_deadline: Option<tokio::time::Instant> = None;
     // First report after one period (a report at 0 s says nothing; short missions end
@@ -318,7 +315,7 @@ async fn run_job(
     loop {
         let deadline = grace_deadline;
         tokio::select! {
-            _ = &mut stepped => break,
+            _ = &mut stepped_rx => break,
             _ = tick.tick() => {
                 match state.store.report_progress(&claim, control.sim_time_s()).await {
                     Ok(ack) => {

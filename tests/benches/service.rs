@@ -203,7 +203,8 @@ async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: Wo
         .iter()
         .filter_map(|m| m["result"]["wall_time_s"].as_f64())
         .collect();
-    let mean_sim = sims.iter().sum::<f64>() / sims.len().max(1) as f64;
+    let sim_total: f64 = sims.iter().sum();
+    let mean_sim = sim_total / sims.len().max(1) as f64;
     println!(
         "throughput: {workers} worker(s) ({policy:?}): {n} missions of {time_limit_s} s simulated in {busy:.2} s from first start to last end ({wall:.2} s from the POST to noticing the end) = {rate:.3} missions/s (each simulation {mean_sim:.3} s wall on average)"
     );
@@ -211,7 +212,7 @@ async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: Wo
     Run {
         rate,
         mean_sim_s: mean_sim,
-        busy: sims.iter().sum::<f64>() / (workers as f64 * busy),
+        busy: sim_total / (workers as f64 * busy),
     }
 }
 
@@ -359,37 +360,33 @@ async fn main() {
         let rounds: usize = env_or("SAR_BENCH_THROUGHPUT_ROUNDS", 5);
         let policies = throughput_policies();
         let _warm_up = bare_rate(1, 2, time_limit_s);
-        let (mut bare1, mut bare_n) = (Vec::new(), Vec::new());
-        let mut single = vec![Vec::new(); policies.len()];
-        let mut pool = vec![Vec::new(); policies.len()];
-        // Per round: busy fractions and per-mission simulation walls of each run.
-        let (mut bare_runs, mut service_runs) = (Vec::new(), vec![Vec::new(); policies.len()]);
+        // Per round: bare on (1, cores) threads, and per policy the service with (1, cores)
+        // workers.
+        let mut bare_runs: Vec<(Run, Run)> = Vec::new();
+        let mut service_runs: Vec<Vec<(Run, Run)>> = vec![Vec::new(); policies.len()];
         for round in 1..=rounds {
             let steal = sar_e2e::steal::StealMonitor::start();
-            let (b1_run, bn_run) = (
+            let (b1, bn) = (
                 bare_rate(1, per_worker, time_limit_s),
                 bare_rate(cores, per_worker, time_limit_s),
             );
-            let (b1, bn) = (b1_run.rate, bn_run.rate);
-            bare1.push(b1);
-            bare_n.push(bn);
-            bare_runs.push((b1_run, bn_run));
+            bare_runs.push((b1, bn));
             for (k, &policy) in policies.iter().enumerate() {
-                let one_run = throughput(1, per_worker, time_limit_s, policy).await;
-                let all_run =
-                    throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
-                let (one, all) = (one_run.rate, all_run.rate);
-                single[k].push(one);
-                pool[k].push(all);
-                service_runs[k].push((one_run, all_run));
+                let one = throughput(1, per_worker, time_limit_s, policy).await;
+                let all = throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
+                service_runs[k].push((one, all));
                 println!(
-                    "throughput: round {round} ({policy:?}): bare 1 thread {b1:.3}, bare {cores} threads {bn:.3}, 1 worker {one:.3}, {cores} workers {all:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}; busy: bare {:.3} / {:.3}, service {:.3} / {:.3}",
-                    all / (cores as f64 * b1),
-                    all / (cores as f64 * one),
-                    b1_run.busy,
-                    bn_run.busy,
-                    one_run.busy,
-                    all_run.busy,
+                    "throughput: round {round} ({policy:?}): bare 1 thread {:.3}, bare {cores} threads {:.3}, 1 worker {:.3}, {cores} workers {:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}; busy: bare {:.3} / {:.3}, service {:.3} / {:.3}",
+                    b1.rate,
+                    bn.rate,
+                    one.rate,
+                    all.rate,
+                    all.rate / (cores as f64 * b1.rate),
+                    all.rate / (cores as f64 * one.rate),
+                    b1.busy,
+                    bn.busy,
+                    one.busy,
+                    all.busy,
                 );
             }
             println!(
@@ -397,48 +394,42 @@ async fn main() {
                 sar_e2e::steal::describe(steal.stop())
             );
         }
+        let n = cores as f64;
+        // The median over the rounds of a figure of round i.
+        let over = |f: &dyn Fn(usize) -> f64| median(&(0..rounds).map(f).collect::<Vec<_>>());
+        let b = &bare_runs;
         println!(
             "throughput: medians over {rounds} rounds: bare sim-core 1 thread {:.3} missions/s, {cores} threads {:.3} missions/s (machine scaling {:.3} of ideal, median of the rounds)",
-            median(&bare1),
-            median(&bare_n),
-            median(&ratio(&bare_n, &bare1, cores as f64)),
+            over(&|i| b[i].0.rate),
+            over(&|i| b[i].1.rate),
+            over(&|i| b[i].1.rate / (n * b[i].0.rate)),
         );
-        let med = |runs: &[(Run, Run)], f: &dyn Fn(&(Run, Run)) -> f64| {
-            median(&runs.iter().map(f).collect::<Vec<_>>())
-        };
         println!(
             "throughput: bare sim-core, medians: busy {:.3} on 1 thread, {:.3} on {cores}; simulation wall {:.4} s alone, {:.4} s {cores} at once ({:.3}×)",
-            med(&bare_runs, &|r| r.0.busy),
-            med(&bare_runs, &|r| r.1.busy),
-            med(&bare_runs, &|r| r.0.mean_sim_s),
-            med(&bare_runs, &|r| r.1.mean_sim_s),
-            med(&bare_runs, &|r| r.1.mean_sim_s / r.0.mean_sim_s),
+            over(&|i| b[i].0.busy),
+            over(&|i| b[i].1.busy),
+            over(&|i| b[i].0.mean_sim_s),
+            over(&|i| b[i].1.mean_sim_s),
+            over(&|i| b[i].1.mean_sim_s / b[i].0.mean_sim_s),
         );
-        for (k, policy) in policies.iter().enumerate() {
-            let runs = &service_runs[k];
+        for (policy, s) in policies.iter().zip(&service_runs) {
             println!(
                 "throughput ({policy:?}): service, medians: busy {:.3} with 1 worker, {:.3} with {cores}; simulation wall {:.4} s alone, {:.4} s {cores} at once ({:.3}×); {cores}-worker simulation wall / bare {cores}-thread one {:.3}",
-                med(runs, &|r| r.0.busy),
-                med(runs, &|r| r.1.busy),
-                med(runs, &|r| r.0.mean_sim_s),
-                med(runs, &|r| r.1.mean_sim_s),
-                med(runs, &|r| r.1.mean_sim_s / r.0.mean_sim_s),
-                median(
-                    &runs
-                        .iter()
-                        .zip(&bare_runs)
-                        .map(|(s, b)| s.1.mean_sim_s / b.1.mean_sim_s)
-                        .collect::<Vec<_>>()
-                ),
+                over(&|i| s[i].0.busy),
+                over(&|i| s[i].1.busy),
+                over(&|i| s[i].0.mean_sim_s),
+                over(&|i| s[i].1.mean_sim_s),
+                over(&|i| s[i].1.mean_sim_s / s[i].0.mean_sim_s),
+                over(&|i| s[i].1.mean_sim_s / b[i].1.mean_sim_s),
             );
             println!(
                 "throughput ({policy:?}): service 1 worker {:.3}, {cores} workers {:.3} missions/s; medians of the rounds' ratios: pool / (cores × single-run speed) = {:.3}; pool / bare {cores} threads = {:.3}; 1 worker / bare 1 thread = {:.3}; pool / (cores × 1 worker) = {:.3}",
-                median(&single[k]),
-                median(&pool[k]),
-                median(&ratio(&pool[k], &bare1, cores as f64)),
-                median(&ratio(&pool[k], &bare_n, 1.0)),
-                median(&ratio(&single[k], &bare1, 1.0)),
-                median(&ratio(&pool[k], &single[k], cores as f64)),
+                over(&|i| s[i].0.rate),
+                over(&|i| s[i].1.rate),
+                over(&|i| s[i].1.rate / (n * b[i].0.rate)),
+                over(&|i| s[i].1.rate / b[i].1.rate),
+                over(&|i| s[i].0.rate / b[i].0.rate),
+                over(&|i| s[i].1.rate / (n * s[i].0.rate)),
             );
         }
     }
