@@ -15,6 +15,8 @@
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
 //! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
+//! - [`string_functions`]: re-executes the binary so that glibc's `memset`/`memmove` are
+//!   not its AVX-512 variants (slower for rapier's many tiny clears).
 //! - `main.rs` (binary `sar`): parses flags and calls into this library.
 
 use std::future::Future;
@@ -43,6 +45,7 @@ pub mod routes;
 pub mod startup;
 pub mod stats;
 pub mod store;
+pub mod string_functions;
 pub mod worker;
 
 pub use routes::router;
@@ -132,6 +135,7 @@ pub async fn serve(
         addr = %listener.local_addr()?,
         workers = config.workers,
         db = %config.db.display(),
+        string_functions = %string_functions::describe(),
         "SAR Mission Control serving"
     );
     let signal = {

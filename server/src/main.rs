@@ -31,6 +31,8 @@ enum Command {
 }
 
 fn main() {
+    // Before anything else (threads, files): it may execute this binary again.
+    sar_server::string_functions::reexec_if_helpful();
     let parsed = Cli::try_parse().unwrap_or_else(|e| cli::exit_on_parse_error(e));
     match parsed.command {
         Some(Command::Cli(command)) => {

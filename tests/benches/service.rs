@@ -336,8 +336,18 @@ async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64
     (walls.iter().sum::<f64>() / walls.len() as f64, rate)
 }
 
-#[tokio::main(flavor = "multi_thread")]
-async fn main() {
+fn main() {
+    // Bare sim-core and the service run in this process: both get the same string
+    // functions as the `sar` binary (it may execute this bench again).
+    sar_server::string_functions::reexec_if_helpful();
+    tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .expect("tokio runtime")
+        .block_on(bench());
+}
+
+async fn bench() {
     let time_limit_s: f64 = env_or("SAR_BENCH_TIME_LIMIT_S", 600.0);
     // Per worker (and per bare thread). A finite batch ends with some workers idle while
     // the last missions finish (up to one 600 s `slam_ugv` mission, ~0.4 s here), so
@@ -350,7 +360,10 @@ async fn main() {
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
-    println!("machine: {cores} cores");
+    println!(
+        "machine: {cores} cores; {}",
+        sar_server::string_functions::describe()
+    );
 
     if want("throughput") {
         // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the

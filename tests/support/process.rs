@@ -91,13 +91,15 @@ pub fn sar_binary() -> PathBuf {
     .clone()
 }
 
-/// A `Command` for the `sar` binary with a clean `SAR_*` environment, plain (uncoloured)
+/// A `Command` for the `sar` binary with a clean `SAR_*` environment, no `GLIBC_TUNABLES`, plain (uncoloured)
 /// INFO logs, and the repository's `static/` directory.
 pub fn sar_command() -> Command {
     let mut cmd = Command::new(sar_binary());
     for v in SAR_ENV {
         cmd.env_remove(v);
     }
+    // `sar` chooses its glibc tunables itself (see `sar_server::string_functions`).
+    cmd.env_remove(sar_server::string_functions::ENV);
     cmd.env("RUST_LOG", "info")
         .env("NO_COLOR", "1")
         .env(

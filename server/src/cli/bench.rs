@@ -275,7 +275,8 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nOne thread; whole missions with set-up, seed 0, default options; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from profiled missions run apart for the same budget."
+        "\nOne thread; whole missions with set-up, seed 0, default options; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from profiled missions run apart for the same budget; {}.",
+        crate::string_functions::describe()
     );
     s
 }
