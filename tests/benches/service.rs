@@ -370,10 +370,11 @@ async fn bench() {
     );
 
     if want("throughput") {
-        // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, then the
+        // 1. Throughput: bare sim-core (no service) on 1 and on `cores` threads, and the
         // service with 1 and `cores` workers (for each worker policy asked for), on the
-        // same missions, in turn in each of several rounds (after a warm-up), so that
-        // drift in the machine's speed does not favour any; medians over rounds.
+        // same missions, in turn in each of several rounds (after a warm-up), in an order
+        // reversed every other round, so that drift in the machine's speed does not
+        // favour any; medians over rounds.
         let rounds: usize = env_or("SAR_BENCH_THROUGHPUT_ROUNDS", 5);
         let policies = throughput_policies();
         let _warm_up = bare_rate(1, 2, time_limit_s);
@@ -383,14 +384,44 @@ async fn bench() {
         let mut service_runs: Vec<Vec<(Run, Run)>> = vec![Vec::new(); policies.len()];
         for round in 1..=rounds {
             let steal = sar_e2e::steal::StealMonitor::start();
-            let (b1, bn) = (
-                bare_rate(1, per_worker, time_limit_s),
-                bare_rate(cores, per_worker, time_limit_s),
-            );
+            // Odd rounds run bare 1, bare N, then per policy the service with 1 and N
+            // workers; even rounds the same in reverse order. The machine's speed drifts by
+            // ±10 % over tens of seconds; with a fixed order, a drift would always favour
+            // the runs that come first.
+            let forward = round % 2 == 1;
+            let bare = |order: [usize; 2]| {
+                let mut runs =
+                    order.map(|threads| (threads, bare_rate(threads, per_worker, time_limit_s)));
+                runs.sort_by_key(|(threads, _)| *threads);
+                (runs[0].1, runs[1].1)
+            };
+            let bare_first = forward.then(|| bare([1, cores]));
+            let mut services = Vec::new();
+            let order: Vec<usize> = if forward {
+                (0..policies.len()).collect()
+            } else {
+                (0..policies.len()).rev().collect()
+            };
+            for k in order {
+                let policy = policies[k];
+                let (one, all) = if forward {
+                    let one = throughput(1, per_worker, time_limit_s, policy).await;
+                    (
+                        one,
+                        throughput(cores, per_worker * cores as u64, time_limit_s, policy).await,
+                    )
+                } else {
+                    let all =
+                        throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
+                    (throughput(1, per_worker, time_limit_s, policy).await, all)
+                };
+                services.push((k, one, all));
+            }
+            let (b1, bn) = bare_first.unwrap_or_else(|| bare([cores, 1]));
             bare_runs.push((b1, bn));
-            for (k, &policy) in policies.iter().enumerate() {
-                let one = throughput(1, per_worker, time_limit_s, policy).await;
-                let all = throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
+            services.sort_by_key(|(k, _, _)| *k);
+            for (k, one, all) in services {
+                let policy = policies[k];
                 service_runs[k].push((one, all));
                 println!(
                     "throughput: round {round} ({policy:?}): bare 1 thread {:.3}, bare {cores} threads {:.3}, 1 worker {:.3}, {cores} workers {:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}; busy: bare {:.3} / {:.3}, service {:.3} / {:.3}",
