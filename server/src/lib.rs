@@ -50,13 +50,6 @@ pub mod worker;
 
 pub use routes::router;
 
-/// The global allocator of the `sar` binary and the service benchmark: mimalloc. rapier
-/// allocates and frees a few small buffers every physics step; with glibc's malloc that
-/// was 3–4 % of a mission's time, and paired runs were 2–4 % faster with mimalloc
-/// (results identical). Binaries opt in with
-/// `#[global_allocator] static GLOBAL: sar_server::Allocator = sar_server::Allocator;`.
-pub use mimalloc::MiMalloc as Allocator;
-
 /// Everything a handler or worker needs, cheap to clone.
 #[derive(Clone)]
 pub struct AppState(Arc<AppInner>);

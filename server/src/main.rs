@@ -30,9 +30,6 @@ enum Command {
     Cli(cli::Command),
 }
 
-#[global_allocator]
-static GLOBAL: sar_server::Allocator = sar_server::Allocator;
-
 fn main() {
     // Before anything else (threads, files): it may execute this binary again.
     sar_server::string_functions::reexec_if_helpful();

@@ -336,10 +336,6 @@ async fn probes_beside_watched_mission(viewers: usize, probes: u64) -> (f64, f64
     (walls.iter().sum::<f64>() / walls.len() as f64, rate)
 }
 
-// The `sar` binary's allocator, for bare sim-core and the service alike.
-#[global_allocator]
-static GLOBAL: sar_server::Allocator = sar_server::Allocator;
-
 fn main() {
     // Bare sim-core and the service run in this process: both get the same string
     // functions as the `sar` binary (it may execute this bench again).
