@@ -20,8 +20,8 @@
 //!
 //! Environment: `SAR_BENCH_TIME_LIMIT_S` (simulated seconds per throughput mission,
 //! default 600), `SAR_BENCH_MISSIONS` (missions per worker for the throughput run, default
-//! 20), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_THROUGHPUT_POLICIES` (e.g.
-//! `idle,nice`: measure the service with each), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 3), `SAR_BENCH_WORKER_POLICY`
+//! 40), `SAR_BENCH_THROUGHPUT_ROUNDS` (default 5), `SAR_BENCH_THROUGHPUT_POLICIES` (e.g.
+//! `idle,nice`: measure the service with each), `SAR_BENCH_VIEWERS` (default 100), `SAR_BENCH_PROBES` (default 10), `SAR_BENCH_VIEWER_ROUNDS` (default 7), `SAR_BENCH_WORKER_POLICY`
 //! (`--worker-policy` of the throughput, load and 10 Hz viewer cases: `nice`, the
 //! default, or `idle`), `SAR_BENCH_WORKER_NICE` (its `--worker-nice`, default 10),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
