@@ -85,6 +85,14 @@ struct Run {
     busy: f64,
 }
 
+/// One measurement of a throughput round: bare sim-core on N threads, or the service
+/// (with the worker policy at this index) with N workers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Case {
+    Bare(usize),
+    Service(usize, usize),
+}
+
 /// Plain `sim_core::run` on `threads` threads taking
 /// `threads × per_thread` missions from one shared counter, in the order the service's
 /// batch queues them (seeds 0.., each with `uav_ugv` then `slam_ugv`), no service
@@ -384,40 +392,31 @@ async fn bench() {
             // workers; even rounds the same in reverse order. The machine's speed drifts by
             // ±10 % over tens of seconds; with a fixed order, a drift would always favour
             // the runs that come first.
-            let forward = round % 2 == 1;
-            let bare = |order: [usize; 2]| {
-                let mut runs =
-                    order.map(|threads| (threads, bare_rate(threads, per_worker, time_limit_s)));
-                runs.sort_by_key(|(threads, _)| *threads);
-                (runs[0].1, runs[1].1)
-            };
-            let bare_first = forward.then(|| bare([1, cores]));
-            let mut services = Vec::new();
-            let order: Vec<usize> = if forward {
-                (0..policies.len()).collect()
-            } else {
-                (0..policies.len()).rev().collect()
-            };
-            for k in order {
-                let policy = policies[k];
-                let (one, all) = if forward {
-                    let one = throughput(1, per_worker, time_limit_s, policy).await;
-                    (
-                        one,
-                        throughput(cores, per_worker * cores as u64, time_limit_s, policy).await,
-                    )
-                } else {
-                    let all =
-                        throughput(cores, per_worker * cores as u64, time_limit_s, policy).await;
-                    (throughput(1, per_worker, time_limit_s, policy).await, all)
-                };
-                services.push((k, one, all));
+            let mut cases = vec![Case::Bare(1), Case::Bare(cores)];
+            for k in 0..policies.len() {
+                cases.extend([Case::Service(k, 1), Case::Service(k, cores)]);
             }
-            let (b1, bn) = bare_first.unwrap_or_else(|| bare([cores, 1]));
+            if round % 2 == 0 {
+                cases.reverse();
+            }
+            let mut measured = std::collections::HashMap::new();
+            for case in cases {
+                let run = match case {
+                    Case::Bare(threads) => bare_rate(threads, per_worker, time_limit_s),
+                    Case::Service(k, workers) => {
+                        let missions = per_worker * workers as u64;
+                        throughput(workers, missions, time_limit_s, policies[k]).await
+                    }
+                };
+                measured.insert(case, run);
+            }
+            let (b1, bn) = (measured[&Case::Bare(1)], measured[&Case::Bare(cores)]);
             bare_runs.push((b1, bn));
-            services.sort_by_key(|(k, _, _)| *k);
-            for (k, one, all) in services {
-                let policy = policies[k];
+            for (k, &policy) in policies.iter().enumerate() {
+                let (one, all) = (
+                    measured[&Case::Service(k, 1)],
+                    measured[&Case::Service(k, cores)],
+                );
                 service_runs[k].push((one, all));
                 println!(
                     "throughput: round {round} ({policy:?}): bare 1 thread {:.3}, bare {cores} threads {:.3}, 1 worker {:.3}, {cores} workers {:.3} missions/s: pool / (cores × single-run speed) = {:.3}; pool / (cores × 1 worker) = {:.3}; busy: bare {:.3} / {:.3}, service {:.3} / {:.3}",
