@@ -195,10 +195,24 @@ impl OccupancyGrid {
         }
     }
 
+    /// The map update of one step from the four sensor readings (SPEC §5.2): each raw
+    /// value (front, left, back, right) becomes a distance by [`crate::ir::distance_from_raw`]
+    /// and is integrated by [`OccupancyGrid::integrate_ray_dir`] from the robot's GPS point
+    /// along its sensor's axis (θ + 0, +π/2, +π, −π/2).
+    pub fn integrate_readings(&mut self, position: [f64; 2], heading: f64, raw: &[f64; 4]) {
+        let (s, c) = heading.sin_cos();
+        // The axes are the heading turned by multiples of 90°: no further sin/cos.
+        let axes = [[c, s], [-s, c], [-c, -s], [s, -c]];
+        for (axis, &r) in axes.iter().zip(raw) {
+            self.integrate_ray_dir(position, *axis, crate::ir::distance_from_raw(r));
+        }
+    }
+
     /// The path check: sample from 0.1 m to min(0.5 m, |to − from|) in 0.05 m steps along
-    /// the unit vector from `from` to `to`; the first sample outside the grid or on a
-    /// cell > 0.6 blocks, and is returned. `None`: the path ahead is clear (also when the
-    /// target is closer than 0.1 m).
+    /// the unit vector from `from` to `to`; the first sample on a cell > 0.6 blocks, and is
+    /// returned. Indices are clamped (SPEC §5.2), so a sample off the grid reads its border
+    /// cell: nothing is "outside". `None`: the path ahead is clear (also when the target is
+    /// closer than 0.1 m).
     pub fn path_check(&self, from: [f64; 2], to: [f64; 2]) -> Option<[f64; 2]> {
         let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
         let dist = dx.hypot(dy);
@@ -215,7 +229,7 @@ impl OccupancyGrid {
                 return None;
             }
             let p = [from[0] + t * u[0], from[1] + t * u[1]];
-            if !self.contains(p) || self.value(p) > OCCUPIED_THRESHOLD {
+            if self.value(p) > OCCUPIED_THRESHOLD {
                 return Some(p);
             }
             k += 1;
@@ -231,17 +245,16 @@ impl OccupancyGrid {
         )
     }
 
-    /// A detour candidate is clear when it lies on the grid and no cell of the 3 × 3
-    /// neighbourhood of its cell (cut at the grid's edge) is occupied (> 0.6). Unknown
-    /// cells do not block.
+    /// A detour candidate is clear when no cell of the 3 × 3 neighbourhood of its
+    /// (clamped) cell is occupied (> 0.6), where a neighbour off the grid counts as
+    /// occupied (SPEC §5.2): so a candidate on, or clamped to, a border cell is never
+    /// clear. Unknown cells do not block.
     pub fn is_clear(&self, p: [f64; 2]) -> bool {
-        if !self.contains(p) {
+        let (i, j) = self.index(p);
+        if i == 0 || j == 0 || i + 1 >= self.n || j + 1 >= self.n {
             return false;
         }
-        let (i, j) = self.index(p);
-        let lo = |k: usize| k.saturating_sub(1);
-        let hi = |k: usize| (k + 1).min(self.n - 1);
-        (lo(i)..=hi(i)).all(|a| (lo(j)..=hi(j)).all(|b| self.get(a, b) <= OCCUPIED_THRESHOLD))
+        (i - 1..=i + 1).all(|a| (j - 1..=j + 1).all(|b| self.get(a, b) <= OCCUPIED_THRESHOLD))
     }
 
     /// Set a cell directly (tests and replays).
@@ -342,10 +355,15 @@ mod tests {
         // target within 0.25 m: only samples up to 0.25 are checked
         g.set(6, 5, 1.0);
         assert_eq!(g.path_check([1.0, 1.0], [1.25, 1.0]), None);
-        // leaving the grid blocks: from (0.2, 2) westwards, 0.1 m → x = 0.1 is on the
-        // edge (inside), 0.15 → 0.05 is outside
-        let p = g.path_check([0.2, 2.0], [-1.0, 2.0]).unwrap();
-        assert!((p[0] - 0.05).abs() < 1e-9);
+        // indices are clamped: from (0.2, 2) westwards the samples off the grid read the
+        // border cell i = 0, which is unknown (−1): nothing blocks
+        assert_eq!(g.path_check([0.2, 2.0], [-1.0, 2.0]), None);
+        // … and an occupied border cell blocks at the first sample that clamps to it
+        let (_, j) = g.index([0.0, 2.0]);
+        g.set(0, j, 1.0);
+        let p = g.path_check([0.4, 2.0], [-1.0, 2.0]).unwrap();
+        // samples x = 0.3, 0.25, 0.2, 0.15: i = ⌊(x − 0.1)/0.195⌋ = 1, 0 at x < 0.295
+        assert!((p[0] - 0.25).abs() < 1e-9, "{p:?}");
     }
 
     #[test]
@@ -368,10 +386,32 @@ mod tests {
         g.set(i + 1, j + 1, 0.2);
         g.set(i + 2, j, 0.9);
         assert!(g.is_clear(p));
-        assert!(!g.is_clear([5.0, 2.0]), "off the grid is never clear");
-        // at the corner the neighbourhood is cut, not wrapped
-        g.set(19, 0, 1.0);
-        assert!(!g.is_clear([3.99, 0.01]));
-        assert!(g.is_clear([0.11, 3.89]));
+        // off the grid clamps to a border cell, whose off-grid neighbours count as occupied
+        assert!(!g.is_clear([5.0, 2.0]), "clamped to the border: never clear");
+        assert!(!g.is_clear([3.99, 0.01]), "border cell");
+        assert!(!g.is_clear([0.11, 2.0]), "border column i = 0");
+        // one cell in from the corner the whole 3 × 3 is on the grid
+        assert!(g.is_clear([0.11 + 0.195, 0.01 + 0.195]));
+    }
+
+    #[test]
+    fn four_readings_update_along_the_sensor_axes() {
+        // robot at (1.0, 1.0), heading 0; front raw 77 → d = 0.4·(1 − 77/154) = 0.2 m:
+        // samples 0, 0.05, 0.10, 0.15 along +x, end cell at x = 1.2 set to 1.0. Left raw 0
+        // → d = 0.4: samples 0 … 0.35 along +y, no end cell. Back and right: raw 154 →
+        // d = 0: no sample, end cell at the robot's own position set to 1.0.
+        let mut g = builtin();
+        g.integrate_readings([1.0, 1.0], 0.0, &[77.0, 0.0, 154.0, 154.0]);
+        assert_eq!(g.value([1.2, 1.0]), 1.0, "front hit");
+        // cell (4, 5) holds x 1.0 and 1.05 (two front samples) and y 1.0, 1.05, 1.1,
+        // 1.15 of the left ray would lower j = 5 … but the d = 0 readings set it to 1.0
+        assert_eq!(g.value([1.0, 1.0]), 1.0, "a zero-distance reading marks the robot's cell");
+        // left: y samples 1.0 … 1.35; j = ⌊y/0.195⌋: 5 (y < 1.17), 6 (1.17 ≤ y < 1.365)
+        // cell (4, 6) gets samples y = 1.2, 1.25, 1.3, 1.35: 0.5 − 4·0.05 = 0.3
+        assert!((g.get(4, 6) - 0.3).abs() < 1e-6, "{}", g.get(4, 6));
+        assert_eq!(g.get(4, 7), -1.0, "nothing beyond 0.4 m");
+        // cells behind and to the right were not sampled
+        assert_eq!(g.value([0.8, 1.0]), -1.0);
+        assert_eq!(g.value([1.0, 0.7]), -1.0);
     }
 }

@@ -212,90 +212,73 @@ pub const MAX_OBJECT_SIZE: f64 = 100.0;
 /// Highest start altitude or waypoint altitude, m.
 pub const MAX_ALTITUDE: f64 = 100.0;
 
-/// A rock's plan footprint at scale 1, full extents (x, y), m (SPEC §2).
-pub const ROCK_FOOTPRINT: [f64; 2] = [0.133, 0.111];
+/// The reference rock mesh (SPEC §2): Webots `Rock.proto` (type regular) at scale 1, in
+/// metres, z up — 21 vertices and 38 triangles, from `data/rock-mesh.json` (a copy of the
+/// study's file). Its own centre is a little off its origin; it is placed exactly as a
+/// scenario gives it (origin at the rock's `position`, turned by `yaw`, scaled by `scale`),
+/// never re-centred.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct RockMesh {
+    /// Where the mesh comes from.
+    pub source: String,
+    /// Vertices at scale 1, m.
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+}
 
-/// A rock's height at scale 1, m (SPEC §2).
-pub const ROCK_HEIGHT: f64 = 0.105;
+impl RockMesh {
+    /// The mesh's plan bounds at scale 1 around its origin: `[x_min, x_max, y_min, y_max]`, m.
+    pub fn plan_bounds(&self) -> [f64; 4] {
+        let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+        for v in &self.vertices {
+            b = [b[0].min(v[0]), b[1].max(v[0]), b[2].min(v[1]), b[3].max(v[1])];
+        }
+        b
+    }
+}
 
-/// The fixed rough convex point cloud of a rock at `scale` (SPEC §2), centred at the
-/// origin of its bounding box: at scale 1 it spans exactly 0.133 × 0.111 × 0.105 m.
-///
-/// For the world's convex-hull collider and the cameras' visual geometry (`world.rs`):
-/// scale by the scenario's `scale`, rotate by `yaw` about z, translate to `position`.
-/// Built as a flattened, slightly lopsided ellipsoid: the six axis extremes plus 20
-/// directions with radial factors between 0.78 and 0.97 (so every point lies inside the
-/// bounding box and the hull looks rough rather than smooth).
+/// The reference rock mesh, parsed once from the file compiled into the crate.
+pub fn rock_mesh() -> &'static RockMesh {
+    static MESH: std::sync::OnceLock<RockMesh> = std::sync::OnceLock::new();
+    MESH.get_or_init(|| {
+        serde_json::from_str(include_str!("../data/rock-mesh.json"))
+            .expect("the compiled-in rock mesh parses")
+    })
+}
+
+/// The reference rock mesh's vertices at `scale` in the rock's own frame (origin at the
+/// scenario's `position`, not re-centred): for the world's convex-hull collider, the IR
+/// rays and the cameras (`world.rs`) — turn by `yaw` about z and translate to `position`.
 ///
 /// ```
 /// let pts = sim_core::scenario::rock_points(3.0);
+/// assert_eq!(pts.len(), 21);
 /// let span = |k: usize| {
 ///     let (lo, hi) = pts.iter().fold((f64::MAX, f64::MIN), |(l, h), p| (l.min(p[k]), h.max(p[k])));
 ///     hi - lo
 /// };
-/// assert!((span(0) - 0.399).abs() < 1e-9 && (span(1) - 0.333).abs() < 1e-9);
+/// // about 0.133 × 0.111 m in plan and 0.105 m high at scale 1 (SPEC §2)
+/// assert!((span(0) - 3.0 * 0.1327515).abs() < 1e-9 && (span(2) - 3.0 * 0.1055908).abs() < 1e-9);
 /// ```
 pub fn rock_points(scale: f64) -> Vec<[f64; 3]> {
-    let half = [
-        0.5 * ROCK_FOOTPRINT[0],
-        0.5 * ROCK_FOOTPRINT[1],
-        0.5 * ROCK_HEIGHT,
-    ];
-    let mut pts = vec![
-        [half[0], 0.0, 0.0],
-        [-half[0], 0.0, 0.0],
-        [0.0, half[1], 0.0],
-        [0.0, -half[1], 0.0],
-        [0.0, 0.0, half[2]],
-        [0.0, 0.0, -half[2]],
-    ];
-    // (azimuth, elevation, radial factor): a fixed, hand-picked irregular set.
-    const DIRS: [(f64, f64, f64); 20] = [
-        (0.3, 0.5, 0.93),
-        (1.1, 0.4, 0.88),
-        (1.9, 0.6, 0.95),
-        (2.6, 0.3, 0.85),
-        (3.3, 0.55, 0.91),
-        (4.0, 0.45, 0.82),
-        (4.8, 0.35, 0.97),
-        (5.6, 0.6, 0.87),
-        (0.7, -0.4, 0.9),
-        (1.5, -0.55, 0.84),
-        (2.3, -0.35, 0.94),
-        (3.0, -0.5, 0.8),
-        (3.8, -0.4, 0.92),
-        (4.5, -0.6, 0.86),
-        (5.3, -0.3, 0.96),
-        (6.0, -0.45, 0.83),
-        (0.9, 1.1, 0.89),
-        (3.5, 1.0, 0.78),
-        (2.0, -1.05, 0.9),
-        (5.0, -1.0, 0.81),
-    ];
-    for (az, el, f) in DIRS {
-        pts.push([
-            half[0] * f * el.cos() * az.cos(),
-            half[1] * f * el.cos() * az.sin(),
-            half[2] * f * el.sin(),
-        ]);
-    }
-    for p in &mut pts {
-        for c in p.iter_mut() {
-            *c *= scale;
-        }
-    }
-    pts
+    rock_mesh()
+        .vertices
+        .iter()
+        .map(|v| [v[0] * scale, v[1] * scale, v[2] * scale])
+        .collect()
 }
 
-/// Is the ground point `p` inside the plan footprint of a rock (the yaw-rotated
-/// 0.133 × 0.111 · scale rectangle around its centre)?
+/// Is the ground point `p` inside the plan footprint of a rock: the mesh's plan bounding
+/// rectangle at the rock's scale, around its origin, turned by its yaw?
 pub fn in_rock_footprint(rock: &Rock, p: [f64; 2]) -> bool {
     let (dx, dy) = (p[0] - rock.position[0], p[1] - rock.position[1]);
     let (s, c) = rock.yaw.sin_cos();
     let lx = c * dx + s * dy;
     let ly = -s * dx + c * dy;
-    lx.abs() <= 0.5 * ROCK_FOOTPRINT[0] * rock.scale
-        && ly.abs() <= 0.5 * ROCK_FOOTPRINT[1] * rock.scale
+    let [x0, x1, y0, y1] = rock_mesh().plan_bounds();
+    (x0 * rock.scale..=x1 * rock.scale).contains(&lx)
+        && (y0 * rock.scale..=y1 * rock.scale).contains(&ly)
 }
 
 /// Is the point `p` inside the (yaw-rotated) volume of a box?
@@ -978,16 +961,20 @@ mod tests {
     }
 
     #[test]
-    fn rock_points_span_and_centre() {
-        let pts = rock_points(1.0);
-        for (k, want) in [0.133, 0.111, 0.105].into_iter().enumerate() {
-            let lo = pts.iter().map(|p| p[k]).fold(f64::MAX, f64::min);
-            let hi = pts.iter().map(|p| p[k]).fold(f64::MIN, f64::max);
-            assert!((hi - lo - want).abs() < 1e-12, "axis {k}");
-            assert!((hi + lo).abs() < 1e-12, "centred on axis {k}");
-        }
-        assert!(pts.len() >= 20);
+    fn rock_mesh_is_the_reference_one() {
+        let m = rock_mesh();
+        assert_eq!((m.vertices.len(), m.triangles.len()), (21, 38));
+        assert!(m.triangles.iter().flatten().all(|&k| (k as usize) < 21));
+        // the file's first vertex, unscaled and not re-centred
+        assert_eq!(m.vertices[0], [0.0282555, -0.0123062, 0.0493622]);
+        let [x0, x1, y0, y1] = m.plan_bounds();
+        assert!((x1 - x0 - 0.1327515).abs() < 1e-9 && (y1 - y0 - 0.1113739).abs() < 1e-9);
         let three = rock_points(3.0);
-        assert!((three[0][0] - 3.0 * pts[0][0]).abs() < 1e-15);
+        assert!((three[5][1] - 3.0 * m.vertices[5][1]).abs() < 1e-15);
+        // footprint: off-centre like the mesh (x reaches −0.0668·3 but only +0.0659·3)
+        let r = Rock { position: [1.0, 1.0, 0.05], scale: 3.0, yaw: 0.0 };
+        assert!(in_rock_footprint(&r, [1.0 - 0.2, 1.0]));
+        assert!(!in_rock_footprint(&r, [1.0 + 0.199, 1.0]));
     }
+
 }

@@ -12,6 +12,8 @@
 //!   [`DroneGuidedState`].
 //! - [`SlamController`]: the `slam_ugv` robot's FSM (§5.2) with its
 //!   [`crate::mapping::OccupancyGrid`], states [`SlamState`].
+//! - [`planner`]: the `grid_astar` option's A* over the robot's own grid, for either
+//!   controller.
 //!
 //! Both controllers are deterministic (the SLAM detour coin is a seeded ChaCha8 stream),
 //! allocate nothing in a steady-state step (tested with a counting allocator), and keep
@@ -20,6 +22,7 @@
 use std::f64::consts::PI;
 
 mod drone_guided;
+pub mod planner;
 mod slam;
 
 pub use drone_guided::{DroneGuidedConfig, DroneGuidedController, State as DroneGuidedState};
@@ -38,17 +41,18 @@ pub struct UgvSensors {
     pub position: [f64; 2],
     /// Compass heading, rad from +x counter-clockwise.
     pub heading: f64,
-    /// Per sensor (front, left, back, right; see [`crate::ir::SENSOR_HEADINGS`]) and ray
-    /// (see [`crate::ir::ray_angles`]): hit distance in metres, `f64::INFINITY` when the
-    /// ray hits nothing within range. Ground truth, for logging and tests; the controllers
-    /// use the raw values, as the real robot does.
-    pub ir_ray_distance: [[f64; 4]; 4],
-    /// Per sensor and ray: the raw value (lookup table, noise applied when on).
-    pub ir_ray_raw: [[f64; 4]; 4],
-    /// Per sensor: the mean of its rays' raw values.
+    /// Per sensor (front, left, back, right; see [`crate::ir::MOUNTS`]): the effective
+    /// distance D of its ray cone, m (0.4 or more when nothing is near). Ground truth, for
+    /// logging and tests; the controllers use the raw values, as the real robot does.
+    pub ir_distance: [f64; 4],
+    /// Per sensor: the raw value (lookup table at D, noise applied when on).
     pub ir_raw: [f64; 4],
     /// SLAM front camera: more than 10 % of the centred window is green.
     pub camera_green: bool,
+    /// SLAM front camera with `spotting: ranged`: the ground position of the green pixels
+    /// in view (bearing of their centroid, ground-plane intersection of their lowest row),
+    /// when `camera_green`. `None` otherwise, and always with the reference spotting.
+    pub camera_estimate: Option<[f64; 2]>,
 }
 
 impl UgvSensors {
@@ -57,15 +61,16 @@ impl UgvSensors {
         Self {
             position,
             heading,
-            ir_ray_distance: [[f64::INFINITY; 4]; 4],
-            ir_ray_raw: [[0.0; 4]; 4],
+            ir_distance: [crate::ir::MAX_RANGE; 4],
             ir_raw: [0.0; 4],
             camera_green: false,
+            camera_estimate: None,
         }
     }
 }
 
-/// Track speeds to apply this step, m/s; positive drives forward. |v| ≤ [`MAX_TRACK_SPEED`].
+/// Track speeds to apply this step, m/s; positive drives forward. The drive law asks for at
+/// most about 0.255 m/s (its steering term is not clipped, SPEC §5).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrackCommand {
     /// Left track, m/s.
@@ -129,8 +134,8 @@ pub fn normalize_angle(a: f64) -> f64 {
 /// |α| > `pivot_threshold` the robot pivots in place at v/2 towards the target (half of
 /// the distance-scaled speed); otherwise left = v·(1 − k·α), right = v·(1 + k·α).
 ///
-/// Each track is clipped to ±0.25 m/s (the motors' limit, as the reference simulator clips
-/// motor speeds), so at full speed the outer track saturates and only the inner one slows.
+/// The tracks are not clipped at 0.25 m/s (SPEC §5: the reference's motors allow 10 m/s),
+/// so at full speed the outer track runs at up to v·(1 + 0.12·0.15) ≈ 0.2545 m/s.
 ///
 /// Sign check: yaw is counter-clockwise-positive, so α > 0 means the target is to the
 /// left; the formula then makes the right track faster, which turns the robot left
@@ -208,10 +213,9 @@ impl DriveLaw {
         let command = if alpha.abs() > self.pivot_threshold {
             TrackCommand::pivot(0.5 * v, alpha > 0.0)
         } else {
-            let clamp = |s: f64| s.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
             TrackCommand {
-                left: clamp(v * (1.0 - self.steer_gain * alpha)),
-                right: clamp(v * (1.0 + self.steer_gain * alpha)),
+                left: v * (1.0 - self.steer_gain * alpha),
+                right: v * (1.0 + self.steer_gain * alpha),
             }
         };
         DriveOutput {
@@ -223,28 +227,30 @@ impl DriveLaw {
     }
 }
 
-/// The reactive front-sensor obstacle test of SPEC §5.1 (also used by the SLAM robot):
-/// an obstacle reading is a front raw value above `raw_threshold` whose change since the
-/// previous step is at most `spike_limit` (a spike filter); it counts only while the
-/// target is more than `min_target_distance` away, and is confirmed after
-/// `confirm_steps` consecutive readings. Then a blind detour point `detour_offset` to the
-/// right of the heading is driven to.
+/// The reactive front-sensor obstacle test of SPEC §5.1–5.2: an obstacle reading is a
+/// front raw value above `raw_threshold` whose change since the previous step is at most
+/// `spike_limit` (a spike filter), confirmed after `confirm_steps` consecutive readings;
+/// the drone-guided robot counts it only while its target is more than
+/// `min_target_distance` away (the SLAM robot has no such rule). Then a blind detour point
+/// `detour_offset` to the right of the heading is driven to.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrontObstacleCheck {
-    /// Front raw value above which something is ahead (1.0 ≈ within 0.4 m).
+    /// Front raw value above which something is ahead (1.0: a rock within about 0.15 m
+    /// of the sensor, a wall within about 0.23 m).
     pub raw_threshold: f64,
     /// Largest accepted change of the front reading in one step.
     pub spike_limit: f64,
-    /// The check only runs while the target is farther than this, m.
+    /// The drone-guided check only runs while the target is farther than this, m.
     pub min_target_distance: f64,
     /// Consecutive obstacle readings needed.
     pub confirm_steps: u32,
     /// Lateral offset of the blind detour point to the right, m.
     pub detour_offset: f64,
-    /// Longest time spent driving to a blind detour point before giving up on it, steps
-    /// (not in the spec: a detour point inside a rock would otherwise trap the robot
-    /// forever; 1000 steps = 8 s, four times what 0.3 m takes).
-    pub max_detour_steps: u32,
+    /// Longest time spent driving to a blind detour point before giving up on it, steps;
+    /// `None`: no limit, as in the reference (a detour point inside a rock then traps the
+    /// robot for good). The mission option `avoid_timeout_s` (default 8 s = 1000 steps, an
+    /// improvement) sets it.
+    pub max_detour_steps: Option<u32>,
 }
 
 impl Default for FrontObstacleCheck {
@@ -255,12 +261,19 @@ impl Default for FrontObstacleCheck {
             min_target_distance: 0.5,
             confirm_steps: 5,
             detour_offset: 0.3,
-            max_detour_steps: 1000,
+            max_detour_steps: Some(
+                (crate::mission::DEFAULT_AVOID_TIMEOUT_S / crate::STEP_S).round() as u32,
+            ),
         }
     }
 }
 
 impl FrontObstacleCheck {
+    /// Has a blind detour that has taken `steps` steps run out of time?
+    pub fn timed_out(&self, steps: u32) -> bool {
+        self.max_detour_steps.is_some_and(|max| steps >= max)
+    }
+
     /// Is `front` (this step's front raw value) an obstacle reading, given the previous
     /// step's `prev` (`None` on the first step: no change)?
     pub fn reading(&self, front: f64, prev: Option<f64>) -> bool {
@@ -388,16 +401,34 @@ pub(crate) mod testkit {
             }
         }
 
+        /// IR as the world models it, in the plane: each sensor's four rays cast
+        /// horizontally from its mount (the outer rays' horizontal projections), every
+        /// circle a rock (f = 0.4).
         pub fn sense(&self) -> UgvSensors {
             let mut s = UgvSensors::clear(self.position, self.heading);
-            for sensor in 0..4 {
-                let angles = ir::ray_angles(sensor);
-                for (k, a) in angles.iter().enumerate() {
-                    let d = self.ray(self.position, self.heading + a);
-                    s.ir_ray_distance[sensor][k] = d;
-                    s.ir_ray_raw[sensor][k] = ir::raw_from_distance(d);
-                }
-                s.ir_raw[sensor] = ir::sensor_raw(&s.ir_ray_raw[sensor]);
+            let (sh, ch) = self.heading.sin_cos();
+            let cone = ir::cone_directions();
+            for (sensor, m) in ir::MOUNTS.iter().enumerate() {
+                let o = [
+                    self.position[0] + ch * m.position[0] - sh * m.position[1],
+                    self.position[1] + sh * m.position[0] + ch * m.position[1],
+                ];
+                let rays = cone.map(|[a, b, z]| {
+                    let yaw = b.atan2(a);
+                    let horizontal = (a * a + b * b).sqrt();
+                    let d = self.ray(o, self.heading + m.heading + yaw) / horizontal;
+                    if d <= ir::MAX_RANGE {
+                        let _ = z;
+                        ir::IrRay {
+                            distance: d,
+                            reflectance: ir::ROCK_REFLECTANCE,
+                        }
+                    } else {
+                        ir::IrRay::MISS
+                    }
+                });
+                s.ir_distance[sensor] = ir::effective_distance(&rays);
+                s.ir_raw[sensor] = ir::raw_from_distance(s.ir_distance[sensor]);
             }
             // Camera: a victim counts as seen when it lies 0.05–0.3 m ahead within ±0.2 rad.
             s.camera_green = self.green.iter().any(|&(c, r)| {
@@ -410,8 +441,9 @@ pub(crate) mod testkit {
         }
 
         pub fn apply(&mut self, cmd: TrackCommand, dt: f64) {
-            assert!(cmd.left.abs() <= MAX_TRACK_SPEED + 1e-12);
-            assert!(cmd.right.abs() <= MAX_TRACK_SPEED + 1e-12);
+            // the drive law never asks for more than about 0.255 m/s (SPEC §5)
+            assert!(cmd.left.abs() <= 0.26);
+            assert!(cmd.right.abs() <= 0.26);
             let v = cmd.forward();
             let w = cmd.yaw_rate();
             let mid = self.heading + 0.5 * w * dt;
@@ -468,12 +500,12 @@ mod tests {
     #[test]
     fn drive_steers_left_for_positive_alpha() {
         // target at bearing 0.1 rad, 2 m: left = 0.25 · (1 − 0.012) = 0.247; right =
-        // 0.25 · 1.012 = 0.253 exceeds the motors' 0.25 m/s and is clipped, as Webots does
+        // 0.25 · 1.012 = 0.253, not clipped (SPEC §5: the motors allow 10 m/s)
         let t = [2.0 * 0.1f64.cos(), 2.0 * 0.1f64.sin()];
         let out = DriveLaw::default().command([0.0, 0.0], 0.0, t);
         assert!((out.alpha - 0.1).abs() < 1e-12);
         assert!((out.command.left - 0.247).abs() < 1e-9);
-        assert_eq!(out.command.right, 0.25);
+        assert!((out.command.right - 0.253).abs() < 1e-9);
         assert!(out.command.yaw_rate() > 0.0, "must turn left (ccw)");
     }
 
@@ -533,13 +565,12 @@ mod tests {
     #[test]
     fn kinematic_double_senses_circles() {
         let mut w = KinematicWorld::new([0.0, 0.0], 0.0);
-        w.circles.push(([0.3, 0.0], 0.1)); // surface 0.2 m ahead
+        w.circles.push(([0.3, 0.0168], 0.2)); // surface 0.0644 m ahead of the front sensor
         w.green.push(([0.0, 0.3], 0.05)); // to the left: not seen by the camera
         let s = w.sense();
-        // ray 1 at −a/6: t = 0.3·cos(a/6) − √(0.1² − (0.3·sin(a/6))²)
-        let off = crate::ir::APERTURE / 6.0;
-        let t = 0.3 * off.cos() - (0.01 - (0.3 * off.sin()).powi(2)).sqrt();
-        assert!((s.ir_ray_distance[0][1] - t).abs() < 1e-12);
+        // axial ray: 0.3 − 0.2 − 0.0356 = 0.0644 m, so D ≈ 0.0644·1.02/0.4 (the outer rays
+        // hit a little farther on the curved face)
+        assert!(s.ir_distance[0] > 0.0644 / 0.4 && s.ir_distance[0] < 0.0644 * 1.1 / 0.4);
         assert!(s.ir_raw[0] > 1.0);
         assert_eq!(s.ir_raw[1], 0.0);
         assert!(!s.camera_green);

@@ -7,9 +7,9 @@
 //!   convert at the boundary.
 //! - Walls stand just outside the floor rectangle (their inner faces are the floor edges).
 //! - The floor is a thin fixed cuboid below z = 0 for physics and the plane z = 0 for rays.
-//! - Rocks: the convex hull of the scenario module's rough point cloud
-//!   ([`crate::scenario::rock_points`], 0.133 × 0.111 × 0.105 m at scale 1), centred at the
-//!   translation and yawed, so validation, generator and physics agree on the shape.
+//! - Rocks: the convex hull of the reference rock mesh ([`crate::scenario::rock_points`],
+//!   about 0.133 × 0.111 × 0.105 m at scale 1), scaled, yawed and placed at the scenario's
+//!   translation without re-centring; the same hull serves collisions, IR and cameras.
 //! - UGV: a dynamic box (0.114 × 0.0535 × 0.045 m, 0.324 kg) whose translation along z and
 //!   rotations about x and y are **locked** (it drives on a flat floor; roll/pitch are not
 //!   modelled). Its velocity is set each step from the two track speeds, so contact with
@@ -25,6 +25,9 @@
 //! - Ray casts against the static scene are done analytically on our own copy of each
 //!   static convex solid (planes), culled by bounding spheres; a test checks them against
 //!   rapier's own `QueryPipeline` with `QueryFilter::only_fixed()`.
+//! - The UGV frame has its origin on the floor under the body's centre (SPEC §5); the
+//!   rapier body's centre sits half the body height (plus 1 mm) above it. IR sensors and
+//!   the front camera are placed from that floor origin.
 
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -34,7 +37,7 @@ use rapier3d::prelude::*;
 use crate::scenario::{Obstacle, Scenario};
 
 /// Physics step, s (SPEC §2).
-pub const DT: f64 = 0.008;
+pub const STEP_S: f64 = 0.008;
 /// Gravity, m/s².
 pub const GRAVITY: f64 = 9.81;
 /// Linear and angular damping of free bodies (SPEC §2).
@@ -58,12 +61,11 @@ pub const UGV_MASS: f64 = 0.324;
 pub const TRACK_GAUGE: f64 = 0.0792;
 /// Maximum track speed, m/s.
 pub const MAX_TRACK_SPEED: f64 = 0.25;
-/// Height of the IR sensors above the floor, m.
-pub const IR_HEIGHT: f64 = crate::ir::SENSOR_HEIGHT;
-/// Aperture over which a sensor's four rays are spread, rad.
-pub const IR_APERTURE: f64 = crate::ir::APERTURE;
-/// How far IR rays are cast, m (the table ends at 0.4 m).
-pub const IR_CAST_RANGE: f64 = 0.5;
+/// Height of the IR sensors above the floor, m (SPEC §5 mounts).
+pub const IR_HEIGHT: f64 = crate::ir::MOUNTS[0].position[2];
+/// Largest track speed the motors allow, m/s (the reference's 10 m/s: the tracks are not
+/// clipped at the drive law's 0.25 m/s, SPEC §5).
+pub const MOTOR_MAX_SPEED: f64 = 10.0;
 
 /// What a static solid is, for colours and reporting.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -90,33 +92,19 @@ pub struct ConvexSolid {
     pub color: [f64; 3],
     /// Rock, box or wall.
     pub kind: SolidKind,
-    /// The solid's cross-section at the IR sensors' height [`IR_HEIGHT`] as 2-D
-    /// half-planes `n·p ≤ d` (only the faces that cross that height: the others are
-    /// redundant in the slice), or `None` when the solid does not reach that height.
-    pub ir_slice: Option<Vec<([f64; 2], f64)>>,
+    /// Infra-red reflectance of its material (SPEC §5).
+    pub reflectance: f64,
 }
 
-/// The 2-D half-planes of the faces (plane, z-range) that cross height `h`.
-fn slice_at(
-    planes: &[(Vector3<f64>, f64)],
-    z_ranges: &[(f64, f64)],
-    h: f64,
-    z_lo: f64,
-    z_hi: f64,
-) -> Option<Vec<([f64; 2], f64)>> {
-    if h < z_lo || h > z_hi {
-        return None;
+impl SolidKind {
+    /// The material's infra-red reflectance (SPEC §5): rocks 0.4, walls and boxes 0.6.
+    pub fn reflectance(self) -> f64 {
+        match self {
+            SolidKind::Rock => crate::ir::ROCK_REFLECTANCE,
+            SolidKind::Box => crate::ir::BOX_REFLECTANCE,
+            SolidKind::Wall => crate::ir::WALL_REFLECTANCE,
+        }
     }
-    let eps = 1e-9;
-    Some(
-        planes
-            .iter()
-            .zip(z_ranges)
-            .filter(|((n, _), (lo, hi))| *lo <= h + eps && *hi >= h - eps && n.xy().norm() > 1e-9)
-            .map(|((n, d), _)| ([n.x, n.y], d - n.z * h))
-            .collect::<Vec<_>>(),
-    )
-    .filter(|v| !v.is_empty())
 }
 
 impl ConvexSolid {
@@ -140,7 +128,6 @@ impl ConvexSolid {
             .map(|v| (v - center).norm())
             .fold(0.0, f64::max);
         let mut planes: Vec<(Vector3<f64>, f64)> = Vec::new();
-        let mut z_ranges: Vec<(f64, f64)> = Vec::new();
         for t in triangles {
             let (a, b, c) = (
                 vertices[t[0] as usize],
@@ -159,30 +146,20 @@ impl ConvexSolid {
                 n = -n;
                 d = -d;
             }
-            let zlo = a.z.min(b.z).min(c.z);
-            let zhi = a.z.max(b.z).max(c.z);
-            match planes
+            if !planes
                 .iter()
-                .position(|(m, e)| m.dot(&n) > 1.0 - 1e-9 && (e - d).abs() < 1e-9)
+                .any(|(m, e)| m.dot(&n) > 1.0 - 1e-9 && (e - d).abs() < 1e-9)
             {
-                Some(k) => {
-                    z_ranges[k].0 = z_ranges[k].0.min(zlo);
-                    z_ranges[k].1 = z_ranges[k].1.max(zhi);
-                }
-                None => {
-                    planes.push((n, d));
-                    z_ranges.push((zlo, zhi));
-                }
+                planes.push((n, d));
             }
         }
-        let ir_slice = slice_at(&planes, &z_ranges, IR_HEIGHT, lo.z, hi.z);
         Self {
             planes,
             center,
             radius,
             color,
             kind,
-            ir_slice,
+            reflectance: kind.reflectance(),
         }
     }
 
@@ -202,16 +179,13 @@ impl ConvexSolid {
             planes.push((axis, axis.dot(&center) + h[k]));
             planes.push((-axis, -axis.dot(&center) + h[k]));
         }
-        let (z_lo, z_hi) = (center.z - h.z, center.z + h.z);
-        let z_ranges = vec![(z_lo, z_hi); 6];
-        let ir_slice = slice_at(&planes, &z_ranges, IR_HEIGHT, z_lo, z_hi);
         Self {
             planes,
             center,
             radius: h.norm(),
             color,
             kind,
-            ir_slice,
+            reflectance: kind.reflectance(),
         }
     }
 
@@ -250,35 +224,6 @@ impl ConvexSolid {
             }
         }
         Some((t0, normal))
-    }
-
-    /// Like [`ConvexSolid::cast_ray`] for a horizontal ray at [`IR_HEIGHT`], on the 2-D
-    /// cross-section (same result, fewer planes). `None` if the solid is not at that height.
-    #[inline]
-    pub fn cast_ir_ray(&self, o: [f64; 2], dir: [f64; 2], t_max: f64) -> Option<f64> {
-        let slice = self.ir_slice.as_ref()?;
-        let mut t0 = 0.0;
-        let mut t1 = t_max;
-        for (n, d) in slice {
-            let denom = n[0] * dir[0] + n[1] * dir[1];
-            let dist = d - (n[0] * o[0] + n[1] * o[1]);
-            if denom.abs() < 1e-15 {
-                if dist < 0.0 {
-                    return None;
-                }
-                continue;
-            }
-            let t = dist / denom;
-            if denom < 0.0 {
-                t0 = f64::max(t0, t);
-            } else {
-                t1 = f64::min(t1, t);
-            }
-            if t0 > t1 {
-                return None;
-            }
-        }
-        Some(t0)
     }
 
     /// Does the ray's line pass within the bounding sphere before `t_max`? (cheap cull)
@@ -411,8 +356,8 @@ pub struct World {
     uav: Option<RigidBodyHandle>,
     ugv: RigidBodyHandle,
     counter: CollisionCounter,
-    /// (cos, sin) of each IR ray's offset from its sensor axis.
-    ray_offsets: [[f64; 2]; 4],
+    /// The IR cone's ray directions in a sensor's own frame ([`crate::ir::cone_directions`]).
+    cone: [[f64; 3]; crate::ir::RAYS_PER_SENSOR],
     /// Analytic copy of the static scene for ray casts.
     pub scene: StaticScene,
 }
@@ -436,7 +381,7 @@ impl World {
     pub fn new(scenario: &Scenario, with_uav: bool) -> Self {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vec3::new(0.0, 0.0, -GRAVITY as f32);
-        physics.integration_parameters.dt = DT as f32;
+        physics.integration_parameters.dt = STEP_S as f32;
         let mut solids = Vec::new();
 
         // Floor.
@@ -613,10 +558,7 @@ impl World {
             physics,
             uav,
             ugv,
-            ray_offsets: std::array::from_fn(|j| {
-                let (s, c) = ir_ray_offset(j).sin_cos();
-                [c, s]
-            }),
+            cone: crate::ir::cone_directions(),
             counter: CollisionCounter {
                 ugv: ugv_col,
                 starts: AtomicU32::new(0),
@@ -715,10 +657,11 @@ impl World {
         }
     }
 
-    /// Set the UGV's velocity from its two track speeds (m/s, clamped to ±0.25).
+    /// Set the UGV's velocity from its two track speeds (m/s, clamped to the motors'
+    /// ±[`MOTOR_MAX_SPEED`]: the drive law's own speeds pass unclipped, SPEC §5).
     pub fn drive_ugv(&mut self, left: f64, right: f64) {
-        let l = left.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
-        let r = right.clamp(-MAX_TRACK_SPEED, MAX_TRACK_SPEED);
+        let l = left.clamp(-MOTOR_MAX_SPEED, MOTOR_MAX_SPEED);
+        let r = right.clamp(-MOTOR_MAX_SPEED, MOTOR_MAX_SPEED);
         let v = (l + r) / 2.0;
         let w = (r - l) / TRACK_GAUGE;
         let heading = self.ugv_pose().heading;
@@ -731,27 +674,49 @@ impl World {
         rb.set_angvel(Vec3::new(0.0, 0.0, w as f32), moving);
     }
 
-    /// Distances of the 16 IR rays, `[sensor][ray]`, sensors front, left, back, right,
-    /// rays spread evenly over [`IR_APERTURE`] from −a/2 to +a/2; `f64::INFINITY` when
-    /// nothing static is within [`IR_CAST_RANGE`]. Rays start at the body's edge in the
-    /// sensor's direction at [`IR_HEIGHT`]; victims are invisible to IR.
-    pub fn ir_ray_distances(&self, pose: &GroundPose) -> [[f64; 4]; 4] {
-        let mut out = [[f64::INFINITY; 4]; 4];
-        let o = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
+    /// The world-frame origins and ray directions of the 16 IR rays, `[sensor][ray]`, of a
+    /// UGV at `pose`: sensors at their [`crate::ir::MOUNTS`] in the UGV frame, each
+    /// casting the cone of [`crate::ir::cone_directions`] about its axis.
+    fn ir_geometry(&self, pose: &GroundPose) -> [([f64; 3], [[f64; 3]; 4]); 4] {
+        let (sh, ch) = pose.heading.sin_cos();
+        // Sensor axes are the heading turned by multiples of 90°: no further sin/cos.
+        let axes = [[ch, sh], [-sh, ch], [-ch, -sh], [sh, -ch]];
+        std::array::from_fn(|k| {
+            let m = crate::ir::MOUNTS[k].position;
+            let origin = [
+                pose.position[0] + ch * m[0] - sh * m[1],
+                pose.position[1] + sh * m[0] + ch * m[1],
+                m[2],
+            ];
+            let [ax, ay] = axes[k];
+            let dirs = self
+                .cone
+                .map(|[a, b, z]| [a * ax - b * ay, a * ay + b * ax, z]);
+            (origin, dirs)
+        })
+    }
+
+    /// What the 16 IR rays of a UGV at `pose` return, `[sensor][ray]` (sensors front,
+    /// left, back, right; rays axial first): hit distance from the sensor and the hit
+    /// solid's reflectance, or [`crate::ir::IrRay::MISS`] when no static solid is within
+    /// the 0.4 m ray length. Victims are invisible to IR (see `ir.rs`).
+    pub fn ir_rays(&self, pose: &GroundPose) -> [[crate::ir::IrRay; 4]; 4] {
+        use crate::ir::{IrRay, MAX_RANGE};
+        let mut out = [[IrRay::MISS; 4]; 4];
+        let centre = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
         // Cull once per step: only solids that can be within reach of a sensor. The largest
-        // signed plane distance of a convex region is a lower bound of the distance to it.
-        let reach = IR_CAST_RANGE + UGV_SIZE[0];
+        // signed plane distance of a convex solid is a lower bound of the distance to it.
+        let reach = MAX_RANGE + 0.04;
         let mut near = [0usize; 16];
         let mut n_near = 0;
         for (i, s) in self.scene.solids.iter().enumerate() {
-            let Some(slice) = &s.ir_slice else { continue };
-            if (s.center - o).xy().norm_squared() > (reach + s.radius).powi(2) {
+            if (s.center - centre).norm_squared() > (reach + s.radius).powi(2) {
                 continue;
             }
-            // On the cross-section (normals of length ≤ 1, so still a lower bound).
-            let lower = slice
+            let lower = s
+                .planes
                 .iter()
-                .map(|(n, d)| n[0] * o.x + n[1] * o.y - d)
+                .map(|(n, d)| n.dot(&centre) - d)
                 .fold(f64::NEG_INFINITY, f64::max);
             if lower <= reach && n_near < near.len() {
                 near[n_near] = i;
@@ -761,30 +726,22 @@ impl World {
         if n_near == 0 {
             return out;
         }
-        // One sin/cos per step: sensor axes are the heading turned by multiples of 90°,
-        // rays are those axes turned by the fixed offsets.
-        let (sh, ch) = pose.heading.sin_cos();
-        let axes = [[ch, sh], [-sh, ch], [-ch, -sh], [sh, -ch]];
-        for (k, sensor) in out.iter_mut().enumerate() {
-            let [ax, ay] = axes[k];
-            let edge = if k % 2 == 0 {
-                UGV_SIZE[0] / 2.0
-            } else {
-                UGV_SIZE[1] / 2.0
-            };
-            let so = o + Vector3::new(ax, ay, 0.0) * edge;
-            for (j, ray) in sensor.iter_mut().enumerate() {
-                let [oc, os] = self.ray_offsets[j];
-                let dir = Vector3::new(ax * oc - ay * os, ax * os + ay * oc, 0.0);
-                let mut limit = IR_CAST_RANGE;
+        for (sensor, (origin, dirs)) in out.iter_mut().zip(self.ir_geometry(pose)) {
+            let o = Vector3::from(origin);
+            for (ray, dir) in sensor.iter_mut().zip(dirs) {
+                let dir = Vector3::from(dir);
+                let mut limit = MAX_RANGE;
                 for &i in &near[..n_near] {
                     let s = &self.scene.solids[i];
-                    if !s.sphere_hit(&so, &dir, limit) {
+                    if !s.sphere_hit(&o, &dir, limit) {
                         continue;
                     }
-                    if let Some(t) = s.cast_ir_ray([so.x, so.y], [dir.x, dir.y], limit) {
+                    if let Some((t, _)) = s.cast_ray(&o, &dir, limit) {
                         limit = t;
-                        *ray = t;
+                        *ray = IrRay {
+                            distance: t,
+                            reflectance: s.reflectance,
+                        };
                     }
                 }
             }
@@ -792,8 +749,9 @@ impl World {
         out
     }
 
-    /// The same 16 distances computed by rapier's `QueryPipeline` against fixed colliders
-    /// only (the reference for [`World::ir_ray_distances`] in tests; slower).
+    /// The 16 ray distances of [`World::ir_rays`] computed by rapier's `QueryPipeline`
+    /// against fixed colliders only (the reference for the analytic casts in tests;
+    /// slower); `f64::INFINITY` where nothing is hit within 0.4 m.
     pub fn ir_ray_distances_rapier(&self, pose: &GroundPose) -> [[f64; 4]; 4] {
         let mut out = [[f64::INFINITY; 4]; 4];
         let qp =
@@ -801,31 +759,16 @@ impl World {
                 .query_pipeline_with_filter(QueryFilter::only_fixed().groups(
                     InteractionGroups::new(Group::ALL, GROUP_STATIC, InteractionTestMode::And),
                 ));
-        let o = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
-        for (k, sensor) in out.iter_mut().enumerate() {
-            let base = pose.heading + k as f64 * std::f64::consts::FRAC_PI_2;
-            let edge = if k % 2 == 0 {
-                UGV_SIZE[0] / 2.0
-            } else {
-                UGV_SIZE[1] / 2.0
-            };
-            let so = o + Vector3::new(base.cos(), base.sin(), 0.0) * edge;
-            for (j, ray) in sensor.iter_mut().enumerate() {
-                let a = base + ir_ray_offset(j);
-                let dir = Vector3::new(a.cos(), a.sin(), 0.0);
-                let r = Ray::new(v3(so), v3(dir));
-                if let Some((_, t)) = qp.cast_ray(&r, IR_CAST_RANGE as f32, true) {
+        for (sensor, (origin, dirs)) in out.iter_mut().zip(self.ir_geometry(pose)) {
+            for (ray, dir) in sensor.iter_mut().zip(dirs) {
+                let r = Ray::new(v3(Vector3::from(origin)), v3(Vector3::from(dir)));
+                if let Some((_, t)) = qp.cast_ray(&r, crate::ir::MAX_RANGE as f32, true) {
                     *ray = t as f64;
                 }
             }
         }
         out
     }
-}
-
-/// Angle of IR ray `j` (0..4) relative to its sensor's axis: evenly over the aperture.
-pub fn ir_ray_offset(j: usize) -> f64 {
-    -IR_APERTURE / 2.0 + IR_APERTURE * j as f64 / 3.0
 }
 
 /// Centre, yaw and half extents of a box solid built by `from_box`.
@@ -908,15 +851,16 @@ mod tests {
             }
         }
         for pose in poses {
-            let a = w.ir_ray_distances(&pose);
+            let a = w.ir_rays(&pose);
             let b = w.ir_ray_distances_rapier(&pose);
             for k in 0..4 {
                 for j in 0..4 {
-                    if a[k][j].is_finite() || b[k][j].is_finite() {
+                    let hit = a[k][j] != crate::ir::IrRay::MISS;
+                    if hit || b[k][j].is_finite() {
                         compared += 1;
                         assert!(
-                            (a[k][j] - b[k][j]).abs() < 1e-3,
-                            "pose {pose:?} ray {k},{j}: {} vs {}",
+                            (a[k][j].distance - b[k][j]).abs() < 1e-3,
+                            "pose {pose:?} ray {k},{j}: {:?} vs {}",
                             a[k][j],
                             b[k][j]
                         );
@@ -924,7 +868,7 @@ mod tests {
                 }
             }
         }
-        assert!(compared > 500, "only {compared} rays hit anything");
+        assert!(compared > 300, "only {compared} rays hit anything");
     }
 
     #[test]

@@ -3,7 +3,8 @@
 //! inputs give identical results, frames and events, and the drone-guided UGV gets round
 //! a rock to a target behind it.
 use sim_core::ugv::{DroneGuidedController, UgvSensors};
-use sim_core::world::{DT, World};
+use sim_core::world::World;
+use sim_core::STEP_S as DT;
 use sim_core::{Detector, Mission, MissionOptions, Outcome, Team, UgvStart};
 
 #[test]
@@ -83,11 +84,10 @@ fn drone_guided_ugv_reaches_a_target_behind_a_rock() {
     let mut best = f64::INFINITY;
     for _ in 0..(90.0 / DT) as usize {
         let pose = w.ugv_pose();
-        let d = w.ir_ray_distances(&pose);
+        let rays = w.ir_rays(&pose);
         let mut sensors = UgvSensors::clear(pose.position, pose.heading);
-        sensors.ir_ray_distance = d;
-        sensors.ir_ray_raw = d.map(|rays| rays.map(sim_core::ir::raw_from_distance));
-        sensors.ir_raw = sensors.ir_ray_raw.map(|r| sim_core::ir::sensor_raw(&r));
+        sensors.ir_distance = rays.map(|r| sim_core::ir::effective_distance(&r));
+        sensors.ir_raw = sensors.ir_distance.map(sim_core::ir::raw_from_distance);
         let cmd = c.step(&sensors);
         w.drive_ugv(cmd.left, cmd.right);
         w.step();

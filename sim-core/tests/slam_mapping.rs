@@ -1,6 +1,8 @@
 //! In the full rapier world, the SLAM UGV's occupancy grid (built from the four IR
 //! sensors during its initial scan of scenario-1) marks the rocks it passes close by as
-//! occupied and the cells it drove through as free.
+//! occupied while it passes them, and the cells it drove through as free. (The study's
+//! update lowers every cell a later reading's samples pass through, so a rock's mark can
+//! fade once the robot has moved on: that is the reference's map, kept as it is.)
 use sim_core::{Mission, MissionOptions, Team};
 
 #[test]
@@ -12,20 +14,33 @@ fn slam_grid_marks_rocks_it_passes_as_occupied() {
         ..Default::default()
     };
     let mut m = Mission::new(&s, &o).unwrap();
-    while m.step() {}
+    // The highest value each cell reached during the scan.
+    let mut peak: Option<sim_core::mission::GridFrame> = None;
+    while m.step() {
+        let g = m.frame().grid.expect("slam frames carry a grid");
+        match &mut peak {
+            None => peak = Some(g),
+            Some(p) => {
+                for (a, b) in p.cells.iter_mut().zip(&g.cells) {
+                    *a = a.max(*b);
+                }
+            }
+        }
+    }
     let frames = m.frames();
-    let grid = frames
+    let last = frames
         .iter()
         .rev()
         .find_map(|f| f.grid.clone())
         .expect("slam frames carry a grid");
+    let grid = peak.unwrap();
     let n = grid.n;
     let [x0, x1, y0, y1] = grid.bounds;
     let (cw, ch) = ((x1 - x0) / n as f64, (y1 - y0) / n as f64);
     let cell_of = |p: [f64; 2]| {
         let i = (((p[0] - x0) / cw).floor() as isize).clamp(0, n as isize - 1) as usize;
         let j = (((p[1] - y0) / ch).floor() as isize).clamp(0, n as isize - 1) as usize;
-        grid.cells[i * n + j]
+        last.cells[i * n + j]
     };
     let path: Vec<[f64; 2]> = frames.iter().map(|f| f.ugv.position).collect();
     let mut passed = 0;
@@ -35,8 +50,9 @@ fn slam_grid_marks_rocks_it_passes_as_occupied() {
             .iter()
             .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
             .fold(f64::INFINITY, f64::min);
-        // Passed within IR range of the rock's surface (half-extent ~0.2 m).
-        if closest < 0.45 {
+        // Passed within IR range of the rock's surface: a rock (half-extent ~0.2 m at scale
+        // 3, f = 0.4) registers only within about 0.15 m of a sensor (SPEC §5).
+        if closest < 0.3 {
             passed += 1;
             let mut occupied_near = false;
             for i in 0..n {

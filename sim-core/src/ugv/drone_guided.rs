@@ -3,8 +3,9 @@
 
 use std::collections::VecDeque;
 
-use super::{DriveLaw, FrontObstacleCheck, TrackCommand, UgvSensors, ir_front};
-use crate::mission::UgvStart;
+use super::planner::{GridPlanner, PlanStep};
+use super::{DriveLaw, FrontObstacleCheck, TrackCommand, UgvSensors, dist, ir_front};
+use crate::mission::{UgvStart, VisitOrder};
 
 /// Parameters of the drone-guided controller; defaults are the spec's.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,6 +18,8 @@ pub struct DroneGuidedConfig {
     pub drive: DriveLaw,
     /// The reactive obstacle test and blind detour.
     pub obstacle: FrontObstacleCheck,
+    /// Which queued coordinate is taken next (the mission option `visit_order`).
+    pub visit_order: VisitOrder,
 }
 
 impl Default for DroneGuidedConfig {
@@ -26,6 +29,7 @@ impl Default for DroneGuidedConfig {
             pause_steps: 50,
             drive: DriveLaw::default(),
             obstacle: FrontObstacleCheck::default(),
+            visit_order: VisitOrder::Fifo,
         }
     }
 }
@@ -45,7 +49,7 @@ pub enum State {
         /// The victim coordinate being driven to.
         target: [f64; 2],
     },
-    /// Stopped, confirming a front obstacle reading.
+    /// Driving on towards the target while confirming a front obstacle reading.
     ObstacleCheck {
         /// The target to return to.
         target: [f64; 2],
@@ -88,11 +92,12 @@ impl State {
 /// The drone-guided controller: INIT (10 steps) → IDLE → NAVIGATE → OBSTACLE_CHECK →
 /// AVOID_OBSTACLE → PAUSE (50 steps) → NAVIGATE or IDLE.
 ///
-/// Choices where the spec is silent: the robot stands still while confirming an
-/// obstacle (OBSTACLE_CHECK), so it does not creep into what it is checking; on reaching
-/// a target it PAUSEs 50 steps and then returns to IDLE to take the next queued
-/// coordinate; a blind detour it cannot reach within
-/// [`FrontObstacleCheck::max_detour_steps`] is abandoned (PAUSE, then NAVIGATE).
+/// Choices where the spec is silent: the robot keeps driving towards its target while
+/// confirming an obstacle (OBSTACLE_CHECK), as SPEC §5.2 states for the SLAM robot of the
+/// same reference code; on reaching a target it PAUSEs 50 steps and then returns to IDLE
+/// to take the next queued coordinate (the oldest, or with `visit_order: nearest` the
+/// nearest); a blind detour it cannot reach within [`FrontObstacleCheck::max_detour_steps`]
+/// is abandoned (PAUSE, then NAVIGATE).
 ///
 /// ```
 /// use sim_core::UgvStart;
@@ -122,6 +127,11 @@ pub struct DroneGuidedController {
     prev_front: Option<f64>,
     /// Targets reached (by the robot's own estimate), in order.
     reached: usize,
+    /// With `ugv_planner: grid_astar`: the A* planner that replaces the straight drive and
+    /// blind detours.
+    planner: Option<Box<GridPlanner>>,
+    /// The last target given up by the planner, and why (taken by the mission).
+    abandoned: Option<([f64; 2], &'static str)>,
 }
 
 impl DroneGuidedController {
@@ -142,7 +152,20 @@ impl DroneGuidedController {
             search_finished: false,
             prev_front: None,
             reached: 0,
+            planner: None,
+            abandoned: None,
         }
+    }
+
+    /// Drive with the `grid_astar` planner over the floor `[x_min, x_max, y_min, y_max]`.
+    pub fn with_planner(mut self, floor: [f64; 4]) -> Self {
+        self.planner = Some(Box::new(GridPlanner::new(floor)));
+        self
+    }
+
+    /// The last target the planner gave up, and why (cleared by the call).
+    pub fn take_abandoned(&mut self) -> Option<([f64; 2], &'static str)> {
+        self.abandoned.take()
     }
 
     /// A victim coordinate arrived over the radio; it is queued and taken when the robot
@@ -158,6 +181,9 @@ impl DroneGuidedController {
 
     /// One 8 ms step: read the sensors, maybe change state, return the track speeds.
     pub fn step(&mut self, sensors: &UgvSensors) -> TrackCommand {
+        if let Some(p) = &mut self.planner {
+            p.integrate(sensors);
+        }
         let front = ir_front(sensors);
         let reading = self.config.obstacle.reading(front, self.prev_front);
         self.prev_front = Some(front);
@@ -188,14 +214,12 @@ impl DroneGuidedController {
                     UgvStart::OnReport => true,
                     UgvStart::AfterSearch => self.search_finished,
                 };
-                match (may_leave, self.queue.front().copied()) {
-                    (true, Some(target)) => {
-                        self.queue.pop_front();
-                        (State::Navigate { target }, stop)
-                    }
-                    (true, None) | (false, _) => (State::Idle, stop),
+                match may_leave.then(|| self.take_next(s.position)).flatten() {
+                    Some(target) => (State::Navigate { target }, stop),
+                    None => (State::Idle, stop),
                 }
             }
+            State::Navigate { target } if self.planner.is_some() => self.navigate_planned(target, s),
             State::Navigate { target } => {
                 let out = cfg.drive.command(s.position, s.heading, target);
                 if out.arrived {
@@ -208,17 +232,18 @@ impl DroneGuidedController {
                         stop,
                     )
                 } else if obstacle_reading && out.distance > cfg.obstacle.min_target_distance {
-                    self.confirm_or_check(target, 1, s)
+                    self.confirm_or_check(target, 1, s, out.command)
                 } else {
                     (State::Navigate { target }, out.command)
                 }
             }
             State::ObstacleCheck { target, count } => {
-                let d = super::dist(s.position, target);
-                if obstacle_reading && d > cfg.obstacle.min_target_distance {
-                    self.confirm_or_check(target, count + 1, s)
+                // Keeps driving towards the target while it confirms.
+                let out = cfg.drive.command(s.position, s.heading, target);
+                if obstacle_reading && out.distance > cfg.obstacle.min_target_distance {
+                    self.confirm_or_check(target, count + 1, s, out.command)
                 } else {
-                    (State::Navigate { target }, stop)
+                    (State::Navigate { target }, out.command)
                 }
             }
             State::AvoidObstacle {
@@ -227,7 +252,7 @@ impl DroneGuidedController {
                 steps,
             } => {
                 let out = cfg.drive.command(s.position, s.heading, detour);
-                if out.arrived || steps >= cfg.obstacle.max_detour_steps {
+                if out.arrived || cfg.obstacle.timed_out(steps) {
                     (
                         State::Pause {
                             steps_left: cfg.pause_steps,
@@ -265,13 +290,14 @@ impl DroneGuidedController {
         }
     }
 
-    /// `count` consecutive obstacle readings: confirmed (→ AVOID_OBSTACLE) or still
-    /// checking.
+    /// `count` consecutive obstacle readings: confirmed (→ AVOID_OBSTACLE, stopped for this
+    /// step) or still checking (driving on with `driving`).
     fn confirm_or_check(
         &self,
         target: [f64; 2],
         count: u32,
         s: &UgvSensors,
+        driving: TrackCommand,
     ) -> (State, TrackCommand) {
         if count >= self.config.obstacle.confirm_steps {
             (
@@ -283,8 +309,49 @@ impl DroneGuidedController {
                 TrackCommand::STOP,
             )
         } else {
-            (State::ObstacleCheck { target, count }, TrackCommand::STOP)
+            (State::ObstacleCheck { target, count }, driving)
         }
+    }
+
+    /// NAVIGATE with the `grid_astar` planner: A* paths instead of the straight drive, no
+    /// reactive check (every reading is in the planner's map).
+    fn navigate_planned(&mut self, target: [f64; 2], s: &UgvSensors) -> (State, TrackCommand) {
+        let Some(p) = self.planner.as_deref_mut() else {
+            return (State::Navigate { target }, TrackCommand::STOP);
+        };
+        if p.goal() != Some(target) {
+            p.set_goal(target);
+        }
+        let after = State::Pause {
+            steps_left: self.config.pause_steps,
+            resume: None,
+        };
+        match p.step(s) {
+            PlanStep::Drive(cmd) => (State::Navigate { target }, cmd),
+            PlanStep::Arrived => {
+                self.reached += 1;
+                (after, TrackCommand::STOP)
+            }
+            PlanStep::Abandoned(why) => {
+                self.abandoned = Some((target, why));
+                (after, TrackCommand::STOP)
+            }
+        }
+    }
+
+    /// Take the next queued coordinate by the visit order: the oldest, or the nearest to
+    /// `position`.
+    fn take_next(&mut self, position: [f64; 2]) -> Option<[f64; 2]> {
+        let k = match self.config.visit_order {
+            VisitOrder::Fifo => 0,
+            VisitOrder::Nearest => self
+                .queue
+                .iter()
+                .enumerate()
+                .min_by(|a, b| dist(*a.1, position).total_cmp(&dist(*b.1, position)))?
+                .0,
+        };
+        self.queue.remove(k)
     }
 
     /// The current state.

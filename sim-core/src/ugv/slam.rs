@@ -1,6 +1,6 @@
 //! The SLAM ground robot (SPEC §5.2): a lawn-mower scan that builds an occupancy grid
-//! from the IR rays and spots victims with the front camera, then a revisit of every
-//! stored victim.
+//! from the four IR readings and spots victims with the front camera, then a revisit of
+//! every stored victim.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -8,8 +8,10 @@ use rand_chacha::ChaCha8Rng;
 use super::{
     DriveLaw, FrontObstacleCheck, TrackCommand, UgvSensors, dist, ir_front, normalize_angle,
 };
-use crate::ir;
+
+use super::planner::{GridPlanner, PlanStep};
 use crate::mapping::OccupancyGrid;
+use crate::mission::{Spotting, VisitOrder};
 
 /// Parameters of the SLAM controller; defaults are the spec's (or, where it is silent,
 /// the choice documented on the field).
@@ -41,9 +43,13 @@ pub struct SlamConfig {
     /// APPROACH track speed, m/s (0.1).
     pub approach_speed: f64,
     /// APPROACH gives up after driving this far without green appearing and then
-    /// disappearing, m (not in the spec: 1.0 m, three times the stand-off plus the spot
-    /// distance, so a victim the camera misses cannot hold the robot forever).
-    pub approach_max_distance: f64,
+    /// disappearing, m; `None`: no limit, as in the reference (an improvement, the
+    /// mission option `approach_limit_m`, default 1.0 m).
+    pub approach_max_distance: Option<f64>,
+    /// Where a spotted victim is placed (the mission option `spotting`).
+    pub spotting: Spotting,
+    /// Order of the revisits (the mission option `visit_order`).
+    pub visit_order: VisitOrder,
     /// Steps between path checks (10).
     pub path_check_interval: u64,
     /// The drive-to-target law.
@@ -66,7 +72,9 @@ impl Default for SlamConfig {
             align_tolerance: 0.05,
             align_speed: 0.08,
             approach_speed: 0.1,
-            approach_max_distance: 1.0,
+            approach_max_distance: Some(crate::mission::DEFAULT_APPROACH_LIMIT_M),
+            spotting: Spotting::Reference,
+            visit_order: VisitOrder::Fifo,
             path_check_interval: 10,
             drive: DriveLaw::default(),
             obstacle: FrontObstacleCheck::default(),
@@ -83,6 +91,8 @@ pub struct StoredVictim {
     pub heading: f64,
     /// Controller step at which it was stored.
     pub step: u64,
+    /// Revisited already (phase 2).
+    pub revisited: bool,
 }
 
 /// A driving leg: what a navigation state (and an avoidance interrupting it) is for.
@@ -111,6 +121,62 @@ pub enum AfterPause {
     NextVictim(usize),
 }
 
+/// A phase-1 driving state interrupted by a spotting stop, resumed exactly as it was
+/// (SPEC §5.2: a planner detour included).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Resume {
+    /// NAVIGATE to scan waypoint `wp` (SLAM_DETOUR when `detour` is set).
+    Scan {
+        /// Waypoint index.
+        wp: usize,
+        /// The planner detour being driven to.
+        detour: Option<[f64; 2]>,
+    },
+    /// OBSTACLE_CHECK on the way to scan waypoint `wp`.
+    ObstacleCheck {
+        /// Waypoint index.
+        wp: usize,
+        /// Consecutive readings so far.
+        count: u32,
+    },
+    /// AVOID_OBSTACLE on the way to scan waypoint `wp`.
+    AvoidObstacle {
+        /// Waypoint index.
+        wp: usize,
+        /// The blind detour point.
+        detour: [f64; 2],
+        /// Steps spent on it.
+        steps: u32,
+    },
+}
+
+impl Resume {
+    /// The state to go back to.
+    fn state(self) -> State {
+        match self {
+            Resume::Scan { wp, detour } => State::Scan { wp, detour },
+            Resume::ObstacleCheck { wp, count } => State::ObstacleCheck {
+                leg: Leg::Scan { wp },
+                count,
+            },
+            Resume::AvoidObstacle { wp, detour, steps } => State::AvoidObstacle {
+                leg: Leg::Scan { wp },
+                detour,
+                steps,
+            },
+        }
+    }
+
+    /// The scan waypoint it drives to.
+    fn wp(self) -> usize {
+        match self {
+            Resume::Scan { wp, .. }
+            | Resume::ObstacleCheck { wp, .. }
+            | Resume::AvoidObstacle { wp, .. } => wp,
+        }
+    }
+}
+
 /// The controller's state; each variant carries what it needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum State {
@@ -126,10 +192,13 @@ pub enum State {
         /// Detour point from the path check, driven to first.
         detour: Option<[f64; 2]>,
     },
-    /// Phase 1: stopped after spotting (and storing) a victim.
+    /// Phase 1: stopped after spotting a victim; stores it when the pause ends, then
+    /// resumes the interrupted state.
     VictimSpotted {
-        /// Waypoint to resume.
-        wp: usize,
+        /// The phase-1 driving state to resume.
+        resume: Resume,
+        /// The estimate made at the sighting.
+        estimate: [f64; 2],
         /// Steps left.
         steps_left: u32,
     },
@@ -140,7 +209,7 @@ pub enum State {
         /// Detour point from the path check, driven to first.
         detour: Option<[f64; 2]>,
     },
-    /// Stopped, confirming a front obstacle reading.
+    /// Driving on towards the leg's goal while confirming a front obstacle reading.
     ObstacleCheck {
         /// The interrupted leg.
         leg: Leg,
@@ -201,19 +270,25 @@ impl State {
 
 /// The SLAM controller.
 ///
-/// Every step it integrates all 16 IR rays into its [`OccupancyGrid`] (each ray's
-/// distance from its raw value by [`ir::distance_from_raw`], from the robot's position),
-/// then runs one transition. Every 10th step, on a leg without a planner detour, the
-/// path check looks 0.1–0.5 m ahead towards the leg's goal; a blocked path takes the
-/// clear detour candidate (both clear: a seeded coin; none: carry on). The reactive
-/// front check of §5.1 interrupts any leg.
+/// Every step it integrates the four IR readings into its [`OccupancyGrid`] (each
+/// reading's distance from its raw value by [`crate::ir::distance_from_raw`], along its
+/// sensor's axis from the robot's GPS point), then runs one transition. In NAVIGATE (the
+/// `Scan` and `Revisit` legs) every 10th step of the leg's own counter (reset at the start
+/// of a leg and after a planner detour) runs the path check, which looks 0.1–0.5 m ahead
+/// towards the leg's goal; a blocked path takes the clear detour candidate (both clear: a
+/// seeded coin; none: carry on). On the other steps the reactive front check runs (raw >
+/// 1.0, change ≤ 70, no distance-to-target rule); OBSTACLE_CHECK keeps driving while it
+/// confirms over 5 steps. A planner detour (SLAM_DETOUR) has neither check nor timeout.
+/// The camera is checked in every phase-1 driving state (NAVIGATE, SLAM_DETOUR,
+/// OBSTACLE_CHECK, AVOID_OBSTACLE); a new victim stops the robot for 50 steps, is stored
+/// with the heading of that last step (duplicates checked again), and the interrupted
+/// state resumes as it was.
 ///
-/// Choices where the spec is silent: victims are spotted only while scanning (not while
-/// checking or avoiding an obstacle, nor during phase 2); a spot within
-/// `spot_merge_radius` of a stored estimate is ignored without stopping (otherwise the
-/// robot would stop again and again in front of the same victim); the path check runs
-/// only when no planner detour is active (no detour chains); an APPROACH gives up after
-/// `approach_max_distance`; an empty scan list ends the scan at once.
+/// Choices where the spec is silent: victims are spotted only in phase 1; a spot within
+/// `spot_merge_radius` of a stored estimate is ignored without stopping; the estimate
+/// stored is the one made at the sighting (with `spotting: ranged`, the camera's estimate
+/// at the end of the pause when it still sees green, and the stored heading is then the
+/// bearing from the robot to it); an empty scan list ends the scan at once.
 ///
 /// ```
 /// use sim_core::mapping::OccupancyGrid;
@@ -248,9 +323,13 @@ pub struct SlamController {
     scan_finished_at: Option<u64>,
     /// Previous front raw value (spike filter).
     prev_front: Option<f64>,
-    /// Ray directions relative to the heading, per sensor, as (cos, sin): rotated by the
-    /// heading each step instead of 16 `sin_cos` calls.
-    ray_offsets: [[[f64; 2]; 4]; 4],
+    /// The path-check counter of the current leg (SPEC §5.2).
+    leg_steps: u64,
+    /// With `ugv_planner: grid_astar`: the A* planner that replaces the path check, the
+    /// reactive check and the detours on every leg.
+    planner: Option<Box<GridPlanner>>,
+    /// The last leg goal given up by the planner, and why (taken by the mission).
+    abandoned: Option<([f64; 2], &'static str)>,
 }
 
 impl SlamController {
@@ -279,26 +358,31 @@ impl SlamController {
             steps: 0,
             scan_finished_at: None,
             prev_front: None,
-            ray_offsets: std::array::from_fn(|sensor| {
-                ir::ray_angles(sensor).map(|a| {
-                    let (s, c) = a.sin_cos();
-                    [c, s]
-                })
-            }),
+            leg_steps: 0,
+            planner: None,
+            abandoned: None,
         }
+    }
+
+    /// Drive every leg with the `grid_astar` planner over the floor
+    /// `[x_min, x_max, y_min, y_max]`.
+    pub fn with_planner(mut self, floor: [f64; 4]) -> Self {
+        self.planner = Some(Box::new(GridPlanner::new(floor)));
+        self
+    }
+
+    /// The last leg goal the planner gave up, and why (cleared by the call).
+    pub fn take_abandoned(&mut self) -> Option<([f64; 2], &'static str)> {
+        self.abandoned.take()
     }
 
     /// One 8 ms step: map, maybe change state, return the track speeds.
     pub fn step(&mut self, sensors: &UgvSensors) -> TrackCommand {
         self.steps += 1;
-        let (hs, hc) = sensors.heading.sin_cos();
-        for (sensor, offsets) in self.ray_offsets.iter().enumerate() {
-            for (k, &[oc, os]) in offsets.iter().enumerate() {
-                let d = ir::distance_from_raw(sensors.ir_ray_raw[sensor][k]);
-                let dir = [hc * oc - hs * os, hs * oc + hc * os];
-                self.grid.integrate_ray_dir(sensors.position, dir, d);
-            }
+        if let Some(p) = &mut self.planner {
+            p.integrate(sensors);
         }
+        self.grid.integrate_readings(sensors.position, sensors.heading, &sensors.ir_raw);
         let front = ir_front(sensors);
         let reading = self.config.obstacle.reading(front, self.prev_front);
         self.prev_front = Some(front);
@@ -314,7 +398,7 @@ impl SlamController {
         match self.state {
             State::Init { steps_left } => {
                 if steps_left <= 1 {
-                    (self.start_waypoint(0), stop)
+                    (self.start_waypoint(0, s.position), stop)
                 } else {
                     (
                         State::Init {
@@ -325,58 +409,68 @@ impl SlamController {
                 }
             }
             State::Scan { wp, detour } => {
-                if s.camera_green {
-                    let (c, si) = (s.heading.cos(), s.heading.sin());
-                    let estimate = [
-                        s.position[0] + cfg.spot_ahead * c,
-                        s.position[1] + cfg.spot_ahead * si,
-                    ];
-                    let known = self
-                        .stored
-                        .iter()
-                        .any(|v| dist(v.estimate, estimate) <= cfg.spot_merge_radius);
-                    if !known {
-                        self.stored.push(StoredVictim {
-                            estimate,
-                            heading: s.heading,
-                            step: self.steps,
-                        });
-                        return (
-                            State::VictimSpotted {
-                                wp,
-                                steps_left: cfg.spot_pause_steps,
-                            },
-                            stop,
-                        );
-                    }
+                if let Some(spotted) = self.spot(s, Resume::Scan { wp, detour }) {
+                    return (spotted, stop);
                 }
                 self.drive_leg(Leg::Scan { wp }, detour, s, reading)
             }
-            State::VictimSpotted { wp, steps_left } => {
-                if steps_left <= 1 {
-                    (State::Scan { wp, detour: None }, stop)
-                } else {
-                    (
+            State::VictimSpotted {
+                resume,
+                estimate,
+                steps_left,
+            } => {
+                if steps_left > 1 {
+                    return (
                         State::VictimSpotted {
-                            wp,
+                            resume,
+                            estimate,
                             steps_left: steps_left - 1,
                         },
                         stop,
-                    )
+                    );
                 }
+                self.store(s, estimate);
+                (resume.state(), stop)
             }
             State::Revisit { k, detour } => self.drive_leg(Leg::Revisit { k }, detour, s, reading),
             State::ObstacleCheck { leg, count } => {
-                let d = dist(s.position, self.goal(leg));
-                if reading && d > cfg.obstacle.min_target_distance {
-                    (self.confirm_or_check(leg, count + 1, s), stop)
+                if let Leg::Scan { wp } = leg
+                    && let Some(spotted) = self.spot(s, Resume::ObstacleCheck { wp, count })
+                {
+                    return (spotted, stop);
+                }
+                // Keeps driving towards the leg's goal while it confirms.
+                let out = cfg.drive.command(s.position, s.heading, self.goal(leg));
+                if !reading {
+                    (Self::leg_state(leg, None), out.command)
+                } else if count + 1 >= cfg.obstacle.confirm_steps {
+                    (
+                        State::AvoidObstacle {
+                            leg,
+                            detour: cfg.obstacle.detour(s.position, s.heading),
+                            steps: 0,
+                        },
+                        stop,
+                    )
                 } else {
-                    (Self::leg_state(leg, None), stop)
+                    (
+                        State::ObstacleCheck {
+                            leg,
+                            count: count + 1,
+                        },
+                        out.command,
+                    )
                 }
             }
             State::AvoidObstacle { leg, detour, steps } => {
+                if let Leg::Scan { wp } = leg
+                    && let Some(spotted) =
+                        self.spot(s, Resume::AvoidObstacle { wp, detour, steps })
+                {
+                    return (spotted, stop);
+                }
                 let out = cfg.drive.command(s.position, s.heading, detour);
-                if out.arrived || steps >= cfg.obstacle.max_detour_steps {
+                if out.arrived || cfg.obstacle.timed_out(steps) {
                     (
                         State::Pause {
                             steps_left: cfg.avoid_pause_steps,
@@ -419,8 +513,11 @@ impl SlamController {
                 from,
             } => {
                 let gone = seen_green && !s.camera_green;
-                let too_far = dist(s.position, from) > cfg.approach_max_distance;
+                let too_far = cfg
+                    .approach_max_distance
+                    .is_some_and(|limit| dist(s.position, from) > limit);
                 if gone || too_far {
+                    self.stored[k].revisited = true;
                     (
                         State::Pause {
                             steps_left: cfg.revisit_pause_steps,
@@ -451,17 +548,8 @@ impl SlamController {
                 }
                 let next = match then {
                     AfterPause::Resume(leg) => Self::leg_state(leg, None),
-                    AfterPause::NextWaypoint(wp) => self.start_waypoint(wp + 1),
-                    AfterPause::NextVictim(k) => {
-                        if k + 1 < self.stored.len() {
-                            State::Revisit {
-                                k: k + 1,
-                                detour: None,
-                            }
-                        } else {
-                            State::Done
-                        }
-                    }
+                    AfterPause::NextWaypoint(wp) => self.start_waypoint(wp + 1, s.position),
+                    AfterPause::NextVictim(_) => self.next_victim(s.position),
                 };
                 (next, stop)
             }
@@ -469,17 +557,90 @@ impl SlamController {
         }
     }
 
-    /// Scan waypoint `wp`, or the end of phase 1 when there is none.
-    fn start_waypoint(&mut self, wp: usize) -> State {
+    /// The estimate of a victim in view: 0.15 m ahead (reference), or the camera's ranged
+    /// estimate when `spotting: ranged` and it has one.
+    fn estimate(&self, s: &UgvSensors) -> [f64; 2] {
+        match (self.config.spotting, s.camera_estimate) {
+            (Spotting::Ranged, Some(p)) => p,
+            (Spotting::Reference, _) | (Spotting::Ranged, None) => {
+                let (si, c) = s.heading.sin_cos();
+                [
+                    s.position[0] + self.config.spot_ahead * c,
+                    s.position[1] + self.config.spot_ahead * si,
+                ]
+            }
+        }
+    }
+
+    /// Is `estimate` within the merge radius of a stored victim?
+    fn known(&self, estimate: [f64; 2]) -> bool {
+        self.stored
+            .iter()
+            .any(|v| dist(v.estimate, estimate) <= self.config.spot_merge_radius)
+    }
+
+    /// A phase-1 sighting: the camera sees green and the estimate is new → stop and
+    /// remember what to resume.
+    fn spot(&self, s: &UgvSensors, resume: Resume) -> Option<State> {
+        if !s.camera_green {
+            return None;
+        }
+        let estimate = self.estimate(s);
+        (!self.known(estimate)).then_some(State::VictimSpotted {
+            resume,
+            estimate,
+            steps_left: self.config.spot_pause_steps,
+        })
+    }
+
+    /// The end of a spotting stop: store the sighting's estimate (or, ranged, the
+    /// camera's current one) with this step's heading, unless it is known by now.
+    fn store(&mut self, s: &UgvSensors, sighting: [f64; 2]) {
+        let (estimate, heading) = match (self.config.spotting, s.camera_estimate) {
+            (Spotting::Ranged, Some(p)) => {
+                (p, (p[1] - s.position[1]).atan2(p[0] - s.position[0]))
+            }
+            (Spotting::Ranged, None) | (Spotting::Reference, _) => (sighting, s.heading),
+        };
+        if !self.known(estimate) {
+            self.stored.push(StoredVictim {
+                estimate,
+                heading,
+                step: self.steps,
+                revisited: false,
+            });
+        }
+    }
+
+    /// The next revisit by the visit order, or done when every stored victim is revisited.
+    fn next_victim(&mut self, position: [f64; 2]) -> State {
+        let open = self.stored.iter().enumerate().filter(|(_, v)| !v.revisited);
+        let next = match self.config.visit_order {
+            VisitOrder::Fifo => open.map(|(k, _)| k).next(),
+            VisitOrder::Nearest => open
+                .min_by(|a, b| {
+                    dist(a.1.estimate, position).total_cmp(&dist(b.1.estimate, position))
+                })
+                .map(|(k, _)| k),
+        };
+        match next {
+            Some(k) => {
+                self.leg_steps = 0;
+                State::Revisit { k, detour: None }
+            }
+            None => State::Done,
+        }
+    }
+
+    /// Scan waypoint `wp`, or the end of phase 1 (for a robot at `position`) when there
+    /// is none.
+    fn start_waypoint(&mut self, wp: usize, position: [f64; 2]) -> State {
+        self.leg_steps = 0;
         if wp < self.waypoints.len() {
             return State::Scan { wp, detour: None };
         }
         self.scan_finished_at.get_or_insert(self.steps);
-        if self.stored.is_empty() {
-            State::Done
-        } else {
-            State::Revisit { k: 0, detour: None }
-        }
+        self.next_victim(position)
     }
 
     /// A leg's navigation state.
@@ -505,7 +666,9 @@ impl SlamController {
         }
     }
 
-    /// One navigation step of a leg: arrival, path check, reactive check, drive.
+    /// One NAVIGATE step of a leg (SLAM_DETOUR when `detour` is set): arrival, then on the
+    /// leg's every 10th step the path check, on the others the reactive check; a detour
+    /// has neither.
     fn drive_leg(
         &mut self,
         leg: Leg,
@@ -515,11 +678,16 @@ impl SlamController {
     ) -> (State, TrackCommand) {
         let cfg = self.config;
         let goal = self.goal(leg);
-        let target = detour.unwrap_or(goal);
-        let out = cfg.drive.command(s.position, s.heading, target);
+        if self.planner.is_some() {
+            return self.drive_leg_planned(leg, goal, s);
+        }
+        let out = cfg.drive.command(s.position, s.heading, detour.unwrap_or(goal));
         if out.arrived {
             let next = match (detour, leg) {
-                (Some(_), _) => Self::leg_state(leg, None),
+                (Some(_), _) => {
+                    self.leg_steps = 0;
+                    Self::leg_state(leg, None)
+                }
                 (None, Leg::Scan { wp }) => State::Pause {
                     steps_left: cfg.waypoint_pause_steps,
                     then: AfterPause::NextWaypoint(wp),
@@ -528,16 +696,58 @@ impl SlamController {
             };
             return (next, TrackCommand::STOP);
         }
-        if detour.is_none()
-            && self.steps.is_multiple_of(cfg.path_check_interval.max(1))
-            && let Some(chosen) = self.plan_detour(s.position, goal)
-        {
-            return (Self::leg_state(leg, Some(chosen)), out.command);
+        if detour.is_some() {
+            return (Self::leg_state(leg, detour), out.command);
         }
-        if reading && out.distance > cfg.obstacle.min_target_distance {
-            return (self.confirm_or_check(leg, 1, s), TrackCommand::STOP);
+        self.leg_steps += 1;
+        if self.leg_steps.is_multiple_of(cfg.path_check_interval.max(1)) {
+            let chosen = self.plan_detour(s.position, goal);
+            return (Self::leg_state(leg, chosen), out.command);
         }
-        (Self::leg_state(leg, detour), out.command)
+        if reading {
+            return (State::ObstacleCheck { leg, count: 1 }, out.command);
+        }
+        (Self::leg_state(leg, None), out.command)
+    }
+
+    /// A leg with the `grid_astar` planner: A* paths, no path check, reactive check or
+    /// detours; a goal it gives up is skipped (the next waypoint, or the next victim).
+    fn drive_leg_planned(&mut self, leg: Leg, goal: [f64; 2], s: &UgvSensors) -> (State, TrackCommand) {
+        let Some(p) = self.planner.as_deref_mut() else {
+            return (Self::leg_state(leg, None), TrackCommand::STOP);
+        };
+        if p.goal() != Some(goal) {
+            p.set_goal(goal);
+        }
+        let cfg = self.config;
+        match (p.step(s), leg) {
+            (PlanStep::Drive(cmd), _) => (Self::leg_state(leg, None), cmd),
+            (PlanStep::Arrived, Leg::Scan { wp }) => (
+                State::Pause {
+                    steps_left: cfg.waypoint_pause_steps,
+                    then: AfterPause::NextWaypoint(wp),
+                },
+                TrackCommand::STOP,
+            ),
+            (PlanStep::Arrived, Leg::Revisit { k }) => (State::Align { k }, TrackCommand::STOP),
+            (PlanStep::Abandoned(why), leg) => {
+                self.abandoned = Some((goal, why));
+                let then = match leg {
+                    Leg::Scan { wp } => AfterPause::NextWaypoint(wp),
+                    Leg::Revisit { k } => {
+                        self.stored[k].revisited = true;
+                        AfterPause::NextVictim(k)
+                    }
+                };
+                (
+                    State::Pause {
+                        steps_left: cfg.waypoint_pause_steps,
+                        then,
+                    },
+                    TrackCommand::STOP,
+                )
+            }
+        }
     }
 
     /// The path check and detour choice towards `goal`; `None` when the path is clear or
@@ -559,18 +769,6 @@ impl SlamController {
         }
     }
 
-    fn confirm_or_check(&self, leg: Leg, count: u32, s: &UgvSensors) -> State {
-        if count >= self.config.obstacle.confirm_steps {
-            State::AvoidObstacle {
-                leg,
-                detour: self.config.obstacle.detour(s.position, s.heading),
-                steps: 0,
-            }
-        } else {
-            State::ObstacleCheck { leg, count }
-        }
-    }
-
     /// The current state.
     pub fn state(&self) -> &State {
         &self.state
@@ -586,7 +784,8 @@ impl SlamController {
     pub fn target(&self) -> Option<[f64; 2]> {
         match self.state {
             State::Init { .. } | State::Done => None,
-            State::Scan { wp, .. } | State::VictimSpotted { wp, .. } => Some(self.waypoints[wp]),
+            State::Scan { wp, .. } => Some(self.waypoints[wp]),
+            State::VictimSpotted { resume, .. } => Some(self.waypoints[resume.wp()]),
             State::Revisit { k, .. } => Some(self.goal(Leg::Revisit { k })),
             State::ObstacleCheck { leg, .. } | State::AvoidObstacle { leg, .. } => {
                 Some(self.goal(leg))
@@ -629,6 +828,31 @@ impl SlamController {
     /// The controller step at which phase 1 ended.
     pub fn scan_finished_step(&self) -> Option<u64> {
         self.scan_finished_at
+    }
+
+    /// In a spotting stop (between a sighting and its storage).
+    pub fn spotting(&self) -> bool {
+        matches!(self.state, State::VictimSpotted { .. })
+    }
+
+    /// Would this step use a ranged estimate from the camera (`spotting: ranged`)? In a
+    /// phase-1 driving state, where a sighting may begin, and on the last step of a
+    /// spotting stop, where the victim is stored; never elsewhere, so the costlier ranged
+    /// look runs only when needed.
+    pub fn wants_estimate(&self) -> bool {
+        match self.state {
+            State::Scan { .. } => true,
+            State::ObstacleCheck { leg, .. } | State::AvoidObstacle { leg, .. } => {
+                matches!(leg, Leg::Scan { .. })
+            }
+            State::VictimSpotted { steps_left, .. } => steps_left <= 1,
+            State::Init { .. }
+            | State::Revisit { .. }
+            | State::Align { .. }
+            | State::Approach { .. }
+            | State::Pause { .. }
+            | State::Done => false,
+        }
     }
 
     /// Every stored victim has been revisited (or none was stored): stopped for good.
@@ -745,6 +969,7 @@ mod tests {
             estimate: [2.0, 2.0],
             heading: 0.0,
             step: 0,
+            revisited: false,
         });
         c.step(&at([1.0, 1.0], 0.0));
         assert_eq!(c.state, State::Revisit { k: 0, detour: None });
@@ -752,47 +977,116 @@ mod tests {
         assert_eq!(c.target(), Some([1.7, 2.0]));
     }
 
+    /// Run a spotting stop to its end with sensors `s`.
+    fn finish_stop(c: &mut SlamController, s: &UgvSensors) {
+        while c.spotting() {
+            c.step(s);
+        }
+    }
+
     #[test]
-    fn spotting_stores_estimate_ahead_and_pauses() {
+    fn spotting_stops_then_stores_the_estimate_ahead_and_resumes() {
         let mut c = ctl(
             &[[3.0, 1.0]],
             State::Scan {
                 wp: 0,
-                detour: None,
+                detour: Some([1.5, 1.5]),
             },
         );
         let mut s = at([1.0, 1.0], std::f64::consts::FRAC_PI_2);
         s.camera_green = true;
-        c.step(&s);
+        let cmd = c.step(&s);
+        assert_eq!(cmd, TrackCommand::STOP);
         assert_eq!(
             c.state,
             State::VictimSpotted {
-                wp: 0,
+                resume: Resume::Scan {
+                    wp: 0,
+                    detour: Some([1.5, 1.5])
+                },
+                estimate: [1.0, 1.15],
                 steps_left: 50
             }
         );
-        let v = c.stored_victims()[0];
-        assert!((v.estimate[0] - 1.0).abs() < 1e-12 && (v.estimate[1] - 1.15).abs() < 1e-12);
-        assert_eq!(v.heading, std::f64::consts::FRAC_PI_2);
-        for _ in 0..50 {
+        assert!(c.stored_victims().is_empty(), "stored only after the stop");
+        // the last step of the stop stores it with that step's heading
+        let mut last = s;
+        last.heading = 1.5;
+        for _ in 0..49 {
             c.step(&s);
         }
+        assert!(c.spotting());
+        c.step(&last);
+        let v = c.stored_victims()[0];
+        assert!((v.estimate[0] - 1.0).abs() < 1e-12 && (v.estimate[1] - 1.15).abs() < 1e-12);
+        assert_eq!(v.heading, 1.5);
+        // … and resumes the interrupted planner detour as it was
         assert_eq!(
             c.state,
             State::Scan {
                 wp: 0,
-                detour: None
+                detour: Some([1.5, 1.5])
             }
         );
         // still green from the same place: known (within 0.3 m), no new stop
         c.step(&s);
-        assert_eq!(c.state_name(), "scan");
+        assert!(!c.spotting());
         assert_eq!(c.stored_victims().len(), 1);
+    }
+
+    #[test]
+    fn the_camera_is_checked_in_every_phase_one_driving_state() {
+        let mut s = at([1.0, 1.0], 0.0);
+        s.camera_green = true;
+        for state in [
+            State::ObstacleCheck {
+                leg: Leg::Scan { wp: 0 },
+                count: 2,
+            },
+            State::AvoidObstacle {
+                leg: Leg::Scan { wp: 0 },
+                detour: [1.0, 0.7],
+                steps: 3,
+            },
+        ] {
+            let mut c = ctl(&[[3.0, 1.0]], state);
+            c.step(&s);
+            assert!(c.spotting(), "{state:?}");
+            finish_stop(&mut c, &s);
+            assert_eq!(c.state, state, "resumed as it was");
+            assert_eq!(c.stored_victims().len(), 1);
+        }
+        // not in phase 2
+        let mut c = ctl(
+            &[[3.0, 1.0]],
+            State::ObstacleCheck {
+                leg: Leg::Revisit { k: 0 },
+                count: 1,
+            },
+        );
+        c.stored.push(StoredVictim {
+            estimate: [3.0, 3.0],
+            heading: 0.0,
+            step: 0,
+            revisited: false,
+        });
+        c.step(&s);
+        assert!(!c.spotting());
     }
 
     #[test]
     fn double_storage_weakness_is_kept() {
         // the same victim seen from two spots 0.4 m apart is stored twice
+        let spot_at = |c: &mut SlamController, x: f64| {
+            let mut s = at([x, 1.0], 0.0);
+            s.camera_green = true;
+            c.state = State::Scan {
+                wp: 0,
+                detour: None,
+            };
+            c.step(&s);
+            finish_stop(c, &s);
+        };
         let mut c = ctl(
             &[[3.0, 3.0]],
             State::Scan {
@@ -800,34 +1094,17 @@ mod tests {
                 detour: None,
             },
         );
-        let mut s = at([1.0, 1.0], 0.0);
-        s.camera_green = true;
-        c.step(&s);
-        c.state = State::Scan {
-            wp: 0,
-            detour: None,
-        };
-        s.position = [1.4, 1.0];
-        c.step(&s);
+        spot_at(&mut c, 1.0);
+        spot_at(&mut c, 1.4);
         assert_eq!(c.stored_victims().len(), 2);
-        // with a larger merge radius (the mitigation, off by default) it is stored once
+        // with a larger merge radius it is stored once
         let cfg = SlamConfig {
             spot_merge_radius: 0.5,
             ..SlamConfig::default()
         };
         let mut c = SlamController::with_config(&[[3.0, 3.0]], grid(), 1, cfg);
-        c.state = State::Scan {
-            wp: 0,
-            detour: None,
-        };
-        s.position = [1.0, 1.0];
-        c.step(&s);
-        c.state = State::Scan {
-            wp: 0,
-            detour: None,
-        };
-        s.position = [1.4, 1.0];
-        c.step(&s);
+        spot_at(&mut c, 1.0);
+        spot_at(&mut c, 1.4);
         assert_eq!(c.stored_victims().len(), 1);
     }
 
@@ -851,7 +1128,7 @@ mod tests {
             },
         );
         occupy(&mut c, [1.5, 2.0]);
-        c.steps = 8; // the next step is the 9th: no check
+        c.leg_steps = 8; // the leg's next step is its 9th: no check
         c.step(&at([1.0, 2.0], 0.0));
         assert_eq!(c.detour(), None);
         c.step(&at([1.0, 2.0], 0.0)); // 10th: check
@@ -883,7 +1160,7 @@ mod tests {
         );
         occupy(&mut c, [1.5, 2.0]);
         occupy(&mut c, [1.5, 1.7]);
-        c.steps = 9;
+        c.leg_steps = 9;
         let cmd = c.step(&at([1.0, 2.0], 0.0));
         assert_eq!(c.detour(), None);
         assert_eq!(cmd, TrackCommand::straight(0.25));
@@ -900,7 +1177,7 @@ mod tests {
                 detour: None,
             };
             occupy(&mut c, [1.5, 2.05]);
-            c.steps = 9;
+            c.leg_steps = 9;
             c.step(&at([1.0, 2.05], 0.0));
             c.detour().unwrap()
         };
@@ -924,7 +1201,7 @@ mod tests {
         );
         let mut s = at([1.0, 2.0], 0.0);
         s.ir_raw[0] = 40.0;
-        c.step(&s);
+        let cmd = c.step(&s);
         assert_eq!(
             c.state,
             State::ObstacleCheck {
@@ -932,9 +1209,12 @@ mod tests {
                 count: 1
             }
         );
-        for _ in 0..4 {
-            c.step(&s);
+        assert_eq!(cmd, TrackCommand::straight(0.25), "keeps driving");
+        for _ in 0..3 {
+            let cmd = c.step(&s);
+            assert_eq!(cmd, TrackCommand::straight(0.25), "keeps driving while it confirms");
         }
+        c.step(&s);
         let State::AvoidObstacle { leg, detour, .. } = c.state else {
             panic!("{:?}", c.state)
         };
@@ -982,9 +1262,74 @@ mod tests {
             estimate: [2.0, 2.0],
             heading,
             step: 0,
+            revisited: false,
         });
         c.scan_finished_at = Some(0);
         c
+    }
+
+    #[test]
+    fn no_distance_rule_and_no_reactive_check_in_a_planner_detour() {
+        // 0.3 m from the goal a reading still counts (no 0.5 m rule in the SLAM robot)
+        let mut c = ctl(
+            &[[1.3, 2.0]],
+            State::Scan {
+                wp: 0,
+                detour: None,
+            },
+        );
+        let mut s = at([1.0, 2.0], 0.0);
+        s.ir_raw[0] = 40.0;
+        c.step(&s);
+        assert_eq!(c.state_name(), "obstacle_check");
+        // in SLAM_DETOUR the same reading is ignored
+        let mut c = ctl(
+            &[[3.0, 2.0]],
+            State::Scan {
+                wp: 0,
+                detour: Some([1.5, 2.5]),
+            },
+        );
+        for _ in 0..20 {
+            c.step(&s);
+        }
+        assert_eq!(
+            c.state,
+            State::Scan {
+                wp: 0,
+                detour: Some([1.5, 2.5])
+            }
+        );
+    }
+
+    #[test]
+    fn nearest_visit_order_picks_the_closest_stored_victim() {
+        let cfg = SlamConfig {
+            visit_order: VisitOrder::Nearest,
+            ..SlamConfig::default()
+        };
+        let mut c = SlamController::with_config(&[[1.0, 1.0]], grid(), 1, cfg);
+        for (k, e) in [[3.0, 3.0], [1.2, 1.0], [2.0, 2.0]].into_iter().enumerate() {
+            c.stored.push(StoredVictim {
+                estimate: e,
+                heading: 0.0,
+                step: k as u64,
+                revisited: false,
+            });
+        }
+        c.state = State::Pause {
+            steps_left: 1,
+            then: AfterPause::NextWaypoint(0),
+        };
+        c.step(&at([1.0, 1.0], 0.0));
+        assert_eq!(c.state, State::Revisit { k: 1, detour: None });
+        c.stored[1].revisited = true;
+        c.state = State::Pause {
+            steps_left: 1,
+            then: AfterPause::NextVictim(1),
+        };
+        c.step(&at([1.2, 1.0], 0.0));
+        assert_eq!(c.state, State::Revisit { k: 2, detour: None });
     }
 
     #[test]
@@ -1081,16 +1426,19 @@ mod tests {
             estimate: [3.0, 3.0],
             heading: 1.0,
             step: 5,
+            revisited: false,
         });
+        c.stored[0].revisited = true; // as its APPROACH would have
         c.step(&at([1.0, 1.0], 0.0));
         assert_eq!(c.state, State::Revisit { k: 1, detour: None });
     }
 
     #[test]
     fn marks_a_rock_it_passes_as_occupied() {
-        // drive along y = 1 from x = 0.5 to 3.0; a rock (r 0.15) at (1.8, 1.45), its
-        // surface 0.3 m to the left of the lane
-        let rock = [1.8, 1.45];
+        // drive along y = 1 from x = 0.5 to 3.0; a rock (r 0.15) at (1.8, 1.3), its surface
+        // 0.1145 m to the left of the left sensor (y 1.0355): within the IR's reach for a
+        // rock (D = 0.1145·1.02/0.4 ≈ 0.29 < 0.4), which a rock 0.3 m away would not be
+        let rock = [1.8, 1.3];
         let mut w = KinematicWorld::new([0.5, 1.0], 0.0);
         w.circles.push((rock, 0.15));
         let mut c = SlamController::new(&[[3.0, 1.0]], grid(), 3);

@@ -1,0 +1,287 @@
+//! What a mission records (SPEC §1, §7): its outcome and end points, per-victim summaries,
+//! frames for replay and live viewing, and events. CONTRACT: these serde shapes are the
+//! JSON the API serves; extend with new fields freely (with `#[serde(default)]` so stored
+//! results of the old shape still read), never rename or remove.
+
+use serde::{Deserialize, Serialize};
+
+use super::options::{Detector, MissionOptions, Team};
+use crate::scenario::ScenarioError;
+
+/// How a mission ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// Every victim reached.
+    Success,
+    /// The controllers finished without reaching every victim.
+    Incomplete,
+    /// The simulated-time limit ran out.
+    Timeout,
+    /// Stopped early by the caller.
+    Cancelled,
+}
+
+/// Per-victim summary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VictimSummary {
+    /// Scenario id.
+    pub id: String,
+    /// True position (x, y).
+    pub position: [f64; 2],
+    /// Who detected it (`uav` or `ugv`), `None` if never.
+    pub detected_by: Option<String>,
+    /// When it was first detected, s.
+    pub detected_at_s: Option<f64>,
+    /// Position the detector reported (x, y).
+    pub reported_position: Option<[f64; 2]>,
+    /// Distance between reported and true position, m.
+    pub report_error_m: Option<f64>,
+    /// When the UGV first came within 0.25 m after the team had detected it, s (SPEC §1:
+    /// only then does it count as reached).
+    pub reached_at_s: Option<f64>,
+    /// When the UGV first came within 0.25 m while nobody had detected it yet, s: a
+    /// drive-by that counts for nothing.
+    #[serde(default)]
+    pub passed_undetected_at_s: Option<f64>,
+    /// How many detector reports (UAV) or stored SLAM sightings were of this victim (the
+    /// SLAM team can store one victim twice: a known weakness of the study's robot).
+    #[serde(default)]
+    pub sightings: u32,
+}
+
+/// Radio counters.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct RadioStats {
+    /// Messages emitted.
+    pub sent: u32,
+    /// Messages received and parsed.
+    pub received: u32,
+    /// Messages received but rejected by the parser.
+    pub rejected: u32,
+    /// Messages lost (range or loss model).
+    pub dropped: u32,
+}
+
+/// Everything a finished mission records (SPEC §7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MissionResult {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Time at which every victim was reached; `None` unless `outcome == success`.
+    pub mission_time_s: Option<f64>,
+    /// UAV: coverage path finished; SLAM: initial scan finished.
+    pub search_time_s: Option<f64>,
+    /// mission − search.
+    pub rescue_time_s: Option<f64>,
+    /// The study's own end point (SPEC §1): when the UGV's controller believed its work
+    /// was finished — `uav_ugv`: its arrival at the last coordinate it received (known once
+    /// the search is over and nothing is in flight); `slam_ugv`: the end of its last
+    /// revisit. `None` when that never happened within the time limit (or nothing was
+    /// ever received). The mission runs on past success until it is known.
+    #[serde(default)]
+    pub controller_done_s: Option<f64>,
+    /// Simulated time at the end.
+    pub sim_time_s: f64,
+    /// Wall-clock time of the run, s: filled in by the caller (sim-core has no clock);
+    /// the only field that differs between identical runs.
+    pub wall_time_s: f64,
+    /// sim_time_s / wall_time_s, filled in by the caller.
+    pub real_time_factor: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// Per victim.
+    pub victims: Vec<VictimSummary>,
+    /// UAV path length, m (0 for `slam_ugv`).
+    pub uav_path_m: f64,
+    /// UGV path length, m.
+    pub ugv_path_m: f64,
+    /// Number of UGV collision starts with rocks, boxes or walls.
+    pub ugv_collisions: u32,
+    /// Detections attributed to no victim (a SLAM sighting whose window showed no
+    /// victim's pixels): false positives.
+    #[serde(default)]
+    pub false_detections: u32,
+    /// Radio counters.
+    pub radio: RadioStats,
+    /// Scenario name.
+    pub scenario: String,
+    /// Team.
+    pub team: Team,
+    /// Detector.
+    pub detector: Detector,
+    /// Seed.
+    pub seed: u64,
+    /// sim-core version.
+    pub version: String,
+    /// All options, for exact replay.
+    pub options: MissionOptions,
+}
+
+impl MissionResult {
+    /// Record the wall-clock time of the run (measured by the caller).
+    pub fn set_wall_time(&mut self, wall_time_s: f64) {
+        self.wall_time_s = wall_time_s;
+        self.real_time_factor = if wall_time_s > 0.0 {
+            self.sim_time_s / wall_time_s
+        } else {
+            f64::INFINITY
+        };
+    }
+}
+
+/// UAV state in a frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UavFrame {
+    /// Position (x, y, z).
+    pub position: [f64; 3],
+    /// Roll, pitch, yaw, rad.
+    pub rpy: [f64; 3],
+    /// Index of the current target waypoint.
+    pub waypoint: usize,
+    /// Controller state name (e.g. `flying`, `hovering`).
+    pub state: String,
+    /// Camera footprint on the ground: half-extents (x, y) in the body-yawed frame, m.
+    pub footprint_half: [f64; 2],
+}
+
+/// UGV state in a frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UgvFrame {
+    /// Position (x, y).
+    pub position: [f64; 2],
+    /// Heading, rad.
+    pub yaw: f64,
+    /// Controller state name (e.g. `idle`, `navigate`, `avoid_obstacle`).
+    pub state: String,
+    /// Current goal, if any.
+    pub target: Option<[f64; 2]>,
+    /// Current detour point, if any.
+    pub detour: Option<[f64; 2]>,
+}
+
+/// Victim state in a frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VictimFrame {
+    /// Scenario id.
+    pub id: String,
+    /// Reported by the UAV (shirt turned red).
+    pub tagged: bool,
+    /// Reached by the UGV.
+    pub reached: bool,
+}
+
+/// Occupancy grid snapshot (`slam_ugv`), row-major by i then j... see `cells`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridFrame {
+    /// Cells per side.
+    pub n: usize,
+    /// Grid bounds: x_min, x_max, y_min, y_max.
+    pub bounds: [f64; 4],
+    /// `cells[i * n + j]`, i along x, j along y; −1 unknown, 0 free … 1 occupied.
+    pub cells: Vec<f32>,
+}
+
+/// One recorded frame at the mission's frame rate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// Simulated time, s.
+    pub t: f64,
+    /// UAV, absent for `slam_ugv`.
+    pub uav: Option<UavFrame>,
+    /// UGV.
+    pub ugv: UgvFrame,
+    /// Victims, in scenario order.
+    pub victims: Vec<VictimFrame>,
+    /// Occupancy grid (`slam_ugv` only, every 10th frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<GridFrame>,
+}
+
+/// Something that happened during a mission.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Event {
+    /// A detector reported a victim.
+    VictimDetected {
+        /// Time, s.
+        t: f64,
+        /// `uav` or `ugv`.
+        by: String,
+        /// The scenario victim the camera actually saw (renderer ground truth, never given
+        /// to a controller); `None`: a false positive.
+        victim_id: Option<String>,
+        /// Reported position.
+        position: [f64; 2],
+    },
+    /// A radio message was emitted.
+    MessageSent {
+        /// Time, s.
+        t: f64,
+        /// The text, without the trailing NUL.
+        text: String,
+    },
+    /// A radio message was received and accepted.
+    MessageReceived {
+        /// Time, s.
+        t: f64,
+        /// The text.
+        text: String,
+    },
+    /// A radio message was received but rejected, or lost.
+    MessageRejected {
+        /// Time, s.
+        t: f64,
+        /// The text (lossy UTF-8).
+        text: String,
+    },
+    /// The UGV came within 0.25 m of a victim the team had detected.
+    VictimReached {
+        /// Time, s.
+        t: f64,
+        /// Scenario id.
+        victim_id: String,
+    },
+    /// The UGV came within 0.25 m of a victim nobody had detected yet (counts for nothing).
+    VictimPassedUndetected {
+        /// Time, s.
+        t: f64,
+        /// Scenario id.
+        victim_id: String,
+    },
+    /// A ground robot gave up a target it could not reach (`ugv_planner: grid_astar`).
+    TargetAbandoned {
+        /// Time, s.
+        t: f64,
+        /// The target, m.
+        target: [f64; 2],
+        /// Why (e.g. `no path`, `effort`).
+        reason: String,
+    },
+    /// A controller changed phase or state.
+    PhaseChanged {
+        /// Time, s.
+        t: f64,
+        /// `uav` or `ugv`.
+        agent: String,
+        /// New phase / state name.
+        phase: String,
+    },
+    /// The UGV started touching an obstacle or wall.
+    Collision {
+        /// Time, s.
+        t: f64,
+    },
+}
+
+/// Why a mission could not be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MissionError {
+    /// The scenario failed validation.
+    #[error("invalid scenario: {0}")]
+    Scenario(#[from] ScenarioError),
+    /// An option is out of range; the first field names it (e.g. `time_limit_s`).
+    #[error("{0}: {1}")]
+    Option(String, String),
+}
+
