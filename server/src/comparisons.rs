@@ -239,6 +239,8 @@ mod tests {
             uav_path_m: 0.0,
             ugv_path_m: 0.0,
             ugv_collisions: 0,
+            false_detections: 0,
+            controller_done_s: None,
             radio: Default::default(),
             scenario: scenario.into(),
             team,

@@ -252,6 +252,7 @@ impl MissionSpec {
             time_limit_s: self.time_limit_s,
             frame_rate_hz: self.frame_rate_hz,
             radio: self.radio.clone(),
+            ..MissionOptions::default()
         }
     }
 }

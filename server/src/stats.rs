@@ -28,8 +28,9 @@ use statrs::statistics::{Data, Median, Statistics};
 /// Confidence level of every interval in this module.
 pub const CONFIDENCE: f64 = 0.95;
 
-/// Descriptive statistics of one sample (e.g. the mission times of one team).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Descriptive statistics of one sample (e.g. the mission times of one team); the
+/// default is the summary of no values.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// Number of (finite) values.
     pub n: usize,
@@ -161,6 +162,10 @@ pub struct TeamStats {
     pub search_time_s: Summary,
     /// Rescue time (mission − search), s, over the successful runs that have one.
     pub rescue_time_s: Summary,
+    /// The study's own end point, s: when the UGV's controller believed it was done
+    /// (SPEC §1), over every run where that happened (whatever the outcome).
+    #[serde(default)]
+    pub controller_done_s: Summary,
 }
 
 /// Statistics of `team`'s runs among `results` (other teams' runs and cancelled runs are
@@ -197,6 +202,7 @@ pub fn team_stats<'a>(
                 .then_some(r.rescue_time_s)
                 .flatten()
         })),
+        controller_done_s: summarize(&pick(|r| r.controller_done_s)),
     }
 }
 
@@ -210,6 +216,10 @@ pub struct TeamComparison {
     /// mean mission time of `uav_ugv` / mean mission time of `slam_ugv` (< 1: the drone
     /// team is faster); `None` when either team has no success.
     pub uav_slam_ratio: Option<Ratio>,
+    /// The same ratio of the mean `controller_done_s` (the study's end point); `None` when
+    /// either team has none.
+    #[serde(default)]
+    pub uav_slam_controller_done_ratio: Option<Ratio>,
 }
 
 /// Compare the two teams over `results` (any mix of both teams' runs).
@@ -221,10 +231,18 @@ pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
             .filter_map(|r| r.mission_time_s)
             .collect()
     };
+    let done = |team: Team| -> Vec<f64> {
+        results
+            .iter()
+            .filter(|r| r.team == team && r.outcome != Outcome::Cancelled)
+            .filter_map(|r| r.controller_done_s)
+            .collect()
+    };
     TeamComparison {
         uav_ugv: team_stats(Team::UavUgv, results),
         slam_ugv: team_stats(Team::SlamUgv, results),
         uav_slam_ratio: ratio_of_means(&times(Team::UavUgv), &times(Team::SlamUgv)),
+        uav_slam_controller_done_ratio: ratio_of_means(&done(Team::UavUgv), &done(Team::SlamUgv)),
     }
 }
 
@@ -354,6 +372,8 @@ mod tests {
             uav_path_m: 0.0,
             ugv_path_m: 0.0,
             ugv_collisions: 0,
+            false_detections: 0,
+            controller_done_s: None,
             radio: Default::default(),
             scenario: "scenario-1".into(),
             team,

@@ -3,18 +3,20 @@
 //! # Layout
 //! - [`scenario`]: the serde model of a scenario (arena, obstacles, victims, start poses,
 //!   waypoint lists), its validation, the built-in study scenarios and a seeded generator.
-//! - [`mission`]: mission options, the step-wise [`Mission`] runner, and what a mission
-//!   records ([`MissionResult`], [`Frame`], [`Event`]).
+//! - [`mission`]: the step-wise [`Mission`] runner with one agent type per team; its
+//!   options ([`MissionOptions`]) and what it records ([`MissionResult`], [`Frame`],
+//!   [`Event`]) are the contract shared with the server.
 //! - [`world`]: the rapier3d world (floor, walls, rocks, boxes, UAV and UGV bodies) and an
 //!   analytic copy of the static scene for cheap ray casts (IR sensors, camera occlusion).
 //! - [`uav`]: the quadrotor's cascaded flight controller, mixer, propeller wrench and
 //!   waypoint follower.
-//! - [`camera`]: victims' visual geometry, lighting, and the ray-cast downward and front
-//!   cameras with their exact fast paths.
+//! - [`camera`]: victims' visual geometry, lighting, and the ray-cast cameras, one file
+//!   each: the UAV's downward camera and the SLAM UGV's front camera, with exact fast paths.
 //! - [`detection`]: the UAV's three detectors (`frame`, `center_pixel`, `supervisor`),
 //!   de-duplication and tagging.
-//! - [`ir`], [`radio`], [`mapping`], [`ugv`]: IR lookup table, the channel-1 radio link,
-//!   the occupancy grid, and the UGV's drive law and controllers.
+//! - [`ir`], [`radio`], [`mapping`], [`ugv`]: the Webots infra-red sensor model, the
+//!   channel-1 radio link, the occupancy grid, and the UGV's drive law, controllers and
+//!   the `grid_astar` planner.
 //!
 //! `sim-core` knows nothing of HTTP, tokio, SQL or wall clocks: it takes a scenario,
 //! options and a seed, and returns results and frames. Same inputs, same outputs, bit for bit.
@@ -33,8 +35,8 @@ pub mod world;
 
 pub use mission::{
     Detector, Event, Frame, Mission, MissionError, MissionOptions, MissionResult, Outcome,
-    RadioOptions, RadioStats, STEP_S, StepClock, StepPart, Team, UavFrame, UgvFrame, UgvStart,
-    VictimFrame, VictimSummary, run,
+    RadioOptions, RadioStats, STEP_S, Spotting, StepClock, StepPart, Team, UavFrame, UgvFrame,
+    UgvPlanner, UgvStart, VictimFrame, VictimSummary, VisitOrder, run,
 };
 pub use radio::{Delivery, RadioLink};
 pub use scenario::{Scenario, ScenarioError};

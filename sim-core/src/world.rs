@@ -871,6 +871,126 @@ mod tests {
         assert!(compared > 300, "only {compared} rays hit anything");
     }
 
+    /// scenario-1 with every obstacle and victim removed (walls and floor only), plus
+    /// `rocks`.
+    fn empty_arena(rocks: &[crate::scenario::Rock]) -> Scenario {
+        let mut s = scenario1();
+        s.obstacles = rocks.iter().cloned().map(Obstacle::Rock).collect();
+        s.victims.clear();
+        s
+    }
+
+    #[test]
+    fn front_sensor_raw_at_a_known_distance_from_a_wall() {
+        // Facing west (θ = π) with the front sensor 0.2 m from the west wall's inner face
+        // (x = 0.03): the sensor sits at x − 0.0356, so the robot is at x = 0.2656. The
+        // axial ray travels 0.2 m, the three outer rays 0.2 / cos 15° = 0.20706 m, all on
+        // the wall (f = 0.6):
+        //   D = (0.299724·0.2 + 3·0.233425·0.20706) / 0.6 = 0.341567 m
+        //   raw = 16 · (0.4 − 0.341567) / 0.1 = 9.349
+        let w = World::new(&empty_arena(&[]), false);
+        let pose = GroundPose {
+            position: [0.2656, 2.0],
+            heading: std::f64::consts::PI,
+        };
+        let rays = w.ir_rays(&pose);
+        assert!((rays[0][0].distance - 0.2).abs() < 1e-9, "{:?}", rays[0]);
+        for r in &rays[0][1..] {
+            assert!((r.distance - 0.2 / 0.2618f64.cos()).abs() < 1e-5, "{r:?}");
+            assert_eq!(r.reflectance, 0.6);
+        }
+        let d = crate::ir::effective_distance(&rays[0]);
+        assert!((d - 0.341567).abs() < 1e-5, "D {d}");
+        let raw = crate::ir::raw_from_distance(d);
+        assert!((raw - 9.349).abs() < 2e-3, "raw {raw}");
+        // the other three sensors see nothing within 0.4 m
+        for k in 1..4 {
+            assert_eq!(rays[k], [crate::ir::IrRay::MISS; 4], "sensor {k}");
+        }
+    }
+
+    /// Möller–Trumbore against every triangle of the reference mesh placed as `rock`: the
+    /// nearest hit within 0.4 m (an implementation independent of the plane casts).
+    fn mesh_ray(rock: &crate::scenario::Rock, o: [f64; 3], d: [f64; 3]) -> Option<f64> {
+        let m = crate::scenario::rock_mesh();
+        let (s, c) = rock.yaw.sin_cos();
+        let place = |v: [f64; 3]| {
+            let v = v.map(|x| x * rock.scale);
+            Vector3::new(
+                rock.position[0] + c * v[0] - s * v[1],
+                rock.position[1] + s * v[0] + c * v[1],
+                rock.position[2] + v[2],
+            )
+        };
+        let (o, d) = (Vector3::from(o), Vector3::from(d));
+        let mut best: Option<f64> = None;
+        for t in &m.triangles {
+            let [a, b, cc] = t.map(|k| place(m.vertices[k as usize]));
+            let (e1, e2) = (b - a, cc - a);
+            let p = d.cross(&e2);
+            let det = e1.dot(&p);
+            if det.abs() < 1e-15 {
+                continue;
+            }
+            let tv = o - a;
+            let u = tv.dot(&p) / det;
+            let q = tv.cross(&e1);
+            let v = d.dot(&q) / det;
+            let dist = e2.dot(&q) / det;
+            if (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && dist >= 0.0 && dist <= 0.4
+            {
+                best = Some(best.map_or(dist, |b: f64| b.min(dist)));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn front_sensor_raw_at_a_known_distance_from_a_rock_face() {
+        // One reference rock (scale 3) at (2, 2, 0.05); the robot west of it facing east,
+        // its front sensor 0.1 m short of the rock's west face along the axial ray.
+        let rock = crate::scenario::Rock {
+            position: [2.0, 2.0, 0.05],
+            scale: 3.0,
+            yaw: 0.0,
+        };
+        let w = World::new(&empty_arena(std::slice::from_ref(&rock)), false);
+        let sensor_y = 2.0 + 0.0168;
+        let far = [1.0, sensor_y, 0.0585];
+        let face = mesh_ray(&rock, far, [1.0, 0.0, 0.0]).map(|t| 1.0 + t).expect("hits");
+        let x = face - 0.1 - 0.0356;
+        let pose = GroundPose {
+            position: [x, 2.0],
+            heading: 0.0,
+        };
+        let rays = w.ir_rays(&pose);
+        // every ray against the mesh triangles directly
+        let o = [x + 0.0356, sensor_y, 0.0585];
+        let weights = crate::ir::ray_weights();
+        let (mut num, mut den) = (0.0, 0.0);
+        for (k, dir) in crate::ir::cone_directions().iter().enumerate() {
+            let (d, f) = match mesh_ray(&rock, o, *dir) {
+                Some(t) => (t, 0.4),
+                None => (0.4, 1.0),
+            };
+            assert!((rays[0][k].distance - d).abs() < 1e-4, "ray {k}: {:?} vs {d}", rays[0][k]);
+            num += weights[k] * d;
+            den += weights[k] * f;
+        }
+        assert!((rays[0][0].distance - 0.1).abs() < 1e-4);
+        let want = crate::ir::raw_from_distance(num / den);
+        let got = crate::ir::raw_from_distance(crate::ir::effective_distance(&rays[0]));
+        assert!((got - want).abs() < 0.05, "{got} vs {want}");
+        // A rock face 0.1 m ahead reads D ≈ 0.1·1.02/0.4 ≈ 0.26 m: well above the 1.0
+        // obstacle threshold, and a rock 0.3 m away is not seen at all.
+        assert!(got > 20.0 && got < 40.0, "raw {got}");
+        let farther = GroundPose {
+            position: [x - 0.2, 2.0],
+            heading: 0.0,
+        };
+        assert_eq!(crate::ir::effective_distance(&w.ir_rays(&farther)[0]), 0.4);
+    }
+
     #[test]
     fn ugv_drives_straight_at_track_speed() {
         let s = scenario1();

@@ -127,3 +127,42 @@ fn after_search_ugv_waits_for_the_coverage_path_on_report_does_not() {
     assert_eq!(r.outcome, Outcome::Success);
     assert!(moved, "the on_report UGV waited");
 }
+
+/// Every option of the strong baseline, alone and together, for both teams, with noise on:
+/// two runs of the same inputs give the same result, frames and events, bit for bit.
+#[test]
+fn every_new_option_is_deterministic_with_noise() {
+    use sim_core::{Spotting, UgvPlanner, VisitOrder};
+    let s = sim_core::scenario::builtin("scenario-1").unwrap();
+    let protocols = [
+        (UgvPlanner::GridAstar, Spotting::Reference, VisitOrder::Fifo, Some(1.0), Some(8.0)),
+        (UgvPlanner::Reference, Spotting::Ranged, VisitOrder::Fifo, Some(1.0), Some(8.0)),
+        (UgvPlanner::Reference, Spotting::Reference, VisitOrder::Nearest, None, None),
+        (UgvPlanner::GridAstar, Spotting::Ranged, VisitOrder::Nearest, Some(0.5), Some(4.0)),
+    ];
+    for team in [Team::UavUgv, Team::SlamUgv] {
+        for (ugv_planner, spotting, visit_order, approach_limit_m, avoid_timeout_s) in protocols {
+            let o = MissionOptions {
+                team,
+                seed: 3,
+                noise: true,
+                time_limit_s: 120.0,
+                ugv_planner,
+                spotting,
+                visit_order,
+                approach_limit_m,
+                avoid_timeout_s,
+                ..Default::default()
+            };
+            let go = || {
+                let mut m = Mission::new(&s, &o).unwrap();
+                while m.step() {}
+                (m.result(), m.frames().to_vec(), m.events().to_vec())
+            };
+            let (a, b) = (go(), go());
+            assert_eq!(a.0, b.0, "{o:?}");
+            assert_eq!(a.1, b.1, "{o:?}");
+            assert_eq!(a.2, b.2, "{o:?}");
+        }
+    }
+}

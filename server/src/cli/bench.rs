@@ -20,14 +20,19 @@
 //! was (1.0 = it had a core to itself). Both are reported; neither is hidden.
 //!
 //! `slam_ugv` has no UAV, so the UAV detector does not change its run: it is benchmarked
-//! once per scenario, with the detector shown as `n/a`.
+//! once per scenario, with the detector shown as `n/a`. Each team also runs (default
+//! detector) with every strong-baseline option alone and all together, the `protocol`
+//! column (`ranged` spotting only for `slam_ugv`, the only team that spots).
 
 use std::fmt::Write;
 use std::time::{Duration, Instant};
 
 use clap::Args;
 use serde::Serialize;
-use sim_core::{Detector, Mission, MissionOptions, Outcome, Scenario, StepClock, StepPart, Team};
+use sim_core::{
+    Detector, Mission, MissionOptions, Outcome, Scenario, Spotting, StepClock, StepPart, Team,
+    UgvPlanner, VisitOrder,
+};
 
 use super::CliError;
 use super::report::num;
@@ -58,6 +63,8 @@ pub struct BenchRow {
     pub team: Team,
     /// UAV detector; `None` for `slam_ugv` (no UAV).
     pub detector: Option<Detector>,
+    /// The options beside the study's protocol: `reference`, or the improvements on.
+    pub protocol: String,
     /// Outcome of the mission.
     pub outcome: Outcome,
     /// Mission time, s, if it succeeded.
@@ -175,6 +182,7 @@ pub fn bench_case(
         scenario: scenario.name.clone(),
         team: options.team,
         detector: (options.team == Team::UavUgv).then_some(options.detector),
+        protocol: protocol_name(options),
         outcome: r.outcome,
         mission_time_s: r.mission_time_s,
         missions,
@@ -191,6 +199,73 @@ pub fn bench_case(
     })
 }
 
+/// The name of a case's protocol: `reference`, or the improvements that are on.
+fn protocol_name(o: &MissionOptions) -> String {
+    let mut on = Vec::new();
+    if o.ugv_planner != UgvPlanner::Reference {
+        on.push(o.ugv_planner.as_str());
+    }
+    if o.spotting != Spotting::Reference {
+        on.push(o.spotting.as_str());
+    }
+    if o.visit_order != VisitOrder::Fifo {
+        on.push(o.visit_order.as_str());
+    }
+    if on.is_empty() {
+        "reference".into()
+    } else {
+        on.join("+")
+    }
+}
+
+/// The cases of one team: every detector with the study's protocol, then the default
+/// detector with each improvement alone and all together.
+fn cases(team: Team) -> Vec<MissionOptions> {
+    let base = MissionOptions {
+        team,
+        ..MissionOptions::default()
+    };
+    let detectors: &[Detector] = match team {
+        Team::UavUgv => Detector::ALL,
+        Team::SlamUgv => &[Detector::Frame],
+    };
+    let mut out: Vec<MissionOptions> = detectors
+        .iter()
+        .map(|&detector| MissionOptions {
+            detector,
+            ..base.clone()
+        })
+        .collect();
+    let planner = MissionOptions {
+        ugv_planner: UgvPlanner::GridAstar,
+        ..base.clone()
+    };
+    let ranged = MissionOptions {
+        spotting: Spotting::Ranged,
+        ..base.clone()
+    };
+    let nearest = MissionOptions {
+        visit_order: VisitOrder::Nearest,
+        ..base.clone()
+    };
+    out.push(planner);
+    if team == Team::SlamUgv {
+        out.push(ranged);
+    }
+    out.push(nearest);
+    out.push(MissionOptions {
+        ugv_planner: UgvPlanner::GridAstar,
+        spotting: if team == Team::SlamUgv {
+            Spotting::Ranged
+        } else {
+            Spotting::Reference
+        },
+        visit_order: VisitOrder::Nearest,
+        ..base
+    });
+    out
+}
+
 /// `sar bench`: every case on both built-in scenarios, as a table or JSON.
 pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     let budget = Duration::from_secs_f64(args.seconds_per_case);
@@ -198,22 +273,14 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     for name in sim_core::scenario::builtin_names() {
         let scenario = super::scenarios::builtin(name)?;
         for &team in Team::ALL {
-            let detectors: &[Detector] = match team {
-                Team::UavUgv => Detector::ALL,
-                Team::SlamUgv => &[Detector::Frame],
-            };
-            for &detector in detectors {
-                let options = MissionOptions {
-                    team,
-                    detector,
-                    ..MissionOptions::default()
-                };
+            for options in cases(team) {
                 let row = bench_case(&scenario, &options, budget)?;
                 if !args.json {
                     let shown = row.detector.map_or("n/a", Detector::as_str);
                     eprintln!(
-                        "  {} {team} {shown}: {}x real time ({}x per CPU second)",
+                        "  {} {team} {shown} {}: {}x real time ({}x per CPU second)",
                         row.scenario,
+                        row.protocol,
                         num(Some(row.real_time_factor), 0),
                         num(row.cpu_real_time_factor, 0)
                     );
@@ -236,11 +303,11 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| scenario | team | detector | outcome | mission s | sim s | wall ms | real-time factor | real-time factor (CPU) | CPU share | steps/s | rapier µs/step | ours µs/step | ours/rapier |"
+        "| scenario | team | detector | protocol | outcome | mission s | sim s | wall ms | real-time factor | real-time factor (CPU) | CPU share | steps/s | rapier µs/step | ours µs/step | ours/rapier |"
     );
     let _ = writeln!(
         s,
-        "|---|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|"
+        "|---|---|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|"
     );
     for r in rows {
         let detector = match r.detector {
@@ -256,10 +323,11 @@ pub fn format_table(rows: &[BenchRow]) -> String {
         };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0} | {} | {} | {:.0} | {:.2} | {:.2} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.0} | {} | {} | {:.0} | {:.2} | {:.2} | {} |",
             r.scenario,
             r.team,
             detector,
+            r.protocol,
             outcome,
             num(r.mission_time_s, 1),
             r.sim_time_s,
@@ -275,7 +343,7 @@ pub fn format_table(rows: &[BenchRow]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nOne thread; whole missions with set-up, seed 0, default options; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from profiled missions run apart for the same budget; {}.",
+        "\nOne thread; whole missions with set-up, seed 0, default options but the protocol's; real-time factor = simulated / wall time, (CPU) = simulated / this thread's CPU time, CPU share = CPU / wall (< 1: the machine was busy); the rapier/ours split is from profiled missions run apart for the same budget; {}.",
         crate::string_functions::describe()
     );
     s
@@ -302,6 +370,7 @@ mod tests {
             scenario: "scenario-1".into(),
             team,
             detector,
+            protocol: "reference".into(),
             outcome: Outcome::Success,
             mission_time_s: Some(60.0),
             missions: 3,
@@ -321,7 +390,7 @@ mod tests {
             row(Team::SlamUgv, None),
         ]);
         assert!(t.contains("| supervisor (oracle) |"), "{t}");
-        assert!(t.contains("| slam_ugv | n/a |"), "{t}");
+        assert!(t.contains("| slam_ugv | n/a | reference |"), "{t}");
         assert!(
             t.contains("| 1200 | 1500 | 0.80 | 150000 | 4.00 | 2.00 | 0.50 |"),
             "{t}"

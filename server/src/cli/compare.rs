@@ -78,6 +78,8 @@ pub struct RunRow {
     pub search_time_s: Option<f64>,
     /// Rescue time, s.
     pub rescue_time_s: Option<f64>,
+    /// When the UGV's controller believed it was done, s (the study's end point).
+    pub controller_done_s: Option<f64>,
     /// Wall-clock time of the run, s.
     pub wall_time_s: f64,
 }
@@ -93,6 +95,16 @@ pub struct CompareReport {
     pub ugv_start: sim_core::UgvStart,
     /// Sensor noise on.
     pub noise: bool,
+    /// How the UGV finds its way.
+    pub ugv_planner: sim_core::UgvPlanner,
+    /// Where the SLAM robot places a spotted victim.
+    pub spotting: sim_core::Spotting,
+    /// Order of victim visits.
+    pub visit_order: sim_core::VisitOrder,
+    /// The SLAM APPROACH limit, m (`None`: none, as in the reference).
+    pub approach_limit_m: Option<f64>,
+    /// The blind-detour timeout, s (`None`: none, as in the reference).
+    pub avoid_timeout_s: Option<f64>,
     /// Seeds run, half-open `[start, end)`.
     pub seeds: [u64; 2],
     /// Statistics of both teams and the UAV/SLAM ratio.
@@ -136,6 +148,11 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
         detector: args.mission.detector,
         ugv_start: args.mission.ugv_start,
         noise: args.mission.noise,
+        ugv_planner: args.mission.ugv_planner,
+        spotting: args.mission.spotting,
+        visit_order: args.mission.visit_order,
+        approach_limit_m: args.mission.approach_limit.0,
+        avoid_timeout_s: args.mission.avoid_timeout.0,
         seeds: [args.seeds.start, args.seeds.end],
         comparison: stats::compare_teams(&results),
         runs: results
@@ -147,6 +164,7 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
                 mission_time_s: r.mission_time_s,
                 search_time_s: r.search_time_s,
                 rescue_time_s: r.rescue_time_s,
+                controller_done_s: r.controller_done_s,
                 wall_time_s: r.wall_time_s,
             })
             .collect(),
@@ -181,6 +199,7 @@ fn team_rows(s: &mut String, t: &TeamStats) {
     summary_row(s, &lead, "mission", &t.mission_time_s);
     summary_row(s, "", "search", &t.search_time_s);
     summary_row(s, "", "rescue", &t.rescue_time_s);
+    summary_row(s, "", "ctl done", &t.controller_done_s);
 }
 
 /// The text table of `sar compare`.
@@ -197,6 +216,16 @@ pub fn format_report(r: &CompareReport) -> String {
         r.seeds[0],
         r.seeds[1],
         r.seeds[1] - r.seeds[0]
+    );
+    let limit = |v: Option<f64>, unit: &str| v.map_or("none".to_string(), |x| format!("{x} {unit}"));
+    let _ = writeln!(
+        s,
+        "protocol: ugv_planner {}; spotting {}; visit_order {}; approach_limit {}; avoid_timeout {}",
+        r.ugv_planner,
+        r.spotting,
+        r.visit_order,
+        limit(r.approach_limit_m, "m"),
+        limit(r.avoid_timeout_s, "s")
     );
     let _ = writeln!(s);
     let _ = writeln!(
@@ -228,9 +257,17 @@ pub fn format_report(r: &CompareReport) -> String {
             );
         }
     }
+    if let Some(q) = &c.uav_slam_controller_done_ratio {
+        let _ = writeln!(
+            s,
+            "UAV/SLAM ratio of mean controller-done times (the study's end point): {:.3}, 95 % CI {}",
+            q.ratio,
+            interval(q.ci95, 3)
+        );
+    }
     let _ = writeln!(
         s,
-        "Mission and rescue times are over successful runs only; search time over runs that finished their search."
+        "Mission and rescue times are over successful runs only; search time over runs that finished their search; ctl done (when the UGV's controller believed it was done) over runs where it was."
     );
     if let (Some(a), Some(b)) = (c.uav_ugv.success_rate, c.slam_ugv.success_rate)
         && c.uav_slam_ratio.is_some()

@@ -4,7 +4,8 @@ use std::time::Instant;
 
 use clap::Args;
 use sim_core::{
-    Detector, MissionError, MissionOptions, MissionResult, RadioOptions, Scenario, Team, UgvStart,
+    Detector, MissionError, MissionOptions, MissionResult, RadioOptions, Scenario, Spotting, Team,
+    UgvPlanner, UgvStart, VisitOrder,
 };
 
 use super::CliError;
@@ -75,6 +76,41 @@ pub struct MissionFlags {
     #[arg(long, value_name = "P", default_value_t = 0.0, allow_negative_numbers = true,
           value_parser = parse_probability)]
     pub radio_loss: f64,
+    /// How the UGV finds its way: reference (the study's straight drive and blind
+    /// detours) or grid_astar (an improvement: A* over its own IR map).
+    #[arg(long, default_value_t = UgvPlanner::Reference)]
+    pub ugv_planner: UgvPlanner,
+    /// Where the SLAM robot places a spotted victim: reference (0.15 m ahead) or ranged
+    /// (an improvement: from the camera image).
+    #[arg(long, default_value_t = Spotting::Reference)]
+    pub spotting: Spotting,
+    /// Order of victim visits, both teams: fifo (the study's) or nearest.
+    #[arg(long, default_value_t = VisitOrder::Fifo)]
+    pub visit_order: VisitOrder,
+    /// The SLAM robot's APPROACH gives up after this many metres; `none`: no limit, as in
+    /// the reference.
+    #[arg(long, value_name = "M|none", default_value = "1", allow_negative_numbers = true,
+          value_parser = parse_limit)]
+    pub approach_limit: Limit,
+    /// A blind detour not reached within this many seconds is given up; `none`: no
+    /// timeout, as in the reference.
+    #[arg(long, value_name = "S|none", default_value = "8", allow_negative_numbers = true,
+          value_parser = parse_limit)]
+    pub avoid_timeout: Limit,
+}
+
+/// A limit that the reference does not have: a finite number > 0, or `none`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limit(pub Option<f64>);
+
+/// Parse a [`Limit`]: a finite number > 0, or `none`.
+pub fn parse_limit(s: &str) -> Result<Limit, String> {
+    if s.eq_ignore_ascii_case("none") {
+        return Ok(Limit(None));
+    }
+    parse_positive(s)
+        .map(|v| Limit(Some(v)))
+        .map_err(|e| format!("{e} (or 'none')"))
 }
 
 impl MissionFlags {
@@ -92,6 +128,11 @@ impl MissionFlags {
                 latency_steps: self.radio_latency_steps,
                 loss: self.radio_loss,
             },
+            ugv_planner: self.ugv_planner,
+            spotting: self.spotting,
+            visit_order: self.visit_order,
+            approach_limit_m: self.approach_limit.0,
+            avoid_timeout_s: self.avoid_timeout.0,
             ..MissionOptions::default()
         }
     }
@@ -121,6 +162,8 @@ fn flag_of(field: &str) -> String {
         "radio.range_m" | "range_m" => "--radio-range".into(),
         "radio.latency_steps" | "latency_steps" => "--radio-latency-steps".into(),
         "radio.loss" | "loss" => "--radio-loss".into(),
+        "approach_limit_m" => "--approach-limit".into(),
+        "avoid_timeout_s" => "--avoid-timeout".into(),
         other => format!("--{}", other.replace('_', "-")),
     }
 }

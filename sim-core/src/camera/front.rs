@@ -367,4 +367,86 @@ mod tests {
         assert!(FrontCamera::sees_victim(13) && !FrontCamera::sees_victim(12));
     }
 
+
+    /// A lying victim (scale 0.25, body along y) straight ahead of a UGV at (1, 2) facing
+    /// +x, at `range` m from the camera to the torso's near face, its origin at height `z`.
+    fn lying_ahead(range: f64, z: f64) -> (CameraPose, crate::world::World, Vec<VictimModel>) {
+        let mut s = crate::scenario::builtin("scenario-1").unwrap();
+        s.obstacles.clear();
+        s.victims.truncate(1);
+        let v = &mut s.victims[0];
+        v.posture = crate::scenario::Posture::FaceUp;
+        v.rotation = crate::scenario::AxisAngle {
+            axis: [0.0, 0.0, 1.0],
+            angle: 0.0,
+        };
+        v.scale = 0.25;
+        v.shirt_color = [0.0, 0.8, 0.0];
+        // the near face of the near arm (local x −0.25 ± 0.04, scaled) faces the camera
+        let near = 0.25 * (0.25 + 0.04);
+        let cam = FrontCamera::new().pose([1.0, 2.0], 0.0);
+        v.position = [cam.origin.x + range + near, 2.0, z];
+        let victims = vec![VictimModel::new(v)];
+        (cam, crate::world::World::new(&s, false), victims)
+    }
+
+    #[test]
+    fn window_fraction_of_a_lying_victim_at_known_ranges() {
+        // f = 480 / tan(0.4974) = 883.0 px, so the 31-px window spans ±0.01755 rad.
+        let mut cam = FrontCamera::new();
+        let tagged = [false];
+        // Origin at z = 0.03 (scenario-1's victim3): the torso spans z 0.01125–0.04875
+        // and the near arm 0.02–0.04; 0.6 m away the window covers z 0.037 ± 0.0105 (±0.015
+        // at its rolled corners) and y ± 0.015, all on shirt: 121 of 121 samples green.
+        let (pose, world, victims) = lying_ahead(0.6, 0.03);
+        let scene = RenderScene {
+            statics: &world.scene,
+            victims: &victims,
+            tagged: &tagged,
+        };
+        assert_eq!(cam.green_count_brute(&pose, &scene), 121);
+        assert_eq!(cam.look(&pose, &scene), Some(0));
+        // Origin at z = 0.01 (victim2): the shirt's top is at 0.02875, below the lens
+        // (0.037 m). 0.5 m away the window reaches down to 0.037 − 0.5·0.01596 = 0.02902
+        // on its lowest sample row: no row is on the shirt (a rolled corner at most).
+        let (pose, world, victims) = lying_ahead(0.5, 0.01);
+        let scene = RenderScene {
+            statics: &world.scene,
+            victims: &victims,
+            tagged: &tagged,
+        };
+        let n = cam.green_count_brute(&pose, &scene);
+        assert!(n < SEEN_MIN, "{n} green at 0.5 m");
+        assert_eq!(cam.look(&pose, &scene), None);
+        // 1.0 m away the three lowest rows (z 0.0210, 0.0242, 0.0274) are on the shirt:
+        // about 33 samples, more than 10 % — seen.
+        let (pose, world, victims) = lying_ahead(1.0, 0.01);
+        let scene = RenderScene {
+            statics: &world.scene,
+            victims: &victims,
+            tagged: &tagged,
+        };
+        let n = cam.green_count_brute(&pose, &scene);
+        assert!((25..=41).contains(&n), "{n} green at 1.0 m");
+        assert_eq!(cam.look(&pose, &scene), Some(0));
+    }
+
+    #[test]
+    fn ranged_estimate_finds_the_victim_on_the_floor() {
+        let cam = FrontCamera::new();
+        let tagged = [false];
+        let (pose, world, victims) = lying_ahead(0.6, 0.03);
+        let scene = RenderScene {
+            statics: &world.scene,
+            victims: &victims,
+            tagged: &tagged,
+        };
+        let p = cam.ranged_estimate(&pose, &scene, 0).expect("estimate");
+        let truth = [victims[0].center.x, victims[0].center.y];
+        // the lowest green row is the shirt's bottom edge near the floor: the estimate
+        // lands within a few centimetres of the torso, far closer than 0.15 m ahead of the
+        // robot (0.6 m short of the victim)
+        let err = (p[0] - truth[0]).hypot(p[1] - truth[1]);
+        assert!(err < 0.15, "estimate {p:?} truth {truth:?}");
+    }
 }

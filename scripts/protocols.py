@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""Regenerate the protocol table of docs/fidelity.md.
+
+Runs `sar compare --noise --seeds 0..N --json` on both built-in scenarios for the study's
+protocol (reference/reference), each improvement alone, and all of them together, for the
+three UAV detectors, and prints a Markdown table of what comes out: success rates, mean
+mission time and controller_done_s with 95 % CIs, and the UAV/SLAM ratios.
+
+Usage: python3 scripts/protocols.py [--sar target/release/sar] [--seeds 100] > table.md
+"""
+import argparse
+import json
+import subprocess
+import sys
+
+PROTOCOLS = [
+    ("reference", []),
+    ("grid_astar", ["--ugv-planner", "grid_astar"]),
+    ("ranged spotting", ["--spotting", "ranged"]),
+    ("nearest first", ["--visit-order", "nearest"]),
+    ("all three", ["--ugv-planner", "grid_astar", "--spotting", "ranged", "--visit-order", "nearest"]),
+]
+DETECTORS = ["frame", "center_pixel", "supervisor"]
+
+
+def fmt(summary):
+    if not summary or summary.get("mean") is None:
+        return "–"
+    ci = summary.get("ci95")
+    if ci:
+        return f"{summary['mean']:.1f} [{ci[0]:.1f}, {ci[1]:.1f}]"
+    return f"{summary['mean']:.1f}"
+
+
+def ratio(r):
+    if not r:
+        return "–"
+    ci = r.get("ci95")
+    return f"{r['ratio']:.3f}" + (f" [{ci[0]:.3f}, {ci[1]:.3f}]" if ci else "")
+
+
+def rate(t):
+    return f"{t['successes']}/{t['n']}"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sar", default="target/release/sar")
+    ap.add_argument("--seeds", type=int, default=100)
+    args = ap.parse_args()
+    print("| scenario | protocol | detector | uav_ugv success | uav_ugv mission s | uav_ugv ctl done s "
+          "| slam_ugv success | slam_ugv mission s | slam_ugv ctl done s | UAV/SLAM mission | UAV/SLAM ctl done |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for scenario in ["scenario-1", "scenario-2"]:
+        for name, flags in PROTOCOLS:
+            for det in DETECTORS:
+                cmd = [args.sar, "compare", "--scenario", scenario, "--seeds", f"0..{args.seeds}",
+                       "--noise", "--detector", det, "--json", *flags]
+                out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+                c = json.loads(out)["comparison"]
+                u, s = c["uav_ugv"], c["slam_ugv"]
+                print(f"| {scenario} | {name} | {det} | {rate(u)} | {fmt(u['mission_time_s'])} | "
+                      f"{fmt(u.get('controller_done_s'))} | {rate(s)} | {fmt(s['mission_time_s'])} | "
+                      f"{fmt(s.get('controller_done_s'))} | {ratio(c.get('uav_slam_ratio'))} | "
+                      f"{ratio(c.get('uav_slam_controller_done_ratio'))} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
