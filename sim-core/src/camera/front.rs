@@ -172,6 +172,11 @@ impl FrontCamera {
         if !self.sees_victim_fast(pose, scene) {
             return None;
         }
+        // `fast` left the victims whose bounding spheres meet the window's cone in
+        // `self.victims`: with one of them (the common case) it is the owner.
+        if let [only] = self.victims[..] {
+            return Some(only);
+        }
         self.fast(pose, scene, None, true);
         let mut ids = std::mem::take(&mut self.ids);
         let owner = super::majority(&mut ids);

@@ -247,6 +247,10 @@ pub(super) struct SlamTeam {
     sighting: Option<usize>,
     /// When the controller was done.
     done_at: Option<f64>,
+    /// `spotting: ranged`: the last ranged estimate and the victim it was of. The victims
+    /// do not move, so while the same victim fills the window its estimate is reused; it
+    /// is computed afresh for a new victim and at the end of a spotting stop.
+    ranged: Option<(usize, Option<[f64; 2]>)>,
 }
 
 impl SlamTeam {
@@ -274,6 +278,7 @@ impl SlamTeam {
             camera_cache: None,
             sighting: None,
             done_at: None,
+            ranged: None,
         }
     }
 
@@ -300,10 +305,17 @@ impl SlamTeam {
         if let (crate::mission::Spotting::Ranged, Some(victim)) = (sh.options.spotting, owner)
             && self.slam.wants_estimate()
         {
-            let cam = self.camera.pose(pose.position, pose.heading);
-            sensors.camera_estimate =
-                self.camera
-                    .ranged_estimate(&cam, &sh.render_scene(world), victim);
+            sensors.camera_estimate = match self.ranged {
+                Some((v, estimate)) if v == victim && !self.slam.spotting() => estimate,
+                _ => {
+                    let cam = self.camera.pose(pose.position, pose.heading);
+                    let estimate =
+                        self.camera
+                            .ranged_estimate(&cam, &sh.render_scene(world), victim);
+                    self.ranged = Some((victim, estimate));
+                    estimate
+                }
+            };
         }
         let was_spotting = self.slam.spotting();
         let cmd = self.slam.step(&sensors);

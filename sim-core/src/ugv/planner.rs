@@ -14,8 +14,12 @@
 //!   cleared (the world is static).
 //! - Inflation: a cell is blocked when an obstacle cell lies within [`INFLATION`] =
 //!   0.0634 m (half the body's diagonal) + half a cell of it, and so is a band of that
-//!   width along the floor's edge. The start cell is always open (the robot is where it
-//!   is); the goal cell too (a victim's estimate may sit next to a rock).
+//!   width along the floor's edge. Obstacle cells themselves are never entered; blocked
+//!   cells cost [`BLOCKED_COST`] times as much, so a robot already close to an obstacle
+//!   can still leave, and paths keep their clearance wherever there is room. The goal
+//!   cell is always open (a victim's estimate may sit next to a rock).
+//! - Replanning: when a new obstacle cell makes a cell of the path blocked, at most once
+//!   every [`REPLAN_STEPS`] steps (at once when the next path cell is an obstacle).
 //! - Following: the drive law's heading rule towards a look-ahead point 0.15 m along the
 //!   path, its speed from the distance left to the goal; arrival within the law's 0.05 m.
 //! - Effort bound: a target is given up when no path exists, after [`MAX_REPLANS`]
@@ -35,7 +39,11 @@ pub const INFLATION: f64 = 0.0634;
 /// Look-ahead along the path, m.
 pub const LOOKAHEAD: f64 = 0.15;
 /// Replans allowed per target.
-pub const MAX_REPLANS: u32 = 60;
+pub const MAX_REPLANS: u32 = 200;
+/// Fewest steps between two replans for a newly blocked path.
+pub const REPLAN_STEPS: u32 = 10;
+/// Cost factor of entering a blocked (inflated, not obstacle) cell.
+pub const BLOCKED_COST: f32 = 10.0;
 /// Steps allowed per metre of the first plan (four times the 500 a straight drive needs).
 pub const MAX_STEPS_PER_METRE: f64 = 2000.0;
 /// Steps allowed on top of that (30 s).
@@ -81,6 +89,8 @@ pub struct GridPlanner {
     dirty: bool,
     replans: u32,
     steps: u32,
+    /// Step of the last plan.
+    planned_at: u32,
     budget: u32,
     law: DriveLaw,
 }
@@ -114,6 +124,7 @@ impl GridPlanner {
             dirty: false,
             replans: 0,
             steps: 0,
+            planned_at: 0,
             budget: 0,
             law: DriveLaw::default(),
         };
@@ -194,6 +205,7 @@ impl GridPlanner {
         self.path.clear();
         self.replans = 0;
         self.steps = 0;
+        self.planned_at = 0;
         self.budget = 0;
     }
 
@@ -223,6 +235,7 @@ impl GridPlanner {
             if self.budget > 0 {
                 self.replans += 1;
             }
+            self.planned_at = self.steps;
             if !self.plan(s.position, goal) {
                 self.goal = None;
                 return PlanStep::Abandoned("no path");
@@ -270,10 +283,16 @@ impl GridPlanner {
         if dist(position, self.path[0]) > OFF_PATH + LOOKAHEAD {
             return true;
         }
-        if !std::mem::take(&mut self.dirty) {
+        if !self.dirty {
             return false;
         }
-        // A new obstacle: replan if it blocks a cell of the path (the goal cell excepted).
+        // A new obstacle: replan if it blocks a cell of the path (the goal cell excepted),
+        // at once if the next cell is an obstacle, else at most every REPLAN_STEPS steps.
+        let next_is_obstacle = self.cell(self.path[0]).is_some_and(|c| self.occupied[c]);
+        if !next_is_obstacle && self.steps < self.planned_at + REPLAN_STEPS {
+            return false;
+        }
+        self.dirty = false;
         let n = self.path.len();
         self.path[..n - 1].iter().any(|&p| self.is_blocked(p))
     }
@@ -318,10 +337,15 @@ impl GridPlanner {
                     continue;
                 }
                 let nb = (a * ny + b) as usize;
-                if nb != end && self.blocked[nb] > 0 {
+                if nb != end && self.occupied[nb] {
                     continue;
                 }
-                let g = gc + cost;
+                let g = gc
+                    + if nb != end && self.blocked[nb] > 0 {
+                        cost * BLOCKED_COST
+                    } else {
+                        cost
+                    };
                 if self.seen[nb] == stamp && self.g[nb] <= g {
                     continue;
                 }
@@ -424,9 +448,9 @@ mod tests {
     #[test]
     fn unreachable_goal_is_abandoned_not_looped() {
         let mut p = GridPlanner::new(floor());
-        // a closed ring around the goal
-        for k in 0..40 {
-            let a = k as f64 * std::f64::consts::TAU / 40.0;
+        // a closed ring of obstacle cells around the goal
+        for k in 0..400 {
+            let a = k as f64 * std::f64::consts::TAU / 400.0;
             p.mark([1.5 + 0.3 * a.cos(), 1.5 + 0.3 * a.sin()]);
         }
         p.set_goal([1.5, 1.5]);
@@ -456,7 +480,9 @@ mod tests {
         p.step(&s);
         assert!(p.path().iter().all(|q| (q[1] - 1.0).abs() < 0.06), "straight");
         p.mark([1.0, 1.0]);
-        p.step(&s);
+        for _ in 0..REPLAN_STEPS {
+            p.step(&s);
+        }
         assert!(p.path().iter().any(|q| (q[1] - 1.0).abs() > 0.06), "goes round");
     }
 }
