@@ -63,7 +63,7 @@ async fn a_lock_held_beyond_the_busy_timeout_answers_503_with_retry_after_and_st
         .execute(&mut other)
         .await
         .unwrap();
-    // The busy timeout (sar_server::repo::BUSY_TIMEOUT, 10 s) runs out: a temporary 503.
+    // The busy timeout (sar_server::store::sqlite::BUSY_TIMEOUT, 10 s) runs out: a temporary 503.
     let resp = app
         .client
         .post(app.url("/api/missions"))

@@ -7,11 +7,9 @@
 //! - [`extract`] / [`error`]: request parsing that names the bad field; the one JSON error
 //!   shape of every answer.
 //! - [`model`]: request, stored and answered types; [`catalog`]: scenarios by name.
-//! - [`store`]: the narrow queue + history interface; [`repo`]: its SQLite implementation
-//!   (all SQL); [`live`]: the per-mission broadcast of frames to WebSocket viewers;
-//!   [`frames`]: compact replay storage.
-//! - [`startup`]: clear start-up errors for an unusable database file.
-//! - [`cache`]: finished missions' JSON for the hottest read.
+//! - [`store`]: persistence: the narrow queue + history trait, its SQLite backend (all
+//!   SQL, start-up checks), the one read cache of missions, compact replay frames.
+//! - [`live`]: the per-mission broadcast of frames to WebSocket viewers.
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
 //! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
@@ -28,21 +26,16 @@ use tokio::net::TcpListener;
 use tokio::sync::watch;
 
 pub mod auth;
-pub mod cache;
 pub mod catalog;
 pub mod cli;
 pub mod comparisons;
 pub mod config;
 pub mod error;
 pub mod extract;
-pub mod frames;
 pub mod live;
 pub mod metrics;
 pub mod model;
-pub mod record_cache;
-pub mod repo;
 pub mod routes;
-pub mod startup;
 pub mod stats;
 pub mod store;
 pub mod string_functions;
@@ -64,8 +57,6 @@ pub struct AppInner {
     pub workers: worker::WorkerPool,
     /// Prometheus metrics.
     pub metrics: metrics::Metrics,
-    /// Serialised views of finished missions (immutable, so safe to keep).
-    pub finished: cache::FinishedCache,
     /// The configuration it was started with.
     pub config: config::ServeConfig,
     /// Turns true when shutdown begins (workers stop claiming, viewers are closed, new
@@ -92,7 +83,6 @@ impl AppState {
             hub: live::LiveHub::default(),
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
-            finished: cache::FinishedCache::default(),
             config,
             shutdown,
         }))
@@ -111,21 +101,16 @@ pub async fn serve(
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
     config.validate()?;
-    let sqlite = repo::SqliteStore::open(&config.db)
-        .await
-        .map_err(|e| startup::explain_db_error(e, &config.db))?;
-    startup::check_writable(sqlite.pool(), &config.db).await?;
-    let requeued = store::MissionStore::recover_running(&sqlite).await?;
+    let store = store::open(&config.db).await?;
+    let requeued = store.recover_running().await?;
     if requeued > 0 {
         tracing::info!(
             requeued,
             "missions left running by a previous process are queued again"
         );
     }
-    let pool = sqlite.pool().clone();
     let (stop_tx, stop_rx) = watch::channel(false);
-    let store = record_cache::CachedStore::new(Arc::new(sqlite));
-    let state = AppState::new(Arc::new(store), config.clone(), stop_rx.clone());
+    let state = AppState::new(store.clone(), config.clone(), stop_rx.clone());
     let workers = worker::spawn_workers(&state, config.workers, stop_rx);
     let app = router(state.clone());
     auth::warn_if_exposed(&config, listener.local_addr()?);
@@ -157,7 +142,7 @@ pub async fn serve(
     {
         tracing::warn!("workers did not stop in time; their missions re-run on the next start");
     }
-    pool.close().await;
+    store.close().await;
     served?;
     Ok(())
 }

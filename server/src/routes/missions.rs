@@ -3,7 +3,6 @@
 use std::time::Duration;
 
 use axum::Json;
-use axum::body::Bytes;
 use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
@@ -16,12 +15,12 @@ use crate::catalog;
 use crate::comparisons::missions_csv;
 use crate::error::AppError;
 use crate::extract::{ApiJson, QueryParams, parse_id};
-use crate::frames;
 use crate::model::{
     CommonOptions, MissionFilter, MissionRecord, MissionRequest, MissionSpec, MissionStatus,
     MissionView, NewMission, now_ms, parse_pace, random_seed,
 };
 use crate::routes::ensure_accepting;
+use crate::store::frames;
 use crate::store::{CancelOutcome, StoreError};
 use crate::worker::ResultMessage;
 
@@ -141,30 +140,18 @@ pub async fn create(
         .into_response())
 }
 
-/// `GET /api/missions/{id}`. Finished missions are served from [`crate::cache`].
+/// `GET /api/missions/{id}`: the store's JSON answer (finished missions' answers are kept
+/// by the read cache, [`crate::store::cache`]).
 pub async fn get(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
-    let json = match state.finished.get(id) {
-        Some(json) => json,
-        None => {
-            let rec = state
-                .store
-                .mission(id)
-                .await?
-                .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
-            let terminal = rec.status.is_terminal();
-            let json = Bytes::from(serde_json::to_vec(&MissionView::from(rec)).map_err(|e| {
-                AppError::Internal(anyhow::anyhow!("serialising mission {id}: {e}"))
-            })?);
-            if terminal {
-                state.finished.put(id, json.clone());
-            }
-            json
-        }
-    };
+    let json = state
+        .store
+        .mission_json(id)
+        .await?
+        .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
     Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
 }
 
@@ -310,7 +297,7 @@ pub async fn cancel(
 }
 
 /// `GET /api/missions/{id}/frames`: the recorded frames and events of a finished mission,
-/// decoded from the stored blob (see [`frames`](crate::frames)). 409 while queued or running; 404 when
+/// decoded from the stored blob (see [`frames`](crate::store::frames)). 409 while queued or running; 404 when
 /// it never ran (failed, or cancelled while queued).
 pub async fn frames(
     State(state): State<AppState>,

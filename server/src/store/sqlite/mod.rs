@@ -1,6 +1,6 @@
-//! The SQLite implementation of [`MissionStore`]: every SQL statement of the service lives
-//! here, all with bound parameters, all runtime-checked (`sqlx::query`, no macros), so a
-//! fresh build needs no database.
+//! The SQLite backend of [`MissionStore`]: every SQL statement of the service lives here
+//! (and the write probe of [`startup`]), all with bound parameters, all runtime-checked
+//! (`sqlx::query`, no macros), so a fresh build needs no database.
 //!
 //! The database runs in WAL mode (readers never block the writer), `synchronous = FULL`
 //! (an accepted mission survives a power cut, not only a crash), with a busy timeout so
@@ -31,6 +31,8 @@ use crate::store::{
     ResultFilter, StoreError,
 };
 
+pub mod startup;
+
 /// How long a statement waits for a lock held by another connection before giving up.
 pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 
@@ -55,6 +57,24 @@ macro_rules! mission_filter {
          AND (?3 IS NULL OR detector = ?3) AND (?4 IS NULL OR status = ?4) \
          AND (?5 IS NULL OR batch_id = ?5)"
     };
+}
+
+/// SQLite's own errors sorted for the trait: `SQLITE_BUSY` (5) and `SQLITE_LOCKED` (6),
+/// with their extended codes, are [`StoreError::Busy`]; anything else is
+/// [`StoreError::Db`].
+impl From<sqlx::Error> for StoreError {
+    fn from(e: sqlx::Error) -> Self {
+        let busy = e
+            .as_database_error()
+            .and_then(|d| d.code())
+            .and_then(|c| c.parse::<i32>().ok())
+            .is_some_and(|c| matches!(c & 0xff, 5 | 6));
+        if busy {
+            Self::Busy(Box::new(e))
+        } else {
+            Self::Db(Box::new(e))
+        }
+    }
 }
 
 fn corrupt(what: &str, e: impl std::fmt::Display) -> StoreError {
@@ -104,11 +124,21 @@ fn bind_filter<'q>(
 }
 
 impl SqliteStore {
-    /// Open (creating the file and its directory if needed) and migrate the database.
+    /// Open (creating the file and its directory if needed), migrate, and prove the
+    /// database writable.
     ///
-    /// Fails with a message naming the file when it cannot be created, is not a SQLite
-    /// database, or has a schema from a newer version.
+    /// Fails with one message naming the file and saying what to do when it cannot be
+    /// created, is not a SQLite database, is read-only or locked, or has a schema from a
+    /// newer version (see [`startup`]).
     pub async fn open(path: &Path) -> anyhow::Result<Self> {
+        let store = Self::open_unchecked(path)
+            .await
+            .map_err(|e| startup::explain_db_error(e, path))?;
+        startup::check_writable(&store.pool, path).await?;
+        Ok(store)
+    }
+
+    async fn open_unchecked(path: &Path) -> anyhow::Result<Self> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("creating database directory {}", dir.display()))?;
@@ -132,8 +162,9 @@ impl SqliteStore {
         Ok(Self { pool })
     }
 
-    /// The connection pool (for health checks).
-    pub fn pool(&self) -> &SqlitePool {
+    /// The connection pool (tests look at the tables directly).
+    #[cfg(test)]
+    pub(crate) fn pool(&self) -> &SqlitePool {
         &self.pool
     }
 
@@ -716,6 +747,9 @@ impl MissionStore for SqliteStore {
     fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
         Box::pin(self.do_scenarios())
     }
+    fn close(&self) -> BoxFuture<'_, ()> {
+        Box::pin(self.pool.close())
+    }
 }
 
 #[cfg(test)]
@@ -750,7 +784,7 @@ pub(crate) mod tests {
         while m.step() {}
         let result = m.result();
         assert_ne!(result.outcome, Outcome::Cancelled);
-        let frames = crate::frames::encode(&crate::frames::Replay {
+        let frames = crate::store::frames::encode(&crate::store::frames::Replay {
             mission_id: id,
             frame_rate_hz: 10.0,
             frames: m.frames(),

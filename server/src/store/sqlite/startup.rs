@@ -10,8 +10,9 @@
 //!   silently opens a file it may not write read-only, and every submission would then
 //!   fail. It changes nothing: a table created inside a transaction that is rolled back.
 //!
-//! The probe's SQL lives here rather than in [`crate::repo`] because it is not part of
-//! the store's interface: it only asks SQLite whether writing is possible.
+//! Both run inside [`SqliteStore::open`](super::SqliteStore::open). The probe's SQL is
+//! the one statement of the backend outside its `mod.rs`: it is not part of the store's
+//! interface, it only asks SQLite whether writing is possible.
 
 use std::path::Path;
 
@@ -107,8 +108,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("x.db");
         std::fs::write(&path, vec![7u8; 8192]).unwrap();
-        let e = crate::repo::SqliteStore::open(&path).await.unwrap_err();
-        let msg = explain_db_error(e, &path).to_string();
+        let msg = super::super::SqliteStore::open(&path)
+            .await
+            .unwrap_err()
+            .to_string();
         assert!(
             msg.contains("is not a SQLite database or is damaged"),
             "{msg}"
@@ -120,7 +123,7 @@ mod tests {
     async fn a_fresh_database_is_writable() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("ok.db");
-        let store = crate::repo::SqliteStore::open(&path).await.unwrap();
+        let store = super::super::SqliteStore::open(&path).await.unwrap();
         check_writable(store.pool(), &path).await.unwrap();
     }
 }

@@ -18,24 +18,30 @@
 //! On shutdown the workers stop claiming; running missions get the configured grace
 //! period to finish, then are interrupted and put back in the queue. Determinism makes a
 //! re-run from the start give the same result as the interrupted run would have.
+//!
+//! # Layout
+//! - this file: the pool, each worker's async loop (claim, progress, store, pipelining).
+//! - `sim_thread.rs`: the simulation thread a worker keeps, and the blocking step loop.
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde::Serialize;
-use sim_core::{Mission, MissionResult, Outcome, Scenario};
+use sim_core::{MissionResult, Outcome, Scenario};
 use tokio::sync::{Notify, watch};
 use tokio::task::JoinHandle;
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::config::WorkerPolicy;
-use crate::frames::{self, Replay};
-use crate::live::LiveChannel;
-use crate::model::{MissionSpec, MissionStatus, MissionView};
-use crate::store::{ClaimedMission, Completion, FramesBlob, StoreError};
+use crate::model::{MissionStatus, MissionView};
+use crate::store::frames;
+use crate::store::{ClaimedMission, Completion, StoreError};
+
+mod sim_thread;
+
+use sim_thread::{PendingEnd, SimEnd, SimThread, SimThreadError, simulate};
 
 /// How often a running mission's progress is written to the store.
 pub const PROGRESS_EVERY: Duration = Duration::from_millis(300);
@@ -122,15 +128,6 @@ impl From<&MissionView> for ResultMessage {
     }
 }
 
-enum SimEnd {
-    Finished {
-        result: Box<MissionResult>,
-        frames: FramesBlob,
-    },
-    Interrupted,
-    Failed(String),
-}
-
 /// Start `n` workers; they run until `stop` turns true.
 pub fn spawn_workers(
     state: &AppState,
@@ -149,13 +146,14 @@ pub fn spawn_workers(
 
 async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bool>) {
     let name = format!("pid{}-w{index}", std::process::id());
-    // The previous mission's result is stored by a task of its own while the next one
-    // simulates: the store and the claim are milliseconds of waiting on SQLite per
-    // mission, which would otherwise leave this worker's core idle (a tenth of a short
-    // mission's time). The claim is made as soon as the last step is taken, while the
-    // simulation thread still encodes the replay, and the ended mission is handed to its
-    // store task only after that claim, so the two writes never wait for each other's
-    // lock (SQLite's busy handler sleeps ≥ 1 ms).
+    // Pipelining (why the loop is shaped this way): the previous mission's result is
+    // stored by a task of its own while the next one simulates. Storing and claiming
+    // wait on SQLite, and a worker that did them in turn with simulating left its core
+    // idle for a share of every short mission that showed in the throughput benchmark
+    // (`docs/benchmarks.md`). The claim is made as soon as the last step is taken, while
+    // the simulation thread still encodes the replay, and the ended mission is handed to
+    // its store task only after that claim, so the two writes never wait for each
+    // other's lock (SQLite's busy handler sleeps rather than spins).
     let mut storing: Option<JoinHandle<()>> = None;
     let mut ended: Option<Ended> = None;
     // Started with the first mission, kept for the next ones.
@@ -439,224 +437,9 @@ pub async fn publish_final(state: &AppState, id: Uuid) {
     }
 }
 
-/// Why a simulation thread gave no answer.
-enum SimThreadError {
-    /// The OS refused a new thread: why.
-    Spawn(String),
-    /// The simulation panicked (caught on its thread, which carries on).
-    Panicked,
-}
-
-/// A job for a simulation thread, given the thread's replay encoder.
-type SimTask = Box<dyn FnOnce(&mut frames::Encoder) + Send>;
-
-/// A worker's simulation thread: one long-lived OS thread per worker (never the async
-/// executor), at the `--worker-policy` priority on Linux, running the worker's missions one after
-/// the other, with one replay [`frames::Encoder`] for all of them. A fresh thread per
-/// mission measured 10–20 % slower on short missions: its allocator arena and caches
-/// start cold every time.
-struct SimThread {
-    tx: std::sync::mpsc::Sender<SimTask>,
-}
-
-impl SimThread {
-    fn spawn(name: String, policy: WorkerPolicy, nice: i32) -> std::io::Result<Self> {
-        let (tx, rx) = std::sync::mpsc::channel::<SimTask>();
-        let mut encoder = frames::Encoder::new()?;
-        std::thread::Builder::new().name(name).spawn(move || {
-            lower_priority(policy, nice);
-            // Ends when the worker drops its sender.
-            while let Ok(task) = rx.recv() {
-                task(&mut encoder);
-            }
-        })?;
-        Ok(Self { tx })
-    }
-
-    /// Queue `f` on this thread (after what it is running now); its answer comes through
-    /// the returned [`PendingEnd`]. A panic in `f` is caught here and reported as
-    /// [`SimThreadError::Panicked`]; the thread stays usable.
-    fn start<F>(&self, f: F) -> PendingEnd
-    where
-        F: FnOnce(&mut frames::Encoder) -> SimEnd + Send + 'static,
-    {
-        let (tx, rx) = tokio::sync::oneshot::channel();
-        let task: SimTask = Box::new(move |encoder: &mut frames::Encoder| {
-            // Nothing outlives the task but its answer and the encoder (whose buffers
-            // every encoding clears first), so unwinding cannot leave state half-updated
-            // for anyone else.
-            let run = || f(encoder);
-            if let Ok(end) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(run)) {
-                let _ = tx.send(end);
-            }
-        });
-        if self.tx.send(task).is_err() {
-            return PendingEnd::failed(SimThreadError::Panicked);
-        }
-        PendingEnd(Ok(rx))
-    }
-}
-
-/// A simulation's end on its way from the simulation thread.
-struct PendingEnd(Result<tokio::sync::oneshot::Receiver<SimEnd>, SimThreadError>);
-
-impl PendingEnd {
-    fn failed(e: SimThreadError) -> Self {
-        Self(Err(e))
-    }
-
-    async fn wait(self) -> Result<SimEnd, SimThreadError> {
-        match self.0 {
-            Ok(rx) => rx.await.map_err(|_| SimThreadError::Panicked),
-            Err(e) => Err(e),
-        }
-    }
-}
-
-/// Lower the calling thread's CPU priority (Linux threads have their own; lowering needs
-/// no privilege). A simulation thread holds a lock only for the microseconds of
-/// publishing a frame, and no API request waits on it (a joining viewer's snapshot
-/// does), so the lowest priority cannot stall the service.
-fn lower_priority(policy: WorkerPolicy, nice: i32) {
-    #[cfg(target_os = "linux")]
-    match policy {
-        WorkerPolicy::Idle => {
-            let param = libc::sched_param { sched_priority: 0 };
-            // SAFETY: sched_setscheduler reads `param` only; pid 0 is this thread.
-            let rc = unsafe { libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) };
-            if rc != 0 {
-                tracing::warn!("could not give the simulation thread the idle policy");
-            }
-        }
-        WorkerPolicy::Nice if nice > 0 => {
-            // SAFETY: setpriority only reads its integer arguments; `who = 0` is this thread.
-            let rc = unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, nice) };
-            if rc != 0 {
-                tracing::warn!(nice, "could not lower the simulation thread's priority");
-            }
-        }
-        WorkerPolicy::Nice => {}
-    }
-    #[cfg(not(target_os = "linux"))]
-    let _ = (policy, nice);
-}
-
-/// This thread's scheduling policy and nice value (Linux), for tests.
-#[cfg(all(test, target_os = "linux"))]
-fn current_priority() -> (i32, i32) {
-    // SAFETY: plain queries about the calling thread.
-    unsafe {
-        (
-            libc::sched_getscheduler(0),
-            libc::getpriority(libc::PRIO_PROCESS, 0),
-        )
-    }
-}
-
-/// The blocking half: step the mission, publish, pace, obey the flags.
-fn simulate(
-    id: Uuid,
-    scenario: &Scenario,
-    spec: &MissionSpec,
-    control: &RunControl,
-    channel: &LiveChannel,
-    stepped: tokio::sync::oneshot::Sender<()>,
-    encoder: &mut frames::Encoder,
-) -> SimEnd {
-    let started = Instant::now();
-    let mut mission = match Mission::new(scenario, &spec.options()) {
-        Ok(m) => m,
-        Err(e) => return SimEnd::Failed(e.to_string()),
-    };
-    let (mut frames_sent, mut events_sent) = (0usize, 0usize);
-    loop {
-        if control.interrupt.load(Ordering::Relaxed) {
-            return SimEnd::Interrupted;
-        }
-        if control.cancel.load(Ordering::Relaxed) {
-            mission.cancel();
-        }
-        let going = mission.step();
-        let frames = mission.frames();
-        for f in &frames[frames_sent..] {
-            channel.frame(f);
-        }
-        frames_sent = frames.len();
-        let events = mission.events();
-        for e in &events[events_sent..] {
-            channel.event(e);
-        }
-        events_sent = events.len();
-        let t = mission.time_s();
-        control.sim_time_bits.store(t.to_bits(), Ordering::Relaxed);
-        if !going {
-            break;
-        }
-        if let Some(pace) = spec.pace {
-            // Keep simulated time at wall time × pace: sleep when ahead by more than 2 ms,
-            // in slices of at most 50 ms so that flags are still seen promptly.
-            let ahead = t / pace - started.elapsed().as_secs_f64();
-            if ahead > 0.002 {
-                std::thread::sleep(Duration::from_secs_f64(ahead.min(0.05)));
-            }
-        }
-    }
-    let mut result = mission.result();
-    result.set_wall_time(started.elapsed().as_secs_f64());
-    // The worker claims the next mission while this thread encodes.
-    drop(stepped);
-    match encoder.encode(&Replay {
-        mission_id: id,
-        frame_rate_hz: spec.frame_rate_hz,
-        frames: mission.frames(),
-        events: mission.events(),
-    }) {
-        Ok(frames) => SimEnd::Finished {
-            result: Box::new(result),
-            frames,
-        },
-        Err(e) => SimEnd::Failed(format!("encoding frames: {e}")),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[tokio::test]
-    async fn a_panicking_simulation_is_reported_not_propagated() {
-        let thread = SimThread::spawn("sim-test".into(), WorkerPolicy::Nice, 10).unwrap();
-        let r = thread.start(|_| panic!("simulated bug")).wait().await;
-        assert!(matches!(r, Err(SimThreadError::Panicked)));
-        // The same thread runs the next simulation.
-        let r = thread.start(|_| SimEnd::Interrupted).wait().await;
-        assert!(matches!(r, Ok(SimEnd::Interrupted)));
-    }
-
-    #[cfg(target_os = "linux")]
-    #[tokio::test]
-    async fn simulation_threads_get_the_configured_priority() {
-        async fn priority_of(policy: WorkerPolicy, nice: i32) -> (i32, i32) {
-            let thread = SimThread::spawn("sim-priority".into(), policy, nice).unwrap();
-            let (tx, rx) = std::sync::mpsc::channel();
-            let _ = thread
-                .start(move |_| {
-                    tx.send(current_priority()).unwrap();
-                    SimEnd::Interrupted
-                })
-                .wait()
-                .await;
-            rx.recv().unwrap()
-        }
-        assert_eq!(
-            priority_of(WorkerPolicy::Idle, 10).await.0,
-            libc::SCHED_IDLE
-        );
-        assert_eq!(
-            priority_of(WorkerPolicy::Nice, 7).await,
-            (libc::SCHED_OTHER, 7)
-        );
-    }
 
     #[test]
     fn run_control_flags() {

@@ -1,26 +1,41 @@
-//! The queue and the history behind one narrow interface, [`MissionStore`].
+//! Persistence: the queue and the history behind one narrow interface, [`MissionStore`].
 //!
 //! Everything the rest of the service needs from persistence goes through this trait:
 //! the queue (enqueue, claim, report progress, finish / fail / re-queue, cancel, recover
-//! after a crash) and the history (missions, frames, results, batches, scenarios). The
-//! only implementation today is [`crate::repo::SqliteStore`]; a PostgreSQL one (workers on
-//! many machines sharing one queue, `FOR UPDATE SKIP LOCKED` claims) implements the same
-//! trait and nothing outside `store`/`repo` changes. Live frames are the other half of the
-//! interface: [`crate::live::LiveHub`] (in-process broadcast; a multi-node deployment puts
-//! a pub/sub relay behind the same `publish`/`subscribe` methods).
+//! after a crash) and the history (missions, frames, results, batches, scenarios).
+//!
+//! # Layout
+//! - this file: the trait and the types it speaks in; no database library appears here.
+//! - [`sqlite`]: the one backend today (all its SQL, its start-up checks). A PostgreSQL
+//!   backend (workers on many machines sharing one queue, `FOR UPDATE SKIP LOCKED`
+//!   claims) goes beside it as `postgres/`, implements the same trait, and nothing
+//!   outside `store/` changes but [`open`].
+//! - [`cache`]: the one read cache of missions, in front of any backend.
+//! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
+//!
+//! Live frames are the other half of the interface: [`crate::live::LiveHub`] (in-process
+//! broadcast; a multi-node deployment puts a pub/sub relay behind the same methods).
 //!
 //! # Exactly-once results
 //! A claim hands out a fresh random token; `finish`, `fail`, `requeue` and progress
 //! reports only take effect while the row is still `running` under that token, so a
 //! worker that lost its claim (a re-queue after a restart) can never store a second result.
 
+use std::path::Path;
+use std::sync::Arc;
+
+use axum::body::Bytes;
 use futures::future::BoxFuture;
 use sim_core::{Detector, MissionResult, Scenario};
 use uuid::Uuid;
 
+pub mod cache;
+pub mod frames;
+pub mod sqlite;
+
 use crate::model::{
-    BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus, NewBatch,
-    NewMission,
+    BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
+    MissionView, NewBatch, NewMission,
 };
 
 /// What can go wrong in the store.
@@ -40,28 +55,20 @@ pub enum StoreError {
     /// The pagination cursor is not one we issued.
     #[error("invalid cursor")]
     BadCursor,
-    /// The database stayed locked beyond the busy timeout.
+    /// The database stayed locked beyond the busy timeout (temporary: retry).
     #[error("database busy: {0}")]
-    Busy(sqlx::Error),
+    Busy(BackendError),
     /// Any other database error.
     #[error("database error: {0}")]
-    Db(sqlx::Error),
+    Db(BackendError),
     /// A stored document does not parse (corruption or an incompatible writer).
     #[error("corrupt stored data: {0}")]
     Corrupt(String),
 }
 
-impl From<sqlx::Error> for StoreError {
-    fn from(e: sqlx::Error) -> Self {
-        let busy = e
-            .as_database_error()
-            .and_then(|d| d.code())
-            .and_then(|c| c.parse::<i32>().ok())
-            // SQLITE_BUSY (5) / SQLITE_LOCKED (6) and their extended codes.
-            .is_some_and(|c| matches!(c & 0xff, 5 | 6));
-        if busy { Self::Busy(e) } else { Self::Db(e) }
-    }
-}
+/// A backend's own error, kept whole for the logs; each backend sorts its errors into
+/// [`StoreError::Busy`] and [`StoreError::Db`] itself.
+pub type BackendError = Box<dyn std::error::Error + Send + Sync>;
 
 /// A worker's hold on a running mission.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -246,4 +253,31 @@ pub trait MissionStore: Send + Sync + 'static {
 
     /// All stored custom scenarios, by name.
     fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>>;
+
+    // ---- answers and lifetime ----
+
+    /// The JSON answer of `GET /api/missions/{id}` (its [`MissionView`]), `None` when
+    /// there is no such mission. Serialised from [`mission`](Self::mission) here;
+    /// [`cache::CachedStore`] keeps it for finished missions, which never change.
+    fn mission_json(&self, id: Uuid) -> BoxFuture<'_, Result<Option<Bytes>, StoreError>> {
+        Box::pin(async move { self.mission(id).await?.map(view_json).transpose() })
+    }
+
+    /// Close the backend's connections at shutdown, once the workers have stopped.
+    fn close(&self) -> BoxFuture<'_, ()>;
+}
+
+/// The JSON of a mission's [`MissionView`].
+pub(crate) fn view_json(record: MissionRecord) -> Result<Bytes, StoreError> {
+    let id = record.id;
+    serde_json::to_vec(&MissionView::from(record))
+        .map(Bytes::from)
+        .map_err(|e| StoreError::Corrupt(format!("serialising mission {id}: {e}")))
+}
+
+/// Open the store the service runs on: the SQLite database at `path` (created and
+/// migrated, proven writable, its errors explained), behind the read [`cache`].
+pub async fn open(path: &Path) -> anyhow::Result<Arc<dyn MissionStore>> {
+    let backend = sqlite::SqliteStore::open(path).await?;
+    Ok(Arc::new(cache::CachedStore::new(Arc::new(backend))))
 }

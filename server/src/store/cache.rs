@@ -1,20 +1,29 @@
-//! A read cache of mission records in front of any [`MissionStore`], for
-//! `GET /api/missions/{id}` on queued and running missions (finished ones are served from
-//! [`crate::cache`] as ready JSON).
+//! The one read cache of missions, in front of any [`MissionStore`]: it serves
+//! `GET /api/missions/{id}`, the hottest route, and every other read of one mission.
 //!
-//! Clients watching a mission poll it, often many times a second; every poll used to be a
-//! SQLite read, a hop to the database thread and back, which at 10,000 requests/s costs
-//! more in context switches than the read itself. Here a record read once is kept until
-//! something changes it: every write that can change a mission row goes through this
-//! wrapper ([`claim`](MissionStore::claim), progress, finish, fail, re-queue, cancel,
-//! recovery), and drops the mission's entry once the write returns. A read that raced a
-//! write cannot put back what the write replaced: a generation counter, bumped by every
-//! drop, must be unchanged between the start of the read and the insert.
+//! Clients watching a mission poll it, often many times a second. Without the cache every
+//! poll is a database read, a hop to the database thread and back, whose context switches
+//! cost more than the read itself; and a finished mission's answer would be serialised
+//! again for every poll. So a mission read once is kept:
+//! - a **finished** mission (`finished`, `failed`, `cancelled`) never changes again: its
+//!   record and its serialised JSON answer are kept until the cache is full, exact even
+//!   across processes;
+//! - a **queued or running** one is kept until something changes it, and at most
+//!   [`DEFAULT_TTL`].
 //!
-//! So in one process the cache is exact. Writes by another process sharing the database
-//! (the planned multi-node store) become visible within [`DEFAULT_TTL`], the most an
-//! entry is kept. Bounded: when full, every entry is dropped and the cache refills on
-//! demand.
+//! # Why it is exact in one process: the generation guard
+//! Every write that can change a mission row goes through this wrapper
+//! ([`claim`](MissionStore::claim), progress, finish, fail, re-queue, cancel, recovery),
+//! and drops the mission's entry once the write returns. That alone is not enough: a read
+//! that started before a write can finish after it and put back the record the write
+//! replaced. So every drop bumps a generation counter, and a read's record is kept only
+//! if the generation is unchanged between the start of the read and the insert (checked
+//! under the same lock the drop takes). A raced read is answered but not kept; the next
+//! read fetches afresh.
+//!
+//! Writes by another process sharing the database (the planned multi-node store) become
+//! visible within [`DEFAULT_TTL`]. Bounded: when full, every entry is dropped and the
+//! cache refills on demand (simple, and a cold cache costs only reads).
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -22,6 +31,7 @@ use std::sync::RwLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
+use axum::body::Bytes;
 use futures::future::BoxFuture;
 use sim_core::{MissionResult, Scenario};
 use uuid::Uuid;
@@ -29,18 +39,34 @@ use uuid::Uuid;
 use crate::model::{BatchRecord, MissionFilter, MissionPage, MissionRecord, NewBatch, NewMission};
 use crate::store::{
     CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
-    ResultFilter, StoreError,
+    ResultFilter, StoreError, view_json,
 };
 
-/// The longest an entry is kept (bounds staleness from writers in other processes).
+/// The longest a queued or running mission is kept (bounds staleness from writers in
+/// other processes; finished missions never change and are kept regardless).
 pub const DEFAULT_TTL: Duration = Duration::from_millis(250);
-/// Entries kept at most.
+/// Missions kept at most.
 pub const DEFAULT_CAPACITY: usize = 10_000;
+
+/// One kept mission.
+struct Entry {
+    /// When it was read.
+    at: Instant,
+    record: MissionRecord,
+    /// Its JSON answer, kept once asked for if the mission is finished.
+    json: Option<Bytes>,
+}
+
+impl Entry {
+    fn fresh(&self, ttl: Duration) -> bool {
+        self.record.status.is_terminal() || self.at.elapsed() < ttl
+    }
+}
 
 /// `inner` with mission reads cached; see the module docs.
 pub struct CachedStore {
     inner: Arc<dyn MissionStore>,
-    entries: RwLock<HashMap<Uuid, (Instant, MissionRecord)>>,
+    entries: RwLock<HashMap<Uuid, Entry>>,
     generation: AtomicU64,
     ttl: Duration,
     capacity: usize,
@@ -52,7 +78,8 @@ impl CachedStore {
         Self::with_limits(inner, DEFAULT_TTL, DEFAULT_CAPACITY)
     }
 
-    /// Wrap `inner`, keeping at most `capacity` entries for at most `ttl` each.
+    /// Wrap `inner`, keeping at most `capacity` missions, queued and running ones for at
+    /// most `ttl` each.
     pub fn with_limits(inner: Arc<dyn MissionStore>, ttl: Duration, capacity: usize) -> Self {
         Self {
             inner,
@@ -89,8 +116,13 @@ impl CachedStore {
 
     fn cached(&self, id: Uuid) -> Option<MissionRecord> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
-        let (at, rec) = entries.get(&id)?;
-        (at.elapsed() < self.ttl).then(|| rec.clone())
+        let entry = entries.get(&id)?;
+        entry.fresh(self.ttl).then(|| entry.record.clone())
+    }
+
+    fn cached_json(&self, id: Uuid) -> Option<Bytes> {
+        let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
+        entries.get(&id)?.json.clone()
     }
 
     async fn read_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
@@ -106,7 +138,7 @@ impl CachedStore {
     }
 
     /// Keep `rec`, read when the generation was `seen`, unless a write dropped anything
-    /// since (it may be older than that write).
+    /// since (it may be older than that write): the generation guard of the module docs.
     fn keep(&self, id: Uuid, rec: &MissionRecord, seen: u64) {
         let mut entries = self.entries.write().unwrap_or_else(|p| p.into_inner());
         // Checked under the lock that `forget` takes after bumping the generation.
@@ -114,8 +146,39 @@ impl CachedStore {
             if entries.len() >= self.capacity {
                 entries.clear();
             }
-            entries.insert(id, (Instant::now(), rec.clone()));
+            let entry = Entry {
+                at: Instant::now(),
+                record: rec.clone(),
+                json: None,
+            };
+            entries.insert(id, entry);
         }
+    }
+
+    /// Keep the JSON answer of a finished mission beside its record (a record that is
+    /// kept is current, and a finished one stays so).
+    fn keep_json(&self, id: Uuid, json: &Bytes) {
+        let mut entries = self.entries.write().unwrap_or_else(|p| p.into_inner());
+        if let Some(entry) = entries.get_mut(&id)
+            && entry.record.status.is_terminal()
+        {
+            entry.json = Some(json.clone());
+        }
+    }
+
+    async fn read_mission_json(&self, id: Uuid) -> Result<Option<Bytes>, StoreError> {
+        if let Some(json) = self.cached_json(id) {
+            return Ok(Some(json));
+        }
+        let Some(rec) = self.read_mission(id).await? else {
+            return Ok(None);
+        };
+        let terminal = rec.status.is_terminal();
+        let json = view_json(rec)?;
+        if terminal {
+            self.keep_json(id, &json);
+        }
+        Ok(Some(json))
     }
 }
 
@@ -246,13 +309,21 @@ impl MissionStore for CachedStore {
     fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
         self.inner.scenarios()
     }
+
+    fn mission_json(&self, id: Uuid) -> BoxFuture<'_, Result<Option<Bytes>, StoreError>> {
+        Box::pin(self.read_mission_json(id))
+    }
+
+    fn close(&self) -> BoxFuture<'_, ()> {
+        self.inner.close()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::model::MissionStatus;
-    use crate::repo::tests::{completion, new_mission, store};
+    use crate::store::sqlite::tests::{completion, new_mission, store};
 
     async fn status(s: &dyn MissionStore, id: Uuid) -> MissionStatus {
         s.mission(id).await.unwrap().expect("exists").status
@@ -318,6 +389,31 @@ mod tests {
         assert!(s.cached(m.id).is_none(), "the pre-cancel record was kept");
         assert_eq!(status(&s, m.id).await, MissionStatus::Cancelled);
         assert!(s.cached(m.id).is_some(), "an unraced read is kept");
+    }
+
+    /// A finished mission's answer is serialised once and then served as kept; a running
+    /// one's is not kept (it changes).
+    #[tokio::test]
+    async fn finished_answers_are_kept_live_ones_are_not() {
+        let (_dir, sqlite) = store().await;
+        let s = CachedStore::with_limits(Arc::new(sqlite), Duration::ZERO, 100);
+        let m = new_mission(0, 1);
+        s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
+        let job = s.claim("w").await.unwrap().unwrap();
+        let running = s.mission_json(m.id).await.unwrap().expect("exists");
+        assert!(s.cached_json(m.id).is_none(), "a running answer was kept");
+        assert!(
+            std::str::from_utf8(&running)
+                .unwrap()
+                .contains(r#""status":"running""#)
+        );
+        assert!(s.finish(&job.claim, &completion(m.id)).await.unwrap());
+        let done = s.mission_json(m.id).await.unwrap().expect("exists");
+        assert_eq!(s.cached_json(m.id).as_ref(), Some(&done));
+        // With a zero TTL only a finished mission is served from the cache.
+        assert_eq!(s.mission_json(m.id).await.unwrap().as_ref(), Some(&done));
+        assert!(s.cached(m.id).is_some());
+        assert!(s.mission_json(Uuid::now_v7()).await.unwrap().is_none());
     }
 
     #[tokio::test]
