@@ -48,6 +48,19 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Mission' }
+          links:
+            GetMission:
+              operationId: getMission
+              parameters: { id: '$response.body#/id' }
+            CancelMission:
+              operationId: cancelMission
+              parameters: { id: '$response.body#/id' }
+            GetMissionFrames:
+              operationId: getMissionFrames
+              parameters: { id: '$response.body#/id' }
+            WatchMission:
+              operationId: watchMission
+              parameters: { id: '$response.body#/id' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
@@ -70,8 +83,11 @@ paths:
           schema: { type: integer, minimum: 1, maximum: 500, default: 50 }
         - name: next
           in: query
-          description: The `next` cursor of the previous page (opaque).
-          schema: { type: string }
+          description: |
+            The `next` cursor of the previous page. Opaque to clients; the server gives and
+            takes a positive decimal integer of at most 18 digits (400 naming `next` for
+            anything else).
+          schema: { type: string, pattern: '^[1-9][0-9]{0,17}$' }
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
@@ -215,6 +231,28 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/BatchAccepted' }
+          links:
+            GetBatch:
+              operationId: getBatch
+              parameters: { id: '$response.body#/id' }
+            ListBatchMissions:
+              operationId: listMissions
+              parameters: { batch: '$response.body#/id' }
+            ExportBatchMissions:
+              operationId: exportMissions
+              parameters: { batch: '$response.body#/id' }
+            GetBatchComparisons:
+              operationId: getComparisons
+              parameters: { batch: '$response.body#/id' }
+            ExportBatchComparisons:
+              operationId: exportComparisons
+              parameters: { batch: '$response.body#/id' }
+            GetFirstMission:
+              operationId: getMission
+              parameters: { id: '$response.body#/missions/0/id' }
+            CancelFirstMission:
+              operationId: cancelMission
+              parameters: { id: '$response.body#/missions/0/id' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
@@ -304,6 +342,10 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Scenario' }
+          links:
+            GetScenario:
+              operationId: getScenario
+              parameters: { name: '$response.body#/name' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '409': { $ref: '#/components/responses/Conflict' }
@@ -363,10 +405,17 @@ paths:
       summary: This document
       responses:
         '200':
-          description: OpenAPI 3.1 YAML.
+          description: This OpenAPI 3.1 document, as YAML.
           content:
             application/yaml:
-              schema: { type: string }
+              schema:
+                type: object
+                required: [openapi, info, paths, components]
+                properties:
+                  openapi: { const: 3.1.0 }
+                  info: { type: object }
+                  paths: { type: object }
+                  components: { type: object }
 components:
   parameters:
     id:
@@ -520,13 +569,27 @@ components:
           minimum: 0
           maximum: 1
           description: Probability a message is lost (default 0).
+    ScenarioName:
+      type: string
+      pattern: '^[A-Za-z0-9._-]{1,64}$'
+      description: |
+        A built-in or stored scenario (422 naming the field when there is none by that
+        name: which names exist is state, not schema).
     MissionRequest:
       type: object
       additionalProperties: false
       required: [team]
+      description: Exactly one of `scenario` and `scenario_spec`.
+      oneOf:
+        - { required: [scenario], properties: { scenario_spec: false } }
+        - { required: [scenario_spec], properties: { scenario: false } }
       properties:
-        scenario: { type: string, description: A built-in or stored scenario name. }
-        scenario_spec: { $ref: '#/components/schemas/Scenario' }
+        scenario: { $ref: '#/components/schemas/ScenarioName' }
+        scenario_spec:
+          allOf: [{ $ref: '#/components/schemas/Scenario' }]
+          description: |
+            An inline scenario, validated like a stored one; its `name` may not be that of
+            another built-in or stored scenario with different content (422).
         team: { $ref: '#/components/schemas/Team' }
         detector: { $ref: '#/components/schemas/Detector' }
         ugv_start: { $ref: '#/components/schemas/UgvStart' }
@@ -640,13 +703,26 @@ components:
     BatchRequest:
       type: object
       additionalProperties: false
+      description: |
+        Exactly one of `scenario` and `scenarios`; exactly one of `seeds` and `count`
+        (`seed_start` only with `count`). Beyond what the schema states: the batch expands
+        into at most 10,000 missions (scenarios × teams × seeds) and `seed_start + count - 1`
+        fits in 64 bits (422 naming `seeds`, `count` or `seed_start` otherwise).
+      allOf:
+        - oneOf:
+            - { required: [scenario], properties: { scenarios: false } }
+            - { required: [scenarios], properties: { scenario: false } }
+        - oneOf:
+            - { required: [seeds], properties: { count: false, seed_start: false } }
+            - { required: [count], properties: { seeds: false } }
       properties:
-        scenario: { type: string }
+        scenario: { $ref: '#/components/schemas/ScenarioName' }
         scenarios:
           type: array
           minItems: 1
+          maxItems: 10000
           uniqueItems: true
-          items: { type: string }
+          items: { $ref: '#/components/schemas/ScenarioName' }
         teams:
           type: array
           minItems: 1
@@ -662,9 +738,10 @@ components:
         seeds:
           type: array
           minItems: 1
+          maxItems: 10000
           uniqueItems: true
-          items: { type: integer, minimum: 0 }
-        seed_start: { type: integer, minimum: 0, default: 0 }
+          items: { type: integer, minimum: 0, maximum: 18446744073709551615 }
+        seed_start: { type: integer, minimum: 0, maximum: 18446744073709551615, default: 0 }
         count: { type: integer, minimum: 1, maximum: 10000 }
     BatchSpec:
       type: object
@@ -804,76 +881,120 @@ components:
           items: { $ref: '#/components/schemas/ScenarioBrief' }
     Scenario:
       type: object
+      additionalProperties: false
       description: |
         A scenario (SPEC §6). Validated on submission: errors name the field (e.g.
-        `victims[1].position` for a victim inside a rock or outside the arena). Names
-        usable here are 1–64 of `[A-Za-z0-9._-]`.
+        `victims[1].position`). Beyond the limits stated here, the server refuses (422) what
+        a schema cannot say: start poses, waypoints, obstacle centres and victims off the
+        arena floor (the rectangle `arena.center` ± `arena.size` / 2, edges included); a
+        victim or the UGV start inside an obstacle; more than 1,000 obstacles and victims
+        together; duplicate victim ids; a rotation axis of length ≤ 1e-9; a name, id or
+        victim id that is blank after trimming.
       required: [name, arena, uav_start, ugv_start, victims]
       properties:
-        name: { type: string }
-        description: { type: string }
+        name:
+          type: string
+          pattern: '^[A-Za-z0-9._-]{1,64}$'
+          description: 1–64 of `[A-Za-z0-9._-]`, usable in URLs and CSV.
+        description: { type: string, maxLength: 10000 }
         arena:
           type: object
+          additionalProperties: false
           required: [center, size, wall_height, wall_thickness]
           properties:
             center: { $ref: '#/components/schemas/Vec2' }
-            size: { $ref: '#/components/schemas/Vec2' }
-            wall_height: { type: number }
-            wall_thickness: { type: number }
+            size:
+              type: array
+              items: { type: number, exclusiveMinimum: 0, maximum: 200 }
+              minItems: 2
+              maxItems: 2
+              description: Floor size (x, y), m.
+            wall_height: { $ref: '#/components/schemas/ObjectSize' }
+            wall_thickness: { $ref: '#/components/schemas/ObjectSize' }
         uav_start:
           type: object
+          additionalProperties: false
           required: [position]
           properties:
-            position: { $ref: '#/components/schemas/Vec3' }
+            position:
+              allOf: [{ $ref: '#/components/schemas/Vec3' }]
+              description: On the floor, z in [0, 100] m.
             yaw: { type: number }
         ugv_start:
           type: object
+          additionalProperties: false
           required: [position]
           properties:
             position: { $ref: '#/components/schemas/Vec2' }
             yaw: { type: number }
         uav_waypoints:
           type: array
+          minItems: 1
+          maxItems: 10000
           items: { $ref: '#/components/schemas/Vec3' }
+          description: Over the floor, altitude in (0, 100] m; omit it to have one generated.
         ugv_scan_waypoints:
           type: array
+          minItems: 1
+          maxItems: 10000
           items: { $ref: '#/components/schemas/Vec2' }
+          description: On the floor; omit it to have one generated.
         obstacles:
           type: array
+          maxItems: 1000
           items:
             oneOf:
               - type: object
+                additionalProperties: false
                 required: [kind, position, scale]
                 properties:
                   kind: { const: rock }
                   position: { $ref: '#/components/schemas/Vec3' }
-                  scale: { type: number }
+                  scale: { $ref: '#/components/schemas/ObjectSize' }
                   yaw: { type: number }
               - type: object
+                additionalProperties: false
                 required: [kind, position, size]
                 properties:
                   kind: { const: box }
                   position: { $ref: '#/components/schemas/Vec3' }
-                  size: { $ref: '#/components/schemas/Vec3' }
-                  name: { type: string }
+                  size:
+                    type: array
+                    items: { $ref: '#/components/schemas/ObjectSize' }
+                    minItems: 3
+                    maxItems: 3
+                  name: { type: string, maxLength: 100 }
                   yaw: { type: number }
         victims:
           type: array
+          maxItems: 1000
           items:
             type: object
+            additionalProperties: false
             required: [id, posture, position, rotation, scale, shirt_color]
             properties:
-              id: { type: string }
+              id: { type: string, minLength: 1, maxLength: 100, pattern: '\S' }
               posture: { type: string, enum: [face_up, sitting] }
               position: { $ref: '#/components/schemas/Vec3' }
               rotation:
                 type: object
+                additionalProperties: false
                 required: [axis, angle]
                 properties:
                   axis: { $ref: '#/components/schemas/Vec3' }
                   angle: { type: number }
-              scale: { type: number }
-              shirt_color: { $ref: '#/components/schemas/Vec3' }
+              scale: { $ref: '#/components/schemas/ObjectSize' }
+              shirt_color:
+                type: array
+                items: { type: number, minimum: 0, maximum: 1 }
+                minItems: 3
+                maxItems: 3
+                description: RGB, each channel in [0, 1].
+    ObjectSize:
+      type: number
+      exclusiveMinimum: 0
+      maximum: 100
+      description: A size or scale, > 0 and at most 100.
     MissionOptions:
       type: object
       required: [team, detector, ugv_start, seed, noise, time_limit_s, frame_rate_hz, radio]

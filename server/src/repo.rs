@@ -450,9 +450,11 @@ impl SqliteStore {
         let before: Option<i64> = match cursor {
             None => None,
             Some(c) => Some(
+                // Only the form this API hands out (`openapi.yaml`: `^[1-9][0-9]{0,17}$`),
+                // so that the contract can state the cursor exactly.
                 c.parse::<i64>()
                     .ok()
-                    .filter(|v| *v > 0)
+                    .filter(|v| *v > 0 && c.len() <= 18 && v.to_string() == c)
                     .ok_or(StoreError::BadCursor)?,
             ),
         };

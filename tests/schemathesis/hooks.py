@@ -1,0 +1,79 @@
+"""Schemathesis hooks for `tests/schemathesis.rs`: give schema-valid bodies what no schema can state.
+
+`openapi.yaml` states every rule of a request that JSON Schema can express. Three it cannot:
+which scenario names exist (that is state), where things lie in an arena (each position is
+checked against other fields), and the product scenarios x teams x seeds <= 10,000 (with
+`seed_start + count - 1` inside 64 bits). For positive (schema-valid) cases only, the hook
+below replaces exactly those parts with values that satisfy them, so that the check
+`positive_data_acceptance` still holds the server to every other field. Negative cases are
+sent as generated.
+"""
+
+import json
+import pathlib
+
+import schemathesis
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILTINS = ["scenario-1", "scenario-2"]
+# The built-in arena as data: valid geometry for scenarios sent inline or stored.
+ARENA = json.loads((ROOT / "sim-core" / "data" / "scenario-1.json").read_text())
+MAX_BATCH_MISSIONS = 10_000
+U64_MAX = 2**64 - 1
+
+
+def _builtin(text):
+    """A built-in scenario name chosen by the generated one (deterministic per case)."""
+    return BUILTINS[len(text) % len(BUILTINS)] if isinstance(text, str) else BUILTINS[0]
+
+
+def _mission(body):
+    if "scenario" in body:
+        body["scenario"] = _builtin(body["scenario"])
+    if "scenario_spec" in body:
+        # The built-in itself: an inline scenario may reuse a name only with its content.
+        body["scenario_spec"] = json.loads(json.dumps(ARENA))
+
+
+def _batch(body):
+    if "scenario" in body:
+        body["scenario"] = _builtin(body["scenario"])
+    if "scenarios" in body:
+        body["scenarios"] = BUILTINS[: min(len(body["scenarios"]), len(BUILTINS))]
+    scenarios = len(body.get("scenarios", [None]))
+    teams = len(body.get("teams", ["uav_ugv", "slam_ugv"]))
+    max_seeds = MAX_BATCH_MISSIONS // (scenarios * teams)
+    if "seeds" in body:
+        body["seeds"] = body["seeds"][:max_seeds]
+    if "count" in body:
+        body["count"] = min(body["count"], max_seeds)
+        start = body.get("seed_start", 0)
+        if start + body["count"] - 1 > U64_MAX:
+            body["seed_start"] = U64_MAX - body["count"] + 1
+
+
+def _scenario(body):
+    # Keep the generated name and description; take the geometry of a valid arena.
+    for key, value in ARENA.items():
+        if key not in ("name", "description"):
+            body[key] = json.loads(json.dumps(value))
+    for key in list(body):
+        if key not in ARENA and key not in ("name", "description"):
+            del body[key]
+
+
+REPAIRS = {
+    ("POST", "/api/missions"): _mission,
+    ("POST", "/api/batches"): _batch,
+    ("POST", "/api/scenarios"): _scenario,
+}
+
+
+@schemathesis.hook
+def before_call(context, case, kwargs):
+    repair = REPAIRS.get((case.operation.method.upper(), case.operation.path))
+    meta = case.meta
+    if repair is None or meta is None or not meta.generation.mode.is_positive:
+        return
+    if isinstance(case.body, dict):
+        repair(case.body)
