@@ -58,9 +58,6 @@ paths:
             GetMissionFrames:
               operationId: getMissionFrames
               parameters: { id: '$response.body#/id' }
-            WatchMission:
-              operationId: watchMission
-              parameters: { id: '$response.body#/id' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
@@ -579,38 +576,44 @@ components:
       type: object
       additionalProperties: false
       required: [team]
-      description: Exactly one of `scenario` and `scenario_spec`.
+      description: |
+        Exactly one of `scenario` and `scenario_spec`. An optional field that is null is
+        taken as absent.
       oneOf:
-        - { required: [scenario], properties: { scenario_spec: false } }
-        - { required: [scenario_spec], properties: { scenario: false } }
+        - { required: [scenario], properties: { scenario: { type: string }, scenario_spec: { type: 'null' } } }
+        - { required: [scenario_spec], properties: { scenario: { type: 'null' }, scenario_spec: { type: object } } }
       properties:
-        scenario: { $ref: '#/components/schemas/ScenarioName' }
+        scenario:
+          anyOf: [{ $ref: '#/components/schemas/ScenarioName' }, { type: 'null' }]
         scenario_spec:
-          allOf: [{ $ref: '#/components/schemas/Scenario' }]
+          anyOf: [{ $ref: '#/components/schemas/Scenario' }, { type: 'null' }]
           description: |
             An inline scenario, validated like a stored one; its `name` may not be that of
             another built-in or stored scenario with different content (422).
         team: { $ref: '#/components/schemas/Team' }
-        detector: { $ref: '#/components/schemas/Detector' }
-        ugv_start: { $ref: '#/components/schemas/UgvStart' }
+        detector:
+          anyOf: [{ $ref: '#/components/schemas/Detector' }, { type: 'null' }]
+        ugv_start:
+          anyOf: [{ $ref: '#/components/schemas/UgvStart' }, { type: 'null' }]
         seed:
-          type: integer
+          type: [integer, 'null']
           minimum: 0
           maximum: 18446744073709551615
           description: Random below 2^53 when absent, and stored.
-        noise: { type: boolean, default: false }
-        time_limit_s: { type: number, exclusiveMinimum: 0, maximum: 3600, default: 600 }
+        noise: { type: [boolean, 'null'], default: false }
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600, default: 600 }
         pace:
-          type: number
+          type: [number, 'null']
           exclusiveMinimum: 0
           maximum: 1000
           description: Real-time factor for watching (1 = real time); absent = as fast as possible.
         frame_rate_hz:
-          type: number
+          type: [number, 'null']
           exclusiveMinimum: 0
           maximum: 125
           description: Frame rate of the recording; default the server's `--frame-rate` (10).
-        radio: { $ref: '#/components/schemas/RadioOptions' }
+        radio:
+          anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
     MissionSpec:
       type: object
       additionalProperties: false
@@ -705,44 +708,49 @@ components:
       additionalProperties: false
       description: |
         Exactly one of `scenario` and `scenarios`; exactly one of `seeds` and `count`
-        (`seed_start` only with `count`). Beyond what the schema states: the batch expands
-        into at most 10,000 missions (scenarios × teams × seeds) and `seed_start + count - 1`
-        fits in 64 bits (422 naming `seeds`, `count` or `seed_start` otherwise).
+        (`seed_start` only with `count`). An optional field that is null is taken as
+        absent. Beyond what the schema states: the batch expands into at most 10,000
+        missions (scenarios × teams × seeds) and `seed_start + count - 1` fits in 64 bits
+        (422 naming `seeds`, `count` or `seed_start` otherwise).
       allOf:
         - oneOf:
-            - { required: [scenario], properties: { scenarios: false } }
-            - { required: [scenarios], properties: { scenario: false } }
+            - { required: [scenario], properties: { scenario: { type: string }, scenarios: { type: 'null' } } }
+            - { required: [scenarios], properties: { scenario: { type: 'null' }, scenarios: { type: array } } }
         - oneOf:
-            - { required: [seeds], properties: { count: false, seed_start: false } }
-            - { required: [count], properties: { seeds: false } }
+            - { required: [seeds], properties: { seeds: { type: array }, count: { type: 'null' }, seed_start: { type: 'null' } } }
+            - { required: [count], properties: { seeds: { type: 'null' }, count: { type: integer } } }
       properties:
-        scenario: { $ref: '#/components/schemas/ScenarioName' }
+        scenario:
+          anyOf: [{ $ref: '#/components/schemas/ScenarioName' }, { type: 'null' }]
         scenarios:
-          type: array
+          type: [array, 'null']
           minItems: 1
           maxItems: 10000
           uniqueItems: true
           items: { $ref: '#/components/schemas/ScenarioName' }
         teams:
-          type: array
+          type: [array, 'null']
           minItems: 1
           uniqueItems: true
           items: { $ref: '#/components/schemas/Team' }
           default: [uav_ugv, slam_ugv]
-        detector: { $ref: '#/components/schemas/Detector' }
-        ugv_start: { $ref: '#/components/schemas/UgvStart' }
-        noise: { type: boolean }
-        time_limit_s: { type: number, exclusiveMinimum: 0, maximum: 3600 }
-        frame_rate_hz: { type: number, exclusiveMinimum: 0, maximum: 125 }
-        radio: { $ref: '#/components/schemas/RadioOptions' }
+        detector:
+          anyOf: [{ $ref: '#/components/schemas/Detector' }, { type: 'null' }]
+        ugv_start:
+          anyOf: [{ $ref: '#/components/schemas/UgvStart' }, { type: 'null' }]
+        noise: { type: [boolean, 'null'] }
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
+        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
+        radio:
+          anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         seeds:
-          type: array
+          type: [array, 'null']
           minItems: 1
           maxItems: 10000
           uniqueItems: true
           items: { type: integer, minimum: 0, maximum: 18446744073709551615 }
-        seed_start: { type: integer, minimum: 0, maximum: 18446744073709551615, default: 0 }
-        count: { type: integer, minimum: 1, maximum: 10000 }
+        seed_start: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
+        count: { type: [integer, 'null'], minimum: 1, maximum: 10000 }
     BatchSpec:
       type: object
       additionalProperties: false
@@ -928,17 +936,17 @@ components:
             position: { $ref: '#/components/schemas/Vec2' }
             yaw: { type: number }
         uav_waypoints:
-          type: array
+          type: [array, 'null']
           minItems: 1
           maxItems: 10000
           items: { $ref: '#/components/schemas/Vec3' }
-          description: Over the floor, altitude in (0, 100] m; omit it to have one generated.
+          description: Over the floor, altitude in (0, 100] m; omit it (or null) to have one generated.
         ugv_scan_waypoints:
-          type: array
+          type: [array, 'null']
           minItems: 1
           maxItems: 10000
           items: { $ref: '#/components/schemas/Vec2' }
-          description: On the floor; omit it to have one generated.
+          description: On the floor; omit it (or null) to have one generated.
         obstacles:
           type: array
           maxItems: 1000
@@ -963,7 +971,7 @@ components:
                     items: { $ref: '#/components/schemas/ObjectSize' }
                     minItems: 3
                     maxItems: 3
-                  name: { type: string, maxLength: 100 }
+                  name: { type: [string, 'null'], maxLength: 100 }
                   yaw: { type: number }
         victims:
           type: array

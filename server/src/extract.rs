@@ -84,6 +84,34 @@ fn join_path(path: &str, field: &str) -> String {
     }
 }
 
+/// JSON Schema (and so `openapi.yaml`) counts `5.0` as an integer, serde's integer types
+/// do not: numbers with no fractional part that fit in 64 bits become integers before a
+/// body is typed. Harmless for float fields, which take integers as they are.
+fn integral_numbers_as_integers(value: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match value {
+        Value::Number(n) => match n.as_f64() {
+            Some(f) if n.is_f64() && f.fract() == 0.0 && f >= 0.0 && f < u64::MAX as f64 => {
+                Value::from(f as u64)
+            }
+            Some(f) if n.is_f64() && f.fract() == 0.0 && f < 0.0 && f >= i64::MIN as f64 => {
+                Value::from(f as i64)
+            }
+            _ => Value::Number(n),
+        },
+        Value::Array(items) => {
+            Value::Array(items.into_iter().map(integral_numbers_as_integers).collect())
+        }
+        Value::Object(fields) => Value::Object(
+            fields
+                .into_iter()
+                .map(|(k, v)| (k, integral_numbers_as_integers(v)))
+                .collect(),
+        ),
+        other => other,
+    }
+}
+
 /// Deserialize a JSON body, turning errors into [`AppError`]s that name the field.
 ///
 /// Two passes: the text is first parsed as a JSON value (only syntax can fail: 400), then
@@ -97,6 +125,7 @@ pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, AppError> {
             message: format!("malformed JSON: {e}"),
             field: None,
         })?;
+    let value = integral_numbers_as_integers(value);
     // Every request body of this API is an object; say so rather than "[0]: …".
     if !value.is_object() {
         return Err(AppError::invalid("body", "must be a JSON object"));
@@ -211,6 +240,13 @@ mod tests {
         assert_eq!(field_of(r#"{"team": "#).0, 400);
         assert_eq!(field_of(r#"[1, 2]"#), (422, Some("body".into())));
         assert_eq!(field_of(r#"{"team": "uav_ugv"} trailing"#).0, 400);
+        // An integral float is an integer (as in JSON Schema); a fraction is not.
+        let req = parse_json::<MissionRequest>(br#"{"team": "uav_ugv", "seed": 7.0}"#).unwrap();
+        assert_eq!(req.seed, Some(7));
+        assert_eq!(
+            field_of(r#"{"team": "uav_ugv", "seed": 7.5}"#),
+            (422, Some("seed".into()))
+        );
     }
 
     #[test]

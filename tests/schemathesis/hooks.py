@@ -27,27 +27,32 @@ def _builtin(text):
     return BUILTINS[len(text) % len(BUILTINS)] if isinstance(text, str) else BUILTINS[0]
 
 
+def _given(body, key):
+    """Present and not null (null is taken as absent)."""
+    return body.get(key) is not None
+
+
 def _mission(body):
-    if "scenario" in body:
+    if _given(body, "scenario"):
         body["scenario"] = _builtin(body["scenario"])
-    if "scenario_spec" in body:
+    if _given(body, "scenario_spec"):
         # The built-in itself: an inline scenario may reuse a name only with its content.
         body["scenario_spec"] = json.loads(json.dumps(ARENA))
 
 
 def _batch(body):
-    if "scenario" in body:
+    if _given(body, "scenario"):
         body["scenario"] = _builtin(body["scenario"])
-    if "scenarios" in body:
+    if _given(body, "scenarios"):
         body["scenarios"] = BUILTINS[: min(len(body["scenarios"]), len(BUILTINS))]
-    scenarios = len(body.get("scenarios", [None]))
-    teams = len(body.get("teams", ["uav_ugv", "slam_ugv"]))
+    scenarios = len(body["scenarios"]) if _given(body, "scenarios") else 1
+    teams = len(body["teams"]) if _given(body, "teams") else 2
     max_seeds = MAX_BATCH_MISSIONS // (scenarios * teams)
-    if "seeds" in body:
+    if _given(body, "seeds"):
         body["seeds"] = body["seeds"][:max_seeds]
-    if "count" in body:
+    if _given(body, "count"):
         body["count"] = min(body["count"], max_seeds)
-        start = body.get("seed_start", 0)
+        start = body.get("seed_start") or 0
         if start + body["count"] - 1 > U64_MAX:
             body["seed_start"] = U64_MAX - body["count"] + 1
 
