@@ -9,6 +9,10 @@
 //! by a fixed example budget and seeded, so that it is repeatable and CI stays quick.
 //! `schemathesis/hooks.py` gives schema-valid bodies the three things no schema can state
 //! (existing scenario names, arena geometry, the batch size product); see its docstring.
+//! `schemathesis/schemathesis.toml` turns link inference off (the stateful phase follows
+//! the links the contract states) and names the two checks that do not apply to one
+//! operation each; every other check runs everywhere (all are on by default; naming them
+//! with `--checks all` would override those two exceptions).
 
 use std::path::Path;
 use std::process::Stdio;
@@ -43,10 +47,11 @@ async fn schemathesis_finds_no_failure_and_no_server_error() {
     .await;
     let work = tempfile::tempdir().expect("temp dir");
     let output = tokio::process::Command::new(&cli)
+        .arg("--config-file")
+        .arg(hooks.join("schemathesis.toml"))
         .arg("run")
         .arg(&contract)
         .args(["--url", &app.url("")])
-        .args(["--checks", "all"])
         .args(["--phases", "examples,coverage,fuzzing,stateful"])
         .args(["--max-examples", MAX_EXAMPLES, "--seed", SEED])
         .args(["--generation-database", "none"])
