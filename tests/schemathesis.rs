@@ -74,11 +74,27 @@ async fn schemathesis_finds_no_failure_and_no_server_error() {
         "schemathesis failed ({}):\n{report}",
         output.status
     );
-    for bad in ["FAILURES", "ERRORS", "Server error", "failures found"] {
-        assert!(!report.contains(bad), "schemathesis reported {bad}:\n{report}");
+    // The summary's verdict, besides the exit code: "No issues found in …", or only
+    // warnings ("2 warnings in …"); never failures, errors, or nothing checked.
+    let verdict = stdout
+        .lines()
+        .rev()
+        .find(|l| l.starts_with('=') && l.contains(" in "))
+        .unwrap_or_default();
+    for bad in ["failure", "error", "nterrupted", "No checks ran", "Empty"] {
+        assert!(
+            !verdict.is_empty() && !verdict.contains(bad),
+            "schemathesis verdict {verdict:?}:\n{report}"
+        );
+    }
+    for bad in ["FAILURES", "ERRORS"] {
+        assert!(
+            !stdout.contains(bad),
+            "schemathesis reported {bad}:\n{report}"
+        );
     }
     assert!(
-        report.contains("Stateful"),
+        stdout.contains("Stateful"),
         "the stateful phase did not run:\n{report}"
     );
     println!("{stdout}");

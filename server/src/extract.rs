@@ -99,9 +99,12 @@ fn integral_numbers_as_integers(value: serde_json::Value) -> serde_json::Value {
             }
             _ => Value::Number(n),
         },
-        Value::Array(items) => {
-            Value::Array(items.into_iter().map(integral_numbers_as_integers).collect())
-        }
+        Value::Array(items) => Value::Array(
+            items
+                .into_iter()
+                .map(integral_numbers_as_integers)
+                .collect(),
+        ),
         Value::Object(fields) => Value::Object(
             fields
                 .into_iter()
