@@ -91,10 +91,10 @@ fn integral_numbers_as_integers(value: serde_json::Value) -> serde_json::Value {
     use serde_json::Value;
     match value {
         Value::Number(n) => match n.as_f64() {
-            Some(f) if n.is_f64() && f.fract() == 0.0 && f >= 0.0 && f < u64::MAX as f64 => {
+            Some(f) if n.is_f64() && f.fract() == 0.0 && (0.0..u64::MAX as f64).contains(&f) => {
                 Value::from(f as u64)
             }
-            Some(f) if n.is_f64() && f.fract() == 0.0 && f < 0.0 && f >= i64::MIN as f64 => {
+            Some(f) if n.is_f64() && f.fract() == 0.0 && (i64::MIN as f64..0.0).contains(&f) => {
                 Value::from(f as i64)
             }
             _ => Value::Number(n),
