@@ -5,7 +5,10 @@
 
 use serde::{Deserialize, Serialize};
 use sim_core::mission::RadioOptions;
-use sim_core::{Detector, MissionOptions, MissionResult, Scenario, Team, UgvStart};
+use sim_core::{
+    Detector, MissionError, MissionOptions, MissionResult, Scenario, Spotting, Team, UgvPlanner,
+    UgvStart, VisitOrder,
+};
 use uuid::Uuid;
 
 use crate::error::AppError;
@@ -101,6 +104,44 @@ pub struct MissionRequest {
     pub frame_rate_hz: Option<f64>,
     /// Radio link model (defaults: unlimited range, one-step latency, no loss).
     pub radio: Option<RadioOptions>,
+    /// How the UGV finds its way (default `reference`; `grid_astar` is an improvement).
+    pub ugv_planner: Option<UgvPlanner>,
+    /// Where the SLAM robot places a spotted victim (default `reference`; `ranged`).
+    pub spotting: Option<Spotting>,
+    /// Order of victim visits (default `fifo`; `nearest`).
+    pub visit_order: Option<VisitOrder>,
+    /// SLAM APPROACH limit, m (absent: 1.0; `null`: none, as in the reference).
+    #[serde(default, deserialize_with = "explicit")]
+    pub approach_limit_m: Option<Option<f64>>,
+    /// Blind-detour timeout, s (absent: 8; `null`: none, as in the reference).
+    #[serde(default, deserialize_with = "explicit")]
+    pub avoid_timeout_s: Option<Option<f64>>,
+}
+
+/// Present-or-absent for a field where `null` is a value (e.g. `approach_limit_m: null`,
+/// no limit): absent → `None`, `null` → `Some(None)`, a number → `Some(Some(n))`.
+pub fn explicit<'de, D, T>(d: D) -> Result<Option<Option<T>>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    Option::<T>::deserialize(d).map(Some)
+}
+
+/// The strong-baseline options beside the study's protocol, as requested (absent fields
+/// take the study's defaults; see `MissionOptions`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ProtocolRequest {
+    /// `ugv_planner`.
+    pub ugv_planner: Option<UgvPlanner>,
+    /// `spotting`.
+    pub spotting: Option<Spotting>,
+    /// `visit_order`.
+    pub visit_order: Option<VisitOrder>,
+    /// `approach_limit_m` (`Some(None)`: null, no limit).
+    pub approach_limit_m: Option<Option<f64>>,
+    /// `avoid_timeout_s` (`Some(None)`: null, no timeout).
+    pub avoid_timeout_s: Option<Option<f64>>,
 }
 
 /// Options shared by single missions and batches, validated; field names as in requests.
@@ -118,10 +159,47 @@ pub struct CommonOptions {
     pub frame_rate_hz: f64,
     /// Radio model.
     pub radio: RadioOptions,
+    /// How the UGV finds its way.
+    pub ugv_planner: UgvPlanner,
+    /// Where the SLAM robot places a spotted victim.
+    pub spotting: Spotting,
+    /// Order of victim visits.
+    pub visit_order: VisitOrder,
+    /// SLAM APPROACH limit, m (`None`: none).
+    pub approach_limit_m: Option<f64>,
+    /// Blind-detour timeout, s (`None`: none).
+    pub avoid_timeout_s: Option<f64>,
+}
+
+impl MissionRequest {
+    /// The request's strong-baseline options.
+    pub fn protocol(&self) -> ProtocolRequest {
+        ProtocolRequest {
+            ugv_planner: self.ugv_planner,
+            spotting: self.spotting,
+            visit_order: self.visit_order,
+            approach_limit_m: self.approach_limit_m,
+            avoid_timeout_s: self.avoid_timeout_s,
+        }
+    }
+}
+
+impl BatchRequest {
+    /// The request's strong-baseline options.
+    pub fn protocol(&self) -> ProtocolRequest {
+        ProtocolRequest {
+            ugv_planner: self.ugv_planner,
+            spotting: self.spotting,
+            visit_order: self.visit_order,
+            approach_limit_m: self.approach_limit_m,
+            avoid_timeout_s: self.avoid_timeout_s,
+        }
+    }
 }
 
 impl CommonOptions {
     /// Apply defaults and check ranges; errors name the request field.
+    #[allow(clippy::too_many_arguments)]
     pub fn parse(
         detector: Option<Detector>,
         ugv_start: Option<UgvStart>,
@@ -129,6 +207,7 @@ impl CommonOptions {
         time_limit_s: Option<f64>,
         frame_rate_hz: Option<f64>,
         radio: Option<RadioOptions>,
+        protocol: ProtocolRequest,
         default_frame_rate: f64,
     ) -> Result<Self, AppError> {
         let time_limit_s = time_limit_s.unwrap_or(600.0);
@@ -164,14 +243,29 @@ impl CommonOptions {
                 "must be <= 125000 steps (1000 s)",
             ));
         }
-        Ok(Self {
+        let defaults = MissionOptions::default();
+        let common = Self {
             detector: detector.unwrap_or_default(),
             ugv_start: ugv_start.unwrap_or_default(),
             noise: noise.unwrap_or(false),
             time_limit_s,
             frame_rate_hz,
             radio,
-        })
+            ugv_planner: protocol.ugv_planner.unwrap_or_default(),
+            spotting: protocol.spotting.unwrap_or_default(),
+            visit_order: protocol.visit_order.unwrap_or_default(),
+            approach_limit_m: protocol
+                .approach_limit_m
+                .unwrap_or(defaults.approach_limit_m),
+            avoid_timeout_s: protocol.avoid_timeout_s.unwrap_or(defaults.avoid_timeout_s),
+        };
+        // sim-core's validator has the last word on every option it knows.
+        let probe = MissionSpec::new(String::new(), Team::UavUgv, 0, &common, None);
+        probe.options().validate().map_err(|e| match e {
+            MissionError::Option(field, msg) => AppError::invalid(&field, msg),
+            MissionError::Scenario(e) => AppError::invalid("scenario", e.to_string()),
+        })?;
+        Ok(common)
     }
 }
 
@@ -214,8 +308,31 @@ pub struct MissionSpec {
     pub frame_rate_hz: f64,
     /// Radio model.
     pub radio: RadioOptions,
+    /// How the UGV finds its way (stored specs from before the option: `reference`).
+    #[serde(default)]
+    pub ugv_planner: UgvPlanner,
+    /// Where the SLAM robot places a spotted victim.
+    #[serde(default)]
+    pub spotting: Spotting,
+    /// Order of victim visits.
+    #[serde(default)]
+    pub visit_order: VisitOrder,
+    /// SLAM APPROACH limit, m (`null`: none).
+    #[serde(default = "default_approach_limit")]
+    pub approach_limit_m: Option<f64>,
+    /// Blind-detour timeout, s (`null`: none).
+    #[serde(default = "default_avoid_timeout")]
+    pub avoid_timeout_s: Option<f64>,
     /// Real-time factor; `null` = as fast as possible.
     pub pace: Option<f64>,
+}
+
+fn default_approach_limit() -> Option<f64> {
+    MissionOptions::default().approach_limit_m
+}
+
+fn default_avoid_timeout() -> Option<f64> {
+    MissionOptions::default().avoid_timeout_s
 }
 
 impl MissionSpec {
@@ -237,6 +354,11 @@ impl MissionSpec {
             time_limit_s: common.time_limit_s,
             frame_rate_hz: common.frame_rate_hz,
             radio: common.radio.clone(),
+            ugv_planner: common.ugv_planner,
+            spotting: common.spotting,
+            visit_order: common.visit_order,
+            approach_limit_m: common.approach_limit_m,
+            avoid_timeout_s: common.avoid_timeout_s,
             pace,
         }
     }
@@ -252,7 +374,11 @@ impl MissionSpec {
             time_limit_s: self.time_limit_s,
             frame_rate_hz: self.frame_rate_hz,
             radio: self.radio.clone(),
-            ..MissionOptions::default()
+            ugv_planner: self.ugv_planner,
+            spotting: self.spotting,
+            visit_order: self.visit_order,
+            approach_limit_m: self.approach_limit_m,
+            avoid_timeout_s: self.avoid_timeout_s,
         }
     }
 }
@@ -457,6 +583,18 @@ pub struct BatchRequest {
     pub frame_rate_hz: Option<f64>,
     /// Radio model.
     pub radio: Option<RadioOptions>,
+    /// How the UGV finds its way (default `reference`).
+    pub ugv_planner: Option<UgvPlanner>,
+    /// Where the SLAM robot places a spotted victim (default `reference`).
+    pub spotting: Option<Spotting>,
+    /// Order of victim visits (default `fifo`).
+    pub visit_order: Option<VisitOrder>,
+    /// SLAM APPROACH limit, m (absent: 1.0; `null`: none).
+    #[serde(default, deserialize_with = "explicit")]
+    pub approach_limit_m: Option<Option<f64>>,
+    /// Blind-detour timeout, s (absent: 8; `null`: none).
+    #[serde(default, deserialize_with = "explicit")]
+    pub avoid_timeout_s: Option<Option<f64>>,
     /// Explicit seeds (or use `seed_start` + `count`).
     pub seeds: Option<Vec<u64>>,
     /// First seed of a range (default 0).
@@ -484,6 +622,21 @@ pub struct BatchSpec {
     pub frame_rate_hz: f64,
     /// Radio model.
     pub radio: RadioOptions,
+    /// How the UGV finds its way.
+    #[serde(default)]
+    pub ugv_planner: UgvPlanner,
+    /// Where the SLAM robot places a spotted victim.
+    #[serde(default)]
+    pub spotting: Spotting,
+    /// Order of victim visits.
+    #[serde(default)]
+    pub visit_order: VisitOrder,
+    /// SLAM APPROACH limit, m (`null`: none).
+    #[serde(default = "default_approach_limit")]
+    pub approach_limit_m: Option<f64>,
+    /// Blind-detour timeout, s (`null`: none).
+    #[serde(default = "default_avoid_timeout")]
+    pub avoid_timeout_s: Option<f64>,
     /// Every seed, run for every scenario × team (the same seeds for both teams).
     pub seeds: Vec<u64>,
 }
@@ -569,10 +722,19 @@ mod tests {
     #[test]
     fn common_options_name_the_bad_field() {
         let bad = |tl: Option<f64>, fr: Option<f64>, radio: Option<RadioOptions>| {
-            CommonOptions::parse(None, None, None, tl, fr, radio, 10.0)
-                .unwrap_err()
-                .field()
-                .map(str::to_owned)
+            CommonOptions::parse(
+                None,
+                None,
+                None,
+                tl,
+                fr,
+                radio,
+                ProtocolRequest::default(),
+                10.0,
+            )
+            .unwrap_err()
+            .field()
+            .map(str::to_owned)
         };
         assert_eq!(bad(Some(0.0), None, None).as_deref(), Some("time_limit_s"));
         assert_eq!(bad(Some(1e9), None, None).as_deref(), Some("time_limit_s"));
@@ -585,7 +747,38 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(bad(None, None, Some(radio)).as_deref(), Some("radio.loss"));
-        let ok = CommonOptions::parse(None, None, None, None, None, None, 10.0).unwrap();
+        let ok = CommonOptions::parse(
+            None,
+            None,
+            None,
+            None,
+            None,
+            None,
+            ProtocolRequest::default(),
+            10.0,
+        )
+        .unwrap();
+        assert_eq!(
+            (ok.approach_limit_m, ok.avoid_timeout_s),
+            (Some(1.0), Some(8.0))
+        );
+        let protocol = |approach: Option<Option<f64>>| ProtocolRequest {
+            approach_limit_m: approach,
+            ..ProtocolRequest::default()
+        };
+        let p = |approach| {
+            CommonOptions::parse(None, None, None, None, None, None, protocol(approach), 10.0)
+        };
+        assert_eq!(
+            p(Some(None)).unwrap().approach_limit_m,
+            None,
+            "null: no limit"
+        );
+        assert_eq!(
+            p(Some(Some(-1.0))).unwrap_err().field(),
+            Some("approach_limit_m"),
+            "sim-core's validator names the field"
+        );
         assert_eq!((ok.time_limit_s, ok.frame_rate_hz), (600.0, 10.0));
         assert!(parse_pace(Some(0.0)).is_err());
         assert_eq!(parse_pace(Some(10.0)).unwrap(), Some(10.0));

@@ -68,7 +68,11 @@ pub const OFF_AXIS: f64 = APERTURE / 2.0;
 
 /// Azimuths of the three outer rays around the sensor axis, rad, measured from the
 /// sensor's left (+y) towards up (+z): up, down-right, down-left.
-pub const OUTER_AZIMUTHS: [f64; 3] = [FRAC_PI_2, FRAC_PI_2 + 2.0 * PI / 3.0, FRAC_PI_2 + 4.0 * PI / 3.0];
+pub const OUTER_AZIMUTHS: [f64; 3] = [
+    FRAC_PI_2,
+    FRAC_PI_2 + 2.0 * PI / 3.0,
+    FRAC_PI_2 + 4.0 * PI / 3.0,
+];
 
 /// Where a sensor sits in the UGV frame (origin on the floor under the body's centre; x
 /// forward, y left, z up) and which way it looks relative to the robot's heading.
@@ -257,7 +261,10 @@ mod tests {
         assert_eq!(raw_from_distance(f64::NAN), 0.0);
         assert_eq!(raw_from_distance(-0.1), 154.0);
         assert_eq!(effective_distance(&[IrRay::MISS; 4]), 0.4);
-        assert_eq!(raw_from_distance(effective_distance(&[IrRay::MISS; 4])), 0.0);
+        assert_eq!(
+            raw_from_distance(effective_distance(&[IrRay::MISS; 4])),
+            0.0
+        );
     }
 
     #[test]
@@ -310,10 +317,22 @@ mod tests {
         let raw_at = |x: f64, f: f64| {
             let c = OFF_AXIS.cos();
             let rays = [
-                IrRay { distance: x, reflectance: f },
-                IrRay { distance: x / c, reflectance: f },
-                IrRay { distance: x / c, reflectance: f },
-                IrRay { distance: x / c, reflectance: f },
+                IrRay {
+                    distance: x,
+                    reflectance: f,
+                },
+                IrRay {
+                    distance: x / c,
+                    reflectance: f,
+                },
+                IrRay {
+                    distance: x / c,
+                    reflectance: f,
+                },
+                IrRay {
+                    distance: x / c,
+                    reflectance: f,
+                },
             ];
             raw_from_distance(effective_distance(&rays))
         };

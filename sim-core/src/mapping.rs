@@ -387,7 +387,10 @@ mod tests {
         g.set(i + 2, j, 0.9);
         assert!(g.is_clear(p));
         // off the grid clamps to a border cell, whose off-grid neighbours count as occupied
-        assert!(!g.is_clear([5.0, 2.0]), "clamped to the border: never clear");
+        assert!(
+            !g.is_clear([5.0, 2.0]),
+            "clamped to the border: never clear"
+        );
         assert!(!g.is_clear([3.99, 0.01]), "border cell");
         assert!(!g.is_clear([0.11, 2.0]), "border column i = 0");
         // one cell in from the corner the whole 3 × 3 is on the grid
@@ -405,7 +408,11 @@ mod tests {
         assert_eq!(g.value([1.2, 1.0]), 1.0, "front hit");
         // cell (4, 5) holds x 1.0 and 1.05 (two front samples) and y 1.0, 1.05, 1.1,
         // 1.15 of the left ray would lower j = 5 … but the d = 0 readings set it to 1.0
-        assert_eq!(g.value([1.0, 1.0]), 1.0, "a zero-distance reading marks the robot's cell");
+        assert_eq!(
+            g.value([1.0, 1.0]),
+            1.0,
+            "a zero-distance reading marks the robot's cell"
+        );
         // left: y samples 1.0 … 1.35; j = ⌊y/0.195⌋: 5 (y < 1.17), 6 (1.17 ≤ y < 1.365)
         // cell (4, 6) gets samples y = 1.2, 1.25, 1.3, 1.35: 0.5 − 4·0.05 = 0.3
         assert!((g.get(4, 6) - 0.3).abs() < 1e-6, "{}", g.get(4, 6));

@@ -230,9 +230,19 @@ pub struct RockMesh {
 impl RockMesh {
     /// The mesh's plan bounds at scale 1 around its origin: `[x_min, x_max, y_min, y_max]`, m.
     pub fn plan_bounds(&self) -> [f64; 4] {
-        let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+        let mut b = [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
         for v in &self.vertices {
-            b = [b[0].min(v[0]), b[1].max(v[0]), b[2].min(v[1]), b[3].max(v[1])];
+            b = [
+                b[0].min(v[0]),
+                b[1].max(v[0]),
+                b[2].min(v[1]),
+                b[3].max(v[1]),
+            ];
         }
         b
     }
@@ -972,9 +982,12 @@ mod tests {
         let three = rock_points(3.0);
         assert!((three[5][1] - 3.0 * m.vertices[5][1]).abs() < 1e-15);
         // footprint: off-centre like the mesh (x reaches −0.0668·3 but only +0.0659·3)
-        let r = Rock { position: [1.0, 1.0, 0.05], scale: 3.0, yaw: 0.0 };
+        let r = Rock {
+            position: [1.0, 1.0, 0.05],
+            scale: 3.0,
+            yaw: 0.0,
+        };
         assert!(in_rock_footprint(&r, [1.0 - 0.2, 1.0]));
         assert!(!in_rock_footprint(&r, [1.0 + 0.199, 1.0]));
     }
-
 }

@@ -904,8 +904,8 @@ mod tests {
         let raw = crate::ir::raw_from_distance(d);
         assert!((raw - 9.349).abs() < 2e-3, "raw {raw}");
         // the other three sensors see nothing within 0.4 m
-        for k in 1..4 {
-            assert_eq!(rays[k], [crate::ir::IrRay::MISS; 4], "sensor {k}");
+        for (k, sensor) in rays.iter().enumerate().skip(1) {
+            assert_eq!(*sensor, [crate::ir::IrRay::MISS; 4], "sensor {k}");
         }
     }
 
@@ -937,8 +937,7 @@ mod tests {
             let q = tv.cross(&e1);
             let v = d.dot(&q) / det;
             let dist = e2.dot(&q) / det;
-            if (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && dist >= 0.0 && dist <= 0.4
-            {
+            if (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && (0.0..=0.4).contains(&dist) {
                 best = Some(best.map_or(dist, |b: f64| b.min(dist)));
             }
         }
@@ -957,7 +956,9 @@ mod tests {
         let w = World::new(&empty_arena(std::slice::from_ref(&rock)), false);
         let sensor_y = 2.0 + 0.0168;
         let far = [1.0, sensor_y, 0.0585];
-        let face = mesh_ray(&rock, far, [1.0, 0.0, 0.0]).map(|t| 1.0 + t).expect("hits");
+        let face = mesh_ray(&rock, far, [1.0, 0.0, 0.0])
+            .map(|t| 1.0 + t)
+            .expect("hits");
         let x = face - 0.1 - 0.0356;
         let pose = GroundPose {
             position: [x, 2.0],
@@ -973,7 +974,11 @@ mod tests {
                 Some(t) => (t, 0.4),
                 None => (0.4, 1.0),
             };
-            assert!((rays[0][k].distance - d).abs() < 1e-4, "ray {k}: {:?} vs {d}", rays[0][k]);
+            assert!(
+                (rays[0][k].distance - d).abs() < 1e-4,
+                "ray {k}: {:?} vs {d}",
+                rays[0][k]
+            );
             num += weights[k] * d;
             den += weights[k] * f;
         }

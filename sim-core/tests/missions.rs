@@ -2,9 +2,9 @@
 //! detector (all three victims detected by the UAV and reached by the UGV), identical
 //! inputs give identical results, frames and events, and the drone-guided UGV gets round
 //! a rock to a target behind it.
+use sim_core::STEP_S as DT;
 use sim_core::ugv::{DroneGuidedController, UgvSensors};
 use sim_core::world::World;
-use sim_core::STEP_S as DT;
 use sim_core::{Detector, Mission, MissionOptions, Outcome, Team, UgvStart};
 
 #[test]
@@ -135,10 +135,34 @@ fn every_new_option_is_deterministic_with_noise() {
     use sim_core::{Spotting, UgvPlanner, VisitOrder};
     let s = sim_core::scenario::builtin("scenario-1").unwrap();
     let protocols = [
-        (UgvPlanner::GridAstar, Spotting::Reference, VisitOrder::Fifo, Some(1.0), Some(8.0)),
-        (UgvPlanner::Reference, Spotting::Ranged, VisitOrder::Fifo, Some(1.0), Some(8.0)),
-        (UgvPlanner::Reference, Spotting::Reference, VisitOrder::Nearest, None, None),
-        (UgvPlanner::GridAstar, Spotting::Ranged, VisitOrder::Nearest, Some(0.5), Some(4.0)),
+        (
+            UgvPlanner::GridAstar,
+            Spotting::Reference,
+            VisitOrder::Fifo,
+            Some(1.0),
+            Some(8.0),
+        ),
+        (
+            UgvPlanner::Reference,
+            Spotting::Ranged,
+            VisitOrder::Fifo,
+            Some(1.0),
+            Some(8.0),
+        ),
+        (
+            UgvPlanner::Reference,
+            Spotting::Reference,
+            VisitOrder::Nearest,
+            None,
+            None,
+        ),
+        (
+            UgvPlanner::GridAstar,
+            Spotting::Ranged,
+            VisitOrder::Nearest,
+            Some(0.5),
+            Some(4.0),
+        ),
     ];
     for team in [Team::UavUgv, Team::SlamUgv] {
         for (ugv_planner, spotting, visit_order, approach_limit_m, avoid_timeout_s) in protocols {

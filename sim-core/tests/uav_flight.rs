@@ -1,9 +1,9 @@
 //! The quadrotor flies the built-in coverage path of scenario-1 to the end without
 //! diverging: it stays within 0.5 m of the arena (it may overshoot the walls, which are 0.6 m high, at 2 m) and below 4 m, never tilts past
 //! 0.3 rad, and finishes at a plausible speed.
+use sim_core::STEP_S as DT;
 use sim_core::uav::{FlightController, FlightSensors};
 use sim_core::world::World;
-use sim_core::STEP_S as DT;
 
 #[test]
 fn uav_completes_the_builtin_coverage_path() {

@@ -217,7 +217,8 @@ pub fn format_report(r: &CompareReport) -> String {
         r.seeds[1],
         r.seeds[1] - r.seeds[0]
     );
-    let limit = |v: Option<f64>, unit: &str| v.map_or("none".to_string(), |x| format!("{x} {unit}"));
+    let limit =
+        |v: Option<f64>, unit: &str| v.map_or("none".to_string(), |x| format!("{x} {unit}"));
     let _ = writeln!(
         s,
         "protocol: ugv_planner {}; spotting {}; visit_order {}; approach_limit {}; avoid_timeout {}",

@@ -26,6 +26,7 @@ pub async fn build_batch(
     state: &AppState,
     req: BatchRequest,
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
+    let protocol = req.protocol();
     let (scenarios, field) = match (req.scenario, req.scenarios) {
         (Some(_), Some(_)) => {
             return Err(AppError::invalid(
@@ -140,7 +141,8 @@ pub async fn build_batch(
         req.noise,
         req.time_limit_s,
         req.frame_rate_hz,
-        req.radio,
+        req.radio.clone(),
+        protocol,
         state.config.frame_rate,
     )?;
     let created_at = now_ms();
@@ -173,6 +175,11 @@ pub async fn build_batch(
             time_limit_s: common.time_limit_s,
             frame_rate_hz: common.frame_rate_hz,
             radio: common.radio,
+            ugv_planner: common.ugv_planner,
+            spotting: common.spotting,
+            visit_order: common.visit_order,
+            approach_limit_m: common.approach_limit_m,
+            avoid_timeout_s: common.avoid_timeout_s,
             seeds,
         },
         created_at,

@@ -33,6 +33,7 @@ pub const CANCEL_WAIT: Duration = Duration::from_secs(3);
 
 /// Resolve and validate a single-mission request into what the queue stores.
 pub async fn build_mission(state: &AppState, req: MissionRequest) -> Result<NewMission, AppError> {
+    let protocol = req.protocol();
     let (name, inline) = match (req.scenario, req.scenario_spec) {
         (Some(_), Some(_)) => {
             return Err(AppError::invalid(
@@ -72,7 +73,8 @@ pub async fn build_mission(state: &AppState, req: MissionRequest) -> Result<NewM
         req.noise,
         req.time_limit_s,
         req.frame_rate_hz,
-        req.radio,
+        req.radio.clone(),
+        protocol,
         state.config.frame_rate,
     )?;
     let pace = parse_pace(req.pace)?;

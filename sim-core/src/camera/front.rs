@@ -309,7 +309,16 @@ impl FrontCamera {
             }
             let mut ids = std::mem::take(&mut self.ids);
             let tally = tally.then_some(&mut ids);
-            n = self.window_count(pose, scene, &victims, &solids, Some(&parts), rect, stop, tally);
+            n = self.window_count(
+                pose,
+                scene,
+                &victims,
+                &solids,
+                Some(&parts),
+                rect,
+                stop,
+                tally,
+            );
             self.ids = ids;
             self.parts = parts;
             self.solids = solids;
@@ -371,7 +380,6 @@ mod tests {
         assert_eq!(SEEN_MIN, 13); // 13 of 121 = 10.7 %, 12 = 9.9 %
         assert!(FrontCamera::sees_victim(13) && !FrontCamera::sees_victim(12));
     }
-
 
     /// A lying victim (scale 0.25, body along y) straight ahead of a UGV at (1, 2) facing
     /// +x, at `range` m from the camera to the torso's near face, its origin at height `z`.

@@ -623,5 +623,4 @@ mod tests {
         assert!((t - 1.25).abs() < 1e-12 && (n - Vector3::z()).norm() < 1e-12);
         assert!(ray_sphere(&o, &d, &Vector3::new(0.3, 0.0, 0.5), 0.25, 10.0).is_none());
     }
-
 }

@@ -354,10 +354,17 @@ impl Mission {
         let pose = self.world.ugv_pose();
         let sensors = self.ugv_sensors(&pose);
         match &mut self.team {
-            TeamAgents::Drone(team) => {
-                team.step(&mut self.shared, &mut self.world, t, self.steps, pose, sensors)
+            TeamAgents::Drone(team) => team.step(
+                &mut self.shared,
+                &mut self.world,
+                t,
+                self.steps,
+                pose,
+                sensors,
+            ),
+            TeamAgents::Slam(team) => {
+                team.step(&mut self.shared, &mut self.world, t, pose, sensors)
             }
-            TeamAgents::Slam(team) => team.step(&mut self.shared, &mut self.world, t, pose, sensors),
         }
     }
 
@@ -377,15 +384,19 @@ impl Mission {
         let (uav_name, ugv_name, done) = match &mut self.team {
             TeamAgents::Drone(team) => {
                 team.record(&self.world);
-                (team.uav_state_name(), team.ugv_state_name(), team.controller_done(&self.shared))
+                (
+                    team.uav_state_name(),
+                    team.ugv_state_name(),
+                    team.controller_done(&self.shared),
+                )
             }
             TeamAgents::Slam(team) => ("", team.ugv_state_name(), team.controller_done(t)),
         };
         self.record_phases(t, uav_name, ugv_name);
         // Frame k is recorded at the first step with t ≥ k / rate (a fixed simulated rate
         // even when 1 / rate is not a whole number of steps).
-        let due = (self.steps as f64 * STEP_S * self.shared.options.frame_rate_hz + 1e-9).floor()
-            as u64;
+        let due =
+            (self.steps as f64 * STEP_S * self.shared.options.frame_rate_hz + 1e-9).floor() as u64;
         if due > self.frames.len() as u64 {
             let with_grid = (self.frames.len() as u64).is_multiple_of(10);
             let f = self.frame_with(with_grid);

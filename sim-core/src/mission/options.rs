@@ -6,7 +6,6 @@ use serde::{Deserialize, Serialize};
 
 use super::MissionError;
 
-
 /// Which team runs the mission.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -222,7 +221,9 @@ impl MissionOptions {
         {
             return bad(
                 "approach_limit_m",
-                format!("must be a finite number > 0 and at most {MAX_LIMIT_M}, or null (no limit)"),
+                format!(
+                    "must be a finite number > 0 and at most {MAX_LIMIT_M}, or null (no limit)"
+                ),
             );
         }
         if let Some(s) = self.avoid_timeout_s

@@ -284,4 +284,3 @@ pub enum MissionError {
     #[error("{0}: {1}")]
     Option(String, String),
 }
-

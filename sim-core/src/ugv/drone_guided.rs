@@ -219,7 +219,9 @@ impl DroneGuidedController {
                     None => (State::Idle, stop),
                 }
             }
-            State::Navigate { target } if self.planner.is_some() => self.navigate_planned(target, s),
+            State::Navigate { target } if self.planner.is_some() => {
+                self.navigate_planned(target, s)
+            }
             State::Navigate { target } => {
                 let out = cfg.drive.command(s.position, s.heading, target);
                 if out.arrived {
@@ -344,12 +346,13 @@ impl DroneGuidedController {
     fn take_next(&mut self, position: [f64; 2]) -> Option<[f64; 2]> {
         let k = match self.config.visit_order {
             VisitOrder::Fifo => 0,
-            VisitOrder::Nearest => self
-                .queue
-                .iter()
-                .enumerate()
-                .min_by(|a, b| dist(*a.1, position).total_cmp(&dist(*b.1, position)))?
-                .0,
+            VisitOrder::Nearest => {
+                self.queue
+                    .iter()
+                    .enumerate()
+                    .min_by(|a, b| dist(*a.1, position).total_cmp(&dist(*b.1, position)))?
+                    .0
+            }
         };
         self.queue.remove(k)
     }

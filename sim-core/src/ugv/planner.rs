@@ -261,7 +261,8 @@ impl GridPlanner {
     /// The drive law's heading rule towards `aim`, with its speed from `remaining`.
     fn follow(&self, s: &UgvSensors, aim: [f64; 2], remaining: f64) -> TrackCommand {
         let law = &self.law;
-        let alpha = normalize_angle((aim[1] - s.position[1]).atan2(aim[0] - s.position[0]) - s.heading);
+        let alpha =
+            normalize_angle((aim[1] - s.position[1]).atan2(aim[0] - s.position[0]) - s.heading);
         let mut v = law.max_speed;
         if remaining < law.slow_radius {
             v *= law.min_scale + (1.0 - law.min_scale) * remaining / law.slow_radius;
@@ -314,7 +315,7 @@ impl GridPlanner {
         // Octile distance in thousandths of a cell (integer keys: a deterministic order).
         let h = |c: usize| {
             let (i, j) = ((c / self.ny) as i32, (c % self.ny) as i32);
-            let (dx, dy) = ((i - ei).abs() as u32, (j - ej).abs() as u32);
+            let (dx, dy) = ((i - ei).unsigned_abs(), (j - ej).unsigned_abs());
             1000 * dx.max(dy) + 414 * dx.min(dy)
         };
         self.open.clear();
@@ -478,11 +479,17 @@ mod tests {
         p.set_goal([1.5, 1.0]);
         let s = UgvSensors::clear([0.5, 1.0], 0.0);
         p.step(&s);
-        assert!(p.path().iter().all(|q| (q[1] - 1.0).abs() < 0.06), "straight");
+        assert!(
+            p.path().iter().all(|q| (q[1] - 1.0).abs() < 0.06),
+            "straight"
+        );
         p.mark([1.0, 1.0]);
         for _ in 0..REPLAN_STEPS {
             p.step(&s);
         }
-        assert!(p.path().iter().any(|q| (q[1] - 1.0).abs() > 0.06), "goes round");
+        assert!(
+            p.path().iter().any(|q| (q[1] - 1.0).abs() > 0.06),
+            "goes round"
+        );
     }
 }

@@ -382,7 +382,8 @@ impl SlamController {
         if let Some(p) = &mut self.planner {
             p.integrate(sensors);
         }
-        self.grid.integrate_readings(sensors.position, sensors.heading, &sensors.ir_raw);
+        self.grid
+            .integrate_readings(sensors.position, sensors.heading, &sensors.ir_raw);
         let front = ir_front(sensors);
         let reading = self.config.obstacle.reading(front, self.prev_front);
         self.prev_front = Some(front);
@@ -464,8 +465,7 @@ impl SlamController {
             }
             State::AvoidObstacle { leg, detour, steps } => {
                 if let Leg::Scan { wp } = leg
-                    && let Some(spotted) =
-                        self.spot(s, Resume::AvoidObstacle { wp, detour, steps })
+                    && let Some(spotted) = self.spot(s, Resume::AvoidObstacle { wp, detour, steps })
                 {
                     return (spotted, stop);
                 }
@@ -597,9 +597,7 @@ impl SlamController {
     /// camera's current one) with this step's heading, unless it is known by now.
     fn store(&mut self, s: &UgvSensors, sighting: [f64; 2]) {
         let (estimate, heading) = match (self.config.spotting, s.camera_estimate) {
-            (Spotting::Ranged, Some(p)) => {
-                (p, (p[1] - s.position[1]).atan2(p[0] - s.position[0]))
-            }
+            (Spotting::Ranged, Some(p)) => (p, (p[1] - s.position[1]).atan2(p[0] - s.position[0])),
             (Spotting::Ranged, None) | (Spotting::Reference, _) => (sighting, s.heading),
         };
         if !self.known(estimate) {
@@ -681,7 +679,9 @@ impl SlamController {
         if self.planner.is_some() {
             return self.drive_leg_planned(leg, goal, s);
         }
-        let out = cfg.drive.command(s.position, s.heading, detour.unwrap_or(goal));
+        let out = cfg
+            .drive
+            .command(s.position, s.heading, detour.unwrap_or(goal));
         if out.arrived {
             let next = match (detour, leg) {
                 (Some(_), _) => {
@@ -700,7 +700,10 @@ impl SlamController {
             return (Self::leg_state(leg, detour), out.command);
         }
         self.leg_steps += 1;
-        if self.leg_steps.is_multiple_of(cfg.path_check_interval.max(1)) {
+        if self
+            .leg_steps
+            .is_multiple_of(cfg.path_check_interval.max(1))
+        {
             let chosen = self.plan_detour(s.position, goal);
             return (Self::leg_state(leg, chosen), out.command);
         }
@@ -712,7 +715,12 @@ impl SlamController {
 
     /// A leg with the `grid_astar` planner: A* paths, no path check, reactive check or
     /// detours; a goal it gives up is skipped (the next waypoint, or the next victim).
-    fn drive_leg_planned(&mut self, leg: Leg, goal: [f64; 2], s: &UgvSensors) -> (State, TrackCommand) {
+    fn drive_leg_planned(
+        &mut self,
+        leg: Leg,
+        goal: [f64; 2],
+        s: &UgvSensors,
+    ) -> (State, TrackCommand) {
         let Some(p) = self.planner.as_deref_mut() else {
             return (Self::leg_state(leg, None), TrackCommand::STOP);
         };
@@ -1212,7 +1220,11 @@ mod tests {
         assert_eq!(cmd, TrackCommand::straight(0.25), "keeps driving");
         for _ in 0..3 {
             let cmd = c.step(&s);
-            assert_eq!(cmd, TrackCommand::straight(0.25), "keeps driving while it confirms");
+            assert_eq!(
+                cmd,
+                TrackCommand::straight(0.25),
+                "keeps driving while it confirms"
+            );
         }
         c.step(&s);
         let State::AvoidObstacle { leg, detour, .. } = c.state else {

@@ -762,7 +762,17 @@ pub(crate) mod tests {
     use sim_core::{Outcome, Team};
 
     pub(crate) fn new_mission(priority: i64, seed: u64) -> NewMission {
-        let common = CommonOptions::parse(None, None, None, Some(1.0), None, None, 10.0).unwrap();
+        let common = CommonOptions::parse(
+            None,
+            None,
+            None,
+            Some(1.0),
+            None,
+            None,
+            Default::default(),
+            10.0,
+        )
+        .unwrap();
         NewMission {
             id: Uuid::now_v7(),
             batch_id: None,
