@@ -367,6 +367,40 @@ paths:
           content:
             application/yaml:
               schema: { type: string }
+  /api/missions/{id}/recording.mcap:
+    get:
+      operationId: getMissionRecording
+      summary: A finished mission as an MCAP file (Foxglove, Lichtblick)
+      description: |
+        The mission's frames and events as an MCAP file (zstd chunks, indexed summary):
+        channels `/tf`, `/scene`, `/uav/path`, `/ugv/path`, `/slam/grid`, `/events`, `/state`
+        with Foxglove's well-known schemas (JSON encoding), and metadata records (scenario,
+        options, mission, result); see docs/recordings.md. Written on the first request,
+        then served from a cached file. Range requests are answered: `Range: bytes=0-99` gets
+        206 with `Content-Range`, a range outside the file 416. Never gzip'd.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '200':
+          description: The whole file (`Accept-Ranges: bytes`).
+          content:
+            application/octet-stream:
+              schema: { type: string, format: binary }
+        '206':
+          description: The requested byte range, with `Content-Range`.
+          content:
+            application/octet-stream:
+              schema: { type: string, format: binary }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '416':
+          description: The range lies outside the file (`Content-Range: bytes */LENGTH`).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Error' }
 components:
   parameters:
     id:

@@ -211,6 +211,16 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         let (s, _) = c
             .call(
                 &app,
+                "get",
+                "/api/missions/{id}/recording.mcap",
+                &format!("/api/missions/{id}/recording.mcap"),
+                None,
+            )
+            .await;
+        assert_eq!(s, 200);
+        let (s, _) = c
+            .call(
+                &app,
                 "post",
                 "/api/missions/{id}/cancel",
                 &format!("/api/missions/{id}/cancel"),
@@ -361,6 +371,13 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
             "get",
             "/api/missions/{id}/frames",
             format!("{zero}/frames"),
+            None,
+            404,
+        ),
+        (
+            "get",
+            "/api/missions/{id}/recording.mcap",
+            format!("{zero}/recording.mcap"),
             None,
             404,
         ),

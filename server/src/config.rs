@@ -79,6 +79,12 @@ pub struct ServeConfig {
     /// None by default: no CORS headers are sent. See [`crate::auth`].
     #[arg(long, env = "SAR_CORS_ORIGIN", value_delimiter = ',')]
     pub cors_origin: Vec<String>,
+
+    /// Also serve running missions live over the Foxglove WebSocket protocol on this port
+    /// (same address as --bind): `ws://HOST:PORT` opens in Foxglove or Lichtblick. Off by
+    /// default. See docs/recordings.md.
+    #[arg(long, env = "SAR_FOXGLOVE_PORT", value_name = "PORT")]
+    pub foxglove_port: Option<u16>,
 }
 
 impl Default for ServeConfig {
@@ -98,6 +104,7 @@ impl Default for ServeConfig {
             api_token: None,
             private: false,
             cors_origin: Vec::new(),
+            foxglove_port: None,
         }
     }
 }

@@ -121,6 +121,29 @@ pub fn decode(blob: &FramesBlob) -> std::io::Result<Vec<u8>> {
     }
 }
 
+/// Decode a stored blob to its frames and events (for the MCAP export, which needs the
+/// values rather than the JSON text).
+pub fn decode_parts(blob: &FramesBlob) -> std::io::Result<(Vec<Frame>, Vec<Event>)> {
+    let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
+    let r: StoredReplay = match blob.encoding.as_str() {
+        ENCODING => {
+            let packed = zstd::bulk::decompress(&blob.data, raw)?;
+            rmp_serde::from_slice(&packed).map_err(std::io::Error::other)?
+        }
+        LEGACY_GZIP_JSON => {
+            let mut json = Vec::with_capacity(raw);
+            GzDecoder::new(&blob.data[..]).read_to_end(&mut json)?;
+            serde_json::from_slice(&json).map_err(std::io::Error::other)?
+        }
+        other => {
+            return Err(std::io::Error::other(format!(
+                "unknown frames encoding '{other}'"
+            )));
+        }
+    };
+    Ok((r.frames, r.events))
+}
+
 #[cfg(test)]
 mod tests {
     use std::io::Write;

@@ -14,6 +14,8 @@
 //! - [`cache`]: finished missions' JSON for the hottest read.
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
+//! - [`recording`]: missions as MCAP files for Foxglove / Lichtblick, and the live
+//!   Foxglove WebSocket view (`--foxglove-port`).
 //! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
 //! - [`string_functions`]: re-executes the binary so that glibc's `memset`/`memmove` are
 //!   not its AVX-512 variants (slower for rapier's many tiny clears).
@@ -40,6 +42,7 @@ pub mod live;
 pub mod metrics;
 pub mod model;
 pub mod record_cache;
+pub mod recording;
 pub mod repo;
 pub mod routes;
 pub mod startup;
@@ -128,6 +131,17 @@ pub async fn serve(
     let state = AppState::new(Arc::new(store), config.clone(), stop_rx.clone());
     let workers = worker::spawn_workers(&state, config.workers, stop_rx);
     let app = router(state.clone());
+    let foxglove = match config.foxglove_port {
+        Some(port) => {
+            let listener = recording::live::bind(&config, port).await?;
+            tracing::info!("Foxglove WebSocket on ws://{}", listener.local_addr()?);
+            Some(tokio::spawn(recording::live::serve(
+                state.clone(),
+                listener,
+            )))
+        }
+        None => None,
+    };
     auth::warn_if_exposed(&config, listener.local_addr()?);
     // Logged once the database is open and migrated: from here on the service answers.
     tracing::info!("serving on http://{}", listener.local_addr()?);
@@ -150,6 +164,10 @@ pub async fn serve(
         .with_graceful_shutdown(signal)
         .await;
     let _ = stop_tx.send(true);
+    if let Some(task) = foxglove {
+        // Its connections close on the shutdown signal; bounded like the workers.
+        let _ = tokio::time::timeout(Duration::from_secs(10), task).await;
+    }
     let wait = Duration::from_secs_f64(config.shutdown_grace_s) + Duration::from_secs(30);
     if tokio::time::timeout(wait, futures::future::join_all(workers))
         .await

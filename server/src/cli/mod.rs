@@ -1,4 +1,4 @@
-//! The headless commands of the `sar` binary: `run`, `compare`, `bench`, `scenarios` and
+//! The headless commands of the `sar` binary: `run`, `compare`, `bench`, `export`, `scenarios` and
 //! `scenario generate|validate|show`.
 //!
 //! # Layout
@@ -7,6 +7,7 @@
 //!   ([`crate::stats`]).
 //! - [`bench`]: real-time factor, steps/s and the rapier-vs-ours split of a step.
 //! - [`scenarios`]: listing, generating, validating and loading scenarios.
+//! - [`export`]: a stored mission as an MCAP file (`sar export`; `sar run --mcap`).
 //! - [`report`]: text formatting shared by the commands.
 //!
 //! # Conventions
@@ -23,6 +24,7 @@ use clap::Subcommand;
 
 pub mod bench;
 pub mod compare;
+pub mod export;
 pub mod report;
 pub mod run;
 pub mod scenarios;
@@ -36,6 +38,8 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Measure real-time factor and steps/s per team and detector on the built-in scenarios.
     Bench(bench::BenchArgs),
+    /// Write a stored mission's recording as an MCAP file (Foxglove, Lichtblick).
+    Export(export::ExportArgs),
     /// List the built-in scenarios.
     Scenarios(scenarios::ListArgs),
     /// Generate, validate or show a scenario.
@@ -85,6 +89,7 @@ impl Command {
             Command::Run(a) => run::execute(&a)?,
             Command::Compare(a) => compare::execute(&a)?,
             Command::Bench(a) => bench::execute(&a)?,
+            Command::Export(a) => export::execute(&a)?,
             Command::Scenarios(a) => scenarios::list(&a)?,
             Command::Scenario { command } => scenarios::execute(&command)?,
         };

@@ -33,6 +33,10 @@ pub struct RunArgs {
     /// (frames at --frame-rate), for plotting or offline replay.
     #[arg(long, value_name = "FILE")]
     pub trace: Option<std::path::PathBuf>,
+    /// Also write the run's recording to FILE as MCAP, for Foxglove or Lichtblick (see
+    /// docs/recordings.md).
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<std::path::PathBuf>,
     /// Rate of the recorded frames, Hz (what --trace writes).
     #[arg(long, value_name = "HZ", default_value_t = 10.0, allow_negative_numbers = true,
           value_parser = parse_positive)]
@@ -151,14 +155,16 @@ pub fn execute(args: &RunArgs) -> Result<String, CliError> {
         frame_rate_hz: args.frame_rate,
         ..args.mission.options(args.team, args.seed)
     };
-    let result = match &args.trace {
-        None => run_mission(&scenario, &options)?,
-        Some(path) => {
-            let start = Instant::now();
-            let mut m = sim_core::Mission::new(&scenario, &options).map_err(mission_error)?;
-            while m.step() {}
-            let mut result = m.result();
-            result.set_wall_time(start.elapsed().as_secs_f64());
+    let result = if args.trace.is_none() && args.mcap.is_none() {
+        run_mission(&scenario, &options)?
+    } else {
+        let started_at_ms = crate::model::now_ms();
+        let start = Instant::now();
+        let mut m = sim_core::Mission::new(&scenario, &options).map_err(mission_error)?;
+        while m.step() {}
+        let mut result = m.result();
+        result.set_wall_time(start.elapsed().as_secs_f64());
+        if let Some(path) = &args.trace {
             let trace = Trace {
                 result: &result,
                 events: m.events(),
@@ -173,8 +179,20 @@ pub fn execute(args: &RunArgs) -> Result<String, CliError> {
             write().map_err(|e| {
                 CliError::input(format!("--trace: cannot write '{}': {e}", path.display()))
             })?;
-            result
         }
+        if let Some(path) = &args.mcap {
+            let rec = crate::recording::MissionRecording {
+                mission_id: None,
+                scenario: &scenario,
+                options: &options,
+                started_at_ms,
+                frames: m.frames(),
+                events: m.events(),
+                result: Some(&result),
+            };
+            super::export::write_file(path, &rec)?;
+        }
+        result
     };
     if args.json {
         let mut s = serde_json::to_string_pretty(&result)

@@ -8,6 +8,7 @@ use axum::http::StatusCode;
 use axum::middleware;
 use axum::routing::{get, post};
 use tower_http::compression::CompressionLayer;
+use tower_http::compression::predicate::{NotForContentType, Predicate};
 use tower_http::limit::RequestBodyLimitLayer;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
 use tower_http::services::ServeDir;
@@ -43,6 +44,10 @@ pub fn router(state: AppState) -> Router {
         .route("/api/missions/{id}/cancel", post(missions::cancel))
         .route("/api/missions/{id}/frames", get(missions::frames))
         .route("/api/missions/{id}/live", get(live::live))
+        .route(
+            "/api/missions/{id}/recording.mcap",
+            get(crate::recording::http::recording),
+        )
         .route("/api/batches", post(batches::create))
         .route("/api/batches/{id}", get(batches::get))
         .route("/api/comparisons", get(comparisons::get))
@@ -61,7 +66,12 @@ pub fn router(state: AppState) -> Router {
         .layer(RequestBodyLimitLayer::new(limit))
         .layer(TimeoutLayer::with_status_code(StatusCode::REQUEST_TIMEOUT, timeout))
         .layer(middleware::map_response(json_errors))
-        .layer(CompressionLayer::new())
+        // Not the MCAP recordings (zstd already, and served in ranges).
+        .layer(CompressionLayer::new().compress_when(
+            tower_http::compression::DefaultPredicate::new().and(NotForContentType::const_new(
+                crate::recording::http::CONTENT_TYPE,
+            )),
+        ))
         .layer(
             TraceLayer::new_for_http().make_span_with(|req: &Request| {
                 let id = req

@@ -134,6 +134,12 @@ export function legend() {
   );
 }
 
+/** Link to a finished mission's MCAP recording (GET /api/missions/{id}/recording.mcap),
+ *  for Foxglove or Lichtblick; see docs/recordings.md. */
+export function mcapLink(id) {
+  return el('a', { class: 'btn mcap-link', href: `/api/missions/${encodeURIComponent(id)}/recording.mcap`, download: `mission-${id}.mcap`, title: 'MCAP recording: open it in Foxglove or Lichtblick' }, 'Download MCAP (Foxglove)');
+}
+
 /** Summary of a `MissionResult`. */
 export function resultSummary(r) {
   const victims = el(

@@ -9,7 +9,7 @@
 import { el, fmtN, shortId, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { get, post, liveUrl, scenarioOfMission } from '../api.js';
 import { ArenaView } from '../arena.js';
-import { EventLog, StatePanel, deriveEvents, describeEvent, legend, resultSummary } from './common.js';
+import { EventLog, StatePanel, deriveEvents, describeEvent, legend, mcapLink, resultSummary } from './common.js';
 
 const MAX_RECONNECTS = 5;
 
@@ -146,7 +146,7 @@ export function mount(root, { arg: id }) {
     panel.setStatus(status || (r.outcome === 'cancelled' ? 'cancelled' : 'succeeded'));
     cancelBtn.hidden = true;
     replayLink.hidden = false;
-    resultSlot.replaceChildren(resultSummary(r));
+    resultSlot.replaceChildren(resultSummary(r), el('p', {}, mcapLink(id)));
     panel.showOutcome(r);
     const finish = () => {
       // The result is the authority on the end state: the last recorded frame may

@@ -7,7 +7,7 @@
 import { el, fmtS, shortId, TEAM_LABEL, DETECTOR_LABEL } from '../util.js';
 import { get, scenarioOfMission } from '../api.js';
 import { ArenaView } from '../arena.js';
-import { EventLog, StatePanel, deriveEvents, legend, resultSummary } from './common.js';
+import { EventLog, StatePanel, deriveEvents, legend, mcapLink, resultSummary } from './common.js';
 
 
 /** Mount the page for mission `arg`. */
@@ -35,7 +35,7 @@ export function mount(root, { arg: id }) {
   const resultSlot = el('div');
 
   root.append(
-    el('div', { class: 'toolbar' }, el('div', { style: 'flex:1' }, el('h1', {}, `Replay of mission ${shortId(id)}`), subtitle), el('a', { class: 'btn', href: `#/live/${id}` }, 'Live view')),
+    el('div', { class: 'toolbar' }, el('div', { style: 'flex:1' }, el('h1', {}, `Replay of mission ${shortId(id)}`), subtitle), mcapLink(id), el('a', { class: 'btn', href: `#/live/${id}` }, 'Live view')),
     banner,
     el(
       'div',

@@ -1,0 +1,97 @@
+//! A finished mission's recording read back from the store: its record, scenario, frames
+//! and events, owned, ready for [`super::export`].
+
+use sim_core::{Event, Frame, MissionOptions, Scenario};
+use uuid::Uuid;
+
+use crate::catalog;
+use crate::error::AppError;
+use crate::frames;
+use crate::model::MissionRecord;
+use crate::store::MissionStore;
+
+use super::MissionRecording;
+
+/// Everything stored about one finished mission that its recording needs.
+pub struct StoredMission {
+    /// The mission row (status, spec, times, result).
+    pub record: MissionRecord,
+    /// The scenario it ran on.
+    pub scenario: Scenario,
+    /// Its options.
+    pub options: MissionOptions,
+    /// Recorded frames.
+    pub frames: Vec<Frame>,
+    /// Recorded events.
+    pub events: Vec<Event>,
+}
+
+impl StoredMission {
+    /// The recording to write.
+    pub fn recording(&self) -> MissionRecording<'_> {
+        MissionRecording {
+            mission_id: Some(self.record.id),
+            scenario: &self.scenario,
+            options: &self.options,
+            // A finished mission has started; `created_at` is the fallback for rows of
+            // older versions that did not keep it.
+            started_at_ms: self.record.started_at.unwrap_or(self.record.created_at),
+            frames: &self.frames,
+            events: &self.events,
+            result: self.record.result.as_ref(),
+        }
+    }
+}
+
+/// Load mission `id` for export: 404 when unknown or when it recorded nothing (failed, or
+/// cancelled while queued), 409 while queued or running (as `GET …/frames`).
+pub async fn load(store: &dyn MissionStore, id: Uuid) -> Result<StoredMission, AppError> {
+    let record = store
+        .mission(id)
+        .await?
+        .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+    if !record.status.is_terminal() {
+        return Err(AppError::Conflict {
+            code: "not_finished",
+            message: format!(
+                "mission {id} is {}; its recording is written when it ends (watch it live instead)",
+                record.status.as_str()
+            ),
+        });
+    }
+    let Some(blob) = store.frames(id).await? else {
+        return Err(AppError::NotFound(format!(
+            "mission {id} recorded no frames ({})",
+            record.status.as_str()
+        )));
+    };
+    let scenario = if record.inline_scenario {
+        store.mission_scenario_spec(id).await?
+    } else {
+        catalog::lookup(store, &record.spec.scenario)
+            .await?
+            .map(|(s, _)| s)
+    }
+    .ok_or_else(|| {
+        AppError::NotFound(format!(
+            "the scenario '{}' of mission {id} no longer exists",
+            record.spec.scenario
+        ))
+    })?;
+    let (frames, events) = tokio::task::spawn_blocking(move || frames::decode_parts(&blob))
+        .await
+        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?
+        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
+    let options = record
+        .result
+        .as_ref()
+        .map(|r| r.options.clone())
+        .unwrap_or_else(|| record.spec.options());
+    Ok(StoredMission {
+        record,
+        scenario,
+        options,
+        frames,
+        events,
+    })
+}

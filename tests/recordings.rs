@@ -1,0 +1,670 @@
+//! MCAP recordings and the live Foxglove view: every exported file is read back by an
+//! independent reader (Python's `mcap` package, `support/read_mcap.py`) and checked against
+//! the mission's frames and events (channel and schema list, counts per channel, time
+//! order, first and last poses, a grid cell, metadata); `recording.mcap` answers Range
+//! requests (206 + `Content-Range`, 200, 416); `sar export` and `sar run --mcap` write the
+//! same kind of file; a Foxglove WebSocket client subscribed to `/tf` receives poses in
+//! time order until the mission ends.
+//!
+//! The reader is found at `$SAR_MCAP_PYTHON`, else `.ci/venv/bin/python`, else `python3`;
+//! without the package the file checks are skipped with a message, unless
+//! `SAR_REQUIRE_MCAP_READER=1` (set by `.ci/run`, which installs it).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+use futures::{SinkExt, StreamExt};
+use sar_e2e::process::run_to_exit;
+use sar_e2e::{TestApp, spawn_app, spawn_app_with};
+use serde_json::{Value, json};
+use tokio_tungstenite::tungstenite::Message;
+use tokio_tungstenite::tungstenite::client::IntoClientRequest;
+
+fn python() -> PathBuf {
+    if let Ok(p) = std::env::var("SAR_MCAP_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.ci/venv/bin/python");
+    if venv.exists() {
+        return venv;
+    }
+    PathBuf::from("python3")
+}
+
+/// The independent reader's view of `file`; `None` (after saying why) when the reader
+/// is not installed and not required.
+fn read_mcap(file: &Path) -> Option<Value> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("support/read_mcap.py");
+    let out = Command::new(python())
+        .arg(&script)
+        .arg(file)
+        .output()
+        .expect("running the Python MCAP reader");
+    let required = std::env::var("SAR_REQUIRE_MCAP_READER").is_ok_and(|v| v == "1");
+    if out.status.code() == Some(3) {
+        assert!(
+            !required,
+            "SAR_REQUIRE_MCAP_READER=1 but Python's mcap package is missing ({})",
+            python().display()
+        );
+        eprintln!(
+            "SKIPPED the MCAP file checks: Python's `mcap` package is not installed for {} \
+             (pip install mcap zstandard, or run .ci/run)",
+            python().display()
+        );
+        return None;
+    }
+    assert!(
+        out.status.success(),
+        "read_mcap.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Some(serde_json::from_slice(&out.stdout).expect("reader output is JSON"))
+}
+
+fn topics_of(team: &str) -> Vec<&'static str> {
+    let mut t = match team {
+        "uav_ugv" => vec![
+            "/tf",
+            "/scene",
+            "/uav/path",
+            "/ugv/path",
+            "/events",
+            "/state",
+        ],
+        _ => vec![
+            "/tf",
+            "/scene",
+            "/ugv/path",
+            "/slam/grid",
+            "/events",
+            "/state",
+        ],
+    };
+    t.sort();
+    t
+}
+
+fn schema_of(topic: &str) -> &'static str {
+    match topic {
+        "/tf" => "foxglove.FrameTransforms",
+        "/scene" => "foxglove.SceneUpdate",
+        "/uav/path" | "/ugv/path" => "foxglove.PosesInFrame",
+        "/slam/grid" => "foxglove.Grid",
+        "/events" => "foxglove.Log",
+        "/state" => "sar.MissionState",
+        other => panic!("unexpected topic {other}"),
+    }
+}
+
+fn close(a: f64, b: f64, what: &str) {
+    assert!((a - b).abs() <= 1e-4, "{what}: {a} vs {b}");
+}
+
+fn transform<'a>(tf: &'a Value, child: &str) -> &'a Value {
+    tf["message"]["transforms"]
+        .as_array()
+        .expect("transforms")
+        .iter()
+        .find(|t| t["child_frame_id"] == child)
+        .unwrap_or_else(|| panic!("no world → {child} in {tf}"))
+}
+
+fn ns_of(started_at_ms: i64, t: f64) -> u64 {
+    started_at_ms as u64 * 1_000_000 + (t * 1e9).round() as u64
+}
+
+/// How many `/scene` messages the recording should hold: one at the first frame, then
+/// one per frame at which the victims' states, the UGV's target or detour, or the number
+/// of detections so far changed.
+fn scene_changes(frames: &[Value], events: &[Value]) -> usize {
+    let mut last: Option<String> = None;
+    let mut n = 0;
+    for f in frames {
+        let t = f["t"].as_f64().unwrap();
+        let detections = events
+            .iter()
+            .filter(|e| e["kind"] == "victim_detected" && e["t"].as_f64().unwrap() <= t)
+            .count();
+        let victims: Vec<(bool, bool)> = f["victims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| (v["tagged"] == true, v["reached"] == true))
+            .collect();
+        let key = format!(
+            "{victims:?}|{}|{}|{detections}",
+            f["ugv"]["target"], f["ugv"]["detour"]
+        );
+        if last.as_ref() != Some(&key) {
+            n += 1;
+            last = Some(key);
+        }
+    }
+    n
+}
+
+/// Check a read-back file against the frames, events and result it was written from.
+fn check_file(
+    r: &Value,
+    team: &str,
+    frames: &[Value],
+    events: &[Value],
+    result: &Value,
+    started_at_ms: i64,
+) {
+    // Summary: channels and schemas.
+    let mut topics: Vec<&str> = r["channels"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    topics.sort();
+    assert_eq!(topics, topics_of(team));
+    for (topic, c) in r["channels"].as_object().unwrap() {
+        assert_eq!(c["schema"], schema_of(topic), "{topic}");
+        assert_eq!(c["message_encoding"], "json", "{topic}");
+    }
+    for s in r["schemas"].as_object().unwrap().values() {
+        assert_eq!(s["encoding"], "jsonschema");
+        assert_eq!(s["schema"]["title"], s["name"]);
+    }
+    assert!(r["chunk_indexes"].as_u64().unwrap() >= 1, "no chunk index");
+    assert_eq!(r["chunk_compression"], json!(["zstd"]));
+
+    // Counts per channel, against the frames and events, and against the statistics.
+    let counts = &r["counts"];
+    let n = frames.len() as u64;
+    assert_eq!(counts["/tf"], n);
+    assert_eq!(counts["/state"], n);
+    assert_eq!(counts["/events"], events.len() as u64);
+    assert_eq!(counts["/scene"], scene_changes(frames, events) as u64);
+    if team == "slam_ugv" {
+        let grids = frames.iter().filter(|f| f.get("grid").is_some()).count();
+        assert!(grids > 0);
+        assert_eq!(counts["/slam/grid"], grids as u64);
+    }
+    assert!(counts["/ugv/path"].as_u64().unwrap() >= 1);
+    assert_eq!(
+        &r["statistics"]["per_topic"], counts,
+        "statistics vs messages"
+    );
+    assert!(r["time_ordered"] == true, "messages out of time order");
+
+    // Log times: start + simulated time; first and last poses.
+    let (first, last) = (&frames[0], frames.last().unwrap());
+    assert_eq!(
+        r["statistics"]["message_start_time"].as_u64().unwrap(),
+        ns_of(started_at_ms, first["t"].as_f64().unwrap())
+    );
+    for (tf, f) in [(&r["first"]["/tf"], first), (&r["last"]["/tf"], last)] {
+        assert_eq!(
+            tf["log_time"].as_u64().unwrap(),
+            ns_of(started_at_ms, f["t"].as_f64().unwrap())
+        );
+        let ugv = transform(tf, "ugv");
+        assert_eq!(ugv["parent_frame_id"], "world");
+        close(
+            ugv["translation"]["x"].as_f64().unwrap(),
+            f["ugv"]["position"][0].as_f64().unwrap(),
+            "ugv x",
+        );
+        close(
+            ugv["translation"]["y"].as_f64().unwrap(),
+            f["ugv"]["position"][1].as_f64().unwrap(),
+            "ugv y",
+        );
+        let yaw = f["ugv"]["yaw"].as_f64().unwrap();
+        close(
+            ugv["rotation"]["z"].as_f64().unwrap(),
+            (0.5 * yaw).sin(),
+            "ugv yaw",
+        );
+        let map = transform(tf, "map");
+        close(map["rotation"]["w"].as_f64().unwrap(), 1.0, "world → map");
+        if team == "uav_ugv" {
+            let uav = transform(tf, "uav");
+            for k in 0..3 {
+                let axis = ["x", "y", "z"][k];
+                close(
+                    uav["translation"][axis].as_f64().unwrap(),
+                    f["uav"]["position"][k].as_f64().unwrap(),
+                    "uav position",
+                );
+            }
+        }
+    }
+    // The last state: the last frame's victims, the distance its poses add up to.
+    let state = &r["last"]["/state"]["message"];
+    let reached = last["victims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["reached"] == true)
+        .count();
+    assert_eq!(state["victims_reached"], reached as u64, "{state}");
+    close(
+        state["t"].as_f64().unwrap(),
+        last["t"].as_f64().unwrap(),
+        "last state time",
+    );
+    let travelled: f64 = frames
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (&w[0]["ugv"]["position"], &w[1]["ugv"]["position"]);
+            (a[0].as_f64().unwrap() - b[0].as_f64().unwrap())
+                .hypot(a[1].as_f64().unwrap() - b[1].as_f64().unwrap())
+        })
+        .sum();
+    assert!(
+        (state["ugv"]["distance_m"].as_f64().unwrap() - travelled).abs() < 1e-6,
+        "UGV distance {} vs {travelled} from the frames",
+        state["ugv"]["distance_m"]
+    );
+    assert!(travelled <= result["ugv_path_m"].as_f64().unwrap() + 1e-6);
+    // The last path ends at the last pose.
+    let path = &r["last"]["/ugv/path"]["message"]["poses"];
+    let end = path.as_array().unwrap().last().unwrap();
+    close(
+        end["position"]["x"].as_f64().unwrap(),
+        last["ugv"]["position"][0].as_f64().unwrap(),
+        "path end x",
+    );
+
+    // Grid: size and one known cell against the frame it came from.
+    if team == "slam_ugv" {
+        use base64::Engine;
+        let g = &r["last"]["/slam/grid"];
+        let t_ns = g["log_time"].as_u64().unwrap();
+        let frame = frames
+            .iter()
+            .find(|f| ns_of(started_at_ms, f["t"].as_f64().unwrap()) == t_ns)
+            .expect("the grid's frame");
+        let grid = &frame["grid"];
+        let n = grid["n"].as_u64().unwrap() as usize;
+        let msg = &g["message"];
+        assert_eq!(msg["column_count"], n as u64);
+        assert_eq!(msg["cell_stride"], 4);
+        assert_eq!(msg["row_stride"], 4 * n as u64);
+        assert_eq!(msg["fields"][0]["type"], 7);
+        let data = base64::engine::general_purpose::STANDARD
+            .decode(msg["data"].as_str().unwrap())
+            .unwrap();
+        assert_eq!(data.len(), n * n * 4);
+        let cells = grid["cells"].as_array().unwrap();
+        // A cell that is known (not −1) and off the diagonal, so that a transposition
+        // would show.
+        let (i, j) = (0..n * n)
+            .map(|k| (k / n, k % n))
+            .find(|&(i, j)| {
+                i != j
+                    && cells[i * n + j].as_f64().unwrap() >= 0.0
+                    && cells[j * n + i] != cells[i * n + j]
+            })
+            .expect("an asymmetric known cell");
+        // Foxglove: row j (along y), column i (along x).
+        let off = (j * n + i) * 4;
+        let v = f32::from_le_bytes(data[off..off + 4].try_into().unwrap());
+        assert_eq!(
+            v as f64,
+            cells[i * n + j].as_f64().unwrap(),
+            "cell ({i}, {j})"
+        );
+        close(
+            msg["pose"]["position"]["x"].as_f64().unwrap(),
+            grid["bounds"][0].as_f64().unwrap(),
+            "grid origin x",
+        );
+        close(
+            msg["pose"]["position"]["y"].as_f64().unwrap(),
+            grid["bounds"][2].as_f64().unwrap(),
+            "grid origin y",
+        );
+    }
+
+    // Metadata records.
+    let meta = &r["metadata"];
+    for name in ["scenario", "options", "mission", "result"] {
+        assert!(meta.get(name).is_some(), "no metadata '{name}': {meta}");
+    }
+    assert_eq!(meta["options"]["team"], team);
+    assert_eq!(meta["options"]["seed"], result["seed"].to_string());
+    assert_eq!(meta["mission"]["sim_core_version"], result["version"]);
+    let stored: Value = serde_json::from_str(meta["result"]["json"].as_str().unwrap()).unwrap();
+    assert_eq!(stored["outcome"], result["outcome"]);
+    assert_eq!(stored["sim_time_s"], result["sim_time_s"]);
+    let scenario: Value = serde_json::from_str(meta["scenario"]["json"].as_str().unwrap()).unwrap();
+    assert_eq!(scenario["name"], result["scenario"]);
+}
+
+async fn run_mission(app: &TestApp, team: &str, time_limit: f64) -> (String, Value) {
+    let (status, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-2", "team": team, "seed": 3, "time_limit_s": time_limit}),
+        )
+        .await;
+    assert_eq!(status, 202, "{m}");
+    let id = m["id"].as_str().unwrap().to_string();
+    let done = app.wait_finished(&id).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    (id, done)
+}
+
+fn started_ms(mission: &Value) -> i64 {
+    let s = mission["started_at"].as_str().expect("started_at");
+    let t = time::OffsetDateTime::parse(s, &time::format_description::well_known::Rfc3339).unwrap();
+    (t.unix_timestamp_nanos() / 1_000_000) as i64
+}
+
+async fn download(app: &TestApp, id: &str) -> Vec<u8> {
+    let resp = app
+        .client
+        .get(app.url(&format!("/api/missions/{id}/recording.mcap")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 200);
+    assert_eq!(resp.headers()["content-type"], "application/octet-stream");
+    assert!(
+        resp.headers()["content-disposition"]
+            .to_str()
+            .unwrap()
+            .contains(".mcap")
+    );
+    resp.bytes().await.unwrap().to_vec()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn exported_recordings_read_back_with_an_independent_reader() {
+    let app = spawn_app().await;
+    let dir = tempfile::tempdir().unwrap();
+    for (team, limit) in [("uav_ugv", 60.0), ("slam_ugv", 60.0)] {
+        let (id, mission) = run_mission(&app, team, limit).await;
+        let bytes = download(&app, &id).await;
+        assert_eq!(&bytes[..8], b"\x89MCAP0\r\n", "MCAP magic");
+        let (_, replay) = app.get_json(&format!("/api/missions/{id}/frames")).await;
+        let frames = replay["frames"].as_array().unwrap();
+        let events = replay["events"].as_array().unwrap();
+        let file = dir.path().join(format!("{team}.mcap"));
+        std::fs::write(&file, &bytes).unwrap();
+
+        // `sar export` against the service's database (running) writes the same bytes.
+        let exported = dir.path().join(format!("{team}-export.mcap"));
+        let (status, out, err) = run_to_exit(&[
+            "export",
+            "--mission",
+            &id,
+            "--mcap",
+            exported.to_str().unwrap(),
+            "--db",
+            app.db.to_str().unwrap(),
+        ]);
+        assert!(status.success(), "sar export: {err}");
+        assert!(out.contains("wrote"), "{out}");
+        assert_eq!(
+            std::fs::read(&exported).unwrap(),
+            bytes,
+            "sar export vs the API"
+        );
+
+        if let Some(r) = read_mcap(&file) {
+            check_file(
+                &r,
+                team,
+                frames,
+                events,
+                &mission["result"],
+                started_ms(&mission),
+            );
+            assert_eq!(r["metadata"]["mission"]["id"], id);
+        }
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn recordings_are_served_in_ranges_and_only_when_finished() {
+    let app = spawn_app().await;
+    let (id, _) = run_mission(&app, "slam_ugv", 20.0).await;
+    let url = app.url(&format!("/api/missions/{id}/recording.mcap"));
+    let whole = download(&app, &id).await;
+    let len = whole.len();
+
+    let resp = app
+        .client
+        .get(&url)
+        .header("range", "bytes=0-99")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 206);
+    assert_eq!(
+        resp.headers()["content-range"],
+        format!("bytes 0-99/{len}").as_str()
+    );
+    assert_eq!(resp.bytes().await.unwrap().as_ref(), &whole[..100]);
+
+    // The end of the file, as a player reading the footer asks for it.
+    let resp = app
+        .client
+        .get(&url)
+        .header("range", "bytes=-37")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 206);
+    assert_eq!(resp.bytes().await.unwrap().as_ref(), &whole[len - 37..]);
+
+    // A whole GET: 200 with the length and Accept-Ranges, not recompressed.
+    let resp = app
+        .client
+        .get(&url)
+        .header("accept-encoding", "gzip")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 200);
+    assert_eq!(resp.headers()["accept-ranges"], "bytes");
+    assert_eq!(resp.headers()["content-length"], len.to_string().as_str());
+    assert!(resp.headers().get("content-encoding").is_none());
+
+    let resp = app
+        .client
+        .get(&url)
+        .header("range", format!("bytes={}-{}", len + 10, len + 20))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status(), 416);
+    assert_eq!(
+        resp.headers()["content-range"],
+        format!("bytes */{len}").as_str()
+    );
+
+    // Unknown mission: 404; a queued one (no workers free to run it): 409.
+    let (status, body) = app
+        .get_json("/api/missions/0190a000-0000-7000-8000-000000000000/recording.mcap")
+        .await;
+    assert_eq!(status, 404, "{body}");
+    let stopped = spawn_app_with(|c| c.workers = 0).await;
+    let (_, m) = stopped
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "slam_ugv"}),
+        )
+        .await;
+    let (status, body) = stopped
+        .get_json(&format!(
+            "/api/missions/{}/recording.mcap",
+            m["id"].as_str().unwrap()
+        ))
+        .await;
+    assert_eq!(status, 409, "{body}");
+    assert_eq!(body["error"]["code"], "not_finished");
+}
+
+#[test]
+fn sar_run_writes_an_mcap_of_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let mcap = dir.path().join("run.mcap");
+    let trace = dir.path().join("run.json");
+    let (status, out, err) = run_to_exit(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "uav_ugv",
+        "--time-limit",
+        "30",
+        "--json",
+        "--trace",
+        trace.to_str().unwrap(),
+        "--mcap",
+        mcap.to_str().unwrap(),
+    ]);
+    assert!(status.success(), "{err}");
+    let result: Value = serde_json::from_str(&out).unwrap();
+    let trace: Value = serde_json::from_slice(&std::fs::read(&trace).unwrap()).unwrap();
+    let Some(r) = read_mcap(&mcap) else { return };
+    let frames = trace["frames"].as_array().unwrap();
+    let events = trace["events"].as_array().unwrap();
+    let started = r["metadata"]["mission"]["started_at_ms"]
+        .as_str()
+        .unwrap()
+        .parse()
+        .unwrap();
+    check_file(&r, "uav_ugv", frames, events, &result, started);
+    assert_eq!(r["metadata"]["mission"]["id"], "");
+
+    let (status, _, err) = run_to_exit(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "slam_ugv",
+        "--mcap",
+        "/nonexistent-dir/x.mcap",
+    ]);
+    assert_eq!(status.code(), Some(1));
+    assert!(err.contains("--mcap"), "{err}");
+}
+
+type Socket =
+    tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
+
+/// The next message, which must be JSON text.
+async fn next_text(ws: &mut Socket, deadline: tokio::time::Instant) -> Value {
+    match tokio::time::timeout_at(deadline, ws.next())
+        .await
+        .expect("in time")
+    {
+        Some(Ok(Message::Text(t))) => serde_json::from_str(t.as_str()).unwrap(),
+        other => panic!("expected text, got {other:?}"),
+    }
+}
+
+/// A port free right now (the service binds it a moment later).
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_foxglove_client_receives_tf_in_time_order_until_the_mission_ends() {
+    let port = free_port();
+    let app = spawn_app_with(|c| c.foxglove_port = Some(port)).await;
+    // Paced, so that the client is connected well before the end.
+    let (status, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 40, "pace": 10}),
+        )
+        .await;
+    assert_eq!(status, 202, "{m}");
+    let id = m["id"].as_str().unwrap().to_string();
+
+    let mut req = format!("ws://127.0.0.1:{port}/missions/{id}")
+        .into_client_request()
+        .unwrap();
+    req.headers_mut().insert(
+        "sec-websocket-protocol",
+        "foxglove.websocket.v1".parse().unwrap(),
+    );
+    let (mut ws, resp) = tokio_tungstenite::connect_async(req)
+        .await
+        .expect("connect");
+    assert_eq!(
+        resp.headers()["sec-websocket-protocol"],
+        "foxglove.websocket.v1"
+    );
+
+    let deadline = tokio::time::Instant::now() + Duration::from_secs(90);
+    let info = next_text(&mut ws, deadline).await;
+    assert_eq!(info["op"], "serverInfo", "{info}");
+    let adv = next_text(&mut ws, deadline).await;
+    assert_eq!(adv["op"], "advertise");
+    let tf = adv["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["topic"] == "/tf")
+        .expect("/tf advertised")
+        .clone();
+    assert_eq!(tf["schemaName"], "foxglove.FrameTransforms");
+    assert_eq!(tf["encoding"], "json");
+    ws.send(Message::Text(
+        json!({"op": "subscribe", "subscriptions": [{"id": 42, "channelId": tf["id"]}]})
+            .to_string()
+            .into(),
+    ))
+    .await
+    .unwrap();
+
+    let mut times = Vec::new();
+    let mut ended = false;
+    let mut close_code = None;
+    loop {
+        let msg = tokio::time::timeout_at(deadline, ws.next())
+            .await
+            .expect("in time");
+        match msg {
+            Some(Ok(Message::Binary(b))) => {
+                assert_eq!(b[0], 0x01, "messageData opcode");
+                assert_eq!(u32::from_le_bytes(b[1..5].try_into().unwrap()), 42);
+                let t = u64::from_le_bytes(b[5..13].try_into().unwrap());
+                let body: Value = serde_json::from_slice(&b[13..]).unwrap();
+                let transforms = body["transforms"].as_array().unwrap();
+                assert!(transforms.iter().any(|t| t["child_frame_id"] == "uav"));
+                assert!(!ended, "a message after the end");
+                times.push(t);
+            }
+            Some(Ok(Message::Text(t))) => {
+                let v: Value = serde_json::from_str(t.as_str()).unwrap();
+                assert_eq!(v["op"], "status", "{v}");
+                if v["message"].as_str().unwrap().contains("ended") {
+                    ended = true;
+                }
+            }
+            Some(Ok(Message::Close(f))) => {
+                close_code = f.map(|f| u16::from(f.code));
+                break;
+            }
+            Some(Ok(_)) => {}
+            Some(Err(_)) | None => break,
+        }
+    }
+    assert!(ended, "no end-of-mission status");
+    assert_eq!(close_code, Some(1000));
+    assert!(times.len() > 50, "only {} /tf messages", times.len());
+    assert!(times.windows(2).all(|w| w[0] <= w[1]), "out of time order");
+    let mission = app.wait_finished(&id).await;
+    let start = started_ms(&mission) as u64 * 1_000_000;
+    let sim_end = mission["result"]["sim_time_s"].as_f64().unwrap();
+    assert!(times[0] >= start);
+    assert!(*times.last().unwrap() <= start + (sim_end * 1e9) as u64 + 1);
+}
