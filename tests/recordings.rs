@@ -17,6 +17,7 @@ use std::time::Duration;
 use futures::{SinkExt, StreamExt};
 use sar_e2e::process::run_to_exit;
 use sar_e2e::{TestApp, spawn_app, spawn_app_with};
+use sar_server::recording::channels::{STATE_PERIOD_S, TF_WINDOW_S};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
 use tokio_tungstenite::tungstenite::client::IntoClientRequest;
@@ -102,15 +103,6 @@ fn close(a: f64, b: f64, what: &str) {
     assert!((a - b).abs() <= 1e-4, "{what}: {a} vs {b}");
 }
 
-fn transform<'a>(tf: &'a Value, child: &str) -> &'a Value {
-    tf["message"]["transforms"]
-        .as_array()
-        .expect("transforms")
-        .iter()
-        .find(|t| t["child_frame_id"] == child)
-        .unwrap_or_else(|| panic!("no world → {child} in {tf}"))
-}
-
 fn ns_of(started_at_ms: i64, t: f64) -> u64 {
     started_at_ms as u64 * 1_000_000 + (t * 1e9).round() as u64
 }
@@ -177,8 +169,18 @@ fn check_file(
     // Counts per channel, against the frames and events, and against the statistics.
     let counts = &r["counts"];
     let n = frames.len() as u64;
-    assert_eq!(counts["/tf"], n);
-    assert_eq!(counts["/state"], n);
+    let distinct = |period: f64| -> u64 {
+        let mut buckets: Vec<i64> = frames
+            .iter()
+            .map(|f| (f["t"].as_f64().unwrap() / period).floor() as i64)
+            .collect();
+        buckets.dedup();
+        buckets.len() as u64
+    };
+    // A file's `/tf` message holds the transforms of one window, `/state` comes at a
+    // lower rate (see `recording::channels`).
+    assert_eq!(counts["/tf"], distinct(TF_WINDOW_S));
+    assert_eq!(counts["/state"], distinct(STATE_PERIOD_S));
     assert_eq!(counts["/events"], events.len() as u64);
     assert_eq!(counts["/scene"], scene_changes(frames, events) as u64);
     if team == "slam_ugv" {
@@ -192,6 +194,21 @@ fn check_file(
         "statistics vs messages"
     );
     assert!(r["time_ordered"] == true, "messages out of time order");
+    // Every frame's transforms, each stamped with its frame's time, none before the
+    // message that carries it is logged.
+    let mut children = vec!["ugv"];
+    if team == "uav_ugv" {
+        children.push("uav");
+    }
+    for child in &children {
+        let c = &r["tf"][child];
+        assert_eq!(c["count"], n, "world → {child}");
+        assert!(
+            c["ordered"] == true && c["not_before_log"] == true,
+            "world → {child}: {c}"
+        );
+    }
+    assert_eq!(r["tf"]["map"]["count"], counts["/tf"]);
 
     // Log times: start + simulated time; first and last poses.
     let (first, last) = (&frames[0], frames.last().unwrap());
@@ -199,12 +216,13 @@ fn check_file(
         r["statistics"]["message_start_time"].as_u64().unwrap(),
         ns_of(started_at_ms, first["t"].as_f64().unwrap())
     );
-    for (tf, f) in [(&r["first"]["/tf"], first), (&r["last"]["/tf"], last)] {
-        assert_eq!(
-            tf["log_time"].as_u64().unwrap(),
-            ns_of(started_at_ms, f["t"].as_f64().unwrap())
-        );
-        let ugv = transform(tf, "ugv");
+    for (end, f) in [("first", first), ("last", last)] {
+        let stamp = |tf: &Value| {
+            tf["timestamp"]["sec"].as_u64().unwrap() * 1_000_000_000
+                + tf["timestamp"]["nsec"].as_u64().unwrap()
+        };
+        let ugv = &r["tf"]["ugv"][end];
+        assert_eq!(stamp(ugv), ns_of(started_at_ms, f["t"].as_f64().unwrap()));
         assert_eq!(ugv["parent_frame_id"], "world");
         close(
             ugv["translation"]["x"].as_f64().unwrap(),
@@ -222,10 +240,14 @@ fn check_file(
             (0.5 * yaw).sin(),
             "ugv yaw",
         );
-        let map = transform(tf, "map");
-        close(map["rotation"]["w"].as_f64().unwrap(), 1.0, "world → map");
+        close(
+            r["tf"]["map"][end]["rotation"]["w"].as_f64().unwrap(),
+            1.0,
+            "world → map",
+        );
         if team == "uav_ugv" {
-            let uav = transform(tf, "uav");
+            let uav = &r["tf"]["uav"][end];
+            assert_eq!(stamp(uav), stamp(ugv));
             for k in 0..3 {
                 let axis = ["x", "y", "z"][k];
                 close(
@@ -236,21 +258,21 @@ fn check_file(
             }
         }
     }
-    // The last state: the last frame's victims, the distance its poses add up to.
+    // The last state: its frame's victims, the distance the poses up to it add up to.
     let state = &r["last"]["/state"]["message"];
-    let reached = last["victims"]
+    let k = frames
+        .iter()
+        .position(|f| f["t"] == state["t"])
+        .expect("the last state's frame");
+    let reached = frames[k]["victims"]
         .as_array()
         .unwrap()
         .iter()
         .filter(|v| v["reached"] == true)
         .count();
     assert_eq!(state["victims_reached"], reached as u64, "{state}");
-    close(
-        state["t"].as_f64().unwrap(),
-        last["t"].as_f64().unwrap(),
-        "last state time",
-    );
-    let travelled: f64 = frames
+    assert_eq!(state["ugv"]["state"], frames[k]["ugv"]["state"]);
+    let travelled: f64 = frames[..=k]
         .windows(2)
         .map(|w| {
             let (a, b) = (&w[0]["ugv"]["position"], &w[1]["ugv"]["position"]);

@@ -30,6 +30,7 @@ def main(path):
         "first": {},
         "last": {},
         "grids": [],
+        "tf": {},
     }
     with open(path, "rb") as f:
         reader = make_reader(f)
@@ -78,6 +79,22 @@ def main(path):
             out["last"][topic] = entry
             if topic == "/slam/grid" and len(out["grids"]) < 3:
                 out["grids"].append(entry)
+            if topic == "/tf":
+                # Per child frame: how many transforms, the first and the last, and
+                # whether their own timestamps increase.
+                for tf in body["transforms"]:
+                    child = out["tf"].setdefault(
+                        tf["child_frame_id"],
+                        {"count": 0, "first": tf, "last": tf, "ordered": True, "not_before_log": True},
+                    )
+                    stamp = tf["timestamp"]["sec"] * 10**9 + tf["timestamp"]["nsec"]
+                    last = child["last"]["timestamp"]["sec"] * 10**9 + child["last"]["timestamp"]["nsec"]
+                    if child["count"] and stamp <= last:
+                        child["ordered"] = False
+                    if stamp < message.log_time:
+                        child["not_before_log"] = False
+                    child["count"] += 1
+                    child["last"] = tf
     json.dump(out, sys.stdout)
 
 

@@ -5,21 +5,29 @@
 //! # Channels
 //! | topic | schema | when |
 //! |---|---|---|
-//! | `/tf` | `foxglove.FrameTransforms` | every frame: `world → ugv`, `world → uav`, `world → map` |
+//! | `/tf` | `foxglove.FrameTransforms` | every frame's `world → ugv`, `world → uav`, and `world → map`; live: one message per frame; file: one per [`TF_WINDOW_S`] |
 //! | `/scene` | `foxglove.SceneUpdate` | first frame, then whenever victims, the UGV's target or detour, or the estimates change |
 //! | `/uav/path`, `/ugv/path` | `foxglove.PosesInFrame` | every [`PATH_PERIOD_S`] of simulated time while moving, and at the last frame |
 //! | `/slam/grid` | `foxglove.Grid` | every frame that carries the occupancy grid (`slam_ugv`) |
 //! | `/events` | `foxglove.Log` | every event |
-//! | `/state` | `sar.MissionState` | every frame |
+//! | `/state` | `sar.MissionState` | live: every frame; file: every [`STATE_PERIOD_S`] |
 //!
 //! # Choices
 //! - `/tf` carries `foxglove.FrameTransforms` (the list type) rather than one
 //!   `foxglove.FrameTransform` per message: after a seek a player restores each topic from
 //!   its latest message only (Lichtblick preloads transforms only when asked), so every
-//!   message must hold every frame; it also halves the message count (and the index).
+//!   message must hold every frame.
+//! - A file's `/tf` message holds a whole window of frames, each transform with its own
+//!   timestamp, logged at the window's first frame: players keep transforms by their
+//!   timestamps and interpolate between them, so motion stays smooth at the frame rate
+//!   while the file has a tenth of the messages. Each message costs an uncompressed
+//!   16-byte index entry plus its header, which at 10 Hz was alone more than the stored
+//!   blob of the whole mission (figures in docs/recordings.md). `/state` feeds plots, for
+//!   which 2 Hz is plenty over minutes-long missions.
 //! - Every `/scene` message is a whole scene (it deletes all entities, then sets them), for
-//!   the same reason: after a seek the latest one alone draws everything. Scenes change a
-//!   few dozen times per mission, and zstd stores the repeated static part almost free.
+//!   the same reason as `/tf`: after a seek the latest one alone draws everything. Scenes
+//!   change a few dozen times per mission, and zstd stores the repeated static part almost
+//!   free.
 //! - Paths keep a pose each [`PATH_STEP_M`] travelled or [`PATH_TURN_RAD`] turned, plus the
 //!   current pose: a `PosesInFrame` is the whole path so far, so its size grows with the
 //!   mission and its rate is kept low.
@@ -41,6 +49,22 @@ pub const PATH_PERIOD_S: f64 = 5.0;
 pub const PATH_STEP_M: f64 = 0.2;
 /// Heading change that adds a pose to a path, rad.
 pub const PATH_TURN_RAD: f64 = 0.35;
+
+/// Simulated seconds of robot transforms one `/tf` message of a file holds.
+pub const TF_WINDOW_S: f64 = 1.0;
+/// Simulated seconds between two `/state` messages of a file.
+pub const STATE_PERIOD_S: f64 = 0.5;
+
+/// Whom the messages are for: a file keeps itself small, a live client gets every frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// An MCAP file: `/tf` batches the transforms of [`TF_WINDOW_S`] per message (each
+    /// with its own timestamp, logged at the window's first frame), `/state` every
+    /// [`STATE_PERIOD_S`].
+    Recording,
+    /// The live stream: one `/tf` and one `/state` message per frame, as it happens.
+    Live,
+}
 
 /// A channel of the recording.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -149,6 +173,11 @@ impl Outbox {
         self.messages
             .iter()
             .map(|(topic, t, r)| (*topic, *t, &self.data[r.clone()]))
+    }
+
+    /// Order the messages by log time (stable: equal times keep their order).
+    pub fn sort_by_time(&mut self) {
+        self.messages.sort_by_key(|(_, t, _)| *t);
     }
 
     /// Messages held.
@@ -526,6 +555,7 @@ fn angle_diff(a: f64, b: f64) -> f64 {
 /// channels. Stateful: it keeps the paths so far, the estimates, the scene last written
 /// and the distances travelled.
 pub struct Translator {
+    mode: Mode,
     team: Team,
     start_ns: u64,
     victims: Vec<([f64; 3], String)>,
@@ -538,6 +568,15 @@ pub struct Translator {
     last: Option<LastFrame>,
     base64: String,
     grid_bytes: Vec<u8>,
+    tf_batch: Option<TfBatch>,
+    state_bucket: Option<i64>,
+}
+
+/// The `/tf` message being filled (recording mode): the transforms of one window.
+struct TfBatch {
+    window: i64,
+    log_time: u64,
+    json: Vec<u8>,
 }
 
 /// What [`Translator::finish`] needs of the last frame.
@@ -549,10 +588,11 @@ struct LastFrame {
 
 impl Translator {
     /// A translator for a mission of `team` on `scenario` that started at `start_ns`
-    /// (nanoseconds since the Unix epoch).
-    pub fn new(scenario: &Scenario, team: Team, start_ns: u64) -> Self {
+    /// (nanoseconds since the Unix epoch), for a file or a live stream.
+    pub fn new(mode: Mode, scenario: &Scenario, team: Team, start_ns: u64) -> Self {
         let static_entities = static_world(scenario, team, start_ns);
         Self {
+            mode,
             team,
             start_ns,
             victims: scenario
@@ -569,6 +609,8 @@ impl Translator {
             last: None,
             base64: String::new(),
             grid_bytes: Vec::new(),
+            tf_batch: None,
+            state_bucket: None,
         }
     }
 
@@ -653,46 +695,78 @@ impl Translator {
             }
             None => 2,
         };
-        out.push(
-            Topic::Tf,
-            ns,
-            Transforms {
-                transforms: &tf[..n],
-            },
-        );
+        match self.mode {
+            Mode::Live => out.push(
+                Topic::Tf,
+                ns,
+                Transforms {
+                    transforms: &tf[..n],
+                },
+            ),
+            Mode::Recording => {
+                let window = (f.t / TF_WINDOW_S).floor() as i64;
+                if self.tf_batch.as_ref().is_some_and(|b| b.window != window) {
+                    self.flush_tf(out);
+                }
+                let batch = self.tf_batch.get_or_insert_with(|| TfBatch {
+                    window,
+                    log_time: ns,
+                    json: Vec::new(),
+                });
+                // `world → map` once per message; the robots' transforms of every frame.
+                let first = usize::from(!batch.json.is_empty());
+                for t in &tf[first..n] {
+                    if !batch.json.is_empty() {
+                        batch.json.push(b',');
+                    }
+                    serde_json::to_writer(&mut batch.json, t).expect("serialising a transform");
+                }
+            }
+        }
 
         // /state
+        let state_due = match self.mode {
+            Mode::Live => true,
+            Mode::Recording => {
+                let bucket = (f.t / STATE_PERIOD_S).floor() as i64;
+                let due = self.state_bucket != Some(bucket);
+                self.state_bucket = Some(bucket);
+                due
+            }
+        };
         let tagged = f.victims.iter().filter(|v| v.tagged).count();
         let reached = f.victims.iter().filter(|v| v.reached).count();
-        out.push(
-            Topic::State,
-            ns,
-            MissionState {
-                t: f.t,
-                ugv: AgentState {
-                    state: &f.ugv.state,
-                    x: f.ugv.position[0],
-                    y: f.ugv.position[1],
-                    z: 0.0,
-                    yaw: f.ugv.yaw,
-                    speed_mps: ugv_speed,
-                    distance_m: self.ugv.distance_m,
+        if state_due {
+            out.push(
+                Topic::State,
+                ns,
+                MissionState {
+                    t: f.t,
+                    ugv: AgentState {
+                        state: &f.ugv.state,
+                        x: f.ugv.position[0],
+                        y: f.ugv.position[1],
+                        z: 0.0,
+                        yaw: f.ugv.yaw,
+                        speed_mps: ugv_speed,
+                        distance_m: self.ugv.distance_m,
+                    },
+                    uav: uav.map(|(u, speed)| AgentState {
+                        state: &u.state,
+                        x: u.position[0],
+                        y: u.position[1],
+                        z: u.position[2],
+                        yaw: u.rpy[2],
+                        speed_mps: speed,
+                        distance_m: self.uav.distance_m,
+                    }),
+                    victims_total: f.victims.len(),
+                    victims_tagged: tagged,
+                    victims_reached: reached,
+                    detections: self.estimates.len(),
                 },
-                uav: uav.map(|(u, speed)| AgentState {
-                    state: &u.state,
-                    x: u.position[0],
-                    y: u.position[1],
-                    z: u.position[2],
-                    yaw: u.rpy[2],
-                    speed_mps: speed,
-                    distance_m: self.uav.distance_m,
-                }),
-                victims_total: f.victims.len(),
-                victims_tagged: tagged,
-                victims_reached: reached,
-                detections: self.estimates.len(),
-            },
-        );
+            );
+        }
 
         // /slam/grid
         if let Some(g) = &f.grid {
@@ -733,9 +807,21 @@ impl Translator {
     /// The paths up to the last frame, if they changed since last written: call once
     /// after the last frame.
     pub fn finish(&mut self, out: &mut Outbox) {
+        self.flush_tf(out);
         if let Some(last) = self.last.take() {
             let ns = log_time_ns(self.start_ns, last.t);
             self.write_paths(ns, last.ugv.0, last.ugv.1, last.uav, out);
+        }
+    }
+
+    /// Write the pending `/tf` batch (recording mode), logged at its first frame's time.
+    fn flush_tf(&mut self, out: &mut Outbox) {
+        if let Some(batch) = self.tf_batch.take() {
+            out.push_raw(Topic::Tf, batch.log_time, |buf| {
+                buf.extend_from_slice(b"{\"transforms\":[");
+                buf.extend_from_slice(&batch.json);
+                buf.extend_from_slice(b"]}");
+            });
         }
     }
 

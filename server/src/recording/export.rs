@@ -13,7 +13,7 @@ use mcap::records::{MessageHeader, Metadata};
 use sim_core::{Event, Frame, MissionOptions, MissionResult, Scenario};
 use uuid::Uuid;
 
-use super::channels::{Outbox, Topic, Translator, event_time};
+use super::channels::{Mode, Outbox, Topic, Translator, event_time};
 
 /// Target uncompressed size of a chunk: the unit a player decompresses to seek.
 pub const CHUNK_BYTES: u64 = 1024 * 1024;
@@ -64,7 +64,7 @@ pub fn write_mcap<W: Write + Seek>(rec: &MissionRecording<'_>, w: W) -> Result<W
         .create(w)?;
 
     let start_ns = u64::try_from(rec.started_at_ms).unwrap_or(0) * 1_000_000;
-    let mut translator = Translator::new(rec.scenario, rec.options.team, start_ns);
+    let mut translator = Translator::new(Mode::Recording, rec.scenario, rec.options.team, start_ns);
     let mut channels = HashMap::new();
     for &topic in translator.topics() {
         let schema = topic.schema();
@@ -104,12 +104,18 @@ pub fn write_mcap<W: Write + Seek>(rec: &MissionRecording<'_>, w: W) -> Result<W
             translator.event(e, &mut out);
         }
         translator.frame(f, &mut out);
-        flush(&mut writer, &mut out)?;
+        // A `/tf` batch is logged at its window's start, before the window's other
+        // messages: write once it is out, sorted, so that the file is in time order.
+        if out.iter().any(|(topic, _, _)| topic == Topic::Tf) {
+            out.sort_by_time();
+            flush(&mut writer, &mut out)?;
+        }
     }
     for e in events {
         translator.event(e, &mut out);
     }
     translator.finish(&mut out);
+    out.sort_by_time();
     flush(&mut writer, &mut out)?;
     writer.finish()?;
     Ok(writer.into_inner())
@@ -247,8 +253,20 @@ mod tests {
                 *counts.entry(msg.channel.topic.clone()).or_default() += 1;
                 let _: serde_json::Value = serde_json::from_slice(&msg.data).unwrap();
             }
-            assert_eq!(counts["/tf"], m.frames().len());
-            assert_eq!(counts["/state"], m.frames().len());
+            let windows = |period: f64| {
+                let mut b: Vec<i64> = m
+                    .frames()
+                    .iter()
+                    .map(|f| (f.t / period).floor() as i64)
+                    .collect();
+                b.dedup();
+                b.len()
+            };
+            assert_eq!(counts["/tf"], windows(super::super::channels::TF_WINDOW_S));
+            assert_eq!(
+                counts["/state"],
+                windows(super::super::channels::STATE_PERIOD_S)
+            );
             assert_eq!(counts["/events"], m.events().len());
             if team == Team::SlamUgv {
                 let grids = m.frames().iter().filter(|f| f.grid.is_some()).count();

@@ -42,7 +42,7 @@ use crate::catalog;
 use crate::live::LiveKind;
 use crate::model::{MissionFilter, MissionRecord, MissionStatus, now_ms};
 
-use super::channels::{Outbox, Topic, Translator};
+use super::channels::{Mode, Outbox, Topic, Translator};
 
 /// The subprotocols accepted, in order of preference.
 pub const SUBPROTOCOLS: [&str; 2] = ["foxglove.websocket.v1", "foxglove.sdk.v1"];
@@ -365,7 +365,7 @@ impl Session {
         .await?;
         let start_ns =
             u64::try_from(record.started_at.unwrap_or_else(now_ms)).unwrap_or(0) * 1_000_000;
-        let mut translator = Translator::new(&scenario, record.spec.team, start_ns);
+        let mut translator = Translator::new(Mode::Live, &scenario, record.spec.team, start_ns);
         let mut out = Outbox::default();
         for e in &snapshot.events {
             translator.event(e, &mut out);
