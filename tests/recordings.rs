@@ -212,9 +212,14 @@ fn check_file(
 
     // Log times: start + simulated time; first and last poses.
     let (first, last) = (&frames[0], frames.last().unwrap());
+    // The first message is the first frame's, or an event before it.
+    let first_t = events
+        .first()
+        .map_or(f64::INFINITY, |e| e["t"].as_f64().unwrap())
+        .min(first["t"].as_f64().unwrap());
     assert_eq!(
         r["statistics"]["message_start_time"].as_u64().unwrap(),
-        ns_of(started_at_ms, first["t"].as_f64().unwrap())
+        ns_of(started_at_ms, first_t)
     );
     for (end, f) in [("first", first), ("last", last)] {
         let stamp = |tf: &Value| {
@@ -248,8 +253,7 @@ fn check_file(
         if team == "uav_ugv" {
             let uav = &r["tf"]["uav"][end];
             assert_eq!(stamp(uav), stamp(ugv));
-            for k in 0..3 {
-                let axis = ["x", "y", "z"][k];
+            for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
                 close(
                     uav["translation"][axis].as_f64().unwrap(),
                     f["uav"]["position"][k].as_f64().unwrap(),

@@ -274,9 +274,13 @@ mod tests {
             }
             let stats = summary.stats.unwrap();
             assert_eq!(stats.metadata_count, 4);
+            let first_t = m
+                .events()
+                .first()
+                .map_or(m.frames()[0].t, |e| event_time(e).min(m.frames()[0].t));
             assert_eq!(
                 stats.message_start_time,
-                1_700_000_000_000_000_000 + (m.frames()[0].t * 1e9).round() as u64
+                1_700_000_000_000_000_000 + (first_t * 1e9).round() as u64
             );
         }
     }
