@@ -333,9 +333,10 @@ fn check_file(
         // Foxglove: row j (along y), column i (along x).
         let off = (j * n + i) * 4;
         let v = f32::from_le_bytes(data[off..off + 4].try_into().unwrap());
+        // The frame's JSON has the f32 in its shortest form: compare as f32.
         assert_eq!(
-            v as f64,
-            cells[i * n + j].as_f64().unwrap(),
+            v,
+            cells[i * n + j].as_f64().unwrap() as f32,
             "cell ({i}, {j})"
         );
         close(
