@@ -339,11 +339,22 @@ impl Session {
         mut rx: tokio::sync::broadcast::Receiver<crate::live::LiveMessage>,
         snapshot: crate::live::LiveSnapshot,
     ) -> Result<Followed, axum::Error> {
-        let Some((record, scenario)) = mission_and_scenario(state, id).await else {
+        let Some((mut record, scenario)) = mission_and_scenario(state, id).await else {
             self.status(2, &format!("mission {id} is unknown or has no scenario"))
                 .await?;
             return Ok(Followed::Ended);
         };
+        // Still queued: wait for its start, whose time is the recording's time origin.
+        while record.started_at.is_none() && !record.status.is_terminal() {
+            if *state.shutdown.borrow() {
+                return Ok(Followed::Shutdown);
+            }
+            tokio::time::sleep(FOLLOW_POLL).await;
+            match state.store.mission(id).await {
+                Ok(Some(r)) => record = r,
+                _ => return Ok(Followed::Ended),
+            }
+        }
         if record.status.is_terminal() {
             self.status(
                 0,
