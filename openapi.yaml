@@ -384,7 +384,7 @@ paths:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
         '200':
-          description: The whole file (`Accept-Ranges: bytes`).
+          description: 'The whole file (`Accept-Ranges: bytes`).'
           content:
             application/octet-stream:
               schema: { type: string, format: binary }
@@ -397,7 +397,7 @@ paths:
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
         '416':
-          description: The range lies outside the file (`Content-Range: bytes */LENGTH`).
+          description: 'The range lies outside the file (`Content-Range: bytes */LENGTH`).'
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Error' }
