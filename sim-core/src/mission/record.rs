@@ -284,3 +284,20 @@ pub enum MissionError {
     #[error("{0}: {1}")]
     Option(String, String),
 }
+
+impl Event {
+    /// Simulated time of the event, s.
+    pub fn t(&self) -> f64 {
+        match self {
+            Event::VictimDetected { t, .. }
+            | Event::MessageSent { t, .. }
+            | Event::MessageReceived { t, .. }
+            | Event::MessageRejected { t, .. }
+            | Event::VictimReached { t, .. }
+            | Event::VictimPassedUndetected { t, .. }
+            | Event::TargetAbandoned { t, .. }
+            | Event::PhaseChanged { t, .. }
+            | Event::Collision { t } => *t,
+        }
+    }
+}
