@@ -557,6 +557,28 @@ components:
     UgvStart:
       type: string
       enum: [on_report, after_search]
+    UgvPlanner:
+      type: string
+      enum: [reference, grid_astar]
+      description: '`reference`: the study''s straight drive and blind detours; `grid_astar`: an improvement, A* over the robot''s own IR map (docs/fidelity.md).'
+    Spotting:
+      type: string
+      enum: [reference, ranged]
+      description: '`reference`: a spotted victim is stored 0.15 m ahead of the SLAM robot; `ranged`: an improvement, from the camera image.'
+    VisitOrder:
+      type: string
+      enum: [fifo, nearest]
+      description: '`fifo`: the study''s order; `nearest`: an improvement, greedy nearest-first (both teams).'
+    ApproachLimit:
+      type: [number, 'null']
+      exclusiveMinimum: 0
+      maximum: 200
+      description: The SLAM robot's APPROACH gives up after this many metres; null = no limit, as in the reference. Default 1.0.
+    AvoidTimeout:
+      type: [number, 'null']
+      exclusiveMinimum: 0
+      maximum: 3600
+      description: A blind detour not reached within this many seconds is given up; null = no timeout, as in the reference. Default 8.
     Outcome:
       type: string
       enum: [success, incomplete, timeout, cancelled]
@@ -612,7 +634,8 @@ components:
       required: [team]
       description: |
         Exactly one of `scenario` and `scenario_spec`. An optional field that is null is
-        taken as absent.
+        taken as absent, except `approach_limit_m` and `avoid_timeout_s`, where null means no
+        limit (the reference's) and absence the default.
       oneOf:
         - { required: [scenario], properties: { scenario: { type: string }, scenario_spec: { type: 'null' } } }
         - { required: [scenario_spec], properties: { scenario: { type: 'null' }, scenario_spec: { type: object } } }
@@ -648,11 +671,21 @@ components:
           description: Frame rate of the recording; default the server's `--frame-rate` (10).
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
+        ugv_planner:
+          anyOf: [{ $ref: '#/components/schemas/UgvPlanner' }, { type: 'null' }]
+        spotting:
+          anyOf: [{ $ref: '#/components/schemas/Spotting' }, { type: 'null' }]
+        visit_order:
+          anyOf: [{ $ref: '#/components/schemas/VisitOrder' }, { type: 'null' }]
+        approach_limit_m:
+          $ref: '#/components/schemas/ApproachLimit'
+        avoid_timeout_s:
+          $ref: '#/components/schemas/AvoidTimeout'
     MissionSpec:
       type: object
       additionalProperties: false
       description: The normalised request, every default filled in.
-      required: [scenario, team, detector, ugv_start, seed, noise, time_limit_s, frame_rate_hz, radio, pace]
+      required: [scenario, team, detector, ugv_start, seed, noise, time_limit_s, frame_rate_hz, radio, ugv_planner, spotting, visit_order, approach_limit_m, avoid_timeout_s, pace]
       properties:
         scenario: { type: string }
         team: { $ref: '#/components/schemas/Team' }
@@ -663,6 +696,11 @@ components:
         time_limit_s: { type: number }
         frame_rate_hz: { type: number }
         radio: { $ref: '#/components/schemas/RadioOptionsFull' }
+        ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
+        spotting: { $ref: '#/components/schemas/Spotting' }
+        visit_order: { $ref: '#/components/schemas/VisitOrder' }
+        approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
+        avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
         pace: { type: [number, 'null'] }
     RadioOptionsFull:
       type: object
@@ -777,6 +815,16 @@ components:
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
+        ugv_planner:
+          anyOf: [{ $ref: '#/components/schemas/UgvPlanner' }, { type: 'null' }]
+        spotting:
+          anyOf: [{ $ref: '#/components/schemas/Spotting' }, { type: 'null' }]
+        visit_order:
+          anyOf: [{ $ref: '#/components/schemas/VisitOrder' }, { type: 'null' }]
+        approach_limit_m:
+          $ref: '#/components/schemas/ApproachLimit'
+        avoid_timeout_s:
+          $ref: '#/components/schemas/AvoidTimeout'
         seeds:
           type: [array, 'null']
           minItems: 1
@@ -788,7 +836,7 @@ components:
     BatchSpec:
       type: object
       additionalProperties: false
-      required: [scenarios, teams, detector, ugv_start, noise, time_limit_s, frame_rate_hz, radio, seeds]
+      required: [scenarios, teams, detector, ugv_start, noise, time_limit_s, frame_rate_hz, radio, ugv_planner, spotting, visit_order, approach_limit_m, avoid_timeout_s, seeds]
       properties:
         scenarios: { type: array, items: { type: string } }
         teams: { type: array, items: { $ref: '#/components/schemas/Team' } }
@@ -798,6 +846,11 @@ components:
         time_limit_s: { type: number }
         frame_rate_hz: { type: number }
         radio: { $ref: '#/components/schemas/RadioOptionsFull' }
+        ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
+        spotting: { $ref: '#/components/schemas/Spotting' }
+        visit_order: { $ref: '#/components/schemas/VisitOrder' }
+        approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
+        avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
         seeds: { type: array, items: { type: integer, minimum: 0 } }
     BatchAccepted:
       type: object
@@ -851,7 +904,7 @@ components:
       description: |
         `n` counts finished runs (cancelled excluded); mission-time statistics are over the
         successful runs (only they have a mission time); 95 % Student-t CI of the mean.
-      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s]
+      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95]
       properties:
         n: { type: integer, minimum: 0 }
         succeeded: { type: integer, minimum: 0 }
@@ -865,6 +918,13 @@ components:
             - { type: 'null' }
         mean_search_s: { type: [number, 'null'] }
         mean_rescue_s: { type: [number, 'null'] }
+        mean_controller_done_s:
+          type: [number, 'null']
+          description: Mean `controller_done_s` (the study's own end point) over the runs that have one.
+        controller_done_ci95:
+          oneOf:
+            - { $ref: '#/components/schemas/Interval' }
+            - { type: 'null' }
     Ratio:
       type: object
       additionalProperties: false
@@ -1049,6 +1109,11 @@ components:
         time_limit_s: { type: number }
         frame_rate_hz: { type: number }
         radio: { $ref: '#/components/schemas/RadioOptionsFull' }
+        ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
+        spotting: { $ref: '#/components/schemas/Spotting' }
+        visit_order: { $ref: '#/components/schemas/VisitOrder' }
+        approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
+        avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
     VictimSummary:
       type: object
       required: [id, position, detected_by, detected_at_s, reported_position, report_error_m, reached_at_s]
@@ -1061,8 +1126,10 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/Vec2' }
             - { type: 'null' }
-        report_error_m: { type: [number, 'null'] }
-        reached_at_s: { type: [number, 'null'] }
+        report_error_m: { type: [number, 'null'], description: Against the victim the camera actually saw. }
+        reached_at_s: { type: [number, 'null'], description: 'Within 0.25 m after the team detected it.' }
+        passed_undetected_at_s: { type: [number, 'null'], description: 'First drive-by within 0.25 m before anyone detected it (counts for nothing).' }
+        sightings: { type: integer, minimum: 0, description: Detections attributed to it. }
     RadioStats:
       type: object
       required: [sent, received, rejected, dropped]
@@ -1080,6 +1147,11 @@ components:
         mission_time_s: { type: [number, 'null'] }
         search_time_s: { type: [number, 'null'] }
         rescue_time_s: { type: [number, 'null'] }
+        controller_done_s:
+          type: [number, 'null']
+          description: |
+            The study's own end point: when the UGV's controller believed it was finished
+            (uav_ugv: arrival at the last received coordinate; slam_ugv: its last revisit).
         sim_time_s: { type: number, minimum: 0 }
         wall_time_s: { type: number, minimum: 0 }
         real_time_factor: { type: [number, 'null'], description: null only when the wall time was 0. }
@@ -1090,6 +1162,7 @@ components:
         uav_path_m: { type: number, minimum: 0 }
         ugv_path_m: { type: number, minimum: 0 }
         ugv_collisions: { type: integer, minimum: 0 }
+        false_detections: { type: integer, minimum: 0, description: Detections attributed to no victim. }
         radio: { $ref: '#/components/schemas/RadioStats' }
         scenario: { type: string }
         team: { $ref: '#/components/schemas/Team' }
@@ -1162,12 +1235,13 @@ components:
       description: |
         Something that happened, tagged by `kind`: `victim_detected` (`by`, `victim_id`,
         `position`), `message_sent` / `message_received` / `message_rejected` (`text`),
-        `victim_reached` (`victim_id`), `phase_changed` (`agent`, `phase`), `collision`.
+        `victim_reached` (`victim_id`), `victim_passed_undetected` (`victim_id`),
+        `target_abandoned` (`target`, `reason`), `phase_changed` (`agent`, `phase`), `collision`.
       required: [kind, t]
       properties:
         kind:
           type: string
-          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, phase_changed, collision]
+          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, victim_passed_undetected, target_abandoned, phase_changed, collision]
         t: { type: number, minimum: 0 }
     Replay:
       type: object

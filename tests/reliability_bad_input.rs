@@ -319,6 +319,49 @@ fn cases(queued_id: &str) -> Vec<Case> {
             422,
             Some("radio.power"),
         ),
+        // ---- the strong-baseline options (issue #12) ----
+        post(
+            "unknown planner",
+            M,
+            with("ugv_planner", json!("rrt_star")),
+            422,
+            Some("ugv_planner"),
+        ),
+        post(
+            "unknown spotting",
+            M,
+            with("spotting", json!("lidar")),
+            422,
+            Some("spotting"),
+        ),
+        post(
+            "unknown visit order",
+            M,
+            with("visit_order", json!("random")),
+            422,
+            Some("visit_order"),
+        ),
+        post(
+            "approach limit negative",
+            M,
+            with("approach_limit_m", json!(-1.0)),
+            422,
+            Some("approach_limit_m"),
+        ),
+        post(
+            "avoid timeout zero",
+            M,
+            with("avoid_timeout_s", json!(0)),
+            422,
+            Some("avoid_timeout_s"),
+        ),
+        post(
+            "batch avoid timeout too long",
+            "/api/batches",
+            batch(|b| b["avoid_timeout_s"] = json!(1e9)),
+            422,
+            Some("avoid_timeout_s"),
+        ),
         // ---- scenarios ----
         post(
             "unknown scenario",

@@ -40,6 +40,10 @@ pub struct TeamSummary {
     pub mean_search_s: Option<f64>,
     /// Mean rescue time, s.
     pub mean_rescue_s: Option<f64>,
+    /// Mean `controller_done_s` (the study's own end point) over the runs that have one, s.
+    pub mean_controller_done_s: Option<f64>,
+    /// 95 % CI of that mean, `[low, high]` s.
+    pub controller_done_ci95: Option<[f64; 2]>,
 }
 
 impl From<&TeamStats> for TeamSummary {
@@ -54,6 +58,8 @@ impl From<&TeamStats> for TeamSummary {
             ci95: t.mission_time_s.ci95,
             mean_search_s: t.search_time_s.mean,
             mean_rescue_s: t.rescue_time_s.mean,
+            mean_controller_done_s: t.controller_done_s.mean,
+            controller_done_ci95: t.controller_done_s.ci95,
         }
     }
 }
@@ -123,7 +129,7 @@ pub fn csv_field(s: &str) -> String {
 }
 
 /// Header of `GET /api/comparisons.csv`.
-pub const COMPARISON_CSV_HEADER: &str = "scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high";
+pub const COMPARISON_CSV_HEADER: &str = "scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high,mean_controller_done_s,controller_done_ci95_low,controller_done_ci95_high";
 
 /// One row per group × team.
 pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
@@ -137,7 +143,7 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
         ] {
             let _ = writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 csv_field(&g.scenario),
                 g.detector,
                 team,
@@ -154,6 +160,9 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
                 num(ratio.map(|r| r.ratio)),
                 num(ratio.and_then(|r| r.ci95).map(|c| c[0])),
                 num(ratio.and_then(|r| r.ci95).map(|c| c[1])),
+                num(t.mean_controller_done_s),
+                num(t.controller_done_ci95.map(|c| c[0])),
+                num(t.controller_done_ci95.map(|c| c[1])),
             );
         }
     }
@@ -161,7 +170,7 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
 }
 
 /// Header of `GET /api/missions.csv`.
-pub const MISSIONS_CSV_HEADER: &str = "id,batch_id,status,scenario,team,detector,ugv_start,seed,noise,time_limit_s,outcome,mission_time_s,search_time_s,rescue_time_s,sim_time_s,wall_time_s,real_time_factor,steps,victims,victims_reached,ugv_collisions,uav_path_m,ugv_path_m,radio_sent,radio_received,radio_rejected,created_at,finished_at,error";
+pub const MISSIONS_CSV_HEADER: &str = "id,batch_id,status,scenario,team,detector,ugv_start,seed,noise,time_limit_s,outcome,mission_time_s,search_time_s,rescue_time_s,sim_time_s,wall_time_s,real_time_factor,steps,victims,victims_reached,ugv_collisions,uav_path_m,ugv_path_m,radio_sent,radio_received,radio_rejected,created_at,finished_at,error,controller_done_s,victims_passed_undetected,false_detections,ugv_planner,spotting,visit_order,approach_limit_m,avoid_timeout_s";
 
 /// One row per mission.
 pub fn missions_csv(missions: &[MissionRecord]) -> String {
@@ -176,7 +185,7 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
         let opt = |f: &dyn Fn(&MissionResult) -> String| r.map(f).unwrap_or_default();
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             m.id,
             m.batch_id.map(|b| b.to_string()).unwrap_or_default(),
             m.status.as_str(),
@@ -211,6 +220,19 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
             crate::model::rfc3339(m.created_at),
             m.finished_at.map(crate::model::rfc3339).unwrap_or_default(),
             csv_field(m.error.as_deref().unwrap_or("")),
+            opt(&|r| num(r.controller_done_s)),
+            opt(&|r| r
+                .victims
+                .iter()
+                .filter(|v| v.passed_undetected_at_s.is_some())
+                .count()
+                .to_string()),
+            opt(&|r| r.false_detections.to_string()),
+            m.spec.ugv_planner,
+            m.spec.spotting,
+            m.spec.visit_order,
+            num(m.spec.approach_limit_m),
+            num(m.spec.avoid_timeout_s),
         );
     }
     out

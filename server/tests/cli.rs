@@ -661,6 +661,50 @@ fn help_and_version_exit_zero() {
 }
 
 #[test]
+fn bad_strong_baseline_flags_exit_2_naming_the_flag() {
+    for (args, flag) in [
+        (vec!["--ugv-planner", "rrt"], "--ugv-planner"),
+        (vec!["--spotting", "lidar"], "--spotting"),
+        (vec!["--visit-order", "random"], "--visit-order"),
+        (vec!["--approach-limit", "-1"], "--approach-limit"),
+        (vec!["--avoid-timeout", "zero"], "--avoid-timeout"),
+    ] {
+        let mut all = vec!["run", "--scenario", "scenario-1", "--team", "slam_ugv"];
+        all.extend(args);
+        let o = sar(&all);
+        assert_eq!(o.status.code(), Some(2), "{all:?}");
+        let err = one_line_error(&all);
+        assert!(err.contains(flag), "{all:?}: {err}");
+    }
+    // `none` is the reference's no-limit and runs.
+    let o = sar(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "slam_ugv",
+        "--time-limit",
+        "2",
+        "--approach-limit",
+        "none",
+        "--avoid-timeout",
+        "none",
+        "--ugv-planner",
+        "grid_astar",
+        "--spotting",
+        "ranged",
+        "--visit-order",
+        "nearest",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["options"]["approach_limit_m"], serde_json::Value::Null);
+    assert_eq!(r["options"]["ugv_planner"], "grid_astar");
+    assert!(r.get("controller_done_s").is_some());
+}
+
+#[test]
 fn bad_service_flag_or_environment_is_one_line() {
     let err = one_line_error(&["--bind", "nowhere"]);
     assert!(err.contains("--bind"), "{err}");

@@ -17,6 +17,10 @@ export function describeEvent(e, victimName = (id) => id) {
       return `radio REJECTED “${e.text}”`;
     case 'victim_reached':
       return `UGV reached ${victimName(e.victim_id)}`;
+    case 'victim_passed_undetected':
+      return `UGV passed ${victimName(e.victim_id)}, not yet detected (does not count)`;
+    case 'target_abandoned':
+      return `UGV gave up the target ${pos(e.target)} (${e.reason})`;
     case 'phase_changed':
       return `${(e.agent || '?').toUpperCase()} → ${e.phase}`;
     case 'collision':
@@ -187,6 +191,8 @@ export function resultSummary(r) {
       el('dd', {}, fmtS(r.search_time_s)),
       el('dt', {}, 'rescue time'),
       el('dd', {}, fmtS(r.rescue_time_s)),
+      el('dt', { title: "The study's own end point: when the UGV's controller believed it was done" }, 'controller done'),
+      el('dd', { id: 'result-controller-done' }, fmtS(r.controller_done_s)),
       el('dt', {}, 'simulated'),
       el('dd', {}, `${fmtS(r.sim_time_s)} in ${r.steps ?? '–'} steps`),
       el('dt', {}, 'wall clock'),

@@ -22,6 +22,9 @@ function fieldOf(apiField) {
       teams: 'team',
       detector: 'detector',
       ugv_start: 'ugv_start',
+      ugv_planner: 'ugv_planner',
+      spotting: 'spotting',
+      visit_order: 'visit_order',
       seed: 'seed',
       seeds: 'seed',
       seed_start: 'seed',
@@ -102,6 +105,25 @@ export function mount(root) {
     el('option', { value: 'on_report' }, 'on first report'),
     el('option', { value: 'after_search' }, 'after the UAV search (study protocol)'),
   );
+  // The strong-baseline options beside the study's protocol (docs/fidelity.md).
+  const plannerSel = el(
+    'select',
+    { name: 'ugv_planner' },
+    el('option', { value: 'reference' }, 'reference (study: straight drive, blind detours)'),
+    el('option', { value: 'grid_astar' }, 'grid A* over its own IR map (improvement)'),
+  );
+  const spottingSel = el(
+    'select',
+    { name: 'spotting' },
+    el('option', { value: 'reference' }, 'reference (study: 0.15 m ahead)'),
+    el('option', { value: 'ranged' }, 'ranged from the camera image (improvement)'),
+  );
+  const visitSel = el(
+    'select',
+    { name: 'visit_order' },
+    el('option', { value: 'fifo' }, 'first come, first served (study)'),
+    el('option', { value: 'nearest' }, 'nearest first (improvement)'),
+  );
   const seedIn = el('input', { type: 'text', name: 'seed', inputmode: 'numeric', placeholder: 'random', autocomplete: 'off' });
   const repeatsIn = el('input', { type: 'number', name: 'repeats', min: 1, max: 1000, step: 1, value: 1 });
   const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, step: 'any', value: 600 });
@@ -138,6 +160,13 @@ export function mount(root) {
     ),
     el('div', { class: 'row' }, field('detector', 'UAV victim detector', detectorSel), field('ugv_start', 'UGV sets off', ugvStartSel)),
     oracleNote,
+    el(
+      'div',
+      { class: 'row' },
+      field('ugv_planner', 'UGV planner', plannerSel),
+      field('spotting', 'SLAM spotting', spottingSel),
+      field('visit_order', 'Visit order', visitSel),
+    ),
     el(
       'div',
       { class: 'row' },
@@ -329,6 +358,9 @@ export function mount(root) {
     }
     body.detector = detectorSel.value;
     if (ugvStartSel.value !== 'on_report') body.ugv_start = ugvStartSel.value;
+    if (plannerSel.value !== 'reference') body.ugv_planner = plannerSel.value;
+    if (spottingSel.value !== 'reference') body.spotting = spottingSel.value;
+    if (visitSel.value !== 'fifo') body.visit_order = visitSel.value;
     if (noiseIn.checked) body.noise = true;
     const limit = limitIn.value.trim();
     if (limit !== '') body.time_limit_s = Number(limit);

@@ -292,7 +292,7 @@ impl SqliteStore {
         let updated = sqlx::query(
             "UPDATE missions SET status = ?1, finished_at = ?2, sim_time_s = ?3, outcome = ?4, \
              mission_time_s = ?5, search_time_s = ?6, rescue_time_s = ?7, wall_time_s = ?8, \
-             result = ?9, claim_token = NULL \
+             result = ?9, claim_token = NULL, controller_done_s = ?12 \
              WHERE id = ?10 AND claim_token = ?11 AND status = 'running'",
         )
         .bind(done.status.as_str())
@@ -310,6 +310,7 @@ impl SqliteStore {
         .bind(result)
         .bind(claim.id.to_string())
         .bind(&claim.token)
+        .bind(r.controller_done_s)
         .execute(&mut *tx)
         .await?
         .rows_affected();
@@ -320,8 +321,9 @@ impl SqliteStore {
         for v in &r.victims {
             sqlx::query(
                 "INSERT INTO mission_victims (mission_id, victim_id, true_x, true_y, detected_by, \
-                 detected_at_s, reported_x, reported_y, report_error_m, reached_at_s) \
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)",
+                 detected_at_s, reported_x, reported_y, report_error_m, reached_at_s, \
+                 passed_undetected_at_s, sightings) \
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
             )
             .bind(claim.id.to_string())
             .bind(&v.id)
@@ -333,6 +335,8 @@ impl SqliteStore {
             .bind(v.reported_position.map(|p| p[1]))
             .bind(v.report_error_m)
             .bind(v.reached_at_s)
+            .bind(v.passed_undetected_at_s)
+            .bind(i64::from(v.sightings))
             .execute(&mut *tx)
             .await?;
         }
