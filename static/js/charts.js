@@ -160,8 +160,8 @@ export function stackedBars(rows) {
     const end = x(s + q);
     const inside = end + 8 + label.length * 6.5 > W;
     g.append(
-      svg('rect', { x: x(0), y: cy - 12, width: x(s) - x(0), height: 24, fill: color }, svg('title', {}, `search ${s.toFixed(1)} s`)),
-      svg('rect', { x: x(s), y: cy - 12, width: x(s + q) - x(s), height: 24, fill: `url(#hatch-${r.team})`, stroke: color }, svg('title', {}, `rescue ${q.toFixed(1)} s`)),
+      svg('rect', { x: x(0), y: cy - 12, width: Math.max(0, x(s) - x(0)), height: 24, fill: color }, svg('title', {}, `search ${s.toFixed(1)} s`)),
+      svg('rect', { x: x(s), y: cy - 12, width: Math.max(0, x(s + q) - x(s)), height: 24, fill: `url(#hatch-${r.team})`, stroke: color }, svg('title', {}, `rescue ${q.toFixed(1)} s`)),
       svg('text', inside ? { x: end - 6, y: cy + 4, 'text-anchor': 'end', style: 'fill:#fff;font-weight:600' } : { x: end + 6, y: cy + 4 }, label),
     );
   });

@@ -22,7 +22,8 @@
 //!   (`success` if every victim was reached by then, else `timeout`). So a successful
 //!   run's `sim_time_s` can exceed its `mission_time_s`.
 //! - `search_time_s` is `None` when the search did not end before the mission did;
-//!   `rescue_time_s` is then `None` too.
+//!   `rescue_time_s` (mission − search) is `None` then, and also when every victim was
+//!   reached before the search ended (with `on_report`: no rescue phase followed it).
 //! - Controllers done, `uav_ugv`: the UAV has finished its coverage path, no message is in
 //!   flight, and the drone-guided UGV is idle with nothing queued; `slam_ugv`: the SLAM
 //!   controller is done.
@@ -527,8 +528,10 @@ impl Mission {
             TeamAgents::Slam(_) => (RadioStats::default(), 0.0),
         };
         let search_time_s = self.shared.search_time_s;
+        // The rescue phase follows the search: with `on_report` the UGV can reach every
+        // victim before the UAV has finished its path, and then there is no rescue phase.
         let rescue = match (self.mission_time_s, search_time_s) {
-            (Some(m), Some(s)) => Some(m - s),
+            (Some(m), Some(s)) if m >= s => Some(m - s),
             _ => None,
         };
         let options = &self.shared.options;
