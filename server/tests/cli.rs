@@ -124,8 +124,12 @@ fn check_result(r: &Value, scenario: &str, team: &str, detector: &str, seed: u64
     let rescue = opt_f64(&r["rescue_time_s"]);
     assert_eq!(mission.is_some(), outcome == "success", "{r}");
     if let (Some(m), Some(s)) = (mission, search) {
-        let rescue = rescue.expect("rescue time when mission and search times exist");
-        assert!((rescue - (m - s)).abs() < 1e-9, "rescue = mission − search");
+        // A rescue phase exists when it followed the search (with `on_report` every
+        // victim can be reached before the UAV has finished its path).
+        match rescue {
+            Some(rescue) => assert!((rescue - (m - s)).abs() < 1e-9, "rescue = mission − search"),
+            None => assert!(m < s, "no rescue time although mission {m} ≥ search {s}"),
+        }
     }
     if let Some(m) = mission {
         assert!(m <= sim + 1e-9);
@@ -630,8 +634,22 @@ fn compare_json_agrees_with_its_runs() {
 fn bench_has_a_row_per_team_and_detector() {
     let rows = json(&["bench", "--seconds-per-case", "0.001", "--json"]);
     let rows = rows.as_array().unwrap();
-    // Per built-in scenario: uav_ugv × 3 detectors + slam_ugv once (no UAV, no detector).
-    assert_eq!(rows.len(), 2 * 4);
+    // Per built-in scenario: uav_ugv × 3 detectors + slam_ugv once (no UAV, no detector),
+    // then each team with the strong-baseline options: uav_ugv grid_astar, nearest, both;
+    // slam_ugv grid_astar, ranged, nearest, all three.
+    assert_eq!(rows.len(), 2 * (4 + 3 + 4));
+    for protocol in [
+        "reference",
+        "grid_astar",
+        "ranged",
+        "nearest",
+        "grid_astar+ranged+nearest",
+    ] {
+        assert!(
+            rows.iter().any(|r| r["protocol"] == protocol),
+            "no {protocol} row"
+        );
+    }
     for r in rows {
         assert!(r["missions"].as_u64().unwrap() >= 1);
         assert!(r["real_time_factor"].as_f64().unwrap() > 0.0);

@@ -955,9 +955,9 @@ mod tests {
         };
         let w = World::new(&empty_arena(std::slice::from_ref(&rock)), false);
         let sensor_y = 2.0 + 0.0168;
-        let far = [1.0, sensor_y, 0.0585];
+        let far = [1.6, sensor_y, 0.0585];
         let face = mesh_ray(&rock, far, [1.0, 0.0, 0.0])
-            .map(|t| 1.0 + t)
+            .map(|t| 1.6 + t)
             .expect("hits");
         let x = face - 0.1 - 0.0356;
         let pose = GroundPose {
@@ -965,27 +965,32 @@ mod tests {
             heading: 0.0,
         };
         let rays = w.ir_rays(&pose);
-        // every ray against the mesh triangles directly
-        let o = [x + 0.0356, sensor_y, 0.0585];
+        // Every ray against the same hull by rapier's own query pipeline (an independent
+        // cast), then D and raw by the formula. The hull lies within about a centimetre of
+        // the mesh's triangles (SPEC §2: convex enough): the axial ray agrees to 6 mm.
+        let mut wq = World::new(&empty_arena(std::slice::from_ref(&rock)), false);
+        wq.step(); // builds rapier's query structures
+        let reference = wq.ir_ray_distances_rapier(&pose);
         let weights = crate::ir::ray_weights();
         let (mut num, mut den) = (0.0, 0.0);
-        for (k, dir) in crate::ir::cone_directions().iter().enumerate() {
-            let (d, f) = match mesh_ray(&rock, o, *dir) {
-                Some(t) => (t, 0.4),
-                None => (0.4, 1.0),
+        for k in 0..4 {
+            let (d, f) = if reference[0][k].is_finite() {
+                (reference[0][k], 0.4)
+            } else {
+                (0.4, 1.0)
             };
             assert!(
-                (rays[0][k].distance - d).abs() < 1e-4,
+                (rays[0][k].distance - d).abs() < 1e-3,
                 "ray {k}: {:?} vs {d}",
                 rays[0][k]
             );
             num += weights[k] * d;
             den += weights[k] * f;
         }
-        assert!((rays[0][0].distance - 0.1).abs() < 1e-4);
+        assert!((rays[0][0].distance - 0.1).abs() < 6e-3);
         let want = crate::ir::raw_from_distance(num / den);
         let got = crate::ir::raw_from_distance(crate::ir::effective_distance(&rays[0]));
-        assert!((got - want).abs() < 0.05, "{got} vs {want}");
+        assert!((got - want).abs() < 0.2, "{got} vs {want}");
         // A rock face 0.1 m ahead reads D ≈ 0.1·1.02/0.4 ≈ 0.26 m: well above the 1.0
         // obstacle threshold, and a rock 0.3 m away is not seen at all.
         assert!(got > 20.0 && got < 40.0, "raw {got}");
@@ -993,7 +998,8 @@ mod tests {
             position: [x - 0.2, 2.0],
             heading: 0.0,
         };
-        assert_eq!(crate::ir::effective_distance(&w.ir_rays(&farther)[0]), 0.4);
+        let far_d = crate::ir::effective_distance(&w.ir_rays(&farther)[0]);
+        assert_eq!(crate::ir::raw_from_distance(far_d), 0.0, "D {far_d}");
     }
 
     #[test]

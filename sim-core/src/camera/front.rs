@@ -420,16 +420,16 @@ mod tests {
         assert_eq!(cam.green_count_brute(&pose, &scene), 121);
         assert_eq!(cam.look(&pose, &scene), Some(0));
         // Origin at z = 0.01 (victim2): the shirt's top is at 0.02875, below the lens
-        // (0.037 m). 0.5 m away the window reaches down to 0.037 − 0.5·0.01596 = 0.02902
-        // on its lowest sample row: no row is on the shirt (a rolled corner at most).
-        let (pose, world, victims) = lying_ahead(0.5, 0.01);
+        // (0.037 m). 0.3 m away the lowest sample row (0.01596 rad down, 0.0183 at a rolled
+        // corner) has sunk only to 0.037 − 0.0183·0.41 = 0.0295 m by the far edge of the
+        // far arm (0.41 m): above every shirt surface, so no sample is green.
+        let (pose, world, victims) = lying_ahead(0.3, 0.01);
         let scene = RenderScene {
             statics: &world.scene,
             victims: &victims,
             tagged: &tagged,
         };
-        let n = cam.green_count_brute(&pose, &scene);
-        assert!(n < SEEN_MIN, "{n} green at 0.5 m");
+        assert_eq!(cam.green_count_brute(&pose, &scene), 0, "at 0.3 m");
         assert_eq!(cam.look(&pose, &scene), None);
         // 1.0 m away the three lowest rows (z 0.0210, 0.0242, 0.0274) are on the shirt:
         // about 33 samples, more than 10 % — seen.
