@@ -130,8 +130,6 @@ pub struct DroneGuidedController {
     /// With `ugv_planner: grid_astar`: the A* planner that replaces the straight drive and
     /// blind detours.
     planner: Option<Box<GridPlanner>>,
-    /// The last target given up by the planner, and why (taken by the mission).
-    abandoned: Option<([f64; 2], &'static str)>,
 }
 
 impl DroneGuidedController {
@@ -153,7 +151,6 @@ impl DroneGuidedController {
             prev_front: None,
             reached: 0,
             planner: None,
-            abandoned: None,
         }
     }
 
@@ -165,7 +162,9 @@ impl DroneGuidedController {
 
     /// The last target the planner gave up, and why (cleared by the call).
     pub fn take_abandoned(&mut self) -> Option<([f64; 2], &'static str)> {
-        self.abandoned.take()
+        self.planner
+            .as_deref_mut()
+            .and_then(GridPlanner::take_abandoned)
     }
 
     /// A victim coordinate arrived over the radio; it is queued and taken when the robot
@@ -321,23 +320,17 @@ impl DroneGuidedController {
         let Some(p) = self.planner.as_deref_mut() else {
             return (State::Navigate { target }, TrackCommand::STOP);
         };
-        if p.goal() != Some(target) {
-            p.set_goal(target);
-        }
         let after = State::Pause {
             steps_left: self.config.pause_steps,
             resume: None,
         };
-        match p.step(s) {
+        match p.step_to(target, s) {
             PlanStep::Drive(cmd) => (State::Navigate { target }, cmd),
             PlanStep::Arrived => {
                 self.reached += 1;
                 (after, TrackCommand::STOP)
             }
-            PlanStep::Abandoned(why) => {
-                self.abandoned = Some((target, why));
-                (after, TrackCommand::STOP)
-            }
+            PlanStep::Abandoned(_) => (after, TrackCommand::STOP),
         }
     }
 

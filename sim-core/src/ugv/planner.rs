@@ -87,6 +87,8 @@ pub struct GridPlanner {
     goal: Option<[f64; 2]>,
     /// A new obstacle cell since the last path check.
     dirty: bool,
+    /// The last goal given up, and why (taken by the controller's owner).
+    abandoned: Option<([f64; 2], &'static str)>,
     replans: u32,
     steps: u32,
     /// Step of the last plan.
@@ -122,6 +124,7 @@ impl GridPlanner {
             path: Vec::with_capacity(256),
             goal: None,
             dirty: false,
+            abandoned: None,
             replans: 0,
             steps: 0,
             planned_at: 0,
@@ -207,6 +210,24 @@ impl GridPlanner {
         self.steps = 0;
         self.planned_at = 0;
         self.budget = 0;
+    }
+
+    /// One step towards `goal` (a new goal starts afresh); a goal given up is kept for
+    /// [`GridPlanner::take_abandoned`].
+    pub fn step_to(&mut self, goal: [f64; 2], s: &UgvSensors) -> PlanStep {
+        if self.goal != Some(goal) {
+            self.set_goal(goal);
+        }
+        let out = self.step(s);
+        if let PlanStep::Abandoned(why) = out {
+            self.abandoned = Some((goal, why));
+        }
+        out
+    }
+
+    /// The last goal given up, and why (cleared by the call).
+    pub fn take_abandoned(&mut self) -> Option<([f64; 2], &'static str)> {
+        self.abandoned.take()
     }
 
     /// The goal being planned for.

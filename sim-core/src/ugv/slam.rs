@@ -328,8 +328,6 @@ pub struct SlamController {
     /// With `ugv_planner: grid_astar`: the A* planner that replaces the path check, the
     /// reactive check and the detours on every leg.
     planner: Option<Box<GridPlanner>>,
-    /// The last leg goal given up by the planner, and why (taken by the mission).
-    abandoned: Option<([f64; 2], &'static str)>,
 }
 
 impl SlamController {
@@ -360,7 +358,6 @@ impl SlamController {
             prev_front: None,
             leg_steps: 0,
             planner: None,
-            abandoned: None,
         }
     }
 
@@ -373,7 +370,9 @@ impl SlamController {
 
     /// The last leg goal the planner gave up, and why (cleared by the call).
     pub fn take_abandoned(&mut self) -> Option<([f64; 2], &'static str)> {
-        self.abandoned.take()
+        self.planner
+            .as_deref_mut()
+            .and_then(GridPlanner::take_abandoned)
     }
 
     /// One 8 ms step: map, maybe change state, return the track speeds.
@@ -724,11 +723,8 @@ impl SlamController {
         let Some(p) = self.planner.as_deref_mut() else {
             return (Self::leg_state(leg, None), TrackCommand::STOP);
         };
-        if p.goal() != Some(goal) {
-            p.set_goal(goal);
-        }
         let cfg = self.config;
-        match (p.step(s), leg) {
+        match (p.step_to(goal, s), leg) {
             (PlanStep::Drive(cmd), _) => (Self::leg_state(leg, None), cmd),
             (PlanStep::Arrived, Leg::Scan { wp }) => (
                 State::Pause {
@@ -738,8 +734,7 @@ impl SlamController {
                 TrackCommand::STOP,
             ),
             (PlanStep::Arrived, Leg::Revisit { k }) => (State::Align { k }, TrackCommand::STOP),
-            (PlanStep::Abandoned(why), leg) => {
-                self.abandoned = Some((goal, why));
+            (PlanStep::Abandoned(_), leg) => {
                 let then = match leg {
                     Leg::Scan { wp } => AfterPause::NextWaypoint(wp),
                     Leg::Revisit { k } => {
