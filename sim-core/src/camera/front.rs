@@ -187,21 +187,22 @@ impl FrontCamera {
 
     /// The `spotting: ranged` estimate of where victim `owner` lies on the floor: over the
     /// whole front image (960 × 540 at the reference's 0.9948 rad, sampled every
-    /// [`RANGED_DECIMATION`] pixels within the victim's projected bounding sphere), the
+    /// [`RANGED_DECIMATION`] pixels within the shirt's projected bounding sphere), the
     /// ray through the green pixels' mean column and their lowest row, intersected with
     /// the floor plane z = 0. `None` when no green pixel is visible or that ray does not
     /// point down.
     pub fn ranged_estimate(
-        &self,
+        &mut self,
         pose: &CameraPose,
         scene: &RenderScene,
         owner: usize,
     ) -> Option<[f64; 2]> {
         let v = &scene.victims[owner];
         let (w, h) = (FRONT_WIDTH as f64, FRONT_HEIGHT as f64);
-        let rel = v.center - pose.origin;
+        // Green pixels can only lie within the shirt's projected bounding sphere.
+        let rel = v.shirt_center - pose.origin;
         let s = rel.dot(&pose.forward);
-        let r = v.radius;
+        let r = v.shirt_radius;
         let full = |len: f64| (0.0, len);
         let range = |a: f64, len: f64| {
             if s - r <= 1e-6 {
@@ -218,7 +219,9 @@ impl FrontCamera {
         let (v0, v1) = range(rel.dot(&pose.down), h);
         let step = RANGED_DECIMATION as f64;
         let victims = [owner];
-        let solids: Vec<usize> = (0..scene.statics.solids.len()).collect();
+        let mut solids = std::mem::take(&mut self.solids);
+        solids.clear();
+        solids.extend(0..scene.statics.solids.len());
         let (mut sum_u, mut count, mut lowest) = (0.0, 0usize, f64::NEG_INFINITY);
         let mut v = (v0 / step).floor() * step + step / 2.0;
         while v < v1 {
@@ -240,6 +243,7 @@ impl FrontCamera {
             }
             v += step;
         }
+        self.solids = solids;
         if count == 0 {
             return None;
         }
@@ -264,17 +268,18 @@ impl FrontCamera {
     ) -> usize {
         let mut victims = std::mem::take(&mut self.victims);
         victims.clear();
+        // Only an untagged victim's shirt can be green: samples outside every such shirt's
+        // projected bounding sphere cannot be (exact, and far tighter than the whole body).
         for (i, v) in scene.victims.iter().enumerate() {
-            if !scene.tagged[i] && self.sphere_in_cone(pose, &v.center, v.radius) {
+            if !scene.tagged[i] && self.sphere_in_cone(pose, &v.shirt_center, v.shirt_radius) {
                 victims.push(i);
             }
         }
         let mut n = 0;
-        // Samples outside every untagged victim's projected bounding sphere cannot be green.
         let mut rect = [FRONT_SAMPLES, 0, FRONT_SAMPLES, 0];
         for &i in &victims {
             let v = &scene.victims[i];
-            let r = self.sample_rect(pose, &v.center, v.radius);
+            let r = self.sample_rect(pose, &v.shirt_center, v.shirt_radius);
             rect = [
                 rect[0].min(r[0]),
                 rect[1].max(r[1]),
@@ -446,7 +451,7 @@ mod tests {
 
     #[test]
     fn ranged_estimate_finds_the_victim_on_the_floor() {
-        let cam = FrontCamera::new();
+        let mut cam = FrontCamera::new();
         let tagged = [false];
         let (pose, world, victims) = lying_ahead(0.6, 0.03);
         let scene = RenderScene {
