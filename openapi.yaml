@@ -303,7 +303,7 @@ paths:
         '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: |
-            Header `scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high`;
+            Header `scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high,mean_controller_done_s,controller_done_ci95_low,controller_done_ci95_high`;
             empty cells for values that cannot be computed.
           content:
             text/csv:
@@ -470,7 +470,10 @@ components:
     status:
       name: status
       in: query
-      schema: { $ref: '#/components/schemas/MissionStatus' }
+      description: A lifecycle status; `succeeded`, the former name of `finished`, is still accepted.
+      schema:
+        type: string
+        enum: [queued, running, finished, failed, cancelled, succeeded]
     batch:
       name: batch
       in: query
@@ -584,11 +587,11 @@ components:
       enum: [success, incomplete, timeout, cancelled]
     MissionStatus:
       type: string
-      enum: [queued, running, succeeded, failed, cancelled]
+      enum: [queued, running, finished, failed, cancelled]
       description: |
-        The job's lifecycle. `succeeded`: the simulation ran to its end and the result is
-        stored, whatever its outcome; `failed`: it could not run (`error`); `cancelled`:
-        stopped by a user.
+        The job's lifecycle, not a verdict on the mission (that is the result's `outcome`).
+        `finished`: the simulation ran to its end and the result is stored, whatever its
+        outcome; `failed`: it could not run (`error`); `cancelled`: stopped by a user.
     Timestamp:
       type: string
       format: date-time
@@ -867,11 +870,11 @@ components:
     StatusCounts:
       type: object
       additionalProperties: false
-      required: [queued, running, succeeded, failed, cancelled]
+      required: [queued, running, finished, failed, cancelled]
       properties:
         queued: { type: integer, minimum: 0 }
         running: { type: integer, minimum: 0 }
-        succeeded: { type: integer, minimum: 0 }
+        finished: { type: integer, minimum: 0 }
         failed: { type: integer, minimum: 0 }
         cancelled: { type: integer, minimum: 0 }
     Batch:

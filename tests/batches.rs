@@ -37,7 +37,7 @@ async fn a_batch_runs_and_its_comparison_matches_the_stored_results() {
     assert!(missions.iter().all(|m| m["status"] == "queued"));
 
     let batch = app.wait_batch(&id).await;
-    assert_eq!(batch["counts"]["succeeded"], 6);
+    assert_eq!(batch["counts"]["finished"], 6);
     assert_eq!(batch["progress"], 1.0);
 
     // Recompute from the stored missions of the batch.

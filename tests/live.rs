@@ -45,7 +45,7 @@ fn check_stream(msgs: &[Value], close: Option<u16>) {
     assert!(msgs[0]["scenario"]["victims"].is_array());
     let last = msgs.last().unwrap();
     assert_eq!(last["type"], "result", "{last}");
-    assert_eq!(last["status"], "succeeded");
+    assert_eq!(last["status"], "finished");
     assert!(last["result"]["sim_time_s"].is_number());
     let mut prev = f64::NEG_INFINITY;
     for m in &msgs[1..msgs.len() - 1] {

@@ -34,7 +34,7 @@ async fn submit_poll_result_for_both_teams() {
         assert_eq!(location, format!("/api/missions/{id}"));
 
         let done = app.wait_finished(id).await;
-        assert_eq!(done["status"], "succeeded", "{done}");
+        assert_eq!(done["status"], "finished", "{done}");
         let r = &done["result"];
         assert_eq!(r["team"], team);
         assert_eq!(r["seed"], 7);
@@ -120,8 +120,12 @@ async fn list_filters_and_cursor_pagination() {
     let slam = slam["missions"].as_array().unwrap();
     assert_eq!(slam.len(), 3);
     assert!(slam.iter().all(|m| m["team"] == "slam_ugv"));
-    let (_, none) = app.get_json("/api/missions?status=succeeded").await;
+    let (_, none) = app.get_json("/api/missions?status=finished").await;
     assert_eq!(none["missions"].as_array().unwrap().len(), 0);
+    // the former name of `finished` is still accepted as a filter value
+    let (code, old) = app.get_json("/api/missions?status=succeeded").await;
+    assert_eq!(code, 200, "{old}");
+    assert_eq!(old["missions"].as_array().unwrap().len(), 0);
     let (_, queued) = app
         .get_json("/api/missions?status=queued&scenario=scenario-1&detector=frame")
         .await;
@@ -246,7 +250,7 @@ async fn restart_resumes_queued_missions() {
     let app = spawn_app_in(dir, |c| c.workers = 2).await;
     for id in &ids {
         let done = app.wait_finished(id).await;
-        assert_eq!(done["status"], "succeeded", "{done}");
+        assert_eq!(done["status"], "finished", "{done}");
         assert_eq!(done["attempts"], 1);
     }
     let (_, all) = app.get_json("/api/missions?limit=100").await;

@@ -197,7 +197,7 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
             )
             .await;
         assert_eq!(s, 200);
-        assert_eq!(m["status"], "succeeded");
+        assert_eq!(m["status"], "finished");
         let (s, _) = c
             .call(
                 &app,

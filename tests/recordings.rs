@@ -376,7 +376,7 @@ async fn run_mission(app: &TestApp, team: &str, time_limit: f64) -> (String, Val
     assert_eq!(status, 202, "{m}");
     let id = m["id"].as_str().unwrap().to_string();
     let done = app.wait_finished(&id).await;
-    assert_eq!(done["status"], "succeeded", "{done}");
+    assert_eq!(done["status"], "finished", "{done}");
     (id, done)
 }
 

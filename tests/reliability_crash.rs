@@ -108,7 +108,7 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
         loop {
             let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
             let c = &b["counts"];
-            let succeeded = c["succeeded"].as_u64().unwrap();
+            let succeeded = c["finished"].as_u64().unwrap();
             if succeeded >= stored + 2 && c["running"] == 1 && c["queued"].as_u64().unwrap() > 0 {
                 stored = succeeded;
                 break;
@@ -130,7 +130,7 @@ async fn kill_9_mid_batch_then_restart_completes_every_mission_exactly_once() {
     loop {
         let (_, b) = server.get_json(&format!("/api/batches/{batch_id}")).await;
         if b["done"] == true {
-            assert_eq!(b["counts"]["succeeded"], total, "{}", b["counts"]);
+            assert_eq!(b["counts"]["finished"], total, "{}", b["counts"]);
             break;
         }
         assert!(tokio::time::Instant::now() < deadline, "{}", b["counts"]);

@@ -111,7 +111,7 @@ async fn a_full_queue_answers_429_stays_readable_and_drops_nothing_accepted() {
     .await;
     for id in &accepted {
         let m = app.wait_finished(id).await;
-        assert_eq!(m["status"], "succeeded", "{m}");
+        assert_eq!(m["status"], "finished", "{m}");
         assert_eq!(m["attempts"], 1, "{m}");
     }
     // Once drained the queue accepts again.

@@ -101,7 +101,7 @@ async fn sigterm_finishes_or_requeues_running_missions_and_exits_0() {
     let server = process::start(&db, &["--workers", "0"]).await;
     let (_, s) = server.get_json(&format!("/api/missions/{short}")).await;
     assert_eq!(
-        s["status"], "succeeded",
+        s["status"], "finished",
         "finished within the grace period: {s}"
     );
     assert_eq!(

@@ -138,7 +138,7 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
     let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
     loop {
         let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
-        if m["status"] == "succeeded" {
+        if m["status"] == "finished" {
             break;
         }
         assert!(tokio::time::Instant::now() < deadline, "{m}");

@@ -72,7 +72,7 @@ fn check_complete(msgs: &[Value], close: Option<u16>, what: &str) {
     );
     let last = msgs.last().unwrap();
     assert_eq!(last["type"], "result", "{what}: {last}");
-    assert_eq!(last["status"], "succeeded", "{what}: {last}");
+    assert_eq!(last["status"], "finished", "{what}: {last}");
     assert_eq!(close, Some(1000), "{what}");
     assert!(
         msgs.iter().filter(|m| m["type"] == "frame").count() > 10,
@@ -115,7 +115,7 @@ async fn slow_and_vanished_viewers_block_neither_the_simulation_nor_other_viewer
     check_complete(&rb.0, rb.1, "viewer of the other mission");
     for id in [&a, &b] {
         let m = app.wait_finished(id).await;
-        assert_eq!(m["status"], "succeeded", "{m}");
+        assert_eq!(m["status"], "finished", "{m}");
         assert!(m["result"]["sim_time_s"].as_f64().unwrap() > 0.0);
     }
 

@@ -28,16 +28,11 @@ use crate::AppState;
 use crate::config::ServeConfig;
 use crate::error::AppError;
 
-/// Whether `given` equals `expected`, in time that depends only on their lengths.
+/// Whether `given` equals `expected`, in time that depends only on their lengths
+/// (`subtle`'s constant-time comparison).
 pub fn token_matches(given: &[u8], expected: &[u8]) -> bool {
-    if given.len() != expected.len() {
-        return false;
-    }
-    given
-        .iter()
-        .zip(expected)
-        .fold(0u8, |acc, (a, b)| acc | (a ^ b))
-        == 0
+    use subtle::ConstantTimeEq;
+    given.ct_eq(expected).into()
 }
 
 /// Whether a request with this method and path needs the token, given the settings.

@@ -11,7 +11,6 @@
 //! `noise` or the time limit are pooled. Filter by `batch` to compare one protocol.
 
 use std::collections::BTreeMap;
-use std::fmt::Write;
 
 use serde::Serialize;
 use sim_core::{Detector, MissionResult};
@@ -119,13 +118,20 @@ fn num(v: Option<f64>) -> String {
     v.map(|x| format!("{x}")).unwrap_or_default()
 }
 
-/// Quote a CSV field when needed (RFC 4180).
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
+/// A CSV document (RFC 4180 quoting by the `csv` crate): the header, then the rows.
+fn csv_document(header: &str, rows: impl Iterator<Item = Vec<String>>) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing to memory cannot fail; a row of the wrong length would be a bug here.
+    let mut write = |record: &[String]| {
+        w.write_record(record)
+            .expect("CSV rows have the header's length")
+    };
+    write(&header.split(',').map(str::to_owned).collect::<Vec<_>>());
+    for row in rows {
+        write(&row);
     }
+    let bytes = w.into_inner().expect("CSV to memory");
+    String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
 }
 
 /// Header of `GET /api/comparisons.csv`.
@@ -133,22 +139,19 @@ pub const COMPARISON_CSV_HEADER: &str = "scenario,detector,team,n,succeeded,succ
 
 /// One row per group × team.
 pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
-    let mut out = String::from(COMPARISON_CSV_HEADER);
-    out.push('\n');
-    for g in groups {
+    let rows = groups.iter().flat_map(|g| {
         let ratio = g.uav_slam_ratio.as_ref();
-        for (team, t) in [
+        [
             ("uav_ugv", &g.teams.uav_ugv),
             ("slam_ugv", &g.teams.slam_ugv),
-        ] {
-            let _ = writeln!(
-                out,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                csv_field(&g.scenario),
-                g.detector,
-                team,
-                t.n,
-                t.succeeded,
+        ]
+        .map(|(team, t)| {
+            vec![
+                g.scenario.clone(),
+                g.detector.to_string(),
+                team.to_owned(),
+                t.n.to_string(),
+                t.succeeded.to_string(),
                 num(t.success_rate),
                 num(t.mean_s),
                 num(t.median_s),
@@ -163,10 +166,10 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
                 num(t.mean_controller_done_s),
                 num(t.controller_done_ci95.map(|c| c[0])),
                 num(t.controller_done_ci95.map(|c| c[1])),
-            );
-        }
-    }
-    out
+            ]
+        })
+    });
+    csv_document(COMPARISON_CSV_HEADER, rows)
 }
 
 /// Header of `GET /api/missions.csv`.
@@ -174,28 +177,24 @@ pub const MISSIONS_CSV_HEADER: &str = "id,batch_id,status,scenario,team,detector
 
 /// One row per mission.
 pub fn missions_csv(missions: &[MissionRecord]) -> String {
-    let mut out = String::from(MISSIONS_CSV_HEADER);
-    out.push('\n');
-    for m in missions {
+    let rows = missions.iter().map(|m| {
         let r = m.result.as_ref();
         let outcome = r
             .and_then(|r| serde_json::to_value(r.outcome).ok())
             .and_then(|v| v.as_str().map(str::to_owned))
             .unwrap_or_default();
         let opt = |f: &dyn Fn(&MissionResult) -> String| r.map(f).unwrap_or_default();
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            m.id,
+        vec![
+            m.id.to_string(),
             m.batch_id.map(|b| b.to_string()).unwrap_or_default(),
-            m.status.as_str(),
-            csv_field(&m.spec.scenario),
-            m.spec.team,
-            m.spec.detector,
-            m.spec.ugv_start,
-            m.spec.seed,
-            m.spec.noise,
-            m.spec.time_limit_s,
+            m.status.api_name().to_owned(),
+            m.spec.scenario.clone(),
+            m.spec.team.to_string(),
+            m.spec.detector.to_string(),
+            m.spec.ugv_start.to_string(),
+            m.spec.seed.to_string(),
+            m.spec.noise.to_string(),
+            m.spec.time_limit_s.to_string(),
             outcome,
             opt(&|r| num(r.mission_time_s)),
             opt(&|r| num(r.search_time_s)),
@@ -205,12 +204,13 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
             opt(&|r| r.real_time_factor.to_string()),
             opt(&|r| r.steps.to_string()),
             opt(&|r| r.victims.len().to_string()),
-            opt(&|r| r
-                .victims
-                .iter()
-                .filter(|v| v.reached_at_s.is_some())
-                .count()
-                .to_string()),
+            opt(&|r| {
+                r.victims
+                    .iter()
+                    .filter(|v| v.reached_at_s.is_some())
+                    .count()
+                    .to_string()
+            }),
             opt(&|r| r.ugv_collisions.to_string()),
             opt(&|r| r.uav_path_m.to_string()),
             opt(&|r| r.ugv_path_m.to_string()),
@@ -219,23 +219,24 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
             opt(&|r| r.radio.rejected.to_string()),
             crate::model::rfc3339(m.created_at),
             m.finished_at.map(crate::model::rfc3339).unwrap_or_default(),
-            csv_field(m.error.as_deref().unwrap_or("")),
+            m.error.clone().unwrap_or_default(),
             opt(&|r| num(r.controller_done_s)),
-            opt(&|r| r
-                .victims
-                .iter()
-                .filter(|v| v.passed_undetected_at_s.is_some())
-                .count()
-                .to_string()),
+            opt(&|r| {
+                r.victims
+                    .iter()
+                    .filter(|v| v.passed_undetected_at_s.is_some())
+                    .count()
+                    .to_string()
+            }),
             opt(&|r| r.false_detections.to_string()),
-            m.spec.ugv_planner,
-            m.spec.spotting,
-            m.spec.visit_order,
+            m.spec.ugv_planner.to_string(),
+            m.spec.spotting.to_string(),
+            m.spec.visit_order.to_string(),
             num(m.spec.approach_limit_m),
             num(m.spec.avoid_timeout_s),
-        );
-    }
-    out
+        ]
+    });
+    csv_document(MISSIONS_CSV_HEADER, rows)
 }
 
 #[cfg(test)]
@@ -303,8 +304,10 @@ mod tests {
 
     #[test]
     fn csv_fields_are_quoted() {
-        assert_eq!(csv_field("a,b"), "\"a,b\"");
-        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
-        assert_eq!(csv_field("plain"), "plain");
+        let doc = csv_document(
+            "a,b,c",
+            [vec!["a,b".into(), "say \"x\"".into(), "plain".into()]].into_iter(),
+        );
+        assert_eq!(doc, "a,b,c\n\"a,b\",\"say \"\"x\"\"\",plain\n");
     }
 }

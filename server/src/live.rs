@@ -302,7 +302,7 @@ mod tests {
         let id = Uuid::new_v4();
         let (mut rx, _) = hub.channel(id).join();
         hub.channel(id).frame(&frame(1.0));
-        hub.finish(id, &serde_json::json!({"status": "succeeded"}));
+        hub.finish(id, &serde_json::json!({"status": "finished"}));
         assert!(hub.is_empty());
         assert_eq!(rx.try_recv().unwrap().kind, LiveKind::Frame);
         let last = rx.try_recv().unwrap();

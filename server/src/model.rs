@@ -28,9 +28,14 @@ pub const RANDOM_SEED_BOUND: u64 = 1 << 53;
 
 /// Lifecycle of a mission job (not the mission's outcome, which is in its result).
 ///
-/// `succeeded` means the simulation ran to its end and its result is stored, whatever the
+/// `finished` means the simulation ran to its end and its result is stored, whatever the
 /// outcome (`success`, `incomplete`, `timeout`); `failed` means it could not run (see
 /// `error`); `cancelled` means a user stopped it (a running one keeps its partial result).
+///
+/// `finished` was called `succeeded` until the word read as a verdict beside the outcome
+/// "timeout". The API still accepts `succeeded` as a filter value and in documents it
+/// parses; the database keeps the old word (its `CHECK` constraint names it, and SQLite
+/// cannot alter a constraint without rebuilding the table): [`MissionStatus::db_name`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MissionStatus {
@@ -39,7 +44,8 @@ pub enum MissionStatus {
     /// A worker is simulating it.
     Running,
     /// Ran to its end; `result` is set.
-    Succeeded,
+    #[serde(alias = "succeeded")]
+    Finished,
     /// Could not run; `error` says why.
     Failed,
     /// Stopped by a user.
@@ -51,30 +57,45 @@ impl MissionStatus {
     pub const ALL: [MissionStatus; 5] = [
         Self::Queued,
         Self::Running,
-        Self::Succeeded,
+        Self::Finished,
         Self::Failed,
         Self::Cancelled,
     ];
 
-    /// The name used in the API and in the database.
-    pub fn as_str(self) -> &'static str {
+    /// The name in the API, the dashboard and the CLI.
+    pub fn api_name(self) -> &'static str {
+        match self {
+            Self::Finished => "finished",
+            other => other.db_name(),
+        }
+    }
+
+    /// The name stored in the database (`succeeded` for [`MissionStatus::Finished`]).
+    pub fn db_name(self) -> &'static str {
         match self {
             Self::Queued => "queued",
             Self::Running => "running",
-            Self::Succeeded => "succeeded",
+            Self::Finished => "succeeded",
             Self::Failed => "failed",
             Self::Cancelled => "cancelled",
         }
     }
 
-    /// Parse the API/database name.
+    /// Parse an API name (`succeeded` is accepted for `finished`).
     pub fn parse(s: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|v| v.as_str() == s)
+        Self::ALL
+            .into_iter()
+            .find(|v| v.api_name() == s || v.db_name() == s)
+    }
+
+    /// Parse a database name.
+    pub fn from_db(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|v| v.db_name() == s)
     }
 
     /// Finished for good: no worker will touch it again.
     pub fn is_terminal(self) -> bool {
-        matches!(self, Self::Succeeded | Self::Failed | Self::Cancelled)
+        matches!(self, Self::Finished | Self::Failed | Self::Cancelled)
     }
 }
 
@@ -507,7 +528,7 @@ pub fn now_ms() -> i64 {
 
 impl From<MissionRecord> for MissionView {
     fn from(r: MissionRecord) -> Self {
-        let fraction = if r.status == MissionStatus::Succeeded {
+        let fraction = if r.status == MissionStatus::Finished {
             1.0
         } else {
             (r.sim_time_s / r.spec.time_limit_s).clamp(0.0, 1.0)
@@ -713,9 +734,21 @@ mod tests {
     #[test]
     fn status_names_round_trip() {
         for s in MissionStatus::ALL {
-            assert_eq!(MissionStatus::parse(s.as_str()), Some(s));
-            assert_eq!(serde_json::to_value(s).unwrap(), s.as_str());
+            assert_eq!(MissionStatus::parse(s.api_name()), Some(s));
+            assert_eq!(MissionStatus::from_db(s.db_name()), Some(s));
+            assert_eq!(serde_json::to_value(s).unwrap(), s.api_name());
         }
+        // the old word is still understood, and still what the database holds
+        assert_eq!(
+            MissionStatus::parse("succeeded"),
+            Some(MissionStatus::Finished)
+        );
+        assert_eq!(
+            serde_json::from_str::<MissionStatus>("\"succeeded\"").unwrap(),
+            MissionStatus::Finished
+        );
+        assert_eq!(MissionStatus::Finished.db_name(), "succeeded");
+        assert_eq!(MissionStatus::from_db("finished"), None);
         assert_eq!(MissionStatus::parse("done"), None);
     }
 

@@ -84,7 +84,7 @@ impl TestApp {
             let (status, m) = self.get_json(&format!("/api/missions/{id}")).await;
             assert_eq!(status, 200, "{m}");
             let s = m["status"].as_str().unwrap_or_default().to_string();
-            if matches!(s.as_str(), "succeeded" | "failed" | "cancelled") {
+            if matches!(s.as_str(), "finished" | "failed" | "cancelled") {
                 return m;
             }
             assert!(

@@ -360,7 +360,7 @@ impl Session {
                 0,
                 &format!(
                     "mission {id} has ended ({}); open its recording.mcap",
-                    record.status.as_str()
+                    record.status.api_name()
                 ),
             )
             .await?;
@@ -482,7 +482,7 @@ async fn mission_and_scenario(state: &AppState, id: Uuid) -> Option<(MissionReco
 
 async fn final_status(state: &AppState, id: Uuid) -> &'static str {
     match state.store.mission(id).await {
-        Ok(Some(r)) => r.status.as_str(),
+        Ok(Some(r)) => r.status.api_name(),
         _ => "unknown",
     }
 }

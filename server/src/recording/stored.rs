@@ -55,14 +55,14 @@ pub async fn load(store: &dyn MissionStore, id: Uuid) -> Result<StoredMission, A
             code: "not_finished",
             message: format!(
                 "mission {id} is {}; its recording is written when it ends (watch it live instead)",
-                record.status.as_str()
+                record.status.api_name()
             ),
         });
     }
     let Some(blob) = store.frames(id).await? else {
         return Err(AppError::NotFound(format!(
             "mission {id} recorded no frames ({})",
-            record.status.as_str()
+            record.status.api_name()
         )));
     };
     let scenario = if record.inline_scenario {

@@ -250,8 +250,8 @@ pub struct StatusCounts {
     pub queued: usize,
     /// Being simulated.
     pub running: usize,
-    /// Ran to their end.
-    pub succeeded: usize,
+    /// Ran to their end (whatever their outcome).
+    pub finished: usize,
     /// Could not run.
     pub failed: usize,
     /// Stopped by a user.
@@ -297,13 +297,13 @@ pub async fn get(
         match m.status {
             MissionStatus::Queued => counts.queued += 1,
             MissionStatus::Running => counts.running += 1,
-            MissionStatus::Succeeded => counts.succeeded += 1,
+            MissionStatus::Finished => counts.finished += 1,
             MissionStatus::Failed => counts.failed += 1,
             MissionStatus::Cancelled => counts.cancelled += 1,
         }
     }
     let total = batch.missions.len();
-    let finished = counts.succeeded + counts.failed + counts.cancelled;
+    let finished = counts.finished + counts.failed + counts.cancelled;
     let results = state
         .store
         .results(&ResultFilter {

@@ -4,7 +4,7 @@ use std::time::Duration;
 
 use axum::Json;
 use axum::extract::{Path, State};
-use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
+use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use sim_core::{Detector, Team};
@@ -165,7 +165,7 @@ pub fn parse_filter(q: &QueryParams) -> Result<MissionFilter, AppError> {
             MissionStatus::parse(s).ok_or_else(|| {
                 AppError::bad_parameter(
                     "status",
-                    format!("'{s}': expected one of queued, running, succeeded, failed, cancelled"),
+                    format!("'{s}': expected one of queued, running, finished, failed, cancelled"),
                 )
             })
         })
@@ -263,7 +263,7 @@ pub async fn cancel(
         CancelOutcome::NotFound => Err(AppError::NotFound(format!("no mission {id}"))),
         CancelOutcome::Finished(status) => Err(AppError::Conflict {
             code: "already_finished",
-            message: format!("mission {id} has already finished ({})", status.as_str()),
+            message: format!("mission {id} has already finished ({})", status.api_name()),
         }),
         CancelOutcome::Cancelled(rec) => {
             let view = MissionView::from(*rec);
@@ -304,7 +304,6 @@ pub async fn cancel(
 pub async fn frames(
     State(state): State<AppState>,
     Path(id): Path<String>,
-    headers: HeaderMap,
 ) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
     let Some(blob) = state.store.frames(id).await? else {
@@ -316,47 +315,19 @@ pub async fn frames(
         return Err(if rec.status.is_terminal() {
             AppError::NotFound(format!(
                 "mission {id} recorded no frames ({})",
-                rec.status.as_str()
+                rec.status.api_name()
             ))
         } else {
             AppError::Conflict {
                 code: "not_finished",
                 message: format!(
                     "mission {id} is {}; frames are stored when it ends (watch it live instead)",
-                    rec.status.as_str()
+                    rec.status.api_name()
                 ),
             }
         });
     };
-    // Blobs of earlier versions are the gzip'd JSON body: sent as they are to a client
-    // that accepts gzip. Current blobs are decoded to JSON (the compression layer then
-    // compresses the answer as the client asks).
-    if blob.encoding == frames::LEGACY_GZIP_JSON && accepts_gzip(&headers) {
-        return Ok((
-            [
-                (
-                    header::CONTENT_TYPE,
-                    HeaderValue::from_static("application/json"),
-                ),
-                (header::CONTENT_ENCODING, HeaderValue::from_static("gzip")),
-                (header::VARY, HeaderValue::from_static("accept-encoding")),
-            ],
-            blob.data,
-        )
-            .into_response());
-    }
     let json = frames::decode(&blob)
         .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
     Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
-}
-
-fn accepts_gzip(headers: &HeaderMap) -> bool {
-    headers
-        .get_all(header::ACCEPT_ENCODING)
-        .iter()
-        .filter_map(|v| v.to_str().ok())
-        .any(|v| {
-            v.split(',')
-                .any(|e| e.split(';').next().unwrap_or("").trim() == "gzip")
-        })
 }

@@ -345,7 +345,7 @@ mod tests {
         assert_eq!(s.mission(a.id).await.unwrap().unwrap().sim_time_s, 12.5);
         assert!(s.finish(&job.claim, &completion(a.id)).await.unwrap());
         let done = s.mission(a.id).await.unwrap().unwrap();
-        assert_eq!(done.status, MissionStatus::Succeeded);
+        assert_eq!(done.status, MissionStatus::Finished);
         assert!(done.result.is_some());
         assert_eq!(status(&s, b.id).await, MissionStatus::Queued);
         s.cancel(b.id).await.unwrap();

@@ -9,12 +9,7 @@
 //! against 13 ms and 319 kB for gzip level 1 JSON; see the README). `GET
 //! /api/missions/{id}/frames` decodes the blob and answers the same JSON document as
 //! before, identical byte for byte (tested).
-//!
-//! Blobs written by earlier versions (`gzip+json`, the JSON body gzip'd) are still read.
 
-use std::io::Read;
-
-use flate2::read::GzDecoder;
 use serde::{Deserialize, Serialize};
 use sim_core::{Event, Frame};
 use uuid::Uuid;
@@ -23,8 +18,6 @@ use crate::store::FramesBlob;
 
 /// The `encoding` of blobs written by [`encode`].
 pub const ENCODING: &str = "zstd+msgpack";
-/// The `encoding` of blobs written before `zstd+msgpack` (read only).
-pub const LEGACY_GZIP_JSON: &str = "gzip+json";
 /// zstd level: 1 is the fastest of the standard levels and already 26× on these blobs.
 const ZSTD_LEVEL: i32 = 1;
 
@@ -97,57 +90,38 @@ impl Encoder {
 
 /// Decode a stored blob to the JSON text of the replay document.
 pub fn decode(blob: &FramesBlob) -> std::io::Result<Vec<u8>> {
-    let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
-    match blob.encoding.as_str() {
-        ENCODING => {
-            let packed = zstd::bulk::decompress(&blob.data, raw)?;
-            let r: StoredReplay = rmp_serde::from_slice(&packed).map_err(std::io::Error::other)?;
-            serde_json::to_vec(&Replay {
-                mission_id: r.mission_id,
-                frame_rate_hz: r.frame_rate_hz,
-                frames: &r.frames,
-                events: &r.events,
-            })
-            .map_err(std::io::Error::other)
-        }
-        LEGACY_GZIP_JSON => {
-            let mut out = Vec::with_capacity(raw);
-            GzDecoder::new(&blob.data[..]).read_to_end(&mut out)?;
-            Ok(out)
-        }
-        other => Err(std::io::Error::other(format!(
-            "unknown frames encoding '{other}'"
-        ))),
-    }
+    let r = unpack(blob)?;
+    serde_json::to_vec(&Replay {
+        mission_id: r.mission_id,
+        frame_rate_hz: r.frame_rate_hz,
+        frames: &r.frames,
+        events: &r.events,
+    })
+    .map_err(std::io::Error::other)
 }
 
 /// Decode a stored blob to its frames and events (for the MCAP export, which needs the
 /// values rather than the JSON text).
 pub fn decode_parts(blob: &FramesBlob) -> std::io::Result<(Vec<Frame>, Vec<Event>)> {
-    let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
-    let r: StoredReplay = match blob.encoding.as_str() {
-        ENCODING => {
-            let packed = zstd::bulk::decompress(&blob.data, raw)?;
-            rmp_serde::from_slice(&packed).map_err(std::io::Error::other)?
-        }
-        LEGACY_GZIP_JSON => {
-            let mut json = Vec::with_capacity(raw);
-            GzDecoder::new(&blob.data[..]).read_to_end(&mut json)?;
-            serde_json::from_slice(&json).map_err(std::io::Error::other)?
-        }
-        other => {
-            return Err(std::io::Error::other(format!(
-                "unknown frames encoding '{other}'"
-            )));
-        }
-    };
+    let r = unpack(blob)?;
     Ok((r.frames, r.events))
+}
+
+/// Decompress and parse a blob of the one encoding there is.
+fn unpack(blob: &FramesBlob) -> std::io::Result<StoredReplay> {
+    if blob.encoding != ENCODING {
+        return Err(std::io::Error::other(format!(
+            "unknown frames encoding '{}'",
+            blob.encoding
+        )));
+    }
+    let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
+    let packed = zstd::bulk::decompress(&blob.data, raw)?;
+    rmp_serde::from_slice(&packed).map_err(std::io::Error::other)
 }
 
 #[cfg(test)]
 mod tests {
-    use std::io::Write;
-
     use super::*;
     use sim_core::{MissionOptions, Team, UgvFrame};
 
@@ -248,21 +222,6 @@ mod tests {
             );
             assert_eq!(decode(&blob).unwrap(), direct, "{team:?}");
         }
-    }
-
-    #[test]
-    fn legacy_gzip_json_blobs_are_still_read() {
-        let json = br#"{"mission_id":"00000000-0000-0000-0000-000000000000","frame_rate_hz":10.0,"frames":[],"events":[]}"#;
-        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-        gz.write_all(json).unwrap();
-        let blob = FramesBlob {
-            encoding: LEGACY_GZIP_JSON.into(),
-            frame_count: 0,
-            event_count: 0,
-            raw_bytes: json.len() as i64,
-            data: gz.finish().unwrap(),
-        };
-        assert_eq!(decode(&blob).unwrap(), json);
     }
 
     #[test]

@@ -132,7 +132,7 @@ pub struct FramesBlob {
 /// A finished run to store.
 #[derive(Debug, Clone)]
 pub struct Completion {
-    /// `succeeded` or `cancelled`.
+    /// `finished` or `cancelled`.
     pub status: MissionStatus,
     /// The result (wall time set).
     pub result: MissionResult,
@@ -232,7 +232,7 @@ pub trait MissionStore: Send + Sync + 'static {
     /// The recorded frames of a finished mission.
     fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>>;
 
-    /// Results of `succeeded` missions matching `filter` (comparisons).
+    /// Results of `finished` missions matching `filter` (comparisons).
     fn results<'a>(
         &'a self,
         filter: &'a ResultFilter,

@@ -353,7 +353,7 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
             let status = if result.outcome == Outcome::Cancelled {
                 MissionStatus::Cancelled
             } else {
-                MissionStatus::Succeeded
+                MissionStatus::Finished
             };
             let done = Completion {
                 status,

@@ -204,7 +204,7 @@ export function mount(root, { params }) {
       const ms = b.missions || [];
       const c = b.counts;
       const total = b.mission_count ?? ms.length;
-      const done = c ? c.succeeded + c.failed + c.cancelled : ms.filter((m) => ['succeeded', 'failed', 'cancelled'].includes(m.status)).length;
+      const done = c ? c.finished + c.failed + c.cancelled : ms.filter((m) => ['finished', 'failed', 'cancelled'].includes(m.status)).length;
       const running = c ? c.running : ms.filter((m) => m.status === 'running').length;
       batchBox.replaceChildren(
         `Batch ${f.batch.slice(0, 8)}: ${done}/${total} missions finished${running ? `, ${running} running` : ''}. `,
@@ -232,7 +232,7 @@ export function mount(root, { params }) {
       const [r, ms] = await Promise.all([
         get(`/api/comparisons${query(f)}`),
         refreshMissions
-          ? listAll('/api/missions', { ...(f.scenario && { scenario: f.scenario }), ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'succeeded' })
+          ? listAll('/api/missions', { ...(f.scenario && { scenario: f.scenario }), ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'finished' })
           : Promise.resolve(missions),
       ]);
       missions = ms;

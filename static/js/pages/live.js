@@ -143,7 +143,7 @@ export function mount(root, { arg: id }) {
 
   async function onResult(r, status) {
     state.result = r;
-    panel.setStatus(status || (r.outcome === 'cancelled' ? 'cancelled' : 'succeeded'));
+    panel.setStatus(status || (r.outcome === 'cancelled' ? 'cancelled' : 'finished'));
     cancelBtn.hidden = true;
     replayLink.hidden = false;
     resultSlot.replaceChildren(resultSummary(r), el('p', {}, mcapLink(id)));

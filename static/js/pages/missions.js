@@ -38,7 +38,7 @@ export function mount(root, { params }) {
     scenarioBox,
     select('team', 'Team', Object.entries(TEAM_LABEL), filters.team),
     select('detector', 'Detector', Object.entries(DETECTOR_LABEL), filters.detector),
-    select('status', 'Status', ['queued', 'running', 'succeeded', 'failed', 'cancelled'].map((s) => [s, s]), filters.status),
+    select('status', 'Status', ['queued', 'running', 'finished', 'failed', 'cancelled'].map((s) => [s, s]), filters.status),
     el('div', { class: 'field' }, el('label', { for: 'flt-batch' }, 'Batch'), batchIn),
     el('button', { type: 'submit' }, 'Apply'),
     csv,

@@ -94,7 +94,7 @@ fn record(row: &SqliteRow) -> Result<MissionRecord, StoreError> {
     Ok(MissionRecord {
         id: parse_uuid(&id)?,
         batch_id: batch_id.as_deref().map(parse_uuid).transpose()?,
-        status: MissionStatus::parse(&status).ok_or_else(|| corrupt("status", &status))?,
+        status: MissionStatus::from_db(&status).ok_or_else(|| corrupt("status", &status))?,
         spec: serde_json::from_str(&request).map_err(|e| corrupt("request", e))?,
         inline_scenario: row.try_get::<i64, _>("inline_scenario")? != 0,
         sim_time_s: row.try_get("sim_time_s")?,
@@ -119,7 +119,7 @@ fn bind_filter<'q>(
     q.bind(f.scenario.clone())
         .bind(f.team.map(|t| t.as_str()))
         .bind(f.detector.map(|d| d.as_str()))
-        .bind(f.status.map(|s| s.as_str()))
+        .bind(f.status.map(|s| s.db_name()))
         .bind(f.batch.map(|b| b.to_string()))
 }
 
@@ -295,7 +295,7 @@ impl SqliteStore {
              result = ?9, claim_token = NULL, controller_done_s = ?12 \
              WHERE id = ?10 AND claim_token = ?11 AND status = 'running'",
         )
-        .bind(done.status.as_str())
+        .bind(done.status.db_name())
         .bind(now_ms())
         .bind(r.sim_time_s)
         .bind(
@@ -417,7 +417,7 @@ impl SqliteStore {
         let Some(status) = status else {
             return Ok(CancelOutcome::NotFound);
         };
-        let status = MissionStatus::parse(&status).ok_or_else(|| corrupt("status", &status))?;
+        let status = MissionStatus::from_db(&status).ok_or_else(|| corrupt("status", &status))?;
         let outcome = match status {
             MissionStatus::Queued => {
                 let row = sqlx::query(concat!(
@@ -559,6 +559,7 @@ impl SqliteStore {
 
     async fn do_results(&self, filter: &ResultFilter) -> Result<Vec<MissionResult>, StoreError> {
         let rows: Vec<String> = sqlx::query_scalar(
+            // 'succeeded' is the stored name of `MissionStatus::Finished`.
             "SELECT result FROM missions WHERE status = 'succeeded' AND result IS NOT NULL \
              AND (?1 IS NULL OR scenario = ?1) AND (?2 IS NULL OR detector = ?2) \
              AND (?3 IS NULL OR batch_id = ?3) ORDER BY seq",
@@ -602,7 +603,8 @@ impl SqliteStore {
                     .parse()
                     .map_err(|e: String| corrupt("detector", e))?,
                 seed: r.try_get::<i64, _>("seed")? as u64,
-                status: MissionStatus::parse(&status).ok_or_else(|| corrupt("status", &status))?,
+                status: MissionStatus::from_db(&status)
+                    .ok_or_else(|| corrupt("status", &status))?,
                 outcome: r.try_get("outcome")?,
                 mission_time_s: r.try_get("mission_time_s")?,
             });
@@ -808,7 +810,7 @@ pub(crate) mod tests {
         })
         .unwrap();
         Completion {
-            status: MissionStatus::Succeeded,
+            status: MissionStatus::Finished,
             result,
             frames: FramesBlob { ..frames },
         }
@@ -840,7 +842,7 @@ pub(crate) mod tests {
         assert!(!s.finish(&job.claim, &done).await.unwrap(), "stored twice");
         assert!(!s.requeue(&job.claim).await.unwrap());
         let rec = s.mission(m.id).await.unwrap().unwrap();
-        assert_eq!(rec.status, MissionStatus::Succeeded);
+        assert_eq!(rec.status, MissionStatus::Finished);
         assert_eq!(rec.result.as_ref(), Some(&done.result));
         let victims: i64 =
             sqlx::query_scalar("SELECT COUNT(*) FROM mission_victims WHERE mission_id = ?1")
