@@ -3,7 +3,7 @@
 //! stored results recomputed here; batch validation names the field; custom scenarios are
 //! stored, listed, used and protected against name clashes; `/metrics` counts the runs.
 use sar_e2e::spawn_app;
-use sar_server::stats::{ratio_of_means, summarize};
+use sar_server::domain::stats::{ratio_of_means, summarize};
 use serde_json::{Value, json};
 
 fn close(a: &Value, b: Option<f64>) {

@@ -6,8 +6,8 @@
 //! kept below as named regression tests.
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use sar_server::extract::parse_json;
-use sar_server::model::{BatchRequest, MissionRequest};
+use sar_server::domain::model::{BatchRequest, MissionRequest};
+use sar_server::http::extract::parse_json;
 use serde_json::{Value, json};
 use sim_core::radio::{format_message, parse_message};
 use sim_core::scenario::from_json;

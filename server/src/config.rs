@@ -143,7 +143,7 @@ impl ServeConfig {
         if !(0..=19).contains(&self.worker_nice) {
             anyhow::bail!("--worker-nice must be 0 to 19");
         }
-        crate::auth::check(self)?;
+        crate::http::auth::check(self)?;
         Ok(())
     }
 }

@@ -2,16 +2,16 @@
 //!
 //! # Layout
 //! - [`config`]: flags and environment of the service (`sar serve --help`).
-//! - [`auth`]: the optional API token, `--private` reads, CORS (off by default).
-//! - [`routes`]: the HTTP API, one module per resource, on one [`router`]; thin handlers.
-//! - [`extract`] / [`error`]: request parsing that names the bad field; the one JSON error
-//!   shape of every answer.
-//! - [`model`]: request, stored and answered types; [`catalog`]: scenarios by name.
+//! - [`http`]: the edge: the [`router`] and its layers, the one JSON error shape, extractors
+//!   that name the bad field, the API token and CORS, and `routes/`, one module per
+//!   resource, whose handlers only translate HTTP.
+//! - [`domain`]: request, stored and answered types, requests parsed into validated plans,
+//!   scenarios by name, team comparisons (and their CSV) over the statistics.
 //! - [`store`]: persistence: the narrow queue + history trait, its SQLite backend (all
 //!   SQL, start-up checks), the one read cache of missions, compact replay frames.
 //! - [`live`]: the per-mission broadcast of frames to WebSocket viewers.
 //! - [`worker`]: the worker pool running simulations off the async executor.
-//! - [`comparisons`] (over [`stats`]): team comparisons and CSV; [`metrics`]: Prometheus.
+//! - [`metrics`]: the Prometheus metrics of `/metrics`.
 //! - [`recording`]: missions as MCAP files for Foxglove / Lichtblick, and the live
 //!   Foxglove WebSocket view (`--foxglove-port`).
 //! - [`cli`]: the headless `sar` subcommands (run, compare, bench, scenarios).
@@ -27,24 +27,18 @@ use std::time::Duration;
 use tokio::net::TcpListener;
 use tokio::sync::watch;
 
-pub mod auth;
-pub mod catalog;
 pub mod cli;
-pub mod comparisons;
 pub mod config;
-pub mod error;
-pub mod extract;
+pub mod domain;
+pub mod http;
 pub mod live;
 pub mod metrics;
-pub mod model;
 pub mod recording;
-pub mod routes;
-pub mod stats;
 pub mod store;
 pub mod string_functions;
 pub mod worker;
 
-pub use routes::router;
+pub use http::router;
 
 /// Everything a handler or worker needs, cheap to clone.
 #[derive(Clone)]
@@ -127,7 +121,7 @@ pub async fn serve(
         }
         None => None,
     };
-    auth::warn_if_exposed(&config, listener.local_addr()?);
+    http::auth::warn_if_exposed(&config, listener.local_addr()?);
     // Logged once the database is open and migrated: from here on the service answers.
     tracing::info!("serving on http://{}", listener.local_addr()?);
     tracing::info!(

@@ -222,8 +222,11 @@ impl RadioLink {
     }
 }
 
+/// Longest radio latency, steps (1000 s of 8 ms steps).
+pub const MAX_LATENCY_STEPS: u32 = 125_000;
+
 /// Check radio options; `Err((field, message))` names the field (`radio.range_m`,
-/// `radio.loss`) the way [`crate::MissionError::Option`] expects.
+/// `radio.loss`, `radio.latency_steps`) the way [`crate::MissionError::Option`] expects.
 pub fn check_options(options: &RadioOptions) -> Result<(), (String, String)> {
     if let Some(r) = options.range_m
         && !(r.is_finite() && r > 0.0)
@@ -232,6 +235,12 @@ pub fn check_options(options: &RadioOptions) -> Result<(), (String, String)> {
     }
     if !(0.0..=1.0).contains(&options.loss) {
         return Err(("radio.loss".into(), "must be in [0, 1]".into()));
+    }
+    if options.latency_steps > MAX_LATENCY_STEPS {
+        return Err((
+            "radio.latency_steps".into(),
+            format!("must be at most {MAX_LATENCY_STEPS} steps (1000 s)"),
+        ));
     }
     Ok(())
 }

@@ -34,7 +34,9 @@ use sar_server::config::WorkerPolicy;
 use serde_json::{Value, json};
 
 fn median(v: &[f64]) -> f64 {
-    sar_server::stats::summarize(v).median.unwrap_or(f64::NAN)
+    sar_server::domain::stats::summarize(v)
+        .median
+        .unwrap_or(f64::NAN)
 }
 
 /// `SAR_BENCH_WORKER_POLICY`: `nice` (the service's default) or `idle`.

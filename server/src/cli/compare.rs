@@ -14,7 +14,7 @@ use super::CliError;
 use super::report::{detector_label, interval, num};
 use super::run::{MissionFlags, run_mission};
 use super::scenarios::ScenarioSource;
-use crate::stats::{self, Summary, TeamComparison, TeamStats};
+use crate::domain::stats::{self, Summary, TeamComparison, TeamStats};
 
 /// Most missions one `sar compare` may run (both teams together), to keep a typo such as
 /// `--seeds 0..1000000000` from running for days.

@@ -201,7 +201,7 @@ pub fn execute(args: &RunArgs) -> Result<String, CliError> {
     let result = if args.trace.is_none() && args.mcap.is_none() {
         run_mission(&scenario, &options)?
     } else {
-        let started_at_ms = crate::model::now_ms();
+        let started_at_ms = crate::domain::model::now_ms();
         let start = Instant::now();
         let mut m = sim_core::Mission::new(&scenario, &options).map_err(mission_error)?;
         while m.step() {}

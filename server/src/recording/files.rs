@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use uuid::Uuid;
 
-use crate::error::AppError;
+use crate::http::error::AppError;
 use crate::store::MissionStore;
 
 /// The cache folder of one database.

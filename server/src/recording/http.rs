@@ -9,8 +9,8 @@ use tower::ServiceExt;
 use tower_http::services::ServeFile;
 
 use crate::AppState;
-use crate::error::AppError;
-use crate::extract::parse_id;
+use crate::http::error::AppError;
+use crate::http::extract::parse_id;
 
 use super::files::RecordingFiles;
 

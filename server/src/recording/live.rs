@@ -38,9 +38,9 @@ use tokio::sync::broadcast::error::RecvError;
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::catalog;
+use crate::domain::catalog;
+use crate::domain::model::{MissionFilter, MissionRecord, MissionStatus, now_ms};
 use crate::live::LiveKind;
-use crate::model::{MissionFilter, MissionRecord, MissionStatus, now_ms};
 
 use super::channels::{Mode, Outbox, Topic, Translator};
 

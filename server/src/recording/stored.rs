@@ -4,9 +4,9 @@
 use sim_core::{Event, Frame, MissionOptions, Scenario};
 use uuid::Uuid;
 
-use crate::catalog;
-use crate::error::AppError;
-use crate::model::MissionRecord;
+use crate::domain::catalog;
+use crate::domain::model::MissionRecord;
+use crate::http::error::AppError;
 use crate::store::MissionStore;
 use crate::store::frames;
 

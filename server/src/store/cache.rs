@@ -36,7 +36,9 @@ use futures::future::BoxFuture;
 use sim_core::{MissionResult, Scenario};
 use uuid::Uuid;
 
-use crate::model::{BatchRecord, MissionFilter, MissionPage, MissionRecord, NewBatch, NewMission};
+use crate::domain::model::{
+    BatchRecord, MissionFilter, MissionPage, MissionRecord, NewBatch, NewMission,
+};
 use crate::store::{
     CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
     ResultFilter, StoreError, view_json,
@@ -322,7 +324,7 @@ impl MissionStore for CachedStore {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::MissionStatus;
+    use crate::domain::model::MissionStatus;
     use crate::store::sqlite::tests::{completion, new_mission, store};
 
     async fn status(s: &dyn MissionStore, id: Uuid) -> MissionStatus {

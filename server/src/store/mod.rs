@@ -33,7 +33,7 @@ pub mod cache;
 pub mod frames;
 pub mod sqlite;
 
-use crate::model::{
+use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
     MissionView, NewBatch, NewMission,
 };

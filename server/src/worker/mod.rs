@@ -35,7 +35,7 @@ use tokio::task::JoinHandle;
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::model::{MissionStatus, MissionView};
+use crate::domain::model::{MissionStatus, MissionView};
 use crate::store::frames;
 use crate::store::{ClaimedMission, Completion, StoreError};
 
@@ -230,7 +230,7 @@ async fn resolve_scenario(state: &AppState, job: &ClaimedMission) -> Result<Scen
     if let Some(s) = &job.scenario_spec {
         return Ok(s.clone());
     }
-    match crate::catalog::lookup(state.store.as_ref(), &job.spec.scenario).await {
+    match crate::domain::catalog::lookup(state.store.as_ref(), &job.spec.scenario).await {
         Ok(Some((s, _))) => Ok(s),
         Ok(None) => Err(format!("scenario '{}' no longer exists", job.spec.scenario)),
         Err(e) => Err(format!("looking up scenario '{}': {e}", job.spec.scenario)),

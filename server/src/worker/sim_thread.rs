@@ -14,8 +14,8 @@ use uuid::Uuid;
 
 use super::RunControl;
 use crate::config::WorkerPolicy;
+use crate::domain::model::MissionSpec;
 use crate::live::LiveChannel;
-use crate::model::MissionSpec;
 use crate::store::FramesBlob;
 use crate::store::frames::{self, Replay};
 

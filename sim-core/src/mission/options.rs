@@ -202,8 +202,14 @@ impl MissionOptions {
     /// `Err(MissionError::Option(field, message))` naming the first bad field.
     pub fn validate(&self) -> Result<(), MissionError> {
         let bad = |field: &str, msg: String| Err(MissionError::Option(field.into(), msg));
-        if !(self.time_limit_s.is_finite() && self.time_limit_s > 0.0) {
-            return bad("time_limit_s", "must be a finite number > 0".into());
+        if !(self.time_limit_s.is_finite()
+            && self.time_limit_s > 0.0
+            && self.time_limit_s <= MAX_TIME_LIMIT_S)
+        {
+            return bad(
+                "time_limit_s",
+                format!("must be a finite number > 0 and at most {MAX_TIME_LIMIT_S} s"),
+            );
         }
         let max_rate = 1.0 / crate::STEP_S;
         if !(self.frame_rate_hz.is_finite()
@@ -240,6 +246,9 @@ impl MissionOptions {
     }
 }
 
+/// Longest `time_limit_s`, s: one simulated hour, ten times the study's default (longer
+/// runs are almost surely a typo, and would tie up a service's worker).
+pub const MAX_TIME_LIMIT_S: f64 = 3600.0;
 /// Largest `approach_limit_m`, m (the largest arena side).
 pub const MAX_LIMIT_M: f64 = crate::scenario::MAX_ARENA_SIDE;
 /// Largest `avoid_timeout_s`, s.

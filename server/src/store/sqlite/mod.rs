@@ -22,7 +22,7 @@ use sqlx::sqlite::{
 use sqlx::{Row, Sqlite, Transaction};
 use uuid::Uuid;
 
-use crate::model::{
+use crate::domain::model::{
     BatchRecord, BatchSpec, MissionBrief, MissionFilter, MissionPage, MissionRecord, MissionSpec,
     MissionStatus, NewBatch, NewMission, now_ms,
 };
@@ -763,7 +763,7 @@ impl MissionStore for SqliteStore {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::model::{CommonOptions, MissionSpec};
+    use crate::domain::model::{CommonOptions, MissionSpec};
     use crate::store::{Completion, FramesBlob};
     use sim_core::{Outcome, Team};
 

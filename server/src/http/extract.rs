@@ -17,7 +17,7 @@ use serde::de::DeserializeOwned;
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::error::AppError;
+use crate::http::error::AppError;
 
 /// A JSON request body, see the module docs.
 #[derive(Debug)]
@@ -217,7 +217,7 @@ pub fn parse_id(raw: &str) -> Result<Uuid, AppError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::MissionRequest;
+    use crate::domain::model::MissionRequest;
 
     fn field_of(body: &str) -> (u16, Option<String>) {
         let e = parse_json::<MissionRequest>(body.as_bytes()).unwrap_err();

@@ -11,15 +11,12 @@ use sim_core::{Detector, Team};
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::catalog;
-use crate::comparisons::missions_csv;
-use crate::error::AppError;
-use crate::extract::{ApiJson, QueryParams, parse_id};
-use crate::model::{
-    CommonOptions, MissionFilter, MissionRecord, MissionRequest, MissionSpec, MissionStatus,
-    MissionView, NewMission, now_ms, parse_pace, random_seed,
-};
-use crate::routes::ensure_accepting;
+use crate::domain::comparisons::missions_csv;
+use crate::domain::model::{MissionFilter, MissionRequest, MissionStatus, MissionView};
+use crate::domain::plan;
+use crate::http::error::AppError;
+use crate::http::extract::{ApiJson, QueryParams, parse_id};
+use crate::http::routes::ensure_accepting;
 use crate::store::frames;
 use crate::store::{CancelOutcome, StoreError};
 use crate::worker::ResultMessage;
@@ -30,82 +27,6 @@ pub const DEFAULT_LIMIT: usize = 50;
 pub const MAX_LIMIT: usize = 500;
 /// How long `POST …/cancel` waits for a running mission to stop before answering 202.
 pub const CANCEL_WAIT: Duration = Duration::from_secs(3);
-
-/// Resolve and validate a single-mission request into what the queue stores.
-pub async fn build_mission(state: &AppState, req: MissionRequest) -> Result<NewMission, AppError> {
-    let protocol = req.protocol();
-    let (name, inline) = match (req.scenario, req.scenario_spec) {
-        (Some(_), Some(_)) => {
-            return Err(AppError::invalid(
-                "scenario_spec",
-                "give either `scenario` (a name) or `scenario_spec` (inline), not both",
-            ));
-        }
-        (None, None) => {
-            return Err(AppError::invalid(
-                "scenario",
-                "required: a built-in or stored scenario name (or give `scenario_spec`)",
-            ));
-        }
-        (Some(name), None) => {
-            catalog::require(state.store.as_ref(), &name, "scenario").await?;
-            (name, None)
-        }
-        (None, Some(spec)) => {
-            catalog::validate_client(&spec, "scenario_spec")?;
-            if let Some((known, _)) = catalog::lookup(state.store.as_ref(), &spec.name).await?
-                && known != spec
-            {
-                return Err(AppError::invalid(
-                    "scenario_spec.name",
-                    format!(
-                        "'{}' names another scenario; rename the inline one so results are not mixed",
-                        spec.name
-                    ),
-                ));
-            }
-            (spec.name.clone(), Some(spec))
-        }
-    };
-    let common = CommonOptions::parse(
-        req.detector,
-        req.ugv_start,
-        req.noise,
-        req.time_limit_s,
-        req.frame_rate_hz,
-        req.radio.clone(),
-        protocol,
-        state.config.frame_rate,
-    )?;
-    let pace = parse_pace(req.pace)?;
-    let seed = req.seed.unwrap_or_else(random_seed);
-    Ok(NewMission {
-        id: Uuid::now_v7(),
-        batch_id: None,
-        priority: 1,
-        spec: MissionSpec::new(name, req.team, seed, &common, pace),
-        scenario_spec: inline,
-        created_at: now_ms(),
-    })
-}
-
-fn queued_record(m: &NewMission) -> MissionRecord {
-    MissionRecord {
-        id: m.id,
-        batch_id: m.batch_id,
-        status: MissionStatus::Queued,
-        spec: m.spec.clone(),
-        inline_scenario: m.scenario_spec.is_some(),
-        sim_time_s: 0.0,
-        attempts: 0,
-        cancel_requested: false,
-        created_at: m.created_at,
-        started_at: None,
-        finished_at: None,
-        error: None,
-        result: None,
-    }
-}
 
 /// Map a store error on enqueue, counting refusals.
 pub fn enqueue_error(state: &AppState, e: StoreError) -> AppError {
@@ -121,7 +42,7 @@ pub async fn create(
     ApiJson(req): ApiJson<MissionRequest>,
 ) -> Result<Response, AppError> {
     ensure_accepting(&state)?;
-    let mission = build_mission(&state, req).await?;
+    let mission = plan::build_mission(state.store.as_ref(), state.config.frame_rate, req).await?;
     state
         .store
         .enqueue(
@@ -137,7 +58,7 @@ pub async fn create(
     Ok((
         StatusCode::ACCEPTED,
         [(header::LOCATION, location)],
-        Json(MissionView::from(queued_record(&mission))),
+        Json(MissionView::from(plan::queued_record(&mission))),
     )
         .into_response())
 }

@@ -8,10 +8,10 @@ use serde::Serialize;
 use sim_core::Scenario;
 
 use crate::AppState;
-use crate::catalog;
-use crate::error::AppError;
-use crate::extract::ApiJson;
-use crate::model::ScenarioBrief;
+use crate::domain::catalog;
+use crate::domain::model::ScenarioBrief;
+use crate::http::error::AppError;
+use crate::http::extract::ApiJson;
 
 /// `GET /api/scenarios` body.
 #[derive(Serialize)]

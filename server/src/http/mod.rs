@@ -1,4 +1,7 @@
-//! HTTP routes: thin handlers, one file per resource, all on one [`router`].
+//! The HTTP edge: the [`router`] with its layers, the one error shape ([`error`]),
+//! extractors that name the bad field ([`extract`]), the API token and CORS ([`auth`]),
+//! and the handlers ([`routes`]), one file per resource, which only translate between
+//! HTTP and the domain ([`crate::domain`]) and the store.
 
 use std::time::Duration;
 
@@ -16,14 +19,13 @@ use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
 use crate::AppState;
-use crate::error::{AppError, json_errors};
+use crate::http::error::json_errors;
+use crate::http::routes::{batches, comparisons, live, missions, ops, scenarios};
 
-pub mod batches;
-pub mod comparisons;
-pub mod live;
-pub mod missions;
-pub mod ops;
-pub mod scenarios;
+pub mod auth;
+pub mod error;
+pub mod extract;
+pub mod routes;
 
 /// Build the whole HTTP service on `state`: the API, `/healthz`, `/metrics`,
 /// `/openapi.yaml` and the dashboard (`ServeDir` of the static directory at `/`).
@@ -60,7 +62,7 @@ pub fn router(state: AppState) -> Router {
         .fallback_service(static_dir)
         .layer(middleware::from_fn_with_state(
             state.clone(),
-            crate::auth::require_token,
+            crate::http::auth::require_token,
         ))
         .layer(DefaultBodyLimit::max(limit))
         .layer(RequestBodyLimitLayer::new(limit))
@@ -90,18 +92,8 @@ pub fn router(state: AppState) -> Router {
         .with_state(state.clone());
     // CORS only when configured (`--cors-origin`); outermost, so that error answers
     // (401, 413, 429) carry the headers too and a browser can read them.
-    match crate::auth::cors_layer(&state.config) {
+    match crate::http::auth::cors_layer(&state.config) {
         Some(cors) => app.layer(cors),
         None => app,
     }
-}
-
-/// Refuse new work while shutting down (503).
-pub(crate) fn ensure_accepting(state: &AppState) -> Result<(), AppError> {
-    if *state.shutdown.borrow() {
-        return Err(AppError::Unavailable(
-            "shutting down; not accepting missions".into(),
-        ));
-    }
-    Ok(())
 }

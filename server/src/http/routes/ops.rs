@@ -5,10 +5,10 @@ use axum::http::header;
 use axum::response::IntoResponse;
 
 use crate::AppState;
-use crate::error::AppError;
+use crate::http::error::AppError;
 
 /// The API contract, served verbatim.
-pub const OPENAPI_YAML: &str = include_str!("../../../openapi.yaml");
+pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");
 
 /// `GET /healthz`: `ok` while the service and its database answer (503 otherwise).
 pub async fn healthz(State(state): State<AppState>) -> Result<&'static str, AppError> {

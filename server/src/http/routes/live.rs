@@ -25,11 +25,11 @@ use tokio::sync::broadcast::error::{RecvError, TryRecvError};
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::catalog;
-use crate::error::AppError;
-use crate::extract::parse_id;
+use crate::domain::catalog;
+use crate::domain::model::MissionView;
+use crate::http::error::AppError;
+use crate::http::extract::parse_id;
 use crate::live::{LiveKind, LiveMessage};
-use crate::model::MissionView;
 use crate::worker::ResultMessage;
 
 /// `GET /api/missions/{id}/live`: 404 for an unknown mission, 400 without a WebSocket

@@ -71,9 +71,9 @@ fn finite(values: &[f64]) -> Vec<f64> {
 /// Summarise a sample; see the module docs for the definitions.
 ///
 /// ```
-/// let s = sar_server::stats::summarize(&[1.0, 2.0, 3.0, 4.0]);
+/// let s = sar_server::domain::stats::summarize(&[1.0, 2.0, 3.0, 4.0]);
 /// assert_eq!((s.n, s.mean, s.median), (4, Some(2.5), Some(2.5)));
-/// assert!(sar_server::stats::summarize(&[]).ci95.is_none());
+/// assert!(sar_server::domain::stats::summarize(&[]).ci95.is_none());
 /// ```
 pub fn summarize(values: &[f64]) -> Summary {
     let v = finite(values);
@@ -111,7 +111,7 @@ pub fn summarize(values: &[f64]) -> Summary {
 /// positive times). When both samples have zero variance the interval is the point itself.
 ///
 /// ```
-/// let r = sar_server::stats::ratio_of_means(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.0]).unwrap();
+/// let r = sar_server::domain::stats::ratio_of_means(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.0]).unwrap();
 /// assert!((r.ratio - 0.5).abs() < 1e-12);
 /// let [lo, hi] = r.ci95.unwrap();
 /// assert!(lo < 0.5 && 0.5 < hi);

@@ -15,8 +15,8 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 use sim_core::{Detector, MissionResult};
 
-use crate::model::MissionRecord;
-use crate::stats::{Ratio, TeamStats, compare_teams};
+use crate::domain::model::MissionRecord;
+use crate::domain::stats::{Ratio, TeamStats, compare_teams};
 
 /// One team's figures in a comparison group.
 #[derive(Debug, Clone, Serialize)]
@@ -217,8 +217,10 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
             opt(&|r| r.radio.sent.to_string()),
             opt(&|r| r.radio.received.to_string()),
             opt(&|r| r.radio.rejected.to_string()),
-            crate::model::rfc3339(m.created_at),
-            m.finished_at.map(crate::model::rfc3339).unwrap_or_default(),
+            crate::domain::model::rfc3339(m.created_at),
+            m.finished_at
+                .map(crate::domain::model::rfc3339)
+                .unwrap_or_default(),
             m.error.clone().unwrap_or_default(),
             opt(&|r| num(r.controller_done_s)),
             opt(&|r| {

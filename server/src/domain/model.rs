@@ -11,15 +11,10 @@ use sim_core::{
 };
 use uuid::Uuid;
 
-use crate::error::AppError;
+use crate::http::error::AppError;
 
-/// Longest simulated-time limit a request may ask for, s (one simulated hour: ten times
-/// the study's default; longer runs are almost surely a typo and would tie up a worker).
-pub const MAX_TIME_LIMIT_S: f64 = 3600.0;
 /// Largest `pace` (real-time factor for watching). Beyond ~1000× pacing is meaningless.
 pub const MAX_PACE: f64 = 1000.0;
-/// Highest frame rate: one frame per 8 ms physics step.
-pub const MAX_FRAME_RATE_HZ: f64 = 125.0;
 /// Most missions one batch may expand into.
 pub const MAX_BATCH_MISSIONS: usize = 10_000;
 /// Random seeds drawn for requests without one stay below 2^53, so that JavaScript
@@ -231,40 +226,10 @@ impl CommonOptions {
         protocol: ProtocolRequest,
         default_frame_rate: f64,
     ) -> Result<Self, AppError> {
-        let time_limit_s = time_limit_s.unwrap_or(600.0);
-        if !(time_limit_s.is_finite() && time_limit_s > 0.0 && time_limit_s <= MAX_TIME_LIMIT_S) {
-            return Err(AppError::invalid(
-                "time_limit_s",
-                format!("must be > 0 and <= {MAX_TIME_LIMIT_S} s"),
-            ));
-        }
-        let frame_rate_hz = frame_rate_hz.unwrap_or(default_frame_rate);
-        if !(frame_rate_hz.is_finite() && frame_rate_hz > 0.0 && frame_rate_hz <= MAX_FRAME_RATE_HZ)
-        {
-            return Err(AppError::invalid(
-                "frame_rate_hz",
-                format!("must be > 0 and <= {MAX_FRAME_RATE_HZ} Hz"),
-            ));
-        }
-        let radio = radio.unwrap_or_default();
-        if let Some(r) = radio.range_m
-            && !(r.is_finite() && r > 0.0)
-        {
-            return Err(AppError::invalid(
-                "radio.range_m",
-                "must be > 0 m (or null)",
-            ));
-        }
-        if !(radio.loss.is_finite() && (0.0..=1.0).contains(&radio.loss)) {
-            return Err(AppError::invalid("radio.loss", "must be in [0, 1]"));
-        }
-        if radio.latency_steps > 125_000 {
-            return Err(AppError::invalid(
-                "radio.latency_steps",
-                "must be <= 125000 steps (1000 s)",
-            ));
-        }
         let defaults = MissionOptions::default();
+        let time_limit_s = time_limit_s.unwrap_or(defaults.time_limit_s);
+        let frame_rate_hz = frame_rate_hz.unwrap_or(default_frame_rate);
+        let radio = radio.unwrap_or_default();
         let common = Self {
             detector: detector.unwrap_or_default(),
             ugv_start: ugv_start.unwrap_or_default(),
@@ -280,7 +245,7 @@ impl CommonOptions {
                 .unwrap_or(defaults.approach_limit_m),
             avoid_timeout_s: protocol.avoid_timeout_s.unwrap_or(defaults.avoid_timeout_s),
         };
-        // sim-core's validator has the last word on every option it knows.
+        // sim-core's validator is the one check of every mission option.
         let probe = MissionSpec::new(String::new(), Team::UavUgv, 0, &common, None);
         probe.options().validate().map_err(|e| match e {
             MissionError::Option(field, msg) => AppError::invalid(&field, msg),

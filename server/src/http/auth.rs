@@ -26,7 +26,7 @@ use tower_http::cors::{AllowOrigin, CorsLayer};
 
 use crate::AppState;
 use crate::config::ServeConfig;
-use crate::error::AppError;
+use crate::http::error::AppError;
 
 /// Whether `given` equals `expected`, in time that depends only on their lengths
 /// (`subtle`'s constant-time comparison).

@@ -8,10 +8,10 @@ use sim_core::Detector;
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::comparisons::{ComparisonGroup, compare, comparisons_csv};
-use crate::error::AppError;
-use crate::extract::QueryParams;
-use crate::routes::missions::csv_response;
+use crate::domain::comparisons::{ComparisonGroup, compare, comparisons_csv};
+use crate::http::error::AppError;
+use crate::http::extract::QueryParams;
+use crate::http::routes::missions::csv_response;
 use crate::store::ResultFilter;
 
 fn filter(q: &QueryParams) -> Result<ResultFilter, AppError> {

@@ -5,7 +5,7 @@
 
 use sim_core::{Scenario, ScenarioError};
 
-use crate::error::AppError;
+use crate::http::error::AppError;
 use crate::store::MissionStore;
 
 /// Longest scenario name accepted for storage.

@@ -1,29 +1,105 @@
-//! `/api/batches…`: many seeds × scenarios × teams in one request, and their comparison.
+//! Requests parsed into validated plans: a mission request or a batch request becomes the
+//! missions the queue stores, every default filled in and every field checked (mission
+//! options by sim-core's one validator, [`sim_core::MissionOptions::validate`], through
+//! [`CommonOptions::parse`]). Handlers call these and only translate HTTP around them.
 
-use axum::Json;
-use axum::extract::{Path, State};
-use axum::http::{StatusCode, header};
-use axum::response::{IntoResponse, Response};
-use serde::Serialize;
 use sim_core::Team;
 use uuid::Uuid;
 
-use crate::AppState;
-use crate::catalog;
-use crate::comparisons::{ComparisonGroup, compare};
-use crate::error::AppError;
-use crate::extract::{ApiJson, parse_id};
-use crate::model::{
-    BatchRequest, BatchSpec, CommonOptions, MAX_BATCH_MISSIONS, MissionBrief, MissionSpec,
-    MissionStatus, NewBatch, NewMission, now_ms, rfc3339,
+use crate::domain::catalog;
+use crate::domain::model::{
+    BatchRequest, BatchSpec, CommonOptions, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest,
+    MissionSpec, MissionStatus, NewBatch, NewMission, now_ms, parse_pace, random_seed,
 };
-use crate::routes::ensure_accepting;
-use crate::routes::missions::enqueue_error;
-use crate::store::ResultFilter;
+use crate::http::error::AppError;
+use crate::store::MissionStore;
 
-/// Expand and validate a batch request.
+/// Resolve and validate a single-mission request (`POST /api/missions`) into what the queue stores.
+pub async fn build_mission(
+    store: &dyn MissionStore,
+    default_frame_rate: f64,
+    req: MissionRequest,
+) -> Result<NewMission, AppError> {
+    let protocol = req.protocol();
+    let (name, inline) = match (req.scenario, req.scenario_spec) {
+        (Some(_), Some(_)) => {
+            return Err(AppError::invalid(
+                "scenario_spec",
+                "give either `scenario` (a name) or `scenario_spec` (inline), not both",
+            ));
+        }
+        (None, None) => {
+            return Err(AppError::invalid(
+                "scenario",
+                "required: a built-in or stored scenario name (or give `scenario_spec`)",
+            ));
+        }
+        (Some(name), None) => {
+            catalog::require(store, &name, "scenario").await?;
+            (name, None)
+        }
+        (None, Some(spec)) => {
+            catalog::validate_client(&spec, "scenario_spec")?;
+            if let Some((known, _)) = catalog::lookup(store, &spec.name).await?
+                && known != spec
+            {
+                return Err(AppError::invalid(
+                    "scenario_spec.name",
+                    format!(
+                        "'{}' names another scenario; rename the inline one so results are not mixed",
+                        spec.name
+                    ),
+                ));
+            }
+            (spec.name.clone(), Some(spec))
+        }
+    };
+    let common = CommonOptions::parse(
+        req.detector,
+        req.ugv_start,
+        req.noise,
+        req.time_limit_s,
+        req.frame_rate_hz,
+        req.radio.clone(),
+        protocol,
+        default_frame_rate,
+    )?;
+    let pace = parse_pace(req.pace)?;
+    let seed = req.seed.unwrap_or_else(random_seed);
+    Ok(NewMission {
+        id: Uuid::now_v7(),
+        batch_id: None,
+        priority: 1,
+        spec: MissionSpec::new(name, req.team, seed, &common, pace),
+        scenario_spec: inline,
+        created_at: now_ms(),
+    })
+}
+
+/// The record of a mission just accepted (what `POST /api/missions` answers).
+pub fn queued_record(m: &NewMission) -> MissionRecord {
+    MissionRecord {
+        id: m.id,
+        batch_id: m.batch_id,
+        status: MissionStatus::Queued,
+        spec: m.spec.clone(),
+        inline_scenario: m.scenario_spec.is_some(),
+        sim_time_s: 0.0,
+        attempts: 0,
+        cancel_requested: false,
+        created_at: m.created_at,
+        started_at: None,
+        finished_at: None,
+        error: None,
+        result: None,
+    }
+}
+
+/// Expand and validate a batch request (`POST /api/batches`) into its missions,
+/// seed-major.
 pub async fn build_batch(
-    state: &AppState,
+    store: &dyn MissionStore,
+    default_frame_rate: f64,
     req: BatchRequest,
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
     let protocol = req.protocol();
@@ -58,7 +134,7 @@ pub async fn build_batch(
         if scenarios[..i].contains(name) {
             return Err(AppError::invalid(f, format!("'{name}' is listed twice")));
         }
-        catalog::require(state.store.as_ref(), name, &f).await?;
+        catalog::require(store, name, &f).await?;
     }
     let teams = req.teams.unwrap_or_else(|| Team::ALL.to_vec());
     if teams.is_empty() {
@@ -143,7 +219,7 @@ pub async fn build_batch(
         req.frame_rate_hz,
         req.radio.clone(),
         protocol,
-        state.config.frame_rate,
+        default_frame_rate,
     )?;
     let created_at = now_ms();
     let batch_id = Uuid::now_v7();
@@ -185,145 +261,4 @@ pub async fn build_batch(
         created_at,
     };
     Ok((batch, missions))
-}
-
-/// `POST /api/batches` answer.
-#[derive(Serialize)]
-pub struct BatchAccepted {
-    /// Batch id.
-    pub id: Uuid,
-    /// RFC 3339.
-    pub created_at: String,
-    /// The normalised request.
-    pub request: BatchSpec,
-    /// Number of missions.
-    pub mission_count: usize,
-    /// Its missions (all `queued`).
-    pub missions: Vec<MissionBrief>,
-}
-
-/// `POST /api/batches` → 202 + `Location`.
-pub async fn create(
-    State(state): State<AppState>,
-    ApiJson(req): ApiJson<BatchRequest>,
-) -> Result<Response, AppError> {
-    ensure_accepting(&state)?;
-    let (batch, missions) = build_batch(&state, req).await?;
-    state
-        .store
-        .enqueue(Some(&batch), &missions, state.config.queue_capacity)
-        .await
-        .map_err(|e| enqueue_error(&state, e))?;
-    state.metrics.accepted.inc_by(missions.len() as u64);
-    state.workers.wake();
-    let body = BatchAccepted {
-        id: batch.id,
-        created_at: rfc3339(batch.created_at),
-        mission_count: missions.len(),
-        missions: missions
-            .iter()
-            .map(|m| MissionBrief {
-                id: m.id,
-                scenario: m.spec.scenario.clone(),
-                team: m.spec.team,
-                detector: m.spec.detector,
-                seed: m.spec.seed,
-                status: MissionStatus::Queued,
-                outcome: None,
-                mission_time_s: None,
-            })
-            .collect(),
-        request: batch.request,
-    };
-    Ok((
-        StatusCode::ACCEPTED,
-        [(header::LOCATION, format!("/api/batches/{}", body.id))],
-        Json(body),
-    )
-        .into_response())
-}
-
-/// Missions of a batch by status.
-#[derive(Serialize, Default)]
-pub struct StatusCounts {
-    /// Waiting.
-    pub queued: usize,
-    /// Being simulated.
-    pub running: usize,
-    /// Ran to their end (whatever their outcome).
-    pub finished: usize,
-    /// Could not run.
-    pub failed: usize,
-    /// Stopped by a user.
-    pub cancelled: usize,
-}
-
-/// `GET /api/batches/{id}` answer.
-#[derive(Serialize)]
-pub struct BatchView {
-    /// Batch id.
-    pub id: Uuid,
-    /// RFC 3339.
-    pub created_at: String,
-    /// The normalised request.
-    pub request: BatchSpec,
-    /// Number of missions.
-    pub mission_count: usize,
-    /// Missions by status.
-    pub counts: StatusCounts,
-    /// Finished missions / all, in [0, 1].
-    pub progress: f64,
-    /// Every mission has finished.
-    pub done: bool,
-    /// Its missions in short, in submission order.
-    pub missions: Vec<MissionBrief>,
-    /// Team comparison over its finished missions, per scenario × detector.
-    pub comparison: Vec<ComparisonGroup>,
-}
-
-/// `GET /api/batches/{id}`.
-pub async fn get(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<Json<BatchView>, AppError> {
-    let id = parse_id(&id)?;
-    let batch = state
-        .store
-        .batch(id)
-        .await?
-        .ok_or_else(|| AppError::NotFound(format!("no batch {id}")))?;
-    let mut counts = StatusCounts::default();
-    for m in &batch.missions {
-        match m.status {
-            MissionStatus::Queued => counts.queued += 1,
-            MissionStatus::Running => counts.running += 1,
-            MissionStatus::Finished => counts.finished += 1,
-            MissionStatus::Failed => counts.failed += 1,
-            MissionStatus::Cancelled => counts.cancelled += 1,
-        }
-    }
-    let total = batch.missions.len();
-    let finished = counts.finished + counts.failed + counts.cancelled;
-    let results = state
-        .store
-        .results(&ResultFilter {
-            batch: Some(id),
-            ..Default::default()
-        })
-        .await?;
-    Ok(Json(BatchView {
-        id,
-        created_at: rfc3339(batch.created_at),
-        request: batch.request,
-        mission_count: total,
-        counts,
-        progress: if total == 0 {
-            1.0
-        } else {
-            finished as f64 / total as f64
-        },
-        done: finished == total,
-        missions: batch.missions,
-        comparison: compare(results),
-    }))
 }

@@ -1,0 +1,10 @@
+//! The service's domain, apart from HTTP and storage: requests, stored records and answered
+//! views ([`model`]), requests parsed into validated plans ([`plan`]), scenarios by name
+//! ([`catalog`]), team comparisons and their CSV ([`comparisons`]) over the statistics
+//! ([`stats`]).
+
+pub mod catalog;
+pub mod comparisons;
+pub mod model;
+pub mod plan;
+pub mod stats;

@@ -1,0 +1,160 @@
+//! `/api/batches…`: many seeds × scenarios × teams in one request, and their comparison.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use uuid::Uuid;
+
+use crate::AppState;
+use crate::domain::comparisons::{ComparisonGroup, compare};
+use crate::domain::model::{BatchRequest, BatchSpec, MissionBrief, MissionStatus, rfc3339};
+use crate::domain::plan;
+use crate::http::error::AppError;
+use crate::http::extract::{ApiJson, parse_id};
+use crate::http::routes::ensure_accepting;
+use crate::http::routes::missions::enqueue_error;
+use crate::store::ResultFilter;
+
+/// `POST /api/batches` answer.
+#[derive(Serialize)]
+pub struct BatchAccepted {
+    /// Batch id.
+    pub id: Uuid,
+    /// RFC 3339.
+    pub created_at: String,
+    /// The normalised request.
+    pub request: BatchSpec,
+    /// Number of missions.
+    pub mission_count: usize,
+    /// Its missions (all `queued`).
+    pub missions: Vec<MissionBrief>,
+}
+
+/// `POST /api/batches` → 202 + `Location`.
+pub async fn create(
+    State(state): State<AppState>,
+    ApiJson(req): ApiJson<BatchRequest>,
+) -> Result<Response, AppError> {
+    ensure_accepting(&state)?;
+    let (batch, missions) =
+        plan::build_batch(state.store.as_ref(), state.config.frame_rate, req).await?;
+    state
+        .store
+        .enqueue(Some(&batch), &missions, state.config.queue_capacity)
+        .await
+        .map_err(|e| enqueue_error(&state, e))?;
+    state.metrics.accepted.inc_by(missions.len() as u64);
+    state.workers.wake();
+    let body = BatchAccepted {
+        id: batch.id,
+        created_at: rfc3339(batch.created_at),
+        mission_count: missions.len(),
+        missions: missions
+            .iter()
+            .map(|m| MissionBrief {
+                id: m.id,
+                scenario: m.spec.scenario.clone(),
+                team: m.spec.team,
+                detector: m.spec.detector,
+                seed: m.spec.seed,
+                status: MissionStatus::Queued,
+                outcome: None,
+                mission_time_s: None,
+            })
+            .collect(),
+        request: batch.request,
+    };
+    Ok((
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, format!("/api/batches/{}", body.id))],
+        Json(body),
+    )
+        .into_response())
+}
+
+/// Missions of a batch by status.
+#[derive(Serialize, Default)]
+pub struct StatusCounts {
+    /// Waiting.
+    pub queued: usize,
+    /// Being simulated.
+    pub running: usize,
+    /// Ran to their end (whatever their outcome).
+    pub finished: usize,
+    /// Could not run.
+    pub failed: usize,
+    /// Stopped by a user.
+    pub cancelled: usize,
+}
+
+/// `GET /api/batches/{id}` answer.
+#[derive(Serialize)]
+pub struct BatchView {
+    /// Batch id.
+    pub id: Uuid,
+    /// RFC 3339.
+    pub created_at: String,
+    /// The normalised request.
+    pub request: BatchSpec,
+    /// Number of missions.
+    pub mission_count: usize,
+    /// Missions by status.
+    pub counts: StatusCounts,
+    /// Finished missions / all, in [0, 1].
+    pub progress: f64,
+    /// Every mission has finished.
+    pub done: bool,
+    /// Its missions in short, in submission order.
+    pub missions: Vec<MissionBrief>,
+    /// Team comparison over its finished missions, per scenario × detector.
+    pub comparison: Vec<ComparisonGroup>,
+}
+
+/// `GET /api/batches/{id}`.
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<BatchView>, AppError> {
+    let id = parse_id(&id)?;
+    let batch = state
+        .store
+        .batch(id)
+        .await?
+        .ok_or_else(|| AppError::NotFound(format!("no batch {id}")))?;
+    let mut counts = StatusCounts::default();
+    for m in &batch.missions {
+        match m.status {
+            MissionStatus::Queued => counts.queued += 1,
+            MissionStatus::Running => counts.running += 1,
+            MissionStatus::Finished => counts.finished += 1,
+            MissionStatus::Failed => counts.failed += 1,
+            MissionStatus::Cancelled => counts.cancelled += 1,
+        }
+    }
+    let total = batch.missions.len();
+    let finished = counts.finished + counts.failed + counts.cancelled;
+    let results = state
+        .store
+        .results(&ResultFilter {
+            batch: Some(id),
+            ..Default::default()
+        })
+        .await?;
+    Ok(Json(BatchView {
+        id,
+        created_at: rfc3339(batch.created_at),
+        request: batch.request,
+        mission_count: total,
+        counts,
+        progress: if total == 0 {
+            1.0
+        } else {
+            finished as f64 / total as f64
+        },
+        done: finished == total,
+        missions: batch.missions,
+        comparison: compare(results),
+    }))
+}

@@ -1,0 +1,22 @@
+//! The API's handlers, one module per resource; the [`router`](crate::http::router) puts
+//! them on their paths.
+
+use crate::AppState;
+use crate::http::error::AppError;
+
+pub mod batches;
+pub mod comparisons;
+pub mod live;
+pub mod missions;
+pub mod ops;
+pub mod scenarios;
+
+/// Refuse new work while shutting down (503).
+pub(crate) fn ensure_accepting(state: &AppState) -> Result<(), AppError> {
+    if *state.shutdown.borrow() {
+        return Err(AppError::Unavailable(
+            "shutting down; not accepting missions".into(),
+        ));
+    }
+    Ok(())
+}
