@@ -8,7 +8,7 @@
 #
 # Needs `wrk` (Debian/Ubuntu: apt-get install wrk); without it the wrk figures are
 # skipped. Knobs: SAR_LOAD_MISSIONS, SAR_LOAD_BATCH, SAR_LOAD_TIME_LIMIT_S,
-# SAR_LOAD_VIEWERS, SAR_LOAD_WRK_SECONDS (see tests/benches/load.rs).
+# SAR_LOAD_VIEWERS, SAR_LOAD_WRK_SECONDS (see server/benches/load.rs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exec timeout "${SAR_LOAD_TIMEOUT_S:-3600}" cargo bench -p sar-e2e --bench load
+exec timeout "${SAR_LOAD_TIMEOUT_S:-3600}" cargo bench -p sar-server --bench load

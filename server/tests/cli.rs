@@ -2,12 +2,23 @@
 //! and its one-line errors. No mission times are asserted (the simulation evolves); the
 //! structure and internal consistency of what is printed are.
 
+mod support;
+
 use std::process::{Command, Output};
 
 use serde_json::Value;
 
+/// The `sar` binary with none of the service's `SAR_*` variables from the caller's shell.
+fn sar_cmd() -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_sar"));
+    for v in support::process::serve_env_vars() {
+        cmd.env_remove(v);
+    }
+    cmd
+}
+
 fn sar(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sar"))
+    sar_cmd()
         .args(args)
         .env_remove("RUST_LOG")
         .output()
@@ -726,10 +737,7 @@ fn bad_strong_baseline_flags_exit_2_naming_the_flag() {
 fn bad_service_flag_or_environment_is_one_line() {
     let err = one_line_error(&["--bind", "nowhere"]);
     assert!(err.contains("--bind"), "{err}");
-    let o = Command::new(env!("CARGO_BIN_EXE_sar"))
-        .env("SAR_BIND", "nowhere")
-        .output()
-        .unwrap();
+    let o = sar_cmd().env("SAR_BIND", "nowhere").output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert_eq!(err.lines().count(), 1, "{err}");
@@ -746,7 +754,7 @@ fn bare_sar_serves_with_environment_config() {
     use std::time::Duration;
 
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_sar"))
+    let mut child = sar_cmd()
         .env("SAR_BIND", "127.0.0.1:0")
         .env("SAR_DB", dir.path().join("sar.db"))
         .env("RUST_LOG", "info")

@@ -4,7 +4,7 @@
 //! to completion once workers are there (nothing accepted is dropped).
 use std::collections::HashSet;
 
-use sar_e2e::{spawn_app_in, spawn_app_with};
+use crate::support::{spawn_app_in, spawn_app_with};
 use serde_json::{Value, json};
 
 const CAPACITY: usize = 6;

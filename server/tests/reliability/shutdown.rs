@@ -5,8 +5,8 @@
 //! re-queued mission is there to run again.
 use std::time::Duration;
 
+use crate::support::process;
 use futures::StreamExt;
-use sar_e2e::process;
 use serde_json::json;
 use tokio_tungstenite::tungstenite::Message;
 

@@ -1,4 +1,4 @@
-//! Service benchmarks (not tests): `cargo bench -p sar-e2e --bench service`.
+//! Service benchmarks (not tests): `cargo bench -p sar-server --bench service`.
 //!
 //! Starts the real service in-process on `127.0.0.1:0` with a temporary SQLite file and
 //! measures, printing one line per figure:
@@ -9,7 +9,7 @@
 //! 2. `GET /api/missions/{id}` while the workers run a batch: the most requests/s and
 //!    their latency with `wrk` (closed loop, saturating; Debian package `wrk`, skipped
 //!    when absent), then the latency at the target rate of 10,000 requests/s with the
-//!    open-loop generator `sar_e2e::open_loop` (`SAR_BENCH_OPEN_LOOP_RATE`);
+//!    open-loop generator `tools::open_loop` (`SAR_BENCH_OPEN_LOOP_RATE`);
 //! 3. the time to accept a 1,000-mission batch (`POST /api/batches`);
 //! 4. how much 100 WebSocket viewers slow the simulation: at 10 Hz (viewers of a mission
 //!    paced at real time, while unpaced probe missions run on the other worker: the
@@ -26,12 +26,16 @@
 //! default, or `idle`), `SAR_BENCH_WORKER_NICE` (its `--worker-nice`, default 10),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
 //! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
+#[path = "../tests/support/mod.rs"]
+mod support;
+mod tools;
+
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use sar_e2e::{TestApp, spawn_app_with};
 use sar_server::config::WorkerPolicy;
 use serde_json::{Value, json};
+use support::{TestApp, spawn_app_with};
 
 fn median(v: &[f64]) -> f64 {
     sar_server::domain::stats::summarize(v)
@@ -389,7 +393,7 @@ async fn bench() {
         let mut bare_runs: Vec<(Run, Run)> = Vec::new();
         let mut service_runs: Vec<Vec<(Run, Run)>> = vec![Vec::new(); policies.len()];
         for round in 1..=rounds {
-            let steal = sar_e2e::steal::StealMonitor::start();
+            let steal = tools::steal::StealMonitor::start();
             // Odd rounds run bare 1, bare N, then per policy the service with 1 and N
             // workers; even rounds the same in reverse order. The machine's speed drifts by
             // ±10 % over tens of seconds; with a fixed order, a drift would always favour
@@ -436,7 +440,7 @@ async fn bench() {
             }
             println!(
                 "throughput: round {round}{}",
-                sar_e2e::steal::describe(steal.stop())
+                tools::steal::describe(steal.stop())
             );
         }
         let n = cores as f64;
@@ -516,7 +520,7 @@ async fn bench() {
             }
             None => println!("load: wrk not installed (apt-get install wrk); skipped"),
         }
-        // The same route at the target rate, open loop (see `sar_e2e::open_loop`):
+        // The same route at the target rate, open loop (see `tools::open_loop`):
         // latency counted from each request's scheduled time, for a finished mission
         // (served from the read cache) and for a queued one (read from SQLite).
         let (_, queued) = app
@@ -530,14 +534,14 @@ async fn bench() {
         for (what, mid) in [("finished", &id), ("queued", &queued_id)] {
             let (addr, path) = (app.addr, format!("/api/missions/{mid}"));
             let secs = wrk_seconds;
-            let steal = sar_e2e::steal::StealMonitor::start();
+            let steal = tools::steal::StealMonitor::start();
             let r = tokio::task::spawn_blocking(move || {
-                sar_e2e::open_loop::run(addr, &path, rate, Duration::from_secs(secs), 32)
+                tools::open_loop::run(addr, &path, rate, Duration::from_secs(secs), 32)
             })
             .await
             .unwrap()
             .expect("open-loop run");
-            let steal = sar_e2e::steal::describe(steal.stop());
+            let steal = tools::steal::describe(steal.stop());
             let (_, running) = app.get_json("/api/missions?status=running").await;
             println!(
                 "load: open loop, GET /api/missions/{{id}} of a {what} mission at {rate:.0} req/s for {secs} s over 32 connections ({} missions running at the end): {} answers ({} not 200) = {:.0} req/s; latency from the scheduled time p50 {:.2} ms, p90 {:.2} ms, p99 {:.2} ms, p99.9 {:.2} ms, max {:.2} ms; from the send p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms{steal}",

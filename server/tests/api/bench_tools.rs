@@ -1,21 +1,20 @@
-//! The service answers `GET /healthz` with 200 and unknown routes with 404.
-use sar_e2e::spawn_app;
+//! The benchmarks' own measuring tools (`server/benches/tools/`, compiled here and in the
+//! benches only): the open-loop load generator answers for every request it schedules
+//! against the real server, and the tools' unit tests run with the suites.
+use crate::support::spawn_app;
 
-#[tokio::test]
-async fn healthz_is_ok_and_unknown_route_is_404() {
-    let app = spawn_app().await;
-    let ok = reqwest::get(app.url("/healthz")).await.unwrap();
-    assert_eq!(ok.status(), 200);
-    assert_eq!(ok.text().await.unwrap(), "ok");
-    let missing = reqwest::get(app.url("/no-such-route")).await.unwrap();
-    assert_eq!(missing.status(), 404);
-}
+// Only part of each tool is exercised here; the benches use the rest.
+#[allow(dead_code)]
+#[path = "../../benches/tools/open_loop.rs"]
+mod open_loop;
+#[allow(dead_code)]
+#[path = "../../benches/tools/steal.rs"]
+mod steal;
 
 /// The benchmarks' open-loop load generator gets an answer to every scheduled request
 /// and tells 200s from other statuses (latencies are printed by the benchmark only).
 #[tokio::test(flavor = "multi_thread")]
 async fn open_loop_generator_counts_every_answer() {
-    use sar_e2e::open_loop;
     use std::time::Duration;
     let app = spawn_app().await;
     let addr = app.addr;

@@ -3,7 +3,7 @@
 //! the tunables in its environment under the PID it was started with, and says so in its
 //! log; a `GLIBC_TUNABLES` the user set is kept as it is; and missions give the same
 //! results with either choice of string functions.
-use sar_e2e::process;
+use crate::support::process;
 use sar_server::string_functions::{ENV, TUNABLES};
 use serde_json::Value;
 

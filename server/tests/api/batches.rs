@@ -2,7 +2,7 @@
 //! end, and its comparison numbers (and `/api/comparisons`, and the CSV) agree with the
 //! stored results recomputed here; batch validation names the field; custom scenarios are
 //! stored, listed, used and protected against name clashes; `/metrics` counts the runs.
-use sar_e2e::spawn_app;
+use crate::support::spawn_app;
 use sar_server::domain::stats::{ratio_of_means, summarize};
 use serde_json::{Value, json};
 
@@ -197,8 +197,8 @@ async fn a_thousand_mission_batch_is_accepted_at_once() {
     assert_eq!(batch["done"], false);
 }
 
-async fn spawn_app_with_no_workers() -> sar_e2e::TestApp {
-    sar_e2e::spawn_app_with(|c| c.workers = 0).await
+async fn spawn_app_with_no_workers() -> crate::support::TestApp {
+    crate::support::spawn_app_with(|c| c.workers = 0).await
 }
 
 #[tokio::test]

@@ -1,5 +1,9 @@
 //! Shared helpers for the end-to-end suites: start the real app on `127.0.0.1:0` with a
 //! temporary SQLite file, talk JSON to it, and wait (bounded) for missions to finish.
+//!
+//! Each test area (`tests/<area>/main.rs`) and the benches include this module as
+//! `mod support`; an area uses only part of it, hence the `dead_code` allowance.
+#![allow(dead_code)]
 
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
@@ -8,10 +12,7 @@ use std::time::Duration;
 use sar_server::config::ServeConfig;
 use serde_json::Value;
 
-pub mod browser;
-pub mod open_loop;
 pub mod process;
-pub mod steal;
 
 /// Upper bound of any single wait in these helpers.
 pub const WAIT: Duration = Duration::from_secs(120);

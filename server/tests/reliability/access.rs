@@ -3,7 +3,7 @@
 //! CORS headers unless origins are configured; hostile query and path values are bound
 //! as SQL parameters (they match nothing and break nothing); every answer carries a
 //! request id that also appears in the server's log.
-use sar_e2e::{process, spawn_app, spawn_app_with};
+use crate::support::{process, spawn_app, spawn_app_with};
 use sar_server::config::ServeConfig;
 use serde_json::{Value, json};
 

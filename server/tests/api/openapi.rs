@@ -5,8 +5,8 @@ use std::collections::BTreeSet;
 use std::sync::Mutex;
 use std::time::Duration;
 
+use crate::support::{TestApp, spawn_app};
 use futures::StreamExt;
-use sar_e2e::{TestApp, spawn_app};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
 

@@ -275,7 +275,7 @@ fn the_http_api_never_answers_500_to_mutated_bodies() {
         .enable_all()
         .build()
         .unwrap();
-    let app = rt.block_on(sar_e2e::spawn_app_with(|c| c.workers = 0));
+    let app = rt.block_on(crate::support::spawn_app_with(|c| c.workers = 0));
     let mut scenario = builtin("scenario-2");
     scenario["name"] = json!("fuzzed-arena");
     let bases = vec![

@@ -8,10 +8,10 @@
 
 use std::time::Duration;
 
+use crate::chromium::{Browser, ConsoleEntry};
+use crate::support::spawn_app;
 use fantoccini::Locator;
 use fantoccini::key::Key;
-use sar_e2e::browser::{Browser, ConsoleEntry};
-use sar_e2e::spawn_app;
 
 /// One Chromium at a time (2 cores are shared by everyone): tests take this lock.
 static ONE_BROWSER: tokio::sync::Mutex<()> = tokio::sync::Mutex::const_new(());
@@ -20,7 +20,7 @@ const SHORT: Duration = Duration::from_secs(15);
 
 /// Base URL of the service under test: the real app on 127.0.0.1:0.
 struct Service {
-    _app: sar_e2e::TestApp,
+    _app: crate::support::TestApp,
     base: String,
 }
 
@@ -632,7 +632,8 @@ async fn a_server_with_an_api_token_asks_for_it_and_then_launches() -> anyhow::R
     let Some(b) = Browser::start().await? else {
         return Ok(());
     };
-    let app = sar_e2e::spawn_app_with(|c| c.api_token = Some("h5-secret-token".into())).await;
+    let app =
+        crate::support::spawn_app_with(|c| c.api_token = Some("h5-secret-token".into())).await;
     let s = Service {
         base: app.url(""),
         _app: app,

@@ -1,4 +1,4 @@
-//! Load run (a benchmark, not a test): `cargo bench -p sar-e2e --bench load`, or
+//! Load run (a benchmark, not a test): `cargo bench -p sar-server --bench load`, or
 //! `scripts/load.sh`. Loopback only, bounded in every wait.
 //!
 //! Starts the real `sar` binary (release build, see `support::process`) on `127.0.0.1:0`
@@ -15,14 +15,17 @@
 //! At the end it checks that every mission is stored exactly once and succeeded (API:
 //! paged listing per batch, unique ids; database: one row and one frames blob per
 //! mission) and prints throughput, wrk's latency percentiles, viewer messages and memory.
+#[path = "../tests/support/mod.rs"]
+mod support;
+
 use std::collections::HashSet;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use sar_e2e::process::{self, ServerProcess};
 use serde_json::{Value, json};
+use support::process::{self, ServerProcess};
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
     std::env::var(name)

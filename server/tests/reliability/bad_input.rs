@@ -6,8 +6,8 @@
 //! serving (no panic) afterwards.
 use std::time::Duration;
 
+use crate::support::{TestApp, spawn_app_with};
 use futures::{SinkExt, StreamExt};
-use sar_e2e::{TestApp, spawn_app_with};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::{self, Message};
 

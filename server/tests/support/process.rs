@@ -2,12 +2,14 @@
 //! restart the server (crash, graceful stop, start-up errors, request ids in the log).
 //!
 //! # Finding the binary
-//! Cargo only exposes `CARGO_BIN_EXE_<name>` to the integration tests of the package that
-//! owns the binary, and `sar` belongs to `sar-server`, not to this crate. So
-//! [`sar_binary`] runs `cargo build -p sar-server --bin sar` once per test process (a
-//! no-op when it is up to date, and it keeps a stale binary from being tested) with the
-//! same profile as the test executable, then takes `target/<profile>/sar` next to the
-//! test executable (`target/<profile>/deps/<test>-<hash>`). `SAR_BIN` overrides both.
+//! Cargo builds `sar` before the integration tests and benches of its package and gives
+//! its path as `CARGO_BIN_EXE_sar`, so the binary under test is always the current one,
+//! built with the test's own profile.
+//!
+//! # Its environment
+//! The child's `SAR_*` variables are exactly those `sar serve` reads, taken from
+//! [`ServeConfig`]'s own flag definitions ([`serve_env_vars`]), so a new flag can never
+//! leak from the caller's shell into a test server.
 //!
 //! # Talking to it
 //! The child binds `127.0.0.1:0` and logs `serving on http://127.0.0.1:PORT`; [`start`]
@@ -15,87 +17,35 @@
 //! stderr are collected line by line ([`ServerProcess::logs`]). Every wait here is
 //! bounded by [`PROCESS_WAIT`]; a child still alive when its handle drops is killed.
 
+use std::ffi::{OsStr, OsString};
 use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+
+use clap::Args;
+use sar_server::config::ServeConfig;
 
 /// Upper bound of every wait on a child process (start-up, exit).
 pub const PROCESS_WAIT: Duration = Duration::from_secs(60);
 
-/// Environment variables of `sar serve` that must not leak from the caller's shell into
-/// a test server.
-const SAR_ENV: &[&str] = &[
-    "SAR_BIND",
-    "SAR_DB",
-    "SAR_WORKERS",
-    "SAR_QUEUE_CAPACITY",
-    "SAR_FRAME_RATE",
-    "SAR_MAX_BODY_BYTES",
-    "SAR_REQUEST_TIMEOUT_S",
-    "SAR_SHUTDOWN_GRACE_S",
-    "SAR_STATIC_DIR",
-    "SAR_API_TOKEN",
-    "SAR_PRIVATE",
-    "SAR_CORS_ORIGIN",
-];
-
-/// Path of an up-to-date `sar` binary (see the module docs).
-pub fn sar_binary() -> PathBuf {
-    static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        if let Ok(p) = std::env::var("SAR_BIN") {
-            return PathBuf::from(p);
-        }
-        let exe = std::env::current_exe().expect("test executable path");
-        // target/<profile>/deps/<test>-<hash> → target/<profile>
-        let profile_dir = exe
-            .parent()
-            .and_then(Path::parent)
-            .expect("test executable lives in target/<profile>/deps")
-            .to_path_buf();
-        let profile = profile_dir
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("debug")
-            .to_string();
-        let target_dir = profile_dir.parent().expect("target dir").to_path_buf();
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let mut cmd = Command::new(cargo);
-        cmd.args(["build", "-q", "-p", "sar-server", "--bin", "sar"])
-            .arg("--target-dir")
-            .arg(&target_dir)
-            .current_dir(env!("CARGO_MANIFEST_DIR"));
-        match profile.as_str() {
-            "debug" => {}
-            "release" => {
-                cmd.arg("--release");
-            }
-            other => {
-                cmd.args(["--profile", other]);
-            }
-        }
-        let status = cmd
-            .status()
-            .expect("running cargo build for the sar binary");
-        assert!(
-            status.success(),
-            "cargo build -p sar-server --bin sar failed"
-        );
-        let bin = profile_dir.join(format!("sar{}", std::env::consts::EXE_SUFFIX));
-        assert!(bin.exists(), "{} missing after the build", bin.display());
-        bin
-    })
-    .clone()
+/// The environment variables `sar serve` reads (`SAR_BIND`, `SAR_DB`, …), from the
+/// `env = …` of each flag of [`ServeConfig`].
+pub fn serve_env_vars() -> Vec<OsString> {
+    ServeConfig::augment_args(clap::Command::new("serve"))
+        .get_arguments()
+        .filter_map(|a| a.get_env())
+        .map(OsStr::to_os_string)
+        .collect()
 }
 
 /// A `Command` for the `sar` binary with a clean `SAR_*` environment, no `GLIBC_TUNABLES`, plain (uncoloured)
 /// INFO logs, and the repository's `static/` directory.
 pub fn sar_command() -> Command {
-    let mut cmd = Command::new(sar_binary());
-    for v in SAR_ENV {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_sar"));
+    for v in serve_env_vars() {
         cmd.env_remove(v);
     }
     // `sar` chooses its glibc tunables itself (see `sar_server::string_functions`).

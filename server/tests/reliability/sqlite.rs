@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use sar_e2e::{process, spawn_app, spawn_app_with};
+use crate::support::{process, spawn_app, spawn_app_with};
 use serde_json::json;
 use sqlx::Connection;
 

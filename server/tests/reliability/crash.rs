@@ -6,8 +6,8 @@
 use std::collections::{BTreeMap, HashSet};
 use std::time::Duration;
 
-use sar_e2e::process;
-use sar_e2e::spawn_app;
+use crate::support::process;
+use crate::support::spawn_app;
 use serde_json::{Value, json};
 
 /// The batch both runs execute: 2 teams × 5 seeds. `slam_ugv` runs take long enough

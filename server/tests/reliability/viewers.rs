@@ -6,8 +6,8 @@
 //! cut off after the send timeout instead of holding a server task forever.
 use std::time::Duration;
 
+use crate::support::{TestApp, spawn_app_with};
 use futures::StreamExt;
-use sar_e2e::{TestApp, spawn_app_with};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
 

@@ -2,11 +2,13 @@
 //! normal close — for two viewers of one mission at once; joining a finished mission gives
 //! snapshot + result; client messages get an error reply; non-WebSocket and unknown-mission
 //! requests get the documented 4xx.
+mod support;
+
 use std::time::Duration;
 
 use futures::{SinkExt, StreamExt};
-use sar_e2e::{TestApp, spawn_app};
 use serde_json::{Value, json};
+use support::{TestApp, spawn_app};
 use tokio_tungstenite::tungstenite::Message;
 
 /// Read every message until the server closes; bounded in time.

@@ -3,7 +3,7 @@
 //! queued missions, and invalid requests answered with the documented 4xx naming the field.
 use std::collections::HashSet;
 
-use sar_e2e::{spawn_app, spawn_app_in, spawn_app_with};
+use crate::support::{spawn_app, spawn_app_in, spawn_app_with};
 use serde_json::{Value, json};
 
 fn mission(team: &str, seed: u64) -> Value {
