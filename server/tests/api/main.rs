@@ -1,6 +1,7 @@
 //! The `api` area: the REST API on the real app (in-process, `127.0.0.1:0`, a temporary
 //! SQLite file) — health, missions, batches and comparisons, and the `openapi.yaml`
-//! contract checked against every answer. One test binary; each module is a suite.
+//! contract checked against every answer and by schemathesis, the MCAP recordings read back
+//! by an independent reader. One test binary; each module is a suite.
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -10,3 +11,5 @@ mod bench_tools;
 mod health;
 mod missions;
 mod openapi;
+mod recordings;
+mod schemathesis;

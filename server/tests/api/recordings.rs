@@ -15,8 +15,8 @@ use std::process::Command;
 use std::time::Duration;
 
 use futures::{SinkExt, StreamExt};
-use sar_e2e::process::run_to_exit;
-use sar_e2e::{TestApp, spawn_app, spawn_app_with};
+use crate::support::process::run_to_exit;
+use crate::support::{TestApp, spawn_app, spawn_app_with};
 use sar_server::recording::channels::{STATE_PERIOD_S, TF_WINDOW_S};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
@@ -36,7 +36,7 @@ fn python() -> PathBuf {
 /// The independent reader's view of `file`; `None` (after saying why) when the reader
 /// is not installed and not required.
 fn read_mcap(file: &Path) -> Option<Value> {
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("support/read_mcap.py");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/support/read_mcap.py");
     let out = Command::new(python())
         .arg(&script)
         .arg(file)
