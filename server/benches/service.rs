@@ -28,6 +28,9 @@
 //! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
 #[path = "../tests/support/mod.rs"]
 mod support;
+// The tools' unit tests and the parts only other benches use are compiled out here (their
+// tests run in the `api` test area).
+#[allow(dead_code, unused_imports)]
 mod tools;
 
 use std::time::{Duration, Instant};

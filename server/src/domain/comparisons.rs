@@ -247,33 +247,14 @@ mod tests {
     use sim_core::{Outcome, Team};
 
     fn result(scenario: &str, team: Team, t: Option<f64>) -> MissionResult {
-        MissionResult {
-            outcome: if t.is_some() {
-                Outcome::Success
-            } else {
-                Outcome::Timeout
-            },
-            mission_time_s: t,
-            search_time_s: Some(50.0),
-            rescue_time_s: t.map(|t| t - 50.0),
-            sim_time_s: t.unwrap_or(600.0),
-            wall_time_s: 1.0,
-            real_time_factor: 100.0,
-            steps: 10,
-            victims: vec![],
-            uav_path_m: 0.0,
-            ugv_path_m: 0.0,
-            ugv_collisions: 0,
-            false_detections: 0,
-            controller_done_s: None,
-            radio: Default::default(),
-            scenario: scenario.into(),
-            team,
-            detector: Detector::Frame,
-            seed: 0,
-            version: "t".into(),
-            options: Default::default(),
-        }
+        let outcome = if t.is_some() {
+            Outcome::Success
+        } else {
+            Outcome::Timeout
+        };
+        let mut r = crate::domain::stats::tests::run(team, outcome, t, Some(50.0));
+        r.scenario = scenario.into();
+        r
     }
 
     #[test]

@@ -206,6 +206,16 @@ impl QueryParams {
             })
             .transpose()
     }
+
+    /// `name` parsed as a UUID, 400 naming it when it is not one.
+    pub fn uuid(&self, name: &str) -> Result<Option<Uuid>, AppError> {
+        self.get(name)
+            .map(|v| {
+                Uuid::parse_str(v)
+                    .map_err(|_| AppError::bad_parameter(name, format!("'{v}' is not a UUID")))
+            })
+            .transpose()
+    }
 }
 
 /// Parse a UUID path parameter (400 naming `id`).

@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-use futures::{SinkExt, StreamExt};
 use crate::support::process::run_to_exit;
 use crate::support::{TestApp, spawn_app, spawn_app_with};
+use futures::{SinkExt, StreamExt};
 use sar_server::recording::channels::{STATE_PERIOD_S, TF_WINDOW_S};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;

@@ -278,7 +278,7 @@ async fn hostile_values_are_bound_as_parameters() {
     let (_, list) = app.get_json("/api/missions").await;
     assert_eq!(list["missions"].as_array().unwrap().len(), 1);
     // And no SQL in the repository is assembled from strings at run time.
-    let repo = include_str!("../server/src/store/sqlite/mod.rs");
+    let repo = include_str!("../../src/store/sqlite/mod.rs");
     for bad in [
         "query(&format!",
         "query(format!",

@@ -5,7 +5,6 @@ use axum::extract::State;
 use axum::response::Response;
 use serde::Serialize;
 use sim_core::Detector;
-use uuid::Uuid;
 
 use crate::AppState;
 use crate::domain::comparisons::{ComparisonGroup, compare, comparisons_csv};
@@ -16,13 +15,7 @@ use crate::store::ResultFilter;
 
 fn filter(q: &QueryParams) -> Result<ResultFilter, AppError> {
     q.check(&["scenario", "detector", "batch"])?;
-    let batch = q
-        .get("batch")
-        .map(|b| {
-            Uuid::parse_str(b)
-                .map_err(|_| AppError::bad_parameter("batch", format!("'{b}' is not a UUID")))
-        })
-        .transpose()?;
+    let batch = q.uuid("batch")?;
     Ok(ResultFilter {
         scenario: q.get("scenario").map(str::to_owned),
         detector: q.parse::<Detector>("detector")?,

@@ -8,7 +8,6 @@ use axum::http::{StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use sim_core::{Detector, Team};
-use uuid::Uuid;
 
 use crate::AppState;
 use crate::domain::comparisons::missions_csv;
@@ -91,13 +90,7 @@ pub fn parse_filter(q: &QueryParams) -> Result<MissionFilter, AppError> {
             })
         })
         .transpose()?;
-    let batch = q
-        .get("batch")
-        .map(|b| {
-            Uuid::parse_str(b)
-                .map_err(|_| AppError::bad_parameter("batch", format!("'{b}' is not a UUID")))
-        })
-        .transpose()?;
+    let batch = q.uuid("batch")?;
     Ok(MissionFilter {
         scenario: q.get("scenario").map(str::to_owned),
         team: q.parse::<Team>("team")?,

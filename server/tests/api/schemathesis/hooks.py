@@ -14,7 +14,7 @@ import pathlib
 
 import schemathesis
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
+ROOT = pathlib.Path(__file__).resolve().parents[4]
 BUILTINS = ["scenario-1", "scenario-2"]
 # The built-in arena as data: valid geometry for scenarios sent inline or stored.
 ARENA = json.loads((ROOT / "sim-core" / "data" / "scenario-1.json").read_text())

@@ -20,6 +20,8 @@
 //!   fewer than two, the ratio when either side has no values or a mean ≤ 0.
 //! - Non-finite inputs (NaN, ±∞) are ignored: they are not measurements.
 
+pub mod survival;
+
 use serde::{Deserialize, Serialize};
 use sim_core::{MissionResult, Outcome, Team};
 use statrs::distribution::{ContinuousCDF, StudentsT};
@@ -247,7 +249,7 @@ pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -353,7 +355,9 @@ mod tests {
         assert!(close(lo, 0.5 * (-h).exp(), 1e-12) && close(hi, 0.5 * h.exp(), 1e-12));
     }
 
-    fn run(
+    /// A result of `team` with these end points (scenario-1, seed 0), for tests here and
+    /// in the comparisons.
+    pub(crate) fn run(
         team: Team,
         outcome: Outcome,
         mission: Option<f64>,
