@@ -1,22 +1,15 @@
-//! Whole-mission benchmarks: every team × detector on both study scenarios, one whole
-//! mission per iteration (default options, seed 0, on_report). Throughput is reported in
-//! physics steps, so the real-time factor is `steps/s × 0.008`; the simulated time and
-//! the real-time factor of each configuration are also printed.
+//! Whole-mission benchmarks: the cases `sar bench` measures ([`sim_core::benchmark_cases`]:
+//! every detector with the study's protocol, each improvement alone and all together) on
+//! both study scenarios, one whole mission per iteration (seed 0). Throughput is reported
+//! in physics steps, so the real-time factor is `steps/s × 0.008`; the simulated time and
+//! the real-time factor of each case are also printed. `sar bench` adds the CPU-time
+//! factor and the rapier/ours split of the same cases.
 //!
 //! `cargo bench -p sim-core --bench missions`
 use std::time::Instant;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use sim_core::{Detector, MissionOptions, Team};
-
-fn configs() -> Vec<(Team, Detector)> {
-    vec![
-        (Team::UavUgv, Detector::Frame),
-        (Team::UavUgv, Detector::CenterPixel),
-        (Team::UavUgv, Detector::Supervisor),
-        (Team::SlamUgv, Detector::Frame),
-    ]
-}
+use sim_core::Team;
 
 fn missions(c: &mut Criterion) {
     for name in ["scenario-1", "scenario-2"] {
@@ -25,17 +18,14 @@ fn missions(c: &mut Criterion) {
         group.sample_size(10);
         group.warm_up_time(std::time::Duration::from_millis(500));
         group.measurement_time(std::time::Duration::from_secs(3));
-        for (team, detector) in configs() {
-            let options = MissionOptions {
-                team,
-                detector,
-                ..Default::default()
-            };
+        for options in Team::ALL.iter().flat_map(|&t| sim_core::benchmark_cases(t)) {
+            let (team, detector) = (options.team, options.detector);
             let t0 = Instant::now();
             let probe = sim_core::run(&scenario, &options).expect("valid mission");
             let wall = t0.elapsed().as_secs_f64();
             eprintln!(
-                "{name} {team} {detector}: {:?}, {:.1} s simulated in {:.1} ms → {:.0}× real time",
+                "{name} {team} {detector} {}: {:?}, {:.1} s simulated in {:.1} ms → {:.0}× real time",
+                options.protocol_name(),
                 probe.outcome,
                 probe.sim_time_s,
                 wall * 1e3,
@@ -43,8 +33,8 @@ fn missions(c: &mut Criterion) {
             );
             group.throughput(Throughput::Elements(probe.steps));
             let id = match team {
-                Team::UavUgv => format!("{team}/{detector}"),
-                Team::SlamUgv => team.to_string(),
+                Team::UavUgv => format!("{team}/{detector}/{}", options.protocol_name()),
+                Team::SlamUgv => format!("{team}/{}", options.protocol_name()),
             };
             group.bench_function(id, |b| {
                 b.iter(|| sim_core::run(&scenario, &options).expect("valid mission"))

@@ -36,7 +36,7 @@ pub mod world;
 pub use mission::{
     Detector, Event, Frame, Mission, MissionError, MissionOptions, MissionResult, Outcome,
     RadioOptions, RadioStats, STEP_S, Spotting, StepClock, StepPart, Team, UavFrame, UgvFrame,
-    UgvPlanner, UgvStart, VictimFrame, VictimSummary, VisitOrder, run,
+    UgvPlanner, UgvStart, VictimFrame, VictimSummary, VisitOrder, benchmark_cases, run,
 };
 pub use radio::{Delivery, RadioLink};
 pub use scenario::{Scenario, ScenarioError};

@@ -29,10 +29,7 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use serde::Serialize;
-use sim_core::{
-    Detector, Mission, MissionOptions, Outcome, Scenario, Spotting, StepClock, StepPart, Team,
-    UgvPlanner, VisitOrder,
-};
+use sim_core::{Detector, Mission, MissionOptions, Outcome, Scenario, StepClock, StepPart, Team};
 
 use super::CliError;
 use super::report::num;
@@ -182,7 +179,7 @@ pub fn bench_case(
         scenario: scenario.name.clone(),
         team: options.team,
         detector: (options.team == Team::UavUgv).then_some(options.detector),
-        protocol: protocol_name(options),
+        protocol: options.protocol_name(),
         outcome: r.outcome,
         mission_time_s: r.mission_time_s,
         missions,
@@ -199,73 +196,6 @@ pub fn bench_case(
     })
 }
 
-/// The name of a case's protocol: `reference`, or the improvements that are on.
-fn protocol_name(o: &MissionOptions) -> String {
-    let mut on = Vec::new();
-    if o.ugv_planner != UgvPlanner::Reference {
-        on.push(o.ugv_planner.as_str());
-    }
-    if o.spotting != Spotting::Reference {
-        on.push(o.spotting.as_str());
-    }
-    if o.visit_order != VisitOrder::Fifo {
-        on.push(o.visit_order.as_str());
-    }
-    if on.is_empty() {
-        "reference".into()
-    } else {
-        on.join("+")
-    }
-}
-
-/// The cases of one team: every detector with the study's protocol, then the default
-/// detector with each improvement alone and all together.
-fn cases(team: Team) -> Vec<MissionOptions> {
-    let base = MissionOptions {
-        team,
-        ..MissionOptions::default()
-    };
-    let detectors: &[Detector] = match team {
-        Team::UavUgv => Detector::ALL,
-        Team::SlamUgv => &[Detector::Frame],
-    };
-    let mut out: Vec<MissionOptions> = detectors
-        .iter()
-        .map(|&detector| MissionOptions {
-            detector,
-            ..base.clone()
-        })
-        .collect();
-    let planner = MissionOptions {
-        ugv_planner: UgvPlanner::GridAstar,
-        ..base.clone()
-    };
-    let ranged = MissionOptions {
-        spotting: Spotting::Ranged,
-        ..base.clone()
-    };
-    let nearest = MissionOptions {
-        visit_order: VisitOrder::Nearest,
-        ..base.clone()
-    };
-    out.push(planner);
-    if team == Team::SlamUgv {
-        out.push(ranged);
-    }
-    out.push(nearest);
-    out.push(MissionOptions {
-        ugv_planner: UgvPlanner::GridAstar,
-        spotting: if team == Team::SlamUgv {
-            Spotting::Ranged
-        } else {
-            Spotting::Reference
-        },
-        visit_order: VisitOrder::Nearest,
-        ..base
-    });
-    out
-}
-
 /// `sar bench`: every case on both built-in scenarios, as a table or JSON.
 pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     let budget = Duration::from_secs_f64(args.seconds_per_case);
@@ -273,7 +203,7 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     for name in sim_core::scenario::builtin_names() {
         let scenario = super::scenarios::builtin(name)?;
         for &team in Team::ALL {
-            for options in cases(team) {
+            for options in sim_core::benchmark_cases(team) {
                 let row = bench_case(&scenario, &options, budget)?;
                 if !args.json {
                     let shown = row.detector.map_or("n/a", Detector::as_str);

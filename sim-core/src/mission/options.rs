@@ -246,6 +246,74 @@ impl MissionOptions {
     }
 }
 
+impl MissionOptions {
+    /// The name of the protocol beside the study's: `reference`, or the improvements that
+    /// are on, joined by `+` (`grid_astar+ranged+nearest`).
+    pub fn protocol_name(&self) -> String {
+        let mut on = Vec::new();
+        if self.ugv_planner != UgvPlanner::Reference {
+            on.push(self.ugv_planner.as_str());
+        }
+        if self.spotting != Spotting::Reference {
+            on.push(self.spotting.as_str());
+        }
+        if self.visit_order != VisitOrder::Fifo {
+            on.push(self.visit_order.as_str());
+        }
+        if on.is_empty() {
+            "reference".into()
+        } else {
+            on.join("+")
+        }
+    }
+}
+
+/// The cases of one team that `sar bench` and `cargo bench -p sim-core` both measure:
+/// every detector (the drone team's) with the study's protocol, then the default detector
+/// with each improvement that applies alone, and all of them together.
+pub fn benchmark_cases(team: Team) -> Vec<MissionOptions> {
+    let base = MissionOptions {
+        team,
+        ..MissionOptions::default()
+    };
+    let detectors: &[Detector] = match team {
+        Team::UavUgv => Detector::ALL,
+        Team::SlamUgv => &[Detector::Frame],
+    };
+    let mut out: Vec<MissionOptions> = detectors
+        .iter()
+        .map(|&detector| MissionOptions {
+            detector,
+            ..base.clone()
+        })
+        .collect();
+    out.push(MissionOptions {
+        ugv_planner: UgvPlanner::GridAstar,
+        ..base.clone()
+    });
+    if team == Team::SlamUgv {
+        out.push(MissionOptions {
+            spotting: Spotting::Ranged,
+            ..base.clone()
+        });
+    }
+    out.push(MissionOptions {
+        visit_order: VisitOrder::Nearest,
+        ..base.clone()
+    });
+    out.push(MissionOptions {
+        ugv_planner: UgvPlanner::GridAstar,
+        spotting: if team == Team::SlamUgv {
+            Spotting::Ranged
+        } else {
+            Spotting::Reference
+        },
+        visit_order: VisitOrder::Nearest,
+        ..base
+    });
+    out
+}
+
 /// Longest `time_limit_s`, s: one simulated hour, ten times the study's default (longer
 /// runs are almost surely a typo, and would tie up a service's worker).
 pub const MAX_TIME_LIMIT_S: f64 = 3600.0;
