@@ -187,31 +187,41 @@ pub struct CommonOptions {
     pub avoid_timeout_s: Option<f64>,
 }
 
-impl MissionRequest {
-    /// The request's strong-baseline options.
-    pub fn protocol(&self) -> ProtocolRequest {
-        ProtocolRequest {
-            ugv_planner: self.ugv_planner,
-            spotting: self.spotting,
-            visit_order: self.visit_order,
-            approach_limit_m: self.approach_limit_m,
-            avoid_timeout_s: self.avoid_timeout_s,
+/// What single-mission and batch requests share: their mission-option fields, parsed by
+/// one [`CommonOptions::parse`].
+macro_rules! request_options {
+    ($($request:ty),*) => {$(
+        impl $request {
+            /// The request's strong-baseline options.
+            pub fn protocol(&self) -> ProtocolRequest {
+                ProtocolRequest {
+                    ugv_planner: self.ugv_planner,
+                    spotting: self.spotting,
+                    visit_order: self.visit_order,
+                    approach_limit_m: self.approach_limit_m,
+                    avoid_timeout_s: self.avoid_timeout_s,
+                }
+            }
+
+            /// The request's mission options with defaults filled in (the frame rate's is
+            /// the server's), checked once; errors name the field.
+            pub fn options(&self, default_frame_rate: f64) -> Result<CommonOptions, AppError> {
+                CommonOptions::parse(
+                    self.detector,
+                    self.ugv_start,
+                    self.noise,
+                    self.time_limit_s,
+                    self.frame_rate_hz,
+                    self.radio.clone(),
+                    self.protocol(),
+                    default_frame_rate,
+                )
+            }
         }
-    }
+    )*};
 }
 
-impl BatchRequest {
-    /// The request's strong-baseline options.
-    pub fn protocol(&self) -> ProtocolRequest {
-        ProtocolRequest {
-            ugv_planner: self.ugv_planner,
-            spotting: self.spotting,
-            visit_order: self.visit_order,
-            approach_limit_m: self.approach_limit_m,
-            avoid_timeout_s: self.avoid_timeout_s,
-        }
-    }
-}
+request_options!(MissionRequest, BatchRequest);
 
 impl CommonOptions {
     /// Apply defaults and check ranges; errors name the request field.

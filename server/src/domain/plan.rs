@@ -1,15 +1,15 @@
 //! Requests parsed into validated plans: a mission request or a batch request becomes the
 //! missions the queue stores, every default filled in and every field checked (mission
 //! options by sim-core's one validator, [`sim_core::MissionOptions::validate`], through
-//! [`CommonOptions::parse`]). Handlers call these and only translate HTTP around them.
+//! [`CommonOptions::parse`](crate::domain::model::CommonOptions::parse)). Handlers call these and only translate HTTP around them.
 
 use sim_core::Team;
 use uuid::Uuid;
 
 use crate::domain::catalog;
 use crate::domain::model::{
-    BatchRequest, BatchSpec, CommonOptions, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest,
-    MissionSpec, MissionStatus, NewBatch, NewMission, now_ms, parse_pace, random_seed,
+    BatchRequest, BatchSpec, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest, MissionSpec,
+    MissionStatus, NewBatch, NewMission, now_ms, parse_pace, random_seed,
 };
 use crate::http::error::AppError;
 use crate::store::MissionStore;
@@ -20,7 +20,7 @@ pub async fn build_mission(
     default_frame_rate: f64,
     req: MissionRequest,
 ) -> Result<NewMission, AppError> {
-    let protocol = req.protocol();
+    let common = req.options(default_frame_rate)?;
     let (name, inline) = match (req.scenario, req.scenario_spec) {
         (Some(_), Some(_)) => {
             return Err(AppError::invalid(
@@ -54,16 +54,6 @@ pub async fn build_mission(
             (spec.name.clone(), Some(spec))
         }
     };
-    let common = CommonOptions::parse(
-        req.detector,
-        req.ugv_start,
-        req.noise,
-        req.time_limit_s,
-        req.frame_rate_hz,
-        req.radio.clone(),
-        protocol,
-        default_frame_rate,
-    )?;
     let pace = parse_pace(req.pace)?;
     let seed = req.seed.unwrap_or_else(random_seed);
     Ok(NewMission {
@@ -102,7 +92,7 @@ pub async fn build_batch(
     default_frame_rate: f64,
     req: BatchRequest,
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
-    let protocol = req.protocol();
+    let common = req.options(default_frame_rate)?;
     let (scenarios, field) = match (req.scenario, req.scenarios) {
         (Some(_), Some(_)) => {
             return Err(AppError::invalid(
@@ -211,16 +201,6 @@ pub async fn build_batch(
             (start..start + count).collect()
         }
     };
-    let common = CommonOptions::parse(
-        req.detector,
-        req.ugv_start,
-        req.noise,
-        req.time_limit_s,
-        req.frame_rate_hz,
-        req.radio.clone(),
-        protocol,
-        default_frame_rate,
-    )?;
     let created_at = now_ms();
     let batch_id = Uuid::now_v7();
     // Seed-major order: a batch that is half done already holds both teams on the same
