@@ -281,6 +281,7 @@ paths:
         - { $ref: '#/components/parameters/scenario' }
         - { $ref: '#/components/parameters/detector' }
         - { $ref: '#/components/parameters/batch' }
+        - { $ref: '#/components/parameters/version' }
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
@@ -298,12 +299,13 @@ paths:
         - { $ref: '#/components/parameters/scenario' }
         - { $ref: '#/components/parameters/detector' }
         - { $ref: '#/components/parameters/batch' }
+        - { $ref: '#/components/parameters/version' }
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
         '200':
           description: |
-            Header `scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high,mean_controller_done_s,controller_done_ci95_low,controller_done_ci95_high`;
+            Header `scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high,mean_controller_done_s,controller_done_ci95_low,controller_done_ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_difference,rmst_difference_ci95_low,rmst_difference_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,protocol,version,scenario_hash`;
             empty cells for values that cannot be computed.
           content:
             text/csv:
@@ -478,6 +480,11 @@ components:
       name: batch
       in: query
       schema: { type: string, format: uuid }
+    version:
+      name: version
+      in: query
+      description: The sim-core version whose results are compared; `any` for every version (each in its own groups). Default the running version.
+      schema: { type: string, minLength: 1 }
   responses:
     BadRequest:
       description: Malformed JSON, or a bad query or path parameter (named in `field`).
@@ -905,9 +912,11 @@ components:
       type: object
       additionalProperties: false
       description: |
-        `n` counts finished runs (cancelled excluded); mission-time statistics are over the
-        successful runs (only they have a mission time); 95 % Student-t CI of the mean.
-      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95]
+        `n` counts finished runs (cancelled excluded). `rmst_s` and the curves count every
+        run, a failed one as not done by the time it stopped (censored); `mean_s`,
+        `median_s`, `std_s` and `ci95` are over the successful runs only (only they have a
+        mission time); 95 % Student-t CI of the mean.
+      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95, rmst_s, rmst_ci95, victims_curve, runs_curve]
       properties:
         n: { type: integer, minimum: 0 }
         succeeded: { type: integer, minimum: 0 }
@@ -928,6 +937,89 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/Interval' }
             - { type: 'null' }
+        rmst_s:
+          type: [number, 'null']
+          description: Restricted mean time to full rescue up to the time limit, s, over every run (Kaplan–Meier, failures censored); null without runs.
+        rmst_ci95:
+          oneOf:
+            - { $ref: '#/components/schemas/Interval' }
+            - { type: 'null' }
+        victims_curve:
+          type: array
+          description: Fraction of victims reached by time t (Kaplan–Meier over victims; at most 500 points).
+          items: { $ref: '#/components/schemas/CurvePoint' }
+        runs_curve:
+          type: array
+          description: Fraction of runs with every victim reached by time t (Kaplan–Meier over runs; at most 500 points).
+          items: { $ref: '#/components/schemas/CurvePoint' }
+    CurvePoint:
+      type: object
+      additionalProperties: false
+      required: [t, fraction, ci95]
+      properties:
+        t: { type: number, minimum: 0 }
+        fraction: { type: number, minimum: 0, maximum: 1 }
+        ci95:
+          description: 95 % band (log(−log) transform, Greenwood); null once every unit is done.
+          oneOf:
+            - { $ref: '#/components/schemas/Interval' }
+            - { type: 'null' }
+    RmstComparison:
+      type: object
+      additionalProperties: false
+      description: The drone team's RMST against the SLAM team's (independent samples).
+      required: [difference, difference_ci95, ratio, ratio_ci95]
+      properties:
+        difference: { type: number, description: 'uav_ugv − slam_ugv, s (< 0: the drone team is done sooner).' }
+        difference_ci95: { $ref: '#/components/schemas/Interval' }
+        ratio: { type: number, exclusiveMinimum: 0, description: 'uav_ugv / slam_ugv.' }
+        ratio_ci95: { $ref: '#/components/schemas/Interval' }
+    EffectSize:
+      type: object
+      additionalProperties: false
+      description: Vargha–Delaney A12 of the time to full rescue, failed runs ranked last.
+      required: [a12, ci95]
+      properties:
+        a12: { type: number, minimum: 0, maximum: 1, description: 'Probability that a uav_ugv run rescues everyone sooner than a slam_ugv run (0.5: no difference).' }
+        ci95:
+          description: DeLong 95 % interval; null with fewer than two runs a team.
+          oneOf:
+            - { $ref: '#/components/schemas/Interval' }
+            - { type: 'null' }
+    Protocol:
+      type: object
+      additionalProperties: false
+      description: |
+        Every option that changes what a team does. Both teams read the shared fields; only
+        the drone team reads `uav_ugv`'s, only the SLAM team `slam_ugv`'s (null when the
+        group has no run of that team).
+      required: [name, noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, uav_ugv, slam_ugv]
+      properties:
+        name: { type: string, description: '`reference`, or the improvements on, joined by `+`.' }
+        noise: { type: boolean }
+        time_limit_s: { type: number }
+        ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
+        visit_order: { $ref: '#/components/schemas/VisitOrder' }
+        avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
+        uav_ugv:
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [detector, ugv_start, radio]
+              properties:
+                detector: { $ref: '#/components/schemas/Detector' }
+                ugv_start: { $ref: '#/components/schemas/UgvStart' }
+                radio: { $ref: '#/components/schemas/RadioOptions' }
+            - { type: 'null' }
+        slam_ugv:
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [spotting, approach_limit_m]
+              properties:
+                spotting: { $ref: '#/components/schemas/Spotting' }
+                approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
+            - { type: 'null' }
     Ratio:
       type: object
       additionalProperties: false
@@ -942,10 +1034,14 @@ components:
     ComparisonGroup:
       type: object
       additionalProperties: false
-      required: [scenario, detector, teams, uav_slam_ratio]
+      description: One scenario content, one sim-core version, one protocol (results of different versions, contents or protocols are never pooled).
+      required: [scenario, scenario_hash, version, detector, protocol, teams, uav_slam_ratio, uav_slam_rmst, uav_sooner_a12]
       properties:
         scenario: { type: string }
+        scenario_hash: { type: string, description: SHA-256 of the scenario's JSON; empty for results stored before it was recorded. }
+        version: { type: string, description: The sim-core version of the runs. }
         detector: { $ref: '#/components/schemas/Detector' }
+        protocol: { $ref: '#/components/schemas/Protocol' }
         teams:
           type: object
           additionalProperties: false
@@ -954,8 +1050,17 @@ components:
             uav_ugv: { $ref: '#/components/schemas/TeamSummary' }
             slam_ugv: { $ref: '#/components/schemas/TeamSummary' }
         uav_slam_ratio:
+          description: Ratio of the mean mission times over the successful runs only.
           oneOf:
             - { $ref: '#/components/schemas/Ratio' }
+            - { type: 'null' }
+        uav_slam_rmst:
+          oneOf:
+            - { $ref: '#/components/schemas/RmstComparison' }
+            - { type: 'null' }
+        uav_sooner_a12:
+          oneOf:
+            - { $ref: '#/components/schemas/EffectSize' }
             - { type: 'null' }
     Comparisons:
       type: object
@@ -1171,7 +1276,10 @@ components:
         team: { $ref: '#/components/schemas/Team' }
         detector: { $ref: '#/components/schemas/Detector' }
         seed: { type: integer, minimum: 0 }
-        version: { type: string }
+        version: { type: string, description: The sim-core version that ran it. }
+        scenario_hash:
+          type: string
+          description: SHA-256 (hex) of the scenario's JSON it ran on; empty for results stored before it was recorded.
         options: { $ref: '#/components/schemas/MissionOptions' }
     UavFrame:
       type: object

@@ -393,6 +393,23 @@ fn positive_size(v: &[f64], max: f64) -> bool {
 }
 
 impl Scenario {
+    /// The scenario's content hash: SHA-256 of its JSON (fields in declaration order,
+    /// numbers as `serde_json` writes them), lower-case hex. A built-in and a custom
+    /// scenario of equal content hash alike; two contents under one name do not. Every
+    /// result carries it, so that comparisons never pool different arenas silently.
+    pub fn content_hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        use std::fmt::Write;
+        // A scenario is plain data: serialising it cannot fail.
+        let json = serde_json::to_vec(self).unwrap_or_default();
+        Sha256::digest(&json)
+            .iter()
+            .fold(String::with_capacity(64), |mut s, b| {
+                let _ = write!(s, "{b:02x}");
+                s
+            })
+    }
+
     /// Check everything the world and the controllers rely on; the first problem found is
     /// returned with its JSON path (`arena.size`, `obstacles[3].scale`,
     /// `victims[2].position`, …).

@@ -194,3 +194,52 @@ export function ratioChart(ratio, ci95) {
   g.append(svg('circle', { cx: x(ratio), cy, r: 5, fill: COLORS.uav_ugv, stroke: '#222' }));
   return g;
 }
+
+/**
+ * Rescue curves: for each team, the fraction of victims reached by time t (solid, with
+ * its 95 % band shaded) and of runs with every victim reached (dashed), as step lines
+ * from (0, 0). Points are the service's Kaplan–Meier steps `{t, fraction, ci95}`.
+ * @param {{team: string, victims: {t: number, fraction: number, ci95: ?[number, number]}[], runs: object[]}[]} series
+ * @param {?number} limit the time limit, s (the x axis ends there)
+ */
+export function curveChart(series, limit) {
+  const height = 190;
+  const top = 10;
+  const y0 = height - 42;
+  const tMax = Math.max(limit || 0, ...series.flatMap((s) => [...s.victims, ...s.runs].map((p) => p.t)), 1);
+  const ticks = niceTicks(0, tMax, 5);
+  const x1 = ticks[ticks.length - 1];
+  const x = (t) => LEFT + (t / x1) * (W - LEFT - RIGHT);
+  const y = (f) => y0 - f * (y0 - top);
+  // A step line from (0, 0); `extend`: on to the axis' end (a band stops at its last point).
+  const step = (pts, pick, extend = true) => {
+    let d = `M${x(0)},${y(0)}`;
+    for (const p of pts) d += ` H${x(p.t)} V${y(pick(p))}`;
+    return extend ? `${d} H${x(x1)}` : d;
+  };
+  const g = svg(
+    'svg',
+    { class: 'chart', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': 'Rescue curves: fraction of victims and of runs with every victim reached by time t, with 95 % bands' },
+    axis(x, y0, ticks, 'time s', height),
+    [0, 0.5, 1].map((f) => [
+      svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(f), y2: y(f), stroke: '#e3e6ea' }),
+      svg('text', { x: LEFT - 8, y: y(f) + 4, 'text-anchor': 'end' }, `${Math.round(f * 100)} %`),
+    ]),
+  );
+  for (const s of series) {
+    const color = COLORS[s.team];
+    const banded = s.victims.filter((p) => Array.isArray(p.ci95));
+    if (banded.length) {
+      const upper = step(banded, (p) => p.ci95[1], false);
+      const lower = banded.map((p) => `${x(p.t)},${y(p.ci95[0])}`).reverse().join(' L');
+      g.append(svg('path', { class: 'band', 'data-team': s.team, d: `${upper} V${y(banded[banded.length - 1].ci95[0])} L${lower} Z`, fill: color, 'fill-opacity': 0.12, stroke: 'none' }));
+    }
+    const last = (pts) => (pts.length ? pts[pts.length - 1].fraction : 0);
+    g.append(svg('path', { class: 'curve', 'data-team': s.team, 'data-kind': 'victims', 'data-last': last(s.victims), 'data-points': s.victims.length, d: step(s.victims, (p) => p.fraction), fill: 'none', stroke: color, 'stroke-width': 2 }));
+    g.append(svg('path', { class: 'curve', 'data-team': s.team, 'data-kind': 'runs', 'data-last': last(s.runs), 'data-points': s.runs.length, d: step(s.runs, (p) => p.fraction), fill: 'none', stroke: color, 'stroke-width': 1.5, 'stroke-dasharray': '5 3' }));
+  }
+  series.forEach((s, i) => {
+    g.append(svg('text', { x: LEFT + 8 + i * 170, y: top + 12, fill: COLORS[s.team], 'font-weight': 600 }, TEAM_LABEL[s.team]));
+  });
+  return g;
+}

@@ -266,6 +266,36 @@ pub fn format_report(r: &CompareReport) -> String {
             interval(q.ci95, 3)
         );
     }
+    // Failures counted: the restricted mean time to full rescue and the effect size.
+    let rmst = |t: &TeamStats| {
+        t.full_rescue_rmst.map_or("—".to_string(), |r| {
+            format!("{:.2} s, 95 % CI {}", r.value, interval(Some(r.ci95), 2))
+        })
+    };
+    let _ = writeln!(
+        s,
+        "Restricted mean time to full rescue up to the time limit (every run; a failed one counts as not done when it stopped): uav_ugv {}; slam_ugv {}",
+        rmst(&c.uav_ugv),
+        rmst(&c.slam_ugv)
+    );
+    if let Some(q) = &c.uav_slam_rmst {
+        let _ = writeln!(
+            s,
+            "UAV − SLAM restricted mean: {:.2} s, 95 % CI {}; ratio {:.3}, 95 % CI {}",
+            q.difference,
+            interval(Some(q.difference_ci95), 2),
+            q.ratio,
+            interval(Some(q.ratio_ci95), 3)
+        );
+    }
+    if let Some(e) = &c.uav_sooner_a12 {
+        let _ = writeln!(
+            s,
+            "A12 (probability that a uav_ugv run rescues everyone sooner than a slam_ugv run, failures last): {:.3}, 95 % CI {}",
+            e.a12,
+            interval(e.ci95, 3)
+        );
+    }
     let _ = writeln!(
         s,
         "Mission and rescue times are over successful runs only; search time over runs that finished their search; ctl done (when the UGV's controller believed it was done) over runs where it was."

@@ -1,22 +1,35 @@
-//! Team comparisons over stored results, per scenario × detector, and the CSV exports.
+//! Team comparisons over stored results, per protocol, and the CSV exports.
 //!
-//! The statistics themselves are [`crate::stats`]'s (shared with `sar compare`): per team
-//! `n` (every finished run, cancelled ones excluded), `succeeded` (outcome `success`),
-//! `success_rate`, and mean / median / sample std / 95 % Student-t CI of the mission time
-//! over the successful runs (only they have a mission time), mean search time over the
-//! runs that finished their search phase, mean rescue time over the successful runs, and
-//! the UAV/SLAM ratio of mean mission times with its log-scale delta-method CI.
+//! The statistics themselves are [`crate::domain::stats`]'s (shared with `sar compare`):
+//! per team `n` (every finished run, cancelled ones excluded), `succeeded` (outcome
+//! `success`), `success_rate`; the restricted mean time to full rescue (RMST, every run
+//! counted, a failed one censored when it stopped) and the rescue curves (Kaplan–Meier);
+//! and, labelled as over the successful runs only, mean / median / sample std / 95 %
+//! Student-t CI of the mission time, mean search and rescue times. Between the teams: the
+//! RMST difference and ratio, Vargha–Delaney A₁₂, and the ratio of mean mission times of
+//! the successful runs.
 //!
-//! Groups are keyed by scenario and detector only: runs that differ in `ugv_start`,
-//! `noise` or the time limit are pooled. Filter by `batch` to compare one protocol.
+//! # Groups compare like with like
+//! A group is one scenario *content* (its name and [`sim_core::Scenario::content_hash`]),
+//! one sim-core version, and one protocol: every option that changes what a team does.
+//! Both teams read `noise`, `time_limit_s`, `ugv_planner`, `visit_order` and
+//! `avoid_timeout_s`; only the drone team reads `detector`, `ugv_start` and `radio`; only
+//! the SLAM team reads `spotting` and `approach_limit_m` (sim-core's `mission/teams.rs`).
+//! So the drone-team runs of one drone protocol meet the SLAM runs of one SLAM protocol
+//! whenever their shared options agree: a SLAM run serves every detector it was not
+//! affected by. Seeds, frame rates and pacing do not split groups.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
-use sim_core::{Detector, MissionResult};
+use sim_core::{
+    Detector, MissionOptions, MissionResult, RadioOptions, Spotting, Team, UgvPlanner, UgvStart,
+    VisitOrder,
+};
 
 use crate::domain::model::MissionRecord;
-use crate::domain::stats::{Ratio, TeamStats, compare_teams};
+use crate::domain::stats::survival::{EffectSize, RmstComparison};
+use crate::domain::stats::{CurvePoint, Ratio, TeamStats, compare_teams};
 
 /// One team's figures in a comparison group.
 #[derive(Debug, Clone, Serialize)]
@@ -27,7 +40,8 @@ pub struct TeamSummary {
     pub succeeded: usize,
     /// `succeeded / n`, null when `n == 0`.
     pub success_rate: Option<f64>,
-    /// Mean mission time of the successful runs, s.
+    /// Mean mission time over the successful runs only, s (a team that often fails looks
+    /// as fast as its lucky runs here: see `rmst_s`).
     pub mean_s: Option<f64>,
     /// Median mission time, s.
     pub median_s: Option<f64>,
@@ -43,6 +57,15 @@ pub struct TeamSummary {
     pub mean_controller_done_s: Option<f64>,
     /// 95 % CI of that mean, `[low, high]` s.
     pub controller_done_ci95: Option<[f64; 2]>,
+    /// Restricted mean time to full rescue up to the time limit over every run, s (a
+    /// failed run counts as not done when it stopped); null without runs.
+    pub rmst_s: Option<f64>,
+    /// Its 95 % CI, `[low, high]` s.
+    pub rmst_ci95: Option<[f64; 2]>,
+    /// Fraction of victims reached by time t (Kaplan–Meier, 95 % band).
+    pub victims_curve: Vec<CurvePoint>,
+    /// Fraction of runs with every victim reached by time t.
+    pub runs_curve: Vec<CurvePoint>,
 }
 
 impl From<&TeamStats> for TeamSummary {
@@ -59,6 +82,10 @@ impl From<&TeamStats> for TeamSummary {
             mean_rescue_s: t.rescue_time_s.mean,
             mean_controller_done_s: t.controller_done_s.mean,
             controller_done_ci95: t.controller_done_s.ci95,
+            rmst_s: t.full_rescue_rmst.map(|r| r.value),
+            rmst_ci95: t.full_rescue_rmst.map(|r| r.ci95),
+            victims_curve: t.victims_curve.clone(),
+            runs_curve: t.runs_curve.clone(),
         }
     }
 }
@@ -72,46 +99,209 @@ pub struct TeamsSummary {
     pub slam_ugv: TeamSummary,
 }
 
-/// One scenario × detector comparison.
+/// The options both teams read (see the module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SharedProtocol {
+    /// Sensor noise on.
+    pub noise: bool,
+    /// Time limit, s.
+    pub time_limit_s: f64,
+    /// How the UGV finds its way.
+    pub ugv_planner: UgvPlanner,
+    /// Order of victim visits.
+    pub visit_order: VisitOrder,
+    /// Blind-detour timeout, s (`null`: none).
+    pub avoid_timeout_s: Option<f64>,
+}
+
+/// The options only the drone team reads.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DroneProtocol {
+    /// UAV detector.
+    pub detector: Detector,
+    /// When the UGV sets off.
+    pub ugv_start: UgvStart,
+    /// Radio link.
+    pub radio: RadioOptions,
+}
+
+/// The options only the SLAM team reads.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SlamProtocol {
+    /// Where a spotted victim is placed.
+    pub spotting: Spotting,
+    /// APPROACH limit, m (`null`: none).
+    pub approach_limit_m: Option<f64>,
+}
+
+/// A group's protocol: the shared options, and each team's own (`null` when the group has
+/// no run of that team).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Protocol {
+    /// `reference`, or the improvements on (`grid_astar+ranged+nearest`).
+    pub name: String,
+    /// Options both teams read.
+    #[serde(flatten)]
+    pub shared: SharedProtocol,
+    /// The drone team's own options.
+    pub uav_ugv: Option<DroneProtocol>,
+    /// The SLAM team's own options.
+    pub slam_ugv: Option<SlamProtocol>,
+}
+
+impl SharedProtocol {
+    fn of(o: &MissionOptions) -> Self {
+        Self {
+            noise: o.noise,
+            time_limit_s: o.time_limit_s,
+            ugv_planner: o.ugv_planner,
+            visit_order: o.visit_order,
+            avoid_timeout_s: o.avoid_timeout_s,
+        }
+    }
+}
+
+/// One comparison group: a scenario content, a version, a protocol.
 #[derive(Debug, Clone, Serialize)]
 pub struct ComparisonGroup {
     /// Scenario name.
     pub scenario: String,
-    /// Detector (the `supervisor` detector is an oracle: label it so when showing it).
+    /// Its content hash (empty for results stored before hashes were recorded).
+    pub scenario_hash: String,
+    /// The sim-core version of the runs.
+    pub version: String,
+    /// The drone team's detector (or the recorded one of a group of SLAM runs alone);
+    /// the `supervisor` detector is an oracle: label it so when showing it.
     pub detector: Detector,
+    /// Every option that changes behaviour.
+    pub protocol: Protocol,
     /// Per team.
     pub teams: TeamsSummary,
-    /// Mean mission time of `uav_ugv` / of `slam_ugv` (< 1: the drone team is faster),
-    /// with its 95 % CI; null unless both teams have a success.
+    /// Mean mission time of `uav_ugv` / of `slam_ugv` over the successful runs only (< 1:
+    /// the drone team is faster), with its 95 % CI; null unless both teams have a success.
     pub uav_slam_ratio: Option<Ratio>,
+    /// Restricted mean times to full rescue compared, failures counted.
+    pub uav_slam_rmst: Option<RmstComparison>,
+    /// Probability that a drone-team run rescues everyone sooner than a SLAM run.
+    pub uav_sooner_a12: Option<EffectSize>,
 }
 
-/// Group results by scenario × detector (sorted) and compare the teams in each.
+/// Group results by scenario content, version and protocol (module docs; sorted) and
+/// compare the teams in each.
 pub fn compare(results: Vec<MissionResult>) -> Vec<ComparisonGroup> {
-    let mut groups: BTreeMap<(String, &'static str), (Detector, Vec<MissionResult>)> =
-        BTreeMap::new();
+    // (scenario, hash, version, shared options) → the runs of each team by its own options.
+    type Runs = BTreeMap<String, Vec<MissionResult>>;
+    type Key = (String, String, String, String);
+    let mut groups: BTreeMap<Key, (SharedProtocol, Runs, Runs)> = BTreeMap::new();
     for r in results {
-        groups
-            .entry((r.scenario.clone(), r.detector.as_str()))
-            .or_insert_with(|| (r.detector, Vec::new()))
-            .1
-            .push(r);
+        let shared = SharedProtocol::of(&r.options);
+        let entry = groups
+            .entry((
+                r.scenario.clone(),
+                r.scenario_hash.clone(),
+                r.version.clone(),
+                key(&shared),
+            ))
+            .or_insert_with(|| (shared, Runs::new(), Runs::new()));
+        let (own, side) = match r.team {
+            Team::UavUgv => (key(&drone(&r.options)), &mut entry.1),
+            Team::SlamUgv => (key(&slam(&r.options)), &mut entry.2),
+        };
+        side.entry(own).or_default().push(r);
     }
-    groups
-        .into_iter()
-        .map(|((scenario, _), (detector, rs))| {
-            let c = compare_teams(&rs);
-            ComparisonGroup {
-                scenario,
-                detector,
-                teams: TeamsSummary {
-                    uav_ugv: (&c.uav_ugv).into(),
-                    slam_ugv: (&c.slam_ugv).into(),
-                },
-                uav_slam_ratio: c.uav_slam_ratio,
+    let mut out = Vec::new();
+    for ((scenario, scenario_hash, version, _), (shared, uav, slam_runs)) in groups {
+        let none = Vec::new();
+        let uav_sides: Vec<&Vec<MissionResult>> = if uav.is_empty() {
+            vec![&none]
+        } else {
+            uav.values().collect()
+        };
+        let slam_sides: Vec<&Vec<MissionResult>> = if slam_runs.is_empty() {
+            vec![&none]
+        } else {
+            slam_runs.values().collect()
+        };
+        for u in &uav_sides {
+            for s in &slam_sides {
+                let rs: Vec<MissionResult> = u.iter().chain(s.iter()).cloned().collect();
+                let Some(first) = rs.first() else { continue };
+                let c = compare_teams(&rs);
+                let mut naming = first.options.clone();
+                if let Some(r) = s.first() {
+                    naming.spotting = r.options.spotting;
+                }
+                let drone_protocol = u.first().map(|r| drone(&r.options));
+                out.push(ComparisonGroup {
+                    scenario: scenario.clone(),
+                    scenario_hash: scenario_hash.clone(),
+                    version: version.clone(),
+                    detector: drone_protocol
+                        .as_ref()
+                        .map_or(first.detector, |d| d.detector),
+                    protocol: Protocol {
+                        name: naming.protocol_name(),
+                        shared: shared.clone(),
+                        uav_ugv: drone_protocol,
+                        slam_ugv: s.first().map(|r| slam(&r.options)),
+                    },
+                    teams: TeamsSummary {
+                        uav_ugv: (&c.uav_ugv).into(),
+                        slam_ugv: (&c.slam_ugv).into(),
+                    },
+                    uav_slam_ratio: c.uav_slam_ratio,
+                    uav_slam_rmst: c.uav_slam_rmst,
+                    uav_sooner_a12: c.uav_sooner_a12,
+                });
             }
-        })
-        .collect()
+        }
+    }
+    out
+}
+
+fn drone(o: &MissionOptions) -> DroneProtocol {
+    DroneProtocol {
+        detector: o.detector,
+        ugv_start: o.ugv_start,
+        radio: o.radio.clone(),
+    }
+}
+
+fn slam(o: &MissionOptions) -> SlamProtocol {
+    SlamProtocol {
+        spotting: o.spotting,
+        approach_limit_m: o.approach_limit_m,
+    }
+}
+
+/// Which sim-core versions a comparison reads: results of different versions are
+/// grouped apart anyway; by default only the running version's are compared.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Versions {
+    /// [`sim_core::VERSION`] (the default).
+    Current,
+    /// Every version (`version=any`), each in its own groups.
+    Any,
+    /// One version.
+    Only(String),
+}
+
+impl Versions {
+    /// The results of the selected versions.
+    pub fn select(&self, mut results: Vec<MissionResult>) -> Vec<MissionResult> {
+        match self {
+            Versions::Any => {}
+            Versions::Current => results.retain(|r| r.version == sim_core::VERSION),
+            Versions::Only(v) => results.retain(|r| &r.version == v),
+        }
+        results
+    }
+}
+
+/// A grouping key: a protocol part's JSON (fields in declaration order, so equal parts
+/// give equal keys, and keys sort deterministically).
+fn key(part: &impl Serialize) -> String {
+    serde_json::to_string(part).unwrap_or_default()
 }
 
 fn num(v: Option<f64>) -> String {
@@ -135,12 +325,13 @@ fn csv_document(header: &str, rows: impl Iterator<Item = Vec<String>>) -> String
 }
 
 /// Header of `GET /api/comparisons.csv`.
-pub const COMPARISON_CSV_HEADER: &str = "scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high,mean_controller_done_s,controller_done_ci95_low,controller_done_ci95_high";
+pub const COMPARISON_CSV_HEADER: &str = "scenario,detector,team,n,succeeded,success_rate,mean_s,median_s,std_s,ci95_low,ci95_high,mean_search_s,mean_rescue_s,uav_slam_ratio,ratio_ci95_low,ratio_ci95_high,mean_controller_done_s,controller_done_ci95_low,controller_done_ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_difference,rmst_difference_ci95_low,rmst_difference_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,protocol,version,scenario_hash";
 
 /// One row per group × team.
 pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
     let rows = groups.iter().flat_map(|g| {
         let ratio = g.uav_slam_ratio.as_ref();
+        let (rmst, a12) = (g.uav_slam_rmst, g.uav_sooner_a12);
         [
             ("uav_ugv", &g.teams.uav_ugv),
             ("slam_ugv", &g.teams.slam_ugv),
@@ -166,6 +357,21 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
                 num(t.mean_controller_done_s),
                 num(t.controller_done_ci95.map(|c| c[0])),
                 num(t.controller_done_ci95.map(|c| c[1])),
+                num(t.rmst_s),
+                num(t.rmst_ci95.map(|c| c[0])),
+                num(t.rmst_ci95.map(|c| c[1])),
+                num(rmst.map(|r| r.difference)),
+                num(rmst.map(|r| r.difference_ci95[0])),
+                num(rmst.map(|r| r.difference_ci95[1])),
+                num(rmst.map(|r| r.ratio)),
+                num(rmst.map(|r| r.ratio_ci95[0])),
+                num(rmst.map(|r| r.ratio_ci95[1])),
+                num(a12.map(|e| e.a12)),
+                num(a12.and_then(|e| e.ci95).map(|c| c[0])),
+                num(a12.and_then(|e| e.ci95).map(|c| c[1])),
+                g.protocol.name.clone(),
+                g.version.clone(),
+                g.scenario_hash.clone(),
             ]
         })
     });
@@ -244,7 +450,7 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sim_core::{Outcome, Team};
+    use sim_core::Outcome;
 
     fn result(scenario: &str, team: Team, t: Option<f64>) -> MissionResult {
         let outcome = if t.is_some() {
@@ -283,6 +489,105 @@ mod tests {
                 .unwrap()
                 .starts_with("a,frame,uav_ugv,2,2,1,110,")
         );
+    }
+
+    /// Drone runs of two detectors and SLAM runs of one spotting method make two groups,
+    /// each with every SLAM run (SLAM runs do not read the detector); another spotting
+    /// method, another scenario content or another version is a group of its own.
+    #[test]
+    fn groups_compare_like_with_like() {
+        let at = |team: Team, detector: Detector, spotting: Spotting| {
+            let mut r = result("a", team, Some(100.0));
+            r.options.detector = detector;
+            r.detector = detector;
+            r.options.spotting = spotting;
+            r
+        };
+        use Detector::{CenterPixel, Frame};
+        use Spotting::{Ranged, Reference};
+        let mut rs = vec![
+            at(Team::UavUgv, Frame, Reference),
+            at(Team::UavUgv, CenterPixel, Reference),
+            at(Team::SlamUgv, Frame, Reference),
+            at(Team::SlamUgv, CenterPixel, Reference),
+        ];
+        let g = compare(rs.clone());
+        assert_eq!(g.len(), 2, "{g:#?}");
+        for group in &g {
+            assert_eq!(group.teams.uav_ugv.n, 1);
+            assert_eq!(group.teams.slam_ugv.n, 2, "SLAM runs serve every detector");
+            assert_eq!(group.protocol.name, "reference");
+        }
+        assert_eq!(
+            g.iter().map(|g| g.detector).collect::<Vec<_>>(),
+            vec![CenterPixel, Frame]
+        );
+        // A ranged SLAM run splits the SLAM side: 2 drone protocols × 2 SLAM protocols.
+        rs.push(at(Team::SlamUgv, Frame, Ranged));
+        let g = compare(rs.clone());
+        assert_eq!(g.len(), 4);
+        assert!(g.iter().any(|g| g.protocol.name == "ranged"
+            && g.teams.slam_ugv.n == 1
+            && g.protocol.slam_ugv.as_ref().unwrap().spotting == Ranged));
+        // One name, two contents; and another version.
+        let mut other = at(Team::UavUgv, Frame, Reference);
+        other.scenario_hash = "beef".into();
+        let mut old = at(Team::UavUgv, Frame, Reference);
+        old.version = "0.0.1".into();
+        let g = compare(vec![
+            other.clone(),
+            old.clone(),
+            at(Team::UavUgv, Frame, Reference),
+        ]);
+        assert_eq!(g.len(), 3);
+        assert_eq!(
+            Versions::Current
+                .select(vec![old.clone(), other.clone()])
+                .len(),
+            1
+        );
+        assert_eq!(
+            Versions::Any.select(vec![old.clone(), other.clone()]).len(),
+            2
+        );
+        assert_eq!(
+            Versions::Only("0.0.1".into()).select(vec![old, other])[0].version,
+            "0.0.1"
+        );
+    }
+
+    /// A team that fails most of the time looks as fast as its lucky runs by the mean over
+    /// successes; the RMST and A12 count the failures.
+    #[test]
+    fn failures_count_in_rmst_and_a12() {
+        let mut rs: Vec<MissionResult> = (0..10)
+            .map(|i| result("a", Team::UavUgv, Some(100.0 + i as f64)))
+            .collect();
+        // SLAM: 3 fast successes, 7 timeouts at the 600 s limit.
+        rs.extend((0..3).map(|i| result("a", Team::SlamUgv, Some(60.0 + i as f64))));
+        rs.extend((0..7).map(|_| result("a", Team::SlamUgv, None)));
+        let g = &compare(rs)[0];
+        let (uav, slam) = (&g.teams.uav_ugv, &g.teams.slam_ugv);
+        assert!(
+            slam.mean_s.unwrap() < uav.mean_s.unwrap(),
+            "the mean flatters SLAM"
+        );
+        // RMST: UAV = mean of its times (all done); SLAM = (60+61+62)/10 + 0.7·600 … by
+        // the KM: S drops 0.1 at 60, 61, 62 then stays 0.7 to 600.
+        assert!((uav.rmst_s.unwrap() - 104.5).abs() < 1e-9);
+        let want = 60.0 + 0.9 * 1.0 + 0.8 * 1.0 + 0.7 * (600.0 - 62.0);
+        assert!(
+            (slam.rmst_s.unwrap() - want).abs() < 1e-9,
+            "{:?}",
+            slam.rmst_s
+        );
+        let rmst = g.uav_slam_rmst.unwrap();
+        assert!(rmst.difference < 0.0 && rmst.ratio < 1.0);
+        // A12: each UAV run beats the 7 timeouts and loses to the 3 fast ones.
+        assert!((g.uav_sooner_a12.unwrap().a12 - 0.7).abs() < 1e-12);
+        // The curves: every UAV run done by 109 s; 30 % of SLAM runs ever.
+        assert_eq!(uav.runs_curve.last().unwrap().fraction, 1.0);
+        assert!((slam.runs_curve.last().unwrap().fraction - 0.3).abs() < 1e-12);
     }
 
     #[test]

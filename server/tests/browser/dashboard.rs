@@ -297,7 +297,44 @@ async fn compare_page_shows_both_teams_after_a_small_batch() -> anyhow::Result<(
             }
             None => assert_eq!(mean, "", "{team}: no mean without a success"),
         }
+        // Failures counted: the restricted mean time and the rescue curves, as computed.
+        let rmst = b
+            .js(&format!(
+                "return document.querySelector('.cmp-team[data-team={team}]').dataset.rmst;"
+            ))
+            .await?;
+        let shown: f64 = rmst.as_str().unwrap_or_default().parse()?;
+        let want = t["rmst_s"].as_f64().expect("rmst_s with runs");
+        assert!(
+            (shown - want).abs() < 1e-9,
+            "{team}: RMST {shown} vs API {want}"
+        );
+        for kind in ["victims", "runs"] {
+            let drawn = b
+                .js(&format!(
+                    "const c = document.querySelector('path.curve[data-team={team}][data-kind={kind}]');\
+                     return c && [Number(c.dataset.points), Number(c.dataset.last)];"
+                ))
+                .await?;
+            let curve = t[format!("{kind}_curve")].as_array().expect("curve");
+            let last = curve
+                .last()
+                .map_or(0.0, |p| p["fraction"].as_f64().unwrap());
+            assert_eq!(
+                drawn[0].as_u64(),
+                Some(curve.len() as u64),
+                "{team} {kind}: {drawn}"
+            );
+            assert!(
+                (drawn[1].as_f64().unwrap() - last).abs() < 1e-12,
+                "{team} {kind}"
+            );
+        }
     }
+    let protocol = b
+        .js("return document.querySelector('.cmp-group').dataset.protocol;")
+        .await?;
+    assert_eq!(protocol, group["protocol"]["name"]);
     shot(&b, "compare").await?;
     b.resize(390, 844).await?;
     shot(&b, "compare-390").await?;

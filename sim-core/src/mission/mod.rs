@@ -194,6 +194,7 @@ enum TeamAgents {
 /// ```
 pub struct Mission {
     scenario_name: String,
+    scenario_hash: String,
     steps: u64,
     world: crate::world::World,
     shared: Shared,
@@ -249,6 +250,7 @@ impl Mission {
         let n = victims.len();
         Ok(Self {
             scenario_name: scenario.name.clone(),
+            scenario_hash: scenario.content_hash(),
             steps: 0,
             world,
             shared: Shared {
@@ -573,6 +575,7 @@ impl Mission {
             detector: options.detector,
             seed: options.seed,
             version: crate::VERSION.to_string(),
+            scenario_hash: self.scenario_hash.clone(),
             options: options.clone(),
         }
     }

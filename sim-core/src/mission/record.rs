@@ -114,6 +114,10 @@ pub struct MissionResult {
     pub seed: u64,
     /// sim-core version.
     pub version: String,
+    /// [`crate::Scenario::content_hash`] of the scenario it ran on (empty in results
+    /// stored before it was recorded).
+    #[serde(default)]
+    pub scenario_hash: String,
     /// All options, for exact replay.
     pub options: MissionOptions,
 }

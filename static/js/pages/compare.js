@@ -1,13 +1,16 @@
-// Compare page: per scenario × detector, the two teams side by side — mission-time
-// distribution (box + strip plot of the successful runs), mean with its 95 % CI, success
-// rate, mean search vs rescue time (stacked bars), and the UAV/SLAM ratio of mean mission
-// times with its CI. Numbers come from GET /api/comparisons (computed by the service);
-// the individual times of the strip plot from GET /api/missions.
+// Compare page: per scenario content × version × protocol (every option that changes
+// behaviour), the two teams side by side — the rescue curves (fraction of victims, and of
+// runs with every victim, reached by time t, Kaplan–Meier with 95 % bands: failed runs
+// count), the restricted mean time to full rescue with its CI, A12, success rate, the
+// mission-time distribution of the successful runs (box + strip plot), mean search vs
+// rescue time, and the UAV/SLAM ratio of mean mission times of the successful runs.
+// Numbers come from GET /api/comparisons (computed by the service); the individual times
+// of the strip plot from GET /api/missions (the runs of each group's protocol).
 // With `?batch=ID` it follows that batch's progress and refreshes until it is done.
 
 import { el, fmtN, fmtPct, fmtS, query, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { get, listAll, listScenarios } from '../api.js';
-import { distributionChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
+import { curveChart, distributionChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
 
 const TEAMS = ['uav_ugv', 'slam_ugv'];
 const REFRESH_MS = 2000;
@@ -44,7 +47,40 @@ export function normTeam(t) {
     ci95: interval(t.ci95 ?? t.ci95_s ?? mt.ci95, mean),
     search: num(t.mean_search_s ?? st.mean),
     rescue: num(t.mean_rescue_s ?? rt.mean),
+    rmst: num(t.rmst_s),
+    rmst_ci95: interval(t.rmst_ci95, num(t.rmst_s)),
+    victims_curve: Array.isArray(t.victims_curve) ? t.victims_curve : [],
+    runs_curve: Array.isArray(t.runs_curve) ? t.runs_curve : [],
   };
+}
+
+/** Whether a finished mission belongs to a comparison group: its scenario content,
+ * version, the shared options and its own team's options (as the service groups). */
+export function memberOf(g, m) {
+  const r = m.result;
+  const o = r && r.options;
+  const p = g.protocol;
+  if (!o || !p || r.scenario !== g.scenario) return false;
+  if ((r.version || '') !== (g.version || '') || (r.scenario_hash || '') !== (g.scenario_hash || '')) return false;
+  const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null);
+  if (!['noise', 'time_limit_s', 'ugv_planner', 'visit_order', 'avoid_timeout_s'].every((k) => same(o[k], p[k]))) return false;
+  if (r.team === 'uav_ugv') return !!p.uav_ugv && ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k]));
+  return !!p.slam_ugv && ['spotting', 'approach_limit_m'].every((k) => same(o[k], p.slam_ugv[k]));
+}
+
+/** A group's protocol in words: what differs from the study's defaults is named. */
+export function protocolText(g) {
+  const p = g.protocol;
+  if (!p) return `detector ${DETECTOR_LABEL[g.detector] || g.detector}`;
+  const parts = [];
+  if (p.uav_ugv) parts.push(`detector ${DETECTOR_LABEL[p.uav_ugv.detector] || p.uav_ugv.detector}`, `UGV start ${p.uav_ugv.ugv_start}`);
+  parts.push(`protocol ${p.name}`, `noise ${p.noise ? 'on' : 'off'}`, `limit ${fmtN(p.time_limit_s, 0)} s`);
+  if (p.uav_ugv && p.uav_ugv.radio) {
+    const radio = p.uav_ugv.radio;
+    if (radio.loss > 0) parts.push(`radio loss ${fmtPct(radio.loss)}`);
+    if (radio.range_m !== null && radio.range_m !== undefined) parts.push(`radio range ${radio.range_m} m`);
+  }
+  return parts.join(' · ');
 }
 
 /** Normalise one scenario × detector group of the comparisons answer. */
@@ -64,9 +100,14 @@ export function normGroup(g) {
   }
   return {
     scenario: g.scenario,
+    scenario_hash: g.scenario_hash || '',
+    version: g.version || '',
     detector: g.detector || 'frame',
+    protocol: g.protocol || null,
     teams: Object.fromEntries(TEAMS.map((t) => [t, normTeam(pick(t))])),
     ratio,
+    rmst: g.uav_slam_rmst || null,
+    a12: g.uav_sooner_a12 || null,
   };
 }
 
@@ -83,13 +124,15 @@ function outcomeText(counts) {
 function teamCard(team, s, outcomes) {
   const color = COLORS[team];
   const meanText = s && s.mean !== null ? fmtS(s.mean) : '–';
+  const rmstText = s && s.rmst !== null ? `${fmtS(s.rmst)}${s.rmst_ci95 ? ` (95 % CI ${fmtN(s.rmst_ci95[0], 1)} – ${fmtN(s.rmst_ci95[1], 1)})` : ''}` : '–';
   const ciText = s && s.ci95 ? `95 % CI ${fmtN(s.ci95[0], 1)} – ${fmtN(s.ci95[1], 1)} s` : 'CI needs ≥ 2 successes';
   return el(
     'div',
-    { class: 'cmp-team', style: `border-color:${color}`, 'data-team': team, 'data-n': s ? s.n : 0, 'data-mean': s && s.mean !== null ? s.mean : '' },
+    { class: 'cmp-team', style: `border-color:${color}`, 'data-team': team, 'data-n': s ? s.n : 0, 'data-mean': s && s.mean !== null ? s.mean : '', 'data-rmst': s && s.rmst !== null ? s.rmst : '' },
     el('h3', {}, el('span', { class: 'team-dot', style: `background:${color}` }), TEAM_LABEL[team]),
-    el('div', { class: 'big', 'aria-label': 'mean mission time' }, meanText),
-    el('div', { class: 'small muted' }, ciText),
+    el('div', { class: 'small muted' }, 'mean time to full rescue, every run (restricted to the limit)'),
+    el('div', { class: 'big rmst', 'aria-label': 'restricted mean time to full rescue' }, rmstText),
+    el('div', { class: 'small muted' }, `mean of the successful runs only: ${meanText}; ${ciText}`),
     el(
       'dl',
       { class: 'kv small' },
@@ -121,31 +164,61 @@ function ratioText(ratio) {
     else if (lo > 1) verdict = ': the ground robot alone is faster.';
     else verdict = ': no clear difference at this sample size.';
   }
-  return `UAV/SLAM mean mission time = ${fmtN(ratio.value)}${ci}${verdict}`;
+  return `UAV/SLAM mean mission time of the successful runs only = ${fmtN(ratio.value)}${ci}${verdict}`;
 }
 
-function groupCard(g, times, outcomes) {
-  const key = (team) => `${g.scenario}|${g.detector}|${team}`;
-  const rows = TEAMS.map((team) => ({ team, times: times.get(key(team)) || [], mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
+/** The RMST difference and ratio between the teams, failures counted. */
+function rmstText(rmst) {
+  if (!rmst) return 'Restricted mean time to full rescue: needs runs of both teams.';
+  const [lo, hi] = rmst.ratio_ci95;
+  let verdict = ': no clear difference at this sample size.';
+  if (hi < 1) verdict = ': the drone-assisted team rescues everyone sooner.';
+  else if (lo > 1) verdict = ': the ground robot alone rescues everyone sooner.';
+  return `UAV/SLAM restricted mean time to full rescue (every run counted) = ${fmtN(rmst.ratio)} (95 % CI ${fmtN(lo)} – ${fmtN(hi)}); difference ${fmtN(rmst.difference, 1)} s${verdict}`;
+}
+
+function a12Text(e) {
+  if (!e) return '';
+  const ci = e.ci95 ? ` (95 % CI ${fmtN(e.ci95[0])} – ${fmtN(e.ci95[1])})` : '';
+  return `A12 = ${fmtN(e.a12)}${ci}: the probability that a drone-assisted run rescues everyone sooner than a ground-robot run (failed runs last; 0.5 = no difference).`;
+}
+
+function groupCard(g, missions) {
+  const members = missions.filter((m) => memberOf(g, m));
+  const outcomes = new Map();
+  for (const m of members) {
+    const oc = outcomes.get(m.result.team) || {};
+    oc[m.result.outcome] = (oc[m.result.outcome] || 0) + 1;
+    outcomes.set(m.result.team, oc);
+  }
+  const timesOf = (team) => members.filter((m) => m.result.team === team && m.result.outcome === 'success' && Number.isFinite(m.result.mission_time_s)).map((m) => m.result.mission_time_s);
+  const rows = TEAMS.map((team) => ({ team, times: timesOf(team), mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
+  const curves = TEAMS.filter((t) => g.teams[t] && g.teams[t].n > 0).map((team) => ({ team, victims: g.teams[team].victims_curve, runs: g.teams[team].runs_curve }));
+  const limit = g.protocol ? g.protocol.time_limit_s : null;
   const oracle = g.detector === 'supervisor';
   const anySuccess = TEAMS.some((t) => g.teams[t] && g.teams[t].succeeded > 0);
   const anySearch = TEAMS.some((t) => g.teams[t] && (g.teams[t].search !== null || g.teams[t].rescue !== null));
   return el(
     'section',
-    { class: 'panel cmp-group', 'data-scenario': g.scenario, 'data-detector': g.detector },
-    el('h2', {}, `${g.scenario} · detector ${DETECTOR_LABEL[g.detector] || g.detector}`, oracle ? [' ', el('span', { class: 'oracle', title: 'reports true victim positions' }, 'ORACLE')] : null),
+    { class: 'panel cmp-group', 'data-scenario': g.scenario, 'data-detector': g.detector, 'data-protocol': g.protocol ? g.protocol.name : '', 'data-version': g.version },
+    el('h2', {}, `${g.scenario} · ${protocolText(g)}`, oracle ? [' ', el('span', { class: 'oracle', title: 'reports true victim positions' }, 'ORACLE')] : null),
+    el('p', { class: 'small muted' }, `sim-core ${g.version || '?'} · scenario content ${g.scenario_hash ? g.scenario_hash.slice(0, 12) : 'unrecorded'}`),
     el(
       'div',
       { class: 'cmp-body' },
       el(
         'div',
         {},
-        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(key(t))))),
-        el('p', { class: 'ratio', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
+        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(t)))),
+        el('p', { class: 'rmst-ratio', 'data-ratio': g.rmst ? g.rmst.ratio : '' }, rmstText(g.rmst)),
+        g.a12 ? el('p', { class: 'a12', 'data-a12': g.a12.a12 }, a12Text(g.a12)) : null,
+        el('p', { class: 'ratio small', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
       ),
       el(
         'div',
         { class: 'cmp-charts' },
+        el('h3', {}, 'Rescue curves: victims reached (solid) and runs with every victim reached (dashed) by time t'),
+        curves.length ? curveChart(curves, limit) : null,
         el('h3', {}, 'Mission time of successful runs'),
         anySuccess
           ? distributionChart(rows)
@@ -180,7 +253,7 @@ export function mount(root, { params }) {
   const pooled = el(
     'p',
     { class: 'small muted', style: 'margin:0' },
-    'Groups are scenario × detector: runs that differ in UGV start, noise or time limit are pooled. Filter by a batch to compare exactly one protocol. Mission time exists only for successful runs (every victim reached).',
+    'Each group is one scenario content, one sim-core version and one protocol (every option that changes what a team does), so unlike runs are never pooled; ground-robot runs serve every drone detector they do not depend on. The restricted mean time and the rescue curves count every run, a failed one as not done when it stopped; mean mission times exist only for successful runs.',
   );
   const body = el('div', { class: 'cmp-grid', id: 'compare-body' }, el('p', { class: 'muted' }, 'Loading…'));
   root.append(el('h1', {}, 'Compare the teams'), el('section', { class: 'panel stack' }, form, pooled, batchBox), body);
@@ -237,19 +310,6 @@ export function mount(root, { params }) {
       ]);
       missions = ms;
       if (closed) return;
-      const times = new Map();
-      const outcomes = new Map();
-      for (const m of missions) {
-        const res = m.result;
-        if (!res) continue;
-        const key = `${m.scenario || res.scenario}|${m.detector || res.detector}|${m.team || res.team}`;
-        if (!outcomes.has(key)) outcomes.set(key, {});
-        const oc = outcomes.get(key);
-        oc[res.outcome] = (oc[res.outcome] || 0) + 1;
-        if (res.outcome !== 'success' || !Number.isFinite(res.mission_time_s)) continue;
-        if (!times.has(key)) times.set(key, []);
-        times.get(key).push(res.mission_time_s);
-      }
       const groups = groupsOf(r).filter((g) => TEAMS.some((t) => g.teams[t] && g.teams[t].n > 0));
       if (!groups.length) {
         body.replaceChildren(
@@ -267,7 +327,7 @@ export function mount(root, { params }) {
         );
       } else {
         setChartWidth(window.innerWidth >= 1100 ? Math.min(760, body.clientWidth * 0.58) : body.clientWidth - 36);
-        body.replaceChildren(...groups.map((g) => groupCard(g, times, outcomes)));
+        body.replaceChildren(...groups.map((g) => groupCard(g, missions)));
       }
     } catch (e) {
       body.replaceChildren(el('div', { class: 'panel form-error' }, `Could not load the comparison: ${e.message}`));

@@ -168,6 +168,82 @@ pub struct TeamStats {
     /// (SPEC §1), over every run where that happened (whatever the outcome).
     #[serde(default)]
     pub controller_done_s: Summary,
+    /// Restricted mean time to full rescue up to the time limit, s: every run counts, a
+    /// failed one as not done by the time it stopped (see [`survival`]).
+    #[serde(default)]
+    pub full_rescue_rmst: Option<survival::Rmst>,
+    /// Fraction of victims reached by time t (Kaplan–Meier over victims, a victim not
+    /// reached censored when its run stopped), thinned to [`CURVE_POINTS`].
+    #[serde(default)]
+    pub victims_curve: Vec<CurvePoint>,
+    /// Fraction of runs with every victim reached by time t (Kaplan–Meier over runs).
+    #[serde(default)]
+    pub runs_curve: Vec<CurvePoint>,
+}
+
+/// Most points of a rescue curve: the last Kaplan–Meier step of each of this many equal
+/// time bins up to the last step (within a bin's width of the exact curve: 1.2 s of a
+/// 600 s mission), so that a 10,000-mission comparison stays a small answer.
+pub const CURVE_POINTS: usize = 500;
+
+/// A point of a rescue curve: the fraction done by `t` (1 − the Kaplan–Meier `S(t)`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CurvePoint {
+    /// Time, s.
+    pub t: f64,
+    /// Fraction done by `t`.
+    pub fraction: f64,
+    /// 95 % band; `None` where undefined (every unit done).
+    pub ci95: Option<[f64; 2]>,
+}
+
+/// A rescue curve from Kaplan–Meier steps, thinned to at most [`CURVE_POINTS`] points.
+pub fn rescue_curve(steps: &[survival::KmStep]) -> Vec<CurvePoint> {
+    let Some(last) = steps.last() else {
+        return Vec::new();
+    };
+    let width = last.t / CURVE_POINTS as f64;
+    let bin = |t: f64| {
+        if width > 0.0 {
+            ((t / width).ceil() as usize).min(CURVE_POINTS)
+        } else {
+            0
+        }
+    };
+    steps
+        .iter()
+        .enumerate()
+        .filter(|(i, s)| steps.get(i + 1).is_none_or(|next| bin(next.t) != bin(s.t)))
+        .map(|(_, s)| CurvePoint {
+            t: s.t,
+            fraction: 1.0 - s.survival,
+            ci95: s.ci95.map(|[lo, hi]| [1.0 - hi, 1.0 - lo]),
+        })
+        .collect()
+}
+
+/// A run's time to full rescue: its mission time when it succeeded, else censored when
+/// it stopped (a timeout at the limit, an incomplete run when its controller gave up).
+pub fn full_rescue(r: &MissionResult) -> survival::Observation {
+    match (r.outcome, r.mission_time_s) {
+        (Outcome::Success, Some(t)) => survival::Observation::event(t),
+        _ => survival::Observation::censored(r.sim_time_s),
+    }
+}
+
+/// Each victim's time to being reached in a run, censored when the run stopped.
+fn victim_times(r: &MissionResult) -> impl Iterator<Item = survival::Observation> + '_ {
+    r.victims.iter().map(|v| match v.reached_at_s {
+        Some(t) => survival::Observation::event(t),
+        None => survival::Observation::censored(r.sim_time_s),
+    })
+}
+
+/// The restriction of the RMST: the shortest time limit among the runs.
+fn restriction<'a>(runs: impl IntoIterator<Item = &'a MissionResult>) -> f64 {
+    runs.into_iter()
+        .map(|r| r.options.time_limit_s)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Statistics of `team`'s runs among `results` (other teams' runs and cancelled runs are
@@ -205,6 +281,19 @@ pub fn team_stats<'a>(
                 .flatten()
         })),
         controller_done_s: summarize(&pick(|r| r.controller_done_s)),
+        full_rescue_rmst: survival::rmst(
+            &runs.iter().map(|r| full_rescue(r)).collect::<Vec<_>>(),
+            restriction(runs.iter().copied()),
+        ),
+        victims_curve: rescue_curve(&survival::kaplan_meier(
+            &runs
+                .iter()
+                .flat_map(|r| victim_times(r))
+                .collect::<Vec<_>>(),
+        )),
+        runs_curve: rescue_curve(&survival::kaplan_meier(
+            &runs.iter().map(|r| full_rescue(r)).collect::<Vec<_>>(),
+        )),
     }
 }
 
@@ -222,6 +311,14 @@ pub struct TeamComparison {
     /// either team has none.
     #[serde(default)]
     pub uav_slam_controller_done_ratio: Option<Ratio>,
+    /// The teams' restricted mean times to full rescue compared (drone team − / ÷ SLAM
+    /// team), failures counted; `None` unless both have runs.
+    #[serde(default)]
+    pub uav_slam_rmst: Option<survival::RmstComparison>,
+    /// Vargha–Delaney A₁₂: the probability that a drone-team run rescues everyone sooner
+    /// than a SLAM run (failed runs ranked last); `None` unless both have runs.
+    #[serde(default)]
+    pub uav_sooner_a12: Option<survival::EffectSize>,
 }
 
 /// Compare the two teams over `results` (any mix of both teams' runs).
@@ -240,9 +337,24 @@ pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
             .filter_map(|r| r.controller_done_s)
             .collect()
     };
+    let uav = team_stats(Team::UavUgv, results);
+    let slam = team_stats(Team::SlamUgv, results);
+    let rescue = |team: Team| -> Vec<survival::Observation> {
+        results
+            .iter()
+            .filter(|r| r.team == team && r.outcome != Outcome::Cancelled)
+            .map(full_rescue)
+            .collect()
+    };
     TeamComparison {
-        uav_ugv: team_stats(Team::UavUgv, results),
-        slam_ugv: team_stats(Team::SlamUgv, results),
+        uav_slam_rmst: uav
+            .full_rescue_rmst
+            .as_ref()
+            .zip(slam.full_rescue_rmst.as_ref())
+            .and_then(|(a, b)| survival::compare_rmst(a, b)),
+        uav_sooner_a12: survival::vargha_delaney(&rescue(Team::UavUgv), &rescue(Team::SlamUgv)),
+        uav_ugv: uav,
+        slam_ugv: slam,
         uav_slam_ratio: ratio_of_means(&times(Team::UavUgv), &times(Team::SlamUgv)),
         uav_slam_controller_done_ratio: ratio_of_means(&done(Team::UavUgv), &done(Team::SlamUgv)),
     }
@@ -384,6 +496,7 @@ pub(crate) mod tests {
             detector: sim_core::Detector::Frame,
             seed: 0,
             version: sim_core::VERSION.into(),
+            scenario_hash: String::new(),
             options: Default::default(),
         }
     }

@@ -7,47 +7,65 @@ use serde::Serialize;
 use sim_core::Detector;
 
 use crate::AppState;
-use crate::domain::comparisons::{ComparisonGroup, compare, comparisons_csv};
+use crate::domain::comparisons::{ComparisonGroup, Versions, compare, comparisons_csv};
 use crate::http::error::AppError;
 use crate::http::extract::QueryParams;
 use crate::http::routes::missions::csv_response;
 use crate::store::ResultFilter;
 
-fn filter(q: &QueryParams) -> Result<ResultFilter, AppError> {
-    q.check(&["scenario", "detector", "batch"])?;
+/// The store's filter, and the versions to keep.
+fn filter(q: &QueryParams) -> Result<(ResultFilter, Versions), AppError> {
+    q.check(&["scenario", "detector", "batch", "version"])?;
     let batch = q.uuid("batch")?;
-    Ok(ResultFilter {
-        scenario: q.get("scenario").map(str::to_owned),
-        detector: q.parse::<Detector>("detector")?,
-        batch,
-    })
+    let versions = match q.get("version") {
+        None => Versions::Current,
+        Some("any") => Versions::Any,
+        Some("") => {
+            return Err(AppError::bad_parameter(
+                "version",
+                "must name a sim-core version, or `any`",
+            ));
+        }
+        Some(v) => Versions::Only(v.to_owned()),
+    };
+    Ok((
+        ResultFilter {
+            scenario: q.get("scenario").map(str::to_owned),
+            detector: q.parse::<Detector>("detector")?,
+            batch,
+        },
+        versions,
+    ))
+}
+
+/// The comparison groups of the results the query selects.
+async fn groups(state: &AppState, q: &QueryParams) -> Result<Vec<ComparisonGroup>, AppError> {
+    let (f, versions) = filter(q)?;
+    let results = state.store.results(&f).await?;
+    Ok(compare(versions.select(results)))
 }
 
 /// `GET /api/comparisons` body.
 #[derive(Serialize)]
 pub struct Comparisons {
-    /// One group per scenario × detector with results, sorted.
+    /// One group per scenario content × version × protocol with results, sorted.
     pub groups: Vec<ComparisonGroup>,
 }
 
-/// `GET /api/comparisons?scenario&detector&batch`.
+/// `GET /api/comparisons?scenario&detector&batch&version`.
 pub async fn get(
     State(state): State<AppState>,
     q: QueryParams,
 ) -> Result<Json<Comparisons>, AppError> {
-    let f = filter(&q)?;
-    let results = state.store.results(&f).await?;
     Ok(Json(Comparisons {
-        groups: compare(results),
+        groups: groups(&state, &q).await?,
     }))
 }
 
-/// `GET /api/comparisons.csv?scenario&detector&batch`: one row per group × team.
+/// `GET /api/comparisons.csv?scenario&detector&batch&version`: one row per group × team.
 pub async fn csv(State(state): State<AppState>, q: QueryParams) -> Result<Response, AppError> {
-    let f = filter(&q)?;
-    let results = state.store.results(&f).await?;
     Ok(csv_response(
-        comparisons_csv(&compare(results)),
+        comparisons_csv(&groups(&state, &q).await?),
         "comparisons.csv",
     ))
 }
