@@ -9,18 +9,22 @@ use std::time::Instant;
 use criterion::{Criterion, criterion_group, criterion_main};
 use sar_server::recording::{MissionRecording, mcap_bytes};
 use sar_server::store::frames::{Encoder, Replay};
-use sim_core::{MissionOptions, Team};
+use sim_core::{MissionOptions, Spotting, Team};
 use uuid::Uuid;
 
 fn recording(c: &mut Criterion) {
-    for (name, team) in [
-        ("scenario-1", Team::SlamUgv),
-        ("scenario-2", Team::SlamUgv),
-        ("scenario-2", Team::UavUgv),
+    // The third: a SLAM mission that runs its whole 600 s (the `ranged` spotting leaves
+    // scenario-1's robot unfinished at the limit), the size the issue's target names.
+    for (name, team, spotting) in [
+        ("scenario-1", Team::SlamUgv, Spotting::Reference),
+        ("scenario-2", Team::SlamUgv, Spotting::Reference),
+        ("scenario-1", Team::SlamUgv, Spotting::Ranged),
+        ("scenario-2", Team::UavUgv, Spotting::Reference),
     ] {
         let scenario = sim_core::scenario::builtin(name).expect("built-in scenario");
         let options = MissionOptions {
             team,
+            spotting,
             ..Default::default()
         };
         let mut m = sim_core::Mission::new(&scenario, &options).expect("valid mission");
@@ -47,7 +51,7 @@ fn recording(c: &mut Criterion) {
         let file = mcap_bytes(&rec).expect("mcap");
         let once = t0.elapsed();
         eprintln!(
-            "{name} {team}: {:?} at {:.1} s, {} frames, {} events; stored blob {} B, MCAP {} B \
+            "{name} {team} spotting {spotting}: {:?} at {:.1} s, {} frames, {} events; stored blob {} B, MCAP {} B \
              ({:.2}× the blob), first write {:.1} ms",
             result.outcome,
             result.sim_time_s,
@@ -58,7 +62,7 @@ fn recording(c: &mut Criterion) {
             file.len() as f64 / blob.data.len() as f64,
             once.as_secs_f64() * 1e3,
         );
-        let mut group = c.benchmark_group(format!("{name}-{team}"));
+        let mut group = c.benchmark_group(format!("{name}-{team}-{spotting}"));
         group.sample_size(20);
         group.warm_up_time(std::time::Duration::from_millis(500));
         group.measurement_time(std::time::Duration::from_secs(3));

@@ -6,9 +6,10 @@
 //! | topic | schema | when |
 //! |---|---|---|
 //! | `/tf` | `foxglove.FrameTransforms` | every frame's `world → ugv`, `world → uav`, and `world → map`; live: one message per frame; file: one per [`TF_WINDOW_S`] |
-//! | `/scene` | `foxglove.SceneUpdate` | first frame, then whenever victims, the UGV's target or detour, or the estimates change |
+//! | `/scene` | `foxglove.SceneUpdate` | first frame, then whenever the victims' states or the estimates change |
+//! | `/ugv/target` | `foxglove.SceneUpdate` | the UGV's current target and detour point: first frame, then whenever either changes |
 //! | `/uav/path`, `/ugv/path` | `foxglove.PosesInFrame` | every [`PATH_PERIOD_S`] of simulated time while moving, and at the last frame |
-//! | `/slam/grid` | `foxglove.Grid` | every frame that carries the occupancy grid (`slam_ugv`) |
+//! | `/slam/grid` | `foxglove.Grid` | live: every frame that carries the occupancy grid (`slam_ugv`); file: a grid that changed, at most every [`GRID_PERIOD_S`] |
 //! | `/events` | `foxglove.Log` | every event |
 //! | `/state` | `sar.MissionState` | live: every frame; file: every [`STATE_PERIOD_S`] |
 //!
@@ -23,15 +24,17 @@
 //!   while the file has a tenth of the messages. Each message costs an uncompressed
 //!   16-byte index entry plus its header, which at 10 Hz was alone more than the stored
 //!   blob of the whole mission (figures in docs/recordings.md). `/state` feeds plots, for
-//!   which 2 Hz is plenty over minutes-long missions.
+//!   which 1 Hz is plenty over minutes-long missions.
 //! - Every `/scene` message is a whole scene (it deletes all entities, then sets them), for
 //!   the same reason as `/tf`: after a seek the latest one alone draws everything. Scenes
 //!   change a few dozen times per mission, and zstd stores the repeated static part almost
-//!   free.
+//!   free. The UGV's target and detour change far more often (every leg of a sweep), so
+//!   they are a small scene of their own, `/ugv/target`: the whole `/scene` was rewritten
+//!   for each of them, and those rewrites were most of a SLAM mission's file.
 //! - Paths keep a pose each [`PATH_STEP_M`] travelled or [`PATH_TURN_RAD`] turned, plus the
 //!   current pose: a `PosesInFrame` is the whole path so far, so its size grows with the
 //!   mission and its rate is kept low.
-//! - Coordinates are rounded to 0.1 mm and quaternion components to 1e-6: the players draw
+//! - Coordinates are rounded to 0.1 mm and quaternion components to 1e-5 (0.001°): the players draw
 //!   them in f32, and shorter numbers are less to write and to compress.
 
 use std::ops::Range;
@@ -44,7 +47,7 @@ use super::schemas::SchemaKind;
 use sim_core::scenario::{RockMesh, rock_mesh};
 
 /// Seconds of simulated time between two path messages.
-pub const PATH_PERIOD_S: f64 = 5.0;
+pub const PATH_PERIOD_S: f64 = 10.0;
 /// Distance travelled that adds a pose to a path, m.
 pub const PATH_STEP_M: f64 = 0.2;
 /// Heading change that adds a pose to a path, rad.
@@ -52,8 +55,10 @@ pub const PATH_TURN_RAD: f64 = 0.35;
 
 /// Simulated seconds of robot transforms one `/tf` message of a file holds.
 pub const TF_WINDOW_S: f64 = 1.0;
+/// Fewest simulated seconds between two `/slam/grid` messages of a file.
+pub const GRID_PERIOD_S: f64 = 2.0;
 /// Simulated seconds between two `/state` messages of a file.
-pub const STATE_PERIOD_S: f64 = 0.5;
+pub const STATE_PERIOD_S: f64 = 1.0;
 
 /// Whom the messages are for: a file keeps itself small, a live client gets every frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,6 +82,8 @@ pub enum Topic {
     UavPath,
     /// `/ugv/path`.
     UgvPath,
+    /// `/ugv/target`.
+    UgvTarget,
     /// `/slam/grid`.
     Grid,
     /// `/events`.
@@ -93,6 +100,7 @@ impl Topic {
             Self::Scene => "/scene",
             Self::UavPath => "/uav/path",
             Self::UgvPath => "/ugv/path",
+            Self::UgvTarget => "/ugv/target",
             Self::Grid => "/slam/grid",
             Self::Events => "/events",
             Self::State => "/state",
@@ -103,7 +111,7 @@ impl Topic {
     pub fn schema(self) -> SchemaKind {
         match self {
             Self::Tf => SchemaKind::FrameTransforms,
-            Self::Scene => SchemaKind::SceneUpdate,
+            Self::Scene | Self::UgvTarget => SchemaKind::SceneUpdate,
             Self::UavPath | Self::UgvPath => SchemaKind::PosesInFrame,
             Self::Grid => SchemaKind::Grid,
             Self::Events => SchemaKind::Log,
@@ -120,6 +128,7 @@ impl Topic {
                 Self::Scene,
                 Self::UavPath,
                 Self::UgvPath,
+                Self::UgvTarget,
                 Self::Events,
                 Self::State,
             ],
@@ -127,6 +136,7 @@ impl Topic {
                 Self::Tf,
                 Self::Scene,
                 Self::UgvPath,
+                Self::UgvTarget,
                 Self::Grid,
                 Self::Events,
                 Self::State,
@@ -249,7 +259,12 @@ fn mm(v: f64) -> f64 {
 }
 
 fn unit(v: f64) -> f64 {
-    (v * 1e6).round() / 1e6
+    (v * 1e5).round() / 1e5
+}
+
+/// A plotted value to 3 decimals (mm, mm/s, mrad): finer than any plot shows.
+fn milli(v: f64) -> f64 {
+    (v * 1e3).round() / 1e3
 }
 
 fn v3(x: f64, y: f64, z: f64) -> V3 {
@@ -486,10 +501,11 @@ struct Estimate {
 #[derive(Debug, Clone, PartialEq)]
 struct SceneState {
     victims: Vec<(bool, bool)>,
-    target: Option<[f64; 2]>,
-    detour: Option<[f64; 2]>,
     estimates: usize,
 }
+
+/// The UGV's target and detour point, either absent.
+type TargetPoints = (Option<[f64; 2]>, Option<[f64; 2]>);
 
 /// A path being recorded: its kept poses and the pose last kept.
 #[derive(Default)]
@@ -553,6 +569,8 @@ pub struct Translator {
     victims: Vec<([f64; 3], String)>,
     static_entities: Vec<u8>,
     scene: Option<SceneState>,
+    /// The target and detour last written to `/ugv/target`.
+    target: Option<TargetPoints>,
     estimates: Vec<Estimate>,
     ugv: Trail,
     uav: Trail,
@@ -560,6 +578,10 @@ pub struct Translator {
     last: Option<LastFrame>,
     base64: String,
     grid_bytes: Vec<u8>,
+    /// The cells of the grid last written, and when (a file writes a grid that changed, at
+    /// most every [`GRID_PERIOD_S`]).
+    grid_cells: Vec<f32>,
+    grid_t: Option<f64>,
     tf_batch: Option<TfBatch>,
     state_bucket: Option<i64>,
 }
@@ -594,6 +616,7 @@ impl Translator {
                 .collect(),
             static_entities,
             scene: None,
+            target: None,
             estimates: Vec::new(),
             ugv: Trail::default(),
             uav: Trail::default(),
@@ -601,6 +624,8 @@ impl Translator {
             last: None,
             base64: String::new(),
             grid_bytes: Vec::new(),
+            grid_cells: Vec::new(),
+            grid_t: None,
             tf_batch: None,
             state_bucket: None,
         }
@@ -736,21 +761,21 @@ impl Translator {
                     t: f.t,
                     ugv: AgentState {
                         state: &f.ugv.state,
-                        x: f.ugv.position[0],
-                        y: f.ugv.position[1],
+                        x: milli(f.ugv.position[0]),
+                        y: milli(f.ugv.position[1]),
                         z: 0.0,
-                        yaw: f.ugv.yaw,
-                        speed_mps: ugv_speed,
-                        distance_m: self.ugv.distance_m,
+                        yaw: milli(f.ugv.yaw),
+                        speed_mps: milli(ugv_speed),
+                        distance_m: milli(self.ugv.distance_m),
                     },
                     uav: uav.map(|(u, speed)| AgentState {
                         state: &u.state,
-                        x: u.position[0],
-                        y: u.position[1],
-                        z: u.position[2],
-                        yaw: u.rpy[2],
-                        speed_mps: speed,
-                        distance_m: self.uav.distance_m,
+                        x: milli(u.position[0]),
+                        y: milli(u.position[1]),
+                        z: milli(u.position[2]),
+                        yaw: milli(u.rpy[2]),
+                        speed_mps: milli(speed),
+                        distance_m: milli(self.uav.distance_m),
                     }),
                     victims_total: f.victims.len(),
                     victims_tagged: tagged,
@@ -760,21 +785,33 @@ impl Translator {
             );
         }
 
-        // /slam/grid
-        if let Some(g) = &f.grid {
+        // /slam/grid: live, every grid; a file, a grid that changed, at most every
+        // GRID_PERIOD_S (a robot stuck at a rock maps nothing new, and after a seek the
+        // latest grid is still the map).
+        if let Some(g) = &f.grid
+            && (self.mode == Mode::Live
+                || (g.cells != self.grid_cells
+                    && self.grid_t.is_none_or(|t| f.t - t >= GRID_PERIOD_S - 1e-9)))
+        {
+            self.grid_cells.clone_from(&g.cells);
+            self.grid_t = Some(f.t);
             self.grid(g, ns, out);
         }
 
         // /scene
         let scene = SceneState {
             victims: f.victims.iter().map(|v| (v.tagged, v.reached)).collect(),
-            target: f.ugv.target,
-            detour: f.ugv.detour,
             estimates: self.estimates.len(),
         };
         if self.scene.as_ref() != Some(&scene) {
             self.write_scene(f, ns, out);
             self.scene = Some(scene);
+        }
+        // /ugv/target
+        let target = (f.ugv.target, f.ugv.detour);
+        if self.target != Some(target) {
+            self.write_target(target, ns, out);
+            self.target = Some(target);
         }
 
         // paths
@@ -894,6 +931,31 @@ impl Translator {
         );
     }
 
+    /// The UGV's target and detour point as a small scene of their own (a sphere each;
+    /// the robot's position is in `/tf`).
+    fn write_target(&self, (target, detour): TargetPoints, ns: u64, out: &mut Outbox) {
+        let mut entities = Vec::new();
+        for (point, id, color) in [
+            (target, "ugv/target", TARGET),
+            (detour, "ugv/detour", DETOUR),
+        ] {
+            if let Some(p) = point {
+                let mut e = Entity::new(ns, "world", id);
+                e.spheres.push(Shape {
+                    pose: pose(v3(p[0], p[1], 0.03), IDENTITY),
+                    size: V3 {
+                        x: 0.08,
+                        y: 0.08,
+                        z: 0.08,
+                    },
+                    color: rgba(color, 0.9),
+                });
+                entities.push(e);
+            }
+        }
+        push_scene(out, Topic::UgvTarget, ns, b"", &entities);
+    }
+
     fn write_scene(&self, f: &Frame, ns: u64, out: &mut Outbox) {
         let mut dynamic = Vec::new();
         for (k, v) in f.victims.iter().enumerate() {
@@ -928,35 +990,6 @@ impl Translator {
                 format!("{} · {state}", v.id),
             ));
             dynamic.push(e);
-        }
-        for (point, id, color) in [
-            (f.ugv.target, "ugv/target", TARGET),
-            (f.ugv.detour, "ugv/detour", DETOUR),
-        ] {
-            if let Some(p) = point {
-                let mut e = Entity::new(ns, "world", id);
-                e.spheres.push(Shape {
-                    pose: pose(v3(p[0], p[1], 0.03), IDENTITY),
-                    size: V3 {
-                        x: 0.08,
-                        y: 0.08,
-                        z: 0.08,
-                    },
-                    color: rgba(color, 0.9),
-                });
-                e.lines.push(Line {
-                    kind: 0,
-                    pose: pose(v3(0.0, 0.0, 0.0), IDENTITY),
-                    thickness: 0.01,
-                    scale_invariant: false,
-                    points: vec![
-                        v3(f.ugv.position[0], f.ugv.position[1], 0.03),
-                        v3(p[0], p[1], 0.03),
-                    ],
-                    color: rgba(color, 0.8),
-                });
-                dynamic.push(e);
-            }
         }
         for (k, est) in self.estimates.iter().enumerate() {
             let mut e = Entity::new(ns, "world", format!("estimate/{k}"));
@@ -993,23 +1026,31 @@ impl Translator {
             e.texts.push(label(v3(at.x, at.y, 0.15), text));
             dynamic.push(e);
         }
-        let ts = Time::of(ns);
-        out.push_raw(Topic::Scene, ns, |buf| {
-            buf.extend_from_slice(b"{\"deletions\":[");
-            serde_json::to_writer(
-                &mut *buf,
-                &serde_json::json!({ "timestamp": ts, "type": 1, "id": "" }),
-            )
-            .expect("serialising a deletion");
-            buf.extend_from_slice(b"],\"entities\":[");
-            buf.extend_from_slice(&self.static_entities);
-            for e in &dynamic {
-                buf.push(b',');
-                serde_json::to_writer(&mut *buf, e).expect("serialising an entity");
-            }
-            buf.extend_from_slice(b"]}");
-        });
+        push_scene(out, Topic::Scene, ns, &self.static_entities, &dynamic);
     }
+}
+
+/// A whole-scene `foxglove.SceneUpdate` on `topic`: delete every entity of the topic, then
+/// set `fixed` (already serialised, comma-separated) and `entities`.
+fn push_scene(out: &mut Outbox, topic: Topic, ns: u64, fixed: &[u8], entities: &[Entity]) {
+    let ts = Time::of(ns);
+    out.push_raw(topic, ns, |buf| {
+        buf.extend_from_slice(b"{\"deletions\":[");
+        serde_json::to_writer(
+            &mut *buf,
+            &serde_json::json!({ "timestamp": ts, "type": 1, "id": "" }),
+        )
+        .expect("serialising a deletion");
+        buf.extend_from_slice(b"],\"entities\":[");
+        buf.extend_from_slice(fixed);
+        for (k, e) in entities.iter().enumerate() {
+            if k > 0 || !fixed.is_empty() {
+                buf.push(b',');
+            }
+            serde_json::to_writer(&mut *buf, e).expect("serialising an entity");
+        }
+        buf.extend_from_slice(b"]}");
+    });
 }
 
 fn label(at: V3, text: String) -> Text {
@@ -1198,12 +1239,12 @@ mod tests {
     #[test]
     fn quaternions_of_known_rotations() {
         let q = yaw_quat(std::f64::consts::FRAC_PI_2);
-        assert!((q.z - 0.5f64.sqrt()).abs() < 1e-6 && (q.w - 0.5f64.sqrt()).abs() < 1e-6);
+        assert!((q.z - 0.5f64.sqrt()).abs() < 1e-5 && (q.w - 0.5f64.sqrt()).abs() < 1e-5);
         let r = rpy_quat([0.0, 0.0, std::f64::consts::FRAC_PI_2]);
         assert_eq!((r.x, r.y, r.z, r.w), (q.x, q.y, q.z, q.w));
         // Roll of π about x: (1, 0, 0, 0).
         let r = rpy_quat([std::f64::consts::PI, 0.0, 0.0]);
-        assert!((r.x - 1.0).abs() < 1e-6 && r.w.abs() < 1e-6);
+        assert!((r.x - 1.0).abs() < 1e-5 && r.w.abs() < 1e-5);
     }
 
     #[test]

@@ -16,7 +16,7 @@ use uuid::Uuid;
 use super::channels::{Mode, Outbox, Topic, Translator, event_time};
 
 /// Target uncompressed size of a chunk: the unit a player decompresses to seek.
-pub const CHUNK_BYTES: u64 = 1024 * 1024;
+pub const CHUNK_BYTES: u64 = 4 * 1024 * 1024;
 /// zstd level of the chunks: 1, the fastest standard level (the recording is written
 /// on request or after a run, and the data compress well at any level).
 pub const ZSTD_LEVEL: u32 = 1;
@@ -269,7 +269,17 @@ mod tests {
             );
             assert_eq!(counts["/events"], m.events().len());
             if team == Team::SlamUgv {
-                let grids = m.frames().iter().filter(|f| f.grid.is_some()).count();
+                // The grids that changed, at most every GRID_PERIOD_S, the first included.
+                let (mut last, mut at, mut grids) = (None, f64::NEG_INFINITY, 0);
+                for f in m.frames() {
+                    let Some(g) = &f.grid else { continue };
+                    let period = super::super::channels::GRID_PERIOD_S;
+                    if last != Some(&g.cells) && f.t - at >= period - 1e-9 {
+                        grids += 1;
+                        (last, at) = (Some(&g.cells), f.t);
+                    }
+                }
+                assert!(grids > 0);
                 assert_eq!(counts["/slam/grid"], grids);
             }
             let stats = summary.stats.unwrap();

@@ -17,7 +17,7 @@ use std::time::Duration;
 use crate::support::process::run_to_exit;
 use crate::support::{TestApp, spawn_app, spawn_app_with};
 use futures::{SinkExt, StreamExt};
-use sar_server::recording::channels::{STATE_PERIOD_S, TF_WINDOW_S};
+use sar_server::recording::channels::{GRID_PERIOD_S, STATE_PERIOD_S, TF_WINDOW_S};
 use serde_json::{Value, json};
 use tokio_tungstenite::tungstenite::Message;
 use tokio_tungstenite::tungstenite::client::IntoClientRequest;
@@ -71,6 +71,7 @@ fn topics_of(team: &str) -> Vec<&'static str> {
             "/scene",
             "/uav/path",
             "/ugv/path",
+            "/ugv/target",
             "/events",
             "/state",
         ],
@@ -78,6 +79,7 @@ fn topics_of(team: &str) -> Vec<&'static str> {
             "/tf",
             "/scene",
             "/ugv/path",
+            "/ugv/target",
             "/slam/grid",
             "/events",
             "/state",
@@ -90,7 +92,7 @@ fn topics_of(team: &str) -> Vec<&'static str> {
 fn schema_of(topic: &str) -> &'static str {
     match topic {
         "/tf" => "foxglove.FrameTransforms",
-        "/scene" => "foxglove.SceneUpdate",
+        "/scene" | "/ugv/target" => "foxglove.SceneUpdate",
         "/uav/path" | "/ugv/path" => "foxglove.PosesInFrame",
         "/slam/grid" => "foxglove.Grid",
         "/events" => "foxglove.Log",
@@ -125,13 +127,25 @@ fn scene_changes(frames: &[Value], events: &[Value]) -> usize {
             .iter()
             .map(|v| (v["tagged"] == true, v["reached"] == true))
             .collect();
-        let key = format!(
-            "{victims:?}|{}|{}|{detections}",
-            f["ugv"]["target"], f["ugv"]["detour"]
-        );
+        let key = format!("{victims:?}|{detections}");
         if last.as_ref() != Some(&key) {
             n += 1;
             last = Some(key);
+        }
+    }
+    n
+}
+
+/// Messages `key` of the frames changes (the first frame counts): the `/ugv/target` and,
+/// for a file, the `/slam/grid` messages expected.
+fn changes(frames: &[Value], key: impl Fn(&Value) -> Option<String>) -> u64 {
+    let mut last: Option<String> = None;
+    let mut n = 0;
+    for f in frames {
+        let Some(k) = key(f) else { continue };
+        if last.as_ref() != Some(&k) {
+            n += 1;
+            last = Some(k);
         }
     }
     n
@@ -183,10 +197,23 @@ fn check_file(
     assert_eq!(counts["/state"], distinct(STATE_PERIOD_S));
     assert_eq!(counts["/events"], events.len() as u64);
     assert_eq!(counts["/scene"], scene_changes(frames, events) as u64);
+    let targets = changes(frames, |f| {
+        Some(format!("{}|{}", f["ugv"]["target"], f["ugv"]["detour"]))
+    });
+    assert_eq!(counts["/ugv/target"], targets);
     if team == "slam_ugv" {
-        let grids = frames.iter().filter(|f| f.get("grid").is_some()).count();
+        // A file writes a grid that changed, at most every GRID_PERIOD_S.
+        let (mut grids, mut last, mut at) = (0, String::new(), f64::NEG_INFINITY);
+        for f in frames {
+            let Some(g) = f.get("grid") else { continue };
+            let (cells, t) = (g["cells"].to_string(), f["t"].as_f64().unwrap());
+            if cells != last && t - at >= GRID_PERIOD_S - 1e-9 {
+                grids += 1;
+                (last, at) = (cells, t);
+            }
+        }
         assert!(grids > 0);
-        assert_eq!(counts["/slam/grid"], grids as u64);
+        assert_eq!(counts["/slam/grid"], grids);
     }
     assert!(counts["/ugv/path"].as_u64().unwrap() >= 1);
     assert_eq!(
@@ -285,7 +312,7 @@ fn check_file(
         })
         .sum();
     assert!(
-        (state["ugv"]["distance_m"].as_f64().unwrap() - travelled).abs() < 1e-6,
+        (state["ugv"]["distance_m"].as_f64().unwrap() - travelled).abs() <= 5e-4 + 1e-12,
         "UGV distance {} vs {travelled} from the frames",
         state["ugv"]["distance_m"]
     );
