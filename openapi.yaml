@@ -58,6 +58,9 @@ paths:
             GetMissionFrames:
               operationId: getMissionFrames
               parameters: { id: '$response.body#/id' }
+            GetMissionEvents:
+              operationId: getMissionEvents
+              parameters: { id: '$response.body#/id' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
@@ -172,6 +175,32 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Replay' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+  /api/missions/{id}/events:
+    get:
+      operationId: getMissionEvents
+      summary: The recorded events of a finished mission (the Replay page's timeline)
+      description: Detections, radio messages, phase changes, arrivals, abandoned targets and collisions, in time order, without the frames.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '200':
+          description: The events.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [mission_id, events]
+                properties:
+                  mission_id: { type: string, format: uuid }
+                  events:
+                    type: array
+                    items: { $ref: '#/components/schemas/Event' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }

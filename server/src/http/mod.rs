@@ -45,6 +45,7 @@ pub fn router(state: AppState) -> Router {
         .route("/api/missions/{id}", get(missions::get))
         .route("/api/missions/{id}/cancel", post(missions::cancel))
         .route("/api/missions/{id}/frames", get(missions::frames))
+        .route("/api/missions/{id}/events", get(missions::events))
         .route("/api/missions/{id}/live", get(live::live))
         .route(
             "/api/missions/{id}/recording.mcap",

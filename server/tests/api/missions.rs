@@ -65,6 +65,15 @@ async fn submit_poll_result_for_both_teams() {
             .collect();
         assert!(!ts.is_empty());
         assert!(ts.windows(2).all(|w| w[0] < w[1]), "frames out of order");
+        // Its events alone: the replay's events, nothing else.
+        let (status, events) = app.get_json(&format!("/api/missions/{id}/events")).await;
+        assert_eq!(status, 200, "{events}");
+        assert_eq!(events["mission_id"], id);
+        assert_eq!(events["events"], replay["events"]);
+        assert!(
+            !events["events"].as_array().unwrap().is_empty(),
+            "a mission records its phase changes"
+        );
     }
 }
 

@@ -212,6 +212,16 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
             .call(
                 &app,
                 "get",
+                "/api/missions/{id}/events",
+                &format!("/api/missions/{id}/events"),
+                None,
+            )
+            .await;
+        assert_eq!(s, 200);
+        let (s, _) = c
+            .call(
+                &app,
+                "get",
                 "/api/missions/{id}/recording.mcap",
                 &format!("/api/missions/{id}/recording.mcap"),
                 None,
@@ -371,6 +381,13 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
             "get",
             "/api/missions/{id}/frames",
             format!("{zero}/frames"),
+            None,
+            404,
+        ),
+        (
+            "get",
+            "/api/missions/{id}/events",
+            format!("{zero}/events"),
             None,
             404,
         ),

@@ -184,6 +184,21 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         SHORT,
     )
     .await?;
+    // Its timeline is the mission's recorded events, every one of them.
+    let recorded: serde_json::Value = reqwest::get(format!("{}/api/missions/{id}/events", s.base))
+        .await?
+        .json()
+        .await?;
+    let n = recorded["events"].as_array().expect("events").len();
+    assert!(n > 0);
+    let shown = b
+        .js("return [window.sarReplay.events, window.sarReplay.recordedEvents];")
+        .await?;
+    assert_eq!(
+        shown,
+        serde_json::json!([n, n]),
+        "replay timeline vs the API's events"
+    );
     shot(&b, "replay").await?;
 
     // The history table lists it, linked.

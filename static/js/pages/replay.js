@@ -7,7 +7,7 @@
 import { el, fmtS, shortId, TEAM_LABEL, DETECTOR_LABEL } from '../util.js';
 import { get, scenarioOfMission } from '../api.js';
 import { ArenaView } from '../arena.js';
-import { EventLog, StatePanel, deriveEvents, legend, mcapLink, resultSummary } from './common.js';
+import { EventLog, StatePanel, deriveEvents, describeEvent, legend, mcapLink, resultSummary } from './common.js';
 
 
 /** Mount the page for mission `arg`. */
@@ -182,7 +182,16 @@ export function mount(root, { arg: id }) {
         banner.textContent = 'This mission recorded no frames.';
         return;
       }
-      events = deriveEvents(frames);
+      // The recorded events (detections, radio messages, phase changes, arrivals), each
+      // shown from the last frame at or before it; a mission without them falls back to
+      // what the frames show.
+      const recorded = await get(`/api/missions/${encodeURIComponent(id)}/events`).catch(() => null);
+      if (closed) return;
+      events = recorded && Array.isArray(recorded.events) && recorded.events.length
+        ? recorded.events.map((e) => ({ index: indexAt(e.t), t: e.t, text: describeEvent(e), kind: e.kind }))
+        : deriveEvents(frames);
+      state.events = events.length;
+      state.recordedEvents = recorded ? (recorded.events || []).length : 0;
       uavPts = frames.map((f) => (f.uav ? f.uav.position.slice(0, 2) : null));
       ugvPts = frames.map((f) => f.ugv.position.slice(0, 2));
       let g = -1;

@@ -9,6 +9,8 @@ use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use sim_core::{Detector, Team};
 
+use uuid::Uuid;
+
 use crate::AppState;
 use crate::domain::comparisons::missions_csv;
 use crate::domain::model::{MissionFilter, MissionRequest, MissionStatus, MissionView};
@@ -16,8 +18,8 @@ use crate::domain::plan;
 use crate::http::error::AppError;
 use crate::http::extract::{ApiJson, QueryParams, parse_id};
 use crate::http::routes::ensure_accepting;
-use crate::store::frames;
 use crate::store::{CancelOutcome, StoreError};
+use crate::store::{FramesBlob, frames};
 use crate::worker::ResultMessage;
 
 /// Default page size of `GET /api/missions`.
@@ -212,36 +214,67 @@ pub async fn cancel(
     }
 }
 
+/// The stored recording of a finished mission: 409 while queued or running; 404 when it
+/// never ran (failed, or cancelled while queued).
+async fn recorded(state: &AppState, id: Uuid) -> Result<FramesBlob, AppError> {
+    if let Some(blob) = state.store.frames(id).await? {
+        return Ok(blob);
+    }
+    let rec = state
+        .store
+        .mission(id)
+        .await?
+        .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+    Err(if rec.status.is_terminal() {
+        AppError::NotFound(format!(
+            "mission {id} recorded no frames ({})",
+            rec.status.api_name()
+        ))
+    } else {
+        AppError::Conflict {
+            code: "not_finished",
+            message: format!(
+                "mission {id} is {}; frames are stored when it ends (watch it live instead)",
+                rec.status.api_name()
+            ),
+        }
+    })
+}
+
 /// `GET /api/missions/{id}/frames`: the recorded frames and events of a finished mission,
-/// decoded from the stored blob (see [`frames`](crate::store::frames)). 409 while queued or running; 404 when
-/// it never ran (failed, or cancelled while queued).
+/// decoded from the stored blob (see [`frames`](crate::store::frames)).
 pub async fn frames(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
-    let Some(blob) = state.store.frames(id).await? else {
-        let rec = state
-            .store
-            .mission(id)
-            .await?
-            .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
-        return Err(if rec.status.is_terminal() {
-            AppError::NotFound(format!(
-                "mission {id} recorded no frames ({})",
-                rec.status.api_name()
-            ))
-        } else {
-            AppError::Conflict {
-                code: "not_finished",
-                message: format!(
-                    "mission {id} is {}; frames are stored when it ends (watch it live instead)",
-                    rec.status.api_name()
-                ),
-            }
-        });
-    };
+    let blob = recorded(&state, id).await?;
     let json = frames::decode(&blob)
         .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
     Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
+}
+
+/// `GET /api/missions/{id}/events` body.
+#[derive(Serialize)]
+pub struct MissionEvents {
+    /// The mission.
+    pub mission_id: Uuid,
+    /// Its recorded events, in time order.
+    pub events: Vec<sim_core::Event>,
+}
+
+/// `GET /api/missions/{id}/events`: the recorded events of a finished mission (detections,
+/// radio messages, phase changes, arrivals, collisions), without the frames.
+pub async fn events(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<MissionEvents>, AppError> {
+    let id = parse_id(&id)?;
+    let blob = recorded(&state, id).await?;
+    let (_, events) = frames::decode_parts(&blob)
+        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding events of {id}: {e}")))?;
+    Ok(Json(MissionEvents {
+        mission_id: id,
+        events,
+    }))
 }
