@@ -2,6 +2,9 @@
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::time::Duration;
+
+use crate::store::{DbLocation, LeasePolicy};
 
 /// Flags of `sar serve` (and of `sar` with no subcommand).
 ///
@@ -13,14 +16,26 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_BIND", default_value = "127.0.0.1:8080")]
     pub bind: SocketAddr,
 
-    /// SQLite database file; its directory is created when missing.
+    /// The database: a SQLite file (a bare path or `sqlite://PATH`; its directory is
+    /// created when missing) or `postgres://USER@HOST/DB`, shared by any number of API and
+    /// worker nodes (docs/operations.md, "Scaling out").
     #[arg(long, env = "SAR_DB", default_value = "./data/sar.db")]
-    pub db: PathBuf,
+    pub db: DbLocation,
 
     /// Simulation workers (missions run at the same time); default one per CPU core;
     /// 0 = accept and store missions without running any (an API-only node).
     #[arg(long, env = "SAR_WORKERS", default_value_t = default_workers())]
     pub workers: usize,
+
+    /// PostgreSQL only: seconds a claim holds without a progress report (workers report
+    /// every 0.3 s); after that any node's sweeper puts the mission back in the queue.
+    #[arg(long, env = "SAR_LEASE_S", default_value_t = 30.0)]
+    pub lease_s: f64,
+
+    /// PostgreSQL only: a mission whose lease ran out this many times is failed (with the
+    /// reason stored) instead of queued again.
+    #[arg(long, env = "SAR_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: u32,
 
     /// Most missions waiting in the queue; beyond it submissions get 429 + Retry-After.
     #[arg(long, env = "SAR_QUEUE_CAPACITY", default_value_t = 10_000)]
@@ -91,8 +106,10 @@ impl Default for ServeConfig {
     fn default() -> Self {
         Self {
             bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
-            db: PathBuf::from("./data/sar.db"),
+            db: DbLocation::Sqlite(PathBuf::from("./data/sar.db")),
             workers: default_workers(),
+            lease_s: 30.0,
+            max_attempts: 3,
             queue_capacity: 10_000,
             frame_rate: 10.0,
             max_body_bytes: 1 << 20,
@@ -140,6 +157,12 @@ impl ServeConfig {
         if !(self.shutdown_grace_s.is_finite() && self.shutdown_grace_s >= 0.0) {
             anyhow::bail!("--shutdown-grace-s must be >= 0");
         }
+        if !(self.lease_s.is_finite() && (1.0..=86_400.0).contains(&self.lease_s)) {
+            anyhow::bail!("--lease-s must be 1 to 86400 s");
+        }
+        if !(1..=100).contains(&self.max_attempts) {
+            anyhow::bail!("--max-attempts must be 1 to 100");
+        }
         if !(0..=19).contains(&self.worker_nice) {
             anyhow::bail!("--worker-nice must be 0 to 19");
         }
@@ -149,6 +172,14 @@ impl ServeConfig {
 }
 
 impl ServeConfig {
+    /// How claims are held on a shared (PostgreSQL) database.
+    pub fn lease_policy(&self) -> LeasePolicy {
+        LeasePolicy {
+            lease: Duration::from_secs_f64(self.lease_s),
+            max_attempts: self.max_attempts,
+        }
+    }
+
     /// The dashboard directory actually served: `static_dir` if it exists, else (for the
     /// relative default only) the workspace's `static/` next to this crate's sources.
     pub fn dashboard_dir(&self) -> PathBuf {

@@ -98,7 +98,7 @@ pub async fn serve(
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
     config.validate()?;
-    let store = store::open(&config.db).await?;
+    let store = store::open(&config.db, config.lease_policy()).await?;
     let requeued = store.recover_running().await?;
     if requeued > 0 {
         tracing::info!(
@@ -109,6 +109,7 @@ pub async fn serve(
     let (stop_tx, stop_rx) = watch::channel(false);
     let state = AppState::new(store.clone(), config.clone(), stop_rx.clone());
     let workers = worker::spawn_workers(&state, config.workers, stop_rx);
+    let wakeups = worker::relay_queue_signal(&state);
     let app = router(state.clone());
     let foxglove = match config.foxglove_port {
         Some(port) => {
@@ -127,7 +128,7 @@ pub async fn serve(
     tracing::info!(
         addr = %listener.local_addr()?,
         workers = config.workers,
-        db = %config.db.display(),
+        db = %config.db,
         string_functions = %string_functions::describe(),
         "SAR Mission Control serving"
     );
@@ -153,6 +154,9 @@ pub async fn serve(
         .is_err()
     {
         tracing::warn!("workers did not stop in time; their missions re-run on the next start");
+    }
+    if let Some(task) = wakeups {
+        task.abort();
     }
     store.close().await;
     served?;

@@ -19,19 +19,21 @@ pub struct ExportArgs {
     /// Write its recording to FILE as MCAP (see docs/recordings.md).
     #[arg(long, value_name = "FILE")]
     pub mcap: PathBuf,
-    /// The service's SQLite database.
+    /// The service's database: a SQLite file or a `postgres://` URL (as `sar serve --db`).
     #[arg(long, env = "SAR_DB", default_value = "./data/sar.db")]
-    pub db: PathBuf,
+    pub db: crate::store::DbLocation,
 }
 
 /// `sar export`: write the file; the line to print says what was written.
 pub fn execute(args: &ExportArgs) -> Result<String, CliError> {
     let id = Uuid::parse_str(&args.mission)
         .map_err(|_| CliError::input(format!("--mission: '{}' is not a UUID", args.mission)))?;
-    if !args.db.is_file() {
+    if let Some(path) = args.db.sqlite_path()
+        && !path.is_file()
+    {
         return Err(CliError::input(format!(
             "--db: no database at '{}'",
-            args.db.display()
+            path.display()
         )));
     }
     let runtime = tokio::runtime::Builder::new_current_thread()
@@ -39,11 +41,11 @@ pub fn execute(args: &ExportArgs) -> Result<String, CliError> {
         .build()
         .map_err(|e| CliError::input(format!("starting the runtime: {e}")))?;
     let mission = runtime.block_on(async {
-        let store = crate::store::sqlite::SqliteStore::open(&args.db)
+        let store = crate::store::open(&args.db, crate::store::LeasePolicy::default())
             .await
             .map_err(|e| CliError::input(format!("--db: {e:#}")))?;
-        let loaded = recording::stored::load(&store, id).await;
-        crate::store::MissionStore::close(&store).await;
+        let loaded = recording::stored::load(store.as_ref(), id).await;
+        store.close().await;
         loaded.map_err(|e| CliError::input(format!("--mission: {e}")))
     })?;
     let bytes = write_file(&args.mcap, &mission.recording())?;

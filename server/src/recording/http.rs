@@ -28,7 +28,7 @@ pub async fn recording(
     req: Request,
 ) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
-    let path = RecordingFiles::for_db(&state.config.db)
+    let path = RecordingFiles::for_db(&state.config.db.derived_files_base())
         .ensure(state.store.as_ref(), id)
         .await?;
     let served = ServeFile::new(&path)

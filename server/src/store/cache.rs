@@ -252,6 +252,10 @@ impl MissionStore for CachedStore {
         self.inner.queue_depth()
     }
 
+    fn queue_signal(&self) -> Option<Arc<tokio::sync::Notify>> {
+        self.inner.queue_signal()
+    }
+
     fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
         Box::pin(self.read_mission(id))
     }

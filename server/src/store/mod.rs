@@ -6,10 +6,12 @@
 //!
 //! # Layout
 //! - this file: the trait and the types it speaks in; no database library appears here.
-//! - [`sqlite`]: the one backend today (all its SQL, its start-up checks). A PostgreSQL
-//!   backend (workers on many machines sharing one queue, `FOR UPDATE SKIP LOCKED`
-//!   claims) goes beside it as `postgres/`, implements the same trait, and nothing
-//!   outside `store/` changes but [`open`].
+//! - [`location`]: `--db` parsed: a SQLite file or a `postgres://` URL.
+//! - [`sqlite`]: the embedded backend (its SQL, its start-up checks): one process.
+//! - [`postgres`]: the shared backend (its SQL, leases and their sweeper, LISTEN/NOTIFY
+//!   wake-ups): any number of API and worker nodes on one database.
+//! - [`rows`]: stored rows decoded into these types, once for both backends.
+//! - [`testing`]: fixtures of the behaviour suite both backends pass.
 //! - [`cache`]: the one read cache of missions, in front of any backend.
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
 //!
@@ -21,17 +23,24 @@
 //! reports only take effect while the row is still `running` under that token, so a
 //! worker that lost its claim (a re-queue after a restart) can never store a second result.
 
-use std::path::Path;
 use std::sync::Arc;
 
 use axum::body::Bytes;
 use futures::future::BoxFuture;
 use sim_core::{Detector, MissionResult, Scenario};
+use tokio::sync::Notify;
 use uuid::Uuid;
 
 pub mod cache;
 pub mod frames;
+pub mod location;
+pub mod postgres;
+pub(crate) mod rows;
 pub mod sqlite;
+pub mod testing;
+
+pub use location::DbLocation;
+pub use postgres::LeasePolicy;
 
 use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
@@ -194,8 +203,9 @@ pub trait MissionStore: Send + Sync + 'static {
     /// Put a running mission back in the queue (graceful shutdown); `false` if lost.
     fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>>;
 
-    /// At start-up: every mission left `running` by a previous process goes back to
-    /// `queued` (single-node semantics: no other process can hold it). Returns how many.
+    /// At start-up: missions whose holder is gone go back to `queued`; returns how many.
+    /// SQLite (one process): every mission left `running`. PostgreSQL: only those whose
+    /// lease expired, never one a live node is running.
     fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
 
     /// Cancel a queued mission, or ask the worker of a running one to stop.
@@ -203,6 +213,13 @@ pub trait MissionStore: Send + Sync + 'static {
 
     /// Missions waiting.
     fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>>;
+
+    /// Notified when another process queued missions (or returned some to the queue), so
+    /// idle workers wake at once; `None` when only this process's own submissions wake
+    /// them (SQLite: other processes are noticed by the workers' polling).
+    fn queue_signal(&self) -> Option<Arc<Notify>> {
+        None
+    }
 
     // ---- history ----
 
@@ -275,9 +292,41 @@ pub(crate) fn view_json(record: MissionRecord) -> Result<Bytes, StoreError> {
         .map_err(|e| StoreError::Corrupt(format!("serialising mission {id}: {e}")))
 }
 
-/// Open the store the service runs on: the SQLite database at `path` (created and
-/// migrated, proven writable, its errors explained), behind the read [`cache`].
-pub async fn open(path: &Path) -> anyhow::Result<Arc<dyn MissionStore>> {
-    let backend = sqlite::SqliteStore::open(path).await?;
-    Ok(Arc::new(cache::CachedStore::new(Arc::new(backend))))
+/// Open the store the service runs on, behind the read [`cache`]: the SQLite file
+/// (created and migrated, proven writable, its errors explained) or the PostgreSQL
+/// database (migrated; claims held under `leases`).
+pub async fn open(db: &DbLocation, leases: LeasePolicy) -> anyhow::Result<Arc<dyn MissionStore>> {
+    let backend: Arc<dyn MissionStore> = match db {
+        DbLocation::Sqlite(path) => Arc::new(sqlite::SqliteStore::open(path).await?),
+        DbLocation::Postgres(url) => Arc::new(postgres::PgStore::open(url, leases).await?),
+    };
+    Ok(Arc::new(cache::CachedStore::new(backend)))
+}
+
+/// The databases' own errors sorted for the trait. [`StoreError::Busy`] (temporary:
+/// retry) is SQLite's `SQLITE_BUSY` (5) and `SQLITE_LOCKED` (6) with their extended
+/// codes; PostgreSQL's serialization failures, deadlocks and lock timeouts (SQLSTATE
+/// 40001, 40P01, 55P03); and a lost or unavailable connection (a restarting PostgreSQL).
+/// Anything else is [`StoreError::Db`].
+impl From<sqlx::Error> for StoreError {
+    fn from(e: sqlx::Error) -> Self {
+        let busy = match &e {
+            sqlx::Error::Io(_) | sqlx::Error::PoolTimedOut => true,
+            sqlx::Error::Database(d) => {
+                if let Some(pg) = d.try_downcast_ref::<sqlx::postgres::PgDatabaseError>() {
+                    matches!(pg.code(), "40001" | "40P01" | "55P03" | "57P01" | "57P03")
+                } else {
+                    d.code()
+                        .and_then(|c| c.parse::<i32>().ok())
+                        .is_some_and(|c| matches!(c & 0xff, 5 | 6))
+                }
+            }
+            _ => false,
+        };
+        if busy {
+            Self::Busy(Box::new(e))
+        } else {
+            Self::Db(Box::new(e))
+        }
+    }
 }

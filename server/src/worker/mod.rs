@@ -144,6 +144,19 @@ pub fn spawn_workers(
         .collect()
 }
 
+/// Wake the idle workers whenever the store says another process queued missions
+/// ([`crate::store::MissionStore::queue_signal`]); `None` when it never does.
+pub fn relay_queue_signal(state: &AppState) -> Option<JoinHandle<()>> {
+    let signal = state.store.queue_signal()?;
+    let state = state.clone();
+    Some(tokio::spawn(async move {
+        loop {
+            signal.notified().await;
+            state.workers.wake();
+        }
+    }))
+}
+
 async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bool>) {
     let name = format!("pid{}-w{index}", std::process::id());
     // Pipelining (why the loop is shaped this way): the previous mission's result is

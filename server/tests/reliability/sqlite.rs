@@ -84,7 +84,7 @@ async fn a_lock_held_beyond_the_busy_timeout_answers_503_with_retry_after_and_st
 
 /// The repository's migrations, in order.
 fn migrations() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../migrations");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../migrations/sqlite");
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -12,6 +12,7 @@ use std::time::Duration;
 use sar_server::config::ServeConfig;
 use serde_json::Value;
 
+pub mod postgres;
 pub mod process;
 
 /// Upper bound of any single wait in these helpers.
@@ -21,7 +22,7 @@ pub const WAIT: Duration = Duration::from_secs(120);
 pub struct TestApp {
     /// Where it listens.
     pub addr: SocketAddr,
-    /// Its SQLite file.
+    /// Its SQLite file (empty on PostgreSQL).
     pub db: PathBuf,
     /// A client with a timeout.
     pub client: reqwest::Client,
@@ -128,7 +129,7 @@ impl Drop for TestApp {
 pub fn test_config(dir: &Path) -> ServeConfig {
     ServeConfig {
         bind: SocketAddr::from(([127, 0, 0, 1], 0)),
-        db: dir.join("data").join("sar.db"),
+        db: dir.join("data").join("sar.db").into(),
         workers: 2,
         static_dir: Path::new(env!("CARGO_MANIFEST_DIR")).join("../static"),
         shutdown_grace_s: 0.5,
@@ -159,7 +160,11 @@ pub async fn spawn_app_in(
         .expect("bind");
     let addr = listener.local_addr().expect("addr");
     let (tx, rx) = tokio::sync::oneshot::channel();
-    let db = config.db.clone();
+    let db = config
+        .db
+        .sqlite_path()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
     let handle = tokio::spawn(sar_server::serve(config, listener, async {
         let _ = rx.await;
     }));

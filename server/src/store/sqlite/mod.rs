@@ -9,23 +9,22 @@
 //! cannot fail half-way with `SQLITE_BUSY` on lock upgrade.
 
 use std::path::Path;
-use std::str::FromStr;
 use std::time::Duration;
 
 use anyhow::Context;
 use futures::future::BoxFuture;
-use sim_core::{MissionResult, Scenario, Team};
+use sim_core::{MissionResult, Scenario};
 use sqlx::sqlite::{
-    SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteRow,
-    SqliteSynchronous,
+    SqliteConnectOptions, SqliteJournalMode, SqlitePool, SqlitePoolOptions, SqliteSynchronous,
 };
 use sqlx::{Row, Sqlite, Transaction};
 use uuid::Uuid;
 
 use crate::domain::model::{
-    BatchRecord, BatchSpec, MissionBrief, MissionFilter, MissionPage, MissionRecord, MissionSpec,
-    MissionStatus, NewBatch, NewMission, now_ms,
+    BatchRecord, BatchSpec, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
+    NewBatch, NewMission, now_ms,
 };
+use crate::store::rows::{self, corrupt, mission_columns, record};
 use crate::store::{
     CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
     ResultFilter, StoreError,
@@ -42,14 +41,6 @@ pub struct SqliteStore {
     pool: SqlitePool,
 }
 
-macro_rules! mission_cols {
-    () => {
-        "id, batch_id, status, request, scenario_spec IS NOT NULL AS inline_scenario, \
-         sim_time_s, attempts, cancel_requested, created_at, started_at, finished_at, error, \
-         result, seq"
-    };
-}
-
 /// `?n IS NULL OR column = ?n` for the five list filters (bound as ?1..?5).
 macro_rules! mission_filter {
     () => {
@@ -57,59 +48,6 @@ macro_rules! mission_filter {
          AND (?3 IS NULL OR detector = ?3) AND (?4 IS NULL OR status = ?4) \
          AND (?5 IS NULL OR batch_id = ?5)"
     };
-}
-
-/// SQLite's own errors sorted for the trait: `SQLITE_BUSY` (5) and `SQLITE_LOCKED` (6),
-/// with their extended codes, are [`StoreError::Busy`]; anything else is
-/// [`StoreError::Db`].
-impl From<sqlx::Error> for StoreError {
-    fn from(e: sqlx::Error) -> Self {
-        let busy = e
-            .as_database_error()
-            .and_then(|d| d.code())
-            .and_then(|c| c.parse::<i32>().ok())
-            .is_some_and(|c| matches!(c & 0xff, 5 | 6));
-        if busy {
-            Self::Busy(Box::new(e))
-        } else {
-            Self::Db(Box::new(e))
-        }
-    }
-}
-
-fn corrupt(what: &str, e: impl std::fmt::Display) -> StoreError {
-    StoreError::Corrupt(format!("{what}: {e}"))
-}
-
-fn parse_uuid(s: &str) -> Result<Uuid, StoreError> {
-    Uuid::parse_str(s).map_err(|e| corrupt("uuid", e))
-}
-
-fn record(row: &SqliteRow) -> Result<MissionRecord, StoreError> {
-    let id: String = row.try_get("id")?;
-    let batch_id: Option<String> = row.try_get("batch_id")?;
-    let status: String = row.try_get("status")?;
-    let request: String = row.try_get("request")?;
-    let result: Option<String> = row.try_get("result")?;
-    Ok(MissionRecord {
-        id: parse_uuid(&id)?,
-        batch_id: batch_id.as_deref().map(parse_uuid).transpose()?,
-        status: MissionStatus::from_db(&status).ok_or_else(|| corrupt("status", &status))?,
-        spec: serde_json::from_str(&request).map_err(|e| corrupt("request", e))?,
-        inline_scenario: row.try_get::<i64, _>("inline_scenario")? != 0,
-        sim_time_s: row.try_get("sim_time_s")?,
-        attempts: row.try_get("attempts")?,
-        cancel_requested: row.try_get::<i64, _>("cancel_requested")? != 0,
-        created_at: row.try_get("created_at")?,
-        started_at: row.try_get("started_at")?,
-        finished_at: row.try_get("finished_at")?,
-        error: row.try_get("error")?,
-        result: result
-            .as_deref()
-            .map(serde_json::from_str::<MissionResult>)
-            .transpose()
-            .map_err(|e| corrupt("result", e))?,
-    })
 }
 
 fn bind_filter<'q>(
@@ -155,7 +93,7 @@ impl SqliteStore {
             .connect_with(options)
             .await
             .with_context(|| format!("opening SQLite database {}", path.display()))?;
-        sqlx::migrate!("../migrations")
+        sqlx::migrate!("../migrations/sqlite")
             .run(&pool)
             .await
             .with_context(|| format!("migrating SQLite database {}", path.display()))?;
@@ -254,7 +192,7 @@ impl SqliteStore {
         let spec: Option<String> = row.try_get("scenario_spec")?;
         Ok(Some(ClaimedMission {
             claim: Claim {
-                id: parse_uuid(&id)?,
+                id: rows::uuid(&id)?,
                 token,
             },
             spec: serde_json::from_str::<MissionSpec>(&request)
@@ -423,7 +361,7 @@ impl SqliteStore {
                 let row = sqlx::query(concat!(
                     "UPDATE missions SET status = 'cancelled', finished_at = ?1, cancel_requested = 1 \
                      WHERE id = ?2 RETURNING ",
-                    mission_cols!()
+                    mission_columns!()
                 ))
                 .bind(now_ms())
                 .bind(id.to_string())
@@ -454,7 +392,7 @@ impl SqliteStore {
     async fn do_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
         let row = sqlx::query(concat!(
             "SELECT ",
-            mission_cols!(),
+            mission_columns!(),
             " FROM missions WHERE id = ?1"
         ))
         .bind(id.to_string())
@@ -482,59 +420,37 @@ impl SqliteStore {
         cursor: Option<&str>,
         limit: usize,
     ) -> Result<MissionPage, StoreError> {
-        let before: Option<i64> = match cursor {
-            None => None,
-            Some(c) => Some(
-                // Only the form this API hands out (`openapi.yaml`: `^[1-9][0-9]{0,17}$`),
-                // so that the contract can state the cursor exactly.
-                c.parse::<i64>()
-                    .ok()
-                    .filter(|v| *v > 0 && c.len() <= 18 && v.to_string() == c)
-                    .ok_or(StoreError::BadCursor)?,
-            ),
-        };
-        let q = sqlx::query(concat!(
+        let before = rows::cursor(cursor)?;
+        let sql = concat!(
             "SELECT ",
-            mission_cols!(),
+            mission_columns!(),
             " FROM missions WHERE ",
             mission_filter!(),
             " AND (?6 IS NULL OR seq < ?6) ORDER BY seq DESC LIMIT ?7"
-        ));
-        let rows = bind_filter(q, filter)
+        );
+        let found = bind_filter(sqlx::query(sql), filter)
             .bind(before)
             .bind((limit + 1) as i64)
             .fetch_all(&self.pool)
             .await?;
-        let more = rows.len() > limit;
-        let mut missions = Vec::with_capacity(limit.min(rows.len()));
-        let mut last_seq = None;
-        for row in rows.iter().take(limit) {
-            missions.push(record(row)?);
-            last_seq = Some(row.try_get::<i64, _>("seq")?);
-        }
-        Ok(MissionPage {
-            missions,
-            next: if more {
-                last_seq.map(|s| s.to_string())
-            } else {
-                None
-            },
-        })
+        rows::page(&found, limit)
     }
 
     async fn do_all_missions(
         &self,
         filter: &MissionFilter,
     ) -> Result<Vec<MissionRecord>, StoreError> {
-        let q = sqlx::query(concat!(
+        let sql = concat!(
             "SELECT ",
-            mission_cols!(),
+            mission_columns!(),
             " FROM missions WHERE ",
             mission_filter!(),
             " ORDER BY seq"
-        ));
-        let rows = bind_filter(q, filter).fetch_all(&self.pool).await?;
-        rows.iter().map(record).collect()
+        );
+        let found = bind_filter(sqlx::query(sql), filter)
+            .fetch_all(&self.pool)
+            .await?;
+        found.iter().map(record).collect()
     }
 
     async fn do_frames(&self, id: Uuid) -> Result<Option<FramesBlob>, StoreError> {
@@ -545,21 +461,11 @@ impl SqliteStore {
         .bind(id.to_string())
         .fetch_optional(&self.pool)
         .await?;
-        row.map(|r| {
-            Ok(FramesBlob {
-                encoding: r.try_get("encoding")?,
-                frame_count: r.try_get("frame_count")?,
-                event_count: r.try_get("event_count")?,
-                raw_bytes: r.try_get("raw_bytes")?,
-                data: r.try_get("data")?,
-            })
-        })
-        .transpose()
+        row.as_ref().map(rows::frames).transpose()
     }
 
     async fn do_results(&self, filter: &ResultFilter) -> Result<Vec<MissionResult>, StoreError> {
         let rows: Vec<String> = sqlx::query_scalar(
-            // 'succeeded' is the stored name of `MissionStatus::Finished`.
             "SELECT result FROM missions WHERE status = 'succeeded' AND result IS NOT NULL \
              AND (?1 IS NULL OR scenario = ?1) AND (?2 IS NULL OR detector = ?2) \
              AND (?3 IS NULL OR batch_id = ?3) ORDER BY seq",
@@ -582,38 +488,18 @@ impl SqliteStore {
         let Some(row) = row else { return Ok(None) };
         let request: String = row.try_get("request")?;
         let request: BatchSpec = serde_json::from_str(&request).map_err(|e| corrupt("batch", e))?;
-        let rows = sqlx::query(
+        let found = sqlx::query(
             "SELECT id, scenario, team, detector, seed, status, outcome, mission_time_s \
              FROM missions WHERE batch_id = ?1 ORDER BY seq",
         )
         .bind(id.to_string())
         .fetch_all(&self.pool)
         .await?;
-        let mut missions = Vec::with_capacity(rows.len());
-        for r in &rows {
-            let mid: String = r.try_get("id")?;
-            let team: String = r.try_get("team")?;
-            let detector: String = r.try_get("detector")?;
-            let status: String = r.try_get("status")?;
-            missions.push(MissionBrief {
-                id: parse_uuid(&mid)?,
-                scenario: r.try_get("scenario")?,
-                team: Team::from_str(&team).map_err(|e| corrupt("team", e))?,
-                detector: detector
-                    .parse()
-                    .map_err(|e: String| corrupt("detector", e))?,
-                seed: r.try_get::<i64, _>("seed")? as u64,
-                status: MissionStatus::from_db(&status)
-                    .ok_or_else(|| corrupt("status", &status))?,
-                outcome: r.try_get("outcome")?,
-                mission_time_s: r.try_get("mission_time_s")?,
-            });
-        }
         Ok(Some(BatchRecord {
             id,
             request,
             created_at: row.try_get("created_at")?,
-            missions,
+            missions: found.iter().map(rows::brief).collect::<Result<_, _>>()?,
         }))
     }
 
@@ -763,58 +649,7 @@ impl MissionStore for SqliteStore {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::domain::model::{CommonOptions, MissionSpec};
-    use crate::store::{Completion, FramesBlob};
-    use sim_core::{Outcome, Team};
-
-    pub(crate) fn new_mission(priority: i64, seed: u64) -> NewMission {
-        let common = CommonOptions::parse(
-            None,
-            None,
-            None,
-            Some(1.0),
-            None,
-            None,
-            Default::default(),
-            10.0,
-        )
-        .unwrap();
-        NewMission {
-            id: Uuid::now_v7(),
-            batch_id: None,
-            priority,
-            spec: MissionSpec::new("scenario-1".into(), Team::UavUgv, seed, &common, None),
-            scenario_spec: None,
-            created_at: now_ms(),
-        }
-    }
-
-    pub(crate) fn completion(id: Uuid) -> Completion {
-        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
-        let mut m = sim_core::Mission::new(
-            &scenario,
-            &sim_core::MissionOptions {
-                time_limit_s: 0.1,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        while m.step() {}
-        let result = m.result();
-        assert_ne!(result.outcome, Outcome::Cancelled);
-        let frames = crate::store::frames::encode(&crate::store::frames::Replay {
-            mission_id: id,
-            frame_rate_hz: 10.0,
-            frames: m.frames(),
-            events: m.events(),
-        })
-        .unwrap();
-        Completion {
-            status: MissionStatus::Finished,
-            result,
-            frames: FramesBlob { ..frames },
-        }
-    }
+    pub(crate) use crate::store::testing::{completion, new_mission};
 
     pub(crate) async fn store() -> (tempfile::TempDir, SqliteStore) {
         let dir = tempfile::tempdir().unwrap();
@@ -824,100 +659,27 @@ pub(crate) mod tests {
         (dir, s)
     }
 
+    /// Single-process recovery: every mission left `running` goes back to the queue (the
+    /// PostgreSQL backend must not do this; the shared suite `tests/store.rs` covers the
+    /// rest of the behaviour on both backends).
     #[tokio::test]
-    async fn results_are_stored_exactly_once_per_claim() {
+    async fn recovery_requeues_everything_running_and_keeps_cancels() {
         let (_dir, s) = store().await;
-        let m = new_mission(0, 1);
-        s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
-        let job = s.claim("w").await.unwrap().expect("claimable");
-        assert_eq!((job.claim.id, job.attempt), (m.id, 1));
-        assert!(s.claim("w").await.unwrap().is_none(), "claimed twice");
-        let done = completion(m.id);
-        let stale = Claim {
-            id: m.id,
-            token: "not-the-token".into(),
-        };
-        assert!(!s.finish(&stale, &done).await.unwrap());
-        assert!(s.finish(&job.claim, &done).await.unwrap());
-        assert!(!s.finish(&job.claim, &done).await.unwrap(), "stored twice");
-        assert!(!s.requeue(&job.claim).await.unwrap());
-        let rec = s.mission(m.id).await.unwrap().unwrap();
-        assert_eq!(rec.status, MissionStatus::Finished);
-        assert_eq!(rec.result.as_ref(), Some(&done.result));
-        let victims: i64 =
-            sqlx::query_scalar("SELECT COUNT(*) FROM mission_victims WHERE mission_id = ?1")
-                .bind(m.id.to_string())
-                .fetch_one(s.pool())
-                .await
-                .unwrap();
-        assert_eq!(victims as usize, done.result.victims.len());
-        assert!(s.frames(m.id).await.unwrap().is_some());
-    }
-
-    #[tokio::test]
-    async fn recovery_requeues_running_and_priority_orders_claims() {
-        let (_dir, s) = store().await;
-        let batch = new_mission(0, 1);
-        let single = new_mission(1, 2);
-        s.enqueue(None, &[batch.clone(), single.clone()], 10)
-            .await
-            .unwrap();
-        // The single mission (priority 1) overtakes the older batch mission.
+        let (a, b) = (new_mission(0, 1), new_mission(0, 2));
+        s.enqueue(None, &[a.clone(), b.clone()], 10).await.unwrap();
         let first = s.claim("w").await.unwrap().unwrap();
-        assert_eq!(first.claim.id, single.id);
-        // A crash: the row stays `running`; recovery puts it back.
+        let second = s.claim("w").await.unwrap().unwrap();
+        assert!(matches!(
+            s.cancel(second.claim.id).await.unwrap(),
+            CancelOutcome::Requested
+        ));
         assert_eq!(s.recover_running().await.unwrap(), 1);
         let ack = s.report_progress(&first.claim, 0.5).await.unwrap();
         assert!(!ack.owned, "the old claim is void after recovery");
         let again = s.claim("w").await.unwrap().unwrap();
-        assert_eq!((again.claim.id, again.attempt), (single.id, 2));
-        // Queue capacity counts queued missions only.
-        let err = s
-            .enqueue(None, &[new_mission(0, 3), new_mission(0, 4)], 2)
-            .await
-            .unwrap_err();
-        assert!(
-            matches!(
-                err,
-                StoreError::QueueFull {
-                    depth: 1,
-                    capacity: 2
-                }
-            ),
-            "{err}"
-        );
-    }
-
-    #[tokio::test]
-    async fn cancel_covers_every_state() {
-        let (_dir, s) = store().await;
-        let a = new_mission(0, 1);
-        let b = new_mission(0, 2);
-        s.enqueue(None, &[a.clone(), b.clone()], 10).await.unwrap();
-        let job = s.claim("w").await.unwrap().unwrap();
-        assert_eq!(job.claim.id, a.id);
-        assert!(matches!(
-            s.cancel(a.id).await.unwrap(),
-            CancelOutcome::Requested
-        ));
-        let ack = s.report_progress(&job.claim, 0.2).await.unwrap();
-        assert!(ack.cancel_requested && ack.owned);
-        match s.cancel(b.id).await.unwrap() {
-            CancelOutcome::Cancelled(rec) => assert_eq!(rec.status, MissionStatus::Cancelled),
-            other => panic!("{other:?}"),
-        }
-        assert!(matches!(
-            s.cancel(b.id).await.unwrap(),
-            CancelOutcome::Finished(MissionStatus::Cancelled)
-        ));
-        assert!(matches!(
-            s.cancel(Uuid::now_v7()).await.unwrap(),
-            CancelOutcome::NotFound
-        ));
-        // A cancel asked for before a crash still holds after recovery.
-        assert_eq!(s.recover_running().await.unwrap(), 0);
+        assert_eq!((again.claim.id, again.attempt), (first.claim.id, 2));
         assert_eq!(
-            s.mission(a.id).await.unwrap().unwrap().status,
+            s.mission(second.claim.id).await.unwrap().unwrap().status,
             MissionStatus::Cancelled
         );
     }

@@ -1,0 +1,901 @@
+//! The PostgreSQL backend of [`MissionStore`]: one queue and one history shared by any
+//! number of API nodes and worker nodes on different machines. Every statement is bound
+//! and runtime-checked (`sqlx::query`, no macros), as on SQLite.
+//!
+//! # The queue between nodes
+//! - **Claims**: the highest-priority, oldest queued row, taken with
+//!   `FOR UPDATE SKIP LOCKED` so concurrent claimers never wait for, nor take, the same
+//!   row; the per-claim token makes `finish`, `fail`, `requeue` and progress exactly-once
+//!   as on SQLite.
+//! - **Leases**: a claim holds the row until `lease_expires_at` (database clock, `now()`),
+//!   pushed forward by every progress report. The [`sweeper`] of every node returns
+//!   expired claims to the queue (a node that died, hung or lost its network) and fails
+//!   a mission whose lease ran out `max_attempts` times, with the reason stored. The
+//!   sweep clears the token, so the old holder's result can never be stored.
+//! - **Start-up**: unlike SQLite, a starting node re-queues nothing that is running —
+//!   other nodes may be running it; [`recover_running`](MissionStore::recover_running)
+//!   only sweeps expired leases.
+//! - **Graceful stop**: [`close`](MissionStore::close) re-queues whatever this node still
+//!   holds at once (the workers have re-queued theirs already), without waiting for the
+//!   lease.
+//! - **Wake-ups**: an enqueue sends `NOTIFY sar_queue` with one id (batch or mission) as
+//!   payload, never more (its limit is 8,000 bytes); every node LISTENs and wakes its
+//!   idle workers ([`queue_signal`](MissionStore::queue_signal)). Idle workers also poll,
+//!   so a lost notification costs at most that poll.
+//! - **Capacity**: the queue limit is checked and the missions inserted under one
+//!   transaction-level advisory lock, so that it holds across all API nodes; a batch is
+//!   inserted in one `INSERT … SELECT FROM UNNEST(…)` statement.
+//!
+//! # Documents
+//! Requests, results and scenarios are TEXT (not JSONB, which rewrites numbers such as
+//! `-0.0` and `1e-7`), so results read back bit for bit; frames are BYTEA.
+
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use anyhow::Context;
+use futures::future::BoxFuture;
+use sim_core::{MissionResult, Scenario};
+use sqlx::postgres::{PgConnectOptions, PgPool, PgPoolOptions};
+use sqlx::{Postgres, Row, Transaction};
+use tokio::sync::Notify;
+use tokio::task::JoinHandle;
+use uuid::Uuid;
+
+use crate::domain::model::{
+    BatchRecord, BatchSpec, MissionFilter, MissionPage, MissionRecord, MissionStatus, NewBatch,
+    NewMission, now_ms,
+};
+use crate::store::rows::{self, doc, mission_columns, to_doc};
+use crate::store::{
+    CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
+    ResultFilter, StoreError,
+};
+
+pub mod sweeper;
+
+/// The channel of queue wake-ups.
+pub const QUEUE_CHANNEL: &str = "sar_queue";
+
+/// Key of the transaction-level advisory lock that serialises enqueues across API nodes
+/// (so the capacity check and the insert are one step). Any constant works; this one
+/// spells "sarq".
+const ENQUEUE_LOCK: i64 = 0x7361_7271;
+
+/// How claims on this database are held (`--lease-s`, `--max-attempts`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeasePolicy {
+    /// How long a claim holds without a progress report.
+    pub lease: Duration,
+    /// Lost leases after which a mission is failed instead of re-queued.
+    pub max_attempts: u32,
+}
+
+impl Default for LeasePolicy {
+    fn default() -> Self {
+        Self {
+            lease: Duration::from_secs(30),
+            max_attempts: 3,
+        }
+    }
+}
+
+/// Missions, batches, frames, scenarios and nodes in one PostgreSQL database.
+pub struct PgStore {
+    pool: PgPool,
+    /// This process's name in `missions.node` and `nodes`: host, pid and a random part
+    /// (pids repeat across machines and restarts).
+    node: String,
+    policy: LeasePolicy,
+    /// Notified on every `NOTIFY sar_queue` (and after a listener reconnect).
+    queue_signal: Arc<Notify>,
+    /// The sweeper and the listener; stopped by `close`.
+    background: Mutex<Vec<JoinHandle<()>>>,
+}
+
+impl std::fmt::Debug for PgStore {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PgStore")
+            .field("node", &self.node)
+            .field("policy", &self.policy)
+            .finish_non_exhaustive()
+    }
+}
+
+/// `$n IS NULL OR column = $n` for the five list filters (bound as $1..$5).
+macro_rules! mission_filter {
+    () => {
+        "($1::TEXT IS NULL OR scenario = $1) AND ($2::TEXT IS NULL OR team = $2) \
+         AND ($3::TEXT IS NULL OR detector = $3) AND ($4::TEXT IS NULL OR status = $4) \
+         AND ($5::TEXT IS NULL OR batch_id = $5)"
+    };
+}
+
+type PgQuery<'q> = sqlx::query::Query<'q, Postgres, sqlx::postgres::PgArguments>;
+
+fn bind_filter<'q>(q: PgQuery<'q>, f: &MissionFilter) -> PgQuery<'q> {
+    q.bind(f.scenario.clone())
+        .bind(f.team.map(|t| t.as_str()))
+        .bind(f.detector.map(|d| d.as_str()))
+        .bind(f.status.map(|s| s.db_name()))
+        .bind(f.batch.map(|b| b.to_string()))
+}
+
+fn lease_s(policy: &LeasePolicy) -> f64 {
+    policy.lease.as_secs_f64()
+}
+
+/// This machine's host name (for node names in logs and `nodes`).
+fn host_name() -> String {
+    let mut buf = [0u8; 256];
+    // SAFETY: the buffer is valid for its length; gethostname NUL-terminates on success.
+    let ok = unsafe { libc::gethostname(buf.as_mut_ptr().cast(), buf.len()) } == 0;
+    let end = buf.iter().position(|b| *b == 0).unwrap_or(0);
+    match std::str::from_utf8(&buf[..end]) {
+        Ok(s) if ok && !s.is_empty() => s.to_owned(),
+        _ => "host".to_owned(),
+    }
+}
+
+impl PgStore {
+    /// Connect, apply the schema (`migrations/postgres/`), and start this node's sweeper
+    /// and queue listener.
+    ///
+    /// Fails with one message naming the database (password hidden) when it cannot be
+    /// reached or migrated.
+    pub async fn open(url: &str, policy: LeasePolicy) -> anyhow::Result<Self> {
+        let shown = crate::store::DbLocation::Postgres(url.to_owned()).redacted();
+        let options: PgConnectOptions = url
+            .parse()
+            .with_context(|| format!("--db: {shown} is not a valid postgres:// URL"))?;
+        let pool = PgPoolOptions::new()
+            .max_connections(10)
+            .acquire_timeout(Duration::from_secs(10))
+            .connect_with(options)
+            .await
+            .with_context(|| {
+                format!(
+                    "cannot connect to PostgreSQL at {shown}: is it running, and may this user \
+                     connect to that database?"
+                )
+            })?;
+        sqlx::migrate!("../migrations/postgres")
+            .run(&pool)
+            .await
+            .with_context(|| {
+                format!(
+                    "migrating PostgreSQL database {shown} (a schema from a newer sar needs \
+                     that version)"
+                )
+            })?;
+        let node = format!(
+            "{}-{}-{}",
+            host_name(),
+            std::process::id(),
+            &Uuid::new_v4().simple().to_string()[..8]
+        );
+        let queue_signal = Arc::new(Notify::new());
+        let background = vec![
+            tokio::spawn(sweeper::run(pool.clone(), policy, node.clone())),
+            tokio::spawn(listen(pool.clone(), queue_signal.clone())),
+        ];
+        Ok(Self {
+            pool,
+            node,
+            policy,
+            queue_signal,
+            background: Mutex::new(background),
+        })
+    }
+
+    /// The connection pool (tests look at the tables directly).
+    pub fn pool(&self) -> &PgPool {
+        &self.pool
+    }
+
+    /// This node's name (as stored in `missions.node`).
+    pub fn node(&self) -> &str {
+        &self.node
+    }
+
+    /// Run one sweep now (the sweeper runs them periodically); see [`sweeper::sweep`].
+    pub async fn sweep(&self) -> Result<sweeper::Swept, StoreError> {
+        sweeper::sweep(&self.pool, self.policy.max_attempts).await
+    }
+
+    async fn do_enqueue(
+        &self,
+        batch: Option<&NewBatch>,
+        missions: &[NewMission],
+        capacity: usize,
+    ) -> Result<(), StoreError> {
+        let mut cols = MissionColumns::with_capacity(missions.len());
+        for m in missions {
+            cols.push(m)?;
+        }
+        let mut tx = self.pool.begin().await?;
+        sqlx::query("SELECT pg_advisory_xact_lock($1)")
+            .bind(ENQUEUE_LOCK)
+            .execute(&mut *tx)
+            .await?;
+        let depth = Self::depth(&mut tx).await?;
+        if depth + missions.len() > capacity {
+            return Err(StoreError::QueueFull { depth, capacity });
+        }
+        if let Some(b) = batch {
+            sqlx::query(
+                "INSERT INTO batches (id, request, mission_count, created_at) VALUES ($1, $2, $3, $4)",
+            )
+            .bind(b.id.to_string())
+            .bind(to_doc("batch", &b.request)?)
+            .bind(missions.len() as i64)
+            .bind(b.created_at)
+            .execute(&mut *tx)
+            .await?;
+        }
+        sqlx::query(
+            "INSERT INTO missions (id, batch_id, priority, status, scenario, team, detector, \
+             seed, request, scenario_spec, time_limit_s, created_at) \
+             SELECT id, batch_id, priority, 'queued', scenario, team, detector, seed, request, \
+                    scenario_spec, time_limit_s, created_at \
+             FROM UNNEST($1::TEXT[], $2::TEXT[], $3::BIGINT[], $4::TEXT[], $5::TEXT[], \
+                         $6::TEXT[], $7::BIGINT[], $8::TEXT[], $9::TEXT[], \
+                         $10::DOUBLE PRECISION[], $11::BIGINT[]) WITH ORDINALITY \
+                  AS m(id, batch_id, priority, scenario, team, detector, seed, request, \
+                       scenario_spec, time_limit_s, created_at, ord) \
+             ORDER BY ord",
+        )
+        .bind(cols.id)
+        .bind(cols.batch_id)
+        .bind(cols.priority)
+        .bind(cols.scenario)
+        .bind(cols.team)
+        .bind(cols.detector)
+        .bind(cols.seed)
+        .bind(cols.request)
+        .bind(cols.scenario_spec)
+        .bind(cols.time_limit_s)
+        .bind(cols.created_at)
+        .execute(&mut *tx)
+        .await?;
+        if let Some(first) = missions.first() {
+            let id = batch.map_or(first.id, |b| b.id);
+            sqlx::query("SELECT pg_notify($1, $2)")
+                .bind(QUEUE_CHANNEL)
+                .bind(id.to_string())
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
+    async fn depth(tx: &mut Transaction<'static, Postgres>) -> Result<usize, StoreError> {
+        let n: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE status = 'queued'")
+            .fetch_one(&mut **tx)
+            .await?;
+        Ok(n as usize)
+    }
+
+    async fn do_claim(&self, worker: &str) -> Result<Option<ClaimedMission>, StoreError> {
+        let token = Uuid::new_v4().to_string();
+        let row = sqlx::query(
+            "UPDATE missions SET status = 'running', started_at = $1, attempts = attempts + 1, \
+             claim_token = $2, worker = $3, node = $4, sim_time_s = 0, \
+             lease_expires_at = now() + make_interval(secs => $5) \
+             WHERE seq = (SELECT seq FROM missions WHERE status = 'queued' \
+                          ORDER BY priority DESC, seq LIMIT 1 FOR UPDATE SKIP LOCKED) \
+             RETURNING id, request, scenario_spec, attempts",
+        )
+        .bind(now_ms())
+        .bind(&token)
+        .bind(worker)
+        .bind(&self.node)
+        .bind(lease_s(&self.policy))
+        .fetch_optional(&self.pool)
+        .await?;
+        let Some(row) = row else { return Ok(None) };
+        let id: String = row.try_get("id")?;
+        let request: String = row.try_get("request")?;
+        let spec: Option<String> = row.try_get("scenario_spec")?;
+        Ok(Some(ClaimedMission {
+            claim: Claim {
+                id: rows::uuid(&id)?,
+                token,
+            },
+            spec: doc("request", &request)?,
+            scenario_spec: spec
+                .as_deref()
+                .map(|s| doc("scenario_spec", s))
+                .transpose()?,
+            attempt: row.try_get("attempts")?,
+        }))
+    }
+
+    async fn do_progress(&self, claim: &Claim, sim_time_s: f64) -> Result<ProgressAck, StoreError> {
+        let cancel: Option<i64> = sqlx::query_scalar(
+            "UPDATE missions SET sim_time_s = $1, \
+             lease_expires_at = now() + make_interval(secs => $4) \
+             WHERE id = $2 AND claim_token = $3 AND status = 'running' \
+             RETURNING cancel_requested",
+        )
+        .bind(sim_time_s)
+        .bind(claim.id.to_string())
+        .bind(&claim.token)
+        .bind(lease_s(&self.policy))
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(ProgressAck {
+            cancel_requested: cancel.is_some_and(|c| c != 0),
+            owned: cancel.is_some(),
+        })
+    }
+
+    async fn do_finish(&self, claim: &Claim, done: &Completion) -> Result<bool, StoreError> {
+        let r = &done.result;
+        let result = to_doc("result", r)?;
+        let mut tx = self.pool.begin().await?;
+        let updated = sqlx::query(
+            "UPDATE missions SET status = $1, finished_at = $2, sim_time_s = $3, outcome = $4, \
+             mission_time_s = $5, search_time_s = $6, rescue_time_s = $7, wall_time_s = $8, \
+             result = $9, claim_token = NULL, lease_expires_at = NULL, controller_done_s = $12 \
+             WHERE id = $10 AND claim_token = $11 AND status = 'running'",
+        )
+        .bind(done.status.db_name())
+        .bind(now_ms())
+        .bind(r.sim_time_s)
+        .bind(rows::outcome(r))
+        .bind(r.mission_time_s)
+        .bind(r.search_time_s)
+        .bind(r.rescue_time_s)
+        .bind(r.wall_time_s)
+        .bind(result)
+        .bind(claim.id.to_string())
+        .bind(&claim.token)
+        .bind(r.controller_done_s)
+        .execute(&mut *tx)
+        .await?
+        .rows_affected();
+        if updated == 0 {
+            tx.rollback().await?;
+            return Ok(false);
+        }
+        let v = &r.victims;
+        sqlx::query(
+            "INSERT INTO mission_victims (mission_id, victim_id, true_x, true_y, detected_by, \
+             detected_at_s, reported_x, reported_y, report_error_m, reached_at_s, \
+             passed_undetected_at_s, sightings) \
+             SELECT $1, * FROM UNNEST($2::TEXT[], $3::DOUBLE PRECISION[], \
+                 $4::DOUBLE PRECISION[], $5::TEXT[], $6::DOUBLE PRECISION[], \
+                 $7::DOUBLE PRECISION[], $8::DOUBLE PRECISION[], $9::DOUBLE PRECISION[], \
+                 $10::DOUBLE PRECISION[], $11::DOUBLE PRECISION[], $12::BIGINT[])",
+        )
+        .bind(claim.id.to_string())
+        .bind(v.iter().map(|v| v.id.clone()).collect::<Vec<_>>())
+        .bind(v.iter().map(|v| v.position[0]).collect::<Vec<_>>())
+        .bind(v.iter().map(|v| v.position[1]).collect::<Vec<_>>())
+        .bind(v.iter().map(|v| v.detected_by.clone()).collect::<Vec<_>>())
+        .bind(v.iter().map(|v| v.detected_at_s).collect::<Vec<_>>())
+        .bind(
+            v.iter()
+                .map(|v| v.reported_position.map(|p| p[0]))
+                .collect::<Vec<_>>(),
+        )
+        .bind(
+            v.iter()
+                .map(|v| v.reported_position.map(|p| p[1]))
+                .collect::<Vec<_>>(),
+        )
+        .bind(v.iter().map(|v| v.report_error_m).collect::<Vec<_>>())
+        .bind(v.iter().map(|v| v.reached_at_s).collect::<Vec<_>>())
+        .bind(
+            v.iter()
+                .map(|v| v.passed_undetected_at_s)
+                .collect::<Vec<_>>(),
+        )
+        .bind(v.iter().map(|v| i64::from(v.sightings)).collect::<Vec<_>>())
+        .execute(&mut *tx)
+        .await?;
+        let f = &done.frames;
+        sqlx::query(
+            "INSERT INTO mission_frames (mission_id, encoding, frame_count, event_count, raw_bytes, data) \
+             VALUES ($1, $2, $3, $4, $5, $6)",
+        )
+        .bind(claim.id.to_string())
+        .bind(&f.encoding)
+        .bind(f.frame_count)
+        .bind(f.event_count)
+        .bind(f.raw_bytes)
+        .bind(&f.data)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(true)
+    }
+
+    async fn do_fail(&self, claim: &Claim, error: &str) -> Result<bool, StoreError> {
+        let n = sqlx::query(
+            "UPDATE missions SET status = 'failed', error = $1, finished_at = $2, \
+             claim_token = NULL, lease_expires_at = NULL \
+             WHERE id = $3 AND claim_token = $4 AND status = 'running'",
+        )
+        .bind(error)
+        .bind(now_ms())
+        .bind(claim.id.to_string())
+        .bind(&claim.token)
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        Ok(n > 0)
+    }
+
+    async fn do_requeue(&self, claim: &Claim) -> Result<bool, StoreError> {
+        let n = sqlx::query(concat!(
+            "UPDATE missions SET ",
+            requeued_columns!(),
+            " WHERE id = $1 AND claim_token = $2 AND status = 'running'"
+        ))
+        .bind(claim.id.to_string())
+        .bind(&claim.token)
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        if n > 0 {
+            self.notify(claim.id).await?;
+        }
+        Ok(n > 0)
+    }
+
+    async fn notify(&self, id: Uuid) -> Result<(), StoreError> {
+        sqlx::query("SELECT pg_notify($1, $2)")
+            .bind(QUEUE_CHANNEL)
+            .bind(id.to_string())
+            .execute(&self.pool)
+            .await?;
+        Ok(())
+    }
+
+    /// Every claim this node still holds goes back to the queue (graceful stop).
+    async fn release_node(&self) -> Result<u64, StoreError> {
+        let n = sqlx::query(concat!(
+            "UPDATE missions SET ",
+            requeued_columns!(),
+            " WHERE node = $1 AND status = 'running' AND cancel_requested = 0"
+        ))
+        .bind(&self.node)
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        sqlx::query(
+            "UPDATE missions SET status = 'cancelled', finished_at = $2, claim_token = NULL, \
+             lease_expires_at = NULL \
+             WHERE node = $1 AND status = 'running' AND cancel_requested = 1",
+        )
+        .bind(&self.node)
+        .bind(now_ms())
+        .execute(&self.pool)
+        .await?;
+        sqlx::query("DELETE FROM nodes WHERE node = $1")
+            .bind(&self.node)
+            .execute(&self.pool)
+            .await?;
+        if n > 0 {
+            sqlx::query("SELECT pg_notify($1, $2)")
+                .bind(QUEUE_CHANNEL)
+                .bind(&self.node)
+                .execute(&self.pool)
+                .await?;
+        }
+        Ok(n)
+    }
+
+    async fn do_cancel(&self, id: Uuid) -> Result<CancelOutcome, StoreError> {
+        let mut tx = self.pool.begin().await?;
+        let status: Option<String> =
+            sqlx::query_scalar("SELECT status FROM missions WHERE id = $1 FOR UPDATE")
+                .bind(id.to_string())
+                .fetch_optional(&mut *tx)
+                .await?;
+        let Some(status) = status else {
+            return Ok(CancelOutcome::NotFound);
+        };
+        let outcome = match rows::status(&status)? {
+            MissionStatus::Queued => {
+                let row = sqlx::query(concat!(
+                    "UPDATE missions SET status = 'cancelled', finished_at = $1, \
+                     cancel_requested = 1 WHERE id = $2 RETURNING ",
+                    mission_columns!()
+                ))
+                .bind(now_ms())
+                .bind(id.to_string())
+                .fetch_one(&mut *tx)
+                .await?;
+                CancelOutcome::Cancelled(Box::new(rows::record(&row)?))
+            }
+            MissionStatus::Running => {
+                sqlx::query("UPDATE missions SET cancel_requested = 1 WHERE id = $1")
+                    .bind(id.to_string())
+                    .execute(&mut *tx)
+                    .await?;
+                CancelOutcome::Requested
+            }
+            finished => CancelOutcome::Finished(finished),
+        };
+        tx.commit().await?;
+        Ok(outcome)
+    }
+
+    async fn do_queue_depth(&self) -> Result<usize, StoreError> {
+        let n: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE status = 'queued'")
+            .fetch_one(&self.pool)
+            .await?;
+        Ok(n as usize)
+    }
+
+    async fn do_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
+        let row = sqlx::query(concat!(
+            "SELECT ",
+            mission_columns!(),
+            " FROM missions WHERE id = $1"
+        ))
+        .bind(id.to_string())
+        .fetch_optional(&self.pool)
+        .await?;
+        row.as_ref().map(rows::record).transpose()
+    }
+
+    async fn do_mission_scenario_spec(&self, id: Uuid) -> Result<Option<Scenario>, StoreError> {
+        let spec: Option<Option<String>> =
+            sqlx::query_scalar("SELECT scenario_spec FROM missions WHERE id = $1")
+                .bind(id.to_string())
+                .fetch_optional(&self.pool)
+                .await?;
+        spec.flatten()
+            .as_deref()
+            .map(|s| doc("scenario_spec", s))
+            .transpose()
+    }
+
+    async fn do_list(
+        &self,
+        filter: &MissionFilter,
+        cursor: Option<&str>,
+        limit: usize,
+    ) -> Result<MissionPage, StoreError> {
+        let before = rows::cursor(cursor)?;
+        let sql = concat!(
+            "SELECT ",
+            mission_columns!(),
+            " FROM missions WHERE ",
+            mission_filter!(),
+            " AND ($6::BIGINT IS NULL OR seq < $6) ORDER BY seq DESC LIMIT $7"
+        );
+        let found = bind_filter(sqlx::query(sql), filter)
+            .bind(before)
+            .bind((limit + 1) as i64)
+            .fetch_all(&self.pool)
+            .await?;
+        rows::page(&found, limit)
+    }
+
+    async fn do_all_missions(
+        &self,
+        filter: &MissionFilter,
+    ) -> Result<Vec<MissionRecord>, StoreError> {
+        let sql = concat!(
+            "SELECT ",
+            mission_columns!(),
+            " FROM missions WHERE ",
+            mission_filter!(),
+            " ORDER BY seq"
+        );
+        let found = bind_filter(sqlx::query(sql), filter)
+            .fetch_all(&self.pool)
+            .await?;
+        found.iter().map(rows::record).collect()
+    }
+
+    async fn do_frames(&self, id: Uuid) -> Result<Option<FramesBlob>, StoreError> {
+        let row = sqlx::query(
+            "SELECT encoding, frame_count, event_count, raw_bytes, data FROM mission_frames \
+             WHERE mission_id = $1",
+        )
+        .bind(id.to_string())
+        .fetch_optional(&self.pool)
+        .await?;
+        row.as_ref().map(rows::frames).transpose()
+    }
+
+    async fn do_results(&self, filter: &ResultFilter) -> Result<Vec<MissionResult>, StoreError> {
+        let found: Vec<String> = sqlx::query_scalar(
+            // 'succeeded' is the stored name of `MissionStatus::Finished` (as on SQLite).
+            "SELECT result FROM missions WHERE status = 'succeeded' AND result IS NOT NULL \
+             AND ($1::TEXT IS NULL OR scenario = $1) AND ($2::TEXT IS NULL OR detector = $2) \
+             AND ($3::TEXT IS NULL OR batch_id = $3) ORDER BY seq",
+        )
+        .bind(filter.scenario.clone())
+        .bind(filter.detector.map(|d| d.as_str()))
+        .bind(filter.batch.map(|b| b.to_string()))
+        .fetch_all(&self.pool)
+        .await?;
+        found.iter().map(|r| doc("result", r)).collect()
+    }
+
+    async fn do_batch(&self, id: Uuid) -> Result<Option<BatchRecord>, StoreError> {
+        let row = sqlx::query("SELECT request, created_at FROM batches WHERE id = $1")
+            .bind(id.to_string())
+            .fetch_optional(&self.pool)
+            .await?;
+        let Some(row) = row else { return Ok(None) };
+        let request: String = row.try_get("request")?;
+        let request: BatchSpec = doc("batch", &request)?;
+        let found = sqlx::query(
+            "SELECT id, scenario, team, detector, seed, status, outcome, mission_time_s \
+             FROM missions WHERE batch_id = $1 ORDER BY seq",
+        )
+        .bind(id.to_string())
+        .fetch_all(&self.pool)
+        .await?;
+        Ok(Some(BatchRecord {
+            id,
+            request,
+            created_at: row.try_get("created_at")?,
+            missions: found.iter().map(rows::brief).collect::<Result<_, _>>()?,
+        }))
+    }
+
+    async fn do_insert_scenario(&self, scenario: &Scenario) -> Result<(), StoreError> {
+        let n = sqlx::query(
+            "INSERT INTO scenarios (name, spec, created_at) VALUES ($1, $2, $3) \
+             ON CONFLICT (name) DO NOTHING",
+        )
+        .bind(&scenario.name)
+        .bind(to_doc("scenario", scenario)?)
+        .bind(now_ms())
+        .execute(&self.pool)
+        .await?
+        .rows_affected();
+        if n == 0 {
+            return Err(StoreError::NameTaken(scenario.name.clone()));
+        }
+        Ok(())
+    }
+
+    async fn do_scenario(&self, name: &str) -> Result<Option<Scenario>, StoreError> {
+        let spec: Option<String> = sqlx::query_scalar("SELECT spec FROM scenarios WHERE name = $1")
+            .bind(name)
+            .fetch_optional(&self.pool)
+            .await?;
+        spec.as_deref().map(|s| doc("scenario", s)).transpose()
+    }
+
+    async fn do_scenarios(&self) -> Result<Vec<Scenario>, StoreError> {
+        let specs: Vec<String> = sqlx::query_scalar("SELECT spec FROM scenarios ORDER BY name")
+            .fetch_all(&self.pool)
+            .await?;
+        specs.iter().map(|s| doc("scenario", s)).collect()
+    }
+
+    async fn do_close(&self) {
+        for task in self
+            .background
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .drain(..)
+        {
+            task.abort();
+        }
+        match self.release_node().await {
+            Ok(0) => {}
+            Ok(n) => {
+                tracing::info!(requeued = n, node = %self.node, "missions this node held are queued again")
+            }
+            Err(e) => {
+                tracing::warn!(error = %e, "releasing this node's missions failed; their leases expire")
+            }
+        }
+        self.pool.close().await;
+    }
+}
+
+/// The columns a mission returned to the queue gets (its claim void, a fresh start).
+macro_rules! requeued_columns {
+    () => {
+        "status = 'queued', claim_token = NULL, worker = NULL, node = NULL, \
+         lease_expires_at = NULL, started_at = NULL, sim_time_s = 0"
+    };
+}
+use requeued_columns;
+
+/// The missions of one enqueue as column arrays, for `UNNEST`.
+struct MissionColumns {
+    id: Vec<String>,
+    batch_id: Vec<Option<String>>,
+    priority: Vec<i64>,
+    scenario: Vec<String>,
+    team: Vec<&'static str>,
+    detector: Vec<&'static str>,
+    seed: Vec<i64>,
+    request: Vec<String>,
+    scenario_spec: Vec<Option<String>>,
+    time_limit_s: Vec<f64>,
+    created_at: Vec<i64>,
+}
+
+impl MissionColumns {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            id: Vec::with_capacity(n),
+            batch_id: Vec::with_capacity(n),
+            priority: Vec::with_capacity(n),
+            scenario: Vec::with_capacity(n),
+            team: Vec::with_capacity(n),
+            detector: Vec::with_capacity(n),
+            seed: Vec::with_capacity(n),
+            request: Vec::with_capacity(n),
+            scenario_spec: Vec::with_capacity(n),
+            time_limit_s: Vec::with_capacity(n),
+            created_at: Vec::with_capacity(n),
+        }
+    }
+
+    fn push(&mut self, m: &NewMission) -> Result<(), StoreError> {
+        self.id.push(m.id.to_string());
+        self.batch_id.push(m.batch_id.map(|b| b.to_string()));
+        self.priority.push(m.priority);
+        self.scenario.push(m.spec.scenario.clone());
+        self.team.push(m.spec.team.as_str());
+        self.detector.push(m.spec.detector.as_str());
+        // u64 seeds are stored bit for bit in a signed BIGINT.
+        self.seed.push(m.spec.seed as i64);
+        self.request.push(to_doc("request", &m.spec)?);
+        self.scenario_spec.push(
+            m.scenario_spec
+                .as_ref()
+                .map(|s| to_doc("scenario_spec", s))
+                .transpose()?,
+        );
+        self.time_limit_s.push(m.spec.time_limit_s);
+        self.created_at.push(m.created_at);
+        Ok(())
+    }
+}
+
+/// This node's LISTEN: every notification (and every reconnect, after which some may
+/// have been missed) wakes the idle workers. Runs until aborted by `close`.
+async fn listen(pool: PgPool, signal: Arc<Notify>) {
+    loop {
+        let mut listener = match sqlx::postgres::PgListener::connect_with(&pool).await {
+            Ok(l) => l,
+            Err(e) => {
+                tracing::warn!(error = %e, "LISTEN connection failed; workers poll meanwhile");
+                tokio::time::sleep(Duration::from_secs(1)).await;
+                continue;
+            }
+        };
+        if let Err(e) = listener.listen(QUEUE_CHANNEL).await {
+            tracing::warn!(error = %e, "LISTEN failed; workers poll meanwhile");
+            tokio::time::sleep(Duration::from_secs(1)).await;
+            continue;
+        }
+        loop {
+            match listener.try_recv().await {
+                Ok(Some(_)) => signal.notify_waiters(),
+                // The connection was lost and is re-established on the next call.
+                Ok(None) => signal.notify_waiters(),
+                Err(e) => {
+                    tracing::warn!(error = %e, "LISTEN connection lost; reconnecting");
+                    tokio::time::sleep(Duration::from_secs(1)).await;
+                    break;
+                }
+            }
+        }
+    }
+}
+
+impl MissionStore for PgStore {
+    fn enqueue<'a>(
+        &'a self,
+        batch: Option<&'a NewBatch>,
+        missions: &'a [NewMission],
+        capacity: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        Box::pin(self.do_enqueue(batch, missions, capacity))
+    }
+    fn claim<'a>(
+        &'a self,
+        worker: &'a str,
+    ) -> BoxFuture<'a, Result<Option<ClaimedMission>, StoreError>> {
+        Box::pin(self.do_claim(worker))
+    }
+    fn report_progress<'a>(
+        &'a self,
+        claim: &'a Claim,
+        sim_time_s: f64,
+    ) -> BoxFuture<'a, Result<ProgressAck, StoreError>> {
+        Box::pin(self.do_progress(claim, sim_time_s))
+    }
+    fn finish<'a>(
+        &'a self,
+        claim: &'a Claim,
+        done: &'a Completion,
+    ) -> BoxFuture<'a, Result<bool, StoreError>> {
+        Box::pin(self.do_finish(claim, done))
+    }
+    fn fail<'a>(
+        &'a self,
+        claim: &'a Claim,
+        error: &'a str,
+    ) -> BoxFuture<'a, Result<bool, StoreError>> {
+        Box::pin(self.do_fail(claim, error))
+    }
+    fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>> {
+        Box::pin(self.do_requeue(claim))
+    }
+    /// Only expired leases: live nodes may be running every other `running` mission.
+    fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+        Box::pin(async move { Ok(self.sweep().await?.requeued) })
+    }
+    fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
+        Box::pin(self.do_cancel(id))
+    }
+    fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
+        Box::pin(self.do_queue_depth())
+    }
+    fn queue_signal(&self) -> Option<Arc<Notify>> {
+        Some(self.queue_signal.clone())
+    }
+    fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
+        Box::pin(self.do_mission(id))
+    }
+    fn mission_scenario_spec(
+        &self,
+        id: Uuid,
+    ) -> BoxFuture<'_, Result<Option<Scenario>, StoreError>> {
+        Box::pin(self.do_mission_scenario_spec(id))
+    }
+    fn list<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+        cursor: Option<&'a str>,
+        limit: usize,
+    ) -> BoxFuture<'a, Result<MissionPage, StoreError>> {
+        Box::pin(self.do_list(filter, cursor, limit))
+    }
+    fn all_missions<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+    ) -> BoxFuture<'a, Result<Vec<MissionRecord>, StoreError>> {
+        Box::pin(self.do_all_missions(filter))
+    }
+    fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>> {
+        Box::pin(self.do_frames(id))
+    }
+    fn results<'a>(
+        &'a self,
+        filter: &'a ResultFilter,
+    ) -> BoxFuture<'a, Result<Vec<MissionResult>, StoreError>> {
+        Box::pin(self.do_results(filter))
+    }
+    fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
+        Box::pin(self.do_batch(id))
+    }
+    fn insert_scenario<'a>(
+        &'a self,
+        scenario: &'a Scenario,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        Box::pin(self.do_insert_scenario(scenario))
+    }
+    fn scenario<'a>(
+        &'a self,
+        name: &'a str,
+    ) -> BoxFuture<'a, Result<Option<Scenario>, StoreError>> {
+        Box::pin(self.do_scenario(name))
+    }
+    fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
+        Box::pin(self.do_scenarios())
+    }
+    fn close(&self) -> BoxFuture<'_, ()> {
+        Box::pin(self.do_close())
+    }
+}
