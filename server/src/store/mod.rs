@@ -330,3 +330,115 @@ impl From<sqlx::Error> for StoreError {
         }
     }
 }
+
+/// `impl MissionStore for $backend` by forwarding every method to the backend's inherent
+/// `async fn do_<method>` (one list of signatures for both backends); `$extra` items
+/// (trait methods with a body of their own) go into the same impl.
+macro_rules! forward_to_backend {
+    ($backend:ty { $($extra:item)* }) => {
+        impl $crate::store::MissionStore for $backend {
+            fn enqueue<'a>(
+                &'a self,
+                batch: Option<&'a NewBatch>,
+                missions: &'a [NewMission],
+                capacity: usize,
+            ) -> BoxFuture<'a, Result<(), StoreError>> {
+                Box::pin(self.do_enqueue(batch, missions, capacity))
+            }
+            fn claim<'a>(
+                &'a self,
+                worker: &'a str,
+            ) -> BoxFuture<'a, Result<Option<ClaimedMission>, StoreError>> {
+                Box::pin(self.do_claim(worker))
+            }
+            fn report_progress<'a>(
+                &'a self,
+                claim: &'a Claim,
+                sim_time_s: f64,
+            ) -> BoxFuture<'a, Result<ProgressAck, StoreError>> {
+                Box::pin(self.do_progress(claim, sim_time_s))
+            }
+            fn finish<'a>(
+                &'a self,
+                claim: &'a Claim,
+                done: &'a Completion,
+            ) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_finish(claim, done))
+            }
+            fn fail<'a>(
+                &'a self,
+                claim: &'a Claim,
+                error: &'a str,
+            ) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_fail(claim, error))
+            }
+            fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_requeue(claim))
+            }
+            fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+                Box::pin(self.do_recover())
+            }
+            fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
+                Box::pin(self.do_cancel(id))
+            }
+            fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
+                Box::pin(self.do_queue_depth())
+            }
+            fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
+                Box::pin(self.do_mission(id))
+            }
+            fn mission_scenario_spec(
+                &self,
+                id: Uuid,
+            ) -> BoxFuture<'_, Result<Option<Scenario>, StoreError>> {
+                Box::pin(self.do_mission_scenario_spec(id))
+            }
+            fn list<'a>(
+                &'a self,
+                filter: &'a MissionFilter,
+                cursor: Option<&'a str>,
+                limit: usize,
+            ) -> BoxFuture<'a, Result<MissionPage, StoreError>> {
+                Box::pin(self.do_list(filter, cursor, limit))
+            }
+            fn all_missions<'a>(
+                &'a self,
+                filter: &'a MissionFilter,
+            ) -> BoxFuture<'a, Result<Vec<MissionRecord>, StoreError>> {
+                Box::pin(self.do_all_missions(filter))
+            }
+            fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>> {
+                Box::pin(self.do_frames(id))
+            }
+            fn results<'a>(
+                &'a self,
+                filter: &'a ResultFilter,
+            ) -> BoxFuture<'a, Result<Vec<MissionResult>, StoreError>> {
+                Box::pin(self.do_results(filter))
+            }
+            fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
+                Box::pin(self.do_batch(id))
+            }
+            fn insert_scenario<'a>(
+                &'a self,
+                scenario: &'a Scenario,
+            ) -> BoxFuture<'a, Result<(), StoreError>> {
+                Box::pin(self.do_insert_scenario(scenario))
+            }
+            fn scenario<'a>(
+                &'a self,
+                name: &'a str,
+            ) -> BoxFuture<'a, Result<Option<Scenario>, StoreError>> {
+                Box::pin(self.do_scenario(name))
+            }
+            fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
+                Box::pin(self.do_scenarios())
+            }
+            fn close(&self) -> BoxFuture<'_, ()> {
+                Box::pin(self.do_close())
+            }
+            $($extra)*
+        }
+    };
+}
+pub(crate) use forward_to_backend;

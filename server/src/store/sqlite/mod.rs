@@ -26,8 +26,8 @@ use crate::domain::model::{
 };
 use crate::store::rows::{self, corrupt, mission_columns, record};
 use crate::store::{
-    CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
-    ResultFilter, StoreError,
+    CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, ProgressAck, ResultFilter,
+    StoreError,
 };
 
 pub mod startup;
@@ -532,6 +532,10 @@ impl SqliteStore {
             .map_err(|e| corrupt("scenario", e))
     }
 
+    async fn do_close(&self) {
+        self.pool.close().await;
+    }
+
     async fn do_scenarios(&self) -> Result<Vec<Scenario>, StoreError> {
         let specs: Vec<String> = sqlx::query_scalar("SELECT spec FROM scenarios ORDER BY name")
             .fetch_all(&self.pool)
@@ -543,112 +547,12 @@ impl SqliteStore {
     }
 }
 
-impl MissionStore for SqliteStore {
-    fn enqueue<'a>(
-        &'a self,
-        batch: Option<&'a NewBatch>,
-        missions: &'a [NewMission],
-        capacity: usize,
-    ) -> BoxFuture<'a, Result<(), StoreError>> {
-        Box::pin(self.do_enqueue(batch, missions, capacity))
-    }
-    fn claim<'a>(
-        &'a self,
-        worker: &'a str,
-    ) -> BoxFuture<'a, Result<Option<ClaimedMission>, StoreError>> {
-        Box::pin(self.do_claim(worker))
-    }
-    fn report_progress<'a>(
-        &'a self,
-        claim: &'a Claim,
-        sim_time_s: f64,
-    ) -> BoxFuture<'a, Result<ProgressAck, StoreError>> {
-        Box::pin(self.do_progress(claim, sim_time_s))
-    }
-    fn finish<'a>(
-        &'a self,
-        claim: &'a Claim,
-        done: &'a Completion,
-    ) -> BoxFuture<'a, Result<bool, StoreError>> {
-        Box::pin(self.do_finish(claim, done))
-    }
-    fn fail<'a>(
-        &'a self,
-        claim: &'a Claim,
-        error: &'a str,
-    ) -> BoxFuture<'a, Result<bool, StoreError>> {
-        Box::pin(self.do_fail(claim, error))
-    }
-    fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>> {
-        Box::pin(self.do_requeue(claim))
-    }
-    fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
-        Box::pin(self.do_recover())
-    }
-    fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
-        Box::pin(self.do_cancel(id))
-    }
-    fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
-        Box::pin(self.do_queue_depth())
-    }
-    fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
-        Box::pin(self.do_mission(id))
-    }
-    fn mission_scenario_spec(
-        &self,
-        id: Uuid,
-    ) -> BoxFuture<'_, Result<Option<Scenario>, StoreError>> {
-        Box::pin(self.do_mission_scenario_spec(id))
-    }
-    fn list<'a>(
-        &'a self,
-        filter: &'a MissionFilter,
-        cursor: Option<&'a str>,
-        limit: usize,
-    ) -> BoxFuture<'a, Result<MissionPage, StoreError>> {
-        Box::pin(self.do_list(filter, cursor, limit))
-    }
-    fn all_missions<'a>(
-        &'a self,
-        filter: &'a MissionFilter,
-    ) -> BoxFuture<'a, Result<Vec<MissionRecord>, StoreError>> {
-        Box::pin(self.do_all_missions(filter))
-    }
-    fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>> {
-        Box::pin(self.do_frames(id))
-    }
-    fn results<'a>(
-        &'a self,
-        filter: &'a ResultFilter,
-    ) -> BoxFuture<'a, Result<Vec<MissionResult>, StoreError>> {
-        Box::pin(self.do_results(filter))
-    }
-    fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
-        Box::pin(self.do_batch(id))
-    }
-    fn insert_scenario<'a>(
-        &'a self,
-        scenario: &'a Scenario,
-    ) -> BoxFuture<'a, Result<(), StoreError>> {
-        Box::pin(self.do_insert_scenario(scenario))
-    }
-    fn scenario<'a>(
-        &'a self,
-        name: &'a str,
-    ) -> BoxFuture<'a, Result<Option<Scenario>, StoreError>> {
-        Box::pin(self.do_scenario(name))
-    }
-    fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
-        Box::pin(self.do_scenarios())
-    }
-    fn close(&self) -> BoxFuture<'_, ()> {
-        Box::pin(self.pool.close())
-    }
-}
+crate::store::forward_to_backend!(SqliteStore {});
 
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::store::MissionStore;
     pub(crate) use crate::store::testing::{completion, new_mission};
 
     pub(crate) async fn store() -> (tempfile::TempDir, SqliteStore) {
