@@ -126,6 +126,68 @@ impl Default for ServeConfig {
     }
 }
 
+/// Flags of `sar worker`: a worker-only node on a shared PostgreSQL database. It serves
+/// no API; it claims, simulates and stores missions that API nodes accepted.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WorkerConfig {
+    /// The shared database: `postgres://USER@HOST/DB` (a SQLite file belongs to the one
+    /// `sar serve` that opened it).
+    #[arg(long, env = "SAR_DB")]
+    pub db: DbLocation,
+
+    /// Simulation workers; default one per CPU core.
+    #[arg(long, env = "SAR_WORKERS", default_value_t = default_workers())]
+    pub workers: usize,
+
+    /// Seconds a claim holds without a progress report (see `sar serve --lease-s`).
+    #[arg(long, env = "SAR_LEASE_S", default_value_t = 30.0)]
+    pub lease_s: f64,
+
+    /// Lost leases after which a mission is failed (see `sar serve --max-attempts`).
+    #[arg(long, env = "SAR_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: u32,
+
+    /// On SIGINT/SIGTERM: how long running missions may go on before they are stopped
+    /// and put back in the queue for another node; 0 (default) = at once.
+    #[arg(long, env = "SAR_SHUTDOWN_GRACE_S", default_value_t = 0.0)]
+    pub shutdown_grace_s: f64,
+
+    /// CPU scheduling of the simulation threads (see `sar serve --worker-policy`).
+    #[arg(long, env = "SAR_WORKER_POLICY", value_enum, default_value_t = WorkerPolicy::Nice)]
+    pub worker_policy: WorkerPolicy,
+
+    /// Nice value of the simulation threads (see `sar serve --worker-nice`).
+    #[arg(long, env = "SAR_WORKER_NICE", default_value_t = 10)]
+    pub worker_nice: i32,
+}
+
+impl WorkerConfig {
+    /// The node's settings in the service's terms (no API is served), validated.
+    pub fn into_serve_config(self) -> anyhow::Result<ServeConfig> {
+        if !self.db.is_postgres() {
+            anyhow::bail!(
+                "--db: sar worker needs a shared postgres:// database; a SQLite file is run by \
+                 the one `sar serve` that opened it"
+            );
+        }
+        if self.workers == 0 {
+            anyhow::bail!("--workers must be at least 1 on a worker node");
+        }
+        let config = ServeConfig {
+            db: self.db,
+            workers: self.workers,
+            lease_s: self.lease_s,
+            max_attempts: self.max_attempts,
+            shutdown_grace_s: self.shutdown_grace_s,
+            worker_policy: self.worker_policy,
+            worker_nice: self.worker_nice,
+            ..ServeConfig::default()
+        };
+        config.validate()?;
+        Ok(config)
+    }
+}
+
 /// How simulation threads share the CPU with the rest of the service (`--worker-policy`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum WorkerPolicy {

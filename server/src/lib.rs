@@ -97,19 +97,8 @@ pub async fn serve(
     listener: TcpListener,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
-    config.validate()?;
-    let store = store::open(&config.db, config.lease_policy()).await?;
-    let requeued = store.recover_running().await?;
-    if requeued > 0 {
-        tracing::info!(
-            requeued,
-            "missions left running by a previous process are queued again"
-        );
-    }
-    let (stop_tx, stop_rx) = watch::channel(false);
-    let state = AppState::new(store.clone(), config.clone(), stop_rx.clone());
-    let workers = worker::spawn_workers(&state, config.workers, stop_rx);
-    let wakeups = worker::relay_queue_signal(&state);
+    let node = Node::start(config.clone()).await?;
+    let state = node.state.clone();
     let app = router(state.clone());
     let foxglove = match config.foxglove_port {
         Some(port) => {
@@ -133,7 +122,7 @@ pub async fn serve(
         "SAR Mission Control serving"
     );
     let signal = {
-        let stop_tx = stop_tx.clone();
+        let stop_tx = node.stop_tx.clone();
         async move {
             shutdown.await;
             tracing::info!("shutting down: no new missions; closing viewers");
@@ -143,24 +132,90 @@ pub async fn serve(
     let served = axum::serve(listener, app)
         .with_graceful_shutdown(signal)
         .await;
-    let _ = stop_tx.send(true);
+    let _ = node.stop_tx.send(true);
     if let Some(task) = foxglove {
         // Its connections close on the shutdown signal; bounded like the workers.
         let _ = tokio::time::timeout(Duration::from_secs(10), task).await;
     }
-    let wait = Duration::from_secs_f64(config.shutdown_grace_s) + Duration::from_secs(30);
-    if tokio::time::timeout(wait, futures::future::join_all(workers))
-        .await
-        .is_err()
-    {
-        tracing::warn!("workers did not stop in time; their missions re-run on the next start");
-    }
-    if let Some(task) = wakeups {
-        task.abort();
-    }
-    store.close().await;
+    node.stop().await;
     served?;
     Ok(())
+}
+
+/// Run a worker-only node (`sar worker`) until `shutdown` resolves: claim, simulate and
+/// store missions of a shared database; then stop claiming, give running missions
+/// `shutdown_grace_s` (0 by default: at once) and put the rest back in the queue.
+pub async fn run_worker_node(
+    config: config::WorkerConfig,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> anyhow::Result<()> {
+    let config = config.into_serve_config()?;
+    let node = Node::start(config.clone()).await?;
+    tracing::info!(
+        workers = config.workers,
+        db = %config.db,
+        "worker node ready"
+    );
+    shutdown.await;
+    tracing::info!("worker node stopping: no new claims; unfinished missions go back to the queue");
+    node.stop().await;
+    Ok(())
+}
+
+/// What every node runs, API or worker: the store, the state and the workers.
+struct Node {
+    store: Arc<dyn store::MissionStore>,
+    state: AppState,
+    /// Turns true when the node stops (workers stop claiming, viewers close).
+    stop_tx: watch::Sender<bool>,
+    workers: Vec<tokio::task::JoinHandle<()>>,
+    /// Wakes idle workers on other processes' enqueues (PostgreSQL NOTIFY).
+    wakeups: Option<tokio::task::JoinHandle<()>>,
+}
+
+impl Node {
+    /// Validate, open and migrate the database, recover what a previous process left
+    /// (SQLite: every running mission; PostgreSQL: expired leases only), start workers.
+    async fn start(config: config::ServeConfig) -> anyhow::Result<Self> {
+        config.validate()?;
+        let store = store::open(&config.db, config.lease_policy()).await?;
+        let requeued = store.recover_running().await?;
+        if requeued > 0 {
+            tracing::info!(
+                requeued,
+                "missions left running by a previous process are queued again"
+            );
+        }
+        let (stop_tx, stop_rx) = watch::channel(false);
+        let workers_n = config.workers;
+        let state = AppState::new(store.clone(), config, stop_rx.clone());
+        let workers = worker::spawn_workers(&state, workers_n, stop_rx);
+        let wakeups = worker::relay_queue_signal(&state);
+        Ok(Self {
+            store,
+            state,
+            stop_tx,
+            workers,
+            wakeups,
+        })
+    }
+
+    /// Stop the workers (bounded: the grace period and 30 s more), then close the store.
+    async fn stop(self) {
+        let _ = self.stop_tx.send(true);
+        let grace = self.state.config.shutdown_grace_s;
+        let wait = Duration::from_secs_f64(grace) + Duration::from_secs(30);
+        if tokio::time::timeout(wait, futures::future::join_all(self.workers))
+            .await
+            .is_err()
+        {
+            tracing::warn!("workers did not stop in time; their missions re-run on the next start");
+        }
+        if let Some(task) = self.wakeups {
+            task.abort();
+        }
+        self.store.close().await;
+    }
 }
 
 /// Run the service as the `sar serve` command does: bind, serve until SIGINT/SIGTERM.

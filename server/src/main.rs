@@ -1,9 +1,10 @@
 //! `sar`: the SAR Mission Control service (default) and its headless CLI.
 //! Thin: parse flags, set up tracing, hand over to the library ([`sar_server::cli`] for the
-//! CLI commands, [`sar_server::run_service`] for `sar serve` and a bare `sar`).
+//! CLI commands, [`sar_server::run_service`] for `sar serve` and a bare `sar`,
+//! [`sar_server::run_worker_node`] for `sar worker`).
 use clap::{Parser, Subcommand};
 use sar_server::cli;
-use sar_server::config::ServeConfig;
+use sar_server::config::{ServeConfig, WorkerConfig};
 
 #[derive(Parser)]
 #[command(
@@ -26,6 +27,9 @@ struct Cli {
 enum Command {
     /// Run the HTTP service (API + dashboard). The default when no subcommand is given.
     Serve(ServeConfig),
+    /// Run a worker-only node on a shared PostgreSQL database: claim, simulate and store
+    /// missions that API nodes accepted (docs/operations.md, "Scaling out").
+    Worker(WorkerConfig),
     #[command(flatten)]
     Cli(cli::Command),
 }
@@ -43,15 +47,24 @@ fn main() {
             }
         }
         Some(Command::Serve(config)) => serve(config),
+        Some(Command::Worker(config)) => run(sar_server::run_worker_node(
+            config,
+            sar_server::shutdown_signal(),
+        )),
         None => serve(parsed.serve),
     }
 }
 
 fn serve(config: ServeConfig) {
+    run(sar_server::run_service(config));
+}
+
+/// Run a node (`serve` or `worker`) to its end; a start-up error is one line, exit 1.
+fn run(node: impl std::future::Future<Output = anyhow::Result<()>>) {
     init_tracing("info", false);
     let result = tokio::runtime::Runtime::new()
         .map_err(anyhow::Error::from)
-        .and_then(|rt| rt.block_on(sar_server::run_service(config)));
+        .and_then(|rt| rt.block_on(node));
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);

@@ -278,17 +278,28 @@ async fn hostile_values_are_bound_as_parameters() {
     let (_, list) = app.get_json("/api/missions").await;
     assert_eq!(list["missions"].as_array().unwrap().len(), 1);
     // And no SQL in the repository is assembled from strings at run time.
-    let repo = include_str!("../../src/store/sqlite/mod.rs");
-    for bad in [
-        "query(&format!",
-        "query(format!",
-        "query_scalar(&format!",
-        "push_str(",
+    for (backend, repo) in [
+        ("SQLite", include_str!("../../src/store/sqlite/mod.rs")),
+        (
+            "PostgreSQL",
+            include_str!("../../src/store/postgres/mod.rs"),
+        ),
+        (
+            "PostgreSQL",
+            include_str!("../../src/store/postgres/sweeper.rs"),
+        ),
     ] {
-        assert!(
-            !repo.contains(bad),
-            "the SQLite store builds SQL with {bad}"
-        );
+        for bad in [
+            "query(&format!",
+            "query(format!",
+            "query_scalar(&format!",
+            "push_str(",
+        ] {
+            assert!(
+                !repo.contains(bad),
+                "the {backend} store builds SQL with {bad}"
+            );
+        }
     }
 }
 
