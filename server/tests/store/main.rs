@@ -500,3 +500,5 @@ async fn a_ten_thousand_mission_batch_is_stored_whole() {
     let first = s.claim("w").await.unwrap().unwrap();
     assert_eq!(first.claim.id, missions[0].id, "array order is queue order");
 }
+
+mod multinode;

@@ -310,3 +310,56 @@ impl Drop for ServerProcess {
         }
     }
 }
+
+/// A `sar worker` child process: a worker-only node, listening on no port.
+pub struct WorkerProcess {
+    child: Child,
+    out: Output,
+}
+
+/// Start `sar worker --db <db> <extra>` and wait (bounded) until it logs that it is ready.
+pub async fn start_worker(db: &str, extra: &[&str]) -> WorkerProcess {
+    let mut child = sar_command()
+        .args(["worker", "--db", db])
+        .args(extra)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn sar worker");
+    let out = collect(&mut child);
+    let deadline = Instant::now() + PROCESS_WAIT;
+    while !out.stdout().contains("worker node ready") {
+        if let Some(status) = child.try_wait().expect("try_wait") {
+            panic!(
+                "sar worker exited during start-up ({status}):\n{}\n{}",
+                out.stdout(),
+                out.stderr()
+            );
+        }
+        assert!(Instant::now() < deadline, "sar worker did not become ready");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    WorkerProcess { child, out }
+}
+
+impl WorkerProcess {
+    /// `kill -9`: no chance to re-queue anything. Returns once the process is gone.
+    pub fn kill9(&mut self) {
+        self.child.kill().expect("SIGKILL");
+        wait_bounded(&mut self.child, PROCESS_WAIT).expect("killed process exits");
+    }
+
+    /// Everything it wrote to stdout (the log) so far.
+    pub fn logs(&self) -> String {
+        self.out.stdout()
+    }
+}
+
+impl Drop for WorkerProcess {
+    fn drop(&mut self) {
+        if matches!(self.child.try_wait(), Ok(None)) {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
