@@ -746,6 +746,65 @@ fn bad_service_flag_or_environment_is_one_line() {
     one_line_error(&["--bind", "127.0.0.1:0", "scenarios"]);
 }
 
+/// `--db` takes a SQLite path, `sqlite://PATH` or `postgres://…`; any other scheme is
+/// refused by `serve`, `worker` and `export` alike, flag or environment, with one line
+/// naming the flag and exit code 2 (not a SQLite file inside a folder named `mysql:`).
+#[test]
+fn an_unknown_database_scheme_is_refused_naming_db() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["serve", "--bind", "127.0.0.1:0", "--db", "mysql://h/sar"],
+        vec!["worker", "--db", "mysql://h/sar"],
+        vec![
+            "export",
+            "--mission",
+            "x",
+            "--mcap",
+            "x.mcap",
+            "--db",
+            "redis://h",
+        ],
+    ] {
+        let o = sar_cmd()
+            .current_dir(dir.path())
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.contains("--db") && err.contains("unsupported database scheme"),
+            "{err}"
+        );
+    }
+    let o = sar_cmd()
+        .current_dir(dir.path())
+        .env("SAR_DB", "mongodb://h/sar")
+        .args(["serve", "--bind", "127.0.0.1:0"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--db"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "nothing created"
+    );
+    // A worker node needs the shared database: a SQLite file is refused (exit 1).
+    let o = sar_cmd()
+        .current_dir(dir.path())
+        .args(["worker", "--db", "sar.db"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("--db: sar worker needs a shared postgres://"),
+        "{}",
+        stderr(&o)
+    );
+}
+
 /// `sar` alone serves, configured from the environment (here: port 0, a temp database).
 #[test]
 fn bare_sar_serves_with_environment_config() {
