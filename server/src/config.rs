@@ -37,6 +37,12 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_MAX_ATTEMPTS", default_value_t = 3)]
     pub max_attempts: u32,
 
+    /// PostgreSQL with workers: the URL at which API nodes reach this node's internal live
+    /// endpoint (`/internal/live/{id}`, on this node's --bind); default
+    /// `http://<bind address>`. Give the address other machines use when binding 0.0.0.0.
+    #[arg(long, env = "SAR_LIVE_URL")]
+    pub live_url: Option<String>,
+
     /// Most missions waiting in the queue; beyond it submissions get 429 + Retry-After.
     #[arg(long, env = "SAR_QUEUE_CAPACITY", default_value_t = 10_000)]
     pub queue_capacity: usize,
@@ -110,6 +116,7 @@ impl Default for ServeConfig {
             workers: default_workers(),
             lease_s: 30.0,
             max_attempts: 3,
+            live_url: None,
             queue_capacity: 10_000,
             frame_rate: 10.0,
             max_body_bytes: 1 << 20,
@@ -159,10 +166,20 @@ pub struct WorkerConfig {
     /// Nice value of the simulation threads (see `sar serve --worker-nice`).
     #[arg(long, env = "SAR_WORKER_NICE", default_value_t = 10)]
     pub worker_nice: i32,
+
+    /// Address of this node's internal live endpoint, from which API nodes relay the
+    /// live view of the missions it runs (bind an address they can reach).
+    #[arg(long, env = "SAR_LIVE_BIND", default_value = "127.0.0.1:0")]
+    pub live_bind: SocketAddr,
+
+    /// The URL API nodes use for that endpoint; default `http://<live-bind address>`.
+    #[arg(long, env = "SAR_LIVE_URL")]
+    pub live_url: Option<String>,
 }
 
 impl WorkerConfig {
-    /// The node's settings in the service's terms (no API is served), validated.
+    /// The node's settings in the service's terms (`bind` is the live endpoint's; no API
+    /// is served), validated.
     pub fn into_serve_config(self) -> anyhow::Result<ServeConfig> {
         if !self.db.is_postgres() {
             anyhow::bail!(
@@ -181,6 +198,8 @@ impl WorkerConfig {
             shutdown_grace_s: self.shutdown_grace_s,
             worker_policy: self.worker_policy,
             worker_nice: self.worker_nice,
+            bind: self.live_bind,
+            live_url: self.live_url,
             ..ServeConfig::default()
         };
         config.validate()?;
@@ -227,6 +246,11 @@ impl ServeConfig {
         }
         if !(0..=19).contains(&self.worker_nice) {
             anyhow::bail!("--worker-nice must be 0 to 19");
+        }
+        if let Some(url) = &self.live_url
+            && !(url.starts_with("http://") || url.starts_with("https://"))
+        {
+            anyhow::bail!("--live-url must start with http:// or https://");
         }
         crate::http::auth::check(self)?;
         Ok(())

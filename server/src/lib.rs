@@ -9,7 +9,9 @@
 //!   scenarios by name, team comparisons (and their CSV) over the statistics.
 //! - [`store`]: persistence: the narrow queue + history trait, its SQLite backend (all
 //!   SQL, start-up checks), the one read cache of missions, compact replay frames.
-//! - [`live`]: the per-mission broadcast of frames to WebSocket viewers.
+//! - [`live`]: the per-mission broadcast of frames to WebSocket viewers;
+//!   [`live_relay`]: the same streams across nodes (PostgreSQL: a worker node's internal
+//!   live endpoint, relayed by the API node a viewer is connected to).
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`metrics`]: the Prometheus metrics of `/metrics`.
 //! - [`recording`]: missions as MCAP files for Foxglove / Lichtblick, and the live
@@ -32,6 +34,7 @@ pub mod config;
 pub mod domain;
 pub mod http;
 pub mod live;
+pub mod live_relay;
 pub mod metrics;
 pub mod recording;
 pub mod store;
@@ -50,6 +53,8 @@ pub struct AppInner {
     pub store: Arc<dyn store::MissionStore>,
     /// Live frames of running missions.
     pub hub: live::LiveHub,
+    /// Streams of missions run by other nodes, relayed here for this node's viewers.
+    pub relays: live_relay::Relays,
     /// Wake-ups and run controls of the workers.
     pub workers: worker::WorkerPool,
     /// Prometheus metrics.
@@ -78,6 +83,7 @@ impl AppState {
         Self(Arc::new(AppInner {
             store,
             hub: live::LiveHub::default(),
+            relays: live_relay::Relays::default(),
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
             config,
@@ -99,7 +105,8 @@ pub async fn serve(
 ) -> anyhow::Result<()> {
     let node = Node::start(config.clone()).await?;
     let state = node.state.clone();
-    let app = router(state.clone());
+    let app = router(state.clone()).merge(live_relay::endpoint::router().with_state(state.clone()));
+    node.announce(listener.local_addr()?).await?;
     let foxglove = match config.foxglove_port {
         Some(port) => {
             let listener = recording::live::bind(&config, port).await?;
@@ -150,15 +157,34 @@ pub async fn run_worker_node(
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
     let config = config.into_serve_config()?;
+    let listener = TcpListener::bind(config.bind)
+        .await
+        .map_err(|e| anyhow::anyhow!("--live-bind {}: {e}", config.bind))?;
     let node = Node::start(config.clone()).await?;
+    node.announce(listener.local_addr()?).await?;
+    tracing::info!("live endpoint on http://{}", listener.local_addr()?);
     tracing::info!(
         workers = config.workers,
         db = %config.db,
         "worker node ready"
     );
-    shutdown.await;
-    tracing::info!("worker node stopping: no new claims; unfinished missions go back to the queue");
+    let live = axum::serve(
+        listener,
+        live_relay::endpoint::worker_node_router(node.state.clone()),
+    )
+    .with_graceful_shutdown({
+        let stop_tx = node.stop_tx.clone();
+        async move {
+            shutdown.await;
+            tracing::info!(
+                "worker node stopping: no new claims; unfinished missions go back to the queue"
+            );
+            let _ = stop_tx.send(true);
+        }
+    })
+    .await;
     node.stop().await;
+    live?;
     Ok(())
 }
 
@@ -198,6 +224,21 @@ impl Node {
             workers,
             wakeups,
         })
+    }
+
+    /// On a shared database with workers here: tell the other nodes where this node's
+    /// internal live endpoint is (`--live-url`, default `http://<addr>`).
+    async fn announce(&self, addr: std::net::SocketAddr) -> anyhow::Result<()> {
+        let config = &self.state.config;
+        if !config.db.is_postgres() || config.workers == 0 {
+            return Ok(());
+        }
+        let url = config
+            .live_url
+            .clone()
+            .unwrap_or_else(|| format!("http://{addr}"));
+        self.store.announce_node(&url, config.workers).await?;
+        Ok(())
     }
 
     /// Stop the workers (bounded: the grace period and 30 s more), then close the store.

@@ -12,8 +12,10 @@
 //! that state for its snapshot, so it sees each message exactly once: those up to the
 //! snapshot's sequence number are in the snapshot, the later ones arrive on its receiver.
 //!
-//! This is the in-process half of the store interface (see [`crate::store`]): with workers
-//! on several machines, `publish` and `subscribe` would go through a pub/sub relay.
+//! This is the in-process half of the store interface (see [`crate::store`]). With
+//! workers on other machines (PostgreSQL), an API node relays a remote mission's stream
+//! into its own channel ([`crate::live_relay`]): the `relay_*` methods publish the
+//! worker's message text unchanged, so viewers cannot tell where the mission runs.
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -83,7 +85,8 @@ struct Tagged<'a, T: Serialize> {
     body: &'a T,
 }
 
-fn to_text<T: Serialize>(kind: &'static str, body: &T) -> Utf8Bytes {
+/// `{"type": kind, …body}`: the text of a live message.
+pub(crate) fn to_text<T: Serialize>(kind: &'static str, body: &T) -> Utf8Bytes {
     let s = serde_json::to_string(&Tagged { kind, body }).unwrap_or_else(|e| {
         // Our own types always serialise; keep the stream well-formed regardless.
         format!(r#"{{"type":"error","error":{{"code":"internal","message":"{e}","field":null}}}}"#)
@@ -139,6 +142,31 @@ impl LiveChannel {
     pub fn result(&self, body: &impl Serialize) {
         let mut st = self.state.lock().unwrap_or_else(|p| p.into_inner());
         self.publish(&mut st, LiveKind::Result, || to_text("result", body));
+    }
+
+    /// True while a worker of this process runs the mission.
+    pub fn is_running(&self) -> bool {
+        self.running.load(Ordering::Acquire)
+    }
+
+    /// A frame relayed from the node that runs the mission: `text` is published as it came.
+    pub fn relay_frame(&self, frame: Frame, text: Utf8Bytes) {
+        let mut st = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        self.publish(&mut st, LiveKind::Frame, || text);
+        st.latest = Some(frame);
+    }
+
+    /// An event relayed from the node that runs the mission, published as it came.
+    pub fn relay_event(&self, event: Event, text: Utf8Bytes) {
+        let mut st = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        self.publish(&mut st, LiveKind::Event, || text);
+        st.events.push(event);
+    }
+
+    /// The result relayed from the node that ran the mission, published as it came.
+    pub fn relay_result(&self, text: Utf8Bytes) {
+        let mut st = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        self.publish(&mut st, LiveKind::Result, || text);
     }
 
     /// Subscribe, then take the current state (see the module docs for why in that order).

@@ -256,6 +256,18 @@ impl MissionStore for CachedStore {
         self.inner.queue_signal()
     }
 
+    fn announce_node<'a>(
+        &'a self,
+        live_url: &'a str,
+        workers: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        self.inner.announce_node(live_url, workers)
+    }
+
+    fn live_endpoint(&self, id: Uuid) -> BoxFuture<'_, Result<Option<String>, StoreError>> {
+        self.inner.live_endpoint(id)
+    }
+
     fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
         Box::pin(self.read_mission(id))
     }

@@ -221,6 +221,23 @@ pub trait MissionStore: Send + Sync + 'static {
         None
     }
 
+    /// Announce this node (it runs workers) and the URL of its internal live endpoint,
+    /// from which API nodes relay the streams of the missions it runs. Nothing to do on
+    /// a backend of one process (SQLite: the only node serves its own viewers).
+    fn announce_node<'a>(
+        &'a self,
+        _live_url: &'a str,
+        _workers: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        Box::pin(async { Ok(()) })
+    }
+
+    /// The live endpoint of the node running mission `id` now, if another node may run
+    /// it (`None` on SQLite, for a mission not running, or a node that announced none).
+    fn live_endpoint(&self, _id: Uuid) -> BoxFuture<'_, Result<Option<String>, StoreError>> {
+        Box::pin(async { Ok(None) })
+    }
+
     // ---- history ----
 
     /// One mission.

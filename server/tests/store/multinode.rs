@@ -143,3 +143,75 @@ async fn two_worker_nodes_share_a_batch_and_a_killed_one_loses_nothing() {
         assert_eq!(Some(result), sqlite_results.get(key), "{key:?}");
     }
 }
+
+/// A viewer connected to the API-only node watches a mission that a worker node
+/// simulates, from snapshot to result, through the API node's relay: the same messages a
+/// viewer of a single process gets.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_viewer_on_the_api_node_watches_a_mission_run_by_a_worker_node() {
+    use futures::StreamExt;
+    use tokio_tungstenite::tungstenite::Message;
+
+    let Some(cluster) = postgres::cluster("store::multinode") else {
+        return;
+    };
+    let url = cluster.database().await;
+    let api = process::start(Path::new(&url), &["--workers", "0"]).await;
+    // Paced (10× real time): about 2 s of wall time to watch.
+    let (status, accepted) = api
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 20.0, "pace": 10.0}),
+        )
+        .await;
+    assert_eq!(status, 202, "{accepted}");
+    let id = accepted["id"].as_str().expect("id").to_owned();
+    // The viewer joins while the mission is still queued: the relay follows it.
+    let (mut ws, _) =
+        tokio_tungstenite::connect_async(api.ws_url(&format!("/api/missions/{id}/live")))
+            .await
+            .expect("connect the viewer");
+    let worker = process::start_worker(&url, &["--workers", "1"]).await;
+
+    let deadline = Instant::now() + Duration::from_secs(60);
+    let mut kinds = Vec::new();
+    let mut last = Value::Null;
+    let mut close_code = None;
+    while Instant::now() < deadline {
+        let next = tokio::time::timeout(Duration::from_secs(30), ws.next()).await;
+        match next.expect("a message within 30 s") {
+            Some(Ok(Message::Text(t))) => {
+                let v: Value = serde_json::from_str(t.as_str()).expect("JSON message");
+                kinds.push(v["type"].as_str().unwrap_or_default().to_owned());
+                last = v;
+            }
+            Some(Ok(Message::Close(frame))) => {
+                close_code = frame.map(|f| u16::from(f.code));
+                break;
+            }
+            Some(Ok(_)) => {}
+            Some(Err(e)) => panic!("viewer connection failed: {e}"),
+            None => break,
+        }
+    }
+    assert_eq!(
+        kinds.first().map(String::as_str),
+        Some("snapshot"),
+        "{kinds:?}"
+    );
+    let frames = kinds.iter().filter(|k| *k == "frame").count();
+    assert!(frames >= 5, "frames relayed while it ran: {kinds:?}");
+    assert_eq!(
+        kinds.last().map(String::as_str),
+        Some("result"),
+        "{kinds:?}"
+    );
+    assert_eq!(close_code, Some(1000));
+    assert_eq!(last["status"], "finished", "{last}");
+    let (_, stored) = api.get_json(&format!("/api/missions/{id}")).await;
+    assert_eq!(
+        last["result"], stored["result"],
+        "the stored result, as on one node"
+    );
+    assert!(worker.logs().contains("mission finished"));
+}

@@ -180,6 +180,8 @@ async fn watch(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(), 
         send_within(&mut socket, result_text(&view)).await?;
         return close(&mut socket, close_code::NORMAL, "mission finished").await;
     }
+    // Run by another node (PostgreSQL)? Then its stream is relayed into this channel.
+    crate::live_relay::watch(state, id);
     let mut shutdown = state.shutdown.clone();
     loop {
         tokio::select! {

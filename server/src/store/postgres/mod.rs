@@ -676,6 +676,30 @@ impl PgStore {
         specs.iter().map(|s| doc("scenario", s)).collect()
     }
 
+    async fn do_announce_node(&self, live_url: &str, workers: usize) -> Result<(), StoreError> {
+        sqlx::query(
+            "INSERT INTO nodes (node, live_url, workers) VALUES ($1, $2, $3) \
+             ON CONFLICT (node) DO UPDATE SET live_url = $2, workers = $3, heartbeat_at = now()",
+        )
+        .bind(&self.node)
+        .bind(live_url)
+        .bind(workers as i64)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    async fn do_live_endpoint(&self, id: Uuid) -> Result<Option<String>, StoreError> {
+        let url: Option<Option<String>> = sqlx::query_scalar(
+            "SELECT n.live_url FROM missions m JOIN nodes n ON n.node = m.node \
+             WHERE m.id = $1 AND m.status = 'running'",
+        )
+        .bind(id.to_string())
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(url.flatten())
+    }
+
     /// Only expired leases: live nodes may be running every other `running` mission.
     async fn do_recover(&self) -> Result<u64, StoreError> {
         Ok(self.sweep().await?.requeued)
@@ -801,5 +825,15 @@ async fn listen(pool: PgPool, signal: Arc<Notify>) {
 crate::store::forward_to_backend!(PgStore {
     fn queue_signal(&self) -> Option<Arc<Notify>> {
         Some(self.queue_signal.clone())
+    }
+    fn announce_node<'a>(
+        &'a self,
+        live_url: &'a str,
+        workers: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        Box::pin(self.do_announce_node(live_url, workers))
+    }
+    fn live_endpoint(&self, id: Uuid) -> BoxFuture<'_, Result<Option<String>, StoreError>> {
+        Box::pin(self.do_live_endpoint(id))
     }
 });

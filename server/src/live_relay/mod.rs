@@ -1,0 +1,192 @@
+//! Live view across nodes (PostgreSQL): a viewer connects to any API node, and the
+//! mission may be simulating on another machine.
+//!
+//! - Every node that runs workers serves an internal live endpoint ([`endpoint`]) and
+//!   announces its URL in the `nodes` table ([`MissionStore::announce_node`]). The
+//!   endpoint streams a mission's messages exactly as its local viewers get them.
+//! - An API node whose viewer watches a mission not running in its own process starts
+//!   one [`relay`] task per mission (however many viewers): it follows the mission
+//!   (queued → running on some node → finished), opens one upstream connection to the
+//!   node that runs it ([`MissionStore::live_endpoint`]), and republishes each message's
+//!   text unchanged into the local channel — the existing broadcast, so slow viewers
+//!   still only skip messages and never slow anything upstream. Frames never go through
+//!   the database or NOTIFY.
+//!
+//! Viewers cannot tell from the messages which node simulated the mission: the texts
+//! are the worker's own, and the final result comes from the stored row either way.
+//!
+//! [`MissionStore::announce_node`]: crate::store::MissionStore::announce_node
+//! [`MissionStore::live_endpoint`]: crate::store::MissionStore::live_endpoint
+
+use std::collections::HashSet;
+use std::sync::Mutex;
+use std::time::Duration;
+
+use axum::extract::ws::Utf8Bytes;
+use futures::StreamExt;
+use serde::Deserialize;
+use sim_core::{Event, Frame};
+use tokio_tungstenite::tungstenite::Message;
+use uuid::Uuid;
+
+use crate::AppState;
+use crate::domain::model::{MissionStatus, MissionView};
+use crate::worker::ResultMessage;
+
+pub mod endpoint;
+
+/// How often a relay looks at a watched mission that is not running anywhere yet.
+const FOLLOW_EVERY: Duration = Duration::from_millis(200);
+/// Longest wait for the upstream node to accept the connection.
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(5);
+
+/// The missions this API node relays now (one task each).
+#[derive(Default)]
+pub struct Relays {
+    active: Mutex<HashSet<Uuid>>,
+}
+
+/// The first message of the internal endpoint: the mission's state at joining time.
+#[derive(Debug, Deserialize, serde::Serialize)]
+pub struct RelaySnapshot {
+    /// The latest frame, if any.
+    pub frame: Option<Frame>,
+    /// Every event so far.
+    pub events: Vec<Event>,
+}
+
+/// A viewer joined mission `id` on this node: unless a worker of this process runs it,
+/// make sure one relay task follows it (on SQLite there is nothing to relay: every
+/// mission runs in this process).
+pub fn watch(state: &AppState, id: Uuid) {
+    if !state.config.db.is_postgres() || state.hub.channel(id).is_running() {
+        return;
+    }
+    let fresh = state
+        .relays
+        .active
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .insert(id);
+    if fresh {
+        let state = state.clone();
+        tokio::spawn(async move {
+            relay(&state, id).await;
+            state
+                .relays
+                .active
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .remove(&id);
+            state.hub.release(id);
+        });
+    }
+}
+
+/// Follow mission `id` while anyone watches it here (see the module docs).
+async fn relay(state: &AppState, id: Uuid) {
+    let mut shutdown = state.shutdown.clone();
+    loop {
+        let channel = state.hub.channel(id);
+        if channel.viewers() == 0 || channel.is_running() || *shutdown.borrow() {
+            return;
+        }
+        let view = match state.store.mission(id).await {
+            Ok(Some(rec)) => MissionView::from(rec),
+            Ok(None) => return,
+            Err(e) => {
+                tracing::warn!(mission = %id, error = %e, "live relay: reading the mission failed");
+                tokio::time::sleep(FOLLOW_EVERY).await;
+                continue;
+            }
+        };
+        if view.status.is_terminal() {
+            // Finished elsewhere while we were not connected: the stored result.
+            state.hub.finish(id, &ResultMessage::from(&view));
+            return;
+        }
+        if view.status == MissionStatus::Running {
+            match state.store.live_endpoint(id).await {
+                Ok(Some(url)) => match follow_upstream(state, id, &url).await {
+                    Ok(true) => return,
+                    Ok(false) => {}
+                    Err(e) => {
+                        tracing::debug!(mission = %id, upstream = %url, error = %e, "live relay: upstream lost")
+                    }
+                },
+                Ok(None) => {}
+                Err(e) => {
+                    tracing::warn!(mission = %id, error = %e, "live relay: finding the node failed")
+                }
+            }
+        }
+        tokio::select! {
+            _ = tokio::time::sleep(FOLLOW_EVERY) => {}
+            _ = shutdown.changed() => return,
+        }
+    }
+}
+
+/// Republish the upstream stream of `id` into the local channel; `Ok(true)` once the
+/// result went out (the channel is then closed), `Ok(false)` when the upstream ended
+/// without one (the mission went back to the queue, or its node stopped).
+async fn follow_upstream(state: &AppState, id: Uuid, base: &str) -> anyhow::Result<bool> {
+    let url = endpoint::url(base, id)?;
+    let (mut upstream, _) = tokio::time::timeout(
+        CONNECT_TIMEOUT,
+        tokio_tungstenite::connect_async(url.as_str()),
+    )
+    .await
+    .map_err(|_| anyhow::anyhow!("connecting timed out"))??;
+    let channel = state.hub.channel(id);
+    let mut first = true;
+    let mut shutdown = state.shutdown.clone();
+    loop {
+        let msg = tokio::select! {
+            m = upstream.next() => m,
+            _ = shutdown.changed() => return Ok(false),
+        };
+        let text = match msg {
+            Some(Ok(Message::Text(t))) => t,
+            Some(Ok(Message::Close(_))) | None => return Ok(false),
+            Some(Ok(_)) => continue,
+            Some(Err(e)) => return Err(e.into()),
+        };
+        if first {
+            first = false;
+            let snap: RelaySnapshot = serde_json::from_str(text.as_str())?;
+            for event in snap.events {
+                let text = crate::live::to_text("event", &event);
+                channel.relay_event(event, text);
+            }
+            if let Some(frame) = snap.frame {
+                let text = crate::live::to_text("frame", &frame);
+                channel.relay_frame(frame, text);
+            }
+            continue;
+        }
+        let text = Utf8Bytes::from(text.as_str());
+        match kind_of(text.as_str()).as_deref() {
+            Some("frame") => channel.relay_frame(serde_json::from_str(text.as_str())?, text),
+            Some("event") => channel.relay_event(serde_json::from_str(text.as_str())?, text),
+            Some("result") => {
+                channel.relay_result(text);
+                state.hub.close(id);
+                return Ok(true);
+            }
+            other => anyhow::bail!("unexpected upstream message type {other:?}"),
+        }
+        if channel.viewers() == 0 {
+            return Ok(true);
+        }
+    }
+}
+
+fn kind_of(text: &str) -> Option<String> {
+    #[derive(Deserialize)]
+    struct Kind {
+        #[serde(rename = "type")]
+        kind: String,
+    }
+    serde_json::from_str::<Kind>(text).ok().map(|k| k.kind)
+}
