@@ -215,3 +215,85 @@ async fn a_viewer_on_the_api_node_watches_a_mission_run_by_a_worker_node() {
     );
     assert!(worker.logs().contains("mission finished"));
 }
+
+/// SIGTERM of a worker node puts its unfinished mission back in the queue at once (not
+/// after the 30 s lease), and the API node, killed with `kill -9` and restarted on the
+/// same database while the workers keep running, steals nothing and loses nothing.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
+    let Some(cluster) = postgres::cluster("store::multinode") else {
+        return;
+    };
+    let url = cluster.database().await;
+    let mut api = process::start(Path::new(&url), &["--workers", "0"]).await;
+    let mut stopping = process::start_worker(&url, &["--workers", "1"]).await;
+    // Paced: it is still running when the worker is told to stop.
+    let (status, accepted) = api
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 60.0, "pace": 5.0}),
+        )
+        .await;
+    assert_eq!(status, 202, "{accepted}");
+    let mission = format!("/api/missions/{}", accepted["id"].as_str().unwrap());
+    let deadline = Instant::now() + support::WAIT;
+    while api.get_json(&mission).await.1["status"] != "running" {
+        assert!(Instant::now() < deadline, "never started");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    let stopped_at = Instant::now();
+    stopping.sigterm();
+    let exit = stopping
+        .wait_exit(Duration::from_secs(20))
+        .expect("worker exits");
+    assert!(exit.success(), "{exit}");
+    // (The API node's read cache may show the old row for a moment.)
+    let mut m = Value::Null;
+    for _ in 0..50 {
+        m = api.get_json(&mission).await.1;
+        if m["status"] == "queued" {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    assert_eq!(m["status"], "queued", "re-queued on the way out: {m}");
+    assert!(
+        stopped_at.elapsed() < Duration::from_secs(20),
+        "not waiting for the 30 s lease"
+    );
+    assert!(
+        stopping.logs().contains("mission re-queued"),
+        "{}",
+        stopping.logs()
+    );
+
+    // Now a batch on a fresh worker; the API node dies and comes back mid-batch.
+    let _worker = process::start_worker(&url, &["--workers", "2"]).await;
+    let (status, accepted) = api.post_json("/api/batches", &batch_request()).await;
+    assert_eq!(status, 202, "{accepted}");
+    let path = format!("/api/batches/{}", accepted["id"].as_str().unwrap());
+    wait_for(
+        "some missions finish",
+        || api.get_json(&path),
+        |b| b["counts"]["finished"].as_u64().unwrap_or(0) >= 20,
+    )
+    .await;
+    api.kill9();
+    let api = process::start(Path::new(&url), &["--workers", "0"]).await;
+    let batch = wait_for(
+        "the batch finishes",
+        || api.get_json(&path),
+        |b| b["done"] == true,
+    )
+    .await;
+    assert_eq!(batch["counts"]["finished"], 200, "{}", batch["counts"]);
+    let (_, m) = api.get_json(&mission).await;
+    assert_eq!(
+        m["attempts"], 2,
+        "the re-queued mission ran again, once: {m}"
+    );
+    assert!(
+        api.logs().lines().all(|l| !l.contains("queued again")),
+        "a restarted API node steals nothing"
+    );
+}

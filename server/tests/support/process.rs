@@ -349,6 +349,20 @@ impl WorkerProcess {
         wait_bounded(&mut self.child, PROCESS_WAIT).expect("killed process exits");
     }
 
+    /// Send SIGTERM (graceful stop) without waiting.
+    pub fn sigterm(&self) {
+        let status = Command::new("kill")
+            .args(["-TERM", &self.child.id().to_string()])
+            .status()
+            .expect("run kill -TERM");
+        assert!(status.success(), "kill -TERM failed");
+    }
+
+    /// Wait (bounded by `limit`) for the process to exit; `None` if it is still running.
+    pub fn wait_exit(&mut self, limit: Duration) -> Option<ExitStatus> {
+        wait_bounded(&mut self.child, limit)
+    }
+
     /// Everything it wrote to stdout (the log) so far.
     pub fn logs(&self) -> String {
         self.out.stdout()
