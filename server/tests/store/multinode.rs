@@ -18,7 +18,8 @@ fn batch_request() -> Value {
     json!({"scenario": "scenario-1", "count": 100, "seed_start": 7, "time_limit_s": 15.0})
 }
 
-/// Poll a batch (through `get`) until `done(counts)` holds; bounded by [`support::WAIT`].
+/// Poll a batch (through `get`) until it answers 200 and `done` holds; bounded by
+/// [`support::WAIT`].
 async fn wait_for<F, Fut>(what: &str, mut get: F, done: impl Fn(&Value) -> bool) -> Value
 where
     F: FnMut() -> Fut,
@@ -26,12 +27,12 @@ where
 {
     let deadline = Instant::now() + support::WAIT;
     loop {
+        // Not 200: the database is away for a moment (its restart test); ask again.
         let (status, batch) = get().await;
-        assert_eq!(status, 200, "{batch}");
-        if done(&batch) {
+        if status == 200 && done(&batch) {
             return batch;
         }
-        assert!(Instant::now() < deadline, "{what}: {}", batch["counts"]);
+        assert!(Instant::now() < deadline, "{what}: {status} {batch}");
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
 }
@@ -296,4 +297,50 @@ async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
         api.logs().lines().all(|l| !l.contains("queued again")),
         "a restarted API node steals nothing"
     );
+}
+
+/// PostgreSQL itself restarts mid-batch: the nodes reconnect, nothing accepted is lost
+/// and nothing is stored twice.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_postgres_restart_mid_batch_loses_nothing_and_stores_nothing_twice() {
+    let Some(cluster) = postgres::private_cluster("store::multinode (restart)") else {
+        return;
+    };
+    let url = cluster.database().await;
+    let leases = ["--lease-s", "2", "--max-attempts", "10"];
+    let api = process::start(
+        Path::new(&url),
+        &[&["--workers", "0"][..], &leases].concat(),
+    )
+    .await;
+    let _worker = process::start_worker(&url, &[&["--workers", "2"][..], &leases].concat()).await;
+    let (status, accepted) = api.post_json("/api/batches", &batch_request()).await;
+    assert_eq!(status, 202, "{accepted}");
+    let path = format!("/api/batches/{}", accepted["id"].as_str().unwrap());
+    wait_for(
+        "some missions finish",
+        || api.get_json(&path),
+        |b| b["counts"]["finished"].as_u64().unwrap_or(0) >= 30,
+    )
+    .await;
+    cluster.restart();
+    let batch = wait_for(
+        "the batch finishes",
+        || api.get_json(&path),
+        |b| b["done"] == true,
+    )
+    .await;
+    assert_eq!(batch["counts"]["finished"], 200, "{}", batch["counts"]);
+    let pool = sqlx::PgPool::connect(&url).await.expect("connect");
+    let row = sqlx::query(
+        "SELECT COUNT(*) FILTER (WHERE status = 'succeeded') AS done, \
+                (SELECT COUNT(*) FROM mission_frames) AS frames \
+         FROM missions",
+    )
+    .fetch_one(&pool)
+    .await
+    .expect("count");
+    assert_eq!(row.try_get::<i64, _>("done").unwrap(), 200);
+    assert_eq!(row.try_get::<i64, _>("frames").unwrap(), 200);
+    pool.close().await;
 }
