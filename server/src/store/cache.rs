@@ -21,7 +21,7 @@
 //! under the same lock the drop takes). A raced read is answered but not kept; the next
 //! read fetches afresh.
 //!
-//! Writes by another process sharing the database (the planned multi-node store) become
+//! Writes by another process sharing the database (other nodes on PostgreSQL) become
 //! visible within [`DEFAULT_TTL`]. Bounded: when full, every entry is dropped and the
 //! cache refills on demand (simple, and a cold cache costs only reads).
 

@@ -16,12 +16,13 @@
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
 //!
 //! Live frames are the other half of the interface: [`crate::live::LiveHub`] (in-process
-//! broadcast; a multi-node deployment puts a pub/sub relay behind the same methods).
+//! broadcast), relayed between nodes by [`crate::live_relay`].
 //!
 //! # Exactly-once results
 //! A claim hands out a fresh random token; `finish`, `fail`, `requeue` and progress
 //! reports only take effect while the row is still `running` under that token, so a
-//! worker that lost its claim (a re-queue after a restart) can never store a second result.
+//! worker that lost its claim (a re-queue after a restart, or on PostgreSQL an expired
+//! lease swept back to the queue) can never store a second result.
 
 use std::sync::Arc;
 
