@@ -105,7 +105,11 @@ pub async fn serve(
 ) -> anyhow::Result<()> {
     let node = Node::start(config.clone()).await?;
     let state = node.state.clone();
-    let app = router(state.clone()).merge(live_relay::endpoint::router().with_state(state.clone()));
+    let mut app = router(state.clone());
+    if config.db.is_postgres() && config.workers > 0 {
+        // Other API nodes relay the live view of the missions this node runs.
+        app = app.merge(live_relay::endpoint::router().with_state(state.clone()));
+    }
     node.announce(listener.local_addr()?).await?;
     let foxglove = match config.foxglove_port {
         Some(port) => {

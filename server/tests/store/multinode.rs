@@ -344,3 +344,46 @@ async fn a_postgres_restart_mid_batch_loses_nothing_and_stores_nothing_twice() {
     assert_eq!(row.try_get::<i64, _>("frames").unwrap(), 200);
     pool.close().await;
 }
+
+/// A cancel given to the API node reaches the worker node running the mission (through
+/// the row its progress reports read): the mission ends `cancelled` with its partial
+/// result, as on one node.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_cancel_on_the_api_node_stops_a_mission_on_a_worker_node() {
+    let Some(cluster) = postgres::cluster("store::multinode") else {
+        return;
+    };
+    let url = cluster.database().await;
+    let api = process::start(Path::new(&url), &["--workers", "0"]).await;
+    let _worker = process::start_worker(&url, &["--workers", "1"]).await;
+    let (status, accepted) = api
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 60.0, "pace": 5.0}),
+        )
+        .await;
+    assert_eq!(status, 202, "{accepted}");
+    let id = accepted["id"].as_str().unwrap().to_owned();
+    let mission = format!("/api/missions/{id}");
+    let deadline = Instant::now() + support::WAIT;
+    while api.get_json(&mission).await.1["status"] != "running" {
+        assert!(Instant::now() < deadline, "never started");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    let resp = api
+        .client
+        .post(api.url(&format!("{mission}/cancel")))
+        .send()
+        .await
+        .expect("cancel");
+    assert!(resp.status().is_success(), "{}", resp.status());
+    let m = loop {
+        let (_, m) = api.get_json(&mission).await;
+        if m["status"] == "cancelled" {
+            break m;
+        }
+        assert!(Instant::now() < deadline, "not cancelled: {m}");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    };
+    assert_eq!(m["result"]["outcome"], "cancelled", "{m}");
+}
