@@ -37,6 +37,75 @@ where
     }
 }
 
+/// Submit [`batch_request`] to `api`; the batch's path.
+async fn submit_batch(api: &process::ServerProcess) -> String {
+    let (status, accepted) = api.post_json("/api/batches", &batch_request()).await;
+    assert_eq!(status, 202, "{accepted}");
+    format!(
+        "/api/batches/{}",
+        accepted["id"].as_str().expect("batch id")
+    )
+}
+
+/// Wait until at least `n` missions of the batch at `path` finished.
+async fn wait_finished(api: &process::ServerProcess, path: &str, n: u64) {
+    wait_for(
+        "some missions finish",
+        || api.get_json(path),
+        |b| b["counts"]["finished"].as_u64().unwrap_or(0) >= n,
+    )
+    .await;
+}
+
+/// Wait until the batch at `path` is done, all 200 missions finished; the batch.
+async fn wait_all_finished(api: &process::ServerProcess, path: &str) -> Value {
+    let batch = wait_for(
+        "the batch finishes",
+        || api.get_json(path),
+        |b| b["done"] == true,
+    )
+    .await;
+    assert_eq!(batch["mission_count"], 200);
+    assert_eq!(batch["counts"]["finished"], 200, "{}", batch["counts"]);
+    batch
+}
+
+/// Submit a paced mission (long enough to act on while it runs) and wait until a worker
+/// runs it; its path.
+async fn submit_running_paced(api: &process::ServerProcess, time_limit_s: f64) -> String {
+    let (status, accepted) = api
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": time_limit_s, "pace": 5.0}),
+        )
+        .await;
+    assert_eq!(status, 202, "{accepted}");
+    let mission = format!("/api/missions/{}", accepted["id"].as_str().expect("id"));
+    let deadline = Instant::now() + support::WAIT;
+    while api.get_json(&mission).await.1["status"] != "running" {
+        assert!(Instant::now() < deadline, "never started");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    mission
+}
+
+/// In the tables: (missions stored as finished, frames rows, sum of lost leases).
+async fn stored_counts(url: &str) -> (i64, i64, i64) {
+    let pool = sqlx::PgPool::connect(url).await.expect("connect");
+    let row = sqlx::query(
+        "SELECT COUNT(*) FILTER (WHERE status = 'succeeded' AND result IS NOT NULL) AS done, \
+                (SELECT COUNT(*) FROM mission_frames) AS frames, \
+                COALESCE(SUM(lost_leases), 0)::BIGINT AS lost \
+         FROM missions",
+    )
+    .fetch_one(&pool)
+    .await
+    .expect("count");
+    pool.close().await;
+    let get = |c: &str| row.try_get::<i64, _>(c).expect(c);
+    (get("done"), get("frames"), get("lost"))
+}
+
 /// (team, seed) → the result without its wall-clock fields.
 async fn results_by_seed<F, Fut>(batch: &Value, mut get: F) -> HashMap<(String, u64), Value>
 where
@@ -77,51 +146,23 @@ async fn two_worker_nodes_share_a_batch_and_a_killed_one_loses_nothing() {
         process::start_worker(&url, &[&["--workers", "1"][..], &leases].concat()).await;
     let survivor = process::start_worker(&url, &[&["--workers", "1"][..], &leases].concat()).await;
 
-    let (status, accepted) = api.post_json("/api/batches", &batch_request()).await;
-    assert_eq!(status, 202, "{accepted}");
-    let id = accepted["id"].as_str().expect("batch id").to_owned();
-    let path = format!("/api/batches/{id}");
-    wait_for(
-        "some missions finish",
-        || api.get_json(&path),
-        |b| b["counts"]["finished"].as_u64().unwrap_or(0) >= 40,
-    )
-    .await;
+    let path = submit_batch(&api).await;
+    wait_finished(&api, &path, 40).await;
     doomed.kill9();
-    let batch = wait_for(
-        "the batch finishes",
-        || api.get_json(&path),
-        |b| b["done"] == true,
-    )
-    .await;
-    assert_eq!(batch["mission_count"], 200);
-    assert_eq!(batch["counts"]["finished"], 200, "{}", batch["counts"]);
+    let batch = wait_all_finished(&api, &path).await;
     assert!(
         survivor.logs().contains("mission finished"),
         "the survivor ran missions"
     );
 
-    // Exactly once, in the tables too: one result, one frames row, victims once each.
-    let pool = sqlx::PgPool::connect(&url).await.expect("connect");
-    let row = sqlx::query(
-        "SELECT COUNT(*) FILTER (WHERE status = 'succeeded') AS done, \
-                COUNT(*) FILTER (WHERE result IS NULL) AS missing, \
-                COALESCE(SUM(lost_leases), 0)::BIGINT AS lost, \
-                (SELECT COUNT(*) FROM mission_frames) AS frames, \
-                (SELECT COUNT(DISTINCT mission_id) FROM mission_victims) AS with_victims \
-         FROM missions",
-    )
-    .fetch_one(&pool)
-    .await
-    .expect("count");
-    let get = |c: &str| row.try_get::<i64, _>(c).expect(c);
-    assert_eq!((get("done"), get("missing")), (200, 0));
-    assert_eq!((get("frames"), get("with_victims")), (200, 200));
+    // Exactly once, in the tables too: one result and one frames row each (victims have
+    // a primary key per mission), and the killed worker's claim came back by its lease.
+    let (done, frames, lost) = stored_counts(&url).await;
+    assert_eq!((done, frames), (200, 200));
     assert!(
-        get("lost") >= 1,
+        lost >= 1,
         "the killed worker's claim was taken back by lease expiry"
     );
-    pool.close().await;
 
     // The same seeds on SQLite in one process give the same results.
     let api_ref = &api;
@@ -229,19 +270,7 @@ async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
     let mut api = process::start(Path::new(&url), &["--workers", "0"]).await;
     let mut stopping = process::start_worker(&url, &["--workers", "1"]).await;
     // Paced: it is still running when the worker is told to stop.
-    let (status, accepted) = api
-        .post_json(
-            "/api/missions",
-            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 60.0, "pace": 5.0}),
-        )
-        .await;
-    assert_eq!(status, 202, "{accepted}");
-    let mission = format!("/api/missions/{}", accepted["id"].as_str().unwrap());
-    let deadline = Instant::now() + support::WAIT;
-    while api.get_json(&mission).await.1["status"] != "running" {
-        assert!(Instant::now() < deadline, "never started");
-        tokio::time::sleep(Duration::from_millis(50)).await;
-    }
+    let mission = submit_running_paced(&api, 60.0).await;
     let stopped_at = Instant::now();
     stopping.sigterm();
     let exit = stopping
@@ -270,24 +299,11 @@ async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
 
     // Now a batch on a fresh worker; the API node dies and comes back mid-batch.
     let _worker = process::start_worker(&url, &["--workers", "2"]).await;
-    let (status, accepted) = api.post_json("/api/batches", &batch_request()).await;
-    assert_eq!(status, 202, "{accepted}");
-    let path = format!("/api/batches/{}", accepted["id"].as_str().unwrap());
-    wait_for(
-        "some missions finish",
-        || api.get_json(&path),
-        |b| b["counts"]["finished"].as_u64().unwrap_or(0) >= 20,
-    )
-    .await;
+    let path = submit_batch(&api).await;
+    wait_finished(&api, &path, 20).await;
     api.kill9();
     let api = process::start(Path::new(&url), &["--workers", "0"]).await;
-    let batch = wait_for(
-        "the batch finishes",
-        || api.get_json(&path),
-        |b| b["done"] == true,
-    )
-    .await;
-    assert_eq!(batch["counts"]["finished"], 200, "{}", batch["counts"]);
+    wait_all_finished(&api, &path).await;
     let (_, m) = api.get_json(&mission).await;
     assert_eq!(
         m["attempts"], 2,
@@ -314,35 +330,12 @@ async fn a_postgres_restart_mid_batch_loses_nothing_and_stores_nothing_twice() {
     )
     .await;
     let _worker = process::start_worker(&url, &[&["--workers", "2"][..], &leases].concat()).await;
-    let (status, accepted) = api.post_json("/api/batches", &batch_request()).await;
-    assert_eq!(status, 202, "{accepted}");
-    let path = format!("/api/batches/{}", accepted["id"].as_str().unwrap());
-    wait_for(
-        "some missions finish",
-        || api.get_json(&path),
-        |b| b["counts"]["finished"].as_u64().unwrap_or(0) >= 30,
-    )
-    .await;
+    let path = submit_batch(&api).await;
+    wait_finished(&api, &path, 30).await;
     cluster.restart();
-    let batch = wait_for(
-        "the batch finishes",
-        || api.get_json(&path),
-        |b| b["done"] == true,
-    )
-    .await;
-    assert_eq!(batch["counts"]["finished"], 200, "{}", batch["counts"]);
-    let pool = sqlx::PgPool::connect(&url).await.expect("connect");
-    let row = sqlx::query(
-        "SELECT COUNT(*) FILTER (WHERE status = 'succeeded') AS done, \
-                (SELECT COUNT(*) FROM mission_frames) AS frames \
-         FROM missions",
-    )
-    .fetch_one(&pool)
-    .await
-    .expect("count");
-    assert_eq!(row.try_get::<i64, _>("done").unwrap(), 200);
-    assert_eq!(row.try_get::<i64, _>("frames").unwrap(), 200);
-    pool.close().await;
+    wait_all_finished(&api, &path).await;
+    let (done, frames, _) = stored_counts(&url).await;
+    assert_eq!((done, frames), (200, 200), "each stored once");
 }
 
 /// A cancel given to the API node reaches the worker node running the mission (through
@@ -356,20 +349,8 @@ async fn a_cancel_on_the_api_node_stops_a_mission_on_a_worker_node() {
     let url = cluster.database().await;
     let api = process::start(Path::new(&url), &["--workers", "0"]).await;
     let _worker = process::start_worker(&url, &["--workers", "1"]).await;
-    let (status, accepted) = api
-        .post_json(
-            "/api/missions",
-            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 60.0, "pace": 5.0}),
-        )
-        .await;
-    assert_eq!(status, 202, "{accepted}");
-    let id = accepted["id"].as_str().unwrap().to_owned();
-    let mission = format!("/api/missions/{id}");
+    let mission = submit_running_paced(&api, 60.0).await;
     let deadline = Instant::now() + support::WAIT;
-    while api.get_json(&mission).await.1["status"] != "running" {
-        assert!(Instant::now() < deadline, "never started");
-        tokio::time::sleep(Duration::from_millis(50)).await;
-    }
     let resp = api
         .client
         .post(api.url(&format!("{mission}/cancel")))

@@ -81,6 +81,21 @@ pub fn run_to_exit(args: &[&str]) -> (ExitStatus, String, String) {
     (status, out.stdout(), out.stderr())
 }
 
+/// `kill -9` the child and wait (bounded) until it is gone.
+fn kill9(child: &mut Child) {
+    child.kill().expect("SIGKILL");
+    wait_bounded(child, PROCESS_WAIT).expect("killed process exits");
+}
+
+/// Send SIGTERM (via `kill -TERM`, so no libc dependency) without waiting.
+fn sigterm(child: &Child) {
+    let status = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("run kill -TERM");
+    assert!(status.success(), "kill -TERM failed");
+}
+
 /// Poll `try_wait` until the child exits or `limit` passes.
 fn wait_bounded(child: &mut Child, limit: Duration) -> Option<ExitStatus> {
     let deadline = Instant::now() + limit;
@@ -259,17 +274,12 @@ impl ServerProcess {
 
     /// `kill -9`: no chance to clean up. Returns once the process is gone.
     pub fn kill9(&mut self) {
-        self.child.kill().expect("SIGKILL");
-        wait_bounded(&mut self.child, PROCESS_WAIT).expect("killed process exits");
+        kill9(&mut self.child);
     }
 
     /// Send SIGTERM (via `kill -TERM`, so no libc dependency) without waiting.
     pub fn sigterm(&self) {
-        let status = Command::new("kill")
-            .args(["-TERM", &self.child.id().to_string()])
-            .status()
-            .expect("run kill -TERM");
-        assert!(status.success(), "kill -TERM failed");
+        sigterm(&self.child);
     }
 
     /// Wait (bounded by `limit`) for the process to exit; `None` if it is still running.
@@ -345,17 +355,12 @@ pub async fn start_worker(db: &str, extra: &[&str]) -> WorkerProcess {
 impl WorkerProcess {
     /// `kill -9`: no chance to re-queue anything. Returns once the process is gone.
     pub fn kill9(&mut self) {
-        self.child.kill().expect("SIGKILL");
-        wait_bounded(&mut self.child, PROCESS_WAIT).expect("killed process exits");
+        kill9(&mut self.child);
     }
 
     /// Send SIGTERM (graceful stop) without waiting.
     pub fn sigterm(&self) {
-        let status = Command::new("kill")
-            .args(["-TERM", &self.child.id().to_string()])
-            .status()
-            .expect("run kill -TERM");
-        assert!(status.success(), "kill -TERM failed");
+        sigterm(&self.child);
     }
 
     /// Wait (bounded by `limit`) for the process to exit; `None` if it is still running.
