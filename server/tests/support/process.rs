@@ -186,22 +186,37 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
     for (k, v) in env {
         cmd.env(k, v);
     }
-    let mut child = cmd
-        .arg("serve")
+    cmd.arg("serve")
         .args(["--bind", "127.0.0.1:0", "--db"])
         .arg(db)
-        .args(extra)
+        .args(extra);
+    spawn_healthy(cmd, "serving on http://", db).await
+}
+
+/// Start `sar worker --db <db> --live-bind 127.0.0.1:0 <extra>` (a worker-only node) and
+/// wait until its internal live endpoint answers `/healthz`; `addr` is that endpoint.
+pub async fn start_worker(db: &str, extra: &[&str]) -> ServerProcess {
+    let mut cmd = sar_command();
+    cmd.args(["worker", "--db", db, "--live-bind", "127.0.0.1:0"])
+        .args(extra);
+    spawn_healthy(cmd, "live endpoint on http://", Path::new(db)).await
+}
+
+/// Spawn `cmd`, read its address from the log line starting with `marker`, and wait
+/// (bounded by [`PROCESS_WAIT`]) until `/healthz` there answers 200.
+async fn spawn_healthy(mut cmd: Command, marker: &str, db: &Path) -> ServerProcess {
+    let mut child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("spawn sar serve");
+        .expect("spawn sar");
     let out = collect(&mut child);
     let deadline = Instant::now() + PROCESS_WAIT;
     let addr = loop {
         if let Some(addr) = out
             .stdout()
             .lines()
-            .find_map(|l| l.split("serving on http://").nth(1))
+            .find_map(|l| l.split(marker).nth(1))
             .and_then(|rest| rest.split_whitespace().next())
             .and_then(|a| a.parse::<SocketAddr>().ok())
         {
@@ -209,14 +224,14 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
         }
         if let Some(status) = child.try_wait().expect("try_wait") {
             panic!(
-                "sar serve exited during start-up ({status}):\n{}\n{}",
+                "sar exited during start-up ({status}):\n{}\n{}",
                 out.stdout(),
                 out.stderr()
             );
         }
         assert!(
             Instant::now() < deadline,
-            "sar serve did not log its address"
+            "sar did not log its address ({marker})"
         );
         tokio::time::sleep(Duration::from_millis(20)).await;
     };
@@ -238,10 +253,7 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
         {
             return server;
         }
-        assert!(
-            Instant::now() < deadline,
-            "sar serve did not become healthy"
-        );
+        assert!(Instant::now() < deadline, "sar did not become healthy");
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
 }
@@ -313,68 +325,6 @@ impl ServerProcess {
 }
 
 impl Drop for ServerProcess {
-    fn drop(&mut self) {
-        if matches!(self.child.try_wait(), Ok(None)) {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-    }
-}
-
-/// A `sar worker` child process: a worker-only node, listening on no port.
-pub struct WorkerProcess {
-    child: Child,
-    out: Output,
-}
-
-/// Start `sar worker --db <db> <extra>` and wait (bounded) until it logs that it is ready.
-pub async fn start_worker(db: &str, extra: &[&str]) -> WorkerProcess {
-    let mut child = sar_command()
-        .args(["worker", "--db", db])
-        .args(extra)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn sar worker");
-    let out = collect(&mut child);
-    let deadline = Instant::now() + PROCESS_WAIT;
-    while !out.stdout().contains("worker node ready") {
-        if let Some(status) = child.try_wait().expect("try_wait") {
-            panic!(
-                "sar worker exited during start-up ({status}):\n{}\n{}",
-                out.stdout(),
-                out.stderr()
-            );
-        }
-        assert!(Instant::now() < deadline, "sar worker did not become ready");
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
-    WorkerProcess { child, out }
-}
-
-impl WorkerProcess {
-    /// `kill -9`: no chance to re-queue anything. Returns once the process is gone.
-    pub fn kill9(&mut self) {
-        kill9(&mut self.child);
-    }
-
-    /// Send SIGTERM (graceful stop) without waiting.
-    pub fn sigterm(&self) {
-        sigterm(&self.child);
-    }
-
-    /// Wait (bounded by `limit`) for the process to exit; `None` if it is still running.
-    pub fn wait_exit(&mut self, limit: Duration) -> Option<ExitStatus> {
-        wait_bounded(&mut self.child, limit)
-    }
-
-    /// Everything it wrote to stdout (the log) so far.
-    pub fn logs(&self) -> String {
-        self.out.stdout()
-    }
-}
-
-impl Drop for WorkerProcess {
     fn drop(&mut self) {
         if matches!(self.child.try_wait(), Ok(None)) {
             let _ = self.child.kill();
