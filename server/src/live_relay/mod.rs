@@ -108,10 +108,19 @@ async fn relay(state: &AppState, id: Uuid) {
         if view.status == MissionStatus::Running {
             match state.store.live_endpoint(id).await {
                 Ok(Some(url)) => match follow_upstream(state, id, &url).await {
-                    Ok(true) => return,
-                    Ok(false) => {}
+                    Ok(Upstream::Finished) => return,
+                    Ok(Upstream::Left) => {
+                        // The run this channel showed is over without a result (its node
+                        // re-queued it or stopped): as on one node, the viewers are told
+                        // (1012, or the result if it was stored meanwhile).
+                        state.hub.close(id);
+                        return;
+                    }
+                    Ok(Upstream::NotThere) => {}
                     Err(e) => {
-                        tracing::debug!(mission = %id, upstream = %url, error = %e, "live relay: upstream lost")
+                        tracing::debug!(mission = %id, upstream = %url, error = %e, "live relay: upstream lost");
+                        state.hub.close(id);
+                        return;
                     }
                 },
                 Ok(None) => {}
@@ -127,28 +136,44 @@ async fn relay(state: &AppState, id: Uuid) {
     }
 }
 
-/// Republish the upstream stream of `id` into the local channel; `Ok(true)` once the
-/// result went out (the channel is then closed), `Ok(false)` when the upstream ended
-/// without one (the mission went back to the queue, or its node stopped).
-async fn follow_upstream(state: &AppState, id: Uuid, base: &str) -> anyhow::Result<bool> {
+/// How following the node that runs a mission ended.
+enum Upstream {
+    /// The result went out to the viewers (or none are left); the channel is closed.
+    Finished,
+    /// The stream ended without a result after it had started (the mission went back to
+    /// the queue, or its node stopped).
+    Left,
+    /// The node refused before any message: the mission does not run there (any more,
+    /// or not yet); look again.
+    NotThere,
+}
+
+/// Republish the upstream stream of `id` into the local channel (see [`Upstream`]).
+async fn follow_upstream(state: &AppState, id: Uuid, base: &str) -> anyhow::Result<Upstream> {
     let url = endpoint::url(base, id)?;
-    let (mut upstream, _) = tokio::time::timeout(
-        CONNECT_TIMEOUT,
-        tokio_tungstenite::connect_async(url.as_str()),
-    )
-    .await
-    .map_err(|_| anyhow::anyhow!("connecting timed out"))??;
+    let connect = tokio_tungstenite::connect_async(url.as_str());
+    let mut upstream = match tokio::time::timeout(CONNECT_TIMEOUT, connect).await {
+        Ok(Ok((upstream, _))) => upstream,
+        // Its node is unreachable (dead, say): once its lease expires the mission runs
+        // elsewhere, and the next look finds that node.
+        Ok(Err(e)) => {
+            tracing::debug!(mission = %id, upstream = %url, error = %e, "live relay: cannot connect");
+            return Ok(Upstream::NotThere);
+        }
+        Err(_) => return Ok(Upstream::NotThere),
+    };
     let channel = state.hub.channel(id);
     let mut first = true;
     let mut shutdown = state.shutdown.clone();
     loop {
         let msg = tokio::select! {
             m = upstream.next() => m,
-            _ = shutdown.changed() => return Ok(false),
+            _ = shutdown.changed() => return Ok(Upstream::Finished),
         };
         let text = match msg {
             Some(Ok(Message::Text(t))) => t,
-            Some(Ok(Message::Close(_))) | None => return Ok(false),
+            Some(Ok(Message::Close(_))) | None if first => return Ok(Upstream::NotThere),
+            Some(Ok(Message::Close(_))) | None => return Ok(Upstream::Left),
             Some(Ok(_)) => continue,
             Some(Err(e)) => return Err(e.into()),
         };
@@ -172,12 +197,12 @@ async fn follow_upstream(state: &AppState, id: Uuid, base: &str) -> anyhow::Resu
             Some("result") => {
                 channel.relay_result(text);
                 state.hub.close(id);
-                return Ok(true);
+                return Ok(Upstream::Finished);
             }
             other => anyhow::bail!("unexpected upstream message type {other:?}"),
         }
         if channel.viewers() == 0 {
-            return Ok(true);
+            return Ok(Upstream::Finished);
         }
     }
 }

@@ -271,6 +271,10 @@ async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
     let mut stopping = process::start_worker(&url, &["--workers", "1"]).await;
     // Paced: it is still running when the worker is told to stop.
     let mission = submit_running_paced(&api, 60.0).await;
+    // A viewer on the API node, relayed from the worker node, as the worker stops.
+    let (mut viewer, _) = tokio_tungstenite::connect_async(api.ws_url(&format!("{mission}/live")))
+        .await
+        .expect("connect the viewer");
     let stopped_at = Instant::now();
     stopping.sigterm();
     let exit = stopping
@@ -296,6 +300,17 @@ async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
         "{}",
         stopping.logs()
     );
+    // The viewer is told as on one node: 1012, the mission went back to the queue.
+    let code = loop {
+        use futures::StreamExt;
+        use tokio_tungstenite::tungstenite::Message;
+        match tokio::time::timeout(Duration::from_secs(30), viewer.next()).await {
+            Ok(Some(Ok(Message::Close(frame)))) => break frame.map(|f| u16::from(f.code)),
+            Ok(Some(Ok(_))) => {}
+            other => panic!("viewer stream ended without a close: {other:?}"),
+        }
+    };
+    assert_eq!(code, Some(1012));
 
     // Now a batch on a fresh worker; the API node dies and comes back mid-batch.
     let _worker = process::start_worker(&url, &["--workers", "2"]).await;
