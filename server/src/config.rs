@@ -175,6 +175,11 @@ pub struct WorkerConfig {
     /// The URL API nodes use for that endpoint; default `http://<live-bind address>`.
     #[arg(long, env = "SAR_LIVE_URL")]
     pub live_url: Option<String>,
+
+    /// When set, the live endpoint answers only requests bearing this token
+    /// (`Authorization: Bearer …`); give the API nodes the same `--api-token`.
+    #[arg(long, env = "SAR_API_TOKEN", hide_env_values = true)]
+    pub api_token: Option<String>,
 }
 
 impl WorkerConfig {
@@ -200,6 +205,7 @@ impl WorkerConfig {
             worker_nice: self.worker_nice,
             bind: self.live_bind,
             live_url: self.live_url,
+            api_token: self.api_token,
             ..ServeConfig::default()
         };
         config.validate()?;

@@ -49,7 +49,12 @@ pub fn needs_token(config: &ServeConfig, method: &Method, path: &str) -> bool {
 
 /// The bearer token of a request, if it has one.
 fn bearer(req: &Request) -> Option<&str> {
-    let v = req.headers().get(header::AUTHORIZATION)?.to_str().ok()?;
+    bearer_of(req.headers())
+}
+
+/// The bearer token in these headers, if any (also the internal live endpoint's check).
+pub(crate) fn bearer_of(headers: &axum::http::HeaderMap) -> Option<&str> {
+    let v = headers.get(header::AUTHORIZATION)?.to_str().ok()?;
     let (scheme, token) = v.split_once(' ')?;
     scheme.eq_ignore_ascii_case("bearer").then(|| token.trim())
 }

@@ -4,19 +4,23 @@
 //! frame, event and the result as the same JSON texts — for the API nodes' relays.
 //!
 //! It is internal: API nodes reach it at the URL the node announced, on the private
-//! network between the nodes; it closes with 1012 (service restart) when the mission
-//! does not run here (any more), and the relay then looks again.
+//! network between the nodes. With `--api-token` it answers only requests bearing that
+//! token (API nodes send theirs: give every node the same one), as a `--private`
+//! service's reads. It closes with 1012 (service restart) when the mission does not run
+//! here (any more), and the relay then looks again.
 
 use axum::Router;
 use axum::extract::ws::{CloseFrame, Message, Utf8Bytes, WebSocket, WebSocketUpgrade, close_code};
 use axum::extract::{Path, State};
-use axum::response::Response;
+use axum::http::HeaderMap;
+use axum::response::{IntoResponse, Response};
 use axum::routing::get;
 use tokio::sync::broadcast::error::RecvError;
 use uuid::Uuid;
 
 use super::RelaySnapshot;
 use crate::AppState;
+use crate::http::error::AppError;
 use crate::live::LiveKind;
 
 /// The endpoint's route, for the router of any node that runs workers.
@@ -48,8 +52,16 @@ pub fn url(base: &str, id: Uuid) -> anyhow::Result<String> {
 async fn upgrade(
     State(state): State<AppState>,
     Path(id): Path<String>,
+    headers: HeaderMap,
     ws: WebSocketUpgrade,
 ) -> Response {
+    if let Some(token) = state.config.api_token.as_deref() {
+        let given = crate::http::auth::bearer_of(&headers);
+        if !given.is_some_and(|g| crate::http::auth::token_matches(g.as_bytes(), token.as_bytes()))
+        {
+            return AppError::Unauthorized.into_response();
+        }
+    }
     let id = Uuid::parse_str(&id).ok();
     ws.on_upgrade(move |socket| async move {
         if let Some(id) = id {

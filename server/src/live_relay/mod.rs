@@ -27,6 +27,8 @@ use futures::StreamExt;
 use serde::Deserialize;
 use sim_core::{Event, Frame};
 use tokio_tungstenite::tungstenite::Message;
+use tokio_tungstenite::tungstenite::client::IntoClientRequest;
+use tokio_tungstenite::tungstenite::http::header::AUTHORIZATION;
 use uuid::Uuid;
 
 use crate::AppState;
@@ -151,7 +153,13 @@ enum Upstream {
 /// Republish the upstream stream of `id` into the local channel (see [`Upstream`]).
 async fn follow_upstream(state: &AppState, id: Uuid, base: &str) -> anyhow::Result<Upstream> {
     let url = endpoint::url(base, id)?;
-    let connect = tokio_tungstenite::connect_async(url.as_str());
+    let mut request = url.as_str().into_client_request()?;
+    if let Some(token) = state.config.api_token.as_deref() {
+        request
+            .headers_mut()
+            .insert(AUTHORIZATION, format!("Bearer {token}").parse()?);
+    }
+    let connect = tokio_tungstenite::connect_async(request);
     let mut upstream = match tokio::time::timeout(CONNECT_TIMEOUT, connect).await {
         Ok(Ok((upstream, _))) => upstream,
         // Its node is unreachable (dead, say): once its lease expires the mission runs

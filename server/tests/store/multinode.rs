@@ -198,22 +198,33 @@ async fn a_viewer_on_the_api_node_watches_a_mission_run_by_a_worker_node() {
         return;
     };
     let url = cluster.database().await;
-    let api = process::start(Path::new(&url), &["--workers", "0"]).await;
+    // One token for the nodes: the worker's internal endpoint answers only the API node.
+    let token = ["--api-token", "relay-secret"];
+    let api = process::start(Path::new(&url), &[&["--workers", "0"][..], &token].concat()).await;
     // Paced (10× real time): about 2 s of wall time to watch.
-    let (status, accepted) = api
-        .post_json(
-            "/api/missions",
-            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 20.0, "pace": 10.0}),
-        )
-        .await;
-    assert_eq!(status, 202, "{accepted}");
+    let resp = api
+        .client
+        .post(api.url("/api/missions"))
+        .bearer_auth("relay-secret")
+        .json(&json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 20.0, "pace": 10.0}))
+        .send()
+        .await
+        .expect("submit");
+    assert_eq!(resp.status().as_u16(), 202);
+    let accepted: Value = resp.json().await.expect("JSON");
     let id = accepted["id"].as_str().expect("id").to_owned();
     // The viewer joins while the mission is still queued: the relay follows it.
     let (mut ws, _) =
         tokio_tungstenite::connect_async(api.ws_url(&format!("/api/missions/{id}/live")))
             .await
             .expect("connect the viewer");
-    let worker = process::start_worker(&url, &["--workers", "1"]).await;
+    let worker = process::start_worker(&url, &[&["--workers", "1"][..], &token].concat()).await;
+    let internal = worker.ws_url(&format!("/internal/live/{id}"));
+    let refused = tokio_tungstenite::connect_async(internal.as_str()).await;
+    assert!(
+        refused.is_err(),
+        "the internal endpoint wants the nodes' token"
+    );
 
     let deadline = Instant::now() + Duration::from_secs(60);
     let mut kinds = Vec::new();
