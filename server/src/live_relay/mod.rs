@@ -14,6 +14,9 @@
 //!
 //! Viewers cannot tell from the messages which node simulated the mission: the texts
 //! are the worker's own, and the final result comes from the stored row either way.
+//! A run that ends without a result after its stream reached this node (its node
+//! re-queued it or stopped) closes the viewers with 1012, as on one node; a viewer who
+//! joined while the mission waited in the queue follows it until it runs somewhere.
 //!
 //! [`MissionStore::announce_node`]: crate::store::MissionStore::announce_node
 //! [`MissionStore::live_endpoint`]: crate::store::MissionStore::live_endpoint

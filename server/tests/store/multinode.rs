@@ -267,6 +267,33 @@ async fn a_viewer_on_the_api_node_watches_a_mission_run_by_a_worker_node() {
         "the stored result, as on one node"
     );
     assert!(worker.logs().contains("mission finished"));
+
+    // Its recording on the API node (an MCAP cached per node), and from the CLI.
+    let resp = api
+        .client
+        .get(api.url(&format!("/api/missions/{id}/recording.mcap")))
+        .send()
+        .await
+        .expect("GET recording");
+    assert_eq!(resp.status().as_u16(), 200);
+    let served = resp.bytes().await.expect("body");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("m.mcap");
+    let (status, out, err) = process::run_to_exit(&[
+        "export",
+        "--mission",
+        &id,
+        "--mcap",
+        file.to_str().unwrap(),
+        "--db",
+        &url,
+    ]);
+    assert!(status.success(), "{out}{err}");
+    assert_eq!(
+        std::fs::read(&file).expect("written"),
+        served.as_ref(),
+        "same file"
+    );
 }
 
 /// SIGTERM of a worker node puts its unfinished mission back in the queue at once (not
@@ -286,6 +313,16 @@ async fn a_stopping_worker_requeues_at_once_and_an_api_restart_loses_nothing() {
     let (mut viewer, _) = tokio_tungstenite::connect_async(api.ws_url(&format!("{mission}/live")))
         .await
         .expect("connect the viewer");
+    // Once the relay streams (a frame arrived), the worker is told to stop.
+    loop {
+        use futures::StreamExt;
+        use tokio_tungstenite::tungstenite::Message;
+        match tokio::time::timeout(Duration::from_secs(30), viewer.next()).await {
+            Ok(Some(Ok(Message::Text(t)))) if t.as_str().starts_with(r#"{"type":"frame""#) => break,
+            Ok(Some(Ok(_))) => {}
+            other => panic!("no frame relayed: {other:?}"),
+        }
+    }
     let stopped_at = Instant::now();
     stopping.sigterm();
     let exit = stopping

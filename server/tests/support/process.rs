@@ -26,19 +26,25 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use sar_server::config::ServeConfig;
+use sar_server::config::{ServeConfig, WorkerConfig};
 
 /// Upper bound of every wait on a child process (start-up, exit).
 pub const PROCESS_WAIT: Duration = Duration::from_secs(60);
 
-/// The environment variables `sar serve` reads (`SAR_BIND`, `SAR_DB`, …), from the
-/// `env = …` of each flag of [`ServeConfig`].
+/// The environment variables `sar serve` and `sar worker` read (`SAR_BIND`, `SAR_DB`,
+/// `SAR_LIVE_BIND`, …), from the `env = …` of each flag of [`ServeConfig`] and
+/// [`WorkerConfig`].
 pub fn serve_env_vars() -> Vec<OsString> {
-    ServeConfig::augment_args(clap::Command::new("serve"))
-        .get_arguments()
-        .filter_map(|a| a.get_env())
+    let serve = ServeConfig::augment_args(clap::Command::new("serve"));
+    let worker = WorkerConfig::augment_args(clap::Command::new("worker"));
+    let mut vars: Vec<OsString> = [serve, worker]
+        .iter()
+        .flat_map(|c| c.get_arguments().filter_map(|a| a.get_env()))
         .map(OsStr::to_os_string)
-        .collect()
+        .collect();
+    vars.sort();
+    vars.dedup();
+    vars
 }
 
 /// A `Command` for the `sar` binary with a clean `SAR_*` environment, no `GLIBC_TUNABLES`, plain (uncoloured)
