@@ -25,7 +25,9 @@
 //! (`--worker-policy` of the throughput, load and 10 Hz viewer cases: `nice`, the
 //! default, or `idle`), `SAR_BENCH_WORKER_NICE` (its `--worker-nice`, default 10),
 //! `SAR_BENCH_WRK_SECONDS` (default 10), `SAR_BENCH_ONLY` (comma-separated sections:
-//! `throughput`, `load`, `batch`, `viewers`, `frames`; default all).
+//! `throughput`, `load`, `batch`, `viewers`, `frames`; default all), `SAR_BENCH_DB` (the
+//! `load` section on this database instead of a temporary SQLite file, e.g. a
+//! `postgres://` URL).
 #[path = "../tests/support/mod.rs"]
 mod support;
 // The tools' unit tests and the parts only other benches use are compiled out here (their
@@ -487,10 +489,18 @@ async fn bench() {
     }
 
     if want("load") {
-        // 2. GET /api/missions/{id} under load while missions run.
+        // 2. GET /api/missions/{id} under load while missions run; on the database of
+        // `SAR_BENCH_DB` when set (e.g. a `postgres://` URL: an API node of a shared
+        // database, issue #13), else a temporary SQLite file.
+        let bench_db = std::env::var("SAR_BENCH_DB")
+            .ok()
+            .map(|d| d.parse::<sar_server::store::DbLocation>().expect("SAR_BENCH_DB"));
         let app = spawn_app_with(|c| {
             c.workers = cores;
             c.worker_policy = bench_worker_policy();
+            if let Some(db) = bench_db {
+                c.db = db;
+            }
         })
         .await;
         let (_, m) = app
