@@ -2,6 +2,9 @@
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::time::Duration;
+
+use crate::store::{DbLocation, LeasePolicy};
 
 /// Flags of `sar serve` (and of `sar` with no subcommand).
 ///
@@ -13,14 +16,32 @@ pub struct ServeConfig {
     #[arg(long, env = "SAR_BIND", default_value = "127.0.0.1:8080")]
     pub bind: SocketAddr,
 
-    /// SQLite database file; its directory is created when missing.
+    /// The database: a SQLite file (a bare path or `sqlite://PATH`; its directory is
+    /// created when missing) or `postgres://USER@HOST/DB`, shared by any number of API and
+    /// worker nodes (docs/operations.md, "Scaling out").
     #[arg(long, env = "SAR_DB", default_value = "./data/sar.db")]
-    pub db: PathBuf,
+    pub db: DbLocation,
 
     /// Simulation workers (missions run at the same time); default one per CPU core;
     /// 0 = accept and store missions without running any (an API-only node).
     #[arg(long, env = "SAR_WORKERS", default_value_t = default_workers())]
     pub workers: usize,
+
+    /// PostgreSQL only: seconds a claim holds without a progress report (workers report
+    /// every 0.3 s); after that any node's sweeper puts the mission back in the queue.
+    #[arg(long, env = "SAR_LEASE_S", default_value_t = 30.0)]
+    pub lease_s: f64,
+
+    /// PostgreSQL only: a mission whose lease ran out this many times is failed (with the
+    /// reason stored) instead of queued again.
+    #[arg(long, env = "SAR_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: u32,
+
+    /// PostgreSQL with workers: the URL at which API nodes reach this node's internal live
+    /// endpoint (`/internal/live/{id}`, on this node's --bind); default
+    /// `http://<bind address>`. Give the address other machines use when binding 0.0.0.0.
+    #[arg(long, env = "SAR_LIVE_URL")]
+    pub live_url: Option<String>,
 
     /// Most missions waiting in the queue; beyond it submissions get 429 + Retry-After.
     #[arg(long, env = "SAR_QUEUE_CAPACITY", default_value_t = 10_000)]
@@ -91,8 +112,11 @@ impl Default for ServeConfig {
     fn default() -> Self {
         Self {
             bind: SocketAddr::from(([127, 0, 0, 1], 8080)),
-            db: PathBuf::from("./data/sar.db"),
+            db: DbLocation::Sqlite(PathBuf::from("./data/sar.db")),
             workers: default_workers(),
+            lease_s: 30.0,
+            max_attempts: 3,
+            live_url: None,
             queue_capacity: 10_000,
             frame_rate: 10.0,
             max_body_bytes: 1 << 20,
@@ -106,6 +130,86 @@ impl Default for ServeConfig {
             cors_origin: Vec::new(),
             foxglove_port: None,
         }
+    }
+}
+
+/// Flags of `sar worker`: a worker-only node on a shared PostgreSQL database. It serves
+/// no API; it claims, simulates and stores missions that API nodes accepted.
+#[derive(Debug, Clone, clap::Args)]
+pub struct WorkerConfig {
+    /// The shared database: `postgres://USER@HOST/DB` (a SQLite file belongs to the one
+    /// `sar serve` that opened it).
+    #[arg(long, env = "SAR_DB")]
+    pub db: DbLocation,
+
+    /// Simulation workers; default one per CPU core.
+    #[arg(long, env = "SAR_WORKERS", default_value_t = default_workers())]
+    pub workers: usize,
+
+    /// Seconds a claim holds without a progress report (see `sar serve --lease-s`).
+    #[arg(long, env = "SAR_LEASE_S", default_value_t = 30.0)]
+    pub lease_s: f64,
+
+    /// Lost leases after which a mission is failed (see `sar serve --max-attempts`).
+    #[arg(long, env = "SAR_MAX_ATTEMPTS", default_value_t = 3)]
+    pub max_attempts: u32,
+
+    /// On SIGINT/SIGTERM: how long running missions may go on before they are stopped
+    /// and put back in the queue for another node; 0 (default) = at once.
+    #[arg(long, env = "SAR_SHUTDOWN_GRACE_S", default_value_t = 0.0)]
+    pub shutdown_grace_s: f64,
+
+    /// CPU scheduling of the simulation threads (see `sar serve --worker-policy`).
+    #[arg(long, env = "SAR_WORKER_POLICY", value_enum, default_value_t = WorkerPolicy::Nice)]
+    pub worker_policy: WorkerPolicy,
+
+    /// Nice value of the simulation threads (see `sar serve --worker-nice`).
+    #[arg(long, env = "SAR_WORKER_NICE", default_value_t = 10)]
+    pub worker_nice: i32,
+
+    /// Address of this node's internal live endpoint, from which API nodes relay the
+    /// live view of the missions it runs (bind an address they can reach).
+    #[arg(long, env = "SAR_LIVE_BIND", default_value = "127.0.0.1:0")]
+    pub live_bind: SocketAddr,
+
+    /// The URL API nodes use for that endpoint; default `http://<live-bind address>`.
+    #[arg(long, env = "SAR_LIVE_URL")]
+    pub live_url: Option<String>,
+
+    /// When set, the live endpoint answers only requests bearing this token
+    /// (`Authorization: Bearer …`); give the API nodes the same `--api-token`.
+    #[arg(long, env = "SAR_API_TOKEN", hide_env_values = true)]
+    pub api_token: Option<String>,
+}
+
+impl WorkerConfig {
+    /// The node's settings in the service's terms (`bind` is the live endpoint's; no API
+    /// is served), validated.
+    pub fn into_serve_config(self) -> anyhow::Result<ServeConfig> {
+        if !self.db.is_postgres() {
+            anyhow::bail!(
+                "--db: sar worker needs a shared postgres:// database; a SQLite file is run by \
+                 the one `sar serve` that opened it"
+            );
+        }
+        if self.workers == 0 {
+            anyhow::bail!("--workers must be at least 1 on a worker node");
+        }
+        let config = ServeConfig {
+            db: self.db,
+            workers: self.workers,
+            lease_s: self.lease_s,
+            max_attempts: self.max_attempts,
+            shutdown_grace_s: self.shutdown_grace_s,
+            worker_policy: self.worker_policy,
+            worker_nice: self.worker_nice,
+            bind: self.live_bind,
+            live_url: self.live_url,
+            api_token: self.api_token,
+            ..ServeConfig::default()
+        };
+        config.validate()?;
+        Ok(config)
     }
 }
 
@@ -140,8 +244,19 @@ impl ServeConfig {
         if !(self.shutdown_grace_s.is_finite() && self.shutdown_grace_s >= 0.0) {
             anyhow::bail!("--shutdown-grace-s must be >= 0");
         }
+        if !(self.lease_s.is_finite() && (1.0..=86_400.0).contains(&self.lease_s)) {
+            anyhow::bail!("--lease-s must be 1 to 86400 s");
+        }
+        if !(1..=100).contains(&self.max_attempts) {
+            anyhow::bail!("--max-attempts must be 1 to 100");
+        }
         if !(0..=19).contains(&self.worker_nice) {
             anyhow::bail!("--worker-nice must be 0 to 19");
+        }
+        if let Some(url) = &self.live_url
+            && !(url.starts_with("http://") || url.starts_with("https://"))
+        {
+            anyhow::bail!("--live-url must start with http:// or https://");
         }
         crate::http::auth::check(self)?;
         Ok(())
@@ -149,6 +264,14 @@ impl ServeConfig {
 }
 
 impl ServeConfig {
+    /// How claims are held on a shared (PostgreSQL) database.
+    pub fn lease_policy(&self) -> LeasePolicy {
+        LeasePolicy {
+            lease: Duration::from_secs_f64(self.lease_s),
+            max_attempts: self.max_attempts,
+        }
+    }
+
     /// The dashboard directory actually served: `static_dir` if it exists, else (for the
     /// relative default only) the workspace's `static/` next to this crate's sources.
     pub fn dashboard_dir(&self) -> PathBuf {

@@ -9,7 +9,9 @@
 //!   scenarios by name, team comparisons (and their CSV) over the statistics.
 //! - [`store`]: persistence: the narrow queue + history trait, its SQLite backend (all
 //!   SQL, start-up checks), the one read cache of missions, compact replay frames.
-//! - [`live`]: the per-mission broadcast of frames to WebSocket viewers.
+//! - [`live`]: the per-mission broadcast of frames to WebSocket viewers;
+//!   [`live_relay`]: the same streams across nodes (PostgreSQL: a worker node's internal
+//!   live endpoint, relayed by the API node a viewer is connected to).
 //! - [`worker`]: the worker pool running simulations off the async executor.
 //! - [`metrics`]: the Prometheus metrics of `/metrics`.
 //! - [`recording`]: missions as MCAP files for Foxglove / Lichtblick, and the live
@@ -32,6 +34,7 @@ pub mod config;
 pub mod domain;
 pub mod http;
 pub mod live;
+pub mod live_relay;
 pub mod metrics;
 pub mod recording;
 pub mod store;
@@ -50,6 +53,8 @@ pub struct AppInner {
     pub store: Arc<dyn store::MissionStore>,
     /// Live frames of running missions.
     pub hub: live::LiveHub,
+    /// Streams of missions run by other nodes, relayed here for this node's viewers.
+    pub relays: live_relay::Relays,
     /// Wake-ups and run controls of the workers.
     pub workers: worker::WorkerPool,
     /// Prometheus metrics.
@@ -78,6 +83,7 @@ impl AppState {
         Self(Arc::new(AppInner {
             store,
             hub: live::LiveHub::default(),
+            relays: live_relay::Relays::default(),
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
             config,
@@ -97,19 +103,14 @@ pub async fn serve(
     listener: TcpListener,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> anyhow::Result<()> {
-    config.validate()?;
-    let store = store::open(&config.db).await?;
-    let requeued = store.recover_running().await?;
-    if requeued > 0 {
-        tracing::info!(
-            requeued,
-            "missions left running by a previous process are queued again"
-        );
+    let node = Node::start(config.clone()).await?;
+    let state = node.state.clone();
+    let mut app = router(state.clone());
+    if config.db.is_postgres() && config.workers > 0 {
+        // Other API nodes relay the live view of the missions this node runs.
+        app = app.merge(live_relay::endpoint::router().with_state(state.clone()));
     }
-    let (stop_tx, stop_rx) = watch::channel(false);
-    let state = AppState::new(store.clone(), config.clone(), stop_rx.clone());
-    let workers = worker::spawn_workers(&state, config.workers, stop_rx);
-    let app = router(state.clone());
+    node.announce(listener.local_addr()?).await?;
     let foxglove = match config.foxglove_port {
         Some(port) => {
             let listener = recording::live::bind(&config, port).await?;
@@ -127,12 +128,12 @@ pub async fn serve(
     tracing::info!(
         addr = %listener.local_addr()?,
         workers = config.workers,
-        db = %config.db.display(),
+        db = %config.db,
         string_functions = %string_functions::describe(),
         "SAR Mission Control serving"
     );
     let signal = {
-        let stop_tx = stop_tx.clone();
+        let stop_tx = node.stop_tx.clone();
         async move {
             shutdown.await;
             tracing::info!("shutting down: no new missions; closing viewers");
@@ -142,21 +143,124 @@ pub async fn serve(
     let served = axum::serve(listener, app)
         .with_graceful_shutdown(signal)
         .await;
-    let _ = stop_tx.send(true);
+    let _ = node.stop_tx.send(true);
     if let Some(task) = foxglove {
         // Its connections close on the shutdown signal; bounded like the workers.
         let _ = tokio::time::timeout(Duration::from_secs(10), task).await;
     }
-    let wait = Duration::from_secs_f64(config.shutdown_grace_s) + Duration::from_secs(30);
-    if tokio::time::timeout(wait, futures::future::join_all(workers))
-        .await
-        .is_err()
-    {
-        tracing::warn!("workers did not stop in time; their missions re-run on the next start");
-    }
-    store.close().await;
+    node.stop().await;
     served?;
     Ok(())
+}
+
+/// Run a worker-only node (`sar worker`) until `shutdown` resolves: claim, simulate and
+/// store missions of a shared database; then stop claiming, give running missions
+/// `shutdown_grace_s` (0 by default: at once) and put the rest back in the queue.
+pub async fn run_worker_node(
+    config: config::WorkerConfig,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> anyhow::Result<()> {
+    let config = config.into_serve_config()?;
+    let listener = TcpListener::bind(config.bind)
+        .await
+        .map_err(|e| anyhow::anyhow!("--live-bind {}: {e}", config.bind))?;
+    let node = Node::start(config.clone()).await?;
+    node.announce(listener.local_addr()?).await?;
+    tracing::info!("live endpoint on http://{}", listener.local_addr()?);
+    tracing::info!(
+        workers = config.workers,
+        db = %config.db,
+        "worker node ready"
+    );
+    let live = axum::serve(
+        listener,
+        live_relay::endpoint::worker_node_router(node.state.clone()),
+    )
+    .with_graceful_shutdown({
+        let stop_tx = node.stop_tx.clone();
+        async move {
+            shutdown.await;
+            tracing::info!(
+                "worker node stopping: no new claims; unfinished missions go back to the queue"
+            );
+            let _ = stop_tx.send(true);
+        }
+    })
+    .await;
+    node.stop().await;
+    live?;
+    Ok(())
+}
+
+/// What every node runs, API or worker: the store, the state and the workers.
+struct Node {
+    store: Arc<dyn store::MissionStore>,
+    state: AppState,
+    /// Turns true when the node stops (workers stop claiming, viewers close).
+    stop_tx: watch::Sender<bool>,
+    workers: Vec<tokio::task::JoinHandle<()>>,
+    /// Wakes idle workers on other processes' enqueues (PostgreSQL NOTIFY).
+    wakeups: Option<tokio::task::JoinHandle<()>>,
+}
+
+impl Node {
+    /// Validate, open and migrate the database, recover what a previous process left
+    /// (SQLite: every running mission; PostgreSQL: expired leases only), start workers.
+    async fn start(config: config::ServeConfig) -> anyhow::Result<Self> {
+        config.validate()?;
+        let store = store::open(&config.db, config.lease_policy()).await?;
+        let requeued = store.recover_running().await?;
+        if requeued > 0 {
+            tracing::info!(
+                requeued,
+                "missions left running by a previous process are queued again"
+            );
+        }
+        let (stop_tx, stop_rx) = watch::channel(false);
+        let workers_n = config.workers;
+        let state = AppState::new(store.clone(), config, stop_rx.clone());
+        let workers = worker::spawn_workers(&state, workers_n, stop_rx);
+        let wakeups = worker::relay_queue_signal(&state);
+        Ok(Self {
+            store,
+            state,
+            stop_tx,
+            workers,
+            wakeups,
+        })
+    }
+
+    /// On a shared database with workers here: tell the other nodes where this node's
+    /// internal live endpoint is (`--live-url`, default `http://<addr>`).
+    async fn announce(&self, addr: std::net::SocketAddr) -> anyhow::Result<()> {
+        let config = &self.state.config;
+        if !config.db.is_postgres() || config.workers == 0 {
+            return Ok(());
+        }
+        let url = config
+            .live_url
+            .clone()
+            .unwrap_or_else(|| format!("http://{addr}"));
+        self.store.announce_node(&url, config.workers).await?;
+        Ok(())
+    }
+
+    /// Stop the workers (bounded: the grace period and 30 s more), then close the store.
+    async fn stop(self) {
+        let _ = self.stop_tx.send(true);
+        let grace = self.state.config.shutdown_grace_s;
+        let wait = Duration::from_secs_f64(grace) + Duration::from_secs(30);
+        if tokio::time::timeout(wait, futures::future::join_all(self.workers))
+            .await
+            .is_err()
+        {
+            tracing::warn!("workers did not stop in time; their missions re-run on the next start");
+        }
+        if let Some(task) = self.wakeups {
+            task.abort();
+        }
+        self.store.close().await;
+    }
 }
 
 /// Run the service as the `sar serve` command does: bind, serve until SIGINT/SIGTERM.

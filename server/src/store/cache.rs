@@ -21,7 +21,7 @@
 //! under the same lock the drop takes). A raced read is answered but not kept; the next
 //! read fetches afresh.
 //!
-//! Writes by another process sharing the database (the planned multi-node store) become
+//! Writes by another process sharing the database (other nodes on PostgreSQL) become
 //! visible within [`DEFAULT_TTL`]. Bounded: when full, every entry is dropped and the
 //! cache refills on demand (simple, and a cold cache costs only reads).
 
@@ -250,6 +250,22 @@ impl MissionStore for CachedStore {
 
     fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
         self.inner.queue_depth()
+    }
+
+    fn queue_signal(&self) -> Option<Arc<tokio::sync::Notify>> {
+        self.inner.queue_signal()
+    }
+
+    fn announce_node<'a>(
+        &'a self,
+        live_url: &'a str,
+        workers: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        self.inner.announce_node(live_url, workers)
+    }
+
+    fn live_endpoint(&self, id: Uuid) -> BoxFuture<'_, Result<Option<String>, StoreError>> {
+        self.inner.live_endpoint(id)
     }
 
     fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {

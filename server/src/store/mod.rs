@@ -6,32 +6,42 @@
 //!
 //! # Layout
 //! - this file: the trait and the types it speaks in; no database library appears here.
-//! - [`sqlite`]: the one backend today (all its SQL, its start-up checks). A PostgreSQL
-//!   backend (workers on many machines sharing one queue, `FOR UPDATE SKIP LOCKED`
-//!   claims) goes beside it as `postgres/`, implements the same trait, and nothing
-//!   outside `store/` changes but [`open`].
+//! - [`location`]: `--db` parsed: a SQLite file or a `postgres://` URL.
+//! - [`sqlite`]: the embedded backend (its SQL, its start-up checks): one process.
+//! - [`postgres`]: the shared backend (its SQL, leases and their sweeper, LISTEN/NOTIFY
+//!   wake-ups): any number of API and worker nodes on one database.
+//! - [`rows`]: stored rows decoded into these types, once for both backends.
+//! - [`testing`]: fixtures of the behaviour suite both backends pass.
 //! - [`cache`]: the one read cache of missions, in front of any backend.
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
 //!
 //! Live frames are the other half of the interface: [`crate::live::LiveHub`] (in-process
-//! broadcast; a multi-node deployment puts a pub/sub relay behind the same methods).
+//! broadcast), relayed between nodes by [`crate::live_relay`].
 //!
 //! # Exactly-once results
 //! A claim hands out a fresh random token; `finish`, `fail`, `requeue` and progress
 //! reports only take effect while the row is still `running` under that token, so a
-//! worker that lost its claim (a re-queue after a restart) can never store a second result.
+//! worker that lost its claim (a re-queue after a restart, or on PostgreSQL an expired
+//! lease swept back to the queue) can never store a second result.
 
-use std::path::Path;
 use std::sync::Arc;
 
 use axum::body::Bytes;
 use futures::future::BoxFuture;
 use sim_core::{Detector, MissionResult, Scenario};
+use tokio::sync::Notify;
 use uuid::Uuid;
 
 pub mod cache;
 pub mod frames;
+pub mod location;
+pub mod postgres;
+pub(crate) mod rows;
 pub mod sqlite;
+pub mod testing;
+
+pub use location::DbLocation;
+pub use postgres::LeasePolicy;
 
 use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
@@ -194,8 +204,9 @@ pub trait MissionStore: Send + Sync + 'static {
     /// Put a running mission back in the queue (graceful shutdown); `false` if lost.
     fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>>;
 
-    /// At start-up: every mission left `running` by a previous process goes back to
-    /// `queued` (single-node semantics: no other process can hold it). Returns how many.
+    /// At start-up: missions whose holder is gone go back to `queued`; returns how many.
+    /// SQLite (one process): every mission left `running`. PostgreSQL: only those whose
+    /// lease expired, never one a live node is running.
     fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
 
     /// Cancel a queued mission, or ask the worker of a running one to stop.
@@ -203,6 +214,30 @@ pub trait MissionStore: Send + Sync + 'static {
 
     /// Missions waiting.
     fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>>;
+
+    /// Notified when another process queued missions (or returned some to the queue), so
+    /// idle workers wake at once; `None` when only this process's own submissions wake
+    /// them (SQLite: other processes are noticed by the workers' polling).
+    fn queue_signal(&self) -> Option<Arc<Notify>> {
+        None
+    }
+
+    /// Announce this node (it runs workers) and the URL of its internal live endpoint,
+    /// from which API nodes relay the streams of the missions it runs. Nothing to do on
+    /// a backend of one process (SQLite: the only node serves its own viewers).
+    fn announce_node<'a>(
+        &'a self,
+        _live_url: &'a str,
+        _workers: usize,
+    ) -> BoxFuture<'a, Result<(), StoreError>> {
+        Box::pin(async { Ok(()) })
+    }
+
+    /// The live endpoint of the node running mission `id` now, if another node may run
+    /// it (`None` on SQLite, for a mission not running, or a node that announced none).
+    fn live_endpoint(&self, _id: Uuid) -> BoxFuture<'_, Result<Option<String>, StoreError>> {
+        Box::pin(async { Ok(None) })
+    }
 
     // ---- history ----
 
@@ -275,9 +310,153 @@ pub(crate) fn view_json(record: MissionRecord) -> Result<Bytes, StoreError> {
         .map_err(|e| StoreError::Corrupt(format!("serialising mission {id}: {e}")))
 }
 
-/// Open the store the service runs on: the SQLite database at `path` (created and
-/// migrated, proven writable, its errors explained), behind the read [`cache`].
-pub async fn open(path: &Path) -> anyhow::Result<Arc<dyn MissionStore>> {
-    let backend = sqlite::SqliteStore::open(path).await?;
-    Ok(Arc::new(cache::CachedStore::new(Arc::new(backend))))
+/// Open the store the service runs on, behind the read [`cache`]: the SQLite file
+/// (created and migrated, proven writable, its errors explained) or the PostgreSQL
+/// database (migrated; claims held under `leases`).
+pub async fn open(db: &DbLocation, leases: LeasePolicy) -> anyhow::Result<Arc<dyn MissionStore>> {
+    let backend: Arc<dyn MissionStore> = match db {
+        DbLocation::Sqlite(path) => Arc::new(sqlite::SqliteStore::open(path).await?),
+        DbLocation::Postgres(url) => Arc::new(postgres::PgStore::open(url, leases).await?),
+    };
+    Ok(Arc::new(cache::CachedStore::new(backend)))
 }
+
+/// The databases' own errors sorted for the trait. [`StoreError::Busy`] (temporary:
+/// retry) is SQLite's `SQLITE_BUSY` (5) and `SQLITE_LOCKED` (6) with their extended
+/// codes; PostgreSQL's serialization failures, deadlocks and lock timeouts (SQLSTATE
+/// 40001, 40P01, 55P03); and a lost or unavailable connection (a restarting PostgreSQL).
+/// Anything else is [`StoreError::Db`].
+impl From<sqlx::Error> for StoreError {
+    fn from(e: sqlx::Error) -> Self {
+        let busy = match &e {
+            sqlx::Error::Io(_) | sqlx::Error::PoolTimedOut => true,
+            sqlx::Error::Database(d) => {
+                if let Some(pg) = d.try_downcast_ref::<sqlx::postgres::PgDatabaseError>() {
+                    matches!(pg.code(), "40001" | "40P01" | "55P03" | "57P01" | "57P03")
+                } else {
+                    d.code()
+                        .and_then(|c| c.parse::<i32>().ok())
+                        .is_some_and(|c| matches!(c & 0xff, 5 | 6))
+                }
+            }
+            _ => false,
+        };
+        if busy {
+            Self::Busy(Box::new(e))
+        } else {
+            Self::Db(Box::new(e))
+        }
+    }
+}
+
+/// `impl MissionStore for $backend` by forwarding every method to the backend's inherent
+/// `async fn do_<method>` (one list of signatures for both backends); `$extra` items
+/// (trait methods with a body of their own) go into the same impl.
+macro_rules! forward_to_backend {
+    ($backend:ty { $($extra:item)* }) => {
+        impl $crate::store::MissionStore for $backend {
+            fn enqueue<'a>(
+                &'a self,
+                batch: Option<&'a NewBatch>,
+                missions: &'a [NewMission],
+                capacity: usize,
+            ) -> BoxFuture<'a, Result<(), StoreError>> {
+                Box::pin(self.do_enqueue(batch, missions, capacity))
+            }
+            fn claim<'a>(
+                &'a self,
+                worker: &'a str,
+            ) -> BoxFuture<'a, Result<Option<ClaimedMission>, StoreError>> {
+                Box::pin(self.do_claim(worker))
+            }
+            fn report_progress<'a>(
+                &'a self,
+                claim: &'a Claim,
+                sim_time_s: f64,
+            ) -> BoxFuture<'a, Result<ProgressAck, StoreError>> {
+                Box::pin(self.do_progress(claim, sim_time_s))
+            }
+            fn finish<'a>(
+                &'a self,
+                claim: &'a Claim,
+                done: &'a Completion,
+            ) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_finish(claim, done))
+            }
+            fn fail<'a>(
+                &'a self,
+                claim: &'a Claim,
+                error: &'a str,
+            ) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_fail(claim, error))
+            }
+            fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_requeue(claim))
+            }
+            fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+                Box::pin(self.do_recover())
+            }
+            fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
+                Box::pin(self.do_cancel(id))
+            }
+            fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
+                Box::pin(self.do_queue_depth())
+            }
+            fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
+                Box::pin(self.do_mission(id))
+            }
+            fn mission_scenario_spec(
+                &self,
+                id: Uuid,
+            ) -> BoxFuture<'_, Result<Option<Scenario>, StoreError>> {
+                Box::pin(self.do_mission_scenario_spec(id))
+            }
+            fn list<'a>(
+                &'a self,
+                filter: &'a MissionFilter,
+                cursor: Option<&'a str>,
+                limit: usize,
+            ) -> BoxFuture<'a, Result<MissionPage, StoreError>> {
+                Box::pin(self.do_list(filter, cursor, limit))
+            }
+            fn all_missions<'a>(
+                &'a self,
+                filter: &'a MissionFilter,
+            ) -> BoxFuture<'a, Result<Vec<MissionRecord>, StoreError>> {
+                Box::pin(self.do_all_missions(filter))
+            }
+            fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>> {
+                Box::pin(self.do_frames(id))
+            }
+            fn results<'a>(
+                &'a self,
+                filter: &'a ResultFilter,
+            ) -> BoxFuture<'a, Result<Vec<MissionResult>, StoreError>> {
+                Box::pin(self.do_results(filter))
+            }
+            fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
+                Box::pin(self.do_batch(id))
+            }
+            fn insert_scenario<'a>(
+                &'a self,
+                scenario: &'a Scenario,
+            ) -> BoxFuture<'a, Result<(), StoreError>> {
+                Box::pin(self.do_insert_scenario(scenario))
+            }
+            fn scenario<'a>(
+                &'a self,
+                name: &'a str,
+            ) -> BoxFuture<'a, Result<Option<Scenario>, StoreError>> {
+                Box::pin(self.do_scenario(name))
+            }
+            fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
+                Box::pin(self.do_scenarios())
+            }
+            fn close(&self) -> BoxFuture<'_, ()> {
+                Box::pin(self.do_close())
+            }
+            $($extra)*
+        }
+    };
+}
+pub(crate) use forward_to_backend;

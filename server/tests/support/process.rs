@@ -26,19 +26,25 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use sar_server::config::ServeConfig;
+use sar_server::config::{ServeConfig, WorkerConfig};
 
 /// Upper bound of every wait on a child process (start-up, exit).
 pub const PROCESS_WAIT: Duration = Duration::from_secs(60);
 
-/// The environment variables `sar serve` reads (`SAR_BIND`, `SAR_DB`, …), from the
-/// `env = …` of each flag of [`ServeConfig`].
+/// The environment variables `sar serve` and `sar worker` read (`SAR_BIND`, `SAR_DB`,
+/// `SAR_LIVE_BIND`, …), from the `env = …` of each flag of [`ServeConfig`] and
+/// [`WorkerConfig`].
 pub fn serve_env_vars() -> Vec<OsString> {
-    ServeConfig::augment_args(clap::Command::new("serve"))
-        .get_arguments()
-        .filter_map(|a| a.get_env())
+    let serve = ServeConfig::augment_args(clap::Command::new("serve"));
+    let worker = WorkerConfig::augment_args(clap::Command::new("worker"));
+    let mut vars: Vec<OsString> = [serve, worker]
+        .iter()
+        .flat_map(|c| c.get_arguments().filter_map(|a| a.get_env()))
         .map(OsStr::to_os_string)
-        .collect()
+        .collect();
+    vars.sort();
+    vars.dedup();
+    vars
 }
 
 /// A `Command` for the `sar` binary with a clean `SAR_*` environment, no `GLIBC_TUNABLES`, plain (uncoloured)
@@ -79,6 +85,21 @@ pub fn run_to_exit(args: &[&str]) -> (ExitStatus, String, String) {
         std::thread::sleep(Duration::from_millis(10));
     }
     (status, out.stdout(), out.stderr())
+}
+
+/// `kill -9` the child and wait (bounded) until it is gone.
+fn kill9(child: &mut Child) {
+    child.kill().expect("SIGKILL");
+    wait_bounded(child, PROCESS_WAIT).expect("killed process exits");
+}
+
+/// Send SIGTERM (via `kill -TERM`, so no libc dependency) without waiting.
+fn sigterm(child: &Child) {
+    let status = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("run kill -TERM");
+    assert!(status.success(), "kill -TERM failed");
 }
 
 /// Poll `try_wait` until the child exits or `limit` passes.
@@ -171,22 +192,37 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
     for (k, v) in env {
         cmd.env(k, v);
     }
-    let mut child = cmd
-        .arg("serve")
+    cmd.arg("serve")
         .args(["--bind", "127.0.0.1:0", "--db"])
         .arg(db)
-        .args(extra)
+        .args(extra);
+    spawn_healthy(cmd, "serving on http://", db).await
+}
+
+/// Start `sar worker --db <db> --live-bind 127.0.0.1:0 <extra>` (a worker-only node) and
+/// wait until its internal live endpoint answers `/healthz`; `addr` is that endpoint.
+pub async fn start_worker(db: &str, extra: &[&str]) -> ServerProcess {
+    let mut cmd = sar_command();
+    cmd.args(["worker", "--db", db, "--live-bind", "127.0.0.1:0"])
+        .args(extra);
+    spawn_healthy(cmd, "live endpoint on http://", Path::new(db)).await
+}
+
+/// Spawn `cmd`, read its address from the log line starting with `marker`, and wait
+/// (bounded by [`PROCESS_WAIT`]) until `/healthz` there answers 200.
+async fn spawn_healthy(mut cmd: Command, marker: &str, db: &Path) -> ServerProcess {
+    let mut child = cmd
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("spawn sar serve");
+        .expect("spawn sar");
     let out = collect(&mut child);
     let deadline = Instant::now() + PROCESS_WAIT;
     let addr = loop {
         if let Some(addr) = out
             .stdout()
             .lines()
-            .find_map(|l| l.split("serving on http://").nth(1))
+            .find_map(|l| l.split(marker).nth(1))
             .and_then(|rest| rest.split_whitespace().next())
             .and_then(|a| a.parse::<SocketAddr>().ok())
         {
@@ -194,14 +230,14 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
         }
         if let Some(status) = child.try_wait().expect("try_wait") {
             panic!(
-                "sar serve exited during start-up ({status}):\n{}\n{}",
+                "sar exited during start-up ({status}):\n{}\n{}",
                 out.stdout(),
                 out.stderr()
             );
         }
         assert!(
             Instant::now() < deadline,
-            "sar serve did not log its address"
+            "sar did not log its address ({marker})"
         );
         tokio::time::sleep(Duration::from_millis(20)).await;
     };
@@ -223,10 +259,7 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
         {
             return server;
         }
-        assert!(
-            Instant::now() < deadline,
-            "sar serve did not become healthy"
-        );
+        assert!(Instant::now() < deadline, "sar did not become healthy");
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
 }
@@ -259,17 +292,12 @@ impl ServerProcess {
 
     /// `kill -9`: no chance to clean up. Returns once the process is gone.
     pub fn kill9(&mut self) {
-        self.child.kill().expect("SIGKILL");
-        wait_bounded(&mut self.child, PROCESS_WAIT).expect("killed process exits");
+        kill9(&mut self.child);
     }
 
     /// Send SIGTERM (via `kill -TERM`, so no libc dependency) without waiting.
     pub fn sigterm(&self) {
-        let status = Command::new("kill")
-            .args(["-TERM", &self.child.id().to_string()])
-            .status()
-            .expect("run kill -TERM");
-        assert!(status.success(), "kill -TERM failed");
+        sigterm(&self.child);
     }
 
     /// Wait (bounded by `limit`) for the process to exit; `None` if it is still running.
