@@ -492,9 +492,10 @@ async fn bench() {
         // 2. GET /api/missions/{id} under load while missions run; on the database of
         // `SAR_BENCH_DB` when set (e.g. a `postgres://` URL: an API node of a shared
         // database, issue #13), else a temporary SQLite file.
-        let bench_db = std::env::var("SAR_BENCH_DB")
-            .ok()
-            .map(|d| d.parse::<sar_server::store::DbLocation>().expect("SAR_BENCH_DB"));
+        let bench_db = std::env::var("SAR_BENCH_DB").ok().map(|d| {
+            d.parse::<sar_server::store::DbLocation>()
+                .expect("SAR_BENCH_DB")
+        });
         let app = spawn_app_with(|c| {
             c.workers = cores;
             c.worker_policy = bench_worker_policy();
