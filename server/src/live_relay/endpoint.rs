@@ -119,3 +119,21 @@ async fn stream(state: &AppState, id: Uuid, mut socket: WebSocket) -> Result<(),
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn announced_urls_become_websocket_urls_or_are_refused() {
+        let id = Uuid::nil();
+        let tail = format!("/internal/live/{id}");
+        assert_eq!(
+            url("http://w1:8090", id).unwrap(),
+            format!("ws://w1:8090{tail}")
+        );
+        assert_eq!(url("https://w1/", id).unwrap(), format!("wss://w1{tail}"));
+        let err = url("ftp://w1", id).unwrap_err().to_string();
+        assert!(err.contains("not http:// or https://"), "{err}");
+    }
+}

@@ -35,15 +35,15 @@ pub fn period(policy: &LeasePolicy) -> Duration {
 /// One sweep (see the module docs).
 pub async fn sweep(pool: &PgPool, max_attempts: u32) -> Result<Swept, StoreError> {
     let mut tx = pool.begin().await?;
-    let expired: Vec<(String, i64, i64, Option<String>)> = sqlx::query_as(
-        "SELECT id, lost_leases, cancel_requested, worker FROM missions \
+    let expired: Vec<(String, i64, i64, Option<String>, Option<String>)> = sqlx::query_as(
+        "SELECT id, lost_leases, cancel_requested, worker, node FROM missions \
          WHERE status = 'running' AND lease_expires_at < now() \
          FOR UPDATE SKIP LOCKED",
     )
     .fetch_all(&mut *tx)
     .await?;
     let mut swept = Swept::default();
-    for (id, lost, cancel, worker) in expired {
+    for (id, lost, cancel, worker, node) in expired {
         let lost = lost + 1;
         if cancel != 0 {
             sqlx::query(
@@ -58,9 +58,10 @@ pub async fn sweep(pool: &PgPool, max_attempts: u32) -> Result<Swept, StoreError
             swept.cancelled += 1;
         } else if lost >= i64::from(max_attempts) {
             let reason = format!(
-                "its worker stopped reporting {lost} times (lease expired; last on {}); \
-                 given up after --max-attempts {max_attempts}",
-                worker.as_deref().unwrap_or("an unknown worker")
+                "its worker stopped reporting {lost} times (lease expired; last on worker {} \
+                 of node {}); given up after --max-attempts {max_attempts}",
+                worker.as_deref().unwrap_or("?"),
+                node.as_deref().unwrap_or("?")
             );
             sqlx::query(
                 "UPDATE missions SET status = 'failed', finished_at = $2, error = $3, \
