@@ -32,10 +32,20 @@ pub fn period(policy: &LeasePolicy) -> Duration {
     (policy.lease / 4).clamp(Duration::from_millis(100), Duration::from_secs(5))
 }
 
+/// A running mission whose lease ran out, as the sweep reads it.
+#[derive(sqlx::FromRow)]
+struct Expired {
+    id: String,
+    lost_leases: i64,
+    cancel_requested: i64,
+    worker: Option<String>,
+    node: Option<String>,
+}
+
 /// One sweep (see the module docs).
 pub async fn sweep(pool: &PgPool, max_attempts: u32) -> Result<Swept, StoreError> {
     let mut tx = pool.begin().await?;
-    let expired: Vec<(String, i64, i64, Option<String>, Option<String>)> = sqlx::query_as(
+    let expired: Vec<Expired> = sqlx::query_as(
         "SELECT id, lost_leases, cancel_requested, worker, node FROM missions \
          WHERE status = 'running' AND lease_expires_at < now() \
          FOR UPDATE SKIP LOCKED",
@@ -43,8 +53,15 @@ pub async fn sweep(pool: &PgPool, max_attempts: u32) -> Result<Swept, StoreError
     .fetch_all(&mut *tx)
     .await?;
     let mut swept = Swept::default();
-    for (id, lost, cancel, worker, node) in expired {
-        let lost = lost + 1;
+    for Expired {
+        id,
+        lost_leases,
+        cancel_requested: cancel,
+        worker,
+        node,
+    } in expired
+    {
+        let lost = lost_leases + 1;
         if cancel != 0 {
             sqlx::query(
                 "UPDATE missions SET status = 'cancelled', finished_at = $2, claim_token = NULL, \
