@@ -19,7 +19,12 @@ pub struct ServeConfig {
     /// The database: a SQLite file (a bare path or `sqlite://PATH`; its directory is
     /// created when missing) or `postgres://USER@HOST/DB`, shared by any number of API and
     /// worker nodes (docs/operations.md, "Scaling out").
-    #[arg(long, env = "SAR_DB", default_value = "./data/sar.db")]
+    #[arg(
+        long,
+        env = "SAR_DB",
+        default_value = "./data/sar.db",
+        hide_env_values = true
+    )]
     pub db: DbLocation,
 
     /// Simulation workers (missions run at the same time); default one per CPU core;
@@ -139,7 +144,7 @@ impl Default for ServeConfig {
 pub struct WorkerConfig {
     /// The shared database: `postgres://USER@HOST/DB` (a SQLite file belongs to the one
     /// `sar serve` that opened it).
-    #[arg(long, env = "SAR_DB")]
+    #[arg(long, env = "SAR_DB", hide_env_values = true)]
     pub db: DbLocation,
 
     /// Simulation workers; default one per CPU core.

@@ -20,7 +20,12 @@ pub struct ExportArgs {
     #[arg(long, value_name = "FILE")]
     pub mcap: PathBuf,
     /// The service's database: a SQLite file or a `postgres://` URL (as `sar serve --db`).
-    #[arg(long, env = "SAR_DB", default_value = "./data/sar.db")]
+    #[arg(
+        long,
+        env = "SAR_DB",
+        default_value = "./data/sar.db",
+        hide_env_values = true
+    )]
     pub db: crate::store::DbLocation,
 }
 
