@@ -32,19 +32,36 @@ pub fn period(policy: &LeasePolicy) -> Duration {
     (policy.lease / 4).clamp(Duration::from_millis(100), Duration::from_secs(5))
 }
 
+/// A running mission whose lease ran out, as the sweep reads it.
+#[derive(sqlx::FromRow)]
+struct Expired {
+    id: String,
+    lost_leases: i64,
+    cancel_requested: i64,
+    worker: Option<String>,
+    node: Option<String>,
+}
+
 /// One sweep (see the module docs).
 pub async fn sweep(pool: &PgPool, max_attempts: u32) -> Result<Swept, StoreError> {
     let mut tx = pool.begin().await?;
-    let expired: Vec<(String, i64, i64, Option<String>)> = sqlx::query_as(
-        "SELECT id, lost_leases, cancel_requested, worker FROM missions \
+    let expired: Vec<Expired> = sqlx::query_as(
+        "SELECT id, lost_leases, cancel_requested, worker, node FROM missions \
          WHERE status = 'running' AND lease_expires_at < now() \
          FOR UPDATE SKIP LOCKED",
     )
     .fetch_all(&mut *tx)
     .await?;
     let mut swept = Swept::default();
-    for (id, lost, cancel, worker) in expired {
-        let lost = lost + 1;
+    for Expired {
+        id,
+        lost_leases,
+        cancel_requested: cancel,
+        worker,
+        node,
+    } in expired
+    {
+        let lost = lost_leases + 1;
         if cancel != 0 {
             sqlx::query(
                 "UPDATE missions SET status = 'cancelled', finished_at = $2, claim_token = NULL, \
@@ -58,9 +75,10 @@ pub async fn sweep(pool: &PgPool, max_attempts: u32) -> Result<Swept, StoreError
             swept.cancelled += 1;
         } else if lost >= i64::from(max_attempts) {
             let reason = format!(
-                "its worker stopped reporting {lost} times (lease expired; last on {}); \
-                 given up after --max-attempts {max_attempts}",
-                worker.as_deref().unwrap_or("an unknown worker")
+                "its worker stopped reporting {lost} times (lease expired; last on worker {} \
+                 of node {}); given up after --max-attempts {max_attempts}",
+                worker.as_deref().unwrap_or("?"),
+                node.as_deref().unwrap_or("?")
             );
             sqlx::query(
                 "UPDATE missions SET status = 'failed', finished_at = $2, error = $3, \
