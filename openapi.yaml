@@ -163,10 +163,26 @@ paths:
   /api/missions/{id}/frames:
     get:
       operationId: getMissionFrames
-      summary: The recorded frames and events of a finished mission (replay)
-      description: Decoded from the stored blob (zstd-compressed MessagePack); compressed with gzip when the client accepts it.
+      summary: The recorded frames and events of a finished mission (replay), or a part of them
+      description: |
+        Decoded from the stored blob (zstd-compressed MessagePack); compressed with gzip when
+        the client accepts it. `from_s` and `to_s` keep the frames and events of that
+        simulated-time window; `every` keeps one frame in that many (the first kept), and
+        `frame_rate_hz` is then the rate of the frames answered.
       parameters:
         - { $ref: '#/components/parameters/id' }
+        - name: from_s
+          in: query
+          description: Earliest simulated time, s.
+          schema: { type: number, minimum: 0 }
+        - name: to_s
+          in: query
+          description: Latest simulated time, s (before `from_s`, the window is empty).
+          schema: { type: number, minimum: 0 }
+        - name: every
+          in: query
+          description: Keep one frame in this many.
+          schema: { type: integer, minimum: 1, maximum: 1000000 }
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }

@@ -88,14 +88,63 @@ impl Encoder {
     }
 }
 
+/// Which part of a replay to answer: frames (and events) with `from_s ≤ t ≤ to_s`, and of
+/// those frames every `every`-th, starting with the first. The default is all of it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// Earliest simulated time, s.
+    pub from_s: Option<f64>,
+    /// Latest simulated time, s.
+    pub to_s: Option<f64>,
+    /// Keep one frame in this many (≥ 1).
+    pub every: usize,
+}
+
+impl Default for Window {
+    fn default() -> Self {
+        Self {
+            from_s: None,
+            to_s: None,
+            every: 1,
+        }
+    }
+}
+
+impl Window {
+    fn holds(&self, t: f64) -> bool {
+        self.from_s.is_none_or(|f| t >= f) && self.to_s.is_none_or(|to| t <= to)
+    }
+}
+
 /// Decode a stored blob to the JSON text of the replay document.
 pub fn decode(blob: &FramesBlob) -> std::io::Result<Vec<u8>> {
+    decode_window(blob, &Window::default())
+}
+
+/// Decode the part of a stored blob that `window` selects, as the replay document's JSON.
+pub fn decode_window(blob: &FramesBlob, window: &Window) -> std::io::Result<Vec<u8>> {
     let r = unpack(blob)?;
+    let every = window.every.max(1);
+    let (frames, events): (Vec<Frame>, Vec<Event>) = if *window == Window::default() {
+        (r.frames, r.events)
+    } else {
+        (
+            r.frames
+                .into_iter()
+                .filter(|f| window.holds(f.t))
+                .step_by(every)
+                .collect(),
+            r.events
+                .into_iter()
+                .filter(|e| window.holds(e.t()))
+                .collect(),
+        )
+    };
     serde_json::to_vec(&Replay {
         mission_id: r.mission_id,
-        frame_rate_hz: r.frame_rate_hz,
-        frames: &r.frames,
-        events: &r.events,
+        frame_rate_hz: r.frame_rate_hz / every as f64,
+        frames: &frames,
+        events: &events,
     })
     .map_err(std::io::Error::other)
 }

@@ -65,6 +65,52 @@ async fn submit_poll_result_for_both_teams() {
             .collect();
         assert!(!ts.is_empty());
         assert!(ts.windows(2).all(|w| w[0] < w[1]), "frames out of order");
+        // A part of it: a window of simulated time, one frame in every two.
+        let (status, part) = app
+            .get_json(&format!(
+                "/api/missions/{id}/frames?from_s=0.5&to_s=1.5&every=2"
+            ))
+            .await;
+        assert_eq!(status, 200, "{part}");
+        let kept: Vec<f64> = ts
+            .iter()
+            .copied()
+            .filter(|t| (0.5..=1.5).contains(t))
+            .step_by(2)
+            .collect();
+        let got: Vec<f64> = part["frames"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f["t"].as_f64().unwrap())
+            .collect();
+        assert!(kept.len() >= 2, "{kept:?}");
+        assert_eq!(got, kept);
+        assert_eq!(
+            part["frame_rate_hz"].as_f64().unwrap(),
+            replay["frame_rate_hz"].as_f64().unwrap() / 2.0
+        );
+        assert!(part["events"].as_array().unwrap().iter().all(|e| {
+            let t = e["t"].as_f64().unwrap();
+            (0.5..=1.5).contains(&t)
+        }));
+        let (_, empty) = app
+            .get_json(&format!("/api/missions/{id}/frames?from_s=1.5&to_s=0.5"))
+            .await;
+        assert_eq!(empty["frames"].as_array().unwrap().len(), 0);
+        for (query, field) in [
+            ("every=0", "every"),
+            ("every=x", "every"),
+            ("from_s=-1", "from_s"),
+            ("to_s=NaN", "to_s"),
+            ("step=2", "step"),
+        ] {
+            let (status, err) = app
+                .get_json(&format!("/api/missions/{id}/frames?{query}"))
+                .await;
+            assert_eq!(status, 400, "{query}: {err}");
+            assert_eq!(err["error"]["field"], field, "{query}: {err}");
+        }
         // Its events alone: the replay's events, nothing else.
         let (status, events) = app.get_json(&format!("/api/missions/{id}/events")).await;
         assert_eq!(status, 200, "{events}");

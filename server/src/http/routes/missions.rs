@@ -241,15 +241,53 @@ async fn recorded(state: &AppState, id: Uuid) -> Result<FramesBlob, AppError> {
     })
 }
 
-/// `GET /api/missions/{id}/frames`: the recorded frames and events of a finished mission,
-/// decoded from the stored blob (see [`frames`](crate::store::frames)).
+/// `GET /api/missions/{id}/frames?from_s&to_s&every`: the recorded frames and events of a
+/// finished mission, decoded from the stored blob (see [`frames`](crate::store::frames)),
+/// or the part of them the window selects.
+/// Largest `every` of `GET …/frames`.
+pub const MAX_FRAME_STRIDE: usize = 1_000_000;
+
+/// The optional window of `GET …/frames`: `from_s`, `to_s` (simulated seconds, finite,
+/// ≥ 0) and `every` (1 to [`MAX_FRAME_STRIDE`]).
+fn frames_window(q: &QueryParams) -> Result<frames::Window, AppError> {
+    q.check(&["from_s", "to_s", "every"])?;
+    let time = |name: &str| -> Result<Option<f64>, AppError> {
+        match q.parse::<f64>(name)? {
+            Some(t) if !(t.is_finite() && t >= 0.0) => Err(AppError::bad_parameter(
+                name,
+                "must be a finite number of simulated seconds ≥ 0",
+            )),
+            t => Ok(t),
+        }
+    };
+    // `to_s` before `from_s` is an empty window, not an error.
+    let (from_s, to_s) = (time("from_s")?, time("to_s")?);
+    let every = match q.parse::<usize>("every")? {
+        None => 1,
+        Some(n) if (1..=MAX_FRAME_STRIDE).contains(&n) => n,
+        Some(_) => {
+            return Err(AppError::bad_parameter(
+                "every",
+                format!("must be 1 to {MAX_FRAME_STRIDE}"),
+            ));
+        }
+    };
+    Ok(frames::Window {
+        from_s,
+        to_s,
+        every,
+    })
+}
+
 pub async fn frames(
     State(state): State<AppState>,
     Path(id): Path<String>,
+    q: QueryParams,
 ) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
+    let window = frames_window(&q)?;
     let blob = recorded(&state, id).await?;
-    let json = frames::decode(&blob)
+    let json = frames::decode_window(&blob, &window)
         .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
     Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
 }
