@@ -637,6 +637,80 @@ pub struct BatchSpec {
     pub seeds: Vec<u64>,
 }
 
+/// Missions of a batch by status.
+#[derive(Serialize, Default)]
+pub struct StatusCounts {
+    /// Waiting.
+    pub queued: usize,
+    /// Being simulated.
+    pub running: usize,
+    /// Ran to their end (whatever their outcome).
+    pub finished: usize,
+    /// Could not run.
+    pub failed: usize,
+    /// Stopped by a user.
+    pub cancelled: usize,
+}
+
+/// `GET /api/batches/{id}` answer.
+#[derive(Serialize)]
+pub struct BatchView {
+    /// Batch id.
+    pub id: Uuid,
+    /// RFC 3339.
+    pub created_at: String,
+    /// The normalised request.
+    pub request: BatchSpec,
+    /// Number of missions.
+    pub mission_count: usize,
+    /// Missions by status.
+    pub counts: StatusCounts,
+    /// Finished missions / all, in [0, 1].
+    pub progress: f64,
+    /// Every mission has finished.
+    pub done: bool,
+    /// Its missions in short, in submission order.
+    pub missions: Vec<MissionBrief>,
+    /// Team comparison over its finished missions, per scenario content × protocol.
+    pub comparison: Vec<crate::domain::comparisons::ComparisonGroup>,
+}
+
+impl BatchView {
+    /// The view of a stored batch with the comparison of its finished missions.
+    pub fn new(
+        batch: BatchRecord,
+        comparison: Vec<crate::domain::comparisons::ComparisonGroup>,
+    ) -> Self {
+        let mut counts = StatusCounts::default();
+        for m in &batch.missions {
+            match m.status {
+                MissionStatus::Queued => counts.queued += 1,
+                MissionStatus::Running => counts.running += 1,
+                MissionStatus::Finished => counts.finished += 1,
+                MissionStatus::Failed => counts.failed += 1,
+                MissionStatus::Cancelled => counts.cancelled += 1,
+            }
+        }
+        let total = batch.missions.len();
+        let ended = counts.finished + counts.failed + counts.cancelled;
+        Self {
+            id: batch.id,
+            created_at: rfc3339(batch.created_at),
+            request: batch.request,
+            mission_count: total,
+            counts,
+            progress: if total == 0 {
+                1.0
+            } else {
+                ended as f64 / total as f64
+            },
+            done: ended == total,
+            missions: batch.missions,
+            comparison,
+        }
+    }
+}
+
 /// A stored batch with its missions' short form.
 #[derive(Debug, Clone)]
 pub struct BatchRecord {

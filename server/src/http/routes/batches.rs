@@ -8,8 +8,10 @@ use serde::Serialize;
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::domain::comparisons::{ComparisonGroup, compare};
-use crate::domain::model::{BatchRequest, BatchSpec, MissionBrief, MissionStatus, rfc3339};
+use crate::domain::comparisons::compare;
+use crate::domain::model::{
+    BatchRequest, BatchSpec, BatchView, MissionBrief, MissionStatus, rfc3339,
+};
 use crate::domain::plan;
 use crate::http::error::AppError;
 use crate::http::extract::{ApiJson, parse_id};
@@ -74,44 +76,6 @@ pub async fn create(
         .into_response())
 }
 
-/// Missions of a batch by status.
-#[derive(Serialize, Default)]
-pub struct StatusCounts {
-    /// Waiting.
-    pub queued: usize,
-    /// Being simulated.
-    pub running: usize,
-    /// Ran to their end (whatever their outcome).
-    pub finished: usize,
-    /// Could not run.
-    pub failed: usize,
-    /// Stopped by a user.
-    pub cancelled: usize,
-}
-
-/// `GET /api/batches/{id}` answer.
-#[derive(Serialize)]
-pub struct BatchView {
-    /// Batch id.
-    pub id: Uuid,
-    /// RFC 3339.
-    pub created_at: String,
-    /// The normalised request.
-    pub request: BatchSpec,
-    /// Number of missions.
-    pub mission_count: usize,
-    /// Missions by status.
-    pub counts: StatusCounts,
-    /// Finished missions / all, in [0, 1].
-    pub progress: f64,
-    /// Every mission has finished.
-    pub done: bool,
-    /// Its missions in short, in submission order.
-    pub missions: Vec<MissionBrief>,
-    /// Team comparison over its finished missions, per scenario × detector.
-    pub comparison: Vec<ComparisonGroup>,
-}
-
 /// `GET /api/batches/{id}`.
 pub async fn get(
     State(state): State<AppState>,
@@ -123,18 +87,6 @@ pub async fn get(
         .batch(id)
         .await?
         .ok_or_else(|| AppError::NotFound(format!("no batch {id}")))?;
-    let mut counts = StatusCounts::default();
-    for m in &batch.missions {
-        match m.status {
-            MissionStatus::Queued => counts.queued += 1,
-            MissionStatus::Running => counts.running += 1,
-            MissionStatus::Finished => counts.finished += 1,
-            MissionStatus::Failed => counts.failed += 1,
-            MissionStatus::Cancelled => counts.cancelled += 1,
-        }
-    }
-    let total = batch.missions.len();
-    let finished = counts.finished + counts.failed + counts.cancelled;
     let results = state
         .store
         .results(&ResultFilter {
@@ -142,19 +94,5 @@ pub async fn get(
             ..Default::default()
         })
         .await?;
-    Ok(Json(BatchView {
-        id,
-        created_at: rfc3339(batch.created_at),
-        request: batch.request,
-        mission_count: total,
-        counts,
-        progress: if total == 0 {
-            1.0
-        } else {
-            finished as f64 / total as f64
-        },
-        done: finished == total,
-        missions: batch.missions,
-        comparison: compare(results),
-    }))
+    Ok(Json(BatchView::new(batch, compare(results))))
 }
