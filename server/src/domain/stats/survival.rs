@@ -131,7 +131,7 @@ pub struct Rmst {
     pub value: f64,
     /// Its variance, s².
     pub variance: f64,
-    /// `value ± z·√variance`, s.
+    /// `value ± z·√variance`, clamped to [0, τ], s.
     pub ci95: [f64; 2],
 }
 
@@ -164,12 +164,13 @@ pub fn rmst(obs: &[Observation], tau: f64) -> Option<Rmst> {
             a * a * d / (n * (n - d))
         })
         .sum();
+    // The mean of min(T, τ) lies in [0, τ]: so does its interval.
     let h = z() * variance.sqrt();
     Some(Rmst {
         tau,
         value,
         variance,
-        ci95: [value - h, value + h],
+        ci95: [(value - h).max(0.0), (value + h).min(tau)],
     })
 }
 
