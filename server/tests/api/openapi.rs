@@ -198,46 +198,24 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
             .await;
         assert_eq!(s, 200);
         assert_eq!(m["status"], "finished");
-        let (s, _) = c
-            .call(
-                &app,
-                "get",
-                "/api/missions/{id}/frames",
-                &format!("/api/missions/{id}/frames"),
-                None,
-            )
-            .await;
-        assert_eq!(s, 200);
-        let (s, _) = c
-            .call(
-                &app,
-                "get",
-                "/api/missions/{id}/events",
-                &format!("/api/missions/{id}/events"),
-                None,
-            )
-            .await;
-        assert_eq!(s, 200);
-        let (s, _) = c
-            .call(
-                &app,
-                "get",
-                "/api/missions/{id}/recording.mcap",
-                &format!("/api/missions/{id}/recording.mcap"),
-                None,
-            )
-            .await;
-        assert_eq!(s, 200);
-        let (s, _) = c
-            .call(
-                &app,
-                "post",
-                "/api/missions/{id}/cancel",
-                &format!("/api/missions/{id}/cancel"),
-                None,
-            )
-            .await;
-        assert_eq!(s, 409);
+        // The routes under a finished mission, each against the contract.
+        for (method, suffix, want) in [
+            ("get", "frames", 200),
+            ("get", "events", 200),
+            ("get", "recording.mcap", 200),
+            ("post", "cancel", 409),
+        ] {
+            let (s, _) = c
+                .call(
+                    &app,
+                    method,
+                    &format!("/api/missions/{{id}}/{suffix}"),
+                    &format!("/api/missions/{id}/{suffix}"),
+                    None,
+                )
+                .await;
+            assert_eq!(s, want, "{method} …/{suffix}");
+        }
     }
     let (s, page) = c
         .call(&app, "get", "/api/missions", "/api/missions?limit=2", None)

@@ -264,6 +264,8 @@ pub fn team_stats<'a>(
     let pick = |f: fn(&MissionResult) -> Option<f64>| -> Vec<f64> {
         runs.iter().filter_map(|r| f(r)).collect()
     };
+    // One Kaplan–Meier estimate of the time to full rescue for the RMST and the curve.
+    let runs_km = survival::kaplan_meier(&runs.iter().map(|r| full_rescue(r)).collect::<Vec<_>>());
     TeamStats {
         team,
         n,
@@ -281,19 +283,15 @@ pub fn team_stats<'a>(
                 .flatten()
         })),
         controller_done_s: summarize(&pick(|r| r.controller_done_s)),
-        full_rescue_rmst: survival::rmst(
-            &runs.iter().map(|r| full_rescue(r)).collect::<Vec<_>>(),
-            restriction(runs.iter().copied()),
-        ),
+        // No runs: no restriction (∞), so no RMST.
+        full_rescue_rmst: survival::rmst_of_curve(&runs_km, restriction(runs.iter().copied())),
         victims_curve: rescue_curve(&survival::kaplan_meier(
             &runs
                 .iter()
                 .flat_map(|r| victim_times(r))
                 .collect::<Vec<_>>(),
         )),
-        runs_curve: rescue_curve(&survival::kaplan_meier(
-            &runs.iter().map(|r| full_rescue(r)).collect::<Vec<_>>(),
-        )),
+        runs_curve: rescue_curve(&runs_km),
     }
 }
 

@@ -137,13 +137,19 @@ pub struct Rmst {
 
 /// The RMST up to `tau` (module docs); `None` without observations or for `tau` not > 0.
 pub fn rmst(obs: &[Observation], tau: f64) -> Option<Rmst> {
-    if !(tau.is_finite() && tau > 0.0 && obs.iter().any(|o| o.time.is_finite())) {
+    if !obs.iter().any(|o| o.time.is_finite()) {
         return None;
     }
-    let steps: Vec<KmStep> = kaplan_meier(obs)
-        .into_iter()
-        .filter(|s| s.t <= tau)
-        .collect();
+    rmst_of_curve(&kaplan_meier(obs), tau)
+}
+
+/// [`rmst`] from the Kaplan–Meier steps of observations already estimated (at least one
+/// observation); `None` for `tau` not > 0.
+pub fn rmst_of_curve(curve: &[KmStep], tau: f64) -> Option<Rmst> {
+    if !(tau.is_finite() && tau > 0.0) {
+        return None;
+    }
+    let steps: Vec<&KmStep> = curve.iter().filter(|s| s.t <= tau).collect();
     // Area of S from each step's time to τ, from the last step back: A_j.
     let mut tail = Vec::with_capacity(steps.len());
     let mut area = 0.0;
