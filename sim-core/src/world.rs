@@ -441,7 +441,13 @@ impl World {
                         .map(|p| c + rot * Vector3::from(p))
                         .collect();
                     let pts32: Vec<Vec3> = pts.iter().map(|p| v3(*p)).collect();
-                    let (hv, hi) = rapier3d::parry::transformation::convex_hull(&pts32);
+                    // A rock too small (or too far out) for f32 to give its hull a volume
+                    // has no solid to collide with or to see: it is left out rather than
+                    // panic (parry's `convex_hull` unwraps; the fuzz suite found one).
+                    let Ok((hv, hi)) = rapier3d::parry::transformation::try_convex_hull(&pts32)
+                    else {
+                        continue;
+                    };
                     let hv64: Vec<Vector3<f64>> = hv.iter().map(|p| n3(*p)).collect();
                     solids.push(ConvexSolid::from_hull(
                         &hv64,
@@ -801,6 +807,38 @@ mod tests {
 
     fn scenario1() -> Scenario {
         crate::scenario::builtin("scenario-1").expect("built-in scenario-1")
+    }
+
+    /// A rock whose hull has no volume in f32 (a vanishing scale) is left out of the
+    /// world instead of panicking inside parry; the others stay.
+    #[test]
+    fn a_degenerate_rock_is_left_out_not_a_panic() {
+        let mut s = scenario1();
+        let rocks = |s: &Scenario| {
+            s.obstacles
+                .iter()
+                .filter(|o| matches!(o, Obstacle::Rock(_)))
+                .count()
+        };
+        let n = rocks(&s);
+        assert!(n >= 2);
+        let first = s
+            .obstacles
+            .iter_mut()
+            .find_map(|o| match o {
+                Obstacle::Rock(r) => Some(r),
+                _ => None,
+            })
+            .unwrap();
+        first.scale = 1e-12;
+        let w = World::new(&s, false);
+        let kept = w
+            .scene
+            .solids
+            .iter()
+            .filter(|x| x.kind == SolidKind::Rock)
+            .count();
+        assert_eq!(kept, n - 1);
     }
 
     #[test]
