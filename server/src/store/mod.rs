@@ -11,6 +11,7 @@
 //! - [`postgres`]: the shared backend (its SQL, leases and their sweeper, LISTEN/NOTIFY
 //!   wake-ups): any number of API and worker nodes on one database.
 //! - [`rows`]: stored rows decoded into these types, once for both backends.
+//! - [`shared`]: the statements both backends run word for word (the history's reads).
 //! - [`testing`]: fixtures of the behaviour suite both backends pass.
 //! - [`cache`]: the one read cache of missions, in front of any backend.
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
@@ -37,6 +38,7 @@ pub mod frames;
 pub mod location;
 pub mod postgres;
 pub(crate) mod rows;
+pub(crate) mod shared;
 pub mod sqlite;
 pub mod testing;
 
@@ -109,6 +111,17 @@ pub struct ProgressAck {
     pub cancel_requested: bool,
     /// The claim is still ours (false: stop without storing anything).
     pub owned: bool,
+}
+
+impl ProgressAck {
+    /// From the `cancel_requested` flag a progress update returned (`None`: no row was
+    /// updated, the claim is no longer ours).
+    pub(crate) fn from_flag(cancel_requested: Option<i64>) -> Self {
+        Self {
+            cancel_requested: cancel_requested.is_some_and(|c| c != 0),
+            owned: cancel_requested.is_some(),
+        }
+    }
 }
 
 /// What `cancel` did.

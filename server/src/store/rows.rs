@@ -15,7 +15,7 @@ use sqlx::Row;
 use uuid::Uuid;
 
 use crate::domain::model::{MissionBrief, MissionPage, MissionRecord, MissionStatus};
-use crate::store::{FramesBlob, StoreError};
+use crate::store::{Claim, ClaimedMission, FramesBlob, StoreError};
 
 /// The columns of a mission row that [`record`] reads, in the backends' `SELECT` lists
 /// (a macro, for `concat!`: sqlx takes only static SQL).
@@ -162,6 +162,24 @@ pub(crate) fn brief(r: &impl StoredRow) -> Result<MissionBrief, StoreError> {
         status: status(&r.text("status")?)?,
         outcome: r.opt_text("outcome")?,
         mission_time_s: r.opt_real("mission_time_s")?,
+    })
+}
+
+/// The row a claim returns (`RETURNING id, request, scenario_spec, attempts`), held
+/// under `token`.
+pub(crate) fn claimed(row: &impl StoredRow, token: String) -> Result<ClaimedMission, StoreError> {
+    Ok(ClaimedMission {
+        claim: Claim {
+            id: uuid(&row.text("id")?)?,
+            token,
+        },
+        spec: doc("request", &row.text("request")?)?,
+        scenario_spec: row
+            .opt_text("scenario_spec")?
+            .as_deref()
+            .map(|s| doc("scenario_spec", s))
+            .transpose()?,
+        attempt: row.int("attempts")?,
     })
 }
 

@@ -43,10 +43,10 @@ use tokio::task::JoinHandle;
 use uuid::Uuid;
 
 use crate::domain::model::{
-    BatchRecord, BatchSpec, MissionFilter, MissionPage, MissionRecord, MissionStatus, NewBatch,
-    NewMission, now_ms,
+    BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionStatus, NewBatch, NewMission,
+    now_ms,
 };
-use crate::store::rows::{self, doc, mission_columns, to_doc};
+use crate::store::rows::{self, to_doc};
 use crate::store::{
     CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, ProgressAck, ResultFilter,
     StoreError,
@@ -100,25 +100,6 @@ impl std::fmt::Debug for PgStore {
             .field("policy", &self.policy)
             .finish_non_exhaustive()
     }
-}
-
-/// `$n IS NULL OR column = $n` for the five list filters (bound as $1..$5).
-macro_rules! mission_filter {
-    () => {
-        "($1::TEXT IS NULL OR scenario = $1) AND ($2::TEXT IS NULL OR team = $2) \
-         AND ($3::TEXT IS NULL OR detector = $3) AND ($4::TEXT IS NULL OR status = $4) \
-         AND ($5::TEXT IS NULL OR batch_id = $5)"
-    };
-}
-
-type PgQuery<'q> = sqlx::query::Query<'q, Postgres, sqlx::postgres::PgArguments>;
-
-fn bind_filter<'q>(q: PgQuery<'q>, f: &MissionFilter) -> PgQuery<'q> {
-    q.bind(f.scenario.clone())
-        .bind(f.team.map(|t| t.as_str()))
-        .bind(f.detector.map(|d| d.as_str()))
-        .bind(f.status.map(|s| s.db_name()))
-        .bind(f.batch.map(|b| b.to_string()))
 }
 
 fn lease_s(policy: &LeasePolicy) -> f64 {
@@ -213,7 +194,7 @@ impl PgStore {
         for m in missions {
             cols.push(m)?;
         }
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.begin_write().await?;
         sqlx::query("SELECT pg_advisory_xact_lock($1)")
             .bind(ENQUEUE_LOCK)
             .execute(&mut *tx)
@@ -270,97 +251,18 @@ impl PgStore {
         Ok(())
     }
 
-    async fn depth(tx: &mut Transaction<'static, Postgres>) -> Result<usize, StoreError> {
-        let n: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE status = 'queued'")
-            .fetch_one(&mut **tx)
-            .await?;
-        Ok(n as usize)
+    /// A write transaction (rows are locked by the statements themselves).
+    async fn begin_write(&self) -> Result<Transaction<'static, Postgres>, StoreError> {
+        Ok(self.pool.begin().await?)
     }
 
-    async fn do_claim(&self, worker: &str) -> Result<Option<ClaimedMission>, StoreError> {
-        let token = Uuid::new_v4().to_string();
-        let row = sqlx::query(
-            "UPDATE missions SET status = 'running', started_at = $1, attempts = attempts + 1, \
-             claim_token = $2, worker = $3, node = $4, sim_time_s = 0, \
-             lease_expires_at = now() + make_interval(secs => $5) \
-             WHERE seq = (SELECT seq FROM missions WHERE status = 'queued' \
-                          ORDER BY priority DESC, seq LIMIT 1 FOR UPDATE SKIP LOCKED) \
-             RETURNING id, request, scenario_spec, attempts",
-        )
-        .bind(now_ms())
-        .bind(&token)
-        .bind(worker)
-        .bind(&self.node)
-        .bind(lease_s(&self.policy))
-        .fetch_optional(&self.pool)
-        .await?;
-        let Some(row) = row else { return Ok(None) };
-        let id: String = row.try_get("id")?;
-        let request: String = row.try_get("request")?;
-        let spec: Option<String> = row.try_get("scenario_spec")?;
-        Ok(Some(ClaimedMission {
-            claim: Claim {
-                id: rows::uuid(&id)?,
-                token,
-            },
-            spec: doc("request", &request)?,
-            scenario_spec: spec
-                .as_deref()
-                .map(|s| doc("scenario_spec", s))
-                .transpose()?,
-            attempt: row.try_get("attempts")?,
-        }))
-    }
-
-    async fn do_progress(&self, claim: &Claim, sim_time_s: f64) -> Result<ProgressAck, StoreError> {
-        let cancel: Option<i64> = sqlx::query_scalar(
-            "UPDATE missions SET sim_time_s = $1, \
-             lease_expires_at = now() + make_interval(secs => $4) \
-             WHERE id = $2 AND claim_token = $3 AND status = 'running' \
-             RETURNING cancel_requested",
-        )
-        .bind(sim_time_s)
-        .bind(claim.id.to_string())
-        .bind(&claim.token)
-        .bind(lease_s(&self.policy))
-        .fetch_optional(&self.pool)
-        .await?;
-        Ok(ProgressAck {
-            cancel_requested: cancel.is_some_and(|c| c != 0),
-            owned: cancel.is_some(),
-        })
-    }
-
-    async fn do_finish(&self, claim: &Claim, done: &Completion) -> Result<bool, StoreError> {
-        let r = &done.result;
-        let result = to_doc("result", r)?;
-        let mut tx = self.pool.begin().await?;
-        let updated = sqlx::query(
-            "UPDATE missions SET status = $1, finished_at = $2, sim_time_s = $3, outcome = $4, \
-             mission_time_s = $5, search_time_s = $6, rescue_time_s = $7, wall_time_s = $8, \
-             result = $9, claim_token = NULL, lease_expires_at = NULL, controller_done_s = $12 \
-             WHERE id = $10 AND claim_token = $11 AND status = 'running'",
-        )
-        .bind(done.status.db_name())
-        .bind(now_ms())
-        .bind(r.sim_time_s)
-        .bind(rows::outcome(r))
-        .bind(r.mission_time_s)
-        .bind(r.search_time_s)
-        .bind(r.rescue_time_s)
-        .bind(r.wall_time_s)
-        .bind(result)
-        .bind(claim.id.to_string())
-        .bind(&claim.token)
-        .bind(r.controller_done_s)
-        .execute(&mut *tx)
-        .await?
-        .rows_affected();
-        if updated == 0 {
-            tx.rollback().await?;
-            return Ok(false);
-        }
-        let v = &r.victims;
+    /// A result's victims, in one `INSERT … SELECT FROM UNNEST(…)`.
+    async fn insert_victims(
+        tx: &mut Transaction<'static, Postgres>,
+        id: Uuid,
+        victims: &[sim_core::VictimSummary],
+    ) -> Result<(), StoreError> {
+        let v = victims;
         sqlx::query(
             "INSERT INTO mission_victims (mission_id, victim_id, true_x, true_y, detected_by, \
              detected_at_s, reported_x, reported_y, report_error_m, reached_at_s, \
@@ -370,7 +272,7 @@ impl PgStore {
                  $7::DOUBLE PRECISION[], $8::DOUBLE PRECISION[], $9::DOUBLE PRECISION[], \
                  $10::DOUBLE PRECISION[], $11::DOUBLE PRECISION[], $12::BIGINT[])",
         )
-        .bind(claim.id.to_string())
+        .bind(id.to_string())
         .bind(v.iter().map(|v| v.id.clone()).collect::<Vec<_>>())
         .bind(v.iter().map(|v| v.position[0]).collect::<Vec<_>>())
         .bind(v.iter().map(|v| v.position[1]).collect::<Vec<_>>())
@@ -394,39 +296,45 @@ impl PgStore {
                 .collect::<Vec<_>>(),
         )
         .bind(v.iter().map(|v| i64::from(v.sightings)).collect::<Vec<_>>())
-        .execute(&mut *tx)
+        .execute(&mut **tx)
         .await?;
-        let f = &done.frames;
-        sqlx::query(
-            "INSERT INTO mission_frames (mission_id, encoding, frame_count, event_count, raw_bytes, data) \
-             VALUES ($1, $2, $3, $4, $5, $6)",
-        )
-        .bind(claim.id.to_string())
-        .bind(&f.encoding)
-        .bind(f.frame_count)
-        .bind(f.event_count)
-        .bind(f.raw_bytes)
-        .bind(&f.data)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(true)
+        Ok(())
     }
 
-    async fn do_fail(&self, claim: &Claim, error: &str) -> Result<bool, StoreError> {
-        let n = sqlx::query(
-            "UPDATE missions SET status = 'failed', error = $1, finished_at = $2, \
-             claim_token = NULL, lease_expires_at = NULL \
-             WHERE id = $3 AND claim_token = $4 AND status = 'running'",
+    async fn do_claim(&self, worker: &str) -> Result<Option<ClaimedMission>, StoreError> {
+        let token = Uuid::new_v4().to_string();
+        let row = sqlx::query(
+            "UPDATE missions SET status = 'running', started_at = $1, attempts = attempts + 1, \
+             claim_token = $2, worker = $3, node = $4, sim_time_s = 0, \
+             lease_expires_at = now() + make_interval(secs => $5) \
+             WHERE seq = (SELECT seq FROM missions WHERE status = 'queued' \
+                          ORDER BY priority DESC, seq LIMIT 1 FOR UPDATE SKIP LOCKED) \
+             RETURNING id, request, scenario_spec, attempts",
         )
-        .bind(error)
         .bind(now_ms())
+        .bind(&token)
+        .bind(worker)
+        .bind(&self.node)
+        .bind(lease_s(&self.policy))
+        .fetch_optional(&self.pool)
+        .await?;
+        row.as_ref().map(|r| rows::claimed(r, token)).transpose()
+    }
+
+    async fn do_progress(&self, claim: &Claim, sim_time_s: f64) -> Result<ProgressAck, StoreError> {
+        let cancel: Option<i64> = sqlx::query_scalar(
+            "UPDATE missions SET sim_time_s = $1, \
+             lease_expires_at = now() + make_interval(secs => $4) \
+             WHERE id = $2 AND claim_token = $3 AND status = 'running' \
+             RETURNING cancel_requested",
+        )
+        .bind(sim_time_s)
         .bind(claim.id.to_string())
         .bind(&claim.token)
-        .execute(&self.pool)
-        .await?
-        .rows_affected();
-        Ok(n > 0)
+        .bind(lease_s(&self.policy))
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(ProgressAck::from_flag(cancel))
     }
 
     async fn do_requeue(&self, claim: &Claim) -> Result<bool, StoreError> {
@@ -487,193 +395,6 @@ impl PgStore {
                 .await?;
         }
         Ok(n)
-    }
-
-    async fn do_cancel(&self, id: Uuid) -> Result<CancelOutcome, StoreError> {
-        let mut tx = self.pool.begin().await?;
-        let status: Option<String> =
-            sqlx::query_scalar("SELECT status FROM missions WHERE id = $1 FOR UPDATE")
-                .bind(id.to_string())
-                .fetch_optional(&mut *tx)
-                .await?;
-        let Some(status) = status else {
-            return Ok(CancelOutcome::NotFound);
-        };
-        let outcome = match rows::status(&status)? {
-            MissionStatus::Queued => {
-                let row = sqlx::query(concat!(
-                    "UPDATE missions SET status = 'cancelled', finished_at = $1, \
-                     cancel_requested = 1 WHERE id = $2 RETURNING ",
-                    mission_columns!()
-                ))
-                .bind(now_ms())
-                .bind(id.to_string())
-                .fetch_one(&mut *tx)
-                .await?;
-                CancelOutcome::Cancelled(Box::new(rows::record(&row)?))
-            }
-            MissionStatus::Running => {
-                sqlx::query("UPDATE missions SET cancel_requested = 1 WHERE id = $1")
-                    .bind(id.to_string())
-                    .execute(&mut *tx)
-                    .await?;
-                CancelOutcome::Requested
-            }
-            finished => CancelOutcome::Finished(finished),
-        };
-        tx.commit().await?;
-        Ok(outcome)
-    }
-
-    async fn do_queue_depth(&self) -> Result<usize, StoreError> {
-        let n: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE status = 'queued'")
-            .fetch_one(&self.pool)
-            .await?;
-        Ok(n as usize)
-    }
-
-    async fn do_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
-        let row = sqlx::query(concat!(
-            "SELECT ",
-            mission_columns!(),
-            " FROM missions WHERE id = $1"
-        ))
-        .bind(id.to_string())
-        .fetch_optional(&self.pool)
-        .await?;
-        row.as_ref().map(rows::record).transpose()
-    }
-
-    async fn do_mission_scenario_spec(&self, id: Uuid) -> Result<Option<Scenario>, StoreError> {
-        let spec: Option<Option<String>> =
-            sqlx::query_scalar("SELECT scenario_spec FROM missions WHERE id = $1")
-                .bind(id.to_string())
-                .fetch_optional(&self.pool)
-                .await?;
-        spec.flatten()
-            .as_deref()
-            .map(|s| doc("scenario_spec", s))
-            .transpose()
-    }
-
-    async fn do_list(
-        &self,
-        filter: &MissionFilter,
-        cursor: Option<&str>,
-        limit: usize,
-    ) -> Result<MissionPage, StoreError> {
-        let before = rows::cursor(cursor)?;
-        let sql = concat!(
-            "SELECT ",
-            mission_columns!(),
-            " FROM missions WHERE ",
-            mission_filter!(),
-            " AND ($6::BIGINT IS NULL OR seq < $6) ORDER BY seq DESC LIMIT $7"
-        );
-        let found = bind_filter(sqlx::query(sql), filter)
-            .bind(before)
-            .bind((limit + 1) as i64)
-            .fetch_all(&self.pool)
-            .await?;
-        rows::page(&found, limit)
-    }
-
-    async fn do_all_missions(
-        &self,
-        filter: &MissionFilter,
-    ) -> Result<Vec<MissionRecord>, StoreError> {
-        let sql = concat!(
-            "SELECT ",
-            mission_columns!(),
-            " FROM missions WHERE ",
-            mission_filter!(),
-            " ORDER BY seq"
-        );
-        let found = bind_filter(sqlx::query(sql), filter)
-            .fetch_all(&self.pool)
-            .await?;
-        found.iter().map(rows::record).collect()
-    }
-
-    async fn do_frames(&self, id: Uuid) -> Result<Option<FramesBlob>, StoreError> {
-        let row = sqlx::query(
-            "SELECT encoding, frame_count, event_count, raw_bytes, data FROM mission_frames \
-             WHERE mission_id = $1",
-        )
-        .bind(id.to_string())
-        .fetch_optional(&self.pool)
-        .await?;
-        row.as_ref().map(rows::frames).transpose()
-    }
-
-    async fn do_results(&self, filter: &ResultFilter) -> Result<Vec<MissionResult>, StoreError> {
-        let found: Vec<String> = sqlx::query_scalar(
-            // 'succeeded' is the stored name of `MissionStatus::Finished` (as on SQLite).
-            "SELECT result FROM missions WHERE status = 'succeeded' AND result IS NOT NULL \
-             AND ($1::TEXT IS NULL OR scenario = $1) AND ($2::TEXT IS NULL OR detector = $2) \
-             AND ($3::TEXT IS NULL OR batch_id = $3) ORDER BY seq",
-        )
-        .bind(filter.scenario.clone())
-        .bind(filter.detector.map(|d| d.as_str()))
-        .bind(filter.batch.map(|b| b.to_string()))
-        .fetch_all(&self.pool)
-        .await?;
-        found.iter().map(|r| doc("result", r)).collect()
-    }
-
-    async fn do_batch(&self, id: Uuid) -> Result<Option<BatchRecord>, StoreError> {
-        let row = sqlx::query("SELECT request, created_at FROM batches WHERE id = $1")
-            .bind(id.to_string())
-            .fetch_optional(&self.pool)
-            .await?;
-        let Some(row) = row else { return Ok(None) };
-        let request: String = row.try_get("request")?;
-        let request: BatchSpec = doc("batch", &request)?;
-        let found = sqlx::query(
-            "SELECT id, scenario, team, detector, seed, status, outcome, mission_time_s \
-             FROM missions WHERE batch_id = $1 ORDER BY seq",
-        )
-        .bind(id.to_string())
-        .fetch_all(&self.pool)
-        .await?;
-        Ok(Some(BatchRecord {
-            id,
-            request,
-            created_at: row.try_get("created_at")?,
-            missions: found.iter().map(rows::brief).collect::<Result<_, _>>()?,
-        }))
-    }
-
-    async fn do_insert_scenario(&self, scenario: &Scenario) -> Result<(), StoreError> {
-        let n = sqlx::query(
-            "INSERT INTO scenarios (name, spec, created_at) VALUES ($1, $2, $3) \
-             ON CONFLICT (name) DO NOTHING",
-        )
-        .bind(&scenario.name)
-        .bind(to_doc("scenario", scenario)?)
-        .bind(now_ms())
-        .execute(&self.pool)
-        .await?
-        .rows_affected();
-        if n == 0 {
-            return Err(StoreError::NameTaken(scenario.name.clone()));
-        }
-        Ok(())
-    }
-
-    async fn do_scenario(&self, name: &str) -> Result<Option<Scenario>, StoreError> {
-        let spec: Option<String> = sqlx::query_scalar("SELECT spec FROM scenarios WHERE name = $1")
-            .bind(name)
-            .fetch_optional(&self.pool)
-            .await?;
-        spec.as_deref().map(|s| doc("scenario", s)).transpose()
-    }
-
-    async fn do_scenarios(&self) -> Result<Vec<Scenario>, StoreError> {
-        let specs: Vec<String> = sqlx::query_scalar("SELECT spec FROM scenarios ORDER BY name")
-            .fetch_all(&self.pool)
-            .await?;
-        specs.iter().map(|s| doc("scenario", s)).collect()
     }
 
     async fn do_announce_node(&self, live_url: &str, workers: usize) -> Result<(), StoreError> {
@@ -821,6 +542,13 @@ async fn listen(pool: PgPool, signal: Arc<Notify>) {
         }
     }
 }
+
+crate::store::shared::shared_statements!(
+    PgStore,
+    sqlx::Postgres,
+    released: ", lease_expires_at = NULL",
+    row_lock: " FOR UPDATE"
+);
 
 crate::store::forward_to_backend!(PgStore {
     fn queue_signal(&self) -> Option<Arc<Notify>> {

@@ -21,10 +21,10 @@ use sqlx::{Row, Sqlite, Transaction};
 use uuid::Uuid;
 
 use crate::domain::model::{
-    BatchRecord, BatchSpec, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
-    NewBatch, NewMission, now_ms,
+    BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionStatus, NewBatch, NewMission,
+    now_ms,
 };
-use crate::store::rows::{self, corrupt, mission_columns, record};
+use crate::store::rows::{self, corrupt};
 use crate::store::{
     CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, ProgressAck, ResultFilter,
     StoreError,
@@ -39,26 +39,6 @@ pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 #[derive(Debug, Clone)]
 pub struct SqliteStore {
     pool: SqlitePool,
-}
-
-/// `?n IS NULL OR column = ?n` for the five list filters (bound as ?1..?5).
-macro_rules! mission_filter {
-    () => {
-        "(?1 IS NULL OR scenario = ?1) AND (?2 IS NULL OR team = ?2) \
-         AND (?3 IS NULL OR detector = ?3) AND (?4 IS NULL OR status = ?4) \
-         AND (?5 IS NULL OR batch_id = ?5)"
-    };
-}
-
-fn bind_filter<'q>(
-    q: sqlx::query::Query<'q, Sqlite, sqlx::sqlite::SqliteArguments>,
-    f: &MissionFilter,
-) -> sqlx::query::Query<'q, Sqlite, sqlx::sqlite::SqliteArguments> {
-    q.bind(f.scenario.clone())
-        .bind(f.team.map(|t| t.as_str()))
-        .bind(f.detector.map(|d| d.as_str()))
-        .bind(f.status.map(|s| s.db_name()))
-        .bind(f.batch.map(|b| b.to_string()))
 }
 
 impl SqliteStore {
@@ -106,15 +86,40 @@ impl SqliteStore {
         &self.pool
     }
 
-    async fn begin_immediate(&self) -> Result<Transaction<'static, Sqlite>, StoreError> {
+    /// A write transaction: `BEGIN IMMEDIATE` (see the module docs).
+    async fn begin_write(&self) -> Result<Transaction<'static, Sqlite>, StoreError> {
         Ok(self.pool.begin_with("BEGIN IMMEDIATE").await?)
     }
 
-    async fn depth(tx: &mut Transaction<'static, Sqlite>) -> Result<usize, StoreError> {
-        let n: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE status = 'queued'")
-            .fetch_one(&mut **tx)
+    /// A result's victims, one row each.
+    async fn insert_victims(
+        tx: &mut Transaction<'static, Sqlite>,
+        id: Uuid,
+        victims: &[sim_core::VictimSummary],
+    ) -> Result<(), StoreError> {
+        for v in victims {
+            sqlx::query(
+                "INSERT INTO mission_victims (mission_id, victim_id, true_x, true_y, detected_by, \
+                 detected_at_s, reported_x, reported_y, report_error_m, reached_at_s, \
+                 passed_undetected_at_s, sightings) \
+                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
+            )
+            .bind(id.to_string())
+            .bind(&v.id)
+            .bind(v.position[0])
+            .bind(v.position[1])
+            .bind(&v.detected_by)
+            .bind(v.detected_at_s)
+            .bind(v.reported_position.map(|p| p[0]))
+            .bind(v.reported_position.map(|p| p[1]))
+            .bind(v.report_error_m)
+            .bind(v.reached_at_s)
+            .bind(v.passed_undetected_at_s)
+            .bind(i64::from(v.sightings))
+            .execute(&mut **tx)
             .await?;
-        Ok(n as usize)
+        }
+        Ok(())
     }
 
     async fn do_enqueue(
@@ -123,7 +128,7 @@ impl SqliteStore {
         missions: &[NewMission],
         capacity: usize,
     ) -> Result<(), StoreError> {
-        let mut tx = self.begin_immediate().await?;
+        let mut tx = self.begin_write().await?;
         let depth = Self::depth(&mut tx).await?;
         if depth + missions.len() > capacity {
             return Err(StoreError::QueueFull { depth, capacity });
@@ -186,24 +191,7 @@ impl SqliteStore {
         .bind(worker)
         .fetch_optional(&self.pool)
         .await?;
-        let Some(row) = row else { return Ok(None) };
-        let id: String = row.try_get("id")?;
-        let request: String = row.try_get("request")?;
-        let spec: Option<String> = row.try_get("scenario_spec")?;
-        Ok(Some(ClaimedMission {
-            claim: Claim {
-                id: rows::uuid(&id)?,
-                token,
-            },
-            spec: serde_json::from_str::<MissionSpec>(&request)
-                .map_err(|e| corrupt("request", e))?,
-            scenario_spec: spec
-                .as_deref()
-                .map(serde_json::from_str::<Scenario>)
-                .transpose()
-                .map_err(|e| corrupt("scenario_spec", e))?,
-            attempt: row.try_get("attempts")?,
-        }))
+        row.as_ref().map(|r| rows::claimed(r, token)).transpose()
     }
 
     async fn do_progress(&self, claim: &Claim, sim_time_s: f64) -> Result<ProgressAck, StoreError> {
@@ -217,97 +205,7 @@ impl SqliteStore {
         .bind(&claim.token)
         .fetch_optional(&self.pool)
         .await?;
-        Ok(ProgressAck {
-            cancel_requested: cancel.is_some_and(|c| c != 0),
-            owned: cancel.is_some(),
-        })
-    }
-
-    async fn do_finish(&self, claim: &Claim, done: &Completion) -> Result<bool, StoreError> {
-        let r = &done.result;
-        let result = serde_json::to_string(r).map_err(|e| corrupt("result", e))?;
-        let mut tx = self.begin_immediate().await?;
-        let updated = sqlx::query(
-            "UPDATE missions SET status = ?1, finished_at = ?2, sim_time_s = ?3, outcome = ?4, \
-             mission_time_s = ?5, search_time_s = ?6, rescue_time_s = ?7, wall_time_s = ?8, \
-             result = ?9, claim_token = NULL, controller_done_s = ?12 \
-             WHERE id = ?10 AND claim_token = ?11 AND status = 'running'",
-        )
-        .bind(done.status.db_name())
-        .bind(now_ms())
-        .bind(r.sim_time_s)
-        .bind(
-            serde_json::to_value(r.outcome)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_owned)),
-        )
-        .bind(r.mission_time_s)
-        .bind(r.search_time_s)
-        .bind(r.rescue_time_s)
-        .bind(r.wall_time_s)
-        .bind(result)
-        .bind(claim.id.to_string())
-        .bind(&claim.token)
-        .bind(r.controller_done_s)
-        .execute(&mut *tx)
-        .await?
-        .rows_affected();
-        if updated == 0 {
-            tx.rollback().await?;
-            return Ok(false);
-        }
-        for v in &r.victims {
-            sqlx::query(
-                "INSERT INTO mission_victims (mission_id, victim_id, true_x, true_y, detected_by, \
-                 detected_at_s, reported_x, reported_y, report_error_m, reached_at_s, \
-                 passed_undetected_at_s, sightings) \
-                 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)",
-            )
-            .bind(claim.id.to_string())
-            .bind(&v.id)
-            .bind(v.position[0])
-            .bind(v.position[1])
-            .bind(&v.detected_by)
-            .bind(v.detected_at_s)
-            .bind(v.reported_position.map(|p| p[0]))
-            .bind(v.reported_position.map(|p| p[1]))
-            .bind(v.report_error_m)
-            .bind(v.reached_at_s)
-            .bind(v.passed_undetected_at_s)
-            .bind(i64::from(v.sightings))
-            .execute(&mut *tx)
-            .await?;
-        }
-        let f = &done.frames;
-        sqlx::query(
-            "INSERT INTO mission_frames (mission_id, encoding, frame_count, event_count, raw_bytes, data) \
-             VALUES (?1, ?2, ?3, ?4, ?5, ?6)",
-        )
-        .bind(claim.id.to_string())
-        .bind(&f.encoding)
-        .bind(f.frame_count)
-        .bind(f.event_count)
-        .bind(f.raw_bytes)
-        .bind(&f.data)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(true)
-    }
-
-    async fn do_fail(&self, claim: &Claim, error: &str) -> Result<bool, StoreError> {
-        let n = sqlx::query(
-            "UPDATE missions SET status = 'failed', error = ?1, finished_at = ?2, claim_token = NULL \
-             WHERE id = ?3 AND claim_token = ?4 AND status = 'running'",
-        )
-        .bind(error)
-        .bind(now_ms())
-        .bind(claim.id.to_string())
-        .bind(&claim.token)
-        .execute(&self.pool)
-        .await?
-        .rows_affected();
-        Ok(n > 0)
+        Ok(ProgressAck::from_flag(cancel))
     }
 
     async fn do_requeue(&self, claim: &Claim) -> Result<bool, StoreError> {
@@ -325,7 +223,7 @@ impl SqliteStore {
     }
 
     async fn do_recover(&self) -> Result<u64, StoreError> {
-        let mut tx = self.begin_immediate().await?;
+        let mut tx = self.begin_write().await?;
         // A cancel asked for before the crash still holds.
         sqlx::query(
             "UPDATE missions SET status = 'cancelled', finished_at = ?1, claim_token = NULL \
@@ -345,207 +243,12 @@ impl SqliteStore {
         Ok(n)
     }
 
-    async fn do_cancel(&self, id: Uuid) -> Result<CancelOutcome, StoreError> {
-        let mut tx = self.begin_immediate().await?;
-        let status: Option<String> =
-            sqlx::query_scalar("SELECT status FROM missions WHERE id = ?1")
-                .bind(id.to_string())
-                .fetch_optional(&mut *tx)
-                .await?;
-        let Some(status) = status else {
-            return Ok(CancelOutcome::NotFound);
-        };
-        let status = MissionStatus::from_db(&status).ok_or_else(|| corrupt("status", &status))?;
-        let outcome = match status {
-            MissionStatus::Queued => {
-                let row = sqlx::query(concat!(
-                    "UPDATE missions SET status = 'cancelled', finished_at = ?1, cancel_requested = 1 \
-                     WHERE id = ?2 RETURNING ",
-                    mission_columns!()
-                ))
-                .bind(now_ms())
-                .bind(id.to_string())
-                .fetch_one(&mut *tx)
-                .await?;
-                CancelOutcome::Cancelled(Box::new(record(&row)?))
-            }
-            MissionStatus::Running => {
-                sqlx::query("UPDATE missions SET cancel_requested = 1 WHERE id = ?1")
-                    .bind(id.to_string())
-                    .execute(&mut *tx)
-                    .await?;
-                CancelOutcome::Requested
-            }
-            finished => CancelOutcome::Finished(finished),
-        };
-        tx.commit().await?;
-        Ok(outcome)
-    }
-
-    async fn do_queue_depth(&self) -> Result<usize, StoreError> {
-        let n: i64 = sqlx::query_scalar("SELECT COUNT(*) FROM missions WHERE status = 'queued'")
-            .fetch_one(&self.pool)
-            .await?;
-        Ok(n as usize)
-    }
-
-    async fn do_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
-        let row = sqlx::query(concat!(
-            "SELECT ",
-            mission_columns!(),
-            " FROM missions WHERE id = ?1"
-        ))
-        .bind(id.to_string())
-        .fetch_optional(&self.pool)
-        .await?;
-        row.as_ref().map(record).transpose()
-    }
-
-    async fn do_mission_scenario_spec(&self, id: Uuid) -> Result<Option<Scenario>, StoreError> {
-        let spec: Option<Option<String>> =
-            sqlx::query_scalar("SELECT scenario_spec FROM missions WHERE id = ?1")
-                .bind(id.to_string())
-                .fetch_optional(&self.pool)
-                .await?;
-        spec.flatten()
-            .as_deref()
-            .map(serde_json::from_str)
-            .transpose()
-            .map_err(|e| corrupt("scenario_spec", e))
-    }
-
-    async fn do_list(
-        &self,
-        filter: &MissionFilter,
-        cursor: Option<&str>,
-        limit: usize,
-    ) -> Result<MissionPage, StoreError> {
-        let before = rows::cursor(cursor)?;
-        let sql = concat!(
-            "SELECT ",
-            mission_columns!(),
-            " FROM missions WHERE ",
-            mission_filter!(),
-            " AND (?6 IS NULL OR seq < ?6) ORDER BY seq DESC LIMIT ?7"
-        );
-        let found = bind_filter(sqlx::query(sql), filter)
-            .bind(before)
-            .bind((limit + 1) as i64)
-            .fetch_all(&self.pool)
-            .await?;
-        rows::page(&found, limit)
-    }
-
-    async fn do_all_missions(
-        &self,
-        filter: &MissionFilter,
-    ) -> Result<Vec<MissionRecord>, StoreError> {
-        let sql = concat!(
-            "SELECT ",
-            mission_columns!(),
-            " FROM missions WHERE ",
-            mission_filter!(),
-            " ORDER BY seq"
-        );
-        let found = bind_filter(sqlx::query(sql), filter)
-            .fetch_all(&self.pool)
-            .await?;
-        found.iter().map(record).collect()
-    }
-
-    async fn do_frames(&self, id: Uuid) -> Result<Option<FramesBlob>, StoreError> {
-        let row = sqlx::query(
-            "SELECT encoding, frame_count, event_count, raw_bytes, data FROM mission_frames \
-             WHERE mission_id = ?1",
-        )
-        .bind(id.to_string())
-        .fetch_optional(&self.pool)
-        .await?;
-        row.as_ref().map(rows::frames).transpose()
-    }
-
-    async fn do_results(&self, filter: &ResultFilter) -> Result<Vec<MissionResult>, StoreError> {
-        let rows: Vec<String> = sqlx::query_scalar(
-            "SELECT result FROM missions WHERE status = 'succeeded' AND result IS NOT NULL \
-             AND (?1 IS NULL OR scenario = ?1) AND (?2 IS NULL OR detector = ?2) \
-             AND (?3 IS NULL OR batch_id = ?3) ORDER BY seq",
-        )
-        .bind(filter.scenario.clone())
-        .bind(filter.detector.map(|d| d.as_str()))
-        .bind(filter.batch.map(|b| b.to_string()))
-        .fetch_all(&self.pool)
-        .await?;
-        rows.iter()
-            .map(|r| serde_json::from_str(r).map_err(|e| corrupt("result", e)))
-            .collect()
-    }
-
-    async fn do_batch(&self, id: Uuid) -> Result<Option<BatchRecord>, StoreError> {
-        let row = sqlx::query("SELECT request, created_at FROM batches WHERE id = ?1")
-            .bind(id.to_string())
-            .fetch_optional(&self.pool)
-            .await?;
-        let Some(row) = row else { return Ok(None) };
-        let request: String = row.try_get("request")?;
-        let request: BatchSpec = serde_json::from_str(&request).map_err(|e| corrupt("batch", e))?;
-        let found = sqlx::query(
-            "SELECT id, scenario, team, detector, seed, status, outcome, mission_time_s \
-             FROM missions WHERE batch_id = ?1 ORDER BY seq",
-        )
-        .bind(id.to_string())
-        .fetch_all(&self.pool)
-        .await?;
-        Ok(Some(BatchRecord {
-            id,
-            request,
-            created_at: row.try_get("created_at")?,
-            missions: found.iter().map(rows::brief).collect::<Result<_, _>>()?,
-        }))
-    }
-
-    async fn do_insert_scenario(&self, scenario: &Scenario) -> Result<(), StoreError> {
-        let spec = serde_json::to_string(scenario).map_err(|e| corrupt("scenario", e))?;
-        let n = sqlx::query(
-            "INSERT INTO scenarios (name, spec, created_at) VALUES (?1, ?2, ?3) \
-             ON CONFLICT(name) DO NOTHING",
-        )
-        .bind(&scenario.name)
-        .bind(spec)
-        .bind(now_ms())
-        .execute(&self.pool)
-        .await?
-        .rows_affected();
-        if n == 0 {
-            return Err(StoreError::NameTaken(scenario.name.clone()));
-        }
-        Ok(())
-    }
-
-    async fn do_scenario(&self, name: &str) -> Result<Option<Scenario>, StoreError> {
-        let spec: Option<String> = sqlx::query_scalar("SELECT spec FROM scenarios WHERE name = ?1")
-            .bind(name)
-            .fetch_optional(&self.pool)
-            .await?;
-        spec.as_deref()
-            .map(serde_json::from_str)
-            .transpose()
-            .map_err(|e| corrupt("scenario", e))
-    }
-
     async fn do_close(&self) {
         self.pool.close().await;
     }
-
-    async fn do_scenarios(&self) -> Result<Vec<Scenario>, StoreError> {
-        let specs: Vec<String> = sqlx::query_scalar("SELECT spec FROM scenarios ORDER BY name")
-            .fetch_all(&self.pool)
-            .await?;
-        specs
-            .iter()
-            .map(|s| serde_json::from_str(s).map_err(|e| corrupt("scenario", e)))
-            .collect()
-    }
 }
+
+crate::store::shared::shared_statements!(SqliteStore, sqlx::Sqlite, released: "", row_lock: "");
 
 crate::store::forward_to_backend!(SqliteStore {});
 
