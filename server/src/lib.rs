@@ -59,6 +59,8 @@ pub struct AppInner {
     pub workers: worker::WorkerPool,
     /// Prometheus metrics.
     pub metrics: metrics::Metrics,
+    /// Which batches grow until a precision is reached (see [`domain::control`]).
+    pub adaptive: domain::control::AdaptiveBatches,
     /// The configuration it was started with.
     pub config: config::ServeConfig,
     /// Turns true when shutdown begins (workers stop claiming, viewers are closed, new
@@ -86,6 +88,7 @@ impl AppState {
             relays: live_relay::Relays::default(),
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
+            adaptive: Default::default(),
             config,
             shutdown,
         }))

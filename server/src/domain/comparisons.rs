@@ -274,6 +274,84 @@ fn slam(o: &MissionOptions) -> SlamProtocol {
     }
 }
 
+/// "Have I run enough seeds?": the widest half-width of the RMST ratio's 95 % CI over a
+/// batch's groups (a sweep's points) once its first `seeds` seeds are counted.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Precision {
+    /// Seeds counted (the first ones of the request).
+    pub seeds: usize,
+    /// Half the width of the widest interval (`(high − low) / 2`, the interval being
+    /// asymmetric on the ratio scale); null while a group has no RMST ratio.
+    pub half_width: Option<f64>,
+}
+
+/// Half the width of an RMST ratio's 95 % CI.
+pub fn half_width(c: &RmstComparison) -> f64 {
+    0.5 * (c.ratio_ci95[1] - c.ratio_ci95[0])
+}
+
+/// The widest RMST-ratio half-width over the groups of `results` (null when a group has
+/// no ratio, or without groups).
+pub fn widest_half_width(results: &[MissionResult]) -> Option<f64> {
+    let groups = compare(results.to_vec());
+    widest(groups.iter().map(|g| g.uav_slam_rmst.as_ref()))
+}
+
+/// The widest half-width of some comparisons (null if one is missing, or none given).
+pub fn widest<'a>(comparisons: impl Iterator<Item = Option<&'a RmstComparison>>) -> Option<f64> {
+    let mut widest: Option<f64> = None;
+    for c in comparisons {
+        let h = half_width(c?);
+        widest = Some(widest.map_or(h, |w| w.max(h)));
+    }
+    widest
+}
+
+/// The seed counts at which precision is reported: 2 to 10, then about a quarter more
+/// each step, and the total (so a curve of at most ~40 points whatever the batch size).
+pub fn precision_steps(total: usize) -> Vec<usize> {
+    let mut steps: Vec<usize> = (2..=total.min(10)).collect();
+    let mut n = 10usize;
+    while n < total {
+        n = (n + n.div_ceil(4)).min(total);
+        steps.push(n);
+    }
+    steps.dedup();
+    steps
+}
+
+/// The precision curve of `items` (results, or a sweep's results with their points)
+/// whose seeds are `seeds` in request order: at each step of [`precision_steps`],
+/// `widest` of the items of the first seeds.
+pub fn precision<T>(
+    seeds: &[u64],
+    items: &[T],
+    seed_of: impl Fn(&T) -> u64,
+    widest: impl Fn(&[&T]) -> Option<f64>,
+) -> Vec<Precision> {
+    let order: std::collections::HashMap<u64, usize> =
+        seeds.iter().enumerate().map(|(i, s)| (*s, i)).collect();
+    let mut ranked: Vec<(usize, &T)> = items
+        .iter()
+        .filter_map(|t| order.get(&seed_of(t)).map(|i| (*i, t)))
+        .collect();
+    ranked.sort_by_key(|(i, _)| *i);
+    precision_steps(seeds.len())
+        .into_iter()
+        .map(|n| {
+            let first: Vec<&T> = ranked
+                .iter()
+                .take_while(|(i, _)| *i < n)
+                .map(|(_, t)| *t)
+                .collect();
+            Precision {
+                seeds: n,
+                half_width: widest(&first),
+            }
+        })
+        .collect()
+}
+
 /// Which sim-core versions a comparison reads: results of different versions are
 /// grouped apart anyway; by default only the running version's are compared.
 #[derive(Debug, Clone, PartialEq, Eq)]

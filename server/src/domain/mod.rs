@@ -5,6 +5,8 @@
 
 pub mod catalog;
 pub mod comparisons;
+pub mod control;
 pub mod model;
 pub mod plan;
 pub mod stats;
+pub mod sweeps;

@@ -395,17 +395,58 @@ pub struct NewMission {
     pub scenario_spec: Option<Scenario>,
     /// Acceptance time, Unix ms.
     pub created_at: i64,
+    /// The grid point of a sweep's mission (index into the sweep's points).
+    pub sweep_point: Option<u32>,
+    /// The failed or cancelled attempt this mission retries.
+    pub retry_of: Option<Uuid>,
 }
 
-/// A batch to be stored with its missions.
+/// A batch (or sweep) to be stored with its missions, or one to which they are added.
 #[derive(Debug, Clone)]
 pub struct NewBatch {
     /// Its id.
     pub id: Uuid,
     /// The normalised request, as answered by `GET /api/batches/{id}`.
-    pub request: BatchSpec,
+    pub request: StoredSpec,
     /// Acceptance time, Unix ms.
     pub created_at: i64,
+    /// Free labels to find it by.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+    /// `Some(n)`: the batch exists with `n` missions (as read before planning) and the
+    /// new missions are added to it, its stored request replaced by `request`; the store
+    /// refuses with [`StoreError::Conflict`](crate::store::StoreError::Conflict) when it
+    /// changed meanwhile.
+    pub extends: Option<i64>,
+}
+
+/// What a batch row stores: a batch's request or a sweep's (`batches.kind`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum StoredSpec {
+    /// Scenarios × teams × seeds.
+    Batch(BatchSpec),
+    /// Grid points × teams × seeds.
+    Sweep(crate::domain::sweeps::SweepSpec),
+}
+
+impl StoredSpec {
+    /// `batch` or `sweep`: the stored kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            StoredSpec::Batch(_) => "batch",
+            StoredSpec::Sweep(_) => "sweep",
+        }
+    }
+
+    /// Its seeds (every point or scenario × team runs each).
+    pub fn seeds(&self) -> &[u64] {
+        match self {
+            StoredSpec::Batch(b) => &b.seeds,
+            StoredSpec::Sweep(s) => &s.seeds,
+        }
+    }
 }
 
 /// One mission as stored.
@@ -597,6 +638,14 @@ pub struct BatchRequest {
     pub seed_start: Option<u64>,
     /// Number of seeds of a range.
     pub count: Option<u64>,
+    /// Add seeds until the RMST ratio's 95 % CI is at most this wide on either side.
+    pub until_ci_half_width: Option<f64>,
+    /// With `until_ci_half_width`: seeds at the most.
+    pub max_count: Option<u64>,
+    /// Labels to find the batch by.
+    pub tags: Option<Vec<String>>,
+    /// Free text.
+    pub note: Option<String>,
 }
 
 /// The normalised batch request, stored and answered.
@@ -635,10 +684,46 @@ pub struct BatchSpec {
     pub avoid_timeout_s: Option<f64>,
     /// Every seed, run for every scenario × team (the same seeds for both teams).
     pub seeds: Vec<u64>,
+    /// Seeds are added (as many as at first) until the RMST ratio's 95 % CI is at most
+    /// this wide on either side, in every group.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_ci_half_width: Option<f64>,
+    /// With `until_ci_half_width`: seeds at the most.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_count: Option<u64>,
+    /// With `until_ci_half_width`: seeds added at a time (as many as at first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until_step: Option<u64>,
+}
+
+impl BatchSpec {
+    /// Seeds an adaptive batch adds at a time.
+    pub fn until_step(&self) -> u64 {
+        self.until_step.unwrap_or(1)
+    }
+}
+
+impl BatchSpec {
+    /// The mission options every mission of the batch runs with.
+    pub fn common(&self) -> CommonOptions {
+        CommonOptions {
+            detector: self.detector,
+            ugv_start: self.ugv_start,
+            noise: self.noise,
+            time_limit_s: self.time_limit_s,
+            frame_rate_hz: self.frame_rate_hz,
+            radio: self.radio.clone(),
+            ugv_planner: self.ugv_planner,
+            spotting: self.spotting,
+            visit_order: self.visit_order,
+            approach_limit_m: self.approach_limit_m,
+            avoid_timeout_s: self.avoid_timeout_s,
+        }
+    }
 }
 
 /// Missions of a batch by status.
-#[derive(Serialize, Default)]
+#[derive(Debug, Clone, Serialize, Default)]
 pub struct StatusCounts {
     /// Waiting.
     pub queued: usize,
@@ -652,6 +737,54 @@ pub struct StatusCounts {
     pub cancelled: usize,
 }
 
+impl StatusCounts {
+    /// Count `missions` by status.
+    pub fn of<'a>(missions: impl IntoIterator<Item = &'a MissionBrief>) -> Self {
+        let mut counts = Self::default();
+        for m in missions {
+            *counts.slot(m.status) += 1;
+        }
+        counts
+    }
+
+    /// The counter of `status`.
+    pub fn slot(&mut self, status: MissionStatus) -> &mut usize {
+        match status {
+            MissionStatus::Queued => &mut self.queued,
+            MissionStatus::Running => &mut self.running,
+            MissionStatus::Finished => &mut self.finished,
+            MissionStatus::Failed => &mut self.failed,
+            MissionStatus::Cancelled => &mut self.cancelled,
+        }
+    }
+
+    /// Every mission counted.
+    pub fn total(&self) -> usize {
+        self.queued + self.running + self.finished + self.failed + self.cancelled
+    }
+
+    /// Missions that have ended (finished, failed or cancelled).
+    pub fn ended(&self) -> usize {
+        self.finished + self.failed + self.cancelled
+    }
+
+    /// Ended / all, in [0, 1] (1 without missions).
+    pub fn progress(&self) -> f64 {
+        match self.total() {
+            0 => 1.0,
+            n => self.ended() as f64 / n as f64,
+        }
+    }
+}
+
+/// The missions of a batch that count: every attempt that has not been retried (a retry
+/// is a new mission, and the attempt it replaces stays in the history).
+pub fn current_missions(missions: &[MissionBrief]) -> impl Iterator<Item = &MissionBrief> {
+    let retried: std::collections::HashSet<Uuid> =
+        missions.iter().filter_map(|m| m.retry_of).collect();
+    missions.iter().filter(move |m| !retried.contains(&m.id))
+}
+
 /// `GET /api/batches/{id}` answer.
 #[derive(Serialize)]
 pub struct BatchView {
@@ -661,52 +794,51 @@ pub struct BatchView {
     pub created_at: String,
     /// The normalised request.
     pub request: BatchSpec,
-    /// Number of missions.
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+    /// Number of missions that count (retried attempts are not counted).
     pub mission_count: usize,
-    /// Missions by status.
+    /// Those missions by status.
     pub counts: StatusCounts,
-    /// Finished missions / all, in [0, 1].
+    /// Ended missions / all that count, in [0, 1].
     pub progress: f64,
-    /// Every mission has finished.
+    /// Every mission that counts has ended.
     pub done: bool,
-    /// Its missions in short, in submission order.
+    /// Every mission in short, in submission order (retried attempts included, each
+    /// retry naming the attempt it replaces in `retry_of`).
     pub missions: Vec<MissionBrief>,
     /// Team comparison over its finished missions, per scenario content × protocol.
     pub comparison: Vec<crate::domain::comparisons::ComparisonGroup>,
+    /// The widest RMST-ratio CI half-width over the groups after each number of seeds
+    /// ("have I run enough seeds?").
+    pub precision: Vec<crate::domain::comparisons::Precision>,
 }
 
 impl BatchView {
-    /// The view of a stored batch with the comparison of its finished missions.
+    /// The view of a stored batch (`spec` its request) with the comparison of its
+    /// finished missions.
     pub fn new(
         batch: BatchRecord,
+        spec: BatchSpec,
         comparison: Vec<crate::domain::comparisons::ComparisonGroup>,
+        precision: Vec<crate::domain::comparisons::Precision>,
     ) -> Self {
-        let mut counts = StatusCounts::default();
-        for m in &batch.missions {
-            match m.status {
-                MissionStatus::Queued => counts.queued += 1,
-                MissionStatus::Running => counts.running += 1,
-                MissionStatus::Finished => counts.finished += 1,
-                MissionStatus::Failed => counts.failed += 1,
-                MissionStatus::Cancelled => counts.cancelled += 1,
-            }
-        }
-        let total = batch.missions.len();
-        let ended = counts.finished + counts.failed + counts.cancelled;
+        let counts = StatusCounts::of(current_missions(&batch.missions));
         Self {
             id: batch.id,
             created_at: rfc3339(batch.created_at),
-            request: batch.request,
-            mission_count: total,
+            request: spec,
+            tags: batch.tags,
+            note: batch.note,
+            mission_count: counts.total(),
+            progress: counts.progress(),
+            done: counts.ended() == counts.total(),
             counts,
-            progress: if total == 0 {
-                1.0
-            } else {
-                ended as f64 / total as f64
-            },
-            done: ended == total,
             missions: batch.missions,
             comparison,
+            precision,
         }
     }
 }
@@ -717,9 +849,15 @@ pub struct BatchRecord {
     /// Id.
     pub id: Uuid,
     /// Normalised request.
-    pub request: BatchSpec,
+    pub request: StoredSpec,
     /// Unix ms.
     pub created_at: i64,
+    /// Missions stored (retries included).
+    pub mission_count: i64,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
     /// Its missions, in submission order.
     pub missions: Vec<MissionBrief>,
 }
@@ -743,6 +881,30 @@ pub struct MissionBrief {
     pub outcome: Option<String>,
     /// Mission time, s, when successful.
     pub mission_time_s: Option<f64>,
+    /// A sweep's mission: its grid point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub point: Option<u32>,
+    /// The earlier attempt this mission retries.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub retry_of: Option<Uuid>,
+}
+
+impl MissionBrief {
+    /// A mission just accepted.
+    pub fn queued(m: &NewMission) -> Self {
+        Self {
+            id: m.id,
+            scenario: m.spec.scenario.clone(),
+            team: m.spec.team,
+            detector: m.spec.detector,
+            seed: m.spec.seed,
+            status: MissionStatus::Queued,
+            outcome: None,
+            mission_time_s: None,
+            point: m.sweep_point,
+            retry_of: m.retry_of,
+        }
+    }
 }
 
 /// A stored custom scenario or a built-in, in short.

@@ -9,7 +9,7 @@ use uuid::Uuid;
 use crate::domain::catalog;
 use crate::domain::model::{
     BatchRequest, BatchSpec, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest, MissionSpec,
-    MissionStatus, NewBatch, NewMission, now_ms, parse_pace, random_seed,
+    MissionStatus, NewBatch, NewMission, StoredSpec, now_ms, parse_pace, random_seed,
 };
 use crate::http::error::AppError;
 use crate::store::MissionStore;
@@ -63,6 +63,8 @@ pub async fn build_mission(
         spec: MissionSpec::new(name, req.team, seed, &common, pace),
         scenario_spec: inline,
         created_at: now_ms(),
+        sweep_point: None,
+        retry_of: None,
     })
 }
 
@@ -126,7 +128,128 @@ pub async fn build_batch(
         }
         catalog::require(store, name, &f).await?;
     }
-    let teams = req.teams.unwrap_or_else(|| Team::ALL.to_vec());
+    let teams = teams_of(req.teams)?;
+    let per_seed = scenarios.len() * teams.len();
+    let seeds = seeds_of(
+        req.seeds,
+        req.seed_start,
+        req.count,
+        per_seed,
+        MAX_BATCH_MISSIONS,
+        "scenario-team pairs",
+    )?;
+    let (until_ci_half_width, max_count) = until_of(
+        req.until_ci_half_width,
+        req.max_count,
+        seeds.len(),
+        MAX_BATCH_MISSIONS / per_seed,
+    )?;
+    let (tags, note) = annotations_of(req.tags, req.note)?;
+    let spec = BatchSpec {
+        scenarios,
+        teams,
+        detector: common.detector,
+        ugv_start: common.ugv_start,
+        noise: common.noise,
+        time_limit_s: common.time_limit_s,
+        frame_rate_hz: common.frame_rate_hz,
+        radio: common.radio,
+        ugv_planner: common.ugv_planner,
+        spotting: common.spotting,
+        visit_order: common.visit_order,
+        approach_limit_m: common.approach_limit_m,
+        avoid_timeout_s: common.avoid_timeout_s,
+        until_step: until_ci_half_width.map(|_| seeds.len() as u64),
+        seeds,
+        until_ci_half_width,
+        max_count,
+    };
+    let batch = NewBatch {
+        id: Uuid::now_v7(),
+        created_at: now_ms(),
+        request: StoredSpec::Batch(spec.clone()),
+        tags,
+        note,
+        extends: None,
+    };
+    let missions = batch_missions(&spec, &spec.seeds, &batch);
+    Ok((batch, missions))
+}
+
+/// The missions of `seeds` in a batch: seed-major, so that a batch that is half done
+/// already holds both teams on the same seeds and its running comparison is balanced.
+pub fn batch_missions(spec: &BatchSpec, seeds: &[u64], batch: &NewBatch) -> Vec<NewMission> {
+    let common = spec.common();
+    let mut missions = Vec::with_capacity(seeds.len() * spec.scenarios.len() * spec.teams.len());
+    for &seed in seeds {
+        for scenario in &spec.scenarios {
+            for &team in &spec.teams {
+                missions.push(NewMission {
+                    id: Uuid::now_v7(),
+                    batch_id: Some(batch.id),
+                    priority: 0,
+                    spec: MissionSpec::new(scenario.clone(), team, seed, &common, None),
+                    scenario_spec: None,
+                    created_at: batch.created_at,
+                    sweep_point: None,
+                    retry_of: None,
+                });
+            }
+        }
+    }
+    missions
+}
+
+/// Most tags on one batch or sweep.
+pub const MAX_TAGS: usize = 20;
+/// Longest tag, characters.
+pub const MAX_TAG_LEN: usize = 64;
+/// Longest note, characters.
+pub const MAX_NOTE_LEN: usize = 10_000;
+
+/// Tags and note of a batch or sweep (create or `PATCH`): at most 20 distinct tags of 1
+/// to 64 characters without control characters, a note of at most 10,000.
+pub fn annotations_of(
+    tags: Option<Vec<String>>,
+    note: Option<String>,
+) -> Result<(Vec<String>, String), AppError> {
+    let tags = tags.unwrap_or_default();
+    if tags.len() > MAX_TAGS {
+        return Err(AppError::invalid(
+            "tags",
+            format!("at most {MAX_TAGS} tags"),
+        ));
+    }
+    for (i, t) in tags.iter().enumerate() {
+        let n = t.chars().count();
+        if n == 0 || n > MAX_TAG_LEN || t.chars().any(char::is_control) || t.trim() != t {
+            return Err(AppError::invalid(
+                format!("tags[{i}]"),
+                format!(
+                    "a tag is 1 to {MAX_TAG_LEN} characters, without control characters or surrounding spaces"
+                ),
+            ));
+        }
+        if tags[..i].contains(t) {
+            return Err(AppError::invalid(
+                format!("tags[{i}]"),
+                format!("'{t}' is listed twice"),
+            ));
+        }
+    }
+    let note = note.unwrap_or_default();
+    if note.chars().count() > MAX_NOTE_LEN {
+        return Err(AppError::invalid(
+            "note",
+            format!("at most {MAX_NOTE_LEN} characters"),
+        ));
+    }
+    Ok((tags, note))
+}
+
+/// The teams of a batch or sweep request (default both), each named once.
+pub fn teams_of(teams: Option<Vec<Team>>) -> Result<Vec<Team>, AppError> {
+    let teams = teams.unwrap_or_else(|| Team::ALL.to_vec());
     if teams.is_empty() {
         return Err(AppError::invalid("teams", "must name at least one team"));
     }
@@ -138,16 +261,29 @@ pub async fn build_batch(
             ));
         }
     }
-    let per_seed = scenarios.len() * teams.len();
-    let max_seeds = MAX_BATCH_MISSIONS / per_seed;
-    let seeds: Vec<u64> = match (req.seeds, req.count) {
+    Ok(teams)
+}
+
+/// The seeds of a batch or sweep request: `seeds`, or `count` from `seed_start` (default
+/// 0); each seed runs `per_seed` missions (`unit` names them in messages), at most
+/// `max_missions` in all.
+pub fn seeds_of(
+    seeds: Option<Vec<u64>>,
+    seed_start: Option<u64>,
+    count: Option<u64>,
+    per_seed: usize,
+    max_missions: usize,
+    unit: &str,
+) -> Result<Vec<u64>, AppError> {
+    let max_seeds = max_missions / per_seed.max(1);
+    let seeds: Vec<u64> = match (seeds, count) {
         (Some(_), Some(_)) => {
             return Err(AppError::invalid(
                 "count",
                 "give either `seeds` or `count` (with `seed_start`), not both",
             ));
         }
-        (Some(_), None) if req.seed_start.is_some() => {
+        (Some(_), None) if seed_start.is_some() => {
             return Err(AppError::invalid(
                 "seed_start",
                 "only with `count`, not with `seeds`",
@@ -167,7 +303,7 @@ pub async fn build_batch(
                 return Err(AppError::invalid(
                     "seeds",
                     format!(
-                        "{} seeds × {per_seed} scenario-team pairs exceeds {MAX_BATCH_MISSIONS} missions",
+                        "{} seeds × {per_seed} {unit} exceeds {max_missions} missions",
                         seeds.len()
                     ),
                 ));
@@ -187,11 +323,11 @@ pub async fn build_batch(
                 return Err(AppError::invalid(
                     "count",
                     format!(
-                        "must be 1 to {max_seeds} ({MAX_BATCH_MISSIONS} missions / {per_seed} scenario-team pairs)"
+                        "must be 1 to {max_seeds} ({max_missions} missions / {per_seed} {unit})"
                     ),
                 ));
             }
-            let start = req.seed_start.unwrap_or(0);
+            let start = seed_start.unwrap_or(0);
             if start.checked_add(count - 1).is_none() {
                 return Err(AppError::invalid(
                     "seed_start",
@@ -201,44 +337,41 @@ pub async fn build_batch(
             (start..start + count).collect()
         }
     };
-    let created_at = now_ms();
-    let batch_id = Uuid::now_v7();
-    // Seed-major order: a batch that is half done already holds both teams on the same
-    // seeds, so its running comparison is balanced.
-    let mut missions = Vec::with_capacity(seeds.len() * per_seed);
-    for &seed in &seeds {
-        for scenario in &scenarios {
-            for &team in &teams {
-                missions.push(NewMission {
-                    id: Uuid::now_v7(),
-                    batch_id: Some(batch_id),
-                    priority: 0,
-                    spec: MissionSpec::new(scenario.clone(), team, seed, &common, None),
-                    scenario_spec: None,
-                    created_at,
-                });
+    Ok(seeds)
+}
+
+/// `until_ci_half_width` and its `max_count` (seeds at the most), checked: a positive
+/// half-width needs a `max_count` of at least the first seeds and within the limit.
+pub fn until_of(
+    until_ci_half_width: Option<f64>,
+    max_count: Option<u64>,
+    first_seeds: usize,
+    max_seeds: usize,
+) -> Result<(Option<f64>, Option<u64>), AppError> {
+    match (until_ci_half_width, max_count) {
+        (None, None) => Ok((None, None)),
+        (None, Some(_)) => Err(AppError::invalid(
+            "max_count",
+            "only with `until_ci_half_width`",
+        )),
+        (Some(_), None) => Err(AppError::invalid(
+            "max_count",
+            "required with `until_ci_half_width`: the most seeds to run",
+        )),
+        (Some(h), Some(m)) => {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(AppError::invalid(
+                    "until_ci_half_width",
+                    "must be a number > 0 (half the width of the RMST ratio's 95 % CI)",
+                ));
             }
+            if (m as usize) < first_seeds || m as usize > max_seeds {
+                return Err(AppError::invalid(
+                    "max_count",
+                    format!("must be {first_seeds} (the first seeds) to {max_seeds}"),
+                ));
+            }
+            Ok((Some(h), Some(m)))
         }
     }
-    let batch = NewBatch {
-        id: batch_id,
-        request: BatchSpec {
-            scenarios,
-            teams,
-            detector: common.detector,
-            ugv_start: common.ugv_start,
-            noise: common.noise,
-            time_limit_s: common.time_limit_s,
-            frame_rate_hz: common.frame_rate_hz,
-            radio: common.radio,
-            ugv_planner: common.ugv_planner,
-            spotting: common.spotting,
-            visit_order: common.visit_order,
-            approach_limit_m: common.approach_limit_m,
-            avoid_timeout_s: common.avoid_timeout_s,
-            seeds,
-        },
-        created_at,
-    };
-    Ok((batch, missions))
 }

@@ -165,6 +165,10 @@ impl From<StoreError> for AppError {
                 code: "name_taken",
                 message: format!("a scenario named '{name}' already exists"),
             },
+            StoreError::Conflict(message) => AppError::Conflict {
+                code: "changed_meanwhile",
+                message,
+            },
             StoreError::Busy(e) => {
                 tracing::warn!(error = %e, "database busy");
                 AppError::Unavailable("database busy; retry shortly".into())

@@ -128,6 +128,12 @@ pub fn parse_json<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, AppError> {
             message: format!("malformed JSON: {e}"),
             field: None,
         })?;
+    parse_value(value)
+}
+
+/// Deserialize a JSON value (a body, or one assembled by the server, such as a sweep's
+/// point) into `T`; errors name the field as [`parse_json`]'s do.
+pub fn parse_value<T: DeserializeOwned>(value: serde_json::Value) -> Result<T, AppError> {
     let value = integral_numbers_as_integers(value);
     // Every request body of this API is an object; say so rather than "[0]: …".
     if !value.is_object() {

@@ -20,7 +20,7 @@ use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
 use crate::AppState;
 use crate::http::error::json_errors;
-use crate::http::routes::{batches, comparisons, live, missions, ops, scenarios};
+use crate::http::routes::{batches, comparisons, live, missions, ops, scenarios, sweeps};
 
 pub mod auth;
 pub mod error;
@@ -51,8 +51,19 @@ pub fn router(state: AppState) -> Router {
             "/api/missions/{id}/recording.mcap",
             get(crate::recording::http::recording),
         )
-        .route("/api/batches", post(batches::create))
-        .route("/api/batches/{id}", get(batches::get))
+        .route("/api/batches", post(batches::create).get(batches::list))
+        .route("/api/batches/{id}", get(batches::get).patch(batches::annotate))
+        .route("/api/batches/{id}/cancel", post(batches::cancel))
+        .route("/api/batches/{id}/retry", post(batches::retry))
+        .route("/api/batches/{id}/extend", post(batches::extend))
+        .route("/api/sweeps", post(sweeps::create).get(sweeps::list))
+        .route("/api/sweeps/preview", post(sweeps::preview))
+        .route("/api/sweeps/{id}", get(sweeps::get).patch(sweeps::annotate))
+        .route("/api/sweeps/{id}/points.csv", get(sweeps::csv))
+        .route("/api/sweeps/{id}/points/{index}", get(sweeps::point))
+        .route("/api/sweeps/{id}/cancel", post(sweeps::cancel))
+        .route("/api/sweeps/{id}/retry", post(sweeps::retry))
+        .route("/api/sweeps/{id}/extend", post(sweeps::extend))
         .route("/api/comparisons", get(comparisons::get))
         .route("/api/comparisons.csv", get(comparisons::csv))
         .route("/api/scenarios", get(scenarios::list).post(scenarios::create))

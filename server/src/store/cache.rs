@@ -40,8 +40,8 @@ use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, NewBatch, NewMission,
 };
 use crate::store::{
-    CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
-    ResultFilter, StoreError, view_json,
+    BatchCancel, BatchSummary, CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob,
+    MissionStore, ProgressAck, ResultFilter, RetrySource, StoreError, view_json,
 };
 
 /// The longest a queued or running mission is kept (bounds staleness from writers in
@@ -308,6 +308,42 @@ impl MissionStore for CachedStore {
 
     fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
         self.inner.batch(id)
+    }
+
+    fn sweep_results(
+        &self,
+        id: Uuid,
+    ) -> BoxFuture<'_, Result<Vec<(u32, MissionResult)>, StoreError>> {
+        self.inner.sweep_results(id)
+    }
+
+    fn batches<'a>(
+        &'a self,
+        kind: Option<&'a str>,
+    ) -> BoxFuture<'a, Result<Vec<BatchSummary>, StoreError>> {
+        self.inner.batches(kind)
+    }
+
+    /// Many missions change at once: everything kept is dropped.
+    fn cancel_batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchCancel>, StoreError>> {
+        Box::pin(async move {
+            let out = self.inner.cancel_batch(id).await;
+            self.forget_all();
+            out
+        })
+    }
+
+    fn retry_sources(&self, id: Uuid) -> BoxFuture<'_, Result<Vec<RetrySource>, StoreError>> {
+        self.inner.retry_sources(id)
+    }
+
+    fn annotate_batch<'a>(
+        &'a self,
+        id: Uuid,
+        tags: Option<&'a [String]>,
+        note: Option<&'a str>,
+    ) -> BoxFuture<'a, Result<bool, StoreError>> {
+        self.inner.annotate_batch(id, tags, note)
     }
 
     fn insert_scenario<'a>(

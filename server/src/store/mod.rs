@@ -47,7 +47,7 @@ pub use postgres::LeasePolicy;
 
 use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
-    MissionView, NewBatch, NewMission,
+    MissionView, NewBatch, NewMission, StatusCounts,
 };
 
 /// What can go wrong in the store.
@@ -70,6 +70,9 @@ pub enum StoreError {
     /// The database stayed locked beyond the busy timeout (temporary: retry).
     #[error("database busy: {0}")]
     Busy(BackendError),
+    /// The batch changed while a request was being planned on it (retry the request).
+    #[error("conflict: {0}")]
+    Conflict(String),
     /// Any other database error.
     #[error("database error: {0}")]
     Db(BackendError),
@@ -161,6 +164,45 @@ pub struct Completion {
     pub result: MissionResult,
     /// Its frames and events.
     pub frames: FramesBlob,
+}
+
+/// A batch or sweep in a listing.
+#[derive(Debug, Clone)]
+pub struct BatchSummary {
+    /// Id.
+    pub id: Uuid,
+    /// `batch` or `sweep`.
+    pub kind: String,
+    /// Unix ms.
+    pub created_at: i64,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+    /// Missions that count, by status (retried attempts not counted).
+    pub counts: StatusCounts,
+}
+
+/// What cancelling a batch did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct BatchCancel {
+    /// Queued missions cancelled.
+    pub cancelled: u64,
+    /// Running missions asked to stop (they end `cancelled` within a progress report).
+    pub stopping: u64,
+}
+
+/// A failed or cancelled mission to run again.
+#[derive(Debug, Clone)]
+pub struct RetrySource {
+    /// The attempt.
+    pub id: Uuid,
+    /// Its request.
+    pub spec: MissionSpec,
+    /// Its inline scenario.
+    pub scenario_spec: Option<Scenario>,
+    /// Its sweep point.
+    pub sweep_point: Option<u32>,
 }
 
 /// Which stored results a comparison uses.
@@ -289,6 +331,33 @@ pub trait MissionStore: Send + Sync + 'static {
     /// A batch and its missions in short.
     fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>>;
 
+    /// A sweep's finished results with their grid points.
+    fn sweep_results(
+        &self,
+        id: Uuid,
+    ) -> BoxFuture<'_, Result<Vec<(u32, MissionResult)>, StoreError>>;
+
+    /// Batches and sweeps (`kind`: only `batch` or only `sweep`), newest first.
+    fn batches<'a>(
+        &'a self,
+        kind: Option<&'a str>,
+    ) -> BoxFuture<'a, Result<Vec<BatchSummary>, StoreError>>;
+
+    /// Cancel a batch's queued missions and ask its running ones to stop; `None` when
+    /// there is no such batch.
+    fn cancel_batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchCancel>, StoreError>>;
+
+    /// A batch's failed and cancelled missions that no retry replaces yet, oldest first.
+    fn retry_sources(&self, id: Uuid) -> BoxFuture<'_, Result<Vec<RetrySource>, StoreError>>;
+
+    /// Replace a batch's tags and/or note; `false` when there is no such batch.
+    fn annotate_batch<'a>(
+        &'a self,
+        id: Uuid,
+        tags: Option<&'a [String]>,
+        note: Option<&'a str>,
+    ) -> BoxFuture<'a, Result<bool, StoreError>>;
+
     /// Store a custom scenario (already validated); `NameTaken` if the name exists.
     fn insert_scenario<'a>(
         &'a self,
@@ -341,6 +410,13 @@ pub async fn open(db: &DbLocation, leases: LeasePolicy) -> anyhow::Result<Arc<dy
 /// Anything else is [`StoreError::Db`].
 impl From<sqlx::Error> for StoreError {
     fn from(e: sqlx::Error) -> Self {
+        // The only unique key a client can race for is a retry's `retry_of`.
+        if let sqlx::Error::Database(d) = &e
+            && d.is_unique_violation()
+            && d.message().contains("retry_of")
+        {
+            return Self::Conflict("that mission was retried meanwhile".into());
+        }
         let busy = match &e {
             sqlx::Error::Io(_) | sqlx::Error::PoolTimedOut => true,
             sqlx::Error::Database(d) => {
@@ -449,6 +525,38 @@ macro_rules! forward_to_backend {
             }
             fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
                 Box::pin(self.do_batch(id))
+            }
+            fn sweep_results(
+                &self,
+                id: Uuid,
+            ) -> BoxFuture<'_, Result<Vec<(u32, MissionResult)>, StoreError>> {
+                Box::pin(self.do_sweep_results(id))
+            }
+            fn batches<'a>(
+                &'a self,
+                kind: Option<&'a str>,
+            ) -> BoxFuture<'a, Result<Vec<$crate::store::BatchSummary>, StoreError>> {
+                Box::pin(self.do_batches(kind))
+            }
+            fn cancel_batch(
+                &self,
+                id: Uuid,
+            ) -> BoxFuture<'_, Result<Option<$crate::store::BatchCancel>, StoreError>> {
+                Box::pin(self.do_cancel_batch(id))
+            }
+            fn retry_sources(
+                &self,
+                id: Uuid,
+            ) -> BoxFuture<'_, Result<Vec<$crate::store::RetrySource>, StoreError>> {
+                Box::pin(self.do_retry_sources(id))
+            }
+            fn annotate_batch<'a>(
+                &'a self,
+                id: Uuid,
+                tags: Option<&'a [String]>,
+                note: Option<&'a str>,
+            ) -> BoxFuture<'a, Result<bool, StoreError>> {
+                Box::pin(self.do_annotate_batch(id, tags, note))
             }
             fn insert_scenario<'a>(
                 &'a self,

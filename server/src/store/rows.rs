@@ -14,8 +14,8 @@ use sim_core::{MissionResult, Team};
 use sqlx::Row;
 use uuid::Uuid;
 
-use crate::domain::model::{MissionBrief, MissionPage, MissionRecord, MissionStatus};
-use crate::store::{Claim, ClaimedMission, FramesBlob, StoreError};
+use crate::domain::model::{MissionBrief, MissionPage, MissionRecord, MissionStatus, StoredSpec};
+use crate::store::{Claim, ClaimedMission, FramesBlob, RetrySource, StoreError};
 
 /// The columns of a mission row that [`record`] reads, in the backends' `SELECT` lists
 /// (a macro, for `concat!`: sqlx takes only static SQL).
@@ -162,6 +162,37 @@ pub(crate) fn brief(r: &impl StoredRow) -> Result<MissionBrief, StoreError> {
         status: status(&r.text("status")?)?,
         outcome: r.opt_text("outcome")?,
         mission_time_s: r.opt_real("mission_time_s")?,
+        point: r
+            .opt_int("sweep_point")?
+            .map(|p| u32::try_from(p).map_err(|e| corrupt("sweep_point", e)))
+            .transpose()?,
+        retry_of: r.opt_text("retry_of")?.as_deref().map(uuid).transpose()?,
+    })
+}
+
+/// A batch row's request, by its kind.
+pub(crate) fn stored_spec(kind: &str, request: &str) -> Result<StoredSpec, StoreError> {
+    match kind {
+        "batch" => Ok(StoredSpec::Batch(doc("batch", request)?)),
+        "sweep" => Ok(StoredSpec::Sweep(doc("sweep", request)?)),
+        other => Err(corrupt("batch kind", other)),
+    }
+}
+
+/// A failed or cancelled mission (`id, request, scenario_spec, sweep_point`).
+pub(crate) fn retry_source(r: &impl StoredRow) -> Result<RetrySource, StoreError> {
+    Ok(RetrySource {
+        id: uuid(&r.text("id")?)?,
+        spec: doc("request", &r.text("request")?)?,
+        scenario_spec: r
+            .opt_text("scenario_spec")?
+            .as_deref()
+            .map(|s| doc("scenario_spec", s))
+            .transpose()?,
+        sweep_point: r
+            .opt_int("sweep_point")?
+            .map(|p| u32::try_from(p).map_err(|e| corrupt("sweep_point", e)))
+            .transpose()?,
     })
 }
 

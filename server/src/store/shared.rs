@@ -265,28 +265,234 @@ macro_rules! shared_statements {
             }
 
             async fn do_batch(&self, id: Uuid) -> Result<Option<BatchRecord>, StoreError> {
-                let row = sqlx::query("SELECT request, created_at FROM batches WHERE id = $1")
-                    .bind(id.to_string())
-                    .fetch_optional(&self.pool)
-                    .await?;
+                let row = sqlx::query(
+                    "SELECT kind, request, created_at, mission_count, tags, note \
+                     FROM batches WHERE id = $1",
+                )
+                .bind(id.to_string())
+                .fetch_optional(&self.pool)
+                .await?;
                 let Some(row) = row else { return Ok(None) };
-                let request: String = row.try_get("request")?;
                 let found = sqlx::query(
-                    "SELECT id, scenario, team, detector, seed, status, outcome, mission_time_s \
-                     FROM missions WHERE batch_id = $1 ORDER BY seq",
+                    "SELECT id, scenario, team, detector, seed, status, outcome, mission_time_s, \
+                     sweep_point, retry_of FROM missions WHERE batch_id = $1 ORDER BY seq",
                 )
                 .bind(id.to_string())
                 .fetch_all(&self.pool)
                 .await?;
                 Ok(Some(BatchRecord {
                     id,
-                    request: $crate::store::rows::doc("batch", &request)?,
+                    request: $crate::store::rows::stored_spec(
+                        &row.try_get::<String, _>("kind")?,
+                        &row.try_get::<String, _>("request")?,
+                    )?,
                     created_at: row.try_get("created_at")?,
+                    mission_count: row.try_get("mission_count")?,
+                    tags: $crate::store::rows::doc("tags", &row.try_get::<String, _>("tags")?)?,
+                    note: row.try_get("note")?,
                     missions: found
                         .iter()
                         .map($crate::store::rows::brief)
                         .collect::<Result<_, _>>()?,
                 }))
+            }
+
+            /// A batch row written in an enqueue's transaction: inserted, or (`extends`)
+            /// updated if its mission count is still the one the plan read.
+            async fn write_batch(
+                tx: &mut sqlx::Transaction<'static, $db>,
+                b: &$crate::domain::model::NewBatch,
+                added: usize,
+            ) -> Result<(), StoreError> {
+                let request = $crate::store::rows::to_doc("batch", &b.request)?;
+                let tags = $crate::store::rows::to_doc("tags", &b.tags)?;
+                match b.extends {
+                    None => {
+                        sqlx::query(
+                            "INSERT INTO batches \
+                             (id, kind, request, mission_count, created_at, tags, note) \
+                             VALUES ($1, $2, $3, $4, $5, $6, $7)",
+                        )
+                        .bind(b.id.to_string())
+                        .bind(b.request.kind())
+                        .bind(request)
+                        .bind(added as i64)
+                        .bind(b.created_at)
+                        .bind(tags)
+                        .bind(&b.note)
+                        .execute(&mut **tx)
+                        .await?;
+                    }
+                    Some(seen) => {
+                        let n = sqlx::query(
+                            "UPDATE batches SET request = $2, mission_count = mission_count + $3 \
+                             WHERE id = $1 AND mission_count = $4",
+                        )
+                        .bind(b.id.to_string())
+                        .bind(request)
+                        .bind(added as i64)
+                        .bind(seen)
+                        .execute(&mut **tx)
+                        .await?
+                        .rows_affected();
+                        if n == 0 {
+                            return Err(StoreError::Conflict(
+                                "the batch changed meanwhile (another retry or extend); \
+                                 send the request again"
+                                    .into(),
+                            ));
+                        }
+                    }
+                }
+                Ok(())
+            }
+
+            async fn do_sweep_results(
+                &self,
+                id: Uuid,
+            ) -> Result<Vec<(u32, MissionResult)>, StoreError> {
+                let found = sqlx::query(
+                    "SELECT sweep_point, result FROM missions WHERE batch_id = $1 \
+                     AND status = 'succeeded' AND result IS NOT NULL \
+                     AND sweep_point IS NOT NULL ORDER BY seq",
+                )
+                .bind(id.to_string())
+                .fetch_all(&self.pool)
+                .await?;
+                found
+                    .iter()
+                    .map(|row| {
+                        let point: i64 = row.try_get("sweep_point")?;
+                        let result: String = row.try_get("result")?;
+                        Ok((
+                            u32::try_from(point)
+                                .map_err(|e| $crate::store::rows::corrupt("sweep_point", e))?,
+                            $crate::store::rows::doc("result", &result)?,
+                        ))
+                    })
+                    .collect()
+            }
+
+            async fn do_batches(
+                &self,
+                kind: Option<&str>,
+            ) -> Result<Vec<$crate::store::BatchSummary>, StoreError> {
+                let rows = sqlx::query(
+                    "SELECT id, kind, created_at, tags, note FROM batches \
+                     WHERE (CAST($1 AS TEXT) IS NULL OR kind = $1) ORDER BY created_at DESC, id DESC",
+                )
+                .bind(kind)
+                .fetch_all(&self.pool)
+                .await?;
+                let counts = sqlx::query(
+                    "SELECT m.batch_id, m.status, COUNT(*) AS n FROM missions m \
+                     WHERE m.batch_id IS NOT NULL \
+                     AND NOT EXISTS (SELECT 1 FROM missions r WHERE r.retry_of = m.id) \
+                     GROUP BY m.batch_id, m.status",
+                )
+                .fetch_all(&self.pool)
+                .await?;
+                let mut by_batch: std::collections::HashMap<String, $crate::domain::model::StatusCounts> =
+                    Default::default();
+                for c in &counts {
+                    let status = $crate::store::rows::status(&c.try_get::<String, _>("status")?)?;
+                    let n: i64 = c.try_get("n")?;
+                    let e = by_batch.entry(c.try_get("batch_id")?).or_default();
+                    *e.slot(status) += n as usize;
+                }
+                rows.iter()
+                    .map(|row| {
+                        let id: String = row.try_get("id")?;
+                        Ok($crate::store::BatchSummary {
+                            counts: by_batch.remove(&id).unwrap_or_default(),
+                            id: $crate::store::rows::uuid(&id)?,
+                            kind: row.try_get("kind")?,
+                            created_at: row.try_get("created_at")?,
+                            tags: $crate::store::rows::doc(
+                                "tags",
+                                &row.try_get::<String, _>("tags")?,
+                            )?,
+                            note: row.try_get("note")?,
+                        })
+                    })
+                    .collect()
+            }
+
+            async fn do_cancel_batch(
+                &self,
+                id: Uuid,
+            ) -> Result<Option<$crate::store::BatchCancel>, StoreError> {
+                let mut tx = self.begin_write().await?;
+                let found: Option<String> = sqlx::query_scalar(concat!(
+                    "SELECT id FROM batches WHERE id = $1",
+                    $row_lock
+                ))
+                .bind(id.to_string())
+                .fetch_optional(&mut *tx)
+                .await?;
+                if found.is_none() {
+                    return Ok(None);
+                }
+                let cancelled = sqlx::query(
+                    "UPDATE missions SET status = 'cancelled', finished_at = $2, \
+                     cancel_requested = 1 WHERE batch_id = $1 AND status = 'queued'",
+                )
+                .bind(id.to_string())
+                .bind($crate::domain::model::now_ms())
+                .execute(&mut *tx)
+                .await?
+                .rows_affected();
+                let stopping = sqlx::query(
+                    "UPDATE missions SET cancel_requested = 1 \
+                     WHERE batch_id = $1 AND status = 'running'",
+                )
+                .bind(id.to_string())
+                .execute(&mut *tx)
+                .await?
+                .rows_affected();
+                tx.commit().await?;
+                Ok(Some($crate::store::BatchCancel {
+                    cancelled,
+                    stopping,
+                }))
+            }
+
+            async fn do_retry_sources(
+                &self,
+                id: Uuid,
+            ) -> Result<Vec<$crate::store::RetrySource>, StoreError> {
+                let found = sqlx::query(
+                    "SELECT m.id, m.request, m.scenario_spec, m.sweep_point FROM missions m \
+                     WHERE m.batch_id = $1 AND m.status IN ('failed', 'cancelled') \
+                     AND NOT EXISTS (SELECT 1 FROM missions r WHERE r.retry_of = m.id) \
+                     ORDER BY m.seq",
+                )
+                .bind(id.to_string())
+                .fetch_all(&self.pool)
+                .await?;
+                found.iter().map($crate::store::rows::retry_source).collect()
+            }
+
+            async fn do_annotate_batch(
+                &self,
+                id: Uuid,
+                tags: Option<&[String]>,
+                note: Option<&str>,
+            ) -> Result<bool, StoreError> {
+                let tags = tags
+                    .map(|t| $crate::store::rows::to_doc("tags", &t))
+                    .transpose()?;
+                let n = sqlx::query(
+                    "UPDATE batches SET tags = COALESCE($2, tags), note = COALESCE($3, note) \
+                     WHERE id = $1",
+                )
+                .bind(id.to_string())
+                .bind(tags)
+                .bind(note)
+                .execute(&self.pool)
+                .await?
+                .rows_affected();
+                Ok(n > 0)
             }
 
             async fn do_insert_scenario(&self, scenario: &Scenario) -> Result<(), StoreError> {

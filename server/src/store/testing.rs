@@ -23,6 +23,8 @@ pub fn new_mission(priority: i64, seed: u64) -> NewMission {
     )
     .expect("fixed valid options");
     NewMission {
+        sweep_point: None,
+        retry_of: None,
         id: Uuid::now_v7(),
         batch_id: None,
         priority,

@@ -388,6 +388,7 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
                     }
                     tracing::info!(mission = %id, outcome = %outcome, sim_s = r.sim_time_s, wall_s = r.wall_time_s, "mission finished");
                     publish_final(state, id).await;
+                    grow_adaptive_batch(state, id).await;
                 }
                 Ok(false) => {
                     tracing::warn!(mission = %id, "claim lost before the result was stored; result dropped");
@@ -436,6 +437,32 @@ async fn finish_failed(state: &AppState, job: &ClaimedMission, msg: &str) {
             tracing::error!(mission = %id, error = %e, "storing the failure failed");
             state.hub.close(id);
         }
+    }
+}
+
+/// After mission `id` ended: if its batch runs until a precision is reached, add seeds
+/// when due (see [`crate::domain::control`]). A failure is logged; the batch can be
+/// extended by hand.
+async fn grow_adaptive_batch(state: &AppState, id: Uuid) {
+    let Ok(Some(m)) = state.store.mission(id).await else {
+        return;
+    };
+    let Some(batch) = m.batch_id else { return };
+    match crate::domain::control::after_mission(
+        state.store.as_ref(),
+        &state.adaptive,
+        batch,
+        state.config.queue_capacity,
+    )
+    .await
+    {
+        Ok(0) => {}
+        Ok(n) => {
+            tracing::info!(%batch, queued = n, "precision not reached yet: seeds added");
+            state.metrics.accepted.inc_by(n as u64);
+            state.workers.wake();
+        }
+        Err(e) => tracing::warn!(%batch, error = %e, "adding seeds to an adaptive batch failed"),
     }
 }
 

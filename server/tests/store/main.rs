@@ -11,7 +11,7 @@ use std::collections::HashSet;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use sar_server::domain::model::{MissionFilter, MissionStatus, NewMission};
+use sar_server::domain::model::{MissionFilter, MissionStatus, NewBatch, NewMission, StoredSpec};
 use sar_server::store::postgres::{LeasePolicy, PgStore};
 use sar_server::store::sqlite::SqliteStore;
 use sar_server::store::testing::{completion, new_mission};
@@ -256,8 +256,11 @@ async fn pages_filters_batches_and_scenarios() {
         };
         let batch = sar_server::domain::model::NewBatch {
             id: batch_id,
-            request,
+            request: StoredSpec::Batch(request),
             created_at: 1,
+            tags: vec!["a".into()],
+            note: String::new(),
+            extends: None,
         };
         s.enqueue(Some(&batch), &missions, 100).await.unwrap();
         s.enqueue(None, &[new_mission(1, 99)], 100).await.unwrap();
@@ -320,6 +323,152 @@ async fn pages_filters_batches_and_scenarios() {
         ));
         assert_eq!(s.scenario("custom-a").await.unwrap().as_ref(), Some(&sc));
         assert_eq!(s.scenarios().await.unwrap().len(), 1);
+    }
+}
+
+/// A stored batch spec of `seeds` (scenario-1, `uav_ugv`).
+fn batch_spec(seeds: &[u64]) -> StoredSpec {
+    let spec = serde_json::from_value(serde_json::json!({
+        "scenarios": ["scenario-1"], "teams": ["uav_ugv"], "detector": "frame",
+        "ugv_start": "on_report", "noise": false, "time_limit_s": 1.0,
+        "frame_rate_hz": 10.0, "radio": {}, "seeds": seeds
+    }))
+    .expect("batch spec fixture");
+    StoredSpec::Batch(spec)
+}
+
+/// Batch control on both backends: cancel takes the queued and flags the running, a
+/// retry is a new row naming its attempt (once), an extension is refused when the batch
+/// changed since it was read, tags and note are replaced, sweep points read back.
+#[tokio::test]
+async fn batch_control_cancel_retry_extend_annotate() {
+    for b in backends().await {
+        let s = &b.store;
+        let id = Uuid::now_v7();
+        let missions: Vec<NewMission> = (0..3)
+            .map(|seed| NewMission {
+                batch_id: Some(id),
+                sweep_point: Some(seed as u32),
+                ..new_mission(0, seed)
+            })
+            .collect();
+        let batch = NewBatch {
+            id,
+            request: batch_spec(&[0, 1, 2]),
+            created_at: 1,
+            tags: vec!["x".into()],
+            note: "first".into(),
+            extends: None,
+        };
+        s.enqueue(Some(&batch), &missions, 100).await.unwrap();
+        let running = s.claim("w").await.unwrap().unwrap();
+        let done = s.cancel_batch(id).await.unwrap().expect("batch exists");
+        assert_eq!((done.cancelled, done.stopping), (2, 1), "{}", b.name);
+        assert!(s.cancel_batch(Uuid::now_v7()).await.unwrap().is_none());
+        let ack = s.report_progress(&running.claim, 0.1).await.unwrap();
+        assert!(ack.cancel_requested && ack.owned, "{}", b.name);
+        s.finish(&running.claim, &completion(running.claim.id))
+            .await
+            .unwrap();
+        let points: Vec<u32> = s
+            .sweep_results(id)
+            .await
+            .unwrap()
+            .iter()
+            .map(|(p, _)| *p)
+            .collect();
+        assert_eq!(
+            points,
+            vec![0],
+            "{}: the finished one, at its point",
+            b.name
+        );
+
+        let sources = s.retry_sources(id).await.unwrap();
+        assert_eq!(sources.len(), 2, "{}: the two cancelled", b.name);
+        let rec = s.batch(id).await.unwrap().unwrap();
+        assert_eq!(
+            (rec.mission_count, rec.tags.clone()),
+            (3, vec!["x".to_string()])
+        );
+        let retries: Vec<NewMission> = sources
+            .iter()
+            .map(|src| NewMission {
+                batch_id: Some(id),
+                retry_of: Some(src.id),
+                sweep_point: src.sweep_point,
+                ..new_mission(0, src.spec.seed)
+            })
+            .collect();
+        let again = NewBatch {
+            extends: Some(rec.mission_count),
+            ..batch.clone()
+        };
+        s.enqueue(Some(&again), &retries, 100).await.unwrap();
+        assert!(s.retry_sources(id).await.unwrap().is_empty(), "{}", b.name);
+        // The same plan again: the batch changed since it was read.
+        let stale = s.enqueue(Some(&again), &[new_mission(0, 7)], 100).await;
+        assert!(
+            matches!(stale, Err(StoreError::Conflict(_))),
+            "{}: {stale:?}",
+            b.name
+        );
+        // A second retry of one attempt is refused by the database itself.
+        let fresh = NewBatch {
+            extends: Some(5),
+            ..batch.clone()
+        };
+        let twice = NewMission {
+            retry_of: retries[0].retry_of,
+            ..retries[0].clone()
+        };
+        let twice = NewMission {
+            id: Uuid::now_v7(),
+            ..twice
+        };
+        let dup = s.enqueue(Some(&fresh), &[twice], 100).await;
+        assert!(
+            matches!(dup, Err(StoreError::Conflict(_))),
+            "{}: {dup:?}",
+            b.name
+        );
+        let rec = s.batch(id).await.unwrap().unwrap();
+        assert_eq!(rec.mission_count, 5, "{}", b.name);
+        assert_eq!(
+            rec.missions.iter().filter(|m| m.retry_of.is_some()).count(),
+            2,
+            "{}",
+            b.name
+        );
+        assert_eq!(rec.missions[1].point, Some(1), "{}", b.name);
+
+        assert!(
+            s.annotate_batch(id, Some(&["y".into(), "z".into()]), None)
+                .await
+                .unwrap()
+        );
+        assert!(s.annotate_batch(id, None, Some("second")).await.unwrap());
+        assert!(
+            !s.annotate_batch(Uuid::now_v7(), None, Some("n"))
+                .await
+                .unwrap()
+        );
+        let listed = s.batches(Some("batch")).await.unwrap();
+        assert_eq!(listed.len(), 1, "{}", b.name);
+        assert_eq!(listed[0].tags, vec!["y".to_string(), "z".to_string()]);
+        assert_eq!(listed[0].note, "second");
+        // Retried attempts are not counted: 1 finished, 2 queued retries.
+        assert_eq!(
+            (
+                listed[0].counts.finished,
+                listed[0].counts.queued,
+                listed[0].counts.cancelled
+            ),
+            (1, 2, 0),
+            "{}",
+            b.name
+        );
+        assert!(s.batches(Some("sweep")).await.unwrap().is_empty());
     }
 }
 

@@ -536,3 +536,38 @@ pub(crate) mod tests {
         assert!(json["slam_ugv"]["mission_time_s"]["mean"].is_null());
     }
 }
+
+/// The 95 % Wilson score interval of a proportion `successes / n` (null when `n` is 0):
+/// unlike the normal approximation it stays in [0, 1] and is not empty at 0 or n.
+pub fn wilson(successes: usize, n: usize) -> Option<[f64; 2]> {
+    if n == 0 {
+        return None;
+    }
+    let (z, n) = (survival::z(), n as f64);
+    let p = successes as f64 / n;
+    let denom = 1.0 + z * z / n;
+    let centre = (p + z * z / (2.0 * n)) / denom;
+    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
+    Some([(centre - half).max(0.0), (centre + half).min(1.0)])
+}
+
+#[cfg(test)]
+mod wilson_tests {
+    use super::wilson;
+
+    #[test]
+    fn wilson_matches_the_published_example_and_the_edges() {
+        // Newcombe (1998), Statistics in Medicine 17:857, example 81/263: 0.2553 to 0.3662.
+        let [lo, hi] = wilson(81, 263).unwrap();
+        assert!(
+            (lo - 0.2553).abs() < 5e-5 && (hi - 0.3662).abs() < 5e-5,
+            "{lo} {hi}"
+        );
+        // Hand-computed: 0/10 → [0, 0.2775], 5/10 → [0.2366, 0.7634].
+        let [lo, hi] = wilson(0, 10).unwrap();
+        assert!(lo.abs() < 1e-12 && (hi - 0.27753).abs() < 1e-5, "{lo} {hi}");
+        let [lo, hi] = wilson(5, 10).unwrap();
+        assert!((lo - 0.23659).abs() < 1e-5 && (hi - 0.76341).abs() < 1e-5);
+        assert_eq!(wilson(0, 0), None);
+    }
+}

@@ -70,7 +70,7 @@ pub struct KmStep {
 }
 
 /// Two-sided normal quantile of [`CONFIDENCE`] (1.95996…).
-fn z() -> f64 {
+pub(crate) fn z() -> f64 {
     Normal::standard().inverse_cdf(1.0 - (1.0 - CONFIDENCE) / 2.0)
 }
 

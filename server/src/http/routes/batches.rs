@@ -1,4 +1,6 @@
-//! `/api/batches…`: many seeds × scenarios × teams in one request, and their comparison.
+//! `/api/batches…`: many seeds × scenarios × teams in one request, their comparison, and
+//! batch control (cancel, retry, extend, tags and note), which sweeps share (the
+//! `kind`-generic handlers here serve `/api/sweeps/{id}/…` too).
 
 use axum::Json;
 use axum::extract::{Path, State};
@@ -9,15 +11,17 @@ use uuid::Uuid;
 
 use crate::AppState;
 use crate::domain::comparisons::compare;
+use crate::domain::control::{self, AnnotateRequest, ExtendRequest, Queued};
 use crate::domain::model::{
-    BatchRequest, BatchSpec, BatchView, MissionBrief, MissionStatus, rfc3339,
+    BatchRequest, BatchSpec, BatchView, MissionBrief, NewBatch, NewMission, StatusCounts,
+    StoredSpec, rfc3339,
 };
 use crate::domain::plan;
 use crate::http::error::AppError;
-use crate::http::extract::{ApiJson, parse_id};
+use crate::http::extract::{ApiJson, QueryParams, parse_id};
 use crate::http::routes::ensure_accepting;
 use crate::http::routes::missions::enqueue_error;
-use crate::store::ResultFilter;
+use crate::store::{BatchCancel, ResultFilter};
 
 /// `POST /api/batches` answer.
 #[derive(Serialize)]
@@ -28,10 +32,30 @@ pub struct BatchAccepted {
     pub created_at: String,
     /// The normalised request.
     pub request: BatchSpec,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
     /// Number of missions.
     pub mission_count: usize,
     /// Its missions (all `queued`).
     pub missions: Vec<MissionBrief>,
+}
+
+/// Queue `missions` (with their batch row), or the error the store gave.
+pub(crate) async fn queue(
+    state: &AppState,
+    batch: &NewBatch,
+    missions: &[NewMission],
+) -> Result<(), AppError> {
+    state
+        .store
+        .enqueue(Some(batch), missions, state.config.queue_capacity)
+        .await
+        .map_err(|e| enqueue_error(state, e))?;
+    state.metrics.accepted.inc_by(missions.len() as u64);
+    state.workers.wake();
+    Ok(())
 }
 
 /// `POST /api/batches` → 202 + `Location`.
@@ -42,31 +66,18 @@ pub async fn create(
     ensure_accepting(&state)?;
     let (batch, missions) =
         plan::build_batch(state.store.as_ref(), state.config.frame_rate, req).await?;
-    state
-        .store
-        .enqueue(Some(&batch), &missions, state.config.queue_capacity)
-        .await
-        .map_err(|e| enqueue_error(&state, e))?;
-    state.metrics.accepted.inc_by(missions.len() as u64);
-    state.workers.wake();
+    queue(&state, &batch, &missions).await?;
+    let StoredSpec::Batch(request) = batch.request else {
+        unreachable!("build_batch plans a batch")
+    };
     let body = BatchAccepted {
         id: batch.id,
         created_at: rfc3339(batch.created_at),
         mission_count: missions.len(),
-        missions: missions
-            .iter()
-            .map(|m| MissionBrief {
-                id: m.id,
-                scenario: m.spec.scenario.clone(),
-                team: m.spec.team,
-                detector: m.spec.detector,
-                seed: m.spec.seed,
-                status: MissionStatus::Queued,
-                outcome: None,
-                mission_time_s: None,
-            })
-            .collect(),
-        request: batch.request,
+        missions: missions.iter().map(MissionBrief::queued).collect(),
+        request,
+        tags: batch.tags,
+        note: batch.note,
     };
     Ok((
         StatusCode::ACCEPTED,
@@ -82,11 +93,10 @@ pub async fn get(
     Path(id): Path<String>,
 ) -> Result<Json<BatchView>, AppError> {
     let id = parse_id(&id)?;
-    let batch = state
-        .store
-        .batch(id)
-        .await?
-        .ok_or_else(|| AppError::NotFound(format!("no batch {id}")))?;
+    let batch = control::require_batch(state.store.as_ref(), id, "batch").await?;
+    let StoredSpec::Batch(spec) = batch.request.clone() else {
+        unreachable!("require_batch checked the kind")
+    };
     let results = state
         .store
         .results(&ResultFilter {
@@ -94,5 +104,214 @@ pub async fn get(
             ..Default::default()
         })
         .await?;
-    Ok(Json(BatchView::new(batch, compare(results))))
+    let precision = control::batch_precision(&spec, &results);
+    Ok(Json(BatchView::new(
+        batch,
+        spec,
+        compare(results),
+        precision,
+    )))
+}
+
+/// One batch or sweep in a listing.
+#[derive(Serialize)]
+pub struct BatchListItem {
+    /// Id.
+    pub id: Uuid,
+    /// `batch` or `sweep`.
+    pub kind: String,
+    /// RFC 3339.
+    pub created_at: String,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+    /// Missions that count.
+    pub mission_count: usize,
+    /// Those by status.
+    pub counts: StatusCounts,
+    /// Ended / all.
+    pub progress: f64,
+    /// All ended.
+    pub done: bool,
+}
+
+/// `GET /api/batches` (and `/api/sweeps`) body.
+#[derive(Serialize)]
+pub struct BatchList {
+    /// Newest first.
+    pub items: Vec<BatchListItem>,
+}
+
+/// The batches of `kind`, newest first, those carrying the `tag` query parameter only.
+pub(crate) async fn list_kind(
+    state: &AppState,
+    q: &QueryParams,
+    kind: &str,
+) -> Result<Json<BatchList>, AppError> {
+    q.check(&["tag"])?;
+    let tag = q.get("tag");
+    let items = state
+        .store
+        .batches(Some(kind))
+        .await?
+        .into_iter()
+        .filter(|b| tag.is_none_or(|t| b.tags.iter().any(|x| x == t)))
+        .map(|b| BatchListItem {
+            id: b.id,
+            kind: b.kind,
+            created_at: rfc3339(b.created_at),
+            tags: b.tags,
+            note: b.note,
+            mission_count: b.counts.total(),
+            progress: b.counts.progress(),
+            done: b.counts.ended() == b.counts.total(),
+            counts: b.counts,
+        })
+        .collect();
+    Ok(Json(BatchList { items }))
+}
+
+/// `GET /api/batches?tag=`.
+pub async fn list(
+    State(state): State<AppState>,
+    q: QueryParams,
+) -> Result<Json<BatchList>, AppError> {
+    list_kind(&state, &q, "batch").await
+}
+
+/// `POST …/{id}/cancel` of `kind`.
+pub(crate) async fn cancel_kind(
+    state: &AppState,
+    id: &str,
+    kind: &str,
+) -> Result<Json<BatchCancel>, AppError> {
+    let id = parse_id(id)?;
+    control::require_batch(state.store.as_ref(), id, kind).await?;
+    let done = state
+        .store
+        .cancel_batch(id)
+        .await?
+        .ok_or_else(|| AppError::NotFound(format!("no {kind} {id}")))?;
+    // Running missions of this process stop at once rather than at their next report.
+    if done.stopping > 0
+        && let Ok(Some(batch)) = state.store.batch(id).await
+    {
+        for m in batch.missions {
+            state.workers.signal_cancel(m.id);
+        }
+    }
+    Ok(Json(done))
+}
+
+/// `POST /api/batches/{id}/cancel`.
+pub async fn cancel(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<BatchCancel>, AppError> {
+    cancel_kind(&state, &id, "batch").await
+}
+
+/// `POST …/{id}/retry` of `kind` → 202.
+pub(crate) async fn retry_kind(
+    state: &AppState,
+    id: &str,
+    kind: &str,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    ensure_accepting(state)?;
+    let id = parse_id(id)?;
+    let batch = control::require_batch(state.store.as_ref(), id, kind).await?;
+    let (nb, missions) = control::plan_retry(state.store.as_ref(), &batch).await?;
+    queue(state, &nb, &missions).await?;
+    Ok((
+        StatusCode::ACCEPTED,
+        Json(Queued {
+            queued: missions.len(),
+            seeds: Vec::new(),
+        }),
+    ))
+}
+
+/// `POST /api/batches/{id}/retry`.
+pub async fn retry(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    retry_kind(&state, &id, "batch").await
+}
+
+/// `POST …/{id}/extend` of `kind` → 202.
+pub(crate) async fn extend_kind(
+    state: &AppState,
+    id: &str,
+    kind: &str,
+    req: ExtendRequest,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    ensure_accepting(state)?;
+    let id = parse_id(id)?;
+    let batch = control::require_batch(state.store.as_ref(), id, kind).await?;
+    let before = batch.request.seeds().len();
+    let (nb, missions) = control::plan_extend(state.store.as_ref(), &batch, req).await?;
+    queue(state, &nb, &missions).await?;
+    Ok((
+        StatusCode::ACCEPTED,
+        Json(Queued {
+            queued: missions.len(),
+            seeds: nb.request.seeds()[before..].to_vec(),
+        }),
+    ))
+}
+
+/// `POST /api/batches/{id}/extend`.
+pub async fn extend(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiJson(req): ApiJson<ExtendRequest>,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    extend_kind(&state, &id, "batch", req).await
+}
+
+/// Tags and note after a `PATCH`.
+#[derive(Serialize)]
+pub struct Annotations {
+    /// Id.
+    pub id: Uuid,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+}
+
+/// `PATCH …/{id}` of `kind`.
+pub(crate) async fn annotate_kind(
+    state: &AppState,
+    id: &str,
+    kind: &str,
+    req: AnnotateRequest,
+) -> Result<Json<Annotations>, AppError> {
+    let id = parse_id(id)?;
+    let (tags, note) = control::annotations(req)?;
+    control::require_batch(state.store.as_ref(), id, kind).await?;
+    if !state
+        .store
+        .annotate_batch(id, tags.as_deref(), note.as_deref())
+        .await?
+    {
+        return Err(AppError::NotFound(format!("no {kind} {id}")));
+    }
+    let b = control::require_batch(state.store.as_ref(), id, kind).await?;
+    Ok(Json(Annotations {
+        id,
+        tags: b.tags,
+        note: b.note,
+    }))
+}
+
+/// `PATCH /api/batches/{id}`.
+pub async fn annotate(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiJson(req): ApiJson<AnnotateRequest>,
+) -> Result<Json<Annotations>, AppError> {
+    annotate_kind(&state, &id, "batch", req).await
 }

@@ -10,6 +10,7 @@ pub mod live;
 pub mod missions;
 pub mod ops;
 pub mod scenarios;
+pub mod sweeps;
 
 /// Refuse new work while shutting down (503).
 pub(crate) fn ensure_accepting(state: &AppState) -> Result<(), AppError> {

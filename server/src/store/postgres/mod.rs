@@ -204,26 +204,19 @@ impl PgStore {
             return Err(StoreError::QueueFull { depth, capacity });
         }
         if let Some(b) = batch {
-            sqlx::query(
-                "INSERT INTO batches (id, request, mission_count, created_at) VALUES ($1, $2, $3, $4)",
-            )
-            .bind(b.id.to_string())
-            .bind(to_doc("batch", &b.request)?)
-            .bind(missions.len() as i64)
-            .bind(b.created_at)
-            .execute(&mut *tx)
-            .await?;
+            Self::write_batch(&mut tx, b, missions.len()).await?;
         }
         sqlx::query(
             "INSERT INTO missions (id, batch_id, priority, status, scenario, team, detector, \
-             seed, request, scenario_spec, time_limit_s, created_at) \
+             seed, request, scenario_spec, time_limit_s, created_at, sweep_point, retry_of) \
              SELECT id, batch_id, priority, 'queued', scenario, team, detector, seed, request, \
-                    scenario_spec, time_limit_s, created_at \
+                    scenario_spec, time_limit_s, created_at, sweep_point, retry_of \
              FROM UNNEST($1::TEXT[], $2::TEXT[], $3::BIGINT[], $4::TEXT[], $5::TEXT[], \
                          $6::TEXT[], $7::BIGINT[], $8::TEXT[], $9::TEXT[], \
-                         $10::DOUBLE PRECISION[], $11::BIGINT[]) WITH ORDINALITY \
+                         $10::DOUBLE PRECISION[], $11::BIGINT[], $12::BIGINT[], $13::TEXT[]) \
+                  WITH ORDINALITY \
                   AS m(id, batch_id, priority, scenario, team, detector, seed, request, \
-                       scenario_spec, time_limit_s, created_at, ord) \
+                       scenario_spec, time_limit_s, created_at, sweep_point, retry_of, ord) \
              ORDER BY ord",
         )
         .bind(cols.id)
@@ -237,6 +230,8 @@ impl PgStore {
         .bind(cols.scenario_spec)
         .bind(cols.time_limit_s)
         .bind(cols.created_at)
+        .bind(cols.sweep_point)
+        .bind(cols.retry_of)
         .execute(&mut *tx)
         .await?;
         if let Some(first) = missions.first() {
@@ -470,6 +465,8 @@ struct MissionColumns {
     scenario_spec: Vec<Option<String>>,
     time_limit_s: Vec<f64>,
     created_at: Vec<i64>,
+    sweep_point: Vec<Option<i64>>,
+    retry_of: Vec<Option<String>>,
 }
 
 impl MissionColumns {
@@ -486,6 +483,8 @@ impl MissionColumns {
             scenario_spec: Vec::with_capacity(n),
             time_limit_s: Vec::with_capacity(n),
             created_at: Vec::with_capacity(n),
+            sweep_point: Vec::with_capacity(n),
+            retry_of: Vec::with_capacity(n),
         }
     }
 
@@ -507,6 +506,8 @@ impl MissionColumns {
         );
         self.time_limit_s.push(m.spec.time_limit_s);
         self.created_at.push(m.created_at);
+        self.sweep_point.push(m.sweep_point.map(i64::from));
+        self.retry_of.push(m.retry_of.map(|r| r.to_string()));
         Ok(())
     }
 }

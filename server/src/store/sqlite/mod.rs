@@ -134,16 +134,7 @@ impl SqliteStore {
             return Err(StoreError::QueueFull { depth, capacity });
         }
         if let Some(b) = batch {
-            let request = serde_json::to_string(&b.request).map_err(|e| corrupt("batch", e))?;
-            sqlx::query(
-                "INSERT INTO batches (id, request, mission_count, created_at) VALUES (?1, ?2, ?3, ?4)",
-            )
-            .bind(b.id.to_string())
-            .bind(request)
-            .bind(missions.len() as i64)
-            .bind(b.created_at)
-            .execute(&mut *tx)
-            .await?;
+            Self::write_batch(&mut tx, b, missions.len()).await?;
         }
         for m in missions {
             let request = serde_json::to_string(&m.spec).map_err(|e| corrupt("request", e))?;
@@ -155,8 +146,8 @@ impl SqliteStore {
                 .map_err(|e| corrupt("scenario_spec", e))?;
             sqlx::query(
                 "INSERT INTO missions (id, batch_id, priority, status, scenario, team, detector, \
-                 seed, request, scenario_spec, time_limit_s, created_at) \
-                 VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)",
+                 seed, request, scenario_spec, time_limit_s, created_at, sweep_point, retry_of) \
+                 VALUES (?1, ?2, ?3, 'queued', ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)",
             )
             .bind(m.id.to_string())
             .bind(m.batch_id.map(|b| b.to_string()))
@@ -170,6 +161,8 @@ impl SqliteStore {
             .bind(spec)
             .bind(m.spec.time_limit_s)
             .bind(m.created_at)
+            .bind(m.sweep_point.map(i64::from))
+            .bind(m.retry_of.map(|r| r.to_string()))
             .execute(&mut *tx)
             .await?;
         }

@@ -1,0 +1,188 @@
+//! `/api/sweeps…`: parameter sweeps (see [`crate::domain::sweeps`]), their grid
+//! statistics and CSV, and the batch control they share with batches.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+
+use crate::AppState;
+use crate::domain::comparisons::{ComparisonGroup, compare};
+use crate::domain::control::{self, AnnotateRequest, ExtendRequest, Queued};
+use crate::domain::model::{StoredSpec, rfc3339};
+use crate::domain::sweeps::{self, SweepPreview, SweepRequest, SweepView};
+use crate::http::error::AppError;
+use crate::http::extract::{ApiJson, QueryParams, parse_id};
+use crate::http::routes::batches::{
+    Annotations, BatchList, annotate_kind, cancel_kind, extend_kind, list_kind, queue, retry_kind,
+};
+use crate::http::routes::ensure_accepting;
+use crate::http::routes::missions::csv_response;
+use crate::store::BatchCancel;
+
+/// `POST /api/sweeps` answer.
+#[derive(Serialize)]
+pub struct SweepAccepted {
+    /// Sweep id.
+    pub id: uuid::Uuid,
+    /// RFC 3339.
+    pub created_at: String,
+    /// Missions queued.
+    pub mission_count: usize,
+    /// Grid points.
+    pub point_count: usize,
+    /// The normalised request.
+    pub request: sweeps::SweepSpec,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+}
+
+/// `POST /api/sweeps` → 202 + `Location`: expanded, checked and queued in one
+/// transaction.
+pub async fn create(
+    State(state): State<AppState>,
+    ApiJson(req): ApiJson<SweepRequest>,
+) -> Result<Response, AppError> {
+    ensure_accepting(&state)?;
+    let plan = sweeps::build_sweep(state.store.as_ref(), state.config.frame_rate, req).await?;
+    queue(&state, &plan.batch, &plan.missions).await?;
+    let body = SweepAccepted {
+        id: plan.batch.id,
+        created_at: rfc3339(plan.batch.created_at),
+        mission_count: plan.missions.len(),
+        point_count: plan.points.len(),
+        request: plan.spec,
+        tags: plan.batch.tags,
+        note: plan.batch.note,
+    };
+    Ok((
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, format!("/api/sweeps/{}", body.id))],
+        Json(body),
+    )
+        .into_response())
+}
+
+/// `POST /api/sweeps/preview`: what the body would expand into; nothing is queued.
+pub async fn preview(
+    State(state): State<AppState>,
+    ApiJson(req): ApiJson<SweepRequest>,
+) -> Result<Json<SweepPreview>, AppError> {
+    let plan = sweeps::build_sweep(state.store.as_ref(), state.config.frame_rate, req).await?;
+    Ok(Json(SweepPreview::of(&plan)))
+}
+
+/// The view of sweep `id`.
+async fn view(state: &AppState, id: &str) -> Result<SweepView, AppError> {
+    let id = parse_id(id)?;
+    let batch = control::require_batch(state.store.as_ref(), id, "sweep").await?;
+    let StoredSpec::Sweep(spec) = batch.request.clone() else {
+        unreachable!("require_batch checked the kind")
+    };
+    let results = state.store.sweep_results(id).await?;
+    Ok(SweepView::new(batch, spec, results))
+}
+
+/// `GET /api/sweeps/{id}`: counts and the statistics of every grid point.
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<SweepView>, AppError> {
+    Ok(Json(view(&state, &id).await?))
+}
+
+/// `GET /api/sweeps/{id}/points.csv`: one row per point × team.
+pub async fn csv(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, AppError> {
+    let v = view(&state, &id).await?;
+    Ok(csv_response(sweeps::sweep_csv(&v), "sweep-points.csv"))
+}
+
+/// `GET /api/sweeps/{id}/points/{index}` body.
+#[derive(Serialize)]
+pub struct PointDetail {
+    /// Index.
+    pub index: u32,
+    /// Axis values.
+    pub values: serde_json::Map<String, serde_json::Value>,
+    /// The full comparison of the point's runs (rescue curves included).
+    pub groups: Vec<ComparisonGroup>,
+}
+
+/// `GET /api/sweeps/{id}/points/{index}`: one point's full comparison, curves included.
+pub async fn point(
+    State(state): State<AppState>,
+    Path((id, index)): Path<(String, String)>,
+) -> Result<Json<PointDetail>, AppError> {
+    let id = parse_id(&id)?;
+    let batch = control::require_batch(state.store.as_ref(), id, "sweep").await?;
+    let StoredSpec::Sweep(spec) = &batch.request else {
+        unreachable!("require_batch checked the kind")
+    };
+    let n = spec.point_count();
+    let index: u32 = index
+        .parse()
+        .ok()
+        .filter(|i| (*i as usize) < n)
+        .ok_or_else(|| AppError::NotFound(format!("sweep {id} has points 0 to {}", n - 1)))?;
+    let results = state
+        .store
+        .sweep_results(id)
+        .await?
+        .into_iter()
+        .filter(|(p, _)| *p == index)
+        .map(|(_, r)| r)
+        .collect();
+    Ok(Json(PointDetail {
+        index,
+        values: spec.point_values(index as usize),
+        groups: compare(results),
+    }))
+}
+
+/// `GET /api/sweeps?tag=`.
+pub async fn list(
+    State(state): State<AppState>,
+    q: QueryParams,
+) -> Result<Json<BatchList>, AppError> {
+    list_kind(&state, &q, "sweep").await
+}
+
+/// `POST /api/sweeps/{id}/cancel`.
+pub async fn cancel(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<BatchCancel>, AppError> {
+    cancel_kind(&state, &id, "sweep").await
+}
+
+/// `POST /api/sweeps/{id}/retry`.
+pub async fn retry(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    retry_kind(&state, &id, "sweep").await
+}
+
+/// `POST /api/sweeps/{id}/extend`.
+pub async fn extend(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiJson(req): ApiJson<ExtendRequest>,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    extend_kind(&state, &id, "sweep", req).await
+}
+
+/// `PATCH /api/sweeps/{id}`.
+pub async fn annotate(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiJson(req): ApiJson<AnnotateRequest>,
+) -> Result<Json<Annotations>, AppError> {
+    annotate_kind(&state, &id, "sweep", req).await
+}
