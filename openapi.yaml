@@ -257,7 +257,10 @@ paths:
       description: |
         Give exactly one of `scenario` / `scenarios`, and exactly one of `seeds` / `count`
         (with an optional `seed_start`, default 0). Every scenario runs with every team
-        (default both) on the same seeds, at most 10,000 missions per batch.
+        (default both) on the same seeds, at most 10,000 missions per batch. With
+        `until_ci_half_width` and `max_count`, the batch adds as many seeds as it started
+        with whenever all its missions have ended, until the widest RMST-ratio 95 % CI
+        half-width over its groups is at most the target or it holds `max_count` seeds.
       requestBody:
         required: true
         content:
@@ -295,12 +298,38 @@ paths:
             CancelFirstMission:
               operationId: cancelMission
               parameters: { id: '$response.body#/missions/0/id' }
+            AnnotateBatch:
+              operationId: annotateBatch
+              parameters: { id: '$response.body#/id' }
+            CancelBatch:
+              operationId: cancelBatch
+              parameters: { id: '$response.body#/id' }
+            RetryBatch:
+              operationId: retryBatch
+              parameters: { id: '$response.body#/id' }
+            ExtendBatch:
+              operationId: extendBatch
+              parameters: { id: '$response.body#/id' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '401': { $ref: '#/components/responses/Unauthorized' }
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    get:
+      operationId: listBatches
+      summary: Batches, newest first
+      parameters:
+        - { $ref: '#/components/parameters/tag' }
+      responses:
+        '200':
+          description: The batches (those with the tag only, when given).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchList' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /api/batches/{id}:
     get:
@@ -318,6 +347,348 @@ paths:
               schema: { $ref: '#/components/schemas/Batch' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
+    patch:
+      operationId: annotateBatch
+      summary: Replace a batch's tags and/or note
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnnotateRequest' }
+      responses:
+        '200':
+          description: The tags and note now.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Annotations' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/batches/{id}/cancel:
+    post:
+      operationId: cancelBatch
+      summary: Cancel a batch's queued missions and stop its running ones
+      description: Queued missions are cancelled at once; running ones are asked to stop and end `cancelled` within a progress report. Cancelling again is harmless.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: What was cancelled.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchCancel' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/batches/{id}/retry:
+    post:
+      operationId: retryBatch
+      summary: Queue the failed and cancelled missions again, as new attempts
+      description: |
+        Every failed or cancelled mission that no retry replaces yet becomes a new mission
+        (new id, `retry_of` naming the attempt); the old attempts stay in `missions`, and
+        counts and statistics read only the missions no retry replaces. 409
+        `nothing_to_retry` when there is none; 409 `changed_meanwhile` when another retry
+        or extend of the batch won a race (send the request again).
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '202':
+          description: Queued.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Queued' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/batches/{id}/extend:
+    post:
+      operationId: extendBatch
+      summary: Add seeds to a batch
+      description: |
+        `count` more seeds after the largest so far, or explicit `seeds` not run yet, each
+        run for every scenario × team. What the batch holds decides the rest, so these are
+        409: `seed_taken` (a seed has run already), `batch_full` (past 10,000 missions),
+        `seeds_exhausted` (no seed after the largest), `changed_meanwhile` (another retry or
+        extend won a race: send the request again).
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/ExtendRequest' }
+      responses:
+        '202':
+          description: Queued.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Queued' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps:
+    post:
+      operationId: createSweep
+      summary: Submit a parameter sweep (grid points × teams × seeds)
+      description: |
+        A base mission request, axes to vary over it (any option that changes behaviour,
+        the scenario, the generator's parameters), teams and seeds. Axes are taken in the
+        order of their names and the grid is their product, the last axis varying fastest;
+        missions run seed-major. At most 10,000 points and 100,000 missions, accepted in
+        one transaction. Each point is checked as a mission request is: an error names
+        `axes.<axis>` (with the value) or `base.<field>`. `POST /api/sweeps/preview` shows
+        the expansion without queueing anything.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SweepRequest' }
+      responses:
+        '202':
+          description: Accepted; every mission is queued.
+          headers:
+            Location:
+              description: URL of the sweep.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SweepAccepted' }
+          links:
+            GetSweep:
+              operationId: getSweep
+              parameters: { id: '$response.body#/id' }
+            ExportSweep:
+              operationId: exportSweep
+              parameters: { id: '$response.body#/id' }
+            GetFirstPoint:
+              operationId: getSweepPoint
+              parameters: { id: '$response.body#/id', index: '0' }
+            AnnotateSweep:
+              operationId: annotateSweep
+              parameters: { id: '$response.body#/id' }
+            CancelSweep:
+              operationId: cancelSweep
+              parameters: { id: '$response.body#/id' }
+            RetrySweep:
+              operationId: retrySweep
+              parameters: { id: '$response.body#/id' }
+            ExtendSweep:
+              operationId: extendSweep
+              parameters: { id: '$response.body#/id' }
+            ListSweepMissions:
+              operationId: listMissions
+              parameters: { batch: '$response.body#/id' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    get:
+      operationId: listSweeps
+      summary: Sweeps, newest first
+      parameters:
+        - { $ref: '#/components/parameters/tag' }
+      responses:
+        '200':
+          description: The sweeps (those with the tag only, when given).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchList' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/preview:
+    post:
+      operationId: previewSweep
+      summary: What a sweep request expands into, before launch (nothing is queued)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/SweepRequest' }
+      responses:
+        '200':
+          description: The expansion.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SweepPreview' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/{id}:
+    get:
+      operationId: getSweep
+      summary: A sweep's progress and the statistics of every grid point
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: The sweep.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Sweep' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    patch:
+      operationId: annotateSweep
+      summary: Replace a sweep's tags and/or note
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnnotateRequest' }
+      responses:
+        '200':
+          description: The tags and note now.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Annotations' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/{id}/points.csv:
+    get:
+      operationId: exportSweep
+      summary: The grid as CSV, one row per point × team
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: |
+            Header `point,scenario`, then one column per axis (named by the axis, in grid
+            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high`;
+            empty cells for values that cannot be computed.
+          content:
+            text/csv:
+              schema: { type: string }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/{id}/points/{index}:
+    get:
+      operationId: getSweepPoint
+      summary: One grid point's full comparison, rescue curves included
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+        - name: index
+          in: path
+          required: true
+          description: The point's index (404 beyond the grid).
+          schema: { type: string, pattern: '^[0-9]+$' }
+      responses:
+        '200':
+          description: The point.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/SweepPointDetail' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/{id}/cancel:
+    post:
+      operationId: cancelSweep
+      summary: Cancel a sweep's queued missions and stop its running ones
+      description: Queued missions are cancelled at once; running ones are asked to stop and end `cancelled` within a progress report. Cancelling again is harmless.
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: What was cancelled.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchCancel' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/{id}/retry:
+    post:
+      operationId: retrySweep
+      summary: Queue the failed and cancelled missions again, as new attempts
+      description: |
+        Every failed or cancelled mission that no retry replaces yet becomes a new mission
+        (new id, `retry_of` naming the attempt); the old attempts stay in `missions`, and
+        counts and statistics read only the missions no retry replaces. 409
+        `nothing_to_retry` when there is none; 409 `changed_meanwhile` when another retry
+        or extend of the sweep won a race (send the request again).
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '202':
+          description: Queued.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Queued' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/sweeps/{id}/extend:
+    post:
+      operationId: extendSweep
+      summary: Add seeds to a sweep
+      description: |
+        `count` more seeds after the largest so far, or explicit `seeds` not run yet, each
+        run at every point × team. What the sweep holds decides the rest, so these are 409:
+        `seed_taken` (a seed has run already), `batch_full` (past 100,000 missions),
+        `seeds_exhausted` (no seed after the largest), `changed_meanwhile` (another retry or
+        extend won a race: send the request again).
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/ExtendRequest' }
+      responses:
+        '202':
+          description: Queued.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Queued' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
   /api/comparisons:
     get:
       operationId: getComparisons
@@ -525,6 +896,11 @@ components:
       name: batch
       in: query
       schema: { type: string, format: uuid }
+    tag:
+      name: tag
+      in: query
+      description: Only those carrying this tag.
+      schema: { $ref: '#/components/schemas/Tag' }
     version:
       name: version
       in: query
@@ -830,6 +1206,8 @@ components:
             - { $ref: '#/components/schemas/Outcome' }
             - { type: 'null' }
         mission_time_s: { type: [number, 'null'] }
+        point: { type: integer, minimum: 0, description: A sweep's mission only - its grid point. }
+        retry_of: { type: string, format: uuid, description: A retry only - the attempt it replaces. }
     BatchRequest:
       type: object
       additionalProperties: false
@@ -837,9 +1215,11 @@ components:
         Exactly one of `scenario` and `scenarios`; exactly one of `seeds` and `count`
         (`seed_start` only with `count`). An optional field that is null is taken as
         absent. Beyond what the schema states: the batch expands into at most 10,000
-        missions (scenarios × teams × seeds) and `seed_start + count - 1` fits in 64 bits
-        (422 naming `seeds`, `count` or `seed_start` otherwise).
+        missions (scenarios × teams × seeds), `seed_start + count - 1` fits in 64 bits,
+        and `max_count` is at least the number of first seeds and at most 10,000 / (scenarios
+        × teams) (422 naming `seeds`, `count`, `seed_start` or `max_count` otherwise).
       allOf:
+        - { $ref: '#/components/schemas/UntilRule' }
         - oneOf:
             - { required: [scenario], properties: { scenario: { type: string }, scenarios: { type: 'null' } } }
             - { required: [scenarios], properties: { scenario: { type: 'null' }, scenarios: { type: array } } }
@@ -888,6 +1268,36 @@ components:
           items: { type: integer, minimum: 0, maximum: 18446744073709551615 }
         seed_start: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
         count: { type: [integer, 'null'], minimum: 1, maximum: 10000 }
+        until_ci_half_width: { $ref: '#/components/schemas/UntilHalfWidth' }
+        max_count: { type: [integer, 'null'], minimum: 1, maximum: 10000, description: With `until_ci_half_width` - seeds at the most. }
+        tags: { $ref: '#/components/schemas/TagsOrNull' }
+        note: { $ref: '#/components/schemas/NoteOrNull' }
+    UntilRule:
+      description: '`until_ci_half_width` and `max_count` come together (both numbers) or not at all (absent or null).'
+      anyOf:
+        - properties: { until_ci_half_width: { type: 'null' }, max_count: { type: 'null' } }
+        - required: [until_ci_half_width, max_count]
+          properties: { until_ci_half_width: { type: number }, max_count: { type: integer } }
+    UntilHalfWidth:
+      type: [number, 'null']
+      exclusiveMinimum: 0
+      description: Add seeds (as many as at first, whenever all missions have ended) until the widest half-width of the RMST ratio's 95 % CI, `(high - low) / 2`, is at most this.
+    Tag:
+      type: string
+      pattern: '^[A-Za-z0-9_.:/+-]([A-Za-z0-9_.:/+ -]{0,62}[A-Za-z0-9_.:/+-])?$'
+      description: 1 to 64 ASCII letters, digits, inner spaces and `_.:/+-`.
+    Tags:
+      type: array
+      maxItems: 20
+      uniqueItems: true
+      items: { $ref: '#/components/schemas/Tag' }
+    TagsOrNull:
+      anyOf: [{ $ref: '#/components/schemas/Tags' }, { type: 'null' }]
+    Note:
+      type: string
+      maxLength: 10000
+    NoteOrNull:
+      anyOf: [{ $ref: '#/components/schemas/Note' }, { type: 'null' }]
     BatchSpec:
       type: object
       additionalProperties: false
@@ -907,14 +1317,19 @@ components:
         approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
         seeds: { type: array, items: { type: integer, minimum: 0 } }
+        until_ci_half_width: { type: number, exclusiveMinimum: 0 }
+        max_count: { type: integer, minimum: 1 }
+        until_step: { type: integer, minimum: 1, description: Seeds added at a time (as many as at first). }
     BatchAccepted:
       type: object
       additionalProperties: false
-      required: [id, created_at, request, mission_count, missions]
+      required: [id, created_at, request, tags, note, mission_count, missions]
       properties:
         id: { type: string, format: uuid }
         created_at: { $ref: '#/components/schemas/Timestamp' }
         request: { $ref: '#/components/schemas/BatchSpec' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
         mission_count: { type: integer, minimum: 1 }
         missions:
           type: array
@@ -932,19 +1347,318 @@ components:
     Batch:
       type: object
       additionalProperties: false
-      required: [id, created_at, request, mission_count, counts, progress, done, missions, comparison]
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, missions, comparison, precision]
+      description: Counts, progress and statistics read the missions that no retry replaces; `missions` lists every attempt.
       properties:
         id: { type: string, format: uuid }
         created_at: { $ref: '#/components/schemas/Timestamp' }
         request: { $ref: '#/components/schemas/BatchSpec' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
         mission_count: { type: integer, minimum: 0 }
         counts: { $ref: '#/components/schemas/StatusCounts' }
-        progress: { type: number, minimum: 0, maximum: 1, description: Finished missions / all. }
+        progress: { type: number, minimum: 0, maximum: 1, description: Ended missions / all. }
         done: { type: boolean }
         missions:
           type: array
           items: { $ref: '#/components/schemas/MissionBrief' }
         comparison:
+          type: array
+          items: { $ref: '#/components/schemas/ComparisonGroup' }
+        precision:
+          type: array
+          items: { $ref: '#/components/schemas/Precision' }
+    Precision:
+      type: object
+      additionalProperties: false
+      required: [seeds, half_width]
+      description: '"Have I run enough seeds?" - the widest half-width of the RMST ratio''s 95 % CI over the groups (points) counting the first `seeds` seeds: at 2 to 10 seeds, then about a quarter more each step, and all.'
+      properties:
+        seeds: { type: integer, minimum: 1 }
+        half_width: { type: [number, 'null'], description: Null while a group has no RMST ratio. }
+    BatchList:
+      type: object
+      additionalProperties: false
+      required: [items]
+      properties:
+        items:
+          type: array
+          items: { $ref: '#/components/schemas/BatchListItem' }
+    BatchListItem:
+      type: object
+      additionalProperties: false
+      required: [id, kind, created_at, tags, note, mission_count, counts, progress, done]
+      properties:
+        id: { type: string, format: uuid }
+        kind: { type: string, enum: [batch, sweep] }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+        mission_count: { type: integer, minimum: 0 }
+        counts: { $ref: '#/components/schemas/StatusCounts' }
+        progress: { type: number, minimum: 0, maximum: 1 }
+        done: { type: boolean }
+    BatchCancel:
+      type: object
+      additionalProperties: false
+      required: [cancelled, stopping]
+      properties:
+        cancelled: { type: integer, minimum: 0, description: Queued missions cancelled. }
+        stopping: { type: integer, minimum: 0, description: Running missions asked to stop. }
+    Queued:
+      type: object
+      additionalProperties: false
+      required: [queued, seeds]
+      properties:
+        queued: { type: integer, minimum: 1, description: Missions queued. }
+        seeds: { type: array, items: { type: integer, minimum: 0 }, description: Seeds added (empty for a retry). }
+    ExtendRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of `seeds` and `count`.
+      oneOf:
+        - { required: [seeds], properties: { seeds: { type: array }, count: { type: 'null' } } }
+        - { required: [count], properties: { seeds: { type: 'null' }, count: { type: integer } } }
+      properties:
+        seeds:
+          type: [array, 'null']
+          minItems: 1
+          maxItems: 100000
+          uniqueItems: true
+          items: { type: integer, minimum: 0, maximum: 18446744073709551615 }
+        count: { type: [integer, 'null'], minimum: 1, maximum: 100000 }
+    AnnotateRequest:
+      type: object
+      additionalProperties: false
+      minProperties: 1
+      description: What is given replaces what was (at least one of the two, not null).
+      properties:
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+    Annotations:
+      type: object
+      additionalProperties: false
+      required: [id, tags, note]
+      properties:
+        id: { type: string, format: uuid }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+    SweepAxisName:
+      type: string
+      enum: [approach_limit_m, avoid_timeout_s, detector, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, spotting, time_limit_s, ugv_planner, ugv_start, visit_order]
+    AxisRange:
+      type: object
+      additionalProperties: false
+      required: [from, to, step]
+      description: '`from, from + step, ...` up to `to` (inclusive within a millionth of a step; `to` at least `from`), each value rounded to 12 significant digits; integral bounds and step give integers. At most 10,000 values.'
+      properties:
+        from: { type: number }
+        to: { type: number }
+        step: { type: number, exclusiveMinimum: 0 }
+    GeneratorRequest:
+      type: object
+      additionalProperties: false
+      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}`.
+      properties:
+        seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
+        rocks: { type: [integer, 'null'], minimum: 0, maximum: 500, default: 10 }
+        victims: { type: [integer, 'null'], minimum: 1, maximum: 500, default: 3 }
+        arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 50, description: Side of the square floor, m (default the study's 4 × 4 m). }
+    SweepBase:
+      type: object
+      additionalProperties: false
+      description: |
+        A mission request without `team`, `seed`, `pace` and `scenario_spec`: exactly one of
+        `scenario` and `generator`, given here or by an axis (`scenario`, `generator.*`).
+        Every field as in `MissionRequest`; a point is the base with its axis values set.
+      properties:
+        scenario:
+          anyOf: [{ $ref: '#/components/schemas/ScenarioName' }, { type: 'null' }]
+        generator:
+          anyOf: [{ $ref: '#/components/schemas/GeneratorRequest' }, { type: 'null' }]
+        detector:
+          anyOf: [{ $ref: '#/components/schemas/Detector' }, { type: 'null' }]
+        ugv_start:
+          anyOf: [{ $ref: '#/components/schemas/UgvStart' }, { type: 'null' }]
+        noise: { type: [boolean, 'null'] }
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
+        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
+        radio:
+          anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
+        ugv_planner:
+          anyOf: [{ $ref: '#/components/schemas/UgvPlanner' }, { type: 'null' }]
+        spotting:
+          anyOf: [{ $ref: '#/components/schemas/Spotting' }, { type: 'null' }]
+        visit_order:
+          anyOf: [{ $ref: '#/components/schemas/VisitOrder' }, { type: 'null' }]
+        approach_limit_m:
+          $ref: '#/components/schemas/ApproachLimit'
+        avoid_timeout_s:
+          $ref: '#/components/schemas/AvoidTimeout'
+    SweepRequest:
+      type: object
+      additionalProperties: false
+      required: [base]
+      description: |
+        A base request, axes, teams (default both) and exactly one of `seeds` and `count`
+        (`seed_start` only with `count`). An optional field that is null is taken as
+        absent. Beyond what the schema states: each axis value must be valid for its field
+        (422 naming `axes.<axis>`), list values are distinct, a range's `to` is at least its
+        `from`, the grid has at most 10,000 points and the sweep at most 100,000 missions
+        (points × teams × seeds), and `max_count` is at least the first seeds.
+      allOf:
+        - { $ref: '#/components/schemas/UntilRule' }
+        - oneOf:
+            - { required: [seeds], properties: { seeds: { type: array }, count: { type: 'null' }, seed_start: { type: 'null' } } }
+            - { required: [count], properties: { seeds: { type: 'null' }, count: { type: integer } } }
+      properties:
+        base: { $ref: '#/components/schemas/SweepBase' }
+        axes:
+          type: [object, 'null']
+          description: Axis name → a list of values (at least one) or a range.
+          propertyNames: { $ref: '#/components/schemas/SweepAxisName' }
+          additionalProperties:
+            oneOf:
+              - { type: array, minItems: 1, maxItems: 10000 }
+              - { $ref: '#/components/schemas/AxisRange' }
+        teams:
+          type: [array, 'null']
+          minItems: 1
+          uniqueItems: true
+          items: { $ref: '#/components/schemas/Team' }
+        seeds:
+          type: [array, 'null']
+          minItems: 1
+          maxItems: 100000
+          uniqueItems: true
+          items: { type: integer, minimum: 0, maximum: 18446744073709551615 }
+        seed_start: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
+        count: { type: [integer, 'null'], minimum: 1, maximum: 100000 }
+        until_ci_half_width: { $ref: '#/components/schemas/UntilHalfWidth' }
+        max_count: { type: [integer, 'null'], minimum: 1, maximum: 100000, description: With `until_ci_half_width` - seeds at the most. }
+        tags: { $ref: '#/components/schemas/TagsOrNull' }
+        note: { $ref: '#/components/schemas/NoteOrNull' }
+    SweepAxis:
+      type: object
+      additionalProperties: false
+      required: [name, values]
+      properties:
+        name: { $ref: '#/components/schemas/SweepAxisName' }
+        values: { type: array, minItems: 1 }
+    SweepSpec:
+      type: object
+      additionalProperties: false
+      required: [base, axes, teams, seeds]
+      properties:
+        base: { type: object, description: 'The base request as given, with `frame_rate_hz` filled in.' }
+        axes:
+          type: array
+          description: In grid order (by name); the last varies fastest.
+          items: { $ref: '#/components/schemas/SweepAxis' }
+        teams: { type: array, items: { $ref: '#/components/schemas/Team' } }
+        seeds: { type: array, items: { type: integer, minimum: 0 } }
+        until_ci_half_width: { type: number, exclusiveMinimum: 0 }
+        max_count: { type: integer, minimum: 1 }
+        until_step: { type: integer, minimum: 1 }
+    SweepAccepted:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, mission_count, point_count, request, tags, note]
+      properties:
+        id: { type: string, format: uuid }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        mission_count: { type: integer, minimum: 1 }
+        point_count: { type: integer, minimum: 1 }
+        request: { $ref: '#/components/schemas/SweepSpec' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+    SweepPreview:
+      type: object
+      additionalProperties: false
+      required: [mission_count, point_count, request, examples]
+      properties:
+        mission_count: { type: integer, minimum: 1 }
+        point_count: { type: integer, minimum: 1 }
+        request: { $ref: '#/components/schemas/SweepSpec' }
+        examples:
+          type: array
+          maxItems: 5
+          description: The first points.
+          items:
+            type: object
+            additionalProperties: false
+            required: [index, values, scenario]
+            properties:
+              index: { type: integer, minimum: 0 }
+              values: { type: object, description: Axis name → value. }
+              scenario: { type: string }
+    PointTeam:
+      type: object
+      additionalProperties: false
+      required: [n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95]
+      properties:
+        n: { type: integer, minimum: 0 }
+        succeeded: { type: integer, minimum: 0 }
+        success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
+        success_ci95:
+          description: 95 % Wilson interval of the success rate.
+          oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+        mean_s: { type: [number, 'null'], description: Mean mission time over the successful runs only. }
+        ci95:
+          oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+        rmst_s: { type: [number, 'null'], description: Restricted mean time to full rescue, failures counted. }
+        rmst_ci95:
+          oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+    SweepPoint:
+      type: object
+      additionalProperties: false
+      required: [index, values, scenario, counts, teams, uav_slam_rmst, uav_sooner_a12, uav_slam_ratio]
+      properties:
+        index: { type: integer, minimum: 0 }
+        values: { type: object, description: Axis name → value. }
+        scenario: { type: string }
+        counts: { $ref: '#/components/schemas/StatusCounts' }
+        teams:
+          type: object
+          additionalProperties: false
+          required: [uav_ugv, slam_ugv]
+          properties:
+            uav_ugv: { $ref: '#/components/schemas/PointTeam' }
+            slam_ugv: { $ref: '#/components/schemas/PointTeam' }
+        uav_slam_rmst:
+          oneOf: [{ $ref: '#/components/schemas/RmstComparison' }, { type: 'null' }]
+        uav_sooner_a12:
+          oneOf: [{ $ref: '#/components/schemas/EffectSize' }, { type: 'null' }]
+        uav_slam_ratio:
+          oneOf: [{ $ref: '#/components/schemas/Ratio' }, { type: 'null' }]
+    Sweep:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, precision]
+      properties:
+        id: { type: string, format: uuid }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        request: { $ref: '#/components/schemas/SweepSpec' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+        mission_count: { type: integer, minimum: 0 }
+        counts: { $ref: '#/components/schemas/StatusCounts' }
+        progress: { type: number, minimum: 0, maximum: 1 }
+        done: { type: boolean }
+        points:
+          type: array
+          items: { $ref: '#/components/schemas/SweepPoint' }
+        precision:
+          type: array
+          items: { $ref: '#/components/schemas/Precision' }
+    SweepPointDetail:
+      type: object
+      additionalProperties: false
+      required: [index, values, groups]
+      properties:
+        index: { type: integer, minimum: 0 }
+        values: { type: object }
+        groups:
           type: array
           items: { $ref: '#/components/schemas/ComparisonGroup' }
     Interval:

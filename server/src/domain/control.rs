@@ -46,14 +46,25 @@ pub struct ExtendRequest {
     pub count: Option<u64>,
 }
 
-/// `PATCH /api/batches/{id}` body: what is given is replaced.
+/// `PATCH /api/batches/{id}` body: what is given is replaced (`null` is not a value).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AnnotateRequest {
     /// New tags (all of them).
+    #[serde(default, deserialize_with = "present")]
     pub tags: Option<Vec<String>>,
     /// New note.
+    #[serde(default, deserialize_with = "present")]
     pub note: Option<String>,
+}
+
+/// A field that, when present, must hold a value (`null` is refused, naming the field).
+fn present<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    T::deserialize(d).map(Some)
 }
 
 /// What a retry or extend queued.
@@ -173,23 +184,44 @@ pub async fn plan_extend(
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
     let have = batch.request.seeds();
     let (per_seed, max_missions, unit) = shape(&batch.request);
-    let room = max_missions.saturating_sub(have.len() * per_seed);
-    if room < per_seed {
-        return Err(AppError::invalid(
-            "count",
-            format!("the batch already holds the most seeds ({max_missions} missions)"),
-        ));
-    }
-    let start = req
-        .count
-        .map(|_| have.iter().max().map_or(0, |m| m.saturating_add(1)));
-    let seeds = seeds_of(req.seeds, start, req.count, per_seed, room, unit)?;
-    if let Some(i) = seeds.iter().position(|s| have.contains(s)) {
-        return Err(AppError::invalid(
-            format!("seeds[{i}]"),
-            format!("seed {} has run already", seeds[i]),
-        ));
-    }
+    // What the batch already holds decides these: conflicts with its state (409).
+    let full = |n: usize| AppError::Conflict {
+        code: "batch_full",
+        message: format!(
+            "{n} more seeds × {per_seed} {unit} would take the batch past {max_missions} missions"
+        ),
+    };
+    let room = max_missions / per_seed.max(1) - have.len().min(max_missions / per_seed.max(1));
+    let start = match (&req.seeds, req.count) {
+        (None, Some(count)) => {
+            if count as usize > room {
+                return Err(full(count as usize));
+            }
+            let start = have.iter().max().map_or(0, |m| m.saturating_add(1));
+            if start.checked_add(count.saturating_sub(1)).is_none() || have.contains(&u64::MAX) {
+                return Err(AppError::Conflict {
+                    code: "seeds_exhausted",
+                    message: "no seeds are left after the largest one; give explicit `seeds`"
+                        .into(),
+                });
+            }
+            Some(start)
+        }
+        (Some(seeds), None) => {
+            if seeds.len() > room {
+                return Err(full(seeds.len()));
+            }
+            if let Some(i) = seeds.iter().position(|s| have.contains(s)) {
+                return Err(AppError::Conflict {
+                    code: "seed_taken",
+                    message: format!("seeds[{i}]: seed {} has run already", seeds[i]),
+                });
+            }
+            None
+        }
+        _ => None,
+    };
+    let seeds = seeds_of(req.seeds, start, req.count, per_seed, room * per_seed, unit)?;
     plan_seeds(store, batch, seeds).await
 }
 

@@ -207,8 +207,18 @@ pub const MAX_TAG_LEN: usize = 64;
 /// Longest note, characters.
 pub const MAX_NOTE_LEN: usize = 10_000;
 
-/// Tags and note of a batch or sweep (create or `PATCH`): at most 20 distinct tags of 1
-/// to 64 characters without control characters, a note of at most 10,000.
+/// A tag: 1 to 64 of `A-Z a-z 0-9 _ . : / + -` and inner spaces (`openapi.yaml`'s `Tag`).
+pub fn is_tag(t: &str) -> bool {
+    let ok = |c: char| c.is_ascii_alphanumeric() || "_.:/+-".contains(c);
+    !t.is_empty()
+        && t.len() <= MAX_TAG_LEN
+        && t.chars().all(|c| ok(c) || c == ' ')
+        && !t.starts_with(' ')
+        && !t.ends_with(' ')
+}
+
+/// Tags and note of a batch or sweep (create or `PATCH`): at most 20 distinct tags (see
+/// `is_tag`), a note of at most 10,000 characters.
 pub fn annotations_of(
     tags: Option<Vec<String>>,
     note: Option<String>,
@@ -221,12 +231,11 @@ pub fn annotations_of(
         ));
     }
     for (i, t) in tags.iter().enumerate() {
-        let n = t.chars().count();
-        if n == 0 || n > MAX_TAG_LEN || t.chars().any(char::is_control) || t.trim() != t {
+        if !is_tag(t) {
             return Err(AppError::invalid(
                 format!("tags[{i}]"),
                 format!(
-                    "a tag is 1 to {MAX_TAG_LEN} characters, without control characters or surrounding spaces"
+                    "a tag is 1 to {MAX_TAG_LEN} ASCII letters, digits, spaces and `_.:/+-`, not starting or ending with a space"
                 ),
             ));
         }
@@ -334,7 +343,8 @@ pub fn seeds_of(
                     "seed_start + count overflows u64",
                 ));
             }
-            (start..start + count).collect()
+            // Inclusive: `start + count` itself may not fit in 64 bits.
+            (start..=start + (count - 1)).collect()
         }
     };
     Ok(seeds)
@@ -372,6 +382,30 @@ pub fn until_of(
                 ));
             }
             Ok((Some(h), Some(m)))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_range_may_end_at_the_last_seed() {
+        let seeds = seeds_of(None, Some(u64::MAX - 4), Some(5), 2, 10_000, "pairs").unwrap();
+        assert_eq!(seeds.len(), 5);
+        assert_eq!(seeds.last(), Some(&u64::MAX));
+        let past = seeds_of(None, Some(u64::MAX - 3), Some(5), 2, 10_000, "pairs");
+        assert_eq!(past.unwrap_err().field(), Some("seed_start"));
+    }
+
+    #[test]
+    fn tags_are_plain_and_bounded() {
+        for ok in ["a", "run 1", "radio/loss:0.2", &"x".repeat(64)] {
+            assert!(is_tag(ok), "{ok}");
+        }
+        for bad in ["", " a", "a ", "tab\there", "é", &"x".repeat(65)] {
+            assert!(!is_tag(bad), "{bad}");
         }
     }
 }

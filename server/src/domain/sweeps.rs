@@ -82,9 +82,8 @@ pub struct SweepRequest {
     /// A mission request without `team`, `seed` and `pace`: `scenario` or `generator`,
     /// and any mission option.
     pub base: Map<String, Value>,
-    /// Axis name → a list of values or a range `{"from", "to", "step"}`.
-    #[serde(default)]
-    pub axes: Map<String, Value>,
+    /// Axis name → a list of values or a range `{"from", "to", "step"}` (none: one point).
+    pub axes: Option<Map<String, Value>>,
     /// Teams (default both).
     pub teams: Option<Vec<Team>>,
     /// Explicit seeds (or `seed_start` + `count`).
@@ -594,10 +593,12 @@ pub async fn build_sweep(
         }
     }
     let mut base = req.base;
-    if !base.contains_key("frame_rate_hz") {
+    // Null is absent, as everywhere in requests: the server's rate, stored in the base so
+    // that later points (an extension) run at the same rate.
+    if base.get("frame_rate_hz").is_none_or(Value::is_null) {
         base.insert("frame_rate_hz".into(), Value::from(default_frame_rate));
     }
-    let axes = axes_of(&req.axes)?;
+    let axes = axes_of(&req.axes.unwrap_or_default())?;
     let points = resolve_points(store, &base, &axes).await?;
     let teams = teams_of(req.teams)?;
     let per_seed = points.len() * teams.len();

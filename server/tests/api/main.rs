@@ -13,3 +13,4 @@ mod missions;
 mod openapi;
 mod recordings;
 mod schemathesis;
+mod sweeps;

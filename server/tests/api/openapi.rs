@@ -97,6 +97,7 @@ impl Contract {
         let req = match method {
             "get" => app.client.get(url),
             "post" => app.client.post(url),
+            "patch" => app.client.patch(url),
             _ => unreachable!(),
         };
         let req = match body {
@@ -330,6 +331,169 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         )
         .await;
     assert_eq!(s, 200);
+
+    // Batch control and listing.
+    let bpath = format!("/api/batches/{bid}");
+    for (method, template, path, body, want) in [
+        (
+            "get",
+            "/api/batches",
+            "/api/batches?tag=contract".to_string(),
+            None,
+            200,
+        ),
+        (
+            "patch",
+            "/api/batches/{id}",
+            bpath.clone(),
+            Some(json!({"tags": ["contract"], "note": "n"})),
+            200,
+        ),
+        (
+            "patch",
+            "/api/batches/{id}",
+            bpath.clone(),
+            Some(json!({})),
+            422,
+        ),
+        (
+            "post",
+            "/api/batches/{id}/retry",
+            format!("{bpath}/retry"),
+            None,
+            409,
+        ),
+        (
+            "post",
+            "/api/batches/{id}/extend",
+            format!("{bpath}/extend"),
+            Some(json!({"count": 1})),
+            202,
+        ),
+        (
+            "post",
+            "/api/batches/{id}/extend",
+            format!("{bpath}/extend"),
+            Some(json!({"seeds": [5]})),
+            409,
+        ),
+        (
+            "post",
+            "/api/batches/{id}/cancel",
+            format!("{bpath}/cancel"),
+            None,
+            200,
+        ),
+    ] {
+        let (s, e) = c.call(&app, method, template, &path, body.as_ref()).await;
+        assert_eq!(s, want, "{method} {path}: {e}");
+    }
+    let (_, listed) = app.get_json("/api/batches?tag=contract").await;
+    assert_eq!(listed["items"].as_array().unwrap().len(), 1, "{listed}");
+
+    // Sweeps.
+    let sweep = json!({"base": {"scenario": "scenario-1", "time_limit_s": 1.0},
+        "axes": {"radio.loss": [0.0, 0.5]}, "seeds": [1], "tags": ["s"]});
+    let (s, p) = c
+        .call(
+            &app,
+            "post",
+            "/api/sweeps/preview",
+            "/api/sweeps/preview",
+            Some(&sweep),
+        )
+        .await;
+    assert_eq!((s, p["mission_count"].as_u64()), (200, Some(4)), "{p}");
+    let (s, sw) = c
+        .call(&app, "post", "/api/sweeps", "/api/sweeps", Some(&sweep))
+        .await;
+    assert_eq!(s, 202, "{sw}");
+    let sid = sw["id"].as_str().unwrap().to_string();
+    app.wait_sweep(&sid).await;
+    let spath = format!("/api/sweeps/{sid}");
+    for (method, template, path, body, want) in [
+        (
+            "get",
+            "/api/sweeps",
+            "/api/sweeps?tag=s".to_string(),
+            None,
+            200,
+        ),
+        ("get", "/api/sweeps/{id}", spath.clone(), None, 200),
+        (
+            "get",
+            "/api/sweeps/{id}/points.csv",
+            format!("{spath}/points.csv"),
+            None,
+            200,
+        ),
+        (
+            "get",
+            "/api/sweeps/{id}/points/{index}",
+            format!("{spath}/points/1"),
+            None,
+            200,
+        ),
+        (
+            "get",
+            "/api/sweeps/{id}/points/{index}",
+            format!("{spath}/points/2"),
+            None,
+            404,
+        ),
+        (
+            "patch",
+            "/api/sweeps/{id}",
+            spath.clone(),
+            Some(json!({"note": "looked at"})),
+            200,
+        ),
+        (
+            "post",
+            "/api/sweeps/{id}/retry",
+            format!("{spath}/retry"),
+            None,
+            409,
+        ),
+        (
+            "post",
+            "/api/sweeps/{id}/extend",
+            format!("{spath}/extend"),
+            Some(json!({"count": 1})),
+            202,
+        ),
+        (
+            "post",
+            "/api/sweeps/{id}/cancel",
+            format!("{spath}/cancel"),
+            None,
+            200,
+        ),
+        (
+            "get",
+            "/api/batches/{id}",
+            format!("/api/batches/{sid}"),
+            None,
+            404,
+        ),
+        (
+            "get",
+            "/api/sweeps/{id}",
+            format!("/api/sweeps/{bid}"),
+            None,
+            404,
+        ),
+        (
+            "post",
+            "/api/sweeps",
+            "/api/sweeps".to_string(),
+            Some(json!({"base": {"scenario": "scenario-1"}, "axes": {"bogus": [1]}, "count": 1})),
+            422,
+        ),
+    ] {
+        let (s, e) = c.call(&app, method, template, &path, body.as_ref()).await;
+        assert_eq!(s, want, "{method} {path}: {e}");
+    }
 
     // Operations.
     for path in ["/healthz", "/metrics", "/openapi.yaml"] {

@@ -99,16 +99,26 @@ impl TestApp {
 
     /// Poll until `GET /api/batches/{id}` says `done`.
     pub async fn wait_batch(&self, id: &str) -> Value {
+        self.wait_done(&format!("/api/batches/{id}")).await
+    }
+
+    /// Poll until `GET /api/sweeps/{id}` says `done`.
+    pub async fn wait_sweep(&self, id: &str) -> Value {
+        self.wait_done(&format!("/api/sweeps/{id}")).await
+    }
+
+    /// Poll `GET path` (a batch or sweep) until it says `done` (bounded by [`WAIT`]).
+    pub async fn wait_done(&self, path: &str) -> Value {
         let deadline = tokio::time::Instant::now() + WAIT;
         loop {
-            let (status, b) = self.get_json(&format!("/api/batches/{id}")).await;
+            let (status, b) = self.get_json(path).await;
             assert_eq!(status, 200, "{b}");
             if b["done"] == true {
                 return b;
             }
             assert!(
                 tokio::time::Instant::now() < deadline,
-                "batch {id} not done: {}",
+                "{path} not done: {}",
                 b["counts"]
             );
             tokio::time::sleep(Duration::from_millis(50)).await;

@@ -151,6 +151,14 @@ pub(crate) async fn list_kind(
 ) -> Result<Json<BatchList>, AppError> {
     q.check(&["tag"])?;
     let tag = q.get("tag");
+    if let Some(t) = tag
+        && !plan::is_tag(t)
+    {
+        return Err(AppError::bad_parameter(
+            "tag",
+            "a tag is 1 to 64 ASCII letters, digits, inner spaces and `_.:/+-`",
+        ));
+    }
     let items = state
         .store
         .batches(Some(kind))

@@ -1,12 +1,14 @@
 """Schemathesis hooks for `server/tests/api/schemathesis.rs`: give schema-valid bodies what no schema can state.
 
-`openapi.yaml` states every rule of a request that JSON Schema can express. Three it cannot:
+`openapi.yaml` states every rule of a request that JSON Schema can express. Some it cannot:
 which scenario names exist (that is state), where things lie in an arena (each position is
-checked against other fields), and the product scenarios x teams x seeds <= 10,000 (with
-`seed_start + count - 1` inside 64 bits). For positive (schema-valid) cases only, the hook
-below replaces exactly those parts with values that satisfy them, so that the check
-`positive_data_acceptance` still holds the server to every other field. Negative cases are
-sent as generated.
+checked against other fields), the products scenarios x teams x seeds <= 10,000 and
+points x teams x seeds <= 100,000 (with `seed_start + count - 1` inside 64 bits), that
+`max_count` is at least the first seeds, and that a sweep axis's values are valid for the
+field it sets (that depends on the axis's name). For positive (schema-valid) cases only,
+the hook below replaces exactly those parts with values that satisfy them, so that the
+check `positive_data_acceptance` still holds the server to every other field. Negative
+cases are sent as generated.
 """
 
 import json
@@ -19,7 +21,28 @@ BUILTINS = ["scenario-1", "scenario-2"]
 # The built-in arena as data: valid geometry for scenarios sent inline or stored.
 ARENA = json.loads((ROOT / "sim-core" / "data" / "scenario-1.json").read_text())
 MAX_BATCH_MISSIONS = 10_000
+MAX_SWEEP_MISSIONS = 100_000
 U64_MAX = 2**64 - 1
+# Two valid values for each sweep axis (its field's type and range).
+AXIS_VALUES = {
+    "approach_limit_m": [0.5, None],
+    "avoid_timeout_s": [4.0, None],
+    "detector": ["frame", "center_pixel"],
+    "generator.arena_size_m": [4, 5.5],
+    "generator.rocks": [0, 3],
+    "generator.seed": [0, 7],
+    "generator.victims": [1, 2],
+    "noise": [False, True],
+    "radio.latency_steps": [0, 3],
+    "radio.loss": [0.0, 0.25],
+    "radio.range_m": [2.0, None],
+    "scenario": BUILTINS,
+    "spotting": ["reference", "ranged"],
+    "time_limit_s": [0.5, 1.0],
+    "ugv_planner": ["reference", "grid_astar"],
+    "ugv_start": ["on_report", "after_search"],
+    "visit_order": ["fifo", "nearest"],
+}
 
 
 def _builtin(text):
@@ -40,14 +63,8 @@ def _mission(body):
         body["scenario_spec"] = json.loads(json.dumps(ARENA))
 
 
-def _batch(body):
-    if _given(body, "scenario"):
-        body["scenario"] = _builtin(body["scenario"])
-    if _given(body, "scenarios"):
-        body["scenarios"] = BUILTINS[: min(len(body["scenarios"]), len(BUILTINS))]
-    scenarios = len(body["scenarios"]) if _given(body, "scenarios") else 1
-    teams = len(body["teams"]) if _given(body, "teams") else 2
-    max_seeds = MAX_BATCH_MISSIONS // (scenarios * teams)
+def _seeds(body, max_seeds):
+    """Seeds within `max_seeds` (and 64 bits), and a `max_count` that holds them."""
     if _given(body, "seeds"):
         body["seeds"] = body["seeds"][:max_seeds]
     if _given(body, "count"):
@@ -55,6 +72,51 @@ def _batch(body):
         start = body.get("seed_start") or 0
         if start + body["count"] - 1 > U64_MAX:
             body["seed_start"] = U64_MAX - body["count"] + 1
+    if _given(body, "max_count"):
+        first = len(body["seeds"]) if _given(body, "seeds") else body.get("count") or 1
+        body["max_count"] = max(first, min(body["max_count"], max_seeds))
+
+
+def _sweep(body):
+    base = body["base"]
+    axes = body.get("axes") or {}
+    for name in list(axes):
+        axes[name] = list(AXIS_VALUES[name])
+    generated = any(n.startswith("generator.") for n in axes) or _given(base, "generator")
+    if "scenario" in axes:
+        base.pop("scenario", None)
+        base.pop("generator", None)
+        for name in [n for n in axes if n.startswith("generator.")]:
+            del axes[name]
+    elif generated:
+        base.pop("scenario", None)
+    else:
+        base["scenario"] = _builtin(base.get("scenario"))
+    if _given(body, "axes"):
+        body["axes"] = axes
+    points = 1
+    for values in axes.values():
+        points *= len(values)
+    teams = len(body["teams"]) if _given(body, "teams") else 2
+    _seeds(body, MAX_SWEEP_MISSIONS // (points * teams))
+
+
+def _extend(body):
+    # Seeds that no batch of this run has used (the linked batch's seeds are state).
+    if _given(body, "seeds"):
+        body["seeds"] = [U64_MAX - 1000 - i for i in range(min(len(body["seeds"]), 3))]
+    if _given(body, "count"):
+        body["count"] = min(body["count"], 3)
+
+
+def _batch(body):
+    if _given(body, "scenario"):
+        body["scenario"] = _builtin(body["scenario"])
+    if _given(body, "scenarios"):
+        body["scenarios"] = BUILTINS[: min(len(body["scenarios"]), len(BUILTINS))]
+    scenarios = len(body["scenarios"]) if _given(body, "scenarios") else 1
+    teams = len(body["teams"]) if _given(body, "teams") else 2
+    _seeds(body, MAX_BATCH_MISSIONS // (scenarios * teams))
 
 
 def _scenario(body):
@@ -71,6 +133,10 @@ REPAIRS = {
     ("POST", "/api/missions"): _mission,
     ("POST", "/api/batches"): _batch,
     ("POST", "/api/scenarios"): _scenario,
+    ("POST", "/api/sweeps"): _sweep,
+    ("POST", "/api/sweeps/preview"): _sweep,
+    ("POST", "/api/batches/{id}/extend"): _extend,
+    ("POST", "/api/sweeps/{id}/extend"): _extend,
 }
 
 
