@@ -942,3 +942,45 @@ fn trace_file_holds_result_events_and_frames_in_time_order() {
     ]);
     assert!(err.contains("--frame-rate"), "{err}");
 }
+
+#[test]
+fn sweep_runs_the_api_body_headless_and_agrees_with_itself() {
+    let body = r#"{"base": {"scenario": "scenario-1", "time_limit_s": 5.0},
+        "axes": {"radio.loss": [0.0, 0.5]}, "teams": ["uav_ugv"], "seeds": [1, 2]}"#;
+    let preview = json(&["sweep", body, "--dry-run"]);
+    assert_eq!(preview["mission_count"], 4);
+    assert_eq!(preview["point_count"], 2);
+    let view = json(&["sweep", body, "--json"]);
+    let points = view["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    assert!(points.iter().all(|p| p["teams"]["uav_ugv"]["n"] == 2));
+    let csv = ok(&["sweep", body, "--csv"]);
+    let mut lines = csv.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("point,scenario,radio.loss,team,n,")
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(
+        rows.len(),
+        4,
+        "two points × two teams (one without runs): {csv}"
+    );
+    // Deterministic: the same body gives the same grid.
+    let again = json(&["sweep", body, "--json"]);
+    assert_eq!(again["points"], view["points"]);
+    let table = ok(&["sweep", body]);
+    assert!(table.contains("radio.loss=0.5"), "{table}");
+    let err = one_line_error(&[
+        "sweep",
+        r#"{"base": {"scenario": "scenario-1"}, "axes": {"radio.los": [0]}, "count": 1}"#,
+    ]);
+    assert!(
+        err.contains("axes.radio.los") && err.contains("unknown axis"),
+        "{err}"
+    );
+    let err = one_line_error(&["sweep", "/no/such/file.json"]);
+    assert!(err.contains("/no/such/file.json"), "{err}");
+}

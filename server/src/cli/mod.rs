@@ -1,10 +1,11 @@
-//! The headless commands of the `sar` binary: `run`, `compare`, `bench`, `export`, `scenarios` and
+//! The headless commands of the `sar` binary: `run`, `compare`, `sweep`, `bench`, `export`, `scenarios` and
 //! `scenario generate|validate|show`.
 //!
 //! # Layout
 //! - [`run`]: one mission, as a readable mission report or as the `MissionResult` JSON.
 //! - [`compare`]: both teams over a seed range in parallel, with statistics
 //!   ([`crate::stats`]).
+//! - [`sweep`]: a parameter sweep, expanded by the API's own code, run in parallel.
 //! - [`bench`]: real-time factor, steps/s and the rapier-vs-ours split of a step.
 //! - [`scenarios`]: listing, generating, validating and loading scenarios.
 //! - [`export`]: a stored mission as an MCAP file (`sar export`; `sar run --mcap`).
@@ -28,6 +29,7 @@ pub mod export;
 pub mod report;
 pub mod run;
 pub mod scenarios;
+pub mod sweep;
 
 /// The CLI commands (everything but `serve`, which the binary dispatches to the service).
 #[derive(Debug, Subcommand)]
@@ -36,6 +38,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Run both teams over a seed range in parallel and compare their times.
     Compare(compare::CompareArgs),
+    /// Run a parameter sweep (the body of `POST /api/sweeps`) and print its grid.
+    Sweep(sweep::SweepArgs),
     /// Measure real-time factor and steps/s per team and detector on the built-in scenarios.
     Bench(bench::BenchArgs),
     /// Write a stored mission's recording as an MCAP file (Foxglove, Lichtblick).
@@ -88,6 +92,7 @@ impl Command {
         let out = match self {
             Command::Run(a) => run::execute(&a)?,
             Command::Compare(a) => compare::execute(&a)?,
+            Command::Sweep(a) => sweep::execute(&a)?,
             Command::Bench(a) => bench::execute(&a)?,
             Command::Export(a) => export::execute(&a)?,
             Command::Scenarios(a) => scenarios::list(&a)?,

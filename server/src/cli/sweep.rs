@@ -1,0 +1,263 @@
+//! `sar sweep`: the body of `POST /api/sweeps` run headless — expanded and checked by the
+//! same code as the API ([`crate::domain::sweeps`]), every mission run in parallel across
+//! cores (rayon) with a progress bar on stderr, and the grid printed as a table, as the
+//! API's JSON (`--json`) or as its CSV (`--csv`).
+
+use std::fmt::Write;
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use sim_core::{MissionResult, Scenario};
+
+use super::CliError;
+use super::report::{interval, num};
+use super::run::run_mission;
+use crate::domain::model::{BatchRecord, MissionBrief, MissionStatus};
+use crate::domain::sweeps::{SweepRequest, SweepView, build_sweep, sweep_csv};
+use crate::store::{DbLocation, LeasePolicy};
+
+/// Flags of `sar sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// The sweep: a JSON file in the form of `POST /api/sweeps`'s body, `-` for stdin, or
+    /// the JSON itself (starting with `{`).
+    #[arg(value_name = "REQUEST")]
+    pub request: String,
+    /// A database whose stored scenarios the request may name (built-ins and generated
+    /// scenarios need none).
+    #[arg(long, value_name = "PATH|URL")]
+    pub db: Option<DbLocation>,
+    /// Frame rate for requests that give none, Hz (frames are not kept by `sar sweep`).
+    #[arg(long, default_value_t = 10.0)]
+    pub frame_rate: f64,
+    /// Expand and check the request, print the preview, run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Print the grid as the API's `GET /api/sweeps/{id}` JSON.
+    #[arg(long, conflicts_with = "csv")]
+    pub json: bool,
+    /// Print the grid as the API's CSV.
+    #[arg(long)]
+    pub csv: bool,
+}
+
+fn read_request(arg: &str) -> Result<String, CliError> {
+    if arg.trim_start().starts_with('{') {
+        return Ok(arg.to_owned());
+    }
+    if arg == "-" {
+        return std::io::read_to_string(std::io::stdin())
+            .map_err(|e| CliError::input(format!("reading the request from stdin: {e}")));
+    }
+    let path = PathBuf::from(arg);
+    std::fs::read_to_string(&path)
+        .map_err(|e| CliError::input(format!("reading {}: {e}", path.display())))
+}
+
+/// `sar sweep`: plan, run, summarise, format.
+pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
+    let text = read_request(&args.request)?;
+    let req: SweepRequest = crate::http::extract::parse_json(text.as_bytes())
+        .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| CliError::input(format!("starting the runtime: {e}")))?;
+    let plan = runtime.block_on(async {
+        let scratch = tempfile_dir()?;
+        let db = args
+            .db
+            .clone()
+            .unwrap_or_else(|| DbLocation::Sqlite(scratch.join("scenarios.db")));
+        let store = crate::store::open(&db, LeasePolicy::default())
+            .await
+            .map_err(|e| CliError::input(format!("--db: {e:#}")))?;
+        let planned = async {
+            let plan = build_sweep(store.as_ref(), args.frame_rate, req)
+                .await
+                .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;
+            // Each point's scenario content: generated ones travel with the plan.
+            let mut scenarios = Vec::with_capacity(plan.points.len());
+            for p in &plan.points {
+                scenarios.push(match &p.scenario_spec {
+                    Some(s) => s.clone(),
+                    None => {
+                        crate::domain::catalog::require(store.as_ref(), &p.scenario, "scenario")
+                            .await
+                            .map_err(|e| {
+                                CliError::input(format!("REQUEST: {}", field_message(&e)))
+                            })?
+                    }
+                });
+            }
+            Ok::<_, CliError>((plan, scenarios))
+        }
+        .await;
+        store.close().await;
+        let _ = std::fs::remove_dir_all(&scratch);
+        planned
+    })?;
+    let (plan, scenarios): (_, Vec<Scenario>) = plan;
+    if args.dry_run {
+        let preview = crate::domain::sweeps::SweepPreview::of(&plan);
+        let mut s = serde_json::to_string_pretty(&preview)
+            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
+        s.push('\n');
+        return Ok(s);
+    }
+    let bar = ProgressBar::with_draw_target(
+        Some(plan.missions.len() as u64),
+        ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} missions ({eta} left)",
+    ) {
+        bar.set_style(style);
+    }
+    let results: Vec<(u32, MissionResult)> = plan
+        .missions
+        .par_iter()
+        .map(|m| {
+            let point = m.sweep_point.unwrap_or(0);
+            let r = run_mission(&scenarios[point as usize], &m.spec.options());
+            bar.inc(1);
+            r.map(|r| (point, r))
+        })
+        .collect::<Result<_, _>>()?;
+    bar.finish_and_clear();
+    let batch = BatchRecord {
+        id: plan.batch.id,
+        request: plan.batch.request.clone(),
+        created_at: plan.batch.created_at,
+        mission_count: plan.missions.len() as i64,
+        tags: plan.batch.tags.clone(),
+        note: plan.batch.note.clone(),
+        missions: plan
+            .missions
+            .iter()
+            .map(|m| MissionBrief {
+                status: MissionStatus::Finished,
+                ..MissionBrief::queued(m)
+            })
+            .collect(),
+    };
+    let view = SweepView::new(batch, plan.spec, results);
+    if args.csv {
+        return Ok(sweep_csv(&view));
+    }
+    if args.json {
+        let mut s = serde_json::to_string_pretty(&view)
+            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
+        s.push('\n');
+        return Ok(s);
+    }
+    Ok(format_grid(&view))
+}
+
+/// A fresh scratch directory for the scenario store when no `--db` is given.
+fn tempfile_dir() -> Result<PathBuf, CliError> {
+    let dir = std::env::temp_dir().join(format!(
+        "sar-sweep-{}-{}",
+        std::process::id(),
+        uuid::Uuid::new_v4().simple()
+    ));
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| CliError::input(format!("creating {}: {e}", dir.display())))?;
+    Ok(dir)
+}
+
+/// An API error as the CLI says it (`field: message`, as the error displays itself).
+fn field_message(e: &crate::http::error::AppError) -> String {
+    e.to_string()
+}
+
+/// The text table: one line per point and team.
+pub fn format_grid(v: &SweepView) -> String {
+    let mut s = String::new();
+    let axes: Vec<&str> = v.request.axes.iter().map(|a| a.name.as_str()).collect();
+    let _ = writeln!(
+        s,
+        "sar sweep: {} points × {} teams × {} seeds = {} missions; axes: {}",
+        v.points.len(),
+        v.request.teams.len(),
+        v.request.seeds.len(),
+        v.mission_count,
+        if axes.is_empty() {
+            "none".to_owned()
+        } else {
+            axes.join(", ")
+        }
+    );
+    let _ = writeln!(
+        s,
+        "RMST: restricted mean time to full rescue, failures counted; mean: over successful runs only"
+    );
+    let _ = writeln!(
+        s,
+        "{:>5}  {:<40} {:<9} {:>7} {:>9} {:<20} {:>9}  {:<24} {:>6}",
+        "point",
+        "values",
+        "team",
+        "success",
+        "RMST s",
+        "RMST 95 % CI",
+        "mean s",
+        "UAV/SLAM RMST ratio",
+        "A12"
+    );
+    for p in &v.points {
+        let values: Vec<String> = p
+            .values
+            .iter()
+            .map(|(k, x)| match x {
+                serde_json::Value::String(t) => format!("{k}={t}"),
+                other => format!("{k}={other}"),
+            })
+            .collect();
+        for (i, (team, t)) in [
+            ("uav_ugv", &p.teams.uav_ugv),
+            ("slam_ugv", &p.teams.slam_ugv),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if t.n == 0 {
+                continue;
+            }
+            let (ratio, a12) = if i == 0 {
+                (
+                    p.uav_slam_rmst
+                        .map(|r| format!("{:.3} {}", r.ratio, interval(Some(r.ratio_ci95), 3)))
+                        .unwrap_or_else(|| "—".into()),
+                    num(p.uav_sooner_a12.map(|e| e.a12), 3),
+                )
+            } else {
+                (String::new(), String::new())
+            };
+            let _ = writeln!(
+                s,
+                "{:>5}  {:<40} {:<9} {:>7} {:>9} {:<20} {:>9}  {:<24} {:>6}",
+                if i == 0 {
+                    p.index.to_string()
+                } else {
+                    String::new()
+                },
+                if i == 0 {
+                    values.join(" ")
+                } else {
+                    String::new()
+                },
+                team,
+                format!("{}/{}", t.succeeded, t.n),
+                num(t.rmst_s, 1),
+                interval(t.rmst_ci95, 1),
+                num(t.mean_s, 1),
+                ratio,
+                a12
+            );
+        }
+    }
+    s
+}
