@@ -10,7 +10,8 @@
 //!    their latency with `wrk` (closed loop, saturating; Debian package `wrk`, skipped
 //!    when absent), then the latency at the target rate of 10,000 requests/s with the
 //!    open-loop generator `tools::open_loop` (`SAR_BENCH_OPEN_LOOP_RATE`);
-//! 3. the time to accept a 1,000-mission batch (`POST /api/batches`);
+//! 3. the time to accept a 1,000-mission batch (`POST /api/batches`) and a 10,000-mission
+//!    sweep (`POST /api/sweeps`);
 //! 4. how much 100 WebSocket viewers slow the simulation: at 10 Hz (viewers of a mission
 //!    paced at real time, while unpaced probe missions run on the other worker: the
 //!    probes' wall time with and without the viewers), and in the worst case (viewers of
@@ -578,7 +579,11 @@ async fn bench() {
 
     if want("batch") {
         // 3. 1,000-mission batch accept time (no workers, so only the API and SQLite count).
-        let app = spawn_app_with(|c| c.workers = 0).await;
+        let app = spawn_app_with(|c| {
+            c.workers = 0;
+            c.queue_capacity = 1_000_000;
+        })
+        .await;
         let mut times = Vec::new();
         for _ in 0..5 {
             let t0 = Instant::now();
@@ -595,6 +600,30 @@ async fn bench() {
         times.sort_by(f64::total_cmp);
         println!(
             "batch accept: 1000 missions: median {:.1} ms, max {:.1} ms (5 runs)",
+            times[2] * 1e3,
+            times[4] * 1e3
+        );
+        // 3b. A 10,000-mission sweep (#14's target: < 1 s): 2 axes × 5 values = 25 points
+        // × 2 teams × 200 seeds, each point expanded and checked, one transaction.
+        let mut times = Vec::new();
+        for _ in 0..5 {
+            let t0 = Instant::now();
+            let (status, b) = app
+                .post_json(
+                    "/api/sweeps",
+                    &json!({"base": {"scenario": "scenario-1"},
+                            "axes": {"radio.loss": {"from": 0.0, "to": 0.4, "step": 0.1},
+                                     "time_limit_s": [100, 200, 300, 400, 500]},
+                            "count": 200}),
+                )
+                .await;
+            times.push(t0.elapsed().as_secs_f64());
+            assert_eq!(status, 202, "{b}");
+            assert_eq!(b["mission_count"], 10_000);
+        }
+        times.sort_by(f64::total_cmp);
+        println!(
+            "sweep accept: 10000 missions (25 points): median {:.1} ms, max {:.1} ms (5 runs)",
             times[2] * 1e3,
             times[4] * 1e3
         );

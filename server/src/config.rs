@@ -49,7 +49,7 @@ pub struct ServeConfig {
     pub live_url: Option<String>,
 
     /// Most missions waiting in the queue; beyond it submissions get 429 + Retry-After.
-    #[arg(long, env = "SAR_QUEUE_CAPACITY", default_value_t = 10_000)]
+    #[arg(long, env = "SAR_QUEUE_CAPACITY", default_value_t = 100_000)]
     pub queue_capacity: usize,
 
     /// Default rate of recorded frames (replay and live view), Hz, when a request gives none.
@@ -122,7 +122,7 @@ impl Default for ServeConfig {
             lease_s: 30.0,
             max_attempts: 3,
             live_url: None,
-            queue_capacity: 10_000,
+            queue_capacity: 100_000,
             frame_rate: 10.0,
             max_body_bytes: 1 << 20,
             request_timeout_s: 30.0,
