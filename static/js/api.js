@@ -73,6 +73,8 @@ async function request(method, path, body) {
 export const get = (path) => request('GET', path);
 /** POST a JSON body. */
 export const post = (path, body) => request('POST', path, body ?? {});
+/** PATCH with a JSON body. */
+export const patch = (path, body) => request('PATCH', path, body ?? {});
 
 /** Every scenario the service knows (built-ins and stored), as an array of summaries. */
 export async function listScenarios() {

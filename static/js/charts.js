@@ -243,3 +243,131 @@ export function curveChart(series, limit) {
   });
   return g;
 }
+
+/**
+ * A statistic against one sweep axis: for each series a line through its points with its
+ * 95 % band shaded. `xs` are the axis values (numbers are placed on a scale, anything else
+ * at even steps in the given order); each series' `points` holds, per x, `{value, ci95}`
+ * (null values leave a gap).
+ * @param {{key: string, label: string, color: string, points: ({value: ?number, ci95: ?[number, number]})[]}[]} series
+ * @param {any[]} xs
+ * @param {{xLabel: string, yLabel: string, yMin?: number, yMax?: number, reference?: number}} opts
+ */
+export function lineBandChart(series, xs, opts) {
+  const height = 250;
+  const top = 34;
+  const y0 = height - 44;
+  const numeric = xs.every((v) => Number.isFinite(v));
+  const xv = numeric ? xs : xs.map((_, i) => i);
+  const xlo = Math.min(...xv);
+  const xhi = Math.max(...xv);
+  const span = xhi - xlo || 1;
+  const x = (v) => LEFT + 14 + ((v - xlo) / span) * (W - LEFT - RIGHT - 28);
+  const vals = series.flatMap((s) => s.points.flatMap((p) => [p.value, ...(p.ci95 || [])])).filter(Number.isFinite);
+  if (opts.reference !== undefined) vals.push(opts.reference);
+  const lo = opts.yMin ?? Math.min(0, ...vals);
+  const hi = opts.yMax ?? Math.max(lo + 1, ...vals) * 1.05;
+  const ticks = niceTicks(lo, hi, 4);
+  const t0 = ticks[0];
+  const t1 = ticks[ticks.length - 1];
+  const y = (v) => y0 - ((v - t0) / (t1 - t0 || 1)) * (y0 - top);
+  const g = svg(
+    'svg',
+    { class: 'chart sweep-line', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `${opts.yLabel} against ${opts.xLabel}, one line per team with its 95 % band` },
+    ticks.map((t) => [
+      svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(t), y2: y(t), stroke: '#e3e6ea' }),
+      svg('text', { x: LEFT - 8, y: y(t) + 4, 'text-anchor': 'end' }, `${t}`),
+    ]),
+    xs.map((v, i) => svg('text', { x: x(xv[i]), y: y0 + 16, 'text-anchor': 'middle' }, String(v))),
+    svg('text', { x: LEFT + (W - LEFT - RIGHT) / 2, y: y0 + 34, 'text-anchor': 'middle', fill: '#555' }, opts.xLabel),
+    svg('text', { x: 12, y: 12, fill: '#555' }, opts.yLabel),
+  );
+  if (opts.reference !== undefined) {
+    g.append(svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(opts.reference), y2: y(opts.reference), stroke: '#999', 'stroke-dasharray': '4 3' }));
+  }
+  series.forEach((s, k) => {
+    const pts = s.points.map((p, i) => ({ ...p, x: x(xv[i]) }));
+    const banded = pts.filter((p) => Array.isArray(p.ci95) && p.ci95.every(Number.isFinite));
+    if (banded.length) {
+      const upper = banded.map((p) => `${p.x},${y(p.ci95[1])}`).join(' L');
+      const lower = [...banded].reverse().map((p) => `${p.x},${y(p.ci95[0])}`).join(' L');
+      const d = banded.length === 1 ? `M${banded[0].x - 4},${y(banded[0].ci95[1])} H${banded[0].x + 4} V${y(banded[0].ci95[0])} H${banded[0].x - 4} Z` : `M${upper} L${lower} Z`;
+      g.append(svg('path', { class: 'band', 'data-team': s.key, d, fill: s.color, 'fill-opacity': 0.15, stroke: 'none' }));
+    }
+    let d = '';
+    let pen = false;
+    for (const p of pts) {
+      if (!Number.isFinite(p.value)) {
+        pen = false;
+        continue;
+      }
+      d += `${pen ? ' L' : ' M'}${p.x},${y(p.value)}`;
+      pen = true;
+    }
+    const values = s.points.map((p) => (Number.isFinite(p.value) ? p.value : null));
+    g.append(svg('path', { class: 'line', 'data-team': s.key, 'data-values': JSON.stringify(values), d: d.trim() || 'M0,0', fill: 'none', stroke: s.color, 'stroke-width': 2 }));
+    for (const p of pts) {
+      if (Number.isFinite(p.value)) g.append(svg('circle', { cx: p.x, cy: y(p.value), r: 3.5, fill: s.color }, svg('title', {}, `${s.label}: ${p.value.toFixed(3)}`)));
+    }
+    g.append(svg('text', { x: LEFT + 8 + k * 170, y: 28, fill: s.color, 'font-weight': 600 }, s.label));
+  });
+  return g;
+}
+
+/**
+ * A heat map of a statistic over two sweep axes: a cell per (x, y) value pair, coloured
+ * on a diverging scale around `center` (e.g. 1 for a ratio) or a sequential one, with the
+ * value written in the cell; null cells are hatched grey.
+ * @param {any[]} xs @param {any[]} ys
+ * @param {(i: number, j: number) => ?number} value value of column i, row j
+ * @param {{xLabel: string, yLabel: string, label: string, center?: number, digits?: number}} opts
+ */
+export function heatMap(xs, ys, value, opts) {
+  const cellH = 34;
+  const top = 22;
+  const height = top + ys.length * cellH + 44;
+  const cellW = (W - LEFT - RIGHT) / xs.length;
+  const all = [];
+  ys.forEach((_, j) => xs.forEach((__, i) => { const v = value(i, j); if (Number.isFinite(v)) all.push(v); }));
+  const lo = Math.min(...all);
+  const hi = Math.max(...all);
+  const color = (v) => {
+    if (!Number.isFinite(v)) return '#eee';
+    if (opts.center !== undefined) {
+      const r = Math.max(Math.abs(hi - opts.center), Math.abs(opts.center - lo)) || 1;
+      const t = Math.max(-1, Math.min(1, (v - opts.center) / r));
+      // blue (< center: the drone team better) to white to orange (> center)
+      const mix = (a, b, f) => Math.round(a + (b - a) * f);
+      return t < 0 ? `rgb(${mix(255, 0, -t)},${mix(255, 114, -t)},${mix(255, 178, -t)})` : `rgb(${mix(255, 230, t)},${mix(255, 159, t)},${mix(255, 0, t)})`;
+    }
+    const f = hi > lo ? (v - lo) / (hi - lo) : 0.5;
+    return `rgb(${Math.round(255 - 255 * f)},${Math.round(255 - 141 * f)},${Math.round(255 - 77 * f)})`;
+  };
+  // Light text on dark cells (relative luminance of the fill).
+  const dark = (rgb) => {
+    const m = /rgb\((\d+),(\d+),(\d+)\)/.exec(rgb);
+    return m ? 0.2126 * m[1] + 0.7152 * m[2] + 0.0722 * m[3] < 128 : false;
+  };
+  const g = svg(
+    'svg',
+    { class: 'chart heatmap', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `${opts.label} over ${opts.xLabel} and ${opts.yLabel}` },
+    svg('text', { x: LEFT, y: 14, fill: '#555' }, opts.label),
+  );
+  ys.forEach((yv, j) => {
+    const cy = top + j * cellH;
+    g.append(svg('text', { x: LEFT - 8, y: cy + cellH / 2 + 4, 'text-anchor': 'end' }, String(yv)));
+    xs.forEach((xv, i) => {
+      const v = value(i, j);
+      const cx = LEFT + i * cellW;
+      g.append(
+        svg('rect', { class: 'cell', 'data-x': JSON.stringify(xv), 'data-y': JSON.stringify(yv), 'data-value': Number.isFinite(v) ? v : '', x: cx + 1, y: cy + 1, width: cellW - 2, height: cellH - 2, fill: color(v) }, svg('title', {}, `${opts.xLabel} ${xv}, ${opts.yLabel} ${yv}: ${Number.isFinite(v) ? v.toFixed(opts.digits ?? 3) : 'no value'}`)),
+        svg('text', { x: cx + cellW / 2, y: cy + cellH / 2 + 4, 'text-anchor': 'middle', 'font-size': 11, fill: dark(color(v)) ? '#fff' : '#111' }, Number.isFinite(v) ? v.toFixed(opts.digits ?? 2) : '–'),
+      );
+    });
+  });
+  const yb = top + ys.length * cellH;
+  xs.forEach((xv, i) => g.append(svg('text', { x: LEFT + i * cellW + cellW / 2, y: yb + 16, 'text-anchor': 'middle' }, String(xv))));
+  g.append(svg('text', { x: LEFT + (W - LEFT - RIGHT) / 2, y: yb + 34, 'text-anchor': 'middle', fill: '#555' }, opts.xLabel));
+  g.append(svg('text', { x: 12, y: top + 12, fill: '#555', transform: `rotate(-90 12 ${top + 12})`, 'text-anchor': 'end' }, opts.yLabel));
+  return g;
+}

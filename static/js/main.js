@@ -1,4 +1,5 @@
-// Hash router of the dashboard: #/launch, #/live/{id}, #/replay/{id}, #/missions, #/compare.
+// Hash router of the dashboard: #/launch, #/live/{id}, #/replay/{id}, #/missions, #/compare,
+// #/sweeps, #/sweeps/{id}.
 // Each page module exports `mount(root, {arg, params})` returning a cleanup function that
 // closes its sockets and timers when the user navigates away.
 
@@ -8,9 +9,10 @@ import * as live from './pages/live.js';
 import * as replay from './pages/replay.js';
 import * as missions from './pages/missions.js';
 import * as compare from './pages/compare.js';
+import * as sweeps from './pages/sweeps.js';
 
-const PAGES = { launch, live, replay, missions, compare };
-const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare' };
+const PAGES = { launch, live, replay, missions, compare, sweeps };
+const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare', sweeps: 'sweeps' };
 
 let cleanup = null;
 let generation = 0;

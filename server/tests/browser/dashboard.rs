@@ -740,3 +740,130 @@ async fn a_server_with_an_api_token_asks_for_it_and_then_launches() -> anyhow::R
     b.close().await;
     Ok(())
 }
+
+/// A sweep launched from the Launch page's Sweep mode: the preview counts its missions,
+/// and its page draws one line per team with its band (checked against the API's numbers
+/// for the axis and the other axis's held value) and a heat map whose cells hold the
+/// API's UAV/SLAM RMST ratios.
+#[tokio::test]
+async fn a_sweep_launched_from_the_form_draws_lines_bands_and_a_heat_map() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    b.goto(&format!("{}/#/launch", s.base)).await?;
+    b.wait_css("#mode-sweep", SHORT).await?.click().await?;
+    b.wait_js(
+        "scenarios listed in the sweep form",
+        "return [...document.querySelectorAll('#sw-scenario option')].some(o => o.value === 'scenario-1');",
+        SHORT,
+    )
+    .await?;
+    b.js("const s = document.querySelector('#sw-scenario'); s.value = 'scenario-1'; return true;")
+        .await?;
+    type_into(&b, "#sw-limit", "120").await?;
+    b.js("const a = document.querySelector('#sw-axis-0'); a.value = 'radio.loss'; const c = document.querySelector('#sw-axis-1'); c.value = 'ugv_start'; return true;")
+        .await?;
+    type_into(&b, "#sw-values-0", "0, 0.5").await?;
+    type_into(&b, "#sw-values-1", "on_report, after_search").await?;
+    type_into(&b, "#sw-count", "2").await?;
+    b.wait_css("#sweep-preview-btn", SHORT)
+        .await?
+        .click()
+        .await?;
+    let count = b.wait_css("#preview-count", SHORT).await?.text().await?;
+    assert_eq!(count, "16 missions");
+    shot(&b, "sweep-form").await?;
+    b.wait_css("#sweep-launch", SHORT).await?.click().await?;
+    let id = b
+        .wait_js(
+            "the sweep's page",
+            "const m = location.hash.match(/^#\\/sweeps\\/([0-9a-f-]{36})$/); return m && m[1];",
+            SHORT,
+        )
+        .await?;
+    let id = id.as_str().unwrap_or_default().to_owned();
+    b.wait_js(
+        "the sweep done",
+        "const c = document.querySelector('#sweep-counts'); return c && c.textContent.startsWith('16 finished');",
+        Duration::from_secs(120),
+    )
+    .await?;
+    let api: serde_json::Value = reqwest::get(format!("{}/api/sweeps/{id}", s.base))
+        .await?
+        .json()
+        .await?;
+    // One line and one band per team; the line's values are the API's RMSTs along
+    // radio.loss at ugv_start = on_report (the first value given).
+    let lines = b
+        .js("return [...document.querySelectorAll('svg.sweep-line path.line')].map(p => [p.dataset.team, JSON.parse(p.dataset.values)]);")
+        .await?;
+    let lines = lines.as_array().cloned().unwrap_or_default();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    let bands = b
+        .js("return [...document.querySelectorAll('svg.sweep-line path.band')].map(p => p.dataset.team).sort();")
+        .await?;
+    assert_eq!(bands, serde_json::json!(["slam_ugv", "uav_ugv"]));
+    for line in &lines {
+        let team = line[0].as_str().unwrap_or_default();
+        let drawn: Vec<f64> = line[1]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let want: Vec<f64> = [0.0, 0.5]
+            .iter()
+            .map(|loss| {
+                let p = api["points"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .find(|p| {
+                        p["values"]["radio.loss"].as_f64() == Some(*loss)
+                            && p["values"]["ugv_start"] == "on_report"
+                    })
+                    .expect("point");
+                p["teams"][team]["rmst_s"].as_f64().unwrap()
+            })
+            .collect();
+        assert_eq!(drawn.len(), 2);
+        for (d, w) in drawn.iter().zip(&want) {
+            assert!((d - w).abs() < 1e-9, "{team}: drawn {d} vs API {w}");
+        }
+    }
+    // The heat map: ugv_start across, radio.loss down, one cell per point.
+    let cells = b
+        .js("return [...document.querySelectorAll('svg.heatmap rect.cell')].map(c => [JSON.parse(c.dataset.x), JSON.parse(c.dataset.y), c.dataset.value === '' ? null : Number(c.dataset.value)]);")
+        .await?;
+    let cells = cells.as_array().cloned().unwrap_or_default();
+    assert_eq!(cells.len(), 4, "{cells:?}");
+    for c in &cells {
+        let p = api["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| {
+                p["values"]["ugv_start"] == c[0]
+                    && p["values"]["radio.loss"].as_f64()
+                        == c[1].as_str().and_then(|s| s.parse().ok()).or(c[1].as_f64())
+            })
+            .expect("cell's point");
+        let want = p["uav_slam_rmst"]["ratio"].as_f64();
+        match (c[2].as_f64(), want) {
+            (Some(d), Some(w)) => assert!((d - w).abs() < 1e-9, "cell {c:?}: {d} vs {w}"),
+            (None, None) => {}
+            other => panic!("cell {c:?}: {other:?}"),
+        }
+    }
+    assert_eq!(
+        b.js("return document.querySelectorAll('#sweep-grid tbody tr').length;")
+            .await?,
+        serde_json::json!(4)
+    );
+    shot(&b, "sweep-page").await?;
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}

@@ -7,6 +7,7 @@ import { el, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } from '../api.js';
 import { ArenaView } from '../arena.js';
 import { legend } from './common.js';
+import { mountForm as mountSweepForm } from './sweeps.js';
 
 const CUSTOM = '__custom__';
 
@@ -78,8 +79,21 @@ function radioGroup(name, label, options, checked) {
   );
 }
 
+/** The two modes of the page: one mission or a batch, or a sweep (`?mode=sweep`). */
+function modeSwitch(current) {
+  const link = (mode, text) =>
+    el('a', { href: mode ? `#/launch?mode=${mode}` : '#/launch', class: 'btn', 'aria-current': (mode || 'mission') === current ? 'page' : null, id: `mode-${mode || 'mission'}` }, text);
+  return el('nav', { class: 'toolbar', 'aria-label': 'Launch mode', style: 'margin-bottom:10px' }, link('', 'Mission or batch'), link('sweep', 'Sweep'));
+}
+
 /** Mount the page. */
-export function mount(root) {
+export function mount(root, { params } = {}) {
+  if (params && params.get('mode') === 'sweep') {
+    root.append(modeSwitch('sweep'));
+    mountSweepForm(root);
+    return null;
+  }
+  root.append(modeSwitch('mission'));
   const scenarioSel = el('select', { name: 'scenario' }, el('option', { value: '' }, 'loading…'));
   const specArea = el('textarea', {
     name: 'scenario_spec',

@@ -1,0 +1,354 @@
+// Sweeps: the list (#/sweeps?tag=…), one sweep (#/sweeps/{id}) and the sweep form the
+// Launch page shows in its Sweep mode.
+//
+// A sweep's page draws what GET /api/sweeps/{id} computed: a statistic against one axis
+// (one line per team with its 95 % band; the other axes held at chosen values), a heat
+// map over two axes (the UAV/SLAM RMST ratio or a team's success rate), the precision
+// curve ("have I run enough seeds?"), the grid as a table and as CSV, and batch control
+// (cancel, retry, extend, tags and note). It refreshes until the sweep is done.
+
+import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, COLORS, TEAM_LABEL } from '../util.js';
+import { ApiError, get, listScenarios, patch, post } from '../api.js';
+import { heatMap, lineBandChart, setChartWidth } from '../charts.js';
+
+const TEAMS = ['uav_ugv', 'slam_ugv'];
+const REFRESH_MS = 2000;
+
+/** The statistics a line can show: how to read each from a point. */
+export const STATS = {
+  rmst_s: { label: 'RMST to full rescue, s (failures counted)', team: true, get: (t) => [t.rmst_s, t.rmst_ci95] },
+  success_rate: { label: 'success rate (Wilson 95 % CI)', team: true, get: (t) => [t.success_rate, t.success_ci95], yMin: 0, yMax: 1 },
+  mean_s: { label: 'mean mission time, s (successful runs only)', team: true, get: (t) => [t.mean_s, t.ci95] },
+  ratio: { label: 'UAV / SLAM RMST ratio', team: false, get: (p) => (p.uav_slam_rmst ? [p.uav_slam_rmst.ratio, p.uav_slam_rmst.ratio_ci95] : [null, null]), reference: 1 },
+};
+
+/** What a heat map can show per cell. */
+export const HEAT = {
+  ratio: { label: 'UAV / SLAM RMST ratio (< 1: the drone team is done sooner)', get: (p) => p.uav_slam_rmst?.ratio ?? null, center: 1 },
+  uav_success: { label: 'success rate, UAV + UGV', get: (p) => p.teams.uav_ugv.success_rate },
+  slam_success: { label: 'success rate, SLAM UGV', get: (p) => p.teams.slam_ugv.success_rate },
+};
+
+// An axis value as shown: null (no limit) reads "none".
+const show = (v) => (v === null ? 'none' : typeof v === 'string' ? v : JSON.stringify(v));
+const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+
+/** The points whose other axes hold the `fixed` values, ordered along `axis`. */
+export function slice(view, axis, fixed) {
+  const values = view.request.axes.find((a) => a.name === axis).values;
+  return values.map((v) =>
+    view.points.find((p) => same(p.values[axis], v) && Object.entries(fixed).every(([k, f]) => k === axis || same(p.values[k], f))),
+  );
+}
+
+function select(name, label, options, value, onchange) {
+  const s = el('select', { name, id: `sw-${name}`, onchange }, options.map(([v, t]) => el('option', { value: v, selected: v === value }, t)));
+  return el('label', { class: 'inline' }, `${label} `, s);
+}
+
+// ---- one sweep ----
+
+function mountSweep(root, id, isCurrent) {
+  const head = el('div', { class: 'panel stack' });
+  const charts = el('div', { class: 'panel stack', id: 'sweep-charts' });
+  const table = el('div', { class: 'panel', id: 'sweep-table' });
+  root.append(el('div', { class: 'stack' }, head, charts, table));
+  const state = { stat: 'rmst_s', axis: null, fixed: {}, heat: 'ratio', hx: null, hy: null };
+  let view = null;
+  let timer = null;
+
+  const redraw = () => {
+    if (!view) return;
+    setChartWidth(charts.clientWidth - 32);
+    drawHead();
+    drawCharts();
+    drawTable();
+  };
+
+  function drawHead() {
+    const c = view.counts;
+    const message = el('span', { class: 'small muted', role: 'status', id: 'sweep-note' });
+    const extendIn = el('input', { type: 'number', min: 1, max: 10000, value: 5, style: 'width:6em', 'aria-label': 'seeds to add' });
+    const act = (label, path, body, done) =>
+      el('button', {
+        type: 'button',
+        onclick: async () => {
+          try {
+            const r = await post(`/api/sweeps/${id}/${path}`, body());
+            message.textContent = done(r);
+            refresh();
+          } catch (e) {
+            message.textContent = e.message;
+          }
+        },
+      }, label);
+    const tagsIn = el('input', { type: 'text', value: view.tags.join(', '), 'aria-label': 'tags, comma separated', style: 'width:16em' });
+    const noteIn = el('input', { type: 'text', value: view.note, 'aria-label': 'note', style: 'width:24em' });
+    const save = el('button', {
+      type: 'button',
+      onclick: async () => {
+        const tags = tagsIn.value.split(',').map((t) => t.trim()).filter(Boolean);
+        try {
+          await patch(`/api/sweeps/${id}`, { tags, note: noteIn.value });
+          message.textContent = 'tags and note saved';
+          refresh();
+        } catch (e) {
+          message.textContent = e.message;
+        }
+      },
+    }, 'Save');
+    const axes = view.request.axes.map((a) => `${a.name} (${a.values.length})`).join(' × ') || 'no axes';
+    head.replaceChildren(
+      el('h1', {}, `Sweep ${shortId(id)}`),
+      el('p', { class: 'muted small' }, `${axes}; teams ${view.request.teams.map((t) => TEAM_LABEL[t]).join(', ')}; ${view.request.seeds.length} seeds; created ${fmtTime(view.created_at)}`),
+      el('div', { class: 'toolbar' },
+        el('progress', { max: 1, value: view.progress, 'aria-label': `progress ${Math.round(view.progress * 100)} %` }),
+        el('span', { id: 'sweep-counts' }, `${c.finished} finished, ${c.running} running, ${c.queued} queued, ${c.failed} failed, ${c.cancelled} cancelled of ${view.mission_count}`),
+        view.done ? el('span', { class: 'pill status-finished' }, 'done') : null,
+      ),
+      el('div', { class: 'toolbar' },
+        act('Cancel', 'cancel', () => ({}), (r) => `${r.cancelled} cancelled, ${r.stopping} stopping`),
+        act('Retry failed and cancelled', 'retry', () => ({}), (r) => `${r.queued} missions queued again`),
+        act('Add seeds', 'extend', () => ({ count: Number(extendIn.value) }), (r) => `seeds ${r.seeds[0]}…${r.seeds[r.seeds.length - 1]} added (${r.queued} missions)`),
+        extendIn,
+        el('a', { class: 'btn', href: `/api/sweeps/${id}/points.csv`, download: `sweep-${shortId(id)}.csv` }, 'Download CSV'),
+      ),
+      el('div', { class: 'toolbar' }, el('label', { class: 'inline' }, 'Tags ', tagsIn), el('label', { class: 'inline' }, 'Note ', noteIn), save, message),
+    );
+  }
+
+  function drawCharts() {
+    const axes = view.request.axes;
+    charts.replaceChildren();
+    if (!axes.length) {
+      charts.append(el('p', {}, 'A sweep without axes has one point: see the table below.'));
+      return;
+    }
+    if (!state.axis || !axes.some((a) => a.name === state.axis)) state.axis = axes[0].name;
+    for (const a of axes) if (!(a.name in state.fixed)) state.fixed[a.name] = a.values[0];
+    const controls = el('div', { class: 'toolbar' },
+      select('stat', 'Show', Object.entries(STATS).map(([k, s]) => [k, s.label]), state.stat, (e) => { state.stat = e.target.value; redraw(); }),
+      select('axis', 'against', axes.map((a) => [a.name, a.name]), state.axis, (e) => { state.axis = e.target.value; redraw(); }),
+      axes.filter((a) => a.name !== state.axis).map((a) =>
+        select(`fix-${a.name}`, `at ${a.name} =`, a.values.map((v, i) => [String(i), show(v)]), String(a.values.findIndex((v) => same(v, state.fixed[a.name]))), (e) => { state.fixed[a.name] = a.values[Number(e.target.value)]; redraw(); }),
+      ),
+    );
+    const stat = STATS[state.stat];
+    const xs = axes.find((a) => a.name === state.axis).values;
+    const pts = slice(view, state.axis, state.fixed);
+    const series = stat.team
+      ? view.request.teams.map((team) => ({
+        key: team,
+        label: TEAM_LABEL[team],
+        color: COLORS[team],
+        points: pts.map((p) => { const [value, ci95] = p ? stat.get(p.teams[team]) : [null, null]; return { value, ci95 }; }),
+      }))
+      : [{ key: 'ratio', label: 'UAV / SLAM', color: '#333', points: pts.map((p) => { const [value, ci95] = p ? stat.get(p) : [null, null]; return { value, ci95 }; }) }];
+    charts.append(
+      el('h2', {}, 'Against one axis'),
+      controls,
+      lineBandChart(series, xs, { xLabel: state.axis, yLabel: stat.label, yMin: stat.yMin, yMax: stat.yMax, reference: stat.reference }),
+    );
+    if (axes.length >= 2) {
+      if (!state.hx || !axes.some((a) => a.name === state.hx)) state.hx = axes[axes.length - 1].name;
+      if (!state.hy || state.hy === state.hx || !axes.some((a) => a.name === state.hy)) state.hy = axes.find((a) => a.name !== state.hx).name;
+      const h = HEAT[state.heat];
+      const xv = axes.find((a) => a.name === state.hx).values;
+      const yv = axes.find((a) => a.name === state.hy).values;
+      const cell = (i, j) => {
+        const p = view.points.find((q) => same(q.values[state.hx], xv[i]) && same(q.values[state.hy], yv[j]) && axes.every((a) => a.name === state.hx || a.name === state.hy || same(q.values[a.name], state.fixed[a.name])));
+        return p ? h.get(p) : null;
+      };
+      charts.append(
+        el('h2', {}, 'Over two axes'),
+        el('div', { class: 'toolbar' },
+          select('heat', 'Show', Object.entries(HEAT).map(([k, s]) => [k, s.label]), state.heat, (e) => { state.heat = e.target.value; redraw(); }),
+          select('hx', 'across', axes.map((a) => [a.name, a.name]), state.hx, (e) => { state.hx = e.target.value; redraw(); }),
+          select('hy', 'down', axes.filter((a) => a.name !== state.hx).map((a) => [a.name, a.name]), state.hy, (e) => { state.hy = e.target.value; redraw(); }),
+        ),
+        heatMap(xv.map(show), yv.map(show), cell, { xLabel: state.hx, yLabel: state.hy, label: h.label, center: h.center }),
+      );
+    }
+    const prec = view.precision.filter((p) => Number.isFinite(p.half_width));
+    if (prec.length >= 2) {
+      charts.append(
+        el('h2', {}, 'Have I run enough seeds?'),
+        el('p', { class: 'small muted' }, 'The widest half-width of the UAV/SLAM RMST ratio’s 95 % CI over the points, after the first n seeds.'),
+        lineBandChart([{ key: 'precision', label: 'half-width', color: '#333', points: prec.map((p) => ({ value: p.half_width, ci95: null })) }], prec.map((p) => p.seeds), { xLabel: 'seeds', yLabel: 'CI half-width' }),
+      );
+    }
+  }
+
+  function drawTable() {
+    const axes = view.request.axes.map((a) => a.name);
+    const rows = view.points.map((p) =>
+      el('tr', { 'data-point': p.index },
+        el('td', {}, p.index),
+        axes.map((a) => el('td', {}, show(p.values[a]))),
+        el('td', {}, p.scenario),
+        TEAMS.map((t) => {
+          const x = p.teams[t];
+          return [el('td', {}, x.n ? `${x.succeeded}/${x.n} (${fmtPct(x.success_rate)})` : '–'), el('td', {}, fmtS(x.rmst_s))];
+        }),
+        el('td', {}, p.uav_slam_rmst ? `${fmtN(p.uav_slam_rmst.ratio, 3)} [${fmtN(p.uav_slam_rmst.ratio_ci95[0], 2)}, ${fmtN(p.uav_slam_rmst.ratio_ci95[1], 2)}]` : '–'),
+        el('td', {}, p.uav_sooner_a12 ? fmtN(p.uav_sooner_a12.a12, 3) : '–'),
+      ),
+    );
+    table.replaceChildren(
+      el('h2', {}, 'Grid'),
+      el('p', { class: 'small muted' }, 'RMST: restricted mean time to full rescue up to the time limit, every run counted (a failure counts as not done when it stopped). A12: probability that a drone-team run rescues everyone sooner.'),
+      el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'sweep-grid' },
+        el('thead', {}, el('tr', {}, el('th', {}, '#'), axes.map((a) => el('th', {}, a)), el('th', {}, 'scenario'),
+          TEAMS.map((t) => [el('th', {}, `${TEAM_LABEL[t]} success`), el('th', {}, `${TEAM_LABEL[t]} RMST`)]),
+          el('th', {}, 'UAV/SLAM RMST ratio'), el('th', {}, 'A12'))),
+        el('tbody', {}, rows))),
+    );
+  }
+
+  async function refresh() {
+    clearTimeout(timer);
+    try {
+      view = await get(`/api/sweeps/${id}`);
+      if (!isCurrent()) return;
+      redraw();
+      if (!view.done) timer = setTimeout(refresh, REFRESH_MS);
+    } catch (e) {
+      if (!isCurrent()) return;
+      head.replaceChildren(el('h1', {}, `Sweep ${shortId(id)}`), el('p', { class: 'form-error', role: 'alert' }, e.message));
+    }
+  }
+  refresh();
+  return () => clearTimeout(timer);
+}
+
+// ---- the list ----
+
+function mountList(root, params) {
+  const tag = params.get('tag') || '';
+  const tagIn = el('input', { type: 'text', value: tag, placeholder: 'tag', 'aria-label': 'filter by tag' });
+  const body = el('tbody');
+  root.append(
+    el('div', { class: 'panel stack' },
+      el('h1', {}, 'Sweeps'),
+      el('form', { class: 'toolbar', onsubmit: (e) => { e.preventDefault(); location.hash = `#/sweeps${tagIn.value ? `?tag=${encodeURIComponent(tagIn.value)}` : ''}`; } },
+        tagIn, el('button', { type: 'submit' }, 'Filter'), el('a', { class: 'btn primary', href: '#/launch?mode=sweep' }, 'New sweep')),
+      el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'sweep-list' },
+        el('thead', {}, el('tr', {}, ['sweep', 'created', 'tags', 'note', 'missions', 'progress'].map((h) => el('th', {}, h)))),
+        body)),
+    ),
+  );
+  get(`/api/sweeps${tag ? `?tag=${encodeURIComponent(tag)}` : ''}`)
+    .then((r) => {
+      body.replaceChildren(...r.items.map((s) =>
+        el('tr', {},
+          el('td', {}, el('a', { href: `#/sweeps/${s.id}` }, shortId(s.id))),
+          el('td', {}, fmtTime(s.created_at)),
+          el('td', {}, s.tags.map((t) => el('a', { class: 'pill', href: `#/sweeps?tag=${encodeURIComponent(t)}` }, t))),
+          el('td', {}, s.note),
+          el('td', {}, s.mission_count),
+          el('td', {}, s.done ? 'done' : fmtPct(s.progress)),
+        )));
+      if (!r.items.length) body.append(el('tr', {}, el('td', { colspan: 6, class: 'muted' }, 'No sweeps yet.')));
+    })
+    .catch((e) => body.replaceChildren(el('tr', {}, el('td', { colspan: 6, class: 'form-error' }, e.message))));
+}
+
+/** Mount #/sweeps (the list) or #/sweeps/{id} (one sweep). */
+export function mount(root, { arg, params, isCurrent }) {
+  if (arg) return mountSweep(root, arg, isCurrent);
+  mountList(root, params);
+  return null;
+}
+
+// ---- the form (Launch page, Sweep mode) ----
+
+const AXIS_NAMES = ['radio.loss', 'radio.latency_steps', 'radio.range_m', 'detector', 'ugv_start', 'noise', 'time_limit_s', 'ugv_planner', 'spotting', 'visit_order', 'approach_limit_m', 'avoid_timeout_s', 'scenario', 'generator.rocks', 'generator.victims', 'generator.seed', 'generator.arena_size_m'];
+
+/** Parse an axis's text: `a, b, c` (numbers, true/false, null or words) or `from:to:step`. */
+export function parseAxis(text) {
+  const t = text.trim();
+  const range = t.match(/^(-?[\d.]+)\s*:\s*(-?[\d.]+)\s*:\s*(-?[\d.]+)$/);
+  if (range) return { from: Number(range[1]), to: Number(range[2]), step: Number(range[3]) };
+  return t.split(',').map((s) => s.trim()).filter((s) => s !== '').map((s) => {
+    if (s === 'true' || s === 'false') return s === 'true';
+    if (s === 'null') return null;
+    const n = Number(s);
+    return Number.isFinite(n) ? n : s;
+  });
+}
+
+/** The sweep form: a base, up to three axes, teams and seeds; Preview, then Launch. */
+export function mountForm(root) {
+  const scenarioSel = el('select', { name: 'scenario', id: 'sw-scenario' });
+  const limitIn = el('input', { type: 'number', name: 'time_limit_s', id: 'sw-limit', min: 1, step: 'any', value: 300 });
+  const noiseIn = el('input', { type: 'checkbox', name: 'noise', id: 'sw-noise', checked: true });
+  const axisRows = [0, 1, 2].map((i) => {
+    const name = el('select', { name: `axis-${i}`, id: `sw-axis-${i}` }, el('option', { value: '' }, '—'), AXIS_NAMES.map((a) => el('option', { value: a }, a)));
+    const values = el('input', { type: 'text', name: `values-${i}`, id: `sw-values-${i}`, placeholder: '0, 0.2, 0.5  or  5:20:5', style: 'width:16em' });
+    return { name, values, row: el('div', { class: 'toolbar' }, el('label', { class: 'inline' }, `Axis ${i + 1} `, name), el('label', { class: 'inline' }, 'values ', values)) };
+  });
+  const teamBoxes = TEAMS.map((t) => el('input', { type: 'checkbox', name: 'team', value: t, checked: true }));
+  const countIn = el('input', { type: 'number', name: 'count', id: 'sw-count', min: 1, value: 10 });
+  const tagsIn = el('input', { type: 'text', name: 'tags', id: 'sw-tags', placeholder: 'comma separated' });
+  const out = el('div', { class: 'small', role: 'status', id: 'sweep-preview' });
+  const error = el('div', { class: 'form-error', role: 'alert', id: 'sweep-error' });
+  listScenarios().then((list) => scenarioSel.replaceChildren(...list.map((s) => el('option', { value: s.name }, s.name)))).catch(() => {});
+
+  const body = () => {
+    const axes = {};
+    for (const r of axisRows) if (r.name.value) axes[r.name.value] = parseAxis(r.values.value);
+    const base = { time_limit_s: Number(limitIn.value), noise: noiseIn.checked };
+    if (!Object.keys(axes).some((a) => a === 'scenario' || a.startsWith('generator.'))) base.scenario = scenarioSel.value;
+    else if (Object.keys(axes).some((a) => a.startsWith('generator.'))) base.generator = {};
+    const tags = tagsIn.value.split(',').map((t) => t.trim()).filter(Boolean);
+    return { base, axes, teams: teamBoxes.filter((b) => b.checked).map((b) => b.value), count: Number(countIn.value), ...(tags.length ? { tags } : {}) };
+  };
+  const fail = (e) => {
+    error.textContent = e instanceof ApiError && e.field ? `${e.field}: ${e.message}` : e.message;
+  };
+  const previewBtn = el('button', {
+    type: 'button',
+    id: 'sweep-preview-btn',
+    onclick: async () => {
+      error.textContent = '';
+      try {
+        const p = await post('/api/sweeps/preview', body());
+        out.replaceChildren(
+          el('p', {}, `${p.point_count} points × ${p.request.teams.length} teams × ${p.request.seeds.length} seeds = `, el('strong', { id: 'preview-count' }, `${p.mission_count} missions`)),
+          el('ul', {}, p.examples.map((x) => el('li', {}, `#${x.index}: ${Object.entries(x.values).map(([k, v]) => `${k} = ${show(v)}`).join(', ') || 'the base'} (${x.scenario})`))),
+        );
+      } catch (e) {
+        fail(e);
+      }
+    },
+  }, 'Preview');
+  const launchBtn = el('button', {
+    type: 'submit',
+    class: 'primary',
+    id: 'sweep-launch',
+  }, 'Launch sweep');
+  const form = el('form', {
+    class: 'panel stack',
+    novalidate: true,
+    onsubmit: async (ev) => {
+      ev.preventDefault();
+      error.textContent = '';
+      try {
+        const s = await post('/api/sweeps', body());
+        location.hash = `#/sweeps/${s.id}`;
+      } catch (e) {
+        fail(e);
+      }
+    },
+  },
+  el('h1', {}, 'Launch a sweep'),
+  el('p', { class: 'small muted' }, 'A base mission, up to three axes to vary (a list such as 0, 0.2, 0.5 or a range from:to:step), teams and seeds. Every grid point runs every team on the same seeds.'),
+  el('div', { class: 'toolbar' }, el('label', { class: 'inline' }, 'Scenario ', scenarioSel), el('label', { class: 'inline' }, 'Time limit, s ', limitIn), el('label', { class: 'inline' }, noiseIn, ' noise')),
+  axisRows.map((r) => r.row),
+  el('div', { class: 'toolbar' }, TEAMS.map((t, i) => el('label', { class: 'inline' }, teamBoxes[i], ` ${TEAM_LABEL[t]}`)), el('label', { class: 'inline' }, 'Seeds ', countIn), el('label', { class: 'inline' }, 'Tags ', tagsIn)),
+  el('div', { class: 'toolbar' }, previewBtn, launchBtn),
+  error,
+  out,
+  );
+  root.append(form);
+}
