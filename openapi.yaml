@@ -1458,7 +1458,7 @@ components:
     GeneratorRequest:
       type: object
       additionalProperties: false
-      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}`.
+      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}` (or `{scenario}-gen-s{seed}-r{rocks}-v{victims}` on a named scenario's floor).
       properties:
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
         rocks: { type: [integer, 'null'], minimum: 0, maximum: 500, default: 10 }
@@ -1468,9 +1468,11 @@ components:
       type: object
       additionalProperties: false
       description: |
-        A mission request without `team`, `seed`, `pace` and `scenario_spec`: exactly one of
-        `scenario` and `generator`, given here or by an axis (`scenario`, `generator.*`).
-        Every field as in `MissionRequest`; a point is the base with its axis values set.
+        A mission request without `team`, `seed`, `pace` and `scenario_spec`: a `scenario`,
+        or `generator` parameters, or both (the generator then fills that scenario's floor,
+        with as many victims unless told), given here or by an axis (`scenario`,
+        `generator.*`). Every field as in `MissionRequest`; a point is the base with its axis
+        values set.
       properties:
         scenario:
           anyOf: [{ $ref: '#/components/schemas/ScenarioName' }, { type: 'null' }]

@@ -17,7 +17,8 @@
 //! stored or built-in scenario, or one made by sim-core's generator from `generator`
 //! (seed, rocks, victims, square arena side), sent inline with its missions under a name
 //! that spells its parameters (`generated-s3-r10-v3-a4`), so that two different contents
-//! never share a name.
+//! never share a name. With both a scenario and generator parameters, the generator fills
+//! that scenario's floor (with as many victims unless told): `scenario-1-gen-s0-r10-v3`.
 //!
 //! # Statistics
 //! Per point and team, the figures of [`crate::domain::stats`] (success rate with its
@@ -415,13 +416,20 @@ fn point_error(e: AppError, axes: &[Axis], values: &Map<String, Value>) -> AppEr
     }
 }
 
-/// The generated scenario of `params`, under a name that spells them.
-fn generated(params: &GeneratorParams) -> Scenario {
+/// The generated scenario of `params`, under a name that spells them (and the scenario
+/// whose floor it fills, if any).
+fn generated(params: &GeneratorParams, floor: Option<&str>) -> Scenario {
     let mut s = sim_core::scenario::generate(params);
-    s.name = format!(
-        "generated-s{}-r{}-v{}-a{}",
-        params.seed, params.rocks, params.victims, params.arena.size[0]
-    );
+    s.name = match floor {
+        Some(base) => format!(
+            "{base}-gen-s{}-r{}-v{}",
+            params.seed, params.rocks, params.victims
+        ),
+        None => format!(
+            "generated-s{}-r{}-v{}-a{}",
+            params.seed, params.rocks, params.victims, params.arena.size[0]
+        ),
+    };
     s
 }
 
@@ -474,16 +482,6 @@ pub async fn resolve_points(
             Some(found) => found.clone(),
             None => {
                 let found = match (&req.scenario, &req.generator) {
-                    (Some(_), Some(_)) => {
-                        return Err(point_error(
-                            AppError::invalid(
-                                "generator",
-                                "give either `scenario` (a name) or `generator`, not both",
-                            ),
-                            axes,
-                            &values,
-                        ));
-                    }
                     (None, None) => {
                         return Err(AppError::invalid(
                             "base.scenario",
@@ -496,11 +494,24 @@ pub async fn resolve_points(
                             .map_err(|e| point_error(e, axes, &values))?;
                         (name.clone(), None)
                     }
-                    (None, Some(g)) => {
-                        let params = g
+                    (floor, Some(g)) => {
+                        let mut params = g
                             .params("generator")
                             .map_err(|e| point_error(e, axes, &values))?;
-                        let s = generated(&params);
+                        // With a named scenario the generator fills that scenario's floor
+                        // (and, unless told, with as many victims).
+                        if let Some(name) = floor {
+                            let base = catalog::require(store, name, "scenario")
+                                .await
+                                .map_err(|e| point_error(e, axes, &values))?;
+                            if g.arena_size_m.is_none() {
+                                params.arena = base.arena.clone();
+                            }
+                            if g.victims.is_none() {
+                                params.victims = base.victims.len().max(1);
+                            }
+                        }
+                        let s = generated(&params, floor.as_deref());
                         if let Some((known, _)) = catalog::lookup(store, &s.name).await?
                             && known != s
                         {

@@ -202,6 +202,18 @@ async fn generator_axes_make_distinct_named_scenarios() {
         .collect();
     rocks.sort_unstable();
     assert_eq!(rocks, [0, 2, 4]);
+
+    // On a named scenario's floor, with its number of victims: the issue's own example.
+    let body = json!({"base": {"scenario": "scenario-1", "time_limit_s": 300},
+        "axes": {"radio.loss": [0.0, 0.2, 0.5], "generator.rocks": {"from": 5, "to": 20, "step": 5}},
+        "teams": ["uav_ugv", "slam_ugv"], "seeds": [0, 1, 2]});
+    let (s, p) = app.post_json("/api/sweeps/preview", &body).await;
+    assert_eq!(s, 200, "{p}");
+    assert_eq!(
+        (p["point_count"].as_u64(), p["mission_count"].as_u64()),
+        (Some(12), Some(72))
+    );
+    assert_eq!(p["examples"][0]["scenario"], "scenario-1-gen-s0-r5-v3");
 }
 
 #[tokio::test]

@@ -85,12 +85,7 @@ def _sweep(body):
     generated = any(n.startswith("generator.") for n in axes) or _given(base, "generator")
     if "scenario" in axes:
         base.pop("scenario", None)
-        base.pop("generator", None)
-        for name in [n for n in axes if n.startswith("generator.")]:
-            del axes[name]
-    elif generated:
-        base.pop("scenario", None)
-    else:
+    elif _given(base, "scenario") or not generated:
         base["scenario"] = _builtin(base.get("scenario"))
     if _given(body, "axes"):
         body["axes"] = axes
