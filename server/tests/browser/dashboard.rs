@@ -867,3 +867,71 @@ async fn a_sweep_launched_from_the_form_draws_lines_bands_and_a_heat_map() -> an
     b.close().await;
     Ok(())
 }
+
+/// "Compare along one option": two batches that differ only in `ugv_planner` appear on the
+/// Compare page as one family with a row per planner, each row holding the API's numbers.
+#[tokio::test]
+async fn the_compare_page_lays_groups_out_along_one_option() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    let client = reqwest::Client::new();
+    let mut batches = Vec::new();
+    for planner in ["reference", "grid_astar"] {
+        let r: serde_json::Value = client
+            .post(format!("{}/api/batches", s.base))
+            .json(&serde_json::json!({"scenario": "scenario-1", "count": 2, "time_limit_s": 120.0, "ugv_planner": planner}))
+            .send()
+            .await?
+            .json()
+            .await?;
+        batches.push(r["id"].as_str().unwrap_or_default().to_owned());
+    }
+    for id in &batches {
+        s._app.wait_batch(id).await;
+    }
+    b.goto(&format!(
+        "{}/#/compare?scenario=scenario-1&along=ugv_planner",
+        s.base
+    ))
+    .await?;
+    let rows = b
+        .wait_js(
+            "the family along ugv_planner",
+            "const f = document.querySelector('.cmp-family[data-along=ugv_planner]');\
+             return f && [...f.querySelectorAll('tbody tr')].map(r => [JSON.parse(r.dataset.value), r.querySelector('.rmst-uav_ugv').textContent]);",
+            Duration::from_secs(30),
+        )
+        .await?;
+    let api: serde_json::Value =
+        reqwest::get(format!("{}/api/comparisons?scenario=scenario-1", s.base))
+            .await?
+            .json()
+            .await?;
+    let rows = rows.as_array().cloned().unwrap_or_default();
+    assert_eq!(rows.len(), 2, "{rows:?}");
+    assert_eq!(
+        (rows[0][0].as_str(), rows[1][0].as_str()),
+        (Some("grid_astar"), Some("reference"))
+    );
+    for row in &rows {
+        let g = api["groups"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|g| g["protocol"]["ugv_planner"] == row[0])
+            .expect("group of the planner");
+        let rmst = g["teams"]["uav_ugv"]["rmst_s"].as_f64().expect("rmst");
+        assert_eq!(
+            row[1].as_str(),
+            Some(format!("{rmst:.1} s").as_str()),
+            "{row:?}"
+        );
+    }
+    shot(&b, "compare-along").await?;
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}

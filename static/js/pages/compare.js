@@ -10,7 +10,7 @@
 
 import { el, fmtN, fmtPct, fmtS, query, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { get, listAll, listScenarios } from '../api.js';
-import { curveChart, distributionChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
+import { curveChart, distributionChart, lineBandChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
 
 const TEAMS = ['uav_ugv', 'slam_ugv'];
 const REFRESH_MS = 2000;
@@ -81,6 +81,86 @@ export function protocolText(g) {
     if (radio.range_m !== null && radio.range_m !== undefined) parts.push(`radio range ${radio.range_m} m`);
   }
   return parts.join(' · ');
+}
+
+/** The options a comparison can be laid out along, and where a group's protocol holds each. */
+export const ALONG = {
+  ugv_planner: (p) => p.ugv_planner,
+  visit_order: (p) => p.visit_order,
+  avoid_timeout_s: (p) => p.avoid_timeout_s,
+  noise: (p) => p.noise,
+  time_limit_s: (p) => p.time_limit_s,
+  detector: (p) => p.uav_ugv && p.uav_ugv.detector,
+  ugv_start: (p) => p.uav_ugv && p.uav_ugv.ugv_start,
+  'radio.loss': (p) => p.uav_ugv && p.uav_ugv.radio.loss,
+  'radio.range_m': (p) => p.uav_ugv && p.uav_ugv.radio.range_m,
+  'radio.latency_steps': (p) => p.uav_ugv && p.uav_ugv.radio.latency_steps,
+  spotting: (p) => p.slam_ugv && p.slam_ugv.spotting,
+  approach_limit_m: (p) => p.slam_ugv && p.slam_ugv.approach_limit_m,
+};
+
+/**
+ * Groups that differ in `along` only (same scenario content, version and every other
+ * option), as families `{key, values: [{value, group}]}` of at least two values, each
+ * sorted by value. A team's options only it reads are compared where it ran.
+ */
+export function families(groups, along) {
+  const read = ALONG[along];
+  if (!read) return [];
+  const rest = (g) => {
+    const p = JSON.parse(JSON.stringify(g.protocol || {}));
+    delete p.name;
+    const [head, tail] = along.split('.');
+    for (const holder of [p, p.uav_ugv, p.slam_ugv]) {
+      if (!holder) continue;
+      if (tail && holder[head]) delete holder[head][tail];
+      else delete holder[head];
+    }
+    return JSON.stringify([g.scenario, g.scenario_hash, g.version, p]);
+  };
+  const byKey = new Map();
+  for (const g of groups) {
+    if (!g.protocol) continue;
+    const value = read(g.protocol);
+    if (value === undefined) continue;
+    const k = rest(g);
+    if (!byKey.has(k)) byKey.set(k, []);
+    byKey.get(k).push({ value, group: g });
+  }
+  const order = (a, b) => (Number.isFinite(a.value) && Number.isFinite(b.value) ? a.value - b.value : String(a.value).localeCompare(String(b.value)));
+  return [...byKey.entries()]
+    .map(([key, values]) => ({ key, values: values.sort(order) }))
+    .filter((f) => new Set(f.values.map((v) => JSON.stringify(v.value))).size >= 2);
+}
+
+function familyCard(along, f) {
+  const g0 = f.values[0].group;
+  const xs = f.values.map((v) => (v.value === null ? 'none' : v.value));
+  const series = TEAMS.filter((t) => f.values.some((v) => v.group.teams[t] && v.group.teams[t].n > 0)).map((team) => ({
+    key: team,
+    label: TEAM_LABEL[team],
+    color: COLORS[team],
+    points: f.values.map((v) => ({ value: v.group.teams[team] ? v.group.teams[team].rmst : null, ci95: v.group.teams[team] ? v.group.teams[team].rmst_ci95 : null })),
+  }));
+  return el(
+    'section',
+    { class: 'panel cmp-family', 'data-along': along, 'data-scenario': g0.scenario },
+    el('h2', {}, `${g0.scenario} · along ${along}`),
+    el('p', { class: 'small muted' }, `Everything else as in: ${protocolText(g0)}`),
+    el('div', { class: 'table-wrap' }, el('table', { class: 'data' },
+      el('thead', {}, el('tr', {}, el('th', {}, along), TEAMS.map((t) => [el('th', {}, `${TEAM_LABEL[t]} success`), el('th', {}, `${TEAM_LABEL[t]} RMST`)]), el('th', {}, 'UAV/SLAM RMST ratio'), el('th', {}, 'A12'))),
+      el('tbody', {}, f.values.map((v) => el('tr', { 'data-value': JSON.stringify(v.value) },
+        el('td', {}, v.value === null ? 'none' : String(v.value)),
+        TEAMS.map((t) => {
+          const x = v.group.teams[t];
+          return [el('td', {}, x && x.n ? `${x.succeeded}/${x.n} (${fmtPct(x.success_rate)})` : '–'), el('td', { class: `rmst-${t}` }, x ? fmtS(x.rmst) : '–')];
+        }),
+        el('td', {}, v.group.rmst ? `${fmtN(v.group.rmst.ratio, 3)} [${fmtN(v.group.rmst.ratio_ci95[0])}, ${fmtN(v.group.rmst.ratio_ci95[1])}]` : '–'),
+        el('td', {}, v.group.a12 ? fmtN(v.group.a12.a12, 3) : '–'),
+      ))),
+    )),
+    series.length ? lineBandChart(series, xs, { xLabel: along, yLabel: 'RMST to full rescue, s (failures counted)' }) : null,
+  );
 }
 
 /** Normalise one scenario × detector group of the comparisons answer. */
@@ -236,6 +316,8 @@ function groupCard(g, missions) {
 /** Mount the page. */
 export function mount(root, { params }) {
   const f = { scenario: params.get('scenario') || '', detector: params.get('detector') || '', batch: params.get('batch') || '' };
+  const along = params.get('along') || '';
+  const alongSel = el('select', { id: 'cmp-along', name: 'along' }, el('option', { value: '' }, 'nothing (every group)'), Object.keys(ALONG).map((k) => el('option', { value: k, selected: k === along }, k)));
   const scenarioSel = el('select', { id: 'cmp-scenario', name: 'scenario' }, el('option', { value: '' }, 'all'), f.scenario ? el('option', { value: f.scenario, selected: true }, f.scenario) : null);
   const detectorSel = el('select', { id: 'cmp-detector', name: 'detector' }, el('option', { value: '' }, 'all'), Object.entries(DETECTOR_LABEL).map(([v, t]) => el('option', { value: v, selected: v === f.detector }, t)));
   const batchIn = el('input', { type: 'text', id: 'cmp-batch', name: 'batch', value: f.batch, placeholder: 'batch id', size: 14 });
@@ -246,6 +328,7 @@ export function mount(root, { params }) {
     el('div', { class: 'field' }, el('label', { for: 'cmp-scenario' }, 'Scenario'), scenarioSel),
     el('div', { class: 'field' }, el('label', { for: 'cmp-detector' }, 'Detector'), detectorSel),
     el('div', { class: 'field' }, el('label', { for: 'cmp-batch' }, 'Batch'), batchIn),
+    el('div', { class: 'field' }, el('label', { for: 'cmp-along' }, 'Compare along'), alongSel),
     el('button', { type: 'submit' }, 'Apply'),
     csv,
   );
@@ -264,7 +347,7 @@ export function mount(root, { params }) {
 
   form.addEventListener('submit', (ev) => {
     ev.preventDefault();
-    location.hash = `#/compare${query({ scenario: scenarioSel.value, detector: detectorSel.value, batch: batchIn.value.trim() })}`;
+    location.hash = `#/compare${query({ scenario: scenarioSel.value, detector: detectorSel.value, batch: batchIn.value.trim(), along: alongSel.value })}`;
   });
 
   let closed = false;
@@ -327,7 +410,11 @@ export function mount(root, { params }) {
         );
       } else {
         setChartWidth(window.innerWidth >= 1100 ? Math.min(760, body.clientWidth * 0.58) : body.clientWidth - 36);
-        body.replaceChildren(...groups.map((g) => groupCard(g, missions)));
+        const fams = along ? families(groups, along) : [];
+        const note = along && !fams.length
+          ? el('div', { class: 'panel muted', id: 'along-empty' }, `No groups differ in ${along} alone: run the same protocol with two or more values of it (e.g. a sweep over ${along}).`)
+          : null;
+        body.replaceChildren(...fams.map((fam) => familyCard(along, fam)), ...(note ? [note] : []), ...groups.map((g) => groupCard(g, missions)));
       }
     } catch (e) {
       body.replaceChildren(el('div', { class: 'panel form-error' }, `Could not load the comparison: ${e.message}`));
