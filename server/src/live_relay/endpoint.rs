@@ -28,10 +28,17 @@ pub fn router() -> Router<AppState> {
     Router::new().route("/internal/live/{id}", get(upgrade))
 }
 
-/// The router of a worker-only node: the endpoint and `/healthz`.
+/// The router of a worker-only node: the endpoint, `/healthz` and `/metrics` (its
+/// workers' counters and histograms: what it ran, how fast; with `--private` and
+/// `--api-token` the metrics need the token, as on an API node).
 pub fn worker_node_router(state: AppState) -> Router {
     router()
         .route("/healthz", get(crate::http::routes::ops::healthz))
+        .route("/metrics", get(crate::http::routes::ops::metrics))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            crate::http::auth::require_token,
+        ))
         .with_state(state)
 }
 

@@ -154,6 +154,22 @@ async fn two_worker_nodes_share_a_batch_and_a_killed_one_loses_nothing() {
         survivor.logs().contains("mission finished"),
         "the survivor ran missions"
     );
+    // A worker-only node's own /metrics counts what it ran.
+    let metrics = survivor
+        .client
+        .get(survivor.url("/metrics"))
+        .send()
+        .await
+        .expect("worker /metrics")
+        .text()
+        .await
+        .expect("text");
+    let finished: f64 = metrics
+        .lines()
+        .filter(|l| l.starts_with("sar_missions_finished_total{"))
+        .filter_map(|l| l.rsplit(' ').next()?.parse::<f64>().ok())
+        .sum();
+    assert!(finished >= 1.0, "worker metrics: {metrics}");
 
     // Exactly once, in the tables too: one result and one frames row each (victims have
     // a primary key per mission), and the killed worker's claim came back by its lease.
