@@ -24,11 +24,22 @@
 //! Writes by another process sharing the database (other nodes on PostgreSQL) become
 //! visible within [`DEFAULT_TTL`]. Bounded: when full, every entry is dropped and the
 //! cache refills on demand (simple, and a cold cache costs only reads).
+//!
+//! # One read per miss: single flight
+//! When a queued or running mission's entry expires under load (thirty-two clients
+//! polling it), every poll misses at once. So a read of a mission that another read of it
+//! is already fetching *at the same generation* waits for that read's answer instead of
+//! asking the database again: one query per miss, not one per client. Measured on a
+//! PostgreSQL API node at 10,000 req/s of a queued mission: p99 18.8 ms before (each
+//! expiry sent a burst of queries to the database's 10 connections), see
+//! docs/benchmarks.md for after. A read never joins one that began before the last
+//! write (the generation differs), so a client still reads its own writes; if the first
+//! read fails or is dropped, the others read for themselves.
 
 use std::collections::HashMap;
 use std::sync::Arc;
-use std::sync::RwLock;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Mutex, RwLock};
 use std::time::{Duration, Instant};
 
 use axum::body::Bytes;
@@ -65,6 +76,13 @@ impl Entry {
     }
 }
 
+/// A read of one mission in flight, which later readers at the same generation join.
+struct Flight {
+    generation: u64,
+    /// `Some(Ok(record))` once the read is done, `Some(Err(()))` if it failed.
+    answer: tokio::sync::watch::Receiver<Option<Result<Option<MissionRecord>, ()>>>,
+}
+
 /// `inner` with mission reads cached; see the module docs.
 pub struct CachedStore {
     inner: Arc<dyn MissionStore>,
@@ -72,6 +90,9 @@ pub struct CachedStore {
     generation: AtomicU64,
     ttl: Duration,
     capacity: usize,
+    flights: Mutex<HashMap<Uuid, Arc<Flight>>>,
+    /// Reads that went to `inner` (tests and metrics).
+    misses: AtomicU64,
 }
 
 impl CachedStore {
@@ -89,7 +110,14 @@ impl CachedStore {
             generation: AtomicU64::new(0),
             ttl,
             capacity: capacity.max(1),
+            flights: Mutex::new(HashMap::new()),
+            misses: AtomicU64::new(0),
         }
+    }
+
+    /// Reads of missions that went to the backend so far.
+    pub fn misses(&self) -> u64 {
+        self.misses.load(Ordering::Relaxed)
     }
 
     fn forget(&self, id: Uuid) {
@@ -132,6 +160,45 @@ impl CachedStore {
             return Ok(Some(rec));
         }
         let generation = self.generation.load(Ordering::SeqCst);
+        // Join a read of this mission begun at this generation, or lead one.
+        let (flight, sender) = {
+            let mut flights = self.flights.lock().unwrap_or_else(|p| p.into_inner());
+            match flights.get(&id) {
+                Some(f) if f.generation == generation => (f.clone(), None),
+                _ => {
+                    let (tx, rx) = tokio::sync::watch::channel(None);
+                    let f = Arc::new(Flight {
+                        generation,
+                        answer: rx,
+                    });
+                    flights.insert(id, f.clone());
+                    (f, Some(tx))
+                }
+            }
+        };
+        let Some(tx) = sender else {
+            let mut rx = flight.answer.clone();
+            if let Ok(answer) = rx.wait_for(Option::is_some).await
+                && let Some(Ok(rec)) = answer.as_ref()
+            {
+                return Ok(rec.clone());
+            }
+            // The leader failed or was dropped: read alone.
+            return self.fetch(id, generation).await;
+        };
+        let out = self.fetch(id, generation).await;
+        let _ = tx.send(Some(out.as_ref().map(Clone::clone).map_err(|_| ())));
+        let mut flights = self.flights.lock().unwrap_or_else(|p| p.into_inner());
+        if flights.get(&id).is_some_and(|f| Arc::ptr_eq(f, &flight)) {
+            flights.remove(&id);
+        }
+        out
+    }
+
+    /// Read mission `id` from the backend (the generation was `generation` before) and
+    /// keep it unless a write raced the read.
+    async fn fetch(&self, id: Uuid, generation: u64) -> Result<Option<MissionRecord>, StoreError> {
+        self.misses.fetch_add(1, Ordering::Relaxed);
         let rec = self.inner.mission(id).await?;
         if let Some(rec) = &rec {
             self.keep(id, rec, generation);
@@ -443,6 +510,46 @@ mod tests {
         assert!(s.cached(m.id).is_none(), "the pre-cancel record was kept");
         assert_eq!(status(&s, m.id).await, MissionStatus::Cancelled);
         assert!(s.cached(m.id).is_some(), "an unraced read is kept");
+    }
+
+    /// Concurrent readers of one expired mission cost one backend read, not one each;
+    /// a reader after a write never joins a read from before it.
+    #[tokio::test]
+    async fn concurrent_misses_share_one_read_but_not_across_a_write() {
+        let (_dir, sqlite) = store().await;
+        let s = CachedStore::with_limits(Arc::new(sqlite), Duration::ZERO, 100);
+        let m = new_mission(0, 1);
+        s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
+        let before = s.misses();
+        let reads = futures::future::join_all((0..64).map(|_| s.mission(m.id))).await;
+        assert!(
+            reads
+                .iter()
+                .all(|r| r.as_ref().unwrap().as_ref().unwrap().id == m.id)
+        );
+        // One read per flight; the join polls in rounds, so a late round may lead its own.
+        let reads = s.misses() - before;
+        assert!(
+            (1..=4).contains(&reads),
+            "64 concurrent misses, {reads} reads"
+        );
+        // A write lands while a read is in flight: a read begun after the write does not
+        // join the old one, and sees the write.
+        let mut first = Box::pin(s.mission(m.id));
+        // Started (usually still waiting for the database when the write comes).
+        let early = futures::poll!(&mut first);
+        s.cancel(m.id).await.unwrap();
+        let second = s.mission(m.id).await.unwrap().unwrap();
+        assert_eq!(second.status, MissionStatus::Cancelled);
+        let first = match early {
+            std::task::Poll::Ready(r) => r,
+            std::task::Poll::Pending => first.await,
+        };
+        assert!(first.unwrap().is_some());
+        assert!(
+            s.flights.lock().unwrap().is_empty(),
+            "finished flights are removed"
+        );
     }
 
     /// A finished mission's answer is serialised once and then served as kept; a running
