@@ -13,6 +13,7 @@
 //! assert!(!err.field.is_empty());
 //! ```
 
+pub mod fleet;
 mod generate;
 mod json_path;
 mod paths;
