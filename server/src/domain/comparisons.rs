@@ -291,10 +291,58 @@ pub fn half_width(c: &RmstComparison) -> f64 {
 }
 
 /// The widest RMST-ratio half-width over the groups of `results` (null when a group has
-/// no ratio, or without groups).
-pub fn widest_half_width(results: &[MissionResult]) -> Option<f64> {
-    let groups = compare(results.to_vec());
-    widest(groups.iter().map(|g| g.uav_slam_rmst.as_ref()))
+/// no ratio, or without groups): grouped as [`compare`] groups, but only the RMSTs
+/// computed.
+pub fn widest_half_width(results: &[&MissionResult]) -> Option<f64> {
+    let groups = group_runs(results.iter().copied());
+    let comparisons: Vec<Option<RmstComparison>> = groups
+        .iter()
+        .map(|(u, s)| crate::domain::stats::rmst_comparison(u.iter().chain(s.iter()).copied()))
+        .collect();
+    widest(comparisons.iter().map(Option::as_ref))
+}
+
+/// The runs of each comparison group (as [`compare`] pairs them): per group, the drone
+/// team's runs of one drone protocol and the SLAM runs of one SLAM protocol.
+fn group_runs<'a>(
+    results: impl Iterator<Item = &'a MissionResult>,
+) -> Vec<(Vec<&'a MissionResult>, Vec<&'a MissionResult>)> {
+    type Runs<'a> = BTreeMap<String, Vec<&'a MissionResult>>;
+    let mut groups: BTreeMap<(String, String, String, String), (Runs<'a>, Runs<'a>)> =
+        BTreeMap::new();
+    for r in results {
+        let entry = groups
+            .entry((
+                r.scenario.clone(),
+                r.scenario_hash.clone(),
+                r.version.clone(),
+                key(&SharedProtocol::of(&r.options)),
+            ))
+            .or_default();
+        match r.team {
+            Team::UavUgv => entry.0.entry(key(&drone(&r.options))).or_default().push(r),
+            Team::SlamUgv => entry.1.entry(key(&slam(&r.options))).or_default().push(r),
+        }
+    }
+    let mut out = Vec::new();
+    for (uav, slam_runs) in groups.into_values() {
+        let sides = |m: Runs<'a>| -> Vec<Vec<&'a MissionResult>> {
+            if m.is_empty() {
+                vec![Vec::new()]
+            } else {
+                m.into_values().collect()
+            }
+        };
+        let slam_sides = sides(slam_runs);
+        for u in sides(uav) {
+            for s in &slam_sides {
+                if !(u.is_empty() && s.is_empty()) {
+                    out.push((u.clone(), s.clone()));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// The widest half-width of some comparisons (null if one is missing, or none given).

@@ -26,7 +26,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 use uuid::Uuid;
 
-use crate::domain::comparisons::{self, compare};
+use crate::domain::comparisons;
 use crate::domain::model::{
     BatchRecord, BatchSpec, MAX_BATCH_MISSIONS, NewBatch, NewMission, StatusCounts, StoredSpec,
     current_missions, now_ms,
@@ -246,10 +246,7 @@ pub fn batch_precision(
         &spec.seeds,
         results,
         |r| r.seed,
-        |rs| {
-            let owned: Vec<sim_core::MissionResult> = rs.iter().map(|r| (*r).clone()).collect();
-            comparisons::widest_half_width(&owned)
-        },
+        comparisons::widest_half_width,
     )
 }
 
@@ -327,12 +324,11 @@ pub async fn after_mission(
                     ..Default::default()
                 })
                 .await?;
-            comparisons::widest(compare(results).iter().map(|g| g.uav_slam_rmst.as_ref()))
+            comparisons::widest_half_width(&results.iter().collect::<Vec<_>>())
         }
-        StoredSpec::Sweep(spec) => {
-            let view =
-                sweeps::SweepView::new(batch.clone(), spec.clone(), store.sweep_results(id).await?);
-            comparisons::widest(view.points.iter().map(|p| p.uav_slam_rmst.as_ref()))
+        StoredSpec::Sweep(_) => {
+            let results = store.sweep_results(id).await?;
+            sweeps::widest_over_points(&results.iter().collect::<Vec<_>>())
         }
     };
     if until_state(&batch.request, widest).is_some() {

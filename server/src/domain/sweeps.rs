@@ -792,15 +792,15 @@ pub struct SweepView {
     pub precision: Vec<Precision>,
 }
 
-/// The widest RMST-ratio half-width over the points of `results`.
-fn widest_over_points(results: &[&(u32, MissionResult)]) -> Option<f64> {
-    let mut by_point: std::collections::BTreeMap<u32, Vec<MissionResult>> = Default::default();
+/// The widest RMST-ratio half-width over the points of `results` (RMSTs alone).
+pub(crate) fn widest_over_points(results: &[&(u32, MissionResult)]) -> Option<f64> {
+    let mut by_point: std::collections::BTreeMap<u32, Vec<&MissionResult>> = Default::default();
     for (p, r) in results {
-        by_point.entry(*p).or_default().push(r.clone());
+        by_point.entry(*p).or_default().push(r);
     }
     let comparisons: Vec<Option<RmstComparison>> = by_point
         .values()
-        .map(|rs| compare_teams(rs).uav_slam_rmst)
+        .map(|rs| crate::domain::stats::rmst_comparison(rs.iter().copied()))
         .collect();
     comparisons::widest(comparisons.iter().map(Option::as_ref))
 }

@@ -295,6 +295,25 @@ pub fn team_stats<'a>(
     }
 }
 
+/// The teams' restricted mean times to full rescue compared, alone: what
+/// [`compare_teams`] gives as `uav_slam_rmst`, without the rest (no curves, summaries or
+/// A₁₂), for the precision curves, which need it at many seed counts.
+pub fn rmst_comparison<'a>(
+    results: impl IntoIterator<Item = &'a MissionResult> + Clone,
+) -> Option<survival::RmstComparison> {
+    let team = |team: Team| -> Option<survival::Rmst> {
+        let runs: Vec<&MissionResult> = results
+            .clone()
+            .into_iter()
+            .filter(|r| r.team == team && r.outcome != Outcome::Cancelled)
+            .collect();
+        let obs: Vec<survival::Observation> = runs.iter().map(|r| full_rescue(r)).collect();
+        survival::rmst(&obs, restriction(runs.iter().copied()))
+    };
+    let (a, b) = (team(Team::UavUgv)?, team(Team::SlamUgv)?);
+    survival::compare_rmst(&a, &b)
+}
+
 /// Both teams on the same runs, with the UAV/SLAM ratio of mean mission times.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TeamComparison {
@@ -364,6 +383,31 @@ pub(crate) mod tests {
 
     fn close(a: f64, b: f64, tol: f64) -> bool {
         (a - b).abs() <= tol
+    }
+
+    #[test]
+    fn the_rmst_comparison_alone_equals_the_full_one() {
+        let fixtures: Vec<MissionResult> = (0..6)
+            .flat_map(|seed| {
+                Team::ALL.iter().copied().map(move |team| {
+                    let s = sim_core::scenario::builtin("scenario-1").unwrap();
+                    sim_core::run(
+                        &s,
+                        &sim_core::MissionOptions {
+                            team,
+                            seed,
+                            noise: true,
+                            time_limit_s: 70.0,
+                            ..Default::default()
+                        },
+                    )
+                    .unwrap()
+                })
+            })
+            .collect();
+        let full = compare_teams(&fixtures).uav_slam_rmst;
+        assert!(full.is_some());
+        assert_eq!(rmst_comparison(&fixtures), full);
     }
 
     #[test]
