@@ -1921,7 +1921,7 @@ components:
                 properties:
                   kind: { const: rock }
                   position: { $ref: '#/components/schemas/Vec3' }
-                  scale: { $ref: '#/components/schemas/ObjectSize' }
+                  scale: { type: number, minimum: 0.01, maximum: 100, description: 'Uniform scale of the reference rock mesh (0.133 × 0.111 × 0.105 m at 1): 0.01 to 100.' }
                   yaw: { type: number }
               - type: object
                 additionalProperties: false

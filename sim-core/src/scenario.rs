@@ -210,6 +210,10 @@ pub const MAX_ARENA_SIDE: f64 = 200.0;
 /// Largest rock scale, box side or victim scale accepted.
 pub const MAX_OBJECT_SIZE: f64 = 100.0;
 
+/// Smallest rock scale (a rock about 1.3 mm across): below it the rock's hull has no
+/// volume in the physics engine's single precision.
+pub const MIN_ROCK_SCALE: f64 = 0.01;
+
 /// Highest start altitude or waypoint altitude, m.
 pub const MAX_ALTITUDE: f64 = 100.0;
 
@@ -575,9 +579,9 @@ impl Scenario {
                         "outside the arena floor",
                     )?;
                     check(
-                        positive_size(&[r.scale], MAX_OBJECT_SIZE),
+                        positive_size(&[r.scale], MAX_OBJECT_SIZE) && r.scale >= MIN_ROCK_SCALE,
                         || format!("obstacles[{i}].scale"),
-                        "must be a finite number > 0 and at most 100",
+                        "must be a finite number from 0.01 to 100",
                     )?;
                     check(
                         r.yaw.is_finite(),
@@ -792,6 +796,13 @@ mod tests {
             panic!()
         };
         r.scale = -3.0;
+        assert_eq!(field_of(&s), "obstacles[0].scale");
+        // A vanishing rock (no volume in f32) is refused, not left for the physics.
+        let mut s = s1();
+        let Obstacle::Rock(r) = &mut s.obstacles[0] else {
+            panic!()
+        };
+        r.scale = 1e-30;
         assert_eq!(field_of(&s), "obstacles[0].scale");
         let mut s = s1();
         let Obstacle::Box(b) = &mut s.obstacles[12] else {
