@@ -183,7 +183,7 @@ pub fn format_grid(v: &SweepView) -> String {
         v.points.len(),
         v.request.teams.len(),
         v.request.seeds.len(),
-        v.mission_count,
+        v.run.mission_count,
         if axes.is_empty() {
             "none".to_owned()
         } else {

@@ -430,8 +430,24 @@ fn key(part: &impl Serialize) -> String {
     serde_json::to_string(part).unwrap_or_default()
 }
 
-fn num(v: Option<f64>) -> String {
+/// A CSV cell: the number, or empty.
+pub(crate) fn num(v: Option<f64>) -> String {
     v.map(|x| format!("{x}")).unwrap_or_default()
+}
+
+/// The CSV cells of the RMST ratio and A₁₂ with their intervals (both exports).
+pub(crate) fn ratio_a12_cells(
+    rmst: Option<&RmstComparison>,
+    a12: Option<&EffectSize>,
+) -> [String; 6] {
+    [
+        num(rmst.map(|r| r.ratio)),
+        num(rmst.map(|r| r.ratio_ci95[0])),
+        num(rmst.map(|r| r.ratio_ci95[1])),
+        num(a12.map(|e| e.a12)),
+        num(a12.and_then(|e| e.ci95).map(|c| c[0])),
+        num(a12.and_then(|e| e.ci95).map(|c| c[1])),
+    ]
 }
 
 /// A CSV document (RFC 4180 quoting by the `csv` crate): the header, then the rows.
@@ -489,16 +505,15 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
                 num(rmst.map(|r| r.difference)),
                 num(rmst.map(|r| r.difference_ci95[0])),
                 num(rmst.map(|r| r.difference_ci95[1])),
-                num(rmst.map(|r| r.ratio)),
-                num(rmst.map(|r| r.ratio_ci95[0])),
-                num(rmst.map(|r| r.ratio_ci95[1])),
-                num(a12.map(|e| e.a12)),
-                num(a12.and_then(|e| e.ci95).map(|c| c[0])),
-                num(a12.and_then(|e| e.ci95).map(|c| c[1])),
+            ]
+            .into_iter()
+            .chain(ratio_a12_cells(rmst.as_ref(), a12.as_ref()))
+            .chain([
                 g.protocol.name.clone(),
                 g.version.clone(),
                 g.scenario_hash.clone(),
-            ]
+            ])
+            .collect()
         })
     });
     csv_document(COMPARISON_CSV_HEADER, rows)

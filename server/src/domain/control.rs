@@ -276,10 +276,8 @@ impl AdaptiveBatches {
 
 /// Why an adaptive batch stopped adding seeds, or `None` while it may still grow.
 pub fn until_state(request: &StoredSpec, widest: Option<f64>) -> Option<&'static str> {
-    let (target, max) = match request {
-        StoredSpec::Batch(b) => (b.until_ci_half_width?, b.max_count?),
-        StoredSpec::Sweep(s) => (s.until_ci_half_width?, s.max_count?),
-    };
+    let until = request.until();
+    let (target, max) = (until.until_ci_half_width?, until.max_count?);
     if widest.is_some_and(|w| w <= target) {
         Some("half_width_reached")
     } else if request.seeds().len() as u64 >= max {
@@ -304,12 +302,9 @@ pub async fn after_mission(
     let Some(batch) = store.batch(id).await? else {
         return Ok(0);
     };
-    let (until, first) = match &batch.request {
-        StoredSpec::Batch(b) => (b.until_ci_half_width, b.seeds.len()),
-        StoredSpec::Sweep(s) => (s.until_ci_half_width, s.seeds.len()),
-    };
-    adaptive.remember(id, until.is_some());
-    if until.is_none() {
+    let adaptive_batch = batch.request.until().until_ci_half_width.is_some();
+    adaptive.remember(id, adaptive_batch);
+    if !adaptive_batch {
         return Ok(0);
     }
     let counts = StatusCounts::of(current_missions(&batch.missions));
@@ -335,7 +330,7 @@ pub async fn after_mission(
         return Ok(0);
     }
     // Grow by the first seed count (the batch's step), never past `max_count`.
-    let step = initial_step(&batch.request, first);
+    let step = initial_step(&batch.request);
     let (nb, missions) = plan_extend(
         store,
         &batch,
@@ -349,12 +344,11 @@ pub async fn after_mission(
     Ok(missions.len())
 }
 
-/// Seeds an adaptive batch adds at a time: as many as it started with (stored as the
-/// first `step` of its seeds), clipped to `max_count`.
-fn initial_step(request: &StoredSpec, have: usize) -> u64 {
-    let (max, step) = match request {
-        StoredSpec::Batch(b) => (b.max_count.unwrap_or(0), b.until_step()),
-        StoredSpec::Sweep(s) => (s.max_count.unwrap_or(0), s.until_step()),
-    };
-    step.min(max.saturating_sub(have as u64)).max(1)
+/// Seeds an adaptive batch adds at a time: as many as it started with, clipped to
+/// `max_count`.
+fn initial_step(request: &StoredSpec) -> u64 {
+    let until = request.until();
+    let have = request.seeds().len() as u64;
+    let room = until.max_count.unwrap_or(0).saturating_sub(have);
+    until.until_step.unwrap_or(1).min(room).max(1)
 }

@@ -447,6 +447,14 @@ impl StoredSpec {
             StoredSpec::Sweep(s) => &s.seeds,
         }
     }
+
+    /// Its growth until a precision is reached.
+    pub fn until(&self) -> &UntilSpec {
+        match self {
+            StoredSpec::Batch(b) => &b.until,
+            StoredSpec::Sweep(s) => &s.until,
+        }
+    }
 }
 
 /// One mission as stored.
@@ -684,22 +692,36 @@ pub struct BatchSpec {
     pub avoid_timeout_s: Option<f64>,
     /// Every seed, run for every scenario × team (the same seeds for both teams).
     pub seeds: Vec<u64>,
-    /// Seeds are added (as many as at first) until the RMST ratio's 95 % CI is at most
-    /// this wide on either side, in every group.
+    /// Growth until a precision is reached (fields absent when not asked for).
+    #[serde(flatten)]
+    pub until: UntilSpec,
+}
+
+/// A batch's or sweep's growth until its RMST ratio is precise enough (see
+/// [`crate::domain::control`]); every field `None` when not asked for.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct UntilSpec {
+    /// Seeds are added until the RMST ratio's 95 % CI is at most this wide on either
+    /// side, in every group (point).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub until_ci_half_width: Option<f64>,
-    /// With `until_ci_half_width`: seeds at the most.
+    /// Seeds at the most.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_count: Option<u64>,
-    /// With `until_ci_half_width`: seeds added at a time (as many as at first).
+    /// Seeds added at a time (as many as at first).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub until_step: Option<u64>,
 }
 
-impl BatchSpec {
-    /// Seeds an adaptive batch adds at a time.
-    pub fn until_step(&self) -> u64 {
-        self.until_step.unwrap_or(1)
+impl UntilSpec {
+    /// The growth of a request whose first seeds number `first` (checked by
+    /// [`crate::domain::plan::until_of`]).
+    pub fn new(until_ci_half_width: Option<f64>, max_count: Option<u64>, first: usize) -> Self {
+        Self {
+            until_step: until_ci_half_width.map(|_| first as u64),
+            until_ci_half_width,
+            max_count,
+        }
     }
 }
 
@@ -777,6 +799,30 @@ impl StatusCounts {
     }
 }
 
+/// How far a batch or sweep has got, over the missions that count: in every view of one.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunProgress {
+    /// Missions that count (retried attempts are not counted).
+    pub mission_count: usize,
+    /// Those missions by status.
+    pub counts: StatusCounts,
+    /// Ended missions / all that count, in [0, 1].
+    pub progress: f64,
+    /// Every mission that counts has ended.
+    pub done: bool,
+}
+
+impl From<StatusCounts> for RunProgress {
+    fn from(counts: StatusCounts) -> Self {
+        Self {
+            mission_count: counts.total(),
+            progress: counts.progress(),
+            done: counts.ended() == counts.total(),
+            counts,
+        }
+    }
+}
+
 /// The missions of a batch that count: every attempt that has not been retried (a retry
 /// is a new mission, and the attempt it replaces stays in the history).
 pub fn current_missions(missions: &[MissionBrief]) -> impl Iterator<Item = &MissionBrief> {
@@ -798,14 +844,9 @@ pub struct BatchView {
     pub tags: Vec<String>,
     /// Free text.
     pub note: String,
-    /// Number of missions that count (retried attempts are not counted).
-    pub mission_count: usize,
-    /// Those missions by status.
-    pub counts: StatusCounts,
-    /// Ended missions / all that count, in [0, 1].
-    pub progress: f64,
-    /// Every mission that counts has ended.
-    pub done: bool,
+    /// Counts and progress.
+    #[serde(flatten)]
+    pub run: RunProgress,
     /// Every mission in short, in submission order (retried attempts included, each
     /// retry naming the attempt it replaces in `retry_of`).
     pub missions: Vec<MissionBrief>,
@@ -825,17 +866,13 @@ impl BatchView {
         comparison: Vec<crate::domain::comparisons::ComparisonGroup>,
         precision: Vec<crate::domain::comparisons::Precision>,
     ) -> Self {
-        let counts = StatusCounts::of(current_missions(&batch.missions));
         Self {
             id: batch.id,
             created_at: rfc3339(batch.created_at),
             request: spec,
             tags: batch.tags,
             note: batch.note,
-            mission_count: counts.total(),
-            progress: counts.progress(),
-            done: counts.ended() == counts.total(),
-            counts,
+            run: StatusCounts::of(current_missions(&batch.missions)).into(),
             missions: batch.missions,
             comparison,
             precision,

@@ -9,7 +9,7 @@ use uuid::Uuid;
 use crate::domain::catalog;
 use crate::domain::model::{
     BatchRequest, BatchSpec, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest, MissionSpec,
-    MissionStatus, NewBatch, NewMission, StoredSpec, now_ms, parse_pace, random_seed,
+    MissionStatus, NewBatch, NewMission, StoredSpec, UntilSpec, now_ms, parse_pace, random_seed,
 };
 use crate::http::error::AppError;
 use crate::store::MissionStore;
@@ -144,7 +144,6 @@ pub async fn build_batch(
         seeds.len(),
         MAX_BATCH_MISSIONS / per_seed,
     )?;
-    let (tags, note) = annotations_of(req.tags, req.note)?;
     let spec = BatchSpec {
         scenarios,
         teams,
@@ -159,21 +158,29 @@ pub async fn build_batch(
         visit_order: common.visit_order,
         approach_limit_m: common.approach_limit_m,
         avoid_timeout_s: common.avoid_timeout_s,
-        until_step: until_ci_half_width.map(|_| seeds.len() as u64),
+        until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         seeds,
-        until_ci_half_width,
-        max_count,
     };
-    let batch = NewBatch {
+    let batch = new_batch(StoredSpec::Batch(spec.clone()), req.tags, req.note)?;
+    let missions = batch_missions(&spec, &spec.seeds, &batch);
+    Ok((batch, missions))
+}
+
+/// A new batch row for `request`, with its checked tags and note.
+pub fn new_batch(
+    request: StoredSpec,
+    tags: Option<Vec<String>>,
+    note: Option<String>,
+) -> Result<NewBatch, AppError> {
+    let (tags, note) = annotations_of(tags, note)?;
+    Ok(NewBatch {
         id: Uuid::now_v7(),
         created_at: now_ms(),
-        request: StoredSpec::Batch(spec.clone()),
+        request,
         tags,
         note,
         extends: None,
-    };
-    let missions = batch_missions(&spec, &spec.seeds, &batch);
-    Ok((batch, missions))
+    })
 }
 
 /// The missions of `seeds` in a batch: seed-major, so that a batch that is half done

@@ -40,9 +40,9 @@ use crate::domain::catalog;
 use crate::domain::comparisons::{self, Precision};
 use crate::domain::model::{
     BatchRecord, CommonOptions, MissionBrief, MissionSpec, NewBatch, NewMission, ProtocolRequest,
-    StatusCounts, StoredSpec, current_missions, explicit, now_ms, rfc3339,
+    RunProgress, StatusCounts, StoredSpec, UntilSpec, current_missions, explicit, rfc3339,
 };
-use crate::domain::plan::{annotations_of, seeds_of, teams_of, until_of};
+use crate::domain::plan::{new_batch, seeds_of, teams_of, until_of};
 use crate::domain::stats::survival::{EffectSize, RmstComparison};
 use crate::domain::stats::{Ratio, TeamStats, compare_teams, wilson};
 use crate::http::error::AppError;
@@ -205,23 +205,12 @@ pub struct SweepSpec {
     pub teams: Vec<Team>,
     /// Every seed, run at every point for every team.
     pub seeds: Vec<u64>,
-    /// See [`SweepRequest::until_ci_half_width`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub until_ci_half_width: Option<f64>,
-    /// See [`SweepRequest::max_count`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_count: Option<u64>,
-    /// With `until_ci_half_width`: seeds added at a time (as many as at first).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub until_step: Option<u64>,
+    /// Growth until a precision is reached (fields absent when not asked for).
+    #[serde(flatten)]
+    pub until: UntilSpec,
 }
 
 impl SweepSpec {
-    /// Seeds an adaptive sweep adds at a time.
-    pub fn until_step(&self) -> u64 {
-        self.until_step.unwrap_or(1)
-    }
-
     /// Grid points.
     pub fn point_count(&self) -> usize {
         self.axes.iter().map(|a| a.values.len()).product()
@@ -445,9 +434,7 @@ pub async fn resolve_points(
         axes: axes.to_vec(),
         teams: Vec::new(),
         seeds: Vec::new(),
-        until_ci_half_width: None,
-        max_count: None,
-        until_step: None,
+        until: UntilSpec::default(),
     };
     let mut scenarios: HashMap<String, (String, Option<Scenario>)> = HashMap::new();
     let mut points = Vec::with_capacity(spec.point_count());
@@ -627,24 +614,14 @@ pub async fn build_sweep(
         seeds.len(),
         MAX_SWEEP_MISSIONS / per_seed,
     )?;
-    let (tags, note) = annotations_of(req.tags, req.note)?;
     let spec = SweepSpec {
         base,
         axes,
         teams,
-        until_step: until_ci_half_width.map(|_| seeds.len() as u64),
+        until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         seeds,
-        until_ci_half_width,
-        max_count,
     };
-    let batch = NewBatch {
-        id: Uuid::now_v7(),
-        created_at: now_ms(),
-        request: StoredSpec::Sweep(spec.clone()),
-        tags,
-        note,
-        extends: None,
-    };
+    let batch = new_batch(StoredSpec::Sweep(spec.clone()), req.tags, req.note)?;
     let missions = sweep_missions(&points, &spec.teams, &spec.seeds, &batch);
     Ok(SweepPlan {
         batch,
@@ -778,14 +755,9 @@ pub struct SweepView {
     pub tags: Vec<String>,
     /// Free text.
     pub note: String,
-    /// Missions that count (retried attempts not counted).
-    pub mission_count: usize,
-    /// Those by status.
-    pub counts: StatusCounts,
-    /// Ended / all, in [0, 1].
-    pub progress: f64,
-    /// Every mission that counts has ended.
-    pub done: bool,
+    /// Counts and progress (retried attempts not counted).
+    #[serde(flatten)]
+    pub run: RunProgress,
     /// Grid points, by index.
     pub points: Vec<SweepPoint>,
     /// The widest RMST-ratio CI half-width over the points after each number of seeds.
@@ -852,10 +824,7 @@ impl SweepView {
             created_at: rfc3339(batch.created_at),
             tags: batch.tags,
             note: batch.note,
-            mission_count: counts.total(),
-            progress: counts.progress(),
-            done: counts.ended() == counts.total(),
-            counts,
+            run: counts.into(),
             points,
             precision,
             request: spec,
@@ -889,7 +858,7 @@ const SWEEP_CSV_TAIL: &[&str] = &[
 
 /// The grid as CSV: one row per point × team, one column per axis (named by the axis).
 pub fn sweep_csv(view: &SweepView) -> String {
-    let num = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
+    let num = comparisons::num;
     let mut w = csv::Writer::from_writer(Vec::new());
     let header: Vec<String> = SWEEP_CSV_HEAD
         .iter()
@@ -922,13 +891,8 @@ pub fn sweep_csv(view: &SweepView) -> String {
                 num(t.rmst_s),
                 num(t.rmst_ci95.map(|c| c[0])),
                 num(t.rmst_ci95.map(|c| c[1])),
-                num(rmst.map(|r| r.ratio)),
-                num(rmst.map(|r| r.ratio_ci95[0])),
-                num(rmst.map(|r| r.ratio_ci95[1])),
-                num(a12.map(|e| e.a12)),
-                num(a12.and_then(|e| e.ci95).map(|c| c[0])),
-                num(a12.and_then(|e| e.ci95).map(|c| c[1])),
             ]);
+            row.extend(comparisons::ratio_a12_cells(rmst.as_ref(), a12.as_ref()));
             rows.push(row);
         }
     }
@@ -1001,9 +965,7 @@ mod tests {
             axes: axes(json!({"radio.loss": [0.0, 0.5], "noise": [false, true]})).unwrap(),
             teams: vec![],
             seeds: vec![],
-            until_ci_half_width: None,
-            max_count: None,
-            until_step: None,
+            until: UntilSpec::default(),
         };
         assert_eq!(spec.axes[0].name, "noise");
         assert_eq!(spec.point_count(), 4);

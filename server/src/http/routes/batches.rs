@@ -13,7 +13,7 @@ use crate::AppState;
 use crate::domain::comparisons::compare;
 use crate::domain::control::{self, AnnotateRequest, ExtendRequest, Queued};
 use crate::domain::model::{
-    BatchRequest, BatchSpec, BatchView, MissionBrief, NewBatch, NewMission, StatusCounts,
+    BatchRequest, BatchSpec, BatchView, MissionBrief, NewBatch, NewMission, RunProgress,
     StoredSpec, rfc3339,
 };
 use crate::domain::plan;
@@ -126,14 +126,9 @@ pub struct BatchListItem {
     pub tags: Vec<String>,
     /// Free text.
     pub note: String,
-    /// Missions that count.
-    pub mission_count: usize,
-    /// Those by status.
-    pub counts: StatusCounts,
-    /// Ended / all.
-    pub progress: f64,
-    /// All ended.
-    pub done: bool,
+    /// Counts and progress.
+    #[serde(flatten)]
+    pub run: RunProgress,
 }
 
 /// `GET /api/batches` (and `/api/sweeps`) body.
@@ -171,10 +166,7 @@ pub(crate) async fn list_kind(
             created_at: rfc3339(b.created_at),
             tags: b.tags,
             note: b.note,
-            mission_count: b.counts.total(),
-            progress: b.counts.progress(),
-            done: b.counts.ended() == b.counts.total(),
-            counts: b.counts,
+            run: b.counts.into(),
         })
         .collect();
     Ok(Json(BatchList { items }))
