@@ -278,10 +278,15 @@ impl StaticScene {
     }
 }
 
-/// Counts collision starts between the UGV and the static scene (rapier events).
+/// Counts collision starts of each UGV with the static scene, and between robots
+/// (rapier events).
 struct CollisionCounter {
-    ugv: ColliderHandle,
-    starts: AtomicU32,
+    /// The UGVs' colliders, by UGV index.
+    ugvs: Vec<ColliderHandle>,
+    /// Collision starts with rocks, boxes and walls, by UGV index.
+    starts: Vec<AtomicU32>,
+    /// Collision starts of a UGV with another UGV.
+    robot_contacts: AtomicU32,
 }
 
 impl EventHandler for CollisionCounter {
@@ -293,15 +298,18 @@ impl EventHandler for CollisionCounter {
         _contact_pair: Option<&ContactPair>,
     ) {
         if let CollisionEvent::Started(a, b, _) = event {
-            let other = if a == self.ugv {
-                b
-            } else if b == self.ugv {
-                a
-            } else {
-                return;
-            };
-            if is_static(colliders, other) {
-                self.starts.fetch_add(1, Ordering::Relaxed);
+            let index = |h| self.ugvs.iter().position(|u| *u == h);
+            match (index(a), index(b)) {
+                (Some(_), Some(_)) => {
+                    self.robot_contacts.fetch_add(1, Ordering::Relaxed);
+                }
+                (Some(i), None) if is_static(colliders, b) => {
+                    self.starts[i].fetch_add(1, Ordering::Relaxed);
+                }
+                (None, Some(i)) if is_static(colliders, a) => {
+                    self.starts[i].fetch_add(1, Ordering::Relaxed);
+                }
+                _ => {}
             }
         }
     }
@@ -351,10 +359,16 @@ pub struct UavState {
 }
 
 /// The rapier world plus our analytic static scene.
+///
+/// It holds any number of UAVs and UGVs (a team of several robots, issue #17), each
+/// addressed by its index; the methods without an index speak of robot 0. Bodies are
+/// inserted statics first, then the UGVs, then the UAVs, in order, so a one-UAV,
+/// one-UGV world is the one it has always been. Robots collide with each other (UGV
+/// with UGV counted in [`World::robot_contacts`]); the IR rays see the static scene only.
 pub struct World {
     physics: PhysicsWorld,
-    uav: Option<RigidBodyHandle>,
-    ugv: RigidBodyHandle,
+    uavs: Vec<RigidBodyHandle>,
+    ugvs: Vec<RigidBodyHandle>,
     counter: CollisionCounter,
     /// The IR cone's ray directions in a sensor's own frame ([`crate::ir::cone_directions`]).
     cone: [[f64; 3]; crate::ir::RAYS_PER_SENSOR],
@@ -379,6 +393,21 @@ fn quat_n(q: Rotation) -> UnitQuaternion<f64> {
 impl World {
     /// Build the world of a scenario. `with_uav` adds the quadrotor (team `uav_ugv`).
     pub fn new(scenario: &Scenario, with_uav: bool) -> Self {
+        let uavs = if with_uav {
+            std::slice::from_ref(&scenario.uav_start)
+        } else {
+            &[]
+        };
+        Self::with_fleet(scenario, uavs, std::slice::from_ref(&scenario.ugv_start))
+    }
+
+    /// Build the world of a scenario with UAVs and UGVs at these start poses (e.g. from
+    /// [`crate::scenario::fleet::start_poses`]).
+    pub fn with_fleet(
+        scenario: &Scenario,
+        uav_starts: &[crate::scenario::Pose3],
+        ugv_starts: &[crate::scenario::Pose2],
+    ) -> Self {
         let mut physics = PhysicsWorld::new();
         physics.gravity = Vec3::new(0.0, 0.0, -GRAVITY as f32);
         physics.integration_parameters.dt = STEP_S as f32;
@@ -485,90 +514,98 @@ impl World {
             );
         }
 
-        // UGV.
-        let us = &scenario.ugv_start;
-        let ugv = physics.insert_body(
-            RigidBodyBuilder::dynamic()
-                .translation(Vec3::new(
-                    us.position[0] as f32,
-                    us.position[1] as f32,
-                    (UGV_SIZE[2] / 2.0 + 0.001) as f32,
-                ))
-                .rotation(Vec3::new(0.0, 0.0, us.yaw as f32))
-                .locked_axes(
-                    LockedAxes::TRANSLATION_LOCKED_Z
-                        | LockedAxes::ROTATION_LOCKED_X
-                        | LockedAxes::ROTATION_LOCKED_Y,
-                )
-                .linear_damping(0.0)
-                .angular_damping(0.0)
-                .gravity_scale(0.0),
-        );
-        let ugv_vol = UGV_SIZE[0] * UGV_SIZE[1] * UGV_SIZE[2];
-        let ugv_col = physics.insert_collider(
-            ColliderBuilder::cuboid(
-                (UGV_SIZE[0] / 2.0) as f32,
-                (UGV_SIZE[1] / 2.0) as f32,
-                (UGV_SIZE[2] / 2.0) as f32,
-            )
-            .density((UGV_MASS / ugv_vol) as f32)
-            .friction(0.3)
-            .active_events(ActiveEvents::COLLISION_EVENTS)
-            .collision_groups(InteractionGroups::new(
-                GROUP_UGV,
-                GROUP_STATIC | GROUP_UAV,
-                InteractionTestMode::And,
-            )),
-            Some(ugv),
-        );
-
-        // UAV.
-        let uav = with_uav.then(|| {
-            let s = &scenario.uav_start;
-            let h = physics.insert_body(
+        // UGVs.
+        let mut ugvs = Vec::with_capacity(ugv_starts.len());
+        let mut ugv_colliders = Vec::with_capacity(ugv_starts.len());
+        for us in ugv_starts {
+            let ugv = physics.insert_body(
                 RigidBodyBuilder::dynamic()
                     .translation(Vec3::new(
-                        s.position[0] as f32,
-                        s.position[1] as f32,
-                        s.position[2] as f32,
+                        us.position[0] as f32,
+                        us.position[1] as f32,
+                        (UGV_SIZE[2] / 2.0 + 0.001) as f32,
                     ))
-                    .rotation(Vec3::new(0.0, 0.0, s.yaw as f32))
-                    .linear_damping(DAMPING as f32)
-                    .angular_damping(DAMPING as f32)
-                    .additional_mass_properties(MassProperties::new(
-                        Vec3::ZERO,
-                        UAV_MASS as f32,
-                        Vec3::new(
-                            UAV_INERTIA[0] as f32,
-                            UAV_INERTIA[1] as f32,
-                            UAV_INERTIA[2] as f32,
-                        ),
-                    ))
-                    .can_sleep(false),
+                    .rotation(Vec3::new(0.0, 0.0, us.yaw as f32))
+                    .locked_axes(
+                        LockedAxes::TRANSLATION_LOCKED_Z
+                            | LockedAxes::ROTATION_LOCKED_X
+                            | LockedAxes::ROTATION_LOCKED_Y,
+                    )
+                    .linear_damping(0.0)
+                    .angular_damping(0.0)
+                    .gravity_scale(0.0),
             );
-            physics.insert_collider(
-                ColliderBuilder::cuboid(0.15, 0.12, 0.03)
-                    .translation(Vec3::new(0.0, 0.0, -0.035))
-                    .density(0.0)
-                    .collision_groups(InteractionGroups::new(
-                        GROUP_UAV,
-                        Group::ALL,
-                        InteractionTestMode::And,
-                    )),
-                Some(h),
+            let ugv_vol = UGV_SIZE[0] * UGV_SIZE[1] * UGV_SIZE[2];
+            let ugv_col = physics.insert_collider(
+                ColliderBuilder::cuboid(
+                    (UGV_SIZE[0] / 2.0) as f32,
+                    (UGV_SIZE[1] / 2.0) as f32,
+                    (UGV_SIZE[2] / 2.0) as f32,
+                )
+                .density((UGV_MASS / ugv_vol) as f32)
+                .friction(0.3)
+                .active_events(ActiveEvents::COLLISION_EVENTS)
+                .collision_groups(InteractionGroups::new(
+                    GROUP_UGV,
+                    GROUP_STATIC | GROUP_UAV | GROUP_UGV,
+                    InteractionTestMode::And,
+                )),
+                Some(ugv),
             );
-            h
-        });
+            ugvs.push(ugv);
+            ugv_colliders.push(ugv_col);
+        }
+
+        // UAVs.
+        let uavs: Vec<RigidBodyHandle> = uav_starts
+            .iter()
+            .map(|s| {
+                let h = physics.insert_body(
+                    RigidBodyBuilder::dynamic()
+                        .translation(Vec3::new(
+                            s.position[0] as f32,
+                            s.position[1] as f32,
+                            s.position[2] as f32,
+                        ))
+                        .rotation(Vec3::new(0.0, 0.0, s.yaw as f32))
+                        .linear_damping(DAMPING as f32)
+                        .angular_damping(DAMPING as f32)
+                        .additional_mass_properties(MassProperties::new(
+                            Vec3::ZERO,
+                            UAV_MASS as f32,
+                            Vec3::new(
+                                UAV_INERTIA[0] as f32,
+                                UAV_INERTIA[1] as f32,
+                                UAV_INERTIA[2] as f32,
+                            ),
+                        ))
+                        .can_sleep(false),
+                );
+                physics.insert_collider(
+                    ColliderBuilder::cuboid(0.15, 0.12, 0.03)
+                        .translation(Vec3::new(0.0, 0.0, -0.035))
+                        .density(0.0)
+                        .collision_groups(InteractionGroups::new(
+                            GROUP_UAV,
+                            Group::ALL,
+                            InteractionTestMode::And,
+                        )),
+                    Some(h),
+                );
+                h
+            })
+            .collect();
 
         Self {
             physics,
-            uav,
-            ugv,
+            uavs,
             cone: crate::ir::cone_directions(),
             counter: CollisionCounter {
-                ugv: ugv_col,
-                starts: AtomicU32::new(0),
+                starts: ugv_colliders.iter().map(|_| AtomicU32::new(0)).collect(),
+                ugvs: ugv_colliders,
+                robot_contacts: AtomicU32::new(0),
             },
+            ugvs,
             scene: StaticScene {
                 solids,
                 floor_color: FLOOR_COLOR,
@@ -617,12 +654,35 @@ impl World {
 
     /// Collision starts of the UGV with rocks, boxes and walls so far.
     pub fn ugv_collisions(&self) -> u32 {
-        self.counter.starts.load(Ordering::Relaxed)
+        self.ugv_collisions_of(0)
+    }
+
+    /// Collision starts of UGV `i` with rocks, boxes and walls so far (0 for no such UGV).
+    pub fn ugv_collisions_of(&self, i: usize) -> u32 {
+        self.counter
+            .starts
+            .get(i)
+            .map_or(0, |c| c.load(Ordering::Relaxed))
+    }
+
+    /// Collision starts between two UGVs so far.
+    pub fn robot_contacts(&self) -> u32 {
+        self.counter.robot_contacts.load(Ordering::Relaxed)
+    }
+
+    /// UAVs and UGVs in the world.
+    pub fn robot_counts(&self) -> (usize, usize) {
+        (self.uavs.len(), self.ugvs.len())
     }
 
     /// The UAV's ground-truth state, if there is a UAV.
     pub fn uav_state(&self) -> Option<UavState> {
-        let rb = &self.physics.bodies[self.uav?];
+        self.uav_state_of(0)
+    }
+
+    /// UAV `i`'s ground-truth state, if there is one.
+    pub fn uav_state_of(&self, i: usize) -> Option<UavState> {
+        let rb = &self.physics.bodies[*self.uavs.get(i)?];
         let rotation = quat_n(*rb.rotation());
         let w = n3(rb.angvel());
         Some(UavState {
@@ -635,7 +695,17 @@ impl World {
     /// Apply a body-frame force and torque (about the centre of mass) to the UAV for the
     /// next step (replacing the previous step's).
     pub fn apply_uav_wrench(&mut self, force_body: Vector3<f64>, torque_body: Vector3<f64>) {
-        let Some(h) = self.uav else { return };
+        self.apply_uav_wrench_of(0, force_body, torque_body);
+    }
+
+    /// [`World::apply_uav_wrench`] for UAV `i` (nothing without it).
+    pub fn apply_uav_wrench_of(
+        &mut self,
+        i: usize,
+        force_body: Vector3<f64>,
+        torque_body: Vector3<f64>,
+    ) {
+        let Some(&h) = self.uavs.get(i) else { return };
         let rb = &mut self.physics.bodies[h];
         let r = quat_n(*rb.rotation());
         rb.reset_forces(false);
@@ -646,7 +716,12 @@ impl World {
 
     /// The UGV's ground-truth pose.
     pub fn ugv_pose(&self) -> GroundPose {
-        let rb = &self.physics.bodies[self.ugv];
+        self.ugv_pose_of(0)
+    }
+
+    /// UGV `i`'s ground-truth pose (panics without it: every team has its UGVs).
+    pub fn ugv_pose_of(&self, i: usize) -> GroundPose {
+        let rb = &self.physics.bodies[self.ugvs[i]];
         let t = rb.translation();
         // Roll and pitch are locked, so the rotation is about z alone: q = (cos ψ/2, 0, 0,
         // sin ψ/2).
@@ -666,12 +741,17 @@ impl World {
     /// Set the UGV's velocity from its two track speeds (m/s, clamped to the motors'
     /// ±[`MOTOR_MAX_SPEED`]: the drive law's own speeds pass unclipped, SPEC §5).
     pub fn drive_ugv(&mut self, left: f64, right: f64) {
+        self.drive_ugv_of(0, left, right);
+    }
+
+    /// [`World::drive_ugv`] for UGV `i`.
+    pub fn drive_ugv_of(&mut self, i: usize, left: f64, right: f64) {
         let l = left.clamp(-MOTOR_MAX_SPEED, MOTOR_MAX_SPEED);
         let r = right.clamp(-MOTOR_MAX_SPEED, MOTOR_MAX_SPEED);
         let v = (l + r) / 2.0;
         let w = (r - l) / TRACK_GAUGE;
-        let heading = self.ugv_pose().heading;
-        let rb = &mut self.physics.bodies[self.ugv];
+        let heading = self.ugv_pose_of(i).heading;
+        let rb = &mut self.physics.bodies[self.ugvs[i]];
         let moving = v != 0.0 || w != 0.0;
         rb.set_linvel(
             Vec3::new((v * heading.cos()) as f32, (v * heading.sin()) as f32, 0.0),
@@ -807,6 +887,50 @@ mod tests {
 
     fn scenario1() -> Scenario {
         crate::scenario::builtin("scenario-1").expect("built-in scenario-1")
+    }
+
+    /// A world of two UAVs and two UGVs: every robot is its own body, UAVs hold their
+    /// pose under gravity only with their own wrench, two UGVs driven head-on meet and do
+    /// not pass through each other (the contact is counted), and robot 0 is the one the
+    /// index-free methods speak of.
+    #[test]
+    fn a_fleet_world_has_a_body_per_robot_and_robots_collide() {
+        let s = scenario1();
+        let (mut uavs, mut ugvs) = crate::scenario::fleet::start_poses(&s, 2, 1).unwrap();
+        // Two UGVs 0.3 m apart on a free line, facing each other.
+        let y = 1.2;
+        ugvs = vec![
+            crate::scenario::Pose2 {
+                position: [2.5, y],
+                yaw: 0.0,
+            },
+            crate::scenario::Pose2 {
+                position: [2.8, y],
+                yaw: std::f64::consts::PI,
+            },
+        ];
+        uavs.truncate(2);
+        let mut w = World::with_fleet(&s, &uavs, &ugvs);
+        assert_eq!(w.robot_counts(), (2, 2));
+        assert_eq!(w.ugv_pose().position, w.ugv_pose_of(0).position);
+        assert!(w.uav_state_of(1).is_some() && w.uav_state_of(2).is_none());
+        for _ in 0..400 {
+            w.drive_ugv_of(0, 0.1, 0.1);
+            w.drive_ugv_of(1, 0.1, 0.1);
+            w.step();
+        }
+        let (a, b) = (w.ugv_pose_of(0).position, w.ugv_pose_of(1).position);
+        assert!(w.robot_contacts() >= 1, "the UGVs met");
+        assert!(
+            a[0] < b[0],
+            "they did not pass through each other: {a:?} {b:?}"
+        );
+        assert!((b[0] - a[0]) >= 0.9 * UGV_SIZE[0], "{a:?} {b:?}");
+        assert_eq!(
+            (w.ugv_collisions_of(0), w.ugv_collisions_of(1)),
+            (0, 0),
+            "no rock or wall"
+        );
     }
 
     /// A rock whose hull has no volume in f32 (a vanishing scale) is left out of the
