@@ -896,10 +896,10 @@ mod tests {
     #[test]
     fn a_fleet_world_has_a_body_per_robot_and_robots_collide() {
         let s = scenario1();
-        let (mut uavs, mut ugvs) = crate::scenario::fleet::start_poses(&s, 2, 1).unwrap();
+        let (uavs, _) = crate::scenario::fleet::start_poses(&s, 2, 1).unwrap();
         // Two UGVs 0.3 m apart on a free line, facing each other.
         let y = 1.2;
-        ugvs = vec![
+        let ugvs = vec![
             crate::scenario::Pose2 {
                 position: [2.5, y],
                 yaw: 0.0,
@@ -909,7 +909,6 @@ mod tests {
                 yaw: std::f64::consts::PI,
             },
         ];
-        uavs.truncate(2);
         let mut w = World::with_fleet(&s, &uavs, &ugvs);
         assert_eq!(w.robot_counts(), (2, 2));
         assert_eq!(w.ugv_pose().position, w.ugv_pose_of(0).position);
