@@ -33,6 +33,12 @@ paths:
         The mission is stored in SQLite (queued) before the answer is sent. Single missions
         are claimed before batch missions. Give exactly one of `scenario` and
         `scenario_spec`.
+
+        Recording budget: `frame_rate_hz × time_limit_s` frames (plus, for `slam_ugv`, one
+        frame unit per 100 cells of the occupancy-grid snapshot recorded with every 10th
+        frame, which grows with the arena) must fit the server's per-mission budget
+        (`--max-frames-per-mission`, default 72,000 frame units: 3,600 s at 10 Hz with
+        room to spare); beyond it 422 naming `frame_rate_hz`.
       requestBody:
         required: true
         content:
@@ -118,6 +124,7 @@ paths:
             text/csv:
               schema: { type: string }
         '400': { $ref: '#/components/responses/BadRequest' }
+        '429': { $ref: '#/components/responses/Busy' }
   /api/missions/{id}:
     get:
       operationId: getMission
@@ -194,6 +201,8 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/Busy' }
+        '410': { $ref: '#/components/responses/Pruned' }
   /api/missions/{id}/events:
     get:
       operationId: getMissionEvents
@@ -220,6 +229,8 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/Busy' }
+        '410': { $ref: '#/components/responses/Pruned' }
   /api/missions/{id}/live:
     get:
       operationId: watchMission
@@ -258,6 +269,11 @@ paths:
         Give exactly one of `scenario` / `scenarios`, and exactly one of `seeds` / `count`
         (with an optional `seed_start`, default 0). Every scenario runs with every team
         (default both) on the same seeds, at most 10,000 missions per batch.
+
+        Each mission must fit the per-mission recording budget (see `createMission`), and
+        all of them together the per-batch budget (`--max-frames-per-batch`, default
+        100,000,000 frame units); beyond either the batch is refused whole with 422 naming
+        `frame_rate_hz`, and nothing is queued.
       requestBody:
         required: true
         content:
@@ -356,6 +372,7 @@ paths:
             text/csv:
               schema: { type: string }
         '400': { $ref: '#/components/responses/BadRequest' }
+        '429': { $ref: '#/components/responses/Busy' }
   /api/scenarios:
     get:
       operationId: listScenarios
@@ -489,6 +506,8 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/Busy' }
+        '410': { $ref: '#/components/responses/Pruned' }
         '416':
           description: 'The range lies outside the file (`Content-Range: bytes */LENGTH`).'
           content:
@@ -573,6 +592,26 @@ components:
       headers:
         Retry-After:
           schema: { type: integer }
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Busy:
+      description: |
+        Too many heavy requests (replay frames and events, MCAP recordings, CSV exports) are
+        being answered at once (`--max-heavy-requests`, default 4); retry after
+        `Retry-After` seconds. Light routes (`GET /api/missions/{id}` and the rest) are not
+        limited.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Pruned:
+      description: |
+        The recording was deleted by the server's retention policy
+        (`--max-recordings-bytes`, `--max-recording-age-s`; code `recording_pruned`); the
+        mission's result is kept and its `recording_pruned` is true.
       content:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
@@ -775,7 +814,7 @@ components:
     Mission:
       type: object
       additionalProperties: false
-      required: [id, batch_id, status, scenario, team, detector, seed, inline_scenario, request, progress, attempts, cancel_requested, created_at, started_at, finished_at, error, result]
+      required: [id, batch_id, status, scenario, team, detector, seed, inline_scenario, request, progress, attempts, cancel_requested, created_at, started_at, finished_at, error, result, recording_pruned]
       properties:
         id: { type: string, format: uuid }
         batch_id: { type: [string, 'null'], format: uuid }
@@ -803,6 +842,9 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/MissionResult' }
             - { type: 'null' }
+        recording_pruned:
+          type: boolean
+          description: The retention policy deleted its recorded frames (its result stays; `…/frames`, `…/events` and `…/recording.mcap` answer 410).
     MissionList:
       type: object
       additionalProperties: false

@@ -4,7 +4,8 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
-use crate::store::{DbLocation, LeasePolicy};
+use crate::domain::budget::{self, RecordingBudget};
+use crate::store::{DbLocation, LeasePolicy, RetentionPolicy};
 
 /// Flags of `sar serve` (and of `sar` with no subcommand).
 ///
@@ -111,7 +112,34 @@ pub struct ServeConfig {
     /// default. See docs/recordings.md.
     #[arg(long, env = "SAR_FOXGLOVE_PORT", value_name = "PORT")]
     pub foxglove_port: Option<u16>,
+    /// Recording budget of one mission, in frame units (a recorded frame, or 100 cells of
+    /// a `slam_ugv` occupancy-grid snapshot): `frame_rate_hz × time_limit_s` (with the
+    /// grid's share) beyond it is refused with 422 naming `frame_rate_hz`. The default
+    /// holds the longest mission (3,600 s) at 10 Hz twice over.
+    #[arg(long, env = "SAR_MAX_FRAMES_PER_MISSION", default_value_t = budget::DEFAULT_MAX_FRAMES_PER_MISSION)]
+    pub max_frames_per_mission: u64,
+    /// Recording budget of one batch (all its missions together), in frame units; a batch
+    /// beyond it is refused whole (422). The default holds 10,000 missions of 600 s at 10 Hz.
+    #[arg(long, env = "SAR_MAX_FRAMES_PER_BATCH", default_value_t = budget::DEFAULT_MAX_FRAMES_PER_BATCH)]
+    pub max_frames_per_batch: u64,
+    /// Most heavy requests (replay frames, MCAP recordings, CSV exports) answered at once;
+    /// beyond it they get 429 + Retry-After while light routes answer as usual.
+    #[arg(long, env = "SAR_MAX_HEAVY_REQUESTS", default_value_t = 4)]
+    pub max_heavy_requests: usize,
+    /// Retention: most bytes of stored (compressed) recordings; after a mission is stored
+    /// the oldest recordings beyond it are deleted (results kept, `…/frames` → 410).
+    /// 0 = no bound.
+    #[arg(long, env = "SAR_MAX_RECORDINGS_BYTES", default_value_t = DEFAULT_MAX_RECORDINGS_BYTES)]
+    pub max_recordings_bytes: u64,
+    /// Retention: recordings of missions finished longer ago than this many seconds are
+    /// deleted (results kept). Absent = no age limit.
+    #[arg(long, env = "SAR_MAX_RECORDING_AGE_S")]
+    pub max_recording_age_s: Option<f64>,
 }
+
+/// Default `--max-recordings-bytes`: 10 GiB of compressed recordings (about 80,000
+/// missions of 600 s at 10 Hz).
+pub const DEFAULT_MAX_RECORDINGS_BYTES: u64 = 10 << 30;
 
 impl Default for ServeConfig {
     fn default() -> Self {
@@ -134,6 +162,11 @@ impl Default for ServeConfig {
             private: false,
             cors_origin: Vec::new(),
             foxglove_port: None,
+            max_frames_per_mission: budget::DEFAULT_MAX_FRAMES_PER_MISSION,
+            max_frames_per_batch: budget::DEFAULT_MAX_FRAMES_PER_BATCH,
+            max_heavy_requests: 4,
+            max_recordings_bytes: DEFAULT_MAX_RECORDINGS_BYTES,
+            max_recording_age_s: None,
         }
     }
 }
@@ -185,6 +218,13 @@ pub struct WorkerConfig {
     /// (`Authorization: Bearer …`); give the API nodes the same `--api-token`.
     #[arg(long, env = "SAR_API_TOKEN", hide_env_values = true)]
     pub api_token: Option<String>,
+    /// Retention: most bytes of stored recordings (see `sar serve --max-recordings-bytes`);
+    /// a worker node prunes after storing, as an API node with workers does.
+    #[arg(long, env = "SAR_MAX_RECORDINGS_BYTES", default_value_t = DEFAULT_MAX_RECORDINGS_BYTES)]
+    pub max_recordings_bytes: u64,
+    /// Retention: most age of a recording, s (see `sar serve --max-recording-age-s`).
+    #[arg(long, env = "SAR_MAX_RECORDING_AGE_S")]
+    pub max_recording_age_s: Option<f64>,
 }
 
 impl WorkerConfig {
@@ -211,6 +251,8 @@ impl WorkerConfig {
             bind: self.live_bind,
             live_url: self.live_url,
             api_token: self.api_token,
+            max_recordings_bytes: self.max_recordings_bytes,
+            max_recording_age_s: self.max_recording_age_s,
             ..ServeConfig::default()
         };
         config.validate()?;
@@ -239,6 +281,17 @@ impl ServeConfig {
     pub fn validate(&self) -> anyhow::Result<()> {
         if !(self.frame_rate.is_finite() && self.frame_rate > 0.0 && self.frame_rate <= 125.0) {
             anyhow::bail!("--frame-rate must be in (0, 125] Hz (one frame per 8 ms step at most)");
+        }
+        if self.max_frames_per_mission == 0 || self.max_frames_per_batch == 0 {
+            anyhow::bail!("--max-frames-per-mission and --max-frames-per-batch must be at least 1");
+        }
+        if let Some(age) = self.max_recording_age_s
+            && !(age.is_finite() && age > 0.0)
+        {
+            anyhow::bail!("--max-recording-age-s must be > 0");
+        }
+        if !(1..=10_000).contains(&self.max_heavy_requests) {
+            anyhow::bail!("--max-heavy-requests must be 1 to 10000");
         }
         if self.queue_capacity == 0 {
             anyhow::bail!("--queue-capacity must be at least 1");
@@ -269,6 +322,25 @@ impl ServeConfig {
 }
 
 impl ServeConfig {
+    /// The recording budget requests are planned against.
+    pub fn recording_budget(&self) -> RecordingBudget {
+        RecordingBudget {
+            per_mission: self.max_frames_per_mission,
+            per_batch: self.max_frames_per_batch,
+        }
+    }
+
+    /// The retention policy of recordings (`--max-recordings-bytes`,
+    /// `--max-recording-age-s`).
+    pub fn retention_policy(&self) -> RetentionPolicy {
+        RetentionPolicy {
+            max_bytes: (self.max_recordings_bytes > 0).then_some(self.max_recordings_bytes),
+            max_age_ms: self
+                .max_recording_age_s
+                .map(|s| (s * 1000.0).min(9e15) as i64),
+        }
+    }
+
     /// How claims are held on a shared (PostgreSQL) database.
     pub fn lease_policy(&self) -> LeasePolicy {
         LeasePolicy {

@@ -59,6 +59,8 @@ pub struct AppInner {
     pub workers: worker::WorkerPool,
     /// Prometheus metrics.
     pub metrics: metrics::Metrics,
+    /// Permits of heavy requests (`--max-heavy-requests`).
+    pub heavy: http::heavy::HeavyLimit,
     /// The configuration it was started with.
     pub config: config::ServeConfig,
     /// Turns true when shutdown begins (workers stop claiming, viewers are closed, new
@@ -86,6 +88,7 @@ impl AppState {
             relays: live_relay::Relays::default(),
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
+            heavy: http::heavy::HeavyLimit::new(config.max_heavy_requests),
             config,
             shutdown,
         }))

@@ -32,6 +32,17 @@ pub struct Metrics {
     pub viewers: IntGauge,
     /// `sar_live_lagged_messages_total`: messages slow viewers skipped.
     pub lagged: IntCounter,
+    /// `sar_heavy_requests_rejected_total`: heavy requests refused with 429
+    /// (`--max-heavy-requests` in flight).
+    pub heavy_rejected: IntCounter,
+    /// `sar_heavy_requests_in_flight`: heavy requests being answered (set at each scrape).
+    pub heavy_in_flight: IntGauge,
+    /// `sar_recordings_bytes`: stored (compressed) recordings, bytes (set at each scrape).
+    pub recordings_bytes: IntGauge,
+    /// `sar_database_bytes`: the database's size on disk, bytes (set at each scrape).
+    pub database_bytes: IntGauge,
+    /// `sar_recordings_pruned_total`: recordings deleted by the retention policy (here).
+    pub recordings_pruned: IntCounter,
 }
 
 impl Metrics {
@@ -90,6 +101,28 @@ impl Metrics {
             "Live messages skipped by slow viewers",
         )
         .unwrap();
+        let heavy_rejected = IntCounter::new(
+            "sar_heavy_requests_rejected_total",
+            "Heavy requests (frames, recordings, CSV) refused with 429",
+        )
+        .unwrap();
+        let heavy_in_flight = IntGauge::new(
+            "sar_heavy_requests_in_flight",
+            "Heavy requests (frames, recordings, CSV) being answered",
+        )
+        .unwrap();
+        let recordings_bytes = IntGauge::new(
+            "sar_recordings_bytes",
+            "Stored (compressed) mission recordings, bytes",
+        )
+        .unwrap();
+        let database_bytes =
+            IntGauge::new("sar_database_bytes", "Size of the database on disk, bytes").unwrap();
+        let recordings_pruned = IntCounter::new(
+            "sar_recordings_pruned_total",
+            "Recordings deleted by the retention policy",
+        )
+        .unwrap();
         for c in [
             Box::new(queue_depth.clone()) as Box<dyn prometheus::core::Collector>,
             Box::new(running.clone()),
@@ -102,6 +135,11 @@ impl Metrics {
             Box::new(real_time_factor.clone()),
             Box::new(viewers.clone()),
             Box::new(lagged.clone()),
+            Box::new(heavy_rejected.clone()),
+            Box::new(heavy_in_flight.clone()),
+            Box::new(recordings_bytes.clone()),
+            Box::new(database_bytes.clone()),
+            Box::new(recordings_pruned.clone()),
         ] {
             registry.register(c).expect("metric names are unique");
         }
@@ -118,6 +156,11 @@ impl Metrics {
             real_time_factor,
             viewers,
             lagged,
+            heavy_rejected,
+            heavy_in_flight,
+            recordings_bytes,
+            database_bytes,
+            recordings_pruned,
         }
     }
 

@@ -1,8 +1,9 @@
 //! The service's domain, apart from HTTP and storage: requests, stored records and answered
-//! views ([`model`]), requests parsed into validated plans ([`plan`]), scenarios by name
+//! views ([`model`]), the recording budget a request must fit ([`budget`]), requests parsed into validated plans ([`plan`]), scenarios by name
 //! ([`catalog`]), team comparisons and their CSV ([`comparisons`]) over the statistics
 //! ([`stats`]).
 
+pub mod budget;
 pub mod catalog;
 pub mod comparisons;
 pub mod model;

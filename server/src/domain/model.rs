@@ -437,6 +437,9 @@ pub struct MissionRecord {
     pub error: Option<String>,
     /// The result, when finished (also for a cancelled running mission: partial).
     pub result: Option<MissionResult>,
+    /// Unix ms at which the retention policy deleted its recorded frames (results and
+    /// per-victim rows are kept); `None` while they are stored, or were never recorded.
+    pub recording_pruned_at: Option<i64>,
 }
 
 /// Progress of a mission.
@@ -485,6 +488,9 @@ pub struct MissionView {
     pub error: Option<String>,
     /// The `MissionResult` once finished, or null.
     pub result: Option<MissionResult>,
+    /// True once the retention policy (`--max-recordings-bytes`, `--max-recording-age-s`)
+    /// deleted its recorded frames: its result stays, `…/frames` answers 410.
+    pub recording_pruned: bool,
 }
 
 /// Unix ms → RFC 3339 (UTC, millisecond precision).
@@ -529,6 +535,7 @@ impl From<MissionRecord> for MissionView {
             finished_at: r.finished_at.map(rfc3339),
             error: r.error,
             result: r.result,
+            recording_pruned: r.recording_pruned_at.is_some(),
         }
     }
 }

@@ -3,13 +3,14 @@
 //! options by sim-core's one validator, [`sim_core::MissionOptions::validate`], through
 //! [`CommonOptions::parse`](crate::domain::model::CommonOptions::parse)). Handlers call these and only translate HTTP around them.
 
-use sim_core::Team;
+use sim_core::{Scenario, Team};
 use uuid::Uuid;
 
+use crate::domain::budget::{self, RecordingBudget};
 use crate::domain::catalog;
 use crate::domain::model::{
-    BatchRequest, BatchSpec, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest, MissionSpec,
-    MissionStatus, NewBatch, NewMission, now_ms, parse_pace, random_seed,
+    BatchRequest, BatchSpec, CommonOptions, MAX_BATCH_MISSIONS, MissionRecord, MissionRequest,
+    MissionSpec, MissionStatus, NewBatch, NewMission, now_ms, parse_pace, random_seed,
 };
 use crate::http::error::AppError;
 use crate::store::MissionStore;
@@ -18,6 +19,7 @@ use crate::store::MissionStore;
 pub async fn build_mission(
     store: &dyn MissionStore,
     default_frame_rate: f64,
+    budget: RecordingBudget,
     req: MissionRequest,
 ) -> Result<NewMission, AppError> {
     let common = req.options(default_frame_rate)?;
@@ -35,7 +37,8 @@ pub async fn build_mission(
             ));
         }
         (Some(name), None) => {
-            catalog::require(store, &name, "scenario").await?;
+            let scenario = catalog::require(store, &name, "scenario").await?;
+            check_recording_budget(budget, &[(&scenario, req.team)], &common)?;
             (name, None)
         }
         (None, Some(spec)) => {
@@ -51,6 +54,7 @@ pub async fn build_mission(
                     ),
                 ));
             }
+            check_recording_budget(budget, &[(&spec, req.team)], &common)?;
             (spec.name.clone(), Some(spec))
         }
     };
@@ -82,6 +86,7 @@ pub fn queued_record(m: &NewMission) -> MissionRecord {
         finished_at: None,
         error: None,
         result: None,
+        recording_pruned_at: None,
     }
 }
 
@@ -90,6 +95,7 @@ pub fn queued_record(m: &NewMission) -> MissionRecord {
 pub async fn build_batch(
     store: &dyn MissionStore,
     default_frame_rate: f64,
+    budget: RecordingBudget,
     req: BatchRequest,
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
     let common = req.options(default_frame_rate)?;
@@ -115,6 +121,7 @@ pub async fn build_batch(
             "must name at least one scenario",
         ));
     }
+    let mut resolved = Vec::with_capacity(scenarios.len());
     for (i, name) in scenarios.iter().enumerate() {
         let f = if field == "scenario" {
             "scenario".to_string()
@@ -124,7 +131,7 @@ pub async fn build_batch(
         if scenarios[..i].contains(name) {
             return Err(AppError::invalid(f, format!("'{name}' is listed twice")));
         }
-        catalog::require(store, name, &f).await?;
+        resolved.push(catalog::require(store, name, &f).await?);
     }
     let teams = req.teams.unwrap_or_else(|| Team::ALL.to_vec());
     if teams.is_empty() {
@@ -201,6 +208,20 @@ pub async fn build_batch(
             (start..start + count).collect()
         }
     };
+    let pairs: Vec<(&Scenario, Team)> = resolved
+        .iter()
+        .flat_map(|s| teams.iter().map(move |&t| (s, t)))
+        .collect();
+    check_recording_budget(budget, &pairs, &common)?;
+    let seed_count = u64::try_from(seeds.len()).unwrap_or(u64::MAX);
+    let per_seed_units: u64 = pairs
+        .iter()
+        .map(|&(s, t)| budget::mission_frame_units(s, t, &common))
+        .sum();
+    budget.check_batch(
+        per_seed_units.saturating_mul(seed_count),
+        seeds.len() * per_seed,
+    )?;
     let created_at = now_ms();
     let batch_id = Uuid::now_v7();
     // Seed-major order: a batch that is half done already holds both teams on the same
@@ -241,4 +262,18 @@ pub async fn build_batch(
         created_at,
     };
     Ok((batch, missions))
+}
+
+/// The recording budget of one mission, checked for each (scenario, team) a request
+/// expands to (422 naming `frame_rate_hz` when one exceeds it; see [`budget`]). Batches
+/// then check their total with [`RecordingBudget::check_batch`].
+pub fn check_recording_budget(
+    budget: RecordingBudget,
+    missions: &[(&Scenario, Team)],
+    common: &CommonOptions,
+) -> Result<(), AppError> {
+    for &(scenario, team) in missions {
+        budget.check_mission(budget::mission_frame_units(scenario, team, common))?;
+    }
+    Ok(())
 }

@@ -55,6 +55,10 @@ pub enum AppError {
         /// What conflicts.
         message: String,
     },
+    /// 410: the resource existed and was deleted on purpose (a recording pruned by the
+    /// retention policy).
+    #[error("{0}")]
+    Gone(String),
     /// 413.
     #[error("request body larger than {limit} bytes")]
     PayloadTooLarge {
@@ -71,6 +75,15 @@ pub enum AppError {
         depth: usize,
         /// The capacity.
         capacity: usize,
+        /// Suggested wait, s (the `Retry-After` header).
+        retry_after_s: u64,
+    },
+    /// 429: too many heavy requests (frames, recordings, CSV) in flight; retry after the
+    /// given seconds.
+    #[error("{message}")]
+    TooManyRequests {
+        /// What is busy.
+        message: String,
         /// Suggested wait, s (the `Retry-After` header).
         retry_after_s: u64,
     },
@@ -129,9 +142,11 @@ impl AppError {
             Self::Unauthorized => StatusCode::UNAUTHORIZED,
             Self::NotFound(_) => StatusCode::NOT_FOUND,
             Self::Conflict { .. } => StatusCode::CONFLICT,
+            Self::Gone(_) => StatusCode::GONE,
             Self::PayloadTooLarge { .. } => StatusCode::PAYLOAD_TOO_LARGE,
             Self::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::QueueFull { .. } => StatusCode::TOO_MANY_REQUESTS,
+            Self::TooManyRequests { .. } => StatusCode::TOO_MANY_REQUESTS,
             Self::Unavailable(_) => StatusCode::SERVICE_UNAVAILABLE,
             Self::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
@@ -144,9 +159,11 @@ impl AppError {
             Self::Unauthorized => "unauthorized",
             Self::NotFound(_) => "not_found",
             Self::Conflict { code, .. } => code,
+            Self::Gone(_) => "recording_pruned",
             Self::PayloadTooLarge { .. } => "payload_too_large",
             Self::UnsupportedMediaType => "unsupported_media_type",
             Self::QueueFull { .. } => "queue_full",
+            Self::TooManyRequests { .. } => "too_many_requests",
             Self::Unavailable(_) => "unavailable",
             Self::Internal(_) => "internal",
         }
@@ -204,7 +221,9 @@ impl IntoResponse for AppError {
             other => other.to_string(),
         };
         let mut resp = error_response(status, self.code(), message, self.field());
-        if let Self::QueueFull { retry_after_s, .. } = self {
+        if let Self::QueueFull { retry_after_s, .. } | Self::TooManyRequests { retry_after_s, .. } =
+            self
+        {
             resp.headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from(retry_after_s));
         }

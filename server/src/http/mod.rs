@@ -1,5 +1,6 @@
 //! The HTTP edge: the [`router`] with its layers, the one error shape ([`error`]),
 //! extractors that name the bad field ([`extract`]), the API token and CORS ([`auth`]),
+//! the in-flight limit of heavy routes ([`heavy`]),
 //! and the handlers ([`routes`]), one file per resource, which only translate between
 //! HTTP and the domain ([`crate::domain`]) and the store.
 
@@ -25,6 +26,7 @@ use crate::http::routes::{batches, comparisons, live, missions, ops, scenarios};
 pub mod auth;
 pub mod error;
 pub mod extract;
+pub mod heavy;
 pub mod routes;
 
 /// Build the whole HTTP service on `state`: the API, `/healthz`, `/metrics`,
@@ -33,28 +35,43 @@ pub mod routes;
 /// Layers, outermost first: request id (`x-request-id`, set when absent and echoed),
 /// tracing (one span per request with its id), compression (gzip), the JSON error shape
 /// for every error answer below it, timeout (408), body limit (413), the API-token check
-/// ([`crate::auth`]); CORS around all of it when configured.
+/// ([`crate::auth`]); CORS around all of it when configured. The heavy routes (frames,
+/// events, the MCAP recording, the CSV exports) also hold a permit of [`heavy`] each.
 pub fn router(state: AppState) -> Router {
     let static_dir =
         ServeDir::new(state.config.dashboard_dir()).append_index_html_on_directories(true);
     let timeout = Duration::from_secs_f64(state.config.request_timeout_s);
     let limit = state.config.max_body_bytes;
+    // Heavy routes hold one of `--max-heavy-requests` permits while they answer.
+    let heavy = || middleware::from_fn_with_state(state.clone(), heavy::limit_heavy);
     let app = Router::new()
         .route("/api/missions", post(missions::create).get(missions::list))
-        .route("/api/missions.csv", get(missions::csv))
+        .route(
+            "/api/missions.csv",
+            get(missions::csv).route_layer(heavy()),
+        )
         .route("/api/missions/{id}", get(missions::get))
         .route("/api/missions/{id}/cancel", post(missions::cancel))
-        .route("/api/missions/{id}/frames", get(missions::frames))
-        .route("/api/missions/{id}/events", get(missions::events))
+        .route(
+            "/api/missions/{id}/frames",
+            get(missions::frames).route_layer(heavy()),
+        )
+        .route(
+            "/api/missions/{id}/events",
+            get(missions::events).route_layer(heavy()),
+        )
         .route("/api/missions/{id}/live", get(live::live))
         .route(
             "/api/missions/{id}/recording.mcap",
-            get(crate::recording::http::recording),
+            get(crate::recording::http::recording).route_layer(heavy()),
         )
         .route("/api/batches", post(batches::create))
         .route("/api/batches/{id}", get(batches::get))
         .route("/api/comparisons", get(comparisons::get))
-        .route("/api/comparisons.csv", get(comparisons::csv))
+        .route(
+            "/api/comparisons.csv",
+            get(comparisons::csv).route_layer(heavy()),
+        )
         .route("/api/scenarios", get(scenarios::list).post(scenarios::create))
         .route("/api/scenarios/{name}", get(scenarios::get))
         .route("/healthz", get(ops::healthz))

@@ -20,7 +20,8 @@ use super::files::RecordingFiles;
 pub const CONTENT_TYPE: &str = "application/octet-stream";
 
 /// `GET /api/missions/{id}/recording.mcap` (and `HEAD`): 404 for an unknown mission or one
-/// that recorded nothing, 409 while queued or running, else the file (written on the
+/// that recorded nothing, 409 while queued or running, 410 once the retention policy
+/// pruned it, else the file (written on the
 /// first request, then cached; see [`super::files`]).
 pub async fn recording(
     State(state): State<AppState>,
@@ -28,6 +29,16 @@ pub async fn recording(
     req: Request,
 ) -> Result<Response, AppError> {
     let id = parse_id(&id)?;
+    // A pruned recording's cached file may still be on disk (another node wrote it).
+    if let Some(rec) = state.store.mission(id).await?
+        && let Some(pruned) = crate::store::retention::pruned_error(&rec)
+    {
+        let _ = tokio::fs::remove_file(
+            RecordingFiles::for_db(&state.config.db.derived_files_base()).path(id),
+        )
+        .await;
+        return Err(pruned);
+    }
     let path = RecordingFiles::for_db(&state.config.db.derived_files_base())
         .ensure(state.store.as_ref(), id)
         .await?;

@@ -44,7 +44,8 @@ impl StoredMission {
 }
 
 /// Load mission `id` for export: 404 when unknown or when it recorded nothing (failed, or
-/// cancelled while queued), 409 while queued or running (as `GET …/frames`).
+/// cancelled while queued), 409 while queued or running, 410 when the retention policy
+/// pruned it (as `GET …/frames`).
 pub async fn load(store: &dyn MissionStore, id: Uuid) -> Result<StoredMission, AppError> {
     let record = store
         .mission(id)
@@ -60,6 +61,9 @@ pub async fn load(store: &dyn MissionStore, id: Uuid) -> Result<StoredMission, A
         });
     }
     let Some(blob) = store.frames(id).await? else {
+        if let Some(pruned) = crate::store::retention::pruned_error(&record) {
+            return Err(pruned);
+        }
         return Err(AppError::NotFound(format!(
             "mission {id} recorded no frames ({})",
             record.status.api_name()

@@ -335,6 +335,32 @@ impl MissionStore for CachedStore {
     fn close(&self) -> BoxFuture<'_, ()> {
         self.inner.close()
     }
+
+    /// A pruned mission's row changed (`recording_pruned_at`): its entry goes, although
+    /// it is finished. (Other nodes' caches keep the finished answer they hold, whose
+    /// `recording_pruned` may then lag; their `…/frames` reads the database and says 410.)
+    fn prune_recordings<'a>(
+        &'a self,
+        policy: &'a crate::store::RetentionPolicy,
+    ) -> BoxFuture<'a, Result<Vec<Uuid>, StoreError>> {
+        Box::pin(async move {
+            let pruned = self.inner.prune_recordings(policy).await;
+            if let Ok(ids) = &pruned {
+                for &id in ids {
+                    self.forget(id);
+                }
+            }
+            pruned
+        })
+    }
+
+    fn recording_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+        self.inner.recording_bytes()
+    }
+
+    fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+        self.inner.database_bytes()
+    }
 }
 
 #[cfg(test)]

@@ -35,12 +35,29 @@ pub struct Replay<'a> {
 }
 
 /// [`Replay`] read back from a blob.
+/// (The mission id and rate are in the blob too; the readers of this type know them.)
 #[derive(Deserialize)]
 struct StoredReplay {
-    mission_id: Uuid,
-    frame_rate_hz: f64,
     frames: Vec<Frame>,
     events: Vec<Event>,
+}
+
+/// The events of a stored blob alone: its frames are skipped as they stream past.
+#[derive(Deserialize)]
+struct StoredEvents {
+    #[allow(dead_code)]
+    frames: serde::de::IgnoredAny,
+    events: Vec<Event>,
+}
+
+/// Decode only the events of a stored blob (`GET …/events`), without holding its frames.
+pub fn decode_events(blob: &FramesBlob) -> std::io::Result<Vec<Event>> {
+    check_encoding(blob)?;
+    let reader = std::io::BufReader::new(zstd::stream::read::Decoder::new(&blob.data[..])?);
+    let stored: StoredEvents =
+        serde::Deserialize::deserialize(&mut rmp_serde::Deserializer::new(reader))
+            .map_err(std::io::Error::other)?;
+    Ok(stored.events)
 }
 
 /// Serialise and compress a replay (with a fresh [`Encoder`]).
@@ -121,32 +138,225 @@ pub fn decode(blob: &FramesBlob) -> std::io::Result<Vec<u8>> {
     decode_window(blob, &Window::default())
 }
 
-/// Decode the part of a stored blob that `window` selects, as the replay document's JSON.
+/// Decode the part of a stored blob that `window` selects, as the replay document's JSON
+/// (whole, in memory: [`stream_window`] collected; for tests and small replays).
 pub fn decode_window(blob: &FramesBlob, window: &Window) -> std::io::Result<Vec<u8>> {
-    let r = unpack(blob)?;
-    let every = window.every.max(1);
-    let (frames, events): (Vec<Frame>, Vec<Event>) = if *window == Window::default() {
-        (r.frames, r.events)
-    } else {
-        (
-            r.frames
-                .into_iter()
-                .filter(|f| window.holds(f.t))
-                .step_by(every)
-                .collect(),
-            r.events
-                .into_iter()
-                .filter(|e| window.holds(e.t()))
-                .collect(),
-        )
+    let mut all = Vec::new();
+    stream_window(blob, window, |chunk| {
+        all.extend_from_slice(&chunk);
+        true
+    })?;
+    Ok(all)
+}
+
+/// About how many bytes of JSON [`stream_window`] hands out at a time.
+pub const STREAM_CHUNK_BYTES: usize = 64 * 1024;
+
+/// Decode the part of a stored blob that `window` selects as the replay document's JSON,
+/// handing it to `emit` in pieces of about [`STREAM_CHUNK_BYTES`] as it is decoded: the
+/// blob is decompressed as a stream and its frames are read, filtered and written one at
+/// a time, so memory stays at the compressed blob plus a chunk, whatever the recording's
+/// length. The bytes are exactly those of serialising [`Replay`] whole. `emit` returns
+/// false to stop (the client went away): then this returns an error of kind
+/// `BrokenPipe`.
+pub fn stream_window(
+    blob: &FramesBlob,
+    window: &Window,
+    emit: impl FnMut(Vec<u8>) -> bool,
+) -> std::io::Result<()> {
+    check_encoding(blob)?;
+    let reader = std::io::BufReader::new(Counted {
+        inner: zstd::stream::read::Decoder::new(&blob.data[..])?,
+        unpacked: 0,
+    });
+    let mut de = rmp_serde::Deserializer::new(reader);
+    let mut sink = JsonSink {
+        window: *window,
+        emit,
+        out: Vec::with_capacity(STREAM_CHUNK_BYTES + 4096),
+        stopped: false,
+        mission_id: None,
+        frame_rate_hz: None,
     };
-    serde_json::to_vec(&Replay {
-        mission_id: r.mission_id,
-        frame_rate_hz: r.frame_rate_hz / every as f64,
-        frames: &frames,
-        events: &events,
-    })
-    .map_err(std::io::Error::other)
+    let read = serde::de::DeserializeSeed::deserialize(&mut sink, &mut de);
+    if sink.stopped {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::BrokenPipe,
+            "the reader went away",
+        ));
+    }
+    read.map_err(std::io::Error::other)?;
+    // The whole document, and nothing after it, as long as the blob says.
+    let mut rest = de.into_inner();
+    std::io::copy(&mut rest, &mut std::io::sink())?;
+    let unpacked = rest.into_inner().unpacked;
+    if i64::try_from(unpacked).ok() != Some(blob.raw_bytes) {
+        return Err(std::io::Error::other(format!(
+            "frames blob holds {unpacked} bytes, not the {} it records",
+            blob.raw_bytes
+        )));
+    }
+    sink.out.extend_from_slice(b"]}");
+    let last = std::mem::take(&mut sink.out);
+    (sink.emit)(last);
+    Ok(())
+}
+
+/// A reader that counts the bytes read through it.
+struct Counted<R> {
+    inner: R,
+    unpacked: u64,
+}
+
+impl<R: std::io::Read> std::io::Read for Counted<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.unpacked += n as u64;
+        Ok(n)
+    }
+}
+
+/// The streaming decoder's state: the stored document (a map in [`Replay`]'s field
+/// order) is visited once, and each kept frame or event is written as JSON into `out`,
+/// which goes to `emit` whenever it holds a chunk.
+struct JsonSink<F> {
+    window: Window,
+    emit: F,
+    out: Vec<u8>,
+    /// `emit` said stop.
+    stopped: bool,
+    mission_id: Option<Uuid>,
+    frame_rate_hz: Option<f64>,
+}
+
+impl<F: FnMut(Vec<u8>) -> bool> JsonSink<F> {
+    /// Append one value's JSON (after a comma unless `first`); hand out a full chunk.
+    fn write<T: Serialize, E: serde::de::Error>(
+        &mut self,
+        value: &T,
+        first: bool,
+    ) -> Result<(), E> {
+        if !first {
+            self.out.push(b',');
+        }
+        serde_json::to_writer(&mut self.out, value).map_err(E::custom)?;
+        if self.out.len() >= STREAM_CHUNK_BYTES {
+            let chunk =
+                std::mem::replace(&mut self.out, Vec::with_capacity(STREAM_CHUNK_BYTES + 4096));
+            if !(self.emit)(chunk) {
+                self.stopped = true;
+                return Err(E::custom("stopped"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The document's opening, once `mission_id` and `frame_rate_hz` are known.
+    fn open<E: serde::de::Error>(&mut self) -> Result<(), E> {
+        let (Some(id), Some(rate)) = (self.mission_id, self.frame_rate_hz) else {
+            return Err(E::custom("frames before mission_id and frame_rate_hz"));
+        };
+        self.out.extend_from_slice(b"{\"mission_id\":");
+        serde_json::to_writer(&mut self.out, &id).map_err(E::custom)?;
+        self.out.extend_from_slice(b",\"frame_rate_hz\":");
+        let rate = rate / self.window.every.max(1) as f64;
+        serde_json::to_writer(&mut self.out, &rate).map_err(E::custom)?;
+        self.out.extend_from_slice(b",\"frames\":[");
+        Ok(())
+    }
+}
+
+impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::DeserializeSeed<'de> for &mut JsonSink<F> {
+    type Value = ();
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::Visitor<'de> for &mut JsonSink<F> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a replay document")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let mut seen_frames = false;
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "mission_id" => self.mission_id = Some(map.next_value()?),
+                "frame_rate_hz" => self.frame_rate_hz = Some(map.next_value()?),
+                "frames" => {
+                    self.open()?;
+                    map.next_value_seed(Items {
+                        sink: &mut *self,
+                        frames: true,
+                    })?;
+                    self.out.extend_from_slice(b"],\"events\":[");
+                    seen_frames = true;
+                }
+                "events" if seen_frames => map.next_value_seed(Items {
+                    sink: &mut *self,
+                    frames: false,
+                })?,
+                other => {
+                    return Err(serde::de::Error::custom(format!(
+                        "unexpected field '{other}' in a replay document"
+                    )));
+                }
+            }
+        }
+        if !seen_frames {
+            return Err(serde::de::Error::custom("a replay document without frames"));
+        }
+        Ok(())
+    }
+}
+
+/// The `frames` or `events` array of a stored document, visited element by element.
+struct Items<'s, F> {
+    sink: &'s mut JsonSink<F>,
+    frames: bool,
+}
+
+impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::DeserializeSeed<'de> for Items<'_, F> {
+    type Value = ();
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::Visitor<'de> for Items<'_, F> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("an array of frames or events")
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        let window = self.sink.window;
+        let every = window.every.max(1);
+        let (mut in_window, mut written) = (0usize, 0usize);
+        if self.frames {
+            while let Some(f) = seq.next_element::<Frame>()? {
+                if window.holds(f.t) {
+                    if in_window.is_multiple_of(every) {
+                        self.sink.write(&f, written == 0)?;
+                        written += 1;
+                    }
+                    in_window += 1;
+                }
+            }
+        } else {
+            while let Some(e) = seq.next_element::<Event>()? {
+                if window.holds(e.t()) {
+                    self.sink.write(&e, written == 0)?;
+                    written += 1;
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Decode a stored blob to its frames and events (for the MCAP export, which needs the
@@ -156,14 +366,20 @@ pub fn decode_parts(blob: &FramesBlob) -> std::io::Result<(Vec<Frame>, Vec<Event
     Ok((r.frames, r.events))
 }
 
-/// Decompress and parse a blob of the one encoding there is.
-fn unpack(blob: &FramesBlob) -> std::io::Result<StoredReplay> {
+/// An error unless `blob` is of the one encoding there is.
+pub fn check_encoding(blob: &FramesBlob) -> std::io::Result<()> {
     if blob.encoding != ENCODING {
         return Err(std::io::Error::other(format!(
             "unknown frames encoding '{}'",
             blob.encoding
         )));
     }
+    Ok(())
+}
+
+/// Decompress and parse a blob of the one encoding there is.
+fn unpack(blob: &FramesBlob) -> std::io::Result<StoredReplay> {
+    check_encoding(blob)?;
     let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
     let packed = zstd::bulk::decompress(&blob.data, raw)?;
     rmp_serde::from_slice(&packed).map_err(std::io::Error::other)

@@ -15,6 +15,7 @@
 //! - [`testing`]: fixtures of the behaviour suite both backends pass.
 //! - [`cache`]: the one read cache of missions, in front of any backend.
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
+//! - [`retention`]: the oldest recordings pruned beyond a size or an age (bounded disk).
 //!
 //! Live frames are the other half of the interface: [`crate::live::LiveHub`] (in-process
 //! broadcast), relayed between nodes by [`crate::live_relay`].
@@ -37,6 +38,7 @@ pub mod cache;
 pub mod frames;
 pub mod location;
 pub mod postgres;
+pub mod retention;
 pub(crate) mod rows;
 pub(crate) mod shared;
 pub mod sqlite;
@@ -44,6 +46,7 @@ pub mod testing;
 
 pub use location::DbLocation;
 pub use postgres::LeasePolicy;
+pub use retention::RetentionPolicy;
 
 use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
@@ -313,6 +316,22 @@ pub trait MissionStore: Send + Sync + 'static {
 
     /// Close the backend's connections at shutdown, once the workers have stopped.
     fn close(&self) -> BoxFuture<'_, ()>;
+
+    // ---- retention (bounded disk, see [`retention`]) ----
+
+    /// Delete the recordings `policy` no longer keeps (the oldest first), marking their
+    /// missions `recording_pruned_at`; returns those missions.
+    fn prune_recordings<'a>(
+        &'a self,
+        policy: &'a RetentionPolicy,
+    ) -> BoxFuture<'a, Result<Vec<Uuid>, StoreError>>;
+
+    /// Bytes of the stored (compressed) recordings.
+    fn recording_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
+
+    /// Size of the database on disk, bytes (SQLite: its pages, free ones included, which
+    /// new recordings reuse; PostgreSQL: `pg_database_size`).
+    fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
 }
 
 /// The JSON of a mission's [`MissionView`].
@@ -467,6 +486,18 @@ macro_rules! forward_to_backend {
             }
             fn close(&self) -> BoxFuture<'_, ()> {
                 Box::pin(self.do_close())
+            }
+            fn prune_recordings<'a>(
+                &'a self,
+                policy: &'a $crate::store::RetentionPolicy,
+            ) -> BoxFuture<'a, Result<Vec<Uuid>, StoreError>> {
+                Box::pin(self.do_prune_recordings(policy))
+            }
+            fn recording_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+                Box::pin(self.do_recording_bytes())
+            }
+            fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+                Box::pin(self.do_database_bytes())
             }
             $($extra)*
         }

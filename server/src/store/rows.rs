@@ -24,7 +24,7 @@ macro_rules! mission_columns {
         "id, batch_id, status, request, \
          CAST(CAST(scenario_spec IS NOT NULL AS INTEGER) AS BIGINT) AS inline_scenario, \
          sim_time_s, attempts, cancel_requested, created_at, started_at, finished_at, error, \
-         result, seq"
+         result, seq, recording_pruned_at"
     };
 }
 pub(crate) use mission_columns;
@@ -142,6 +142,7 @@ pub(crate) fn record(row: &impl StoredRow) -> Result<MissionRecord, StoreError> 
             .as_deref()
             .map(|r| doc::<MissionResult>("result", r))
             .transpose()?,
+        recording_pruned_at: row.opt_int("recording_pruned_at")?,
     })
 }
 

@@ -388,6 +388,7 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
                     }
                     tracing::info!(mission = %id, outcome = %outcome, sim_s = r.sim_time_s, wall_s = r.wall_time_s, "mission finished");
                     publish_final(state, id).await;
+                    prune_recordings(state).await;
                 }
                 Ok(false) => {
                     tracing::warn!(mission = %id, "claim lost before the result was stored; result dropped");
@@ -435,6 +436,35 @@ async fn finish_failed(state: &AppState, job: &ClaimedMission, msg: &str) {
         Err(e) => {
             tracing::error!(mission = %id, error = %e, "storing the failure failed");
             state.hub.close(id);
+        }
+    }
+}
+
+/// After a recording was stored: apply the retention policy (the oldest recordings beyond
+/// `--max-recordings-bytes` or `--max-recording-age-s` go, with their cached MCAP files
+/// on this node). A failure is logged; the next stored mission tries again.
+async fn prune_recordings(state: &AppState) {
+    let policy = state.config.retention_policy();
+    if policy.keeps_everything() {
+        return;
+    }
+    match state.store.prune_recordings(&policy).await {
+        Ok(pruned) if pruned.is_empty() => {}
+        Ok(pruned) => {
+            state.metrics.recordings_pruned.inc_by(pruned.len() as u64);
+            let files = crate::recording::files::RecordingFiles::for_db(
+                &state.config.db.derived_files_base(),
+            );
+            for id in &pruned {
+                let _ = tokio::fs::remove_file(files.path(*id)).await;
+            }
+            tracing::info!(
+                pruned = pruned.len(),
+                "recordings pruned by the retention policy"
+            );
+        }
+        Err(e) => {
+            tracing::warn!(error = %e, "pruning recordings failed; retried after the next mission")
         }
     }
 }

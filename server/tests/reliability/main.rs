@@ -1,5 +1,5 @@
 //! The `reliability` area: what the service guarantees under crashes, signals, overload,
-//! bad input, fuzzing, slow viewers, SQLite trouble and hostile clients, each against the
+//! bad input, fuzzing, slow viewers, SQLite trouble, hostile clients and bounded resources, each against the
 //! real server (the real `sar` binary where a process must be killed, signalled or
 //! restarted), and the binary's glibc string-function re-exec. One test binary; each
 //! module is a suite.
@@ -9,6 +9,7 @@ mod support;
 
 mod access;
 mod bad_input;
+mod bounds;
 mod crash;
 mod fuzz;
 mod overload;

@@ -502,3 +502,4 @@ async fn a_ten_thousand_mission_batch_is_stored_whole() {
 }
 
 mod multinode;
+mod retention;

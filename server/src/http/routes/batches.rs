@@ -40,8 +40,13 @@ pub async fn create(
     ApiJson(req): ApiJson<BatchRequest>,
 ) -> Result<Response, AppError> {
     ensure_accepting(&state)?;
-    let (batch, missions) =
-        plan::build_batch(state.store.as_ref(), state.config.frame_rate, req).await?;
+    let (batch, missions) = plan::build_batch(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await?;
     state
         .store
         .enqueue(Some(&batch), &missions, state.config.queue_capacity)

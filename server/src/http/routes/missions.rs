@@ -43,7 +43,13 @@ pub async fn create(
     ApiJson(req): ApiJson<MissionRequest>,
 ) -> Result<Response, AppError> {
     ensure_accepting(&state)?;
-    let mission = plan::build_mission(state.store.as_ref(), state.config.frame_rate, req).await?;
+    let mission = plan::build_mission(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await?;
     state
         .store
         .enqueue(
@@ -215,7 +221,7 @@ pub async fn cancel(
 }
 
 /// The stored recording of a finished mission: 409 while queued or running; 404 when it
-/// never ran (failed, or cancelled while queued).
+/// never ran (failed, or cancelled while queued); 410 when the retention policy pruned it.
 async fn recorded(state: &AppState, id: Uuid) -> Result<FramesBlob, AppError> {
     if let Some(blob) = state.store.frames(id).await? {
         return Ok(blob);
@@ -225,6 +231,9 @@ async fn recorded(state: &AppState, id: Uuid) -> Result<FramesBlob, AppError> {
         .mission(id)
         .await?
         .ok_or_else(|| AppError::NotFound(format!("no mission {id}")))?;
+    if let Some(pruned) = crate::store::retention::pruned_error(&rec) {
+        return Err(pruned);
+    }
     Err(if rec.status.is_terminal() {
         AppError::NotFound(format!(
             "mission {id} recorded no frames ({})",
@@ -241,9 +250,6 @@ async fn recorded(state: &AppState, id: Uuid) -> Result<FramesBlob, AppError> {
     })
 }
 
-/// `GET /api/missions/{id}/frames?from_s&to_s&every`: the recorded frames and events of a
-/// finished mission, decoded from the stored blob (see [`frames`](crate::store::frames)),
-/// or the part of them the window selects.
 /// Largest `every` of `GET …/frames`.
 pub const MAX_FRAME_STRIDE: usize = 1_000_000;
 
@@ -279,6 +285,9 @@ fn frames_window(q: &QueryParams) -> Result<frames::Window, AppError> {
     })
 }
 
+/// `GET /api/missions/{id}/frames?from_s&to_s&every`: the recorded frames and events of a
+/// finished mission, decoded from the stored blob (see [`frames`](crate::store::frames)),
+/// or the part of them the window selects; streamed as it is decoded.
 pub async fn frames(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -287,9 +296,42 @@ pub async fn frames(
     let id = parse_id(&id)?;
     let window = frames_window(&q)?;
     let blob = recorded(&state, id).await?;
-    let json = frames::decode_window(&blob, &window)
-        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
-    Ok(([(header::CONTENT_TYPE, "application/json")], json).into_response())
+    frames::check_encoding(&blob)
+        .map_err(|e| AppError::Internal(anyhow::anyhow!("frames of {id}: {e}")))?;
+    Ok((
+        [(header::CONTENT_TYPE, "application/json")],
+        streamed_replay(id, blob, window),
+    )
+        .into_response())
+}
+
+/// Chunks of JSON a streamed replay keeps queued for a slow client (each about
+/// [`frames::STREAM_CHUNK_BYTES`]): the decoder waits when they are all unsent.
+const REPLAY_CHUNKS_QUEUED: usize = 4;
+
+/// The replay document of `blob` as a streamed body: decoded on a blocking thread (CPU
+/// work stays off the executor) a chunk at a time into a bounded channel, so a download
+/// holds the compressed blob and a few chunks, never the whole document; the decoder
+/// stops when the client goes away. A blob damaged midway ends the body with an error
+/// (the client sees a cut connection rather than a short document).
+fn streamed_replay(id: Uuid, blob: FramesBlob, window: frames::Window) -> axum::body::Body {
+    let (tx, rx) = tokio::sync::mpsc::channel::<std::io::Result<Vec<u8>>>(REPLAY_CHUNKS_QUEUED);
+    tokio::task::spawn_blocking(move || {
+        let sent =
+            frames::stream_window(&blob, &window, |chunk| tx.blocking_send(Ok(chunk)).is_ok());
+        match sent {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+            Err(e) => {
+                tracing::error!(mission = %id, error = %e, "decoding frames failed midway");
+                let _ = tx.blocking_send(Err(e));
+            }
+        }
+    });
+    let chunks = futures::stream::unfold(rx, |mut rx| async move {
+        rx.recv().await.map(|chunk| (chunk, rx))
+    });
+    axum::body::Body::from_stream(chunks)
 }
 
 /// `GET /api/missions/{id}/events` body.
@@ -309,7 +351,9 @@ pub async fn events(
 ) -> Result<Json<MissionEvents>, AppError> {
     let id = parse_id(&id)?;
     let blob = recorded(&state, id).await?;
-    let (_, events) = frames::decode_parts(&blob)
+    let events = tokio::task::spawn_blocking(move || frames::decode_events(&blob))
+        .await
+        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding events of {id}: {e}")))?
         .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding events of {id}: {e}")))?;
     Ok(Json(MissionEvents {
         mission_id: id,

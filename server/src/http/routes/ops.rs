@@ -25,6 +25,14 @@ pub async fn metrics(State(state): State<AppState>) -> Result<impl IntoResponse,
     let depth = state.store.queue_depth().await?;
     state.metrics.queue_depth.set(depth as i64);
     state.metrics.running.set(state.workers.running() as i64);
+    state
+        .metrics
+        .heavy_in_flight
+        .set(state.heavy.in_flight() as i64);
+    let recordings = state.store.recording_bytes().await?;
+    state.metrics.recordings_bytes.set(recordings as i64);
+    let database = state.store.database_bytes().await?;
+    state.metrics.database_bytes.set(database as i64);
     Ok((
         [(
             header::CONTENT_TYPE,

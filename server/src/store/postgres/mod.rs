@@ -550,6 +550,12 @@ crate::store::shared::shared_statements!(
     row_lock: " FOR UPDATE"
 );
 
+crate::store::retention::retention_statements!(
+    PgStore,
+    length: "octet_length",
+    db_size: "SELECT CAST(pg_database_size(current_database()) AS BIGINT)"
+);
+
 crate::store::forward_to_backend!(PgStore {
     fn queue_signal(&self) -> Option<Arc<Notify>> {
         Some(self.queue_signal.clone())

@@ -250,6 +250,12 @@ impl SqliteStore {
 
 crate::store::shared::shared_statements!(SqliteStore, sqlx::Sqlite, released: "", row_lock: "");
 
+crate::store::retention::retention_statements!(
+    SqliteStore,
+    length: "length",
+    db_size: "SELECT CAST(page_count * page_size AS BIGINT) FROM pragma_page_count(), pragma_page_size()"
+);
+
 crate::store::forward_to_backend!(SqliteStore {});
 
 #[cfg(test)]

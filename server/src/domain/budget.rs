@@ -1,0 +1,166 @@
+//! The recording budget: how much a mission may record, checked when a request is planned
+//! (before anything is queued), so that no accepted mission can hold or store an unbounded
+//! recording.
+//!
+//! A mission records one frame every `1 / frame_rate_hz` simulated seconds up to its
+//! `time_limit_s`; a `slam_ugv` mission adds a snapshot of its occupancy grid to every
+//! 10th frame, whose size grows with the square of the arena's side (the built-in arena's
+//! grid is 20 × 20 cells; a 200 m arena's is 1,026 × 1,026, about 4 MB per snapshot). The
+//! budget is therefore counted in **frame units**: one recorded frame, or
+//! [`GRID_CELLS_PER_FRAME`] cells of a grid snapshot (about the bytes of one frame). A
+//! mission's count is its upper bound (it may end earlier), so the check never depends on
+//! how the simulation goes.
+
+use sim_core::Team;
+use sim_core::mapping::OccupancyGrid;
+use sim_core::scenario::Scenario;
+
+use crate::domain::model::CommonOptions;
+use crate::http::error::AppError;
+
+/// Cells of an occupancy-grid snapshot that count as one frame unit (a frame without a
+/// grid is a few hundred bytes in memory and in MessagePack; a cell is a 4-byte `f32`).
+pub const GRID_CELLS_PER_FRAME: u64 = 100;
+/// `slam_ugv` records its grid with every this-many-th frame (sim-core's recorder).
+const FRAMES_PER_GRID: u64 = 10;
+/// Default `--max-frames-per-mission`: the longest mission (3,600 s) at the default 10 Hz
+/// in the built-in arena with its grid, twice over; today's default 600 s at 10 Hz uses 12 %.
+pub const DEFAULT_MAX_FRAMES_PER_MISSION: u64 = 72_000;
+/// Default `--max-frames-per-batch`: a batch of the largest size (10,000 missions) at the
+/// default 600 s and 10 Hz fits whatever its teams.
+pub const DEFAULT_MAX_FRAMES_PER_BATCH: u64 = 100_000_000;
+
+/// The per-mission and per-batch bounds, in frame units (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RecordingBudget {
+    /// Most frame units one mission may record (`--max-frames-per-mission`).
+    pub per_mission: u64,
+    /// Most frame units all the missions of one batch may record together
+    /// (`--max-frames-per-batch`).
+    pub per_batch: u64,
+}
+
+impl Default for RecordingBudget {
+    fn default() -> Self {
+        Self {
+            per_mission: DEFAULT_MAX_FRAMES_PER_MISSION,
+            per_batch: DEFAULT_MAX_FRAMES_PER_BATCH,
+        }
+    }
+}
+
+/// Frame units a mission of `team` in `scenario` with `options` records at most: its
+/// frames (one at t = 0, then one per `1 / frame_rate_hz` up to the time limit) and, for
+/// `slam_ugv`, the share of its grid snapshots.
+pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOptions) -> u64 {
+    let frames = (options.time_limit_s * options.frame_rate_hz)
+        .ceil()
+        .max(0.0) as u64
+        + 1;
+    let grid = match team {
+        Team::SlamUgv => {
+            let n = OccupancyGrid::for_arena(&scenario.arena).n() as u64;
+            let per_snapshot = (n * n).div_ceil(GRID_CELLS_PER_FRAME);
+            frames.div_ceil(FRAMES_PER_GRID) * per_snapshot
+        }
+        Team::UavUgv => 0,
+    };
+    frames.saturating_add(grid)
+}
+
+impl RecordingBudget {
+    /// 422 naming `frame_rate_hz` when one mission would record more than the budget.
+    pub fn check_mission(&self, units: u64) -> Result<(), AppError> {
+        if units > self.per_mission {
+            return Err(AppError::invalid(
+                "frame_rate_hz",
+                format!(
+                    "frame_rate_hz × time_limit_s (with the occupancy grid's share) records up to \
+                     {units} frame units, beyond this server's budget of {} per mission \
+                     (--max-frames-per-mission); lower frame_rate_hz or time_limit_s",
+                    self.per_mission
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// 422 naming `frame_rate_hz` when a batch's missions together would record more than
+    /// the batch budget (the batch is refused whole).
+    pub fn check_batch(&self, total_units: u64, missions: usize) -> Result<(), AppError> {
+        if total_units > self.per_batch {
+            return Err(AppError::invalid(
+                "frame_rate_hz",
+                format!(
+                    "{missions} missions record up to {total_units} frame units together, beyond \
+                     this server's budget of {} per batch (--max-frames-per-batch); lower \
+                     frame_rate_hz or time_limit_s, or submit fewer missions",
+                    self.per_batch
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn options(time_limit_s: f64, frame_rate_hz: f64) -> CommonOptions {
+        CommonOptions::parse(
+            None,
+            None,
+            None,
+            Some(time_limit_s),
+            Some(frame_rate_hz),
+            None,
+            Default::default(),
+            10.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn units_count_frames_and_the_grid_share() {
+        let s = sim_core::scenario::builtin("scenario-1").unwrap();
+        // 600 s at 10 Hz: 6,001 frames; the built-in 20 × 20 grid is 4 units, on 601 frames.
+        assert_eq!(
+            mission_frame_units(&s, Team::UavUgv, &options(600.0, 10.0)),
+            6_001
+        );
+        assert_eq!(
+            mission_frame_units(&s, Team::SlamUgv, &options(600.0, 10.0)),
+            6_001 + 601 * 4
+        );
+        let budget = RecordingBudget::default();
+        assert!(
+            budget
+                .check_mission(mission_frame_units(
+                    &s,
+                    Team::SlamUgv,
+                    &options(3600.0, 10.0)
+                ))
+                .is_ok()
+        );
+        let e = budget
+            .check_mission(mission_frame_units(
+                &s,
+                Team::UavUgv,
+                &options(3600.0, 125.0),
+            ))
+            .unwrap_err();
+        assert_eq!(e.field(), Some("frame_rate_hz"));
+    }
+
+    #[test]
+    fn a_large_arena_counts_its_grid() {
+        let mut s = sim_core::scenario::builtin("scenario-1").unwrap();
+        s.arena.size = [200.0, 200.0];
+        let n = OccupancyGrid::for_arena(&s.arena).n() as u64;
+        assert!(n > 1_000, "{n}");
+        let units = mission_frame_units(&s, Team::SlamUgv, &options(600.0, 10.0));
+        assert_eq!(units, 6_001 + 601 * (n * n).div_ceil(GRID_CELLS_PER_FRAME));
+        assert!(RecordingBudget::default().check_mission(units).is_err());
+    }
+}
