@@ -8,7 +8,9 @@
 //! smaller than gzip compresses the JSON (on a 600 s `slam_ugv` mission: 5 ms and 126 kB
 //! against 13 ms and 319 kB for gzip level 1 JSON; see the README). `GET
 //! /api/missions/{id}/frames` decodes the blob and answers the same JSON document as
-//! before, identical byte for byte (tested).
+//! before, identical byte for byte (tested), streamed: [`stream_window`] decompresses
+//! the blob as a stream and writes its frames one at a time, so a download never holds
+//! the decoded document.
 
 use serde::{Deserialize, Serialize};
 use sim_core::{Event, Frame};
