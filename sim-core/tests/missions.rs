@@ -190,3 +190,33 @@ fn every_new_option_is_deterministic_with_noise() {
         }
     }
 }
+
+/// Frames taken while the mission runs (as the server's worker does, to encode them as
+/// they come) are, joined, exactly the frames of the same mission never taken from,
+/// grid snapshots on the same frames included.
+#[test]
+fn frames_taken_as_they_come_are_the_frames_kept_whole() {
+    let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+    let options = sim_core::MissionOptions {
+        team: sim_core::Team::SlamUgv,
+        time_limit_s: 30.0,
+        frame_rate_hz: 20.0,
+        ..Default::default()
+    };
+    let mut whole = sim_core::Mission::new(&scenario, &options).unwrap();
+    while whole.step() {}
+    let mut taken = Vec::new();
+    let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+    let mut steps = 0u64;
+    while m.step() {
+        steps += 1;
+        if steps.is_multiple_of(97) {
+            taken.extend(m.take_frames());
+        }
+    }
+    taken.extend(m.take_frames());
+    assert!(m.frames().is_empty());
+    assert_eq!(taken, whole.frames());
+    assert!(taken.iter().any(|f| f.grid.is_some()));
+    assert_eq!(m.result().sim_time_s, whole.result().sim_time_s);
+}

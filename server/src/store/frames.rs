@@ -1,7 +1,10 @@
-//! Compact storage of a mission's recorded frames and events: one document per mission in
-//! one BLOB (`mission_frames`), MessagePack compressed with zstd (`zstd+msgpack`).
+//! Compact storage of a mission's recorded frames and events: one BLOB per mission
+//! (`mission_frames`) of MessagePack compressed with zstd: written as the mission runs, a
+//! chunk of frames at a time ([`ChunkedEncoder`], `zstd+msgpack-chunks`), or whole in one
+//! document ([`Encoder::encode`], `zstd+msgpack`, as earlier versions stored every blob).
+//! Both are read by the same functions.
 //!
-//! Encoding runs on the simulation thread after every mission, so its time is throughput
+//! Encoding runs on the simulation thread, so its time is throughput
 //! lost; reading a replay is rare. The stored form is therefore the one cheapest to write:
 //! MessagePack (self-describing, so the tagged events and optional grid fields round-trip)
 //! is twice as fast to produce as JSON, and zstd level 1 compresses it faster and
@@ -13,6 +16,7 @@
 //! the decoded document.
 
 use serde::{Deserialize, Serialize};
+// (`Deserialize::deserialize` on rmp_serde's deserializer reads one value at a time.)
 use sim_core::{Event, Frame};
 use uuid::Uuid;
 
@@ -20,6 +24,13 @@ use crate::store::FramesBlob;
 
 /// The `encoding` of blobs written by [`encode`].
 pub const ENCODING: &str = "zstd+msgpack";
+/// The `encoding` of blobs written as the mission runs by [`ChunkedEncoder`]: one zstd
+/// stream holding a sequence of MessagePack values: the map `{mission_id,
+/// frame_rate_hz}`, then arrays of frames (each of at most [`CHUNK_FRAMES`]), then `nil`,
+/// then the array of events.
+pub const CHUNKED_ENCODING: &str = "zstd+msgpack-chunks";
+/// Frames a simulation holds before encoding them ([`ChunkedEncoder::push_frames`]).
+pub const CHUNK_FRAMES: usize = 500;
 /// zstd level: 1 is the fastest of the standard levels and already 26× on these blobs.
 const ZSTD_LEVEL: i32 = 1;
 
@@ -55,11 +66,19 @@ struct StoredEvents {
 /// Decode only the events of a stored blob (`GET …/events`), without holding its frames.
 pub fn decode_events(blob: &FramesBlob) -> std::io::Result<Vec<Event>> {
     check_encoding(blob)?;
-    let reader = std::io::BufReader::new(zstd::stream::read::Decoder::new(&blob.data[..])?);
-    let stored: StoredEvents =
-        serde::Deserialize::deserialize(&mut rmp_serde::Deserializer::new(reader))
-            .map_err(std::io::Error::other)?;
-    Ok(stored.events)
+    let mut de = rmp_serde::Deserializer::new(blob_reader(blob)?);
+    let events = if blob.encoding == CHUNKED_ENCODING {
+        (|| {
+            ChunkedHead::deserialize(&mut de)?;
+            while Option::<serde::de::IgnoredAny>::deserialize(&mut de)?.is_some() {}
+            Vec::<Event>::deserialize(&mut de)
+        })()
+    } else {
+        StoredEvents::deserialize(&mut de).map(|s| s.events)
+    }
+    .map_err(std::io::Error::other)?;
+    check_length(blob, de.into_inner())?;
+    Ok(events)
 }
 
 /// Serialise and compress a replay (with a fresh [`Encoder`]).
@@ -103,6 +122,89 @@ impl Encoder {
             event_count: replay.events.len() as i64,
             raw_bytes: self.packed.len() as i64,
             data: self.compressed.clone(),
+        })
+    }
+}
+
+/// The head of a chunked blob.
+#[derive(Serialize, Deserialize)]
+struct ChunkedHead {
+    mission_id: Uuid,
+    frame_rate_hz: f64,
+}
+
+/// Encodes a replay as its mission runs ([`CHUNKED_ENCODING`]): frames are pushed in
+/// chunks and compressed at once, so a simulation holds its compressed recording and
+/// one chunk of frames, never all of them.
+pub struct ChunkedEncoder<'a> {
+    zstd: zstd::stream::write::Encoder<'static, Vec<u8>>,
+    /// Scratch for one value's MessagePack: the [`Encoder`]'s, reused.
+    packed: &'a mut Vec<u8>,
+    /// MessagePack bytes written so far (the blob's `raw_bytes`).
+    raw_bytes: u64,
+    frames: u64,
+}
+
+impl Encoder {
+    /// Start the chunked blob of `mission_id`, recorded at `frame_rate_hz`, to be given its
+    /// frames as they are recorded (see [`ChunkedEncoder`]).
+    pub fn chunked(
+        &mut self,
+        mission_id: Uuid,
+        frame_rate_hz: f64,
+    ) -> std::io::Result<ChunkedEncoder<'_>> {
+        ChunkedEncoder::start(&mut self.packed, mission_id, frame_rate_hz)
+    }
+}
+
+impl<'a> ChunkedEncoder<'a> {
+    fn start(
+        packed: &'a mut Vec<u8>,
+        mission_id: Uuid,
+        frame_rate_hz: f64,
+    ) -> std::io::Result<Self> {
+        let mut e = Self {
+            zstd: zstd::stream::write::Encoder::new(Vec::new(), ZSTD_LEVEL)?,
+            packed,
+            raw_bytes: 0,
+            frames: 0,
+        };
+        e.write(&ChunkedHead {
+            mission_id,
+            frame_rate_hz,
+        })?;
+        Ok(e)
+    }
+
+    fn write<T: Serialize + ?Sized>(&mut self, value: &T) -> std::io::Result<()> {
+        use std::io::Write;
+        self.packed.clear();
+        rmp_serde::encode::write_named(&mut self.packed, value).map_err(std::io::Error::other)?;
+        self.zstd.write_all(self.packed)?;
+        self.raw_bytes += self.packed.len() as u64;
+        Ok(())
+    }
+
+    /// Encode the next frames (nothing for none).
+    pub fn push_frames(&mut self, frames: &[Frame]) -> std::io::Result<()> {
+        if frames.is_empty() {
+            return Ok(());
+        }
+        self.frames += frames.len() as u64;
+        self.write(frames)
+    }
+
+    /// End the frames, add the events and close the blob.
+    pub fn finish(mut self, events: &[Event]) -> std::io::Result<FramesBlob> {
+        self.write(&())?;
+        self.write(events)?;
+        let data = self.zstd.finish()?;
+        Ok(FramesBlob {
+            encoding: CHUNKED_ENCODING.into(),
+            frame_count: self.frames as i64,
+            event_count: events.len() as i64,
+            raw_bytes: self.raw_bytes as i64,
+            data,
         })
     }
 }
@@ -167,11 +269,7 @@ pub fn stream_window(
     emit: impl FnMut(Vec<u8>) -> bool,
 ) -> std::io::Result<()> {
     check_encoding(blob)?;
-    let reader = std::io::BufReader::new(Counted {
-        inner: zstd::stream::read::Decoder::new(&blob.data[..])?,
-        unpacked: 0,
-    });
-    let mut de = rmp_serde::Deserializer::new(reader);
+    let mut de = rmp_serde::Deserializer::new(blob_reader(blob)?);
     let mut sink = JsonSink {
         window: *window,
         emit,
@@ -179,8 +277,14 @@ pub fn stream_window(
         stopped: false,
         mission_id: None,
         frame_rate_hz: None,
+        in_window: 0,
+        written: 0,
     };
-    let read = serde::de::DeserializeSeed::deserialize(&mut sink, &mut de);
+    let read = if blob.encoding == CHUNKED_ENCODING {
+        sink.read_chunked(&mut de)
+    } else {
+        serde::de::DeserializeSeed::deserialize(&mut sink, &mut de)
+    };
     if sink.stopped {
         return Err(std::io::Error::new(
             std::io::ErrorKind::BrokenPipe,
@@ -188,8 +292,30 @@ pub fn stream_window(
         ));
     }
     read.map_err(std::io::Error::other)?;
-    // The whole document, and nothing after it, as long as the blob says.
-    let mut rest = de.into_inner();
+    check_length(blob, de.into_inner())?;
+    sink.out.extend_from_slice(b"]}");
+    let last = std::mem::take(&mut sink.out);
+    (sink.emit)(last);
+    Ok(())
+}
+
+/// A blob's MessagePack as it is decompressed, counted.
+type BlobReader<'a> =
+    std::io::BufReader<Counted<zstd::stream::read::Decoder<'a, std::io::BufReader<&'a [u8]>>>>;
+
+/// The blob's MessagePack, decompressed as it is read (and counted, see [`check_length`]).
+fn blob_reader(blob: &FramesBlob) -> std::io::Result<BlobReader<'_>> {
+    Ok(std::io::BufReader::new(Counted {
+        inner: zstd::stream::read::Decoder::new(&blob.data[..])?,
+        unpacked: 0,
+    }))
+}
+
+/// After a document was read: nothing follows it, and it is as long as the blob says.
+fn check_length<R: std::io::Read>(
+    blob: &FramesBlob,
+    mut rest: std::io::BufReader<Counted<R>>,
+) -> std::io::Result<()> {
     std::io::copy(&mut rest, &mut std::io::sink())?;
     let unpacked = rest.into_inner().unpacked;
     if i64::try_from(unpacked).ok() != Some(blob.raw_bytes) {
@@ -198,9 +324,6 @@ pub fn stream_window(
             blob.raw_bytes
         )));
     }
-    sink.out.extend_from_slice(b"]}");
-    let last = std::mem::take(&mut sink.out);
-    (sink.emit)(last);
     Ok(())
 }
 
@@ -218,9 +341,8 @@ impl<R: std::io::Read> std::io::Read for Counted<R> {
     }
 }
 
-/// The streaming decoder's state: the stored document (a map in [`Replay`]'s field
-/// order) is visited once, and each kept frame or event is written as JSON into `out`,
-/// which goes to `emit` whenever it holds a chunk.
+/// The streaming decoder's state: the stored document is read once, and each kept frame
+/// or event is written as JSON into `out`, which goes to `emit` whenever it holds a chunk.
 struct JsonSink<F> {
     window: Window,
     emit: F,
@@ -229,18 +351,19 @@ struct JsonSink<F> {
     stopped: bool,
     mission_id: Option<Uuid>,
     frame_rate_hz: Option<f64>,
+    /// Frames inside the window so far (the stride counts these).
+    in_window: usize,
+    /// Items written into the current array (a comma before all but the first).
+    written: usize,
 }
 
 impl<F: FnMut(Vec<u8>) -> bool> JsonSink<F> {
-    /// Append one value's JSON (after a comma unless `first`); hand out a full chunk.
-    fn write<T: Serialize, E: serde::de::Error>(
-        &mut self,
-        value: &T,
-        first: bool,
-    ) -> Result<(), E> {
-        if !first {
+    /// Append one value's JSON to the current array; hand out a full chunk.
+    fn write<T: Serialize, E: serde::de::Error>(&mut self, value: &T) -> Result<(), E> {
+        if self.written > 0 {
             self.out.push(b',');
         }
+        self.written += 1;
         serde_json::to_writer(&mut self.out, value).map_err(E::custom)?;
         if self.out.len() >= STREAM_CHUNK_BYTES {
             let chunk =
@@ -249,6 +372,26 @@ impl<F: FnMut(Vec<u8>) -> bool> JsonSink<F> {
                 self.stopped = true;
                 return Err(E::custom("stopped"));
             }
+        }
+        Ok(())
+    }
+
+    /// One stored frame: written if the window and the stride keep it.
+    fn frame<E: serde::de::Error>(&mut self, f: &Frame) -> Result<(), E> {
+        if self.window.holds(f.t) {
+            let keep = self.in_window.is_multiple_of(self.window.every.max(1));
+            self.in_window += 1;
+            if keep {
+                self.write(f)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// One stored event: written if the window keeps it.
+    fn event<E: serde::de::Error>(&mut self, e: &Event) -> Result<(), E> {
+        if self.window.holds(e.t()) {
+            self.write(e)?;
         }
         Ok(())
     }
@@ -264,6 +407,35 @@ impl<F: FnMut(Vec<u8>) -> bool> JsonSink<F> {
         let rate = rate / self.window.every.max(1) as f64;
         serde_json::to_writer(&mut self.out, &rate).map_err(E::custom)?;
         self.out.extend_from_slice(b",\"frames\":[");
+        self.written = 0;
+        Ok(())
+    }
+
+    /// Between the frames and the events.
+    fn close_frames(&mut self) {
+        self.out.extend_from_slice(b"],\"events\":[");
+        self.written = 0;
+    }
+
+    /// A [`CHUNKED_ENCODING`] document: its head, frame chunks up to `nil`, its events.
+    fn read_chunked<R: std::io::Read>(
+        &mut self,
+        de: &mut rmp_serde::Deserializer<rmp_serde::decode::ReadReader<R>>,
+    ) -> Result<(), rmp_serde::decode::Error> {
+        let head = ChunkedHead::deserialize(&mut *de)?;
+        self.mission_id = Some(head.mission_id);
+        self.frame_rate_hz = Some(head.frame_rate_hz);
+        type E = rmp_serde::decode::Error;
+        self.open::<E>()?;
+        while let Some(chunk) = Option::<Vec<Frame>>::deserialize(&mut *de)? {
+            for f in &chunk {
+                self.frame::<E>(f)?;
+            }
+        }
+        self.close_frames();
+        for e in &Vec::<Event>::deserialize(&mut *de)? {
+            self.event::<E>(e)?;
+        }
         Ok(())
     }
 }
@@ -294,7 +466,7 @@ impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::Visitor<'de> for &mut JsonSink<F
                         sink: &mut *self,
                         frames: true,
                     })?;
-                    self.out.extend_from_slice(b"],\"events\":[");
+                    self.close_frames();
                     seen_frames = true;
                 }
                 "events" if seen_frames => map.next_value_seed(Items {
@@ -336,25 +508,13 @@ impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::Visitor<'de> for Items<'_, F> {
     }
 
     fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        let window = self.sink.window;
-        let every = window.every.max(1);
-        let (mut in_window, mut written) = (0usize, 0usize);
         if self.frames {
             while let Some(f) = seq.next_element::<Frame>()? {
-                if window.holds(f.t) {
-                    if in_window.is_multiple_of(every) {
-                        self.sink.write(&f, written == 0)?;
-                        written += 1;
-                    }
-                    in_window += 1;
-                }
+                self.sink.frame(&f)?;
             }
         } else {
             while let Some(e) = seq.next_element::<Event>()? {
-                if window.holds(e.t()) {
-                    self.sink.write(&e, written == 0)?;
-                    written += 1;
-                }
+                self.sink.event(&e)?;
             }
         }
         Ok(())
@@ -364,13 +524,28 @@ impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::Visitor<'de> for Items<'_, F> {
 /// Decode a stored blob to its frames and events (for the MCAP export, which needs the
 /// values rather than the JSON text).
 pub fn decode_parts(blob: &FramesBlob) -> std::io::Result<(Vec<Frame>, Vec<Event>)> {
+    if blob.encoding == CHUNKED_ENCODING {
+        let mut de = rmp_serde::Deserializer::new(blob_reader(blob)?);
+        let parts = (|| {
+            ChunkedHead::deserialize(&mut de)?;
+            let mut frames = Vec::new();
+            while let Some(chunk) = Option::<Vec<Frame>>::deserialize(&mut de)? {
+                frames.extend(chunk);
+            }
+            Ok::<_, rmp_serde::decode::Error>((frames, Vec::<Event>::deserialize(&mut de)?))
+        })()
+        .map_err(std::io::Error::other)?;
+        check_length(blob, de.into_inner())?;
+        return Ok(parts);
+    }
     let r = unpack(blob)?;
     Ok((r.frames, r.events))
 }
 
-/// An error unless `blob` is of the one encoding there is.
+/// An error unless `blob` is of one of the two encodings there are ([`ENCODING`], whole;
+/// [`CHUNKED_ENCODING`], written as the mission ran).
 pub fn check_encoding(blob: &FramesBlob) -> std::io::Result<()> {
-    if blob.encoding != ENCODING {
+    if blob.encoding != ENCODING && blob.encoding != CHUNKED_ENCODING {
         return Err(std::io::Error::other(format!(
             "unknown frames encoding '{}'",
             blob.encoding
@@ -379,9 +554,14 @@ pub fn check_encoding(blob: &FramesBlob) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Decompress and parse a blob of the one encoding there is.
+/// Decompress and parse a whole ([`ENCODING`]) blob.
 fn unpack(blob: &FramesBlob) -> std::io::Result<StoredReplay> {
-    check_encoding(blob)?;
+    if blob.encoding != ENCODING {
+        return Err(std::io::Error::other(format!(
+            "unknown frames encoding '{}'",
+            blob.encoding
+        )));
+    }
     let raw = usize::try_from(blob.raw_bytes).unwrap_or(0);
     let packed = zstd::bulk::decompress(&blob.data, raw)?;
     rmp_serde::from_slice(&packed).map_err(std::io::Error::other)
@@ -489,6 +669,78 @@ mod tests {
             );
             assert_eq!(decode(&blob).unwrap(), direct, "{team:?}");
         }
+    }
+
+    /// A mission encoded in chunks as it runs decodes to the very bytes, frames and
+    /// events of the same mission encoded whole (windows and strides too); old whole
+    /// blobs and chunked ones are read by the same functions.
+    #[test]
+    fn chunked_blobs_decode_as_whole_ones_do() {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        let options = MissionOptions {
+            team: Team::SlamUgv,
+            time_limit_s: 40.0,
+            frame_rate_hz: 25.0,
+            ..Default::default()
+        };
+        let id = Uuid::new_v4();
+        let mut whole = sim_core::Mission::new(&scenario, &options).unwrap();
+        while whole.step() {}
+        let whole_blob = encode(&Replay {
+            mission_id: id,
+            frame_rate_hz: 25.0,
+            frames: whole.frames(),
+            events: whole.events(),
+        })
+        .unwrap();
+        let mut encoder = Encoder::new().unwrap();
+        let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+        let mut chunked = encoder.chunked(id, 25.0).unwrap();
+        while m.step() {
+            if m.frames().len() >= 77 {
+                chunked.push_frames(&m.take_frames()).unwrap();
+            }
+        }
+        chunked.push_frames(m.frames()).unwrap();
+        let blob = chunked.finish(m.events()).unwrap();
+        assert_eq!(blob.encoding, CHUNKED_ENCODING);
+        assert_eq!(blob.frame_count, whole_blob.frame_count);
+        assert_eq!(blob.event_count, whole_blob.event_count);
+        assert!(blob.data.len() < whole_blob.raw_bytes as usize / 4);
+        assert_eq!(decode(&blob).unwrap(), decode(&whole_blob).unwrap());
+        for window in [
+            Window {
+                from_s: Some(3.0),
+                to_s: Some(17.5),
+                every: 3,
+            },
+            Window {
+                from_s: Some(39.0),
+                to_s: Some(1.0),
+                every: 1,
+            },
+        ] {
+            assert_eq!(
+                decode_window(&blob, &window).unwrap(),
+                decode_window(&whole_blob, &window).unwrap()
+            );
+        }
+        assert_eq!(
+            decode_parts(&blob).unwrap(),
+            (whole.frames().to_vec(), whole.events().to_vec())
+        );
+        assert_eq!(decode_events(&blob).unwrap(), whole.events());
+        assert_eq!(decode_events(&whole_blob).unwrap(), whole.events());
+        // Cut short or mislabelled: errors, not panics.
+        let mut cut = blob.clone();
+        cut.data.truncate(cut.data.len() / 2);
+        assert!(decode(&cut).is_err());
+        assert!(decode_parts(&cut).is_err());
+        let wrong = FramesBlob {
+            raw_bytes: blob.raw_bytes + 1,
+            ..blob
+        };
+        assert!(decode(&wrong).is_err());
     }
 
     #[test]

@@ -143,7 +143,8 @@ pub enum CancelOutcome {
 /// Recorded frames and events of one mission, compressed.
 #[derive(Debug, Clone)]
 pub struct FramesBlob {
-    /// How `data` is encoded (`zstd+msgpack`; `gzip+json` in databases of earlier versions).
+    /// How `data` is encoded: `zstd+msgpack-chunks` (written as the mission ran) or
+    /// `zstd+msgpack` (whole; earlier versions), see [`frames`].
     pub encoding: String,
     /// Frames in it.
     pub frame_count: i64,

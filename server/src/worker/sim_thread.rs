@@ -1,7 +1,8 @@
 //! A worker's simulation thread: where a mission is stepped, off the async executor.
 //!
 //! One long-lived OS thread per worker runs that worker's missions one after the other,
-//! at the `--worker-policy` priority, with one replay [`frames::Encoder`] for all of them.
+//! at the `--worker-policy` priority, with one replay [`frames::Encoder`] for all of them
+//! (each mission's frames are encoded in chunks as they are recorded).
 //! The thread is kept rather than spawned per mission because a fresh thread starts with
 //! a cold allocator arena and cold caches, which measurably slowed short missions (see
 //! `docs/benchmarks.md`).
@@ -17,7 +18,7 @@ use crate::config::WorkerPolicy;
 use crate::domain::model::MissionSpec;
 use crate::live::LiveChannel;
 use crate::store::FramesBlob;
-use crate::store::frames::{self, Replay};
+use crate::store::frames;
 
 /// How a simulation on its thread ended.
 pub(super) enum SimEnd {
@@ -154,6 +155,12 @@ pub(super) fn simulate(
         Ok(m) => m,
         Err(e) => return SimEnd::Failed(e.to_string()),
     };
+    // Frames are encoded as they are recorded, a chunk at a time: the mission holds at
+    // most one chunk of them, the encoder their compressed bytes.
+    let mut recording = match encoder.chunked(id, spec.frame_rate_hz) {
+        Ok(r) => r,
+        Err(e) => return SimEnd::Failed(format!("encoding frames: {e}")),
+    };
     let (mut frames_sent, mut events_sent) = (0usize, 0usize);
     loop {
         if control.interrupt.load(Ordering::Relaxed) {
@@ -168,6 +175,12 @@ pub(super) fn simulate(
             channel.frame(f);
         }
         frames_sent = frames.len();
+        if frames_sent >= frames::CHUNK_FRAMES {
+            if let Err(e) = recording.push_frames(&mission.take_frames()) {
+                return SimEnd::Failed(format!("encoding frames: {e}"));
+            }
+            frames_sent = 0;
+        }
         let events = mission.events();
         for e in &events[events_sent..] {
             channel.event(e);
@@ -191,12 +204,10 @@ pub(super) fn simulate(
     result.set_wall_time(started.elapsed().as_secs_f64());
     // The worker claims the next mission while this thread encodes.
     drop(stepped);
-    match encoder.encode(&Replay {
-        mission_id: id,
-        frame_rate_hz: spec.frame_rate_hz,
-        frames: mission.frames(),
-        events: mission.events(),
-    }) {
+    let encoded = recording
+        .push_frames(mission.frames())
+        .and_then(|()| recording.finish(mission.events()));
+    match encoded {
         Ok(frames) => SimEnd::Finished {
             result: Box::new(result),
             frames,

@@ -548,3 +548,52 @@ async fn memory_stays_bounded_while_the_largest_mission_runs_and_20_clients_down
         (downloading - idle) >> 20
     );
 }
+
+/// A streamed replay asked for gzip'd (as browsers do) comes whole: the compression
+/// layer reads the stream to its end (regression: it polled the ended stream again,
+/// which panicked and cut the answer).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_streamed_replay_comes_whole_gzipped_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(&db_in(dir.path()), &[]).await;
+    let (status, m) = server
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "slam_ugv", "time_limit_s": 60}),
+        )
+        .await;
+    assert_eq!(status, 202, "{m}");
+    let id = m["id"].as_str().unwrap().to_string();
+    wait_finished(&server, &id).await;
+    let plain = server
+        .client
+        .get(server.url(&format!("/api/missions/{id}/frames")))
+        .send()
+        .await
+        .unwrap()
+        .bytes()
+        .await
+        .unwrap();
+    let replay: Value = serde_json::from_slice(&plain).unwrap();
+    assert!(replay["frames"].as_array().unwrap().len() > 500);
+    for _ in 0..3 {
+        let resp = server
+            .client
+            .get(server.url(&format!("/api/missions/{id}/frames?every=2")))
+            .header("accept-encoding", "gzip")
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(resp.status(), 200);
+        assert_eq!(resp.headers()["content-encoding"], "gzip");
+        let gz = resp.bytes().await.expect("the whole gzip'd answer");
+        assert!(
+            gz.len() > 1_000 && gz.len() < plain.len() / 3,
+            "{} B",
+            gz.len()
+        );
+        // gzip's trailer: the last 4 bytes are the uncompressed length (mod 2^32).
+        let n = u32::from_le_bytes(gz[gz.len() - 4..].try_into().unwrap());
+        assert!(n > 0 && (n as usize) < plain.len(), "{n}");
+    }
+}

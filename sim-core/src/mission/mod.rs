@@ -199,7 +199,10 @@ pub struct Mission {
     world: crate::world::World,
     shared: Shared,
     team: TeamAgents,
+    /// Frames recorded and not yet taken by [`Mission::take_frames`].
     frames: Vec<Frame>,
+    /// Frames handed out by [`Mission::take_frames`] so far.
+    frames_taken: u64,
     finished: Option<Outcome>,
     mission_time_s: Option<f64>,
     controller_done_s: Option<f64>,
@@ -265,6 +268,7 @@ impl Mission {
             },
             team: agents,
             frames: Vec::new(),
+            frames_taken: 0,
             finished: None,
             mission_time_s: None,
             controller_done_s: None,
@@ -400,8 +404,9 @@ impl Mission {
         // even when 1 / rate is not a whole number of steps).
         let due =
             (self.steps as f64 * STEP_S * self.shared.options.frame_rate_hz + 1e-9).floor() as u64;
-        if due > self.frames.len() as u64 {
-            let with_grid = (self.frames.len() as u64).is_multiple_of(10);
+        let recorded = self.frames_taken + self.frames.len() as u64;
+        if due > recorded {
+            let with_grid = recorded.is_multiple_of(10);
             let f = self.frame_with(with_grid);
             self.frames.push(f);
         }
@@ -513,9 +518,20 @@ impl Mission {
         }
     }
 
-    /// Frames recorded so far, at the options' frame rate.
+    /// Frames recorded so far, at the options' frame rate (since the last
+    /// [`take_frames`](Self::take_frames), if any).
     pub fn frames(&self) -> &[Frame] {
         &self.frames
+    }
+
+    /// Hand out the frames recorded since the last call, so that a long mission need not
+    /// hold all of its frames (a caller encoding them as they come, say). Recording goes
+    /// on exactly as before: the frames taken and kept together are what
+    /// [`frames`](Self::frames) would have held.
+    pub fn take_frames(&mut self) -> Vec<Frame> {
+        let taken = std::mem::take(&mut self.frames);
+        self.frames_taken += taken.len() as u64;
+        taken
     }
 
     /// Events recorded so far, in time order.

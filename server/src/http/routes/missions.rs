@@ -328,9 +328,10 @@ fn streamed_replay(id: Uuid, blob: FramesBlob, window: frames::Window) -> axum::
             }
         }
     });
-    let chunks = futures::stream::unfold(rx, |mut rx| async move {
+    // Fused: the compression layer may poll again after the end.
+    let chunks = futures::StreamExt::fuse(futures::stream::unfold(rx, |mut rx| async move {
         rx.recv().await.map(|chunk| (chunk, rx))
-    });
+    }));
     axum::body::Body::from_stream(chunks)
 }
 
