@@ -175,7 +175,10 @@ paths:
         Decoded from the stored blob (zstd-compressed MessagePack); compressed with gzip when
         the client accepts it. `from_s` and `to_s` keep the frames and events of that
         simulated-time window; `every` keeps one frame in that many (the first kept), and
-        `frame_rate_hz` is then the rate of the frames answered.
+        `frame_rate_hz` is then the rate of the frames answered. Streamed: written as it is
+        decoded, so a long replay starts at once and the server holds only a few chunks of
+        it. A heavy route (at most `--max-heavy-requests` in flight, 429 beyond); 410 once
+        the retention policy deleted the recording.
       parameters:
         - { $ref: '#/components/parameters/id' }
         - name: from_s
