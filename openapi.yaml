@@ -765,7 +765,7 @@ components:
           type: [number, 'null']
           exclusiveMinimum: 0
           maximum: 125
-          description: Frame rate of the recording; default the server's `--frame-rate` (10).
+          description: Frame rate of the recording; default the server's `--frame-rate` (10). With `time_limit_s` it must fit the recording budget (`--max-frames-per-mission`; see `createMission`), else 422 naming this field.
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:
@@ -912,7 +912,7 @@ components:
           anyOf: [{ $ref: '#/components/schemas/UgvStart' }, { type: 'null' }]
         noise: { type: [boolean, 'null'] }
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
-        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
+        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125, description: 'With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:

@@ -7,8 +7,9 @@
 //! at the version pinned there). Without it the test is skipped with a message, unless
 //! `SAR_REQUIRE_SCHEMATHESIS=1` (CI), where a missing CLI is a failure. The run is bounded
 //! by a fixed example budget and seeded, so that it is repeatable and CI stays quick.
-//! `schemathesis/hooks.py` gives schema-valid bodies the three things no schema can state
-//! (existing scenario names, arena geometry, the batch size product); see its docstring.
+//! `schemathesis/hooks.py` gives schema-valid bodies the four things no schema can state
+//! (existing scenario names, arena geometry, the batch size product, the recording
+//! budget); see its docstring.
 //! `schemathesis/schemathesis.toml` turns link inference off (the stateful phase follows
 //! the links the contract states) and names the two checks that do not apply to one
 //! operation each; every other check runs everywhere (all are on by default; naming them

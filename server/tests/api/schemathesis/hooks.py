@@ -1,9 +1,11 @@
 """Schemathesis hooks for `server/tests/api/schemathesis.rs`: give schema-valid bodies what no schema can state.
 
-`openapi.yaml` states every rule of a request that JSON Schema can express. Three it cannot:
+`openapi.yaml` states every rule of a request that JSON Schema can express. Four it cannot:
 which scenario names exist (that is state), where things lie in an arena (each position is
-checked against other fields), and the product scenarios x teams x seeds <= 10,000 (with
-`seed_start + count - 1` inside 64 bits). For positive (schema-valid) cases only, the hook
+checked against other fields), the product scenarios x teams x seeds <= 10,000 (with
+`seed_start + count - 1` inside 64 bits), and the recording budget (`frame_rate_hz` x
+`time_limit_s`, with the grid's share, per mission and per batch; stated in the
+descriptions). For positive (schema-valid) cases only, the hook
 below replaces exactly those parts with values that satisfy them, so that the check
 `positive_data_acceptance` still holds the server to every other field. Negative cases are
 sent as generated.
@@ -20,6 +22,22 @@ BUILTINS = ["scenario-1", "scenario-2"]
 ARENA = json.loads((ROOT / "sim-core" / "data" / "scenario-1.json").read_text())
 MAX_BATCH_MISSIONS = 10_000
 U64_MAX = 2**64 - 1
+# The server's default recording budgets (--max-frames-per-mission, --max-frames-per-batch),
+# in frame units; a mission's units are at most 1.4 per frame in the built-in arena (its
+# grid, 4 units, on every 10th frame), 1.5 with room for rounding.
+MAX_FRAMES_PER_MISSION = 72_000
+MAX_FRAMES_PER_BATCH = 100_000_000
+UNITS_PER_FRAME = 1.5
+
+
+def _fit_budget(body, missions):
+    """Lower `frame_rate_hz` (only if need be) so that `missions` such missions fit."""
+    limit = body.get("time_limit_s") or 600.0
+    per_mission = min(MAX_FRAMES_PER_MISSION, MAX_FRAMES_PER_BATCH / max(missions, 1))
+    most_frames = per_mission / UNITS_PER_FRAME - 2
+    rate = body.get("frame_rate_hz") or 10.0
+    if rate * limit > most_frames:
+        body["frame_rate_hz"] = most_frames / limit
 
 
 def _builtin(text):
@@ -38,6 +56,7 @@ def _mission(body):
     if _given(body, "scenario_spec"):
         # The built-in itself: an inline scenario may reuse a name only with its content.
         body["scenario_spec"] = json.loads(json.dumps(ARENA))
+    _fit_budget(body, 1)
 
 
 def _batch(body):
@@ -55,6 +74,8 @@ def _batch(body):
         start = body.get("seed_start") or 0
         if start + body["count"] - 1 > U64_MAX:
             body["seed_start"] = U64_MAX - body["count"] + 1
+    seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
+    _fit_budget(body, scenarios * teams * seeds)
 
 
 def _scenario(body):
