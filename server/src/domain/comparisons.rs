@@ -383,7 +383,24 @@ pub const MISSIONS_CSV_HEADER: &str = "id,batch_id,status,scenario,team,detector
 
 /// One row per mission.
 pub fn missions_csv(missions: &[MissionRecord]) -> String {
-    let rows = missions.iter().map(|m| {
+    csv_document(MISSIONS_CSV_HEADER, missions.iter().map(mission_row))
+}
+
+/// Rows of `GET /api/missions.csv` without the header: the streamed export writes
+/// [`missions_csv`] of its first page, then this of every following page.
+pub fn missions_csv_rows(missions: &[MissionRecord]) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for m in missions {
+        w.write_record(mission_row(m))
+            .expect("CSV rows have the header's length");
+    }
+    let bytes = w.into_inner().expect("CSV to memory");
+    String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
+}
+
+/// One mission's row of `missions.csv`.
+fn mission_row(m: &MissionRecord) -> Vec<String> {
+    {
         let r = m.result.as_ref();
         let outcome = r
             .and_then(|r| serde_json::to_value(r.outcome).ok())
@@ -443,8 +460,7 @@ pub fn missions_csv(missions: &[MissionRecord]) -> String {
             num(m.spec.approach_limit_m),
             num(m.spec.avoid_timeout_s),
         ]
-    });
-    csv_document(MISSIONS_CSV_HEADER, rows)
+    }
 }
 
 #[cfg(test)]

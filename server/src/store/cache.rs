@@ -40,8 +40,8 @@ use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, NewBatch, NewMission,
 };
 use crate::store::{
-    CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, ProgressAck,
-    ResultFilter, StoreError, view_json,
+    CancelOutcome, Claim, ClaimedMission, Completion, FramesBlob, MissionStore, MissionsAfter,
+    ProgressAck, ResultFilter, StoreError, view_json,
 };
 
 /// The longest a queued or running mission is kept (bounds staleness from writers in
@@ -360,6 +360,15 @@ impl MissionStore for CachedStore {
 
     fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
         self.inner.database_bytes()
+    }
+
+    fn missions_after<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+        after: Option<i64>,
+        limit: usize,
+    ) -> BoxFuture<'a, Result<MissionsAfter, StoreError>> {
+        self.inner.missions_after(filter, after, limit)
     }
 }
 

@@ -16,6 +16,7 @@
 //! - [`cache`]: the one read cache of missions, in front of any backend.
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
 //! - [`retention`]: the oldest recordings pruned beyond a size or an age (bounded disk).
+//! - [`paging`]: missions read a page at a time, oldest first (streamed exports).
 //!
 //! Live frames are the other half of the interface: [`crate::live::LiveHub`] (in-process
 //! broadcast), relayed between nodes by [`crate::live_relay`].
@@ -37,6 +38,7 @@ use uuid::Uuid;
 pub mod cache;
 pub mod frames;
 pub mod location;
+pub mod paging;
 pub mod postgres;
 pub mod retention;
 pub(crate) mod rows;
@@ -139,6 +141,10 @@ pub enum CancelOutcome {
     /// No such mission.
     NotFound,
 }
+
+/// A page of [`MissionStore::missions_after`]: its missions, oldest first, and the
+/// position to go on after.
+pub type MissionsAfter = (Vec<MissionRecord>, Option<i64>);
 
 /// Recorded frames and events of one mission, compressed.
 #[derive(Debug, Clone)]
@@ -333,6 +339,16 @@ pub trait MissionStore: Send + Sync + 'static {
     /// Size of the database on disk, bytes (SQLite: its pages, free ones included, which
     /// new recordings reuse; PostgreSQL: `pg_database_size`).
     fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
+
+    /// Up to `limit` missions matching `filter`, oldest first, after the one whose
+    /// position was `after` (`None`: from the first), and the position to go on after:
+    /// the pages of a streamed `missions.csv` (see [`paging`]).
+    fn missions_after<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+        after: Option<i64>,
+        limit: usize,
+    ) -> BoxFuture<'a, Result<MissionsAfter, StoreError>>;
 }
 
 /// The JSON of a mission's [`MissionView`].
@@ -499,6 +515,14 @@ macro_rules! forward_to_backend {
             }
             fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
                 Box::pin(self.do_database_bytes())
+            }
+            fn missions_after<'a>(
+                &'a self,
+                filter: &'a MissionFilter,
+                after: Option<i64>,
+                limit: usize,
+            ) -> BoxFuture<'a, Result<$crate::store::MissionsAfter, StoreError>> {
+                Box::pin(self.do_missions_after(filter, after, limit))
             }
             $($extra)*
         }

@@ -597,3 +597,61 @@ async fn a_streamed_replay_comes_whole_gzipped_too() {
         assert!(n > 0 && (n as usize) < plain.len(), "{n}");
     }
 }
+
+/// `missions.csv` streams a page of missions at a time: across page boundaries every
+/// mission is listed once, oldest first, with its filter applied.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn missions_csv_streams_every_mission_once_oldest_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(&db_in(dir.path()), &["--workers", "0"]).await;
+    // 1,200 missions: more than one page of 1,000.
+    let (status, batch) = server
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "count": 600, "time_limit_s": 10}),
+        )
+        .await;
+    assert_eq!(status, 202, "{batch}");
+    let (status, single) = server
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-2", "team": "uav_ugv"}),
+        )
+        .await;
+    assert_eq!(status, 202, "{single}");
+    let mut expected: Vec<String> = batch["missions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["id"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(expected.len(), 1_200);
+    let ids = |csv: &str| -> Vec<String> {
+        csv.lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap().to_string())
+            .collect()
+    };
+    let get = |path: String| {
+        let client = server.client.clone();
+        let url = server.url(&path);
+        async move {
+            let resp = client.get(url).send().await.unwrap();
+            assert_eq!(resp.status(), 200);
+            resp.text().await.expect("the whole CSV")
+        }
+    };
+    let in_batch = get(format!(
+        "/api/missions.csv?batch={}",
+        batch["id"].as_str().unwrap()
+    ))
+    .await;
+    assert!(in_batch.starts_with("id,batch_id,status,"));
+    assert_eq!(ids(&in_batch), expected);
+    expected.push(single["id"].as_str().unwrap().to_string());
+    let all = get("/api/missions.csv".into()).await;
+    assert_eq!(ids(&all), expected, "every mission once, oldest first");
+    assert_eq!(all.lines().filter(|l| l.starts_with("id,")).count(), 1);
+    let slam = get("/api/missions.csv?team=slam_ugv".into()).await;
+    assert_eq!(ids(&slam).len(), 600);
+}

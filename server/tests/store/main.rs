@@ -502,4 +502,5 @@ async fn a_ten_thousand_mission_batch_is_stored_whole() {
 }
 
 mod multinode;
+mod paging;
 mod retention;

@@ -12,7 +12,7 @@ use sim_core::{Detector, Team};
 use uuid::Uuid;
 
 use crate::AppState;
-use crate::domain::comparisons::missions_csv;
+use crate::domain::comparisons::{missions_csv, missions_csv_rows};
 use crate::domain::model::{MissionFilter, MissionRequest, MissionStatus, MissionView};
 use crate::domain::plan;
 use crate::http::error::AppError;
@@ -149,17 +149,46 @@ pub async fn list(
     }))
 }
 
+/// Missions per page of a streamed `missions.csv`.
+pub const CSV_PAGE: usize = 1_000;
+
 /// `GET /api/missions.csv?scenario&team&detector&status&batch`: every matching mission,
-/// oldest first.
+/// oldest first, streamed a page of [`CSV_PAGE`] missions at a time (the first page is
+/// read before answering, so a database error is still a proper error answer; one later
+/// cuts the stream).
 pub async fn csv(State(state): State<AppState>, q: QueryParams) -> Result<Response, AppError> {
     q.check(&["scenario", "team", "detector", "status", "batch"])?;
     let filter = parse_filter(&q)?;
-    let missions = state.store.all_missions(&filter).await?;
-    Ok(csv_response(missions_csv(&missions), "missions.csv"))
+    let (first, after) = state.store.missions_after(&filter, None, CSV_PAGE).await?;
+    let more = first.len() == CSV_PAGE;
+    let head = axum::body::Bytes::from(missions_csv(&first));
+    let store = state.store.clone();
+    let rest = futures::stream::unfold(more.then_some((store, filter, after)), |page| async move {
+        let (store, filter, after) = page?;
+        match store.missions_after(&filter, after, CSV_PAGE).await {
+            Ok((missions, next)) => {
+                let text = axum::body::Bytes::from(missions_csv_rows(&missions));
+                let more = missions.len() == CSV_PAGE;
+                Some((Ok(text), more.then_some((store, filter, next))))
+            }
+            Err(e) => {
+                tracing::error!(error = %e, "reading missions for missions.csv failed midway");
+                Some((Err(std::io::Error::other(e.to_string())), None))
+            }
+        }
+    });
+    let body = futures::StreamExt::fuse(futures::StreamExt::chain(
+        futures::stream::once(async move { Ok::<_, std::io::Error>(head) }),
+        rest,
+    ));
+    Ok(csv_response(
+        axum::body::Body::from_stream(body),
+        "missions.csv",
+    ))
 }
 
 /// A `text/csv` attachment.
-pub fn csv_response(body: String, filename: &str) -> Response {
+pub fn csv_response(body: impl Into<axum::body::Body>, filename: &str) -> Response {
     (
         [
             (header::CONTENT_TYPE, "text/csv; charset=utf-8".to_string()),
@@ -168,7 +197,7 @@ pub fn csv_response(body: String, filename: &str) -> Response {
                 format!("attachment; filename=\"{filename}\""),
             ),
         ],
-        body,
+        body.into(),
     )
         .into_response()
 }

@@ -550,6 +550,8 @@ crate::store::shared::shared_statements!(
     row_lock: " FOR UPDATE"
 );
 
+crate::store::paging::paging_statements!(PgStore);
+
 crate::store::retention::retention_statements!(
     PgStore,
     length: "octet_length",

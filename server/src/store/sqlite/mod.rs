@@ -250,6 +250,8 @@ impl SqliteStore {
 
 crate::store::shared::shared_statements!(SqliteStore, sqlx::Sqlite, released: "", row_lock: "");
 
+crate::store::paging::paging_statements!(SqliteStore);
+
 crate::store::retention::retention_statements!(
     SqliteStore,
     length: "length",
