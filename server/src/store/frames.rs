@@ -94,15 +94,28 @@ pub struct Encoder {
     packed: Vec<u8>,
     compressed: Vec<u8>,
     zstd: zstd::bulk::Compressor<'static>,
+    /// The streaming context of [`ChunkedEncoder`]s, kept from one mission to the next
+    /// (a fresh one allocates its tables again for every mission).
+    stream: zstd::zstd_safe::CCtx<'static>,
 }
 
 impl Encoder {
     /// A new encoder at [`ZSTD_LEVEL`].
     pub fn new() -> std::io::Result<Self> {
+        let mut stream = zstd::zstd_safe::CCtx::create();
+        stream
+            .set_parameter(zstd::zstd_safe::CParameter::CompressionLevel(ZSTD_LEVEL))
+            .map_err(|code| {
+                std::io::Error::other(format!(
+                    "zstd level {ZSTD_LEVEL}: {}",
+                    zstd::zstd_safe::get_error_name(code)
+                ))
+            })?;
         Ok(Self {
             packed: Vec::new(),
             compressed: Vec::new(),
             zstd: zstd::bulk::Compressor::new(ZSTD_LEVEL)?,
+            stream,
         })
     }
 
@@ -137,7 +150,8 @@ struct ChunkedHead {
 /// chunks and compressed at once, so a simulation holds its compressed recording and
 /// one chunk of frames, never all of them.
 pub struct ChunkedEncoder<'a> {
-    zstd: zstd::stream::write::Encoder<'static, Vec<u8>>,
+    /// Over the [`Encoder`]'s streaming context.
+    zstd: zstd::stream::write::Encoder<'a, Vec<u8>>,
     /// Scratch for one value's MessagePack: the [`Encoder`]'s, reused.
     packed: &'a mut Vec<u8>,
     /// MessagePack bytes written so far (the blob's `raw_bytes`).
@@ -153,18 +167,20 @@ impl Encoder {
         mission_id: Uuid,
         frame_rate_hz: f64,
     ) -> std::io::Result<ChunkedEncoder<'_>> {
-        ChunkedEncoder::start(&mut self.packed, mission_id, frame_rate_hz)
+        let zstd = zstd::stream::write::Encoder::with_context(Vec::new(), &mut self.stream);
+        ChunkedEncoder::start(zstd, &mut self.packed, mission_id, frame_rate_hz)
     }
 }
 
 impl<'a> ChunkedEncoder<'a> {
     fn start(
+        zstd: zstd::stream::write::Encoder<'a, Vec<u8>>,
         packed: &'a mut Vec<u8>,
         mission_id: Uuid,
         frame_rate_hz: f64,
     ) -> std::io::Result<Self> {
         let mut e = Self {
-            zstd: zstd::stream::write::Encoder::new(Vec::new(), ZSTD_LEVEL)?,
+            zstd,
             packed,
             raw_bytes: 0,
             frames: 0,
@@ -694,15 +710,21 @@ mod tests {
         })
         .unwrap();
         let mut encoder = Encoder::new().unwrap();
-        let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
-        let mut chunked = encoder.chunked(id, 25.0).unwrap();
-        while m.step() {
-            if m.frames().len() >= 77 {
-                chunked.push_frames(&m.take_frames()).unwrap();
+        let run = |encoder: &mut Encoder| {
+            let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+            let mut chunked = encoder.chunked(id, 25.0).unwrap();
+            while m.step() {
+                if m.frames().len() >= 77 {
+                    chunked.push_frames(&m.take_frames()).unwrap();
+                }
             }
-        }
-        chunked.push_frames(m.frames()).unwrap();
-        let blob = chunked.finish(m.events()).unwrap();
+            chunked.push_frames(m.frames()).unwrap();
+            chunked.finish(m.events()).unwrap()
+        };
+        let blob = run(&mut encoder);
+        // The encoder's context carries nothing from one mission to the next.
+        assert_eq!(run(&mut encoder).data, blob.data);
+        assert_eq!(run(&mut Encoder::new().unwrap()).data, blob.data);
         assert_eq!(blob.encoding, CHUNKED_ENCODING);
         assert_eq!(blob.frame_count, whole_blob.frame_count);
         assert_eq!(blob.event_count, whole_blob.event_count);
