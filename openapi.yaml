@@ -33,6 +33,12 @@ paths:
         The mission is stored in SQLite (queued) before the answer is sent. Single missions
         are claimed before batch missions. Give exactly one of `scenario` and
         `scenario_spec`.
+
+        Recording budget: `frame_rate_hz × time_limit_s` frames (plus, for `slam_ugv`, one
+        frame unit per 100 cells of the occupancy-grid snapshot recorded with every 10th
+        frame, which grows with the arena) must fit the server's per-mission budget
+        (`--max-frames-per-mission`, default 72,000 frame units: 3,600 s at 10 Hz with
+        room to spare); beyond it 422 naming `frame_rate_hz`.
       requestBody:
         required: true
         content:
@@ -118,6 +124,7 @@ paths:
             text/csv:
               schema: { type: string }
         '400': { $ref: '#/components/responses/BadRequest' }
+        '429': { $ref: '#/components/responses/Busy' }
   /api/missions/{id}:
     get:
       operationId: getMission
@@ -168,7 +175,10 @@ paths:
         Decoded from the stored blob (zstd-compressed MessagePack); compressed with gzip when
         the client accepts it. `from_s` and `to_s` keep the frames and events of that
         simulated-time window; `every` keeps one frame in that many (the first kept), and
-        `frame_rate_hz` is then the rate of the frames answered.
+        `frame_rate_hz` is then the rate of the frames answered. Streamed: written as it is
+        decoded, so a long replay starts at once and the server holds only a few chunks of
+        it. A heavy route (at most `--max-heavy-requests` in flight, 429 beyond); 410 once
+        the retention policy deleted the recording.
       parameters:
         - { $ref: '#/components/parameters/id' }
         - name: from_s
@@ -194,6 +204,8 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/Busy' }
+        '410': { $ref: '#/components/responses/Pruned' }
   /api/missions/{id}/events:
     get:
       operationId: getMissionEvents
@@ -220,6 +232,8 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/Busy' }
+        '410': { $ref: '#/components/responses/Pruned' }
   /api/missions/{id}/live:
     get:
       operationId: watchMission
@@ -261,6 +275,11 @@ paths:
         `until_ci_half_width` and `max_count`, the batch adds as many seeds as it started
         with whenever all its missions have ended, until the widest RMST-ratio 95 % CI
         half-width over its groups is at most the target or it holds `max_count` seeds.
+
+        Each mission must fit the per-mission recording budget (see `createMission`), and
+        all of them together the per-batch budget (`--max-frames-per-batch`, default
+        100,000,000 frame units); beyond either the batch is refused whole with 422 naming
+        `frame_rate_hz`, and nothing is queued.
       requestBody:
         required: true
         content:
@@ -453,8 +472,10 @@ paths:
         order of their names and the grid is their product, the last axis varying fastest;
         missions run seed-major. At most 10,000 points and 100,000 missions, accepted in
         one transaction. Each point is checked as a mission request is: an error names
-        `axes.<axis>` (with the value) or `base.<field>`. `POST /api/sweeps/preview` shows
-        the expansion without queueing anything.
+        `axes.<axis>` (with the value) or `base.<field>`. Every mission must fit the
+        per-mission recording budget and all of them together the per-batch one (see
+        `createBatch`; 422 naming `base.frame_rate_hz`, nothing queued).
+        `POST /api/sweeps/preview` shows the expansion without queueing anything.
       requestBody:
         required: true
         content:
@@ -727,6 +748,7 @@ paths:
             text/csv:
               schema: { type: string }
         '400': { $ref: '#/components/responses/BadRequest' }
+        '429': { $ref: '#/components/responses/Busy' }
   /api/scenarios:
     get:
       operationId: listScenarios
@@ -860,6 +882,8 @@ paths:
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/Busy' }
+        '410': { $ref: '#/components/responses/Pruned' }
         '416':
           description: 'The range lies outside the file (`Content-Range: bytes */LENGTH`).'
           content:
@@ -949,6 +973,26 @@ components:
       headers:
         Retry-After:
           schema: { type: integer }
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Busy:
+      description: |
+        Too many heavy requests (replay frames and events, MCAP recordings, CSV exports) are
+        being answered at once (`--max-heavy-requests`, default 4); retry after
+        `Retry-After` seconds. Light routes (`GET /api/missions/{id}` and the rest) are not
+        limited.
+      headers:
+        Retry-After:
+          schema: { type: integer }
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    Pruned:
+      description: |
+        The recording was deleted by the server's retention policy
+        (`--max-recordings-bytes`, `--max-recording-age-s`; code `recording_pruned`); the
+        mission's result is kept and its `recording_pruned` is true.
       content:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
@@ -1099,7 +1143,7 @@ components:
           type: [number, 'null']
           exclusiveMinimum: 0
           maximum: 125
-          description: Frame rate of the recording; default the server's `--frame-rate` (10).
+          description: Frame rate of the recording; default the server's `--frame-rate` (10). With `time_limit_s` it must fit the recording budget (`--max-frames-per-mission`; see `createMission`), else 422 naming this field.
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:
@@ -1151,7 +1195,7 @@ components:
     Mission:
       type: object
       additionalProperties: false
-      required: [id, batch_id, status, scenario, team, detector, seed, inline_scenario, request, progress, attempts, cancel_requested, created_at, started_at, finished_at, error, result]
+      required: [id, batch_id, status, scenario, team, detector, seed, inline_scenario, request, progress, attempts, cancel_requested, created_at, started_at, finished_at, error, result, recording_pruned]
       properties:
         id: { type: string, format: uuid }
         batch_id: { type: [string, 'null'], format: uuid }
@@ -1179,6 +1223,9 @@ components:
           oneOf:
             - { $ref: '#/components/schemas/MissionResult' }
             - { type: 'null' }
+        recording_pruned:
+          type: boolean
+          description: The retention policy deleted its recorded frames (its result stays; `…/frames`, `…/events` and `…/recording.mcap` answer 410).
     MissionList:
       type: object
       additionalProperties: false
@@ -1247,7 +1294,7 @@ components:
           anyOf: [{ $ref: '#/components/schemas/UgvStart' }, { type: 'null' }]
         noise: { type: [boolean, 'null'] }
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
-        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
+        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125, description: 'With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:

@@ -61,6 +61,8 @@ pub struct AppInner {
     pub metrics: metrics::Metrics,
     /// Which batches grow until a precision is reached (see [`domain::control`]).
     pub adaptive: domain::control::AdaptiveBatches,
+    /// Permits of heavy requests (`--max-heavy-requests`).
+    pub heavy: http::heavy::HeavyLimit,
     /// The configuration it was started with.
     pub config: config::ServeConfig,
     /// Turns true when shutdown begins (workers stop claiming, viewers are closed, new
@@ -89,6 +91,7 @@ impl AppState {
             workers: worker::WorkerPool::default(),
             metrics: metrics::Metrics::new(),
             adaptive: Default::default(),
+            heavy: http::heavy::HeavyLimit::new(config.max_heavy_requests),
             config,
             shutdown,
         }))

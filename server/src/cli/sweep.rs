@@ -75,7 +75,12 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
             .await
             .map_err(|e| CliError::input(format!("--db: {e:#}")))?;
         let planned = async {
-            let plan = build_sweep(store.as_ref(), args.frame_rate, req)
+            // `sar sweep` keeps no frames: no recording budget applies.
+            let unbounded = crate::domain::budget::RecordingBudget {
+                per_mission: u64::MAX,
+                per_batch: u64::MAX,
+            };
+            let plan = build_sweep(store.as_ref(), args.frame_rate, unbounded, req)
                 .await
                 .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;
             // Each point's scenario content: generated ones travel with the plan.

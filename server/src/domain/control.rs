@@ -26,6 +26,8 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 use uuid::Uuid;
 
+use crate::domain::budget::RecordingBudget;
+use crate::domain::catalog;
 use crate::domain::comparisons;
 use crate::domain::model::{
     BatchRecord, BatchSpec, MAX_BATCH_MISSIONS, NewBatch, NewMission, StatusCounts, StoredSpec,
@@ -140,11 +142,22 @@ async fn plan_seeds(
     store: &dyn MissionStore,
     batch: &BatchRecord,
     seeds: Vec<u64>,
+    budget: RecordingBudget,
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
     match &batch.request {
         StoredSpec::Batch(spec) => {
             let mut spec: BatchSpec = spec.clone();
             spec.seeds.extend(&seeds);
+            // The budget holds for the batch as it will be, all its seeds.
+            let mut resolved = Vec::with_capacity(spec.scenarios.len());
+            for name in &spec.scenarios {
+                resolved.push(catalog::require(store, name, "scenarios").await?);
+            }
+            let pairs: Vec<(&sim_core::Scenario, sim_core::Team)> = resolved
+                .iter()
+                .flat_map(|s| spec.teams.iter().map(move |&t| (s, t)))
+                .collect();
+            plan::check_budget_total(budget, &pairs, &spec.common(), spec.seeds.len())?;
             let nb = extending(batch, StoredSpec::Batch(spec.clone()));
             let missions = plan::batch_missions(&spec, &seeds, &nb);
             Ok((nb, missions))
@@ -153,6 +166,7 @@ async fn plan_seeds(
             let mut spec: SweepSpec = spec.clone();
             let points = sweeps::resolve_points(store, &spec.base, &spec.axes).await?;
             spec.seeds.extend(&seeds);
+            sweeps::check_budget(budget, &spec, &points, spec.seeds.len())?;
             let nb = extending(batch, StoredSpec::Sweep(spec.clone()));
             let missions = sweeps::sweep_missions(&points, &spec.teams, &seeds, &nb);
             Ok((nb, missions))
@@ -181,6 +195,7 @@ pub async fn plan_extend(
     store: &dyn MissionStore,
     batch: &BatchRecord,
     req: ExtendRequest,
+    budget: RecordingBudget,
 ) -> Result<(NewBatch, Vec<NewMission>), AppError> {
     let have = batch.request.seeds();
     let (per_seed, max_missions, unit) = shape(&batch.request);
@@ -222,7 +237,7 @@ pub async fn plan_extend(
         _ => None,
     };
     let seeds = seeds_of(req.seeds, start, req.count, per_seed, room * per_seed, unit)?;
-    plan_seeds(store, batch, seeds).await
+    plan_seeds(store, batch, seeds, budget).await
 }
 
 /// Check a `PATCH` body.
@@ -295,6 +310,7 @@ pub async fn after_mission(
     adaptive: &AdaptiveBatches,
     id: Uuid,
     capacity: usize,
+    budget: RecordingBudget,
 ) -> Result<usize, AppError> {
     if adaptive.known(id) == Some(false) {
         return Ok(0);
@@ -338,6 +354,7 @@ pub async fn after_mission(
             seeds: None,
             count: Some(step),
         },
+        budget,
     )
     .await?;
     store.enqueue(Some(&nb), &missions, capacity).await?;

@@ -36,6 +36,7 @@ use sim_core::{
 };
 use uuid::Uuid;
 
+use crate::domain::budget::{self, RecordingBudget};
 use crate::domain::catalog;
 use crate::domain::comparisons::{self, Precision};
 use crate::domain::model::{
@@ -244,6 +245,45 @@ pub struct Point {
     pub scenario_spec: Option<Scenario>,
     /// Its mission options.
     pub common: CommonOptions,
+    /// Frame units one mission of each team records at most ([`budget`]): `uav_ugv`,
+    /// `slam_ugv`.
+    pub units: [u64; 2],
+}
+
+impl Point {
+    /// Frame units one mission of `team` here records at most.
+    pub fn units_of(&self, team: Team) -> u64 {
+        match team {
+            Team::UavUgv => self.units[0],
+            Team::SlamUgv => self.units[1],
+        }
+    }
+}
+
+/// The recording budget of every mission of `points` × `teams` and of them all on `seeds`
+/// seeds (422 naming `base.frame_rate_hz`, or the axis, beyond it).
+pub fn check_budget(
+    budget: RecordingBudget,
+    spec: &SweepSpec,
+    points: &[Point],
+    seeds: usize,
+) -> Result<(), AppError> {
+    let mut per_seed: u64 = 0;
+    for p in points {
+        for &team in &spec.teams {
+            let units = p.units_of(team);
+            budget
+                .check_mission(units)
+                .map_err(|e| point_error(e, &spec.axes, &spec.point_values(p.index as usize)))?;
+            per_seed = per_seed.saturating_add(units);
+        }
+    }
+    budget
+        .check_batch(
+            per_seed.saturating_mul(u64::try_from(seeds).unwrap_or(u64::MAX)),
+            seeds * points.len() * spec.teams.len(),
+        )
+        .map_err(|e| point_error(e, &[], &Map::new()))
 }
 
 /// A value of a range or list, rounded to 12 significant digits (so `0.1 × 3` is 0.3).
@@ -436,7 +476,8 @@ pub async fn resolve_points(
         seeds: Vec::new(),
         until: UntilSpec::default(),
     };
-    let mut scenarios: HashMap<String, (String, Option<Scenario>)> = HashMap::new();
+    type Found = (String, Option<Scenario>, std::sync::Arc<Scenario>);
+    let mut scenarios: HashMap<String, Found> = HashMap::new();
     let mut points = Vec::with_capacity(spec.point_count());
     for index in 0..spec.point_count() {
         let values = spec.point_values(index);
@@ -465,7 +506,7 @@ pub async fn resolve_points(
         )
         .map_err(|e| point_error(e, axes, &values))?;
         let key = serde_json::to_string(&(&req.scenario, &req.generator)).unwrap_or_default();
-        let (scenario, scenario_spec) = match scenarios.get(&key) {
+        let (scenario, scenario_spec, content) = match scenarios.get(&key) {
             Some(found) => found.clone(),
             None => {
                 let found = match (&req.scenario, &req.generator) {
@@ -476,10 +517,10 @@ pub async fn resolve_points(
                         ));
                     }
                     (Some(name), None) => {
-                        catalog::require(store, name, "scenario")
+                        let content = catalog::require(store, name, "scenario")
                             .await
                             .map_err(|e| point_error(e, axes, &values))?;
-                        (name.clone(), None)
+                        (name.clone(), None, std::sync::Arc::new(content))
                     }
                     (floor, Some(g)) => {
                         let mut params = g
@@ -514,18 +555,21 @@ pub async fn resolve_points(
                                 &values,
                             ));
                         }
-                        (s.name.clone(), Some(s))
+                        (s.name.clone(), Some(s.clone()), std::sync::Arc::new(s))
                     }
                 };
                 scenarios.insert(key, found.clone());
                 found
             }
         };
+        let units = [Team::UavUgv, Team::SlamUgv]
+            .map(|team| budget::mission_frame_units(&content, team, &common));
         points.push(Point {
             index: index as u32,
             scenario,
             scenario_spec,
             common,
+            units,
         });
     }
     Ok(points)
@@ -575,6 +619,7 @@ pub struct SweepPlan {
 pub async fn build_sweep(
     store: &dyn MissionStore,
     default_frame_rate: f64,
+    budget: RecordingBudget,
     req: SweepRequest,
 ) -> Result<SweepPlan, AppError> {
     for reserved in ["team", "seed", "pace", "scenario_spec"] {
@@ -621,6 +666,7 @@ pub async fn build_sweep(
         until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         seeds,
     };
+    check_budget(budget, &spec, &points, spec.seeds.len())?;
     let batch = new_batch(StoredSpec::Sweep(spec.clone()), req.tags, req.note)?;
     let missions = sweep_missions(&points, &spec.teams, &spec.seeds, &batch);
     Ok(SweepPlan {

@@ -15,6 +15,8 @@
 //! - [`testing`]: fixtures of the behaviour suite both backends pass.
 //! - [`cache`]: the one read cache of missions, in front of any backend.
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
+//! - [`retention`]: the oldest recordings pruned beyond a size or an age (bounded disk).
+//! - [`paging`]: missions read a page at a time, oldest first (streamed exports).
 //!
 //! Live frames are the other half of the interface: [`crate::live::LiveHub`] (in-process
 //! broadcast), relayed between nodes by [`crate::live_relay`].
@@ -36,7 +38,9 @@ use uuid::Uuid;
 pub mod cache;
 pub mod frames;
 pub mod location;
+pub mod paging;
 pub mod postgres;
+pub mod retention;
 pub(crate) mod rows;
 pub(crate) mod shared;
 pub mod sqlite;
@@ -44,6 +48,7 @@ pub mod testing;
 
 pub use location::DbLocation;
 pub use postgres::LeasePolicy;
+pub use retention::RetentionPolicy;
 
 use crate::domain::model::{
     BatchRecord, MissionFilter, MissionPage, MissionRecord, MissionSpec, MissionStatus,
@@ -140,10 +145,15 @@ pub enum CancelOutcome {
     NotFound,
 }
 
+/// A page of [`MissionStore::missions_after`]: its missions, oldest first, and the
+/// position to go on after.
+pub type MissionsAfter = (Vec<MissionRecord>, Option<i64>);
+
 /// Recorded frames and events of one mission, compressed.
 #[derive(Debug, Clone)]
 pub struct FramesBlob {
-    /// How `data` is encoded (`zstd+msgpack`; `gzip+json` in databases of earlier versions).
+    /// How `data` is encoded: `zstd+msgpack-chunks` (written as the mission ran) or
+    /// `zstd+msgpack` (whole; earlier versions), see [`frames`].
     pub encoding: String,
     /// Frames in it.
     pub frame_count: i64,
@@ -382,6 +392,32 @@ pub trait MissionStore: Send + Sync + 'static {
 
     /// Close the backend's connections at shutdown, once the workers have stopped.
     fn close(&self) -> BoxFuture<'_, ()>;
+
+    // ---- retention (bounded disk, see [`retention`]) ----
+
+    /// Delete the recordings `policy` no longer keeps (the oldest first), marking their
+    /// missions `recording_pruned_at`; returns those missions.
+    fn prune_recordings<'a>(
+        &'a self,
+        policy: &'a RetentionPolicy,
+    ) -> BoxFuture<'a, Result<Vec<Uuid>, StoreError>>;
+
+    /// Bytes of the stored (compressed) recordings.
+    fn recording_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
+
+    /// Size of the database on disk, bytes (SQLite: its pages, free ones included, which
+    /// new recordings reuse; PostgreSQL: `pg_database_size`).
+    fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>>;
+
+    /// Up to `limit` missions matching `filter`, oldest first, after the one whose
+    /// position was `after` (`None`: from the first), and the position to go on after:
+    /// the pages of a streamed `missions.csv` (see [`paging`]).
+    fn missions_after<'a>(
+        &'a self,
+        filter: &'a MissionFilter,
+        after: Option<i64>,
+        limit: usize,
+    ) -> BoxFuture<'a, Result<MissionsAfter, StoreError>>;
 }
 
 /// The JSON of a mission's [`MissionView`].
@@ -575,6 +611,26 @@ macro_rules! forward_to_backend {
             }
             fn close(&self) -> BoxFuture<'_, ()> {
                 Box::pin(self.do_close())
+            }
+            fn prune_recordings<'a>(
+                &'a self,
+                policy: &'a $crate::store::RetentionPolicy,
+            ) -> BoxFuture<'a, Result<Vec<Uuid>, StoreError>> {
+                Box::pin(self.do_prune_recordings(policy))
+            }
+            fn recording_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+                Box::pin(self.do_recording_bytes())
+            }
+            fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
+                Box::pin(self.do_database_bytes())
+            }
+            fn missions_after<'a>(
+                &'a self,
+                filter: &'a MissionFilter,
+                after: Option<i64>,
+                limit: usize,
+            ) -> BoxFuture<'a, Result<$crate::store::MissionsAfter, StoreError>> {
+                Box::pin(self.do_missions_after(filter, after, limit))
             }
             $($extra)*
         }

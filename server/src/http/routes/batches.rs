@@ -64,8 +64,13 @@ pub async fn create(
     ApiJson(req): ApiJson<BatchRequest>,
 ) -> Result<Response, AppError> {
     ensure_accepting(&state)?;
-    let (batch, missions) =
-        plan::build_batch(state.store.as_ref(), state.config.frame_rate, req).await?;
+    let (batch, missions) = plan::build_batch(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await?;
     queue(&state, &batch, &missions).await?;
     let StoredSpec::Batch(request) = batch.request else {
         unreachable!("build_batch plans a batch")
@@ -251,7 +256,13 @@ pub(crate) async fn extend_kind(
     let id = parse_id(id)?;
     let batch = control::require_batch(state.store.as_ref(), id, kind).await?;
     let before = batch.request.seeds().len();
-    let (nb, missions) = control::plan_extend(state.store.as_ref(), &batch, req).await?;
+    let (nb, missions) = control::plan_extend(
+        state.store.as_ref(),
+        &batch,
+        req,
+        state.config.recording_budget(),
+    )
+    .await?;
     queue(state, &nb, &missions).await?;
     Ok((
         StatusCode::ACCEPTED,

@@ -47,7 +47,13 @@ pub async fn create(
     ApiJson(req): ApiJson<SweepRequest>,
 ) -> Result<Response, AppError> {
     ensure_accepting(&state)?;
-    let plan = sweeps::build_sweep(state.store.as_ref(), state.config.frame_rate, req).await?;
+    let plan = sweeps::build_sweep(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await?;
     queue(&state, &plan.batch, &plan.missions).await?;
     let body = SweepAccepted {
         id: plan.batch.id,
@@ -71,7 +77,13 @@ pub async fn preview(
     State(state): State<AppState>,
     ApiJson(req): ApiJson<SweepRequest>,
 ) -> Result<Json<SweepPreview>, AppError> {
-    let plan = sweeps::build_sweep(state.store.as_ref(), state.config.frame_rate, req).await?;
+    let plan = sweeps::build_sweep(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await?;
     Ok(Json(SweepPreview::of(&plan)))
 }
 

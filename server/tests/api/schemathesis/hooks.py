@@ -4,11 +4,13 @@
 which scenario names exist (that is state), where things lie in an arena (each position is
 checked against other fields), the products scenarios x teams x seeds <= 10,000 and
 points x teams x seeds <= 100,000 (with `seed_start + count - 1` inside 64 bits), that
-`max_count` is at least the first seeds, and that a sweep axis's values are valid for the
-field it sets (that depends on the axis's name). For positive (schema-valid) cases only,
-the hook below replaces exactly those parts with values that satisfy them, so that the
-check `positive_data_acceptance` still holds the server to every other field. Negative
-cases are sent as generated.
+`max_count` is at least the first seeds, that a sweep axis's values are valid for the
+field it sets (that depends on the axis's name), and the recording budget
+(`frame_rate_hz` x `time_limit_s`, with the grid's share, per mission and per batch;
+stated in the descriptions). For positive (schema-valid) cases only, the hook below
+replaces exactly those parts with values that satisfy them, so that the check
+`positive_data_acceptance` still holds the server to every other field. Negative cases
+are sent as generated.
 """
 
 import json
@@ -43,6 +45,22 @@ AXIS_VALUES = {
     "ugv_start": ["on_report", "after_search"],
     "visit_order": ["fifo", "nearest"],
 }
+# The server's default recording budgets (--max-frames-per-mission, --max-frames-per-batch),
+# in frame units; a mission's units are at most 1.4 per frame in the built-in arena (its
+# grid, 4 units, on every 10th frame), 1.5 with room for rounding.
+MAX_FRAMES_PER_MISSION = 72_000
+MAX_FRAMES_PER_BATCH = 100_000_000
+UNITS_PER_FRAME = 1.5
+
+
+def _fit_budget(body, missions):
+    """Lower `frame_rate_hz` (only if need be) so that `missions` such missions fit."""
+    limit = body.get("time_limit_s") or 600.0
+    per_mission = min(MAX_FRAMES_PER_MISSION, MAX_FRAMES_PER_BATCH / max(missions, 1))
+    most_frames = per_mission / UNITS_PER_FRAME - 2
+    rate = body.get("frame_rate_hz") or 10.0
+    if rate * limit > most_frames:
+        body["frame_rate_hz"] = most_frames / limit
 
 
 def _builtin(text):
@@ -61,6 +79,7 @@ def _mission(body):
     if _given(body, "scenario_spec"):
         # The built-in itself: an inline scenario may reuse a name only with its content.
         body["scenario_spec"] = json.loads(json.dumps(ARENA))
+    _fit_budget(body, 1)
 
 
 def _seeds(body, max_seeds):
@@ -94,6 +113,11 @@ def _sweep(body):
         points *= len(values)
     teams = len(body["teams"]) if _given(body, "teams") else 2
     _seeds(body, MAX_SWEEP_MISSIONS // (points * teams))
+    # The budget's grid share grows with the floor: keep generated floors small.
+    if _given(base, "generator") and (base["generator"].get("arena_size_m") or 0) > 6:
+        base["generator"]["arena_size_m"] = 6.0
+    seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
+    _fit_budget(base, points * teams * seeds)
 
 
 def _extend(body):
@@ -112,6 +136,8 @@ def _batch(body):
     scenarios = len(body["scenarios"]) if _given(body, "scenarios") else 1
     teams = len(body["teams"]) if _given(body, "teams") else 2
     _seeds(body, MAX_BATCH_MISSIONS // (scenarios * teams))
+    seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
+    _fit_budget(body, scenarios * teams * seeds)
 
 
 def _scenario(body):
