@@ -22,7 +22,7 @@
 //! read fetches afresh.
 //!
 //! Writes by another process sharing the database (other nodes on PostgreSQL) become
-//! visible within [`DEFAULT_TTL`]. Bounded: when full, every entry is dropped and the
+//! visible within [`DEFAULT_TTL`] (two while a refresh is under way, below). Bounded: when full, every entry is dropped and the
 //! cache refills on demand (simple, and a cold cache costs only reads).
 //!
 //! # One read per miss: single flight
@@ -34,7 +34,10 @@
 //! expiry sent a burst of queries to the database's 10 connections), see
 //! docs/benchmarks.md for after. A read never joins one that began before the last
 //! write (the generation differs), so a client still reads its own writes; if the first
-//! read fails or is dropped, the others read for themselves.
+//! read fails or is dropped, the others read for themselves. While such a refresh is under
+//! way, readers that find the expired record (at most one TTL past its time) are answered
+//! with it instead of waiting: only the refreshing reader waits for the database. So
+//! another process's write shows within two TTLs (500 ms) at the worst.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -150,6 +153,14 @@ impl CachedStore {
         entry.fresh(self.ttl).then(|| entry.record.clone())
     }
 
+    /// A queued or running mission's expired record, if it expired less than one TTL ago
+    /// (served to readers that would otherwise wait for a refresh already under way).
+    fn stale(&self, id: Uuid) -> Option<MissionRecord> {
+        let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
+        let entry = entries.get(&id)?;
+        (entry.at.elapsed() < 2 * self.ttl).then(|| entry.record.clone())
+    }
+
     fn cached_json(&self, id: Uuid) -> Option<Bytes> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
         entries.get(&id)?.json.clone()
@@ -177,6 +188,11 @@ impl CachedStore {
             }
         };
         let Some(tx) = sender else {
+            // A refresh is under way at this generation (no write since): the record it
+            // replaces is at most one TTL past its time; answer with it rather than wait.
+            if let Some(rec) = self.stale(id) {
+                return Ok(Some(rec));
+            }
             let mut rx = flight.answer.clone();
             if let Ok(answer) = rx.wait_for(Option::is_some).await
                 && let Some(Ok(rec)) = answer.as_ref()
@@ -585,6 +601,29 @@ mod tests {
             s.flights.lock().unwrap().is_empty(),
             "finished flights are removed"
         );
+    }
+
+    /// While one reader refreshes an expired entry, another is answered at once with the
+    /// expired record (at most one TTL old) instead of waiting for the database.
+    #[tokio::test]
+    async fn readers_during_a_refresh_get_the_expired_record_at_once() {
+        let (_dir, sqlite) = store().await;
+        let ttl = Duration::from_millis(100);
+        let s = CachedStore::with_limits(Arc::new(sqlite), ttl, 100);
+        let m = new_mission(0, 1);
+        s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
+        assert!(s.mission(m.id).await.unwrap().is_some());
+        tokio::time::sleep(ttl + Duration::from_millis(20)).await;
+        let mut leader = Box::pin(s.mission(m.id));
+        if futures::poll!(&mut leader).is_pending() {
+            let mut follower = Box::pin(s.mission(m.id));
+            let got = futures::poll!(&mut follower);
+            assert!(
+                matches!(&got, std::task::Poll::Ready(Ok(Some(r))) if r.id == m.id),
+                "the follower waited"
+            );
+            assert!(leader.await.unwrap().is_some());
+        }
     }
 
     /// A finished mission's answer is serialised once and then served as kept; a running
