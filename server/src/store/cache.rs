@@ -16,10 +16,13 @@
 //! ([`claim`](MissionStore::claim), progress, finish, fail, re-queue, cancel, recovery),
 //! and drops the mission's entry once the write returns. That alone is not enough: a read
 //! that started before a write can finish after it and put back the record the write
-//! replaced. So every drop bumps a generation counter, and a read's record is kept only
-//! if the generation is unchanged between the start of the read and the insert (checked
-//! under the same lock the drop takes). A raced read is answered but not kept; the next
-//! read fetches afresh.
+//! replaced. So every drop bumps a generation counter and records it as that mission's
+//! last write, and a read's record is kept only if *that mission* was not written (nor
+//! everything dropped) between the start of the read and the insert (checked under the
+//! same lock the drop takes). A raced read is answered but not kept; the next read fetches
+//! afresh. Writes to other missions (the workers' progress reports, several a second) do
+//! not void a read: with one global generation they did, and under load the entry of a
+//! polled mission went unkept for long stretches.
 //!
 //! Writes by another process sharing the database (other nodes on PostgreSQL) become
 //! visible within [`DEFAULT_TTL`] (two while a refresh is under way, below). Bounded: when full, every entry is dropped and the
@@ -28,8 +31,8 @@
 //! # One read per miss: single flight
 //! When a queued or running mission's entry expires under load (thirty-two clients
 //! polling it), every poll misses at once. So a read of a mission that another read of it
-//! is already fetching *at the same generation* waits for that read's answer instead of
-//! asking the database again: one query per miss, not one per client. Measured on a
+//! is already fetching, begun after the mission's last write, waits for that read's answer
+//! instead of asking the database again: one query per miss, not one per client. Measured on a
 //! PostgreSQL API node at 10,000 req/s of a queued mission: p99 18.8 ms before (each
 //! expiry sent a burst of queries to the database's 10 connections), see
 //! docs/benchmarks.md for after. A read never joins one that began before the last
@@ -79,6 +82,23 @@ impl Entry {
     }
 }
 
+/// The kept missions and, for the generation guard, when each was last written.
+#[derive(Default)]
+struct Table {
+    map: HashMap<Uuid, Entry>,
+    /// The generation of the last write to each mission written since `last_all`.
+    written: HashMap<Uuid, u64>,
+    /// The generation of the last drop of everything (or of forgetting `written`).
+    last_all: u64,
+}
+
+impl Table {
+    /// No write to mission `id` since generation `seen`.
+    fn unwritten_since(&self, id: Uuid, seen: u64) -> bool {
+        self.last_all <= seen && self.written.get(&id).is_none_or(|w| *w <= seen)
+    }
+}
+
 /// A read of one mission in flight, which later readers at the same generation join.
 struct Flight {
     generation: u64,
@@ -89,7 +109,7 @@ struct Flight {
 /// `inner` with mission reads cached; see the module docs.
 pub struct CachedStore {
     inner: Arc<dyn MissionStore>,
-    entries: RwLock<HashMap<Uuid, Entry>>,
+    entries: RwLock<Table>,
     generation: AtomicU64,
     ttl: Duration,
     capacity: usize,
@@ -109,7 +129,7 @@ impl CachedStore {
     pub fn with_limits(inner: Arc<dyn MissionStore>, ttl: Duration, capacity: usize) -> Self {
         Self {
             inner,
-            entries: RwLock::new(HashMap::new()),
+            entries: RwLock::new(Table::default()),
             generation: AtomicU64::new(0),
             ttl,
             capacity: capacity.max(1),
@@ -124,11 +144,15 @@ impl CachedStore {
     }
 
     fn forget(&self, id: Uuid) {
-        self.generation.fetch_add(1, Ordering::SeqCst);
-        self.entries
-            .write()
-            .unwrap_or_else(|p| p.into_inner())
-            .remove(&id);
+        let g = self.generation.fetch_add(1, Ordering::SeqCst) + 1;
+        let mut t = self.entries.write().unwrap_or_else(|p| p.into_inner());
+        t.map.remove(&id);
+        t.written.insert(id, g);
+        if t.written.len() > self.capacity {
+            // Bounded: forgetting which missions were written counts as a write to all.
+            t.written.clear();
+            t.last_all = g;
+        }
     }
 
     /// Run `write` for mission `id`, then drop its entry (whatever the outcome: a failed
@@ -140,16 +164,16 @@ impl CachedStore {
     }
 
     fn forget_all(&self) {
-        self.generation.fetch_add(1, Ordering::SeqCst);
-        self.entries
-            .write()
-            .unwrap_or_else(|p| p.into_inner())
-            .clear();
+        let g = self.generation.fetch_add(1, Ordering::SeqCst) + 1;
+        let mut t = self.entries.write().unwrap_or_else(|p| p.into_inner());
+        t.map.clear();
+        t.written.clear();
+        t.last_all = g;
     }
 
     fn cached(&self, id: Uuid) -> Option<MissionRecord> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
-        let entry = entries.get(&id)?;
+        let entry = entries.map.get(&id)?;
         entry.fresh(self.ttl).then(|| entry.record.clone())
     }
 
@@ -157,13 +181,13 @@ impl CachedStore {
     /// (served to readers that would otherwise wait for a refresh already under way).
     fn stale(&self, id: Uuid) -> Option<MissionRecord> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
-        let entry = entries.get(&id)?;
+        let entry = entries.map.get(&id)?;
         (entry.at.elapsed() < 2 * self.ttl).then(|| entry.record.clone())
     }
 
     fn cached_json(&self, id: Uuid) -> Option<Bytes> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
-        entries.get(&id)?.json.clone()
+        entries.map.get(&id)?.json.clone()
     }
 
     async fn read_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
@@ -174,8 +198,14 @@ impl CachedStore {
         // Join a read of this mission begun at this generation, or lead one.
         let (flight, sender) = {
             let mut flights = self.flights.lock().unwrap_or_else(|p| p.into_inner());
+            let joinable = |f: &Flight| {
+                self.entries
+                    .read()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .unwritten_since(id, f.generation)
+            };
             match flights.get(&id) {
-                Some(f) if f.generation == generation => (f.clone(), None),
+                Some(f) if joinable(f) => (f.clone(), None),
                 _ => {
                     let (tx, rx) = tokio::sync::watch::channel(None);
                     let f = Arc::new(Flight {
@@ -222,21 +252,22 @@ impl CachedStore {
         Ok(rec)
     }
 
-    /// Keep `rec`, read when the generation was `seen`, unless a write dropped anything
-    /// since (it may be older than that write): the generation guard of the module docs.
+    /// Keep `rec`, read when the generation was `seen`, unless this mission was written
+    /// (or everything dropped) since: the record may be older than that write (the
+    /// generation guard of the module docs).
     fn keep(&self, id: Uuid, rec: &MissionRecord, seen: u64) {
-        let mut entries = self.entries.write().unwrap_or_else(|p| p.into_inner());
-        // Checked under the lock that `forget` takes after bumping the generation.
-        if self.generation.load(Ordering::SeqCst) == seen {
-            if entries.len() >= self.capacity {
-                entries.clear();
+        let mut t = self.entries.write().unwrap_or_else(|p| p.into_inner());
+        // Checked under the lock that `forget` takes to record its write.
+        if t.unwritten_since(id, seen) {
+            if t.map.len() >= self.capacity {
+                t.map.clear();
             }
             let entry = Entry {
                 at: Instant::now(),
                 record: rec.clone(),
                 json: None,
             };
-            entries.insert(id, entry);
+            t.map.insert(id, entry);
         }
     }
 
@@ -244,7 +275,7 @@ impl CachedStore {
     /// kept is current, and a finished one stays so).
     fn keep_json(&self, id: Uuid, json: &Bytes) {
         let mut entries = self.entries.write().unwrap_or_else(|p| p.into_inner());
-        if let Some(entry) = entries.get_mut(&id)
+        if let Some(entry) = entries.map.get_mut(&id)
             && entry.record.status.is_terminal()
         {
             entry.json = Some(json.clone());
@@ -563,6 +594,21 @@ mod tests {
         assert!(s.cached(m.id).is_some(), "an unraced read is kept");
     }
 
+    /// A write to another mission while a read is under way does not void the read.
+    #[tokio::test]
+    async fn a_write_to_another_mission_does_not_void_a_read() {
+        let (_dir, sqlite) = store().await;
+        let (a, b) = (new_mission(0, 1), new_mission(0, 2));
+        let s = CachedStore::with_limits(Arc::new(sqlite), Duration::from_secs(3600), 100);
+        s.enqueue(None, &[a.clone(), b.clone()], 10).await.unwrap();
+        let rec = s.inner.mission(a.id).await.unwrap().unwrap();
+        let seen = s.generation.load(Ordering::SeqCst);
+        s.cancel(b.id).await.unwrap();
+        s.keep(a.id, &rec, seen);
+        assert!(s.cached(a.id).is_some(), "a's read was voided by b's write");
+        assert!(s.cached(b.id).is_none());
+    }
+
     /// Concurrent readers of one expired mission cost one backend read, not one each;
     /// a reader after a write never joins a read from before it.
     #[tokio::test]
@@ -660,7 +706,7 @@ mod tests {
         for m in &ms {
             s.mission(m.id).await.unwrap();
         }
-        let n = s.entries.read().unwrap().len();
+        let n = s.entries.read().unwrap().map.len();
         assert_eq!(n, 1, "cleared at capacity, then the third inserted");
         assert!(s.cached(ms[2].id).is_some());
     }
