@@ -89,7 +89,7 @@ async fn list_batch(server: &ServerProcess, batch: &str) -> (Vec<String>, usize)
         assert_eq!(status, 200, "{page}");
         for m in page["missions"].as_array().unwrap() {
             ids.push(m["id"].as_str().unwrap().to_string());
-            ok += usize::from(m["status"] == "succeeded");
+            ok += usize::from(m["status"] == "finished");
         }
         match page["next"].as_str() {
             Some(n) => next = Some(n.to_string()),

@@ -213,7 +213,7 @@ async fn throughput(workers: usize, missions: u64, time_limit_s: f64, policy: Wo
         .get_json(&format!("/api/missions?batch={batch}&limit=500"))
         .await;
     let list = list["missions"].as_array().unwrap();
-    assert!(list.iter().all(|m| m["status"] == "succeeded"));
+    assert!(list.iter().all(|m| m["status"] == "finished"));
     let n = list.len() as f64;
     let first = list.iter().filter_map(|m| unix_s(&m["started_at"]));
     let last = list.iter().filter_map(|m| unix_s(&m["finished_at"]));
