@@ -89,14 +89,8 @@ async fn a_batch_runs_and_its_comparison_matches_the_stored_results() {
     assert_eq!(status, 200);
     assert_eq!(cmp["groups"][0], *g);
     let csv = app
-        .client
-        .get(app.url(&format!("/api/comparisons.csv?batch={id}")))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+        .get_text(&format!("/api/comparisons.csv?batch={id}"))
+        .await;
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 3, "{csv}");
     assert!(lines[0].starts_with("scenario,detector,team,n,succeeded"));
@@ -106,15 +100,7 @@ async fn a_batch_runs_and_its_comparison_matches_the_stored_results() {
     let (_, cmp) = app.get_json("/api/comparisons?scenario=scenario-2").await;
     assert_eq!(cmp["groups"], json!([]));
 
-    let metrics = app
-        .client
-        .get(app.url("/metrics"))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let metrics = app.get_text("/metrics").await;
     assert!(metrics.contains("sar_queue_depth 0"), "{metrics}");
     assert!(
         metrics.contains("sar_mission_wall_seconds_count 6"),

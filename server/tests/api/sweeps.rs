@@ -106,15 +106,7 @@ async fn a_two_axis_sweep_runs_and_its_grid_matches_its_missions() {
         }
     }
     // The same numbers in the CSV: one row per point × team, one column per axis.
-    let csv = app
-        .client
-        .get(app.url(&format!("/api/sweeps/{id}/points.csv")))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let csv = app.get_text(&format!("/api/sweeps/{id}/points.csv")).await;
     let mut rows = csv::Reader::from_reader(csv.as_bytes());
     let header: Vec<String> = rows.headers().unwrap().iter().map(str::to_owned).collect();
     assert_eq!(

@@ -82,15 +82,7 @@ async fn wait_batch(server: &ServerProcess, id: &str) -> Value {
 
 /// The value of an unlabelled metric in `/metrics`.
 async fn metric(server: &ServerProcess, name: &str) -> f64 {
-    let text = server
-        .client
-        .get(server.url("/metrics"))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let text = server.get_text("/metrics").await;
     text.lines()
         .find_map(|l| l.strip_prefix(&format!("{name} ")))
         .unwrap_or_else(|| panic!("{name} missing in\n{text}"))
@@ -374,15 +366,7 @@ async fn retention_prunes_the_oldest_recordings_keeps_results_and_answers_410() 
     assert_eq!(status, 200);
     assert!(!frames["frames"].as_array().unwrap().is_empty());
     // The CSV still lists every mission.
-    let csv = server
-        .client
-        .get(server.url("/api/missions.csv"))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let csv = server.get_text("/api/missions.csv").await;
     assert_eq!(csv.lines().count(), 13, "{csv}");
 }
 

@@ -88,15 +88,7 @@ async fn a_full_queue_answers_429_stays_readable_and_drops_nothing_accepted() {
         .map(|m| m["id"].as_str().unwrap().to_string())
         .collect();
     assert_eq!(listed, accepted, "exactly the accepted missions are stored");
-    let metrics = app
-        .client
-        .get(app.url("/metrics"))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let metrics = app.get_text("/metrics").await;
     assert!(
         metrics.contains("rejected"),
         "a rejection counter is exported"

@@ -49,15 +49,7 @@ async fn stuck_viewer(
 }
 
 async fn viewers_gauge(app: &TestApp) -> i64 {
-    let text = app
-        .client
-        .get(app.url("/metrics"))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let text = app.get_text("/metrics").await;
     text.lines()
         .find_map(|l| l.strip_prefix("sar_live_viewers "))
         .and_then(|v| v.trim().parse().ok())

@@ -155,15 +155,7 @@ async fn two_worker_nodes_share_a_batch_and_a_killed_one_loses_nothing() {
         "the survivor ran missions"
     );
     // A worker-only node's own /metrics counts what it ran.
-    let metrics = survivor
-        .client
-        .get(survivor.url("/metrics"))
-        .send()
-        .await
-        .expect("worker /metrics")
-        .text()
-        .await
-        .expect("text");
+    let metrics = survivor.get_text("/metrics").await;
     let finished: f64 = metrics
         .lines()
         .filter(|l| l.starts_with("sar_missions_finished_total{"))

@@ -57,6 +57,12 @@ impl TestApp {
         self.dir.take().expect("temp dir")
     }
 
+    /// `GET path`'s body as text (any status).
+    pub async fn get_text(&self, path: &str) -> String {
+        let resp = self.client.get(self.url(path)).send().await.expect("GET");
+        resp.text().await.expect("body")
+    }
+
     /// `GET path` → (status, JSON body or `Value::Null`).
     pub async fn get_json(&self, path: &str) -> (u16, Value) {
         let resp = self.client.get(self.url(path)).send().await.expect("GET");

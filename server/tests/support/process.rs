@@ -305,6 +305,12 @@ impl ServerProcess {
         wait_bounded(&mut self.child, limit)
     }
 
+    /// `GET path`'s body as text (any status).
+    pub async fn get_text(&self, path: &str) -> String {
+        let resp = self.client.get(self.url(path)).send().await.expect("GET");
+        resp.text().await.expect("body")
+    }
+
     /// `GET path` → (status, JSON body or `Value::Null`).
     pub async fn get_json(&self, path: &str) -> (u16, serde_json::Value) {
         let resp = self.client.get(self.url(path)).send().await.expect("GET");
