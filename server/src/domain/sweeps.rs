@@ -45,7 +45,7 @@ use crate::domain::model::{
 };
 use crate::domain::plan::{new_batch, seeds_of, teams_of, until_of};
 use crate::domain::stats::survival::{EffectSize, RmstComparison};
-use crate::domain::stats::{Ratio, TeamStats, compare_teams, wilson};
+use crate::domain::stats::{Curves, Ratio, TeamStats, compare_teams_with, wilson};
 use crate::http::error::AppError;
 use crate::http::extract::parse_value;
 use crate::store::MissionStore;
@@ -844,7 +844,8 @@ impl SweepView {
         }
         let points = (0..n_points)
             .map(|i| {
-                let c = compare_teams(&runs[i]);
+                // The grid shows no curves (`…/points/{i}` serves them): not drawn here.
+                let c = compare_teams_with(&runs[i], Curves::Skipped);
                 SweepPoint {
                     index: i as u32,
                     values: spec.point_values(i),

@@ -252,6 +252,23 @@ pub fn team_stats<'a>(
     team: Team,
     results: impl IntoIterator<Item = &'a MissionResult>,
 ) -> TeamStats {
+    team_stats_with(team, results, Curves::Drawn)
+}
+
+/// Whether a computation draws the rescue curves (a sweep's grid does not show them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Curves {
+    /// `victims_curve` and `runs_curve` filled.
+    Drawn,
+    /// Both left empty (everything else the same).
+    Skipped,
+}
+
+fn team_stats_with<'a>(
+    team: Team,
+    results: impl IntoIterator<Item = &'a MissionResult>,
+    curves: Curves,
+) -> TeamStats {
     let runs: Vec<&MissionResult> = results
         .into_iter()
         .filter(|r| r.team == team && r.outcome != Outcome::Cancelled)
@@ -285,13 +302,19 @@ pub fn team_stats<'a>(
         controller_done_s: summarize(&pick(|r| r.controller_done_s)),
         // No runs: no restriction (∞), so no RMST.
         full_rescue_rmst: survival::rmst_of_curve(&runs_km, restriction(runs.iter().copied())),
-        victims_curve: rescue_curve(&survival::kaplan_meier(
-            &runs
-                .iter()
-                .flat_map(|r| victim_times(r))
-                .collect::<Vec<_>>(),
-        )),
-        runs_curve: rescue_curve(&runs_km),
+        victims_curve: match curves {
+            Curves::Drawn => rescue_curve(&survival::kaplan_meier(
+                &runs
+                    .iter()
+                    .flat_map(|r| victim_times(r))
+                    .collect::<Vec<_>>(),
+            )),
+            Curves::Skipped => Vec::new(),
+        },
+        runs_curve: match curves {
+            Curves::Drawn => rescue_curve(&runs_km),
+            Curves::Skipped => Vec::new(),
+        },
     }
 }
 
@@ -340,6 +363,11 @@ pub struct TeamComparison {
 
 /// Compare the two teams over `results` (any mix of both teams' runs).
 pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
+    compare_teams_with(results, Curves::Drawn)
+}
+
+/// [`compare_teams`], drawing the rescue curves or not.
+pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComparison {
     let times = |team: Team| -> Vec<f64> {
         results
             .iter()
@@ -354,8 +382,8 @@ pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
             .filter_map(|r| r.controller_done_s)
             .collect()
     };
-    let uav = team_stats(Team::UavUgv, results);
-    let slam = team_stats(Team::SlamUgv, results);
+    let uav = team_stats_with(Team::UavUgv, results, curves);
+    let slam = team_stats_with(Team::SlamUgv, results, curves);
     let rescue = |team: Team| -> Vec<survival::Observation> {
         results
             .iter()
@@ -408,6 +436,16 @@ pub(crate) mod tests {
         let full = compare_teams(&fixtures).uav_slam_rmst;
         assert!(full.is_some());
         assert_eq!(rmst_comparison(&fixtures), full);
+        // Without curves: everything else equal.
+        let mut drawn = compare_teams(&fixtures);
+        let skipped = compare_teams_with(&fixtures, Curves::Skipped);
+        assert!(!drawn.uav_ugv.runs_curve.is_empty());
+        assert!(skipped.uav_ugv.runs_curve.is_empty() && skipped.slam_ugv.victims_curve.is_empty());
+        for t in [&mut drawn.uav_ugv, &mut drawn.slam_ugv] {
+            t.victims_curve.clear();
+            t.runs_curve.clear();
+        }
+        assert_eq!(drawn, skipped);
     }
 
     #[test]
