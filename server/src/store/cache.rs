@@ -5,9 +5,11 @@
 //! poll is a database read, a hop to the database thread and back, whose context switches
 //! cost more than the read itself; and a finished mission's answer would be serialised
 //! again for every poll. So a mission read once is kept:
-//! - a **finished** mission (`finished`, `failed`, `cancelled`) never changes again: its
-//!   record and its serialised JSON answer are kept until the cache is full, exact even
-//!   across processes;
+//! - a **finished** mission (`finished`, `failed`, `cancelled`) changes only once more,
+//!   when retention prunes its recording: its record and its serialised JSON answer are
+//!   kept until the cache is full (this process's prunes drop them), and on a database
+//!   shared with other nodes for at most [`SHARED_FINISHED_TTL`], within which another
+//!   node's prune shows;
 //! - a **queued or running** one is kept until something changes it, and at most
 //!   [`DEFAULT_TTL`].
 //!
@@ -64,6 +66,10 @@ use crate::store::{
 /// The longest a queued or running mission is kept (bounds staleness from writers in
 /// other processes; finished missions never change and are kept regardless).
 pub const DEFAULT_TTL: Duration = Duration::from_millis(250);
+/// On a database shared with other processes, the longest a finished mission is kept:
+/// it changes once more when another node's retention prunes its recording
+/// (`recording_pruned`).
+pub const SHARED_FINISHED_TTL: Duration = Duration::from_secs(10);
 /// Missions kept at most.
 pub const DEFAULT_CAPACITY: usize = 10_000;
 
@@ -77,8 +83,14 @@ struct Entry {
 }
 
 impl Entry {
-    fn fresh(&self, ttl: Duration) -> bool {
-        self.record.status.is_terminal() || self.at.elapsed() < ttl
+    /// Still answerable: a finished mission for ever on a database of its own (or for
+    /// `finished_ttl` on a shared one), another for `ttl`.
+    fn fresh(&self, ttl: Duration, finished_ttl: Option<Duration>) -> bool {
+        if self.record.status.is_terminal() {
+            finished_ttl.is_none_or(|t| self.at.elapsed() < t)
+        } else {
+            self.at.elapsed() < ttl
+        }
     }
 }
 
@@ -112,6 +124,8 @@ pub struct CachedStore {
     entries: RwLock<Table>,
     generation: AtomicU64,
     ttl: Duration,
+    /// `Some` on a database shared with other processes ([`SHARED_FINISHED_TTL`]).
+    finished_ttl: Option<Duration>,
     capacity: usize,
     flights: Mutex<HashMap<Uuid, Arc<Flight>>>,
     /// Reads that went to `inner` (tests and metrics).
@@ -127,7 +141,10 @@ impl CachedStore {
     /// Wrap `inner`, keeping at most `capacity` missions, queued and running ones for at
     /// most `ttl` each.
     pub fn with_limits(inner: Arc<dyn MissionStore>, ttl: Duration, capacity: usize) -> Self {
+        // Other processes write a shared database (PostgreSQL, which signals its queue).
+        let finished_ttl = inner.queue_signal().map(|_| SHARED_FINISHED_TTL);
         Self {
+            finished_ttl,
             inner,
             entries: RwLock::new(Table::default()),
             generation: AtomicU64::new(0),
@@ -174,7 +191,9 @@ impl CachedStore {
     fn cached(&self, id: Uuid) -> Option<MissionRecord> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
         let entry = entries.map.get(&id)?;
-        entry.fresh(self.ttl).then(|| entry.record.clone())
+        entry
+            .fresh(self.ttl, self.finished_ttl)
+            .then(|| entry.record.clone())
     }
 
     /// A queued or running mission's expired record, if it expired less than one TTL ago
@@ -187,7 +206,11 @@ impl CachedStore {
 
     fn cached_json(&self, id: Uuid) -> Option<Bytes> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
-        entries.map.get(&id)?.json.clone()
+        let entry = entries.map.get(&id)?;
+        if !entry.fresh(self.ttl, self.finished_ttl) {
+            return None;
+        }
+        entry.json.clone()
     }
 
     async fn read_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
@@ -592,6 +615,61 @@ mod tests {
         assert!(s.cached(m.id).is_none(), "the pre-cancel record was kept");
         assert_eq!(status(&s, m.id).await, MissionStatus::Cancelled);
         assert!(s.cached(m.id).is_some(), "an unraced read is kept");
+    }
+
+    /// Another node's prune (a write that bypasses this wrapper) of a finished mission's
+    /// recording: a cache of its own database keeps the finished record; one of a shared
+    /// database sees the prune once its finished TTL is over.
+    #[tokio::test]
+    async fn on_a_shared_database_finished_missions_expire() {
+        let (_dir, sqlite) = store().await;
+        let sqlite: Arc<dyn MissionStore> = Arc::new(sqlite);
+        let own = CachedStore::with_limits(sqlite.clone(), Duration::from_secs(3600), 100);
+        let mut shared = CachedStore::with_limits(sqlite.clone(), Duration::from_secs(3600), 100);
+        assert_eq!(own.finished_ttl, None, "SQLite is not shared");
+        shared.finished_ttl = Some(Duration::ZERO);
+        let m = new_mission(0, 1);
+        own.enqueue(None, std::slice::from_ref(&m), 10)
+            .await
+            .unwrap();
+        let job = own.claim("w").await.unwrap().unwrap();
+        assert!(own.finish(&job.claim, &completion(m.id)).await.unwrap());
+        for s in [&own, &shared] {
+            let rec = s.mission(m.id).await.unwrap().unwrap();
+            assert!(rec.recording_pruned_at.is_none());
+            assert!(s.mission_json(m.id).await.unwrap().is_some());
+        }
+        let everything = crate::store::RetentionPolicy {
+            max_bytes: Some(0),
+            max_age_ms: None,
+        };
+        assert_eq!(
+            sqlite.prune_recordings(&everything).await.unwrap(),
+            vec![m.id]
+        );
+        assert!(
+            own.mission(m.id)
+                .await
+                .unwrap()
+                .unwrap()
+                .recording_pruned_at
+                .is_none()
+        );
+        assert!(
+            shared
+                .mission(m.id)
+                .await
+                .unwrap()
+                .unwrap()
+                .recording_pruned_at
+                .is_some()
+        );
+        let json = shared.mission_json(m.id).await.unwrap().unwrap();
+        assert!(
+            std::str::from_utf8(&json)
+                .unwrap()
+                .contains(r#""recording_pruned":true"#)
+        );
     }
 
     /// A write to another mission while a read is under way does not void the read.
