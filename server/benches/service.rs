@@ -584,49 +584,40 @@ async fn bench() {
             c.queue_capacity = 1_000_000;
         })
         .await;
-        let mut times = Vec::new();
-        for _ in 0..5 {
-            let t0 = Instant::now();
-            let (status, b) = app
-                .post_json(
-                    "/api/batches",
-                    &json!({"scenarios": ["scenario-1", "scenario-2"], "count": 250}),
-                )
-                .await;
-            times.push(t0.elapsed().as_secs_f64());
-            assert_eq!(status, 202);
-            assert_eq!(b["mission_count"], 1000);
+        // 3b. and a 10,000-mission sweep (#14's target: < 1 s): 2 axes × 5 values = 25
+        // points × 2 teams × 200 seeds, each point expanded and checked, one transaction.
+        for (what, path, body, missions) in [
+            (
+                "batch accept: 1000 missions",
+                "/api/batches",
+                json!({"scenarios": ["scenario-1", "scenario-2"], "count": 250}),
+                1000,
+            ),
+            (
+                "sweep accept: 10000 missions (25 points)",
+                "/api/sweeps",
+                json!({"base": {"scenario": "scenario-1"},
+                       "axes": {"radio.loss": {"from": 0.0, "to": 0.4, "step": 0.1},
+                                "time_limit_s": [100, 200, 300, 400, 500]},
+                       "count": 200}),
+                10_000,
+            ),
+        ] {
+            let mut times = Vec::new();
+            for _ in 0..5 {
+                let t0 = Instant::now();
+                let (status, b) = app.post_json(path, &body).await;
+                times.push(t0.elapsed().as_secs_f64());
+                assert_eq!(status, 202, "{b}");
+                assert_eq!(b["mission_count"], missions);
+            }
+            times.sort_by(f64::total_cmp);
+            println!(
+                "{what}: median {:.1} ms, max {:.1} ms (5 runs)",
+                times[2] * 1e3,
+                times[4] * 1e3
+            );
         }
-        times.sort_by(f64::total_cmp);
-        println!(
-            "batch accept: 1000 missions: median {:.1} ms, max {:.1} ms (5 runs)",
-            times[2] * 1e3,
-            times[4] * 1e3
-        );
-        // 3b. A 10,000-mission sweep (#14's target: < 1 s): 2 axes × 5 values = 25 points
-        // × 2 teams × 200 seeds, each point expanded and checked, one transaction.
-        let mut times = Vec::new();
-        for _ in 0..5 {
-            let t0 = Instant::now();
-            let (status, b) = app
-                .post_json(
-                    "/api/sweeps",
-                    &json!({"base": {"scenario": "scenario-1"},
-                            "axes": {"radio.loss": {"from": 0.0, "to": 0.4, "step": 0.1},
-                                     "time_limit_s": [100, 200, 300, 400, 500]},
-                            "count": 200}),
-                )
-                .await;
-            times.push(t0.elapsed().as_secs_f64());
-            assert_eq!(status, 202, "{b}");
-            assert_eq!(b["mission_count"], 10_000);
-        }
-        times.sort_by(f64::total_cmp);
-        println!(
-            "sweep accept: 10000 missions (25 points): median {:.1} ms, max {:.1} ms (5 runs)",
-            times[2] * 1e3,
-            times[4] * 1e3
-        );
         app.stop().await;
     }
 

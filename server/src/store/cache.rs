@@ -738,16 +738,19 @@ mod tests {
         s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
         assert!(s.mission(m.id).await.unwrap().is_some());
         tokio::time::sleep(ttl + Duration::from_millis(20)).await;
-        let mut leader = Box::pin(s.mission(m.id));
-        if futures::poll!(&mut leader).is_pending() {
-            let mut follower = Box::pin(s.mission(m.id));
-            let got = futures::poll!(&mut follower);
-            assert!(
-                matches!(&got, std::task::Poll::Ready(Ok(Some(r))) if r.id == m.id),
-                "the follower waited"
-            );
-            assert!(leader.await.unwrap().is_some());
-        }
+        // A refresh under way at this generation (its answer never comes in this test).
+        let (_refresh, answer) = tokio::sync::watch::channel(None);
+        let generation = s.generation.load(Ordering::SeqCst);
+        s.flights
+            .lock()
+            .unwrap()
+            .insert(m.id, Arc::new(Flight { generation, answer }));
+        let mut follower = Box::pin(s.mission(m.id));
+        let got = futures::poll!(&mut follower);
+        assert!(
+            matches!(&got, std::task::Poll::Ready(Ok(Some(r))) if r.id == m.id),
+            "the follower waited"
+        );
     }
 
     /// A finished mission's answer is serialised once and then served as kept; a running

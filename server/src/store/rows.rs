@@ -163,12 +163,16 @@ pub(crate) fn brief(r: &impl StoredRow) -> Result<MissionBrief, StoreError> {
         status: status(&r.text("status")?)?,
         outcome: r.opt_text("outcome")?,
         mission_time_s: r.opt_real("mission_time_s")?,
-        point: r
-            .opt_int("sweep_point")?
-            .map(|p| u32::try_from(p).map_err(|e| corrupt("sweep_point", e)))
-            .transpose()?,
+        point: sweep_point(r)?,
         retry_of: r.opt_text("retry_of")?.as_deref().map(uuid).transpose()?,
     })
+}
+
+/// A mission row's `sweep_point` (a sweep's grid point, or none).
+fn sweep_point(r: &impl StoredRow) -> Result<Option<u32>, StoreError> {
+    r.opt_int("sweep_point")?
+        .map(|p| u32::try_from(p).map_err(|e| corrupt("sweep_point", e)))
+        .transpose()
 }
 
 /// A batch row's request, by its kind.
@@ -190,10 +194,7 @@ pub(crate) fn retry_source(r: &impl StoredRow) -> Result<RetrySource, StoreError
             .as_deref()
             .map(|s| doc("scenario_spec", s))
             .transpose()?,
-        sweep_point: r
-            .opt_int("sweep_point")?
-            .map(|p| u32::try_from(p).map_err(|e| corrupt("sweep_point", e)))
-            .transpose()?,
+        sweep_point: sweep_point(r)?,
     })
 }
 

@@ -40,6 +40,17 @@ pub struct SweepAccepted {
     pub note: String,
 }
 
+/// A sweep request planned with this server's defaults and recording budget.
+async fn plan(state: &AppState, req: SweepRequest) -> Result<sweeps::SweepPlan, AppError> {
+    sweeps::build_sweep(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await
+}
+
 /// `POST /api/sweeps` → 202 + `Location`: expanded, checked and queued in one
 /// transaction.
 pub async fn create(
@@ -47,13 +58,7 @@ pub async fn create(
     ApiJson(req): ApiJson<SweepRequest>,
 ) -> Result<Response, AppError> {
     ensure_accepting(&state)?;
-    let plan = sweeps::build_sweep(
-        state.store.as_ref(),
-        state.config.frame_rate,
-        state.config.recording_budget(),
-        req,
-    )
-    .await?;
+    let plan = plan(&state, req).await?;
     queue(&state, &plan.batch, &plan.missions).await?;
     let body = SweepAccepted {
         id: plan.batch.id,
@@ -77,13 +82,7 @@ pub async fn preview(
     State(state): State<AppState>,
     ApiJson(req): ApiJson<SweepRequest>,
 ) -> Result<Json<SweepPreview>, AppError> {
-    let plan = sweeps::build_sweep(
-        state.store.as_ref(),
-        state.config.frame_rate,
-        state.config.recording_budget(),
-        req,
-    )
-    .await?;
+    let plan = plan(&state, req).await?;
     Ok(Json(SweepPreview::of(&plan)))
 }
 
