@@ -708,19 +708,21 @@ mod tests {
             (1..=4).contains(&reads),
             "64 concurrent misses, {reads} reads"
         );
-        // A write lands while a read is in flight: a read begun after the write does not
-        // join the old one, and sees the write.
-        let mut first = Box::pin(s.mission(m.id));
-        // Started (usually still waiting for the database when the write comes).
-        let early = futures::poll!(&mut first);
+        // A write lands while a read is in flight (here a flight whose answer never
+        // comes): a read begun after the write does not join it, and sees the write.
+        let (_refresh, answer) = tokio::sync::watch::channel(None);
+        let generation = s.generation.load(Ordering::SeqCst);
+        s.flights
+            .lock()
+            .unwrap()
+            .insert(m.id, Arc::new(Flight { generation, answer }));
         s.cancel(m.id).await.unwrap();
-        let second = s.mission(m.id).await.unwrap().unwrap();
+        let second = tokio::time::timeout(Duration::from_secs(10), s.mission(m.id))
+            .await
+            .expect("the read after the write waited for the older flight")
+            .unwrap()
+            .unwrap();
         assert_eq!(second.status, MissionStatus::Cancelled);
-        let first = match early {
-            std::task::Poll::Ready(r) => r,
-            std::task::Poll::Pending => first.await,
-        };
-        assert!(first.unwrap().is_some());
         assert!(
             s.flights.lock().unwrap().is_empty(),
             "finished flights are removed"
