@@ -32,9 +32,10 @@ fn missions(c: &mut Criterion) {
                 probe.sim_time_s / wall
             );
             group.throughput(Throughput::Elements(probe.steps));
-            let id = match team {
-                Team::UavUgv => format!("{team}/{detector}/{}", options.protocol_name()),
-                Team::SlamUgv => format!("{team}/{}", options.protocol_name()),
+            let id = if team.has_uavs() {
+                format!("{team}/{detector}/{}", options.protocol_name())
+            } else {
+                format!("{team}/{}", options.protocol_name())
             };
             group.bench_function(id, |b| {
                 b.iter(|| sim_core::run(&scenario, &options).expect("valid mission"))

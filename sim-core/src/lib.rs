@@ -14,6 +14,7 @@
 //!   each: the UAV's downward camera and the SLAM UGV's front camera, with exact fast paths.
 //! - [`detection`]: the UAV's three detectors (`frame`, `center_pixel`, `supervisor`),
 //!   de-duplication and tagging.
+//! - [`claims`]: how several ground robots agree over the radio who goes where.
 //! - [`ir`], [`radio`], [`mapping`], [`ugv`]: the Webots infra-red sensor model, the
 //!   channel-1 radio link, the occupancy grid, and the UGV's drive law, controllers and
 //!   the `grid_astar` planner.
@@ -23,6 +24,7 @@
 #![deny(missing_docs)]
 
 pub mod camera;
+pub mod claims;
 pub mod detection;
 pub mod ir;
 pub mod mapping;
@@ -35,8 +37,8 @@ pub mod world;
 
 pub use mission::{
     Detector, Event, Frame, Mission, MissionError, MissionOptions, MissionResult, Outcome,
-    RadioOptions, RadioStats, STEP_S, Spotting, StepClock, StepPart, Team, UavFrame, UgvFrame,
-    UgvPlanner, UgvStart, VictimFrame, VictimSummary, VisitOrder, benchmark_cases, run,
+    RadioOptions, RadioStats, STEP_S, Spotting, StepClock, StepPart, Team, UavFrame, UgvController,
+    UgvFrame, UgvPlanner, UgvStart, VictimFrame, VictimSummary, VisitOrder, benchmark_cases, run,
 };
 pub use radio::{Delivery, RadioLink};
 pub use scenario::{Scenario, ScenarioError};

@@ -139,6 +139,8 @@ pub struct RadioLink {
     queue: VecDeque<InFlight>,
     /// Counters.
     stats: RadioStats,
+    /// The channel the receiver listens on ([`RECEIVER_CHANNEL`] unless set).
+    listen: u8,
 }
 
 impl RadioLink {
@@ -163,6 +165,41 @@ impl RadioLink {
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x7261_6469_6f00_0001),
             queue: VecDeque::with_capacity(8),
             stats: RadioStats::default(),
+            listen: RECEIVER_CHANNEL,
+        }
+    }
+
+    /// The same link with its receiver listening on `channel` (the ground robots' own
+    /// channel, [`crate::claims::PEER_CHANNEL`]).
+    pub fn listening_on(mut self, channel: u8) -> Self {
+        self.listen = channel;
+        self
+    }
+
+    /// Is a message from `from` lost on its way to `to` (channel, range, loss draw)?
+    fn lost(&mut self, channel: u8, from: [f64; 2], to: [f64; 2]) -> bool {
+        let dist = (to[0] - from[0]).hypot(to[1] - from[1]);
+        channel != self.listen
+            || dist.is_nan()
+            || dist > self.range_m
+            || (self.loss > 0.0 && self.rng.random::<f64>() < self.loss)
+    }
+
+    /// Deliver every message due at `step` to a receiver at `to` as its bytes, unparsed:
+    /// `Some(bytes)` received (counted `received`), `None` lost (counted `dropped`). For
+    /// messages the caller parses itself (the ground robots' claims).
+    pub fn deliver_raw(&mut self, step: u64, to: [f64; 2], out: &mut Vec<Option<Vec<u8>>>) {
+        while self.queue.front().is_some_and(|m| m.due <= step) {
+            let Some(m) = self.queue.pop_front() else {
+                break;
+            };
+            if self.lost(m.channel, m.from, to) {
+                self.stats.dropped += 1;
+                out.push(None);
+            } else {
+                self.stats.received += 1;
+                out.push(Some(m.bytes));
+            }
         }
     }
 
@@ -185,11 +222,7 @@ impl RadioLink {
             let Some(m) = self.queue.pop_front() else {
                 break;
             };
-            let dist = (to[0] - m.from[0]).hypot(to[1] - m.from[1]);
-            let lost = m.channel != RECEIVER_CHANNEL
-                || dist.is_nan()
-                || dist > self.range_m
-                || (self.loss > 0.0 && self.rng.random::<f64>() < self.loss);
+            let lost = self.lost(m.channel, m.from, to);
             let delivery = if lost {
                 self.stats.dropped += 1;
                 Delivery::Dropped

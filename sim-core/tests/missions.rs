@@ -30,7 +30,7 @@ fn scenario1_uav_ugv_frame_finds_and_reaches_all_three() {
 fn identical_inputs_give_identical_results_frames_and_events() {
     let s = sim_core::scenario::builtin("scenario-2").unwrap();
     let o = MissionOptions {
-        team: Team::UavUgv,
+        team: Team::UAV_UGV,
         detector: Detector::Frame,
         ugv_start: UgvStart::OnReport,
         seed: 7,
@@ -62,7 +62,7 @@ fn identical_inputs_give_identical_results_frames_and_events() {
     assert_ne!(m.frames().to_vec(), a.1);
     // The SLAM team too (noise and its detour choices draw from the seed).
     let slam = MissionOptions {
-        team: Team::SlamUgv,
+        team: Team::SLAM_UGV,
         ..o.clone()
     };
     let go = || {
@@ -164,7 +164,7 @@ fn every_new_option_is_deterministic_with_noise() {
             Some(4.0),
         ),
     ];
-    for team in [Team::UavUgv, Team::SlamUgv] {
+    for team in [Team::UAV_UGV, Team::SLAM_UGV] {
         for (ugv_planner, spotting, visit_order, approach_limit_m, avoid_timeout_s) in protocols {
             let o = MissionOptions {
                 team,
@@ -198,7 +198,7 @@ fn every_new_option_is_deterministic_with_noise() {
 fn frames_taken_as_they_come_are_the_frames_kept_whole() {
     let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
     let options = sim_core::MissionOptions {
-        team: sim_core::Team::SlamUgv,
+        team: sim_core::Team::SLAM_UGV,
         time_limit_s: 30.0,
         frame_rate_hz: 20.0,
         ..Default::default()

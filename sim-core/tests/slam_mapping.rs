@@ -9,7 +9,7 @@ use sim_core::{Mission, MissionOptions, Team};
 fn slam_grid_marks_rocks_it_passes_as_occupied() {
     let s = sim_core::scenario::builtin("scenario-1").unwrap();
     let o = MissionOptions {
-        team: Team::SlamUgv,
+        team: Team::SLAM_UGV,
         time_limit_s: 100.0,
         ..Default::default()
     };

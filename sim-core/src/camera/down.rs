@@ -109,9 +109,20 @@ impl DownCamera {
         let rel = c - pose.origin;
         let s = rel.dot(&pose.forward);
         if s - r <= 1e-6 {
-            // Touching or behind the optical centre: a downward camera never has a victim
-            // there at flight height; treat conservatively as the whole image.
+            // Touching or behind the optical centre: a downward camera has no victim there
+            // at flight height, but a UAV standing on the floor does. Entirely behind, or
+            // entirely outside one side plane of the view frustum: nothing of it is in
+            // view; otherwise, conservatively, the whole image.
             if s + r <= 0.0 {
+                return None;
+            }
+            let (tx, ty) = (
+                self.width as f64 / (2.0 * self.focal),
+                self.height as f64 / (2.0 * self.focal),
+            );
+            let (x, y) = (rel.dot(&pose.right), rel.dot(&pose.down));
+            let outside = |a: f64, t: f64| (a.abs() - t * s) / (1.0 + t * t).sqrt() > r;
+            if outside(x, tx) || outside(y, ty) {
                 return None;
             }
             return Some(Rect {

@@ -88,6 +88,8 @@ pub(crate) struct VictimTrack {
     pub(crate) detected_at_s: Option<f64>,
     pub(crate) reported_position: Option<[f64; 2]>,
     pub(crate) reached_at_s: Option<f64>,
+    /// The UGV that reached it.
+    pub(crate) reached_by: Option<usize>,
     pub(crate) passed_undetected_at_s: Option<f64>,
     pub(crate) sightings: u32,
 }
@@ -166,14 +168,32 @@ impl Shared {
     }
 }
 
-/// The team in the field: one agent type per team, each with its own step.
+/// The team in the field: one agent type per kind of team, each with its own step.
 #[allow(clippy::large_enum_variant)]
 enum TeamAgents {
-    /// Quadrotor + drone-guided UGV.
+    /// Quadrotors + drone-guided UGVs.
     Drone(teams::DroneTeam),
-    /// SLAM UGV alone.
+    /// SLAM UGVs alone.
     Slam(Box<teams::SlamTeam>),
 }
+
+/// One ground robot's ground truth and bookkeeping.
+struct UgvBook {
+    name: String,
+    path_m: f64,
+    last: [f64; 2],
+    collisions: u32,
+    /// Victims it reached first.
+    victims: u32,
+    busy_steps: u64,
+    state_name: &'static str,
+    /// IR rays and the pose they were cast from.
+    ir_cache: Option<(crate::world::GroundPose, [[crate::ir::IrRay; 4]; 4])>,
+}
+
+/// Within this distance of a victim, a drone-guided robot's arrival at its target is a
+/// visit of that victim, m.
+const VISIT_RADIUS: f64 = 0.5;
 
 /// A mission in progress, advanced step by step; the caller observes it between steps.
 ///
@@ -182,6 +202,11 @@ enum TeamAgents {
 /// messages are sent and delivered, the controllers run and their commands are applied,
 /// rapier steps, and then ground truth (victims reached, path lengths, collisions),
 /// events, frames and the outcome are updated.
+///
+/// A team of several robots (issue #17) steps every robot in the same step: the UGVs in
+/// id order read their sensors (noise drawn in that order), then the UAVs fly and look,
+/// then the UGVs hear and drive; robot 0 of each kind draws exactly what a one-robot team
+/// draws, so the study's two teams run as they always have.
 ///
 /// ```
 /// use sim_core::{Mission, MissionOptions, Outcome};
@@ -199,6 +224,8 @@ pub struct Mission {
     world: crate::world::World,
     shared: Shared,
     team: TeamAgents,
+    /// Events and results name robots (a team of several).
+    named: bool,
     /// Frames recorded and not yet taken by [`Mission::take_frames`].
     frames: Vec<Frame>,
     /// Frames handed out by [`Mission::take_frames`] so far.
@@ -206,14 +233,16 @@ pub struct Mission {
     finished: Option<Outcome>,
     mission_time_s: Option<f64>,
     controller_done_s: Option<f64>,
-    ugv_path_m: f64,
-    last_ugv: [f64; 2],
-    collisions: u32,
-    uav_state_name: &'static str,
-    ugv_state_name: &'static str,
+    ugvs: Vec<UgvBook>,
+    uav_state_names: Vec<&'static str>,
+    uav_busy_steps: Vec<u64>,
     reached_count: usize,
-    /// IR rays and the pose they were cast from.
-    ir_cache: Option<(crate::world::GroundPose, [[crate::ir::IrRay; 4]; 4])>,
+    /// Arrivals per victim (teams of several robots) and the duplicates among them.
+    visits: Vec<u32>,
+    duplicate_visits: u32,
+    /// This step's UGV poses and sensor readings (reused buffers).
+    poses: Vec<crate::world::GroundPose>,
+    sensors: Vec<crate::ugv::UgvSensors>,
 }
 
 impl Mission {
@@ -224,7 +253,31 @@ impl Mission {
         scenario.validate()?;
 
         let team = options.team;
-        let mut world = crate::world::World::new(scenario, team == Team::UavUgv);
+        let (uav_starts, ugv_starts) = if team.is_single() {
+            let uavs = if team.has_uavs() {
+                vec![scenario.uav_start.clone()]
+            } else {
+                Vec::new()
+            };
+            (uavs, vec![scenario.ugv_start.clone()])
+        } else {
+            crate::scenario::fleet::start_poses(
+                scenario,
+                usize::from(team.uavs),
+                usize::from(team.ugvs),
+            )
+            .ok_or_else(|| {
+                MissionError::Option(
+                    "team".into(),
+                    format!(
+                        "scenario '{}' has no room to start {} UAVs and {} UGVs clear of \
+                         obstacles and of each other",
+                        scenario.name, team.uavs, team.ugvs
+                    ),
+                )
+            })?
+        };
+        let mut world = crate::world::World::with_fleet(scenario, &uav_starts, &ugv_starts);
         world.set_solver_iterations(crate::world::SOLVER_ITERATIONS);
         let victims: Vec<crate::camera::VictimModel> = scenario
             .victims
@@ -241,16 +294,41 @@ impl Mission {
                 detected_at_s: None,
                 reported_position: None,
                 reached_at_s: None,
+                reached_by: None,
                 passed_undetected_at_s: None,
                 sightings: 0,
             })
             .collect();
         let truth: Vec<[f64; 2]> = tracks.iter().map(|t| t.position).collect();
-        let agents = match team {
-            Team::UavUgv => TeamAgents::Drone(teams::DroneTeam::new(scenario, options, truth)),
-            Team::SlamUgv => TeamAgents::Slam(Box::new(teams::SlamTeam::new(scenario, options))),
+        let agents = match team.ugv_controller {
+            UgvController::DroneGuided => TeamAgents::Drone(teams::DroneTeam::new(
+                scenario,
+                options,
+                &truth,
+                &uav_starts,
+                &ugv_starts,
+            )),
+            UgvController::Slam => TeamAgents::Slam(Box::new(teams::SlamTeam::new(
+                scenario,
+                options,
+                &ugv_starts,
+            ))),
         };
         let n = victims.len();
+        let ugvs = ugv_starts
+            .iter()
+            .enumerate()
+            .map(|(i, p)| UgvBook {
+                name: teams::robot_name("ugv", i),
+                path_m: 0.0,
+                last: p.position,
+                collisions: 0,
+                victims: 0,
+                busy_steps: 0,
+                state_name: "init",
+                ir_cache: None,
+            })
+            .collect();
         Ok(Self {
             scenario_name: scenario.name.clone(),
             scenario_hash: scenario.content_hash(),
@@ -267,18 +345,20 @@ impl Mission {
                 false_detections: 0,
             },
             team: agents,
+            named: !team.is_single(),
             frames: Vec::new(),
             frames_taken: 0,
             finished: None,
             mission_time_s: None,
             controller_done_s: None,
-            ugv_path_m: 0.0,
-            last_ugv: scenario.ugv_start.position,
-            collisions: 0,
-            uav_state_name: "flying",
-            ugv_state_name: "init",
+            ugvs,
+            uav_state_names: vec!["flying"; uav_starts.len()],
+            uav_busy_steps: vec![0; uav_starts.len()],
             reached_count: 0,
-            ir_cache: None,
+            visits: vec![0; n],
+            duplicate_visits: 0,
+            poses: Vec::with_capacity(ugv_starts.len()),
+            sensors: Vec::with_capacity(ugv_starts.len()),
         })
     }
 
@@ -316,15 +396,15 @@ impl Mission {
         self.finished.is_none()
     }
 
-    /// The UGV's sensor readings at `pose` (IR from the cache when the robot has not
+    /// UGV `i`'s sensor readings at `pose` (IR from the cache when the robot has not
     /// moved; noise when on).
-    fn ugv_sensors(&mut self, pose: &crate::world::GroundPose) -> crate::ugv::UgvSensors {
+    fn ugv_sensors(&mut self, i: usize, pose: &crate::world::GroundPose) -> crate::ugv::UgvSensors {
         // The scene is static: an unmoved robot sees the same (exact cache).
-        let rays = match self.ir_cache {
+        let rays = match self.ugvs[i].ir_cache {
             Some((p, r)) if p == *pose => r,
             _ => {
                 let r = self.world.ir_rays(pose);
-                self.ir_cache = Some((*pose, r));
+                self.ugvs[i].ir_cache = Some((*pose, r));
                 r
             }
         };
@@ -358,48 +438,74 @@ impl Mission {
     /// controllers, commands).
     fn sense_and_control(&mut self) {
         let t = self.time_s();
-        let pose = self.world.ugv_pose();
-        let sensors = self.ugv_sensors(&pose);
+        self.poses.clear();
+        self.sensors.clear();
+        for i in 0..self.ugvs.len() {
+            let pose = self.world.ugv_pose_of(i);
+            let sensors = self.ugv_sensors(i, &pose);
+            self.poses.push(pose);
+            self.sensors.push(sensors);
+        }
         match &mut self.team {
             TeamAgents::Drone(team) => team.step(
                 &mut self.shared,
                 &mut self.world,
                 t,
                 self.steps,
-                pose,
-                sensors,
+                &self.poses,
+                &self.sensors,
             ),
-            TeamAgents::Slam(team) => {
-                team.step(&mut self.shared, &mut self.world, t, pose, sensors)
-            }
+            TeamAgents::Slam(team) => team.step(
+                &mut self.shared,
+                &mut self.world,
+                t,
+                self.steps,
+                &self.poses,
+                &self.sensors,
+            ),
         }
     }
 
     /// Second part of a step: ground truth, events, frames, outcome.
     fn record(&mut self) {
         let t = self.time_s();
-        let pose = self.world.ugv_pose();
-        self.ugv_path_m +=
-            (pose.position[0] - self.last_ugv[0]).hypot(pose.position[1] - self.last_ugv[1]);
-        self.last_ugv = pose.position;
-        let c = self.world.ugv_collisions();
-        while self.collisions < c {
-            self.collisions += 1;
-            self.shared.events.push(Event::Collision { t });
+        for i in 0..self.ugvs.len() {
+            let pose = self.world.ugv_pose_of(i);
+            let book = &mut self.ugvs[i];
+            book.path_m += (pose.position[0] - book.last[0]).hypot(pose.position[1] - book.last[1]);
+            book.last = pose.position;
+            let c = self.world.ugv_collisions_of(i);
+            while book.collisions < c {
+                book.collisions += 1;
+                self.shared.events.push(Event::Collision {
+                    t,
+                    robot: self.named.then(|| book.name.clone()),
+                });
+            }
+            self.record_reached(t, i, pose.position);
         }
-        self.record_reached(t, pose.position);
-        let (uav_name, ugv_name, done) = match &mut self.team {
+        let done = match &mut self.team {
             TeamAgents::Drone(team) => {
                 team.record(&self.world);
-                (
-                    team.uav_state_name(),
-                    team.ugv_state_name(),
-                    team.controller_done(&self.shared),
-                )
+                for (i, busy) in self.uav_busy_steps.iter_mut().enumerate() {
+                    *busy += u64::from(team.uav_busy(i));
+                }
+                for (i, book) in self.ugvs.iter_mut().enumerate() {
+                    book.busy_steps += u64::from(team.ugv_busy(i));
+                }
+                team.controller_done(&self.shared)
             }
-            TeamAgents::Slam(team) => ("", team.ugv_state_name(), team.controller_done(t)),
+            TeamAgents::Slam(team) => {
+                for (i, book) in self.ugvs.iter_mut().enumerate() {
+                    book.busy_steps += u64::from(team.ugv_busy(i));
+                }
+                team.controller_done(t)
+            }
         };
-        self.record_phases(t, uav_name, ugv_name);
+        if self.named {
+            self.record_visits(t);
+        }
+        self.record_phases(t);
         // Frame k is recorded at the first step with t ≥ k / rate (a fixed simulated rate
         // even when 1 / rate is not a whole number of steps).
         let due =
@@ -430,10 +536,11 @@ impl Mission {
         }
     }
 
-    /// Victims within [`REACH_RADIUS`] of the UGV: reached if the team has detected them,
+    /// Victims within [`REACH_RADIUS`] of UGV `i`: reached if the team has detected them,
     /// otherwise a drive-by that counts for nothing.
-    fn record_reached(&mut self, t: f64, ugv: [f64; 2]) {
+    fn record_reached(&mut self, t: f64, i: usize, ugv: [f64; 2]) {
         let sh = &mut self.shared;
+        let book = &mut self.ugvs[i];
         for tr in &mut sh.tracks {
             if tr.reached_at_s.is_some()
                 || (tr.position[0] - ugv[0]).hypot(tr.position[1] - ugv[1]) >= REACH_RADIUS
@@ -442,10 +549,13 @@ impl Mission {
             }
             if tr.detected_at_s.is_some() {
                 tr.reached_at_s = Some(t);
+                tr.reached_by = Some(i);
+                book.victims += 1;
                 self.reached_count += 1;
                 sh.events.push(Event::VictimReached {
                     t,
                     victim_id: tr.id.clone(),
+                    robot: self.named.then(|| book.name.clone()),
                 });
             } else if tr.passed_undetected_at_s.is_none() {
                 tr.passed_undetected_at_s = Some(t);
@@ -457,23 +567,72 @@ impl Mission {
         }
     }
 
-    /// Phase-change events of the controllers.
-    fn record_phases(&mut self, t: f64, uav_name: &'static str, ugv_name: &'static str) {
-        if !uav_name.is_empty() && uav_name != self.uav_state_name {
-            self.uav_state_name = uav_name;
-            self.shared.events.push(Event::PhaseChanged {
-                t,
-                agent: "uav".into(),
-                phase: uav_name.into(),
-            });
+    /// Drone-guided arrivals at a target this step: a visit of the victim nearest the
+    /// target (within [`VISIT_RADIUS`]); a second or later visit is a duplicate.
+    fn record_visits(&mut self, t: f64) {
+        let TeamAgents::Drone(team) = &self.team else {
+            return;
+        };
+        for i in 0..self.ugvs.len() {
+            let Some(target) = team.arrival(i) else {
+                continue;
+            };
+            let nearest = self
+                .shared
+                .tracks
+                .iter()
+                .enumerate()
+                .map(|(k, tr)| {
+                    (
+                        k,
+                        (tr.position[0] - target[0]).hypot(tr.position[1] - target[1]),
+                    )
+                })
+                .filter(|&(_, d)| d <= VISIT_RADIUS)
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            let Some((k, _)) = nearest else { continue };
+            self.visits[k] += 1;
+            if self.visits[k] > 1 {
+                self.duplicate_visits += 1;
+                self.shared.events.push(Event::DuplicateVisit {
+                    t,
+                    victim_id: self.shared.tracks[k].id.clone(),
+                    robot: self.ugvs[i].name.clone(),
+                });
+            }
         }
-        if ugv_name != self.ugv_state_name {
-            self.ugv_state_name = ugv_name;
-            self.shared.events.push(Event::PhaseChanged {
-                t,
-                agent: "ugv".into(),
-                phase: ugv_name.into(),
-            });
+    }
+
+    /// Phase-change events of the controllers (agent `uav`, `uav1`, …, `ugv`, `ugv1`, …).
+    fn record_phases(&mut self, t: f64) {
+        for i in 0..self.uav_state_names.len() {
+            let TeamAgents::Drone(team) = &self.team else {
+                break;
+            };
+            let name = team.uav_state_name(i);
+            if name != self.uav_state_names[i] {
+                self.uav_state_names[i] = name;
+                self.shared.events.push(Event::PhaseChanged {
+                    t,
+                    agent: teams::robot_name("uav", i),
+                    phase: name.into(),
+                });
+            }
+        }
+        for i in 0..self.ugvs.len() {
+            let name = match &self.team {
+                TeamAgents::Drone(team) => team.ugv_state_name(i),
+                TeamAgents::Slam(team) => team.ugv_state_name(i),
+            };
+            let book = &mut self.ugvs[i];
+            if name != book.state_name {
+                book.state_name = name;
+                self.shared.events.push(Event::PhaseChanged {
+                    t,
+                    agent: book.name.clone(),
+                    phase: name.into(),
+                });
+            }
         }
     }
 
@@ -488,21 +647,27 @@ impl Mission {
     }
 
     fn frame_with(&self, with_grid: bool) -> Frame {
-        let pose = self.world.ugv_pose();
         let parts = match &self.team {
             TeamAgents::Drone(team) => team.frame_parts(&self.world),
             TeamAgents::Slam(team) => team.frame_parts(with_grid),
         };
-        Frame {
-            t: self.time_s(),
-            uav: parts.uav,
-            ugv: UgvFrame {
+        let mut ugvs = parts.ugvs.into_iter().enumerate().map(|(i, p)| {
+            let pose = self.world.ugv_pose_of(i);
+            UgvFrame {
                 position: pose.position,
                 yaw: pose.heading,
-                state: parts.ugv_state.into(),
-                target: parts.target,
-                detour: parts.detour,
-            },
+                state: p.state.into(),
+                target: p.target,
+                detour: p.detour,
+            }
+        });
+        let ugv = ugvs.next().expect("every team has a UGV");
+        let mut uavs = parts.uavs.into_iter();
+        let uav = uavs.next();
+        Frame {
+            t: self.time_s(),
+            uav,
+            ugv,
             victims: self
                 .shared
                 .tracks
@@ -515,6 +680,8 @@ impl Mission {
                 })
                 .collect(),
             grid: parts.grid,
+            other_uavs: uavs.collect(),
+            other_ugvs: ugvs.collect(),
         }
     }
 
@@ -539,11 +706,52 @@ impl Mission {
         &self.shared.events
     }
 
+    /// Per robot and per team.
+    fn fleet(&self, peer_radio: RadioStats) -> FleetSummary {
+        let end = self.mission_time_s.unwrap_or(self.time_s());
+        let secs = |steps: u64| steps as f64 * STEP_S;
+        let total = secs(self.steps);
+        let mut robots = Vec::with_capacity(self.uav_busy_steps.len() + self.ugvs.len());
+        if let TeamAgents::Drone(team) = &self.team {
+            for (i, &busy) in self.uav_busy_steps.iter().enumerate() {
+                let (victims, path_m) = team.uav_figures(i);
+                robots.push(RobotSummary {
+                    robot: teams::robot_name("uav", i),
+                    path_m,
+                    collisions: 0,
+                    victims,
+                    busy_s: secs(busy),
+                    idle_s: total - secs(busy),
+                });
+            }
+        }
+        for b in &self.ugvs {
+            robots.push(RobotSummary {
+                robot: b.name.clone(),
+                path_m: b.path_m,
+                collisions: b.collisions,
+                victims: b.victims,
+                busy_s: secs(b.busy_steps),
+                idle_s: total - secs(b.busy_steps),
+            });
+        }
+        FleetSummary {
+            robot_seconds: robots.len() as f64 * end,
+            robots,
+            duplicate_visits: self.duplicate_visits,
+            robot_contacts: self.world.robot_contacts(),
+            peer_radio,
+        }
+    }
+
     /// The result (call after the mission has ended, or to summarise it as it stands).
     pub fn result(&self) -> MissionResult {
-        let (radio, uav_path_m) = match &self.team {
-            TeamAgents::Drone(team) => (team.radio_stats(), team.uav_path_m()),
-            TeamAgents::Slam(_) => (RadioStats::default(), 0.0),
+        let (radio, peer_radio, uav_path_m) = match &self.team {
+            TeamAgents::Drone(team) => {
+                let (reports, peers) = team.radio_stats();
+                (reports, peers, team.uav_path_m())
+            }
+            TeamAgents::Slam(team) => (RadioStats::default(), team.peer_stats(), 0.0),
         };
         let search_time_s = self.shared.search_time_s;
         // The rescue phase follows the search: with `on_report` the UGV can reach every
@@ -567,7 +775,8 @@ impl Mission {
                 .shared
                 .tracks
                 .iter()
-                .map(|tr| VictimSummary {
+                .zip(&self.visits)
+                .map(|(tr, &visits)| VictimSummary {
                     id: tr.id.clone(),
                     position: tr.position,
                     detected_by: tr.detected_by.map(str::to_string),
@@ -579,13 +788,19 @@ impl Mission {
                     reached_at_s: tr.reached_at_s,
                     passed_undetected_at_s: tr.passed_undetected_at_s,
                     sightings: tr.sightings,
+                    reached_by: tr
+                        .reached_by
+                        .filter(|_| self.named)
+                        .map(|i| self.ugvs[i].name.clone()),
+                    visits,
                 })
                 .collect(),
             uav_path_m,
-            ugv_path_m: self.ugv_path_m,
-            ugv_collisions: self.collisions,
+            ugv_path_m: self.ugvs.iter().map(|b| b.path_m).sum(),
+            ugv_collisions: self.ugvs.iter().map(|b| b.collisions).sum(),
             false_detections: self.shared.false_detections,
             radio,
+            fleet: Some(self.fleet(peer_radio)),
             scenario: self.scenario_name.clone(),
             team: options.team,
             detector: options.detector,

@@ -6,14 +6,224 @@ use serde::{Deserialize, Serialize};
 
 use super::MissionError;
 
-/// Which team runs the mission.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+/// What a team's ground robots run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Team {
-    /// Quadrotor search + drone-guided ground robot.
-    UavUgv,
-    /// Ground robot alone with occupancy-grid SLAM sweep and revisit.
-    SlamUgv,
+pub enum UgvController {
+    /// Drive to the victims the UAVs radio (SPEC §5.1); with several ground robots, agree
+    /// who goes where over the radio (`claims.rs`).
+    DroneGuided,
+    /// Occupancy-grid SLAM sweep and revisit (SPEC §5.2); with several ground robots, each
+    /// sweeps its own strip of the scan lanes.
+    Slam,
+}
+
+/// Most UAVs in a team.
+pub const MAX_UAVS: u8 = 4;
+/// Most UGVs in a team.
+pub const MAX_UGVS: u8 = 4;
+
+/// Which team runs the mission: how many UAVs and UGVs, and what the UGVs run.
+///
+/// The study's two teams keep their names: `uav_ugv` (one UAV, one drone-guided UGV) and
+/// `slam_ugv` (one SLAM UGV alone). Other compositions are named `{k}uav_{m}ugv`
+/// (drone-guided) and `slam_{m}ugv`: `2uav_1ugv`, `1uav_2ugv`, `slam_2ugv`. In JSON a team
+/// is its name, or an object `{"uavs": 2, "ugvs": 2, "ugv_controller": "drone_guided"}`
+/// (`ugv_controller` may be left out: `drone_guided` with UAVs, `slam` without); it is
+/// always written as its name.
+///
+/// ```
+/// use sim_core::{Team, UgvController};
+/// let t: Team = serde_json::from_str(r#"{"uavs": 2, "ugvs": 1}"#).unwrap();
+/// assert_eq!(t.to_string(), "2uav_1ugv");
+/// assert_eq!(t.ugv_controller, UgvController::DroneGuided);
+/// assert_eq!("uav_ugv".parse::<Team>(), Ok(Team::UAV_UGV));
+/// assert_eq!("1uav_1ugv".parse::<Team>(), Ok(Team::UAV_UGV));
+/// assert_eq!(serde_json::to_string(&Team::SLAM_UGV).unwrap(), r#""slam_ugv""#);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Team {
+    /// UAVs, 0–[`MAX_UAVS`] (0 with `slam`, at least 1 with `drone_guided`).
+    pub uavs: u8,
+    /// UGVs, 1–[`MAX_UGVS`].
+    pub ugvs: u8,
+    /// What the UGVs run.
+    pub ugv_controller: UgvController,
+}
+
+/// Team names by `[uavs][ugvs]` (drone-guided with UAVs, SLAM without).
+const TEAM_NAMES: [[&str; 5]; 5] = [
+    ["", "slam_ugv", "slam_2ugv", "slam_3ugv", "slam_4ugv"],
+    ["", "uav_ugv", "1uav_2ugv", "1uav_3ugv", "1uav_4ugv"],
+    ["", "2uav_1ugv", "2uav_2ugv", "2uav_3ugv", "2uav_4ugv"],
+    ["", "3uav_1ugv", "3uav_2ugv", "3uav_3ugv", "3uav_4ugv"],
+    ["", "4uav_1ugv", "4uav_2ugv", "4uav_3ugv", "4uav_4ugv"],
+];
+
+impl Team {
+    /// The study's drone-assisted team: one UAV, one drone-guided UGV.
+    pub const UAV_UGV: Team = Team {
+        uavs: 1,
+        ugvs: 1,
+        ugv_controller: UgvController::DroneGuided,
+    };
+    /// The study's baseline: one SLAM UGV alone.
+    pub const SLAM_UGV: Team = Team {
+        uavs: 0,
+        ugvs: 1,
+        ugv_controller: UgvController::Slam,
+    };
+    /// The study's two teams, drone team first.
+    pub const ALL: &'static [Team] = &[Team::UAV_UGV, Team::SLAM_UGV];
+
+    /// `uavs` UAVs and `ugvs` UGVs, drone-guided with UAVs and SLAM without.
+    pub const fn new(uavs: u8, ugvs: u8) -> Team {
+        Team {
+            uavs,
+            ugvs,
+            ugv_controller: if uavs > 0 {
+                UgvController::DroneGuided
+            } else {
+                UgvController::Slam
+            },
+        }
+    }
+
+    /// Every valid composition: 0 + 1 … 0 + 4 (SLAM), then 1 + 1 … 4 + 4 (drone-guided).
+    pub fn compositions() -> impl Iterator<Item = Team> {
+        (0..=MAX_UAVS).flat_map(|k| (1..=MAX_UGVS).map(move |m| Team::new(k, m)))
+    }
+
+    /// Does this team fly drones (its UGVs are drone-guided)?
+    pub fn has_uavs(self) -> bool {
+        self.ugv_controller == UgvController::DroneGuided
+    }
+
+    /// One robot of each kind at most: the study's own teams.
+    pub fn is_single(self) -> bool {
+        self.uavs <= 1 && self.ugvs == 1
+    }
+
+    /// Robots in the team.
+    pub fn robots(self) -> usize {
+        usize::from(self.uavs) + usize::from(self.ugvs)
+    }
+
+    /// `Err((field, message))` naming the first bad part (`team.uavs`, `team.ugvs`,
+    /// `team.ugv_controller`).
+    pub fn check(self) -> Result<(), (String, String)> {
+        if self.uavs > MAX_UAVS {
+            return Err(("team.uavs".into(), format!("must be 0–{MAX_UAVS}")));
+        }
+        if !(1..=MAX_UGVS).contains(&self.ugvs) {
+            return Err(("team.ugvs".into(), format!("must be 1–{MAX_UGVS}")));
+        }
+        match (self.ugv_controller, self.uavs) {
+            (UgvController::DroneGuided, 0) => Err((
+                "team.ugv_controller".into(),
+                "drone_guided needs at least one UAV (use slam for ground robots alone)".into(),
+            )),
+            (UgvController::Slam, k) if k > 0 => Err((
+                "team.ugv_controller".into(),
+                "slam is for ground robots alone (uavs: 0); with UAVs use drone_guided".into(),
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The team's name (`uav_ugv`, `slam_ugv`, `2uav_1ugv`, `slam_2ugv`; `invalid_team`
+    /// for a composition [`Team::check`] refuses).
+    pub fn as_str(self) -> &'static str {
+        if self.check().is_err() {
+            return "invalid_team";
+        }
+        TEAM_NAMES[usize::from(self.uavs)][usize::from(self.ugvs)]
+    }
+}
+
+impl std::fmt::Display for Team {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::str::FromStr for Team {
+    type Err = String;
+    /// A team name, `{k}uav_{m}ugv`, `slam_{m}ugv`, or `k+m` (drone-guided with UAVs).
+    fn from_str(s: &str) -> Result<Self, String> {
+        let bad = || {
+            format!(
+                "unknown team '{s}', expected uav_ugv, slam_ugv, a composition such as \
+                 2uav_1ugv or slam_2ugv, or k+m (0–{MAX_UAVS} UAVs + 1–{MAX_UGVS} UGVs)"
+            )
+        };
+        let digit = |d: &str| d.parse::<u8>().ok().filter(|_| d.len() == 1);
+        let team = if let Some((k, m)) = s.split_once('+') {
+            Team::new(digit(k).ok_or_else(bad)?, digit(m).ok_or_else(bad)?)
+        } else if let Some(m) = s.strip_prefix("slam_").and_then(|r| r.strip_suffix("ugv")) {
+            let m = if m.is_empty() { Some(1) } else { digit(m) };
+            Team::new(0, m.ok_or_else(bad)?)
+        } else if s == "uav_ugv" {
+            Team::UAV_UGV
+        } else {
+            let (k, m) = s
+                .strip_suffix("ugv")
+                .and_then(|r| r.split_once("uav_"))
+                .ok_or_else(bad)?;
+            let k = digit(k).filter(|&k| k > 0).ok_or_else(bad)?;
+            Team::new(k, digit(m).ok_or_else(bad)?)
+        };
+        team.check().map_err(|(f, m)| format!("{s}: {f} {m}"))?;
+        Ok(team)
+    }
+}
+
+impl Serialize for Team {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for Team {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Team;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a team name (uav_ugv, slam_ugv, 2uav_1ugv, …) or {\"uavs\", \"ugvs\", \"ugv_controller\"}",
+                )
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Team, E> {
+                v.parse().map_err(E::custom)
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Team, A::Error> {
+                use serde::de::Error;
+                let (mut uavs, mut ugvs, mut controller) = (None, None, None);
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "uavs" => uavs = Some(map.next_value::<u8>()?),
+                        "ugvs" => ugvs = Some(map.next_value::<u8>()?),
+                        "ugv_controller" => controller = Some(map.next_value::<UgvController>()?),
+                        other => {
+                            return Err(A::Error::unknown_field(
+                                other,
+                                &["uavs", "ugvs", "ugv_controller"],
+                            ));
+                        }
+                    }
+                }
+                let ugvs = ugvs.ok_or_else(|| A::Error::missing_field("ugvs"))?;
+                let uavs = uavs.ok_or_else(|| A::Error::missing_field("uavs"))?;
+                let mut team = Team::new(uavs, ugvs);
+                if let Some(c) = controller {
+                    team.ugv_controller = c;
+                }
+                Ok(team)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// UAV victim detector (SPEC §4).
@@ -106,7 +316,7 @@ macro_rules! snake_enum {
         }
     };
 }
-snake_enum!(Team { UavUgv => "uav_ugv", SlamUgv => "slam_ugv" });
+snake_enum!(UgvController { DroneGuided => "drone_guided", Slam => "slam" });
 snake_enum!(Detector { Frame => "frame", CenterPixel => "center_pixel", Supervisor => "supervisor" });
 snake_enum!(UgvStart { OnReport => "on_report", AfterSearch => "after_search" });
 snake_enum!(UgvPlanner { Reference => "reference", GridAstar => "grid_astar" });
@@ -175,12 +385,17 @@ pub struct MissionOptions {
     /// s; `None`: no timeout, as in the reference (which can hang on a detour point
     /// inside a rock). Default 8 s, an improvement: four times what 0.3 m takes.
     pub avoid_timeout_s: Option<f64>,
+    /// SLAM teams of several ground robots: each robot radios the victims it stores, and
+    /// a robot does not store (so does not revisit) a victim a teammate has reported
+    /// (`claims.rs`). Default on; off, each robot keeps to its own sightings. Read by no
+    /// team of one ground robot.
+    pub share_sightings: bool,
 }
 
 impl Default for MissionOptions {
     fn default() -> Self {
         Self {
-            team: Team::UavUgv,
+            team: Team::UAV_UGV,
             detector: Detector::Frame,
             ugv_start: UgvStart::OnReport,
             seed: 0,
@@ -193,6 +408,7 @@ impl Default for MissionOptions {
             visit_order: VisitOrder::Fifo,
             approach_limit_m: Some(DEFAULT_APPROACH_LIMIT_M),
             avoid_timeout_s: Some(DEFAULT_AVOID_TIMEOUT_S),
+            share_sightings: true,
         }
     }
 }
@@ -202,6 +418,9 @@ impl MissionOptions {
     /// `Err(MissionError::Option(field, message))` naming the first bad field.
     pub fn validate(&self) -> Result<(), MissionError> {
         let bad = |field: &str, msg: String| Err(MissionError::Option(field.into(), msg));
+        self.team
+            .check()
+            .map_err(|(f, m)| MissionError::Option(f, m))?;
         if !(self.time_limit_s.is_finite()
             && self.time_limit_s > 0.0
             && self.time_limit_s <= MAX_TIME_LIMIT_S)
@@ -276,9 +495,11 @@ pub fn benchmark_cases(team: Team) -> Vec<MissionOptions> {
         team,
         ..MissionOptions::default()
     };
-    let detectors: &[Detector] = match team {
-        Team::UavUgv => Detector::ALL,
-        Team::SlamUgv => &[Detector::Frame],
+    let slam = team.ugv_controller == UgvController::Slam;
+    let detectors: &[Detector] = if slam {
+        &[Detector::Frame]
+    } else {
+        Detector::ALL
     };
     let mut out: Vec<MissionOptions> = detectors
         .iter()
@@ -291,7 +512,7 @@ pub fn benchmark_cases(team: Team) -> Vec<MissionOptions> {
         ugv_planner: UgvPlanner::GridAstar,
         ..base.clone()
     });
-    if team == Team::SlamUgv {
+    if slam {
         out.push(MissionOptions {
             spotting: Spotting::Ranged,
             ..base.clone()
@@ -303,7 +524,7 @@ pub fn benchmark_cases(team: Team) -> Vec<MissionOptions> {
     });
     out.push(MissionOptions {
         ugv_planner: UgvPlanner::GridAstar,
-        spotting: if team == Team::SlamUgv {
+        spotting: if slam {
             Spotting::Ranged
         } else {
             Spotting::Reference

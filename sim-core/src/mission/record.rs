@@ -48,6 +48,56 @@ pub struct VictimSummary {
     /// SLAM team can store one victim twice: a known weakness of the study's robot).
     #[serde(default)]
     pub sightings: u32,
+    /// The ground robot that reached it (`ugv`, `ugv1`, …; teams of several robots only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reached_by: Option<String>,
+    /// Arrivals of drone-guided robots at it: each time a robot's controller reached a
+    /// target within 0.5 m of it (teams of several robots only; more than one is a
+    /// duplicate visit).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub visits: u32,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
+}
+
+/// What one robot of a team did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotSummary {
+    /// `uav`, `uav1`, … or `ugv`, `ugv1`, … (robot 0 of a kind has the bare name).
+    pub robot: String,
+    /// Path length, m.
+    pub path_m: f64,
+    /// UGVs: collision starts with rocks, boxes, walls (teammates are counted in
+    /// [`FleetSummary::robot_contacts`]); UAVs: 0.
+    pub collisions: u32,
+    /// UGVs: victims it reached first (SPEC §1); UAVs: victims it reported first.
+    pub victims: u32,
+    /// Seconds it had work: a UAV flying its strip; a drone-guided UGV with a target; a
+    /// SLAM UGV before it was done.
+    pub busy_s: f64,
+    /// Seconds without (waiting, or done), until the mission ended.
+    pub idle_s: f64,
+}
+
+/// What a team did as a team (every team records it; a team of one robot of each kind
+/// has no duplicates and no claims).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct FleetSummary {
+    /// The UAVs, then the UGVs, in id order.
+    pub robots: Vec<RobotSummary>,
+    /// Robot-seconds spent: robots × the time the mission took (to full rescue when it
+    /// succeeded, else until it stopped), a cost figure beside the time.
+    pub robot_seconds: f64,
+    /// Arrivals of a drone-guided UGV at a victim another UGV had already arrived at (a
+    /// lost claim or `DONE` message sends two robots to one victim).
+    pub duplicate_visits: u32,
+    /// Collision starts between two UGVs.
+    pub robot_contacts: u32,
+    /// The ground robots' own messages (claims, `DONE`, `FREE`, `SEEN`: see
+    /// `claims.rs`), a copy per receiver: `sent` copies, and what became of them.
+    pub peer_radio: RadioStats,
 }
 
 /// Radio counters.
@@ -102,8 +152,11 @@ pub struct MissionResult {
     /// victim's pixels): false positives.
     #[serde(default)]
     pub false_detections: u32,
-    /// Radio counters.
+    /// Radio counters (UAV reports; with several UGVs a copy per receiving UGV).
     pub radio: RadioStats,
+    /// Per robot and per team (absent in results stored before teams of several robots).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fleet: Option<FleetSummary>,
     /// Scenario name.
     pub scenario: String,
     /// Team.
@@ -200,6 +253,12 @@ pub struct Frame {
     /// Occupancy grid (`slam_ugv` only, every 10th frame).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grid: Option<GridFrame>,
+    /// UAVs 1, 2, … of a team of several (UAV 0 is `uav`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_uavs: Vec<UavFrame>,
+    /// UGVs 1, 2, … of a team of several (UGV 0 is `ugv`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_ugvs: Vec<UgvFrame>,
 }
 
 /// Something that happened during a mission.
@@ -224,6 +283,9 @@ pub enum Event {
         t: f64,
         /// The text, without the trailing NUL.
         text: String,
+        /// The sender (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
     },
     /// A radio message was received and accepted.
     MessageReceived {
@@ -231,6 +293,9 @@ pub enum Event {
         t: f64,
         /// The text.
         text: String,
+        /// The receiver (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
     },
     /// A radio message was received but rejected, or lost.
     MessageRejected {
@@ -238,6 +303,9 @@ pub enum Event {
         t: f64,
         /// The text (lossy UTF-8).
         text: String,
+        /// The receiver (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
     },
     /// The UGV came within 0.25 m of a victim the team had detected.
     VictimReached {
@@ -245,6 +313,9 @@ pub enum Event {
         t: f64,
         /// Scenario id.
         victim_id: String,
+        /// The ground robot (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
     },
     /// The UGV came within 0.25 m of a victim nobody had detected yet (counts for nothing).
     VictimPassedUndetected {
@@ -275,6 +346,18 @@ pub enum Event {
     Collision {
         /// Time, s.
         t: f64,
+        /// The ground robot (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
+    },
+    /// A drone-guided UGV arrived at a victim another had already arrived at.
+    DuplicateVisit {
+        /// Time, s.
+        t: f64,
+        /// Scenario id.
+        victim_id: String,
+        /// The robot that came second (or later).
+        robot: String,
     },
 }
 
@@ -301,7 +384,8 @@ impl Event {
             | Event::VictimPassedUndetected { t, .. }
             | Event::TargetAbandoned { t, .. }
             | Event::PhaseChanged { t, .. }
-            | Event::Collision { t } => *t,
+            | Event::DuplicateVisit { t, .. }
+            | Event::Collision { t, .. } => *t,
         }
     }
 }

@@ -1,13 +1,17 @@
-//! The two teams as agent types, each with its own step: [`DroneTeam`] (quadrotor search,
-//! detection, the channel-1 radio and the drone-guided UGV) and [`SlamTeam`] (the SLAM UGV
-//! with its front camera). A step is handed the world, the shared record ([`Shared`]: the
-//! victims' ground truth, tags, event log, noise) and the UGV's sensor readings.
+//! The two kinds of team as agent types, each with its own step: [`DroneTeam`] (k
+//! quadrotors searching their strips, detection, the channel-1 radio and m drone-guided
+//! UGVs that agree over the radio who goes where) and [`SlamTeam`] (m SLAM UGVs, each with
+//! its front camera, scanning their strips). A step is handed the world, the shared
+//! record ([`Shared`]: the victims' ground truth, tags, event log, noise) and the UGVs'
+//! poses and sensor readings. With one robot of each kind they are the study's two teams,
+//! step for step (the claims protocol runs only between two or more ground robots).
 
-use super::{Event, MissionOptions, RadioStats, Shared, UavFrame, UgvPlanner, noise};
+use super::{Event, MissionOptions, RadioStats, Shared, UavFrame, UgvPlanner, UgvStart, noise};
 use crate::camera::{DownCamera, FrontCamera};
+use crate::claims::{Allocator, Order, PEER_CHANNEL, PeerKind};
 use crate::detection::{Sighting, UavDetector};
 use crate::radio::{Delivery, RadioLink};
-use crate::scenario::Scenario;
+use crate::scenario::{Pose2, Pose3, Scenario};
 use crate::uav::{FlightController, FlightSensors};
 use crate::ugv::{
     DroneGuidedConfig, DroneGuidedController, FrontObstacleCheck, SlamConfig, SlamController,
@@ -17,11 +21,16 @@ use crate::world::{GroundPose, World};
 
 /// The team-specific parts of a frame.
 pub(super) struct FrameParts {
-    pub(super) uav: Option<UavFrame>,
-    pub(super) ugv_state: &'static str,
+    pub(super) uavs: Vec<UavFrame>,
+    pub(super) ugvs: Vec<UgvParts>,
+    pub(super) grid: Option<super::GridFrame>,
+}
+
+/// One UGV's controller-side frame parts.
+pub(super) struct UgvParts {
+    pub(super) state: &'static str,
     pub(super) target: Option<[f64; 2]>,
     pub(super) detour: Option<[f64; 2]>,
-    pub(super) grid: Option<super::GridFrame>,
 }
 
 /// The reactive check with the mission's avoidance timeout.
@@ -34,79 +43,232 @@ fn obstacle_check(options: &MissionOptions) -> FrontObstacleCheck {
     }
 }
 
-/// Quadrotor + drone-guided UGV (`uav_ugv`).
-pub(super) struct DroneTeam {
+/// The name of robot `i` of a kind (`uav`, `uav1`, …).
+pub(super) fn robot_name(kind: &str, i: usize) -> String {
+    if i == 0 {
+        kind.to_string()
+    } else {
+        format!("{kind}{i}")
+    }
+}
+
+/// The seed of robot `i`'s own random stream from the mission's: robot 0 keeps the
+/// mission's own, so a one-robot team draws exactly what it always drew.
+fn robot_seed(seed: u64, i: usize) -> u64 {
+    if i == 0 {
+        seed
+    } else {
+        seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(i as u64))
+    }
+}
+
+/// A message one ground robot broadcasts to the others.
+struct Broadcast {
+    from: usize,
+    at: [f64; 2],
+    bytes: Vec<u8>,
+}
+
+/// Deliver `from`'s broadcasts into every other robot's peer link.
+fn broadcast(
+    sh: &mut Shared,
+    t: f64,
+    step: u64,
+    out: &mut Vec<Broadcast>,
+    names: &[String],
+    peers: &mut [&mut RadioLink],
+) {
+    for b in out.drain(..) {
+        for (j, link) in peers.iter_mut().enumerate() {
+            if j != b.from {
+                link.send(step, &b.bytes, b.at, PEER_CHANNEL);
+            }
+        }
+        let text = b.bytes.strip_suffix(b"\0").unwrap_or(&b.bytes);
+        sh.events.push(Event::MessageSent {
+            t,
+            text: String::from_utf8_lossy(text).into_owned(),
+            robot: Some(names[b.from].clone()),
+        });
+    }
+}
+
+/// One quadrotor of a drone team.
+struct Uav {
     flight: FlightController,
     detector: UavDetector,
-    ugv: DroneGuidedController,
-    radio: RadioLink,
+    last: [f64; 3],
+    path_m: f64,
+    /// Its strip is flown.
+    done: bool,
+    /// Victims it reported first.
+    victims: u32,
+}
+
+/// One drone-guided ground robot.
+struct DroneUgv {
+    ctl: DroneGuidedController,
+    /// The UAVs' reports to this robot.
+    link: RadioLink,
+    /// Its teammates' messages to it (teams of several UGVs).
+    peer: RadioLink,
+    /// Who goes where (teams of several UGVs).
+    alloc: Option<Allocator>,
+    /// Arrivals of its controller seen so far.
+    arrivals: usize,
+}
+
+/// Quadrotors + drone-guided UGVs (`uav_ugv` and its larger compositions).
+pub(super) struct DroneTeam {
+    uavs: Vec<Uav>,
+    ugvs: Vec<DroneUgv>,
+    names: Vec<String>,
+    /// Reports and events carry robot names (a team of several robots).
+    named: bool,
+    start: UgvStart,
     /// This step's sightings (reused buffer).
     sightings: Vec<Sighting>,
-    /// This step's deliveries (reused buffer).
+    /// This step's deliveries (reused buffers).
     deliveries: Vec<Delivery>,
-    last_uav: [f64; 3],
-    uav_path_m: f64,
-    /// Arrivals of the UGV's controller seen so far, and the time of the last one.
-    arrivals: usize,
+    raw: Vec<Option<Vec<u8>>>,
+    outbox: Vec<Broadcast>,
+    /// The time of the last arrival of any UGV's controller.
     last_arrival_s: Option<f64>,
+    /// Per UGV arrival this step: the target it reached.
+    arrived_at: Vec<Option<[f64; 2]>>,
 }
 
 impl DroneTeam {
-    pub(super) fn new(scenario: &Scenario, options: &MissionOptions, truth: Vec<[f64; 2]>) -> Self {
+    pub(super) fn new(
+        scenario: &Scenario,
+        options: &MissionOptions,
+        truth: &[[f64; 2]],
+        uav_starts: &[Pose3],
+        ugv_starts: &[Pose2],
+    ) -> Self {
         let config = DroneGuidedConfig {
             obstacle: obstacle_check(options),
             visit_order: options.visit_order,
             ..DroneGuidedConfig::default()
         };
-        let mut ugv = DroneGuidedController::with_config(options.ugv_start, config);
-        if options.ugv_planner == UgvPlanner::GridAstar {
-            ugv = ugv.with_planner(scenario.arena.bounds());
-        }
+        let several = ugv_starts.len() > 1;
+        let paths = if uav_starts.len() == 1 {
+            vec![scenario.uav_path()]
+        } else {
+            crate::scenario::fleet::uav_paths(scenario, uav_starts)
+        };
+        let uavs = uav_starts
+            .iter()
+            .zip(paths)
+            .map(|(start, path)| Uav {
+                done: path.is_empty(),
+                flight: FlightController::new(path, start.position),
+                detector: UavDetector::new(options.detector, truth.to_vec()),
+                last: start.position,
+                path_m: 0.0,
+                victims: 0,
+            })
+            .collect();
+        let ugvs = (0..ugv_starts.len())
+            .map(|i| {
+                let mut ctl = DroneGuidedController::with_config(options.ugv_start, config);
+                if options.ugv_planner == UgvPlanner::GridAstar {
+                    ctl = ctl.with_planner(scenario.arena.bounds());
+                }
+                let seed = robot_seed(options.seed, i);
+                DroneUgv {
+                    ctl,
+                    link: RadioLink::new(&options.radio, seed),
+                    peer: RadioLink::new(&options.radio, seed ^ 0x7065_6572_0000_0003)
+                        .listening_on(PEER_CHANNEL),
+                    alloc: several.then(|| Allocator::new(i as u8, options.visit_order)),
+                    arrivals: 0,
+                }
+            })
+            .collect();
         Self {
-            flight: FlightController::new(scenario.uav_path(), scenario.uav_start.position),
-            detector: UavDetector::new(options.detector, truth),
-            ugv,
-            radio: RadioLink::new(&options.radio, options.seed),
+            uavs,
+            ugvs,
+            names: (0..ugv_starts.len())
+                .map(|i| robot_name("ugv", i))
+                .collect(),
+            named: uav_starts.len() > 1 || several,
+            start: options.ugv_start,
             sightings: Vec::with_capacity(8),
             deliveries: Vec::with_capacity(8),
-            last_uav: scenario.uav_start.position,
-            uav_path_m: 0.0,
-            arrivals: 0,
+            raw: Vec::with_capacity(8),
+            outbox: Vec::new(),
             last_arrival_s: None,
+            arrived_at: vec![None; ugv_starts.len()],
         }
     }
 
-    /// One step: fly and look, report over the radio, deliver, drive the UGV.
+    /// One step: fly and look, report over the radio, deliver, allocate, drive the UGVs.
     pub(super) fn step(
         &mut self,
         sh: &mut Shared,
         world: &mut World,
         t: f64,
         step: u64,
-        pose: GroundPose,
-        sensors: UgvSensors,
+        poses: &[GroundPose],
+        sensors: &[UgvSensors],
     ) {
-        self.fly_and_report(sh, world, t, step);
-        self.deliver(sh, t, step, pose.position);
-        let cmd = self.ugv.step(&sensors);
-        if let Some((target, why)) = self.ugv.take_abandoned() {
-            sh.events.push(Event::TargetAbandoned {
-                t,
-                target,
-                reason: why.into(),
-            });
+        for i in 0..self.uavs.len() {
+            self.fly_and_report(sh, world, t, step, i);
         }
-        if self.ugv.targets_reached() > self.arrivals {
-            self.arrivals = self.ugv.targets_reached();
-            self.last_arrival_s = Some(t);
+        let search_over = sh.search_time_s.is_some();
+        for (i, (pose, sensors)) in poses.iter().zip(sensors).enumerate() {
+            self.deliver(sh, t, step, i, pose.position);
+            let g = &mut self.ugvs[i];
+            if let Some(alloc) = &mut g.alloc {
+                let free = g.ctl.is_idle() && g.ctl.queued() == 0;
+                let may_leave = self.start == UgvStart::OnReport || search_over;
+                match alloc.step(step, sensors.position, free, may_leave) {
+                    Order::Carry => {}
+                    Order::Go([x, y]) => g.ctl.receive(x, y),
+                    Order::Drop => g.ctl.cancel_target(),
+                }
+            }
+            let before = g.ctl.target();
+            let cmd = g.ctl.step(sensors);
+            if let Some((target, why)) = g.ctl.take_abandoned() {
+                sh.events.push(Event::TargetAbandoned {
+                    t,
+                    target,
+                    reason: why.into(),
+                });
+            }
+            self.arrived_at[i] = None;
+            if g.ctl.targets_reached() > g.arrivals {
+                g.arrivals = g.ctl.targets_reached();
+                self.last_arrival_s = Some(t);
+                self.arrived_at[i] = before;
+                if let Some(alloc) = &mut g.alloc {
+                    alloc.arrived();
+                }
+            }
+            if let Some(alloc) = &mut g.alloc {
+                self.outbox.extend(alloc.outbox().map(|bytes| Broadcast {
+                    from: i,
+                    at: pose.position,
+                    bytes,
+                }));
+            }
+            world.drive_ugv_of(i, cmd.left, cmd.right);
         }
-        world.drive_ugv(cmd.left, cmd.right);
+        if !self.outbox.is_empty() {
+            let mut peers: Vec<&mut RadioLink> =
+                self.ugvs.iter_mut().map(|g| &mut g.peer).collect();
+            broadcast(sh, t, step, &mut self.outbox, &self.names, &mut peers);
+        }
     }
 
-    /// The UAV's sensors, camera and detector, its reports over the radio, and its flight
-    /// controller's wrench.
-    fn fly_and_report(&mut self, sh: &mut Shared, world: &mut World, t: f64, step: u64) {
-        let st = world.uav_state().expect("uav_ugv has a UAV");
+    /// UAV `i`'s sensors, camera and detector, its reports over the radio to every UGV,
+    /// and its flight controller's wrench.
+    fn fly_and_report(&mut self, sh: &mut Shared, world: &mut World, t: f64, step: u64, i: usize) {
+        let Some(st) = world.uav_state_of(i) else {
+            return;
+        };
         let (roll, pitch, yaw) = st.rotation.euler_angles();
         let mut fs = FlightSensors {
             position: st.position.into(),
@@ -124,118 +286,225 @@ impl DroneTeam {
                 *r += sh.gauss(noise::UAV_GYRO);
             }
         }
+        let uav = &mut self.uavs[i];
         // Camera (ground-truth pose: the gimbal is mechanically stabilised).
         let cam = crate::camera::down_camera_pose(&st.position, yaw);
         self.sightings.clear();
-        self.detector
+        uav.detector
             .update(&cam, &sh.render_scene(world), &mut self.sightings);
         for s in &self.sightings {
             sh.tagged[s.victim] = true;
             let Some(p) = s.report else { continue };
+            if sh.tracks[s.victim].detected_at_s.is_none() {
+                uav.victims += 1;
+            }
             sh.detect(t, "uav", Some(s.victim), p);
             let msg = crate::radio::format_message(p[0], p[1]);
-            self.radio.send(
-                step,
-                &msg,
-                [st.position.x, st.position.y],
-                crate::radio::RECEIVER_CHANNEL,
-            );
+            for g in &mut self.ugvs {
+                g.link.send(
+                    step,
+                    &msg,
+                    [st.position.x, st.position.y],
+                    crate::radio::RECEIVER_CHANNEL,
+                );
+            }
             let text = msg.strip_suffix(b"\0").unwrap_or(&msg);
             sh.events.push(Event::MessageSent {
                 t,
                 text: String::from_utf8_lossy(text).into_owned(),
+                robot: self.named.then(|| robot_name("uav", i)),
             });
         }
-        let (f, tq, finished) = self.flight.step(&fs);
-        if finished && sh.search_time_s.is_none() {
-            sh.search_time_s = Some(t);
-            self.ugv.search_finished();
+        let (f, tq, finished) = uav.flight.step(&fs);
+        if finished {
+            uav.done = true;
         }
-        world.apply_uav_wrench(f, tq);
+        if sh.search_time_s.is_none() && self.uavs.iter().all(|u| u.done) {
+            sh.search_time_s = Some(t);
+            for g in &mut self.ugvs {
+                g.ctl.search_finished();
+            }
+        }
+        world.apply_uav_wrench_of(i, f, tq);
     }
 
-    /// Radio deliveries to the UGV at `ugv`.
-    fn deliver(&mut self, sh: &mut Shared, t: f64, step: u64, ugv: [f64; 2]) {
+    /// Radio deliveries to UGV `i` at `at`: the UAVs' reports, then its teammates'
+    /// messages.
+    fn deliver(&mut self, sh: &mut Shared, t: f64, step: u64, i: usize, at: [f64; 2]) {
+        let robot = self.named.then(|| self.names[i].clone());
+        let g = &mut self.ugvs[i];
         self.deliveries.clear();
-        self.radio.deliver(step, ugv, &mut self.deliveries);
+        g.link.deliver(step, at, &mut self.deliveries);
         for d in self.deliveries.drain(..) {
             match d {
                 Delivery::Accepted { x, y, text } => {
-                    self.ugv.receive(x, y);
-                    sh.events.push(Event::MessageReceived { t, text });
+                    match &mut g.alloc {
+                        Some(alloc) => alloc.report([x, y]),
+                        None => g.ctl.receive(x, y),
+                    }
+                    sh.events.push(Event::MessageReceived {
+                        t,
+                        text,
+                        robot: robot.clone(),
+                    });
                 }
-                Delivery::Rejected { text } => sh.events.push(Event::MessageRejected { t, text }),
+                Delivery::Rejected { text } => sh.events.push(Event::MessageRejected {
+                    t,
+                    text,
+                    robot: robot.clone(),
+                }),
                 Delivery::Dropped => sh.events.push(Event::MessageRejected {
                     t,
                     text: "(lost)".into(),
+                    robot: robot.clone(),
                 }),
             }
         }
-    }
-
-    /// After rapier's step: the UAV's path length.
-    pub(super) fn record(&mut self, world: &World) {
-        if let Some(st) = world.uav_state() {
-            let p: [f64; 3] = st.position.into();
-            self.uav_path_m += ((p[0] - self.last_uav[0]).powi(2)
-                + (p[1] - self.last_uav[1]).powi(2)
-                + (p[2] - self.last_uav[2]).powi(2))
-            .sqrt();
-            self.last_uav = p;
+        let Some(alloc) = &mut g.alloc else { return };
+        self.raw.clear();
+        g.peer.deliver_raw(step, at, &mut self.raw);
+        for d in self.raw.drain(..) {
+            let text = match &d {
+                Some(bytes) => {
+                    if let Some(m) = crate::claims::parse_peer(bytes) {
+                        alloc.hear(&m, step);
+                    }
+                    let body = bytes.strip_suffix(b"\0").unwrap_or(bytes);
+                    sh.events.push(Event::MessageReceived {
+                        t,
+                        text: String::from_utf8_lossy(body).into_owned(),
+                        robot: robot.clone(),
+                    });
+                    continue;
+                }
+                None => "(lost)".to_string(),
+            };
+            sh.events.push(Event::MessageRejected {
+                t,
+                text,
+                robot: robot.clone(),
+            });
         }
     }
 
-    /// `Some(controller_done_s)` once the UGV's controller is done for good: the search is
-    /// over, nothing is in flight and the UGV is idle with nothing queued. Its end point is
-    /// then its arrival at the last coordinate it received (`None` if it received none).
+    /// After rapier's step: the UAVs' path lengths.
+    pub(super) fn record(&mut self, world: &World) {
+        for (i, uav) in self.uavs.iter_mut().enumerate() {
+            if let Some(st) = world.uav_state_of(i) {
+                let p: [f64; 3] = st.position.into();
+                uav.path_m += ((p[0] - uav.last[0]).powi(2)
+                    + (p[1] - uav.last[1]).powi(2)
+                    + (p[2] - uav.last[2]).powi(2))
+                .sqrt();
+                uav.last = p;
+            }
+        }
+    }
+
+    /// `Some(controller_done_s)` once the UGVs' controllers are done for good: the search
+    /// is over, nothing is in flight and every UGV is idle with nothing queued and nothing
+    /// left to claim. Its end point is then the last arrival of any of them at a coordinate
+    /// it received (`None` if none ever arrived).
     pub(super) fn controller_done(&self, sh: &Shared) -> Option<Option<f64>> {
         let done = sh.search_time_s.is_some()
-            && self.radio.in_flight() == 0
-            && self.ugv.is_idle()
-            && self.ugv.queued() == 0;
+            && self.ugvs.iter().all(|g| {
+                g.link.in_flight() == 0
+                    && g.peer.in_flight() == 0
+                    && g.ctl.is_idle()
+                    && g.ctl.queued() == 0
+                    && g.alloc.as_ref().is_none_or(Allocator::settled)
+            });
         done.then_some(self.last_arrival_s)
     }
 
-    pub(super) fn uav_state_name(&self) -> &'static str {
-        self.flight.follower.state_name()
+    /// The target UGV `i`'s controller reached this step, if it reached one.
+    pub(super) fn arrival(&self, i: usize) -> Option<[f64; 2]> {
+        self.arrived_at[i]
     }
 
-    pub(super) fn ugv_state_name(&self) -> &'static str {
-        self.ugv.state_name()
+    pub(super) fn uav_state_name(&self, i: usize) -> &'static str {
+        self.uavs[i].flight.follower.state_name()
     }
 
-    pub(super) fn radio_stats(&self) -> RadioStats {
-        self.radio.stats().clone()
+    pub(super) fn ugv_state_name(&self, i: usize) -> &'static str {
+        self.ugvs[i].ctl.state_name()
+    }
+
+    /// UAV `i` is flying its strip.
+    pub(super) fn uav_busy(&self, i: usize) -> bool {
+        !self.uavs[i].done
+    }
+
+    /// UGV `i` has a target.
+    pub(super) fn ugv_busy(&self, i: usize) -> bool {
+        self.ugvs[i].ctl.target().is_some()
+    }
+
+    /// Victims UAV `i` reported first, and its path length, m.
+    pub(super) fn uav_figures(&self, i: usize) -> (u32, f64) {
+        (self.uavs[i].victims, self.uavs[i].path_m)
+    }
+
+    /// The UAV reports' counters (summed over the receiving UGVs) and the ground robots'
+    /// own.
+    pub(super) fn radio_stats(&self) -> (RadioStats, RadioStats) {
+        let mut reports = RadioStats::default();
+        let mut peers = RadioStats::default();
+        for g in &self.ugvs {
+            add(&mut reports, g.link.stats());
+            add(&mut peers, g.peer.stats());
+        }
+        (reports, peers)
     }
 
     pub(super) fn uav_path_m(&self) -> f64 {
-        self.uav_path_m
+        self.uavs.iter().map(|u| u.path_m).sum()
     }
 
     pub(super) fn frame_parts(&self, world: &World) -> FrameParts {
-        let camera: &DownCamera = self.detector.camera();
-        let uav = world.uav_state().map(|st| {
-            let (r, p, y) = st.rotation.euler_angles();
-            UavFrame {
-                position: st.position.into(),
-                rpy: [r, p, y],
-                waypoint: self.flight.follower.index(),
-                state: self.flight.follower.state_name().into(),
-                footprint_half: camera.footprint_half(st.position.z.max(0.0)),
-            }
-        });
+        let uavs = self
+            .uavs
+            .iter()
+            .enumerate()
+            .filter_map(|(i, uav)| {
+                let camera: &DownCamera = uav.detector.camera();
+                world.uav_state_of(i).map(|st| {
+                    let (r, p, y) = st.rotation.euler_angles();
+                    UavFrame {
+                        position: st.position.into(),
+                        rpy: [r, p, y],
+                        waypoint: uav.flight.follower.index(),
+                        state: uav.flight.follower.state_name().into(),
+                        footprint_half: camera.footprint_half(st.position.z.max(0.0)),
+                    }
+                })
+            })
+            .collect();
         FrameParts {
-            uav,
-            ugv_state: self.ugv.state_name(),
-            target: self.ugv.target(),
-            detour: self.ugv.detour(),
+            uavs,
+            ugvs: self
+                .ugvs
+                .iter()
+                .map(|g| UgvParts {
+                    state: g.ctl.state_name(),
+                    target: g.ctl.target(),
+                    detour: g.ctl.detour(),
+                })
+                .collect(),
             grid: None,
         }
     }
 }
 
-/// The SLAM UGV alone (`slam_ugv`).
-pub(super) struct SlamTeam {
+fn add(sum: &mut RadioStats, s: &RadioStats) {
+    sum.sent += s.sent;
+    sum.received += s.received;
+    sum.rejected += s.rejected;
+    sum.dropped += s.dropped;
+}
+
+/// One SLAM ground robot.
+struct SlamUgv {
     slam: SlamController,
     camera: FrontCamera,
     /// Stored victims already recorded as detections.
@@ -245,16 +514,28 @@ pub(super) struct SlamTeam {
     camera_cache: Option<(GroundPose, Option<usize>)>,
     /// The victim in the window when the controller last began a spotting stop.
     sighting: Option<usize>,
-    /// When the controller was done.
-    done_at: Option<f64>,
     /// `spotting: ranged`: the last ranged estimate and the victim it was of. The victims
     /// do not move, so while the same victim fills the window its estimate is reused; it
     /// is computed afresh for a new victim and at the end of a spotting stop.
     ranged: Option<(usize, Option<[f64; 2]>)>,
+    /// Its teammates' `SEEN` messages (teams of several sharing sightings).
+    peer: RadioLink,
+}
+
+/// SLAM UGVs alone (`slam_ugv` and its larger compositions).
+pub(super) struct SlamTeam {
+    ugvs: Vec<SlamUgv>,
+    names: Vec<String>,
+    /// Share sightings over the radio (several robots and `share_sightings`).
+    share: bool,
+    /// When every controller was done.
+    done_at: Option<f64>,
+    raw: Vec<Option<Vec<u8>>>,
+    outbox: Vec<Broadcast>,
 }
 
 impl SlamTeam {
-    pub(super) fn new(scenario: &Scenario, options: &MissionOptions) -> Self {
+    pub(super) fn new(scenario: &Scenario, options: &MissionOptions, starts: &[Pose2]) -> Self {
         let config = SlamConfig {
             approach_max_distance: options.approach_limit_m,
             spotting: options.spotting,
@@ -262,104 +543,205 @@ impl SlamTeam {
             obstacle: obstacle_check(options),
             ..SlamConfig::default()
         };
-        let mut slam = SlamController::with_config(
-            &scenario.ugv_scan_path(),
-            crate::mapping::OccupancyGrid::for_arena(&scenario.arena),
-            options.seed,
-            config,
-        );
-        if options.ugv_planner == UgvPlanner::GridAstar {
-            slam = slam.with_planner(scenario.arena.bounds());
-        }
+        let paths = crate::scenario::fleet::ugv_scan_paths(scenario, starts);
+        let ugvs = paths
+            .iter()
+            .enumerate()
+            .map(|(i, path)| {
+                let seed = robot_seed(options.seed, i);
+                let mut slam = SlamController::with_config(
+                    path,
+                    crate::mapping::OccupancyGrid::for_arena(&scenario.arena),
+                    seed,
+                    config,
+                );
+                if options.ugv_planner == UgvPlanner::GridAstar {
+                    slam = slam.with_planner(scenario.arena.bounds());
+                }
+                SlamUgv {
+                    slam,
+                    camera: FrontCamera::new(),
+                    stored_seen: 0,
+                    camera_cache: None,
+                    sighting: None,
+                    ranged: None,
+                    peer: RadioLink::new(&options.radio, seed ^ 0x7065_6572_0000_0003)
+                        .listening_on(PEER_CHANNEL),
+                }
+            })
+            .collect();
         Self {
-            slam,
-            camera: FrontCamera::new(),
-            stored_seen: 0,
-            camera_cache: None,
-            sighting: None,
+            ugvs,
+            names: (0..starts.len()).map(|i| robot_name("ugv", i)).collect(),
+            share: starts.len() > 1 && options.share_sightings,
             done_at: None,
-            ranged: None,
+            raw: Vec::new(),
+            outbox: Vec::new(),
         }
     }
 
-    /// One step: the front camera looks, the controller steps, new stored victims are
-    /// recorded as detections attributed to the victim seen at their sighting.
+    /// One step of every robot: its teammates' sightings arrive, the front camera looks,
+    /// the controller steps, new stored victims are recorded as detections attributed to
+    /// the victim seen at their sighting (and radioed when sharing).
     pub(super) fn step(
         &mut self,
         sh: &mut Shared,
         world: &mut World,
         t: f64,
+        step: u64,
+        poses: &[GroundPose],
+        sensors: &[UgvSensors],
+    ) {
+        for (i, (&pose, &sensors)) in poses.iter().zip(sensors).enumerate() {
+            if self.share {
+                self.hear(sh, t, step, i, pose.position);
+            }
+            self.step_one(sh, world, t, step, i, pose, sensors);
+        }
+        if sh.search_time_s.is_none() && self.ugvs.iter().all(|g| g.slam.scan_finished()) {
+            sh.search_time_s = Some(t);
+        }
+        if !self.outbox.is_empty() {
+            let mut peers: Vec<&mut RadioLink> =
+                self.ugvs.iter_mut().map(|g| &mut g.peer).collect();
+            broadcast(sh, t, step, &mut self.outbox, &self.names, &mut peers);
+        }
+    }
+
+    fn hear(&mut self, sh: &mut Shared, t: f64, step: u64, i: usize, at: [f64; 2]) {
+        let g = &mut self.ugvs[i];
+        self.raw.clear();
+        g.peer.deliver_raw(step, at, &mut self.raw);
+        for d in self.raw.drain(..) {
+            let robot = Some(self.names[i].clone());
+            match d {
+                Some(bytes) => {
+                    if let Some(m) = crate::claims::parse_peer(&bytes)
+                        && m.kind == PeerKind::Seen
+                    {
+                        g.slam.add_shared(m.at);
+                    }
+                    let body = bytes.strip_suffix(b"\0").unwrap_or(&bytes);
+                    sh.events.push(Event::MessageReceived {
+                        t,
+                        text: String::from_utf8_lossy(body).into_owned(),
+                        robot,
+                    });
+                }
+                None => sh.events.push(Event::MessageRejected {
+                    t,
+                    text: "(lost)".into(),
+                    robot,
+                }),
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn step_one(
+        &mut self,
+        sh: &mut Shared,
+        world: &mut World,
+        t: f64,
+        _step: u64,
+        i: usize,
         pose: GroundPose,
         mut sensors: UgvSensors,
     ) {
-        let owner = match self.camera_cache {
+        let g = &mut self.ugvs[i];
+        let owner = match g.camera_cache {
             Some((p, owner)) if p == pose => owner,
             _ => {
-                let cam = self.camera.pose(pose.position, pose.heading);
-                let owner = self.camera.look(&cam, &sh.render_scene(world));
-                self.camera_cache = Some((pose, owner));
+                let cam = g.camera.pose(pose.position, pose.heading);
+                let owner = g.camera.look(&cam, &sh.render_scene(world));
+                g.camera_cache = Some((pose, owner));
                 owner
             }
         };
         sensors.camera_green = owner.is_some();
         if let (crate::mission::Spotting::Ranged, Some(victim)) = (sh.options.spotting, owner)
-            && self.slam.wants_estimate()
+            && g.slam.wants_estimate()
         {
-            sensors.camera_estimate = match self.ranged {
-                Some((v, estimate)) if v == victim && !self.slam.spotting() => estimate,
+            sensors.camera_estimate = match g.ranged {
+                Some((v, estimate)) if v == victim && !g.slam.spotting() => estimate,
                 _ => {
-                    let cam = self.camera.pose(pose.position, pose.heading);
-                    let estimate =
-                        self.camera
-                            .ranged_estimate(&cam, &sh.render_scene(world), victim);
-                    self.ranged = Some((victim, estimate));
+                    let cam = g.camera.pose(pose.position, pose.heading);
+                    let estimate = g
+                        .camera
+                        .ranged_estimate(&cam, &sh.render_scene(world), victim);
+                    g.ranged = Some((victim, estimate));
                     estimate
                 }
             };
         }
-        let was_spotting = self.slam.spotting();
-        let cmd = self.slam.step(&sensors);
-        if !was_spotting && self.slam.spotting() {
-            self.sighting = owner;
+        let was_spotting = g.slam.spotting();
+        let cmd = g.slam.step(&sensors);
+        if !was_spotting && g.slam.spotting() {
+            g.sighting = owner;
         }
-        world.drive_ugv(cmd.left, cmd.right);
-        if let Some((target, why)) = self.slam.take_abandoned() {
+        world.drive_ugv_of(i, cmd.left, cmd.right);
+        if let Some((target, why)) = g.slam.take_abandoned() {
             sh.events.push(Event::TargetAbandoned {
                 t,
                 target,
                 reason: why.into(),
             });
         }
-        let stored = self.slam.stored_victims();
-        while self.stored_seen < stored.len() {
-            let p = stored[self.stored_seen].estimate;
-            self.stored_seen += 1;
-            sh.detect(t, "ugv", self.sighting, p);
-        }
-        if self.slam.scan_finished() && sh.search_time_s.is_none() {
-            sh.search_time_s = Some(t);
+        let stored = g.slam.stored_victims();
+        while g.stored_seen < stored.len() {
+            let p = stored[g.stored_seen].estimate;
+            g.stored_seen += 1;
+            sh.detect(t, "ugv", g.sighting, p);
+            if self.share {
+                self.outbox.push(Broadcast {
+                    from: i,
+                    at: pose.position,
+                    bytes: crate::claims::format_peer(PeerKind::Seen, i as u8, p),
+                });
+            }
         }
     }
 
-    /// `Some(controller_done_s)` once the SLAM controller is done.
+    /// `Some(controller_done_s)` once every SLAM controller is done.
     pub(super) fn controller_done(&mut self, t: f64) -> Option<Option<f64>> {
-        if self.slam.done() {
+        if self.ugvs.iter().all(|g| g.slam.done()) {
             self.done_at.get_or_insert(t);
         }
         self.done_at.map(Some)
     }
 
-    pub(super) fn ugv_state_name(&self) -> &'static str {
-        self.slam.state_name()
+    pub(super) fn ugv_state_name(&self, i: usize) -> &'static str {
+        self.ugvs[i].slam.state_name()
+    }
+
+    /// UGV `i` is not done yet.
+    pub(super) fn ugv_busy(&self, i: usize) -> bool {
+        !self.ugvs[i].slam.done()
+    }
+
+    /// The ground robots' own messages' counters.
+    pub(super) fn peer_stats(&self) -> RadioStats {
+        let mut peers = RadioStats::default();
+        for g in &self.ugvs {
+            add(&mut peers, g.peer.stats());
+        }
+        peers
     }
 
     pub(super) fn frame_parts(&self, with_grid: bool) -> FrameParts {
         FrameParts {
-            uav: None,
-            ugv_state: self.slam.state_name(),
-            target: self.slam.target(),
-            detour: self.slam.detour(),
-            grid: with_grid.then(|| self.slam.grid().to_frame()),
+            uavs: Vec::new(),
+            ugvs: self
+                .ugvs
+                .iter()
+                .map(|g| UgvParts {
+                    state: g.slam.state_name(),
+                    target: g.slam.target(),
+                    detour: g.slam.detour(),
+                })
+                .collect(),
+            // The map of robot 0 (each robot keeps its own).
+            grid: with_grid.then(|| self.ugvs[0].slam.grid().to_frame()),
         }
     }
 }

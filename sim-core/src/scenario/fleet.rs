@@ -23,8 +23,8 @@
 //! beside it ([`start_poses`]): the first free spot, searching rings of
 //! [`UAV_SPACING`] / [`UGV_SPACING`] around the first robot at 45° steps (starting to its
 //! left), that lies on the floor a body's reach from the walls, outside every rock's and
-//! box's footprint by that reach, and at least the spacing from every robot already
-//! placed. A UAV placed on the take-off pad starts at the first UAV's height; one placed
+//! box's footprint by that reach, at least [`VICTIM_CLEARANCE`] from every victim, and at
+//! least the spacing from every robot already placed. A UAV placed on the take-off pad starts at the first UAV's height; one placed
 //! beside it starts on the floor.
 
 use super::{Obstacle, Pose2, Pose3, Scenario, in_rock_footprint};
@@ -37,6 +37,10 @@ pub const UAV_SPACING: f64 = 0.45;
 pub const UGV_SPACING: f64 = 0.25;
 /// Height of a UAV resting on the floor, m (its body's underside at the floor).
 pub const UAV_FLOOR_Z: f64 = 0.066;
+/// Least plan distance from a further robot's start to any victim, m: nobody sets a
+/// robot down on a victim (a UGV there would pass it undetected at once, a UAV's camera
+/// would look at it from a hand's breadth all through its climb).
+pub const VICTIM_CLEARANCE: f64 = 1.0;
 /// Rings searched for a free start spot.
 const RINGS: usize = 12;
 
@@ -195,11 +199,39 @@ pub fn uav_paths(scenario: &Scenario, starts: &[Pose3]) -> Vec<Vec<[f64; 3]>> {
         .collect()
 }
 
+/// The SLAM scan paths of `starts.len()` ground robots over `scenario`: one robot scans
+/// the scenario's own path; several split its lanes into strips as the UAVs do
+/// ([`split_strips`]) and each drives from its start to the nearer end of its strip and
+/// scans every lane of it (no return leg: a ground robot's scan ends where it ends). A
+/// robot beyond the number of lanes gets an empty path (it is done at once).
+pub fn ugv_scan_paths(scenario: &Scenario, starts: &[Pose2]) -> Vec<Vec<[f64; 2]>> {
+    let single = scenario.ugv_scan_path();
+    if starts.len() <= 1 {
+        return vec![single; starts.len()];
+    }
+    let flat: Vec<[f64; 3]> = single.iter().map(|p| [p[0], p[1], 0.0]).collect();
+    let lanes = coverage_lanes(&flat);
+    let strips = split_strips(&lanes, starts.len());
+    (0..starts.len())
+        .map(|i| match strips.get(i) {
+            Some(r) => {
+                let mut path = strip_path(&lanes[r.clone()], starts[i].position, 0.0, 0.0);
+                path.pop();
+                path.into_iter().map(|p| [p[0], p[1]]).collect()
+            }
+            None => Vec::new(),
+        })
+        .collect()
+}
+
 /// Is `p` a free spot for a body of plan reach `reach`: on the floor `reach` from the
 /// walls and `reach` outside every obstacle's footprint?
 fn free_spot(scenario: &Scenario, p: [f64; 2], reach: f64) -> bool {
     let [x0, x1, y0, y1] = scenario.arena.bounds();
     if p[0] < x0 + reach || p[0] > x1 - reach || p[1] < y0 + reach || p[1] > y1 - reach {
+        return false;
+    }
+    if !clear_of_victims(scenario, p) {
         return false;
     }
     // The spot and eight points on its reach circle.
@@ -279,7 +311,9 @@ pub fn start_poses(
             let reach = 0.5 * UAV_SPACING;
             clear(&taken, p, UAV_SPACING)
                 && (free_spot(scenario, p, reach)
-                    || (on_pad(scenario, p) && in_floor(scenario, p, reach)))
+                    || (on_pad(scenario, p)
+                        && in_floor(scenario, p, reach)
+                        && clear_of_victims(scenario, p)))
         })?;
         taken.push((spot, UAV_SPACING));
         let z = if on_pad(scenario, spot) {
@@ -303,6 +337,14 @@ pub fn start_poses(
         });
     }
     Some((uav_poses, ugv_poses))
+}
+
+/// Is `p` at least [`VICTIM_CLEARANCE`] from every victim?
+fn clear_of_victims(scenario: &Scenario, p: [f64; 2]) -> bool {
+    scenario
+        .victims
+        .iter()
+        .all(|v| (v.position[0] - p[0]).hypot(v.position[1] - p[1]) >= VICTIM_CLEARANCE)
 }
 
 /// Is `p` over the take-off pad (a box named `takeoff_pad`)?
@@ -400,6 +442,45 @@ mod tests {
                         s.name
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_scan_strips_of_m_ugvs_cover_every_lane_exactly_once() {
+        for s in scenarios() {
+            let flat: Vec<[f64; 3]> = s
+                .ugv_scan_path()
+                .iter()
+                .map(|p| [p[0], p[1], 0.0])
+                .collect();
+            let lanes = coverage_lanes(&flat);
+            for m in 1..=4 {
+                let (_, ugvs) = start_poses(&s, 0, m).expect("room");
+                let paths = ugv_scan_paths(&s, &ugvs);
+                assert_eq!(paths.len(), m);
+                if m == 1 {
+                    assert_eq!(paths[0], s.ugv_scan_path());
+                    continue;
+                }
+                let mut flown = 0;
+                for l in &lanes {
+                    let hits: usize = paths
+                        .iter()
+                        .map(|p| {
+                            p.windows(2)
+                                .filter(|w| {
+                                    let (a, b) = ([w[0][0], w[0][1], 0.0], [w[1][0], w[1][1], 0.0]);
+                                    (dist(a, l.a) < 1e-9 && dist(b, l.b) < 1e-9)
+                                        || (dist(a, l.b) < 1e-9 && dist(b, l.a) < 1e-9)
+                                })
+                                .count()
+                        })
+                        .sum();
+                    assert_eq!(hits, 1, "{} m={m}: lane {l:?}", s.name);
+                    flown += 1;
+                }
+                assert_eq!(flown, lanes.len());
             }
         }
     }

@@ -173,6 +173,24 @@ impl DroneGuidedController {
         self.queue.push_back([x, y]);
     }
 
+    /// Drop the current target and anything queued (a teammate has it, or it was given
+    /// up): the robot stops and PAUSEs, then is IDLE. Nothing changes in INIT or IDLE.
+    pub fn cancel_target(&mut self) {
+        self.queue.clear();
+        match self.state {
+            State::Init { .. } | State::Idle => {}
+            State::Navigate { .. }
+            | State::ObstacleCheck { .. }
+            | State::AvoidObstacle { .. }
+            | State::Pause { .. } => {
+                self.state = State::Pause {
+                    steps_left: self.config.pause_steps,
+                    resume: None,
+                };
+            }
+        }
+    }
+
     /// The UAV has finished its coverage path (releases an `after_search` robot).
     pub fn search_finished(&mut self) {
         self.search_finished = true;

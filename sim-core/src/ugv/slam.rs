@@ -317,6 +317,8 @@ pub struct SlamController {
     state: State,
     /// Spotted victims, in storage order.
     stored: Vec<StoredVictim>,
+    /// Victims teammates have stored (SLAM teams sharing sightings): known, never stored.
+    shared: Vec<[f64; 2]>,
     /// Steps taken.
     steps: u64,
     /// Step at which phase 1 ended.
@@ -353,6 +355,7 @@ impl SlamController {
                 steps_left: config.init_steps,
             },
             stored: Vec::with_capacity(16),
+            shared: Vec::new(),
             steps: 0,
             scan_finished_at: None,
             prev_front: None,
@@ -571,11 +574,18 @@ impl SlamController {
         }
     }
 
-    /// Is `estimate` within the merge radius of a stored victim?
+    /// Is `estimate` within the merge radius of a stored victim (or one a teammate
+    /// reported)?
     fn known(&self, estimate: [f64; 2]) -> bool {
-        self.stored
-            .iter()
-            .any(|v| dist(v.estimate, estimate) <= self.config.spot_merge_radius)
+        let r = self.config.spot_merge_radius;
+        self.stored.iter().any(|v| dist(v.estimate, estimate) <= r)
+            || self.shared.iter().any(|&p| dist(p, estimate) <= r)
+    }
+
+    /// A teammate stored a victim at `estimate`: a sighting within the merge radius of it
+    /// is known from now on (not stopped for, not stored, not revisited).
+    pub fn add_shared(&mut self, estimate: [f64; 2]) {
+        self.shared.push(estimate);
     }
 
     /// A phase-1 sighting: the camera sees green and the estimate is new → stop and
