@@ -16,10 +16,10 @@ fn recording(c: &mut Criterion) {
     // The third: a SLAM mission that runs its whole 600 s (the `ranged` spotting leaves
     // scenario-1's robot unfinished at the limit), the size the target names.
     for (name, team, spotting) in [
-        ("scenario-1", Team::SlamUgv, Spotting::Reference),
-        ("scenario-2", Team::SlamUgv, Spotting::Reference),
-        ("scenario-1", Team::SlamUgv, Spotting::Ranged),
-        ("scenario-2", Team::UavUgv, Spotting::Reference),
+        ("scenario-1", Team::SLAM_UGV, Spotting::Reference),
+        ("scenario-2", Team::SLAM_UGV, Spotting::Reference),
+        ("scenario-1", Team::SLAM_UGV, Spotting::Ranged),
+        ("scenario-2", Team::UAV_UGV, Spotting::Reference),
     ] {
         let scenario = sim_core::scenario::builtin(name).expect("built-in scenario");
         let options = MissionOptions {

@@ -127,9 +127,9 @@ fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> Run {
                         }
                         let options = sim_core::MissionOptions {
                             team: if i % 2 == 0 {
-                                sim_core::Team::UavUgv
+                                sim_core::Team::UAV_UGV
                             } else {
-                                sim_core::Team::SlamUgv
+                                sim_core::Team::SLAM_UGV
                             },
                             seed: i / 2,
                             time_limit_s,

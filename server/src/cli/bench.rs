@@ -178,7 +178,7 @@ pub fn bench_case(
     Ok(BenchRow {
         scenario: scenario.name.clone(),
         team: options.team,
-        detector: (options.team == Team::UavUgv).then_some(options.detector),
+        detector: (options.team == Team::UAV_UGV).then_some(options.detector),
         protocol: options.protocol_name(),
         outcome: r.outcome,
         mission_time_s: r.mission_time_s,
@@ -316,8 +316,8 @@ mod tests {
             ours_over_rapier: Some(0.5),
         };
         let t = format_table(&[
-            row(Team::UavUgv, Some(Detector::Supervisor)),
-            row(Team::SlamUgv, None),
+            row(Team::UAV_UGV, Some(Detector::Supervisor)),
+            row(Team::SLAM_UGV, None),
         ]);
         assert!(t.contains("| supervisor (oracle) |"), "{t}");
         assert!(t.contains("| slam_ugv | n/a | reference |"), "{t}");

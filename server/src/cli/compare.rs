@@ -123,7 +123,7 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
     // Surface option errors once, before spawning hundreds of failing runs.
     sim_core::Mission::new(
         &scenario,
-        &args.mission.options(Team::UavUgv, args.seeds.start),
+        &args.mission.options(Team::UAV_UGV, args.seeds.start),
     )
     .map_err(super::run::mission_error)?;
 
@@ -210,7 +210,7 @@ pub fn format_report(r: &CompareReport) -> String {
         s,
         "sar compare: {}; detector {}; ugv_start {}; noise {}; seeds {}..{} ({} per team)",
         r.scenario,
-        detector_label(r.detector, Team::UavUgv),
+        detector_label(r.detector, Team::UAV_UGV),
         r.ugv_start,
         if r.noise { "on" } else { "off" },
         r.seeds[0],

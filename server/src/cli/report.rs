@@ -36,9 +36,9 @@ pub fn detector_label(detector: Detector, team: Team) -> String {
         Detector::Supervisor => "supervisor (ORACLE: reports true victim positions)".to_owned(),
         d => d.as_str().to_owned(),
     };
-    match team {
-        Team::UavUgv => base,
-        Team::SlamUgv => format!("{base}, unused by slam_ugv"),
+    match team.ugv_controller {
+        sim_core::UgvController::DroneGuided => base,
+        sim_core::UgvController::Slam => format!("{base}, unused by slam_ugv"),
     }
 }
 
@@ -67,9 +67,9 @@ pub fn mission_report(r: &MissionResult) -> String {
     let mut s = String::new();
     let o = &r.options;
     let _ = writeln!(s, "SAR mission report: {} / {}", r.scenario, r.team);
-    let ugv_start = match r.team {
-        Team::UavUgv => o.ugv_start.to_string(),
-        Team::SlamUgv => format!("{} (unused by slam_ugv)", o.ugv_start),
+    let ugv_start = match r.team.ugv_controller {
+        sim_core::UgvController::DroneGuided => o.ugv_start.to_string(),
+        sim_core::UgvController::Slam => format!("{} (unused by slam_ugv)", o.ugv_start),
     };
     let _ = writeln!(
         s,
@@ -147,8 +147,8 @@ mod tests {
 
     #[test]
     fn supervisor_is_labelled_oracle() {
-        assert!(detector_label(Detector::Supervisor, Team::UavUgv).contains("ORACLE"));
-        assert_eq!(detector_label(Detector::Frame, Team::UavUgv), "frame");
-        assert!(detector_label(Detector::Frame, Team::SlamUgv).contains("unused"));
+        assert!(detector_label(Detector::Supervisor, Team::UAV_UGV).contains("ORACLE"));
+        assert_eq!(detector_label(Detector::Frame, Team::UAV_UGV), "frame");
+        assert!(detector_label(Detector::Frame, Team::SLAM_UGV).contains("unused"));
     }
 }

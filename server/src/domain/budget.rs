@@ -57,13 +57,13 @@ pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOpti
         .ceil()
         .max(0.0) as u64
         + 1;
-    let grid = match team {
-        Team::SlamUgv => {
+    let grid = match team.ugv_controller {
+        sim_core::UgvController::Slam => {
             let n = OccupancyGrid::for_arena(&scenario.arena).n() as u64;
             let per_snapshot = (n * n).div_ceil(GRID_CELLS_PER_FRAME);
             frames.div_ceil(FRAMES_PER_GRID) * per_snapshot
         }
-        Team::UavUgv => 0,
+        sim_core::UgvController::DroneGuided => 0,
     };
     frames.saturating_add(grid)
 }
@@ -126,11 +126,11 @@ mod tests {
         let s = sim_core::scenario::builtin("scenario-1").unwrap();
         // 600 s at 10 Hz: 6,001 frames; the built-in 20 × 20 grid is 4 units, on 601 frames.
         assert_eq!(
-            mission_frame_units(&s, Team::UavUgv, &options(600.0, 10.0)),
+            mission_frame_units(&s, Team::UAV_UGV, &options(600.0, 10.0)),
             6_001
         );
         assert_eq!(
-            mission_frame_units(&s, Team::SlamUgv, &options(600.0, 10.0)),
+            mission_frame_units(&s, Team::SLAM_UGV, &options(600.0, 10.0)),
             6_001 + 601 * 4
         );
         let budget = RecordingBudget::default();
@@ -138,7 +138,7 @@ mod tests {
             budget
                 .check_mission(mission_frame_units(
                     &s,
-                    Team::SlamUgv,
+                    Team::SLAM_UGV,
                     &options(3600.0, 10.0)
                 ))
                 .is_ok()
@@ -146,7 +146,7 @@ mod tests {
         let e = budget
             .check_mission(mission_frame_units(
                 &s,
-                Team::UavUgv,
+                Team::UAV_UGV,
                 &options(3600.0, 125.0),
             ))
             .unwrap_err();
@@ -159,7 +159,7 @@ mod tests {
         s.arena.size = [200.0, 200.0];
         let n = OccupancyGrid::for_arena(&s.arena).n() as u64;
         assert!(n > 1_000, "{n}");
-        let units = mission_frame_units(&s, Team::SlamUgv, &options(600.0, 10.0));
+        let units = mission_frame_units(&s, Team::SLAM_UGV, &options(600.0, 10.0));
         assert_eq!(units, 6_001 + 601 * (n * n).div_ceil(GRID_CELLS_PER_FRAME));
         assert!(RecordingBudget::default().check_mission(units).is_err());
     }

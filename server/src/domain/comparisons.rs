@@ -23,7 +23,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 use sim_core::{
-    Detector, MissionOptions, MissionResult, RadioOptions, Spotting, Team, UgvPlanner, UgvStart,
+    Detector, MissionOptions, MissionResult, RadioOptions, Spotting, UgvPlanner, UgvStart,
     VisitOrder,
 };
 
@@ -203,9 +203,9 @@ pub fn compare(results: Vec<MissionResult>) -> Vec<ComparisonGroup> {
                 key(&shared),
             ))
             .or_insert_with(|| (shared, Runs::new(), Runs::new()));
-        let (own, side) = match r.team {
-            Team::UavUgv => (key(&drone(&r.options)), &mut entry.1),
-            Team::SlamUgv => (key(&slam(&r.options)), &mut entry.2),
+        let (own, side) = match r.team.ugv_controller {
+            sim_core::UgvController::DroneGuided => (key(&drone(&r.options)), &mut entry.1),
+            sim_core::UgvController::Slam => (key(&slam(&r.options)), &mut entry.2),
         };
         side.entry(own).or_default().push(r);
     }
@@ -319,9 +319,13 @@ fn group_runs<'a>(
                 key(&SharedProtocol::of(&r.options)),
             ))
             .or_default();
-        match r.team {
-            Team::UavUgv => entry.0.entry(key(&drone(&r.options))).or_default().push(r),
-            Team::SlamUgv => entry.1.entry(key(&slam(&r.options))).or_default().push(r),
+        match r.team.ugv_controller {
+            sim_core::UgvController::DroneGuided => {
+                entry.0.entry(key(&drone(&r.options))).or_default().push(r)
+            }
+            sim_core::UgvController::Slam => {
+                entry.1.entry(key(&slam(&r.options))).or_default().push(r)
+            }
         }
     }
     let mut out = Vec::new();
@@ -623,11 +627,11 @@ mod tests {
     #[test]
     fn groups_by_scenario_and_compares_teams() {
         let rs = vec![
-            result("b", Team::UavUgv, Some(100.0)),
-            result("a", Team::UavUgv, Some(100.0)),
-            result("a", Team::UavUgv, Some(120.0)),
-            result("a", Team::SlamUgv, Some(200.0)),
-            result("a", Team::SlamUgv, None),
+            result("b", Team::UAV_UGV, Some(100.0)),
+            result("a", Team::UAV_UGV, Some(100.0)),
+            result("a", Team::UAV_UGV, Some(120.0)),
+            result("a", Team::SLAM_UGV, Some(200.0)),
+            result("a", Team::SLAM_UGV, None),
         ];
         let g = compare(rs);
         assert_eq!(g.len(), 2);
@@ -663,10 +667,10 @@ mod tests {
         use Detector::{CenterPixel, Frame};
         use Spotting::{Ranged, Reference};
         let mut rs = vec![
-            at(Team::UavUgv, Frame, Reference),
-            at(Team::UavUgv, CenterPixel, Reference),
-            at(Team::SlamUgv, Frame, Reference),
-            at(Team::SlamUgv, CenterPixel, Reference),
+            at(Team::UAV_UGV, Frame, Reference),
+            at(Team::UAV_UGV, CenterPixel, Reference),
+            at(Team::SLAM_UGV, Frame, Reference),
+            at(Team::SLAM_UGV, CenterPixel, Reference),
         ];
         let g = compare(rs.clone());
         assert_eq!(g.len(), 2, "{g:#?}");
@@ -680,21 +684,21 @@ mod tests {
             vec![CenterPixel, Frame]
         );
         // A ranged SLAM run splits the SLAM side: 2 drone protocols × 2 SLAM protocols.
-        rs.push(at(Team::SlamUgv, Frame, Ranged));
+        rs.push(at(Team::SLAM_UGV, Frame, Ranged));
         let g = compare(rs.clone());
         assert_eq!(g.len(), 4);
         assert!(g.iter().any(|g| g.protocol.name == "ranged"
             && g.teams.slam_ugv.n == 1
             && g.protocol.slam_ugv.as_ref().unwrap().spotting == Ranged));
         // One name, two contents; and another version.
-        let mut other = at(Team::UavUgv, Frame, Reference);
+        let mut other = at(Team::UAV_UGV, Frame, Reference);
         other.scenario_hash = "beef".into();
-        let mut old = at(Team::UavUgv, Frame, Reference);
+        let mut old = at(Team::UAV_UGV, Frame, Reference);
         old.version = "0.0.1".into();
         let g = compare(vec![
             other.clone(),
             old.clone(),
-            at(Team::UavUgv, Frame, Reference),
+            at(Team::UAV_UGV, Frame, Reference),
         ]);
         assert_eq!(g.len(), 3);
         assert_eq!(
@@ -718,11 +722,11 @@ mod tests {
     #[test]
     fn failures_count_in_rmst_and_a12() {
         let mut rs: Vec<MissionResult> = (0..10)
-            .map(|i| result("a", Team::UavUgv, Some(100.0 + i as f64)))
+            .map(|i| result("a", Team::UAV_UGV, Some(100.0 + i as f64)))
             .collect();
         // SLAM: 3 fast successes, 7 timeouts at the 600 s limit.
-        rs.extend((0..3).map(|i| result("a", Team::SlamUgv, Some(60.0 + i as f64))));
-        rs.extend((0..7).map(|_| result("a", Team::SlamUgv, None)));
+        rs.extend((0..3).map(|i| result("a", Team::SLAM_UGV, Some(60.0 + i as f64))));
+        rs.extend((0..7).map(|_| result("a", Team::SLAM_UGV, None)));
         let g = &compare(rs)[0];
         let (uav, slam) = (&g.teams.uav_ugv, &g.teams.slam_ugv);
         assert!(

@@ -132,6 +132,8 @@ pub struct MissionRequest {
     /// Blind-detour timeout, s (absent: 8; `null`: none, as in the reference).
     #[serde(default, deserialize_with = "explicit")]
     pub avoid_timeout_s: Option<Option<f64>>,
+    /// SLAM teams of several UGVs share their sightings over the radio (default on).
+    pub share_sightings: Option<bool>,
 }
 
 /// Present-or-absent for a field where `null` is a value (e.g. `approach_limit_m: null`,
@@ -158,6 +160,8 @@ pub struct ProtocolRequest {
     pub approach_limit_m: Option<Option<f64>>,
     /// `avoid_timeout_s` (`Some(None)`: null, no timeout).
     pub avoid_timeout_s: Option<Option<f64>>,
+    /// `share_sightings`.
+    pub share_sightings: Option<bool>,
 }
 
 /// Options shared by single missions and batches, validated; field names as in requests.
@@ -185,6 +189,8 @@ pub struct CommonOptions {
     pub approach_limit_m: Option<f64>,
     /// Blind-detour timeout, s (`None`: none).
     pub avoid_timeout_s: Option<f64>,
+    /// SLAM teams share sightings.
+    pub share_sightings: bool,
 }
 
 /// What single-mission and batch requests share: their mission-option fields, parsed by
@@ -200,6 +206,7 @@ macro_rules! request_options {
                     visit_order: self.visit_order,
                     approach_limit_m: self.approach_limit_m,
                     avoid_timeout_s: self.avoid_timeout_s,
+                    share_sightings: self.share_sightings,
                 }
             }
 
@@ -254,9 +261,10 @@ impl CommonOptions {
                 .approach_limit_m
                 .unwrap_or(defaults.approach_limit_m),
             avoid_timeout_s: protocol.avoid_timeout_s.unwrap_or(defaults.avoid_timeout_s),
+            share_sightings: protocol.share_sightings.unwrap_or(defaults.share_sightings),
         };
         // sim-core's validator is the one check of every mission option.
-        let probe = MissionSpec::new(String::new(), Team::UavUgv, 0, &common, None);
+        let probe = MissionSpec::new(String::new(), Team::UAV_UGV, 0, &common, None);
         probe.options().validate().map_err(|e| match e {
             MissionError::Option(field, msg) => AppError::invalid(&field, msg),
             MissionError::Scenario(e) => AppError::invalid("scenario", e.to_string()),
@@ -319,6 +327,9 @@ pub struct MissionSpec {
     /// Blind-detour timeout, s (`null`: none).
     #[serde(default = "default_avoid_timeout")]
     pub avoid_timeout_s: Option<f64>,
+    /// SLAM teams of several UGVs share sightings (stored specs from before: on).
+    #[serde(default = "default_share_sightings")]
+    pub share_sightings: bool,
     /// Real-time factor; `null` = as fast as possible.
     pub pace: Option<f64>,
 }
@@ -329,6 +340,11 @@ fn default_approach_limit() -> Option<f64> {
 
 fn default_avoid_timeout() -> Option<f64> {
     MissionOptions::default().avoid_timeout_s
+}
+
+/// The default of `share_sightings` (on).
+pub fn default_share_sightings() -> bool {
+    MissionOptions::default().share_sightings
 }
 
 impl MissionSpec {
@@ -355,6 +371,7 @@ impl MissionSpec {
             visit_order: common.visit_order,
             approach_limit_m: common.approach_limit_m,
             avoid_timeout_s: common.avoid_timeout_s,
+            share_sightings: common.share_sightings,
             pace,
         }
     }
@@ -375,6 +392,7 @@ impl MissionSpec {
             visit_order: self.visit_order,
             approach_limit_m: self.approach_limit_m,
             avoid_timeout_s: self.avoid_timeout_s,
+            share_sightings: self.share_sightings,
         }
     }
 }
@@ -647,6 +665,8 @@ pub struct BatchRequest {
     /// Blind-detour timeout, s (absent: 8; `null`: none).
     #[serde(default, deserialize_with = "explicit")]
     pub avoid_timeout_s: Option<Option<f64>>,
+    /// SLAM teams of several UGVs share sightings (default on).
+    pub share_sightings: Option<bool>,
     /// Explicit seeds (or use `seed_start` + `count`).
     pub seeds: Option<Vec<u64>>,
     /// First seed of a range (default 0).
@@ -697,6 +717,9 @@ pub struct BatchSpec {
     /// Blind-detour timeout, s (`null`: none).
     #[serde(default = "default_avoid_timeout")]
     pub avoid_timeout_s: Option<f64>,
+    /// SLAM teams of several UGVs share sightings.
+    #[serde(default = "default_share_sightings")]
+    pub share_sightings: bool,
     /// Every seed, run for every scenario × team (the same seeds for both teams).
     pub seeds: Vec<u64>,
     /// Growth until a precision is reached (fields absent when not asked for).
@@ -747,6 +770,7 @@ impl BatchSpec {
             visit_order: self.visit_order,
             approach_limit_m: self.approach_limit_m,
             avoid_timeout_s: self.avoid_timeout_s,
+            share_sightings: self.share_sightings,
         }
     }
 }

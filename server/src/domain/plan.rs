@@ -171,6 +171,7 @@ pub async fn build_batch(
         visit_order: common.visit_order,
         approach_limit_m: common.approach_limit_m,
         avoid_timeout_s: common.avoid_timeout_s,
+        share_sightings: common.share_sightings,
         until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         seeds,
     };

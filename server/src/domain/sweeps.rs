@@ -123,6 +123,7 @@ struct PointRequest {
     approach_limit_m: Option<Option<f64>>,
     #[serde(default, deserialize_with = "explicit")]
     avoid_timeout_s: Option<Option<f64>>,
+    share_sightings: Option<bool>,
 }
 
 /// A generated scenario's parameters (sim-core's generator; defaults in brackets).
@@ -253,9 +254,9 @@ pub struct Point {
 impl Point {
     /// Frame units one mission of `team` here records at most.
     pub fn units_of(&self, team: Team) -> u64 {
-        match team {
-            Team::UavUgv => self.units[0],
-            Team::SlamUgv => self.units[1],
+        match team.ugv_controller {
+            sim_core::UgvController::DroneGuided => self.units[0],
+            sim_core::UgvController::Slam => self.units[1],
         }
     }
 }
@@ -500,6 +501,7 @@ pub async fn resolve_points(
                 visit_order: req.visit_order,
                 approach_limit_m: req.approach_limit_m,
                 avoid_timeout_s: req.avoid_timeout_s,
+                share_sightings: req.share_sightings,
             },
             // Filled in by `build_sweep` before resolving.
             f64::NAN,
@@ -562,7 +564,7 @@ pub async fn resolve_points(
                 found
             }
         };
-        let units = [Team::UavUgv, Team::SlamUgv]
+        let units = [Team::UAV_UGV, Team::SLAM_UGV]
             .map(|team| budget::mission_frame_units(&content, team, &common));
         points.push(Point {
             index: index as u32,

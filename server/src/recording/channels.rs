@@ -122,8 +122,8 @@ impl Topic {
     /// The channels a mission of `team` records (no UAV path without a UAV, no grid
     /// without SLAM).
     pub fn for_team(team: Team) -> &'static [Topic] {
-        match team {
-            Team::UavUgv => &[
+        match team.ugv_controller {
+            sim_core::UgvController::DroneGuided => &[
                 Self::Tf,
                 Self::Scene,
                 Self::UavPath,
@@ -132,7 +132,7 @@ impl Topic {
                 Self::Events,
                 Self::State,
             ],
-            Team::SlamUgv => &[
+            sim_core::UgvController::Slam => &[
                 Self::Tf,
                 Self::Scene,
                 Self::UgvPath,
@@ -1117,13 +1117,13 @@ fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> {
     entities.push(boxes);
 
     let mut coverage = Entity::new(ns, "world", "coverage_path");
-    let points: Vec<V3> = match team {
-        Team::UavUgv => scenario
+    let points: Vec<V3> = match team.ugv_controller {
+        sim_core::UgvController::DroneGuided => scenario
             .uav_path()
             .iter()
             .map(|p| v3(p[0], p[1], p[2]))
             .collect(),
-        Team::SlamUgv => scenario
+        sim_core::UgvController::Slam => scenario
             .ugv_scan_path()
             .iter()
             .map(|p| v3(p[0], p[1], 0.01))
@@ -1147,7 +1147,7 @@ fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> {
         color: rgba(UGV_BODY, 1.0),
     });
     entities.push(ugv);
-    if team == Team::UavUgv {
+    if team == Team::UAV_UGV {
         let mut uav = Entity::new(ns, "uav", "uav/body");
         uav.frame_locked = true;
         uav.cubes.push(Shape {
@@ -1229,6 +1229,16 @@ fn describe(e: &Event) -> (u8, &'static str, String) {
             format!("{} → {phase}", agent.to_uppercase()),
         ),
         Event::Collision { .. } => (WARNING, "ugv", "UGV collision".to_string()),
+        Event::DuplicateVisit {
+            victim_id, robot, ..
+        } => (
+            WARNING,
+            "ugv",
+            format!(
+                "{} arrived at {victim_id}, already visited (duplicate visit)",
+                robot.to_uppercase()
+            ),
+        ),
     }
 }
 

@@ -217,7 +217,7 @@ mod tests {
     /// file back: summary channels, counts per channel, time order, metadata.
     #[test]
     fn a_recording_reads_back() {
-        for team in [Team::UavUgv, Team::SlamUgv] {
+        for team in [Team::UAV_UGV, Team::SLAM_UGV] {
             let (scenario, options, m) = run(team, 30.0);
             let result = m.result();
             let rec = MissionRecording {
@@ -268,7 +268,7 @@ mod tests {
                 windows(super::super::channels::STATE_PERIOD_S)
             );
             assert_eq!(counts["/events"], m.events().len());
-            if team == Team::SlamUgv {
+            if team == Team::SLAM_UGV {
                 // The grids that changed, at most every GRID_PERIOD_S, the first included.
                 let (mut last, mut at, mut grids) = (None, f64::NEG_INFINITY, 0);
                 for f in m.frames() {

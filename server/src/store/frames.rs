@@ -657,7 +657,7 @@ mod tests {
     #[test]
     fn real_missions_decode_to_the_exact_json() {
         let scenario = sim_core::scenario::builtin("scenario-2").unwrap();
-        for team in [Team::UavUgv, Team::SlamUgv] {
+        for team in [Team::UAV_UGV, Team::SLAM_UGV] {
             let options = MissionOptions {
                 team,
                 noise: true,
@@ -673,7 +673,7 @@ mod tests {
                 events: m.events(),
             };
             assert!(!replay.events.is_empty(), "{team:?} recorded no events");
-            if team == Team::SlamUgv {
+            if team == Team::SLAM_UGV {
                 assert!(replay.frames.iter().any(|f| f.grid.is_some()));
             }
             let direct = serde_json::to_vec(&replay).unwrap();
@@ -694,7 +694,7 @@ mod tests {
     fn chunked_blobs_decode_as_whole_ones_do() {
         let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
         let options = MissionOptions {
-            team: Team::SlamUgv,
+            team: Team::SLAM_UGV,
             time_limit_s: 40.0,
             frame_rate_hz: 25.0,
             ..Default::default()

@@ -28,7 +28,7 @@ pub fn new_mission(priority: i64, seed: u64) -> NewMission {
         id: Uuid::now_v7(),
         batch_id: None,
         priority,
-        spec: MissionSpec::new("scenario-1".into(), Team::UavUgv, seed, &common, None),
+        spec: MissionSpec::new("scenario-1".into(), Team::UAV_UGV, seed, &common, None),
         scenario_spec: None,
         created_at: now_ms(),
     }

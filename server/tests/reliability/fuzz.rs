@@ -244,7 +244,7 @@ proptest! {
     #[test]
     fn every_accepted_mutated_scenario_builds_a_mission_that_steps(
         edits in proptest::collection::vec((any::<prop::sample::Index>(), mutation()), 1..3),
-        team in prop::sample::select(vec![sim_core::Team::UavUgv, sim_core::Team::SlamUgv]),
+        team in prop::sample::select(vec![sim_core::Team::UAV_UGV, sim_core::Team::SLAM_UGV]),
     ) {
         let v = mutate(builtin("scenario-2"), &edits);
         if let Some(s) = check_scenario_text(&serde_json::to_string(&v).unwrap()) {

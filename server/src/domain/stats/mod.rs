@@ -333,7 +333,7 @@ pub fn rmst_comparison<'a>(
         let obs: Vec<survival::Observation> = runs.iter().map(|r| full_rescue(r)).collect();
         survival::rmst(&obs, restriction(runs.iter().copied()))
     };
-    let (a, b) = (team(Team::UavUgv)?, team(Team::SlamUgv)?);
+    let (a, b) = (team(Team::UAV_UGV)?, team(Team::SLAM_UGV)?);
     survival::compare_rmst(&a, &b)
 }
 
@@ -382,8 +382,8 @@ pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComp
             .filter_map(|r| r.controller_done_s)
             .collect()
     };
-    let uav = team_stats_with(Team::UavUgv, results, curves);
-    let slam = team_stats_with(Team::SlamUgv, results, curves);
+    let uav = team_stats_with(Team::UAV_UGV, results, curves);
+    let slam = team_stats_with(Team::SLAM_UGV, results, curves);
     let rescue = |team: Team| -> Vec<survival::Observation> {
         results
             .iter()
@@ -397,11 +397,11 @@ pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComp
             .as_ref()
             .zip(slam.full_rescue_rmst.as_ref())
             .and_then(|(a, b)| survival::compare_rmst(a, b)),
-        uav_sooner_a12: survival::vargha_delaney(&rescue(Team::UavUgv), &rescue(Team::SlamUgv)),
+        uav_sooner_a12: survival::vargha_delaney(&rescue(Team::UAV_UGV), &rescue(Team::SLAM_UGV)),
         uav_ugv: uav,
         slam_ugv: slam,
-        uav_slam_ratio: ratio_of_means(&times(Team::UavUgv), &times(Team::SlamUgv)),
-        uav_slam_controller_done_ratio: ratio_of_means(&done(Team::UavUgv), &done(Team::SlamUgv)),
+        uav_slam_ratio: ratio_of_means(&times(Team::UAV_UGV), &times(Team::SLAM_UGV)),
+        uav_slam_controller_done_ratio: ratio_of_means(&done(Team::UAV_UGV), &done(Team::SLAM_UGV)),
     }
 }
 
