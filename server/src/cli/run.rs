@@ -17,9 +17,17 @@ pub struct RunArgs {
     /// Which scenario.
     #[command(flatten)]
     pub source: ScenarioSource,
-    /// Which team: uav_ugv (drone + ground robot) or slam_ugv (ground robot alone).
-    #[arg(long)]
-    pub team: Team,
+    /// Which team: uav_ugv (drone + ground robot), slam_ugv (ground robot alone), or a
+    /// composition such as 2uav_1ugv, slam_2ugv (or give --uavs / --ugvs).
+    #[arg(long, required_unless_present_any = ["uavs", "ugvs"])]
+    pub team: Option<Team>,
+    /// A team of this many UAVs (0–4; 0: SLAM ground robots alone), drone-guided UGVs
+    /// with UAVs; overrides --team's UAV count.
+    #[arg(long, value_name = "K")]
+    pub uavs: Option<u8>,
+    /// A team of this many UGVs (1–4); overrides --team's UGV count.
+    #[arg(long, value_name = "M")]
+    pub ugvs: Option<u8>,
     /// Seed of every random choice and noise source. Default 0, so that a bare `sar run`
     /// is reproducible (the API draws a random seed when none is given).
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
@@ -42,6 +50,24 @@ pub struct RunArgs {
     #[arg(long, value_name = "HZ", default_value_t = 10.0, allow_negative_numbers = true,
           value_parser = parse_positive)]
     pub frame_rate: f64,
+}
+
+impl RunArgs {
+    /// The team of `--team`, `--uavs`, `--ugvs` (the counts override the team's).
+    pub fn team(&self) -> Result<Team, CliError> {
+        let base = self.team.unwrap_or(Team::UAV_UGV);
+        let team = if self.uavs.is_some() || self.ugvs.is_some() {
+            Team::new(
+                self.uavs.unwrap_or(base.uavs),
+                self.ugvs.unwrap_or(base.ugvs),
+            )
+        } else {
+            base
+        };
+        team.check()
+            .map_err(|(field, msg)| CliError::input(format!("--{}: {msg}", &field[5..])))?;
+        Ok(team)
+    }
 }
 
 /// What `sar run --trace FILE` writes.
@@ -196,7 +222,7 @@ pub fn execute(args: &RunArgs) -> Result<String, CliError> {
     let scenario = args.source.load()?;
     let options = MissionOptions {
         frame_rate_hz: args.frame_rate,
-        ..args.mission.options(args.team, args.seed)
+        ..args.mission.options(args.team()?, args.seed)
     };
     let result = if args.trace.is_none() && args.mcap.is_none() {
         run_mission(&scenario, &options)?

@@ -50,13 +50,15 @@ impl Default for RecordingBudget {
 }
 
 /// Frame units a mission of `team` in `scenario` with `options` records at most: its
-/// frames (one at t = 0, then one per `1 / frame_rate_hz` up to the time limit) and, for
-/// `slam_ugv`, the share of its grid snapshots.
+/// frames (one at t = 0, then one per `1 / frame_rate_hz` up to the time limit; a frame of
+/// a team of more than two robots counts once per two robots, rounded up) and, for SLAM
+/// teams, the share of its grid snapshots.
 pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOptions) -> u64 {
     let frames = (options.time_limit_s * options.frame_rate_hz)
         .ceil()
         .max(0.0) as u64
         + 1;
+    let robots = frames.saturating_mul((team.robots() as u64).div_ceil(2).max(1));
     let grid = match team.ugv_controller {
         sim_core::UgvController::Slam => {
             let n = OccupancyGrid::for_arena(&scenario.arena).n() as u64;
@@ -65,7 +67,7 @@ pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOpti
         }
         sim_core::UgvController::DroneGuided => 0,
     };
-    frames.saturating_add(grid)
+    robots.saturating_add(grid)
 }
 
 impl RecordingBudget {

@@ -23,7 +23,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 use sim_core::{
-    Detector, MissionOptions, MissionResult, RadioOptions, Spotting, UgvPlanner, UgvStart,
+    Detector, MissionOptions, MissionResult, RadioOptions, Spotting, Team, UgvPlanner, UgvStart,
     VisitOrder,
 };
 
@@ -114,9 +114,11 @@ pub struct SharedProtocol {
     pub avoid_timeout_s: Option<f64>,
 }
 
-/// The options only the drone team reads.
+/// The options only the drone team reads, and its composition.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DroneProtocol {
+    /// The drone team (`uav_ugv`, `2uav_1ugv`, …).
+    pub team: Team,
     /// UAV detector.
     pub detector: Detector,
     /// When the UGV sets off.
@@ -125,9 +127,13 @@ pub struct DroneProtocol {
     pub radio: RadioOptions,
 }
 
-/// The options only the SLAM team reads.
+/// The options only the SLAM team reads, and its composition.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SlamProtocol {
+    /// The ground team (`slam_ugv`, `slam_2ugv`, …).
+    pub team: Team,
+    /// Several SLAM robots share their sightings.
+    pub share_sightings: bool,
     /// Where a spotted victim is placed.
     pub spotting: Spotting,
     /// APPROACH limit, m (`null`: none).
@@ -261,6 +267,7 @@ pub fn compare(results: Vec<MissionResult>) -> Vec<ComparisonGroup> {
 
 fn drone(o: &MissionOptions) -> DroneProtocol {
     DroneProtocol {
+        team: o.team,
         detector: o.detector,
         ugv_start: o.ugv_start,
         radio: o.radio.clone(),
@@ -269,6 +276,9 @@ fn drone(o: &MissionOptions) -> DroneProtocol {
 
 fn slam(o: &MissionOptions) -> SlamProtocol {
     SlamProtocol {
+        team: o.team,
+        // Read only by SLAM teams of several robots.
+        share_sightings: o.share_sightings || o.team.ugvs == 1,
         spotting: o.spotting,
         approach_limit_m: o.approach_limit_m,
     }

@@ -39,6 +39,7 @@ pub async fn build_mission(
         }
         (Some(name), None) => {
             let scenario = catalog::require(store, &name, "scenario").await?;
+            check_team(req.team, "team", Some(&scenario))?;
             check_recording_budget(budget, &[(&scenario, req.team)], &common)?;
             (name, None)
         }
@@ -55,6 +56,7 @@ pub async fn build_mission(
                     ),
                 ));
             }
+            check_team(req.team, "team", Some(&spec))?;
             check_recording_budget(budget, &[(&spec, req.team)], &common)?;
             (spec.name.clone(), Some(spec))
         }
@@ -137,6 +139,11 @@ pub async fn build_batch(
         resolved.push(catalog::require(store, name, &f).await?);
     }
     let teams = teams_of(req.teams)?;
+    for (i, &team) in teams.iter().enumerate() {
+        for s in &resolved {
+            check_team(team, &format!("teams[{i}]"), Some(s))?;
+        }
+    }
     let per_seed = scenarios.len() * teams.len();
     let seeds = seeds_of(
         req.seeds,
@@ -277,6 +284,31 @@ pub fn annotations_of(
     Ok((tags, note))
 }
 
+/// Check a requested team: its composition (errors name `{field}.uavs`, `{field}.ugvs`,
+/// `{field}.ugv_controller`) and, given the scenario, that it has room to start every
+/// robot (`sim_core::scenario::fleet::start_poses`).
+pub fn check_team(team: Team, field: &str, scenario: Option<&Scenario>) -> Result<(), AppError> {
+    team.check().map_err(|(f, m)| {
+        let part = f.strip_prefix("team").unwrap_or(&f);
+        AppError::invalid(format!("{field}{part}"), m)
+    })?;
+    if let Some(s) = scenario
+        && !team.is_single()
+        && sim_core::scenario::fleet::start_poses(s, usize::from(team.uavs), usize::from(team.ugvs))
+            .is_none()
+    {
+        return Err(AppError::invalid(
+            field,
+            format!(
+                "scenario '{}' has no room to start {} UAVs and {} UGVs clear of obstacles, \
+                 victims and each other",
+                s.name, team.uavs, team.ugvs
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The teams of a batch or sweep request (default both), each named once.
 pub fn teams_of(teams: Option<Vec<Team>>) -> Result<Vec<Team>, AppError> {
     let teams = teams.unwrap_or_else(|| Team::ALL.to_vec());
@@ -284,6 +316,7 @@ pub fn teams_of(teams: Option<Vec<Team>>) -> Result<Vec<Team>, AppError> {
         return Err(AppError::invalid("teams", "must name at least one team"));
     }
     for (i, t) in teams.iter().enumerate() {
+        check_team(*t, &format!("teams[{i}]"), None)?;
         if teams[..i].contains(t) {
             return Err(AppError::invalid(
                 format!("teams[{i}]"),

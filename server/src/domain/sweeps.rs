@@ -20,6 +20,12 @@
 //! never share a name. With both a scenario and generator parameters, the generator fills
 //! that scenario's floor (with as many victims unless told): `scenario-1-gen-s0-r10-v3`.
 //!
+//! Team sizes are axes too: `uavs` (1–4) sets the drone team's UAV count at a point and
+//! `ugvs` (1–4) every team's UGV count, so `teams: ["uav_ugv", "slam_ugv"]` with
+//! `ugvs: [1, 2]` compares 1 + 1 with 0 + 1 and 1 + 2 with 0 + 2. A sweep compares one
+//! drone team with one ground team at each point, so `teams` lists at most one
+//! composition of each kind; every point's teams must have room to start on its scenario.
+//!
 //! # Statistics
 //! Per point and team, the figures of [`crate::domain::stats`] (success rate with its
 //! Wilson interval, RMST with its CI, the mean over successful runs labelled so), and
@@ -70,10 +76,13 @@ pub const AXES: &[&str] = &[
     "radio.loss",
     "radio.range_m",
     "scenario",
+    "share_sightings",
     "spotting",
     "time_limit_s",
+    "uavs",
     "ugv_planner",
     "ugv_start",
+    "ugvs",
     "visit_order",
 ];
 
@@ -124,6 +133,10 @@ struct PointRequest {
     #[serde(default, deserialize_with = "explicit")]
     avoid_timeout_s: Option<Option<f64>>,
     share_sightings: Option<bool>,
+    /// The drone team's UAVs at this point (an axis; the base cannot set it).
+    uavs: Option<u8>,
+    /// Every team's UGVs at this point.
+    ugvs: Option<u8>,
 }
 
 /// A generated scenario's parameters (sim-core's generator; defaults in brackets).
@@ -246,17 +259,31 @@ pub struct Point {
     pub scenario_spec: Option<Scenario>,
     /// Its mission options.
     pub common: CommonOptions,
-    /// Frame units one mission of each team records at most ([`budget`]): `uav_ugv`,
-    /// `slam_ugv`.
-    pub units: [u64; 2],
+    /// The `uavs` and `ugvs` axes' values here, if they are axes.
+    pub uavs: Option<u8>,
+    /// See `uavs`.
+    pub ugvs: Option<u8>,
+    /// The scenario's content.
+    pub content: std::sync::Arc<Scenario>,
 }
 
 impl Point {
     /// Frame units one mission of `team` here records at most.
     pub fn units_of(&self, team: Team) -> u64 {
-        match team.ugv_controller {
-            sim_core::UgvController::DroneGuided => self.units[0],
-            sim_core::UgvController::Slam => self.units[1],
+        budget::mission_frame_units(&self.content, self.team_at(team), &self.common)
+    }
+
+    /// What `team` of the request is at this point: the `uavs` axis sets a drone team's
+    /// UAV count (a SLAM team has none), the `ugvs` axis every team's UGV count.
+    pub fn team_at(&self, team: Team) -> Team {
+        let uavs = match (team.has_uavs(), self.uavs) {
+            (true, Some(k)) => k,
+            _ => team.uavs,
+        };
+        Team {
+            uavs,
+            ugvs: self.ugvs.unwrap_or(team.ugvs),
+            ..team
         }
     }
 }
@@ -564,14 +591,25 @@ pub async fn resolve_points(
                 found
             }
         };
-        let units = [Team::UAV_UGV, Team::SLAM_UGV]
-            .map(|team| budget::mission_frame_units(&content, team, &common));
+        for (name, v, low) in [("uavs", req.uavs, 1), ("ugvs", req.ugvs, 1)] {
+            if let Some(n) = v
+                && !(low..=4).contains(&n)
+            {
+                return Err(point_error(
+                    AppError::invalid(name, format!("must be {low}–4")),
+                    axes,
+                    &values,
+                ));
+            }
+        }
         points.push(Point {
             index: index as u32,
             scenario,
             scenario_spec,
             common,
-            units,
+            uavs: req.uavs,
+            ugvs: req.ugvs,
+            content,
         });
     }
     Ok(points)
@@ -592,7 +630,13 @@ pub fn sweep_missions(
                     id: Uuid::now_v7(),
                     batch_id: Some(batch.id),
                     priority: 0,
-                    spec: MissionSpec::new(p.scenario.clone(), team, seed, &p.common, None),
+                    spec: MissionSpec::new(
+                        p.scenario.clone(),
+                        p.team_at(team),
+                        seed,
+                        &p.common,
+                        None,
+                    ),
                     scenario_spec: p.scenario_spec.clone(),
                     created_at: batch.created_at,
                     sweep_point: Some(p.index),
@@ -624,12 +668,15 @@ pub async fn build_sweep(
     budget: RecordingBudget,
     req: SweepRequest,
 ) -> Result<SweepPlan, AppError> {
-    for reserved in ["team", "seed", "pace", "scenario_spec"] {
+    for reserved in ["team", "seed", "pace", "scenario_spec", "uavs", "ugvs"] {
         if req.base.contains_key(reserved) {
             return Err(AppError::invalid(
                 format!("base.{reserved}"),
                 match reserved {
                     "team" => "teams are given by `teams`, beside `base`",
+                    "uavs" | "ugvs" => {
+                        "team sizes are given by `teams` (or as `uavs` / `ugvs` axes)"
+                    }
                     "seed" => "seeds are given by `seeds` or `count`, beside `base`",
                     "pace" => "sweeps run as fast as possible",
                     _ => "a sweep's scenario is `scenario` (a name) or `generator`",
@@ -646,6 +693,34 @@ pub async fn build_sweep(
     let axes = axes_of(&req.axes.unwrap_or_default())?;
     let points = resolve_points(store, &base, &axes).await?;
     let teams = teams_of(req.teams)?;
+    for kind in [true, false] {
+        if teams.iter().filter(|t| t.has_uavs() == kind).count() > 1 {
+            return Err(AppError::invalid(
+                "teams",
+                "a sweep compares one drone team with one ground team at each point: list at \
+                 most one composition of each, and vary team sizes with the `uavs` and `ugvs` \
+                 axes",
+            ));
+        }
+    }
+    for p in &points {
+        for (i, &team) in teams.iter().enumerate() {
+            crate::domain::plan::check_team(
+                p.team_at(team),
+                &format!("teams[{i}]"),
+                Some(&p.content),
+            )
+            .map_err(|e| match e {
+                AppError::Invalid { field, message } if p.uavs.is_some() || p.ugvs.is_some() => {
+                    AppError::invalid(
+                        field,
+                        format!("at point {} ({}): {message}", p.index, p.team_at(team)),
+                    )
+                }
+                e => e,
+            })?;
+        }
+    }
     let per_seed = points.len() * teams.len();
     let seeds = seeds_of(
         req.seeds,

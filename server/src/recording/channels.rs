@@ -1026,6 +1026,49 @@ impl Translator {
             e.texts.push(label(v3(at.x, at.y, 0.15), text));
             dynamic.push(e);
         }
+        // Robots 1, 2, … of a team of several, in the world frame (robot 0 of each kind
+        // has its own frame and paths).
+        for (i, u) in f.other_uavs.iter().enumerate() {
+            let mut e = Entity::new(ns, "world", format!("uav{}/body", i + 1));
+            let [x, y, z] = u.position;
+            e.cubes.push(Shape {
+                pose: pose(v3(x, y, z), rpy_quat(u.rpy)),
+                size: v3(UAV_DRAWN[0], UAV_DRAWN[1], UAV_DRAWN[2]),
+                color: rgba(UAV_BODY, 0.9),
+            });
+            e.texts.push(label(
+                v3(x, y, z + 0.2),
+                format!("uav{} · {}", i + 1, u.state),
+            ));
+            dynamic.push(e);
+        }
+        for (i, g) in f.other_ugvs.iter().enumerate() {
+            let mut e = Entity::new(ns, "world", format!("ugv{}/body", i + 1));
+            let [x, y] = g.position;
+            let at = v3(x, y, sim_core::world::UGV_SIZE[2] / 2.0);
+            e.cubes.push(Shape {
+                pose: pose(at, yaw_quat(g.yaw)),
+                size: v3(
+                    sim_core::world::UGV_SIZE[0],
+                    sim_core::world::UGV_SIZE[1],
+                    sim_core::world::UGV_SIZE[2],
+                ),
+                color: rgba(UGV_BODY, 1.0),
+            });
+            e.texts
+                .push(label(v3(x, y, 0.25), format!("ugv{} · {}", i + 1, g.state)));
+            if let Some([tx, ty]) = g.target {
+                e.lines.push(Line {
+                    kind: 0,
+                    pose: pose(v3(0.0, 0.0, 0.0), IDENTITY),
+                    thickness: 0.008,
+                    scale_invariant: false,
+                    points: vec![at, v3(tx, ty, 0.05)],
+                    color: rgba(UGV_BODY, 0.7),
+                });
+            }
+            dynamic.push(e);
+        }
         push_scene(out, Topic::Scene, ns, &self.static_entities, &dynamic);
     }
 }
@@ -1117,26 +1160,54 @@ fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> {
     entities.push(boxes);
 
     let mut coverage = Entity::new(ns, "world", "coverage_path");
-    let points: Vec<V3> = match team.ugv_controller {
-        sim_core::UgvController::DroneGuided => scenario
-            .uav_path()
-            .iter()
-            .map(|p| v3(p[0], p[1], p[2]))
-            .collect(),
-        sim_core::UgvController::Slam => scenario
-            .ugv_scan_path()
-            .iter()
-            .map(|p| v3(p[0], p[1], 0.01))
-            .collect(),
+    // A team of several robots: each robot's own strip (as sim-core splits the lanes).
+    let starts = (!team.is_single())
+        .then(|| {
+            sim_core::scenario::fleet::start_poses(
+                scenario,
+                usize::from(team.uavs),
+                usize::from(team.ugvs),
+            )
+        })
+        .flatten();
+    let paths: Vec<Vec<V3>> = match (team.ugv_controller, starts) {
+        (sim_core::UgvController::DroneGuided, Some((uavs, _))) => {
+            sim_core::scenario::fleet::uav_paths(scenario, &uavs)
+                .iter()
+                .map(|p| p.iter().map(|q| v3(q[0], q[1], q[2])).collect())
+                .collect()
+        }
+        (sim_core::UgvController::Slam, Some((_, ugvs))) => {
+            sim_core::scenario::fleet::ugv_scan_paths(scenario, &ugvs)
+                .iter()
+                .map(|p| p.iter().map(|q| v3(q[0], q[1], 0.01)).collect())
+                .collect()
+        }
+        (sim_core::UgvController::DroneGuided, None) => vec![
+            scenario
+                .uav_path()
+                .iter()
+                .map(|p| v3(p[0], p[1], p[2]))
+                .collect(),
+        ],
+        (sim_core::UgvController::Slam, None) => vec![
+            scenario
+                .ugv_scan_path()
+                .iter()
+                .map(|p| v3(p[0], p[1], 0.01))
+                .collect(),
+        ],
     };
-    coverage.lines.push(Line {
-        kind: 0,
-        pose: pose(v3(0.0, 0.0, 0.0), IDENTITY),
-        thickness: 0.015,
-        scale_invariant: false,
-        points,
-        color: rgba(COVERAGE, 0.8),
-    });
+    for points in paths {
+        coverage.lines.push(Line {
+            kind: 0,
+            pose: pose(v3(0.0, 0.0, 0.0), IDENTITY),
+            thickness: 0.015,
+            scale_invariant: false,
+            points,
+            color: rgba(COVERAGE, 0.8),
+        });
+    }
     entities.push(coverage);
 
     let mut ugv = Entity::new(ns, "ugv", "ugv/body");
@@ -1147,7 +1218,7 @@ fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> {
         color: rgba(UGV_BODY, 1.0),
     });
     entities.push(ugv);
-    if team == Team::UAV_UGV {
+    if team.has_uavs() {
         let mut uav = Entity::new(ns, "uav", "uav/body");
         uav.frame_locked = true;
         uav.cubes.push(Shape {

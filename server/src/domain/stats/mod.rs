@@ -333,11 +333,37 @@ pub fn rmst_comparison<'a>(
         let obs: Vec<survival::Observation> = runs.iter().map(|r| full_rescue(r)).collect();
         survival::rmst(&obs, restriction(runs.iter().copied()))
     };
-    let (a, b) = (team(Team::UAV_UGV)?, team(Team::SLAM_UGV)?);
+    let (drone, ground) = pair_of(results.clone());
+    let (a, b) = (team(drone)?, team(ground)?);
     survival::compare_rmst(&a, &b)
 }
 
-/// Both teams on the same runs, with the UAV/SLAM ratio of mean mission times.
+/// The drone team and the ground team among `results`: the first composition of each
+/// kind present (the study's `uav_ugv` and `slam_ugv` when a kind is absent). A
+/// comparison group holds one composition of each kind (see `comparisons.rs`).
+pub fn pair_of<'a>(results: impl IntoIterator<Item = &'a MissionResult>) -> (Team, Team) {
+    let (mut drone, mut ground) = (None, None);
+    for r in results {
+        let slot = if r.team.has_uavs() {
+            &mut drone
+        } else {
+            &mut ground
+        };
+        slot.get_or_insert(r.team);
+        if drone.is_some() && ground.is_some() {
+            break;
+        }
+    }
+    (
+        drone.unwrap_or(Team::UAV_UGV),
+        ground.unwrap_or(Team::SLAM_UGV),
+    )
+}
+
+/// The drone team and the ground team on the same runs, with the ratio of their mean
+/// mission times. The fields keep the study's team names; with other compositions
+/// `uav_ugv` holds the drone team (of any size) and `slam_ugv` the ground team, each
+/// naming its composition in `team`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TeamComparison {
     /// The drone-assisted team (`uav_ugv`).
@@ -361,13 +387,15 @@ pub struct TeamComparison {
     pub uav_sooner_a12: Option<survival::EffectSize>,
 }
 
-/// Compare the two teams over `results` (any mix of both teams' runs).
+/// Compare the drone team with the ground team over `results` (any mix of both teams'
+/// runs; with several compositions of a kind, the first of each, see [`pair_of`]).
 pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
     compare_teams_with(results, Curves::Drawn)
 }
 
 /// [`compare_teams`], drawing the rescue curves or not.
 pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComparison {
+    let (drone, ground) = pair_of(results);
     let times = |team: Team| -> Vec<f64> {
         results
             .iter()
@@ -382,8 +410,8 @@ pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComp
             .filter_map(|r| r.controller_done_s)
             .collect()
     };
-    let uav = team_stats_with(Team::UAV_UGV, results, curves);
-    let slam = team_stats_with(Team::SLAM_UGV, results, curves);
+    let uav = team_stats_with(drone, results, curves);
+    let slam = team_stats_with(ground, results, curves);
     let rescue = |team: Team| -> Vec<survival::Observation> {
         results
             .iter()
@@ -397,11 +425,11 @@ pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComp
             .as_ref()
             .zip(slam.full_rescue_rmst.as_ref())
             .and_then(|(a, b)| survival::compare_rmst(a, b)),
-        uav_sooner_a12: survival::vargha_delaney(&rescue(Team::UAV_UGV), &rescue(Team::SLAM_UGV)),
+        uav_sooner_a12: survival::vargha_delaney(&rescue(drone), &rescue(ground)),
         uav_ugv: uav,
         slam_ugv: slam,
-        uav_slam_ratio: ratio_of_means(&times(Team::UAV_UGV), &times(Team::SLAM_UGV)),
-        uav_slam_controller_done_ratio: ratio_of_means(&done(Team::UAV_UGV), &done(Team::SLAM_UGV)),
+        uav_slam_ratio: ratio_of_means(&times(drone), &times(ground)),
+        uav_slam_controller_done_ratio: ratio_of_means(&done(drone), &done(ground)),
     }
 }
 
