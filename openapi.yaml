@@ -1024,7 +1024,27 @@ components:
             field: { type: [string, 'null'] }
     Team:
       type: string
-      enum: [uav_ugv, slam_ugv]
+      pattern: '^(uav_ugv|slam_ugv|slam_[2-4]ugv|1uav_[2-4]ugv|[2-4]uav_[1-4]ugv)$'
+      description: |
+        A team, by name: the study's `uav_ugv` (one UAV, one drone-guided UGV) and
+        `slam_ugv` (one SLAM UGV alone), or a composition `{k}uav_{m}ugv` (k = 1–4 UAVs,
+        m = 1–4 drone-guided UGVs) or `slam_{m}ugv` (m = 2–4 SLAM UGVs alone).
+    TeamRequest:
+      description: |
+        A team by name (`Team`; `1uav_1ugv`, `slam_1ugv` and `k+m` are read too), or a
+        composition: `uavs` 0–4, `ugvs` 1–4, `ugv_controller` `drone_guided` (needs a UAV)
+        or `slam` (no UAVs), implied by `uavs` when absent. A composition without room to
+        start every robot clear of obstacles, victims and each other on the scenario is
+        refused (422 naming the field).
+      oneOf:
+        - type: string
+        - type: object
+          additionalProperties: false
+          required: [uavs, ugvs]
+          properties:
+            uavs: { type: integer, minimum: 0, maximum: 4 }
+            ugvs: { type: integer, minimum: 1, maximum: 4 }
+            ugv_controller: { type: string, enum: [drone_guided, slam] }
     Detector:
       type: string
       enum: [frame, center_pixel, supervisor]
@@ -1122,7 +1142,7 @@ components:
           description: |
             An inline scenario, validated like a stored one; its `name` may not be that of
             another built-in or stored scenario with different content (422).
-        team: { $ref: '#/components/schemas/Team' }
+        team: { $ref: '#/components/schemas/TeamRequest' }
         detector:
           anyOf: [{ $ref: '#/components/schemas/Detector' }, { type: 'null' }]
         ugv_start:
@@ -1156,6 +1176,10 @@ components:
           $ref: '#/components/schemas/ApproachLimit'
         avoid_timeout_s:
           $ref: '#/components/schemas/AvoidTimeout'
+        share_sightings:
+          type: [boolean, 'null']
+          default: true
+          description: SLAM teams of several UGVs radio the victims they store, and a robot does not store one a teammate reported.
     MissionSpec:
       type: object
       additionalProperties: false
@@ -1176,6 +1200,7 @@ components:
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
         approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
+        share_sightings: { type: boolean }
         pace: { type: [number, 'null'] }
     RadioOptionsFull:
       type: object
@@ -1286,7 +1311,7 @@ components:
           type: [array, 'null']
           minItems: 1
           uniqueItems: true
-          items: { $ref: '#/components/schemas/Team' }
+          items: { $ref: '#/components/schemas/TeamRequest' }
           default: [uav_ugv, slam_ugv]
         detector:
           anyOf: [{ $ref: '#/components/schemas/Detector' }, { type: 'null' }]
@@ -1307,6 +1332,10 @@ components:
           $ref: '#/components/schemas/ApproachLimit'
         avoid_timeout_s:
           $ref: '#/components/schemas/AvoidTimeout'
+        share_sightings:
+          type: [boolean, 'null']
+          default: true
+          description: SLAM teams of several UGVs radio the victims they store, and a robot does not store one a teammate reported.
         seeds:
           type: [array, 'null']
           minItems: 1
@@ -1363,6 +1392,7 @@ components:
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
         approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
+        share_sightings: { type: boolean }
         seeds: { type: array, items: { type: integer, minimum: 0 } }
         until_ci_half_width: { type: number, exclusiveMinimum: 0 }
         max_count: { type: integer, minimum: 1 }
@@ -1492,7 +1522,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, spotting, time_limit_s, ugv_planner, ugv_start, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, share_sightings, spotting, time_limit_s, uavs, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false
@@ -1544,6 +1574,10 @@ components:
           $ref: '#/components/schemas/ApproachLimit'
         avoid_timeout_s:
           $ref: '#/components/schemas/AvoidTimeout'
+        share_sightings:
+          type: [boolean, 'null']
+          default: true
+          description: SLAM teams of several UGVs radio the victims they store, and a robot does not store one a teammate reported.
     SweepRequest:
       type: object
       additionalProperties: false
@@ -1813,8 +1847,9 @@ components:
           oneOf:
             - type: object
               additionalProperties: false
-              required: [detector, ugv_start, radio]
+              required: [team, detector, ugv_start, radio]
               properties:
+                team: { $ref: '#/components/schemas/Team' }
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
@@ -1823,8 +1858,10 @@ components:
           oneOf:
             - type: object
               additionalProperties: false
-              required: [spotting, approach_limit_m]
+              required: [team, share_sightings, spotting, approach_limit_m]
               properties:
+                team: { $ref: '#/components/schemas/Team' }
+                share_sightings: { type: boolean }
                 spotting: { $ref: '#/components/schemas/Spotting' }
                 approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
             - { type: 'null' }
@@ -2030,6 +2067,7 @@ components:
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
         approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
+        share_sightings: { type: boolean }
     VictimSummary:
       type: object
       required: [id, position, detected_by, detected_at_s, reported_position, report_error_m, reached_at_s]
@@ -2046,6 +2084,29 @@ components:
         reached_at_s: { type: [number, 'null'], description: 'Within 0.25 m after the team detected it.' }
         passed_undetected_at_s: { type: [number, 'null'], description: 'First drive-by within 0.25 m before anyone detected it (counts for nothing).' }
         sightings: { type: integer, minimum: 0, description: Detections attributed to it. }
+        reached_by: { type: string, description: 'The ground robot that reached it (teams of several robots).' }
+        visits: { type: integer, minimum: 1, description: 'Drone-guided arrivals at it (teams of several robots; more than one is a duplicate visit).' }
+    RobotSummary:
+      type: object
+      additionalProperties: false
+      required: [robot, path_m, collisions, victims, busy_s, idle_s]
+      properties:
+        robot: { type: string, description: '`uav`, `uav1`, … `ugv`, `ugv1`, … (robot 0 of a kind has the bare name).' }
+        path_m: { type: number, minimum: 0 }
+        collisions: { type: integer, minimum: 0 }
+        victims: { type: integer, minimum: 0, description: 'UGVs: victims it reached first; UAVs: victims it reported first.' }
+        busy_s: { type: number, minimum: 0 }
+        idle_s: { type: number, minimum: 0 }
+    FleetSummary:
+      type: object
+      additionalProperties: false
+      required: [robots, robot_seconds, duplicate_visits, robot_contacts, peer_radio]
+      properties:
+        robots: { type: array, items: { $ref: '#/components/schemas/RobotSummary' } }
+        robot_seconds: { type: number, minimum: 0, description: 'Robots × the time the mission took (to full rescue, else until it stopped).' }
+        duplicate_visits: { type: integer, minimum: 0 }
+        robot_contacts: { type: integer, minimum: 0, description: Collision starts between two UGVs. }
+        peer_radio: { $ref: '#/components/schemas/RadioStats' }
     RadioStats:
       type: object
       required: [sent, received, rejected, dropped]
@@ -2080,6 +2141,7 @@ components:
         ugv_collisions: { type: integer, minimum: 0 }
         false_detections: { type: integer, minimum: 0, description: Detections attributed to no victim. }
         radio: { $ref: '#/components/schemas/RadioStats' }
+        fleet: { $ref: '#/components/schemas/FleetSummary' }
         scenario: { type: string }
         team: { $ref: '#/components/schemas/Team' }
         detector: { $ref: '#/components/schemas/Detector' }
@@ -2149,18 +2211,28 @@ components:
           type: array
           items: { $ref: '#/components/schemas/VictimFrame' }
         grid: { $ref: '#/components/schemas/GridFrame' }
+        other_uavs:
+          type: array
+          description: UAVs 1, 2, … of a team of several (absent when none).
+          items: { $ref: '#/components/schemas/UavFrame' }
+        other_ugvs:
+          type: array
+          description: UGVs 1, 2, … of a team of several (absent when none).
+          items: { $ref: '#/components/schemas/UgvFrame' }
     Event:
       type: object
       description: |
         Something that happened, tagged by `kind`: `victim_detected` (`by`, `victim_id`,
         `position`), `message_sent` / `message_received` / `message_rejected` (`text`),
         `victim_reached` (`victim_id`), `victim_passed_undetected` (`victim_id`),
-        `target_abandoned` (`target`, `reason`), `phase_changed` (`agent`, `phase`), `collision`.
+        `target_abandoned` (`target`, `reason`), `phase_changed` (`agent`: `uav`, `uav1`, …,
+        `ugv`, `ugv1`, …; `phase`), `collision`, `duplicate_visit` (`victim_id`, `robot`).
+        In teams of several robots, messages, `victim_reached` and `collision` carry `robot`.
       required: [kind, t]
       properties:
         kind:
           type: string
-          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, victim_passed_undetected, target_abandoned, phase_changed, collision]
+          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, victim_passed_undetected, target_abandoned, phase_changed, collision, duplicate_visit]
         t: { type: number, minimum: 0 }
     Replay:
       type: object

@@ -273,6 +273,8 @@ mod tests {
             },
             victims: vec![],
             grid: None,
+            other_uavs: vec![],
+            other_ugvs: vec![],
         }
     }
 

@@ -18,7 +18,11 @@ fn missions(c: &mut Criterion) {
         group.sample_size(10);
         group.warm_up_time(std::time::Duration::from_millis(500));
         group.measurement_time(std::time::Duration::from_secs(3));
-        for options in Team::ALL.iter().flat_map(|&t| sim_core::benchmark_cases(t)) {
+        for options in Team::ALL
+            .iter()
+            .flat_map(|&t| sim_core::benchmark_cases(t))
+            .chain(sim_core::team_benchmark_cases())
+        {
             let (team, detector) = (options.team, options.detector);
             let t0 = Instant::now();
             let probe = sim_core::run(&scenario, &options).expect("valid mission");

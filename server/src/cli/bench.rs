@@ -20,7 +20,8 @@
 //! was (1.0 = it had a core to itself). Both are reported; neither is hidden.
 //!
 //! `slam_ugv` has no UAV, so the UAV detector does not change its run: it is benchmarked
-//! once per scenario, with the detector shown as `n/a`. Each team also runs (default
+//! once per scenario, with the detector shown as `n/a`. Teams of several robots (2 + 2,
+//! 4 + 4, 2 and 4 SLAM robots) run once each with default options. Each team also runs (default
 //! detector) with every strong-baseline option alone and all together, the `protocol`
 //! column (`ranged` spotting only for `slam_ugv`, the only team that spots).
 
@@ -178,7 +179,7 @@ pub fn bench_case(
     Ok(BenchRow {
         scenario: scenario.name.clone(),
         team: options.team,
-        detector: (options.team == Team::UAV_UGV).then_some(options.detector),
+        detector: options.team.has_uavs().then_some(options.detector),
         protocol: options.protocol_name(),
         outcome: r.outcome,
         mission_time_s: r.mission_time_s,
@@ -202,8 +203,13 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     let mut rows = Vec::new();
     for name in sim_core::scenario::builtin_names() {
         let scenario = super::scenarios::builtin(name)?;
-        for &team in Team::ALL {
-            for options in sim_core::benchmark_cases(team) {
+        let cases = Team::ALL
+            .iter()
+            .flat_map(|&team| sim_core::benchmark_cases(team))
+            .chain(sim_core::team_benchmark_cases());
+        {
+            for options in cases {
+                let team = options.team;
                 let row = bench_case(&scenario, &options, budget)?;
                 if !args.json {
                     let shown = row.detector.map_or("n/a", Detector::as_str);

@@ -30,6 +30,7 @@ pub mod report;
 pub mod run;
 pub mod scenarios;
 pub mod sweep;
+pub mod teams;
 
 /// The CLI commands (everything but `serve`, which the binary dispatches to the service).
 #[derive(Debug, Subcommand)]
@@ -40,6 +41,9 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Run a parameter sweep (the body of `POST /api/sweeps`) and print its grid.
     Sweep(sweep::SweepArgs),
+    /// Compare team compositions (0 + 1 … 2 + 2) over seeds and scenarios: the team-size
+    /// question, as Markdown (docs/team-size.md) or JSON.
+    Teams(teams::TeamsArgs),
     /// Measure real-time factor and steps/s per team and detector on the built-in scenarios.
     Bench(bench::BenchArgs),
     /// Write a stored mission's recording as an MCAP file (Foxglove, Lichtblick).
@@ -93,6 +97,7 @@ impl Command {
             Command::Run(a) => run::execute(&a)?,
             Command::Compare(a) => compare::execute(&a)?,
             Command::Sweep(a) => sweep::execute(&a)?,
+            Command::Teams(a) => teams::execute(&a)?,
             Command::Bench(a) => bench::execute(&a)?,
             Command::Export(a) => export::execute(&a)?,
             Command::Scenarios(a) => scenarios::list(&a)?,

@@ -602,6 +602,8 @@ mod tests {
                 },
                 victims: vec![],
                 grid: None,
+                other_uavs: vec![],
+                other_ugvs: vec![],
             })
             .collect()
     }

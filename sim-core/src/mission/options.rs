@@ -535,6 +535,23 @@ pub fn benchmark_cases(team: Team) -> Vec<MissionOptions> {
     out
 }
 
+/// The team cases `sar bench` and `cargo bench -p sim-core` measure besides the study's
+/// teams: default options for 2 + 2 and 4 + 4 drone teams and 2 and 4 SLAM robots.
+pub fn team_benchmark_cases() -> Vec<MissionOptions> {
+    [
+        Team::new(2, 2),
+        Team::new(4, 4),
+        Team::new(0, 2),
+        Team::new(0, 4),
+    ]
+    .into_iter()
+    .map(|team| MissionOptions {
+        team,
+        ..MissionOptions::default()
+    })
+    .collect()
+}
+
 /// Longest `time_limit_s`, s: one simulated hour, ten times the study's default (longer
 /// runs are almost surely a typo, and would tie up a service's worker).
 pub const MAX_TIME_LIMIT_S: f64 = 3600.0;

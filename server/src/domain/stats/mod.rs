@@ -599,6 +599,7 @@ pub(crate) mod tests {
             false_detections: 0,
             controller_done_s: None,
             radio: Default::default(),
+            fleet: None,
             scenario: "scenario-1".into(),
             team,
             detector: sim_core::Detector::Frame,
@@ -612,14 +613,13 @@ pub(crate) mod tests {
     #[test]
     fn team_stats_count_successes_and_use_only_their_times() {
         use Outcome::*;
-        use Team::*;
         let results = vec![
-            run(UavUgv, Success, Some(100.0), Some(80.0)),
-            run(UavUgv, Success, Some(120.0), Some(80.0)),
-            run(UavUgv, Timeout, None, Some(80.0)),
-            run(UavUgv, Cancelled, None, None),
-            run(SlamUgv, Success, Some(300.0), Some(200.0)),
-            run(SlamUgv, Incomplete, None, Some(250.0)),
+            run(Team::UAV_UGV, Success, Some(100.0), Some(80.0)),
+            run(Team::UAV_UGV, Success, Some(120.0), Some(80.0)),
+            run(Team::UAV_UGV, Timeout, None, Some(80.0)),
+            run(Team::UAV_UGV, Cancelled, None, None),
+            run(Team::SLAM_UGV, Success, Some(300.0), Some(200.0)),
+            run(Team::SLAM_UGV, Incomplete, None, Some(250.0)),
         ];
         let c = compare_teams(&results);
         assert_eq!((c.uav_ugv.n, c.uav_ugv.successes), (3, 2));
