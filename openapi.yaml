@@ -1037,14 +1037,21 @@ components:
         start every robot clear of obstacles, victims and each other on the scenario is
         refused (422 naming the field).
       oneOf:
-        - type: string
+        - { $ref: '#/components/schemas/Team' }
         - type: object
           additionalProperties: false
           required: [uavs, ugvs]
           properties:
-            uavs: { type: integer, minimum: 0, maximum: 4 }
+            uavs: { type: integer, minimum: 1, maximum: 4 }
             ugvs: { type: integer, minimum: 1, maximum: 4 }
-            ugv_controller: { type: string, enum: [drone_guided, slam] }
+            ugv_controller: { const: drone_guided }
+        - type: object
+          additionalProperties: false
+          required: [uavs, ugvs]
+          properties:
+            uavs: { const: 0 }
+            ugvs: { type: integer, minimum: 1, maximum: 4 }
+            ugv_controller: { const: slam }
     Detector:
       type: string
       enum: [frame, center_pixel, supervisor]

@@ -14,3 +14,4 @@ mod openapi;
 mod recordings;
 mod schemathesis;
 mod sweeps;
+mod teams;

@@ -14,7 +14,9 @@ are sent as generated.
 """
 
 import json
+import math
 import pathlib
+import re
 
 import schemathesis
 
@@ -44,6 +46,9 @@ AXIS_VALUES = {
     "ugv_planner": ["reference", "grid_astar"],
     "ugv_start": ["on_report", "after_search"],
     "visit_order": ["fifo", "nearest"],
+    "share_sightings": [True, False],
+    "uavs": [1, 2],
+    "ugvs": [1, 2],
 }
 # The server's default recording budgets (--max-frames-per-mission, --max-frames-per-batch),
 # in frame units; a mission's units are at most 1.4 per frame in the built-in arena (its
@@ -53,11 +58,60 @@ MAX_FRAMES_PER_BATCH = 100_000_000
 UNITS_PER_FRAME = 1.5
 
 
-def _fit_budget(body, missions):
+def _robots(team):
+    """(UAVs, UGVs) of a team as requested: a name or a composition."""
+    if isinstance(team, dict):
+        return team.get("uavs", 1), team.get("ugvs", 1)
+    if team == "uav_ugv":
+        return 1, 1
+    m = re.fullmatch(r"slam_(\d?)ugv", team or "")
+    if m:
+        return 0, int(m.group(1) or 1)
+    m = re.fullmatch(r"(\d)uav_(\d)ugv", team or "")
+    return (int(m.group(1)), int(m.group(2))) if m else (1, 1)
+
+
+def _name(team):
+    """The team's name (what the server records; two spellings of one team are one)."""
+    k, m = _robots(team)
+    if (k, m) == (1, 1):
+        return "uav_ugv"
+    if k == 0:
+        return "slam_ugv" if m == 1 else f"slam_{m}ugv"
+    return f"{k}uav_{m}ugv"
+
+
+def _units(teams):
+    """Frame units per frame of the largest team: one per two robots, with the grid."""
+    robots = max((sum(_robots(t)) for t in teams), default=2)
+    return math.ceil(robots / 2) + UNITS_PER_FRAME - 1
+
+
+def _distinct_teams(body, one_per_kind=False, most_robots=8):
+    """`teams` without two spellings of one team (and, for a sweep, one of each kind)."""
+    if not _given(body, "teams"):
+        return
+    seen, kinds, out = set(), set(), []
+    for t in body["teams"]:
+        name, kind = _name(t), _robots(t)[0] > 0
+        if name in seen or (one_per_kind and kind in kinds):
+            continue
+        if sum(_robots(t)) > most_robots:
+            t = "uav_ugv" if kind else "slam_ugv"
+            name = _name(t)
+            if name in seen or (one_per_kind and kind in kinds):
+                continue
+        seen.add(name)
+        kinds.add(kind)
+        out.append(t)
+    body["teams"] = out
+
+
+def _fit_budget(body, missions, teams=()):
     """Lower `frame_rate_hz` (only if need be) so that `missions` such missions fit."""
     limit = body.get("time_limit_s") or 600.0
     per_mission = min(MAX_FRAMES_PER_MISSION, MAX_FRAMES_PER_BATCH / max(missions, 1))
-    most_frames = per_mission / UNITS_PER_FRAME - 2
+    most_frames = per_mission / _units(teams) - 2
     rate = body.get("frame_rate_hz") or 10.0
     if rate * limit > most_frames:
         body["frame_rate_hz"] = most_frames / limit
@@ -79,7 +133,7 @@ def _mission(body):
     if _given(body, "scenario_spec"):
         # The built-in itself: an inline scenario may reuse a name only with its content.
         body["scenario_spec"] = json.loads(json.dumps(ARENA))
-    _fit_budget(body, 1)
+    _fit_budget(body, 1, [body.get("team")])
 
 
 def _seeds(body, max_seeds):
@@ -108,6 +162,13 @@ def _sweep(body):
         base["scenario"] = _builtin(base.get("scenario"))
     if _given(body, "axes"):
         body["axes"] = axes
+    # One composition of each kind; small teams on generated floors (room to start).
+    _distinct_teams(body, one_per_kind=True, most_robots=4 if generated else 8)
+    if "uavs" in axes or "ugvs" in axes:
+        # The axes set sizes up to 2 + 2 at a point.
+        body["teams"] = ["uav_ugv", "slam_ugv"] if _given(body, "teams") else None
+        if body["teams"] is None:
+            body.pop("teams")
     points = 1
     for values in axes.values():
         points *= len(values)
@@ -117,7 +178,10 @@ def _sweep(body):
     if _given(base, "generator") and (base["generator"].get("arena_size_m") or 0) > 6:
         base["generator"]["arena_size_m"] = 6.0
     seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
-    _fit_budget(base, points * teams * seeds)
+    sizes = body.get("teams") or ["uav_ugv"]
+    if "uavs" in axes or "ugvs" in axes:
+        sizes = ["2uav_2ugv"]
+    _fit_budget(base, points * teams * seeds, sizes)
 
 
 def _extend(body):
@@ -129,6 +193,7 @@ def _extend(body):
 
 
 def _batch(body):
+    _distinct_teams(body)
     if _given(body, "scenario"):
         body["scenario"] = _builtin(body["scenario"])
     if _given(body, "scenarios"):
@@ -137,7 +202,7 @@ def _batch(body):
     teams = len(body["teams"]) if _given(body, "teams") else 2
     _seeds(body, MAX_BATCH_MISSIONS // (scenarios * teams))
     seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
-    _fit_budget(body, scenarios * teams * seeds)
+    _fit_budget(body, scenarios * teams * seeds, body.get("teams") or ["uav_ugv"])
 
 
 def _scenario(body):

@@ -1,0 +1,216 @@
+//! Teams of several robots through the API (issue #17): a composition given as an object
+//! or a name runs, is recorded by name with per-robot figures, and its frames carry every
+//! robot; bad compositions get 422 naming the part; a batch over compositions compares
+//! each drone composition with each SLAM one in its own group; a sweep's `ugvs` axis sets
+//! every team's ground robots.
+use crate::support::spawn_app;
+use serde_json::{Value, json};
+
+#[tokio::test]
+async fn a_composition_runs_and_records_every_robot() {
+    let app = spawn_app().await;
+    let body = json!({
+        "scenario": "scenario-1", "team": {"uavs": 2, "ugvs": 2}, "seed": 3,
+        "time_limit_s": 20.0, "noise": true
+    });
+    let (s, m) = app.post_json("/api/missions", &body).await;
+    assert_eq!(s, 202, "{m}");
+    assert_eq!(m["team"], "2uav_2ugv");
+    assert_eq!(m["request"]["team"], "2uav_2ugv");
+    let id = m["id"].as_str().unwrap();
+    let done = app.wait_finished(id).await;
+    assert_eq!(done["status"], "finished", "{done}");
+    let r = &done["result"];
+    assert_eq!(r["team"], "2uav_2ugv");
+    let robots: Vec<&str> = r["fleet"]["robots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["robot"].as_str().unwrap())
+        .collect();
+    assert_eq!(robots, ["uav", "uav1", "ugv", "ugv1"]);
+    assert!(r["fleet"]["robot_seconds"].as_f64().unwrap() > 0.0);
+    let (s, replay) = app.get_json(&format!("/api/missions/{id}/frames")).await;
+    assert_eq!(s, 200);
+    let last = replay["frames"].as_array().unwrap().last().unwrap().clone();
+    assert_eq!(last["other_uavs"].as_array().map(Vec::len), Some(1));
+    assert_eq!(last["other_ugvs"].as_array().map(Vec::len), Some(1));
+
+    // The same team by name, and the study's teams unchanged (no other robots).
+    let (s, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-2", "team": "slam_2ugv", "time_limit_s": 2.0}),
+        )
+        .await;
+    assert_eq!((s, m["team"].as_str()), (202, Some("slam_2ugv")), "{m}");
+    let (s, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "uav_ugv", "time_limit_s": 2.0}),
+        )
+        .await;
+    assert_eq!(s, 202);
+    let done = app.wait_finished(m["id"].as_str().unwrap()).await;
+    let (_, replay) = app
+        .get_json(&format!(
+            "/api/missions/{}/frames",
+            m["id"].as_str().unwrap()
+        ))
+        .await;
+    let f = &replay["frames"][0];
+    assert!(
+        f.get("other_uavs").is_none() && f.get("other_ugvs").is_none(),
+        "{f}"
+    );
+    assert_eq!(
+        done["result"]["fleet"]["robots"].as_array().map(Vec::len),
+        Some(2)
+    );
+}
+
+#[tokio::test]
+async fn bad_compositions_are_refused_naming_the_part() {
+    let app = spawn_app().await;
+    for (team, field) in [
+        (json!({"uavs": 7, "ugvs": 1}), "team.uavs"),
+        (json!({"uavs": 1, "ugvs": 0}), "team.ugvs"),
+        (
+            json!({"uavs": 0, "ugvs": 2, "ugv_controller": "drone_guided"}),
+            "team.ugv_controller",
+        ),
+        (
+            json!({"uavs": 2, "ugvs": 1, "ugv_controller": "slam"}),
+            "team.ugv_controller",
+        ),
+    ] {
+        let body = json!({"scenario": "scenario-1", "team": team});
+        let (s, e) = app.post_json("/api/missions", &body).await;
+        assert_eq!(s, 422, "{team}: {e}");
+        assert_eq!(e["error"]["field"], field, "{team}: {e}");
+    }
+    for team in [
+        json!("5uav_1ugv"),
+        json!({"uavs": 1}),
+        json!({"uavs": 1, "ugvs": 1, "x": 1}),
+    ] {
+        let body = json!({"scenario": "scenario-1", "team": team});
+        let (s, e) = app.post_json("/api/missions", &body).await;
+        assert!(s == 422 || s == 400, "{team}: {s} {e}");
+        assert!(
+            e["error"]["field"]
+                .as_str()
+                .unwrap_or("")
+                .starts_with("team"),
+            "{team}: {e}"
+        );
+    }
+    let body =
+        json!({"scenario": "scenario-1", "teams": ["uav_ugv", {"uavs": 9, "ugvs": 1}], "count": 1});
+    let (s, e) = app.post_json("/api/batches", &body).await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("teams[1].uavs")),
+        "{e}"
+    );
+}
+
+fn group_teams(g: &Value) -> (String, String) {
+    (
+        g["protocol"]["uav_ugv"]["team"]
+            .as_str()
+            .unwrap_or("-")
+            .to_string(),
+        g["protocol"]["slam_ugv"]["team"]
+            .as_str()
+            .unwrap_or("-")
+            .to_string(),
+    )
+}
+
+#[tokio::test]
+async fn a_batch_over_compositions_compares_each_drone_team_with_each_ground_team() {
+    let app = spawn_app().await;
+    let body = json!({
+        "scenario": "scenario-1", "teams": ["uav_ugv", "2uav_1ugv", "slam_ugv", "slam_2ugv"],
+        "count": 2, "time_limit_s": 15.0
+    });
+    let (s, b) = app.post_json("/api/batches", &body).await;
+    assert_eq!(s, 202, "{b}");
+    let done = app.wait_batch(b["id"].as_str().unwrap()).await;
+    let mut pairs: Vec<(String, String)> = done["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(group_teams)
+        .collect();
+    pairs.sort();
+    let want: Vec<(String, String)> = [
+        ("2uav_1ugv", "slam_2ugv"),
+        ("2uav_1ugv", "slam_ugv"),
+        ("uav_ugv", "slam_2ugv"),
+        ("uav_ugv", "slam_ugv"),
+    ]
+    .iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect();
+    assert_eq!(pairs, want, "{}", done["comparison"]);
+    for g in done["comparison"].as_array().unwrap() {
+        assert_eq!(g["teams"]["uav_ugv"]["n"], 2, "{g}");
+        assert_eq!(g["teams"]["slam_ugv"]["n"], 2, "{g}");
+    }
+}
+
+#[tokio::test]
+async fn a_sweep_over_ugvs_sets_every_teams_ground_robots() {
+    let app = spawn_app().await;
+    let body = json!({
+        "base": {"scenario": "scenario-1", "time_limit_s": 3.0},
+        "axes": {"ugvs": [1, 2], "uavs": [1, 2]},
+        "count": 1
+    });
+    let (s, sw) = app.post_json("/api/sweeps", &body).await;
+    assert_eq!(s, 202, "{sw}");
+    let id = sw["id"].as_str().unwrap();
+    app.wait_sweep(id).await;
+    let (_, list) = app
+        .get_json(&format!("/api/missions?batch={id}&limit=100"))
+        .await;
+    let mut teams: Vec<String> = list["missions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["team"].as_str().unwrap().to_string())
+        .collect();
+    teams.sort();
+    // uavs × ugvs points; the SLAM team follows ugvs only.
+    assert_eq!(
+        teams,
+        [
+            "1uav_2ugv",
+            "2uav_1ugv",
+            "2uav_2ugv",
+            "slam_2ugv",
+            "slam_2ugv",
+            "slam_ugv",
+            "slam_ugv",
+            "uav_ugv"
+        ]
+    );
+    // Two drone compositions in one sweep are refused: vary sizes with the axes.
+    let bad =
+        json!({"base": {"scenario": "scenario-1"}, "teams": ["uav_ugv", "2uav_1ugv"], "count": 1});
+    let (s, e) = app.post_json("/api/sweeps", &bad).await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("teams")),
+        "{e}"
+    );
+    let bad = json!({"base": {"scenario": "scenario-1"}, "axes": {"uavs": [0, 1]}, "count": 1});
+    let (s, e) = app.post_json("/api/sweeps", &bad).await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("axes.uavs")),
+        "{e}"
+    );
+}
