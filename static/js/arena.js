@@ -3,16 +3,22 @@
 //
 // What it draws, back to front: floor and walls, the SLAM occupancy grid (optional
 // overlay), obstacles (rocks as rough convex outlines of the spec's footprint, boxes such
-// as the take-off pad as rectangles), the UAV's planned coverage path, victims (green
-// until tagged by the UAV, then vermillion; a check mark once the UGV reached them; the
-// 0.25 m reach radius dashed), reported victim positions (×), the UGV's path, target and
-// detour point, the UGV with its heading, the UAV's path, camera footprint and body, and
-// radio messages as pulses flying from UAV to UGV.
+// as the take-off pad as rectangles), the UAV's planned coverage path (one-UAV teams),
+// victims (green until tagged by the UAV, then vermillion; a check mark once the UGV
+// reached them; the 0.25 m reach radius dashed), reported victim positions (×), then for
+// every UGV of the frame its path, target (for several drone-guided UGVs: the victim it
+// claimed) and detour point and its body with its heading, for every UAV its path (the
+// strip it flies), camera footprint and body, and radio messages as pulses flying from
+// sender to receivers. In a team of several robots each robot has its own shade of its
+// kind's colour and is labelled with its robot name (`robots.js`).
 //
-// For tests and tools the last drawn poses are mirrored on the canvas as data attributes
-// (`data-uav-x`, `data-uav-y`, `data-ugv-x`, `data-ugv-y`, `data-t`, `data-frames`).
+// For tests and tools the last drawn poses of UAV 0 and UGV 0 are mirrored on the canvas
+// as data attributes (`data-uav-x`, `data-uav-y`, `data-ugv-x`, `data-ugv-y`, `data-t`,
+// `data-frames`), the names of the robots drawn as `data-robots`, and each robot drawn is
+// an element with `data-robot` in the optional `RobotKey`.
 
 import { COLORS } from './util.js';
+import { isFleetFrame, robotsOf, withAlpha } from './robots.js';
 
 /** Rock outline at scale 1, normalised to its half-extents (0.0665 × 0.0555 m). */
 const ROCK_OUTLINE = [
@@ -38,8 +44,9 @@ export function arenaBounds(scenario) {
 export class ArenaView {
   /**
    * @param {HTMLCanvasElement} canvas
-   * @param {{maxHeightPx?: number, compact?: boolean}} opts compact: a small preview
-   *   without labels or scale bar.
+   * @param {{maxHeightPx?: number, compact?: boolean, robotKey?: import('./robots.js').RobotKey}} opts
+   *   compact: a small preview without labels or scale bar; robotKey: the list of the
+   *   robots drawn, updated with every frame.
    */
   constructor(canvas, opts = {}) {
     this.canvas = canvas;
@@ -47,8 +54,9 @@ export class ArenaView {
     this.opts = opts;
     this.scenario = null;
     this.frame = null;
-    this.uavPath = [];
-    this.ugvPath = [];
+    /** Path so far of each robot, by robot name: [[x, y], …]. */
+    this.paths = new Map();
+    this.key = opts.robotKey || null;
     this.grid = null;
     this.showGrid = true;
     this.reports = [];
@@ -75,12 +83,27 @@ export class ArenaView {
   /** Forget paths, grid, reports and the current frame. */
   clearMission() {
     this.frame = null;
-    this.uavPath = [];
-    this.ugvPath = [];
+    this.paths = new Map();
     this.grid = null;
     this.reports = [];
     this.pulses = [];
     this.framesDrawn = 0;
+    if (this.key) this.key.clear();
+  }
+
+  /** The drawn path of robot `name` (created empty). */
+  pathOf(name) {
+    let p = this.paths.get(name);
+    if (!p) {
+      p = [];
+      this.paths.set(name, p);
+    }
+    return p;
+  }
+
+  /** Add every robot's pose of `frame` to the drawn paths, without redrawing. */
+  appendPaths(frame) {
+    for (const r of robotsOf(frame)) this.pathOf(r.name).push(r.pose.position.slice(0, 2));
   }
 
   /**
@@ -90,18 +113,16 @@ export class ArenaView {
   setFrame(frame, appendPath = true) {
     this.frame = frame;
     if (appendPath) {
-      if (frame.uav) pushPoint(this.uavPath, frame.uav.position);
-      if (frame.ugv) pushPoint(this.ugvPath, frame.ugv.position);
+      for (const r of robotsOf(frame)) pushPoint(this.pathOf(r.name), r.pose.position);
     }
     if (frame.grid) this.grid = frame.grid;
     this.framesDrawn += 1;
     this.draw();
   }
 
-  /** Replace the drawn paths (replay scrubbing). */
-  setPaths(uavPath, ugvPath) {
-    this.uavPath = uavPath;
-    this.ugvPath = ugvPath;
+  /** Replace the drawn paths (replay scrubbing): a Map from robot name to its points. */
+  setPaths(paths) {
+    this.paths = paths;
   }
 
   /** Remember a reported victim position (drawn as ×). */
@@ -110,19 +131,19 @@ export class ArenaView {
   }
 
   /**
-   * Animate a radio message from the UAV to the UGV (a still link instead of a moving dot
-   * when the viewer asked for reduced motion).
+   * Animate a radio message from its sender (`robot`, else UAV 0) to the UGVs that hear
+   * it: UGV 0 in the study's teams; with several UGVs every UGV but the sender (a still
+   * link instead of a moving dot when the viewer asked for reduced motion).
    */
-  radio(text) {
+  radio(text, robot) {
     const f = this.frame;
     if (!f || !f.ugv) return;
-    if (window.matchMedia && window.matchMedia('(prefers-reduced-motion: reduce)').matches) {
-      this.pulses.push({ from: f.uav ? f.uav.position.slice(0, 2) : f.ugv.position, to: f.ugv.position.slice(0, 2), start: performance.now(), text, still: true });
-      this.animate();
-      return;
-    }
-    const from = f.uav ? f.uav.position.slice(0, 2) : f.ugv.position;
-    this.pulses.push({ from, to: f.ugv.position.slice(0, 2), start: performance.now(), text });
+    const robots = robotsOf(f);
+    const sender = robots.find((r) => r.name === robot) || robots.find((r) => r.name === 'uav') || robots.find((r) => r.name === 'ugv');
+    const receivers = isFleetFrame(f) ? robots.filter((r) => r.kind === 'ugv' && r !== sender) : robots.filter((r) => r.name === 'ugv');
+    const still = !!(window.matchMedia && window.matchMedia('(prefers-reduced-motion: reduce)').matches);
+    const from = sender.pose.position.slice(0, 2);
+    for (const r of receivers) this.pulses.push({ from, to: r.pose.position.slice(0, 2), start: performance.now(), text, still });
     this.animate();
   }
 
@@ -195,10 +216,12 @@ export class ArenaView {
       else if (o.kind === 'box') this.drawBox(o);
     }
 
-    // Planned UAV coverage path.
+    // Planned UAV coverage path (the scenario's one-UAV path: several UAVs split it into
+    // strips, which their paths show).
     const f = this.frame;
-    const hasUav = !f || f.uav;
-    if (hasUav && s.uav_waypoints && !this.opts.compact) {
+    const several = isFleetFrame(f);
+    const oneUav = !f || (f.uav && !(f.other_uavs || []).length);
+    if (oneUav && s.uav_waypoints && !this.opts.compact) {
       ctx.setLineDash([4 * lw, 6 * lw]);
       ctx.strokeStyle = 'rgba(86,180,233,0.35)';
       ctx.lineWidth = lw;
@@ -211,48 +234,110 @@ export class ArenaView {
     for (const v of s.victims || []) this.drawVictim(v, vstate.get(v.id));
     for (const r of this.reports) this.drawCross(r, COLORS.tagged, 0.05);
 
-    // UGV path, target, detour, body.
-    ctx.strokeStyle = COLORS.ugv;
-    ctx.lineWidth = 2 * lw;
-    this.polyline(this.ugvPath);
-    const ugv = f ? f.ugv : { position: s.ugv_start.position, yaw: s.ugv_start.yaw || 0 };
-    if (ugv) {
-      if (ugv.target) {
-        this.dashedLink(ugv.position, ugv.target, COLORS.target);
-        this.drawTarget(ugv.target);
-      }
-      if (ugv.detour) {
-        this.dashedLink(ugv.position, ugv.detour, COLORS.detour);
-        this.drawDiamond(ugv.detour, COLORS.detour);
-      }
-      this.drawUgv(ugv.position, ugv.yaw || 0);
-      this.canvas.dataset.ugvX = ugv.position[0].toFixed(3);
-      this.canvas.dataset.ugvY = ugv.position[1].toFixed(3);
+    // Before the first frame: the robots at their start poses.
+    const robots = f ? robotsOf(f) : this.startRobots();
+    const ugvs = robots.filter((r) => r.kind === 'ugv');
+    const uavs = robots.filter((r) => r.kind === 'uav');
+
+    // UGVs: path, target (the claim), detour, body.
+    for (const r of ugvs) this.drawGroundRobot(r, several);
+    const ugv0 = ugvs.find((r) => r.index === 0);
+    if (ugv0) {
+      this.canvas.dataset.ugvX = ugv0.pose.position[0].toFixed(3);
+      this.canvas.dataset.ugvY = ugv0.pose.position[1].toFixed(3);
     }
 
-    // UAV path, footprint, body.
-    ctx.strokeStyle = COLORS.uav;
-    ctx.lineWidth = 2 * lw;
-    this.polyline(this.uavPath);
-    const uav = f ? f.uav : s.uav_start ? { position: s.uav_start.position, rpy: [0, 0, s.uav_start.yaw || 0] } : null;
-    if (uav && (f || !this.opts.hideUavAtStart)) {
-      const yaw = uav.rpy ? uav.rpy[2] : 0;
-      if (uav.footprint_half) this.drawFootprint(uav.position, yaw, uav.footprint_half);
-      if (f && s.uav_waypoints && Number.isInteger(uav.waypoint) && s.uav_waypoints[uav.waypoint]) {
-        this.drawCross(s.uav_waypoints[uav.waypoint], COLORS.uav, 0.06);
-      }
-      this.drawUav(uav.position, yaw);
-      this.canvas.dataset.uavX = uav.position[0].toFixed(3);
-      this.canvas.dataset.uavY = uav.position[1].toFixed(3);
+    // UAVs: path, footprint, body.
+    if (!uavs.length) {
+      // A SLAM team's frames: UAV 0's (empty) path as before.
+      ctx.strokeStyle = COLORS.uav;
+      ctx.lineWidth = 2 * lw;
+      this.polyline(this.paths.get('uav'));
+    }
+    for (const r of uavs) this.drawAerialRobot(r, several, oneUav);
+    if (uavs.some((r) => r.index === 0)) {
+      const p = uavs.find((r) => r.index === 0).pose.position;
+      this.canvas.dataset.uavX = p[0].toFixed(3);
+      this.canvas.dataset.uavY = p[1].toFixed(3);
     } else {
       delete this.canvas.dataset.uavX;
       delete this.canvas.dataset.uavY;
+    }
+    if (f) {
+      this.canvas.dataset.robots = robots.map((r) => r.name).join(' ');
+      if (this.key) this.key.update(robots, several);
+    } else {
+      delete this.canvas.dataset.robots;
     }
 
     this.drawPulses();
     if (!this.opts.compact) this.drawScaleBar();
     if (f) this.canvas.dataset.t = f.t.toFixed(3);
     this.canvas.dataset.frames = String(this.framesDrawn);
+  }
+
+  /** UGV 0 and UAV 0 at the scenario's start poses, as robots (no frame yet). */
+  startRobots() {
+    const s = this.scenario;
+    const out = [];
+    if (s.uav_start && !this.opts.hideUavAtStart) {
+      out.push({ name: 'uav', kind: 'uav', index: 0, color: COLORS.uav, pose: { position: s.uav_start.position, rpy: [0, 0, s.uav_start.yaw || 0] } });
+    }
+    if (s.ugv_start) out.push({ name: 'ugv', kind: 'ugv', index: 0, color: COLORS.ugv, pose: { position: s.ugv_start.position, yaw: s.ugv_start.yaw || 0 } });
+    return out;
+  }
+
+  /** One UGV: its path, its target and detour point, its body; labelled in a fleet. */
+  drawGroundRobot(r, labelled) {
+    const ctx = this.ctx;
+    const ugv = r.pose;
+    ctx.strokeStyle = r.color;
+    ctx.lineWidth = 2 * this.dpr;
+    this.polyline(this.paths.get(r.name));
+    if (ugv.target) {
+      // In a fleet the link has the robot's colour: whose claim it is.
+      this.dashedLink(ugv.position, ugv.target, labelled ? r.color : COLORS.target);
+      this.drawTarget(ugv.target);
+    }
+    if (ugv.detour) {
+      this.dashedLink(ugv.position, ugv.detour, COLORS.detour);
+      this.drawDiamond(ugv.detour, COLORS.detour);
+    }
+    this.drawUgv(ugv.position, ugv.yaw || 0, r.color);
+    if (labelled) this.drawLabel(ugv.position, r.name, r.color);
+  }
+
+  /** One UAV: its path (its strip), camera footprint, current waypoint, body. */
+  drawAerialRobot(r, labelled, oneUav) {
+    const ctx = this.ctx;
+    const s = this.scenario;
+    const uav = r.pose;
+    ctx.strokeStyle = r.color;
+    ctx.lineWidth = 2 * this.dpr;
+    this.polyline(this.paths.get(r.name));
+    const yaw = uav.rpy ? uav.rpy[2] : 0;
+    if (uav.footprint_half) this.drawFootprint(uav.position, yaw, uav.footprint_half, r.color);
+    // The waypoint index refers to the scenario's path only when one UAV flies it.
+    if (this.frame && oneUav && s.uav_waypoints && Number.isInteger(uav.waypoint) && s.uav_waypoints[uav.waypoint]) {
+      this.drawCross(s.uav_waypoints[uav.waypoint], COLORS.uav, 0.06);
+    }
+    this.drawUav(uav.position, yaw, r.color);
+    if (labelled) this.drawLabel(uav.position, r.name, r.color);
+  }
+
+  /** A robot's name beside it, dark-outlined so it reads on any floor. */
+  drawLabel(p, text, color) {
+    const ctx = this.ctx;
+    const [x, y] = this.px(p[0], p[1]);
+    const d = this.dpr;
+    ctx.font = `600 ${11 * d}px system-ui, sans-serif`;
+    ctx.textAlign = 'left';
+    ctx.textBaseline = 'bottom';
+    ctx.lineWidth = 3 * d;
+    ctx.strokeStyle = 'rgba(0,0,0,0.8)';
+    ctx.strokeText(text, x + 9 * d, y - 7 * d);
+    ctx.fillStyle = color;
+    ctx.fillText(text, x + 9 * d, y - 7 * d);
   }
 
   drawMetreGrid(xmin, xmax, ymin, ymax) {
@@ -451,7 +536,7 @@ export class ArenaView {
     ctx.setLineDash([]);
   }
 
-  drawUgv(p, yaw) {
+  drawUgv(p, yaw, color = COLORS.ugv) {
     const ctx = this.ctx;
     const [x, y] = this.px(p[0], p[1]);
     const k = this.pxPerM;
@@ -460,7 +545,7 @@ export class ArenaView {
     ctx.save();
     ctx.translate(x, y);
     ctx.rotate(-yaw);
-    ctx.fillStyle = COLORS.ugv;
+    ctx.fillStyle = color;
     ctx.fillRect(-len / 2, -wid / 2, len, wid);
     ctx.fillStyle = '#3a2a00';
     ctx.fillRect(-len / 2, -wid / 2, len, wid * 0.2);
@@ -482,7 +567,7 @@ export class ArenaView {
     ctx.restore();
   }
 
-  drawFootprint(p, yaw, half) {
+  drawFootprint(p, yaw, half, color = COLORS.uav) {
     const ctx = this.ctx;
     const [x, y] = this.px(p[0], p[1]);
     ctx.save();
@@ -490,22 +575,22 @@ export class ArenaView {
     ctx.rotate(-yaw);
     const w = half[0] * 2 * this.pxPerM;
     const h = half[1] * 2 * this.pxPerM;
-    ctx.fillStyle = 'rgba(86,180,233,0.12)';
+    ctx.fillStyle = withAlpha(color, 0.12);
     ctx.fillRect(-w / 2, -h / 2, w, h);
-    ctx.strokeStyle = 'rgba(86,180,233,0.8)';
+    ctx.strokeStyle = withAlpha(color, 0.8);
     ctx.lineWidth = this.dpr;
     ctx.strokeRect(-w / 2, -h / 2, w, h);
     ctx.restore();
   }
 
-  drawUav(p, yaw) {
+  drawUav(p, yaw, color = COLORS.uav) {
     const ctx = this.ctx;
     const [x, y] = this.px(p[0], p[1]);
     const arm = Math.max(8 * this.dpr, 0.15 * this.pxPerM);
     ctx.save();
     ctx.translate(x, y);
     ctx.rotate(-yaw);
-    ctx.strokeStyle = COLORS.uav;
+    ctx.strokeStyle = color;
     ctx.lineWidth = 3 * this.dpr;
     ctx.beginPath();
     for (const a of [Math.PI / 4, (3 * Math.PI) / 4]) {
@@ -513,7 +598,7 @@ export class ArenaView {
       ctx.lineTo(Math.cos(a) * arm, Math.sin(a) * arm);
     }
     ctx.stroke();
-    ctx.fillStyle = COLORS.uav;
+    ctx.fillStyle = color;
     for (const a of [Math.PI / 4, (3 * Math.PI) / 4, (5 * Math.PI) / 4, (7 * Math.PI) / 4]) {
       ctx.beginPath();
       ctx.arc(Math.cos(a) * arm, Math.sin(a) * arm, arm * 0.35, 0, 2 * Math.PI);

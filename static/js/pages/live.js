@@ -4,11 +4,14 @@
 // frames once so the paths of the whole run are drawn.
 //
 // For tests: `window.sarLive` = {id, frames, events, lastFrame, result, uavPositions}
-// (uavPositions: the distinct UAV positions drawn so far, at most 50).
+// (uavPositions: the distinct UAV positions drawn so far, at most 50); the robots drawn
+// are the `[data-robot]` items of `#robot-key`.
 
-import { el, fmtN, shortId, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
+import { el, fmtN, shortId, DETECTOR_LABEL } from '../util.js';
 import { get, post, liveUrl, scenarioOfMission } from '../api.js';
 import { ArenaView } from '../arena.js';
+import { RobotKey } from '../robots.js';
+import { teamLabel } from '../teams.js';
 import { EventLog, StatePanel, deriveEvents, describeEvent, legend, mcapLink, resultSummary } from './common.js';
 
 const MAX_RECONNECTS = 5;
@@ -31,6 +34,7 @@ export function mount(root, { arg: id }) {
   const panel = new StatePanel();
   const log = new EventLog();
   const resultSlot = el('div', { id: 'result-slot' });
+  const robotKey = new RobotKey();
 
   root.append(
     el('div', { class: 'toolbar' }, el('div', { style: 'flex:1' }, title, subtitle), replayLink, cancelBtn),
@@ -43,6 +47,7 @@ export function mount(root, { arg: id }) {
         { class: 'panel', 'aria-label': 'Arena' },
         gridBar,
         el('div', { class: 'canvas-wrap' }, canvas),
+        robotKey.node,
         legend(),
       ),
       el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Event log'), log.node)),
@@ -50,7 +55,7 @@ export function mount(root, { arg: id }) {
     resultSlot,
   );
 
-  const view = new ArenaView(canvas);
+  const view = new ArenaView(canvas, { robotKey });
   const state = { id, frames: 0, events: 0, lastFrame: null, result: null, uavPositions: [] };
   window.sarLive = state;
   let mission = null;
@@ -87,7 +92,7 @@ export function mount(root, { arg: id }) {
       timeLimit = req.time_limit_s || 600;
       const scen = req.scenario || (req.scenario_spec && req.scenario_spec.name) || '';
       subtitle.replaceChildren(
-        `${TEAM_LABEL[req.team] || req.team} · ${scen} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,
+        `${teamLabel(req.team)} · ${scen} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,
         req.detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : '',
         ` · seed ${req.seed ?? m.seed ?? '?'} · pace ${req.pace ? `${req.pace}×` : 'as fast as possible'}`,
       );
@@ -134,7 +139,7 @@ export function mount(root, { arg: id }) {
   function onEvent(e, animate = true) {
     state.events += 1;
     log.add(e.t, describeEvent(e, victimNames));
-    if (e.kind === 'message_sent' && animate) view.radio(e.text);
+    if (e.kind === 'message_sent' && animate) view.radio(e.text, e.robot);
     if (e.kind === 'victim_detected' && e.position) {
       view.addReport(e.position);
       view.draw();
@@ -174,8 +179,7 @@ export function mount(root, { arg: id }) {
         const list = Array.isArray(frames) ? frames : frames.frames || [];
         if (closed) return;
         for (const f of list) {
-          if (f.uav) view.uavPath.push(f.uav.position.slice(0, 2));
-          if (f.ugv) view.ugvPath.push(f.ugv.position.slice(0, 2));
+          view.appendPaths(f);
           if (f.grid) {
             view.grid = f.grid;
             gridBar.hidden = false;

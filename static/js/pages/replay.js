@@ -2,11 +2,14 @@
 // play/pause, speed, a scrubber. The event log is derived from the frames themselves
 // (victims tagged and reached, controller state changes), so it works for every stored run.
 //
-// For tests: `window.sarReplay` = {id, frames, index, t, playing}.
+// For tests: `window.sarReplay` = {id, frames, index, t, playing}; the robots drawn are
+// the `[data-robot]` items of `#robot-key`.
 
-import { el, fmtS, shortId, TEAM_LABEL, DETECTOR_LABEL } from '../util.js';
+import { el, fmtS, shortId, DETECTOR_LABEL } from '../util.js';
 import { get, scenarioOfMission } from '../api.js';
 import { ArenaView } from '../arena.js';
+import { RobotKey, robotsOf } from '../robots.js';
+import { teamLabel } from '../teams.js';
 import { EventLog, StatePanel, deriveEvents, describeEvent, legend, mcapLink, resultSummary } from './common.js';
 
 
@@ -33,6 +36,7 @@ export function mount(root, { arg: id }) {
   const panel = new StatePanel();
   const log = new EventLog();
   const resultSlot = el('div');
+  const robotKey = new RobotKey();
 
   root.append(
     el('div', { class: 'toolbar' }, el('div', { style: 'flex:1' }, el('h1', {}, `Replay of mission ${shortId(id)}`), subtitle), mcapLink(id), el('a', { class: 'btn', href: `#/live/${id}` }, 'Live view')),
@@ -46,6 +50,7 @@ export function mount(root, { arg: id }) {
         el('div', { class: 'toolbar' }, playBtn, el('label', { for: 'replay-speed' }, 'Speed'), speedSel, scrub, timeLabel),
         gridBar,
         el('div', { class: 'canvas-wrap' }, canvas),
+        robotKey.node,
         legend(),
       ),
       el('div', { class: 'stack' }, panel.node, el('section', { class: 'panel', 'aria-label': 'Events' }, el('h2', {}, 'Events (from frames)'), log.node)),
@@ -54,14 +59,14 @@ export function mount(root, { arg: id }) {
   );
 
   // Shorter than the live view: the replay has two toolbars above the canvas.
-  const view = new ArenaView(canvas, { maxHeightPx: window.innerHeight * 0.68 });
+  const view = new ArenaView(canvas, { maxHeightPx: window.innerHeight * 0.68, robotKey });
   const state = { id, frames: 0, index: 0, t: 0, playing: false };
   window.sarReplay = state;
   let frames = [];
   let reports = [];
   let events = [];
-  let uavPts = [];
-  let ugvPts = [];
+  // Per robot name, its position in each frame (null where the frame has no such robot).
+  let robotPts = new Map();
   let gridAt = [];
   let shownIndex = -1;
   let timeLimit = 600;
@@ -73,7 +78,7 @@ export function mount(root, { arg: id }) {
   function show(index) {
     index = Math.max(0, Math.min(frames.length - 1, index));
     const f = frames[index];
-    view.setPaths(uavPts.slice(0, index + 1).filter(Boolean), ugvPts.slice(0, index + 1));
+    view.setPaths(new Map([...robotPts].map(([name, pts]) => [name, pts.slice(0, index + 1).filter(Boolean)])));
     view.grid = gridAt[index] >= 0 ? frames[gridAt[index]].grid : null;
     // Reported positions (×) from the result, shown from the time each was reported.
     view.reports = reports.filter((r) => r.t <= f.t).map((r) => r.position);
@@ -157,7 +162,7 @@ export function mount(root, { arg: id }) {
       const req = m.request || {};
       timeLimit = req.time_limit_s || 600;
       subtitle.replaceChildren(
-        `${TEAM_LABEL[req.team] || req.team} · ${req.scenario || (req.scenario_spec && req.scenario_spec.name) || ''} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,
+        `${teamLabel(req.team)} · ${req.scenario || (req.scenario_spec && req.scenario_spec.name) || ''} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,
         req.detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : '',
         ` · seed ${req.seed ?? '?'}`,
       );
@@ -192,8 +197,13 @@ export function mount(root, { arg: id }) {
         : deriveEvents(frames);
       state.events = events.length;
       state.recordedEvents = recorded ? (recorded.events || []).length : 0;
-      uavPts = frames.map((f) => (f.uav ? f.uav.position.slice(0, 2) : null));
-      ugvPts = frames.map((f) => f.ugv.position.slice(0, 2));
+      robotPts = new Map();
+      frames.forEach((f, i) => {
+        for (const r of robotsOf(f)) {
+          if (!robotPts.has(r.name)) robotPts.set(r.name, new Array(frames.length).fill(null));
+          robotPts.get(r.name)[i] = r.pose.position.slice(0, 2);
+        }
+      });
       let g = -1;
       gridBar.hidden = !frames.some((f) => f.grid);
       gridAt = frames.map((f, i) => {

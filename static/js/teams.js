@@ -1,0 +1,87 @@
+// Team compositions and their names as the API spells them (sim-core's `Team`): the
+// study's two teams keep theirs, `uav_ugv` (1 UAV + 1 UGV) and `slam_ugv` (1 SLAM UGV
+// alone); any other team of k UAVs (0–4) and m UGVs (1–4) is `{k}uav_{m}ugv` when drones
+// guide the ground robots and `slam_{m}ugv` when SLAM ground robots work alone.
+// A name the page does not know is shown as it is: names are just strings.
+
+import { COLORS, TEAM_LABEL } from './util.js';
+
+/** Most UAVs and UGVs a team can have (sim-core's `MAX_UAVS`, `MAX_UGVS`). */
+export const MAX_UAVS = 4;
+export const MAX_UGVS = 4;
+
+/** Compositions offered as checkboxes for batches: [uavs, ugvs]. */
+export const COMMON_COMPOSITIONS = [
+  [0, 1],
+  [0, 2],
+  [1, 1],
+  [2, 1],
+  [1, 2],
+  [2, 2],
+];
+
+/** The API name of a team of `uavs` UAVs and `ugvs` UGVs (0 UAVs: SLAM robots alone). */
+export function teamName(uavs, ugvs) {
+  if (uavs === 0) return ugvs === 1 ? 'slam_ugv' : `slam_${ugvs}ugv`;
+  return uavs === 1 && ugvs === 1 ? 'uav_ugv' : `${uavs}uav_${ugvs}ugv`;
+}
+
+/**
+ * `{uavs, ugvs}` of a team given by name (or as the API's object form), or null for a
+ * name that is not a composition.
+ */
+export function parseTeam(team) {
+  if (team && typeof team === 'object') {
+    const uavs = Number(team.uavs ?? 0);
+    const ugvs = Number(team.ugvs ?? 1);
+    return Number.isInteger(uavs) && Number.isInteger(ugvs) ? { uavs, ugvs } : null;
+  }
+  const s = String(team ?? '');
+  if (s === 'uav_ugv') return { uavs: 1, ugvs: 1 };
+  if (s === 'slam_ugv') return { uavs: 0, ugvs: 1 };
+  let m = /^slam_([1-9])ugv$/.exec(s);
+  if (m) return { uavs: 0, ugvs: Number(m[1]) };
+  m = /^([1-9])uav_([1-9])ugv$/.exec(s);
+  if (m) return { uavs: Number(m[1]), ugvs: Number(m[2]) };
+  return null;
+}
+
+/** The name of a team given either way (name or `{uavs, ugvs}`). */
+export function teamKey(team) {
+  if (team && typeof team === 'object') {
+    const c = parseTeam(team);
+    return c ? teamName(c.uavs, c.ugvs) : String(team);
+  }
+  return String(team ?? '');
+}
+
+/** Whether drones guide the team's ground robots (false for SLAM teams). */
+export function isDroneTeam(team) {
+  const c = parseTeam(team);
+  return c ? c.uavs > 0 : teamKey(team) !== 'slam_ugv';
+}
+
+/** Human name of a team: the study's two by their labels, others by their counts. */
+export function teamLabel(team) {
+  const name = teamKey(team);
+  if (TEAM_LABEL[name]) return TEAM_LABEL[name];
+  const c = parseTeam(name);
+  if (!c) return name || '–';
+  const n = (k, one) => `${k} ${one}${k === 1 ? '' : 's'}`;
+  return c.uavs === 0 ? n(c.ugvs, 'SLAM UGV') : `${n(c.uavs, 'UAV')} + ${n(c.ugvs, 'UGV')}`;
+}
+
+// Other compositions: drone-guided teams in blues and greens, SLAM teams in reds, so a
+// team's kind reads from its colour (the study's two keep theirs).
+const DRONE_COLORS = ['#56B4E9', '#009E73', '#332288', '#117733', '#88CCEE'];
+const SLAM_COLORS = ['#D55E00', '#882255', '#AA4499'];
+
+/** The colour of a team's dot in tables and legends. */
+export function teamColor(team) {
+  const name = teamKey(team);
+  if (COLORS[name] && TEAM_LABEL[name]) return COLORS[name];
+  const c = parseTeam(name);
+  if (!c) return '#999';
+  const palette = c.uavs === 0 ? SLAM_COLORS : DRONE_COLORS;
+  return palette[(c.uavs * MAX_UGVS + c.ugvs) % palette.length];
+}
