@@ -24,6 +24,12 @@ export function robotColor(kind, i) {
   return list[i % list.length];
 }
 
+/** `{kind, index}` of a robot name (`uav`, `ugv2`, …), or null. */
+export function parseRobot(name) {
+  const m = /^(uav|ugv)(\d*)$/.exec(String(name ?? ''));
+  return m ? { kind: m[1], index: m[2] ? Number(m[2]) : 0 } : null;
+}
+
 /**
  * The robots of a frame, UAVs first then UGVs (the order of `result.fleet.robots`):
  * `[{name, kind, index, color, pose}]`, `pose` being the frame's UavFrame or UgvFrame.

@@ -1,32 +1,42 @@
 // Pieces shared by the live view and the replay: the side panel, the event log and the
 // result summary of a finished mission.
 
-import { el, fmtN, fmtS, DETECTOR_LABEL, TEAM_LABEL, COLORS } from '../util.js';
+import { el, fmtN, fmtS, DETECTOR_LABEL, COLORS } from '../util.js';
+import { teamLabel } from '../teams.js';
+import { fleetSummary } from './fleet.js';
 
-/** One line of text for an event of the live stream (or one derived from frames). */
+/**
+ * One line of text for an event of the live stream (or one derived from frames). Events
+ * of teams of several robots name their robot (`robot`: `ugv1`, …), shown in capitals as
+ * the study's `UAV` and `UGV` are.
+ */
 export function describeEvent(e, victimName = (id) => id) {
   const pos = (p) => (p ? `(${fmtN(p[0])}, ${fmtN(p[1])})` : '');
+  const who = e.robot ? String(e.robot).toUpperCase() : 'UGV';
+  const by = e.robot ? ` by ${String(e.robot).toUpperCase()}` : '';
   switch (e.kind) {
     case 'victim_detected':
       return `${(e.by || '?').toUpperCase()} detected ${e.victim_id ? victimName(e.victim_id) : 'a victim'} at ${pos(e.position)}`;
     case 'message_sent':
-      return `radio sent “${e.text}”`;
+      return `radio sent “${e.text}”${by}`;
     case 'message_received':
-      return `radio received “${e.text}”`;
+      return `radio received “${e.text}”${by}`;
     case 'message_rejected':
-      return `radio REJECTED “${e.text}”`;
+      return `radio REJECTED “${e.text}”${by}`;
     case 'victim_reached':
-      return `UGV reached ${victimName(e.victim_id)}`;
+      return `${who} reached ${victimName(e.victim_id)}`;
     case 'victim_passed_undetected':
-      return `UGV passed ${victimName(e.victim_id)}, not yet detected (does not count)`;
+      return `${who} passed ${victimName(e.victim_id)}, not yet detected (does not count)`;
     case 'target_abandoned':
-      return `UGV gave up the target ${pos(e.target)} (${e.reason})`;
+      return `${who} gave up the target ${pos(e.target)} (${e.reason})`;
     case 'phase_changed':
       return `${(e.agent || '?').toUpperCase()} → ${e.phase}`;
     case 'collision':
-      return 'UGV collision';
+      return `${who} collision`;
+    case 'duplicate_visit':
+      return `${who} DUPLICATE visit of ${victimName(e.victim_id)} (another UGV was already there)`;
     default:
-      return `${e.kind}${e.text ? ` ${e.text}` : ''}`;
+      return `${e.kind}${e.text ? ` ${e.text}` : ''}${by}`;
   }
 }
 
@@ -146,20 +156,13 @@ export function mcapLink(id) {
 
 /** Summary of a `MissionResult`. */
 export function resultSummary(r) {
+  // Teams of several robots say which UGV reached a victim and how many arrived there.
+  const byRobot = (r.victims || []).some((v) => v.reached_by || v.visits);
+  const heads = ['victim', 'detected by', 'detected', 'report error', 'reached', ...(byRobot ? ['reached by', 'visits'] : [])];
   const victims = el(
     'table',
     {},
-    el(
-      'thead',
-      {},
-      el(
-        'tr',
-        {},
-        ['victim', 'detected by', 'detected', 'report error', 'reached'].map((h, i) =>
-          el('th', { class: i > 1 ? 'num' : null, scope: 'col' }, h),
-        ),
-      ),
-    ),
+    el('thead', {}, el('tr', {}, heads.map((h, i) => el('th', { class: i > 1 && h !== 'reached by' ? 'num' : null, scope: 'col' }, h)))),
     el(
       'tbody',
       {},
@@ -172,6 +175,7 @@ export function resultSummary(r) {
           el('td', { class: 'num' }, fmtS(v.detected_at_s)),
           el('td', { class: 'num' }, Number.isFinite(v.report_error_m) ? `${fmtN(v.report_error_m, 3)} m` : '–'),
           el('td', { class: 'num' }, fmtS(v.reached_at_s)),
+          byRobot ? [el('td', {}, v.reached_by || '–'), el('td', { class: 'num' }, String(v.visits ?? 0))] : null,
         ),
       ),
     ),
@@ -198,7 +202,7 @@ export function resultSummary(r) {
       el('dt', {}, 'wall clock'),
       el('dd', {}, `${fmtS(r.wall_time_s, 2)} (${fmtN(r.real_time_factor, 1)}× real time)`),
       el('dt', {}, 'team'),
-      el('dd', {}, TEAM_LABEL[r.team] || r.team),
+      el('dd', { id: 'result-team', 'data-team': r.team }, teamLabel(r.team)),
       el('dt', {}, 'detector'),
       el('dd', {}, DETECTOR_LABEL[r.detector] || r.detector, oracle ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
       el('dt', {}, 'seed'),
@@ -214,6 +218,7 @@ export function resultSummary(r) {
     ),
     el('h3', {}, 'Victims'),
     el('div', { class: 'table-wrap' }, victims),
+    fleetSummary(r.fleet),
   );
 }
 
@@ -230,6 +235,14 @@ export function deriveEvents(frames) {
     }
     if (f.uav && (!prev || !prev.uav || prev.uav.state !== f.uav.state)) out.push({ index, t: f.t, text: `UAV → ${f.uav.state}` });
     if (f.ugv && (!prev || prev.ugv.state !== f.ugv.state)) out.push({ index, t: f.t, text: `UGV → ${f.ugv.state}` });
+    // Robots 1, 2, … of a team of several, by name.
+    for (const kind of ['uav', 'ugv']) {
+      const now = f[`other_${kind}s`] || [];
+      const before = (prev && prev[`other_${kind}s`]) || [];
+      now.forEach((r, i) => {
+        if (!before[i] || before[i].state !== r.state) out.push({ index, t: f.t, text: `${kind.toUpperCase()}${i + 1} → ${r.state}` });
+      });
+    }
     prev = f;
   });
   return out;
