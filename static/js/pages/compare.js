@@ -7,15 +7,24 @@
 // Numbers come from GET /api/comparisons (computed by the service); the individual times
 // of the strip plot from GET /api/missions (the runs of each group's protocol).
 // With `?batch=ID` it follows that batch's progress and refreshes until it is done.
+// The service compares the two kinds of team: every drone-guided composition (`uav_ugv`,
+// `2uav_2ugv`, …) on the drone side, every SLAM one (`slam_ugv`, `slam_2ugv`, …) on the
+// other; a side's card names the compositions its runs came from.
 
 import { el, fmtN, fmtPct, fmtS, query, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { get, listAll, listScenarios } from '../api.js';
 import { curveChart, distributionChart, lineBandChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
+import { isDroneTeam, teamKey } from '../teams.js';
 
 const TEAMS = ['uav_ugv', 'slam_ugv'];
 const REFRESH_MS = 2000;
 
 const num = (v) => (Number.isFinite(v) ? v : null);
+
+/** The side of a comparison a team's runs count on: `uav_ugv` (drones) or `slam_ugv`. */
+export function sideOf(team) {
+  return isDroneTeam(team) ? 'uav_ugv' : 'slam_ugv';
+}
 
 /** A CI as [lo, hi] from either an interval or a half-width around `mean`. */
 export function interval(ci, mean) {
@@ -64,7 +73,7 @@ export function memberOf(g, m) {
   if ((r.version || '') !== (g.version || '') || (r.scenario_hash || '') !== (g.scenario_hash || '')) return false;
   const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null);
   if (!['noise', 'time_limit_s', 'ugv_planner', 'visit_order', 'avoid_timeout_s'].every((k) => same(o[k], p[k]))) return false;
-  if (r.team === 'uav_ugv') return !!p.uav_ugv && ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k]));
+  if (sideOf(r.team) === 'uav_ugv') return !!p.uav_ugv && ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k]));
   return !!p.slam_ugv && ['spotting', 'approach_limit_m'].every((k) => same(o[k], p.slam_ugv[k]));
 }
 
@@ -201,7 +210,12 @@ function outcomeText(counts) {
   return parts.length ? parts.join(', ') : '–';
 }
 
-function teamCard(team, s, outcomes) {
+/** `uav_ugv 4, 2uav_2ugv 2`: the compositions of a side's runs, most runs first. */
+function compositionsText(counts) {
+  return Object.entries(counts || {}).sort((a, b) => b[1] - a[1] || a[0].localeCompare(b[0])).map(([t, n]) => `${t} ${n}`).join(', ');
+}
+
+function teamCard(team, s, outcomes, compositions) {
   const color = COLORS[team];
   const meanText = s && s.mean !== null ? fmtS(s.mean) : '–';
   const rmstText = s && s.rmst !== null ? `${fmtS(s.rmst)}${s.rmst_ci95 ? ` (95 % CI ${fmtN(s.rmst_ci95[0], 1)} – ${fmtN(s.rmst_ci95[1], 1)})` : ''}` : '–';
@@ -222,6 +236,10 @@ function teamCard(team, s, outcomes) {
       el('dd', { class: 'success' }, s ? `${s.succeeded}/${s.n} (${fmtPct(s.success_rate)})` : '–'),
       el('dt', {}, 'outcomes'),
       el('dd', { class: 'outcomes' }, outcomeText(outcomes)),
+      // Only when runs of other compositions than the study's own team count here.
+      compositions && Object.keys(compositions).some((t) => t !== team)
+        ? [el('dt', {}, 'teams'), el('dd', { class: 'compositions' }, compositionsText(compositions))]
+        : null,
       el('dt', {}, 'median'),
       el('dd', {}, fmtS(s && s.median)),
       el('dt', {}, 'std'),
@@ -266,12 +284,18 @@ function a12Text(e) {
 function groupCard(g, missions) {
   const members = missions.filter((m) => memberOf(g, m));
   const outcomes = new Map();
+  const compositions = new Map();
   for (const m of members) {
-    const oc = outcomes.get(m.result.team) || {};
+    const side = sideOf(m.result.team);
+    const oc = outcomes.get(side) || {};
     oc[m.result.outcome] = (oc[m.result.outcome] || 0) + 1;
-    outcomes.set(m.result.team, oc);
+    outcomes.set(side, oc);
+    const cc = compositions.get(side) || {};
+    const name = teamKey(m.result.team);
+    cc[name] = (cc[name] || 0) + 1;
+    compositions.set(side, cc);
   }
-  const timesOf = (team) => members.filter((m) => m.result.team === team && m.result.outcome === 'success' && Number.isFinite(m.result.mission_time_s)).map((m) => m.result.mission_time_s);
+  const timesOf = (team) => members.filter((m) => sideOf(m.result.team) === team && m.result.outcome === 'success' && Number.isFinite(m.result.mission_time_s)).map((m) => m.result.mission_time_s);
   const rows = TEAMS.map((team) => ({ team, times: timesOf(team), mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
   const curves = TEAMS.filter((t) => g.teams[t] && g.teams[t].n > 0).map((team) => ({ team, victims: g.teams[team].victims_curve, runs: g.teams[team].runs_curve }));
   const limit = g.protocol ? g.protocol.time_limit_s : null;
@@ -289,7 +313,7 @@ function groupCard(g, missions) {
       el(
         'div',
         {},
-        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(t)))),
+        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(t), compositions.get(t)))),
         el('p', { class: 'rmst-ratio', 'data-ratio': g.rmst ? g.rmst.ratio : '' }, rmstText(g.rmst)),
         g.a12 ? el('p', { class: 'a12', 'data-a12': g.a12.a12 }, a12Text(g.a12)) : null,
         el('p', { class: 'ratio small', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),

@@ -1,4 +1,7 @@
-// Launch page: one mission, or a batch when repeats > 1 or both teams are chosen.
+// Launch page: one mission, or a batch when repeats > 1 or several teams are chosen.
+// A team is one of the study's two, both of them, a team of several robots (k UAVs and
+// m UGVs, sent by its name: `2uav_2ugv`, `slam_2ugv`, see teams.js), or for a batch a
+// set of compositions.
 // Validation is the API's: its `{"error": {field, message}}` is shown next to the field
 // it names (a dotted path such as `scenario_spec.victims[0].position` is shown at the
 // field of its first segment).
@@ -8,6 +11,7 @@ import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } fro
 import { ArenaView } from '../arena.js';
 import { legend } from './common.js';
 import { mountForm as mountSweepForm } from './sweeps.js';
+import { COMMON_COMPOSITIONS, MAX_UAVS, MAX_UGVS, teamLabel, teamName } from '../teams.js';
 
 const CUSTOM = '__custom__';
 
@@ -79,6 +83,61 @@ function radioGroup(name, label, options, checked) {
   );
 }
 
+/**
+ * The composition controls: UAV and UGV counts for one team of several robots, and a set
+ * of compositions for a batch. `several()` is the chosen team's name, `mix()` the
+ * checked compositions' names.
+ */
+function compositionControls() {
+  const count = (name, lo, hi, value) =>
+    el('select', { name, id: `f-${name}` }, Array.from({ length: hi - lo + 1 }, (_, i) => lo + i).map((k) => el('option', { value: k, selected: k === value }, String(k))));
+  const uavSel = count('uavs', 0, MAX_UAVS, 2);
+  const ugvSel = count('ugvs', 1, MAX_UGVS, 2);
+  const nameOut = el('output', { id: 'team-name', for: 'f-uavs f-ugvs' });
+  const several = () => teamName(Number(uavSel.value), Number(ugvSel.value));
+  const showName = () => {
+    nameOut.replaceChildren(el('code', {}, several()), ` — ${teamLabel(several())}${Number(uavSel.value) === 0 ? ' (no drones: SLAM ground robots alone)' : ''}`);
+  };
+  uavSel.addEventListener('change', showName);
+  ugvSel.addEventListener('change', showName);
+  showName();
+  const severalBox = el(
+    'div',
+    { id: 'team-several', hidden: true },
+    el(
+      'div',
+      { class: 'row' },
+      el('div', { class: 'field' }, el('label', { for: 'f-uavs' }, 'UAVs'), uavSel),
+      el('div', { class: 'field' }, el('label', { for: 'f-ugvs' }, 'UGVs'), ugvSel),
+    ),
+    el('div', { class: 'hint', style: 'margin:-6px 0 12px' }, 'Team ', nameOut),
+  );
+  const boxes = COMMON_COMPOSITIONS.map(([k, m]) => {
+    const name = teamName(k, m);
+    return el('input', { type: 'checkbox', name: 'composition', value: name, checked: name === 'uav_ugv' || name === '2uav_2ugv' });
+  });
+  const mixBox = el(
+    'fieldset',
+    { id: 'team-mix', hidden: true, style: 'border:0;padding:0;margin:0 0 12px' },
+    el('legend', { class: 'label', style: 'font-weight:600;padding:0' }, 'Compositions (UAVs + UGVs)'),
+    el(
+      'div',
+      { class: 'radios' },
+      boxes.map((b, i) => el('label', { title: teamLabel(b.value) }, b, `${COMMON_COMPOSITIONS[i][0]} + ${COMMON_COMPOSITIONS[i][1]}`, el('span', { class: 'small muted' }, ` ${b.value}`))),
+    ),
+  );
+  return {
+    severalBox,
+    mixBox,
+    several,
+    mix: () => boxes.filter((b) => b.checked).map((b) => b.value),
+    show(team) {
+      severalBox.hidden = team !== 'several';
+      mixBox.hidden = team !== 'mix';
+    },
+  };
+}
+
 /** The two modes of the page: one mission or a batch, or a sweep (`?mode=sweep`). */
 function modeSwitch(current) {
   const link = (mode, text) =>
@@ -138,6 +197,7 @@ export function mount(root, { params } = {}) {
     el('option', { value: 'fifo' }, 'first come, first served (study)'),
     el('option', { value: 'nearest' }, 'nearest first (improvement)'),
   );
+  const comps = compositionControls();
   const seedIn = el('input', { type: 'text', name: 'seed', inputmode: 'numeric', placeholder: 'random', autocomplete: 'off' });
   const repeatsIn = el('input', { type: 'number', name: 'repeats', min: 1, max: 1000, step: 1, value: 1 });
   const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, step: 'any', value: 600 });
@@ -169,9 +229,13 @@ export function mount(root, { params } = {}) {
         ['uav_ugv', TEAM_LABEL.uav_ugv],
         ['slam_ugv', TEAM_LABEL.slam_ugv],
         ['both', 'both (comparison batch)'],
+        ['several', 'team of several…'],
+        ['mix', 'several compositions (batch)'],
       ],
       'uav_ugv',
     ),
+    comps.severalBox,
+    comps.mixBox,
     el('div', { class: 'row' }, field('detector', 'UAV victim detector', detectorSel), field('ugv_start', 'UGV sets off', ugvStartSel)),
     oracleNote,
     el(
@@ -229,6 +293,14 @@ export function mount(root, { params } = {}) {
 
   let alive = true;
   const team = () => form.querySelector('input[name="team"]:checked').value;
+  /** The names of the teams to run. */
+  const teams = () => {
+    const t = team();
+    if (t === 'both') return ['uav_ugv', 'slam_ugv'];
+    if (t === 'several') return [comps.several()];
+    if (t === 'mix') return comps.mix();
+    return [t];
+  };
   const pace = () => form.querySelector('input[name="pace"]:checked').value;
 
   function clearErrors() {
@@ -263,9 +335,10 @@ export function mount(root, { params } = {}) {
 
   function updateSubmitLabel() {
     const n = Number(repeatsIn.value) || 1;
-    const t = team();
-    const batch = n > 1 || t === 'both';
-    const total = n * (t === 'both' ? 2 : 1);
+    const ts = teams();
+    comps.show(team());
+    const batch = n > 1 || ts.length > 1;
+    const total = n * ts.length;
     submit.textContent = batch ? `Launch batch of ${total} missions` : 'Launch mission';
   }
 
@@ -384,18 +457,22 @@ export function mount(root, { params } = {}) {
     const seedText = seedIn.value.trim();
     const seed = /^-?\d+$/.test(seedText) && Number.isSafeInteger(Number(seedText)) ? Number(seedText) : seedText;
     const n = Math.max(1, Math.floor(Number(repeatsIn.value) || 1));
-    const t = team();
+    const ts = teams();
+    if (!ts.length) {
+      form.querySelector('#err-team').textContent = 'Choose at least one composition.';
+      return;
+    }
     submit.disabled = true;
     try {
-      if (n === 1 && t !== 'both') {
+      if (n === 1 && ts.length === 1) {
         if (seedText !== '') body.seed = seed;
-        const m = await post('/api/missions', { ...body, team: t });
+        const m = await post('/api/missions', { ...body, team: ts[0] });
         location.hash = `#/live/${m.id}`;
       } else {
         // A batch has no pace (batches run as fast as possible) and runs consecutive
         // seeds from `seed_start` (the API's default, 0, when the seed is blank).
         const { pace: _pace, ...common } = body;
-        const batch = { ...common, teams: t === 'both' ? ['uav_ugv', 'slam_ugv'] : [t], count: n };
+        const batch = { ...common, teams: ts, count: n };
         if (seedText !== '') batch.seed_start = seed;
         const b = await post('/api/batches', batch);
         location.hash = `#/compare?batch=${encodeURIComponent(b.id)}`;

@@ -3,8 +3,16 @@
 // and running missions (refreshed every 2 s while any is unfinished), links to the live
 // view and the replay, cancel, and the CSV download of the same filter.
 
-import { el, fmtS, fmtTime, query, shortId, statusCell, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
+import { el, fmtS, fmtTime, query, shortId, statusCell, DETECTOR_LABEL } from '../util.js';
 import { get, post, listScenarios } from '../api.js';
+import { COMMON_COMPOSITIONS, teamColor, teamKey, teamLabel, teamName } from '../teams.js';
+
+/** The team filter's choices: the common compositions, and the one in the URL if other. */
+function teamOptions(current) {
+  const names = ['uav_ugv', 'slam_ugv', ...COMMON_COMPOSITIONS.map(([k, m]) => teamName(k, m))];
+  if (current) names.push(current);
+  return [...new Set(names)].map((t) => [t, teamLabel(t)]);
+}
 
 const PAGE = 50;
 const COLUMNS = ['mission', 'status', 'outcome', 'mission time', 'team', 'scenario', 'detector', 'seed', 'search time', 'rescue time', 'created', ''];
@@ -36,7 +44,7 @@ export function mount(root, { params }) {
     'form',
     { class: 'filters', 'aria-label': 'Filters' },
     scenarioBox,
-    select('team', 'Team', Object.entries(TEAM_LABEL), filters.team),
+    select('team', 'Team', teamOptions(filters.team), filters.team),
     select('detector', 'Detector', Object.entries(DETECTOR_LABEL), filters.detector),
     select('status', 'Status', ['queued', 'running', 'finished', 'failed', 'cancelled'].map((s) => [s, s]), filters.status),
     el('div', { class: 'field' }, el('label', { for: 'flt-batch' }, 'Batch'), batchIn),
@@ -94,7 +102,7 @@ export function mount(root, { params }) {
   function row(m) {
     const req = m.request || {};
     const r = m.result || {};
-    const team = req.team || m.team;
+    const team = teamKey(req.team || m.team || r.team || '');
     const detector = req.detector || m.detector || 'frame';
     const cancel =
       m.status === 'queued' || m.status === 'running'
@@ -124,7 +132,7 @@ export function mount(root, { params }) {
       el('td', {}, statusCell(m), m.error ? el('div', { class: 'small form-error' }, m.error.message || String(m.error)) : null),
       el('td', {}, r.outcome ? el('span', { class: `outcome outcome-${r.outcome}` }, r.outcome) : '–'),
       el('td', { class: 'num' }, fmtS(r.mission_time_s)),
-      el('td', {}, el('span', { class: 'team-dot', style: `background:${COLORS[team] || '#999'}` }), TEAM_LABEL[team] || team || '–'),
+      el('td', { 'data-team': team, title: team }, el('span', { class: 'team-dot', style: `background:${teamColor(team)}` }), team ? teamLabel(team) : '–'),
       el('td', {}, req.scenario || (req.scenario_spec && req.scenario_spec.name) || m.scenario || r.scenario || '–'),
       el('td', { title: DETECTOR_LABEL[detector] || detector }, detector, detector === 'supervisor' ? [' ', el('span', { class: 'oracle' }, 'ORACLE')] : null),
       el('td', {}, String(req.seed ?? m.seed ?? r.seed ?? '–')),

@@ -8,6 +8,7 @@
 // (cancel, retry, extend, tags and note). It refreshes until the sweep is done.
 
 import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, COLORS, TEAM_LABEL } from '../util.js';
+import { teamLabel } from '../teams.js';
 import { ApiError, get, listScenarios, patch, post } from '../api.js';
 import { heatMap, lineBandChart, setChartWidth } from '../charts.js';
 
@@ -100,7 +101,7 @@ function mountSweep(root, id, isCurrent) {
     const axes = view.request.axes.map((a) => `${a.name} (${a.values.length})`).join(' × ') || 'no axes';
     head.replaceChildren(
       el('h1', {}, `Sweep ${shortId(id)}`),
-      el('p', { class: 'muted small' }, `${axes}; teams ${view.request.teams.map((t) => TEAM_LABEL[t]).join(', ')}; ${view.request.seeds.length} seeds; created ${fmtTime(view.created_at)}`),
+      el('p', { class: 'muted small' }, `${axes}; teams ${view.request.teams.map(teamLabel).join(', ')}; ${view.request.seeds.length} seeds; created ${fmtTime(view.created_at)}`),
       el('div', { class: 'toolbar' },
         el('progress', { max: 1, value: view.progress, 'aria-label': `progress ${Math.round(view.progress * 100)} %` }),
         el('span', { id: 'sweep-counts' }, `${c.finished} finished, ${c.running} running, ${c.queued} queued, ${c.failed} failed, ${c.cancelled} cancelled of ${view.mission_count}`),
