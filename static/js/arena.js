@@ -247,13 +247,7 @@ export class ArenaView {
       this.canvas.dataset.ugvY = ugv0.pose.position[1].toFixed(3);
     }
 
-    // UAVs: path, footprint, body.
-    if (!uavs.length) {
-      // A SLAM team's frames: UAV 0's (empty) path as before.
-      ctx.strokeStyle = COLORS.uav;
-      ctx.lineWidth = 2 * lw;
-      this.polyline(this.paths.get('uav'));
-    }
+    // UAVs: path (the strip each flies), footprint, body.
     for (const r of uavs) this.drawAerialRobot(r, several, oneUav);
     if (uavs.some((r) => r.index === 0)) {
       const p = uavs.find((r) => r.index === 0).pose.position;

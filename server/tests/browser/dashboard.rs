@@ -14,29 +14,29 @@ use fantoccini::Locator;
 use fantoccini::key::Key;
 
 /// One Chromium at a time (2 cores are shared by everyone): tests take this lock.
-static ONE_BROWSER: tokio::sync::Mutex<()> = tokio::sync::Mutex::const_new(());
+pub(crate) static ONE_BROWSER: tokio::sync::Mutex<()> = tokio::sync::Mutex::const_new(());
 
-const SHORT: Duration = Duration::from_secs(15);
+pub(crate) const SHORT: Duration = Duration::from_secs(15);
 
 /// Base URL of the service under test: the real app on 127.0.0.1:0.
-struct Service {
-    _app: crate::support::TestApp,
-    base: String,
+pub(crate) struct Service {
+    pub(crate) _app: crate::support::TestApp,
+    pub(crate) base: String,
 }
 
-async fn service() -> Service {
+pub(crate) async fn service() -> Service {
     let app = spawn_app().await;
     let base = app.url("");
     Service { _app: app, base }
 }
 
-fn no_errors(errors: &[ConsoleEntry]) {
+pub(crate) fn no_errors(errors: &[ConsoleEntry]) {
     assert!(errors.is_empty(), "browser console errors: {:#?}", errors);
 }
 
 /// Screenshot the page as `name`, after checking that no JavaScript placeholder value
 /// (`null`, `undefined`, `NaN`, `[object Object]`) leaked into the visible text.
-async fn shot(b: &Browser, name: &str) -> anyhow::Result<()> {
+pub(crate) async fn shot(b: &Browser, name: &str) -> anyhow::Result<()> {
     let leaked = b
         .js(r"return (document.body.innerText.match(/\b(null|undefined|NaN)\b|\[object Object\]/) || [''])[0];")
         .await?;
@@ -46,14 +46,14 @@ async fn shot(b: &Browser, name: &str) -> anyhow::Result<()> {
 }
 
 /// Set an input's value as a user would (clear, then type).
-async fn type_into(b: &Browser, css: &str, text: &str) -> anyhow::Result<()> {
+pub(crate) async fn type_into(b: &Browser, css: &str, text: &str) -> anyhow::Result<()> {
     let e = b.wait_css(css, SHORT).await?;
     e.clear().await?;
     e.send_keys(text).await?;
     Ok(())
 }
 
-async fn open_launch(b: &Browser, s: &Service) -> anyhow::Result<()> {
+pub(crate) async fn open_launch(b: &Browser, s: &Service) -> anyhow::Result<()> {
     b.goto(&format!("{}/#/launch", s.base)).await?;
     b.wait_js(
         "scenarios listed in the launch form",

@@ -2,8 +2,9 @@
 // play/pause, speed, a scrubber. The event log is derived from the frames themselves
 // (victims tagged and reached, controller state changes), so it works for every stored run.
 //
-// For tests: `window.sarReplay` = {id, frames, index, t, playing}; the robots drawn are
-// the `[data-robot]` items of `#robot-key`.
+// For tests: `window.sarReplay` = {id, frames, index, t, playing, trails} (trails: the
+// points of each robot's drawn path, by robot name); the robots drawn are the
+// `[data-robot]` items of `#robot-key`.
 
 import { el, fmtS, shortId, DETECTOR_LABEL } from '../util.js';
 import { get, scenarioOfMission } from '../api.js';
@@ -78,7 +79,9 @@ export function mount(root, { arg: id }) {
   function show(index) {
     index = Math.max(0, Math.min(frames.length - 1, index));
     const f = frames[index];
-    view.setPaths(new Map([...robotPts].map(([name, pts]) => [name, pts.slice(0, index + 1).filter(Boolean)])));
+    const paths = new Map([...robotPts].map(([name, pts]) => [name, pts.slice(0, index + 1).filter(Boolean)]));
+    view.setPaths(paths);
+    state.trails = Object.fromEntries([...paths].map(([name, pts]) => [name, pts.length]));
     view.grid = gridAt[index] >= 0 ? frames[gridAt[index]].grid : null;
     // Reported positions (×) from the result, shown from the time each was reported.
     view.reports = reports.filter((r) => r.t <= f.t).map((r) => r.position);
