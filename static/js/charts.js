@@ -78,7 +78,7 @@ export function distributionChart(rows) {
   rows.forEach((r, k) => {
     const cy = 16 + k * rowH + rowH / 2;
     const color = COLORS[r.team] || '#777';
-    g.append(svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, TEAM_LABEL[r.team] || r.team));
+    g.append(svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, r.label || TEAM_LABEL[r.team] || r.team));
     const s = [...r.times].filter(Number.isFinite).sort((a, b) => a - b);
     if (!s.length) {
       g.append(svg('text', { x: LEFT + 8, y: cy + 4, fill: '#666' }, 'no successful runs'));
@@ -146,7 +146,7 @@ export function stackedBars(rows) {
   rows.forEach((r, k) => {
     const cy = 14 + k * rowH + rowH / 2;
     const color = COLORS[r.team] || '#777';
-    g.append(svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, TEAM_LABEL[r.team] || r.team));
+    g.append(svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, r.label || TEAM_LABEL[r.team] || r.team));
     const s = Number.isFinite(r.search) ? r.search : 0;
     const q = Number.isFinite(r.rescue) ? r.rescue : 0;
     if (!Number.isFinite(r.search) && !Number.isFinite(r.rescue)) {
@@ -239,7 +239,7 @@ export function curveChart(series, limit) {
     g.append(svg('path', { class: 'curve', 'data-team': s.team, 'data-kind': 'runs', 'data-last': last(s.runs), 'data-points': s.runs.length, d: step(s.runs, (p) => p.fraction), fill: 'none', stroke: color, 'stroke-width': 1.5, 'stroke-dasharray': '5 3' }));
   }
   series.forEach((s, i) => {
-    g.append(svg('text', { x: LEFT + 8 + i * 170, y: top + 12, fill: COLORS[s.team], 'font-weight': 600 }, TEAM_LABEL[s.team]));
+    g.append(svg('text', { x: LEFT + 8 + i * 170, y: top + 12, fill: COLORS[s.team], 'font-weight': 600 }, s.label || TEAM_LABEL[s.team]));
   });
   return g;
 }

@@ -3,7 +3,8 @@
 //! the robot key's `data-robot` items) with a result table of four robots; the study's
 //! `uav_ugv` still draws exactly two robots and keeps its look (no visible key); the Launch
 //! form names a team of several robots as the API does (`slam_2ugv`) and counts a batch
-//! over several compositions; a `duplicate_visit` event reads with its robot.
+//! over several compositions; the Compare page names each group's composition; a
+//! `duplicate_visit` event reads with its robot.
 
 use std::time::Duration;
 
@@ -128,6 +129,18 @@ async fn a_team_of_two_uavs_and_two_ugvs_is_drawn_robot_by_robot() -> anyhow::Re
         .wait_js("the uav_ugv per-robot table", FLEET_ROWS_JS, SHORT)
         .await?;
     assert_eq!(rows, json!(["uav", "ugv"]));
+
+    // The Compare page names each group's drone composition: the 2 + 2 run is its own group.
+    b.goto(&format!("{}/#/compare?scenario=scenario-1", s.base))
+        .await?;
+    let cards = b
+        .wait_js(
+            "the compare groups of both compositions",
+            "const c = [...document.querySelectorAll('.cmp-team[data-team=uav_ugv]')].map(e => e.dataset.composition + ':' + e.dataset.n).sort(); return c.length === 2 && c;",
+            SHORT,
+        )
+        .await?;
+    assert_eq!(cards, json!(["2uav_2ugv:1", "uav_ugv:1"]));
 
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;

@@ -7,14 +7,16 @@
 // Numbers come from GET /api/comparisons (computed by the service); the individual times
 // of the strip plot from GET /api/missions (the runs of each group's protocol).
 // With `?batch=ID` it follows that batch's progress and refreshes until it is done.
-// The service compares the two kinds of team: every drone-guided composition (`uav_ugv`,
-// `2uav_2ugv`, …) on the drone side, every SLAM one (`slam_ugv`, `slam_2ugv`, …) on the
-// other; a side's card names the compositions its runs came from.
+// The service compares a drone team with a ground team: a group holds one composition of
+// each kind, named in its protocol (`protocol.uav_ugv.team`, e.g. `2uav_2ugv`, and
+// `protocol.slam_ugv.team`, e.g. `slam_2ugv`); the answer's fields keep the study's names
+// (`uav_ugv` the drone side, `slam_ugv` the ground side) and the cards name the
+// compositions.
 
 import { el, fmtN, fmtPct, fmtS, query, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
 import { get, listAll, listScenarios } from '../api.js';
 import { curveChart, distributionChart, lineBandChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
-import { isDroneTeam, teamKey } from '../teams.js';
+import { isDroneTeam, parseTeam, teamKey, teamLabel } from '../teams.js';
 
 const TEAMS = ['uav_ugv', 'slam_ugv'];
 const REFRESH_MS = 2000;
@@ -24,6 +26,12 @@ const num = (v) => (Number.isFinite(v) ? v : null);
 /** The side of a comparison a team's runs count on: `uav_ugv` (drones) or `slam_ugv`. */
 export function sideOf(team) {
   return isDroneTeam(team) ? 'uav_ugv' : 'slam_ugv';
+}
+
+/** The composition on a group's side (`uav_ugv` or `slam_ugv`): its protocol names it. */
+export function compositionOf(g, side) {
+  const own = g.protocol && g.protocol[side];
+  return teamKey((own && own.team) || side);
 }
 
 /** A CI as [lo, hi] from either an interval or a half-width around `mean`. */
@@ -73,8 +81,14 @@ export function memberOf(g, m) {
   if ((r.version || '') !== (g.version || '') || (r.scenario_hash || '') !== (g.scenario_hash || '')) return false;
   const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null);
   if (!['noise', 'time_limit_s', 'ugv_planner', 'visit_order', 'avoid_timeout_s'].every((k) => same(o[k], p[k]))) return false;
-  if (sideOf(r.team) === 'uav_ugv') return !!p.uav_ugv && ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k]));
-  return !!p.slam_ugv && ['spotting', 'approach_limit_m'].every((k) => same(o[k], p.slam_ugv[k]));
+  const side = sideOf(r.team);
+  if (!p[side] || teamKey(r.team) !== compositionOf(g, side)) return false;
+  if (side === 'uav_ugv') return ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k]));
+  // Sharing sightings is read only by SLAM teams of several robots (as the service keys it).
+  const c = parseTeam(r.team);
+  const share = !!o.share_sightings || !c || c.ugvs === 1;
+  if (p.slam_ugv.share_sightings !== undefined && share !== p.slam_ugv.share_sightings) return false;
+  return ['spotting', 'approach_limit_m'].every((k) => same(o[k], p.slam_ugv[k]));
 }
 
 /** A group's protocol in words: what differs from the study's defaults is named. */
@@ -82,6 +96,8 @@ export function protocolText(g) {
   const p = g.protocol;
   if (!p) return `detector ${DETECTOR_LABEL[g.detector] || g.detector}`;
   const parts = [];
+  const teams = ['uav_ugv', 'slam_ugv'].map((side) => compositionOf(g, side));
+  if (teams[0] !== 'uav_ugv' || teams[1] !== 'slam_ugv') parts.push(`${teams[0]} vs ${teams[1]}`);
   if (p.uav_ugv) parts.push(`detector ${DETECTOR_LABEL[p.uav_ugv.detector] || p.uav_ugv.detector}`, `UGV start ${p.uav_ugv.ugv_start}`);
   parts.push(`protocol ${p.name}`, `noise ${p.noise ? 'on' : 'off'}`, `limit ${fmtN(p.time_limit_s, 0)} s`);
   if (p.uav_ugv && p.uav_ugv.radio) {
@@ -210,20 +226,15 @@ function outcomeText(counts) {
   return parts.length ? parts.join(', ') : '–';
 }
 
-/** `uav_ugv 4, 2uav_2ugv 2`: the compositions of a side's runs, most runs first. */
-function compositionsText(counts) {
-  return Object.entries(counts || {}).sort((a, b) => b[1] - a[1] || a[0].localeCompare(b[0])).map(([t, n]) => `${t} ${n}`).join(', ');
-}
-
-function teamCard(team, s, outcomes, compositions) {
+function teamCard(team, s, outcomes, composition = team) {
   const color = COLORS[team];
   const meanText = s && s.mean !== null ? fmtS(s.mean) : '–';
   const rmstText = s && s.rmst !== null ? `${fmtS(s.rmst)}${s.rmst_ci95 ? ` (95 % CI ${fmtN(s.rmst_ci95[0], 1)} – ${fmtN(s.rmst_ci95[1], 1)})` : ''}` : '–';
   const ciText = s && s.ci95 ? `95 % CI ${fmtN(s.ci95[0], 1)} – ${fmtN(s.ci95[1], 1)} s` : 'CI needs ≥ 2 successes';
   return el(
     'div',
-    { class: 'cmp-team', style: `border-color:${color}`, 'data-team': team, 'data-n': s ? s.n : 0, 'data-mean': s && s.mean !== null ? s.mean : '', 'data-rmst': s && s.rmst !== null ? s.rmst : '' },
-    el('h3', {}, el('span', { class: 'team-dot', style: `background:${color}` }), TEAM_LABEL[team]),
+    { class: 'cmp-team', style: `border-color:${color}`, 'data-team': team, 'data-composition': composition, 'data-n': s ? s.n : 0, 'data-mean': s && s.mean !== null ? s.mean : '', 'data-rmst': s && s.rmst !== null ? s.rmst : '' },
+    el('h3', {}, el('span', { class: 'team-dot', style: `background:${color}` }), composition === team ? TEAM_LABEL[team] : `${teamLabel(composition)} (${composition})`),
     el('div', { class: 'small muted' }, 'mean time to full rescue, every run (restricted to the limit)'),
     el('div', { class: 'big rmst', 'aria-label': 'restricted mean time to full rescue' }, rmstText),
     el('div', { class: 'small muted' }, `mean of the successful runs only: ${meanText}; ${ciText}`),
@@ -236,10 +247,6 @@ function teamCard(team, s, outcomes, compositions) {
       el('dd', { class: 'success' }, s ? `${s.succeeded}/${s.n} (${fmtPct(s.success_rate)})` : '–'),
       el('dt', {}, 'outcomes'),
       el('dd', { class: 'outcomes' }, outcomeText(outcomes)),
-      // Only when runs of other compositions than the study's own team count here.
-      compositions && Object.keys(compositions).some((t) => t !== team)
-        ? [el('dt', {}, 'teams'), el('dd', { class: 'compositions' }, compositionsText(compositions))]
-        : null,
       el('dt', {}, 'median'),
       el('dd', {}, fmtS(s && s.median)),
       el('dt', {}, 'std'),
@@ -284,20 +291,17 @@ function a12Text(e) {
 function groupCard(g, missions) {
   const members = missions.filter((m) => memberOf(g, m));
   const outcomes = new Map();
-  const compositions = new Map();
   for (const m of members) {
     const side = sideOf(m.result.team);
     const oc = outcomes.get(side) || {};
     oc[m.result.outcome] = (oc[m.result.outcome] || 0) + 1;
     outcomes.set(side, oc);
-    const cc = compositions.get(side) || {};
-    const name = teamKey(m.result.team);
-    cc[name] = (cc[name] || 0) + 1;
-    compositions.set(side, cc);
   }
   const timesOf = (team) => members.filter((m) => sideOf(m.result.team) === team && m.result.outcome === 'success' && Number.isFinite(m.result.mission_time_s)).map((m) => m.result.mission_time_s);
-  const rows = TEAMS.map((team) => ({ team, times: timesOf(team), mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
-  const curves = TEAMS.filter((t) => g.teams[t] && g.teams[t].n > 0).map((team) => ({ team, victims: g.teams[team].victims_curve, runs: g.teams[team].runs_curve }));
+  // Chart labels name the compositions when they are not the study's own teams.
+  const label = (team) => (compositionOf(g, team) === team ? undefined : teamLabel(compositionOf(g, team)));
+  const rows = TEAMS.map((team) => ({ team, label: label(team), times: timesOf(team), mean: g.teams[team] && g.teams[team].mean, ci95: g.teams[team] && g.teams[team].ci95 }));
+  const curves = TEAMS.filter((t) => g.teams[t] && g.teams[t].n > 0).map((team) => ({ team, label: label(team), victims: g.teams[team].victims_curve, runs: g.teams[team].runs_curve }));
   const limit = g.protocol ? g.protocol.time_limit_s : null;
   const oracle = g.detector === 'supervisor';
   const anySuccess = TEAMS.some((t) => g.teams[t] && g.teams[t].succeeded > 0);
@@ -313,7 +317,7 @@ function groupCard(g, missions) {
       el(
         'div',
         {},
-        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(t), compositions.get(t)))),
+        el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(t), compositionOf(g, t)))),
         el('p', { class: 'rmst-ratio', 'data-ratio': g.rmst ? g.rmst.ratio : '' }, rmstText(g.rmst)),
         g.a12 ? el('p', { class: 'a12', 'data-a12': g.a12.a12 }, a12Text(g.a12)) : null,
         el('p', { class: 'ratio small', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
@@ -329,7 +333,7 @@ function groupCard(g, missions) {
           : el('p', { class: 'muted' }, 'No run has reached every victim yet, so there is no mission time to plot. Runs that time out may need a longer time limit.'),
         el('h3', {}, 'Search vs rescue time (means)'),
         anySearch
-          ? stackedBars(TEAMS.map((team) => ({ team, search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue })))
+          ? stackedBars(TEAMS.map((team) => ({ team, label: label(team), search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue })))
           : el('p', { class: 'muted' }, 'No run has finished its search phase yet.'),
         g.ratio ? [el('h3', {}, 'UAV/SLAM ratio of mean mission times'), ratioChart(g.ratio.value, g.ratio.ci95)] : null,
       ),
