@@ -307,10 +307,89 @@ fn run_report_is_readable_and_labels_the_oracle() {
 #[test]
 fn bad_team_is_one_line_naming_team() {
     let err = one_line_error(&["run", "--scenario", "scenario-1", "--team", "x"]);
-    assert_eq!(
-        err.trim_end(),
-        "error: --team: unknown value 'x', expected one of: uav_ugv, slam_ugv"
+    assert!(
+        err.starts_with(
+            "error: --team: unknown team 'x', expected uav_ugv, slam_ugv, a composition"
+        ),
+        "{err}"
     );
+    let err = one_line_error(&["run", "--scenario", "scenario-1", "--uavs", "9"]);
+    assert_eq!(err.trim_end(), "error: --uavs: must be 0–4");
+    let err = one_line_error(&["run", "--scenario", "scenario-1", "--team", "2uav_9ugv"]);
+    assert!(err.starts_with("error: --team: "), "{err}");
+}
+
+#[test]
+fn a_team_of_several_runs_headless_and_teams_compares_compositions() {
+    let r = json(&[
+        "run",
+        "--scenario",
+        "scenario-2",
+        "--uavs",
+        "2",
+        "--ugvs",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(r["team"], "2uav_2ugv");
+    assert_eq!(r["outcome"], "success", "{r}");
+    assert_eq!(r["fleet"]["robots"].as_array().map(Vec::len), Some(4));
+    // --ugvs alone keeps --team's kind: two SLAM robots.
+    let r = json(&[
+        "run",
+        "--scenario",
+        "scenario-1",
+        "--team",
+        "slam_ugv",
+        "--ugvs",
+        "2",
+        "--time-limit",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(r["team"], "slam_2ugv");
+    let figures = json(&[
+        "teams",
+        "--seeds",
+        "0..2",
+        "--scenarios",
+        "scenario-1",
+        "--teams",
+        "uav_ugv,2+1,1uav_2ugv",
+        "--time-limit",
+        "120",
+        "--json",
+    ]);
+    let s = &figures[0];
+    assert_eq!(s["scenario"], "scenario-1");
+    let names: Vec<&str> = s["teams"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["stats"]["team"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["uav_ugv", "2uav_1ugv", "1uav_2ugv"]);
+    for t in s["teams"].as_array().unwrap() {
+        assert_eq!(t["stats"]["n"], 2, "{t}");
+    }
+    assert!(s["second_drone_vs_second_ugv"]["ratio"].as_f64().unwrap() > 0.0);
+    let md = ok(&[
+        "teams",
+        "--seeds",
+        "0",
+        "--scenarios",
+        "scenario-2",
+        "--teams",
+        "slam_ugv,uav_ugv",
+        "--time-limit",
+        "60",
+    ]);
+    assert!(
+        md.contains("### scenario-2") && md.contains("| uav_ugv | 1 |"),
+        "{md}"
+    );
+    let err = one_line_error(&["teams", "--seeds", "0", "--teams", "uav_ugv,1+1"]);
+    assert!(err.contains("listed twice"), "{err}");
 }
 
 #[test]
@@ -648,7 +727,11 @@ fn bench_has_a_row_per_team_and_detector() {
     // Per built-in scenario: uav_ugv × 3 detectors + slam_ugv once (no UAV, no detector),
     // then each team with the strong-baseline options: uav_ugv grid_astar, nearest, both;
     // slam_ugv grid_astar, ranged, nearest, all three.
-    assert_eq!(rows.len(), 2 * (4 + 3 + 4));
+    // Then the teams of several robots: 2 + 2, 4 + 4, 2 and 4 SLAM robots.
+    assert_eq!(rows.len(), 2 * (4 + 3 + 4 + 4));
+    for team in ["2uav_2ugv", "4uav_4ugv", "slam_2ugv", "slam_4ugv"] {
+        assert!(rows.iter().any(|r| r["team"] == team), "no {team} row");
+    }
     for protocol in [
         "reference",
         "grid_astar",
@@ -667,7 +750,10 @@ fn bench_has_a_row_per_team_and_detector() {
         assert!(r["steps_per_s"].as_f64().unwrap() > 0.0);
         assert!(r["rapier_us_per_step"].as_f64().unwrap() >= 0.0);
         assert!(r["ours_us_per_step"].as_f64().unwrap() >= 0.0);
-        assert_eq!(r["detector"].is_null(), r["team"] == "slam_ugv");
+        assert_eq!(
+            r["detector"].is_null(),
+            r["team"].as_str().unwrap().starts_with("slam_")
+        );
         if let (Some(share), Some(cpu), Some(wall)) = (
             r["cpu_share"].as_f64(),
             r["cpu_time_s"].as_f64(),

@@ -14,10 +14,13 @@
 //! one sim-core version, and one protocol: every option that changes what a team does.
 //! Both teams read `noise`, `time_limit_s`, `ugv_planner`, `visit_order` and
 //! `avoid_timeout_s`; only the drone team reads `detector`, `ugv_start` and `radio`; only
-//! the SLAM team reads `spotting` and `approach_limit_m` (sim-core's `mission/teams.rs`).
-//! So the drone-team runs of one drone protocol meet the SLAM runs of one SLAM protocol
-//! whenever their shared options agree: a SLAM run serves every detector it was not
-//! affected by. Seeds, frame rates and pacing do not split groups.
+//! the SLAM team reads `spotting`, `approach_limit_m` and (with several robots)
+//! `share_sightings` (sim-core's `mission/teams.rs`). A team's composition is part of its
+//! side's protocol (`2uav_1ugv` is not `uav_ugv`), so a group pairs one drone composition
+//! with one SLAM composition. So the drone-team runs of one drone protocol meet the SLAM
+//! runs of one SLAM protocol whenever their shared options agree: a SLAM run serves every
+//! detector and every drone composition it was not affected by. Seeds, frame rates and
+//! pacing do not split groups.
 
 use std::collections::BTreeMap;
 
