@@ -1989,6 +1989,28 @@ components:
           properties:
             position: { $ref: '#/components/schemas/Vec2' }
             yaw: { type: number }
+        uav_starts:
+          type: array
+          maxItems: 3
+          description: Start poses of UAVs 1, 2, … of a team of several (UAV 0 starts at `uav_start`); further robots are placed beside the first (docs/team-size.md).
+          items:
+            type: object
+            additionalProperties: false
+            required: [position]
+            properties:
+              position: { $ref: '#/components/schemas/Vec3' }
+              yaw: { type: number }
+        ugv_starts:
+          type: array
+          maxItems: 3
+          description: Start poses of UGVs 1, 2, … (UGV 0 starts at `ugv_start`); not inside an obstacle.
+          items:
+            type: object
+            additionalProperties: false
+            required: [position]
+            properties:
+              position: { $ref: '#/components/schemas/Vec2' }
+              yaw: { type: number }
         uav_waypoints:
           type: [array, 'null']
           minItems: 1

@@ -41,6 +41,13 @@ pub struct Scenario {
     pub uav_start: Pose3,
     /// UGV start pose.
     pub ugv_start: Pose2,
+    /// Start poses of UAVs 1, 2, … of a team of several (UAV 0 starts at `uav_start`);
+    /// robots beyond the list are placed by `fleet::start_poses`' rule.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub uav_starts: Vec<Pose3>,
+    /// Start poses of UGVs 1, 2, … (UGV 0 starts at `ugv_start`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ugv_starts: Vec<Pose2>,
     /// UAV coverage path (x, y, altitude); generated when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uav_waypoints: Option<Vec<[f64; 3]>>,
@@ -480,50 +487,67 @@ impl Scenario {
         )?;
 
         let on_floor = |p: [f64; 2]| a.contains(p);
-        let u = &self.uav_start;
-        check(
-            finite(&u.position),
-            || "uav_start.position".into(),
-            "must be finite",
-        )?;
-        check(
-            on_floor([u.position[0], u.position[1]])
-                && (0.0..=MAX_ALTITUDE).contains(&u.position[2]),
-            || "uav_start.position".into(),
-            "outside the arena (x, y on the floor, z in [0, 100])",
-        )?;
-        check(
-            u.yaw.is_finite(),
-            || "uav_start.yaw".into(),
-            "must be finite",
-        )?;
-        let g = &self.ugv_start;
-        check(
-            finite(&g.position),
-            || "ugv_start.position".into(),
-            "must be finite",
-        )?;
-        check(
-            on_floor(g.position),
-            || "ugv_start.position".into(),
-            "outside the arena floor",
-        )?;
-        check(
-            g.yaw.is_finite(),
-            || "ugv_start.yaw".into(),
-            "must be finite",
-        )?;
-        for (k, o) in self.obstacles.iter().enumerate() {
-            let inside = match o {
-                Obstacle::Rock(r) => in_rock_footprint(r, g.position),
-                Obstacle::Box(b) => in_box(b, [g.position[0], g.position[1], UGV_BODY_CENTRE_Z]),
-            };
-            if inside {
-                return Err(ScenarioError::new(
-                    "ugv_start.position",
-                    format!("inside obstacles[{k}]"),
-                ));
+        let check_uav = |u: &Pose3, at: &str| -> Result<(), ScenarioError> {
+            check(
+                finite(&u.position),
+                || format!("{at}.position"),
+                "must be finite",
+            )?;
+            check(
+                on_floor([u.position[0], u.position[1]])
+                    && (0.0..=MAX_ALTITUDE).contains(&u.position[2]),
+                || format!("{at}.position"),
+                "outside the arena (x, y on the floor, z in [0, 100])",
+            )?;
+            check(u.yaw.is_finite(), || format!("{at}.yaw"), "must be finite")
+        };
+        let check_ugv = |g: &Pose2, at: &str| -> Result<(), ScenarioError> {
+            check(
+                finite(&g.position),
+                || format!("{at}.position"),
+                "must be finite",
+            )?;
+            check(
+                on_floor(g.position),
+                || format!("{at}.position"),
+                "outside the arena floor",
+            )?;
+            check(g.yaw.is_finite(), || format!("{at}.yaw"), "must be finite")?;
+            for (k, o) in self.obstacles.iter().enumerate() {
+                let inside = match o {
+                    Obstacle::Rock(r) => in_rock_footprint(r, g.position),
+                    Obstacle::Box(b) => {
+                        in_box(b, [g.position[0], g.position[1], UGV_BODY_CENTRE_Z])
+                    }
+                };
+                if inside {
+                    return Err(ScenarioError::new(
+                        format!("{at}.position"),
+                        format!("inside obstacles[{k}]"),
+                    ));
+                }
             }
+            Ok(())
+        };
+        check_uav(&self.uav_start, "uav_start")?;
+        check_ugv(&self.ugv_start, "ugv_start")?;
+        check(
+            self.uav_starts.len() < usize::from(crate::mission::MAX_UAVS)
+                && self.ugv_starts.len() < usize::from(crate::mission::MAX_UGVS),
+            || {
+                if self.uav_starts.len() >= usize::from(crate::mission::MAX_UAVS) {
+                    "uav_starts".into()
+                } else {
+                    "ugv_starts".into()
+                }
+            },
+            "at most 3 further start poses (a team has at most 4 robots of a kind)",
+        )?;
+        for (i, u) in self.uav_starts.iter().enumerate() {
+            check_uav(u, &format!("uav_starts[{i}]"))?;
+        }
+        for (i, g) in self.ugv_starts.iter().enumerate() {
+            check_ugv(g, &format!("ugv_starts[{i}]"))?;
         }
 
         if let Some(wps) = &self.uav_waypoints {

@@ -214,3 +214,34 @@ async fn a_sweep_over_ugvs_sets_every_teams_ground_robots() {
         "{e}"
     );
 }
+
+#[tokio::test]
+async fn a_scenario_may_list_further_start_poses() {
+    let app = spawn_app().await;
+    let mut spec =
+        serde_json::to_value(sim_core::scenario::builtin("scenario-1").unwrap()).unwrap();
+    spec["name"] = json!("s1-with-starts");
+    spec["ugv_starts"] = json!([{"position": [3.0, 3.0], "yaw": 1.0}]);
+    let body = json!({"scenario_spec": spec, "team": "1uav_3ugv", "time_limit_s": 1.0});
+    let (s, m) = app.post_json("/api/missions", &body).await;
+    assert_eq!(s, 202, "{m}");
+    let id = m["id"].as_str().unwrap();
+    let done = app.wait_finished(id).await;
+    assert_eq!(done["status"], "finished", "{done}");
+    let (_, replay) = app.get_json(&format!("/api/missions/{id}/frames")).await;
+    let f = &replay["frames"][0];
+    let p = &f["other_ugvs"][0]["position"];
+    let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+    assert!((x - 3.0).abs() < 0.01 && (y - 3.0).abs() < 0.01, "{f}");
+    assert_eq!(f["other_ugvs"].as_array().map(Vec::len), Some(2));
+    // A listed pose inside a rock is refused naming it.
+    let mut bad = body.clone();
+    bad["scenario_spec"]["name"] = json!("s1-bad-starts");
+    bad["scenario_spec"]["ugv_starts"] = json!([{"position": [1.77, 3.29]}]);
+    let (s, e) = app.post_json("/api/missions", &bad).await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("scenario_spec.ugv_starts[0].position")),
+        "{e}"
+    );
+}

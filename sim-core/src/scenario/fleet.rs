@@ -19,8 +19,9 @@
 //! altitude and a higher camera sees a larger footprint.
 //!
 //! # Start poses
-//! The scenario's own start pose comes first; each further robot of a kind is placed
-//! beside it ([`start_poses`]): the first free spot, searching rings of
+//! The scenario's own start pose comes first, then the further ones it lists
+//! (`uav_starts`, `ugv_starts`, used as given); each further robot of a kind is placed
+//! beside the first ([`start_poses`]): the first free spot, searching rings of
 //! [`UAV_SPACING`] / [`UGV_SPACING`] around the first robot at 45° steps (starting to its
 //! left), that lies on the floor a body's reach from the walls, outside every rock's and
 //! box's footprint by that reach, at least [`VICTIM_CLEARANCE`] from every victim, and at
@@ -290,15 +291,21 @@ pub fn start_poses(
     // Plan positions taken so far, with the spacing each keeps.
     let mut taken: Vec<([f64; 2], f64)> = Vec::new();
     let mut uav_poses = Vec::with_capacity(uavs);
-    if uavs > 0 {
-        let p = first_uav.position;
+    for u in std::iter::once(&first_uav)
+        .chain(&scenario.uav_starts)
+        .take(uavs)
+    {
+        let p = u.position;
         taken.push(([p[0], p[1]], UAV_SPACING));
-        uav_poses.push(first_uav.clone());
+        uav_poses.push(u.clone());
     }
     let mut ugv_poses = Vec::with_capacity(ugvs);
-    if ugvs > 0 {
-        taken.push((first_ugv.position, UGV_SPACING));
-        ugv_poses.push(first_ugv.clone());
+    for g in std::iter::once(&first_ugv)
+        .chain(&scenario.ugv_starts)
+        .take(ugvs)
+    {
+        taken.push((g.position, UGV_SPACING));
+        ugv_poses.push(g.clone());
     }
     let clear = |taken: &[([f64; 2], f64)], p: [f64; 2], spacing: f64| {
         taken
@@ -483,6 +490,28 @@ mod tests {
                 assert_eq!(flown, lanes.len());
             }
         }
+    }
+
+    #[test]
+    fn listed_start_poses_come_first() {
+        let mut s = builtin("scenario-1").unwrap();
+        s.ugv_starts = vec![Pose2 {
+            position: [3.0, 3.0],
+            yaw: 1.0,
+        }];
+        s.validate().unwrap();
+        let (_, ugvs) = start_poses(&s, 0, 3).unwrap();
+        assert_eq!(ugvs[0], s.ugv_start);
+        assert_eq!(ugvs[1], s.ugv_starts[0]);
+        assert!(
+            dist(
+                [ugvs[2].position[0], ugvs[2].position[1], 0.0],
+                [3.0, 3.0, 0.0]
+            ) >= UGV_SPACING
+        );
+        // A listed pose inside a rock is refused by validation, naming it.
+        s.ugv_starts[0].position = [1.77, 3.29];
+        assert_eq!(s.validate().unwrap_err().field, "ugv_starts[0].position");
     }
 
     #[test]

@@ -219,6 +219,8 @@ pub fn generate(params: &GeneratorParams) -> Scenario {
             position: ugv,
             yaw: 0.0,
         },
+        uav_starts: Vec::new(),
+        ugv_starts: Vec::new(),
         uav_waypoints: None,
         ugv_scan_waypoints: None,
         obstacles,
