@@ -649,7 +649,9 @@ impl SlamTeam {
         mut sensors: UgvSensors,
     ) {
         let g = &mut self.ugvs[i];
+        // A state that does not read the camera skips the look (`wants_camera`).
         let owner = match g.camera_cache {
+            _ if !g.slam.wants_camera() => None,
             Some((p, owner)) if p == pose => owner,
             _ => {
                 let cam = g.camera.pose(pose.position, pose.heading);

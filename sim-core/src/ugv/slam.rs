@@ -868,6 +868,26 @@ impl SlamController {
         }
     }
 
+    /// Does this step read the front camera (`camera_green`, or the ranged estimate)? In
+    /// a phase-1 driving state, where a sighting may begin; at the end of a spotting stop,
+    /// where the victim is stored; and in APPROACH, which drives until the green is gone.
+    /// Elsewhere the reading cannot change what the controller does, so a caller may skip
+    /// the look (exactly: `camera_green` and `camera_estimate` are then never read).
+    pub fn wants_camera(&self) -> bool {
+        match self.state {
+            State::Scan { .. } | State::Approach { .. } => true,
+            State::ObstacleCheck { leg, .. } | State::AvoidObstacle { leg, .. } => {
+                matches!(leg, Leg::Scan { .. })
+            }
+            State::VictimSpotted { steps_left, .. } => steps_left <= 1,
+            State::Init { .. }
+            | State::Revisit { .. }
+            | State::Align { .. }
+            | State::Pause { .. }
+            | State::Done => false,
+        }
+    }
+
     /// Every stored victim has been revisited (or none was stored): stopped for good.
     pub fn done(&self) -> bool {
         matches!(self.state, State::Done)
@@ -1283,6 +1303,91 @@ mod tests {
         });
         c.scan_finished_at = Some(0);
         c
+    }
+
+    #[test]
+    fn a_state_that_does_not_want_the_camera_ignores_it() {
+        let scan = Leg::Scan { wp: 0 };
+        let revisit = Leg::Revisit { k: 0 };
+        let states = [
+            State::Init { steps_left: 3 },
+            State::Scan {
+                wp: 0,
+                detour: None,
+            },
+            State::Revisit { k: 0, detour: None },
+            State::ObstacleCheck {
+                leg: scan,
+                count: 1,
+            },
+            State::ObstacleCheck {
+                leg: revisit,
+                count: 1,
+            },
+            State::AvoidObstacle {
+                leg: scan,
+                detour: [1.5, 1.5],
+                steps: 0,
+            },
+            State::AvoidObstacle {
+                leg: revisit,
+                detour: [1.5, 1.5],
+                steps: 0,
+            },
+            State::VictimSpotted {
+                resume: Resume::Scan {
+                    wp: 0,
+                    detour: None,
+                },
+                estimate: [1.2, 1.0],
+                steps_left: 5,
+            },
+            State::VictimSpotted {
+                resume: Resume::Scan {
+                    wp: 0,
+                    detour: None,
+                },
+                estimate: [1.2, 1.0],
+                steps_left: 1,
+            },
+            State::Align { k: 0 },
+            State::Approach {
+                k: 0,
+                seen_green: true,
+                from: [1.0, 1.0],
+            },
+            State::Pause {
+                steps_left: 2,
+                then: AfterPause::NextVictim(0),
+            },
+            State::Done,
+        ];
+        let mut skipped = 0;
+        for state in states {
+            for spotting in [Spotting::Reference, Spotting::Ranged] {
+                let mut a = with_victim(state, 0.3);
+                a.config.spotting = spotting;
+                if a.wants_camera() {
+                    continue;
+                }
+                skipped += 1;
+                let mut b = a.clone();
+                let plain = at([1.0, 1.0], 0.2);
+                let mut seen = plain;
+                seen.camera_green = true;
+                seen.camera_estimate = Some([1.3, 1.1]);
+                for _ in 0..3 {
+                    let (ca, cb) = (a.step(&plain), b.step(&seen));
+                    assert_eq!(ca, cb, "{state:?}");
+                    assert_eq!(a.state, b.state, "{state:?}");
+                    assert_eq!(a.stored, b.stored, "{state:?}");
+                    if a.wants_camera() {
+                        break;
+                    }
+                }
+            }
+        }
+        assert!(skipped >= 12, "{skipped}");
     }
 
     #[test]
