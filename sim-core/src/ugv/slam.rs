@@ -868,24 +868,13 @@ impl SlamController {
         }
     }
 
-    /// Does this step read the front camera (`camera_green`, or the ranged estimate)? In
-    /// a phase-1 driving state, where a sighting may begin; at the end of a spotting stop,
-    /// where the victim is stored; and in APPROACH, which drives until the green is gone.
+    /// Does this step read the front camera (`camera_green`, or the ranged estimate)?
+    /// Where it [wants an estimate](Self::wants_estimate), and in APPROACH, which drives
+    /// until the green is gone.
     /// Elsewhere the reading cannot change what the controller does, so a caller may skip
     /// the look (exactly: `camera_green` and `camera_estimate` are then never read).
     pub fn wants_camera(&self) -> bool {
-        match self.state {
-            State::Scan { .. } | State::Approach { .. } => true,
-            State::ObstacleCheck { leg, .. } | State::AvoidObstacle { leg, .. } => {
-                matches!(leg, Leg::Scan { .. })
-            }
-            State::VictimSpotted { steps_left, .. } => steps_left <= 1,
-            State::Init { .. }
-            | State::Revisit { .. }
-            | State::Align { .. }
-            | State::Pause { .. }
-            | State::Done => false,
-        }
+        self.wants_estimate() || matches!(self.state, State::Approach { .. })
     }
 
     /// Every stored victim has been revisited (or none was stored): stopped for good.
