@@ -26,7 +26,14 @@
 //!   reached before the search ended (with `on_report`: no rescue phase followed it).
 //! - Controllers done, `uav_ugv`: the UAV has finished its coverage path, no message is in
 //!   flight, and the drone-guided UGV is idle with nothing queued; `slam_ugv`: the SLAM
-//!   controller is done.
+//!   controller is done. A team of several: every UAV's strip is flown, nothing is in
+//!   flight to any UGV, and every UGV is idle with nothing left to claim (`claims.rs`);
+//!   every SLAM controller is done. The search ends when every strip is flown (scanned).
+//! - Teams of several robots (`scenario/fleet.rs`, `claims.rs`): `ugv_path_m`,
+//!   `ugv_collisions` and `uav_path_m` are the team's totals, `radio` counts a copy of each
+//!   UAV report per receiving UGV, and `fleet` holds each robot's figures; robot 0 of each
+//!   kind is named `uav` / `ugv`, the others `uav1`, `ugv1`, …; events of such teams name
+//!   their robot.
 //! - Radio `Dropped` deliveries are recorded as `MessageRejected` events with the text
 //!   `(lost)`; the counters keep them apart.
 //! - Frames: frame k is taken at the first step with t ≥ k / `frame_rate_hz` (so the
