@@ -1431,7 +1431,7 @@ components:
     Batch:
       type: object
       additionalProperties: false
-      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, missions, comparison, precision]
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, missions, comparison, precision, team_sizes]
       description: Counts, progress and statistics read the missions that no retry replaces; `missions` lists every attempt.
       properties:
         id: { type: string, format: uuid }
@@ -1452,6 +1452,39 @@ components:
         precision:
           type: array
           items: { $ref: '#/components/schemas/Precision' }
+        team_sizes:
+          type: array
+          description: A batch over team compositions (more than the study's two teams, or any team of several robots) - per scenario content and version, every team side by side, each against the first listed; empty otherwise.
+          items: { $ref: '#/components/schemas/TeamSizes' }
+    TeamSizes:
+      type: object
+      additionalProperties: false
+      required: [scenario, scenario_hash, version, reference, teams]
+      properties:
+        scenario: { type: string }
+        scenario_hash: { type: string }
+        version: { type: string }
+        reference: { $ref: '#/components/schemas/Team' }
+        teams:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [team, n, succeeded, success_rate, success_ci95, rmst_s, rmst_ci95, rmst_vs_reference, mean_robot_seconds, mean_duplicate_visits]
+            properties:
+              team: { $ref: '#/components/schemas/Team' }
+              n: { type: integer, minimum: 0 }
+              succeeded: { type: integer, minimum: 0 }
+              success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
+              success_ci95:
+                oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+              rmst_s: { type: [number, 'null'] }
+              rmst_ci95:
+                oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+              rmst_vs_reference:
+                oneOf: [{ $ref: '#/components/schemas/RmstComparison' }, { type: 'null' }]
+              mean_robot_seconds: { type: [number, 'null'] }
+              mean_duplicate_visits: { type: [number, 'null'] }
     Precision:
       type: object
       additionalProperties: false

@@ -24,6 +24,7 @@ use super::CliError;
 use super::compare::parse_seeds;
 use super::report::{interval, num};
 use super::run::{MissionFlags, run_mission};
+use crate::domain::comparisons::{TeamSize, team_size};
 use crate::domain::stats::survival::{self, RmstComparison};
 use crate::domain::stats::{self, TeamStats};
 
@@ -61,21 +62,17 @@ pub struct TeamsArgs {
     pub json: bool,
 }
 
-/// One team on one scenario.
+/// One team on one scenario: the service's figures for a batch over compositions
+/// ([`TeamSize`], against `uav_ugv`), the team's statistics, and its sampled curve.
 #[derive(Debug, Clone, Serialize)]
 pub struct TeamRow {
+    /// As `GET /api/batches/{id}` gives it in `team_sizes`.
+    #[serde(flatten)]
+    pub size: TeamSize,
     /// The team's figures.
     pub stats: TeamStats,
-    /// Wilson 95 % interval of the success rate.
-    pub success_ci95: Option<[f64; 2]>,
     /// Fraction of victims reached by each of [`CURVE_AT_S`].
     pub victims_by: Vec<Option<f64>>,
-    /// Mean robot-seconds per run.
-    pub mean_robot_seconds: Option<f64>,
-    /// Mean duplicate visits per run.
-    pub mean_duplicate_visits: Option<f64>,
-    /// RMST ratio to `uav_ugv` (< 1: sooner), when both ran.
-    pub vs_uav_ugv: Option<RmstComparison>,
 }
 
 /// One scenario's figures.
@@ -184,11 +181,6 @@ fn generated(side: f64) -> Scenario {
     s
 }
 
-fn mean(v: impl Iterator<Item = f64>) -> Option<f64> {
-    let (n, sum) = v.fold((0usize, 0.0), |(n, s), x| (n + 1, s + x));
-    (n > 0).then(|| sum / n as f64)
-}
-
 fn summarise(s: &Scenario, teams: &[Team], runs: &[&MissionResult]) -> ScenarioTeams {
     let rmst_of = |team: Team| -> Option<survival::Rmst> {
         stats::team_stats(team, runs.iter().copied()).full_rescue_rmst
@@ -197,30 +189,22 @@ fn summarise(s: &Scenario, teams: &[Team], runs: &[&MissionResult]) -> ScenarioT
     let rows = teams
         .iter()
         .map(|&team| {
-            let st = stats::team_stats(team, runs.iter().copied());
-            let own: Vec<&&MissionResult> = runs.iter().filter(|r| r.team == team).collect();
-            let fleet = |f: fn(&sim_core::mission::FleetSummary) -> f64| {
-                mean(own.iter().filter_map(|r| r.fleet.as_ref()).map(f))
-            };
+            let base = (team != Team::UAV_UGV)
+                .then_some(reference.as_ref())
+                .flatten();
+            let (size, st) = team_size(team, runs.iter().copied(), base);
+            // No point at all: no victim was ever reached (0 once there are runs).
             let victims_by = CURVE_AT_S
                 .iter()
                 .map(|&t| {
-                    // No point at all: no victim was ever reached (0 once there are runs).
                     let before = st.victims_curve.iter().take_while(|p| p.t <= t).last();
                     (st.n > 0).then(|| before.map_or(0.0, |p| p.fraction))
                 })
                 .collect();
             TeamRow {
-                success_ci95: stats::wilson(st.successes, st.n),
-                victims_by,
-                mean_robot_seconds: fleet(|f| f.robot_seconds),
-                mean_duplicate_visits: fleet(|f| f64::from(f.duplicate_visits)),
-                vs_uav_ugv: st
-                    .full_rescue_rmst
-                    .as_ref()
-                    .zip(reference.as_ref())
-                    .and_then(|(a, b)| survival::compare_rmst(a, b)),
+                size,
                 stats: st,
+                victims_by,
             }
         })
         .collect();
@@ -282,13 +266,13 @@ pub fn format_markdown(args: &TeamsArgs, figures: &[ScenarioTeams]) -> String {
                 st.team,
                 st.n,
                 num(st.success_rate, 2),
-                interval(r.success_ci95, 2),
+                interval(r.size.success_ci95, 2),
                 num(st.full_rescue_rmst.map(|x| x.value), 1),
                 interval(st.full_rescue_rmst.map(|x| x.ci95), 1),
                 if st.team == Team::UAV_UGV {
                     "1 (reference)".to_string()
                 } else {
-                    ratio(&r.vs_uav_ugv)
+                    ratio(&r.size.rmst_vs_reference)
                 },
                 num(st.mission_time_s.mean, 1),
             );
@@ -298,8 +282,8 @@ pub fn format_markdown(args: &TeamsArgs, figures: &[ScenarioTeams]) -> String {
             let _ = writeln!(
                 s,
                 " {} | {} |",
-                num(r.mean_robot_seconds, 0),
-                num(r.mean_duplicate_visits, 2)
+                num(r.size.mean_robot_seconds, 0),
+                num(r.size.mean_duplicate_visits, 2)
             );
         }
         if f.second_drone_vs_second_ugv.is_some() {

@@ -287,6 +287,125 @@ fn slam(o: &MissionOptions) -> SlamProtocol {
     }
 }
 
+/// One team of a batch over compositions ([`team_sizes`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct TeamSize {
+    /// The team.
+    pub team: Team,
+    /// Finished runs (cancelled excluded).
+    pub n: usize,
+    /// Runs that reached every victim.
+    pub succeeded: usize,
+    /// `succeeded / n`.
+    pub success_rate: Option<f64>,
+    /// Wilson 95 % interval of the success rate.
+    pub success_ci95: Option<[f64; 2]>,
+    /// Restricted mean time to full rescue, s (every run counted).
+    pub rmst_s: Option<f64>,
+    /// Its 95 % CI.
+    pub rmst_ci95: Option<[f64; 2]>,
+    /// This team's RMST against the reference team's (difference and ratio with CIs;
+    /// ratio < 1: done sooner); null for the reference itself, or without runs.
+    pub rmst_vs_reference: Option<RmstComparison>,
+    /// Mean robot-seconds per run (robots × the time the mission took).
+    pub mean_robot_seconds: Option<f64>,
+    /// Mean duplicate visits per run.
+    pub mean_duplicate_visits: Option<f64>,
+}
+
+/// Every team of a batch side by side on one scenario content and sim-core version.
+#[derive(Debug, Clone, Serialize)]
+pub struct TeamSizes {
+    /// Scenario name.
+    pub scenario: String,
+    /// Its content hash.
+    pub scenario_hash: String,
+    /// sim-core version.
+    pub version: String,
+    /// The team the others are compared with (the first listed).
+    pub reference: Team,
+    /// Per team, in the batch's order.
+    pub teams: Vec<TeamSize>,
+}
+
+/// The figures of `team` among `runs`, its RMST compared with `reference`'s.
+pub fn team_size<'a>(
+    team: Team,
+    runs: impl IntoIterator<Item = &'a MissionResult> + Clone,
+    reference: Option<&crate::domain::stats::survival::Rmst>,
+) -> (TeamSize, TeamStats) {
+    let st = crate::domain::stats::team_stats(team, runs.clone());
+    let fleet: Vec<&sim_core::mission::FleetSummary> = runs
+        .into_iter()
+        .filter(|r| r.team == team && r.outcome != sim_core::Outcome::Cancelled)
+        .filter_map(|r| r.fleet.as_ref())
+        .collect();
+    let mean = |f: fn(&sim_core::mission::FleetSummary) -> f64| {
+        (!fleet.is_empty()).then(|| fleet.iter().map(|x| f(x)).sum::<f64>() / fleet.len() as f64)
+    };
+    let size = TeamSize {
+        team,
+        n: st.n,
+        succeeded: st.successes,
+        success_rate: st.success_rate,
+        success_ci95: crate::domain::stats::wilson(st.successes, st.n),
+        rmst_s: st.full_rescue_rmst.map(|r| r.value),
+        rmst_ci95: st.full_rescue_rmst.map(|r| r.ci95),
+        rmst_vs_reference: st
+            .full_rescue_rmst
+            .as_ref()
+            .zip(reference)
+            .and_then(|(a, b)| crate::domain::stats::survival::compare_rmst(a, b)),
+        mean_robot_seconds: mean(|f| f.robot_seconds),
+        mean_duplicate_visits: mean(|f| f64::from(f.duplicate_visits)),
+    };
+    (size, st)
+}
+
+/// A batch over team compositions (more than the study's two teams, or any team of
+/// several robots): per scenario content and version, every team side by side, each
+/// against the first listed; empty for a batch of the study's teams alone (its
+/// `comparison` says it all).
+pub fn team_sizes(teams: &[Team], results: &[MissionResult]) -> Vec<TeamSizes> {
+    if teams.is_empty() || (teams.len() <= 2 && teams.iter().all(|t| t.is_single())) {
+        return Vec::new();
+    }
+    let mut groups: BTreeMap<(String, String, String), Vec<&MissionResult>> = BTreeMap::new();
+    for r in results {
+        groups
+            .entry((
+                r.scenario.clone(),
+                r.scenario_hash.clone(),
+                r.version.clone(),
+            ))
+            .or_default()
+            .push(r);
+    }
+    groups
+        .into_iter()
+        .map(|((scenario, scenario_hash, version), runs)| {
+            let first = teams.first().and_then(|&t| {
+                crate::domain::stats::team_stats(t, runs.iter().copied()).full_rescue_rmst
+            });
+            let rows = teams
+                .iter()
+                .enumerate()
+                .map(|(i, &t)| {
+                    let base = if i == 0 { None } else { first.as_ref() };
+                    team_size(t, runs.iter().copied(), base).0
+                })
+                .collect();
+            TeamSizes {
+                scenario,
+                scenario_hash,
+                version,
+                reference: teams[0],
+                teams: rows,
+            }
+        })
+        .collect()
+}
+
 /// "Have I run enough seeds?": the widest half-width of the RMST ratio's 95 % CI over a
 /// batch's groups (a sweep's points) once its first `seeds` seeds are counted.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -886,6 +886,9 @@ pub struct BatchView {
     /// The widest RMST-ratio CI half-width over the groups after each number of seeds
     /// ("have I run enough seeds?").
     pub precision: Vec<crate::domain::comparisons::Precision>,
+    /// A batch over team compositions: every team side by side per scenario, each
+    /// against the first listed (empty for the study's two teams alone).
+    pub team_sizes: Vec<crate::domain::comparisons::TeamSizes>,
 }
 
 impl BatchView {
@@ -896,6 +899,7 @@ impl BatchView {
         spec: BatchSpec,
         comparison: Vec<crate::domain::comparisons::ComparisonGroup>,
         precision: Vec<crate::domain::comparisons::Precision>,
+        team_sizes: Vec<crate::domain::comparisons::TeamSizes>,
     ) -> Self {
         Self {
             id: batch.id,
@@ -907,6 +911,7 @@ impl BatchView {
             missions: batch.missions,
             comparison,
             precision,
+            team_sizes,
         }
     }
 }

@@ -300,13 +300,14 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
             "post",
             "/api/batches",
             "/api/batches",
-            Some(&json!({"scenarios": ["scenario-1", "contract-arena"], "seeds": [5, 6], "time_limit_s": 1.0})),
+            Some(&json!({"scenarios": ["scenario-1", "contract-arena"], "seeds": [5, 6], "time_limit_s": 1.0,
+                "teams": ["uav_ugv", "slam_ugv", {"uavs": 2, "ugvs": 2}]})),
         )
         .await;
     assert_eq!(s, 202, "{b}");
     let bid = b["id"].as_str().unwrap().to_string();
     app.wait_batch(&bid).await;
-    let (s, _) = c
+    let (s, view) = c
         .call(
             &app,
             "get",
@@ -316,6 +317,34 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         )
         .await;
     assert_eq!(s, 200);
+    // A batch over compositions: its team sizes, and a team of several's missions, in the
+    // contract too.
+    assert_eq!(
+        view["team_sizes"].as_array().map(Vec::len),
+        Some(2),
+        "{view}"
+    );
+    let several = view["missions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["team"] == "2uav_2ugv")
+        .expect("a 2uav_2ugv mission");
+    let sid = several["id"].as_str().unwrap();
+    for (op, path) in [
+        ("/api/missions/{id}", format!("/api/missions/{sid}")),
+        (
+            "/api/missions/{id}/frames",
+            format!("/api/missions/{sid}/frames"),
+        ),
+        (
+            "/api/missions/{id}/events",
+            format!("/api/missions/{sid}/events"),
+        ),
+    ] {
+        let (s, _) = c.call(&app, "get", op, &path, None).await;
+        assert_eq!(s, 200, "{path}");
+    }
     let (s, cmp) = c
         .call(&app, "get", "/api/comparisons", "/api/comparisons", None)
         .await;

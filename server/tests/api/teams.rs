@@ -159,6 +159,56 @@ async fn a_batch_over_compositions_compares_each_drone_team_with_each_ground_tea
         assert_eq!(g["teams"]["uav_ugv"]["n"], 2, "{g}");
         assert_eq!(g["teams"]["slam_ugv"]["n"], 2, "{g}");
     }
+    // Every team side by side, each against the first listed, as recomputed here.
+    let sizes = done["team_sizes"].as_array().unwrap();
+    assert_eq!(sizes.len(), 1, "{sizes:?}");
+    assert_eq!(sizes[0]["reference"], "uav_ugv");
+    let rows = sizes[0]["teams"].as_array().unwrap();
+    let names: Vec<&str> = rows.iter().map(|r| r["team"].as_str().unwrap()).collect();
+    assert_eq!(names, ["uav_ugv", "2uav_1ugv", "slam_ugv", "slam_2ugv"]);
+    assert!(rows[0]["rmst_vs_reference"].is_null());
+    let (_, list) = app
+        .get_json(&format!(
+            "/api/missions?batch={}&limit=100",
+            b["id"].as_str().unwrap()
+        ))
+        .await;
+    let mut results = Vec::new();
+    for m in list["missions"].as_array().unwrap() {
+        let (_, full) = app
+            .get_json(&format!("/api/missions/{}", m["id"].as_str().unwrap()))
+            .await;
+        results.push(
+            serde_json::from_value::<sim_core::MissionResult>(full["result"].clone()).unwrap(),
+        );
+    }
+    let rmst = |t: &str| {
+        sar_server::domain::stats::team_stats(t.parse().unwrap(), &results)
+            .full_rescue_rmst
+            .unwrap()
+    };
+    for r in rows {
+        assert_eq!(r["n"], 2, "{r}");
+        let own = rmst(r["team"].as_str().unwrap());
+        assert!(
+            (r["rmst_s"].as_f64().unwrap() - own.value).abs() < 1e-9,
+            "{r}"
+        );
+        if r["team"] != "uav_ugv" {
+            let want = own.value / rmst("uav_ugv").value;
+            let got = r["rmst_vs_reference"]["ratio"].as_f64().unwrap();
+            assert!((got - want).abs() < 1e-9, "{r}: {got} vs {want}");
+        }
+    }
+    // A batch of the study's two teams alone has none.
+    let (_, b2) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "count": 1, "time_limit_s": 2.0}),
+        )
+        .await;
+    let done2 = app.wait_batch(b2["id"].as_str().unwrap()).await;
+    assert_eq!(done2["team_sizes"], json!([]));
 }
 
 #[tokio::test]

@@ -142,6 +142,27 @@ async fn a_team_of_two_uavs_and_two_ugvs_is_drawn_robot_by_robot() -> anyhow::Re
         .await?;
     assert_eq!(cards, json!(["2uav_2ugv:1", "uav_ugv:1"]));
 
+    // A batch over compositions: Compare shows every team side by side against the first.
+    let (status, batch) = s
+        ._app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-2", "teams": ["uav_ugv", "2uav_1ugv", "1uav_2ugv"],
+                    "count": 1, "time_limit_s": 10.0}),
+        )
+        .await;
+    assert!(status < 300, "{batch}");
+    let bid = batch["id"].as_str().expect("a batch id");
+    b.goto(&format!("{}/#/compare?batch={bid}", s.base)).await?;
+    let sizes = b
+        .wait_js(
+            "the team-sizes table of the batch",
+            "const rows = [...document.querySelectorAll('table.team-sizes[data-scenario=scenario-2] tbody tr')]; return rows.length === 3 && rows.map(r => r.dataset.team + ':' + r.children[1].textContent);",
+            SHORT,
+        )
+        .await?;
+    assert_eq!(sizes, json!(["uav_ugv:1", "2uav_1ugv:1", "1uav_2ugv:1"]));
+
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;
     Ok(())

@@ -23,6 +23,38 @@ const REFRESH_MS = 2000;
 
 const num = (v) => (Number.isFinite(v) ? v : null);
 
+const ci = (iv, f) => (iv ? ` [${f(iv[0])}, ${f(iv[1])}]` : '');
+
+/** A batch over team compositions: every team side by side on one scenario, each against
+ * the first listed (`team_sizes` of GET /api/batches/{id}). */
+export function teamSizesTable(g) {
+  const rows = g.teams.map((t) => {
+    const vs = t.rmst_vs_reference;
+    return el(
+      'tr',
+      { 'data-team': t.team },
+      el('th', { scope: 'row' }, teamLabel(t.team)),
+      el('td', {}, String(t.n)),
+      el('td', {}, `${fmtPct(t.success_rate)}${ci(t.success_ci95, fmtPct)}`),
+      el('td', {}, `${fmtS(t.rmst_s)}${ci(t.rmst_ci95, (v) => fmtS(v))}`),
+      el('td', {}, t.team === g.reference ? 'reference' : vs ? `${fmtN(vs.ratio)}${ci(vs.ratio_ci95, (v) => fmtN(v))}` : '—'),
+      el('td', {}, fmtS(t.mean_robot_seconds, 0)),
+      el('td', {}, fmtN(t.mean_duplicate_visits)),
+    );
+  });
+  return el(
+    'table',
+    { class: 'team-sizes', 'data-scenario': g.scenario },
+    el('caption', {}, `Team sizes on ${g.scenario}: every team against ${teamLabel(g.reference)} (RMST ratio < 1: sooner; failed runs count)`),
+    el(
+      'thead',
+      {},
+      el('tr', {}, ...['team', 'runs', 'success (95 % CI)', 'RMST (95 % CI)', `RMST ÷ ${teamLabel(g.reference)}`, 'robot-s', 'duplicate visits'].map((h) => el('th', { scope: 'col' }, h))),
+    ),
+    el('tbody', {}, ...rows),
+  );
+}
+
 /** The side of a comparison a team's runs count on: `uav_ugv` (drones) or `slam_ugv`. */
 export function sideOf(team) {
   return isDroneTeam(team) ? 'uav_ugv' : 'slam_ugv';
@@ -395,6 +427,7 @@ export function mount(root, { params }) {
         el('progress', { max: total || 1, value: done, style: 'max-width:300px', 'aria-label': 'batch progress' }),
         ' ',
         el('a', { href: `#/missions${query({ batch: f.batch })}` }, 'its missions'),
+        ...(b.team_sizes || []).map(teamSizesTable),
       );
       return b.done ?? (total > 0 && done === total);
     } catch (e) {

@@ -110,11 +110,13 @@ pub async fn get(
         })
         .await?;
     let precision = control::batch_precision(&spec, &results);
+    let team_sizes = crate::domain::comparisons::team_sizes(&spec.teams, &results);
     Ok(Json(BatchView::new(
         batch,
         spec,
         compare(results),
         precision,
+        team_sizes,
     )))
 }
 
