@@ -51,11 +51,9 @@ AXIS_VALUES = {
     "ugvs": [1, 2],
 }
 # The server's default recording budgets (--max-frames-per-mission, --max-frames-per-batch),
-# in frame units; a mission's units are at most 1.4 per frame in the built-in arena (its
-# grid, 4 units, on every 10th frame), 1.5 with room for rounding.
+# in frame units (a frame per two robots, and a SLAM grid's share: `_units`).
 MAX_FRAMES_PER_MISSION = 72_000
 MAX_FRAMES_PER_BATCH = 100_000_000
-UNITS_PER_FRAME = 1.5
 
 
 def _robots(team):
@@ -81,10 +79,20 @@ def _name(team):
     return f"{k}uav_{m}ugv"
 
 
-def _units(teams):
-    """Frame units per frame of the largest team: one per two robots, with the grid."""
+def _grid_share(side=None):
+    """Frame units per frame of a SLAM grid snapshot every 10th frame: the built-in floor's
+    grid is 20 x 20 cells (4 units), another floor's ceil(side / 0.195) cells a side."""
+    if side is None:
+        return 0.4
+    n = math.ceil(side / 0.195)
+    return math.ceil(n * n / 100) / 10
+
+
+def _units(teams, side=None):
+    """Frame units per frame of the largest team (one per two robots) with the grid's
+    share, and room for rounding."""
     robots = max((sum(_robots(t)) for t in teams), default=2)
-    return math.ceil(robots / 2) + UNITS_PER_FRAME - 1
+    return math.ceil(robots / 2) + _grid_share(side) + 0.1
 
 
 def _distinct_teams(body, one_per_kind=False, most_robots=8):
@@ -107,11 +115,11 @@ def _distinct_teams(body, one_per_kind=False, most_robots=8):
     body["teams"] = out
 
 
-def _fit_budget(body, missions, teams=()):
+def _fit_budget(body, missions, teams=(), side=None):
     """Lower `frame_rate_hz` (only if need be) so that `missions` such missions fit."""
     limit = body.get("time_limit_s") or 600.0
     per_mission = min(MAX_FRAMES_PER_MISSION, MAX_FRAMES_PER_BATCH / max(missions, 1))
-    most_frames = per_mission / _units(teams) - 2
+    most_frames = per_mission / _units(teams, side) - 2
     rate = body.get("frame_rate_hz") or 10.0
     if rate * limit > most_frames:
         body["frame_rate_hz"] = most_frames / limit
@@ -181,7 +189,9 @@ def _sweep(body):
     sizes = body.get("teams") or ["uav_ugv"]
     if "uavs" in axes or "ugvs" in axes:
         sizes = ["2uav_2ugv"]
-    _fit_budget(base, points * teams * seeds, sizes)
+    # A generated floor's grid (at most 6 m a side, above) is larger than the built-in's.
+    side = 6.0 if generated else None
+    _fit_budget(base, points * teams * seeds, sizes, side)
 
 
 def _extend(body):
