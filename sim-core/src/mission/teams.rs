@@ -331,7 +331,9 @@ impl DroneTeam {
     /// Radio deliveries to UGV `i` at `at`: the UAVs' reports, then its teammates'
     /// messages.
     fn deliver(&mut self, sh: &mut Shared, t: f64, step: u64, i: usize, at: [f64; 2]) {
-        let robot = self.named.then(|| self.names[i].clone());
+        // The receiver's name, made only for an event (no allocation on a quiet step).
+        let (named, names) = (self.named, &self.names);
+        let robot = || named.then(|| names[i].clone());
         let g = &mut self.ugvs[i];
         self.deliveries.clear();
         g.link.deliver(step, at, &mut self.deliveries);
@@ -345,18 +347,18 @@ impl DroneTeam {
                     sh.events.push(Event::MessageReceived {
                         t,
                         text,
-                        robot: robot.clone(),
+                        robot: robot(),
                     });
                 }
                 Delivery::Rejected { text } => sh.events.push(Event::MessageRejected {
                     t,
                     text,
-                    robot: robot.clone(),
+                    robot: robot(),
                 }),
                 Delivery::Dropped => sh.events.push(Event::MessageRejected {
                     t,
                     text: "(lost)".into(),
-                    robot: robot.clone(),
+                    robot: robot(),
                 }),
             }
         }
@@ -373,7 +375,7 @@ impl DroneTeam {
                     sh.events.push(Event::MessageReceived {
                         t,
                         text: String::from_utf8_lossy(body).into_owned(),
-                        robot: robot.clone(),
+                        robot: robot(),
                     });
                     continue;
                 }
@@ -382,7 +384,7 @@ impl DroneTeam {
             sh.events.push(Event::MessageRejected {
                 t,
                 text,
-                robot: robot.clone(),
+                robot: robot(),
             });
         }
     }
