@@ -156,8 +156,8 @@ async fn a_team_of_two_uavs_and_two_ugvs_is_drawn_robot_by_robot() -> anyhow::Re
     b.goto(&format!("{}/#/compare?batch={bid}", s.base)).await?;
     let sizes = b
         .wait_js(
-            "the team-sizes table of the batch",
-            "const rows = [...document.querySelectorAll('table.team-sizes[data-scenario=scenario-2] tbody tr')]; return rows.length === 3 && rows.map(r => r.dataset.team + ':' + r.children[1].textContent);",
+            "the team-sizes table of the batch, every mission counted",
+            "const rows = [...document.querySelectorAll('table.team-sizes[data-scenario=scenario-2] tbody tr')]; return rows.length === 3 && rows.every(r => r.children[1].textContent === '1') && rows.map(r => r.dataset.team + ':' + r.children[1].textContent);",
             SHORT,
         )
         .await?;
