@@ -64,8 +64,10 @@ impl RunArgs {
         } else {
             base
         };
-        team.check()
-            .map_err(|(field, msg)| CliError::input(format!("--{}: {msg}", &field[5..])))?;
+        team.check().map_err(|(field, msg)| {
+            let flag = field.strip_prefix("team.").unwrap_or("team");
+            CliError::input(format!("--{flag}: {msg}"))
+        })?;
         Ok(team)
     }
 }

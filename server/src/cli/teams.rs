@@ -182,17 +182,29 @@ fn generated(side: f64) -> Scenario {
 }
 
 fn summarise(s: &Scenario, teams: &[Team], runs: &[&MissionResult]) -> ScenarioTeams {
+    let stats: Vec<TeamStats> = teams
+        .iter()
+        .map(|&t| stats::team_stats(t, runs.iter().copied()))
+        .collect();
     let rmst_of = |team: Team| -> Option<survival::Rmst> {
-        stats::team_stats(team, runs.iter().copied()).full_rescue_rmst
+        match teams.iter().position(|&t| t == team) {
+            Some(k) => stats[k].full_rescue_rmst,
+            None => stats::team_stats(team, runs.iter().copied()).full_rescue_rmst,
+        }
     };
     let reference = rmst_of(Team::UAV_UGV);
-    let rows = teams
-        .iter()
-        .map(|&team| {
-            let base = (team != Team::UAV_UGV)
+    let (two_one, one_two) = (Team::new(2, 1), Team::new(1, 2));
+    let second = (teams.contains(&two_one) && teams.contains(&one_two))
+        .then(|| rmst_of(two_one).zip(rmst_of(one_two)))
+        .flatten()
+        .and_then(|(a, b)| survival::compare_rmst(&a, &b));
+    let rows = stats
+        .into_iter()
+        .map(|st| {
+            let base = (st.team != Team::UAV_UGV)
                 .then_some(reference.as_ref())
                 .flatten();
-            let (size, st) = team_size(team, runs.iter().copied(), base);
+            let size = team_size(&st, runs.iter().copied(), base);
             // No point at all: no victim was ever reached (0 once there are runs).
             let victims_by = CURVE_AT_S
                 .iter()
@@ -208,10 +220,6 @@ fn summarise(s: &Scenario, teams: &[Team], runs: &[&MissionResult]) -> ScenarioT
             }
         })
         .collect();
-    let second = rmst_of(Team::new(2, 1))
-        .zip(rmst_of(Team::new(1, 2)))
-        .filter(|_| teams.contains(&Team::new(2, 1)) && teams.contains(&Team::new(1, 2)))
-        .and_then(|(a, b)| survival::compare_rmst(&a, &b));
     ScenarioTeams {
         scenario: s.name.clone(),
         arena_m: s.arena.size,

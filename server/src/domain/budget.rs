@@ -58,7 +58,8 @@ pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOpti
         .ceil()
         .max(0.0) as u64
         + 1;
-    let robots = frames.saturating_mul((team.robots() as u64).div_ceil(2).max(1));
+    // A frame of a team of more than two robots counts once per two robots.
+    let units = frames.saturating_mul((team.robots() as u64).div_ceil(2).max(1));
     let grid = match team.ugv_controller {
         sim_core::UgvController::Slam => {
             let n = OccupancyGrid::for_arena(&scenario.arena).n() as u64;
@@ -67,7 +68,7 @@ pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOpti
         }
         sim_core::UgvController::DroneGuided => 0,
     };
-    robots.saturating_add(grid)
+    units.saturating_add(grid)
 }
 
 impl RecordingBudget {

@@ -328,13 +328,14 @@ pub struct TeamSizes {
     pub teams: Vec<TeamSize>,
 }
 
-/// The figures of `team` among `runs`, its RMST compared with `reference`'s.
+/// The figures of the team of `st` (its statistics over `runs`), its RMST compared
+/// with `reference`'s.
 pub fn team_size<'a>(
-    team: Team,
-    runs: impl IntoIterator<Item = &'a MissionResult> + Clone,
+    st: &TeamStats,
+    runs: impl IntoIterator<Item = &'a MissionResult>,
     reference: Option<&crate::domain::stats::survival::Rmst>,
-) -> (TeamSize, TeamStats) {
-    let st = crate::domain::stats::team_stats(team, runs.clone());
+) -> TeamSize {
+    let team = st.team;
     let fleet: Vec<&sim_core::mission::FleetSummary> = runs
         .into_iter()
         .filter(|r| r.team == team && r.outcome != sim_core::Outcome::Cancelled)
@@ -343,7 +344,7 @@ pub fn team_size<'a>(
     let mean = |f: fn(&sim_core::mission::FleetSummary) -> f64| {
         (!fleet.is_empty()).then(|| fleet.iter().map(|x| f(x)).sum::<f64>() / fleet.len() as f64)
     };
-    let size = TeamSize {
+    TeamSize {
         team,
         n: st.n,
         succeeded: st.successes,
@@ -358,8 +359,7 @@ pub fn team_size<'a>(
             .and_then(|(a, b)| crate::domain::stats::survival::compare_rmst(a, b)),
         mean_robot_seconds: mean(|f| f.robot_seconds),
         mean_duplicate_visits: mean(|f| f64::from(f.duplicate_visits)),
-    };
-    (size, st)
+    }
 }
 
 /// A batch over team compositions (more than the study's two teams, or any team of
@@ -384,15 +384,17 @@ pub fn team_sizes(teams: &[Team], results: &[MissionResult]) -> Vec<TeamSizes> {
     groups
         .into_iter()
         .map(|((scenario, scenario_hash, version), runs)| {
-            let first = teams.first().and_then(|&t| {
-                crate::domain::stats::team_stats(t, runs.iter().copied()).full_rescue_rmst
-            });
-            let rows = teams
+            let stats: Vec<TeamStats> = teams
+                .iter()
+                .map(|&t| crate::domain::stats::team_stats(t, runs.iter().copied()))
+                .collect();
+            let first = stats[0].full_rescue_rmst;
+            let rows = stats
                 .iter()
                 .enumerate()
-                .map(|(i, &t)| {
+                .map(|(i, st)| {
                     let base = if i == 0 { None } else { first.as_ref() };
-                    team_size(t, runs.iter().copied(), base).0
+                    team_size(st, runs.iter().copied(), base)
                 })
                 .collect();
             TeamSizes {

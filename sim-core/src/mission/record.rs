@@ -113,6 +113,16 @@ pub struct RadioStats {
     pub dropped: u32,
 }
 
+impl RadioStats {
+    /// Add another link's counters (a team's links summed).
+    pub fn add(&mut self, other: &RadioStats) {
+        self.sent += other.sent;
+        self.received += other.received;
+        self.rejected += other.rejected;
+        self.dropped += other.dropped;
+    }
+}
+
 /// Everything a finished mission records (SPEC §7).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MissionResult {

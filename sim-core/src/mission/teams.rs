@@ -93,6 +93,44 @@ fn broadcast(
     }
 }
 
+/// Deliver the teammates' messages due at `step` on `peer` to a robot at `at`: each one
+/// parsed is handed to `hear`, and logged (lost ones as `(lost)`) under the robot's name.
+#[allow(clippy::too_many_arguments)]
+fn hear_peers(
+    sh: &mut Shared,
+    t: f64,
+    step: u64,
+    peer: &mut RadioLink,
+    at: [f64; 2],
+    name: &str,
+    raw: &mut Vec<Option<Vec<u8>>>,
+    mut hear: impl FnMut(&crate::claims::PeerMessage),
+) {
+    raw.clear();
+    peer.deliver_raw(step, at, raw);
+    for d in raw.drain(..) {
+        let robot = Some(name.to_string());
+        match d {
+            Some(bytes) => {
+                if let Some(m) = crate::claims::parse_peer(&bytes) {
+                    hear(&m);
+                }
+                let body = bytes.strip_suffix(b"\0").unwrap_or(&bytes);
+                sh.events.push(Event::MessageReceived {
+                    t,
+                    text: String::from_utf8_lossy(body).into_owned(),
+                    robot,
+                });
+            }
+            None => sh.events.push(Event::MessageRejected {
+                t,
+                text: "(lost)".into(),
+                robot,
+            }),
+        }
+    }
+}
+
 /// One quadrotor of a drone team.
 struct Uav {
     flight: FlightController,
@@ -363,30 +401,16 @@ impl DroneTeam {
             }
         }
         let Some(alloc) = &mut g.alloc else { return };
-        self.raw.clear();
-        g.peer.deliver_raw(step, at, &mut self.raw);
-        for d in self.raw.drain(..) {
-            let text = match &d {
-                Some(bytes) => {
-                    if let Some(m) = crate::claims::parse_peer(bytes) {
-                        alloc.hear(&m, step);
-                    }
-                    let body = bytes.strip_suffix(b"\0").unwrap_or(bytes);
-                    sh.events.push(Event::MessageReceived {
-                        t,
-                        text: String::from_utf8_lossy(body).into_owned(),
-                        robot: robot(),
-                    });
-                    continue;
-                }
-                None => "(lost)".to_string(),
-            };
-            sh.events.push(Event::MessageRejected {
-                t,
-                text,
-                robot: robot(),
-            });
-        }
+        hear_peers(
+            sh,
+            t,
+            step,
+            &mut g.peer,
+            at,
+            &names[i],
+            &mut self.raw,
+            |m| alloc.hear(m, step),
+        );
     }
 
     /// After rapier's step: the UAVs' path lengths.
@@ -453,8 +477,8 @@ impl DroneTeam {
         let mut reports = RadioStats::default();
         let mut peers = RadioStats::default();
         for g in &self.ugvs {
-            add(&mut reports, g.link.stats());
-            add(&mut peers, g.peer.stats());
+            reports.add(g.link.stats());
+            peers.add(g.peer.stats());
         }
         (reports, peers)
     }
@@ -496,13 +520,6 @@ impl DroneTeam {
             grid: None,
         }
     }
-}
-
-fn add(sum: &mut RadioStats, s: &RadioStats) {
-    sum.sent += s.sent;
-    sum.received += s.received;
-    sum.rejected += s.rejected;
-    sum.dropped += s.dropped;
 }
 
 /// One SLAM ground robot.
@@ -598,7 +615,7 @@ impl SlamTeam {
             if self.share {
                 self.hear(sh, t, step, i, pose.position);
             }
-            self.step_one(sh, world, t, step, i, pose, sensors);
+            self.step_one(sh, world, t, i, pose, sensors);
         }
         if sh.search_time_s.is_none() && self.ugvs.iter().all(|g| g.slam.scan_finished()) {
             sh.search_time_s = Some(t);
@@ -612,40 +629,27 @@ impl SlamTeam {
 
     fn hear(&mut self, sh: &mut Shared, t: f64, step: u64, i: usize, at: [f64; 2]) {
         let g = &mut self.ugvs[i];
-        self.raw.clear();
-        g.peer.deliver_raw(step, at, &mut self.raw);
-        for d in self.raw.drain(..) {
-            let robot = Some(self.names[i].clone());
-            match d {
-                Some(bytes) => {
-                    if let Some(m) = crate::claims::parse_peer(&bytes)
-                        && m.kind == PeerKind::Seen
-                    {
-                        g.slam.add_shared(m.at);
-                    }
-                    let body = bytes.strip_suffix(b"\0").unwrap_or(&bytes);
-                    sh.events.push(Event::MessageReceived {
-                        t,
-                        text: String::from_utf8_lossy(body).into_owned(),
-                        robot,
-                    });
+        hear_peers(
+            sh,
+            t,
+            step,
+            &mut g.peer,
+            at,
+            &self.names[i],
+            &mut self.raw,
+            |m| {
+                if m.kind == PeerKind::Seen {
+                    g.slam.add_shared(m.at);
                 }
-                None => sh.events.push(Event::MessageRejected {
-                    t,
-                    text: "(lost)".into(),
-                    robot,
-                }),
-            }
-        }
+            },
+        );
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn step_one(
         &mut self,
         sh: &mut Shared,
         world: &mut World,
         t: f64,
-        _step: u64,
         i: usize,
         pose: GroundPose,
         mut sensors: UgvSensors,
@@ -727,7 +731,7 @@ impl SlamTeam {
     pub(super) fn peer_stats(&self) -> RadioStats {
         let mut peers = RadioStats::default();
         for g in &self.ugvs {
-            add(&mut peers, g.peer.stats());
+            peers.add(g.peer.stats());
         }
         peers
     }
