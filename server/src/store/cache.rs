@@ -13,6 +13,11 @@
 //! - a **queued or running** one is kept until something changes it, and at most
 //!   [`DEFAULT_TTL`].
 //!
+//! An entry's JSON answer is serialised from its record the first time it is asked for
+//! and served from then on, whatever the status: it lives and goes with its record, so
+//! it is exactly as current. (A queued mission polled at 10,000 req/s was serialised
+//! 10,000 times a second before; see docs/benchmarks.md.)
+//!
 //! # Why it is exact in one process: the generation guard
 //! Every write that can change a mission row goes through this wrapper
 //! ([`claim`](MissionStore::claim), progress, finish, fail, re-queue, cancel, recovery),
@@ -47,7 +52,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Mutex, RwLock};
+use std::sync::{Mutex, OnceLock, RwLock};
 use std::time::{Duration, Instant};
 
 use axum::body::Bytes;
@@ -73,16 +78,32 @@ pub const SHARED_FINISHED_TTL: Duration = Duration::from_secs(10);
 /// Missions kept at most.
 pub const DEFAULT_CAPACITY: usize = 10_000;
 
-/// One kept mission.
+/// One kept mission (shared by every reader it answers).
 struct Entry {
     /// When it was read.
     at: Instant,
     record: MissionRecord,
-    /// Its JSON answer, kept once asked for if the mission is finished.
-    json: Option<Bytes>,
+    /// Its JSON answer, serialised from `record` once asked for (or why it could not be).
+    json: OnceLock<Result<Bytes, String>>,
 }
 
 impl Entry {
+    fn new(record: MissionRecord) -> Arc<Self> {
+        Arc::new(Self {
+            at: Instant::now(),
+            record,
+            json: OnceLock::new(),
+        })
+    }
+
+    /// The JSON answer of `record`, serialised by the first reader that asks.
+    fn json(&self) -> Result<Bytes, StoreError> {
+        self.json
+            .get_or_init(|| view_json(self.record.clone()).map_err(|e| e.to_string()))
+            .clone()
+            .map_err(StoreError::Corrupt)
+    }
+
     /// Still answerable: a finished mission for ever on a database of its own (or for
     /// `finished_ttl` on a shared one), another for `ttl`.
     fn fresh(&self, ttl: Duration, finished_ttl: Option<Duration>) -> bool {
@@ -97,7 +118,7 @@ impl Entry {
 /// The kept missions and, for the generation guard, when each was last written.
 #[derive(Default)]
 struct Table {
-    map: HashMap<Uuid, Entry>,
+    map: HashMap<Uuid, Arc<Entry>>,
     /// The generation of the last write to each mission written since `last_all`.
     written: HashMap<Uuid, u64>,
     /// The generation of the last drop of everything (or of forgetting `written`).
@@ -114,8 +135,8 @@ impl Table {
 /// A read of one mission in flight, which later readers at the same generation join.
 struct Flight {
     generation: u64,
-    /// `Some(Ok(record))` once the read is done, `Some(Err(()))` if it failed.
-    answer: tokio::sync::watch::Receiver<Option<Result<Option<MissionRecord>, ()>>>,
+    /// `Some(Ok(entry))` once the read is done, `Some(Err(()))` if it failed.
+    answer: tokio::sync::watch::Receiver<Option<Result<Option<Arc<Entry>>, ()>>>,
 }
 
 /// `inner` with mission reads cached; see the module docs.
@@ -188,34 +209,26 @@ impl CachedStore {
         t.last_all = g;
     }
 
-    fn cached(&self, id: Uuid) -> Option<MissionRecord> {
+    fn cached(&self, id: Uuid) -> Option<Arc<Entry>> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
         let entry = entries.map.get(&id)?;
         entry
             .fresh(self.ttl, self.finished_ttl)
-            .then(|| entry.record.clone())
+            .then(|| entry.clone())
     }
 
     /// A queued or running mission's expired record, if it expired less than one TTL ago
     /// (served to readers that would otherwise wait for a refresh already under way).
-    fn stale(&self, id: Uuid) -> Option<MissionRecord> {
+    fn stale(&self, id: Uuid) -> Option<Arc<Entry>> {
         let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
         let entry = entries.map.get(&id)?;
-        (entry.at.elapsed() < 2 * self.ttl).then(|| entry.record.clone())
+        (entry.at.elapsed() < 2 * self.ttl).then(|| entry.clone())
     }
 
-    fn cached_json(&self, id: Uuid) -> Option<Bytes> {
-        let entries = self.entries.read().unwrap_or_else(|p| p.into_inner());
-        let entry = entries.map.get(&id)?;
-        if !entry.fresh(self.ttl, self.finished_ttl) {
-            return None;
-        }
-        entry.json.clone()
-    }
-
-    async fn read_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
-        if let Some(rec) = self.cached(id) {
-            return Ok(Some(rec));
+    /// Mission `id`'s entry: the kept one while fresh, else read (one read per miss).
+    async fn read_entry(&self, id: Uuid) -> Result<Option<Arc<Entry>>, StoreError> {
+        if let Some(entry) = self.cached(id) {
+            return Ok(Some(entry));
         }
         let generation = self.generation.load(Ordering::SeqCst);
         // Join a read of this mission begun at this generation, or lead one.
@@ -248,9 +261,9 @@ impl CachedStore {
             }
             let mut rx = flight.answer.clone();
             if let Ok(answer) = rx.wait_for(Option::is_some).await
-                && let Some(Ok(rec)) = answer.as_ref()
+                && let Some(Ok(entry)) = answer.as_ref()
             {
-                return Ok(rec.clone());
+                return Ok(entry.clone());
             }
             // The leader failed or was dropped: read alone.
             return self.fetch(id, generation).await;
@@ -266,58 +279,34 @@ impl CachedStore {
 
     /// Read mission `id` from the backend (the generation was `generation` before) and
     /// keep it unless a write raced the read.
-    async fn fetch(&self, id: Uuid, generation: u64) -> Result<Option<MissionRecord>, StoreError> {
+    async fn fetch(&self, id: Uuid, generation: u64) -> Result<Option<Arc<Entry>>, StoreError> {
         self.misses.fetch_add(1, Ordering::Relaxed);
         let rec = self.inner.mission(id).await?;
-        if let Some(rec) = &rec {
-            self.keep(id, rec, generation);
-        }
-        Ok(rec)
+        Ok(rec.map(|rec| self.keep(id, rec, generation)))
     }
 
     /// Keep `rec`, read when the generation was `seen`, unless this mission was written
     /// (or everything dropped) since: the record may be older than that write (the
-    /// generation guard of the module docs).
-    fn keep(&self, id: Uuid, rec: &MissionRecord, seen: u64) {
+    /// generation guard of the module docs). Its entry either way.
+    fn keep(&self, id: Uuid, rec: MissionRecord, seen: u64) -> Arc<Entry> {
+        let entry = Entry::new(rec);
         let mut t = self.entries.write().unwrap_or_else(|p| p.into_inner());
         // Checked under the lock that `forget` takes to record its write.
         if t.unwritten_since(id, seen) {
             if t.map.len() >= self.capacity {
                 t.map.clear();
             }
-            let entry = Entry {
-                at: Instant::now(),
-                record: rec.clone(),
-                json: None,
-            };
-            t.map.insert(id, entry);
+            t.map.insert(id, entry.clone());
         }
+        entry
     }
 
-    /// Keep the JSON answer of a finished mission beside its record (a record that is
-    /// kept is current, and a finished one stays so).
-    fn keep_json(&self, id: Uuid, json: &Bytes) {
-        let mut entries = self.entries.write().unwrap_or_else(|p| p.into_inner());
-        if let Some(entry) = entries.map.get_mut(&id)
-            && entry.record.status.is_terminal()
-        {
-            entry.json = Some(json.clone());
-        }
+    async fn read_mission(&self, id: Uuid) -> Result<Option<MissionRecord>, StoreError> {
+        Ok(self.read_entry(id).await?.map(|e| e.record.clone()))
     }
 
     async fn read_mission_json(&self, id: Uuid) -> Result<Option<Bytes>, StoreError> {
-        if let Some(json) = self.cached_json(id) {
-            return Ok(Some(json));
-        }
-        let Some(rec) = self.read_mission(id).await? else {
-            return Ok(None);
-        };
-        let terminal = rec.status.is_terminal();
-        let json = view_json(rec)?;
-        if terminal {
-            self.keep_json(id, &json);
-        }
-        Ok(Some(json))
+        self.read_entry(id).await?.map(|e| e.json()).transpose()
     }
 }
 
@@ -611,7 +600,7 @@ mod tests {
         let seen = s.generation.load(Ordering::SeqCst);
         // A write (here: a cancel) lands between the read and the keep.
         s.cancel(m.id).await.unwrap();
-        s.keep(m.id, &old, seen);
+        s.keep(m.id, old, seen);
         assert!(s.cached(m.id).is_none(), "the pre-cancel record was kept");
         assert_eq!(status(&s, m.id).await, MissionStatus::Cancelled);
         assert!(s.cached(m.id).is_some(), "an unraced read is kept");
@@ -682,7 +671,7 @@ mod tests {
         let rec = s.inner.mission(a.id).await.unwrap().unwrap();
         let seen = s.generation.load(Ordering::SeqCst);
         s.cancel(b.id).await.unwrap();
-        s.keep(a.id, &rec, seen);
+        s.keep(a.id, rec, seen);
         assert!(s.cached(a.id).is_some(), "a's read was voided by b's write");
         assert!(s.cached(b.id).is_none());
     }
@@ -755,29 +744,65 @@ mod tests {
         );
     }
 
-    /// A finished mission's answer is serialised once and then served as kept; a running
-    /// one's is not kept (it changes).
+    /// The answer kept with an entry, if it was serialised.
+    fn kept_json(s: &CachedStore, id: Uuid) -> Option<Bytes> {
+        s.cached(id)?.json.get()?.clone().ok()
+    }
+
+    /// Mission `id`'s answer, which must contain `part`.
+    async fn answer_with(s: &CachedStore, id: Uuid, part: &str) -> Bytes {
+        let json = s.mission_json(id).await.unwrap().expect("exists");
+        let text = std::str::from_utf8(&json).unwrap();
+        assert!(text.contains(part), "no {part} in {text}");
+        json
+    }
+
+    /// An answer is serialised once per kept record, whatever the status, and goes with
+    /// it: a write shows in the next answer, with no TTL to wait for.
     #[tokio::test]
-    async fn finished_answers_are_kept_live_ones_are_not() {
+    async fn answers_are_kept_with_their_record_and_go_with_it() {
+        let (_dir, sqlite) = store().await;
+        let s = CachedStore::with_limits(Arc::new(sqlite), Duration::from_secs(3600), 100);
+        let m = new_mission(0, 1);
+        s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
+        let queued = answer_with(&s, m.id, r#""status":"queued""#).await;
+        assert_eq!(kept_json(&s, m.id).as_ref(), Some(&queued));
+        let misses = s.misses();
+        assert_eq!(s.mission_json(m.id).await.unwrap().as_ref(), Some(&queued));
+        assert_eq!(s.misses(), misses, "a kept answer was read again");
+        let job = s.claim("w").await.unwrap().unwrap();
+        assert!(
+            kept_json(&s, m.id).is_none(),
+            "the claim left the queued answer"
+        );
+        let running = answer_with(&s, m.id, r#""status":"running""#).await;
+        s.report_progress(&job.claim, 7.25).await.unwrap();
+        let progressed = answer_with(&s, m.id, r#""sim_time_s":7.25"#).await;
+        assert_ne!(running, progressed);
+        assert!(s.finish(&job.claim, &completion(m.id)).await.unwrap());
+        let done = answer_with(&s, m.id, r#""status":"finished""#).await;
+        assert_eq!(kept_json(&s, m.id).as_ref(), Some(&done));
+        assert!(s.mission_json(Uuid::now_v7()).await.unwrap().is_none());
+    }
+
+    /// With a zero TTL only a finished mission is served from the cache.
+    #[tokio::test]
+    async fn with_a_zero_ttl_only_finished_answers_are_served_kept() {
         let (_dir, sqlite) = store().await;
         let s = CachedStore::with_limits(Arc::new(sqlite), Duration::ZERO, 100);
         let m = new_mission(0, 1);
         s.enqueue(None, std::slice::from_ref(&m), 10).await.unwrap();
         let job = s.claim("w").await.unwrap().unwrap();
-        let running = s.mission_json(m.id).await.unwrap().expect("exists");
-        assert!(s.cached_json(m.id).is_none(), "a running answer was kept");
+        s.mission_json(m.id).await.unwrap().expect("exists");
         assert!(
-            std::str::from_utf8(&running)
-                .unwrap()
-                .contains(r#""status":"running""#)
+            s.cached(m.id).is_none(),
+            "a running record outlived a zero TTL"
         );
         assert!(s.finish(&job.claim, &completion(m.id)).await.unwrap());
         let done = s.mission_json(m.id).await.unwrap().expect("exists");
-        assert_eq!(s.cached_json(m.id).as_ref(), Some(&done));
-        // With a zero TTL only a finished mission is served from the cache.
+        let misses = s.misses();
         assert_eq!(s.mission_json(m.id).await.unwrap().as_ref(), Some(&done));
-        assert!(s.cached(m.id).is_some());
-        assert!(s.mission_json(Uuid::now_v7()).await.unwrap().is_none());
+        assert_eq!(s.misses(), misses);
     }
 
     #[tokio::test]
