@@ -226,6 +226,101 @@ impl ConvexSolid {
         Some((t0, normal))
     }
 
+    /// [`cast_ray`](Self::cast_ray)'s hit distance for each of four rays from one origin
+    /// `o` (one IR sensor's cone), ray `j` cast only if `live[j]`, within `t_max[j]`:
+    /// bit for bit what `cast_ray` gives each alone, in four SIMD lanes and with almost no
+    /// divisions.
+    ///
+    /// `cast_ray` clips the interval `[0, t_max]` by each plane in turn; its answer is
+    /// `t0 = max(0, entries)` if no exit comes before it and no plane the ray runs
+    /// parallel to has the origin outside — a maximum and a test against each exit, which
+    /// do not depend on the planes' order. So: first the planes the origin is outside of
+    /// (one to three of a rock's 34): each must be entered (a ray running parallel to one,
+    /// or leaving it, misses), and the latest entry, divided exactly as there, is `t0`.
+    /// Then the planes it is inside of: a ray leaving one at `fl(dist / denom) < t0`
+    /// misses. That comparison is decided without dividing when `dist` and `t0·denom`
+    /// differ by more than 1e-12 relative (far beyond the rounding of either side, whose
+    /// order rounding cannot swap), and by the exact division otherwise. A property test
+    /// holds it to `cast_ray` on random and degenerate rays.
+    #[inline]
+    pub fn cast_rays_from(
+        &self,
+        o: &Vector3<f64>,
+        dirs: &[Vector3<f64>; 4],
+        live: [bool; 4],
+        t_max: [f64; 4],
+    ) -> [Option<f64>; 4] {
+        use wide::f64x4;
+        const MAX_PLANES: usize = 64;
+        if self.planes.len() > MAX_PLANES {
+            return std::array::from_fn(|j| {
+                live[j]
+                    .then(|| self.cast_ray(o, &dirs[j], t_max[j]).map(|(t, _)| t))
+                    .flatten()
+            });
+        }
+        let dx = f64x4::new(dirs.map(|d| d.x));
+        let dy = f64x4::new(dirs.map(|d| d.y));
+        let dz = f64x4::new(dirs.map(|d| d.z));
+        // `n.dot(dir)` as nalgebra sums it: (x + y) + z.
+        let denom_of = |n: &Vector3<f64>| {
+            f64x4::splat(n.x) * dx + f64x4::splat(n.y) * dy + f64x4::splat(n.z) * dz
+        };
+        let zero = f64x4::ZERO;
+        let (tiny, minus_tiny) = (f64x4::splat(1e-15), f64x4::splat(-1e-15));
+        let mut t0 = zero;
+        let mut dead = f64x4::new(live.map(|l| if l { 0.0 } else { 1.0 })).simd_gt(zero);
+        // The origin's distance inside each plane, once for the four rays; the planes it
+        // is outside of clip the entry.
+        let mut dist = [0.0f64; MAX_PLANES];
+        for (k, (n, d)) in self.planes.iter().enumerate() {
+            let dk = d - n.dot(o);
+            dist[k] = dk;
+            if dk < 0.0 {
+                let denom = denom_of(n);
+                let t = f64x4::splat(dk) / denom;
+                let enters = denom.simd_le(minus_tiny);
+                t0 = (enters & t.simd_gt(t0)).bitselect(t, t0);
+                // Parallel to it, or leaving it (an exit at t < 0 ≤ t0): a miss.
+                dead |= denom.simd_gt(minus_tiny);
+            }
+        }
+        dead |= t0.simd_gt(f64x4::new(t_max));
+        if !dead.all() {
+            let (hi, lo) = (f64x4::splat(1.0 + 1e-12), f64x4::splat(1.0 - 1e-12));
+            let normal = f64x4::splat(1e-280);
+            for (k, (n, _)) in self.planes.iter().enumerate() {
+                let dk = dist[k];
+                // (A NaN distance clips nothing there either.)
+                if dk.is_nan() || dk < 0.0 {
+                    continue;
+                }
+                let denom = denom_of(n);
+                let leaves = denom.simd_ge(tiny);
+                if !leaves.any() {
+                    continue;
+                }
+                let dkv = f64x4::splat(dk);
+                let p = t0 * denom;
+                // Exact for t0 = 0 (every exit is at t ≥ 0), else only where p is normal.
+                let sure = p.simd_ge(normal) | t0.simd_le(zero);
+                let after = sure & dkv.simd_ge(p * hi);
+                let before = sure & dkv.simd_lt(p * lo) & t0.simd_gt(zero);
+                let early = if (leaves & !(after | before)).any() {
+                    t0.simd_gt(dkv / denom)
+                } else {
+                    before
+                };
+                dead |= leaves & early;
+                if dead.all() {
+                    break;
+                }
+            }
+        }
+        let (t0, dead) = (t0.to_array(), dead.to_bitmask());
+        std::array::from_fn(|j| (dead & (1 << j) == 0).then_some(t0[j]))
+    }
+
     /// Does the ray's line pass within the bounding sphere before `t_max`? (cheap cull)
     #[inline]
     pub fn sphere_hit(&self, o: &Vector3<f64>, dir_unit: &Vector3<f64>, t_max: f64) -> bool {
@@ -369,6 +464,9 @@ pub struct World {
     physics: PhysicsWorld,
     uavs: Vec<RigidBodyHandle>,
     ugvs: Vec<RigidBodyHandle>,
+    /// Each UGV's pose as of the last step (read from its body once per step, not by
+    /// every reader: an `atan2` each).
+    ugv_poses: Vec<GroundPose>,
     counter: CollisionCounter,
     /// The IR cone's ray directions in a sensor's own frame ([`crate::ir::cone_directions`]).
     cone: [[f64; 3]; crate::ir::RAYS_PER_SENSOR],
@@ -596,9 +694,10 @@ impl World {
             })
             .collect();
 
-        Self {
+        let mut world = Self {
             physics,
             uavs,
+            ugv_poses: Vec::with_capacity(ugvs.len()),
             cone: crate::ir::cone_directions(),
             counter: CollisionCounter {
                 starts: ugv_colliders.iter().map(|_| AtomicU32::new(0)).collect(),
@@ -610,6 +709,30 @@ impl World {
                 solids,
                 floor_color: FLOOR_COLOR,
             },
+        };
+        world.read_ugv_poses();
+        world
+    }
+
+    /// Read every UGV's pose from its body (after each change of the bodies: a step).
+    fn read_ugv_poses(&mut self) {
+        self.ugv_poses.clear();
+        for &h in &self.ugvs {
+            let rb = &self.physics.bodies[h];
+            let t = rb.translation();
+            // Roll and pitch are locked, so the rotation is about z alone: q = (cos ψ/2, 0,
+            // 0, sin ψ/2).
+            let q = rb.rotation();
+            let mut yaw = 2.0 * (q.z as f64).atan2(q.w as f64);
+            if yaw > std::f64::consts::PI {
+                yaw -= std::f64::consts::TAU;
+            } else if yaw <= -std::f64::consts::PI {
+                yaw += std::f64::consts::TAU;
+            }
+            self.ugv_poses.push(GroundPose {
+                position: [t.x as f64, t.y as f64],
+                heading: yaw,
+            });
         }
     }
 
@@ -650,6 +773,7 @@ impl World {
             &(),
             &self.counter,
         );
+        self.read_ugv_poses();
     }
 
     /// Collision starts of the UGV with rocks, boxes and walls so far.
@@ -721,21 +845,7 @@ impl World {
 
     /// UGV `i`'s ground-truth pose (panics without it: every team has its UGVs).
     pub fn ugv_pose_of(&self, i: usize) -> GroundPose {
-        let rb = &self.physics.bodies[self.ugvs[i]];
-        let t = rb.translation();
-        // Roll and pitch are locked, so the rotation is about z alone: q = (cos ψ/2, 0, 0,
-        // sin ψ/2).
-        let q = rb.rotation();
-        let mut yaw = 2.0 * (q.z as f64).atan2(q.w as f64);
-        if yaw > std::f64::consts::PI {
-            yaw -= std::f64::consts::TAU;
-        } else if yaw <= -std::f64::consts::PI {
-            yaw += std::f64::consts::TAU;
-        }
-        GroundPose {
-            position: [t.x as f64, t.y as f64],
-            heading: yaw,
-        }
+        self.ugv_poses[i]
     }
 
     /// Set the UGV's velocity from its two track speeds (m/s, clamped to the motors'
@@ -814,17 +924,24 @@ impl World {
         }
         for (sensor, (origin, dirs)) in out.iter_mut().zip(self.ir_geometry(pose)) {
             let o = Vector3::from(origin);
-            for (ray, dir) in sensor.iter_mut().zip(dirs) {
-                let dir = Vector3::from(dir);
-                let mut limit = MAX_RANGE;
-                for &i in &near[..n_near] {
-                    let s = &self.scene.solids[i];
-                    if !s.sphere_hit(&o, &dir, limit) {
-                        continue;
-                    }
-                    if let Some((t, _)) = s.cast_ray(&o, &dir, limit) {
-                        limit = t;
-                        *ray = IrRay {
+            let dirs = dirs.map(Vector3::from);
+            // Each ray's nearest hit so far, solid by solid (a later solid at the same
+            // distance wins, as cast one by one).
+            let mut limit = [MAX_RANGE; 4];
+            for &i in &near[..n_near] {
+                let s = &self.scene.solids[i];
+                let live: [bool; 4] = std::array::from_fn(|j| s.sphere_hit(&o, &dirs[j], limit[j]));
+                if !live.iter().any(|&l| l) {
+                    continue;
+                }
+                for (j, hit) in s
+                    .cast_rays_from(&o, &dirs, live, limit)
+                    .into_iter()
+                    .enumerate()
+                {
+                    if let Some(t) = hit {
+                        limit[j] = t;
+                        sensor[j] = IrRay {
                             distance: t,
                             reflectance: s.reflectance,
                         };
@@ -887,6 +1004,132 @@ mod tests {
 
     fn scenario1() -> Scenario {
         crate::scenario::builtin("scenario-1").expect("built-in scenario-1")
+    }
+
+    /// `cast_rays_from` is `cast_ray` bit for bit, ray by ray: on random hulls (the rocks'
+    /// kind of solid) and boxes, from origins around and inside them, for random rays and
+    /// the degenerate ones where its shortcuts could differ — rays through vertices and
+    /// edges (an entry on a second plane: the exit test's close calls), rays parallel to
+    /// faces (axis-aligned rays on an axis-aligned box), origins exactly on a face, zero
+    /// and short ranges, and lanes not cast.
+    #[test]
+    fn four_ray_casts_equal_single_casts_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let unit = |rng: &mut rand_chacha::ChaCha8Rng| loop {
+            let v = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            if v.norm() > 0.1 && v.norm() <= 1.0 {
+                break v.normalize();
+            }
+        };
+        /// A solid, its vertices and points on its edges.
+        type Aimed = (ConvexSolid, Vec<Vector3<f64>>, Vec<Vector3<f64>>);
+        let mut solids: Vec<Aimed> = Vec::new();
+        for _ in 0..20 {
+            let c = Vector3::new(rng.random_range(0.0..4.0), rng.random_range(0.0..4.0), 0.1);
+            let pts: Vec<Vec3> = (0..rng.random_range(8..30))
+                .map(|_| v3(c + unit(&mut rng) * rng.random_range(0.05..0.3)))
+                .collect();
+            let (hv, hi) = rapier3d::parry::transformation::try_convex_hull(&pts).unwrap();
+            let verts: Vec<Vector3<f64>> = hv.iter().map(|p| n3(*p)).collect();
+            let edges = hi
+                .iter()
+                .map(|t| (verts[t[0] as usize] + verts[t[1] as usize]) / 2.0)
+                .collect();
+            let solid = ConvexSolid::from_hull(&verts, &hi, ROCK_COLOR, SolidKind::Rock);
+            solids.push((solid, verts, edges));
+        }
+        for k in 0..6 {
+            let yaw = if k == 0 {
+                0.0
+            } else {
+                rng.random_range(-3.0..3.0)
+            };
+            let c = Vector3::new(1.0 + k as f64 * 0.4, 2.0, 0.15);
+            let size = [0.3, 0.2 + 0.05 * k as f64, 0.3];
+            let solid = ConvexSolid::from_box(c, yaw, size, BOX_COLOR, SolidKind::Box);
+            let r = Rotation3::from_axis_angle(&Vector3::z_axis(), yaw);
+            let h = Vector3::new(size[0], size[1], size[2]) / 2.0;
+            let corner =
+                |sx: f64, sy: f64, sz: f64| c + r * Vector3::new(sx * h.x, sy * h.y, sz * h.z);
+            let signs = [-1.0, 1.0];
+            let mut verts = Vec::new();
+            let mut edges = Vec::new();
+            for sx in signs {
+                for sy in signs {
+                    for sz in signs {
+                        verts.push(corner(sx, sy, sz));
+                        edges.push(corner(sx, sy, 0.0));
+                        edges.push(corner(sx, 0.0, sz));
+                        edges.push(corner(0.0, sy, sz));
+                    }
+                }
+            }
+            solids.push((solid, verts, edges));
+        }
+        let axes = [
+            Vector3::x(),
+            -Vector3::x(),
+            Vector3::y(),
+            -Vector3::y(),
+            Vector3::z(),
+            -Vector3::z(),
+        ];
+        let (mut hits, mut cases) = (0, 0);
+        for (solid, verts, edges) in &solids {
+            for case in 0..3000 {
+                let mut o = solid.center + unit(&mut rng) * rng.random_range(0.0..0.8);
+                if case % 10 == 0 {
+                    // Exactly on a face's plane (exact for an axis-aligned box's ±x faces).
+                    let (n, d) = solid.planes[case / 10 % solid.planes.len()];
+                    if n == Vector3::x() {
+                        o.x = d;
+                    }
+                }
+                let dirs: [Vector3<f64>; 4] = std::array::from_fn(|_| {
+                    let aim = match rng.random_range(0..6) {
+                        0 => verts[rng.random_range(0..verts.len())],
+                        1 => edges[rng.random_range(0..edges.len())],
+                        2 => solid.center,
+                        3 => return axes[rng.random_range(0..axes.len())],
+                        _ => return unit(&mut rng),
+                    };
+                    (aim - o).try_normalize(1e-12).unwrap_or_else(Vector3::x)
+                });
+                let live: [bool; 4] = std::array::from_fn(|_| rng.random_range(0..8) > 0);
+                let t_max: [f64; 4] = std::array::from_fn(|_| match rng.random_range(0..4) {
+                    0 => 0.0,
+                    1 => crate::ir::MAX_RANGE,
+                    _ => rng.random_range(0.0..1.2),
+                });
+                let four = solid.cast_rays_from(&o, &dirs, live, t_max);
+                for j in 0..4 {
+                    let one = live[j]
+                        .then(|| solid.cast_ray(&o, &dirs[j], t_max[j]).map(|(t, _)| t))
+                        .flatten();
+                    assert_eq!(
+                        four[j].map(f64::to_bits),
+                        one.map(f64::to_bits),
+                        "origin {o:?} dir {:?} t_max {}: {:?} vs {:?}",
+                        dirs[j],
+                        t_max[j],
+                        four[j],
+                        one
+                    );
+                    cases += 1;
+                    hits += usize::from(one.is_some());
+                }
+            }
+        }
+        // Both outcomes are well represented.
+        assert!(
+            hits > cases / 5 && hits < cases * 4 / 5,
+            "{hits} hits of {cases}"
+        );
     }
 
     /// A world of two UAVs and two UGVs: every robot is its own body, UAVs hold their
