@@ -5,7 +5,7 @@
 //! # Channels
 //! | topic | schema | when |
 //! |---|---|---|
-//! | `/tf` | `foxglove.FrameTransforms` | every frame's `world → ugv`, `world → uav`, and `world → map`; live: one message per frame; file: one per [`TF_WINDOW_S`] |
+//! | `/tf` | `foxglove.FrameTransforms` | every frame's `world → ugv`, `world → uav`, and `world → map`, and for a team of several `world → uav1`, `world → ugv1`, …; live: one message per frame; file: one per [`TF_WINDOW_S`] |
 //! | `/scene` | `foxglove.SceneUpdate` | first frame, then whenever the victims' states or the estimates change |
 //! | `/ugv/target` | `foxglove.SceneUpdate` | the UGV's current target and detour point: first frame, then whenever either changes |
 //! | `/uav/path`, `/ugv/path` | `foxglove.PosesInFrame` | every [`PATH_PERIOD_S`] of simulated time while moving, and at the last frame |
@@ -316,13 +316,26 @@ fn rgba([r, g, b]: [f64; 3], a: f64) -> Rgba {
     Rgba { r, g, b, a }
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 struct Transform<'a> {
     timestamp: Time,
     parent_frame_id: &'static str,
     child_frame_id: &'a str,
     translation: V3,
     rotation: Quat,
+}
+
+impl<'a> Transform<'a> {
+    /// `world → child` at `timestamp`.
+    fn in_world(timestamp: Time, child: &'a str, translation: V3, rotation: Quat) -> Self {
+        Self {
+            timestamp,
+            parent_frame_id: "world",
+            child_frame_id: child,
+            translation,
+            rotation,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -584,6 +597,26 @@ pub struct Translator {
     grid_t: Option<f64>,
     tf_batch: Option<TfBatch>,
     state_bucket: Option<i64>,
+    /// The frame names of robots 1, 2, … (`uav1`, …; `ugv1`, …), made once each.
+    other_frames: OtherFrames,
+}
+
+/// Frame names of a team's further robots, made as they first appear.
+#[derive(Default)]
+struct OtherFrames {
+    uavs: Vec<String>,
+    ugvs: Vec<String>,
+}
+
+impl OtherFrames {
+    /// Names for `uavs` further UAVs and `ugvs` further UGVs.
+    fn cover(&mut self, uavs: usize, ugvs: usize) {
+        for (names, kind, n) in [(&mut self.uavs, "uav", uavs), (&mut self.ugvs, "ugv", ugvs)] {
+            while names.len() < n {
+                names.push(format!("{kind}{}", names.len() + 1));
+            }
+        }
+    }
 }
 
 /// The `/tf` message being filled (recording mode): the transforms of one window.
@@ -628,6 +661,7 @@ impl Translator {
             grid_t: None,
             tf_batch: None,
             state_bucket: None,
+            other_frames: OtherFrames::default(),
         }
     }
 
@@ -682,27 +716,14 @@ impl Translator {
         // /tf
         let stamp = Time::of(ns);
         let mut tf = [
-            Transform {
-                timestamp: stamp,
-                parent_frame_id: "world",
-                child_frame_id: "map",
-                translation: v3(0.0, 0.0, 0.0),
-                rotation: IDENTITY,
-            },
-            Transform {
-                timestamp: stamp,
-                parent_frame_id: "world",
-                child_frame_id: "ugv",
-                translation: v3(ugv_p[0], ugv_p[1], 0.0),
-                rotation: yaw_quat(f.ugv.yaw),
-            },
-            Transform {
-                timestamp: stamp,
-                parent_frame_id: "world",
-                child_frame_id: "uav",
-                translation: v3(0.0, 0.0, 0.0),
-                rotation: IDENTITY,
-            },
+            Transform::in_world(stamp, "map", v3(0.0, 0.0, 0.0), IDENTITY),
+            Transform::in_world(
+                stamp,
+                "ugv",
+                v3(ugv_p[0], ugv_p[1], 0.0),
+                yaw_quat(f.ugv.yaw),
+            ),
+            Transform::in_world(stamp, "uav", v3(0.0, 0.0, 0.0), IDENTITY),
         ];
         let n = match uav {
             Some((u, _)) => {
@@ -712,14 +733,31 @@ impl Translator {
             }
             None => 2,
         };
+        // Robots 1, 2, … of a team of several, each in a frame of its own (empty, and
+        // allocation-free, for the study's teams).
+        let mut frames = std::mem::take(&mut self.other_frames);
+        frames.cover(f.other_uavs.len(), f.other_ugvs.len());
+        let uavs = f.other_uavs.iter().zip(&frames.uavs).map(|(u, name)| {
+            let [x, y, z] = u.position;
+            Transform::in_world(stamp, name, v3(x, y, z), rpy_quat(u.rpy))
+        });
+        let ugvs = f.other_ugvs.iter().zip(&frames.ugvs).map(|(g, name)| {
+            let [x, y] = g.position;
+            Transform::in_world(stamp, name, v3(x, y, 0.0), yaw_quat(g.yaw))
+        });
+        let others: Vec<Transform> = uavs.chain(ugvs).collect();
         match self.mode {
-            Mode::Live => out.push(
+            Mode::Live if others.is_empty() => out.push(
                 Topic::Tf,
                 ns,
                 Transforms {
                     transforms: &tf[..n],
                 },
             ),
+            Mode::Live => {
+                let all: Vec<Transform> = tf[..n].iter().cloned().chain(others).collect();
+                out.push(Topic::Tf, ns, Transforms { transforms: &all });
+            }
             Mode::Recording => {
                 let window = (f.t / TF_WINDOW_S).floor() as i64;
                 if self.tf_batch.as_ref().is_some_and(|b| b.window != window) {
@@ -732,7 +770,7 @@ impl Translator {
                 });
                 // `world → map` once per message; the robots' transforms of every frame.
                 let first = usize::from(!batch.json.is_empty());
-                for t in &tf[first..n] {
+                for t in tf[first..n].iter().chain(&others) {
                     if !batch.json.is_empty() {
                         batch.json.push(b',');
                     }
@@ -740,6 +778,7 @@ impl Translator {
                 }
             }
         }
+        self.other_frames = frames;
 
         // /state
         let state_due = match self.mode {
@@ -1334,6 +1373,78 @@ mod tests {
         assert_eq!(log_time_ns(5, -1.0), 5);
         let t = Time::of(1_700_000_000_123_456_789);
         assert_eq!((t.sec, t.nsec), (1_700_000_000, 123_456_789));
+    }
+
+    /// Every robot of a team of several has its own frame in `/tf`, live (one message per
+    /// frame, every robot in it) and in a file (each window's message holds each robot's
+    /// transform of each frame), at the frame's pose; the study's teams keep theirs alone.
+    #[test]
+    fn each_robot_of_a_team_has_its_own_frame() {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        for (team, want) in [
+            (Team::new(2, 2), vec!["map", "ugv", "uav", "uav1", "ugv1"]),
+            (Team::UAV_UGV, vec!["map", "ugv", "uav"]),
+            (Team::new(0, 3), vec!["map", "ugv", "ugv1", "ugv2"]),
+        ] {
+            let options = sim_core::MissionOptions {
+                team,
+                time_limit_s: 3.0,
+                ..Default::default()
+            };
+            let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+            while m.step() {}
+            let frames = m.frames();
+            for mode in [Mode::Live, Mode::Recording] {
+                let mut tr = Translator::new(mode, &scenario, team, 0);
+                let mut out = Outbox::default();
+                for f in frames {
+                    tr.frame(f, &mut out);
+                }
+                tr.finish(&mut out);
+                let mut per_frame: std::collections::BTreeMap<String, usize> = Default::default();
+                let (mut tf_messages, mut placed) = (0, 0);
+                let last = frames.last().unwrap();
+                let end = Time::of(log_time_ns(0, last.t));
+                for (topic, _, json) in out.iter() {
+                    if topic != Topic::Tf {
+                        continue;
+                    }
+                    tf_messages += 1;
+                    let msg: serde_json::Value = serde_json::from_slice(json).unwrap();
+                    for t in msg["transforms"].as_array().unwrap() {
+                        let child = t["child_frame_id"].as_str().unwrap().to_string();
+                        // The last frame's further UGV is where the frame says.
+                        if child == "ugv1"
+                            && t["timestamp"]["sec"] == end.sec
+                            && t["timestamp"]["nsec"] == end.nsec
+                        {
+                            let x = t["translation"]["x"].as_f64().unwrap();
+                            let y = t["translation"]["y"].as_f64().unwrap();
+                            let [fx, fy] = last.other_ugvs[0].position;
+                            assert!((x - fx).abs() < 1e-4 && (y - fy).abs() < 1e-4);
+                            placed += 1;
+                        }
+                        *per_frame.entry(child).or_default() += 1;
+                    }
+                }
+                let mut names: Vec<&str> = per_frame.keys().map(String::as_str).collect();
+                let mut sorted_want = want.clone();
+                names.sort();
+                sorted_want.sort();
+                assert_eq!(names, sorted_want, "{team} {mode:?}");
+                for robot in want.iter().filter(|n| **n != "map") {
+                    assert_eq!(per_frame[*robot], frames.len(), "{team} {mode:?} {robot}");
+                }
+                if mode == Mode::Live {
+                    assert_eq!(tf_messages, frames.len());
+                }
+                assert_eq!(
+                    placed,
+                    usize::from(want.contains(&"ugv1")),
+                    "{team} {mode:?}"
+                );
+            }
+        }
     }
 
     #[test]

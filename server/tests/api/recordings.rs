@@ -478,6 +478,52 @@ async fn exported_recordings_read_back_with_an_independent_reader() {
     }
 }
 
+/// A team of several: every robot has a frame of its own in the file's `/tf` (`uav1`,
+/// `ugv1` beside `uav`, `ugv`), a transform per frame, in order, at the frame's pose — read
+/// by the independent reader.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_robot_of_a_team_has_its_own_frame_in_the_file() {
+    let app = spawn_app().await;
+    let (id, _) = run_mission(&app, "2uav_2ugv", 20.0).await;
+    let bytes = download(&app, &id).await;
+    let (_, replay) = app.get_json(&format!("/api/missions/{id}/frames")).await;
+    let frames = replay["frames"].as_array().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("team.mcap");
+    std::fs::write(&file, &bytes).unwrap();
+    let Some(r) = read_mcap(&file) else { return };
+    let mut children: Vec<&str> = r["tf"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    children.sort();
+    assert_eq!(children, ["map", "uav", "uav1", "ugv", "ugv1"]);
+    for child in ["uav", "uav1", "ugv", "ugv1"] {
+        let c = &r["tf"][child];
+        assert_eq!(c["count"], frames.len(), "world → {child}");
+        assert!(
+            c["ordered"] == true && c["not_before_log"] == true,
+            "world → {child}: {c}"
+        );
+    }
+    let last = frames.last().unwrap();
+    for (child, at) in [
+        ("uav1", &last["other_uavs"][0]),
+        ("ugv1", &last["other_ugvs"][0]),
+    ] {
+        let tf = &r["tf"][child]["last"];
+        for (axis, k) in [("x", 0), ("y", 1)] {
+            close(
+                tf["translation"][axis].as_f64().unwrap(),
+                at["position"][k].as_f64().unwrap(),
+                child,
+            );
+        }
+    }
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn recordings_are_served_in_ranges_and_only_when_finished() {
     let app = spawn_app().await;
