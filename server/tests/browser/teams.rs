@@ -1,6 +1,7 @@
 //! Teams of several robots in the dashboard: a `2uav_2ugv` mission is drawn robot by robot
 //! on the Live and Replay pages (two UAVs and two UGVs, each with its own trail, counted by
-//! the robot key's `data-robot` items) with a result table of four robots; the study's
+//! the robot key's `data-robot` items, and a state-panel row for each further robot) with a
+//! result table of four robots; the study's
 //! `uav_ugv` still draws exactly two robots and keeps its look (no visible key); the Launch
 //! form names a team of several robots as the API does (`slam_2ugv`) and counts a batch
 //! over several compositions; the Compare page names each group's composition; a
@@ -21,6 +22,9 @@ const ROBOTS_JS: &str = "return [...document.querySelectorAll('#robot-key [data-
 
 /// The robot names of the result's per-robot table.
 const FLEET_ROWS_JS: &str = "const rows = [...document.querySelectorAll('#fleet-table tbody tr')]; return rows.length > 0 && rows.map(r => r.dataset.robot);";
+
+/// The further robots' rows of the state panel, once there are some.
+const OTHER_ROBOTS_JS: &str = "const d = [...document.querySelectorAll('#other-robots dt')].map(e => e.textContent); return d.length > 0 && d;";
 
 /// Launch a 20 s mission of `team` on scenario-1 through the API (not waiting for it).
 async fn launch_mission(s: &Service, team: &str, pace: Option<f64>) -> anyhow::Result<String> {
@@ -76,6 +80,11 @@ async fn a_team_of_two_uavs_and_two_ugvs_is_drawn_robot_by_robot() -> anyhow::Re
         )
         .await?;
     assert_eq!(live, json!(four), "robots drawn live");
+    // The state panel has a row for each further robot, beside robot 0's.
+    let others = b
+        .wait_js("the state panel's further robots", OTHER_ROBOTS_JS, SHORT)
+        .await?;
+    assert_eq!(others, json!(["UAV uav1", "UGV ugv1"]), "state panel rows");
     let rows = b
         .wait_js(
             "the per-robot table",
@@ -125,6 +134,13 @@ async fn a_team_of_two_uavs_and_two_ugvs_is_drawn_robot_by_robot() -> anyhow::Re
         .js("return [document.getElementById('robot-key').classList.contains('visually-hidden'), document.getElementById('replay-canvas').dataset.robots];")
         .await?;
     assert_eq!(look, json!([true, "uav ugv"]));
+    let others = b
+        .js("return document.querySelectorAll('#other-robots dt').length;")
+        .await?;
+    assert_eq!(
+        others, 0,
+        "uav_ugv has no further robots in the state panel"
+    );
     let rows = b
         .wait_js("the uav_ugv per-robot table", FLEET_ROWS_JS, SHORT)
         .await?;

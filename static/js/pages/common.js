@@ -74,6 +74,9 @@ export class StatePanel {
     this.ugvState = el('dd', { id: 'ugv-state' }, '–');
     this.ugvGoal = el('dd', {}, '–');
     this.victims = el('dd', {}, '–');
+    // Robots 1, 2, … of a team of several, a row each (none for the study's teams).
+    this.others = el('dl', { class: 'kv', id: 'other-robots', 'aria-label': 'Further robots' });
+    this.otherNames = '';
     this.node = el(
       'section',
       { class: 'panel stack', 'aria-label': 'Mission state' },
@@ -91,6 +94,7 @@ export class StatePanel {
         el('dt', {}, 'Victims'),
         this.victims,
       ),
+      this.others,
     );
   }
 
@@ -130,6 +134,22 @@ export class StatePanel {
       : 'none';
     const vs = frame.victims || [];
     this.victims.textContent = `${vs.filter((v) => v.tagged).length}/${vs.length} tagged, ${vs.filter((v) => v.reached).length}/${vs.length} reached`;
+    this.updateOthers(frame, p);
+  }
+
+  /** The rows of robots 1, 2, …: rebuilt when the team's robots change, else updated. */
+  updateOthers(frame, p) {
+    const rows = [
+      ...(frame.other_uavs || []).map((u, i) => [`UAV uav${i + 1}`, `${u.state}, waypoint ${u.waypoint}, alt ${fmtN(u.position[2])} m`]),
+      ...(frame.other_ugvs || []).map((g, i) => [`UGV ugv${i + 1}`, `${g.state} at ${p(g.position)}${g.target ? `, target ${p(g.target)}` : ''}`]),
+    ];
+    const names = rows.map(([name]) => name).join('|');
+    if (names !== this.otherNames) {
+      this.otherNames = names;
+      this.others.replaceChildren(...rows.flatMap(([name]) => [el('dt', {}, name), el('dd', {}, '')]));
+    }
+    const dds = this.others.querySelectorAll('dd');
+    rows.forEach(([, text], i) => { dds[i].textContent = text; });
   }
 }
 
