@@ -107,6 +107,10 @@ impl SolidKind {
     }
 }
 
+/// A ray whose direction's component along a plane's normal is below this runs parallel
+/// to the plane (it neither enters nor leaves it).
+const PARALLEL: f64 = 1e-15;
+
 impl ConvexSolid {
     /// A solid from its vertices and triangles (a convex hull); planes of coplanar
     /// triangles are merged.
@@ -204,7 +208,7 @@ impl ConvexSolid {
         for (n, d) in &self.planes {
             let denom = n.dot(dir);
             let dist = d - n.dot(o);
-            if denom.abs() < 1e-15 {
+            if denom.abs() < PARALLEL {
                 if dist < 0.0 {
                     return None;
                 }
@@ -267,7 +271,7 @@ impl ConvexSolid {
             f64x4::splat(n.x) * dx + f64x4::splat(n.y) * dy + f64x4::splat(n.z) * dz
         };
         let zero = f64x4::ZERO;
-        let (tiny, minus_tiny) = (f64x4::splat(1e-15), f64x4::splat(-1e-15));
+        let (tiny, minus_tiny) = (f64x4::splat(PARALLEL), f64x4::splat(-PARALLEL));
         let mut t0 = zero;
         let mut dead = f64x4::new(live.map(|l| if l { 0.0 } else { 1.0 })).simd_gt(zero);
         // The origin's distance inside each plane, once for the four rays; the planes it
@@ -1029,9 +1033,11 @@ mod tests {
         /// A solid, its vertices and points on its edges.
         type Aimed = (ConvexSolid, Vec<Vector3<f64>>, Vec<Vector3<f64>>);
         let mut solids: Vec<Aimed> = Vec::new();
-        for _ in 0..20 {
+        for i in 0..20 {
             let c = Vector3::new(rng.random_range(0.0..4.0), rng.random_range(0.0..4.0), 0.1);
-            let pts: Vec<Vec3> = (0..rng.random_range(8..30))
+            // The first with more planes than the fast path holds (it casts one by one).
+            let points = if i == 0 { 150 } else { rng.random_range(8..30) };
+            let pts: Vec<Vec3> = (0..points)
                 .map(|_| v3(c + unit(&mut rng) * rng.random_range(0.05..0.3)))
                 .collect();
             let (hv, hi) = rapier3d::parry::transformation::try_convex_hull(&pts).unwrap();
@@ -1041,6 +1047,12 @@ mod tests {
                 .map(|t| (verts[t[0] as usize] + verts[t[1] as usize]) / 2.0)
                 .collect();
             let solid = ConvexSolid::from_hull(&verts, &hi, ROCK_COLOR, SolidKind::Rock);
+            assert_eq!(
+                i == 0,
+                solid.planes.len() > 64,
+                "{} planes",
+                solid.planes.len()
+            );
             solids.push((solid, verts, edges));
         }
         for k in 0..6 {
