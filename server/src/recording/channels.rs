@@ -626,6 +626,17 @@ struct TfBatch {
     json: Vec<u8>,
 }
 
+/// Write the pending `/tf` batch (recording mode), logged at its first frame's time.
+fn flush_tf(pending: &mut Option<TfBatch>, out: &mut Outbox) {
+    if let Some(batch) = pending.take() {
+        out.push_raw(Topic::Tf, batch.log_time, |buf| {
+            buf.extend_from_slice(b"{\"transforms\":[");
+            buf.extend_from_slice(&batch.json);
+            buf.extend_from_slice(b"]}");
+        });
+    }
+}
+
 /// What [`Translator::finish`] needs of the last frame.
 struct LastFrame {
     t: f64,
@@ -735,8 +746,9 @@ impl Translator {
         };
         // Robots 1, 2, … of a team of several, each in a frame of its own (empty, and
         // allocation-free, for the study's teams).
-        let mut frames = std::mem::take(&mut self.other_frames);
-        frames.cover(f.other_uavs.len(), f.other_ugvs.len());
+        self.other_frames
+            .cover(f.other_uavs.len(), f.other_ugvs.len());
+        let frames = &self.other_frames;
         let uavs = f.other_uavs.iter().zip(&frames.uavs).map(|(u, name)| {
             let [x, y, z] = u.position;
             Transform::in_world(stamp, name, v3(x, y, z), rpy_quat(u.rpy))
@@ -761,7 +773,7 @@ impl Translator {
             Mode::Recording => {
                 let window = (f.t / TF_WINDOW_S).floor() as i64;
                 if self.tf_batch.as_ref().is_some_and(|b| b.window != window) {
-                    self.flush_tf(out);
+                    flush_tf(&mut self.tf_batch, out);
                 }
                 let batch = self.tf_batch.get_or_insert_with(|| TfBatch {
                     window,
@@ -778,7 +790,6 @@ impl Translator {
                 }
             }
         }
-        self.other_frames = frames;
 
         // /state
         let state_due = match self.mode {
@@ -875,21 +886,10 @@ impl Translator {
     /// The paths up to the last frame, if they changed since last written: call once
     /// after the last frame.
     pub fn finish(&mut self, out: &mut Outbox) {
-        self.flush_tf(out);
+        flush_tf(&mut self.tf_batch, out);
         if let Some(last) = self.last.take() {
             let ns = log_time_ns(self.start_ns, last.t);
             self.write_paths(ns, last.ugv.0, last.ugv.1, last.uav, out);
-        }
-    }
-
-    /// Write the pending `/tf` batch (recording mode), logged at its first frame's time.
-    fn flush_tf(&mut self, out: &mut Outbox) {
-        if let Some(batch) = self.tf_batch.take() {
-            out.push_raw(Topic::Tf, batch.log_time, |buf| {
-                buf.extend_from_slice(b"{\"transforms\":[");
-                buf.extend_from_slice(&batch.json);
-                buf.extend_from_slice(b"]}");
-            });
         }
     }
 

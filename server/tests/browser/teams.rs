@@ -210,30 +210,22 @@ async fn the_launch_form_names_teams_of_several_robots_as_the_api_does() -> anyh
 
     // One team of several: 0 UAVs and 2 UGVs is `slam_2ugv`; 1 + 1 is the study's `uav_ugv`.
     click("input[name=team][value=several]").await?;
-    b.wait_css("select[name=uavs]", SHORT)
-        .await?
-        .select_by_value("1")
-        .await?;
-    b.wait_css("select[name=ugvs]", SHORT)
-        .await?
-        .select_by_value("1")
-        .await?;
-    let name = b
-        .js("return document.querySelector('#team-name code').textContent;")
-        .await?;
-    assert_eq!(name, "uav_ugv");
-    b.wait_css("select[name=uavs]", SHORT)
-        .await?
-        .select_by_value("0")
-        .await?;
-    b.wait_css("select[name=ugvs]", SHORT)
-        .await?
-        .select_by_value("2")
-        .await?;
-    let name = b
-        .js("return document.querySelector('#team-name code').textContent;")
-        .await?;
-    assert_eq!(name, "slam_2ugv");
+    // The name the form gives `uavs` + `ugvs`.
+    let named = |uavs: &'static str, ugvs: &'static str| {
+        let b = &b;
+        async move {
+            for (select, value) in [("select[name=uavs]", uavs), ("select[name=ugvs]", ugvs)] {
+                b.wait_css(select, SHORT)
+                    .await?
+                    .select_by_value(value)
+                    .await?;
+            }
+            b.js("return document.querySelector('#team-name code').textContent;")
+                .await
+        }
+    };
+    assert_eq!(named("1", "1").await?, "uav_ugv");
+    assert_eq!(named("0", "2").await?, "slam_2ugv");
     shot(&b, "launch-several").await?;
     click("input[name=pace][value='']").await?;
     type_into(&b, "input[name=time_limit_s]", "5").await?;
