@@ -21,7 +21,9 @@
 //! - `supervisor` is the reference code's **oracle**: on a centre hit it reports the true
 //!   positions of all victims not yet tagged.
 
-use crate::camera::{CameraPose, DownCamera, MaskOutcome, RenderScene, uav_green};
+use crate::camera::{
+    CameraPose, DownCamera, FrameNoise, MaskOutcome, PixelNoise, RenderScene, noisy, uav_green,
+};
 use serde::{Deserialize, Serialize};
 
 /// De-duplication radius, m.
@@ -50,6 +52,8 @@ pub struct UavDetector {
     ground: Vec<Option<[f64; 2]>>,
     taken: Vec<bool>,
     brute_force: bool,
+    noise: Option<PixelNoise>,
+    frames: u64,
 }
 
 impl UavDetector {
@@ -70,7 +74,22 @@ impl UavDetector {
             ground: Vec::new(),
             taken: Vec::new(),
             brute_force: false,
+            noise: None,
+            frames: 0,
         }
+    }
+
+    /// The same detector with camera pixel noise from `noise` (`field_noise.camera`;
+    /// `None`: noise-free), a new frame every update.
+    pub fn with_pixel_noise(self, noise: Option<PixelNoise>) -> Self {
+        Self { noise, ..self }
+    }
+
+    /// Number the next update's frame `frame` (its pixel noise); each update counts on
+    /// from there. Missions never need it; tests comparing two detectors that did not
+    /// see the same updates do.
+    pub fn set_frame(&mut self, frame: u64) {
+        self.frames = frame;
     }
 
     /// The same detector rendering every pixel against everything each update (the
@@ -100,10 +119,13 @@ impl UavDetector {
 
     /// One camera update; appends sightings to `out` (the caller tags and radios them).
     pub fn update(&mut self, pose: &CameraPose, scene: &RenderScene, out: &mut Vec<Sighting>) {
+        let noise = self.noise.map(|n| n.frame(self.frames));
+        self.frames += 1;
+        self.camera.set_noise(noise);
         match self.kind {
             Detector::Frame => self.update_frame(pose, scene, out),
-            Detector::CenterPixel => self.update_center(pose, scene, false, out),
-            Detector::Supervisor => self.update_center(pose, scene, true, out),
+            Detector::CenterPixel => self.update_center(pose, scene, noise, false, out),
+            Detector::Supervisor => self.update_center(pose, scene, noise, true, out),
         }
     }
 
@@ -187,6 +209,7 @@ impl UavDetector {
         &mut self,
         pose: &CameraPose,
         scene: &RenderScene,
+        noise: Option<FrameNoise>,
         oracle: bool,
         out: &mut Vec<Sighting>,
     ) {
@@ -212,7 +235,9 @@ impl UavDetector {
             return;
         };
         let Some(v) = hit.victim else { return };
-        if !uav_green(hit.rgb) {
+        // The centre pixel of the full-resolution image, with this frame's noise.
+        let centre = (self.camera.height / 2 * self.camera.width + self.camera.width / 2) as u64;
+        if !uav_green(noisy(noise, hit.rgb, centre)) {
             return;
         }
         if oracle {

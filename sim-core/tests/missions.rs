@@ -270,11 +270,11 @@ fn field_noise_varies_the_drone_team_and_changes_nothing_when_off() {
     for one in [
         FieldNoise {
             tracks: true,
-            gusts: false,
+            ..FieldNoise::NONE
         },
         FieldNoise {
-            tracks: false,
             gusts: true,
+            ..FieldNoise::NONE
         },
     ] {
         assert_ne!(run_with(1, one), plain[1], "{one:?}");
@@ -309,4 +309,52 @@ fn field_noise_varies_the_drone_team_and_changes_nothing_when_off() {
             b.steps
         )
     );
+}
+
+/// Camera pixel noise alone changes what each team's cameras see somewhere over five
+/// seeds (a different report, detection time or path), one seed gives one result, and
+/// without `noise` the switch does nothing. At σ = 0.007 the study's shirts leave the
+/// front camera's test (G > 80) at least 12 levels of margin, so for the ground robots the
+/// shirts are dimmed until the test is marginal on their side faces; the UAV's test
+/// (G > 100) is marginal on the study's own shirts.
+#[test]
+fn camera_noise_changes_what_the_cameras_see() {
+    let study = scenario::builtin("scenario-1").unwrap();
+    let mut dim = study.clone();
+    dim.victims
+        .iter_mut()
+        .for_each(|v| v.shirt_color = [0.0, 0.55, 0.0]);
+    let camera = FieldNoise {
+        camera: true,
+        ..FieldNoise::NONE
+    };
+    let run = |team: Team, seed: u64, noise: bool, field_noise: FieldNoise| {
+        let s = if team.has_uavs() { &study } else { &dim };
+        let r = sim_core::run(
+            s,
+            &MissionOptions {
+                team,
+                seed,
+                noise,
+                field_noise,
+                time_limit_s: 300.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        serde_json::to_string(&(r.outcome, r.mission_time_s, r.ugv_path_m, &r.victims)).unwrap()
+    };
+    for team in [Team::UAV_UGV, Team::EXPLORER_UGV, Team::SLAM_UGV] {
+        let differs = (0..5)
+            .filter(|&seed| {
+                run(team, seed, true, camera) != run(team, seed, true, FieldNoise::NONE)
+            })
+            .count();
+        assert!(differs > 0, "{team:?}: camera noise changed none of 5 runs");
+        assert_eq!(run(team, 1, true, camera), run(team, 1, true, camera));
+        assert_eq!(
+            run(team, 1, false, camera),
+            run(team, 1, false, FieldNoise::NONE)
+        );
+    }
 }

@@ -57,6 +57,7 @@ pub struct DownCamera {
     /// Focal length at the rendered resolution, px.
     pub focal: f64,
     buf: PixelBuffers,
+    noise: Option<FrameNoise>,
 }
 
 /// Full camera width, px.
@@ -85,7 +86,19 @@ impl DownCamera {
                 victim: vec![0; n],
                 ..Default::default()
             },
+            noise: None,
         }
+    }
+
+    /// The pixel noise of the frames rendered from now on (`None`: noise-free).
+    pub fn set_noise(&mut self, noise: Option<FrameNoise>) {
+        self.noise = noise;
+    }
+
+    /// Is this colour of pixel `i` green to the UAV's test, with the frame's noise?
+    #[inline]
+    fn green(&self, rgb: [u8; 3], i: usize) -> bool {
+        uav_green(noisy(self.noise, rgb, i as u64))
     }
 
     /// Half extents (along body x, along body y) of the ground footprint at height `h`.
@@ -191,9 +204,11 @@ impl DownCamera {
                     let green = if brute {
                         scene
                             .trace(&pose.origin, &d, &buf.victims, &buf.solids)
-                            .and_then(|h| h.victim.filter(|_| uav_green(h.rgb)))
+                            .and_then(|h| h.victim.filter(|_| self.green(h.rgb, i)))
                     } else {
-                        scene.green_at(&pose.origin, &d, &buf.victims, &buf.solids, uav_green)
+                        scene.green_at(&pose.origin, &d, &buf.victims, &buf.solids, |rgb| {
+                            self.green(rgb, i)
+                        })
                     };
                     if let Some(v) = green {
                         buf.green[i] = stamp;
@@ -261,13 +276,9 @@ impl DownCamera {
                 if !border {
                     let d = cam.ray(pose, x as f64 + 0.5, y as f64 + 0.5);
                     border = scene
-                        .green_at(
-                            &pose.origin,
-                            &d,
-                            &cam.buf.victims,
-                            &cam.buf.solids,
-                            uav_green,
-                        )
+                        .green_at(&pose.origin, &d, &cam.buf.victims, &cam.buf.solids, |rgb| {
+                            cam.green(rgb, y * w + x)
+                        })
                         .is_some();
                 }
             };

@@ -42,6 +42,7 @@ pub struct FrontCamera {
     parts: Vec<(usize, Part)>,
     /// Owners of the green samples of the last tallied look (reused, no allocation).
     ids: Vec<u32>,
+    noise: Option<FrameNoise>,
 }
 
 impl Default for FrontCamera {
@@ -64,7 +65,21 @@ impl FrontCamera {
             solids: Vec::new(),
             parts: Vec::new(),
             ids: Vec::with_capacity(FRONT_SAMPLES * FRONT_SAMPLES),
+            noise: None,
         }
+    }
+
+    /// The pixel noise of the frames looked at from now on (`None`: noise-free).
+    pub fn set_noise(&mut self, noise: Option<FrameNoise>) {
+        self.noise = noise;
+    }
+
+    /// Is this colour of the reference image's pixel at (`u`, `v`) (pixel coordinates,
+    /// centres at +0.5) green to the SLAM test, with the frame's noise?
+    #[inline]
+    fn green(&self, rgb: [u8; 3], u: f64, v: f64) -> bool {
+        let pixel = v.floor() as u64 * FRONT_WIDTH as u64 + u.floor() as u64;
+        slam_green(noisy(self.noise, rgb, pixel))
     }
 
     /// The camera pose for a UGV at `position` with `heading`: [`FRONT_OFFSET`] in the UGV
@@ -133,14 +148,19 @@ impl FrontCamera {
                 let x = ((i as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let y = ((j as f64 + 0.5) * cell - w / 2.0) / self.focal;
                 let d = (pose.forward + pose.right * x + pose.down * y).normalize();
+                // The reference pixel this sample falls in (for its noise).
+                let (u, v) = (
+                    FRONT_WIDTH as f64 / 2.0 + x * self.focal,
+                    FRONT_HEIGHT as f64 / 2.0 + y * self.focal,
+                );
                 let green = match parts {
                     None => scene
                         .trace(&pose.origin, &d, victims, solids)
-                        .filter(|h| slam_green(h.rgb))
+                        .filter(|h| self.green(h.rgb, u, v))
                         .and_then(|h| h.victim),
-                    Some(parts) => {
-                        scene.green_at_parts(&pose.origin, &d, parts, solids, slam_green)
-                    }
+                    Some(parts) => scene.green_at_parts(&pose.origin, &d, parts, solids, |rgb| {
+                        self.green(rgb, u, v)
+                    }),
                 };
                 if let Some(vi) = green {
                     n += 1;
@@ -233,7 +253,9 @@ impl FrontCamera {
                     + pose.down * ((v - h / 2.0) / self.focal))
                     .normalize();
                 if scene
-                    .green_at(&pose.origin, &d, &victims, &solids, slam_green)
+                    .green_at(&pose.origin, &d, &victims, &solids, |rgb| {
+                        self.green(rgb, u, v)
+                    })
                     .is_some()
                 {
                     sum_u += u;

@@ -54,6 +54,7 @@ pub struct FrontView {
     /// Focal length, px.
     pub focal: f64,
     solids: Vec<usize>,
+    noise: Option<FrameNoise>,
 }
 
 impl Default for FrontView {
@@ -68,7 +69,13 @@ impl FrontView {
         Self {
             focal: (FRONT_WIDTH as f64 / 2.0) / (FRONT_HFOV / 2.0).tan(),
             solids: Vec::with_capacity(64),
+            noise: None,
         }
+    }
+
+    /// The pixel noise of the frames looked at from now on (`None`: noise-free).
+    pub fn set_noise(&mut self, noise: Option<FrameNoise>) {
+        self.noise = noise;
     }
 
     /// Bearing of column `k` of [`VIEW_COLUMNS`] relative to the heading, rad (positive:
@@ -166,8 +173,12 @@ impl FrontView {
                 let mut pu = u0 + step / 2.0;
                 while pu < u1 {
                     let d = self.pixel_ray(pose, pu, pv);
+                    let pixel = pv.floor() as u64 * FRONT_WIDTH as u64 + pu.floor() as u64;
+                    let noise = self.noise;
                     if scene
-                        .green_at(&pose.origin, &d, &victims, &solids, slam_green)
+                        .green_at(&pose.origin, &d, &victims, &solids, |rgb| {
+                            slam_green(noisy(noise, rgb, pixel))
+                        })
                         .is_some()
                     {
                         n += 1;

@@ -36,10 +36,12 @@ use crate::world::{StaticScene, axis_angle};
 mod down;
 mod front;
 mod front_view;
+mod noise;
 
 pub use down::*;
 pub use front::*;
 pub use front_view::*;
+pub use noise::*;
 
 /// Ambient light intensity.
 pub const AMBIENT: f64 = 0.45;
@@ -460,7 +462,7 @@ impl RenderScene<'_> {
         n: &Vector3<f64>,
         vi: usize,
         solids: &[usize],
-        test: fn([u8; 3]) -> bool,
+        test: impl Fn([u8; 3]) -> bool,
     ) -> Option<usize> {
         if material != Material::Shirt || self.tagged[vi] || !test(shade(self.victims[vi].shirt, n))
         {
@@ -496,7 +498,7 @@ impl RenderScene<'_> {
         d: &Vector3<f64>,
         victims: &[usize],
         solids: &[usize],
-        test: fn([u8; 3]) -> bool,
+        test: impl Fn([u8; 3]) -> bool,
     ) -> Option<usize> {
         let (t, n, vi, p) = self.nearest_victim_part(o, d, victims, f64::INFINITY)?;
         self.visible_green_shirt(o, d, t, p.material, &n, vi, solids, test)
@@ -514,7 +516,7 @@ impl RenderScene<'_> {
         d: &Vector3<f64>,
         parts: &[(usize, Part)],
         solids: &[usize],
-        test: fn([u8; 3]) -> bool,
+        test: impl Fn([u8; 3]) -> bool,
     ) -> Option<usize> {
         let mut t_best = f64::INFINITY;
         let mut best: Option<(Material, Vector3<f64>, usize)> = None;

@@ -14,7 +14,11 @@
 //!   airframe, indoor draughts rather than outdoor wind (Webots' default world has no
 //!   wind). The flight controller corrects for it as for any disturbance.
 //!
-//! Both are drawn from a generator of their own (seeded from the mission's seed), so the
+//! - **Camera pixel noise** (`field_noise.camera`): Gaussian noise on each RGB channel of
+//!   every camera's pixels, σ = 0.007 of full scale (`camera/noise.rs`, with its source),
+//!   a new image every frame; hashed per (camera, frame, pixel) rather than drawn.
+//!
+//! Track speed errors and gusts are drawn from a generator of their own (seeded from the mission's seed), so the
 //! sensor noise of `noise: true` draws exactly what it drew without them; with both
 //! switches off (or `noise: false`) nothing is drawn and nothing is applied: the study's
 //! models, bit for bit. Each process starts from its stationary distribution.
@@ -23,6 +27,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::camera::PixelNoise;
 use crate::world::{STEP_S, World};
 
 /// Stationary standard deviation of a track's relative speed error.
@@ -45,6 +50,9 @@ pub struct FieldNoise {
     /// Gusts on the UAVs (left out: on).
     #[serde(default = "on")]
     pub gusts: bool,
+    /// Camera pixel noise on every camera (left out: on; `camera/noise.rs`).
+    #[serde(default = "on")]
+    pub camera: bool,
 }
 
 fn on() -> bool {
@@ -56,12 +64,40 @@ impl FieldNoise {
     pub const NONE: Self = Self {
         tracks: false,
         gusts: false,
+        camera: false,
     };
     /// All of them: what the service and the CLI use by default with noise on.
     pub const ALL: Self = Self {
         tracks: true,
         gusts: true,
+        camera: true,
     };
+
+    /// The pixel-noise stream of camera `camera` (a UAV's or a ground robot's, see
+    /// [`CameraStream`]) when camera noise acts (`noise` and `camera` on), else `None`.
+    pub(crate) fn camera_noise(
+        self,
+        seed: u64,
+        noise: bool,
+        camera: CameraStream,
+    ) -> Option<PixelNoise> {
+        (noise && self.camera).then(|| {
+            let id = match camera {
+                CameraStream::Uav(i) => 0x100 + i as u64,
+                CameraStream::Ugv(i) => 0x200 + i as u64,
+            };
+            PixelNoise::new(seed, id)
+        })
+    }
+}
+
+/// Whose camera a pixel-noise stream belongs to.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum CameraStream {
+    /// UAV `i`'s downward camera.
+    Uav(usize),
+    /// Ground robot `i`'s front camera.
+    Ugv(usize),
 }
 
 impl Default for FieldNoise {
@@ -183,7 +219,7 @@ mod tests {
             true,
             FieldNoise {
                 tracks: true,
-                gusts: false,
+                ..FieldNoise::NONE
             },
             2,
             1,

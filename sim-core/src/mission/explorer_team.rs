@@ -19,8 +19,9 @@
 //!   others remain (a simple coordination in the spirit of Burgard et al., "Coordinated
 //!   multi-robot exploration", IEEE T-RO 2005).
 
+use super::disturbance::CameraStream;
 use super::{MissionOptions, RadioStats, Shared};
-use crate::camera::{FrontCamera, FrontView, ImageBlob, VIEW_COLUMNS};
+use crate::camera::{FrontCamera, FrontView, ImageBlob, PixelNoise, VIEW_COLUMNS};
 use crate::claims::{PEER_CHANNEL, PeerKind};
 use crate::radio::RadioLink;
 use crate::scenario::{Pose2, Scenario};
@@ -42,8 +43,11 @@ struct ExplorerUgv {
     /// Its teammates' messages.
     peer: RadioLink,
     /// The true pose of its last look: an unmoved robot's camera shows the same (the
-    /// scene is static and this team tags no one), so it does not look again.
+    /// scene is static and this team tags no one), so it does not look again — unless
+    /// its images are noisy.
     looked_from: Option<GroundPose>,
+    /// Camera pixel noise (`field_noise.camera`).
+    noise: Option<PixelNoise>,
 }
 
 /// Exploring UGVs alone (`explorer_ugv` and its larger compositions).
@@ -80,6 +84,11 @@ impl ExplorerTeam {
                 )
                 .listening_on(PEER_CHANNEL),
                 looked_from: None,
+                noise: options.field_noise.camera_noise(
+                    options.seed,
+                    options.noise,
+                    CameraStream::Ugv(i),
+                ),
             })
             .collect();
         Self {
@@ -125,8 +134,12 @@ impl ExplorerTeam {
                 );
             }
             let g = &mut self.ugvs[i];
-            if step.is_multiple_of(self.look_steps) && g.looked_from != Some(*pose) {
+            // A noise-free image from the same pose is the same image; a noisy one is new.
+            if step.is_multiple_of(self.look_steps)
+                && (g.looked_from != Some(*pose) || g.noise.is_some())
+            {
                 g.looked_from = Some(*pose);
+                g.view.set_noise(g.noise.map(|n| n.frame(step)));
                 let cam = g.camera.pose(pose.position, pose.heading);
                 g.view.floor_ranges(
                     &world.scene,

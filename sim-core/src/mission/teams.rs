@@ -6,8 +6,9 @@
 //! poses and sensor readings. With one robot of each kind they are the study's two teams,
 //! step for step (the claims protocol runs only between two or more ground robots).
 
+use super::disturbance::CameraStream;
 use super::{Event, MissionOptions, RadioStats, Shared, UavFrame, UgvPlanner, UgvStart, noise};
-use crate::camera::{DownCamera, FrontCamera};
+use crate::camera::{DownCamera, FrontCamera, PixelNoise};
 use crate::claims::{Allocator, Order, PEER_CHANNEL, PeerKind};
 use crate::detection::{Sighting, UavDetector};
 use crate::radio::{Delivery, RadioLink};
@@ -198,10 +199,17 @@ impl DroneTeam {
         let uavs = uav_starts
             .iter()
             .zip(paths)
-            .map(|(start, path)| Uav {
+            .enumerate()
+            .map(|(i, (start, path))| Uav {
                 done: path.is_empty(),
                 flight: FlightController::new(path, start.position),
-                detector: UavDetector::new(options.detector, truth.to_vec()),
+                detector: UavDetector::new(options.detector, truth.to_vec()).with_pixel_noise(
+                    options.field_noise.camera_noise(
+                        options.seed,
+                        options.noise,
+                        CameraStream::Uav(i),
+                    ),
+                ),
                 last: start.position,
                 path_m: 0.0,
                 victims: 0,
@@ -531,6 +539,8 @@ struct SlamUgv {
     /// Last camera answer (its owner, ground truth) and the pose it was computed at:
     /// victims are never tagged in this team, so an unmoved robot sees the same.
     camera_cache: Option<(GroundPose, Option<usize>)>,
+    /// Camera pixel noise (`field_noise.camera`): a new image every step, so no cache.
+    noise: Option<PixelNoise>,
     /// The victim in the window when the controller last began a spotting stop.
     sighting: Option<usize>,
     /// `spotting: ranged`: the last ranged estimate and the victim it was of. The victims
@@ -582,6 +592,11 @@ impl SlamTeam {
                     camera: FrontCamera::new(),
                     stored_seen: 0,
                     camera_cache: None,
+                    noise: options.field_noise.camera_noise(
+                        options.seed,
+                        options.noise,
+                        CameraStream::Ugv(i),
+                    ),
                     sighting: None,
                     ranged: None,
                     peer: RadioLink::new(&options.radio, seed ^ 0x7065_6572_0000_0003)
@@ -615,7 +630,7 @@ impl SlamTeam {
             if self.share {
                 self.hear(sh, t, step, i, pose.position);
             }
-            self.step_one(sh, world, t, i, pose, sensors);
+            self.step_one(sh, world, t, step, i, pose, sensors);
         }
         if sh.search_time_s.is_none() && self.ugvs.iter().all(|g| g.slam.scan_finished()) {
             sh.search_time_s = Some(t);
@@ -650,15 +665,18 @@ impl SlamTeam {
         sh: &mut Shared,
         world: &mut World,
         t: f64,
+        step: u64,
         i: usize,
         pose: GroundPose,
         mut sensors: UgvSensors,
     ) {
         let g = &mut self.ugvs[i];
-        // A state that does not read the camera skips the look (`wants_camera`).
+        g.camera.set_noise(g.noise.map(|n| n.frame(step)));
+        // A state that does not read the camera skips the look (`wants_camera`); a
+        // noise-free image from the same pose is the same image.
         let owner = match g.camera_cache {
             _ if !g.slam.wants_camera() => None,
-            Some((p, owner)) if p == pose => owner,
+            Some((p, owner)) if p == pose && g.noise.is_none() => owner,
             _ => {
                 let cam = g.camera.pose(pose.position, pose.heading);
                 let owner = g.camera.look(&cam, &sh.render_scene(world));
