@@ -10,10 +10,6 @@ use sim_core::camera::{
 };
 use sim_core::world::World;
 
-fn scenes() -> Vec<(sim_core::Scenario, World, Vec<VictimModel>)> {
-    scenes_with(None)
-}
-
 /// Both study scenarios, their victims' shirts `shirt` when given.
 fn scenes_with(shirt: Option<[f64; 3]>) -> Vec<(sim_core::Scenario, World, Vec<VictimModel>)> {
     ["scenario-1", "scenario-2"]

@@ -630,7 +630,9 @@ impl SlamTeam {
             if self.share {
                 self.hear(sh, t, step, i, pose.position);
             }
-            self.step_one(sh, world, t, step, i, pose, sensors);
+            let g = &mut self.ugvs[i];
+            g.camera.set_noise(g.noise.map(|n| n.frame(step)));
+            self.step_one(sh, world, t, i, pose, sensors);
         }
         if sh.search_time_s.is_none() && self.ugvs.iter().all(|g| g.slam.scan_finished()) {
             sh.search_time_s = Some(t);
@@ -665,13 +667,11 @@ impl SlamTeam {
         sh: &mut Shared,
         world: &mut World,
         t: f64,
-        step: u64,
         i: usize,
         pose: GroundPose,
         mut sensors: UgvSensors,
     ) {
         let g = &mut self.ugvs[i];
-        g.camera.set_noise(g.noise.map(|n| n.frame(step)));
         // A state that does not read the camera skips the look (`wants_camera`); a
         // noise-free image from the same pose is the same image.
         let owner = match g.camera_cache {
