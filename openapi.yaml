@@ -1371,7 +1371,7 @@ components:
         noise: { type: [boolean, 'null'], default: true, description: 'Seeded sensor noise: on by default (the study''s protocol: Webots always applies it).' }
         field_noise:
           anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
-          description: 'Field noise beyond the sensors (default: both sources on; acting only with `noise` on).'
+          description: 'Field noise beyond the sensors (default: all three sources on; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600, default: 600 }
         pace:
           type: [number, 'null']
@@ -1568,7 +1568,7 @@ components:
         noise: { type: [boolean, 'null'] }
         field_noise:
           anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
-          description: 'Field noise beyond the sensors (default: both sources on; acting only with `noise` on).'
+          description: 'Field noise beyond the sensors (default: all three sources on; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125, description: 'With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
         radio:
@@ -1836,7 +1836,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false
@@ -1879,7 +1879,7 @@ components:
         noise: { type: [boolean, 'null'] }
         field_noise:
           anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
-          description: 'Field noise beyond the sensors (default: both sources on; acting only with `noise` on).'
+          description: 'Field noise beyond the sensors (default: all three sources on; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
         radio:
@@ -2170,7 +2170,7 @@ components:
         noise: { type: boolean }
         field_noise:
           $ref: '#/components/schemas/FieldNoise'
-          description: The field noise that acted (both off without `noise`, whatever was asked).
+          description: The field noise that acted (all off without `noise`, whatever was asked).
         time_limit_s: { type: number }
         ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
@@ -2507,13 +2507,16 @@ components:
       additionalProperties: false
       description: |
         Field noise beyond the sensors', each acting only with `noise` on (a member left out
-        of a request is on; answers give both): `tracks`, each
+        of a request is on; answers give all three): `tracks`, each
         track's speed × (1 + an Ornstein–Uhlenbeck error, σ 5 %, correlation time 2 s);
-        `gusts`, a horizontal force on each UAV (σ 0.05 N per axis, 2 s). Results stored
-        before it ran without them.
+        `gusts`, a horizontal force on each UAV (σ 0.05 N per axis, 2 s); `camera`, pixel
+        noise on every camera (each RGB channel + a Gaussian of σ 0.007 of full scale,
+        clamped at 3σ, new every frame). Results stored before a source existed ran
+        without it, and say so (`false`).
       properties:
         tracks: { type: boolean }
         gusts: { type: boolean }
+        camera: { type: boolean }
     VictimSummary:
       type: object
       required: [id, position, detected_by, detected_at_s, reported_position, report_error_m, reached_at_s]

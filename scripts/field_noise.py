@@ -3,7 +3,7 @@
 
 Runs `sar compare --noise --seeds 0..N --json` on both built-in scenarios with the study's
 protocol and the `frame` detector, with field noise off (the study's models), each source
-alone, and both (the service's default), and prints a Markdown table: each team's
+alone, tracks and gusts, and all three (the service's default), and prints a Markdown table: each team's
 success, the drone team's mean mission time with its 95 % CI and standard deviation (how
 much repeated runs now differ), each team's RMST and their ratio.
 
@@ -15,7 +15,8 @@ import subprocess
 import sys
 
 SOURCES = [("none (the study's models)", "none"), ("tracks", "tracks"), ("gusts", "gusts"),
-           ("tracks, gusts (default)", "tracks,gusts")]
+           ("camera", "camera"), ("tracks, gusts", "tracks,gusts"),
+           ("tracks, gusts, camera (default)", "tracks,gusts,camera")]
 
 
 def mean(s):

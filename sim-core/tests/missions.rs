@@ -313,9 +313,10 @@ fn field_noise_varies_the_drone_team_and_changes_nothing_when_off() {
 
 /// Camera pixel noise alone changes what each team's cameras see somewhere over five
 /// seeds (a different report, detection time or path), one seed gives one result, and
-/// without `noise` the switch does nothing. At σ = 0.007 the study's shirts leave the
-/// front camera's test (G > 80) at least 12 levels of margin, so for the ground robots the
-/// shirts are dimmed until the test is marginal on their side faces; the UAV's test
+/// without `noise` the switch does nothing. The study's shirts render at G ≥ 92 and the
+/// clamped noise moves a channel by at most 5 levels, so the front camera's test (G > 80)
+/// cannot change: for the ground robots the shirts are dimmed until the test is marginal
+/// on their side faces; the UAV's test
 /// (G > 100) is marginal on the study's own shirts.
 #[test]
 fn camera_noise_changes_what_the_cameras_see() {

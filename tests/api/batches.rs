@@ -275,7 +275,7 @@ async fn a_batch_with_incomplete_runs_agrees_with_lifelines() {
             "scenario": flag("--scenario"),
             "seeds": (start..end).collect::<Vec<_>>(),
             "noise": true,
-            "field_noise": {"tracks": false, "gusts": false},
+            "field_noise": {"tracks": false, "gusts": false, "camera": false},
             "time_limit_s": flag("--time-limit").parse::<f64>().unwrap(),
             "ugv_planner": flag("--ugv-planner"),
             "spotting": flag("--spotting"),

@@ -106,6 +106,17 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
     // (with a single migration: a SQLite file that predates the schema), plus a table of
     // the user's own that must survive.
     let all = migrations();
+    // A mission as the previous release queued it: made by today's binary, its request
+    // stripped of what the newest migration fills in (`field_noise.camera`, #26).
+    let current = tempfile::tempdir().unwrap();
+    let current_db = current.path().join("sar.db");
+    let old_id = {
+        let server = process::start(&current_db, &["--workers", "0"]).await;
+        let (status, m) = server.post_json("/api/missions", &mission()).await;
+        assert_eq!(status, 202, "{m}");
+        assert_eq!(m["request"]["field_noise"]["camera"], true, "{m}");
+        m["id"].as_str().unwrap().to_string()
+    };
     let older = tempfile::tempdir().unwrap();
     for m in &all[..all.len() - 1] {
         std::fs::copy(m, older.path().join(m.file_name().unwrap())).unwrap();
@@ -128,6 +139,28 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
             .execute(&mut conn)
             .await
             .unwrap();
+        sqlx::query("ATTACH DATABASE ?1 AS cur")
+            .bind(current_db.to_str().unwrap())
+            .execute(&mut conn)
+            .await
+            .unwrap();
+        for q in [
+            "INSERT INTO missions SELECT * FROM cur.missions",
+            r#"UPDATE missions SET request = REPLACE(request, ',"camera":true', '')"#,
+            // A batch request as stored then, with numbers that JSON rewriting would change.
+            r#"INSERT INTO batches (id, request, mission_count, created_at) VALUES ('b-old',
+               '{"seeds":[-0.0],"time_limit_s":1e-7,"field_noise":{"tracks":true,"gusts":false}}', 0, 0)"#,
+        ] {
+            sqlx::query(q).execute(&mut conn).await.unwrap();
+        }
+        let old: String = sqlx::query_scalar("SELECT request FROM missions")
+            .fetch_one(&mut conn)
+            .await
+            .unwrap();
+        assert!(
+            !old.contains("camera") && old.contains(r#""gusts":true}"#),
+            "{old}"
+        );
         conn.close().await.unwrap();
     }
 
@@ -139,6 +172,23 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
     loop {
         let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
         if m["status"] == "finished" {
+            break;
+        }
+        assert!(tokio::time::Instant::now() < deadline, "{m}");
+        tokio::time::sleep(Duration::from_millis(25)).await;
+    }
+    // The mission queued before the upgrade ran as it was asked: without camera noise
+    // (it did not exist); today's asks for it by default.
+    let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
+    assert_eq!(m["request"]["field_noise"]["camera"], true, "{m}");
+    loop {
+        let (_, m) = server.get_json(&format!("/api/missions/{old_id}")).await;
+        if m["status"] == "finished" {
+            assert_eq!(
+                m["request"]["field_noise"],
+                json!({"tracks": true, "gusts": true, "camera": false}),
+                "{m}"
+            );
             break;
         }
         assert!(tokio::time::Instant::now() < deadline, "{m}");
@@ -161,6 +211,14 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
         .await
         .unwrap();
     assert_eq!(note, "calibrated 14 Dec");
+    let batch: String = sqlx::query_scalar("SELECT request FROM batches WHERE id = 'b-old'")
+        .fetch_one(&mut conn)
+        .await
+        .unwrap();
+    assert_eq!(
+        batch,
+        r#"{"seeds":[-0.0],"time_limit_s":1e-7,"field_noise":{"tracks":true,"gusts":false,"camera":false}}"#
+    );
 }
 
 /// Start the real binary on `db`; it must refuse with a message containing `expect`.

@@ -103,9 +103,9 @@ pub struct MissionFlags {
     #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set,
           num_args = 0..=1, default_missing_value = "true")]
     pub noise: bool,
-    /// Field noise beyond the sensors', acting only with noise on: `tracks,gusts` (the
-    /// default), one of them, or `none` (docs/experiments.md).
-    #[arg(long, value_name = "LIST", default_value = "tracks,gusts", value_parser = parse_field_noise)]
+    /// Field noise beyond the sensors', acting only with noise on: `tracks,gusts,camera`
+    /// (the default), some of them, or `none` (docs/experiments.md).
+    #[arg(long, value_name = "LIST", default_value = "tracks,gusts,camera", value_parser = parse_field_noise)]
     pub field_noise: sim_core::FieldNoise,
     /// Simulated-time limit, s.
     #[arg(long, value_name = "S", default_value_t = 600.0, allow_negative_numbers = true,
@@ -172,7 +172,8 @@ pub fn parse_limit(s: &str) -> Result<Limit, String> {
         .map_err(|e| format!("{e} (or 'none')"))
 }
 
-/// Parse `--field-noise`: `none`, or a comma-separated list of `tracks` and `gusts`.
+/// Parse `--field-noise`: `none`, or a comma-separated list of `tracks`, `gusts` and
+/// `camera`.
 pub fn parse_field_noise(s: &str) -> Result<sim_core::FieldNoise, String> {
     let mut f = sim_core::FieldNoise::NONE;
     if s.trim() == "none" {
@@ -182,9 +183,10 @@ pub fn parse_field_noise(s: &str) -> Result<sim_core::FieldNoise, String> {
         match part {
             "tracks" => f.tracks = true,
             "gusts" => f.gusts = true,
+            "camera" => f.camera = true,
             other => {
                 return Err(format!(
-                    "unknown source '{other}': expected none, or a list of tracks and gusts"
+                    "unknown source '{other}': expected none, or a list of tracks, gusts and camera"
                 ));
             }
         }
@@ -352,6 +354,30 @@ mod option_flags {
                 .contains("zz")
         );
         assert_eq!(super::flag_of("explorer.cell_m"), "--explorer cell_m");
+    }
+
+    /// `--field-noise` takes `none` or a list of sources; the default is all three, and an
+    /// unknown source is refused by name.
+    #[test]
+    fn field_noise_is_a_list_of_sources() {
+        use sim_core::FieldNoise;
+        let p = super::parse_field_noise;
+        assert_eq!(p("none").unwrap(), FieldNoise::NONE);
+        assert_eq!(p("tracks,gusts,camera").unwrap(), FieldNoise::ALL);
+        assert_eq!(
+            p("camera").unwrap(),
+            FieldNoise {
+                camera: true,
+                ..FieldNoise::NONE
+            }
+        );
+        assert!(p("camera,lens").unwrap_err().contains("'lens'"));
+        let default = MISSION_OPTIONS
+            .iter()
+            .find(|o| o.name == "field_noise")
+            .unwrap()
+            .default;
+        assert_eq!(serde_json::to_string(&FieldNoise::ALL).unwrap(), default);
     }
 
     /// Every mission option has the flags its declaration names, and every flag of the

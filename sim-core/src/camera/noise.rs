@@ -3,12 +3,12 @@
 //! deviation of a gaussian noise added to each RGB channel", 1.0 = 255 levels).
 //!
 //! # The value and its source
-//! - σ = [`PIXEL_SIGMA`] = 0.007 of full scale (1.8 levels of 255), the value of the
+//! - σ = [`PIXEL_SIGMA`] = 0.007 of full scale (1.8 levels of 255), the magnitude of the
 //!   Gazebo sensor-noise tutorial's camera (`<noise><stddev>0.007</stddev>`, "sampled
-//!   independently per pixel on each frame", on colours in [0, 1]). Webots' own default
-//!   is 0 (no noise) and the study does not state one, so we take the other simulator's
-//!   published example; it is of the order of a small CMOS sensor's read noise in a lit
-//!   room (an SNR near 40 dB).
+//!   independently per pixel on each frame", on colours in [0, 1]; Gazebo adds one value
+//!   to all three channels, Webots draws each channel, which we follow). Webots' own
+//!   default is 0 (no noise) and the study does not state one, so we take the other
+//!   simulator's published example: an SNR of about 43 dB at full scale.
 //! - Each draw is clamped to ±[`PIXEL_CLAMP_SIGMAS`] σ (5.4 levels). That keeps every
 //!   material other than a shirt from ever passing a green test: the floor, rocks,
 //!   boxes, walls and pants have G ≤ R, so G − R after noise is at most 11 levels; skin

@@ -51,6 +51,7 @@ AXIS_VALUES = {
     "ugvs": [1, 2],
     "field_noise.tracks": [False, True],
     "field_noise.gusts": [True, False],
+    "field_noise.camera": [False, True],
     "layouts.count": [1, 2],
     "layouts.rocks": [[0, 2], [1, 3]],
     "layouts.seed": [0, 1],

@@ -78,12 +78,16 @@ pub const MISSION_OPTIONS: &[OptionDecl] = &[
     OptionDecl {
         name: "field_noise",
         kind: "FieldNoise",
-        default: "{\"tracks\":true,\"gusts\":true}",
-        range: "tracks, gusts: true or false",
-        doc: "field noise beyond the sensors' (track speed errors, UAV gusts), acting only with noise on",
+        default: "{\"tracks\":true,\"gusts\":true,\"camera\":true}",
+        range: "tracks, gusts, camera: true or false",
+        doc: "field noise beyond the sensors' (track speed errors, UAV gusts, camera pixel noise), acting only with noise on",
         changes_behaviour: true,
         cli: &["--field-noise"],
-        axes: &["field_noise.tracks", "field_noise.gusts"],
+        axes: &[
+            "field_noise.tracks",
+            "field_noise.gusts",
+            "field_noise.camera",
+        ],
     },
     OptionDecl {
         name: "time_limit_s",
