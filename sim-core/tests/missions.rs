@@ -359,3 +359,79 @@ fn camera_noise_changes_what_the_cameras_see() {
         );
     }
 }
+
+/// Each sensor-noise switch changes a noisy run when turned off; all switches off is the
+/// noise-free run; without `noise` they do nothing. (That a switched-off source still draws
+/// is `sensor_noise.rs`'s unit test.)
+#[test]
+fn each_sensor_noise_switch_acts_and_leaves_the_others_draws_alone() {
+    use sim_core::SensorNoise;
+    let s = scenario::builtin("scenario-1").unwrap();
+    let run = |team: Team, noise: bool, sensor_noise: SensorNoise| {
+        let r = sim_core::run(
+            &s,
+            &MissionOptions {
+                team,
+                seed: 2,
+                noise,
+                sensor_noise,
+                time_limit_s: 300.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        serde_json::to_string(&(r.outcome, r.ugv_path_m, r.uav_path_m, &r.victims)).unwrap()
+    };
+    let all = |team| run(team, true, SensorNoise::ALL);
+    for (team, off) in [
+        (
+            Team::SLAM_UGV,
+            SensorNoise {
+                ir: false,
+                ..SensorNoise::ALL
+            },
+        ),
+        (
+            Team::SLAM_UGV,
+            SensorNoise {
+                gps: false,
+                ..SensorNoise::ALL
+            },
+        ),
+        (
+            Team::SLAM_UGV,
+            SensorNoise {
+                compass: false,
+                ..SensorNoise::ALL
+            },
+        ),
+        (
+            Team::UAV_UGV,
+            SensorNoise {
+                gps: false,
+                ..SensorNoise::ALL
+            },
+        ),
+        (
+            Team::UAV_UGV,
+            SensorNoise {
+                imu: false,
+                ..SensorNoise::ALL
+            },
+        ),
+    ] {
+        assert_ne!(run(team, true, off), all(team), "{team:?} {off:?}");
+    }
+    // Everything off is the noise-free run (the draws are made and discarded).
+    for team in [Team::SLAM_UGV, Team::UAV_UGV] {
+        assert_eq!(
+            run(team, true, SensorNoise::NONE),
+            run(team, false, SensorNoise::ALL)
+        );
+    }
+    // Without `noise` the switches do nothing.
+    assert_eq!(
+        run(Team::SLAM_UGV, false, SensorNoise::NONE),
+        run(Team::SLAM_UGV, false, SensorNoise::ALL)
+    );
+}

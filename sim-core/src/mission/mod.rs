@@ -46,11 +46,13 @@ mod disturbance;
 mod explorer_team;
 mod options;
 mod record;
+mod sensor_noise;
 mod teams;
 
 pub use disturbance::{FieldNoise, GUST_SIGMA_N, GUST_TAU_S, TRACK_SIGMA, TRACK_TAU_S};
 pub use options::*;
 pub use record::*;
+pub use sensor_noise::{SensorNoise, noise};
 
 use crate::scenario::Scenario;
 /// Physics step, s (docs/model.md §1.2): every body and controller advances by it.
@@ -69,24 +71,6 @@ pub enum StepPart {
 pub trait StepClock {
     /// The part that just ended.
     fn lap(&mut self, part: StepPart);
-}
-
-/// Sensor noise standard deviations used when `options.noise` is on (docs/model.md §8; the
-/// study is silent on values; these are typical of a consumer GPS/IMU after filtering,
-/// scaled to an indoor 4 m arena): UAV GPS 0.01 m per axis, inertial unit 0.002 rad, gyro
-/// 0.005 rad/s; UGV GPS 0.005 m, compass 0.005 rad; IR uses the table's relative noise
-/// column.
-pub mod noise {
-    /// UAV GPS σ per axis, m.
-    pub const UAV_GPS: f64 = 0.01;
-    /// UAV inertial unit σ per angle, rad.
-    pub const UAV_IMU: f64 = 0.002;
-    /// UAV gyro σ per axis, rad/s.
-    pub const UAV_GYRO: f64 = 0.005;
-    /// UGV GPS σ per axis, m.
-    pub const UGV_GPS: f64 = 0.005;
-    /// UGV compass σ, rad.
-    pub const UGV_COMPASS: f64 = 0.005;
 }
 
 pub use crate::scenario::REACH_RADIUS;
@@ -438,18 +422,20 @@ impl Mission {
         let sh = &mut self.shared;
         let noisy = sh.options.noise;
         let ir_distance = rays.map(|sensor| crate::ir::effective_distance(&sensor));
+        let on = sh.options.sensor_noise;
         let ir_raw = ir_distance.map(|d| {
-            if noisy {
-                crate::ir::noisy_raw(d, &mut sh.rng)
-            } else {
-                crate::ir::raw_from_distance(d)
+            // A switched-off source still draws (`sensor_noise.rs`).
+            let noisy_raw = noisy.then(|| crate::ir::noisy_raw(d, &mut sh.rng));
+            match noisy_raw {
+                Some(raw) if on.ir => raw,
+                _ => crate::ir::raw_from_distance(d),
             }
         });
         let (mut position, mut heading) = (pose.position, pose.heading);
         if noisy {
-            position[0] += sh.gauss(noise::UGV_GPS);
-            position[1] += sh.gauss(noise::UGV_GPS);
-            heading += sh.gauss(noise::UGV_COMPASS);
+            position[0] += sensor_noise::kept(on.gps, sh.gauss(noise::UGV_GPS));
+            position[1] += sensor_noise::kept(on.gps, sh.gauss(noise::UGV_GPS));
+            heading += sensor_noise::kept(on.compass, sh.gauss(noise::UGV_COMPASS));
         }
         crate::ugv::UgvSensors {
             position,

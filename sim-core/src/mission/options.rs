@@ -290,6 +290,8 @@ pub struct MissionOptions {
     pub seed: u64,
     /// Seeded sensor noise (GPS, IMU, gyro, IR, compass) on.
     pub noise: bool,
+    /// Which sensor-noise sources act when `noise` is on (default all; `sensor_noise.rs`).
+    pub sensor_noise: super::SensorNoise,
     /// Field noise beyond the sensors' (track speed errors, UAV gusts), each acting only
     /// with `noise` on (`disturbance.rs`). Default none: the study's models.
     pub field_noise: super::FieldNoise,
@@ -332,6 +334,7 @@ impl Default for MissionOptions {
             ugv_start: UgvStart::OnReport,
             seed: 0,
             noise: false,
+            sensor_noise: super::SensorNoise::ALL,
             field_noise: super::FieldNoise::NONE,
             time_limit_s: 600.0,
             frame_rate_hz: 10.0,

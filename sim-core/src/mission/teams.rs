@@ -7,6 +7,7 @@
 //! step for step (the claims protocol runs only between two or more ground robots).
 
 use super::disturbance::CameraStream;
+use super::sensor_noise::kept;
 use super::{Event, MissionOptions, RadioStats, Shared, UavFrame, UgvPlanner, UgvStart, noise};
 use crate::camera::{DownCamera, FrontCamera, PixelNoise};
 use crate::claims::{Allocator, Order, PEER_CHANNEL, PeerKind};
@@ -322,14 +323,16 @@ impl DroneTeam {
             rates: [st.body_rates.x, st.body_rates.y],
         };
         if sh.options.noise {
+            // A switched-off source still draws (`sensor_noise.rs`).
+            let on = sh.options.sensor_noise;
             for p in &mut fs.position {
-                *p += sh.gauss(noise::UAV_GPS);
+                *p += kept(on.gps, sh.gauss(noise::UAV_GPS));
             }
             for a in &mut fs.rpy {
-                *a += sh.gauss(noise::UAV_IMU);
+                *a += kept(on.imu, sh.gauss(noise::UAV_IMU));
             }
             for r in &mut fs.rates {
-                *r += sh.gauss(noise::UAV_GYRO);
+                *r += kept(on.imu, sh.gauss(noise::UAV_GYRO));
             }
         }
         let uav = &mut self.uavs[i];
