@@ -1372,6 +1372,9 @@ components:
         field_noise:
           anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
           description: 'Field noise beyond the sensors (default: all three sources on; acting only with `noise` on).'
+        sensor_noise:
+          anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
+          description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600, default: 600 }
         pace:
           type: [number, 'null']
@@ -1414,6 +1417,7 @@ components:
         seed: { type: integer, minimum: 0 }
         noise: { type: boolean }
         field_noise: { $ref: '#/components/schemas/FieldNoise' }
+        sensor_noise: { $ref: '#/components/schemas/SensorNoise' }
         time_limit_s: { type: number }
         frame_rate_hz: { type: number }
         radio: { $ref: '#/components/schemas/RadioOptionsFull' }
@@ -1569,6 +1573,9 @@ components:
         field_noise:
           anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
           description: 'Field noise beyond the sensors (default: all three sources on; acting only with `noise` on).'
+        sensor_noise:
+          anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
+          description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125, description: 'With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
         radio:
@@ -1650,6 +1657,7 @@ components:
         ugv_start: { $ref: '#/components/schemas/UgvStart' }
         noise: { type: boolean }
         field_noise: { $ref: '#/components/schemas/FieldNoise' }
+        sensor_noise: { $ref: '#/components/schemas/SensorNoise' }
         time_limit_s: { type: number }
         frame_rate_hz: { type: number }
         radio: { $ref: '#/components/schemas/RadioOptionsFull' }
@@ -1836,7 +1844,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false
@@ -1880,6 +1888,9 @@ components:
         field_noise:
           anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
           description: 'Field noise beyond the sensors (default: all three sources on; acting only with `noise` on).'
+        sensor_noise:
+          anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
+          description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
         radio:
@@ -2164,13 +2175,16 @@ components:
         Every option that changes what a team does. Both teams read the shared fields; only
         the drone team reads `uav_ugv`'s, only the SLAM team `slam_ugv`'s (null when the
         group has no run of that team).
-      required: [name, noise, field_noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, uav_ugv, slam_ugv]
+      required: [name, noise, field_noise, sensor_noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, uav_ugv, slam_ugv]
       properties:
         name: { type: string, description: '`reference`, or the improvements on, joined by `+`.' }
         noise: { type: boolean }
         field_noise:
           $ref: '#/components/schemas/FieldNoise'
           description: The field noise that acted (all off without `noise`, whatever was asked).
+        sensor_noise:
+          $ref: '#/components/schemas/SensorNoise'
+          description: The sensor-noise sources that acted (all off without `noise`, whatever was asked).
         time_limit_s: { type: number }
         ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
@@ -2501,7 +2515,25 @@ components:
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
         share_sightings: { type: boolean }
         field_noise: { $ref: '#/components/schemas/FieldNoise' }
+        sensor_noise: { $ref: '#/components/schemas/SensorNoise' }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
+    SensorNoise:
+      type: object
+      additionalProperties: false
+      description: |
+        Which sensor-noise sources act with `noise` on (a member left out of a request is on;
+        answers give all four): `ir`, the IR sensors' lookup-table noise (the study's Webots
+        model, its only noise); `gps`, σ 0.01 m per axis on a UAV and 0.005 m on a ground
+        robot; `compass`, σ 0.005 rad on a ground robot's heading; `imu`, a UAV's inertial
+        unit (σ 0.002 rad per angle) and gyro (0.005 rad/s). The study's GPS, compass and
+        inertial sensors are Webots' ideal defaults; these magnitudes are ours. A source
+        switched off still draws its numbers, so the others read what they read with it on.
+        Results stored before this field ran with all four.
+      properties:
+        ir: { type: boolean }
+        gps: { type: boolean }
+        compass: { type: boolean }
+        imu: { type: boolean }
     FieldNoise:
       type: object
       additionalProperties: false

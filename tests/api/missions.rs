@@ -380,6 +380,21 @@ async fn invalid_bodies_get_the_documented_4xx_naming_the_field() {
             "radio.lag",
         ),
         (
+            json!({"scenario": "scenario-1", "team": "uav_ugv", "sensor_noise": {"sonar": true}}),
+            422,
+            "sensor_noise.sonar",
+        ),
+        (
+            json!({"scenario": "scenario-1", "team": "uav_ugv", "sensor_noise": {"gps": 1}}),
+            422,
+            "sensor_noise.gps",
+        ),
+        (
+            json!({"scenario": "scenario-1", "team": "uav_ugv", "field_noise": {"camera": "on"}}),
+            422,
+            "field_noise.camera",
+        ),
+        (
             json!({"scenario_spec": {"name": "x"}, "team": "uav_ugv"}),
             422,
             "scenario_spec.arena",

@@ -157,6 +157,7 @@ pub async fn build_batch(
         ugv_start: common.ugv_start,
         noise: common.noise,
         field_noise: common.field_noise,
+        sensor_noise: common.sensor_noise,
         time_limit_s: common.time_limit_s,
         frame_rate_hz: common.frame_rate_hz,
         radio: common.radio,

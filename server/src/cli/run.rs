@@ -103,6 +103,10 @@ pub struct MissionFlags {
     #[arg(long, value_name = "BOOL", default_value_t = true, action = clap::ArgAction::Set,
           num_args = 0..=1, default_missing_value = "true")]
     pub noise: bool,
+    /// Sensor-noise sources acting with noise on: `ir,gps,compass,imu` (the default), some
+    /// of them, or `none` (docs/experiments.md).
+    #[arg(long, value_name = "LIST", default_value = "ir,gps,compass,imu", value_parser = parse_sensor_noise)]
+    pub sensor_noise: sim_core::SensorNoise,
     /// Field noise beyond the sensors', acting only with noise on: `tracks,gusts,camera`
     /// (the default), some of them, or `none` (docs/experiments.md).
     #[arg(long, value_name = "LIST", default_value = "tracks,gusts,camera", value_parser = parse_field_noise)]
@@ -172,26 +176,46 @@ pub fn parse_limit(s: &str) -> Result<Limit, String> {
         .map_err(|e| format!("{e} (or 'none')"))
 }
 
+/// Parse a list of switched-on sources: `none`, or some of `names` comma-separated; one
+/// flag per name, in order.
+fn parse_sources<const N: usize>(s: &str, names: [&str; N]) -> Result<[bool; N], String> {
+    let mut on = [false; N];
+    if s.trim() == "none" {
+        return Ok(on);
+    }
+    for part in s.split(',').map(str::trim) {
+        let Some(i) = names.iter().position(|n| *n == part) else {
+            return Err(format!(
+                "unknown source '{part}': expected none, or a list of {}",
+                names.join(", ")
+            ));
+        };
+        on[i] = true;
+    }
+    Ok(on)
+}
+
+/// Parse `--sensor-noise`: `none`, or a comma-separated list of `ir`, `gps`, `compass` and
+/// `imu`.
+pub fn parse_sensor_noise(s: &str) -> Result<sim_core::SensorNoise, String> {
+    let [ir, gps, compass, imu] = parse_sources(s, ["ir", "gps", "compass", "imu"])?;
+    Ok(sim_core::SensorNoise {
+        ir,
+        gps,
+        compass,
+        imu,
+    })
+}
+
 /// Parse `--field-noise`: `none`, or a comma-separated list of `tracks`, `gusts` and
 /// `camera`.
 pub fn parse_field_noise(s: &str) -> Result<sim_core::FieldNoise, String> {
-    let mut f = sim_core::FieldNoise::NONE;
-    if s.trim() == "none" {
-        return Ok(f);
-    }
-    for part in s.split(',').map(str::trim) {
-        match part {
-            "tracks" => f.tracks = true,
-            "gusts" => f.gusts = true,
-            "camera" => f.camera = true,
-            other => {
-                return Err(format!(
-                    "unknown source '{other}': expected none, or a list of tracks, gusts and camera"
-                ));
-            }
-        }
-    }
-    Ok(f)
+    let [tracks, gusts, camera] = parse_sources(s, ["tracks", "gusts", "camera"])?;
+    Ok(sim_core::FieldNoise {
+        tracks,
+        gusts,
+        camera,
+    })
 }
 
 impl MissionFlags {
@@ -204,6 +228,7 @@ impl MissionFlags {
             seed,
             noise: self.noise,
             field_noise: self.field_noise,
+            sensor_noise: self.sensor_noise,
             time_limit_s: self.time_limit,
             radio: RadioOptions {
                 range_m: self.radio_range,
@@ -378,6 +403,10 @@ mod option_flags {
             .unwrap()
             .default;
         assert_eq!(serde_json::to_string(&FieldNoise::ALL).unwrap(), default);
+        let s = super::parse_sensor_noise;
+        assert_eq!(s("ir,gps,compass,imu").unwrap(), sim_core::SensorNoise::ALL);
+        assert_eq!(s("none").unwrap(), sim_core::SensorNoise::NONE);
+        assert!(s("ir,sonar").unwrap_err().contains("'sonar'"));
     }
 
     /// Every mission option has the flags its declaration names, and every flag of the

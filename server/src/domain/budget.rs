@@ -129,6 +129,7 @@ mod tests {
             None,
             None,
             None,
+            None,
             Some(time_limit_s),
             Some(frame_rate_hz),
             None,

@@ -116,6 +116,8 @@ pub struct SharedProtocol {
     pub noise: bool,
     /// Field noise that acted (none without `noise`, whatever was asked).
     pub field_noise: sim_core::FieldNoise,
+    /// Sensor-noise sources that acted (none without `noise`, whatever was asked).
+    pub sensor_noise: sim_core::SensorNoise,
     /// Time limit, s.
     pub time_limit_s: f64,
     /// How the UGV finds its way.
@@ -179,6 +181,11 @@ impl SharedProtocol {
                 o.field_noise
             } else {
                 sim_core::FieldNoise::NONE
+            },
+            sensor_noise: if o.noise {
+                o.sensor_noise
+            } else {
+                sim_core::SensorNoise::NONE
             },
             time_limit_s: o.time_limit_s,
             ugv_planner: o.ugv_planner,

@@ -16,6 +16,7 @@ pub fn new_mission(priority: i64, seed: u64) -> NewMission {
         None,
         None,
         None,
+        None,
         Some(1.0),
         None,
         None,

@@ -231,6 +231,7 @@ mod tests {
             None,
             Some(false),
             None,
+            None,
             Some(2.0),
             None,
             None,

@@ -86,6 +86,8 @@ pub struct BatchRequest {
     pub noise: Option<bool>,
     /// Field noise sources (default all on; acting only with noise).
     pub field_noise: Option<sim_core::FieldNoise>,
+    /// Which sensor-noise sources act (default all; acting only with noise).
+    pub sensor_noise: Option<sim_core::SensorNoise>,
     /// Time limit, s.
     pub time_limit_s: Option<f64>,
     /// Frame rate, Hz.
@@ -142,6 +144,9 @@ pub struct BatchSpec {
     /// Field noise sources (stored specs from before the option ran without them).
     #[serde(default)]
     pub field_noise: sim_core::FieldNoise,
+    /// Sensor-noise sources (stored specs from before the option ran with all of them).
+    #[serde(default)]
+    pub sensor_noise: sim_core::SensorNoise,
     /// Time limit, s.
     pub time_limit_s: f64,
     /// Frame rate, Hz.
@@ -215,6 +220,7 @@ impl BatchSpec {
             ugv_start: self.ugv_start,
             noise: self.noise,
             field_noise: self.field_noise,
+            sensor_noise: self.sensor_noise,
             time_limit_s: self.time_limit_s,
             frame_rate_hz: self.frame_rate_hz,
             radio: self.radio.clone(),

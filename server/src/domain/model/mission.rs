@@ -30,6 +30,8 @@ pub struct MissionRequest {
     pub noise: Option<bool>,
     /// Field noise beyond the sensors' (default all on; acts only with noise).
     pub field_noise: Option<sim_core::FieldNoise>,
+    /// Which sensor-noise sources act (default all; acting only with noise).
+    pub sensor_noise: Option<sim_core::SensorNoise>,
     /// Simulated-time limit, s (default 600).
     pub time_limit_s: Option<f64>,
     /// Real-time factor for watching (1 = real time); absent = as fast as possible.
@@ -76,6 +78,9 @@ pub struct MissionSpec {
     /// Field noise sources (stored specs from before the option ran without them).
     #[serde(default)]
     pub field_noise: sim_core::FieldNoise,
+    /// Sensor-noise sources (stored specs from before the option ran with all of them).
+    #[serde(default)]
+    pub sensor_noise: sim_core::SensorNoise,
     /// Time limit, s.
     pub time_limit_s: f64,
     /// Frame rate, Hz.
@@ -137,6 +142,7 @@ impl MissionSpec {
             seed,
             noise: common.noise,
             field_noise: common.field_noise,
+            sensor_noise: common.sensor_noise,
             time_limit_s: common.time_limit_s,
             frame_rate_hz: common.frame_rate_hz,
             radio: common.radio.clone(),
@@ -160,6 +166,7 @@ impl MissionSpec {
             seed: self.seed,
             noise: self.noise,
             field_noise: self.field_noise,
+            sensor_noise: self.sensor_noise,
             time_limit_s: self.time_limit_s,
             frame_rate_hz: self.frame_rate_hz,
             radio: self.radio.clone(),

@@ -76,6 +76,21 @@ pub const MISSION_OPTIONS: &[OptionDecl] = &[
         axes: &["noise"],
     },
     OptionDecl {
+        name: "sensor_noise",
+        kind: "SensorNoise",
+        default: "{\"ir\":true,\"gps\":true,\"compass\":true,\"imu\":true}",
+        range: "ir, gps, compass, imu: true or false",
+        doc: "which sensor-noise sources act with noise on (IR table noise, GPS, the ground robots' compass, the UAVs' inertial unit and gyro); one switched off still draws, so the others are unchanged",
+        changes_behaviour: true,
+        cli: &["--sensor-noise"],
+        axes: &[
+            "sensor_noise.ir",
+            "sensor_noise.gps",
+            "sensor_noise.compass",
+            "sensor_noise.imu",
+        ],
+    },
+    OptionDecl {
         name: "field_noise",
         kind: "FieldNoise",
         default: "{\"tracks\":true,\"gusts\":true,\"camera\":true}",
@@ -266,6 +281,8 @@ pub struct CommonOptions {
     pub noise: bool,
     /// Field noise sources.
     pub field_noise: sim_core::FieldNoise,
+    /// Sensor-noise sources.
+    pub sensor_noise: sim_core::SensorNoise,
     /// Time limit, s.
     pub time_limit_s: f64,
     /// Frame rate, Hz.
@@ -314,6 +331,7 @@ macro_rules! request_options {
                     self.ugv_start,
                     self.noise,
                     self.field_noise,
+                    self.sensor_noise,
                     self.time_limit_s,
                     self.frame_rate_hz,
                     self.radio.clone(),
@@ -335,6 +353,7 @@ impl CommonOptions {
         ugv_start: Option<UgvStart>,
         noise: Option<bool>,
         field_noise: Option<sim_core::FieldNoise>,
+        sensor_noise: Option<sim_core::SensorNoise>,
         time_limit_s: Option<f64>,
         frame_rate_hz: Option<f64>,
         radio: Option<RadioOptions>,
@@ -351,6 +370,7 @@ impl CommonOptions {
             // The study's protocol: Webots always applies its sensor noise.
             noise: noise.unwrap_or(true),
             field_noise: field_noise.unwrap_or(sim_core::FieldNoise::ALL),
+            sensor_noise: sensor_noise.unwrap_or(sim_core::SensorNoise::ALL),
             time_limit_s,
             frame_rate_hz,
             radio,
@@ -404,6 +424,7 @@ mod tests {
                 None,
                 None,
                 None,
+                None,
                 tl,
                 fr,
                 radio,
@@ -433,6 +454,7 @@ mod tests {
             None,
             None,
             None,
+            None,
             ProtocolRequest::default(),
             10.0,
         )
@@ -447,6 +469,7 @@ mod tests {
         };
         let p = |approach| {
             CommonOptions::parse(
+                None,
                 None,
                 None,
                 None,
@@ -472,6 +495,7 @@ mod tests {
         // The explorer's options: sim-core's check names the member.
         let explorer = |o: ExplorerOptions| {
             CommonOptions::parse(
+                None,
                 None,
                 None,
                 None,
@@ -588,6 +612,7 @@ mod tests {
 
         // The normalised, stored spec; sim-core's options; a batch's stored spec.
         let common = CommonOptions::parse(
+            None,
             None,
             None,
             None,

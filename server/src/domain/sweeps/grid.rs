@@ -399,6 +399,7 @@ pub(crate) fn point_request(
         req.ugv_start,
         req.noise,
         req.field_noise,
+        req.sensor_noise,
         req.time_limit_s,
         req.frame_rate_hz,
         req.radio.clone(),

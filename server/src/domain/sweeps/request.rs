@@ -78,6 +78,7 @@ pub(crate) struct PointRequest {
     pub(crate) ugv_start: Option<UgvStart>,
     pub(crate) noise: Option<bool>,
     pub(crate) field_noise: Option<sim_core::FieldNoise>,
+    pub(crate) sensor_noise: Option<sim_core::SensorNoise>,
     pub(crate) layouts: Option<crate::domain::model::LayoutsRequest>,
     pub(crate) time_limit_s: Option<f64>,
     pub(crate) frame_rate_hz: Option<f64>,
