@@ -2,8 +2,10 @@
 """What each field-noise source does to the study's table (docs/fidelity.md).
 
 Runs `sar compare --noise --seeds 0..N --json` on both built-in scenarios with the study's
-protocol and the `frame` detector, with field noise off (the study's models), each source
-alone, tracks and gusts, and all three (the service's default), and prints a Markdown table: each team's
+protocol and the `frame` detector: without field noise, with the study's IR noise alone and
+with each other sensor source left out; then with every sensor source and field noise off
+(the study's models as we run them), each field source alone, tracks and gusts, and all
+three (the service's default). Prints a Markdown table: each team's
 success, the drone team's mean mission time with its 95 % CI and standard deviation (how
 much repeated runs now differ), each team's RMST and their ratio.
 
@@ -14,9 +16,18 @@ import json
 import subprocess
 import sys
 
-SOURCES = [("none (the study's models)", "none"), ("tracks", "tracks"), ("gusts", "gusts"),
-           ("camera", "camera"), ("tracks, gusts", "tracks,gusts"),
-           ("tracks, gusts, camera (default)", "tracks,gusts,camera")]
+ALL_SENSORS = "ir,gps,compass,imu"
+# (sensor-noise label, --sensor-noise, field-noise label, --field-noise)
+SOURCES = [("IR only (the study's Webots noise)", "ir", "none", "none"),
+           ("all but GPS", "ir,compass,imu", "none", "none"),
+           ("all but compass", "ir,gps,imu", "none", "none"),
+           ("all but IMU", "ir,gps,compass", "none", "none"),
+           ("all (default)", ALL_SENSORS, "none (the study's models)", "none"),
+           ("all (default)", ALL_SENSORS, "tracks", "tracks"),
+           ("all (default)", ALL_SENSORS, "gusts", "gusts"),
+           ("all (default)", ALL_SENSORS, "camera", "camera"),
+           ("all (default)", ALL_SENSORS, "tracks, gusts", "tracks,gusts"),
+           ("all (default)", ALL_SENSORS, "tracks, gusts, camera (default)", "tracks,gusts,camera")]
 
 
 def mean(s):
@@ -45,17 +56,17 @@ def main():
     ap.add_argument("--sar", default="target/release/sar")
     ap.add_argument("--seeds", type=int, default=100)
     args = ap.parse_args()
-    print("| scenario | field noise | uav_ugv success | uav_ugv mission s | uav_ugv std s | "
+    print("| scenario | sensor noise | field noise | uav_ugv success | uav_ugv mission s | uav_ugv std s | "
           "slam_ugv success | uav_ugv RMST s | slam_ugv RMST s | UAV/SLAM RMST |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for scenario in ["scenario-1", "scenario-2"]:
-        for label, flag in SOURCES:
+        for sensor_label, sensors, label, flag in SOURCES:
             cmd = [args.sar, "compare", "--scenario", scenario, "--seeds", f"0..{args.seeds}",
-                   "--noise", "--field-noise", flag, "--json"]
+                   "--noise", "--sensor-noise", sensors, "--field-noise", flag, "--json"]
             c = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
             c = c["comparison"]
             u, s = c["uav_ugv"], c["slam_ugv"]
-            print(f"| {scenario} | {label} | {u['successes']}/{u['n']} | {mean(u['mission_time_s'])} | "
+            print(f"| {scenario} | {sensor_label} | {label} | {u['successes']}/{u['n']} | {mean(u['mission_time_s'])} | "
                   f"{std(u['mission_time_s'])} | {s['successes']}/{s['n']} | {rmst(u)} | {rmst(s)} | "
                   f"{ratio(c)} |", flush=True)
     return 0
