@@ -43,8 +43,9 @@ struct ExplorerUgv {
     /// Its teammates' messages.
     peer: RadioLink,
     /// The true pose of its last look: an unmoved robot's camera shows the same (the
-    /// scene is static and this team tags no one), so it does not look again — unless
-    /// its images are noisy.
+    /// scene is static and this team tags no one), so it does not look again. With camera
+    /// noise on its images differ, but only in noise: the controller looks on moving, and
+    /// never fuses one view's geometry twice as if it were two observations.
     looked_from: Option<GroundPose>,
     /// Camera pixel noise (`field_noise.camera`).
     noise: Option<PixelNoise>,
@@ -134,10 +135,7 @@ impl ExplorerTeam {
                 );
             }
             let g = &mut self.ugvs[i];
-            // A noise-free image from the same pose is the same image; a noisy one is new.
-            if step.is_multiple_of(self.look_steps)
-                && (g.looked_from != Some(*pose) || g.noise.is_some())
-            {
+            if step.is_multiple_of(self.look_steps) && g.looked_from != Some(*pose) {
                 g.looked_from = Some(*pose);
                 g.view.set_noise(g.noise.map(|n| n.frame(step)));
                 let cam = g.camera.pose(pose.position, pose.heading);
