@@ -3,7 +3,7 @@
 //
 // - The service's `verdict` (one sentence, or null) as `[data-verdict]`, and each of its
 //   `warnings` (`{code, message}`) as `[data-warning=CODE]`; `paired` (when present) as a
-//   short list. These fields come from the service; when it does not send them, nothing
+//   small labelled table (`[data-paired]`, a `[data-row]` per figure). These fields come from the service; when it does not send them, nothing
 //   claims to be the service's.
 // - The dashboard's own reading of the RMST ratio from the existing fields, honest about
 //   bounds: a team with runs (`n` > 0) and no success never rescued everyone, so its
@@ -12,7 +12,7 @@
 //   labelled as one (`[data-bound=upper|lower|both]`). Intervals of zero width are named
 //   (`[data-note=no_variation]`).
 
-import { el, fmtN, fmtS } from './util.js';
+import { el, fmtN, fmtPct, fmtS } from './util.js';
 
 /**
  * Which RMSTs of a group are bounds: `{uav, slam}` each true when that side has runs and
@@ -88,17 +88,27 @@ export function verdictBlock(g, opts = {}) {
   return box.childElementCount ? box : null;
 }
 
-/** The service's paired statistics, as a short list of its plain values. */
+/**
+ * The service's paired statistics (`Paired` in openapi.yaml) as a small labelled table:
+ * pairs and layouts, who rescued everyone first, the mean restricted times, their
+ * difference and ratio with the layout-bootstrap intervals, and the per-layout ratios.
+ * Each row is `[data-row=NAME]` with its number in `data-value`; rows whose fields the
+ * service did not send are left out.
+ */
 function pairedList(p) {
-  const f = (x) => (Number.isInteger(x) ? String(x) : Number.isFinite(x) ? fmtN(x) : String(x));
-  // `difference_s` reads "difference: −80.50 s".
-  const name = (k) => k.replace(/_s$/, '').replace(/_/g, ' ');
-  const unit = (k) => (/_s$/.test(k) ? ' s' : '');
-  // One level of nesting is flattened (`difference: {mean, ci95}` → `difference mean`, …).
-  const flat = Object.entries(p).flatMap(([k, v]) =>
-    v && typeof v === 'object' && !Array.isArray(v) ? Object.entries(v).map(([k2, v2]) => [`${k}_${k2}`.replace(/_s_/, '_').concat(/_s$/.test(k) && !/_s$/.test(k2) ? '_s' : ''), v2]) : [[k, v]]);
-  const items = flat
-    .filter(([, v]) => v !== null && (typeof v !== 'object' || Array.isArray(v)))
-    .map(([k, v]) => el('li', {}, `${name(k)}: ${Array.isArray(v) ? `[${v.map(f).join(', ')}]` : f(v)}${unit(k)}`));
-  return el('div', { class: 'paired small', 'data-paired': '' }, el('strong', {}, 'Paired on seeds: '), el('ul', {}, items));
+  const num = (x) => typeof x === 'number' && Number.isFinite(x);
+  const ci = (c, f) => (Array.isArray(c) && c.length === 2 && c.every(num) ? ` (95 % CI ${f(c[0])} to ${f(c[1])})` : '');
+  const rows = [];
+  const row = (name, label, value, text) => rows.push(el('tr', { 'data-row': name, 'data-value': num(value) ? value : '' }, el('th', {}, label), el('td', {}, text)));
+  if (num(p.pairs)) row('pairs', 'Pairs', p.pairs, `${p.pairs} pair${p.pairs === 1 ? '' : 's'} (same layout and seed)${num(p.layouts) ? ` on ${p.layouts} layout${p.layouts === 1 ? '' : 's'}` : ''}`);
+  if (num(p.drone_win_rate)) {
+    const counts = [num(p.drone_first) && `drone team ${p.drone_first}`, num(p.ground_first) && `ground team ${p.ground_first}`, num(p.ties) && `ties ${p.ties}`].filter(Boolean).join(', ');
+    row('first', 'Rescued everyone first', p.drone_win_rate, `the drone team in ${fmtPct(p.drone_win_rate)} of pairs${ci(p.drone_win_rate_ci95, fmtPct)}${counts ? `: ${counts}` : ''}`);
+  }
+  if (num(p.drone_mean_s) && num(p.ground_mean_s)) row('means', `Mean time to full rescue${num(p.tau_s) ? ` (restricted to ${fmtN(p.tau_s, 0)} s)` : ''}`, p.drone_mean_s - p.ground_mean_s, `drone team ${fmtS(p.drone_mean_s)}, ground team ${p.ground_never_done ? '≥ ' : ''}${fmtS(p.ground_mean_s)}`);
+  if (num(p.difference_s)) row('difference', 'Difference, drone − ground', p.difference_s, `${p.difference_s > 0 ? '+' : ''}${fmtS(p.difference_s)}${ci(p.difference_ci95, fmtS)}${p.difference_s < 0 ? ': the drone team sooner' : p.difference_s > 0 ? ': the ground team sooner' : ''}`);
+  if (num(p.ratio)) row('ratio', 'Ratio, drone ÷ ground', p.ratio, `${p.ground_never_done ? 'at most ' : ''}${fmtN(p.ratio)}${ci(p.ratio_ci95, fmtN)}${p.ground_never_done ? ' — a bound: the ground team never rescued everyone' : ''}`);
+  const q = p.layout_ratios;
+  if (q && num(q.median)) row('layout_ratios', 'Per-layout ratios', q.median, `median ${fmtN(q.median)}, quartiles ${fmtN(q.q1)} to ${fmtN(q.q3)}`);
+  return el('div', { class: 'paired small', 'data-paired': '' }, el('strong', {}, 'Paired runs'), el('table', { class: 'paired-table' }, el('tbody', {}, rows)));
 }

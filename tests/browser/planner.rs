@@ -903,6 +903,29 @@ async fn a_batch_on_layouts_is_launched_and_leads_with_its_verdict() -> anyhow::
         .map(|w| w["code"].as_str().unwrap())
         .collect();
     assert_eq!(shown, json!([verdict, true, true, want]));
+    // The paired figures are the service's, each in its labelled row.
+    let rows = b
+        .js("return [...document.querySelectorAll('.cmp-group [data-paired] [data-row]')].map(r => [r.dataset.row, r.dataset.value, r.textContent]);")
+        .await?;
+    let rows = rows.as_array().expect("paired rows");
+    let row = |name: &str| rows.iter().find(|r| r[0] == name).cloned();
+    let paired = &group["paired"];
+    for (name, field) in [
+        ("pairs", "pairs"),
+        ("first", "drone_win_rate"),
+        ("difference", "difference_s"),
+        ("ratio", "ratio"),
+    ] {
+        let Some(want) = paired[field].as_f64() else {
+            assert!(row(name).is_none(), "{name}: no value, no row");
+            continue;
+        };
+        let r = row(name).unwrap_or_else(|| panic!("a {name} row in {rows:?}"));
+        let got: f64 = r[1].as_str().unwrap().parse().unwrap();
+        assert!((got - want).abs() < 1e-9, "{name}: {got} vs {want}");
+    }
+    let pairs_text = row("pairs").unwrap()[2].as_str().unwrap().to_owned();
+    assert!(pairs_text.contains("on 2 layouts"), "{pairs_text}");
     shot(&b, "compare-layouts").await?;
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;
