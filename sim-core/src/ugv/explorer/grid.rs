@@ -25,6 +25,10 @@ pub const L_OCCUPIED: f32 = 0.5;
 /// IR raw value above which a cone has hit something (the reactive check's threshold).
 pub const IR_HIT_RAW: f64 = 1.0;
 
+/// Samples of a beam gathered before their cells are updated (a beam of the default
+/// 2 m range has 58).
+const BEAM_CHUNK: usize = 128;
+
 /// The explorer's occupancy grid, inflation and seen layer.
 #[derive(Debug, Clone)]
 pub struct ExplorerMap {
@@ -52,6 +56,13 @@ pub struct ExplorerMap {
     pub(super) dead: Vec<bool>,
     /// Occupancy changed since [`ExplorerMap::take_changed`].
     changed: bool,
+    /// A beam's cells in order, each once, with the distance of its first sample along
+    /// the beam (a reused buffer: [`ExplorerMap::beam_seen`] fills it in chunks).
+    beam_cells: Vec<(u32, f64)>,
+    /// The distances of a beam's samples, 0, 0.7 cell, ... as the sum of steps, one
+    /// after the other, gives them (the same for every beam), out to twice the grid's
+    /// side.
+    beam_ts: Vec<f64>,
 }
 
 impl ExplorerMap {
@@ -79,7 +90,16 @@ impl ExplorerMap {
             seen: vec![false; n * n],
             dead: vec![false; n * n],
             changed: false,
+            // A chunk of samples; a longer beam is done in several.
+            beam_cells: vec![(0, 0.0); BEAM_CHUNK],
+            beam_ts: Vec::new(),
         };
+        let (step, limit) = (cell * 0.7, 2.0 * n as f64 * cell);
+        let mut t = 0.0;
+        while t < limit {
+            m.beam_ts.push(t);
+            t += step;
+        }
         for c in 0..n * n {
             let p = m.centre(c);
             if p[0] > floor[1] || p[1] > floor[3] {
@@ -208,25 +228,93 @@ impl ExplorerMap {
     ) {
         let hit_cell = hit.and_then(|h| self.cell_of([o[0] + h * d[0], o[1] + h * d[1]]));
         let step = self.cell * 0.7;
-        let mut last = usize::MAX;
-        let mut t = 0.0;
         let end = free_to.max(seen.1);
-        while t < end {
-            if let Some(c) = self.cell_of([o[0] + t * d[0], o[1] + t * d[1]])
-                && c != last
-            {
+        // The samples at `beam_ts` (those below `end`), in chunks of two passes: first
+        // the cells the samples fall in, each once (without a branch on whether a sample
+        // entered a new cell, which no predictor guesses), then each cell's update in
+        // order, at its first sample's distance.
+        let mut cells = std::mem::take(&mut self.beam_cells);
+        let (n, ox, oy, inv) = (self.n, self.origin[0], self.origin[1], self.inv_cell);
+        let n_f = n as f64;
+        let m = self.beam_ts.partition_point(|&t| t < end);
+        // `cell_of` of the sample at `t`, spelled out (x < n: its floor is below n).
+        let at = |t: f64| {
+            let x = (o[0] + t * d[0] - ox) * inv;
+            let y = (o[1] + t * d[1] - oy) * inv;
+            (x, y, x >= 0.0 && y >= 0.0 && x < n_f && y < n_f)
+        };
+        // Each coordinate of the samples is monotonic in `t` (so is every rounded step of
+        // it), so the samples on the grid are one run of them: from the first, when it is
+        // on the grid (the origin is), to the first one off it after that.
+        let on = if m > 0 && at(0.0).2 {
+            self.beam_ts[..m].partition_point(|&t| at(t).2)
+        } else {
+            0
+        };
+        let mut last = usize::MAX;
+        let mut from = 0;
+        while from < on {
+            let to = (from + BEAM_CHUNK).min(on);
+            let mut k = 0;
+            for &t in &self.beam_ts[from..to] {
+                let (x, y, _) = at(t);
+                let c = x as u32 as usize * n + y as u32 as usize;
+                cells[k] = (c as u32, t);
+                k += usize::from(c != last);
                 last = c;
-                if t < free_to && Some(c) != hit_cell {
-                    self.update(c, L_FREE);
-                }
-                if t >= seen.0 && t < seen.1 && !self.outside[c] {
-                    self.seen[c] = true;
+            }
+            for &(c, tc) in &cells[..k] {
+                self.beam_cell(c as usize, tc, free_to, hit_cell, seen);
+            }
+            from = to;
+        }
+        if on == 0 && m > 0 {
+            // Off the grid at the start (a beam from outside it): a sample at a time.
+            for k in 0..m {
+                let t = self.beam_ts[k];
+                if let Some(c) = self.cell_of([o[0] + t * d[0], o[1] + t * d[1]])
+                    && c != last
+                {
+                    last = c;
+                    self.beam_cell(c, t, free_to, hit_cell, seen);
                 }
             }
-            t += step;
+        }
+        self.beam_cells = cells;
+        if m == self.beam_ts.len() {
+            // A beam longer than the table: on with the sum, a sample at a time.
+            let mut t = self.beam_ts[m - 1] + step;
+            while t < end {
+                if let Some(c) = self.cell_of([o[0] + t * d[0], o[1] + t * d[1]])
+                    && c != last
+                {
+                    last = c;
+                    self.beam_cell(c, t, free_to, hit_cell, seen);
+                }
+                t += step;
+            }
         }
         if let Some(c) = hit_cell {
             self.update(c, L_OCC);
+        }
+    }
+
+    /// A beam's cell `c`, first sampled `t` m along it: freed before `free_to` unless it
+    /// is the hit's, seen between `seen.0` and `seen.1` if on the floor.
+    #[inline]
+    fn beam_cell(
+        &mut self,
+        c: usize,
+        t: f64,
+        free_to: f64,
+        hit_cell: Option<usize>,
+        seen: (f64, f64),
+    ) {
+        if t < free_to && Some(c) != hit_cell {
+            self.update(c, L_FREE);
+        }
+        if t >= seen.0 && t < seen.1 && !self.outside[c] {
+            self.seen[c] = true;
         }
     }
 
