@@ -54,6 +54,8 @@ pub struct FrontView {
     /// Focal length, px.
     pub focal: f64,
     solids: Vec<usize>,
+    /// The solids a look's floor-range rays can meet (reused).
+    near: Vec<usize>,
 }
 
 impl Default for FrontView {
@@ -68,6 +70,7 @@ impl FrontView {
         Self {
             focal: (FRONT_WIDTH as f64 / 2.0) / (FRONT_HFOV / 2.0).tan(),
             solids: Vec::with_capacity(64),
+            near: Vec::with_capacity(64),
         }
     }
 
@@ -90,7 +93,7 @@ impl FrontView {
     /// Floor range of every column, m from the lens (at most `max_range`), for a camera
     /// whose lens is at `pose` with the robot's `heading`.
     pub fn floor_ranges(
-        &self,
+        &mut self,
         scene: &StaticScene,
         pose: &CameraPose,
         heading: f64,
@@ -98,11 +101,26 @@ impl FrontView {
         out: &mut [f64; VIEW_COLUMNS],
     ) {
         let o = Vector3::new(pose.origin.x, pose.origin.y, FLOOR_RAY_HEIGHT);
+        // Cull once per look the solids no column's ray can come near: a bounding sphere
+        // farther than the rays' reach, or wholly behind the lens (every column looks
+        // ahead, within the field of view), fails each ray's sphere test, so casting
+        // against the rest in the same order gives the same hits. A micrometre of margin
+        // covers rounding.
+        let ahead = Vector3::new(heading.cos(), heading.sin(), 0.0);
+        self.near.clear();
+        for (i, s) in scene.solids.iter().enumerate() {
+            let oc = s.center - o;
+            let reach = max_range + s.radius + 1e-6;
+            if oc.norm_squared() > reach * reach || oc.dot(&ahead) < -(s.radius + 1e-6) {
+                continue;
+            }
+            self.near.push(i);
+        }
         for (k, r) in out.iter_mut().enumerate() {
             let (s, c) = (heading + Self::column_bearing(k)).sin_cos();
             let d = Vector3::new(c, s, 0.0);
             *r = scene
-                .cast_solids(&o, &d, max_range)
+                .cast_solids_among(&self.near, &o, &d, max_range)
                 .map_or(max_range, |(t, _, _)| t);
         }
     }

@@ -80,6 +80,11 @@ pub struct Wavefront {
     pub claims: Vec<[f64; 2]>,
     /// That radius, m.
     pub claim_radius: f64,
+    /// The cells a complete search settled, in the order it settled them, while
+    /// `complete` names that search: the map's [`ExplorerMap::occupancy_version`] and the
+    /// start. `cost` and `parent` then hold its result.
+    order: Vec<u32>,
+    complete: Option<((usize, u64), usize)>,
     /// [`index_moves`] for a grid `moves_n` wide.
     moves: [(isize, isize, isize, u32); 8],
     moves_n: usize,
@@ -100,6 +105,8 @@ impl Wavefront {
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
             claim_radius: 0.0,
+            order: Vec::with_capacity(n * n),
+            complete: None,
             moves: index_moves(n as isize),
             moves_n: n,
         }
@@ -109,7 +116,13 @@ impl Wavefront {
     /// may be one), inflated cells cost [`BLOCKED_FACTOR`] times as much. Every cell's
     /// cost is final.
     pub fn run(&mut self, map: &ExplorerMap, start: usize) {
+        // The same occupancy from the same cell: the same costs and parents (the search
+        // reads nothing else), already there.
+        if self.complete == Some((map.occupancy_version(), start)) {
+            return;
+        }
         self.search(map, start, None);
+        self.complete = Some((map.occupancy_version(), start));
     }
 
     /// The search of [`Wavefront::run`]; with `frontier = Some((offset_m, min_cells))`
@@ -129,6 +142,8 @@ impl Wavefront {
             self.moves_n = n as usize;
             self.moves = index_moves(n as isize);
         }
+        self.complete = None;
+        self.order.clear();
         self.cost.fill(UNREACHED);
         for b in &mut self.buckets {
             b.clear();
@@ -167,42 +182,9 @@ impl Wavefront {
                 if self.cost[c] != d {
                     continue; // a stale entry
                 }
-                if let Some((offset, min, cap)) = frontier {
-                    let l = self.label[c] as usize;
-                    if l != 0 && !self.reached[l] {
-                        self.reached[l] = true;
-                        let size = self.sizes[l];
-                        let gain = f64::from(size.min(cap)) * map.cell;
-                        let u = gain / (f64::from(d) * per_cost + offset);
-                        let better = |b: &Option<(f64, FrontierChoice)>| {
-                            b.is_none_or(|(b, f)| u > b || (u == b && c < f.cell))
-                        };
-                        let p = map.centre(c);
-                        let claimed = self
-                            .claims
-                            .iter()
-                            .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < self.claim_radius);
-                        if size >= min && claimed && better(&any) {
-                            any = Some((
-                                u,
-                                FrontierChoice {
-                                    cell: c,
-                                    size,
-                                    look: look_heading(map, c),
-                                },
-                            ));
-                        }
-                        if size >= min && !claimed && better(&best) {
-                            best = Some((
-                                u,
-                                FrontierChoice {
-                                    cell: c,
-                                    size,
-                                    look: look_heading(map, c),
-                                },
-                            ));
-                        }
-                    }
+                match frontier {
+                    Some(f) => self.settle_frontier(map, c, d, f, &mut best, &mut any),
+                    None => self.order.push(c as u32),
                 }
                 // The map's edge ring is occupied for good, so a cell that was entered has
                 // all eight neighbours on the grid; only the start can be on the ring.
@@ -238,6 +220,93 @@ impl Wavefront {
             d += 1;
         }
         best.or(any).map(|(_, f)| f)
+    }
+
+    /// [`Wavefront::search`] with a frontier, over the order a complete search from the
+    /// same start over the same occupancy settled its cells in: the same cells at the
+    /// same costs in the same order, so the same choice (its stop tested at each new
+    /// cost instead of each cost: the bound only falls as the cost grows, and no cell
+    /// lies between).
+    fn replay(&mut self, map: &ExplorerMap, frontier: (f64, u32, u32)) -> Option<FrontierChoice> {
+        let (offset, min, cap) = frontier;
+        let max_size = self
+            .sizes
+            .iter()
+            .copied()
+            .filter(|&s| s >= min)
+            .max()
+            .unwrap_or(0)
+            .min(cap);
+        let mut best: Option<(f64, FrontierChoice)> = None;
+        let mut any: Option<(f64, FrontierChoice)> = None;
+        let per_cost = map.cell / f64::from(STRAIGHT);
+        let order = std::mem::take(&mut self.order);
+        let mut last_d = None;
+        for &c in &order {
+            let c = c as usize;
+            let d = self.cost[c];
+            if last_d != Some(d) {
+                last_d = Some(d);
+                if let Some((u, _)) = best
+                    && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
+                {
+                    break;
+                }
+            }
+            self.settle_frontier(map, c, d, frontier, &mut best, &mut any);
+        }
+        self.order = order;
+        best.or(any).map(|(_, f)| f)
+    }
+
+    /// A settled cell `c` at cost `d` of a search for a frontier: the first of its
+    /// cluster settled (its cheapest) is the cluster's candidate.
+    fn settle_frontier(
+        &mut self,
+        map: &ExplorerMap,
+        c: usize,
+        d: u32,
+        (offset, min, cap): (f64, u32, u32),
+        best: &mut Option<(f64, FrontierChoice)>,
+        any: &mut Option<(f64, FrontierChoice)>,
+    ) {
+        let l = self.label[c] as usize;
+        if l == 0 || self.reached[l] {
+            return;
+        }
+        self.reached[l] = true;
+        let size = self.sizes[l];
+        let per_cost = map.cell / f64::from(STRAIGHT);
+        let gain = f64::from(size.min(cap)) * map.cell;
+        let u = gain / (f64::from(d) * per_cost + offset);
+        let better = |b: &Option<(f64, FrontierChoice)>| {
+            b.is_none_or(|(b, f)| u > b || (u == b && c < f.cell))
+        };
+        let p = map.centre(c);
+        let claimed = self
+            .claims
+            .iter()
+            .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < self.claim_radius);
+        if size >= min && claimed && better(any) {
+            *any = Some((
+                u,
+                FrontierChoice {
+                    cell: c,
+                    size,
+                    look: look_heading(map, c),
+                },
+            ));
+        }
+        if size >= min && !claimed && better(best) {
+            *best = Some((
+                u,
+                FrontierChoice {
+                    cell: c,
+                    size,
+                    look: look_heading(map, c),
+                },
+            ));
+        }
     }
 
     /// Path cost of cell `c` in metres (∞ if unreachable).
@@ -353,7 +422,11 @@ impl Wavefront {
         if !self.sizes.iter().any(|&s| s >= min_cells) {
             return None;
         }
-        self.search(map, start, Some((offset_m, min_cells, cap)))
+        let frontier = (offset_m, min_cells, cap);
+        if self.complete == Some((map.occupancy_version(), start)) {
+            return self.replay(map, frontier);
+        }
+        self.search(map, start, Some(frontier))
     }
 }
 

@@ -56,6 +56,9 @@ pub struct ExplorerMap {
     pub(super) dead: Vec<bool>,
     /// Occupancy changed since [`ExplorerMap::take_changed`].
     changed: bool,
+    /// Counts occupancy changes (so inflation's too): a wavefront over the same version
+    /// from the same cell is the same.
+    version: u64,
     /// A beam's cells in order, each once, with the distance of its first sample along
     /// the beam (a reused buffer: [`ExplorerMap::beam_seen`] fills it in chunks).
     beam_cells: Vec<(u32, f64)>,
@@ -90,6 +93,7 @@ impl ExplorerMap {
             seen: vec![false; n * n],
             dead: vec![false; n * n],
             changed: false,
+            version: 0,
             // A chunk of samples; a longer beam is done in several.
             beam_cells: vec![(0, 0.0); BEAM_CHUNK],
             beam_ts: Vec::new(),
@@ -175,6 +179,12 @@ impl ExplorerMap {
         self.seen[c]
     }
 
+    /// The occupancy's identity: this map's buffer and its count of changes (a wavefront
+    /// over the same identity is the same).
+    pub fn occupancy_version(&self) -> (usize, u64) {
+        (self.occupied.as_ptr() as usize, self.version)
+    }
+
     /// Did the occupancy change since the last call?
     pub fn take_changed(&mut self) -> bool {
         std::mem::take(&mut self.changed)
@@ -186,6 +196,7 @@ impl ExplorerMap {
         }
         self.occupied[c] = occ;
         self.changed = true;
+        self.version += 1;
         let n = self.n as i32;
         let (i, j) = ((c / self.n) as i32, (c % self.n) as i32);
         for &(dx, dy) in &self.stencil {
