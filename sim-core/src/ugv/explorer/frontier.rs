@@ -73,6 +73,8 @@ pub struct Wavefront {
     /// Cells per cluster label, and whether the search has reached the cluster.
     sizes: Vec<u32>,
     reached: Vec<bool>,
+    /// Frontier flags per cell of the last [`Wavefront::best_frontier`] call.
+    is_frontier: Vec<bool>,
     /// Frontier cells of the last [`Wavefront::best_frontier`] call.
     pub frontier_cells: Vec<u32>,
     /// Teammates' exploration goals (teams of several), m, and the radius within which a
@@ -102,6 +104,7 @@ impl Wavefront {
             stack: Vec::with_capacity(n * n),
             sizes: Vec::with_capacity(n * n + 1),
             reached: Vec::with_capacity(n * n + 1),
+            is_frontier: vec![false; n * n],
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
             claim_radius: 0.0,
@@ -367,8 +370,10 @@ impl Wavefront {
         self.sizes.push(0); // label 0: no cluster
         self.reached.clear();
         self.reached.push(false);
-        for c in 0..n * n {
-            if map.is_frontier(c) {
+        self.is_frontier.resize(n * n, false);
+        map.frontier_mask(&mut self.is_frontier);
+        for (c, &f) in self.is_frontier.iter().enumerate() {
+            if f {
                 self.frontier_cells.push(c as u32);
             }
         }
@@ -392,7 +397,7 @@ impl Wavefront {
                         continue;
                     }
                     let k = (a as usize) * n + b as usize;
-                    if self.label[k] == 0 && map.is_frontier(k) {
+                    if self.label[k] == 0 && self.is_frontier[k] {
                         self.label[k] = l;
                         self.stack.push(k as u32);
                     }

@@ -423,6 +423,24 @@ impl ExplorerMap {
             || (j + 1 < n && unseen(c + 1))
     }
 
+    /// [`ExplorerMap::is_frontier`] of every cell, into `out` (`n × n`), row by row.
+    pub fn frontier_mask(&self, out: &mut [bool]) {
+        let n = self.n;
+        let unseen = |k: usize| !self.seen[k] && !self.occupied[k];
+        for i in 0..n {
+            for j in 0..n {
+                let c = i * n + j;
+                out[c] = self.seen[c]
+                    && !self.occupied[c]
+                    && !self.dead[c]
+                    && ((i > 0 && unseen(c - n))
+                        || (i + 1 < n && unseen(c + n))
+                        || (j > 0 && unseen(c - 1))
+                        || (j + 1 < n && unseen(c + 1)));
+            }
+        }
+    }
+
     /// Is any frontier cell within `radius` m of `p`?
     pub fn frontier_near(&self, p: [f64; 2], radius: f64) -> bool {
         let n = self.n as i64;
@@ -471,17 +489,27 @@ impl ExplorerMap {
                 self.origin[1],
                 self.origin[1] + side,
             ],
-            cells: (0..self.n * self.n)
-                .map(|c| {
-                    if self.outside[c] {
-                        1.0
-                    } else if self.logodds[c] == 0.0 {
-                        -1.0
-                    } else {
-                        1.0 / (1.0 + (-self.logodds[c]).exp())
-                    }
-                })
-                .collect(),
+            cells: {
+                // Runs of cells share a log-odds (most of the free floor sits at the
+                // clamp): the last one's probability is reused.
+                let mut memo = (f32::NAN, 0.0);
+                (0..self.n * self.n)
+                    .map(|c| {
+                        let l = self.logodds[c];
+                        if self.outside[c] {
+                            1.0
+                        } else if l == 0.0 {
+                            -1.0
+                        } else if l.to_bits() == memo.0.to_bits() {
+                            memo.1
+                        } else {
+                            let p = 1.0 / (1.0 + (-l).exp());
+                            memo = (l, p);
+                            p
+                        }
+                    })
+                    .collect()
+            },
             explorer: None,
         }
     }

@@ -733,11 +733,13 @@ impl ExplorerController {
     /// The belief as a snapshot (allocates; for frames and tests).
     pub fn snapshot(&self) -> ExplorerSnapshot {
         let n = self.map.size();
+        let mut frontier = vec![false; n * n];
+        self.map.frontier_mask(&mut frontier);
         ExplorerSnapshot {
             grid: self.map.to_frame(),
             seen: (0..n * n).map(|c| self.map.is_seen(c)).collect(),
             frontiers: (0..n * n)
-                .filter(|&c| self.map.is_frontier(c))
+                .filter(|&c| frontier[c])
                 .map(|c| self.map.centre(c))
                 .collect(),
             estimates: self
