@@ -247,7 +247,20 @@ impl ExplorerMap {
         let mut cells = std::mem::take(&mut self.beam_cells);
         let (n, ox, oy, inv) = (self.n, self.origin[0], self.origin[1], self.inv_cell);
         let n_f = n as f64;
-        let m = self.beam_ts.partition_point(|&t| t < end);
+        let ts = &self.beam_ts;
+        // The samples below `end`: the table's first at or past it (each t is within a
+        // rounding of k steps, so k = end / step is a step or so off at most).
+        let mut m = if end > 0.0 {
+            ((end / step) as usize).min(ts.len())
+        } else {
+            0
+        };
+        while m < ts.len() && ts[m] < end {
+            m += 1;
+        }
+        while m > 0 && ts[m - 1] >= end {
+            m -= 1;
+        }
         // `cell_of` of the sample at `t`, spelled out (x < n: its floor is below n).
         let at = |t: f64| {
             let x = (o[0] + t * d[0] - ox) * inv;
@@ -258,7 +271,31 @@ impl ExplorerMap {
         // it), so the samples on the grid are one run of them: from the first, when it is
         // on the grid (the origin is), to the first one off it after that.
         let on = if m > 0 && at(0.0).2 {
-            self.beam_ts[..m].partition_point(|&t| at(t).2)
+            // From where the beam's line leaves the grid's square, walked to the first
+            // sample off it.
+            let side = n_f * self.cell;
+            let exit = |p: f64, lo: f64, d: f64| {
+                if d > 0.0 {
+                    (lo + side - p) / d
+                } else if d < 0.0 {
+                    (lo - p) / d
+                } else {
+                    f64::INFINITY
+                }
+            };
+            let t_exit = exit(o[0], ox, d[0]).min(exit(o[1], oy, d[1]));
+            let mut k = if t_exit > 0.0 {
+                ((t_exit / step) as usize).clamp(1, m)
+            } else {
+                1
+            };
+            while k < m && at(ts[k]).2 {
+                k += 1;
+            }
+            while k > 1 && !at(ts[k - 1]).2 {
+                k -= 1;
+            }
+            k
         } else {
             0
         };
@@ -426,17 +463,30 @@ impl ExplorerMap {
     /// [`ExplorerMap::is_frontier`] of every cell, into `out` (`n × n`), row by row.
     pub fn frontier_mask(&self, out: &mut [bool]) {
         let n = self.n;
-        let unseen = |k: usize| !self.seen[k] && !self.occupied[k];
+        let (seen, occ, dead) = (
+            &self.seen[..n * n],
+            &self.occupied[..n * n],
+            &self.dead[..n * n],
+        );
+        let out = &mut out[..n * n];
         for i in 0..n {
-            for j in 0..n {
-                let c = i * n + j;
-                out[c] = self.seen[c]
-                    && !self.occupied[c]
-                    && !self.dead[c]
-                    && ((i > 0 && unseen(c - n))
-                        || (i + 1 < n && unseen(c + n))
-                        || (j > 0 && unseen(c - 1))
-                        || (j + 1 < n && unseen(c + 1)));
+            let row = i * n;
+            if i == 0 || i + 1 == n || n < 3 {
+                for j in 0..n {
+                    out[row + j] = self.is_frontier(row + j);
+                }
+                continue;
+            }
+            out[row] = self.is_frontier(row);
+            out[row + n - 1] = self.is_frontier(row + n - 1);
+            // Inside the edge ring every cell has its four neighbours: the same test
+            // without branches (`&`, `|` on booleans evaluate both sides).
+            for c in row + 1..row + n - 1 {
+                let unseen = |k: usize| !seen[k] & !occ[k];
+                out[c] = seen[c]
+                    & !occ[c]
+                    & !dead[c]
+                    & (unseen(c - n) | unseen(c + n) | unseen(c - 1) | unseen(c + 1));
             }
         }
     }

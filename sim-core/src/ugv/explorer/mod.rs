@@ -710,19 +710,26 @@ impl ExplorerController {
     /// The grid as a recorded frame, with the seen layer, frontiers and fused estimates
     /// beside it ([`GridFrame::explorer`]).
     pub fn grid_frame(&self) -> GridFrame {
-        let s = self.snapshot();
-        let mut grid = s.grid;
+        // What `snapshot` holds, built straight into the frame's layers.
+        let n = self.map.size();
+        let mut frontier = vec![false; n * n];
+        self.map.frontier_mask(&mut frontier);
+        let mut grid = self.map.to_frame();
         grid.explorer = Some(ExplorerLayers {
-            seen: s.seen.iter().map(|&b| u8::from(b)).collect(),
-            frontiers: s.frontiers,
-            estimates: s
+            seen: self.map.seen.iter().map(|&b| u8::from(b)).collect(),
+            frontiers: (0..n * n)
+                .filter(|&c| frontier[c])
+                .map(|c| self.map.centre(c))
+                .collect(),
+            estimates: self
+                .fusion
                 .estimates
                 .iter()
                 .map(|e| EstimateFrame {
                     position: e.position,
-                    sigma_m: e.sigma_m,
+                    sigma_m: e.sigma_max(),
                     sightings: e.sightings,
-                    confirmed: e.confirmed,
+                    confirmed: e.sightings >= self.opts.min_sightings,
                     visited: e.visited,
                 })
                 .collect(),
