@@ -116,12 +116,36 @@ impl FrontView {
             }
             self.near.push(i);
         }
-        for (k, r) in out.iter_mut().enumerate() {
+        // Four columns at a time (the IR cones' four-lane cast, bit for bit each ray's
+        // `cast_ray`): each ray's nearest hit so far, solid by solid in order, is
+        // `cast_solids`' answer; its range is where its last hit left the limit.
+        let mut dirs = [Vector3::zeros(); VIEW_COLUMNS];
+        for (k, d) in dirs.iter_mut().enumerate() {
             let (s, c) = (heading + Self::column_bearing(k)).sin_cos();
-            let d = Vector3::new(c, s, 0.0);
-            *r = scene
-                .cast_solids_among(&self.near, &o, &d, max_range)
-                .map_or(max_range, |(t, _, _)| t);
+            *d = Vector3::new(c, s, 0.0);
+        }
+        for k0 in (0..VIEW_COLUMNS).step_by(4) {
+            let lanes = (VIEW_COLUMNS - k0).min(4);
+            let quad: [Vector3<f64>; 4] = std::array::from_fn(|j| dirs[k0 + j.min(lanes - 1)]);
+            let mut limit = [max_range; 4];
+            for &i in &self.near {
+                let s = &scene.solids[i];
+                let live: [bool; 4] =
+                    std::array::from_fn(|j| j < lanes && s.sphere_hit(&o, &quad[j], limit[j]));
+                if !live.iter().any(|&l| l) {
+                    continue;
+                }
+                for (j, hit) in s
+                    .cast_rays_from(&o, &quad, live, limit)
+                    .into_iter()
+                    .enumerate()
+                {
+                    if let Some(t) = hit {
+                        limit[j] = t;
+                    }
+                }
+            }
+            out[k0..k0 + lanes].copy_from_slice(&limit[..lanes]);
         }
     }
 

@@ -311,28 +311,4 @@ impl StaticScene {
         }
         best
     }
-
-    /// [`StaticScene::cast_solids`] over the solids `among` (indices, ascending) alone:
-    /// the same answer when every other solid fails the ray's sphere test.
-    pub fn cast_solids_among(
-        &self,
-        among: &[usize],
-        o: &Vector3<f64>,
-        dir: &Vector3<f64>,
-        t_max: f64,
-    ) -> Option<(f64, usize, Vector3<f64>)> {
-        let mut best: Option<(f64, usize, Vector3<f64>)> = None;
-        let mut limit = t_max;
-        for &i in among {
-            let s = &self.solids[i];
-            if !s.sphere_hit(o, dir, limit) {
-                continue;
-            }
-            if let Some((t, n)) = s.cast_ray(o, dir, limit) {
-                limit = t;
-                best = Some((t, i, n));
-            }
-        }
-        best
-    }
 }
