@@ -56,6 +56,10 @@ pub struct FrontView {
     solids: Vec<usize>,
     /// The solids a look's floor-range rays can meet (reused).
     near: Vec<usize>,
+    /// The heading of the last [`FrontView::floor_ranges`] and its columns' directions
+    /// `[cos, sin]` of heading + bearing, for a map update at the same heading.
+    dirs_heading: f64,
+    dirs: [[f64; 2]; VIEW_COLUMNS],
 }
 
 impl Default for FrontView {
@@ -71,6 +75,8 @@ impl FrontView {
             focal: (FRONT_WIDTH as f64 / 2.0) / (FRONT_HFOV / 2.0).tan(),
             solids: Vec::with_capacity(64),
             near: Vec::with_capacity(64),
+            dirs_heading: f64::NAN,
+            dirs: [[0.0; 2]; VIEW_COLUMNS],
         }
     }
 
@@ -90,6 +96,12 @@ impl FrontView {
             .normalize()
     }
 
+    /// The heading of the last floor ranges and each column's `[cos, sin]` of heading plus
+    /// bearing there (NaN before any).
+    pub fn column_dirs(&self) -> (f64, &[[f64; 2]; VIEW_COLUMNS]) {
+        (self.dirs_heading, &self.dirs)
+    }
+
     /// Floor range of every column, m from the lens (at most `max_range`), for a camera
     /// whose lens is at `pose` with the robot's `heading`.
     pub fn floor_ranges(
@@ -106,7 +118,15 @@ impl FrontView {
         // ahead, within the field of view), fails each ray's sphere test, so casting
         // against the rest in the same order gives the same hits. A micrometre of margin
         // covers rounding.
-        let ahead = Vector3::new(heading.cos(), heading.sin(), 0.0);
+        for (k, d) in self.dirs.iter_mut().enumerate() {
+            let (s, c) = (heading + Self::column_bearing(k)).sin_cos();
+            *d = [c, s];
+        }
+        self.dirs_heading = heading;
+        // The middle column's direction: every column's is within half the field of view
+        // of it.
+        let [ax, ay] = self.dirs[VIEW_COLUMNS / 2];
+        let ahead = Vector3::new(ax, ay, 0.0);
         self.near.clear();
         for (i, s) in scene.solids.iter().enumerate() {
             let oc = s.center - o;
@@ -119,11 +139,7 @@ impl FrontView {
         // Four columns at a time (the IR cones' four-lane cast, bit for bit each ray's
         // `cast_ray`): each ray's nearest hit so far, solid by solid in order, is
         // `cast_solids`' answer; its range is where its last hit left the limit.
-        let mut dirs = [Vector3::zeros(); VIEW_COLUMNS];
-        for (k, d) in dirs.iter_mut().enumerate() {
-            let (s, c) = (heading + Self::column_bearing(k)).sin_cos();
-            *d = Vector3::new(c, s, 0.0);
-        }
+        let dirs = self.dirs.map(|[c, s]| Vector3::new(c, s, 0.0));
         for k0 in (0..VIEW_COLUMNS).step_by(4) {
             let lanes = (VIEW_COLUMNS - k0).min(4);
             let quad: [Vector3<f64>; 4] = std::array::from_fn(|j| dirs[k0 + j.min(lanes - 1)]);

@@ -141,7 +141,8 @@ impl ExplorerTeam {
                     self.min_blob_px,
                     &mut g.blobs,
                 );
-                g.ctl.look(s, &g.floor, &g.blobs);
+                g.ctl
+                    .look_with(s, &g.floor, &g.blobs, Some(g.view.column_dirs()));
             }
             let cmd = g.ctl.step(s);
             world.drive_ugv_of(i, cmd.left, cmd.right);

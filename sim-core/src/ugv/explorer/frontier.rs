@@ -30,19 +30,6 @@ const MOVES: [(i32, i32, u32); 8] = [
     (-1, -1, DIAGONAL),
 ];
 
-/// The eight moves as index offsets on an `n`-wide grid: (offset, the diagonal's two
-/// side cells' offsets or 0, cost).
-fn index_moves(n: isize) -> [(isize, isize, isize, u32); 8] {
-    MOVES.map(|(dx, dy, w)| {
-        let off = dx as isize * n + dy as isize;
-        if dx != 0 && dy != 0 {
-            (off, dx as isize * n, dy as isize, w)
-        } else {
-            (off, 0, 0, w)
-        }
-    })
-}
-
 /// Is cell `c` on the edge ring of an `n`-wide grid?
 #[inline]
 fn on_edge(c: usize, n: usize) -> bool {
@@ -87,9 +74,6 @@ pub struct Wavefront {
     /// start. `cost` and `parent` then hold its result.
     order: Vec<u32>,
     complete: Option<((usize, u64), usize)>,
-    /// [`index_moves`] for a grid `moves_n` wide.
-    moves: [(isize, isize, isize, u32); 8],
-    moves_n: usize,
 }
 
 impl Wavefront {
@@ -110,8 +94,6 @@ impl Wavefront {
             claim_radius: 0.0,
             order: Vec::with_capacity(n * n),
             complete: None,
-            moves: index_moves(n as isize),
-            moves_n: n,
         }
     }
 
@@ -141,10 +123,6 @@ impl Wavefront {
     ) -> Option<FrontierChoice> {
         let n = map.size() as i32;
         let (occupied, blocked) = (map.occupied_cells(), map.blocked_cells());
-        if self.moves_n != n as usize {
-            self.moves_n = n as usize;
-            self.moves = index_moves(n as isize);
-        }
         self.complete = None;
         self.order.clear();
         self.cost.fill(UNREACHED);
@@ -194,16 +172,27 @@ impl Wavefront {
                 if d == 0 && on_edge(c, n as usize) {
                     continue;
                 }
-                for (off, dc, dr, w) in self.moves {
-                    let k = (c as isize + off) as usize;
-                    if occupied[k] {
-                        continue;
-                    }
-                    // No corner cutting past an occupied cell.
-                    if dc != 0
-                        && (occupied[(c as isize + dc) as usize]
-                            || occupied[(c as isize + dr) as usize])
-                    {
+                // The eight moves in `MOVES` order, the four straight neighbours' occupancy
+                // read once: a diagonal move may not cut the corner past an occupied one.
+                let nu = n as usize;
+                let (east, west, north, south) = (
+                    occupied[c + nu],
+                    occupied[c - nu],
+                    occupied[c + 1],
+                    occupied[c - 1],
+                );
+                let moves = [
+                    (c + nu, STRAIGHT, !east),
+                    (c - nu, STRAIGHT, !west),
+                    (c + 1, STRAIGHT, !north),
+                    (c - 1, STRAIGHT, !south),
+                    (c + nu + 1, DIAGONAL, !occupied[c + nu + 1] & !east & !north),
+                    (c + nu - 1, DIAGONAL, !occupied[c + nu - 1] & !east & !south),
+                    (c - nu + 1, DIAGONAL, !occupied[c - nu + 1] & !west & !north),
+                    (c - nu - 1, DIAGONAL, !occupied[c - nu - 1] & !west & !south),
+                ];
+                for (k, w, free) in moves {
+                    if !free {
                         continue;
                     }
                     let w = if blocked[k] > 0 {

@@ -404,11 +404,37 @@ impl ExplorerMap {
         seen_range: f64,
         margin: f64,
     ) {
+        self.integrate_view_with(
+            lens, heading, ranges, max_range, seen_min, seen_range, margin, None,
+        );
+    }
+
+    /// [`ExplorerMap::integrate_view`], given the columns' `[cos, sin]` of heading plus
+    /// bearing computed at heading `trig.0` (the camera's, [`FrontView::column_dirs`]):
+    /// used when that is `heading` to the bit, the same numbers without the trigonometry.
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate_view_with(
+        &mut self,
+        lens: [f64; 2],
+        heading: f64,
+        ranges: &[f64; VIEW_COLUMNS],
+        max_range: f64,
+        seen_min: f64,
+        seen_range: f64,
+        margin: f64,
+        trig: Option<(f64, &[[f64; 2]; VIEW_COLUMNS])>,
+    ) {
+        let trig = trig.and_then(|(h, t)| (h.to_bits() == heading.to_bits()).then_some(t));
         let spacing = FRONT_HFOV / (VIEW_COLUMNS - 1) as f64;
         for (k, &r) in ranges.iter().enumerate() {
             let b = FrontView::column_bearing(k);
-            let (s, c) = (heading + b).sin_cos();
-            let d = [c, s];
+            let d = match trig {
+                Some(t) => t[k],
+                None => {
+                    let (s, c) = (heading + b).sin_cos();
+                    [c, s]
+                }
+            };
             let hit = (r < max_range - 1e-9).then_some(r + 0.5 * self.cell);
             let in_view = b.abs() <= FRONT_HFOV / 2.0 - margin;
             let end = r.min(seen_range);

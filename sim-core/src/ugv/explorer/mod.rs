@@ -315,10 +315,22 @@ impl ExplorerController {
     /// columns (m from the lens, [`ExplorerOptions::seen_range_m`] where the floor goes
     /// on) and its green blobs.
     pub fn look(&mut self, s: &UgvSensors, floor: &[f64; VIEW_COLUMNS], blobs: &[ImageBlob]) {
+        self.look_with(s, floor, blobs, None);
+    }
+
+    /// [`ExplorerController::look`], given the camera's column directions
+    /// ([`FrontView::column_dirs`]): reused when taken at the believed heading.
+    pub fn look_with(
+        &mut self,
+        s: &UgvSensors,
+        floor: &[f64; VIEW_COLUMNS],
+        blobs: &[ImageBlob],
+        trig: Option<(f64, &[[f64; 2]; VIEW_COLUMNS])>,
+    ) {
         self.looks += 1;
         let o = &self.opts;
         let lens = Self::lens(s.position, s.heading);
-        self.map.integrate_view(
+        self.map.integrate_view_with(
             lens,
             s.heading,
             floor,
@@ -326,6 +338,7 @@ impl ExplorerController {
             o.seen_min_m,
             o.seen_range_m,
             o.fov_margin_rad,
+            trig,
         );
         let (sh, ch) = s.heading.sin_cos();
         let to_world = |v: [f64; 2]| [ch * v[0] - sh * v[1], sh * v[0] + ch * v[1]];
