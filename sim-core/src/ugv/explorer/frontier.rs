@@ -74,6 +74,11 @@ pub struct Wavefront {
     /// start. `cost` and `parent` then hold its result.
     order: Vec<u32>,
     complete: Option<((usize, u64), usize)>,
+    /// Cells whose cost a targeted search ([`Wavefront::run_near`]) must settle, and how
+    /// many of them are not settled yet (0: an untargeted search).
+    target: Vec<bool>,
+    target_cells: Vec<u32>,
+    targets_left: usize,
 }
 
 impl Wavefront {
@@ -94,6 +99,9 @@ impl Wavefront {
             claim_radius: 0.0,
             order: Vec::with_capacity(n * n),
             complete: None,
+            target: vec![false; n * n],
+            target_cells: Vec::with_capacity(n * n),
+            targets_left: 0,
         }
     }
 
@@ -108,6 +116,46 @@ impl Wavefront {
         }
         self.search(map, start, None);
         self.complete = Some((map.occupancy_version(), start));
+    }
+
+    /// [`Wavefront::run`] for reading only the costs and paths of the cells within
+    /// `radius` m of each of `goals` ([`Wavefront::cheapest_near`]'s cells): the search
+    /// stops once every one of them is settled (their costs and parents are then final,
+    /// and so are those of the cells on their paths); with no such cell it does not
+    /// search at all. Other cells' costs are then not final.
+    pub fn run_near(
+        &mut self,
+        map: &ExplorerMap,
+        start: usize,
+        goals: impl Iterator<Item = [f64; 2]>,
+        radius: f64,
+    ) {
+        if self.complete == Some((map.occupancy_version(), start)) {
+            return;
+        }
+        self.target.resize(self.cost.len(), false);
+        self.target_cells.clear();
+        for p in goals {
+            near_cells(map, p, radius, |c| {
+                if !self.target[c] {
+                    self.target[c] = true;
+                    self.target_cells.push(c as u32);
+                }
+            });
+        }
+        if self.target_cells.is_empty() {
+            return;
+        }
+        self.targets_left = self.target_cells.len();
+        self.search(map, start, None);
+        if self.targets_left > 0 {
+            // Some never settled: the search went on to the end.
+            self.complete = Some((map.occupancy_version(), start));
+        }
+        self.targets_left = 0;
+        for &c in &self.target_cells {
+            self.target[c as usize] = false;
+        }
     }
 
     /// The search of [`Wavefront::run`]; with `frontier = Some((offset_m, min_cells))`
@@ -150,7 +198,7 @@ impl Wavefront {
         let mut best: Option<(f64, FrontierChoice)> = None;
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
-        while pending > 0 {
+        'search: while pending > 0 {
             if let (Some((offset, _, _)), Some((u, _))) = (frontier, best)
                 && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
             {
@@ -165,7 +213,15 @@ impl Wavefront {
                 }
                 match frontier {
                     Some(f) => self.settle_frontier(map, c, d, f, &mut best, &mut any),
-                    None => self.order.push(c as u32),
+                    None => {
+                        self.order.push(c as u32);
+                        if self.targets_left > 0 && self.target[c] {
+                            self.targets_left -= 1;
+                            if self.targets_left == 0 {
+                                break 'search;
+                            }
+                        }
+                    }
                 }
                 // The map's edge ring is occupied for good, so a cell that was entered has
                 // all eight neighbours on the grid; only the start can be on the ring.
@@ -421,6 +477,25 @@ impl Wavefront {
             return self.replay(map, frontier);
         }
         self.search(map, start, Some(frontier))
+    }
+}
+
+/// Each cell within `radius` m of `p` (centre to `p`), as [`Wavefront::cheapest_near`]
+/// scans them.
+fn near_cells(map: &ExplorerMap, p: [f64; 2], radius: f64, mut f: impl FnMut(usize)) {
+    let n = map.size() as i64;
+    let Some(c0) = map.cell_of(p) else { return };
+    let k = (radius / map.cell).ceil() as i64;
+    let (i0, j0) = ((c0 / map.n) as i64, (c0 % map.n) as i64);
+    for i in (i0 - k).max(0)..=(i0 + k).min(n - 1) {
+        for j in (j0 - k).max(0)..=(j0 + k).min(n - 1) {
+            let c = (i * n + j) as usize;
+            let q = map.centre(c);
+            if (q[0] - p[0]).hypot(q[1] - p[1]) > radius {
+                continue;
+            }
+            f(c);
+        }
     }
 }
 

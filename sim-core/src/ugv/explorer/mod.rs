@@ -548,11 +548,19 @@ impl ExplorerController {
 
     /// A believed, unvisited estimate on the floor, not given up.
     fn wanted(&self, e: &VictimEstimate) -> bool {
-        e.sightings >= self.opts.min_sightings
-            && !e.visited
-            && !e.failed
-            // Off the floor (a poor triangulation) it cannot be a victim to drive to.
-            && self.map.cell_of(e.position).is_some_and(|c| self.map.is_on_floor(c))
+        wanted(&self.opts, &self.map, e)
+    }
+
+    /// A wavefront from `start` for reading the costs near the wanted estimates.
+    fn run_for_victims(&mut self, start: usize) {
+        let (opts, map) = (&self.opts, &self.map);
+        let goals = self
+            .fusion
+            .estimates
+            .iter()
+            .filter(|e| wanted(opts, map, e))
+            .map(|e| e.position);
+        self.wave.run_near(map, start, goals, GOAL_RADIUS);
     }
 
     /// What the robot is after, for the stuck timer: a replan towards the same target
@@ -585,7 +593,8 @@ impl ExplorerController {
         };
         let immediate = self.opts.visit == ExplorerVisit::Immediate;
         if immediate && self.fusion.estimates.iter().any(|e| self.wanted(e)) {
-            self.wave.run(&self.map, start);
+            // Only the costs near the wanted estimates are read.
+            self.run_for_victims(start);
             if let Some((k, cell)) = self.nearest_victim() {
                 self.set_rescue(k, cell);
                 return;
@@ -609,7 +618,8 @@ impl ExplorerController {
             };
             return;
         }
-        self.wave.run(&self.map, start);
+        // Only the costs near the wanted estimates are read (by either rule).
+        self.run_for_victims(start);
         self.search_done = true;
         let next = if immediate {
             self.nearest_victim()
@@ -776,6 +786,15 @@ impl ExplorerController {
                 .collect(),
         }
     }
+}
+
+/// A believed, unvisited estimate on the floor, not given up.
+fn wanted(opts: &ExplorerOptions, map: &ExplorerMap, e: &VictimEstimate) -> bool {
+    e.sightings >= opts.min_sightings
+        && !e.visited
+        && !e.failed
+        // Off the floor (a poor triangulation) it cannot be a victim to drive to.
+        && map.cell_of(e.position).is_some_and(|c| map.is_on_floor(c))
 }
 
 /// 2-opt on an open path from `from` through `tour` (reversing segments while that
