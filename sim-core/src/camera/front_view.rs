@@ -55,6 +55,12 @@ pub struct FrontView {
     pub focal: f64,
     solids: Vec<usize>,
     noise: Option<FrameNoise>,
+    /// The solids a look's floor-range rays can meet (reused).
+    near: Vec<usize>,
+    /// The heading of the last [`FrontView::floor_ranges`] and its columns' directions
+    /// `[cos, sin]` of heading + bearing, for a map update at the same heading.
+    dirs_heading: f64,
+    dirs: [[f64; 2]; VIEW_COLUMNS],
 }
 
 impl Default for FrontView {
@@ -70,6 +76,9 @@ impl FrontView {
             focal: (FRONT_WIDTH as f64 / 2.0) / (FRONT_HFOV / 2.0).tan(),
             solids: Vec::with_capacity(64),
             noise: None,
+            near: Vec::with_capacity(64),
+            dirs_heading: f64::NAN,
+            dirs: [[0.0; 2]; VIEW_COLUMNS],
         }
     }
 
@@ -94,10 +103,16 @@ impl FrontView {
             .normalize()
     }
 
+    /// The heading of the last floor ranges and each column's `[cos, sin]` of heading plus
+    /// bearing there (NaN before any).
+    pub fn column_dirs(&self) -> (f64, &[[f64; 2]; VIEW_COLUMNS]) {
+        (self.dirs_heading, &self.dirs)
+    }
+
     /// Floor range of every column, m from the lens (at most `max_range`), for a camera
     /// whose lens is at `pose` with the robot's `heading`.
     pub fn floor_ranges(
-        &self,
+        &mut self,
         scene: &StaticScene,
         pose: &CameraPose,
         heading: f64,
@@ -105,12 +120,55 @@ impl FrontView {
         out: &mut [f64; VIEW_COLUMNS],
     ) {
         let o = Vector3::new(pose.origin.x, pose.origin.y, FLOOR_RAY_HEIGHT);
-        for (k, r) in out.iter_mut().enumerate() {
+        // Cull once per look the solids no column's ray can come near: a bounding sphere
+        // farther than the rays' reach, or wholly behind the lens (every column looks
+        // ahead, within the field of view), fails each ray's sphere test, so casting
+        // against the rest in the same order gives the same hits. A micrometre of margin
+        // covers rounding.
+        for (k, d) in self.dirs.iter_mut().enumerate() {
             let (s, c) = (heading + Self::column_bearing(k)).sin_cos();
-            let d = Vector3::new(c, s, 0.0);
-            *r = scene
-                .cast_solids(&o, &d, max_range)
-                .map_or(max_range, |(t, _, _)| t);
+            *d = [c, s];
+        }
+        self.dirs_heading = heading;
+        // The middle column's direction: every column's is within half the field of view
+        // of it.
+        let [ax, ay] = self.dirs[VIEW_COLUMNS / 2];
+        let ahead = Vector3::new(ax, ay, 0.0);
+        self.near.clear();
+        for (i, s) in scene.solids.iter().enumerate() {
+            let oc = s.center - o;
+            let reach = max_range + s.radius + 1e-6;
+            if oc.norm_squared() > reach * reach || oc.dot(&ahead) < -(s.radius + 1e-6) {
+                continue;
+            }
+            self.near.push(i);
+        }
+        // Four columns at a time (the IR cones' four-lane cast, bit for bit each ray's
+        // `cast_ray`): each ray's nearest hit so far, solid by solid in order, is
+        // `cast_solids`' answer; its range is where its last hit left the limit.
+        let dirs = self.dirs.map(|[c, s]| Vector3::new(c, s, 0.0));
+        for k0 in (0..VIEW_COLUMNS).step_by(4) {
+            let lanes = (VIEW_COLUMNS - k0).min(4);
+            let quad: [Vector3<f64>; 4] = std::array::from_fn(|j| dirs[k0 + j.min(lanes - 1)]);
+            let mut limit = [max_range; 4];
+            for &i in &self.near {
+                let s = &scene.solids[i];
+                let live: [bool; 4] =
+                    std::array::from_fn(|j| j < lanes && s.sphere_hit(&o, &quad[j], limit[j]));
+                if !live.iter().any(|&l| l) {
+                    continue;
+                }
+                for (j, hit) in s
+                    .cast_rays_from(&o, &quad, live, limit)
+                    .into_iter()
+                    .enumerate()
+                {
+                    if let Some(t) = hit {
+                        limit[j] = t;
+                    }
+                }
+            }
+            out[k0..k0 + lanes].copy_from_slice(&limit[..lanes]);
         }
     }
 

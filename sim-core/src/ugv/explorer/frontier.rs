@@ -30,19 +30,6 @@ const MOVES: [(i32, i32, u32); 8] = [
     (-1, -1, DIAGONAL),
 ];
 
-/// The eight moves as index offsets on an `n`-wide grid: (offset, the diagonal's two
-/// side cells' offsets or 0, cost).
-fn index_moves(n: isize) -> [(isize, isize, isize, u32); 8] {
-    MOVES.map(|(dx, dy, w)| {
-        let off = dx as isize * n + dy as isize;
-        if dx != 0 && dy != 0 {
-            (off, dx as isize * n, dy as isize, w)
-        } else {
-            (off, 0, 0, w)
-        }
-    })
-}
-
 /// Is cell `c` on the edge ring of an `n`-wide grid?
 #[inline]
 fn on_edge(c: usize, n: usize) -> bool {
@@ -73,6 +60,8 @@ pub struct Wavefront {
     /// Cells per cluster label, and whether the search has reached the cluster.
     sizes: Vec<u32>,
     reached: Vec<bool>,
+    /// Frontier flags per cell of the last [`Wavefront::best_frontier`] call.
+    is_frontier: Vec<bool>,
     /// Frontier cells of the last [`Wavefront::best_frontier`] call.
     pub frontier_cells: Vec<u32>,
     /// Teammates' exploration goals (teams of several), m, and the radius within which a
@@ -80,9 +69,16 @@ pub struct Wavefront {
     pub claims: Vec<[f64; 2]>,
     /// That radius, m.
     pub claim_radius: f64,
-    /// [`index_moves`] for a grid `moves_n` wide.
-    moves: [(isize, isize, isize, u32); 8],
-    moves_n: usize,
+    /// The cells a complete search settled, in the order it settled them, while
+    /// `complete` names that search: the map's [`ExplorerMap::occupancy_version`] and the
+    /// start. `cost` and `parent` then hold its result.
+    order: Vec<u32>,
+    complete: Option<((usize, u64), usize)>,
+    /// Cells whose cost a targeted search ([`Wavefront::run_near`]) must settle, and how
+    /// many of them are not settled yet (0: an untargeted search).
+    target: Vec<bool>,
+    target_cells: Vec<u32>,
+    targets_left: usize,
 }
 
 impl Wavefront {
@@ -97,11 +93,15 @@ impl Wavefront {
             stack: Vec::with_capacity(n * n),
             sizes: Vec::with_capacity(n * n + 1),
             reached: Vec::with_capacity(n * n + 1),
+            is_frontier: vec![false; n * n],
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
             claim_radius: 0.0,
-            moves: index_moves(n as isize),
-            moves_n: n,
+            order: Vec::with_capacity(n * n),
+            complete: None,
+            target: vec![false; n * n],
+            target_cells: Vec::with_capacity(n * n),
+            targets_left: 0,
         }
     }
 
@@ -109,7 +109,53 @@ impl Wavefront {
     /// may be one), inflated cells cost [`BLOCKED_FACTOR`] times as much. Every cell's
     /// cost is final.
     pub fn run(&mut self, map: &ExplorerMap, start: usize) {
+        // The same occupancy from the same cell: the same costs and parents (the search
+        // reads nothing else), already there.
+        if self.complete == Some((map.occupancy_version(), start)) {
+            return;
+        }
         self.search(map, start, None);
+        self.complete = Some((map.occupancy_version(), start));
+    }
+
+    /// [`Wavefront::run`] for reading only the costs and paths of the cells within
+    /// `radius` m of each of `goals` ([`Wavefront::cheapest_near`]'s cells): the search
+    /// stops once every one of them is settled (their costs and parents are then final,
+    /// and so are those of the cells on their paths); with no such cell it does not
+    /// search at all. Other cells' costs are then not final.
+    pub fn run_near(
+        &mut self,
+        map: &ExplorerMap,
+        start: usize,
+        goals: impl Iterator<Item = [f64; 2]>,
+        radius: f64,
+    ) {
+        if self.complete == Some((map.occupancy_version(), start)) {
+            return;
+        }
+        self.target.resize(self.cost.len(), false);
+        self.target_cells.clear();
+        for p in goals {
+            near_cells(map, p, radius, |c| {
+                if !self.target[c] {
+                    self.target[c] = true;
+                    self.target_cells.push(c as u32);
+                }
+            });
+        }
+        if self.target_cells.is_empty() {
+            return;
+        }
+        self.targets_left = self.target_cells.len();
+        self.search(map, start, None);
+        if self.targets_left > 0 {
+            // Some never settled: the search went on to the end.
+            self.complete = Some((map.occupancy_version(), start));
+        }
+        self.targets_left = 0;
+        for &c in &self.target_cells {
+            self.target[c as usize] = false;
+        }
     }
 
     /// The search of [`Wavefront::run`]; with `frontier = Some((offset_m, min_cells))`
@@ -125,10 +171,8 @@ impl Wavefront {
     ) -> Option<FrontierChoice> {
         let n = map.size() as i32;
         let (occupied, blocked) = (map.occupied_cells(), map.blocked_cells());
-        if self.moves_n != n as usize {
-            self.moves_n = n as usize;
-            self.moves = index_moves(n as isize);
-        }
+        self.complete = None;
+        self.order.clear();
         self.cost.fill(UNREACHED);
         for b in &mut self.buckets {
             b.clear();
@@ -154,7 +198,7 @@ impl Wavefront {
         let mut best: Option<(f64, FrontierChoice)> = None;
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
-        while pending > 0 {
+        'search: while pending > 0 {
             if let (Some((offset, _, _)), Some((u, _))) = (frontier, best)
                 && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
             {
@@ -167,40 +211,15 @@ impl Wavefront {
                 if self.cost[c] != d {
                     continue; // a stale entry
                 }
-                if let Some((offset, min, cap)) = frontier {
-                    let l = self.label[c] as usize;
-                    if l != 0 && !self.reached[l] {
-                        self.reached[l] = true;
-                        let size = self.sizes[l];
-                        let gain = f64::from(size.min(cap)) * map.cell;
-                        let u = gain / (f64::from(d) * per_cost + offset);
-                        let better = |b: &Option<(f64, FrontierChoice)>| {
-                            b.is_none_or(|(b, f)| u > b || (u == b && c < f.cell))
-                        };
-                        let p = map.centre(c);
-                        let claimed = self
-                            .claims
-                            .iter()
-                            .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < self.claim_radius);
-                        if size >= min && claimed && better(&any) {
-                            any = Some((
-                                u,
-                                FrontierChoice {
-                                    cell: c,
-                                    size,
-                                    look: look_heading(map, c),
-                                },
-                            ));
-                        }
-                        if size >= min && !claimed && better(&best) {
-                            best = Some((
-                                u,
-                                FrontierChoice {
-                                    cell: c,
-                                    size,
-                                    look: look_heading(map, c),
-                                },
-                            ));
+                match frontier {
+                    Some(f) => self.settle_frontier(map, c, d, f, &mut best, &mut any),
+                    None => {
+                        self.order.push(c as u32);
+                        if self.targets_left > 0 && self.target[c] {
+                            self.targets_left -= 1;
+                            if self.targets_left == 0 {
+                                break 'search;
+                            }
                         }
                     }
                 }
@@ -209,16 +228,27 @@ impl Wavefront {
                 if d == 0 && on_edge(c, n as usize) {
                     continue;
                 }
-                for (off, dc, dr, w) in self.moves {
-                    let k = (c as isize + off) as usize;
-                    if occupied[k] {
-                        continue;
-                    }
-                    // No corner cutting past an occupied cell.
-                    if dc != 0
-                        && (occupied[(c as isize + dc) as usize]
-                            || occupied[(c as isize + dr) as usize])
-                    {
+                // The eight moves in `MOVES` order, the four straight neighbours' occupancy
+                // read once: a diagonal move may not cut the corner past an occupied one.
+                let nu = n as usize;
+                let (east, west, north, south) = (
+                    occupied[c + nu],
+                    occupied[c - nu],
+                    occupied[c + 1],
+                    occupied[c - 1],
+                );
+                let moves = [
+                    (c + nu, STRAIGHT, !east),
+                    (c - nu, STRAIGHT, !west),
+                    (c + 1, STRAIGHT, !north),
+                    (c - 1, STRAIGHT, !south),
+                    (c + nu + 1, DIAGONAL, !occupied[c + nu + 1] & !east & !north),
+                    (c + nu - 1, DIAGONAL, !occupied[c + nu - 1] & !east & !south),
+                    (c - nu + 1, DIAGONAL, !occupied[c - nu + 1] & !west & !north),
+                    (c - nu - 1, DIAGONAL, !occupied[c - nu - 1] & !west & !south),
+                ];
+                for (k, w, free) in moves {
+                    if !free {
                         continue;
                     }
                     let w = if blocked[k] > 0 {
@@ -238,6 +268,93 @@ impl Wavefront {
             d += 1;
         }
         best.or(any).map(|(_, f)| f)
+    }
+
+    /// [`Wavefront::search`] with a frontier, over the order a complete search from the
+    /// same start over the same occupancy settled its cells in: the same cells at the
+    /// same costs in the same order, so the same choice (its stop tested at each new
+    /// cost instead of each cost: the bound only falls as the cost grows, and no cell
+    /// lies between).
+    fn replay(&mut self, map: &ExplorerMap, frontier: (f64, u32, u32)) -> Option<FrontierChoice> {
+        let (offset, min, cap) = frontier;
+        let max_size = self
+            .sizes
+            .iter()
+            .copied()
+            .filter(|&s| s >= min)
+            .max()
+            .unwrap_or(0)
+            .min(cap);
+        let mut best: Option<(f64, FrontierChoice)> = None;
+        let mut any: Option<(f64, FrontierChoice)> = None;
+        let per_cost = map.cell / f64::from(STRAIGHT);
+        let order = std::mem::take(&mut self.order);
+        let mut last_d = None;
+        for &c in &order {
+            let c = c as usize;
+            let d = self.cost[c];
+            if last_d != Some(d) {
+                last_d = Some(d);
+                if let Some((u, _)) = best
+                    && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
+                {
+                    break;
+                }
+            }
+            self.settle_frontier(map, c, d, frontier, &mut best, &mut any);
+        }
+        self.order = order;
+        best.or(any).map(|(_, f)| f)
+    }
+
+    /// A settled cell `c` at cost `d` of a search for a frontier: the first of its
+    /// cluster settled (its cheapest) is the cluster's candidate.
+    fn settle_frontier(
+        &mut self,
+        map: &ExplorerMap,
+        c: usize,
+        d: u32,
+        (offset, min, cap): (f64, u32, u32),
+        best: &mut Option<(f64, FrontierChoice)>,
+        any: &mut Option<(f64, FrontierChoice)>,
+    ) {
+        let l = self.label[c] as usize;
+        if l == 0 || self.reached[l] {
+            return;
+        }
+        self.reached[l] = true;
+        let size = self.sizes[l];
+        let per_cost = map.cell / f64::from(STRAIGHT);
+        let gain = f64::from(size.min(cap)) * map.cell;
+        let u = gain / (f64::from(d) * per_cost + offset);
+        let better = |b: &Option<(f64, FrontierChoice)>| {
+            b.is_none_or(|(b, f)| u > b || (u == b && c < f.cell))
+        };
+        let p = map.centre(c);
+        let claimed = self
+            .claims
+            .iter()
+            .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < self.claim_radius);
+        if size >= min && claimed && better(any) {
+            *any = Some((
+                u,
+                FrontierChoice {
+                    cell: c,
+                    size,
+                    look: look_heading(map, c),
+                },
+            ));
+        }
+        if size >= min && !claimed && better(best) {
+            *best = Some((
+                u,
+                FrontierChoice {
+                    cell: c,
+                    size,
+                    look: look_heading(map, c),
+                },
+            ));
+        }
     }
 
     /// Path cost of cell `c` in metres (∞ if unreachable).
@@ -298,8 +415,10 @@ impl Wavefront {
         self.sizes.push(0); // label 0: no cluster
         self.reached.clear();
         self.reached.push(false);
-        for c in 0..n * n {
-            if map.is_frontier(c) {
+        self.is_frontier.resize(n * n, false);
+        map.frontier_mask(&mut self.is_frontier);
+        for (c, &f) in self.is_frontier.iter().enumerate() {
+            if f {
                 self.frontier_cells.push(c as u32);
             }
         }
@@ -323,7 +442,7 @@ impl Wavefront {
                         continue;
                     }
                     let k = (a as usize) * n + b as usize;
-                    if self.label[k] == 0 && map.is_frontier(k) {
+                    if self.label[k] == 0 && self.is_frontier[k] {
                         self.label[k] = l;
                         self.stack.push(k as u32);
                     }
@@ -353,7 +472,30 @@ impl Wavefront {
         if !self.sizes.iter().any(|&s| s >= min_cells) {
             return None;
         }
-        self.search(map, start, Some((offset_m, min_cells, cap)))
+        let frontier = (offset_m, min_cells, cap);
+        if self.complete == Some((map.occupancy_version(), start)) {
+            return self.replay(map, frontier);
+        }
+        self.search(map, start, Some(frontier))
+    }
+}
+
+/// Each cell within `radius` m of `p` (centre to `p`), as [`Wavefront::cheapest_near`]
+/// scans them.
+fn near_cells(map: &ExplorerMap, p: [f64; 2], radius: f64, mut f: impl FnMut(usize)) {
+    let n = map.size() as i64;
+    let Some(c0) = map.cell_of(p) else { return };
+    let k = (radius / map.cell).ceil() as i64;
+    let (i0, j0) = ((c0 / map.n) as i64, (c0 % map.n) as i64);
+    for i in (i0 - k).max(0)..=(i0 + k).min(n - 1) {
+        for j in (j0 - k).max(0)..=(j0 + k).min(n - 1) {
+            let c = (i * n + j) as usize;
+            let q = map.centre(c);
+            if (q[0] - p[0]).hypot(q[1] - p[1]) > radius {
+                continue;
+            }
+            f(c);
+        }
     }
 }
 

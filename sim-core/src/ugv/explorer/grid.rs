@@ -25,6 +25,10 @@ pub const L_OCCUPIED: f32 = 0.5;
 /// IR raw value above which a cone has hit something (the reactive check's threshold).
 pub const IR_HIT_RAW: f64 = 1.0;
 
+/// Samples of a beam gathered before their cells are updated (a beam of the default
+/// 2 m range has 58).
+const BEAM_CHUNK: usize = 128;
+
 /// The explorer's occupancy grid, inflation and seen layer.
 #[derive(Debug, Clone)]
 pub struct ExplorerMap {
@@ -52,6 +56,16 @@ pub struct ExplorerMap {
     pub(super) dead: Vec<bool>,
     /// Occupancy changed since [`ExplorerMap::take_changed`].
     changed: bool,
+    /// Counts occupancy changes (so inflation's too): a wavefront over the same version
+    /// from the same cell is the same.
+    version: u64,
+    /// A beam's cells in order, each once, with the distance of its first sample along
+    /// the beam (a reused buffer: [`ExplorerMap::beam_seen`] fills it in chunks).
+    beam_cells: Vec<(u32, f64)>,
+    /// The distances of a beam's samples, 0, 0.7 cell, ... as the sum of steps, one
+    /// after the other, gives them (the same for every beam), out to twice the grid's
+    /// side.
+    beam_ts: Vec<f64>,
 }
 
 impl ExplorerMap {
@@ -79,7 +93,17 @@ impl ExplorerMap {
             seen: vec![false; n * n],
             dead: vec![false; n * n],
             changed: false,
+            version: 0,
+            // A chunk of samples; a longer beam is done in several.
+            beam_cells: vec![(0, 0.0); BEAM_CHUNK],
+            beam_ts: Vec::new(),
         };
+        let (step, limit) = (cell * 0.7, 2.0 * n as f64 * cell);
+        let mut t = 0.0;
+        while t < limit {
+            m.beam_ts.push(t);
+            t += step;
+        }
         for c in 0..n * n {
             let p = m.centre(c);
             if p[0] > floor[1] || p[1] > floor[3] {
@@ -155,6 +179,12 @@ impl ExplorerMap {
         self.seen[c]
     }
 
+    /// The occupancy's identity: this map's buffer and its count of changes (a wavefront
+    /// over the same identity is the same).
+    pub fn occupancy_version(&self) -> (usize, u64) {
+        (self.occupied.as_ptr() as usize, self.version)
+    }
+
     /// Did the occupancy change since the last call?
     pub fn take_changed(&mut self) -> bool {
         std::mem::take(&mut self.changed)
@@ -166,6 +196,7 @@ impl ExplorerMap {
         }
         self.occupied[c] = occ;
         self.changed = true;
+        self.version += 1;
         let n = self.n as i32;
         let (i, j) = ((c / self.n) as i32, (c % self.n) as i32);
         for &(dx, dy) in &self.stencil {
@@ -208,25 +239,130 @@ impl ExplorerMap {
     ) {
         let hit_cell = hit.and_then(|h| self.cell_of([o[0] + h * d[0], o[1] + h * d[1]]));
         let step = self.cell * 0.7;
-        let mut last = usize::MAX;
-        let mut t = 0.0;
         let end = free_to.max(seen.1);
-        while t < end {
-            if let Some(c) = self.cell_of([o[0] + t * d[0], o[1] + t * d[1]])
-                && c != last
-            {
-                last = c;
-                if t < free_to && Some(c) != hit_cell {
-                    self.update(c, L_FREE);
+        // The samples at `beam_ts` (those below `end`), in chunks of two passes: first
+        // the cells the samples fall in, each once (without a branch on whether a sample
+        // entered a new cell, which no predictor guesses), then each cell's update in
+        // order, at its first sample's distance.
+        let mut cells = std::mem::take(&mut self.beam_cells);
+        let (n, ox, oy, inv) = (self.n, self.origin[0], self.origin[1], self.inv_cell);
+        let n_f = n as f64;
+        let ts = &self.beam_ts;
+        // The samples below `end`: the table's first at or past it (each t is within a
+        // rounding of k steps, so k = end / step is a step or so off at most).
+        let mut m = if end > 0.0 {
+            ((end / step) as usize).min(ts.len())
+        } else {
+            0
+        };
+        while m < ts.len() && ts[m] < end {
+            m += 1;
+        }
+        while m > 0 && ts[m - 1] >= end {
+            m -= 1;
+        }
+        // `cell_of` of the sample at `t`, spelled out (x < n: its floor is below n).
+        let at = |t: f64| {
+            let x = (o[0] + t * d[0] - ox) * inv;
+            let y = (o[1] + t * d[1] - oy) * inv;
+            (x, y, x >= 0.0 && y >= 0.0 && x < n_f && y < n_f)
+        };
+        // Each coordinate of the samples is monotonic in `t` (so is every rounded step of
+        // it), so the samples on the grid are one run of them: from the first, when it is
+        // on the grid (the origin is), to the first one off it after that.
+        let on = if m > 0 && at(0.0).2 {
+            // From where the beam's line leaves the grid's square, walked to the first
+            // sample off it.
+            let side = n_f * self.cell;
+            let exit = |p: f64, lo: f64, d: f64| {
+                if d > 0.0 {
+                    (lo + side - p) / d
+                } else if d < 0.0 {
+                    (lo - p) / d
+                } else {
+                    f64::INFINITY
                 }
-                if t >= seen.0 && t < seen.1 && !self.outside[c] {
-                    self.seen[c] = true;
+            };
+            let t_exit = exit(o[0], ox, d[0]).min(exit(o[1], oy, d[1]));
+            let mut k = if t_exit > 0.0 {
+                ((t_exit / step) as usize).clamp(1, m)
+            } else {
+                1
+            };
+            while k < m && at(ts[k]).2 {
+                k += 1;
+            }
+            while k > 1 && !at(ts[k - 1]).2 {
+                k -= 1;
+            }
+            k
+        } else {
+            0
+        };
+        let mut last = usize::MAX;
+        let mut from = 0;
+        while from < on {
+            let to = (from + BEAM_CHUNK).min(on);
+            let mut k = 0;
+            for &t in &self.beam_ts[from..to] {
+                let (x, y, _) = at(t);
+                let c = x as u32 as usize * n + y as u32 as usize;
+                cells[k] = (c as u32, t);
+                k += usize::from(c != last);
+                last = c;
+            }
+            for &(c, tc) in &cells[..k] {
+                self.beam_cell(c as usize, tc, free_to, hit_cell, seen);
+            }
+            from = to;
+        }
+        if on == 0 && m > 0 {
+            // Off the grid at the start (a beam from outside it): a sample at a time.
+            for k in 0..m {
+                let t = self.beam_ts[k];
+                if let Some(c) = self.cell_of([o[0] + t * d[0], o[1] + t * d[1]])
+                    && c != last
+                {
+                    last = c;
+                    self.beam_cell(c, t, free_to, hit_cell, seen);
                 }
             }
-            t += step;
+        }
+        self.beam_cells = cells;
+        if m == self.beam_ts.len() {
+            // A beam longer than the table: on with the sum, a sample at a time.
+            let mut t = self.beam_ts[m - 1] + step;
+            while t < end {
+                if let Some(c) = self.cell_of([o[0] + t * d[0], o[1] + t * d[1]])
+                    && c != last
+                {
+                    last = c;
+                    self.beam_cell(c, t, free_to, hit_cell, seen);
+                }
+                t += step;
+            }
         }
         if let Some(c) = hit_cell {
             self.update(c, L_OCC);
+        }
+    }
+
+    /// A beam's cell `c`, first sampled `t` m along it: freed before `free_to` unless it
+    /// is the hit's, seen between `seen.0` and `seen.1` if on the floor.
+    #[inline]
+    fn beam_cell(
+        &mut self,
+        c: usize,
+        t: f64,
+        free_to: f64,
+        hit_cell: Option<usize>,
+        seen: (f64, f64),
+    ) {
+        if t < free_to && Some(c) != hit_cell {
+            self.update(c, L_FREE);
+        }
+        if t >= seen.0 && t < seen.1 && !self.outside[c] {
+            self.seen[c] = true;
         }
     }
 
@@ -268,11 +404,37 @@ impl ExplorerMap {
         seen_range: f64,
         margin: f64,
     ) {
+        self.integrate_view_with(
+            lens, heading, ranges, max_range, seen_min, seen_range, margin, None,
+        );
+    }
+
+    /// [`ExplorerMap::integrate_view`], given the columns' `[cos, sin]` of heading plus
+    /// bearing computed at heading `trig.0` (the camera's, [`FrontView::column_dirs`]):
+    /// used when that is `heading` to the bit, the same numbers without the trigonometry.
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate_view_with(
+        &mut self,
+        lens: [f64; 2],
+        heading: f64,
+        ranges: &[f64; VIEW_COLUMNS],
+        max_range: f64,
+        seen_min: f64,
+        seen_range: f64,
+        margin: f64,
+        trig: Option<(f64, &[[f64; 2]; VIEW_COLUMNS])>,
+    ) {
+        let trig = trig.and_then(|(h, t)| (h.to_bits() == heading.to_bits()).then_some(t));
         let spacing = FRONT_HFOV / (VIEW_COLUMNS - 1) as f64;
         for (k, &r) in ranges.iter().enumerate() {
             let b = FrontView::column_bearing(k);
-            let (s, c) = (heading + b).sin_cos();
-            let d = [c, s];
+            let d = match trig {
+                Some(t) => t[k],
+                None => {
+                    let (s, c) = (heading + b).sin_cos();
+                    [c, s]
+                }
+            };
             let hit = (r < max_range - 1e-9).then_some(r + 0.5 * self.cell);
             let in_view = b.abs() <= FRONT_HFOV / 2.0 - margin;
             let end = r.min(seen_range);
@@ -324,6 +486,37 @@ impl ExplorerMap {
             || (j + 1 < n && unseen(c + 1))
     }
 
+    /// [`ExplorerMap::is_frontier`] of every cell, into `out` (`n × n`), row by row.
+    pub fn frontier_mask(&self, out: &mut [bool]) {
+        let n = self.n;
+        let (seen, occ, dead) = (
+            &self.seen[..n * n],
+            &self.occupied[..n * n],
+            &self.dead[..n * n],
+        );
+        let out = &mut out[..n * n];
+        for i in 0..n {
+            let row = i * n;
+            if i == 0 || i + 1 == n || n < 3 {
+                for j in 0..n {
+                    out[row + j] = self.is_frontier(row + j);
+                }
+                continue;
+            }
+            out[row] = self.is_frontier(row);
+            out[row + n - 1] = self.is_frontier(row + n - 1);
+            // Inside the edge ring every cell has its four neighbours: the same test
+            // without branches (`&`, `|` on booleans evaluate both sides).
+            for c in row + 1..row + n - 1 {
+                let unseen = |k: usize| !seen[k] & !occ[k];
+                out[c] = seen[c]
+                    & !occ[c]
+                    & !dead[c]
+                    & (unseen(c - n) | unseen(c + n) | unseen(c - 1) | unseen(c + 1));
+            }
+        }
+    }
+
     /// Is any frontier cell within `radius` m of `p`?
     pub fn frontier_near(&self, p: [f64; 2], radius: f64) -> bool {
         let n = self.n as i64;
@@ -372,17 +565,27 @@ impl ExplorerMap {
                 self.origin[1],
                 self.origin[1] + side,
             ],
-            cells: (0..self.n * self.n)
-                .map(|c| {
-                    if self.outside[c] {
-                        1.0
-                    } else if self.logodds[c] == 0.0 {
-                        -1.0
-                    } else {
-                        1.0 / (1.0 + (-self.logodds[c]).exp())
-                    }
-                })
-                .collect(),
+            cells: {
+                // Runs of cells share a log-odds (most of the free floor sits at the
+                // clamp): the last one's probability is reused.
+                let mut memo = (f32::NAN, 0.0);
+                (0..self.n * self.n)
+                    .map(|c| {
+                        let l = self.logodds[c];
+                        if self.outside[c] {
+                            1.0
+                        } else if l == 0.0 {
+                            -1.0
+                        } else if l.to_bits() == memo.0.to_bits() {
+                            memo.1
+                        } else {
+                            let p = 1.0 / (1.0 + (-l).exp());
+                            memo = (l, p);
+                            p
+                        }
+                    })
+                    .collect()
+            },
             explorer: None,
         }
     }

@@ -315,10 +315,22 @@ impl ExplorerController {
     /// columns (m from the lens, [`ExplorerOptions::seen_range_m`] where the floor goes
     /// on) and its green blobs.
     pub fn look(&mut self, s: &UgvSensors, floor: &[f64; VIEW_COLUMNS], blobs: &[ImageBlob]) {
+        self.look_with(s, floor, blobs, None);
+    }
+
+    /// [`ExplorerController::look`], given the camera's column directions
+    /// ([`FrontView::column_dirs`]): reused when taken at the believed heading.
+    pub fn look_with(
+        &mut self,
+        s: &UgvSensors,
+        floor: &[f64; VIEW_COLUMNS],
+        blobs: &[ImageBlob],
+        trig: Option<(f64, &[[f64; 2]; VIEW_COLUMNS])>,
+    ) {
         self.looks += 1;
         let o = &self.opts;
         let lens = Self::lens(s.position, s.heading);
-        self.map.integrate_view(
+        self.map.integrate_view_with(
             lens,
             s.heading,
             floor,
@@ -326,6 +338,7 @@ impl ExplorerController {
             o.seen_min_m,
             o.seen_range_m,
             o.fov_margin_rad,
+            trig,
         );
         let (sh, ch) = s.heading.sin_cos();
         let to_world = |v: [f64; 2]| [ch * v[0] - sh * v[1], sh * v[0] + ch * v[1]];
@@ -535,11 +548,19 @@ impl ExplorerController {
 
     /// A believed, unvisited estimate on the floor, not given up.
     fn wanted(&self, e: &VictimEstimate) -> bool {
-        e.sightings >= self.opts.min_sightings
-            && !e.visited
-            && !e.failed
-            // Off the floor (a poor triangulation) it cannot be a victim to drive to.
-            && self.map.cell_of(e.position).is_some_and(|c| self.map.is_on_floor(c))
+        wanted(&self.opts, &self.map, e)
+    }
+
+    /// A wavefront from `start` for reading the costs near the wanted estimates.
+    fn run_for_victims(&mut self, start: usize) {
+        let (opts, map) = (&self.opts, &self.map);
+        let goals = self
+            .fusion
+            .estimates
+            .iter()
+            .filter(|e| wanted(opts, map, e))
+            .map(|e| e.position);
+        self.wave.run_near(map, start, goals, GOAL_RADIUS);
     }
 
     /// What the robot is after, for the stuck timer: a replan towards the same target
@@ -572,7 +593,8 @@ impl ExplorerController {
         };
         let immediate = self.opts.visit == ExplorerVisit::Immediate;
         if immediate && self.fusion.estimates.iter().any(|e| self.wanted(e)) {
-            self.wave.run(&self.map, start);
+            // Only the costs near the wanted estimates are read.
+            self.run_for_victims(start);
             if let Some((k, cell)) = self.nearest_victim() {
                 self.set_rescue(k, cell);
                 return;
@@ -596,7 +618,8 @@ impl ExplorerController {
             };
             return;
         }
-        self.wave.run(&self.map, start);
+        // Only the costs near the wanted estimates are read (by either rule).
+        self.run_for_victims(start);
         self.search_done = true;
         let next = if immediate {
             self.nearest_victim()
@@ -710,19 +733,26 @@ impl ExplorerController {
     /// The grid as a recorded frame, with the seen layer, frontiers and fused estimates
     /// beside it ([`GridFrame::explorer`]).
     pub fn grid_frame(&self) -> GridFrame {
-        let s = self.snapshot();
-        let mut grid = s.grid;
+        // What `snapshot` holds, built straight into the frame's layers.
+        let n = self.map.size();
+        let mut frontier = vec![false; n * n];
+        self.map.frontier_mask(&mut frontier);
+        let mut grid = self.map.to_frame();
         grid.explorer = Some(ExplorerLayers {
-            seen: s.seen.iter().map(|&b| u8::from(b)).collect(),
-            frontiers: s.frontiers,
-            estimates: s
+            seen: self.map.seen.iter().map(|&b| u8::from(b)).collect(),
+            frontiers: (0..n * n)
+                .filter(|&c| frontier[c])
+                .map(|c| self.map.centre(c))
+                .collect(),
+            estimates: self
+                .fusion
                 .estimates
                 .iter()
                 .map(|e| EstimateFrame {
                     position: e.position,
-                    sigma_m: e.sigma_m,
+                    sigma_m: e.sigma_max(),
                     sightings: e.sightings,
-                    confirmed: e.confirmed,
+                    confirmed: e.sightings >= self.opts.min_sightings,
                     visited: e.visited,
                 })
                 .collect(),
@@ -733,11 +763,13 @@ impl ExplorerController {
     /// The belief as a snapshot (allocates; for frames and tests).
     pub fn snapshot(&self) -> ExplorerSnapshot {
         let n = self.map.size();
+        let mut frontier = vec![false; n * n];
+        self.map.frontier_mask(&mut frontier);
         ExplorerSnapshot {
             grid: self.map.to_frame(),
             seen: (0..n * n).map(|c| self.map.is_seen(c)).collect(),
             frontiers: (0..n * n)
-                .filter(|&c| self.map.is_frontier(c))
+                .filter(|&c| frontier[c])
                 .map(|c| self.map.centre(c))
                 .collect(),
             estimates: self
@@ -754,6 +786,15 @@ impl ExplorerController {
                 .collect(),
         }
     }
+}
+
+/// A believed, unvisited estimate on the floor, not given up.
+fn wanted(opts: &ExplorerOptions, map: &ExplorerMap, e: &VictimEstimate) -> bool {
+    e.sightings >= opts.min_sightings
+        && !e.visited
+        && !e.failed
+        // Off the floor (a poor triangulation) it cannot be a victim to drive to.
+        && map.cell_of(e.position).is_some_and(|c| map.is_on_floor(c))
 }
 
 /// 2-opt on an open path from `from` through `tour` (reversing segments while that
