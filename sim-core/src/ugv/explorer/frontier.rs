@@ -60,6 +60,9 @@ pub struct Wavefront {
     /// Cells per cluster label, and whether the search has reached the cluster.
     sizes: Vec<u32>,
     reached: Vec<bool>,
+    /// Per cluster label: some cell of it lies outside every teammate's claim (the
+    /// cluster's candidate, its cheapest cell, may be unclaimed).
+    maybe_free: Vec<bool>,
     /// Frontier flags per cell of the last [`Wavefront::best_frontier`] call.
     is_frontier: Vec<bool>,
     /// Frontier cells of the last [`Wavefront::best_frontier`] call.
@@ -93,6 +96,7 @@ impl Wavefront {
             stack: Vec::with_capacity(n * n),
             sizes: Vec::with_capacity(n * n + 1),
             reached: Vec::with_capacity(n * n + 1),
+            maybe_free: Vec::with_capacity(n * n + 1),
             is_frontier: vec![false; n * n],
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
@@ -198,11 +202,28 @@ impl Wavefront {
         let mut best: Option<(f64, FrontierChoice)> = None;
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
+        // The clusters of at least the minimum size not reached yet, and those of them
+        // that may be unclaimed: once none is left, nothing later can change the choice.
+        let (mut left, mut left_free) = match frontier {
+            Some((_, min, _)) => self.unreached_counts(min),
+            None => (0, 0),
+        };
         'search: while pending > 0 {
-            if let (Some((offset, _, _)), Some((u, _))) = (frontier, best)
-                && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
-            {
-                break;
+            if let Some((offset, _, _)) = frontier {
+                let bound = f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset);
+                if best.is_some_and(|(u, _)| bound <= u) {
+                    break;
+                }
+                // No cluster left that could change what is returned: none at all; or
+                // none unclaimed beside an unclaimed best; or, all claimed, none that can
+                // beat the best claimed one (a later cluster's utility is at most the
+                // bound, and a tie at it goes to `any` only below it: strictly).
+                if left == 0
+                    || (best.is_some() && left_free == 0)
+                    || (left_free == 0 && any.is_some_and(|(u, _)| bound < u))
+                {
+                    break;
+                }
             }
             let slot = (d & mask) as usize;
             while let Some(c) = self.buckets[slot].pop() {
@@ -212,7 +233,14 @@ impl Wavefront {
                     continue; // a stale entry
                 }
                 match frontier {
-                    Some(f) => self.settle_frontier(map, c, d, f, &mut best, &mut any),
+                    Some(f) => {
+                        let l = self.label[c] as usize;
+                        if l != 0 && !self.reached[l] && self.sizes[l] >= f.1 {
+                            left -= 1;
+                            left_free -= usize::from(self.maybe_free[l]);
+                        }
+                        self.settle_frontier(map, c, d, f, &mut best, &mut any);
+                    }
                     None => {
                         self.order.push(c as u32);
                         if self.targets_left > 0 && self.target[c] {
@@ -289,17 +317,29 @@ impl Wavefront {
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
         let order = std::mem::take(&mut self.order);
+        let (mut left, mut left_free) = self.unreached_counts(min);
         let mut last_d = None;
         for &c in &order {
             let c = c as usize;
             let d = self.cost[c];
             if last_d != Some(d) {
                 last_d = Some(d);
-                if let Some((u, _)) = best
-                    && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
+                let bound = f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset);
+                if best.is_some_and(|(u, _)| bound <= u) {
+                    break;
+                }
+                // As in `search`.
+                if left == 0
+                    || (best.is_some() && left_free == 0)
+                    || (left_free == 0 && any.is_some_and(|(u, _)| bound < u))
                 {
                     break;
                 }
+            }
+            let l = self.label[c] as usize;
+            if l != 0 && !self.reached[l] && self.sizes[l] >= min {
+                left -= 1;
+                left_free -= usize::from(self.maybe_free[l]);
             }
             self.settle_frontier(map, c, d, frontier, &mut best, &mut any);
         }
@@ -406,6 +446,19 @@ impl Wavefront {
         best.map(|(_, c)| c)
     }
 
+    /// The clusters of at least `min` cells not reached yet, and how many of them may be
+    /// unclaimed (`maybe_free`).
+    fn unreached_counts(&self, min: u32) -> (usize, usize) {
+        let mut counts = (0, 0);
+        for l in 1..self.sizes.len() {
+            if !self.reached[l] && self.sizes[l] >= min {
+                counts.0 += 1;
+                counts.1 += usize::from(self.maybe_free[l]);
+            }
+        }
+        counts
+    }
+
     /// Label the frontier cells' 8-connected clusters (`label`, `sizes`).
     fn label_clusters(&mut self, map: &ExplorerMap) {
         let n = map.size();
@@ -415,6 +468,8 @@ impl Wavefront {
         self.sizes.push(0); // label 0: no cluster
         self.reached.clear();
         self.reached.push(false);
+        self.maybe_free.clear();
+        self.maybe_free.push(false);
         self.is_frontier.resize(n * n, false);
         map.frontier_mask(&mut self.is_frontier);
         for (c, &f) in self.is_frontier.iter().enumerate() {
@@ -432,9 +487,18 @@ impl Wavefront {
             self.stack.clear();
             self.stack.push(seed as u32);
             let mut size = 0u32;
+            let mut free = false;
             while let Some(c) = self.stack.pop() {
                 let c = c as usize;
                 size += 1;
+                // As `settle_frontier` tests its candidate.
+                if !free {
+                    let p = map.centre(c);
+                    free = !self
+                        .claims
+                        .iter()
+                        .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < self.claim_radius);
+                }
                 let (i, j) = ((c / n) as i64, (c % n) as i64);
                 for (dx, dy, _) in MOVES {
                     let (a, b) = (i + i64::from(dx), j + i64::from(dy));
@@ -450,6 +514,7 @@ impl Wavefront {
             }
             self.sizes.push(size);
             self.reached.push(false);
+            self.maybe_free.push(free);
         }
     }
 
