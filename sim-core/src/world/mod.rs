@@ -66,6 +66,10 @@ pub const TRACK_GAUGE: f64 = 0.0792;
 pub const MAX_TRACK_SPEED: f64 = 0.25;
 /// Height of the IR sensors above the floor, m (docs/model.md §5.2 mounts).
 pub const IR_HEIGHT: f64 = crate::ir::MOUNTS[0].position[2];
+
+/// How far from a UGV's centre [`World::ir_rays`] culls solids, m: the rays' length and
+/// more than the sensors' offsets.
+const IR_REACH: f64 = crate::ir::MAX_RANGE + 0.04;
 /// Largest track speed the motors allow, m/s (the reference's 10 m/s: the tracks are not
 /// clipped at the drive law's 0.25 m/s, docs/model.md §5.1).
 pub const MOTOR_MAX_SPEED: f64 = 10.0;
@@ -178,6 +182,121 @@ pub struct World {
     cone: [[f64; 3]; crate::ir::RAYS_PER_SENSOR],
     /// Analytic copy of the static scene for ray casts.
     pub scene: StaticScene,
+    /// The solids each square of the floor may have within IR reach (built with the
+    /// scene; [`World::ir_rays`] culls only those).
+    ir_cull: IrCull,
+}
+
+/// Squares of the floor, each with the solids (ascending indices) that may pass
+/// [`World::ir_rays`]'s cull from a point in it: a superset of those that do, so that cull
+/// run on them alone keeps the same ones in the same order.
+#[derive(Debug, Clone)]
+struct IrCull {
+    /// Corner (x, y) of square (0, 0), m.
+    origin: [f64; 2],
+    /// Side of a square, m.
+    side: f64,
+    /// Squares along x and y.
+    nx: usize,
+    ny: usize,
+    /// Square `i * ny + j`'s solids: `solids[start[k]..start[k + 1]]`.
+    start: Vec<u32>,
+    solids: Vec<u32>,
+    /// Solids in the scene the squares were built for.
+    of: usize,
+}
+
+impl IrCull {
+    /// Side of a square, m.
+    const SIDE: f64 = 0.25;
+
+    /// Squares over the solids' bounding box (beyond it the cull runs over every solid).
+    fn new(scene: &StaticScene, reach: f64) -> Self {
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for s in &scene.solids {
+            x0 = x0.min(s.center.x - s.radius);
+            x1 = x1.max(s.center.x + s.radius);
+            y0 = y0.min(s.center.y - s.radius);
+            y1 = y1.max(s.center.y + s.radius);
+        }
+        let side = Self::SIDE;
+        let (nx, ny) = if x0 < x1 && y0 < y1 && (x1 - x0).max(y1 - y0) < 1e3 {
+            (
+                ((x1 - x0) / side).ceil() as usize + 1,
+                ((y1 - y0) / side).ceil() as usize + 1,
+            )
+        } else {
+            (0, 0)
+        };
+        let mut start = vec![0u32];
+        let mut solids = Vec::new();
+        // A margin far above the rounding of the cull's arithmetic.
+        const SLACK: f64 = 1e-6;
+        for i in 0..nx {
+            for j in 0..ny {
+                let (cx, cy) = (x0 + (i as f64 + 0.5) * side, y0 + (j as f64 + 0.5) * side);
+                let h = 0.5 * side;
+                for (k, s) in scene.solids.iter().enumerate() {
+                    // The floor distance from the square to the bounding sphere's centre
+                    // is at most the 3-D one from any point of it at the sensors' height.
+                    let dx = ((s.center.x - cx).abs() - h).max(0.0);
+                    let dy = ((s.center.y - cy).abs() - h).max(0.0);
+                    let r = reach + s.radius + SLACK;
+                    if dx * dx + dy * dy > r * r {
+                        continue;
+                    }
+                    // Each plane's signed distance over the square is at least this.
+                    let lower = s
+                        .planes
+                        .iter()
+                        .map(|(n, d)| {
+                            n.x * cx + n.y * cy + n.z * IR_HEIGHT
+                                - d
+                                - n.x.abs() * h
+                                - n.y.abs() * h
+                        })
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    if lower <= reach + SLACK {
+                        solids.push(k as u32);
+                    }
+                }
+                start.push(solids.len() as u32);
+            }
+        }
+        Self {
+            origin: [x0, y0],
+            side,
+            nx,
+            ny,
+            start,
+            solids,
+            of: scene.solids.len(),
+        }
+    }
+
+    /// The candidate solids from floor point `p`, or `None` off the squares.
+    #[inline]
+    fn at(&self, p: [f64; 2], scene: &StaticScene) -> Option<&[u32]> {
+        if self.of != scene.solids.len() {
+            return None;
+        }
+        let x = (p[0] - self.origin[0]) / self.side;
+        let y = (p[1] - self.origin[1]) / self.side;
+        if !(x >= 0.0 && y >= 0.0) {
+            return None;
+        }
+        let (i, j) = (x as usize, y as usize);
+        if i >= self.nx || j >= self.ny {
+            return None;
+        }
+        let k = i * self.ny + j;
+        Some(&self.solids[self.start[k] as usize..self.start[k + 1] as usize])
+    }
 }
 
 fn v3(v: Vector3<f64>) -> Vec3 {
@@ -417,7 +536,17 @@ impl World {
                 solids,
                 floor_color: FLOOR_COLOR,
             },
+            ir_cull: IrCull {
+                origin: [0.0; 2],
+                side: IrCull::SIDE,
+                nx: 0,
+                ny: 0,
+                start: vec![0],
+                solids: Vec::new(),
+                of: usize::MAX,
+            },
         };
+        world.ir_cull = IrCull::new(&world.scene, IR_REACH);
         world.read_ugv_poses();
         world
     }
@@ -631,12 +760,13 @@ impl World {
         let centre = Vector3::new(pose.position[0], pose.position[1], IR_HEIGHT);
         // Cull once per step: only solids that can be within reach of a sensor. The largest
         // signed plane distance of a convex solid is a lower bound of the distance to it.
-        let reach = MAX_RANGE + 0.04;
+        let reach = IR_REACH;
         let mut near = [0usize; 16];
         let mut n_near = 0;
-        for (i, s) in self.scene.solids.iter().enumerate() {
+        let mut cull = |i: usize| {
+            let s = &self.scene.solids[i];
             if (s.center - centre).norm_squared() > (reach + s.radius).powi(2) {
-                continue;
+                return;
             }
             let lower = s
                 .planes
@@ -647,6 +777,11 @@ impl World {
                 near[n_near] = i;
                 n_near += 1;
             }
+        };
+        // Only the solids of the robot's square can pass (the same ones, in order).
+        match self.ir_cull.at(pose.position, &self.scene) {
+            Some(cands) => cands.iter().for_each(|&i| cull(i as usize)),
+            None => (0..self.scene.solids.len()).for_each(&mut cull),
         }
         if n_near == 0 {
             return out;
