@@ -213,6 +213,7 @@ impl ConvexSolid {
         // The origin's distance inside each plane, once for the four rays; the planes it
         // is outside of clip the entry.
         let mut dist = [0.0f64; MAX_PLANES];
+        let t_max_v = f64x4::new(t_max);
         for (k, (n, d)) in self.planes.iter().enumerate() {
             let dk = d - n.dot(o);
             dist[k] = dk;
@@ -223,9 +224,14 @@ impl ConvexSolid {
                 t0 = (enters & t.simd_gt(t0)).bitselect(t, t0);
                 // Parallel to it, or leaving it (an exit at t < 0 ≤ t0): a miss.
                 dead |= denom.simd_gt(minus_tiny);
+                // Every ray missed already: the entry only grows, and a ray past its
+                // limit stays a miss.
+                if (dead | t0.simd_gt(t_max_v)).all() {
+                    return [None; 4];
+                }
             }
         }
-        dead |= t0.simd_gt(f64x4::new(t_max));
+        dead |= t0.simd_gt(t_max_v);
         if !dead.all() {
             let (hi, lo) = (f64x4::splat(1.0 + 1e-12), f64x4::splat(1.0 - 1e-12));
             let normal = f64x4::splat(1e-280);
