@@ -47,6 +47,42 @@ pub struct FrontierChoice {
     pub look: f64,
 }
 
+/// A frontier search's clusters (of at least the minimum size) not reached yet.
+#[derive(Debug, Clone, Copy)]
+struct Left {
+    /// How many.
+    clusters: usize,
+    /// How many of them may be unclaimed.
+    free: usize,
+    /// The largest capped size among them (0 if none).
+    top: u32,
+}
+
+impl Left {
+    /// At cost `d` (per cost `per_cost` m, offset `offset` m) with the best unclaimed and
+    /// best claimed candidates so far: can no cluster left change the choice? None is
+    /// left; or none unclaimed is left beside an unclaimed best; or none can beat the best
+    /// (unclaimed, or claimed when no unclaimed one is left): a later cluster's utility is
+    /// at most its capped size over this cost, so at most `top`'s, and a tie at that goes
+    /// to the better only below it: strictly.
+    fn settled(
+        &self,
+        cell: f64,
+        d: u32,
+        per_cost: f64,
+        offset: f64,
+        best: Option<(f64, FrontierChoice)>,
+        any: Option<(f64, FrontierChoice)>,
+    ) -> bool {
+        if self.clusters == 0 || (best.is_some() && self.free == 0) {
+            return true;
+        }
+        let bound = f64::from(self.top) * cell / (f64::from(d) * per_cost + offset);
+        let beaten = |b: Option<(f64, FrontierChoice)>| b.is_some_and(|(u, _)| bound < u);
+        beaten(best) || (self.free == 0 && beaten(any))
+    }
+}
+
 /// Path costs from the robot to every cell, and the frontier clusters.
 #[derive(Debug, Clone)]
 pub struct Wavefront {
@@ -63,6 +99,9 @@ pub struct Wavefront {
     /// Per cluster label: some cell of it lies outside every teammate's claim (the
     /// cluster's candidate, its cheapest cell, may be unclaimed).
     maybe_free: Vec<bool>,
+    /// Per capped size, the clusters of at least the minimum size not reached yet (of
+    /// the frontier search under way).
+    left_sizes: Vec<u32>,
     /// Frontier flags per cell of the last [`Wavefront::best_frontier`] call.
     is_frontier: Vec<bool>,
     /// Frontier cells of the last [`Wavefront::best_frontier`] call.
@@ -97,6 +136,7 @@ impl Wavefront {
             sizes: Vec::with_capacity(n * n + 1),
             reached: Vec::with_capacity(n * n + 1),
             maybe_free: Vec::with_capacity(n * n + 1),
+            left_sizes: Vec::with_capacity(n * n + 1),
             is_frontier: vec![false; n * n],
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
@@ -204,24 +244,23 @@ impl Wavefront {
         let per_cost = map.cell / f64::from(STRAIGHT);
         // The clusters of at least the minimum size not reached yet, and those of them
         // that may be unclaimed: once none is left, nothing later can change the choice.
-        let (mut left, mut left_free) = match frontier {
-            Some((_, min, _)) => self.unreached_counts(min),
-            None => (0, 0),
+        let mut left = match frontier {
+            Some((_, min, cap)) => self.unreached(min, cap),
+            None => Left {
+                clusters: 0,
+                free: 0,
+                top: 0,
+            },
         };
         'search: while pending > 0 {
             if let Some((offset, _, _)) = frontier {
-                let bound = f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset);
-                if best.is_some_and(|(u, _)| bound <= u) {
+                if let Some((u, _)) = best
+                    && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
+                {
                     break;
                 }
-                // No cluster left that could change what is returned: none at all; or
-                // none unclaimed beside an unclaimed best; or, all claimed, none that can
-                // beat the best claimed one (a later cluster's utility is at most the
-                // bound, and a tie at it goes to `any` only below it: strictly).
-                if left == 0
-                    || (best.is_some() && left_free == 0)
-                    || (left_free == 0 && any.is_some_and(|(u, _)| bound < u))
-                {
+                // No cluster left that could change what is returned.
+                if left.settled(map.cell, d, per_cost, offset, best, any) {
                     break;
                 }
             }
@@ -234,11 +273,7 @@ impl Wavefront {
                 }
                 match frontier {
                     Some(f) => {
-                        let l = self.label[c] as usize;
-                        if l != 0 && !self.reached[l] && self.sizes[l] >= f.1 {
-                            left -= 1;
-                            left_free -= usize::from(self.maybe_free[l]);
-                        }
+                        self.leave(c, f.1, f.2, &mut left);
                         self.settle_frontier(map, c, d, f, &mut best, &mut any);
                     }
                     None => {
@@ -317,30 +352,24 @@ impl Wavefront {
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
         let order = std::mem::take(&mut self.order);
-        let (mut left, mut left_free) = self.unreached_counts(min);
+        let mut left = self.unreached(min, cap);
         let mut last_d = None;
         for &c in &order {
             let c = c as usize;
             let d = self.cost[c];
             if last_d != Some(d) {
                 last_d = Some(d);
-                let bound = f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset);
-                if best.is_some_and(|(u, _)| bound <= u) {
-                    break;
-                }
-                // As in `search`.
-                if left == 0
-                    || (best.is_some() && left_free == 0)
-                    || (left_free == 0 && any.is_some_and(|(u, _)| bound < u))
+                if let Some((u, _)) = best
+                    && f64::from(max_size) * map.cell / (f64::from(d) * per_cost + offset) <= u
                 {
                     break;
                 }
+                // As in `search`.
+                if left.settled(map.cell, d, per_cost, offset, best, any) {
+                    break;
+                }
             }
-            let l = self.label[c] as usize;
-            if l != 0 && !self.reached[l] && self.sizes[l] >= min {
-                left -= 1;
-                left_free -= usize::from(self.maybe_free[l]);
-            }
+            self.leave(c, min, cap, &mut left);
             self.settle_frontier(map, c, d, frontier, &mut best, &mut any);
         }
         self.order = order;
@@ -446,17 +475,43 @@ impl Wavefront {
         best.map(|(_, c)| c)
     }
 
-    /// The clusters of at least `min` cells not reached yet, and how many of them may be
-    /// unclaimed (`maybe_free`).
-    fn unreached_counts(&self, min: u32) -> (usize, usize) {
-        let mut counts = (0, 0);
+    /// What is left of a frontier search's clusters of at least `min` cells before it
+    /// settles any (`left_sizes` filled).
+    fn unreached(&mut self, min: u32, cap: u32) -> Left {
+        let mut left = Left {
+            clusters: 0,
+            free: 0,
+            top: 0,
+        };
+        self.left_sizes.clear();
+        self.left_sizes.resize(cap as usize + 1, 0);
         for l in 1..self.sizes.len() {
             if !self.reached[l] && self.sizes[l] >= min {
-                counts.0 += 1;
-                counts.1 += usize::from(self.maybe_free[l]);
+                let v = self.sizes[l].min(cap);
+                left.clusters += 1;
+                left.free += usize::from(self.maybe_free[l]);
+                left.top = left.top.max(v);
+                self.left_sizes[v as usize] += 1;
             }
         }
-        counts
+        left
+    }
+
+    /// Cell `c` is about to be settled by a frontier search: its cluster, if one of at
+    /// least `min` cells not reached yet, leaves `left`.
+    #[inline]
+    fn leave(&mut self, c: usize, min: u32, cap: u32, left: &mut Left) {
+        let l = self.label[c] as usize;
+        if l == 0 || self.reached[l] || self.sizes[l] < min {
+            return;
+        }
+        left.clusters -= 1;
+        left.free -= usize::from(self.maybe_free[l]);
+        let v = self.sizes[l].min(cap) as usize;
+        self.left_sizes[v] -= 1;
+        while left.top > 0 && self.left_sizes[left.top as usize] == 0 {
+            left.top -= 1;
+        }
     }
 
     /// Label the frontier cells' 8-connected clusters (`label`, `sizes`).
