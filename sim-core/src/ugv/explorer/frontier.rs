@@ -56,6 +56,13 @@ struct Left {
     free: usize,
     /// The largest capped size among them (0 if none).
     top: u32,
+    /// The largest bound on the utility of those that may be unclaimed, and of all, from
+    /// their cheapest possible cost (`-∞` if none), with where their lists by bound
+    /// (`by_free`, `by_all`) are at.
+    free_ub: f64,
+    all_ub: f64,
+    at_free: usize,
+    at_all: usize,
 }
 
 impl Left {
@@ -78,8 +85,10 @@ impl Left {
             return true;
         }
         let bound = f64::from(self.top) * cell / (f64::from(d) * per_cost + offset);
-        let beaten = |b: Option<(f64, FrontierChoice)>| b.is_some_and(|(u, _)| bound < u);
-        beaten(best) || (self.free == 0 && beaten(any))
+        let beaten = |b: Option<(f64, FrontierChoice)>, ub: f64| b.is_some_and(|(u, _)| ub < u);
+        beaten(best, bound)
+            || beaten(best, self.free_ub)
+            || (self.free == 0 && (beaten(any, bound) || beaten(any, self.all_ub)))
     }
 }
 
@@ -102,6 +111,14 @@ pub struct Wavefront {
     /// Per capped size, the clusters of at least the minimum size not reached yet (of
     /// the frontier search under way).
     left_sizes: Vec<u32>,
+    /// Per cluster label, the least cost any path from the start can reach it at (the
+    /// octile distance to its nearest cell: every move costs at least its straight or
+    /// diagonal cost).
+    least: Vec<u32>,
+    /// The clusters of the search under way by the bound on their utility from `least`,
+    /// largest first: those that may be unclaimed, and all.
+    by_free: Vec<(f64, u32)>,
+    by_all: Vec<(f64, u32)>,
     /// Frontier flags per cell of the last [`Wavefront::best_frontier`] call.
     is_frontier: Vec<bool>,
     /// Frontier cells of the last [`Wavefront::best_frontier`] call.
@@ -137,6 +154,9 @@ impl Wavefront {
             reached: Vec::with_capacity(n * n + 1),
             maybe_free: Vec::with_capacity(n * n + 1),
             left_sizes: Vec::with_capacity(n * n + 1),
+            least: Vec::with_capacity(n * n + 1),
+            by_free: Vec::with_capacity(n * n + 1),
+            by_all: Vec::with_capacity(n * n + 1),
             is_frontier: vec![false; n * n],
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
@@ -245,11 +265,15 @@ impl Wavefront {
         // The clusters of at least the minimum size not reached yet, and those of them
         // that may be unclaimed: once none is left, nothing later can change the choice.
         let mut left = match frontier {
-            Some((_, min, cap)) => self.unreached(min, cap),
+            Some((offset, min, cap)) => self.unreached(map, start, offset, min, cap),
             None => Left {
                 clusters: 0,
                 free: 0,
                 top: 0,
+                free_ub: f64::NEG_INFINITY,
+                all_ub: f64::NEG_INFINITY,
+                at_free: 0,
+                at_all: 0,
             },
         };
         'search: while pending > 0 {
@@ -338,7 +362,12 @@ impl Wavefront {
     /// same costs in the same order, so the same choice (its stop tested at each new
     /// cost instead of each cost: the bound only falls as the cost grows, and no cell
     /// lies between).
-    fn replay(&mut self, map: &ExplorerMap, frontier: (f64, u32, u32)) -> Option<FrontierChoice> {
+    fn replay(
+        &mut self,
+        map: &ExplorerMap,
+        start: usize,
+        frontier: (f64, u32, u32),
+    ) -> Option<FrontierChoice> {
         let (offset, min, cap) = frontier;
         let max_size = self
             .sizes
@@ -352,7 +381,7 @@ impl Wavefront {
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
         let order = std::mem::take(&mut self.order);
-        let mut left = self.unreached(min, cap);
+        let mut left = self.unreached(map, start, offset, min, cap);
         let mut last_d = None;
         for &c in &order {
             let c = c as usize;
@@ -477,14 +506,38 @@ impl Wavefront {
 
     /// What is left of a frontier search's clusters of at least `min` cells before it
     /// settles any (`left_sizes` filled).
-    fn unreached(&mut self, min: u32, cap: u32) -> Left {
+    fn unreached(
+        &mut self,
+        map: &ExplorerMap,
+        start: usize,
+        offset: f64,
+        min: u32,
+        cap: u32,
+    ) -> Left {
         let mut left = Left {
             clusters: 0,
             free: 0,
             top: 0,
+            free_ub: f64::NEG_INFINITY,
+            all_ub: f64::NEG_INFINITY,
+            at_free: 0,
+            at_all: 0,
         };
         self.left_sizes.clear();
         self.left_sizes.resize(cap as usize + 1, 0);
+        let n = map.size();
+        let (i0, j0) = (start / n, start % n);
+        self.least.clear();
+        self.least.resize(self.sizes.len(), u32::MAX);
+        for &c in &self.frontier_cells {
+            let (c, l) = (c as usize, self.label[c as usize] as usize);
+            let (di, dj) = ((c / n).abs_diff(i0) as u32, (c % n).abs_diff(j0) as u32);
+            let k = DIAGONAL * di.min(dj) + STRAIGHT * (di.max(dj) - di.min(dj));
+            self.least[l] = self.least[l].min(k);
+        }
+        self.by_free.clear();
+        self.by_all.clear();
+        let per_cost = map.cell / f64::from(STRAIGHT);
         for l in 1..self.sizes.len() {
             if !self.reached[l] && self.sizes[l] >= min {
                 let v = self.sizes[l].min(cap);
@@ -492,8 +545,20 @@ impl Wavefront {
                 left.free += usize::from(self.maybe_free[l]);
                 left.top = left.top.max(v);
                 self.left_sizes[v as usize] += 1;
+                // `settle_frontier`'s utility at the least cost: its bound (the same
+                // arithmetic, monotonic in the cost).
+                let gain = f64::from(v) * map.cell;
+                let ub = gain / (f64::from(self.least[l]) * per_cost + offset);
+                self.by_all.push((ub, l as u32));
+                if self.maybe_free[l] {
+                    self.by_free.push((ub, l as u32));
+                }
             }
         }
+        self.by_free.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        self.by_all.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+        left.free_ub = self.by_free.first().map_or(f64::NEG_INFINITY, |e| e.0);
+        left.all_ub = self.by_all.first().map_or(f64::NEG_INFINITY, |e| e.0);
         left
     }
 
@@ -512,6 +577,22 @@ impl Wavefront {
         while left.top > 0 && self.left_sizes[left.top as usize] == 0 {
             left.top -= 1;
         }
+        // The largest bounds among the clusters left (`l` is reached next).
+        let gone = |e: &(f64, u32)| e.1 as usize == l || self.reached[e.1 as usize];
+        while self.by_free.get(left.at_free).is_some_and(gone) {
+            left.at_free += 1;
+        }
+        while self.by_all.get(left.at_all).is_some_and(gone) {
+            left.at_all += 1;
+        }
+        left.free_ub = self
+            .by_free
+            .get(left.at_free)
+            .map_or(f64::NEG_INFINITY, |e| e.0);
+        left.all_ub = self
+            .by_all
+            .get(left.at_all)
+            .map_or(f64::NEG_INFINITY, |e| e.0);
     }
 
     /// Label the frontier cells' 8-connected clusters (`label`, `sizes`).
@@ -594,7 +675,7 @@ impl Wavefront {
         }
         let frontier = (offset_m, min_cells, cap);
         if self.complete == Some((map.occupancy_version(), start)) {
-            return self.replay(map, frontier);
+            return self.replay(map, start, frontier);
         }
         self.search(map, start, Some(frontier))
     }
