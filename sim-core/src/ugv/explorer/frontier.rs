@@ -210,10 +210,18 @@ impl Wavefront {
         if self.target_cells.is_empty() {
             return;
         }
-        self.targets_left = self.target_cells.len();
+        // An occupied cell is never entered (nor settled) but at the start: its cost stays
+        // unreached whether or not the search goes on, so it is not waited for.
+        let occupied = map.occupied_cells();
+        self.targets_left = self
+            .target_cells
+            .iter()
+            .filter(|&&c| !occupied[c as usize] || c as usize == start)
+            .count();
+        let waited = self.targets_left > 0;
         self.search(map, start, None);
-        if self.targets_left > 0 {
-            // Some never settled: the search went on to the end.
+        if self.targets_left > 0 || !waited {
+            // Some never settled (or none was waited for): the search went on to the end.
             self.complete = Some((map.occupancy_version(), start));
         }
         self.targets_left = 0;
