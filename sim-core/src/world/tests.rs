@@ -454,3 +454,41 @@ fn ugv_is_stopped_by_a_rock_and_counts_one_collision() {
     assert!(p.position[0] < 1.77 - 0.1, "drove through the rock: {p:?}");
     assert_eq!(w.ugv_collisions(), 1);
 }
+
+/// The IR rays' cull by floor square gives what culling every solid gives, bit for bit:
+/// on both built-in scenarios, from a dense grid of poses over the floor and beyond it
+/// (off the squares the cull runs over every solid), at several headings.
+#[test]
+fn ir_rays_culled_by_square_equal_the_full_cull() {
+    for name in ["scenario-1", "scenario-2"] {
+        let s = crate::scenario::builtin(name).unwrap();
+        let w = World::new(&s, false);
+        let mut full = World::new(&s, false);
+        full.ir_cull.of = usize::MAX; // never matches: every solid is culled
+        let [x0, x1, y0, y1] = s.arena.bounds();
+        let (mut hits, mut squares) = (0, 0);
+        let mut x = x0 - 0.3;
+        while x < x1 + 0.3 {
+            let mut y = y0 - 0.3;
+            while y < y1 + 0.3 {
+                squares += usize::from(w.ir_cull.at([x, y], &w.scene).is_some());
+                for k in 0..5 {
+                    let pose = GroundPose {
+                        position: [x, y],
+                        heading: -3.0 + 1.37 * k as f64,
+                    };
+                    let (a, b) = (w.ir_rays(&pose), full.ir_rays(&pose));
+                    for (ra, rb) in a.iter().flatten().zip(b.iter().flatten()) {
+                        assert_eq!(ra.distance.to_bits(), rb.distance.to_bits(), "{pose:?}");
+                        assert_eq!(ra.reflectance.to_bits(), rb.reflectance.to_bits());
+                        hits += usize::from(*ra != crate::ir::IrRay::MISS);
+                    }
+                }
+                y += 0.0337;
+            }
+            x += 0.0337;
+        }
+        assert!(hits > 1000, "{name}: {hits} hits");
+        assert!(squares > 1000, "{name}: {squares} poses on the squares");
+    }
+}

@@ -778,4 +778,123 @@ mod tests {
         let f = w.best_frontier(&m, start, 3, 100, 0.5).unwrap();
         assert_eq!(f.cell, 48, "the cell nearest the gap");
     }
+
+    /// The choice without this round's stops: a complete search's order, settled cluster
+    /// by cluster with only the stop on every cluster's largest size.
+    fn choice_without_stops(
+        w: &mut Wavefront,
+        m: &ExplorerMap,
+        start: usize,
+        (offset, min, cap): (f64, u32, u32),
+    ) -> Option<FrontierChoice> {
+        w.run(m, start);
+        w.label_clusters(m);
+        let max_size = w
+            .sizes
+            .iter()
+            .copied()
+            .filter(|&s| s >= min)
+            .max()
+            .unwrap_or(0)
+            .min(cap);
+        let (mut best, mut any) = (None, None);
+        let per_cost = m.cell / f64::from(STRAIGHT);
+        let order = w.order.clone();
+        let mut last_d = None;
+        for &c in &order {
+            let d = w.cost[c as usize];
+            if last_d != Some(d) {
+                last_d = Some(d);
+                if let Some((u, _)) = best
+                    && f64::from(max_size) * m.cell / (f64::from(d) * per_cost + offset) <= u
+                {
+                    break;
+                }
+            }
+            w.settle_frontier(m, c as usize, d, (offset, min, cap), &mut best, &mut any);
+        }
+        best.or(any).map(|(_, f)| f)
+    }
+
+    /// The searches' stops (no cluster left that could change the choice; the victims'
+    /// wavefront not waiting for occupied cells) choose what the search without them
+    /// does: on random maps with random seen patches, rocks and teammates' claims, from a
+    /// fresh search and from the replay of a complete one.
+    #[test]
+    fn the_stops_do_not_change_the_choice() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (mut chosen, mut claimed_only) = (0, 0);
+        for _ in 0..300 {
+            let mut m = ExplorerMap::new([0.0, 4.0, 0.0, 4.0], 0.05, 0.1);
+            let n = m.size();
+            for _ in 0..rng.random_range(1..6) {
+                let (cx, cy, r) = (
+                    rng.random_range(0.3..3.7),
+                    rng.random_range(0.3..3.7),
+                    rng.random_range(0.2..1.2),
+                );
+                for c in 0..n * n {
+                    let p = m.centre(c);
+                    if (p[0] - cx).hypot(p[1] - cy) < r {
+                        m.seen[c] = true;
+                    }
+                }
+            }
+            for _ in 0..rng.random_range(0..40) {
+                let o = [rng.random_range(0.1..3.9), rng.random_range(0.1..3.9)];
+                m.beam(o, [1.0, 0.0], 0.0, Some(0.0));
+            }
+            let claims: Vec<[f64; 2]> = (0..rng.random_range(0..4))
+                .map(|_| [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)])
+                .collect();
+            let start = loop {
+                let c = rng.random_range(0..n * n);
+                if !m.is_occupied(c) {
+                    break c;
+                }
+            };
+            let frontier = (
+                rng.random_range(0.0..1.0),
+                rng.random_range(1..6),
+                rng.random_range(1..40),
+            );
+            let radius = rng.random_range(0.2..1.5);
+            let mut fresh = Wavefront::new(n);
+            let mut reference = Wavefront::new(n);
+            for w in [&mut fresh, &mut reference] {
+                w.claims.clone_from(&claims);
+                w.claim_radius = radius;
+            }
+            let want = choice_without_stops(&mut reference, &m, start, frontier);
+            let (offset, min, cap) = frontier;
+            let got = fresh.best_frontier(&m, start, min, cap, offset);
+            assert_eq!(got, want);
+            // The replay of a complete search.
+            fresh.run(&m, start);
+            assert_eq!(fresh.best_frontier(&m, start, min, cap, offset), want);
+            chosen += usize::from(want.is_some());
+            claimed_only += usize::from(want.is_some_and(|f| {
+                let p = m.centre(f.cell);
+                claims
+                    .iter()
+                    .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < radius)
+            }));
+            // A victims' wavefront: the costs near random goals are the complete one's.
+            let goals: Vec<[f64; 2]> = (0..rng.random_range(1..4))
+                .map(|_| [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)])
+                .collect();
+            let mut near = Wavefront::new(n);
+            near.run_near(&m, start, goals.iter().copied(), 0.15);
+            for &g in &goals {
+                near_cells(&m, g, 0.15, |c| assert_eq!(near.cost[c], reference.cost[c]));
+                assert_eq!(
+                    near.cheapest_near(&m, g, 0.15),
+                    reference.cheapest_near(&m, g, 0.15)
+                );
+            }
+        }
+        assert!(chosen > 200, "{chosen} chosen");
+        assert!(claimed_only > 10, "{claimed_only} claimed");
+    }
 }
