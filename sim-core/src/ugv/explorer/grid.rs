@@ -392,28 +392,11 @@ impl ExplorerMap {
     /// column's floor range (m from the lens, `max_range` when the floor goes on) frees
     /// the floor before it and marks a hit where it ends; floor between `seen_min` and
     /// `seen_range` before the floor ends, and more than `margin` inside the field of
-    /// view, is seen.
+    /// view, is seen. `trig`: the columns' `[cos, sin]` of heading plus bearing computed at
+    /// heading `trig.0` (the camera's, [`FrontView::column_dirs`]), used when that is
+    /// `heading` to the bit — the same numbers without the trigonometry.
     #[allow(clippy::too_many_arguments)]
     pub fn integrate_view(
-        &mut self,
-        lens: [f64; 2],
-        heading: f64,
-        ranges: &[f64; VIEW_COLUMNS],
-        max_range: f64,
-        seen_min: f64,
-        seen_range: f64,
-        margin: f64,
-    ) {
-        self.integrate_view_with(
-            lens, heading, ranges, max_range, seen_min, seen_range, margin, None,
-        );
-    }
-
-    /// [`ExplorerMap::integrate_view`], given the columns' `[cos, sin]` of heading plus
-    /// bearing computed at heading `trig.0` (the camera's, [`FrontView::column_dirs`]):
-    /// used when that is `heading` to the bit, the same numbers without the trigonometry.
-    #[allow(clippy::too_many_arguments)]
-    pub fn integrate_view_with(
         &mut self,
         lens: [f64; 2],
         heading: f64,
@@ -630,7 +613,7 @@ mod tests {
         // (a wall across x = 1.2): seen from 0.2 m to 1.0 m within ±(0.4974 − 0.1) rad.
         let mut m = map();
         let ranges = [1.0; VIEW_COLUMNS];
-        m.integrate_view([0.2, 1.0], 0.0, &ranges, 2.0, 0.2, 2.0, 0.1);
+        m.integrate_view([0.2, 1.0], 0.0, &ranges, 2.0, 0.2, 2.0, 0.1, None);
         let seen = |x: f64, y: f64| m.is_seen(m.cell_of([x, y]).unwrap());
         assert!(seen(0.5, 1.0) && seen(1.15, 1.0));
         assert!(!seen(0.3, 1.0), "nearer than 0.2 m from the lens");

@@ -330,7 +330,7 @@ impl ExplorerController {
         self.looks += 1;
         let o = &self.opts;
         let lens = Self::lens(s.position, s.heading);
-        self.map.integrate_view_with(
+        self.map.integrate_view(
             lens,
             s.heading,
             floor,
@@ -730,20 +730,25 @@ impl ExplorerController {
         })
     }
 
+    /// The centres of the frontier cells, in cell order (allocates; for frames).
+    fn frontier_centres(&self) -> Vec<[f64; 2]> {
+        let n = self.map.size();
+        let mut frontier = vec![false; n * n];
+        self.map.frontier_mask(&mut frontier);
+        (0..n * n)
+            .filter(|&c| frontier[c])
+            .map(|c| self.map.centre(c))
+            .collect()
+    }
+
     /// The grid as a recorded frame, with the seen layer, frontiers and fused estimates
     /// beside it ([`GridFrame::explorer`]).
     pub fn grid_frame(&self) -> GridFrame {
         // What `snapshot` holds, built straight into the frame's layers.
-        let n = self.map.size();
-        let mut frontier = vec![false; n * n];
-        self.map.frontier_mask(&mut frontier);
         let mut grid = self.map.to_frame();
         grid.explorer = Some(ExplorerLayers {
             seen: self.map.seen.iter().map(|&b| u8::from(b)).collect(),
-            frontiers: (0..n * n)
-                .filter(|&c| frontier[c])
-                .map(|c| self.map.centre(c))
-                .collect(),
+            frontiers: self.frontier_centres(),
             estimates: self
                 .fusion
                 .estimates
@@ -763,15 +768,10 @@ impl ExplorerController {
     /// The belief as a snapshot (allocates; for frames and tests).
     pub fn snapshot(&self) -> ExplorerSnapshot {
         let n = self.map.size();
-        let mut frontier = vec![false; n * n];
-        self.map.frontier_mask(&mut frontier);
         ExplorerSnapshot {
             grid: self.map.to_frame(),
             seen: (0..n * n).map(|c| self.map.is_seen(c)).collect(),
-            frontiers: (0..n * n)
-                .filter(|&c| frontier[c])
-                .map(|c| self.map.centre(c))
-                .collect(),
+            frontiers: self.frontier_centres(),
             estimates: self
                 .fusion
                 .estimates
