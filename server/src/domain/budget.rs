@@ -122,18 +122,15 @@ impl RecordingBudget {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::domain::model::OptionsRequest;
 
     fn options(time_limit_s: f64, frame_rate_hz: f64) -> CommonOptions {
         CommonOptions::parse(
-            None,
-            None,
-            None,
-            None,
-            None,
-            Some(time_limit_s),
-            Some(frame_rate_hz),
-            None,
-            Default::default(),
+            OptionsRequest {
+                time_limit_s: Some(time_limit_s),
+                frame_rate_hz: Some(frame_rate_hz),
+                ..OptionsRequest::default()
+            },
             10.0,
         )
         .unwrap()

@@ -5,22 +5,19 @@
 use sim_core::{Outcome, Team};
 use uuid::Uuid;
 
-use crate::domain::model::{CommonOptions, MissionSpec, MissionStatus, NewMission, now_ms};
+use crate::domain::model::{
+    CommonOptions, MissionSpec, MissionStatus, NewMission, OptionsRequest, now_ms,
+};
 use crate::store::Completion;
 
 /// A queued-to-be mission of `scenario-1` (`uav_ugv`, 1 s limit) with this priority and
 /// seed.
 pub fn new_mission(priority: i64, seed: u64) -> NewMission {
     let common = CommonOptions::parse(
-        None,
-        None,
-        None,
-        None,
-        None,
-        Some(1.0),
-        None,
-        None,
-        Default::default(),
+        OptionsRequest {
+            time_limit_s: Some(1.0),
+            ..OptionsRequest::default()
+        },
         10.0,
     )
     .expect("fixed valid options");

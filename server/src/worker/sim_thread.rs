@@ -227,15 +227,11 @@ mod tests {
     fn the_flags_stop_a_running_simulation() {
         let s = sim_core::scenario::builtin("scenario-1").unwrap();
         let common = crate::domain::model::CommonOptions::parse(
-            None,
-            None,
-            Some(false),
-            None,
-            None,
-            Some(2.0),
-            None,
-            None,
-            Default::default(),
+            crate::domain::model::OptionsRequest {
+                noise: Some(false),
+                time_limit_s: Some(2.0),
+                ..Default::default()
+            },
             10.0,
         )
         .unwrap();

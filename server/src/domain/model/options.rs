@@ -270,6 +270,30 @@ pub struct ProtocolRequest {
     pub explorer: Option<ExplorerOptions>,
 }
 
+/// The mission-option fields of a request as sent (absent: the service's defaults), for
+/// [`CommonOptions::parse`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct OptionsRequest {
+    /// `detector`.
+    pub detector: Option<Detector>,
+    /// `ugv_start`.
+    pub ugv_start: Option<UgvStart>,
+    /// `noise` (default on).
+    pub noise: Option<bool>,
+    /// `field_noise` (default all sources).
+    pub field_noise: Option<sim_core::FieldNoise>,
+    /// `sensor_noise` (default all sources).
+    pub sensor_noise: Option<sim_core::SensorNoise>,
+    /// `time_limit_s`.
+    pub time_limit_s: Option<f64>,
+    /// `frame_rate_hz` (default: the server's).
+    pub frame_rate_hz: Option<f64>,
+    /// `radio`.
+    pub radio: Option<RadioOptions>,
+    /// The strong-baseline options.
+    pub protocol: ProtocolRequest,
+}
+
 /// Options shared by single missions and batches, validated; field names as in requests.
 #[derive(Debug, Clone)]
 pub struct CommonOptions {
@@ -327,15 +351,17 @@ macro_rules! request_options {
             /// the server's), checked once; errors name the field.
             pub fn options(&self, default_frame_rate: f64) -> Result<CommonOptions, DomainError> {
                 CommonOptions::parse(
-                    self.detector,
-                    self.ugv_start,
-                    self.noise,
-                    self.field_noise,
-                    self.sensor_noise,
-                    self.time_limit_s,
-                    self.frame_rate_hz,
-                    self.radio.clone(),
-                    self.protocol(),
+                    OptionsRequest {
+                        detector: self.detector,
+                        ugv_start: self.ugv_start,
+                        noise: self.noise,
+                        field_noise: self.field_noise,
+                        sensor_noise: self.sensor_noise,
+                        time_limit_s: self.time_limit_s,
+                        frame_rate_hz: self.frame_rate_hz,
+                        radio: self.radio.clone(),
+                        protocol: self.protocol(),
+                    },
                     default_frame_rate,
                 )
             }
@@ -346,20 +372,20 @@ macro_rules! request_options {
 request_options!(MissionRequest, BatchRequest);
 
 impl CommonOptions {
-    /// Apply defaults and check ranges; errors name the request field.
-    #[allow(clippy::too_many_arguments)]
-    pub fn parse(
-        detector: Option<Detector>,
-        ugv_start: Option<UgvStart>,
-        noise: Option<bool>,
-        field_noise: Option<sim_core::FieldNoise>,
-        sensor_noise: Option<sim_core::SensorNoise>,
-        time_limit_s: Option<f64>,
-        frame_rate_hz: Option<f64>,
-        radio: Option<RadioOptions>,
-        protocol: ProtocolRequest,
-        default_frame_rate: f64,
-    ) -> Result<Self, DomainError> {
+    /// Apply defaults (the frame rate's is `default_frame_rate`) and check ranges; errors
+    /// name the request field.
+    pub fn parse(req: OptionsRequest, default_frame_rate: f64) -> Result<Self, DomainError> {
+        let OptionsRequest {
+            detector,
+            ugv_start,
+            noise,
+            field_noise,
+            sensor_noise,
+            time_limit_s,
+            frame_rate_hz,
+            radio,
+            protocol,
+        } = req;
         let defaults = MissionOptions::default();
         let time_limit_s = time_limit_s.unwrap_or(defaults.time_limit_s);
         let frame_rate_hz = frame_rate_hz.unwrap_or(default_frame_rate);
@@ -420,15 +446,12 @@ mod tests {
     fn common_options_name_the_bad_field() {
         let bad = |tl: Option<f64>, fr: Option<f64>, radio: Option<RadioOptions>| {
             CommonOptions::parse(
-                None,
-                None,
-                None,
-                None,
-                None,
-                tl,
-                fr,
-                radio,
-                ProtocolRequest::default(),
+                OptionsRequest {
+                    time_limit_s: tl,
+                    frame_rate_hz: fr,
+                    radio,
+                    ..OptionsRequest::default()
+                },
                 10.0,
             )
             .unwrap_err()
@@ -446,19 +469,7 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(bad(None, None, Some(radio)).as_deref(), Some("radio.loss"));
-        let ok = CommonOptions::parse(
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            ProtocolRequest::default(),
-            10.0,
-        )
-        .unwrap();
+        let ok = CommonOptions::parse(OptionsRequest::default(), 10.0).unwrap();
         assert_eq!(
             (ok.approach_limit_m, ok.avoid_timeout_s),
             (Some(1.0), Some(8.0))
@@ -469,15 +480,10 @@ mod tests {
         };
         let p = |approach| {
             CommonOptions::parse(
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                protocol(approach),
+                OptionsRequest {
+                    protocol: protocol(approach),
+                    ..OptionsRequest::default()
+                },
                 10.0,
             )
         };
@@ -495,17 +501,12 @@ mod tests {
         // The explorer's options: sim-core's check names the member.
         let explorer = |o: ExplorerOptions| {
             CommonOptions::parse(
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                None,
-                ProtocolRequest {
-                    explorer: Some(o),
-                    ..ProtocolRequest::default()
+                OptionsRequest {
+                    protocol: ProtocolRequest {
+                        explorer: Some(o),
+                        ..ProtocolRequest::default()
+                    },
+                    ..OptionsRequest::default()
                 },
                 10.0,
             )
@@ -611,19 +612,7 @@ mod tests {
         assert_eq!(point, declared(), "a sweep point's request");
 
         // The normalised, stored spec; sim-core's options; a batch's stored spec.
-        let common = CommonOptions::parse(
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            None,
-            ProtocolRequest::default(),
-            10.0,
-        )
-        .unwrap();
+        let common = CommonOptions::parse(OptionsRequest::default(), 10.0).unwrap();
         let spec = serde_json::to_value(MissionSpec::new(
             "scenario-1".into(),
             Team::UAV_UGV,

@@ -13,7 +13,8 @@ use crate::domain::budget::{self, RecordingBudget};
 use crate::domain::error::DomainError;
 use crate::domain::json::parse_value;
 use crate::domain::model::{
-    CommonOptions, MissionSpec, NewBatch, NewMission, ProtocolRequest, StoredSpec, UntilSpec,
+    CommonOptions, MissionSpec, NewBatch, NewMission, OptionsRequest, ProtocolRequest, StoredSpec,
+    UntilSpec,
 };
 use crate::domain::plan::{check_team, new_batch, seeds_of, teams_of, until_of};
 
@@ -395,22 +396,24 @@ pub(crate) fn point_request(
     let req: PointRequest =
         parse_value(Value::Object(request)).map_err(|e| point_error(e, &spec.axes, &values))?;
     let common = CommonOptions::parse(
-        req.detector,
-        req.ugv_start,
-        req.noise,
-        req.field_noise,
-        req.sensor_noise,
-        req.time_limit_s,
-        req.frame_rate_hz,
-        req.radio.clone(),
-        ProtocolRequest {
-            ugv_planner: req.ugv_planner,
-            spotting: req.spotting,
-            visit_order: req.visit_order,
-            approach_limit_m: req.approach_limit_m,
-            avoid_timeout_s: req.avoid_timeout_s,
-            share_sightings: req.share_sightings,
-            explorer: req.explorer.clone(),
+        OptionsRequest {
+            detector: req.detector,
+            ugv_start: req.ugv_start,
+            noise: req.noise,
+            field_noise: req.field_noise,
+            sensor_noise: req.sensor_noise,
+            time_limit_s: req.time_limit_s,
+            frame_rate_hz: req.frame_rate_hz,
+            radio: req.radio.clone(),
+            protocol: ProtocolRequest {
+                ugv_planner: req.ugv_planner,
+                spotting: req.spotting,
+                visit_order: req.visit_order,
+                approach_limit_m: req.approach_limit_m,
+                avoid_timeout_s: req.avoid_timeout_s,
+                share_sightings: req.share_sightings,
+                explorer: req.explorer.clone(),
+            },
         },
         // Filled in by `sweep_base` before resolving.
         f64::NAN,
