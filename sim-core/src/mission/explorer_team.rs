@@ -20,7 +20,8 @@
 //!   multi-robot exploration", IEEE T-RO 2005).
 
 use super::disturbance::CameraStream;
-use super::{MissionOptions, RadioStats, Shared};
+use super::ground::{GroundRobot, GroundTeam};
+use super::{MissionOptions, Shared};
 use crate::camera::{FrontCamera, FrontView, ImageBlob, PixelNoise, VIEW_COLUMNS};
 use crate::claims::{PEER_CHANNEL, PeerKind};
 use crate::radio::RadioLink;
@@ -34,7 +35,7 @@ use super::teams::{
 };
 
 /// One exploring ground robot.
-struct ExplorerUgv {
+pub(super) struct ExplorerUgv {
     ctl: ExplorerController,
     camera: FrontCamera,
     view: FrontView,
@@ -64,6 +65,28 @@ pub(super) struct ExplorerTeam {
     done_at: Option<f64>,
     raw: Vec<Option<Vec<u8>>>,
     outbox: Vec<Broadcast>,
+}
+
+impl GroundRobot for ExplorerUgv {
+    fn done(&self) -> bool {
+        self.ctl.done()
+    }
+    fn state_name(&self) -> &'static str {
+        self.ctl.state_name()
+    }
+    fn peer(&self) -> &RadioLink {
+        &self.peer
+    }
+}
+
+impl GroundTeam for ExplorerTeam {
+    type Robot = ExplorerUgv;
+    fn robots(&self) -> &[ExplorerUgv] {
+        &self.ugvs
+    }
+    fn done_at(&mut self) -> &mut Option<f64> {
+        &mut self.done_at
+    }
 }
 
 impl ExplorerTeam {
@@ -188,32 +211,6 @@ impl ExplorerTeam {
                 self.ugvs.iter_mut().map(|g| &mut g.peer).collect();
             broadcast(sh, t, step, &mut self.outbox, &self.names, &mut peers);
         }
-    }
-
-    /// `Some(controller_done_s)` once every controller is done.
-    pub(super) fn controller_done(&mut self, t: f64) -> Option<Option<f64>> {
-        if self.ugvs.iter().all(|g| g.ctl.done()) {
-            self.done_at.get_or_insert(t);
-        }
-        self.done_at.map(Some)
-    }
-
-    pub(super) fn ugv_state_name(&self, i: usize) -> &'static str {
-        self.ugvs[i].ctl.state_name()
-    }
-
-    /// UGV `i` is not done yet.
-    pub(super) fn ugv_busy(&self, i: usize) -> bool {
-        !self.ugvs[i].ctl.done()
-    }
-
-    /// The ground robots' own messages' counters.
-    pub(super) fn peer_stats(&self) -> RadioStats {
-        let mut peers = RadioStats::default();
-        for g in &self.ugvs {
-            peers.add(g.peer.stats());
-        }
-        peers
     }
 
     /// Robot `i`'s belief: grid, seen layer, frontiers, fused estimates.

@@ -44,6 +44,7 @@
 
 mod disturbance;
 mod explorer_team;
+mod ground;
 mod options;
 mod record;
 mod sensor_noise;
@@ -57,6 +58,7 @@ pub use sensor_noise::{SensorNoise, noise};
 use crate::scenario::Scenario;
 /// Physics step, s (docs/model.md §1.2): every body and controller advances by it.
 pub use crate::world::STEP_S;
+use ground::GroundTeam;
 
 /// Which part of a step just ended, for [`Mission::step_profiled`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

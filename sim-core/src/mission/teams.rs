@@ -7,6 +7,7 @@
 //! step for step (the claims protocol runs only between two or more ground robots).
 
 use super::disturbance::CameraStream;
+use super::ground::{GroundRobot, GroundTeam};
 use super::sensor_noise::kept;
 use super::{Event, MissionOptions, RadioStats, Shared, UavFrame, UgvPlanner, UgvStart, noise};
 use crate::camera::{DownCamera, FrontCamera, PixelNoise};
@@ -534,7 +535,7 @@ impl DroneTeam {
 }
 
 /// One SLAM ground robot.
-struct SlamUgv {
+pub(super) struct SlamUgv {
     slam: SlamController,
     camera: FrontCamera,
     /// Stored victims already recorded as detections.
@@ -552,6 +553,28 @@ struct SlamUgv {
     ranged: Option<(usize, Option<[f64; 2]>)>,
     /// Its teammates' `SEEN` messages (teams of several sharing sightings).
     peer: RadioLink,
+}
+
+impl GroundRobot for SlamUgv {
+    fn done(&self) -> bool {
+        self.slam.done()
+    }
+    fn state_name(&self) -> &'static str {
+        self.slam.state_name()
+    }
+    fn peer(&self) -> &RadioLink {
+        &self.peer
+    }
+}
+
+impl GroundTeam for SlamTeam {
+    type Robot = SlamUgv;
+    fn robots(&self) -> &[SlamUgv] {
+        &self.ugvs
+    }
+    fn done_at(&mut self) -> &mut Option<f64> {
+        &mut self.done_at
+    }
 }
 
 /// SLAM UGVs alone (`slam_ugv` and its larger compositions).
@@ -729,32 +752,6 @@ impl SlamTeam {
                 });
             }
         }
-    }
-
-    /// `Some(controller_done_s)` once every SLAM controller is done.
-    pub(super) fn controller_done(&mut self, t: f64) -> Option<Option<f64>> {
-        if self.ugvs.iter().all(|g| g.slam.done()) {
-            self.done_at.get_or_insert(t);
-        }
-        self.done_at.map(Some)
-    }
-
-    pub(super) fn ugv_state_name(&self, i: usize) -> &'static str {
-        self.ugvs[i].slam.state_name()
-    }
-
-    /// UGV `i` is not done yet.
-    pub(super) fn ugv_busy(&self, i: usize) -> bool {
-        !self.ugvs[i].slam.done()
-    }
-
-    /// The ground robots' own messages' counters.
-    pub(super) fn peer_stats(&self) -> RadioStats {
-        let mut peers = RadioStats::default();
-        for g in &self.ugvs {
-            peers.add(g.peer.stats());
-        }
-        peers
     }
 
     pub(super) fn frame_parts(&self, with_grid: bool) -> FrameParts {
