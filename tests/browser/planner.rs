@@ -931,3 +931,65 @@ async fn a_batch_on_layouts_is_launched_and_leads_with_its_verdict() -> anyhow::
     b.close().await;
     Ok(())
 }
+
+/// The Launch form's field-noise switches: all on by default (the service's default, so
+/// nothing is sent), and a mission launched with two switched off is stored with exactly
+/// those off.
+#[tokio::test]
+async fn field_noise_sources_are_switched_from_the_launch_form() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    open_launch(&b, &s).await?;
+    let defaults = b
+        .js("return ['tracks', 'gusts', 'camera'].map(k => document.getElementById('f-field-' + k).checked);")
+        .await?;
+    assert_eq!(defaults, json!([true, true, true]));
+    b.client
+        .find(Locator::Css("input[name=team][value=uav_ugv]"))
+        .await?
+        .click()
+        .await?;
+    for k in ["gusts", "camera"] {
+        b.client
+            .find(Locator::Css(&format!("#f-field-{k}")))
+            .await?
+            .click()
+            .await?;
+    }
+    type_into(&b, "input[name=time_limit_s]", "5").await?;
+    type_into(&b, "input[name=seed]", "4").await?;
+    b.client
+        .find(Locator::Css("form button[type=submit]"))
+        .await?
+        .click()
+        .await?;
+    let hash = b
+        .wait_js(
+            "the live view",
+            "return location.hash.startsWith('#/live/') && location.hash;",
+            SHORT,
+        )
+        .await?;
+    let id = hash
+        .as_str()
+        .and_then(|h| h.strip_prefix("#/live/"))
+        .expect("a mission id")
+        .split(['?', '/'])
+        .next()
+        .unwrap()
+        .to_owned();
+    let m = s._app.wait_finished(&id).await;
+    assert_eq!(
+        m["request"]["field_noise"],
+        json!({"tracks": true, "gusts": false, "camera": false}),
+        "{}",
+        m["request"]
+    );
+    assert_eq!(m["request"]["noise"], true);
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}

@@ -34,6 +34,7 @@ const LABEL = {
   repeats: 'Repeats',
   layouts: 'Layouts',
   noise: 'Sensor noise',
+  field_noise: 'Field noise',
   time_limit_s: 'Time limit',
   pace: 'Pace',
   api_token: 'API token',
@@ -63,6 +64,7 @@ function fieldOf(apiField) {
       count: 'repeats',
       layouts: 'layouts',
       noise: 'noise',
+      field_noise: 'field_noise',
       time_limit_s: 'time_limit_s',
       pace: 'pace',
     }[head] || null
@@ -239,6 +241,9 @@ export function mount(root, { params } = {}) {
   const layoutsIn = el('input', { type: 'number', name: 'layouts', min: 0, max: 1000, step: 1, value: 0 });
   const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, max: 3600, step: 'any', value: SERVICE_DEFAULTS.time_limit_s });
   const noiseIn = el('input', { type: 'checkbox', name: 'noise', id: 'f-noise', checked: SERVICE_DEFAULTS.noise });
+  // Field noise (openapi.yaml `FieldNoise`): each source on by default, acting with noise.
+  const FIELD_SOURCES = [['tracks', 'track speed'], ['gusts', 'UAV gusts'], ['camera', 'camera pixels']];
+  const fieldIns = FIELD_SOURCES.map(([k]) => el('input', { type: 'checkbox', name: `field_noise.${k}`, id: `f-field-${k}`, checked: true }));
   const tokenIn = el('input', { type: 'password', name: 'api_token', autocomplete: 'off', value: apiToken() });
   const tokenField = field('api_token', 'API token', tokenIn, 'This server was started with --api-token: launching needs it (kept for this tab only).');
   tokenField.hidden = !apiToken();
@@ -309,9 +314,16 @@ export function mount(root, { params } = {}) {
       el(
         'div',
         { class: 'field', 'data-field': 'noise' },
-        el('span', { class: 'label' }, 'Sensor noise'),
-        el('label', { for: 'f-noise', class: 'check' }, noiseIn, 'seeded noise on'),
+        el('span', { class: 'label' }, 'Noise'),
+        el(
+          'div',
+          { class: 'checks', 'data-field': 'field_noise' },
+          el('label', { for: 'f-noise', class: 'check', title: 'Seeded sensor noise (IR, GPS, compass, IMU), as in the study.' }, noiseIn, 'sensor'),
+          el('span', { class: 'hint', title: 'Field noise: track speed errors, gusts on the UAVs, camera pixel noise; each acts only with sensor noise on.' }, 'field:'),
+          ...FIELD_SOURCES.map(([k, label], i) => el('label', { for: `f-field-${k}`, class: 'check', title: label }, fieldIns[i], k)),
+        ),
         el('div', { class: 'field-error', id: 'err-noise', role: 'alert' }),
+        el('div', { class: 'field-error', id: 'err-field_noise', role: 'alert' }),
       ),
     ),
     tokenField,
@@ -526,6 +538,8 @@ export function mount(root, { params } = {}) {
     if (visitSel.value !== 'fifo') body.visit_order = visitSel.value;
     if (explorerVisitSel.value !== 'immediate') body.explorer = { visit: explorerVisitSel.value };
     body.noise = noiseIn.checked;
+    // Sent only when a source is switched off (absent: the service's default, all on).
+    if (fieldIns.some((f) => !f.checked)) body.field_noise = Object.fromEntries(FIELD_SOURCES.map(([k], i) => [k, fieldIns[i].checked]));
     const limit = limitIn.value.trim();
     if (limit !== '') body.time_limit_s = Number(limit);
     if (pace()) body.pace = Number(pace());
