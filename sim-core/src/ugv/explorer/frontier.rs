@@ -256,15 +256,7 @@ impl Wavefront {
         self.buckets[0].push(start as u32);
         let mut pending = 1usize;
         let mut d = 0u32;
-        let max_size = frontier.map_or(0, |(_, min, cap)| {
-            self.sizes
-                .iter()
-                .copied()
-                .filter(|&s| s >= min)
-                .max()
-                .unwrap_or(0)
-                .min(cap)
-        });
+        let max_size = frontier.map_or(0, |(_, min, cap)| self.largest_cluster(min, cap));
         // The best cluster no teammate is headed for, and the best of those they are (used
         // only when every cluster is claimed).
         let mut best: Option<(f64, FrontierChoice)> = None;
@@ -365,6 +357,18 @@ impl Wavefront {
         best.or(any).map(|(_, f)| f)
     }
 
+    /// The size of the largest cluster of at least `min` cells, capped at `cap` (0: none):
+    /// the most any cluster can gain.
+    fn largest_cluster(&self, min: u32, cap: u32) -> u32 {
+        self.sizes
+            .iter()
+            .copied()
+            .filter(|&s| s >= min)
+            .max()
+            .unwrap_or(0)
+            .min(cap)
+    }
+
     /// [`Wavefront::search`] with a frontier, over the order a complete search from the
     /// same start over the same occupancy settled its cells in: the same cells at the
     /// same costs in the same order, so the same choice (its stop tested at each new
@@ -377,14 +381,7 @@ impl Wavefront {
         frontier: (f64, u32, u32),
     ) -> Option<FrontierChoice> {
         let (offset, min, cap) = frontier;
-        let max_size = self
-            .sizes
-            .iter()
-            .copied()
-            .filter(|&s| s >= min)
-            .max()
-            .unwrap_or(0)
-            .min(cap);
+        let max_size = self.largest_cluster(min, cap);
         let mut best: Option<(f64, FrontierChoice)> = None;
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
@@ -789,14 +786,7 @@ mod tests {
     ) -> Option<FrontierChoice> {
         w.run(m, start);
         w.label_clusters(m);
-        let max_size = w
-            .sizes
-            .iter()
-            .copied()
-            .filter(|&s| s >= min)
-            .max()
-            .unwrap_or(0)
-            .min(cap);
+        let max_size = w.largest_cluster(min, cap);
         let (mut best, mut any) = (None, None);
         let per_cost = m.cell / f64::from(STRAIGHT);
         let order = w.order.clone();
