@@ -1,6 +1,7 @@
 //! A quick batch of one team over seeds, for measuring during development (the
 //! documented table comes from `sar baselines`): `cargo run --release -p sim-core
-//! --example explorer_batch -- <team> <scenario-1|scenario-2|generated> <seeds> [visit]`.
+//! --example explorer_batch -- <team> <scenario-1|scenario-2|generated> <seeds> [visit]`,
+//! with `EXPLORER=<json>` for the explorer's options (as `--explorer`).
 
 use std::time::Instant;
 
@@ -19,6 +20,14 @@ fn main() {
     };
     if let Some(v) = args.get(4) {
         opts.explorer.visit = serde_json::from_value(serde_json::json!(v)).unwrap();
+    }
+    // `EXPLORER='{"cell_m":0.1}'`: the explorer's options, as the CLI's `--explorer`.
+    if let Ok(json) = std::env::var("EXPLORER") {
+        let visit = opts.explorer.visit;
+        opts.explorer = serde_json::from_str(&json).unwrap();
+        if args.get(4).is_some() {
+            opts.explorer.visit = visit;
+        }
     }
     let (mut ok, mut sum_t, mut sum_done, mut n_done, mut sim, mut wall) =
         (0, 0.0, 0.0, 0, 0.0, 0.0);

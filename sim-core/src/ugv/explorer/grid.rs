@@ -52,6 +52,12 @@ pub struct ExplorerMap {
     stencil: Vec<(i32, i32)>,
     /// The camera has seen the floor of this cell.
     pub(super) seen: Vec<bool>,
+    /// A beam's pass cannot change this cell: off the floor, or seen and at the free
+    /// clamp [`L_MIN`] (a free update leaves it there, a seen mark is one already). Kept
+    /// with every change of the log-odds and the seen layer; a beam's first pass leaves
+    /// these cells out (95 % of a look's cells, most of the floor having been seen
+    /// before).
+    inert: Vec<bool>,
     /// Frontier cells given up (looked at from nearby and still not seen).
     pub(super) dead: Vec<bool>,
     /// Occupancy changed since [`ExplorerMap::take_changed`].
@@ -91,6 +97,7 @@ impl ExplorerMap {
             blocked: vec![0; n * n],
             stencil,
             seen: vec![false; n * n],
+            inert: vec![false; n * n],
             dead: vec![false; n * n],
             changed: false,
             version: 0,
@@ -121,8 +128,24 @@ impl ExplorerMap {
                 m.set_occupied(c, true);
             }
         }
+        for c in 0..n * n {
+            m.refresh_inert(c);
+        }
         m.changed = false;
         m
+    }
+
+    /// Recompute [`ExplorerMap::inert`] of cell `c` after a change of it.
+    #[inline]
+    fn refresh_inert(&mut self, c: usize) {
+        self.inert[c] = self.outside[c] || (self.seen[c] && self.logodds[c] == L_MIN);
+    }
+
+    /// Mark cell `c`'s floor seen.
+    #[inline]
+    fn mark_seen(&mut self, c: usize) {
+        self.seen[c] = true;
+        self.refresh_inert(c);
     }
 
     /// Cells per side.
@@ -219,6 +242,7 @@ impl ExplorerMap {
         }
         let l = (self.logodds[c] + delta).clamp(L_MIN, L_MAX);
         self.logodds[c] = l;
+        self.refresh_inert(c);
         self.set_occupied(c, l > L_OCCUPIED);
     }
 
@@ -304,11 +328,15 @@ impl ExplorerMap {
         while from < on {
             let to = (from + BEAM_CHUNK).min(on);
             let mut k = 0;
+            let inert = &self.inert;
             for &t in &self.beam_ts[from..to] {
                 let (x, y, _) = at(t);
                 let c = x as u32 as usize * n + y as u32 as usize;
                 cells[k] = (c as u32, t);
-                k += usize::from(c != last);
+                // Each cell once, at its first sample; an inert one not at all (its pass
+                // would change nothing, and only its own pass could make it otherwise:
+                // the hit comes after the beam).
+                k += usize::from((c != last) & !inert[c]);
                 last = c;
             }
             for &(c, tc) in &cells[..k] {
@@ -362,7 +390,7 @@ impl ExplorerMap {
             self.update(c, L_FREE);
         }
         if t >= seen.0 && t < seen.1 && !self.outside[c] {
-            self.seen[c] = true;
+            self.mark_seen(c);
         }
     }
 
@@ -446,7 +474,7 @@ impl ExplorerMap {
                     if let Some(c) = self.cell_of([p[0] - off * d[1], p[1] + off * d[0]])
                         && !self.outside[c]
                     {
-                        self.seen[c] = true;
+                        self.mark_seen(c);
                     }
                 }
                 t += 0.7 * self.cell;
@@ -511,8 +539,11 @@ impl ExplorerMap {
         for i in (i0 - k).max(0)..=(i0 + k).min(n - 1) {
             for j in (j0 - k).max(0)..=(j0 + k).min(n - 1) {
                 let c = (i * n + j) as usize;
-                let q = self.centre(c);
-                if (q[0] - p[0]).hypot(q[1] - p[1]) <= radius && self.is_frontier(c) {
+                // The cheap test first (both are pure: the same answer).
+                if self.is_frontier(c) && {
+                    let q = self.centre(c);
+                    (q[0] - p[0]).hypot(q[1] - p[1]) <= radius
+                } {
                     return true;
                 }
             }
@@ -529,8 +560,10 @@ impl ExplorerMap {
         for i in (i0 - k).max(0)..=(i0 + k).min(n - 1) {
             for j in (j0 - k).max(0)..=(j0 + k).min(n - 1) {
                 let c = (i * n + j) as usize;
-                let q = self.centre(c);
-                if (q[0] - p[0]).hypot(q[1] - p[1]) <= radius && self.is_frontier(c) {
+                if self.is_frontier(c) && {
+                    let q = self.centre(c);
+                    (q[0] - p[0]).hypot(q[1] - p[1]) <= radius
+                } {
                     self.dead[c] = true;
                 }
             }
@@ -626,5 +659,58 @@ mod tests {
         // frontiers: the seen wedge's side edges, not its far edge (the wall)
         assert!(m.is_frontier(m.cell_of([1.1, 1.0 + 0.35]).unwrap()));
         assert!(!m.is_frontier(m.cell_of([0.7, 1.0]).unwrap()));
+    }
+
+    /// Leaving inert cells out of a beam's pass changes nothing: random looks and IR
+    /// beams on one map give, cell for cell, what the same on a map that never leaves a
+    /// cell out gives (its inert flags cleared before each), and the flags always say
+    /// what they mean.
+    #[test]
+    fn leaving_inert_cells_out_changes_nothing() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let floor = [0.0, 3.0, 0.0, 2.5];
+        let (mut fast, mut slow) = (
+            ExplorerMap::new(floor, 0.05, 0.08),
+            ExplorerMap::new(floor, 0.05, 0.08),
+        );
+        let mut left_out = 0;
+        for round in 0..400 {
+            // Short moves about a few places, so the floor is seen again and again.
+            let lens = [
+                1.5 + (round % 7) as f64 * 0.2 + rng.random_range(-0.05..0.05),
+                1.2 + rng.random_range(-0.4..0.4),
+            ];
+            let heading = rng.random_range(-3.2..3.2);
+            slow.inert.fill(false);
+            if rng.random_bool(0.8) {
+                let ranges: [f64; VIEW_COLUMNS] = std::array::from_fn(|_| {
+                    if rng.random_bool(0.2) {
+                        rng.random_range(0.1..2.0)
+                    } else {
+                        2.0
+                    }
+                });
+                left_out += (0..fast.n * fast.n).filter(|&c| fast.inert[c]).count();
+                for m in [&mut fast, &mut slow] {
+                    m.integrate_view(lens, heading, &ranges, 2.0, 0.2, 2.0, 0.1, None);
+                }
+            } else {
+                let raw: [f64; 4] = std::array::from_fn(|_| rng.random_range(0.0..150.0));
+                for m in [&mut fast, &mut slow] {
+                    m.integrate_ir(lens, heading, &raw);
+                }
+            }
+            assert_eq!(fast.logodds, slow.logodds, "round {round}");
+            assert_eq!(fast.seen, slow.seen, "round {round}");
+            assert_eq!(fast.occupied, slow.occupied, "round {round}");
+            assert_eq!(fast.blocked, slow.blocked, "round {round}");
+            assert_eq!(fast.version, slow.version, "round {round}");
+            for c in 0..fast.n * fast.n {
+                let inert = fast.outside[c] || (fast.seen[c] && fast.logodds[c] == L_MIN);
+                assert_eq!(fast.inert[c], inert, "cell {c} round {round}");
+            }
+        }
+        assert!(left_out > 100_000, "only {left_out} inert cells met");
     }
 }
