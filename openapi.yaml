@@ -1243,6 +1243,12 @@ components:
           maximum: 2.0
           default: 0.1
           description: The camera looks this often, s.
+        map_period_s:
+          type: number
+          minimum: 0.008
+          maximum: 2.0
+          default: 0.2
+          description: The map (the floor ranges into the occupancy and the seen layer, the IR cones' clearing) is updated from a look this often, s, rounded to a whole number of looks (every look when below look_period_s); the looks between two updates are for detection alone.
         inflation_m:
           type: number
           minimum: 0.0
@@ -1844,7 +1850,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false

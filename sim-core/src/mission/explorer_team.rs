@@ -4,7 +4,8 @@
 //! teams' are.
 //!
 //! # Choices
-//! - The camera looks every `explorer.look_period_s` (rounded to whole steps), from the
+//! - The camera looks every `explorer.look_period_s` (rounded to whole steps), and the map
+//!   is updated from every `explorer.map_period_s / look_period_s`-th look, from the
 //!   robot's true pose (the image is what the world shows); the controller places what it
 //!   sees with its believed (noisy) pose.
 //! - A victim is detected by the first sighting of it (its blob: renderer ground truth,
@@ -48,6 +49,9 @@ pub(super) struct ExplorerUgv {
     /// noise on its images differ, but only in noise: the controller looks on moving, and
     /// never fuses one view's geometry twice as if it were two observations.
     looked_from: Option<GroundPose>,
+    /// The true pose of its last map update: an unmoved robot's floor ranges are the
+    /// same, so they are not cast again.
+    mapped_from: Option<GroundPose>,
     /// Camera pixel noise (`field_noise.camera`).
     noise: Option<PixelNoise>,
 }
@@ -58,6 +62,8 @@ pub(super) struct ExplorerTeam {
     names: Vec<String>,
     /// Steps between two looks of the camera.
     look_steps: u64,
+    /// Looks between two map updates.
+    map_looks: u64,
     /// Floor ranges are cast this far, m.
     max_range: f64,
     min_blob_px: f64,
@@ -108,6 +114,7 @@ impl ExplorerTeam {
                 )
                 .listening_on(PEER_CHANNEL),
                 looked_from: None,
+                mapped_from: None,
                 noise: options.field_noise.camera_noise(
                     options.seed,
                     options.noise,
@@ -119,6 +126,7 @@ impl ExplorerTeam {
             ugvs,
             names: (0..starts.len()).map(|i| robot_name("ugv", i)).collect(),
             look_steps: ((o.look_period_s / crate::STEP_S).round() as u64).max(1),
+            map_looks: ((o.map_period_s / o.look_period_s).round() as u64).max(1),
             max_range: o.seen_range_m,
             min_blob_px: o.min_blob_px,
             share: starts.len() > 1 && options.share_sightings,
@@ -158,25 +166,42 @@ impl ExplorerTeam {
                 );
             }
             let g = &mut self.ugvs[i];
-            if step.is_multiple_of(self.look_steps) && g.looked_from != Some(*pose) {
-                g.looked_from = Some(*pose);
+            let look = step.is_multiple_of(self.look_steps);
+            // A look detects when the robot has moved since the last, and updates the map
+            // every `map_looks` looks when it has moved since the last update.
+            let detect = look && g.looked_from != Some(*pose);
+            let map = look
+                && (step / self.look_steps).is_multiple_of(self.map_looks)
+                && g.mapped_from != Some(*pose);
+            if detect || map {
                 g.view.set_noise(g.noise.map(|n| n.frame(step)));
                 let cam = g.camera.pose(pose.position, pose.heading);
-                g.view.floor_ranges(
-                    &world.scene,
-                    &cam,
-                    pose.heading,
-                    self.max_range,
-                    &mut g.floor,
+                if map {
+                    g.mapped_from = Some(*pose);
+                    g.view.floor_ranges(
+                        &world.scene,
+                        &cam,
+                        pose.heading,
+                        self.max_range,
+                        &mut g.floor,
+                    );
+                }
+                g.blobs.clear();
+                if detect {
+                    g.looked_from = Some(*pose);
+                    g.view.blobs(
+                        &cam,
+                        &sh.render_scene(world),
+                        self.min_blob_px,
+                        &mut g.blobs,
+                    );
+                }
+                g.ctl.look_with(
+                    s,
+                    map.then_some(&g.floor),
+                    &g.blobs,
+                    Some(g.view.column_dirs()),
                 );
-                g.view.blobs(
-                    &cam,
-                    &sh.render_scene(world),
-                    self.min_blob_px,
-                    &mut g.blobs,
-                );
-                g.ctl
-                    .look_with(s, &g.floor, &g.blobs, Some(g.view.column_dirs()));
             }
             let cmd = g.ctl.step(s);
             world.drive_ugv_of(i, cmd.left, cmd.right);
@@ -241,6 +266,49 @@ impl ExplorerTeam {
 mod tests {
     use crate::mission::{Mission, MissionOptions, Team};
     use crate::scenario::builtin;
+
+    /// Robot 0's looks and map updates over 20 s of scenario-1 with `map_period_s`.
+    fn look_counts(map_period_s: f64) -> (u64, u64) {
+        let s = builtin("scenario-1").unwrap();
+        let o = MissionOptions {
+            team: Team::EXPLORER_UGV,
+            time_limit_s: 20.0,
+            explorer: crate::ugv::explorer::ExplorerOptions {
+                map_period_s,
+                ..Default::default()
+            },
+            ..MissionOptions::default()
+        };
+        let mut m = Mission::new(&s, &o).unwrap();
+        while m.step() {}
+        match &m.team {
+            crate::mission::TeamAgents::Explorer(t) => t.ugvs[0].ctl.look_counts(),
+            _ => unreachable!("an explorer team"),
+        }
+    }
+
+    /// The camera detects at every look and the map is updated every `map_period_s`
+    /// (rounded to whole looks; every look when shorter than a look's period).
+    #[test]
+    fn the_map_is_updated_every_map_period_and_detection_runs_every_look() {
+        let (looks, maps) = look_counts(0.2);
+        assert!(looks > 150, "{looks} looks in 20 s");
+        let ratio = looks as f64 / maps as f64;
+        assert!(
+            (1.8..=2.2).contains(&ratio),
+            "{looks} looks, {maps} map updates"
+        );
+        let (looks, maps) = look_counts(0.4);
+        let ratio = looks as f64 / maps as f64;
+        assert!(
+            (3.6..=4.4).contains(&ratio),
+            "{looks} looks, {maps} map updates"
+        );
+        for every_look in [0.1, 0.05] {
+            let (looks, maps) = look_counts(every_look);
+            assert_eq!(looks, maps, "map_period_s {every_look}");
+        }
+    }
 
     /// The frames that carry robot 0's grid carry its seen layer, frontiers and estimates
     /// beside it, as its snapshot gives them; other frames carry neither.

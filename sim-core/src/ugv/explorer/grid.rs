@@ -681,7 +681,12 @@ mod tests {
                 1.5 + (round % 7) as f64 * 0.2 + rng.random_range(-0.05..0.05),
                 1.2 + rng.random_range(-0.4..0.4),
             ];
-            let heading = rng.random_range(-3.2..3.2);
+            // Now and then along the grid, so a column runs exactly along an axis.
+            let heading = match round % 10 {
+                0 => 0.0,
+                5 => std::f64::consts::PI,
+                _ => rng.random_range(-3.2..3.2),
+            };
             slow.inert.fill(false);
             if rng.random_bool(0.8) {
                 let ranges: [f64; VIEW_COLUMNS] = std::array::from_fn(|_| {

@@ -162,6 +162,8 @@ pub struct ExplorerController {
     best_left: (f64, u64),
     /// A look happened since the last step.
     looked: bool,
+    /// A look updated the map since the last step.
+    mapped: bool,
     /// No reachable frontier was left at a plan.
     search_done: bool,
     /// Newly believed estimates, for the owner to record.
@@ -173,6 +175,8 @@ pub struct ExplorerController {
     plans: u64,
     /// Looks so far (the first is 1).
     looks: u64,
+    /// Looks that updated the map so far.
+    map_updates: u64,
     /// Believed estimates at the last plan.
     believed_at_plan: usize,
     /// Teammates' exploration goals by robot index.
@@ -214,12 +218,14 @@ impl ExplorerController {
             planned_at: 0,
             best_left: (f64::INFINITY, 0),
             looked: false,
+            mapped: false,
             search_done: false,
             confirmed: Vec::with_capacity(MAX_ESTIMATES),
             tour: Vec::with_capacity(MAX_ESTIMATES),
             steps_per_s: 1.0 / crate::STEP_S,
             plans: 0,
             looks: 0,
+            map_updates: 0,
             believed_at_plan: 0,
             teammate_goals: [None; crate::scenario::MAX_UGVS as usize],
             new_goal: None,
@@ -297,6 +303,11 @@ impl ExplorerController {
         self.new_goal.take()
     }
 
+    /// Looks so far, and those of them that updated the map.
+    pub fn look_counts(&self) -> (u64, u64) {
+        (self.looks, self.map_updates)
+    }
+
     /// Newly believed estimates since the last call (drained).
     pub fn take_confirmed(&mut self) -> std::vec::Drain<'_, Confirmed> {
         self.confirmed.drain(..)
@@ -315,31 +326,37 @@ impl ExplorerController {
     /// columns (m from the lens, [`ExplorerOptions::seen_range_m`] where the floor goes
     /// on) and its green blobs.
     pub fn look(&mut self, s: &UgvSensors, floor: &[f64; VIEW_COLUMNS], blobs: &[ImageBlob]) {
-        self.look_with(s, floor, blobs, None);
+        self.look_with(s, Some(floor), blobs, None);
     }
 
     /// [`ExplorerController::look`], given the camera's column directions
-    /// ([`FrontView::column_dirs`]): reused when taken at the believed heading.
+    /// ([`FrontView::column_dirs`]): reused when taken at the believed heading. Without
+    /// floor ranges the look is for detection alone (between two map updates,
+    /// [`ExplorerOptions::map_period_s`]).
     pub fn look_with(
         &mut self,
         s: &UgvSensors,
-        floor: &[f64; VIEW_COLUMNS],
+        floor: Option<&[f64; VIEW_COLUMNS]>,
         blobs: &[ImageBlob],
         trig: Option<(f64, &[[f64; 2]; VIEW_COLUMNS])>,
     ) {
         self.looks += 1;
         let o = &self.opts;
         let lens = Self::lens(s.position, s.heading);
-        self.map.integrate_view(
-            lens,
-            s.heading,
-            floor,
-            o.seen_range_m,
-            o.seen_min_m,
-            o.seen_range_m,
-            o.fov_margin_rad,
-            trig,
-        );
+        if let Some(floor) = floor {
+            self.map.integrate_view(
+                lens,
+                s.heading,
+                floor,
+                o.seen_range_m,
+                o.seen_min_m,
+                o.seen_range_m,
+                o.fov_margin_rad,
+                trig,
+            );
+            self.mapped = true;
+            self.map_updates += 1;
+        }
         let (sh, ch) = s.heading.sin_cos();
         let to_world = |v: [f64; 2]| [ch * v[0] - sh * v[1], sh * v[0] + ch * v[1]];
         for b in blobs {
@@ -388,15 +405,16 @@ impl ExplorerController {
     }
 
     /// One control step: the IR cones update the map (every step while a cone sees
-    /// something, else with each look: clearing can wait, a hit cannot), then the state
-    /// machine runs.
+    /// something, else with each map update: clearing can wait, a hit cannot), then the
+    /// state machine runs.
     pub fn step(&mut self, s: &UgvSensors) -> TrackCommand {
         self.steps += 1;
-        if self.looked || s.ir_raw.iter().any(|&r| r > grid::IR_HIT_RAW) {
+        if self.mapped || s.ir_raw.iter().any(|&r| r > grid::IR_HIT_RAW) {
             self.map.integrate_ir(s.position, s.heading, &s.ir_raw);
         }
         let cmd = self.transition(s);
         self.looked = false;
+        self.mapped = false;
         cmd
     }
 

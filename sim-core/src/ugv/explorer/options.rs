@@ -59,6 +59,13 @@ pub struct ExplorerOptions {
     /// The camera looks every this many seconds (default 0.1, the frame rate). Range
     /// 0.008–2.
     pub look_period_s: f64,
+    /// The map is updated from a look (its floor ranges into the occupancy and the seen
+    /// layer, the IR cones' clearing) this often, s, rounded to a whole number of looks
+    /// (every look when below `look_period_s`); the looks between two updates are for
+    /// detection alone (default 0.2: the 5 Hz update of the ROS navigation stack's
+    /// costmaps, a cell's width of travel at full speed; chosen for speed, its effect
+    /// measured in `docs/baselines.md`). Range 0.008–2.
+    pub map_period_s: f64,
     /// Obstacles are inflated by this radius for planning, m (default 0.08: the body's
     /// half-diagonal 0.063 m plus a margin for the map's error). Range 0–0.5.
     pub inflation_m: f64,
@@ -116,6 +123,7 @@ impl Default for ExplorerOptions {
             fov_margin_rad: 0.1,
             min_blob_px: 100.0,
             look_period_s: 0.1,
+            map_period_s: 0.2,
             inflation_m: 0.08,
             gate_chi2: 9.21,
             min_sightings: 2,
@@ -138,13 +146,14 @@ impl Default for ExplorerOptions {
 impl ExplorerOptions {
     /// `Err((field, message))` naming the first out-of-range field (`explorer.cell_m`, …).
     pub fn check(&self) -> Result<(), (String, String)> {
-        let ranges: [(&str, f64, f64, f64); 19] = [
+        let ranges: [(&str, f64, f64, f64); 20] = [
             ("cell_m", self.cell_m, 0.02, 0.2),
             ("seen_range_m", self.seen_range_m, 0.3, 5.0),
             ("seen_min_m", self.seen_min_m, 0.0, 1.0),
             ("fov_margin_rad", self.fov_margin_rad, 0.0, 0.45),
             ("min_blob_px", self.min_blob_px, 1.0, 100000.0),
             ("look_period_s", self.look_period_s, 0.008, 2.0),
+            ("map_period_s", self.map_period_s, 0.008, 2.0),
             ("inflation_m", self.inflation_m, 0.0, 0.5),
             ("gate_chi2", self.gate_chi2, 0.1, 100.0),
             ("min_sightings", f64::from(self.min_sightings), 1.0, 100.0),
@@ -198,12 +207,13 @@ mod tests {
     fn defaults_pass_and_every_bad_value_names_its_field() {
         assert_eq!(ExplorerOptions::default().check(), Ok(()));
         type Case = (fn(&mut ExplorerOptions), &'static str);
-        let cases: [Case; 5] = [
+        let cases: [Case; 6] = [
             (|o| o.cell_m = 0.0, "explorer.cell_m"),
             (|o| o.seen_range_m = f64::NAN, "explorer.seen_range_m"),
             (|o| o.min_sightings = 0, "explorer.min_sightings"),
             (|o| o.seen_min_m = 0.5, "explorer.seen_min_m"),
             (|o| o.visit_tolerance_m = 0.3, "explorer.visit_tolerance_m"),
+            (|o| o.map_period_s = 3.0, "explorer.map_period_s"),
         ];
         for (set, field) in cases {
             let mut o = ExplorerOptions {
