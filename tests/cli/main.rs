@@ -672,6 +672,41 @@ fn compare_on_two_seeds_prints_both_teams() {
     }
 }
 
+/// The text report names the teams compared: against the exploring robot every line that
+/// speaks of the ground team says `explorer_ugv`, none `slam_ugv`.
+#[test]
+fn compare_text_names_the_ground_team_it_compared() {
+    let out = ok(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..2",
+        "--layouts",
+        "2",
+        "--teams",
+        "uav_ugv,explorer_ugv",
+        "--time-limit",
+        "120",
+    ]);
+    assert!(!out.contains("slam_ugv"), "{out}");
+    for line in [
+        "UAV/SLAM ratio (uav_ugv / explorer_ugv) of mean",
+        "time limit): uav_ugv ",
+        "; explorer_ugv ",
+        "a run of uav_ugv rescues everyone sooner than a run of explorer_ugv",
+        "uav_ugv rescued everyone first in ",
+    ] {
+        assert!(out.contains(line), "{line:?} in {out}");
+    }
+    assert!(
+        out.lines().any(|l| l.starts_with("Paired restricted times")
+            && l.contains(" uav_ugv ")
+            && l.contains(" explorer_ugv ")),
+        "{out}"
+    );
+}
+
 #[test]
 fn compare_json_agrees_with_its_runs() {
     let c = json(&[

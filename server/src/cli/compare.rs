@@ -330,11 +330,12 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
     Ok(format_report(&report))
 }
 
-/// The paired section of the text report.
-fn paired_lines(s: &mut String, p: &stats::paired::Paired) {
+/// The paired section of the text report, the drone team `a` against the ground team `b`
+/// (by name).
+fn paired_lines(s: &mut String, p: &stats::paired::Paired, a: &str, b: &str) {
     let _ = writeln!(
         s,
-        "Paired ({} pairs, {} layout{}, same seeds): uav_ugv rescued everyone first in {}, slam_ugv in {}, {} tied; uav_ugv win rate {:.2}, 95 % CI {}",
+        "Paired ({} pairs, {} layout{}, same seeds): {a} rescued everyone first in {}, {b} in {}, {} tied; {a} win rate {:.2}, 95 % CI {}",
         p.pairs,
         p.layouts,
         if p.layouts == 1 { "" } else { "s" },
@@ -346,7 +347,7 @@ fn paired_lines(s: &mut String, p: &stats::paired::Paired) {
     );
     let _ = writeln!(
         s,
-        "Paired restricted times up to {:.0} s: uav_ugv {:.2} s, slam_ugv {:.2} s; difference {:.2} s, 95 % CI {}; ratio {}, 95 % CI {}{} (intervals: bootstrap over layouts)",
+        "Paired restricted times up to {:.0} s: {a} {:.2} s, {b} {:.2} s; difference {:.2} s, 95 % CI {}; ratio {}, 95 % CI {}{} (intervals: bootstrap over layouts)",
         p.tau_s,
         p.drone_mean_s,
         p.ground_mean_s,
@@ -355,9 +356,9 @@ fn paired_lines(s: &mut String, p: &stats::paired::Paired) {
         num(p.ratio, 3),
         interval(p.ratio_ci95, 3),
         if p.ground_never_done {
-            " — a bound: slam_ugv never rescued everyone"
+            format!(" — a bound: {b} never rescued everyone")
         } else {
-            ""
+            String::new()
         }
     );
     if let Some(q) = &p.layout_ratios
@@ -437,31 +438,33 @@ pub fn format_report(r: &CompareReport) -> String {
     team_rows(&mut s, &c.uav_ugv);
     team_rows(&mut s, &c.slam_ugv);
     let _ = writeln!(s);
+    // The teams compared, by name: the drone team and the ground team (either kind).
+    let (a, b) = (c.uav_ugv.team.as_str(), c.slam_ugv.team.as_str());
     match &c.uav_slam_ratio {
         Some(q) => {
             let _ = writeln!(
                 s,
-                "UAV/SLAM ratio of mean mission times: {:.3}, 95 % CI {} (delta method on the log scale){}",
+                "UAV/SLAM ratio ({a} / {b}) of mean mission times: {:.3}, 95 % CI {} (delta method on the log scale); {}",
                 q.ratio,
                 interval(q.ci95, 3),
                 if q.ratio < 1.0 {
-                    "; < 1: uav_ugv is faster"
+                    format!("< 1: {a} is faster")
                 } else {
-                    "; ≥ 1: uav_ugv is not faster"
+                    format!("≥ 1: {a} is not faster")
                 }
             );
         }
         None => {
             let _ = writeln!(
                 s,
-                "UAV/SLAM ratio of mean mission times: — (a team has no successful run)"
+                "UAV/SLAM ratio ({a} / {b}) of mean mission times: — (a team has no successful run)"
             );
         }
     }
     if let Some(q) = &c.uav_slam_controller_done_ratio {
         let _ = writeln!(
             s,
-            "UAV/SLAM ratio of mean controller-done times (the study's end point): {:.3}, 95 % CI {}",
+            "UAV/SLAM ratio ({a} / {b}) of mean controller-done times (the study's end point): {:.3}, 95 % CI {}",
             q.ratio,
             interval(q.ci95, 3)
         );
@@ -474,14 +477,14 @@ pub fn format_report(r: &CompareReport) -> String {
     };
     let _ = writeln!(
         s,
-        "Restricted mean time to full rescue up to the time limit (every run; one that did not rescue everyone counts as not done by its time limit): uav_ugv {}; slam_ugv {}",
+        "Restricted mean time to full rescue up to the time limit (every run; one that did not rescue everyone counts as not done by its time limit): {a} {}; {b} {}",
         rmst(&c.uav_ugv),
         rmst(&c.slam_ugv)
     );
     if let Some(q) = &c.uav_slam_rmst {
         let _ = writeln!(
             s,
-            "UAV − SLAM restricted mean: {:.2} s, 95 % CI {}; ratio {:.3}, 95 % CI {}",
+            "UAV − SLAM ({a} − {b}) restricted mean: {:.2} s, 95 % CI {}; ratio {:.3}, 95 % CI {}",
             q.difference,
             interval(Some(q.difference_ci95), 2),
             q.ratio,
@@ -489,12 +492,12 @@ pub fn format_report(r: &CompareReport) -> String {
         );
     }
     if let Some(p) = &r.paired {
-        paired_lines(&mut s, p);
+        paired_lines(&mut s, p, a, b);
     }
     if let Some(e) = &c.uav_sooner_a12 {
         let _ = writeln!(
             s,
-            "A12 (probability that a uav_ugv run rescues everyone sooner than a slam_ugv run, failures last): {:.3}, 95 % CI {}",
+            "A12 (probability that a run of {a} rescues everyone sooner than a run of {b}, failures last): {:.3}, 95 % CI {}",
             e.a12,
             interval(e.ci95, 3)
         );
