@@ -26,6 +26,8 @@ fn main() {
         println!("cargo:rerun-if-changed={}", f.display());
     }
     println!("cargo:rerun-if-changed=src/provenance/source_hash.rs");
+    // `sqlx::migrate!` embeds the migrations: a new one rebuilds the store.
+    println!("cargo:rerun-if-changed=../migrations");
     let (sim_build, commit) = (&hash[..16], git_commit().unwrap_or_default());
     println!("cargo:rustc-env=SAR_SIM_BUILD={sim_build}");
     println!("cargo:rustc-env=SAR_GIT_COMMIT={commit}");

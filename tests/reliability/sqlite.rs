@@ -102,23 +102,47 @@ fn version_of(file: &Path) -> i64 {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
-    // The database as the previous release left it: every migration but the newest one
-    // (with a single migration: a SQLite file that predates the schema), plus a table of
-    // the user's own that must survive.
+    // The database as the releases before the newest two migrations left it, plus a table
+    // of the user's own that must survive.
     let all = migrations();
-    // A mission as the previous release queued it: made by today's binary, its request
-    // stripped of what the newest migration fills in (`field_noise.camera`, #26).
+    // Missions as those releases stored them: made by today's binary, their requests and
+    // results stripped of what the two migrations fill in (`field_noise.camera`, #26, in
+    // requests; `explorer.map_period_s`, #25, in requests and results): an explorer
+    // mission finished, and a drone-team and an explorer mission queued.
     let current = tempfile::tempdir().unwrap();
     let current_db = current.path().join("sar.db");
-    let old_id = {
+    let explorer = |seed: u64| json!({"scenario": "scenario-1", "team": "explorer_ugv", "seed": seed, "time_limit_s": 2.0});
+    let finished_id = {
+        let server = process::start(&current_db, &["--workers", "1"]).await;
+        let (status, m) = server.post_json("/api/missions", &explorer(1)).await;
+        assert_eq!(status, 202, "{m}");
+        let id = m["id"].as_str().unwrap().to_string();
+        let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
+        loop {
+            let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
+            if m["status"] == "finished" {
+                break;
+            }
+            assert!(tokio::time::Instant::now() < deadline, "{m}");
+            tokio::time::sleep(Duration::from_millis(25)).await;
+        }
+        id
+    };
+    let (old_id, old_explorer_id) = {
         let server = process::start(&current_db, &["--workers", "0"]).await;
         let (status, m) = server.post_json("/api/missions", &mission()).await;
         assert_eq!(status, 202, "{m}");
         assert_eq!(m["request"]["field_noise"]["camera"], true, "{m}");
-        m["id"].as_str().unwrap().to_string()
+        let (status, e) = server.post_json("/api/missions", &explorer(2)).await;
+        assert_eq!(status, 202, "{e}");
+        assert_eq!(e["request"]["explorer"]["map_period_s"], 0.2, "{e}");
+        (
+            m["id"].as_str().unwrap().to_string(),
+            e["id"].as_str().unwrap().to_string(),
+        )
     };
     let older = tempfile::tempdir().unwrap();
-    for m in &all[..all.len() - 1] {
+    for m in &all[..all.len() - 2] {
         std::fs::copy(m, older.path().join(m.file_name().unwrap())).unwrap();
     }
     let dir = tempfile::tempdir().unwrap();
@@ -147,20 +171,32 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
         for q in [
             "INSERT INTO missions SELECT * FROM cur.missions",
             r#"UPDATE missions SET request = REPLACE(request, ',"camera":true', '')"#,
+            r#"UPDATE missions SET request = REPLACE(request, '"map_period_s":0.2,', '')"#,
+            r#"UPDATE missions SET result = REPLACE(result, '"map_period_s":0.2,', '')"#,
             // A batch request as stored then, with numbers that JSON rewriting would change.
             r#"INSERT INTO batches (id, request, mission_count, created_at) VALUES ('b-old',
                '{"seeds":[-0.0],"time_limit_s":1e-7,"field_noise":{"tracks":true,"gusts":false}}', 0, 0)"#,
         ] {
             sqlx::query(q).execute(&mut conn).await.unwrap();
         }
-        let old: String = sqlx::query_scalar("SELECT request FROM missions")
-            .fetch_one(&mut conn)
-            .await
-            .unwrap();
-        assert!(
-            !old.contains("camera") && old.contains(r#""gusts":true}"#),
-            "{old}"
-        );
+        let old: Vec<(String, Option<String>)> =
+            sqlx::query_as("SELECT request, result FROM missions")
+                .fetch_all(&mut conn)
+                .await
+                .unwrap();
+        assert_eq!(old.len(), 3);
+        for (request, result) in &old {
+            assert!(
+                !request.contains("camera") && request.contains(r#""gusts":true}"#),
+                "{request}"
+            );
+            assert!(!request.contains("map_period_s"), "{request}");
+            assert!(
+                result.as_ref().is_none_or(|r| !r.contains("map_period_s")),
+                "{result:?}"
+            );
+        }
+        assert_eq!(old.iter().filter(|(_, r)| r.is_some()).count(), 1);
         conn.close().await.unwrap();
     }
 
@@ -177,10 +213,28 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
         assert!(tokio::time::Instant::now() < deadline, "{m}");
         tokio::time::sleep(Duration::from_millis(25)).await;
     }
-    // The mission queued before the upgrade ran as it was asked: without camera noise
-    // (it did not exist); today's asks for it by default.
+    // The missions queued before the upgrade ran as they were asked: without camera noise
+    // (it did not exist), the explorer mapping every look; today's ask for the defaults.
     let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
     assert_eq!(m["request"]["field_noise"]["camera"], true, "{m}");
+    assert_eq!(m["request"]["explorer"]["map_period_s"], 0.2, "{m}");
+    for explorer_id in [&old_explorer_id, &finished_id] {
+        loop {
+            let (_, m) = server
+                .get_json(&format!("/api/missions/{explorer_id}"))
+                .await;
+            if m["status"] == "finished" {
+                assert_eq!(m["request"]["explorer"]["map_period_s"], 0.1, "{m}");
+                assert_eq!(
+                    m["result"]["options"]["explorer"]["map_period_s"], 0.1,
+                    "{m}"
+                );
+                break;
+            }
+            assert!(tokio::time::Instant::now() < deadline, "{m}");
+            tokio::time::sleep(Duration::from_millis(25)).await;
+        }
+    }
     loop {
         let (_, m) = server.get_json(&format!("/api/missions/{old_id}")).await;
         if m["status"] == "finished" {
