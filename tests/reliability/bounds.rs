@@ -52,19 +52,7 @@ fn largest_mission() -> Value {
 const LARGEST_FRAMES: usize = 68_400;
 
 async fn wait_finished(server: &ServerProcess, id: &str) -> Value {
-    let deadline = tokio::time::Instant::now() + WAIT;
-    loop {
-        let (status, m) = server.get_json(&format!("/api/missions/{id}")).await;
-        assert_eq!(status, 200, "{m}");
-        if matches!(
-            m["status"].as_str(),
-            Some("finished" | "failed" | "cancelled")
-        ) {
-            return m;
-        }
-        assert!(tokio::time::Instant::now() < deadline, "mission {id}: {m}");
-        tokio::time::sleep(Duration::from_millis(25)).await;
-    }
+    server.wait_ended(id).await
 }
 
 async fn wait_batch(server: &ServerProcess, id: &str) -> Value {

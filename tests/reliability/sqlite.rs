@@ -117,15 +117,8 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
         let (status, m) = server.post_json("/api/missions", &explorer(1)).await;
         assert_eq!(status, 202, "{m}");
         let id = m["id"].as_str().unwrap().to_string();
-        let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
-        loop {
-            let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
-            if m["status"] == "finished" {
-                break;
-            }
-            assert!(tokio::time::Instant::now() < deadline, "{m}");
-            tokio::time::sleep(Duration::from_millis(25)).await;
-        }
+        let m = server.wait_ended(&id).await;
+        assert_eq!(m["status"], "finished", "{m}");
         id
     };
     let (old_id, old_explorer_id) = {
@@ -204,50 +197,28 @@ async fn an_older_schema_is_migrated_on_start_and_its_contents_kept() {
     let (status, m) = server.post_json("/api/missions", &mission()).await;
     assert_eq!(status, 202, "{m}");
     let id = m["id"].as_str().unwrap().to_string();
-    let deadline = tokio::time::Instant::now() + Duration::from_secs(60);
-    loop {
-        let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
-        if m["status"] == "finished" {
-            break;
-        }
-        assert!(tokio::time::Instant::now() < deadline, "{m}");
-        tokio::time::sleep(Duration::from_millis(25)).await;
-    }
+    assert_eq!(server.wait_ended(&id).await["status"], "finished");
     // The missions queued before the upgrade ran as they were asked: without camera noise
     // (it did not exist), the explorer mapping every look; today's ask for the defaults.
     let (_, m) = server.get_json(&format!("/api/missions/{id}")).await;
     assert_eq!(m["request"]["field_noise"]["camera"], true, "{m}");
     assert_eq!(m["request"]["explorer"]["map_period_s"], 0.2, "{m}");
     for explorer_id in [&old_explorer_id, &finished_id] {
-        loop {
-            let (_, m) = server
-                .get_json(&format!("/api/missions/{explorer_id}"))
-                .await;
-            if m["status"] == "finished" {
-                assert_eq!(m["request"]["explorer"]["map_period_s"], 0.1, "{m}");
-                assert_eq!(
-                    m["result"]["options"]["explorer"]["map_period_s"], 0.1,
-                    "{m}"
-                );
-                break;
-            }
-            assert!(tokio::time::Instant::now() < deadline, "{m}");
-            tokio::time::sleep(Duration::from_millis(25)).await;
-        }
+        let m = server.wait_ended(explorer_id).await;
+        assert_eq!(m["status"], "finished", "{m}");
+        assert_eq!(m["request"]["explorer"]["map_period_s"], 0.1, "{m}");
+        assert_eq!(
+            m["result"]["options"]["explorer"]["map_period_s"], 0.1,
+            "{m}"
+        );
     }
-    loop {
-        let (_, m) = server.get_json(&format!("/api/missions/{old_id}")).await;
-        if m["status"] == "finished" {
-            assert_eq!(
-                m["request"]["field_noise"],
-                json!({"tracks": true, "gusts": true, "camera": false}),
-                "{m}"
-            );
-            break;
-        }
-        assert!(tokio::time::Instant::now() < deadline, "{m}");
-        tokio::time::sleep(Duration::from_millis(25)).await;
-    }
+    let m = server.wait_ended(&old_id).await;
+    assert_eq!(m["status"], "finished", "{m}");
+    assert_eq!(
+        m["request"]["field_noise"],
+        json!({"tracks": true, "gusts": true, "camera": false}),
+        "{m}"
+    );
     drop(server);
 
     let mut conn = connect(&db).await;

@@ -318,6 +318,24 @@ impl ServerProcess {
         (status, resp.json().await.unwrap_or(serde_json::Value::Null))
     }
 
+    /// Poll mission `id` until it has ended (finished, failed or cancelled), for at most
+    /// [`super::WAIT`]; its JSON then.
+    pub async fn wait_ended(&self, id: &str) -> serde_json::Value {
+        let deadline = tokio::time::Instant::now() + super::WAIT;
+        loop {
+            let (status, m) = self.get_json(&format!("/api/missions/{id}")).await;
+            assert_eq!(status, 200, "{m}");
+            if matches!(
+                m["status"].as_str(),
+                Some("finished" | "failed" | "cancelled")
+            ) {
+                return m;
+            }
+            assert!(tokio::time::Instant::now() < deadline, "mission {id}: {m}");
+            tokio::time::sleep(std::time::Duration::from_millis(25)).await;
+        }
+    }
+
     /// `POST path` with a JSON body → (status, JSON body or `Value::Null`).
     pub async fn post_json(
         &self,
