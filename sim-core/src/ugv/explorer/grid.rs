@@ -528,45 +528,44 @@ impl ExplorerMap {
         }
     }
 
-    /// Is any frontier cell within `radius` m of `p`?
-    pub fn frontier_near(&self, p: [f64; 2], radius: f64) -> bool {
+    /// The frontier cells within `radius` m of `p`, row by row.
+    fn frontier_cells_near(&self, p: [f64; 2], radius: f64) -> impl Iterator<Item = usize> + '_ {
         let n = self.n as i64;
         let k = (radius / self.cell).ceil() as i64;
-        let Some(c0) = self.cell_of(p) else {
-            return false;
-        };
-        let (i0, j0) = ((c0 / self.n) as i64, (c0 % self.n) as i64);
-        for i in (i0 - k).max(0)..=(i0 + k).min(n - 1) {
-            for j in (j0 - k).max(0)..=(j0 + k).min(n - 1) {
-                let c = (i * n + j) as usize;
-                // The cheap test first (both are pure: the same answer).
-                if self.is_frontier(c) && {
+        let window = self.cell_of(p).map(|c0| {
+            let (i0, j0) = ((c0 / self.n) as i64, (c0 % self.n) as i64);
+            (
+                (i0 - k).max(0)..=(i0 + k).min(n - 1),
+                (j0 - k).max(0)..=(j0 + k).min(n - 1),
+            )
+        });
+        window
+            .into_iter()
+            .flat_map(move |(rows, cols)| {
+                rows.flat_map(move |i| cols.clone().map(move |j| (i * n + j) as usize))
+            })
+            // The cheap test first (both are pure: the same answer).
+            .filter(move |&c| {
+                self.is_frontier(c) && {
                     let q = self.centre(c);
                     (q[0] - p[0]).hypot(q[1] - p[1]) <= radius
-                } {
-                    return true;
                 }
-            }
-        }
-        false
+            })
     }
 
-    /// Give up the frontier cells within `radius` m of `p`.
+    /// Is any frontier cell within `radius` m of `p`?
+    pub fn frontier_near(&self, p: [f64; 2], radius: f64) -> bool {
+        self.frontier_cells_near(p, radius).next().is_some()
+    }
+
+    /// Give up the frontier cells within `radius` m of `p` (giving one up changes no other
+    /// cell's test, so each search finds the next).
     pub fn kill_frontier_near(&mut self, p: [f64; 2], radius: f64) {
-        let n = self.n as i64;
-        let k = (radius / self.cell).ceil() as i64;
-        let Some(c0) = self.cell_of(p) else { return };
-        let (i0, j0) = ((c0 / self.n) as i64, (c0 % self.n) as i64);
-        for i in (i0 - k).max(0)..=(i0 + k).min(n - 1) {
-            for j in (j0 - k).max(0)..=(j0 + k).min(n - 1) {
-                let c = (i * n + j) as usize;
-                if self.is_frontier(c) && {
-                    let q = self.centre(c);
-                    (q[0] - p[0]).hypot(q[1] - p[1]) <= radius
-                } {
-                    self.dead[c] = true;
-                }
-            }
+        loop {
+            let Some(c) = self.frontier_cells_near(p, radius).next() else {
+                return;
+            };
+            self.dead[c] = true;
         }
     }
 
