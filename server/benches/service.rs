@@ -105,10 +105,27 @@ enum Case {
     Service(usize, usize),
 }
 
+/// The sim-core options the service runs a request `{scenario, team, seed, time_limit_s}`
+/// with: its defaults (noise and field noise on, the server's frame rate), which are not
+/// sim-core's (noise-free), so the bare runs simulate what the workers do.
+fn service_options(team: sim_core::Team, seed: u64, time_limit_s: f64) -> sim_core::MissionOptions {
+    use sar_server::domain::model::{CommonOptions, MissionSpec, OptionsRequest};
+    let frame_rate = sar_server::config::ServeConfig::default().frame_rate;
+    let common = CommonOptions::parse(
+        OptionsRequest {
+            time_limit_s: Some(time_limit_s),
+            ..OptionsRequest::default()
+        },
+        frame_rate,
+    )
+    .expect("valid options");
+    MissionSpec::new("scenario-1".into(), team, seed, &common, None).options()
+}
+
 /// Plain `sim_core::run` on `threads` threads taking
 /// `threads × per_thread` missions from one shared counter, in the order the service's
 /// batch queues them (seeds 0.., each with `uav_ugv` then `slam_ugv`), no service
-/// involved.
+/// involved, with the service's options.
 fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> Run {
     let scenario = sim_core::scenario::builtin("scenario-1").expect("built-in");
     let total = threads as u64 * per_thread;
@@ -125,16 +142,12 @@ fn bare_rate(threads: usize, per_thread: u64, time_limit_s: f64) -> Run {
                         if i >= total {
                             break;
                         }
-                        let options = sim_core::MissionOptions {
-                            team: if i % 2 == 0 {
-                                sim_core::Team::UAV_UGV
-                            } else {
-                                sim_core::Team::SLAM_UGV
-                            },
-                            seed: i / 2,
-                            time_limit_s,
-                            ..Default::default()
+                        let team = if i % 2 == 0 {
+                            sim_core::Team::UAV_UGV
+                        } else {
+                            sim_core::Team::SLAM_UGV
                         };
+                        let options = service_options(team, i / 2, time_limit_s);
                         let t = Instant::now();
                         let r = sim_core::run(scenario, &options).expect("runs");
                         sim_s += t.elapsed().as_secs_f64();
