@@ -66,6 +66,17 @@ struct Left {
 }
 
 impl Left {
+    /// No cluster left.
+    const NONE: Left = Left {
+        clusters: 0,
+        free: 0,
+        top: 0,
+        free_ub: f64::NEG_INFINITY,
+        all_ub: f64::NEG_INFINITY,
+        at_free: 0,
+        at_all: 0,
+    };
+
     /// At cost `d` (per cost `per_cost` m, offset `offset` m) with the best unclaimed and
     /// best claimed candidates so far: can no cluster left change the choice? None is
     /// left; or none unclaimed is left beside an unclaimed best; or none can beat the best
@@ -266,15 +277,7 @@ impl Wavefront {
         // that may be unclaimed: once none is left, nothing later can change the choice.
         let mut left = match frontier {
             Some((offset, min, cap)) => self.unreached(map, start, offset, min, cap),
-            None => Left {
-                clusters: 0,
-                free: 0,
-                top: 0,
-                free_ub: f64::NEG_INFINITY,
-                all_ub: f64::NEG_INFINITY,
-                at_free: 0,
-                at_all: 0,
-            },
+            None => Left::NONE,
         };
         'search: while pending > 0 {
             if let Some((offset, _, _)) = frontier {
@@ -519,15 +522,7 @@ impl Wavefront {
         min: u32,
         cap: u32,
     ) -> Left {
-        let mut left = Left {
-            clusters: 0,
-            free: 0,
-            top: 0,
-            free_ub: f64::NEG_INFINITY,
-            all_ub: f64::NEG_INFINITY,
-            at_free: 0,
-            at_all: 0,
-        };
+        let mut left = Left::NONE;
         self.left_sizes.clear();
         self.left_sizes.resize(cap as usize + 1, 0);
         let n = map.size();
