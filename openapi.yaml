@@ -74,6 +74,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: listMissions
       summary: List missions, newest first, with cursor pagination
@@ -189,6 +190,7 @@ paths:
         - { $ref: '#/components/parameters/id' }
       responses:
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
         '200':
           description: Cancelled.
           content:
@@ -372,6 +374,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: listBatches
       summary: Batches, newest first
@@ -425,6 +428,7 @@ paths:
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/batches/{id}/layouts/{index}:
     get:
       operationId: getBatchLayout
@@ -468,6 +472,7 @@ paths:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/batches/{id}/retry:
     post:
       operationId: retryBatch
@@ -492,6 +497,7 @@ paths:
         '409': { $ref: '#/components/responses/Conflict' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/batches/{id}/extend:
     post:
       operationId: extendBatch
@@ -524,6 +530,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps:
     post:
       operationId: createSweep
@@ -585,6 +592,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: listSweeps
       summary: Sweeps, newest first
@@ -659,6 +667,7 @@ paths:
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps/{id}/points.csv:
     get:
       operationId: exportSweep
@@ -717,6 +726,7 @@ paths:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps/{id}/retry:
     post:
       operationId: retrySweep
@@ -741,6 +751,7 @@ paths:
         '409': { $ref: '#/components/responses/Conflict' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps/{id}/extend:
     post:
       operationId: extendSweep
@@ -773,6 +784,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/comparisons:
     get:
       operationId: getComparisons
@@ -853,6 +865,7 @@ paths:
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/scenarios/{name}:
     get:
       operationId: getScenario
@@ -877,10 +890,14 @@ paths:
       summary: Liveness and database check
       responses:
         '200':
-          description: The text `ok`.
+          description: |
+            The text `ok`; or, while database writes fail for a full disk or an I/O error,
+            one sentence starting `degraded: ` that says since when and why (the service
+            answers reads meanwhile and resumes writing by itself once space is freed, so
+            it is still 200: restarting frees no space).
           content:
             text/plain:
-              schema: { type: string, const: ok }
+              schema: { type: string, pattern: '^(ok|degraded: .+)$' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /metrics:
     get:
@@ -933,6 +950,7 @@ paths:
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
         '200':
           description: 'The whole file (`Accept-Ranges: bytes`).'
           content:
@@ -1061,7 +1079,20 @@ components:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
     Unavailable:
-      description: Shutting down, or the database is unavailable or locked beyond the busy timeout (then with `Retry-After`).
+      description: Shutting down, or the database is unavailable, locked beyond the busy timeout, or could not write its files (an I/O error; nothing was stored); with `Retry-After`.
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    InsufficientStorage:
+      description: |
+        The disk holding the database (or, for `recording.mcap`, the recordings' folder)
+        is full (code `insufficient_storage`): nothing of the request was stored, and
+        missions accepted before are kept and run once space is freed. Retry after
+        `Retry-After` seconds; `/healthz` says `degraded: …` meanwhile.
+      headers:
+        Retry-After:
+          description: Seconds to wait before trying again.
+          schema: { type: integer, minimum: 1 }
       content:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use crate::domain::budget::{self, RecordingBudget};
+pub use crate::logging::LogFormat;
 use crate::store::{DbLocation, LeasePolicy, RetentionPolicy};
 
 /// Flags of `sar serve` (and of `sar` with no subcommand).
@@ -135,6 +136,11 @@ pub struct ServeConfig {
     /// deleted (results kept). Absent = no age limit.
     #[arg(long, env = "SAR_MAX_RECORDING_AGE_S")]
     pub max_recording_age_s: Option<f64>,
+    /// Log lines on stdout: `text` (coloured on a terminal only, never with NO_COLOR) or
+    /// `json` (one object per line with timestamp, level, target, message, request_id,
+    /// mission_id, batch_id; for log collectors). The level: RUST_LOG (default info).
+    #[arg(long, env = "SAR_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    pub log_format: LogFormat,
 }
 
 /// Default `--max-recordings-bytes`: 10 GiB of compressed recordings (about 80,000
@@ -167,6 +173,7 @@ impl Default for ServeConfig {
             max_heavy_requests: 4,
             max_recordings_bytes: DEFAULT_MAX_RECORDINGS_BYTES,
             max_recording_age_s: None,
+            log_format: LogFormat::Text,
         }
     }
 }
@@ -225,6 +232,9 @@ pub struct WorkerConfig {
     /// Retention: most age of a recording, s (see `sar serve --max-recording-age-s`).
     #[arg(long, env = "SAR_MAX_RECORDING_AGE_S")]
     pub max_recording_age_s: Option<f64>,
+    /// Log lines on stdout: `text` or `json` (see `sar serve --log-format`).
+    #[arg(long, env = "SAR_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
+    pub log_format: LogFormat,
 }
 
 impl WorkerConfig {
@@ -253,6 +263,7 @@ impl WorkerConfig {
             api_token: self.api_token,
             max_recordings_bytes: self.max_recordings_bytes,
             max_recording_age_s: self.max_recording_age_s,
+            log_format: self.log_format,
             ..ServeConfig::default()
         };
         config.validate()?;

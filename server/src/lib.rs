@@ -30,6 +30,8 @@
 //! - [`provenance`]: the build identity of the simulation code (a hash of sim-core's
 //!   sources and data made by `build.rs`), recorded with every result.
 //! - [`metrics`]: the Prometheus metrics of `/metrics`.
+//! - [`logging`]: the log's two formats (text, coloured on a terminal only; JSON lines
+//!   with the request, mission and batch ids of their spans).
 //! - [`string_functions`]: re-executes the binary so that glibc's `memset`/`memmove` are
 //!   not its AVX-512 variants (slower for rapier's many tiny clears).
 //! - `main.rs` (binary `sar`): parses flags and calls into this library.
@@ -51,6 +53,7 @@ pub mod domain;
 pub mod http;
 pub mod live;
 pub mod live_relay;
+pub mod logging;
 pub mod metrics;
 pub mod provenance;
 pub mod recording;
@@ -101,12 +104,16 @@ impl AppState {
         config: config::ServeConfig,
         shutdown: watch::Receiver<bool>,
     ) -> Self {
+        let metrics = metrics::Metrics::new();
+        if let Some(health) = store.storage_health() {
+            metrics.register_storage(&health);
+        }
         Self(Arc::new(AppInner {
             store,
             hub: live::LiveHub::default(),
             relays: live_relay::Relays::default(),
             workers: worker::WorkerPool::default(),
-            metrics: metrics::Metrics::new(),
+            metrics,
             adaptive: Default::default(),
             heavy: http::heavy::HeavyLimit::new(config.max_heavy_requests),
             config,
@@ -242,6 +249,8 @@ impl Node {
         let (stop_tx, stop_rx) = watch::channel(false);
         let workers_n = config.workers;
         let state = AppState::new(store.clone(), config, stop_rx.clone());
+        // Ends with the node (it watches `stop_rx`).
+        drop(store::health::spawn_probe(store.clone(), stop_rx.clone()));
         let workers = worker::spawn_workers(&state, workers_n, stop_rx);
         let wakeups = worker::relay_queue_signal(&state);
         Ok(Self {

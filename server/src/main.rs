@@ -5,6 +5,7 @@
 use clap::{Parser, Subcommand};
 use sar_server::cli;
 use sar_server::config::{ServeConfig, WorkerConfig};
+use sar_server::logging::{self, LogFormat, LogStream};
 
 #[derive(Parser)]
 #[command(
@@ -41,43 +42,33 @@ fn main() {
     match parsed.command {
         Some(Command::Cli(command)) => {
             // Logs to stderr, quiet by default: stdout carries the results (`--json`).
-            init_tracing("warn", true);
+            logging::init(LogFormat::Text, LogStream::Stderr, "warn");
             if let Err(e) = command.execute() {
                 cli::exit_with(&e);
             }
         }
         Some(Command::Serve(config)) => serve(config),
-        Some(Command::Worker(config)) => run(sar_server::run_worker_node(
-            config,
-            sar_server::shutdown_signal(),
-        )),
+        Some(Command::Worker(config)) => run(
+            config.log_format,
+            sar_server::run_worker_node(config, sar_server::shutdown_signal()),
+        ),
         None => serve(parsed.serve),
     }
 }
 
 fn serve(config: ServeConfig) {
-    run(sar_server::run_service(config));
+    run(config.log_format, sar_server::run_service(config));
 }
 
-/// Run a node (`serve` or `worker`) to its end; a start-up error is one line, exit 1.
-fn run(node: impl std::future::Future<Output = anyhow::Result<()>>) {
-    init_tracing("info", false);
+/// Run a node (`serve` or `worker`) to its end, logging to stdout in `log_format`; a
+/// start-up error is one line, exit 1.
+fn run(log_format: LogFormat, node: impl std::future::Future<Output = anyhow::Result<()>>) {
+    logging::init(log_format, LogStream::Stdout, "info");
     let result = tokio::runtime::Runtime::new()
         .map_err(anyhow::Error::from)
         .and_then(|rt| rt.block_on(node));
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
-    }
-}
-
-fn init_tracing(default: &str, to_stderr: bool) {
-    let filter =
-        tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| default.into());
-    let builder = tracing_subscriber::fmt().with_env_filter(filter);
-    if to_stderr {
-        builder.with_writer(std::io::stderr).init();
-    } else {
-        builder.init();
     }
 }

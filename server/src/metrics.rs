@@ -43,6 +43,11 @@ pub struct Metrics {
     pub database_bytes: IntGauge,
     /// `sar_recordings_pruned_total`: recordings deleted by the retention policy (here).
     pub recordings_pruned: IntCounter,
+    /// `sar_storage_degraded`: 1 while writes fail for a full disk or an I/O error (set at
+    /// each scrape; see [`crate::store::health`]). Its companion
+    /// `sar_storage_failures_total{kind}` is the store's, registered by
+    /// [`Metrics::register_storage`].
+    pub storage_degraded: IntGauge,
 }
 
 impl Metrics {
@@ -123,8 +128,14 @@ impl Metrics {
             "Recordings deleted by the retention policy",
         )
         .unwrap();
+        let storage_degraded = IntGauge::new(
+            "sar_storage_degraded",
+            "1 while database writes fail for a full disk or an I/O error",
+        )
+        .unwrap();
         for c in [
             Box::new(queue_depth.clone()) as Box<dyn prometheus::core::Collector>,
+            Box::new(storage_degraded.clone()),
             Box::new(running.clone()),
             Box::new(workers.clone()),
             Box::new(finished.clone()),
@@ -161,7 +172,13 @@ impl Metrics {
             recordings_bytes,
             database_bytes,
             recordings_pruned,
+            storage_degraded,
         }
+    }
+
+    /// Export the store's `sar_storage_failures_total{kind}`.
+    pub fn register_storage(&self, health: &crate::store::health::StorageHealth) {
+        let _ = self.registry.register(Box::new(health.failures().clone()));
     }
 
     /// The text exposition of every metric.

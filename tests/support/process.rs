@@ -199,6 +199,12 @@ pub async fn start_with_env(db: &Path, extra: &[&str], env: &[(&str, &str)]) -> 
     spawn_healthy(cmd, "serving on http://", db).await
 }
 
+/// Start `cmd` (a [`sar_command`] with `serve` and its flags; `--bind 127.0.0.1:0`
+/// among them) and wait until it is healthy, as [`start`] does.
+pub async fn start_command(cmd: Command, db: &Path) -> ServerProcess {
+    spawn_healthy(cmd, "serving on http://", db).await
+}
+
 /// Start `sar worker --db <db> --live-bind 127.0.0.1:0 <extra>` (a worker-only node) and
 /// wait until its internal live endpoint answers `/healthz`; `addr` is that endpoint.
 pub async fn start_worker(db: &str, extra: &[&str]) -> ServerProcess {
@@ -223,7 +229,11 @@ async fn spawn_healthy(mut cmd: Command, marker: &str, db: &Path) -> ServerProce
             .stdout()
             .lines()
             .find_map(|l| l.split(marker).nth(1))
-            .and_then(|rest| rest.split_whitespace().next())
+            // Up to the end of the address (a space, or a JSON line's closing quote).
+            .and_then(|rest| {
+                rest.split(|c: char| !(c.is_ascii_alphanumeric() || ".:[]".contains(c)))
+                    .next()
+            })
             .and_then(|a| a.parse::<SocketAddr>().ok())
         {
             break addr;
@@ -316,6 +326,20 @@ impl ServerProcess {
         let resp = self.client.get(self.url(path)).send().await.expect("GET");
         let status = resp.status().as_u16();
         (status, resp.json().await.unwrap_or(serde_json::Value::Null))
+    }
+
+    /// The ids of the missions `GET /api/missions?<query>` lists (one page, up to 500).
+    pub async fn mission_ids(&self, query: &str) -> std::collections::BTreeSet<String> {
+        let (status, list) = self
+            .get_json(&format!("/api/missions?limit=500&{query}"))
+            .await;
+        assert_eq!(status, 200, "{list}");
+        list["missions"]
+            .as_array()
+            .expect("missions")
+            .iter()
+            .map(|m| m["id"].as_str().expect("id").to_owned())
+            .collect()
     }
 
     /// Poll mission `id` until it has ended (finished, failed or cancelled), for at most

@@ -10,6 +10,7 @@
 //! - [`bench`]: real-time factor, steps/s and the rapier-vs-ours split of a step.
 //! - [`scenarios`]: listing, generating, validating and loading scenarios.
 //! - [`export`]: a stored mission as an MCAP file (`sar export`; `sar run --mcap`).
+//! - [`backup`]: an online backup of the service's SQLite database (`sar backup`).
 //! - [`report`]: text formatting shared by the commands.
 //!
 //! # Conventions
@@ -24,6 +25,7 @@ use std::io::Write;
 
 use clap::Subcommand;
 
+pub mod backup;
 pub mod baselines;
 pub mod bench;
 pub mod compare;
@@ -53,6 +55,9 @@ pub enum Command {
     Baselines(baselines::BaselinesArgs),
     /// Write a stored mission's recording as an MCAP file (Foxglove, Lichtblick).
     Export(export::ExportArgs),
+    /// Back the service's SQLite database up while it runs (a consistent, checked copy;
+    /// restore with `sar serve --db COPY`).
+    Backup(backup::BackupArgs),
     /// List the built-in scenarios.
     Scenarios(scenarios::ListArgs),
     /// Generate, validate or show a scenario.
@@ -106,6 +111,7 @@ impl Command {
             Command::Bench(a) => bench::execute(&a)?,
             Command::Baselines(a) => baselines::execute(&a)?,
             Command::Export(a) => export::execute(&a)?,
+            Command::Backup(a) => backup::execute(&a)?,
             Command::Scenarios(a) => scenarios::list(&a)?,
             Command::Scenario { command } => scenarios::execute(&command)?,
         };

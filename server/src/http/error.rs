@@ -21,6 +21,8 @@ use crate::store::StoreError;
 
 /// `Retry-After` of a 503 answer, s.
 pub const UNAVAILABLE_RETRY_AFTER_S: u64 = 2;
+/// `Retry-After` of a 507 answer (the disk is full), s: freeing space takes a person.
+pub const DISK_FULL_RETRY_AFTER_S: u64 = 30;
 
 /// Everything a request can fail with.
 #[derive(Debug, thiserror::Error)]
@@ -92,6 +94,10 @@ pub enum AppError {
     /// 503: shutting down, or the database is unreachable.
     #[error("{0}")]
     Unavailable(String),
+    /// 507: the disk holding the database (or the recordings' folder) is full; nothing
+    /// was stored; retry after `Retry-After` s.
+    #[error("{0}")]
+    InsufficientStorage(String),
     /// 500: a bug or an I/O failure; details are logged, not shown.
     #[error(transparent)]
     Internal(#[from] anyhow::Error),
@@ -156,6 +162,7 @@ impl AppError {
             Self::QueueFull { .. } => StatusCode::TOO_MANY_REQUESTS,
             Self::TooManyRequests { .. } => StatusCode::TOO_MANY_REQUESTS,
             Self::Unavailable(_) => StatusCode::SERVICE_UNAVAILABLE,
+            Self::InsufficientStorage(_) => StatusCode::INSUFFICIENT_STORAGE,
             Self::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
@@ -173,6 +180,7 @@ impl AppError {
             Self::QueueFull { .. } => "queue_full",
             Self::TooManyRequests { .. } => "too_many_requests",
             Self::Unavailable(_) => "unavailable",
+            Self::InsufficientStorage(_) => "insufficient_storage",
             Self::Internal(_) => "internal",
         }
     }
@@ -198,10 +206,26 @@ impl From<StoreError> for AppError {
                 tracing::warn!(error = %e, "database busy");
                 AppError::Unavailable("database busy; retry shortly".into())
             }
+            StoreError::DiskFull(e) => {
+                tracing::warn!(error = %e, "a write failed: disk full");
+                AppError::InsufficientStorage(DISK_FULL_MESSAGE.into())
+            }
+            StoreError::Io(e) => {
+                tracing::warn!(error = %e, "a write failed: storage I/O error");
+                AppError::Unavailable(format!(
+                    "the database could not write its files (I/O error: {e}); nothing was \
+                     stored; retry later"
+                ))
+            }
             other => AppError::Internal(anyhow::Error::new(other)),
         }
     }
 }
+
+/// The message of a 507 answered for a full disk.
+pub const DISK_FULL_MESSAGE: &str = "the disk holding the database is full: nothing of this \
+     request was stored; retry once space is freed (missions accepted before are kept and \
+     run when it is)";
 
 impl From<DomainError> for AppError {
     fn from(e: DomainError) -> Self {
@@ -263,13 +287,17 @@ impl IntoResponse for AppError {
             resp.headers_mut()
                 .insert(header::RETRY_AFTER, HeaderValue::from(retry_after_s));
         }
-        // 503 is temporary (a database locked beyond the busy timeout, or a restart):
-        // tell clients when to try again rather than leave them guessing.
-        if status == StatusCode::SERVICE_UNAVAILABLE {
-            resp.headers_mut().insert(
-                header::RETRY_AFTER,
-                HeaderValue::from(UNAVAILABLE_RETRY_AFTER_S),
-            );
+        // 503 is temporary (a database locked beyond the busy timeout, or a restart),
+        // and so is 507 (a full disk, once space is freed): tell clients when to try
+        // again rather than leave them guessing.
+        let retry_after = match status {
+            StatusCode::SERVICE_UNAVAILABLE => Some(UNAVAILABLE_RETRY_AFTER_S),
+            StatusCode::INSUFFICIENT_STORAGE => Some(DISK_FULL_RETRY_AFTER_S),
+            _ => None,
+        };
+        if let Some(s) = retry_after {
+            resp.headers_mut()
+                .insert(header::RETRY_AFTER, HeaderValue::from(s));
         }
         resp
     }
@@ -354,6 +382,22 @@ mod tests {
         let resp = AppError::Unavailable("database busy; retry shortly".into()).into_response();
         assert_eq!(resp.status(), StatusCode::SERVICE_UNAVAILABLE);
         assert_eq!(resp.headers()[header::RETRY_AFTER], "2");
+    }
+
+    #[tokio::test]
+    async fn a_full_disk_is_507_with_retry_after_naming_the_cause() {
+        let e: AppError = StoreError::DiskFull("database or disk is full".into()).into();
+        let resp = e.into_response();
+        assert_eq!(resp.status(), StatusCode::INSUFFICIENT_STORAGE);
+        assert_eq!(resp.headers()[header::RETRY_AFTER], "30");
+        let body = axum::body::to_bytes(resp.into_body(), 1 << 16)
+            .await
+            .unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&body).unwrap();
+        assert_eq!(v["error"]["code"], "insufficient_storage");
+        assert!(v["error"]["message"].as_str().unwrap().contains("disk"));
+        let e: AppError = StoreError::Io("disk I/O error".into()).into();
+        assert_eq!(e.status(), StatusCode::SERVICE_UNAVAILABLE);
     }
 
     #[tokio::test]

@@ -54,7 +54,23 @@ impl RecordingFiles {
         tokio::task::spawn_blocking(move || write_atomically(&dir, &target, &mission))
             .await
             .map_err(|e| AppError::Internal(anyhow::anyhow!("writing the MCAP of {id}: {e}")))?
-            .map_err(|e| AppError::Internal(anyhow::anyhow!("writing the MCAP of {id}: {e}")))?;
+            .map_err(|e| {
+                // A full disk is temporary and named (507 + Retry-After), not a 500.
+                let full = e.chain().any(|c| {
+                    c.downcast_ref::<std::io::Error>()
+                        .is_some_and(|io| io.kind() == std::io::ErrorKind::StorageFull)
+                }) || format!("{e:#}").contains("(os error 28)");
+                if full {
+                    AppError::InsufficientStorage(format!(
+                        "the disk holding the recordings' folder ({}) is full: the MCAP file \
+                         of mission {id} could not be written; retry once space is freed (its \
+                         replay, GET /api/missions/{id}/frames, is still answered)",
+                        self.dir.display()
+                    ))
+                } else {
+                    AppError::Internal(anyhow::anyhow!("writing the MCAP of {id}: {e}"))
+                }
+            })?;
         Ok(path)
     }
 }

@@ -319,7 +319,13 @@ impl MissionStore for CachedStore {
         capacity: usize,
     ) -> BoxFuture<'a, Result<(), StoreError>> {
         // New rows only: nothing cached can change.
-        self.inner.enqueue(batch, missions, capacity)
+        Box::pin(async move {
+            let out = self.inner.enqueue(batch, missions, capacity).await;
+            if out.is_ok() {
+                crate::store::journal::accepted(batch, missions);
+            }
+            out
+        })
     }
 
     fn claim<'a>(
@@ -372,7 +378,13 @@ impl MissionStore for CachedStore {
     }
 
     fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
-        Box::pin(self.forgetting(id, self.inner.cancel(id)))
+        Box::pin(async move {
+            let out = self.forgetting(id, self.inner.cancel(id)).await;
+            if let Ok(o) = &out {
+                crate::store::journal::cancel(id, o);
+            }
+            out
+        })
     }
 
     fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
@@ -453,6 +465,9 @@ impl MissionStore for CachedStore {
         Box::pin(async move {
             let out = self.inner.cancel_batch(id).await;
             self.forget_all();
+            if let Ok(Some(done)) = &out {
+                crate::store::journal::batch_cancel(id, done);
+            }
             out
         })
     }
@@ -494,6 +509,14 @@ impl MissionStore for CachedStore {
 
     fn close(&self) -> BoxFuture<'_, ()> {
         self.inner.close()
+    }
+
+    fn storage_health(&self) -> Option<Arc<crate::store::health::StorageHealth>> {
+        self.inner.storage_health()
+    }
+
+    fn write_probe(&self) -> BoxFuture<'_, Result<(), StoreError>> {
+        self.inner.write_probe()
     }
 
     /// A pruned mission's row changed (`recording_pruned_at`): its entry goes, although

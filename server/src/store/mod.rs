@@ -14,6 +14,9 @@
 //! - [`shared`]: the statements both backends run word for word (the history's reads).
 //! - [`testing`]: fixtures of the behaviour suite both backends pass.
 //! - [`cache`]: the one read cache of missions, in front of any backend.
+//! - [`health`]: writes that fail for a full disk or an I/O error, counted and watched
+//!   (the degraded state of `/healthz`).
+//! - [`journal`]: the queue's log lines (each mission accepted, cancels).
 //! - [`frames`]: how a mission's recorded frames and events are encoded in one blob.
 //! - [`retention`]: the oldest recordings pruned beyond a size or an age (bounded disk).
 //! - [`paging`]: missions read a page at a time, oldest first (streamed exports).
@@ -39,6 +42,8 @@ use uuid::Uuid;
 
 pub mod cache;
 pub mod frames;
+pub mod health;
+pub mod journal;
 pub mod location;
 pub mod paging;
 pub mod postgres;
@@ -80,6 +85,15 @@ pub enum StoreError {
     /// The batch changed while a request was being planned on it (retry the request).
     #[error("conflict: {0}")]
     Conflict(String),
+    /// The disk holding the database is full (SQLite `SQLITE_FULL`, PostgreSQL SQLSTATE
+    /// `53100`): the write was rolled back whole, nothing of it is stored; the same write
+    /// succeeds once space is freed (see [`health`]).
+    #[error("disk full: {0}")]
+    DiskFull(BackendError),
+    /// The database could not read or write its files (SQLite `SQLITE_IOERR`, PostgreSQL
+    /// class `58`): the write was rolled back whole; temporary or a failing disk.
+    #[error("storage I/O error: {0}")]
+    Io(BackendError),
     /// Any other database error.
     #[error("database error: {0}")]
     Db(BackendError),
@@ -112,6 +126,8 @@ pub struct ClaimedMission {
     pub scenario_spec: Option<Scenario>,
     /// 1 for the first start, more after re-queues.
     pub attempt: i64,
+    /// Its batch (or sweep), for the log.
+    pub batch_id: Option<Uuid>,
 }
 
 /// Answer to a progress report.
@@ -392,6 +408,16 @@ pub trait MissionStore: Send + Sync + 'static {
     /// Close the backend's connections at shutdown, once the workers have stopped.
     fn close(&self) -> BoxFuture<'_, ()>;
 
+    // ---- storage health (a full disk, I/O errors; see [`health`]) ----
+
+    /// The backend's storage health: its failures and degraded state.
+    fn storage_health(&self) -> Option<Arc<health::StorageHealth>>;
+
+    /// One small write that is committed (SQLite: the header's `user_version` rewritten
+    /// unchanged; PostgreSQL: a transaction id committed), to learn whether writes are
+    /// stored again after a full disk; changes no data.
+    fn write_probe(&self) -> BoxFuture<'_, Result<(), StoreError>>;
+
     // ---- retention (bounded disk, see [`retention`]) ----
 
     /// Delete the recordings `policy` no longer keeps (the oldest first), marking their
@@ -442,7 +468,9 @@ pub async fn open(db: &DbLocation, leases: LeasePolicy) -> anyhow::Result<Arc<dy
 /// retry) is SQLite's `SQLITE_BUSY` (5) and `SQLITE_LOCKED` (6) with their extended
 /// codes; PostgreSQL's serialization failures, deadlocks and lock timeouts (SQLSTATE
 /// 40001, 40P01, 55P03); and a lost or unavailable connection (a restarting PostgreSQL).
-/// Anything else is [`StoreError::Db`].
+/// [`StoreError::DiskFull`] is `SQLITE_FULL` (13) and SQLSTATE 53100;
+/// [`StoreError::Io`] is `SQLITE_IOERR` (10, with its extended codes) and class 58
+/// (58000, 58030). Anything else is [`StoreError::Db`].
 impl From<sqlx::Error> for StoreError {
     fn from(e: sqlx::Error) -> Self {
         // The only unique key a client can race for is a retry's `retry_of`.
@@ -452,30 +480,91 @@ impl From<sqlx::Error> for StoreError {
         {
             return Self::Conflict("that mission was retried meanwhile".into());
         }
-        let busy = match &e {
-            sqlx::Error::Io(_) | sqlx::Error::PoolTimedOut => true,
+        Storage::of(&e).wrap(e)
+    }
+}
+
+/// How [`From<sqlx::Error>`](StoreError) sorts a database error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Storage {
+    Busy,
+    Full,
+    Io,
+    Other,
+}
+
+impl Storage {
+    fn of(e: &sqlx::Error) -> Self {
+        match e {
+            sqlx::Error::Io(_) | sqlx::Error::PoolTimedOut => Self::Busy,
             sqlx::Error::Database(d) => {
                 if let Some(pg) = d.try_downcast_ref::<sqlx::postgres::PgDatabaseError>() {
-                    matches!(pg.code(), "40001" | "40P01" | "55P03" | "57P01" | "57P03")
+                    Self::of_sqlstate(pg.code())
                 } else {
                     d.code()
                         .and_then(|c| c.parse::<i32>().ok())
-                        .is_some_and(|c| matches!(c & 0xff, 5 | 6))
+                        .map_or(Self::Other, Self::of_sqlite)
                 }
             }
-            _ => false,
-        };
-        if busy {
-            Self::Busy(Box::new(e))
-        } else {
-            Self::Db(Box::new(e))
+            _ => Self::Other,
+        }
+    }
+
+    /// A SQLite result code (primary code in the low byte).
+    fn of_sqlite(code: i32) -> Self {
+        match code & 0xff {
+            5 | 6 => Self::Busy,
+            13 => Self::Full,
+            10 => Self::Io,
+            _ => Self::Other,
+        }
+    }
+
+    /// A PostgreSQL SQLSTATE.
+    fn of_sqlstate(code: &str) -> Self {
+        match code {
+            "40001" | "40P01" | "55P03" | "57P01" | "57P03" => Self::Busy,
+            "53100" => Self::Full,
+            c if c.starts_with("58") => Self::Io,
+            _ => Self::Other,
+        }
+    }
+
+    fn wrap(self, e: sqlx::Error) -> StoreError {
+        let e: BackendError = Box::new(e);
+        match self {
+            Self::Busy => StoreError::Busy(e),
+            Self::Full => StoreError::DiskFull(e),
+            Self::Io => StoreError::Io(e),
+            Self::Other => StoreError::Db(e),
         }
     }
 }
 
+#[cfg(test)]
+mod sorting_tests {
+    use super::Storage;
+
+    #[test]
+    fn full_disks_and_io_errors_are_told_apart_from_busy_and_other_errors() {
+        // SQLITE_FULL, SQLITE_IOERR_WRITE (778), SQLITE_IOERR_SHMSIZE (4874), SQLITE_BUSY_SNAPSHOT (517).
+        assert_eq!(Storage::of_sqlite(13), Storage::Full);
+        assert_eq!(Storage::of_sqlite(778), Storage::Io);
+        assert_eq!(Storage::of_sqlite(4874), Storage::Io);
+        assert_eq!(Storage::of_sqlite(517), Storage::Busy);
+        assert_eq!(Storage::of_sqlite(19), Storage::Other);
+        assert_eq!(Storage::of_sqlstate("53100"), Storage::Full);
+        assert_eq!(Storage::of_sqlstate("58030"), Storage::Io);
+        assert_eq!(Storage::of_sqlstate("40001"), Storage::Busy);
+        assert_eq!(Storage::of_sqlstate("23505"), Storage::Other);
+    }
+}
+
 /// `impl MissionStore for $backend` by forwarding every method to the backend's inherent
-/// `async fn do_<method>` (one list of signatures for both backends); `$extra` items
-/// (trait methods with a body of their own) go into the same impl.
+/// `async fn do_<method>` (one list of signatures for both backends), each call watched
+/// by the backend's `health: Arc<StorageHealth>` (a read, or a write with what proves it
+/// stored something; see [`health`]); `$extra` items (trait methods with a body of their
+/// own) go into the same impl.
 macro_rules! forward_to_backend {
     ($backend:ty { $($extra:item)* }) => {
         impl $crate::store::MissionStore for $backend {
@@ -485,55 +574,55 @@ macro_rules! forward_to_backend {
                 missions: &'a [NewMission],
                 capacity: usize,
             ) -> BoxFuture<'a, Result<(), StoreError>> {
-                Box::pin(self.do_enqueue(batch, missions, capacity))
+                Box::pin(self.health.write(self.do_enqueue(batch, missions, capacity), |_| true))
             }
             fn claim<'a>(
                 &'a self,
                 worker: &'a str,
             ) -> BoxFuture<'a, Result<Option<ClaimedMission>, StoreError>> {
-                Box::pin(self.do_claim(worker))
+                Box::pin(self.health.write(self.do_claim(worker), Option::is_some))
             }
             fn report_progress<'a>(
                 &'a self,
                 claim: &'a Claim,
                 sim_time_s: f64,
             ) -> BoxFuture<'a, Result<ProgressAck, StoreError>> {
-                Box::pin(self.do_progress(claim, sim_time_s))
+                Box::pin(self.health.write(self.do_progress(claim, sim_time_s), |a| a.owned))
             }
             fn finish<'a>(
                 &'a self,
                 claim: &'a Claim,
                 done: &'a Completion,
             ) -> BoxFuture<'a, Result<bool, StoreError>> {
-                Box::pin(self.do_finish(claim, done))
+                Box::pin(self.health.write(self.do_finish(claim, done), |b| *b))
             }
             fn fail<'a>(
                 &'a self,
                 claim: &'a Claim,
                 error: &'a str,
             ) -> BoxFuture<'a, Result<bool, StoreError>> {
-                Box::pin(self.do_fail(claim, error))
+                Box::pin(self.health.write(self.do_fail(claim, error), |b| *b))
             }
             fn requeue<'a>(&'a self, claim: &'a Claim) -> BoxFuture<'a, Result<bool, StoreError>> {
-                Box::pin(self.do_requeue(claim))
+                Box::pin(self.health.write(self.do_requeue(claim), |b| *b))
             }
             fn recover_running(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
-                Box::pin(self.do_recover())
+                Box::pin(self.health.write(self.do_recover(), |n| *n > 0))
             }
             fn cancel(&self, id: Uuid) -> BoxFuture<'_, Result<CancelOutcome, StoreError>> {
-                Box::pin(self.do_cancel(id))
+                Box::pin(self.health.write(self.do_cancel(id), |o| matches!(o, $crate::store::CancelOutcome::Cancelled(_) | $crate::store::CancelOutcome::Requested)))
             }
             fn queue_depth(&self) -> BoxFuture<'_, Result<usize, StoreError>> {
-                Box::pin(self.do_queue_depth())
+                Box::pin(self.health.read(self.do_queue_depth()))
             }
             fn mission(&self, id: Uuid) -> BoxFuture<'_, Result<Option<MissionRecord>, StoreError>> {
-                Box::pin(self.do_mission(id))
+                Box::pin(self.health.read(self.do_mission(id)))
             }
             fn mission_scenario_spec(
                 &self,
                 id: Uuid,
             ) -> BoxFuture<'_, Result<Option<Scenario>, StoreError>> {
-                Box::pin(self.do_mission_scenario_spec(id))
+                Box::pin(self.health.read(self.do_mission_scenario_spec(id)))
             }
             fn list<'a>(
                 &'a self,
@@ -541,49 +630,49 @@ macro_rules! forward_to_backend {
                 cursor: Option<&'a str>,
                 limit: usize,
             ) -> BoxFuture<'a, Result<MissionPage, StoreError>> {
-                Box::pin(self.do_list(filter, cursor, limit))
+                Box::pin(self.health.read(self.do_list(filter, cursor, limit)))
             }
             fn all_missions<'a>(
                 &'a self,
                 filter: &'a MissionFilter,
             ) -> BoxFuture<'a, Result<Vec<MissionRecord>, StoreError>> {
-                Box::pin(self.do_all_missions(filter))
+                Box::pin(self.health.read(self.do_all_missions(filter)))
             }
             fn frames(&self, id: Uuid) -> BoxFuture<'_, Result<Option<FramesBlob>, StoreError>> {
-                Box::pin(self.do_frames(id))
+                Box::pin(self.health.read(self.do_frames(id)))
             }
             fn results<'a>(
                 &'a self,
                 filter: &'a ResultFilter,
             ) -> BoxFuture<'a, Result<Vec<RunResult>, StoreError>> {
-                Box::pin(self.do_results(filter))
+                Box::pin(self.health.read(self.do_results(filter)))
             }
             fn batch(&self, id: Uuid) -> BoxFuture<'_, Result<Option<BatchRecord>, StoreError>> {
-                Box::pin(self.do_batch(id))
+                Box::pin(self.health.read(self.do_batch(id)))
             }
             fn sweep_results(
                 &self,
                 id: Uuid,
             ) -> BoxFuture<'_, Result<Vec<(u32, RunResult)>, StoreError>> {
-                Box::pin(self.do_sweep_results(id))
+                Box::pin(self.health.read(self.do_sweep_results(id)))
             }
             fn batches<'a>(
                 &'a self,
                 kind: Option<&'a str>,
             ) -> BoxFuture<'a, Result<Vec<$crate::store::BatchSummary>, StoreError>> {
-                Box::pin(self.do_batches(kind))
+                Box::pin(self.health.read(self.do_batches(kind)))
             }
             fn cancel_batch(
                 &self,
                 id: Uuid,
             ) -> BoxFuture<'_, Result<Option<$crate::store::BatchCancel>, StoreError>> {
-                Box::pin(self.do_cancel_batch(id))
+                Box::pin(self.health.write(self.do_cancel_batch(id), |c| c.is_some()))
             }
             fn retry_sources(
                 &self,
                 id: Uuid,
             ) -> BoxFuture<'_, Result<Vec<$crate::store::RetrySource>, StoreError>> {
-                Box::pin(self.do_retry_sources(id))
+                Box::pin(self.health.read(self.do_retry_sources(id)))
             }
             fn annotate_batch<'a>(
                 &'a self,
@@ -591,37 +680,43 @@ macro_rules! forward_to_backend {
                 tags: Option<&'a [String]>,
                 note: Option<&'a str>,
             ) -> BoxFuture<'a, Result<bool, StoreError>> {
-                Box::pin(self.do_annotate_batch(id, tags, note))
+                Box::pin(self.health.write(self.do_annotate_batch(id, tags, note), |b| *b))
             }
             fn insert_scenario<'a>(
                 &'a self,
                 scenario: &'a Scenario,
             ) -> BoxFuture<'a, Result<(), StoreError>> {
-                Box::pin(self.do_insert_scenario(scenario))
+                Box::pin(self.health.write(self.do_insert_scenario(scenario), |_| true))
             }
             fn scenario<'a>(
                 &'a self,
                 name: &'a str,
             ) -> BoxFuture<'a, Result<Option<Scenario>, StoreError>> {
-                Box::pin(self.do_scenario(name))
+                Box::pin(self.health.read(self.do_scenario(name)))
             }
             fn scenarios(&self) -> BoxFuture<'_, Result<Vec<Scenario>, StoreError>> {
-                Box::pin(self.do_scenarios())
+                Box::pin(self.health.read(self.do_scenarios()))
             }
             fn close(&self) -> BoxFuture<'_, ()> {
                 Box::pin(self.do_close())
+            }
+            fn storage_health(&self) -> Option<std::sync::Arc<$crate::store::health::StorageHealth>> {
+                Some(self.health.clone())
+            }
+            fn write_probe(&self) -> BoxFuture<'_, Result<(), StoreError>> {
+                Box::pin(self.health.write(self.do_write_probe(), |_| true))
             }
             fn prune_recordings<'a>(
                 &'a self,
                 policy: &'a $crate::store::RetentionPolicy,
             ) -> BoxFuture<'a, Result<Vec<Uuid>, StoreError>> {
-                Box::pin(self.do_prune_recordings(policy))
+                Box::pin(self.health.write(self.do_prune_recordings(policy), |ids| !ids.is_empty()))
             }
             fn recording_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
-                Box::pin(self.do_recording_bytes())
+                Box::pin(self.health.read(self.do_recording_bytes()))
             }
             fn database_bytes(&self) -> BoxFuture<'_, Result<u64, StoreError>> {
-                Box::pin(self.do_database_bytes())
+                Box::pin(self.health.read(self.do_database_bytes()))
             }
             fn missions_after<'a>(
                 &'a self,
@@ -629,7 +724,7 @@ macro_rules! forward_to_backend {
                 after: Option<i64>,
                 limit: usize,
             ) -> BoxFuture<'a, Result<$crate::store::MissionsAfter, StoreError>> {
-                Box::pin(self.do_missions_after(filter, after, limit))
+                Box::pin(self.health.read(self.do_missions_after(filter, after, limit)))
             }
             $($extra)*
         }

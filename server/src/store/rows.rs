@@ -213,6 +213,7 @@ pub(crate) fn claimed(row: &impl StoredRow, token: String) -> Result<ClaimedMiss
             .map(|s| doc("scenario_spec", s))
             .transpose()?,
         attempt: row.int("attempts")?,
+        batch_id: row.opt_text("batch_id")?.as_deref().map(uuid).transpose()?,
     })
 }
 

@@ -19,6 +19,24 @@
 //! period to finish, then are interrupted and put back in the queue. Determinism makes a
 //! re-run from the start give the same result as the interrupted run would have.
 //!
+//! # A full disk
+//! When a result (with its recording), a failure or a re-queue cannot be written because
+//! the disk is full or the database's files fail ([`StoreError::DiskFull`],
+//! [`StoreError::Io`]), the worker keeps it — the mission stays `running` under its claim
+//! — and writes it again with a growing pause ([`storage_backoff`]: 0.5 s doubling to
+//! 30 s) until it is stored, whole, recording included: nothing is dropped, and the
+//! mission is stored exactly once, the moment space is freed. Meanwhile that worker runs
+//! at most one more mission (a worker has at most one end in flight), so the backlog held
+//! in memory is bounded by the workers. A worker whose node stops while it waits gives up
+//! after one last try; the mission, still `running`, is queued again at the next start
+//! (SQLite) or when its lease expires (PostgreSQL) and re-runs to the same result.
+//!
+//! # Its log
+//! Every line about a mission carries `mission_id` (and `batch_id` when it has one): the
+//! `mission` span around its run and its store. `mission claimed` (with `worker` and
+//! `node`), then `mission finished` (`outcome`), `mission cancelled`, `mission failed`
+//! (`error`) or `mission re-queued`.
+//!
 //! # Layout
 //! - this file: the pool, each worker's async loop (claim, progress, store, pipelining).
 //! - `sim_thread.rs`: the simulation thread a worker keeps, and the blocking step loop.
@@ -31,6 +49,7 @@ use std::time::Duration;
 use sim_core::{Outcome, Scenario};
 use tokio::sync::{Notify, watch};
 use tokio::task::JoinHandle;
+use tracing::Instrument;
 use uuid::Uuid;
 
 use crate::AppState;
@@ -163,11 +182,17 @@ async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bo
             // a whole simulation's time).
             settle_previous(&mut storing).await;
             let state = state.clone();
-            storing = Some(tokio::spawn(async move { settle(&state, end).await }));
+            let span = mission_span(&end.job);
+            storing = Some(tokio::spawn(
+                async move { settle(&state, end).await }.instrument(span),
+            ));
         }
         match claimed {
             Ok(Some(job)) => {
-                ended = run_job(&state, &name, &mut sim_thread, job, stop.clone()).await;
+                let span = mission_span(&job);
+                ended = run_job(&state, &name, &mut sim_thread, job, stop.clone())
+                    .instrument(span)
+                    .await;
             }
             Ok(None) => {
                 settle_previous(&mut storing).await;
@@ -179,13 +204,17 @@ async fn worker_loop(state: AppState, index: usize, mut stop: watch::Receiver<bo
             }
             Err(e) => {
                 tracing::warn!(worker = %name, error = %e, "claiming a mission failed; retrying");
-                tokio::time::sleep(IDLE_POLL).await;
+                tokio::select! {
+                    _ = tokio::time::sleep(IDLE_POLL) => {}
+                    _ = stop.changed() => {}
+                }
             }
         }
     }
     settle_previous(&mut storing).await;
     if let Some(end) = ended.take() {
-        settle(&state, end).await;
+        let span = mission_span(&end.job);
+        settle(&state, end).instrument(span).await;
     }
     tracing::debug!(worker = %name, "worker stopped");
 }
@@ -198,23 +227,72 @@ async fn settle_previous(storing: &mut Option<JoinHandle<()>>) {
     }
 }
 
-/// Retry a store write a few times on a busy database (the busy timeout already waited).
-async fn with_retry<T, F, Fut>(what: &str, mut f: F) -> Result<T, StoreError>
+/// The pause before the `n`th retry (from 1) of a write that failed for a full disk or
+/// an I/O error: 0.5 s doubling, at most 30 s.
+pub fn storage_backoff(n: u32) -> Duration {
+    Duration::from_millis(500u64.saturating_mul(1 << n.saturating_sub(1).min(6)))
+        .min(Duration::from_secs(30))
+}
+
+/// Write until stored: on a busy database a few more times (the busy timeout already
+/// waited); on a full disk or an I/O error until it is stored, pausing
+/// [`storage_backoff`] between tries, or until the node stops (then after one last try
+/// the error is returned). See the module docs.
+async fn with_retry<T, F, Fut>(state: &AppState, what: &str, mut f: F) -> Result<T, StoreError>
 where
     F: FnMut() -> Fut,
     Fut: std::future::Future<Output = Result<T, StoreError>>,
 {
-    let mut attempt = 0;
+    let mut busy = 0;
+    let mut storage = 0;
+    let mut stop = state.shutdown.clone();
+    let mut stopping = *stop.borrow();
     loop {
         match f().await {
-            Err(StoreError::Busy(e)) if attempt < 5 => {
-                attempt += 1;
-                tracing::warn!(error = %e, attempt, "{what}: database busy, retrying");
-                tokio::time::sleep(Duration::from_millis(100 * attempt)).await;
+            Err(StoreError::Busy(e)) if busy < 5 => {
+                busy += 1;
+                tracing::warn!(error = %e, attempt = busy, "{what}: database busy, retrying");
+                tokio::time::sleep(Duration::from_millis(100 * busy)).await;
+            }
+            Err(e @ (StoreError::DiskFull(_) | StoreError::Io(_))) if !stopping => {
+                storage += 1;
+                let pause = storage_backoff(storage);
+                if storage == 1 {
+                    tracing::warn!(error = %e, "{what} failed; kept, and written again until it is stored");
+                } else {
+                    tracing::debug!(error = %e, attempt = storage, "{what}: still failing");
+                }
+                tokio::select! {
+                    _ = tokio::time::sleep(pause) => {}
+                    changed = stop.changed() => stopping = changed.is_err() || *stop.borrow(),
+                }
+            }
+            Ok(v) => {
+                if storage > 0 {
+                    tracing::info!(attempts = storage + 1, "{what}: stored once space was back");
+                }
+                return Ok(v);
             }
             other => return other,
         }
     }
+}
+
+/// The span of one mission's run and store: every line in it carries `mission_id` and,
+/// in a batch, `batch_id`.
+fn mission_span(job: &ClaimedMission) -> tracing::Span {
+    match job.batch_id {
+        Some(batch) => {
+            tracing::info_span!("mission", mission_id = %job.claim.id, batch_id = %batch)
+        }
+        None => tracing::info_span!("mission", mission_id = %job.claim.id),
+    }
+}
+
+/// This machine's name, for the `node` of `mission claimed`.
+fn node_name() -> &'static str {
+    static NAME: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    NAME.get_or_init(crate::store::postgres::host_name)
 }
 
 async fn resolve_scenario(state: &AppState, job: &ClaimedMission) -> Result<Scenario, String> {
@@ -247,7 +325,14 @@ async fn run_job(
 ) -> Option<Ended> {
     let id = job.claim.id;
     let claim = job.claim.clone();
-    tracing::info!(mission = %id, attempt = job.attempt, scenario = %job.spec.scenario, team = %job.spec.team, "mission started");
+    tracing::info!(
+        worker,
+        node = %node_name(),
+        attempt = job.attempt,
+        scenario = %job.spec.scenario,
+        team = %job.spec.team,
+        "mission claimed"
+    );
     let scenario = match resolve_scenario(state, &job).await {
         Ok(s) => s,
         Err(msg) => {
@@ -297,6 +382,7 @@ async fn run_job(
     tokio::pin!(stepped_rx);
     let grace = Duration::from_secs_f64(state.config.shutdown_grace_s);
     let mut grace_deadline: Option<tokio::time::Instant> = None;
+    let mut progress_failing = false;
     // First report after one period (a report at 0 s says nothing; short missions end
     // before any).
     let mut tick =
@@ -312,14 +398,18 @@ async fn run_job(
                         if ack.cancel_requested { control.cancel(); }
                         if !ack.owned { control.interrupt(); }
                     }
-                    Err(e) => tracing::warn!(mission = %id, error = %e, "progress report failed"),
+                    Err(e) if !progress_failing => {
+                        progress_failing = true;
+                        tracing::warn!(error = %e, "progress report failed (retried every report; logged once)");
+                    }
+                    Err(_) => {}
                 }
             }
             _ = stop.changed(), if deadline.is_none() => {
                 grace_deadline = Some(tokio::time::Instant::now() + grace);
             }
             _ = async { tokio::time::sleep_until(deadline.unwrap()).await }, if deadline.is_some() => {
-                tracing::info!(mission = %id, "shutdown grace over: interrupting to re-queue");
+                tracing::info!("shutdown grace over: interrupting to re-queue");
                 control.interrupt();
                 grace_deadline = Some(tokio::time::Instant::now() + Duration::from_secs(3600));
             }
@@ -353,7 +443,11 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
                 result: crate::domain::model::RunResult::of_this_build(*result),
                 frames,
             };
-            match with_retry("storing result", || state.store.finish(claim, &done)).await {
+            match with_retry(state, "storing the result", || {
+                state.store.finish(claim, &done)
+            })
+            .await
+            {
                 Ok(true) => {
                     let r = &done.result;
                     let outcome = serde_json::to_value(r.outcome)
@@ -366,30 +460,28 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
                     if r.real_time_factor.is_finite() {
                         state.metrics.real_time_factor.observe(r.real_time_factor);
                     }
-                    tracing::info!(mission = %id, outcome = %outcome, sim_s = r.sim_time_s, wall_s = r.wall_time_s, "mission finished");
+                    if done.status == MissionStatus::Cancelled {
+                        tracing::info!(sim_s = r.sim_time_s, "mission cancelled");
+                    } else {
+                        tracing::info!(outcome = %outcome, sim_s = r.sim_time_s, wall_s = r.wall_time_s, "mission finished");
+                    }
                     publish_final(state, id).await;
                     grow_adaptive_batch(state, id).await;
                     prune_recordings(state).await;
                 }
                 Ok(false) => {
-                    tracing::warn!(mission = %id, "claim lost before the result was stored; result dropped");
+                    tracing::warn!("claim lost before the result was stored; result dropped");
                     state.hub.close(id);
                 }
                 Err(e) => {
-                    tracing::error!(mission = %id, error = %e, "storing the result failed; re-queueing");
-                    let _ = state.store.requeue(claim).await;
+                    tracing::error!(error = %e, "storing the result failed; re-queueing");
+                    requeue_or_leave(state, claim).await;
                     state.hub.close(id);
                 }
             }
         }
         Ok(SimEnd::Interrupted) => {
-            match with_retry("re-queueing", || state.store.requeue(claim)).await {
-                Ok(true) => tracing::info!(mission = %id, "mission re-queued"),
-                Ok(false) => tracing::info!(mission = %id, "interrupted mission no longer ours"),
-                Err(e) => {
-                    tracing::error!(mission = %id, error = %e, "re-queue failed; recovered on restart")
-                }
-            }
+            requeue_or_leave(state, claim).await;
             state.hub.close(id);
         }
         Ok(SimEnd::Failed(msg)) => finish_failed(state, &job, &msg).await,
@@ -399,23 +491,45 @@ async fn settle(state: &AppState, Ended { job, end }: Ended) {
         }
         Err(SimThreadError::Panicked) => {
             let msg = "the simulation panicked (a bug: please report it with the request)";
-            tracing::error!(mission = %id, "simulation thread panicked");
+            tracing::error!("simulation thread panicked");
             finish_failed(state, &job, msg).await;
         }
     }
 }
 
+/// Put an interrupted (or unstorable) mission back in the queue, retried as any store
+/// write; when that fails too it stays `running` and is queued again at the next start
+/// (SQLite) or when its lease expires (PostgreSQL).
+async fn requeue_or_leave(state: &AppState, claim: &crate::store::Claim) {
+    match with_retry(state, "re-queueing", || state.store.requeue(claim)).await {
+        Ok(true) => tracing::info!("mission re-queued"),
+        Ok(false) => tracing::info!("interrupted mission no longer ours"),
+        Err(e) => tracing::error!(
+            error = %e,
+            "re-queue failed; the mission is queued again at the next start (SQLite) or when its lease expires (PostgreSQL)"
+        ),
+    }
+}
+
 async fn finish_failed(state: &AppState, job: &ClaimedMission, msg: &str) {
     let id = job.claim.id;
-    tracing::warn!(mission = %id, error = %msg, "mission failed");
-    match with_retry("storing failure", || state.store.fail(&job.claim, msg)).await {
+    match with_retry(state, "storing the failure", || {
+        state.store.fail(&job.claim, msg)
+    })
+    .await
+    {
         Ok(true) => {
+            tracing::warn!(error = %msg, "mission failed");
             state.metrics.finished.with_label_values(&["failed"]).inc();
             publish_final(state, id).await;
         }
-        Ok(false) => state.hub.close(id),
+        Ok(false) => {
+            tracing::warn!(error = %msg, "mission failed after its claim was lost; not stored");
+            state.hub.close(id);
+        }
         Err(e) => {
-            tracing::error!(mission = %id, error = %e, "storing the failure failed");
+            tracing::error!(error = %e, reason = %msg, "storing the failure failed");
+            requeue_or_leave(state, &job.claim).await;
             state.hub.close(id);
         }
     }
@@ -490,6 +604,15 @@ pub async fn publish_final(state: &AppState, id: Uuid) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn storage_backoff_grows_from_half_a_second_to_30_s() {
+        assert_eq!(storage_backoff(1), Duration::from_millis(500));
+        assert_eq!(storage_backoff(2), Duration::from_secs(1));
+        assert_eq!(storage_backoff(6), Duration::from_secs(16));
+        assert_eq!(storage_backoff(7), Duration::from_secs(30));
+        assert_eq!(storage_backoff(1000), Duration::from_secs(30));
+    }
 
     #[test]
     fn a_new_control_neither_cancels_nor_interrupts() {

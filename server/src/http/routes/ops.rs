@@ -10,14 +10,22 @@ use crate::http::error::AppError;
 /// The API contract, served verbatim.
 pub const OPENAPI_YAML: &str = include_str!("../../../../openapi.yaml");
 
-/// `GET /healthz`: `ok` while the service and its database answer (503 otherwise).
-pub async fn healthz(State(state): State<AppState>) -> Result<&'static str, AppError> {
+/// `GET /healthz`: 200 while the service and its database answer (503 otherwise), with
+/// the body `ok`, or `degraded: …` (one sentence: since when and why) while writes fail
+/// for a full disk or an I/O error — the service is alive and answers reads, so a
+/// liveness probe must not restart it (a restart frees no space).
+pub async fn healthz(State(state): State<AppState>) -> Result<String, AppError> {
     state
         .store
         .queue_depth()
         .await
         .map_err(|e| AppError::Unavailable(format!("database unavailable: {e}")))?;
-    Ok("ok")
+    Ok(
+        match state.store.storage_health().and_then(|h| h.degraded()) {
+            Some(d) => d.sentence(),
+            None => "ok".into(),
+        },
+    )
 }
 
 /// `GET /metrics`: Prometheus text format.
@@ -33,6 +41,11 @@ pub async fn metrics(State(state): State<AppState>) -> Result<impl IntoResponse,
     state.metrics.recordings_bytes.set(recordings as i64);
     let database = state.store.database_bytes().await?;
     state.metrics.database_bytes.set(database as i64);
+    let degraded = state
+        .store
+        .storage_health()
+        .is_some_and(|h| h.degraded().is_some());
+    state.metrics.storage_degraded.set(i64::from(degraded));
     Ok((
         [(
             header::CONTENT_TYPE,

@@ -93,6 +93,8 @@ pub struct PgStore {
     queue_signal: Arc<Notify>,
     /// The sweeper and the listener; stopped by `close`.
     background: Mutex<Vec<JoinHandle<()>>>,
+    /// Disk-full and I/O failures of every call (see [`crate::store::health`]).
+    health: Arc<crate::store::health::StorageHealth>,
 }
 
 impl std::fmt::Debug for PgStore {
@@ -109,7 +111,7 @@ fn lease_s(policy: &LeasePolicy) -> f64 {
 }
 
 /// This machine's host name (for node names in logs and `nodes`).
-fn host_name() -> String {
+pub(crate) fn host_name() -> String {
     let mut buf = [0u8; 256];
     // SAFETY: the buffer is valid for its length; gethostname NUL-terminates on success.
     let ok = unsafe { libc::gethostname(buf.as_mut_ptr().cast(), buf.len()) } == 0;
@@ -168,6 +170,7 @@ impl PgStore {
             policy,
             queue_signal,
             background: Mutex::new(background),
+            health: Default::default(),
         })
     }
 
@@ -306,7 +309,7 @@ impl PgStore {
              lease_expires_at = now() + make_interval(secs => $5) \
              WHERE seq = (SELECT seq FROM missions WHERE status = 'queued' \
                           ORDER BY priority DESC, seq LIMIT 1 FOR UPDATE SKIP LOCKED) \
-             RETURNING id, request, scenario_spec, attempts",
+             RETURNING id, batch_id, request, scenario_spec, attempts",
         )
         .bind(now_ms())
         .bind(&token)
@@ -421,6 +424,16 @@ impl PgStore {
     /// Only expired leases: live nodes may be running every other `running` mission.
     async fn do_recover(&self) -> Result<u64, StoreError> {
         Ok(self.sweep().await?.requeued)
+    }
+
+    /// A transaction id assigned and committed: a commit record written to the WAL.
+    async fn do_write_probe(&self) -> Result<(), StoreError> {
+        let mut tx = self.pool.begin().await?;
+        sqlx::query("SELECT pg_current_xact_id()::text")
+            .execute(&mut *tx)
+            .await?;
+        tx.commit().await?;
+        Ok(())
     }
 
     async fn do_close(&self) {

@@ -32,6 +32,7 @@ use crate::store::{
     StoreError,
 };
 
+pub mod backup;
 pub mod startup;
 
 /// How long a statement waits for a lock held by another connection before giving up.
@@ -41,6 +42,8 @@ pub const BUSY_TIMEOUT: Duration = Duration::from_secs(10);
 #[derive(Debug, Clone)]
 pub struct SqliteStore {
     pool: SqlitePool,
+    /// Disk-full and I/O failures of every call (see [`crate::store::health`]).
+    health: std::sync::Arc<crate::store::health::StorageHealth>,
 }
 
 impl SqliteStore {
@@ -79,7 +82,10 @@ impl SqliteStore {
             .run(&pool)
             .await
             .with_context(|| format!("migrating SQLite database {}", path.display()))?;
-        Ok(Self { pool })
+        Ok(Self {
+            pool,
+            health: Default::default(),
+        })
     }
 
     /// The connection pool (tests look at the tables directly).
@@ -179,7 +185,7 @@ impl SqliteStore {
              claim_token = ?2, worker = ?3, sim_time_s = 0 \
              WHERE seq = (SELECT seq FROM missions WHERE status = 'queued' \
                           ORDER BY priority DESC, seq LIMIT 1) \
-             RETURNING id, request, scenario_spec, attempts",
+             RETURNING id, batch_id, request, scenario_spec, attempts",
         )
         .bind(now_ms())
         .bind(&token)
@@ -236,6 +242,23 @@ impl SqliteStore {
         .rows_affected();
         tx.commit().await?;
         Ok(n)
+    }
+
+    /// The header's `user_version` written again unchanged: one page committed to the
+    /// WAL (and synced), which fails while the disk is full.
+    async fn do_write_probe(&self) -> Result<(), StoreError> {
+        let mut tx = self.begin_write().await?;
+        let version: i64 = sqlx::query_scalar("PRAGMA user_version")
+            .fetch_one(&mut *tx)
+            .await?;
+        // A PRAGMA takes no bound parameters; the value is the integer just read.
+        sqlx::query(sqlx::AssertSqlSafe(format!(
+            "PRAGMA user_version = {version}"
+        )))
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(())
     }
 
     async fn do_close(&self) {
