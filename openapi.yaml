@@ -853,6 +853,63 @@ paths:
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
+  /api/scenarios/import:
+    post:
+      operationId: importScenario
+      summary: Import a site (a ROS map, a Webots world, a MovingAI map) and store it as a scenario
+      description: |
+        The site's files as parts with a file name: one `.wbt` or `.map`, or a ROS
+        `map_server` YAML together with the image it names (PGM P5/P2, 8 or 16 bit, or
+        PNG; found among the parts by its name, which must be relative and inside the
+        upload: the server's file system is never read). Text parts are options. Walls
+        become boxes named `wall`, unknown space boxes named `unknown`; the stored scenario
+        is used by name in missions, batches (with `layouts`), sweeps and comparisons.
+        Refused (422, nothing stored): a file that is not a site, a truncated image,
+        dimensions over 4,000,000 cells (refused before allocating), maxval 0 or above
+        65535, a missing image or one named outside the upload, thresholds outside [0, 1]
+        or crossed, a resolution that is not a finite positive number, a rotated map, a
+        world with no floor, a Y-up (R2021 and older) world, unbalanced braces, a `USE` of
+        an unknown `DEF`, a map with no free cell or none with room for the start, victims
+        inside obstacles, a file without victims and no `victims`. The error's `field` is
+        the key, node field or option (`resolution`, `RectangleArena`, `victims`), or
+        `file`; its message names the file and line. See docs/sites.md.
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              properties:
+                file:
+                  type: array
+                  items: { type: string, format: binary }
+                  description: The site's files (parts with a file name).
+                victims: { type: integer, minimum: 1, maximum: 100, description: 'Place this many victims by seed on reachable floor instead of the file''s (needed when it has none).' }
+                seed: { type: integer, minimum: 0, maximum: 18446744073709551615, default: 0, description: Seed of the placement. }
+                name: { type: string, description: 'The scenario''s name (default: the main file''s stem; characters outside [A-Za-z0-9._-] become -).' }
+                wall_height: { type: number, exclusiveMinimum: 0, maximum: 50, default: 0.6, description: Height of walls made from occupied cells, m. }
+                cell_m: { type: number, exclusiveMinimum: 0, maximum: 100, default: 0.25, description: Cell side of a MovingAI map, m. }
+                start: { type: string, description: 'Start point of both robots, `x,y` in m (default: the file''s, or the free point nearest the map''s origin with 0.45 m clearance).' }
+      responses:
+        '201':
+          description: Imported and stored.
+          headers:
+            Location:
+              description: URL of the scenario.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ImportedSite' }
+          links:
+            GetScenario:
+              operationId: getScenario
+              parameters: { name: '$response.body#/name' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
   /api/scenarios/{name}:
     get:
       operationId: getScenario
@@ -2356,6 +2413,18 @@ components:
         victims: { type: integer, minimum: 0 }
         obstacles: { type: integer, minimum: 0 }
         arena_size: { $ref: '#/components/schemas/Vec2' }
+    ImportedSite:
+      type: object
+      additionalProperties: false
+      required: [name, format, skipped, scenario]
+      properties:
+        name: { type: string, description: The stored scenario's name. }
+        format: { type: string, enum: [ros_map, webots, movingai] }
+        skipped:
+          type: array
+          items: { type: string }
+          description: What the file held that was not imported, named (`Table (×6)`, `Sphere in Solid lamp`).
+        scenario: { $ref: '#/components/schemas/ScenarioBrief' }
     ScenarioList:
       type: object
       additionalProperties: false
@@ -2372,7 +2441,7 @@ components:
         `victims[1].position`). Beyond the limits stated here, the server refuses (422) what
         a schema cannot say: start poses, waypoints, obstacle centres and victims off the
         arena floor (the rectangle `arena.center` ± `arena.size` / 2, edges included); a
-        victim or the UGV start inside an obstacle; more than 1,000 obstacles and victims
+        victim or the UGV start inside an obstacle; more than 50,000 obstacles and victims
         together; duplicate victim ids; a rotation axis of length ≤ 1e-9; a name, id or
         victim id that is blank after trimming.
       required: [name, arena, uav_start, ugv_start, victims]
@@ -2448,7 +2517,7 @@ components:
           description: On the floor; omit it (or null) to have one generated.
         obstacles:
           type: array
-          maxItems: 1000
+          maxItems: 50000
           items:
             oneOf:
               - type: object
@@ -2474,7 +2543,7 @@ components:
                   yaw: { type: number }
         victims:
           type: array
-          maxItems: 1000
+          maxItems: 50000
           items:
             type: object
             additionalProperties: false

@@ -1,5 +1,5 @@
 // Hash router of the dashboard: #/launch, #/live/{id}, #/replay/{id}, #/missions, #/compare,
-// #/sweeps, #/sweeps/{id}.
+// #/sweeps, #/sweeps/{id}, #/sites, #/sites/{name}.
 // Each page module exports `mount(root, {arg, params})` returning a cleanup function that
 // closes its sockets and timers when the user navigates away.
 
@@ -10,9 +10,10 @@ import * as replay from './pages/replay.js';
 import * as missions from './pages/missions.js';
 import * as compare from './pages/compare.js';
 import * as sweeps from './pages/sweeps.js';
+import * as sites from './pages/sites.js';
 
-const PAGES = { launch, live, replay, missions, compare, sweeps };
-const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare', sweeps: 'sweeps' };
+const PAGES = { launch, live, replay, missions, compare, sweeps, sites };
+const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare', sweeps: 'sweeps', sites: 'sites' };
 
 let cleanup = null;
 let generation = 0;

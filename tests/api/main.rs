@@ -13,5 +13,6 @@ mod missions;
 mod openapi;
 mod recordings;
 mod schemathesis;
+mod sites;
 mod sweeps;
 mod teams;

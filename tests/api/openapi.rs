@@ -661,6 +661,38 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         &resp.bytes().await.unwrap(),
     );
 
+    // A site imported from an uploaded file, then refused under its taken name.
+    for status in [201, 409, 422] {
+        let map: &[u8] = if status == 422 {
+            b"type octile\nheight 1\n"
+        } else {
+            b"type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@....@\n@@@@@@\n"
+        };
+        let form = reqwest::multipart::Form::new()
+            .part(
+                "file",
+                reqwest::multipart::Part::bytes(map.to_vec()).file_name("contract-site.map"),
+            )
+            .text("victims", "1")
+            .text("cell_m", "1");
+        let resp = app
+            .client
+            .post(app.url("/api/scenarios/import"))
+            .multipart(form)
+            .send()
+            .await
+            .unwrap();
+        let ct = resp.headers()["content-type"].to_str().unwrap().to_string();
+        assert_eq!(resp.status().as_u16(), status);
+        c.check(
+            "/api/scenarios/import",
+            "post",
+            status,
+            &ct,
+            &resp.bytes().await.unwrap(),
+        );
+    }
+
     // Every documented operation was exercised (so each route exists).
     let seen = c.seen.lock().unwrap().clone();
     let missing: Vec<_> = c.operations().difference(&seen).cloned().collect();

@@ -12,4 +12,5 @@ mod chromium;
 mod dashboard;
 mod explorer;
 mod planner;
+mod sites;
 mod teams;

@@ -5,6 +5,8 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod sites;
+
 use std::process::{Command, Output};
 
 use serde_json::Value;

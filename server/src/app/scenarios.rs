@@ -80,3 +80,109 @@ pub async fn batch_layout(
     let layout = layouts.layout(&base, (index % count) as u32)?;
     Ok((base_name.clone(), layout))
 }
+
+/// A site imported and stored: its name, the format read and what the files held that
+/// was not imported.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ImportedSite {
+    /// The stored scenario's name (usable in missions, batches, sweeps, comparisons).
+    pub name: String,
+    /// `ros_map`, `webots` or `movingai`.
+    pub format: &'static str,
+    /// What was skipped, named.
+    pub skipped: Vec<String>,
+    /// The stored scenario, in brief.
+    pub scenario: crate::domain::model::ScenarioBrief,
+}
+
+/// The import options of an upload's text fields (`victims`, `seed`, `name`,
+/// `wall_height`, `cell_m`, `start` as `x,y`), each refused by name when it is not a
+/// number of the right kind; an unknown field is refused too.
+pub fn import_options(
+    fields: &[(String, String)],
+) -> Result<sim_core::scenario::import::ImportOptions, DomainError> {
+    let mut o = sim_core::scenario::import::ImportOptions::default();
+    let number = |k: &str, v: &str| -> Result<f64, DomainError> {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| DomainError::invalid(k, format!("'{v}' is not a finite number")))
+    };
+    for (k, v) in fields {
+        match k.as_str() {
+            "victims" => {
+                o.victims = Some(v.trim().parse().map_err(|_| {
+                    DomainError::invalid(k, format!("'{v}' is not a whole number from 1 to 100"))
+                })?)
+            }
+            "seed" => {
+                o.seed = v.trim().parse().map_err(|_| {
+                    DomainError::invalid(k, format!("'{v}' is not a seed (0 to 2^64 - 1)"))
+                })?
+            }
+            "name" => o.name = Some(v.trim().to_string()),
+            "wall_height" => o.wall_height = Some(number(k, v)?),
+            "cell_m" => o.cell_m = Some(number(k, v)?),
+            "start" => {
+                let (x, y) = v
+                    .split_once(',')
+                    .ok_or_else(|| DomainError::invalid(k, "expected x,y in m"))?;
+                o.start = Some([number(k, x)?, number(k, y)?]);
+            }
+            other => {
+                return Err(DomainError::invalid(
+                    other,
+                    "unknown field (expected files and victims, seed, name, wall_height, cell_m, start)",
+                ));
+            }
+        }
+    }
+    Ok(o)
+}
+
+/// Import a site from uploaded files (never from the server's file system: a name in an
+/// upload only finds another uploaded part) and store it as a scenario. A refused file
+/// is a 422 naming the field (or `file`) with the file and line in the message; a taken
+/// name is a conflict; nothing is stored unless the whole import succeeds.
+pub async fn import(
+    store: &dyn MissionStore,
+    files: Vec<sim_core::scenario::import::Upload>,
+    fields: &[(String, String)],
+) -> Result<ImportedSite, Error> {
+    use sim_core::scenario::import::{self as site, Limits};
+    let opts = import_options(fields)?;
+    if files.is_empty() {
+        return Err(DomainError::invalid(
+            "file",
+            "no file uploaded: give a .wbt, a .map, or a ROS map's .yaml with its image",
+        )
+        .into());
+    }
+    // Parsing and conversion are CPU work: off the async executor.
+    let got = tokio::task::spawn_blocking(move || site::import(&files, &opts, &Limits::default()))
+        .await
+        .map_err(|e| DomainError::invalid("file", format!("the import failed: {e}")))?
+        .map_err(|e| {
+            DomainError::invalid(
+                e.field.clone().unwrap_or_else(|| "file".into()),
+                e.to_string(),
+            )
+        })?;
+    let s = got.scenario;
+    crate::domain::catalog::validate_client(&s, "")?;
+    if builtin(&s.name).is_some() || store.scenario(&s.name).await?.is_some() {
+        return Err(DomainError::Conflict {
+            code: "name_taken",
+            message: format!("a scenario named '{}' exists: give another name", s.name),
+        }
+        .into());
+    }
+    store.insert_scenario(&s).await?;
+    Ok(ImportedSite {
+        name: s.name.clone(),
+        format: got.format.as_str(),
+        skipped: got.skipped,
+        scenario: crate::domain::model::ScenarioBrief::of(&s, false),
+    })
+}

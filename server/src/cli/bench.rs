@@ -23,7 +23,9 @@
 //! once per scenario, with the detector shown as `n/a`. Teams of several robots (2 + 2,
 //! 4 + 4, 2 and 4 SLAM robots) run once each with default options. Each team also runs (default
 //! detector) with every strong-baseline option alone and all together, the `protocol`
-//! column (`ranged` spotting only for `slam_ugv`, the only team that spots).
+//! column (`ranged` spotting only for `slam_ugv`, the only team that spots). `--site FILE`
+//! adds a row per team (default options) for each scenario file given, e.g. an imported
+//! site (docs/sites.md).
 
 use std::fmt::Write;
 use std::time::{Duration, Instant};
@@ -50,6 +52,13 @@ pub struct BenchArgs {
     /// Print the rows as JSON.
     #[arg(long)]
     pub json: bool,
+    /// A scenario file (e.g. an imported site, `sar scenario import`) to add rows for:
+    /// each team once with default options, after the built-ins' rows. Repeatable.
+    #[arg(long = "site", value_name = "FILE")]
+    pub sites: Vec<std::path::PathBuf>,
+    /// Only the `--site` rows (not the built-ins').
+    #[arg(long, requires = "sites")]
+    pub sites_only: bool,
 }
 
 /// One row of the benchmark table.
@@ -201,7 +210,12 @@ pub fn bench_case(
 pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     let budget = Duration::from_secs_f64(args.seconds_per_case);
     let mut rows = Vec::new();
-    for name in sim_core::scenario::builtin_names() {
+    let builtins: &[&str] = if args.sites_only {
+        &[]
+    } else {
+        sim_core::scenario::builtin_names()
+    };
+    for name in builtins {
         let scenario = super::scenarios::builtin(name)?;
         let cases = Team::ALL
             .iter()
@@ -224,6 +238,26 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
                 }
                 rows.push(row);
             }
+        }
+    }
+    // Imported sites: each team once, default options (docs/sites.md).
+    for path in &args.sites {
+        let scenario = super::scenarios::load_file(path)?;
+        for team in [Team::UAV_UGV, Team::SLAM_UGV, Team::EXPLORER_UGV] {
+            let options = MissionOptions {
+                team,
+                ..MissionOptions::default()
+            };
+            let row = bench_case(&scenario, &options, budget)?;
+            if !args.json {
+                eprintln!(
+                    "  {} {team}: {}x real time ({}x per CPU second)",
+                    row.scenario,
+                    num(Some(row.real_time_factor), 0),
+                    num(row.cpu_real_time_factor, 0)
+                );
+            }
+            rows.push(row);
         }
     }
     if args.json {

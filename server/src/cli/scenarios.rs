@@ -1,5 +1,5 @@
-//! `sar scenarios` and `sar scenario generate|validate|show`, and how the other commands
-//! load the scenario they are given (`--scenario NAME` or `--scenario-file FILE`).
+//! `sar scenarios` and `sar scenario generate|validate|show|import`, and how the other
+//! commands load the scenario they are given (`--scenario NAME` or `--scenario-file FILE`).
 
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -80,6 +80,92 @@ pub enum ScenarioCommand {
         /// Built-in scenario name.
         name: String,
     },
+    /// Import a site (a ROS map .yaml with its image, a Webots .wbt or a MovingAI .map)
+    /// and print it as scenario JSON (docs/sites.md).
+    Import(ImportArgs),
+}
+
+/// Flags of `sar scenario import`.
+#[derive(Debug, Clone, Args)]
+pub struct ImportArgs {
+    /// The site's file: a ROS map .yaml (its image is read from beside it), a Webots .wbt
+    /// or a MovingAI .map; the format comes from its extension and content.
+    pub file: PathBuf,
+    /// Place this many victims by seed on reachable floor instead of the file's (needed
+    /// when the file has none).
+    #[arg(long)]
+    pub victims: Option<u32>,
+    /// Seed of the victims' placement.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The scenario's name (default: the file's stem).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Height of walls made from occupied cells, m (default 0.6, the study arena's).
+    #[arg(long, value_name = "M")]
+    pub wall_height: Option<f64>,
+    /// Cell side of a MovingAI map, m (default 0.25).
+    #[arg(long, value_name = "M")]
+    pub cell_m: Option<f64>,
+    /// Start point of both robots, `X,Y` in m (default: the file's, or the free point
+    /// nearest the map's origin with room for the take-off pad).
+    #[arg(long, value_name = "X,Y", value_parser = parse_point)]
+    pub start: Option<[f64; 2]>,
+}
+
+fn parse_point(s: &str) -> Result<[f64; 2], String> {
+    let (x, y) = s.split_once(',').ok_or("expected X,Y")?;
+    let f = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or(format!("'{v}' is not a finite number"))
+    };
+    Ok([f(x)?, f(y)?])
+}
+
+/// `sar scenario import`: read the file (and, for a ROS map, the image its YAML names,
+/// relative to the YAML), convert, print the scenario; what was skipped goes to stderr.
+fn import(a: &ImportArgs) -> Result<String, CliError> {
+    use sim_core::scenario::import::{self as site, ImportOptions, Limits, SiteFormat, Upload};
+    let read = |path: &Path| {
+        std::fs::read(path)
+            .map_err(|e| CliError::input(format!("{}: cannot read: {e}", path.display())))
+    };
+    let main_name = a.file.file_name().map_or_else(
+        || a.file.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let bytes = read(&a.file)?;
+    let mut files = vec![Upload {
+        name: main_name.clone(),
+        bytes,
+    }];
+    let fail = |e: site::ParseError| CliError::input(format!("{}", e));
+    if site::detect(&main_name, &files[0].bytes) == Some(SiteFormat::RosMap) {
+        let meta = site::ros_map::parse_yaml(&main_name, &files[0].bytes).map_err(fail)?;
+        let rel = site::ros_map::image_path(&main_name, &meta).map_err(fail)?;
+        let dir = a.file.parent().unwrap_or(Path::new(""));
+        let image = read(&dir.join(&rel))?;
+        files.push(Upload {
+            name: rel,
+            bytes: image,
+        });
+    }
+    let opts = ImportOptions {
+        name: a.name.clone(),
+        victims: a.victims,
+        seed: a.seed,
+        wall_height: a.wall_height,
+        cell_m: a.cell_m,
+        start: a.start,
+    };
+    let got = site::import(&files, &opts, &Limits::default()).map_err(fail)?;
+    if !got.skipped.is_empty() {
+        eprintln!("skipped: {}", got.skipped.join(", "));
+    }
+    to_json(&got.scenario)
 }
 
 /// Flags of `sar scenario generate`.
@@ -207,5 +293,6 @@ pub fn execute(command: &ScenarioCommand) -> Result<String, CliError> {
             ))
         }
         ScenarioCommand::Show { name } => to_json(&builtin(name)?),
+        ScenarioCommand::Import(a) => import(a),
     }
 }

@@ -85,6 +85,7 @@ pub fn router(state: AppState) -> Router {
             get(comparisons::csv).route_layer(heavy()),
         )
         .route("/api/scenarios", get(scenarios::list).post(scenarios::create))
+        .route("/api/scenarios/import", post(scenarios::import))
         .route("/api/scenarios/{name}", get(scenarios::get))
         .route("/healthz", get(ops::healthz))
         .route("/metrics", get(ops::metrics))

@@ -5,12 +5,14 @@
 //! and postures. Only layouts in which every victim is reachable by the ground robot's
 //! footprint count ([`unreachable_victims`]); a rejected draw is redrawn from the next
 //! stream of the same seed, so layout `i` is a function of (base, parameters, `i`) alone.
+//! An imported site (walls named by the importer) draws its layouts on its floor map
+//! instead, walls kept (`site_layout`).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::generate::{KeepOut, place};
-use super::{MAX_OBJECTS, Obstacle, Scenario, rock_mesh};
+use super::{Obstacle, Scenario, rock_mesh};
 
 /// How layouts are drawn.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -25,6 +27,8 @@ pub struct LayoutParams {
     pub seed: u64,
 }
 
+/// Most rocks, and most victims, of one layout.
+pub const MAX_LAYOUT_OBJECTS: u32 = 500;
 /// Most layouts of one request.
 pub const MAX_LAYOUTS: u32 = 1000;
 /// Draws of one layout before it is given up (each redrawn after an unreachable victim).
@@ -67,7 +71,7 @@ impl LayoutParams {
         if !(1..=MAX_LAYOUTS).contains(&self.count) {
             return bad("layouts.count", format!("must be 1 to {MAX_LAYOUTS}"));
         }
-        let max = (MAX_OBJECTS / 2) as u32;
+        let max = MAX_LAYOUT_OBJECTS;
         for (field, [lo, hi], least) in [
             ("layouts.rocks", self.rocks, 0),
             ("layouts.victims", self.victims, 1),
@@ -149,6 +153,9 @@ pub fn layout(base: &Scenario, params: &LayoutParams, index: u32) -> Result<Scen
         .filter(|o| matches!(o, Obstacle::Box(_)))
         .cloned()
         .collect();
+    if super::import::is_site(base) {
+        return site_layout(base, params, index, boxes);
+    }
     let keep = keep_out(base, &boxes);
     for redraw in 0..MAX_REDRAWS {
         let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
@@ -177,6 +184,81 @@ pub fn layout(base: &Scenario, params: &LayoutParams, index: u32) -> Result<Scen
             ..base.clone()
         };
         if !s.victims.is_empty() && unreachable_victims(&s).is_empty() && s.validate().is_ok() {
+            return Ok(s);
+        }
+    }
+    Err(LayoutError::Unreachable { index })
+}
+
+/// Layout `index` of an imported site ([`super::import::is_site`]): its walls, unknown
+/// space, pad and start poses kept, rocks (extra debris) and then victims drawn on the
+/// floor map ([`super::FloorMap`]) reachable from the ground robot's start, so that every
+/// victim is reachable by construction: rocks at least 0.4 m clear of walls, 0.6 m from
+/// the ground robot's start, 0.8 m from the drone's and 0.75 m from each other; victims as
+/// an import places them, on the floor the rocks leave.
+fn site_layout(
+    base: &Scenario,
+    params: &LayoutParams,
+    index: u32,
+    boxes: Vec<Obstacle>,
+) -> Result<Scenario, LayoutError> {
+    use super::{FloorMap, Rock};
+    let start = base.ugv_start.position;
+    let uav = [base.uav_start.position[0], base.uav_start.position[1]];
+    let floor = FloorMap::of(&base.arena, &boxes, 0.0);
+    let candidates = floor.reachable_with_clearance(start, 0.4);
+    let far = |p: [f64; 2], q: [f64; 2], d: f64| (p[0] - q[0]).hypot(p[1] - q[1]) >= d;
+    let r6 = |v: f64| (v * 1e6).round() / 1e6;
+    for redraw in 0..MAX_REDRAWS {
+        let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+        rng.set_stream((u64::from(index) << 16) | u64::from(redraw));
+        let n_rocks = rng.random_range(params.rocks[0]..=params.rocks[1]) as usize;
+        let n_victims = rng.random_range(params.victims[0]..=params.victims[1]) as usize;
+        let mut rocks: Vec<[f64; 2]> = Vec::new();
+        let mut obstacles = Vec::with_capacity(n_rocks + boxes.len());
+        for _ in 0..n_rocks {
+            if candidates.is_empty() {
+                break;
+            }
+            let placed = (0..2000).find_map(|_| {
+                let c = floor.centre(candidates[rng.random_range(0..candidates.len())]);
+                let p = [r6(c[0]), r6(c[1])];
+                (far(p, start, 0.6) && far(p, uav, 0.8) && rocks.iter().all(|&q| far(p, q, 0.75)))
+                    .then_some(p)
+            });
+            let Some(p) = placed else { break };
+            rocks.push(p);
+            obstacles.push(Obstacle::Rock(Rock {
+                position: [p[0], p[1], 0.1],
+                scale: super::generate::ROCK_SCALE,
+                yaw: r6(rng.random_range(-std::f64::consts::PI..std::f64::consts::PI)),
+            }));
+        }
+        let n_placed_rocks = obstacles.len();
+        obstacles.extend(boxes.iter().cloned());
+        let map = FloorMap::of(&base.arena, &obstacles, 0.0);
+        let victims = super::import::place_victims(&map, start, &[], n_victims, rng.random());
+        if victims.len() < n_victims {
+            continue;
+        }
+        let s = Scenario {
+            name: format!("{}.{}.{index}", base.name, family(base, params)),
+            description: format!(
+                "Layout {index} of site {} (seed {}, rocks {}–{}, victims {}–{}): {} rocks, {} victims.",
+                base.name,
+                params.seed,
+                params.rocks[0],
+                params.rocks[1],
+                params.victims[0],
+                params.victims[1],
+                n_placed_rocks,
+                victims.len()
+            ),
+            obstacles,
+            victims,
+            ..base.clone()
+        };
+        if s.validate().is_ok() {
             return Ok(s);
         }
     }

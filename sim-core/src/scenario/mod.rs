@@ -15,7 +15,9 @@
 //! ```
 
 pub mod fleet;
+mod floor;
 mod generate;
+pub mod import;
 mod json_path;
 mod layouts;
 mod model;
@@ -23,6 +25,7 @@ mod paths;
 mod rock;
 mod validate;
 
+pub use floor::{FLOOR_CELL, FloorMap, site_coverage_path};
 pub use generate::{GeneratorParams, generate};
 pub use layouts::{
     LayoutError, LayoutParams, MAX_LAYOUTS, family, layout, layout_family, unreachable_victims,

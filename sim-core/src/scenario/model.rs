@@ -173,8 +173,9 @@ impl ScenarioError {
     }
 }
 
-/// Most objects (obstacles + victims) a scenario may hold.
-pub const MAX_OBJECTS: usize = 1000;
+/// Most objects (obstacles + victims) a scenario may hold: room for an imported site's
+/// walls (a 100 × 100 m site at 0.05 m merges into thousands of boxes, docs/sites.md).
+pub const MAX_OBJECTS: usize = 50_000;
 
 /// Height of the UGV body's centre above the floor, m (half its 0.045 m height plus
 /// clearance): a UGV start inside a box at this height is rejected.

@@ -95,12 +95,12 @@ fn sizes_must_be_positive() {
 fn absurd_counts_are_rejected() {
     let mut s = s1();
     let rock = s.obstacles[0].clone();
-    s.obstacles = vec![rock; 997]; // + 3 victims = 1000: the limit
+    s.obstacles = vec![rock; MAX_OBJECTS - 3]; // + 3 victims: the limit
     s.validate().unwrap();
     s.obstacles.push(s.obstacles[0].clone());
     let e = s.validate().unwrap_err();
     assert_eq!(e.field, "obstacles");
-    assert!(e.message.contains("1000"));
+    assert!(e.message.contains("50000"));
     let mut s = s1();
     s.uav_waypoints = Some(Vec::new());
     assert_eq!(field_of(&s), "uav_waypoints");

@@ -70,3 +70,50 @@ pub async fn create(
     )
         .into_response())
 }
+
+/// Most parts of one import upload (a YAML, its image and the option fields).
+const MAX_IMPORT_PARTS: usize = 16;
+
+/// `POST /api/scenarios/import` (multipart): the site's files (parts with a file name) and
+/// its options (text parts) → 201 + `Location`, the stored name, format and what was
+/// skipped. Only translates: the parts go to `app::scenarios::import`.
+pub async fn import(
+    State(state): State<AppState>,
+    mut form: axum::extract::Multipart,
+) -> Result<Response, AppError> {
+    let bad = |e: axum::extract::multipart::MultipartError| AppError::BadRequest {
+        code: "invalid_multipart",
+        message: format!("not a readable multipart/form-data body: {e}"),
+        field: None,
+    };
+    let mut files = Vec::new();
+    let mut fields = Vec::new();
+    let mut parts = 0;
+    while let Some(part) = form.next_field().await.map_err(bad)? {
+        parts += 1;
+        if parts > MAX_IMPORT_PARTS {
+            return Err(AppError::Invalid {
+                field: "file".into(),
+                message: format!("more than {MAX_IMPORT_PARTS} parts"),
+            });
+        }
+        let name = part.name().unwrap_or("").to_string();
+        match part.file_name().map(str::to_string) {
+            Some(file) => {
+                let bytes = part.bytes().await.map_err(bad)?.to_vec();
+                files.push(sim_core::scenario::import::Upload { name: file, bytes });
+            }
+            None => {
+                let text = part.text().await.map_err(bad)?;
+                fields.push((name, text));
+            }
+        }
+    }
+    let site = scenarios::import(state.store.as_ref(), files, &fields).await?;
+    Ok((
+        StatusCode::CREATED,
+        [(header::LOCATION, format!("/api/scenarios/{}", site.name))],
+        Json(site),
+    )
+        .into_response())
+}

@@ -83,21 +83,37 @@ pub(super) fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> 
     let mesh = rock_mesh();
     let mut rocks = Entity::new(ns, "world", "rocks");
     let mut boxes = Entity::new(ns, "world", "boxes");
+    // An imported site's walls and unknown space (docs/sites.md), as entities of their own.
+    let mut site_walls = Entity::new(ns, "world", "site_walls");
+    let mut unknown = Entity::new(ns, "world", "site_unknown");
+    use sim_core::scenario::import::{UNKNOWN_BOX, WALL_BOX};
     for o in &scenario.obstacles {
         match o {
             Obstacle::Rock(r) => rocks.triangles.push(rock_triangles(mesh, r, ROCK_COLOR)),
-            Obstacle::Box(b) => boxes.cubes.push(Shape {
-                pose: pose(
-                    v3(b.position[0], b.position[1], b.position[2]),
-                    yaw_quat(b.yaw),
-                ),
-                size: v3(b.size[0], b.size[1], b.size[2]),
-                color: rgba(BOX_COLOR, 1.0),
-            }),
+            Obstacle::Box(b) => {
+                let (into, color) = match b.name.as_deref() {
+                    Some(WALL_BOX) => (&mut site_walls, rgba(WALL_COLOR, 1.0)),
+                    Some(UNKNOWN_BOX) => (&mut unknown, rgba(BOX_COLOR, 0.35)),
+                    _ => (&mut boxes, rgba(BOX_COLOR, 1.0)),
+                };
+                into.cubes.push(Shape {
+                    pose: pose(
+                        v3(b.position[0], b.position[1], b.position[2]),
+                        yaw_quat(b.yaw),
+                    ),
+                    size: v3(b.size[0], b.size[1], b.size[2]),
+                    color,
+                });
+            }
         }
     }
     entities.push(rocks);
     entities.push(boxes);
+    for e in [site_walls, unknown] {
+        if !e.cubes.is_empty() {
+            entities.push(e);
+        }
+    }
 
     let mut coverage = Entity::new(ns, "world", "coverage_path");
     // A team of several robots: each robot's own strip (as sim-core splits the lanes).

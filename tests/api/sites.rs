@@ -1,0 +1,256 @@
+//! `POST /api/scenarios/import`: a ROS map (YAML and image together), a Webots world or a
+//! MovingAI map is stored as a scenario usable by name in missions and in batches on
+//! layouts (paired); every bad upload of the list is refused by name, nothing is
+//! stored and the server keeps answering.
+
+use serde_json::{Value, json};
+
+use crate::support::{TestApp, spawn_app};
+
+fn data(rel: &str) -> Vec<u8> {
+    std::fs::read(format!(
+        "{}/../tests/data/sites/{rel}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+async fn upload(app: &TestApp, files: &[(&str, Vec<u8>)], fields: &[(&str, &str)]) -> (u16, Value) {
+    let mut form = reqwest::multipart::Form::new();
+    for (name, bytes) in files {
+        form = form.part(
+            "file",
+            reqwest::multipart::Part::bytes(bytes.clone()).file_name(name.to_string()),
+        );
+    }
+    for (k, v) in fields {
+        form = form.text(k.to_string(), v.to_string());
+    }
+    let resp = app
+        .client
+        .post(app.url("/api/scenarios/import"))
+        .multipart(form)
+        .send()
+        .await
+        .unwrap();
+    let status = resp.status().as_u16();
+    (status, resp.json().await.unwrap_or(Value::Null))
+}
+
+async fn stored(app: &TestApp) -> Vec<String> {
+    let (_, list) = app.get_json("/api/scenarios").await;
+    list["scenarios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["builtin"] == false)
+        .map(|s| s["name"].as_str().unwrap().to_string())
+        .collect()
+}
+
+#[tokio::test]
+async fn a_ros_map_is_stored_and_runs_in_missions_and_paired_layouts() {
+    let app = spawn_app().await;
+    let (s, site) = upload(
+        &app,
+        &[
+            ("map.yaml", data("turtlebot3_world/map.yaml")),
+            ("map.pgm", data("turtlebot3_world/map.pgm")),
+        ],
+        &[("victims", "2"), ("seed", "1"), ("name", "tb3")],
+    )
+    .await;
+    assert_eq!(s, 201, "{site}");
+    assert_eq!(site["name"], "tb3");
+    assert_eq!(site["format"], "ros_map");
+    let (s, spec) = app.get_json("/api/scenarios/tb3").await;
+    assert_eq!(s, 200);
+    assert!(
+        spec["obstacles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|o| o["name"] == "wall")
+    );
+    // A mission on it by name.
+    let (s, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "tb3", "team": "explorer_ugv", "seed": 0, "time_limit_s": 2}),
+        )
+        .await;
+    assert_eq!(s, 202, "{m}");
+    let m = app.wait_finished(m["id"].as_str().unwrap()).await;
+    assert_eq!(m["status"], "finished", "{m}");
+    // A batch on two layouts of it, every team on each (victims drawn anew, walls kept).
+    let (s, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "tb3", "teams": ["uav_ugv", "slam_ugv"], "seeds": [0], "time_limit_s": 2, "layouts": {"count": 2, "rocks": [0, 2], "victims": [2, 2]}}),
+        )
+        .await;
+    assert_eq!(s, 202, "{b}");
+    let id = b["id"].as_str().unwrap().to_string();
+    app.wait_batch(&id).await;
+    for i in 0..2 {
+        let (s, l) = app
+            .get_json(&format!("/api/batches/{id}/layouts/{i}"))
+            .await;
+        assert_eq!(s, 200, "{l}");
+        let walls = |v: &Value| {
+            v["obstacles"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|o| o["name"] == "wall")
+                .cloned()
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(walls(&l["scenario"]), walls(&spec), "walls kept");
+        assert_eq!(l["scenario"]["victims"].as_array().unwrap().len(), 2);
+        assert_ne!(l["scenario"]["victims"], spec["victims"]);
+    }
+    // A world and a grid map import too.
+    let (s, w) = upload(&app, &[("Scenario2.wbt", data("agsrr/Scenario2.wbt"))], &[]).await;
+    assert_eq!((s, w["format"].as_str()), (201, Some("webots")), "{w}");
+    assert!(
+        w["skipped"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|k| k == "Viewpoint")
+    );
+    let (s, g) = upload(
+        &app,
+        &[("maze.map", data("movingai/maze-32-32-4.map"))],
+        &[("victims", "1")],
+    )
+    .await;
+    assert_eq!((s, g["format"].as_str()), (201, Some("movingai")), "{g}");
+}
+
+#[tokio::test]
+async fn every_bad_upload_is_refused_by_name_and_nothing_is_stored() {
+    let app = spawn_app().await;
+    let yaml = "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    let y = |t: &str| ("m.yaml", t.as_bytes().to_vec());
+    let pgm = |b: &[u8]| ("m.pgm", b.to_vec());
+    let w = |body: &str| {
+        (
+            "w.wbt",
+            format!("#VRML_SIM R2025a utf8\n{body}").into_bytes(),
+        )
+    };
+    let cases: Vec<(Vec<(&str, Vec<u8>)>, &str, &str)> = vec![
+        (
+            vec![y(yaml), pgm(b"P5 100 100 255\n\xfe")],
+            "pixels",
+            "truncated",
+        ),
+        (vec![y(yaml), pgm(b"P5 60000 60000 255\n")], "size", "limit"),
+        (vec![y(yaml), pgm(b"P5 1 1 0\n\x00")], "maxval", "65535"),
+        (vec![y(yaml), pgm(b"P5 1 1 70000\n\x00")], "maxval", "65535"),
+        (vec![y(yaml)], "image", "missing"),
+        (
+            vec![
+                y(&yaml.replace("m.pgm", "/etc/passwd")),
+                pgm(b"P5 1 1 255\n\xfe"),
+            ],
+            "image",
+            "outside the upload",
+        ),
+        (
+            vec![
+                y(&yaml.replace("m.pgm", "../../data/sar.db")),
+                pgm(b"P5 1 1 255\n\xfe"),
+            ],
+            "image",
+            "outside the upload",
+        ),
+        (
+            vec![y(&yaml.replace("0.65", "1.5")), pgm(b"P5 1 1 255\n\xfe")],
+            "occupied_thresh",
+            "[0, 1]",
+        ),
+        (
+            vec![y(&yaml.replace("0.196", "0.9")), pgm(b"P5 1 1 255\n\xfe")],
+            "free_thresh",
+            "above",
+        ),
+        (
+            vec![y(&yaml.replace("0.05", ".nan")), pgm(b"P5 1 1 255\n\xfe")],
+            "resolution",
+            "finite",
+        ),
+        (
+            vec![y(&yaml.replace("0.05", "-0.05")), pgm(b"P5 1 1 255\n\xfe")],
+            "resolution",
+            "> 0",
+        ),
+        (vec![w("Rock { }")], "RectangleArena", "no floor"),
+        (
+            vec![y(yaml), pgm(b"P5 2 1 255\n\x00\x00")],
+            "map",
+            "no free cell",
+        ),
+        (
+            vec![y(yaml), pgm(b"P5 3 1 255\n\xfe\xfe\xfe")],
+            "start",
+            "clearance",
+        ),
+        (
+            vec![w("RectangleArena { floorSize 4 4 ")],
+            "file",
+            "unbalanced",
+        ),
+        (
+            vec![w("RectangleArena { } Group { children [ USE ghost ] }")],
+            "USE",
+            "unknown DEF",
+        ),
+        (
+            vec![w(
+                "RectangleArena { floorSize 4 4 } SolidBox { translation 1 1 0.5 size 1 1 1 } RescueVictimFaceUp { translation 1 1 0.2 } Mavic2Pro { translation -1 -1 0.1 } SurveyorSrv1 { translation -1.5 -1.5 0 }",
+            )],
+            "victims[0].position",
+            "inside",
+        ),
+        (
+            vec![("r.map", data("movingai/room-64-64-8.map"))],
+            "victims",
+            "--victims",
+        ),
+        (vec![("notes.txt", b"hello".to_vec())], "file", "not a site"),
+        (vec![], "file", "no file"),
+    ];
+    for (files, field, words) in cases {
+        let fields: &[(&str, &str)] = if field == "victims" || field == "victims[0].position" {
+            &[]
+        } else {
+            &[("victims", "1")]
+        };
+        let (s, e) = upload(&app, &files, fields).await;
+        assert_eq!(s, 422, "{field}: {e}");
+        assert_eq!(e["error"]["field"], field, "{e}");
+        let msg = e["error"]["message"].as_str().unwrap();
+        assert!(msg.contains(words), "{field}: {msg}");
+    }
+    // Bad options are named too.
+    let map = (
+        "m.map",
+        b"type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@....@\n@@@@@@\n".to_vec(),
+    );
+    for (k, v) in [
+        ("victims", "many"),
+        ("wall_height", "NaN"),
+        ("cell_m", "x"),
+        ("start", "1"),
+        ("colour", "red"),
+    ] {
+        let (s, e) = upload(&app, std::slice::from_ref(&map), &[(k, v)]).await;
+        assert_eq!((s, e["error"]["field"].as_str()), (422, Some(k)), "{e}");
+    }
+    assert!(stored(&app).await.is_empty(), "nothing stored");
+    let (s, _) = app.get_json("/healthz").await;
+    assert_eq!(s, 200, "the server is unharmed");
+}
