@@ -141,7 +141,9 @@ async fn every_bad_upload_is_refused_by_name_and_nothing_is_stored() {
             format!("#VRML_SIM R2025a utf8\n{body}").into_bytes(),
         )
     };
-    let cases: Vec<(Vec<(&str, Vec<u8>)>, &str, &str)> = vec![
+    // (the upload's parts, the field named, a word of the message)
+    type Case<'a> = (Vec<(&'a str, Vec<u8>)>, &'a str, &'a str);
+    let cases: Vec<Case> = vec![
         (
             vec![y(yaml), pgm(b"P5 100 100 255\n\xfe")],
             "pixels",

@@ -541,25 +541,6 @@ impl Storage {
     }
 }
 
-#[cfg(test)]
-mod sorting_tests {
-    use super::Storage;
-
-    #[test]
-    fn full_disks_and_io_errors_are_told_apart_from_busy_and_other_errors() {
-        // SQLITE_FULL, SQLITE_IOERR_WRITE (778), SQLITE_IOERR_SHMSIZE (4874), SQLITE_BUSY_SNAPSHOT (517).
-        assert_eq!(Storage::of_sqlite(13), Storage::Full);
-        assert_eq!(Storage::of_sqlite(778), Storage::Io);
-        assert_eq!(Storage::of_sqlite(4874), Storage::Io);
-        assert_eq!(Storage::of_sqlite(517), Storage::Busy);
-        assert_eq!(Storage::of_sqlite(19), Storage::Other);
-        assert_eq!(Storage::of_sqlstate("53100"), Storage::Full);
-        assert_eq!(Storage::of_sqlstate("58030"), Storage::Io);
-        assert_eq!(Storage::of_sqlstate("40001"), Storage::Busy);
-        assert_eq!(Storage::of_sqlstate("23505"), Storage::Other);
-    }
-}
-
 /// `impl MissionStore for $backend` by forwarding every method to the backend's inherent
 /// `async fn do_<method>` (one list of signatures for both backends), each call watched
 /// by the backend's `health: Arc<StorageHealth>` (a read, or a write with what proves it
@@ -731,3 +712,22 @@ macro_rules! forward_to_backend {
     };
 }
 pub(crate) use forward_to_backend;
+
+#[cfg(test)]
+mod sorting_tests {
+    use super::Storage;
+
+    #[test]
+    fn full_disks_and_io_errors_are_told_apart_from_busy_and_other_errors() {
+        // SQLITE_FULL, SQLITE_IOERR_WRITE (778), SQLITE_IOERR_SHMSIZE (4874), SQLITE_BUSY_SNAPSHOT (517).
+        assert_eq!(Storage::of_sqlite(13), Storage::Full);
+        assert_eq!(Storage::of_sqlite(778), Storage::Io);
+        assert_eq!(Storage::of_sqlite(4874), Storage::Io);
+        assert_eq!(Storage::of_sqlite(517), Storage::Busy);
+        assert_eq!(Storage::of_sqlite(19), Storage::Other);
+        assert_eq!(Storage::of_sqlstate("53100"), Storage::Full);
+        assert_eq!(Storage::of_sqlstate("58030"), Storage::Io);
+        assert_eq!(Storage::of_sqlstate("40001"), Storage::Busy);
+        assert_eq!(Storage::of_sqlstate("23505"), Storage::Other);
+    }
+}
