@@ -2575,7 +2575,7 @@ components:
                   yaw: { type: number }
         victims:
           type: array
-          maxItems: 50000
+          maxItems: 1000
           items:
             type: object
             additionalProperties: false

@@ -177,6 +177,10 @@ impl ScenarioError {
 /// walls (a 100 × 100 m site at 0.05 m merges into thousands of boxes, docs/sites.md).
 pub const MAX_OBJECTS: usize = 50_000;
 
+/// Most victims a scenario may hold (within [`MAX_OBJECTS`]): a site's walls need the
+/// room, its casualties do not; a placer asked for more is refused, not truncated.
+pub const MAX_VICTIMS: usize = 1_000;
+
 /// Height of the UGV body's centre above the floor, m (half its 0.045 m height plus
 /// clearance): a UGV start inside a box at this height is rejected.
 pub const UGV_BODY_CENTRE_Z: f64 = 0.03;

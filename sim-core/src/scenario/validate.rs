@@ -84,6 +84,11 @@ impl Scenario {
             },
             "too many objects: obstacles + victims must be at most 50000",
         )?;
+        check(
+            self.victims.len() <= MAX_VICTIMS,
+            || "victims".into(),
+            "too many victims: at most 1000",
+        )?;
 
         let on_floor = |p: [f64; 2]| a.contains(p);
         let check_uav = |u: &Pose3, at: &str| -> Result<(), ScenarioError> {
