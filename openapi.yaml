@@ -2474,7 +2474,7 @@ components:
         a schema cannot say: start poses, waypoints, obstacle centres and victims off the
         arena floor (the rectangle `arena.center` ± `arena.size` / 2, edges included); a
         victim or the UGV start inside an obstacle; more than 50,000 obstacles and victims
-        together; duplicate victim ids; a rotation axis of length ≤ 1e-9; a name, id or
+        together, or more than 1,000 victims; duplicate victim ids; a rotation axis of length ≤ 1e-9; a name, id or
         victim id that is blank after trimming.
       required: [name, arena, uav_start, ugv_start, victims]
       properties:
