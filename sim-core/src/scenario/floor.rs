@@ -243,39 +243,51 @@ impl FloorMap {
     pub fn reachable(&self, start: [f64; 2]) -> Vec<bool> {
         let (nx, ny) = (self.nx, self.ny);
         let ok = |k: usize| f64::from(self.clearance[k]) >= FOOTPRINT_RADIUS;
-        let mut seen = vec![false; nx * ny];
-        let mut queue = std::collections::VecDeque::new();
-        if let Some(k) = self.cell_of(start)
-            && ok(k)
-        {
-            seen[k] = true;
-            queue.push_back(k);
-        }
-        while let Some(k) = queue.pop_front() {
-            let (i, j) = ((k % nx) as i64, (k / nx) as i64);
-            for (di, dj) in [
-                (-1, -1),
-                (-1, 0),
-                (-1, 1),
-                (0, -1),
-                (0, 1),
-                (1, -1),
-                (1, 0),
-                (1, 1),
-            ] {
-                let (a, b) = (i + di, j + dj);
-                if a < 0 || b < 0 || a >= nx as i64 || b >= ny as i64 {
-                    continue;
-                }
-                let n = b as usize * nx + a as usize;
-                if !seen[n] && ok(n) {
-                    seen[n] = true;
-                    queue.push_back(n);
-                }
+        flood_fill(nx, ny, self.cell_of(start), ok)
+    }
+}
+
+/// The cells of an `nx` × `ny` grid (row-major) reached from `start` through the
+/// 8-connected cells where `ok` holds; `start` itself must be `ok` (else nothing is).
+/// Shared by a site's floor map and the layouts' reachability check.
+pub(crate) fn flood_fill(
+    nx: usize,
+    ny: usize,
+    start: Option<usize>,
+    ok: impl Fn(usize) -> bool,
+) -> Vec<bool> {
+    let mut seen = vec![false; nx * ny];
+    let mut queue = std::collections::VecDeque::new();
+    if let Some(k) = start
+        && ok(k)
+    {
+        seen[k] = true;
+        queue.push_back(k);
+    }
+    while let Some(k) = queue.pop_front() {
+        let (i, j) = ((k % nx) as i64, (k / nx) as i64);
+        for (di, dj) in [
+            (-1, -1),
+            (-1, 0),
+            (-1, 1),
+            (0, -1),
+            (0, 1),
+            (1, -1),
+            (1, 0),
+            (1, 1),
+        ] {
+            let (a, b) = (i + di, j + dj);
+            if a < 0 || b < 0 || a >= nx as i64 || b >= ny as i64 {
+                continue;
+            }
+            let n = b as usize * nx + a as usize;
+            if !seen[n] && ok(n) {
+                seen[n] = true;
+                queue.push_back(n);
             }
         }
-        seen
     }
+    seen
 }
 
 fn r6(v: f64) -> f64 {

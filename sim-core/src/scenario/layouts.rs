@@ -366,37 +366,7 @@ pub fn unreachable_victims(s: &Scenario) -> Vec<usize> {
         (i >= 0.0 && j >= 0.0 && (i as usize) < nx && (j as usize) < ny)
             .then(|| j as usize * nx + i as usize)
     };
-    let mut seen = vec![false; nx * ny];
-    let mut queue = std::collections::VecDeque::new();
-    if let Some(k) = cell_of(s.ugv_start.position)
-        && !blocked[k]
-    {
-        seen[k] = true;
-        queue.push_back(k);
-    }
-    while let Some(k) = queue.pop_front() {
-        let (i, j) = ((k % nx) as i64, (k / nx) as i64);
-        for (di, dj) in [
-            (-1, -1),
-            (-1, 0),
-            (-1, 1),
-            (0, -1),
-            (0, 1),
-            (1, -1),
-            (1, 0),
-            (1, 1),
-        ] {
-            let (a, b) = (i + di, j + dj);
-            if a < 0 || b < 0 || a >= nx as i64 || b >= ny as i64 {
-                continue;
-            }
-            let n = b as usize * nx + a as usize;
-            if !seen[n] && !blocked[n] {
-                seen[n] = true;
-                queue.push_back(n);
-            }
-        }
-    }
+    let seen = super::floor::flood_fill(nx, ny, cell_of(s.ugv_start.position), |k| !blocked[k]);
     let reach = super::REACH_RADIUS - 0.5 * cell * std::f64::consts::SQRT_2;
     let span = (reach / cell).ceil() as i64 + 1;
     s.victims
