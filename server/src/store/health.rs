@@ -6,7 +6,12 @@
 //! is seen wherever it happened — a submission, a worker storing a result, a progress
 //! report, a read — and counted in `sar_storage_failures_total{kind}`. The first one puts
 //! the store in the **degraded** state (`/healthz` says so in its body, and
-//! `sar_storage_degraded` is 1); the next write that is stored ends it. Nothing is refused
+//! `sar_storage_degraded` is 1). A full disk still takes the small writes that fit in the
+//! pages the database already has (a progress report) while it refuses the ones that need
+//! new space (a submission, a result's frames), so one stored write does not prove the
+//! disk is back: the state ends at the first write stored after [`QUIET`] without a
+//! failure, and never while a worker holds a result it could not store
+//! ([`StorageHealth::hold`]). Nothing is refused
 //! up front while degraded: each write is tried, so the service resumes by itself the
 //! moment space is freed. While degraded and nothing else writes, [`spawn_probe`] makes
 //! one small real write every [`PROBE_EVERY`], so the state ends without waiting for a
@@ -17,8 +22,9 @@
 //! worker keeps its result and tries again (see `worker/`).
 
 use std::future::Future;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use prometheus::{IntCounterVec, Opts};
 use tokio::sync::watch;
@@ -29,6 +35,10 @@ use crate::store::{MissionStore, StoreError};
 
 /// How often a degraded store tries a small write of its own.
 pub const PROBE_EVERY: Duration = Duration::from_secs(2);
+
+/// How long writes must go without a storage failure before a stored one ends the
+/// degraded state.
+pub const QUIET: Duration = Duration::from_secs(5);
 
 /// What kind of storage failure (the `kind` label of `sar_storage_failures_total`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,12 +73,14 @@ impl StorageFailure {
 pub struct Degraded {
     /// The latest failure's kind.
     pub kind: StorageFailure,
-    /// Unix ms of the first failure since the last stored write.
+    /// Unix ms of the failure that began this degraded state.
     pub since_ms: i64,
     /// Failed calls since then.
     pub failures: u64,
     /// The latest failure, as the database said it.
     pub last_error: String,
+    /// When the latest failure was seen.
+    pub last_failure: Instant,
 }
 
 impl Degraded {
@@ -93,6 +105,17 @@ impl Degraded {
 pub struct StorageHealth {
     failures: IntCounterVec,
     state: Mutex<Option<Degraded>>,
+    held: AtomicUsize,
+}
+
+/// A result a worker could not store and holds until it is (see [`StorageHealth::hold`]).
+#[derive(Debug)]
+pub struct Held<'a>(&'a StorageHealth);
+
+impl Drop for Held<'_> {
+    fn drop(&mut self) {
+        self.0.held.fetch_sub(1, Ordering::SeqCst);
+    }
 }
 
 impl std::fmt::Debug for StorageHealth {
@@ -126,6 +149,7 @@ impl StorageHealth {
         Self {
             failures,
             state: Mutex::new(None),
+            held: AtomicUsize::new(0),
         }
     }
 
@@ -137,6 +161,13 @@ impl StorageHealth {
     /// The degraded state, `None` while writes are stored.
     pub fn degraded(&self) -> Option<Degraded> {
         self.state.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    /// A worker holds a result it could not store: the store stays degraded until every
+    /// such guard is dropped (the result stored, or given up at shutdown).
+    pub fn hold(&self) -> Held<'_> {
+        self.held.fetch_add(1, Ordering::SeqCst);
+        Held(self)
     }
 
     /// A read: a storage failure is counted.
@@ -178,6 +209,7 @@ impl StorageHealth {
                 d.kind = kind;
                 d.failures += 1;
                 d.last_error = e.to_string();
+                d.last_failure = Instant::now();
             }
             None => {
                 let d = Degraded {
@@ -185,6 +217,7 @@ impl StorageHealth {
                     since_ms: now_ms(),
                     failures: 1,
                     last_error: e.to_string(),
+                    last_failure: Instant::now(),
                 };
                 tracing::error!(kind = kind.label(), error = %e, "storage {}", d.sentence());
                 *state = Some(d);
@@ -194,6 +227,12 @@ impl StorageHealth {
 
     fn stored(&self) {
         let mut state = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        let over = state.as_ref().is_some_and(|d| {
+            d.last_failure.elapsed() >= QUIET && self.held.load(Ordering::SeqCst) == 0
+        });
+        if !over {
+            return;
+        }
         if let Some(d) = state.take() {
             tracing::warn!(
                 failures = d.failures,
@@ -238,6 +277,29 @@ mod tests {
         StoreError::DiskFull("database or disk is full".into())
     }
 
+    /// Ages the latest failure past [`QUIET`].
+    fn quiet(h: &StorageHealth) {
+        let mut state = h.state.lock().unwrap();
+        let d = state.as_mut().unwrap();
+        d.last_failure = Instant::now() - QUIET - Duration::from_millis(1);
+    }
+
+    #[tokio::test]
+    async fn a_write_stored_right_after_a_failure_or_while_a_result_is_held_does_not_end_it() {
+        let h = StorageHealth::new();
+        let _ = h.write(async { Err::<(), _>(full()) }, |_| true).await;
+        // A progress report that fits in the pages the file already has.
+        let _ = h.write(async { Ok::<_, StoreError>(true) }, |b| *b).await;
+        assert!(h.degraded().is_some(), "stored within QUIET of a failure");
+        let held = h.hold();
+        quiet(&h);
+        let _ = h.write(async { Ok::<_, StoreError>(true) }, |b| *b).await;
+        assert!(h.degraded().is_some(), "stored while a result is held");
+        drop(held);
+        let _ = h.write(async { Ok::<_, StoreError>(true) }, |b| *b).await;
+        assert!(h.degraded().is_none());
+    }
+
     #[tokio::test]
     async fn a_failure_degrades_until_a_write_is_stored() {
         let h = StorageHealth::new();
@@ -255,6 +317,7 @@ mod tests {
         // Other errors are not storage failures.
         let _ = h.read(async { Err::<(), _>(StoreError::BadCursor) }).await;
         assert_eq!(h.degraded().unwrap().failures, 2);
+        quiet(&h);
         let _ = h.write(async { Ok::<_, StoreError>(true) }, |b| *b).await;
         assert!(h.degraded().is_none());
         assert_eq!(h.failures().with_label_values(&["disk_full"]).get(), 2);

@@ -245,6 +245,8 @@ where
 {
     let mut busy = 0;
     let mut storage = 0;
+    let health = state.store.storage_health();
+    let mut _held = None;
     let mut stop = state.shutdown.clone();
     let mut stopping = *stop.borrow();
     loop {
@@ -258,6 +260,7 @@ where
                 storage += 1;
                 let pause = storage_backoff(storage);
                 if storage == 1 {
+                    _held = health.as_deref().map(|h| h.hold());
                     tracing::warn!(error = %e, "{what} failed; kept, and written again until it is stored");
                 } else {
                     tracing::debug!(error = %e, attempt = storage, "{what}: still failing");
