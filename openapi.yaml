@@ -669,9 +669,14 @@ paths:
         '200':
           description: |
             Header `point,scenario`, then one column per axis (named by the axis, in grid
-            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,pairs,pair_layouts,drone_first,ground_first,ties,drone_win_rate,win_rate_ci95_low,win_rate_ci95_high,paired_difference_s,paired_difference_ci95_low,paired_difference_ci95_high,paired_ratio,paired_ratio_ci95_low,paired_ratio_ci95_high,warnings,verdict`
-            (the point's `paired` section, its warning codes separated by `;` and its verdict);
-            empty cells for values that cannot be computed.
+            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,ratio_of,pairs,pair_layouts,drone_first,ground_first,ties,drone_win_rate,win_rate_ci95_low,win_rate_ci95_high,paired_difference_s,paired_difference_ci95_low,paired_difference_ci95_high,paired_ratio,paired_ratio_ci95_low,paired_ratio_ci95_high,warnings,verdict`
+            `team` is the composition the row's team is at the point (its own name:
+            `explorer_ugv`, `explorer_2ugv`, …). A team's comparison cells (ratio, A12,
+            paired section, warning codes separated by `;`, verdict) are its comparison with
+            the reference, the reference's row those of the first comparison; `ratio_of`
+            names the two teams they compare, `first/second` (ratios divide `first`'s times:
+            the drone team's when the two are of different kinds; the column names keep
+            their old `uav_slam` words). Empty cells for values that cannot be computed.
           content:
             text/csv:
               schema: { type: string }
@@ -871,6 +876,31 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Scenario' }
         '404': { $ref: '#/components/responses/NotFound' }
+  /api/generator:
+    post:
+      operationId: generateScenario
+      summary: A floor made by the generator, as a scenario (nothing stored)
+      description: |
+        The scenario a sweep's `generator` with these parameters runs on: the same content
+        and name (`generated-s{seed}-r{rocks}-v{victims}-a{side}`), for a form that
+        launches a mission on it inline (`scenario_spec`). Nothing is stored.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/GeneratorRequest' }
+      responses:
+        '200':
+          description: The generated scenario.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Scenario' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
   /healthz:
     get:
       operationId: healthz
@@ -964,6 +994,7 @@ components:
     scenario:
       name: scenario
       in: query
+      description: A scenario's name; on the comparisons it also selects the groups of that scenario's layouts (runs on `{scenario}.L…` layouts, grouped under the scenario).
       schema: { type: string }
     team:
       name: team
@@ -1863,7 +1894,7 @@ components:
     GeneratorRequest:
       type: object
       additionalProperties: false
-      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}` (or `{scenario}-gen-s{seed}-r{rocks}-v{victims}` on a named scenario's floor).
+      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}` (or `{scenario}-gen-s{seed}-r{rocks}-v{victims}` filling a named scenario's floor; given `arena_size_m` as well, the floor is the generator's own of that side and is named `generated-…-a{side}` like one without a scenario, so one content has one name).
       properties:
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
         rocks: { type: [integer, 'null'], minimum: 0, maximum: 500, default: 10 }
@@ -1947,7 +1978,11 @@ components:
           type: [array, 'null']
           minItems: 1
           uniqueItems: true
+          description: Any compositions of either kind (e.g. `uav_ugv`, `explorer_ugv`, `explorer_2ugv`); no two may be one composition at a point (422 naming `teams[i]`).
           items: { $ref: '#/components/schemas/Team' }
+        reference:
+          description: The team every other team is compared with (one of `teams`, else 422 naming `reference`); default the first drone team, else the first team.
+          oneOf: [{ $ref: '#/components/schemas/Team' }, { type: 'null' }]
         seeds:
           type: [array, 'null']
           minItems: 1
@@ -1978,6 +2013,7 @@ components:
           description: In grid order (by name); the last varies fastest.
           items: { $ref: '#/components/schemas/SweepAxis' }
         teams: { type: array, items: { $ref: '#/components/schemas/Team' } }
+        reference: { $ref: '#/components/schemas/Team' }
         seeds: { type: array, items: { type: integer, minimum: 0 } }
         until_ci_half_width: { type: number, exclusiveMinimum: 0 }
         max_count: { type: integer, minimum: 1 }
@@ -2017,8 +2053,9 @@ components:
     PointTeam:
       type: object
       additionalProperties: false
-      required: [n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95]
+      required: [team, n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95]
       properties:
+        team: { $ref: '#/components/schemas/Team', description: 'The composition this team of the request is at the point (the `uavs`, `ugvs` and `ugv_controller` axes set it).' }
         n: { type: integer, minimum: 0 }
         succeeded: { type: integer, minimum: 0 }
         success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
@@ -2034,7 +2071,7 @@ components:
     SweepPoint:
       type: object
       additionalProperties: false
-      required: [index, values, scenario, counts, teams, uav_slam_rmst, uav_sooner_a12, uav_slam_ratio, paired, warnings, verdict]
+      required: [index, values, scenario, counts, teams, comparisons, uav_slam_rmst, uav_sooner_a12, uav_slam_ratio, paired, warnings, verdict]
       properties:
         index: { type: integer, minimum: 0 }
         values: { type: object, description: Axis name → value. }
@@ -2042,27 +2079,80 @@ components:
         counts: { $ref: '#/components/schemas/StatusCounts' }
         teams:
           type: object
-          additionalProperties: false
-          required: [uav_ugv, slam_ugv]
-          properties:
-            uav_ugv: { $ref: '#/components/schemas/PointTeam' }
-            slam_ugv: { $ref: '#/components/schemas/PointTeam' }
+          description: Each team of the request by its name in the request (`request.teams`); its `team` says what it is at this point.
+          additionalProperties: { $ref: '#/components/schemas/PointTeam' }
+        comparisons:
+          type: array
+          description: Every team of the request but the reference, in the request's order, against the reference.
+          items: { $ref: '#/components/schemas/TeamVsReference' }
         uav_slam_rmst:
+          deprecated: true
+          description: 'Deprecated: `comparisons[0].rmst`.'
           oneOf: [{ $ref: '#/components/schemas/RmstComparison' }, { type: 'null' }]
         uav_sooner_a12:
+          deprecated: true
+          description: 'Deprecated: `comparisons[0].first_sooner_a12`.'
           oneOf: [{ $ref: '#/components/schemas/EffectSize' }, { type: 'null' }]
         uav_slam_ratio:
+          deprecated: true
+          description: 'Deprecated: `comparisons[0].mission_time_ratio`.'
+          oneOf: [{ $ref: '#/components/schemas/Ratio' }, { type: 'null' }]
+        paired:
+          description: The first comparison's.
+          oneOf: [{ $ref: '#/components/schemas/Paired' }, { type: 'null' }]
+        warnings:
+          type: array
+          description: The first comparison's.
+          items: { $ref: '#/components/schemas/Warning' }
+        verdict: { type: [string, 'null'], description: The first comparison's sentence (see ComparisonGroup). }
+    TeamVsReference:
+      type: object
+      additionalProperties: false
+      description: |
+        One team of a sweep against its reference. `first` and `second` are the two (`team`
+        and `reference` in some order): the drone team first when they are of different
+        kinds, else `team` first; every ratio divides `first`'s times by `second`'s.
+      required: [team, reference, first, second, rmst, first_sooner_a12, mission_time_ratio, paired, warnings, verdict]
+      properties:
+        team: { $ref: '#/components/schemas/Team' }
+        reference: { $ref: '#/components/schemas/Team' }
+        first: { $ref: '#/components/schemas/Team' }
+        second: { $ref: '#/components/schemas/Team' }
+        rmst:
+          description: '`first` − / ÷ `second`, failures counted.'
+          oneOf: [{ $ref: '#/components/schemas/RmstComparison' }, { type: 'null' }]
+        first_sooner_a12:
+          description: Probability that a run of `first` rescues everyone sooner than a run of `second`.
+          oneOf: [{ $ref: '#/components/schemas/EffectSize' }, { type: 'null' }]
+        mission_time_ratio:
+          description: Mean mission times of `first` ÷ `second`, successful runs only.
           oneOf: [{ $ref: '#/components/schemas/Ratio' }, { type: 'null' }]
         paired:
           oneOf: [{ $ref: '#/components/schemas/Paired' }, { type: 'null' }]
         warnings:
           type: array
           items: { $ref: '#/components/schemas/Warning' }
-        verdict: { type: [string, 'null'], description: One sentence built from this point's numbers (see ComparisonGroup). }
+        verdict: { type: [string, 'null'] }
+    PooledPoints:
+      type: object
+      additionalProperties: false
+      description: The points of a sweep that agree on every axis but a layout seed (`generator.seed`, `layouts.seed`), their runs compared as one experiment over as many layouts (paired; intervals by the bootstrap over layouts).
+      required: [over, values, points, scenario, teams, comparisons]
+      properties:
+        over: { type: string, description: The layout-seed axis pooled over. }
+        values: { type: object, description: The other axes' values. }
+        points: { type: array, items: { type: integer, minimum: 0 } }
+        scenario: { type: string, description: 'What the layouts are of: the points'' scenario, a generated one''s seed written `*`.' }
+        teams:
+          type: object
+          additionalProperties: { $ref: '#/components/schemas/PointTeam' }
+        comparisons:
+          type: array
+          items: { $ref: '#/components/schemas/TeamVsReference' }
     Sweep:
       type: object
       additionalProperties: false
-      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, precision]
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, pooled, precision]
       properties:
         id: { type: string, format: uuid }
         created_at: { $ref: '#/components/schemas/Timestamp' }
@@ -2076,6 +2166,10 @@ components:
         points:
           type: array
           items: { $ref: '#/components/schemas/SweepPoint' }
+        pooled:
+          type: array
+          description: With a layout-seed axis, the points pooled over it (one entry per combination of the other axes); empty without one.
+          items: { $ref: '#/components/schemas/PooledPoints' }
         precision:
           type: array
           items: { $ref: '#/components/schemas/Precision' }
@@ -2104,8 +2198,9 @@ components:
         whatever its outcome); `mean_s`,
         `median_s`, `std_s` and `ci95` are over the successful runs only (only they have a
         mission time); 95 % Student-t CI of the mean.
-      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95, rmst_s, rmst_ci95, victims_curve, runs_curve]
+      required: [team, n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95, rmst_s, rmst_ci95, victims_curve, runs_curve]
       properties:
+        team: { $ref: '#/components/schemas/Team', description: "The team's own name (the study's team of its kind when the group has no run of that side)." }
         n: { type: integer, minimum: 0 }
         succeeded: { type: integer, minimum: 0 }
         success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
@@ -2179,9 +2274,10 @@ components:
       additionalProperties: false
       description: |
         Every option that changes what a team does. Both teams read the shared fields; only
-        the drone team reads `uav_ugv`'s, only the SLAM team `slam_ugv`'s (null when the
-        group has no run of that team).
-      required: [name, noise, field_noise, sensor_noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, uav_ugv, slam_ugv]
+        the drone team reads `drone`'s, only the ground team `ground`'s (null when the
+        group has no run of that team). `uav_ugv` and `slam_ugv` are deprecated copies of
+        `drone` and `ground`.
+      required: [name, noise, field_noise, sensor_noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, drone, ground, uav_ugv, slam_ugv]
       properties:
         name: { type: string, description: '`reference`, or the improvements on, joined by `+`.' }
         noise: { type: boolean }
@@ -2195,7 +2291,34 @@ components:
         ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
+        drone:
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [team, detector, ugv_start, radio]
+              properties:
+                team: { $ref: '#/components/schemas/Team' }
+                detector: { $ref: '#/components/schemas/Detector' }
+                ugv_start: { $ref: '#/components/schemas/UgvStart' }
+                radio: { $ref: '#/components/schemas/RadioOptions' }
+            - { type: 'null' }
+        ground:
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [team, share_sightings, spotting, approach_limit_m]
+              properties:
+                team: { $ref: '#/components/schemas/Team' }
+                explorer:
+                  $ref: '#/components/schemas/ExplorerOptions'
+                  description: An explorer team's own options (absent for SLAM teams); explorers with different ones are not pooled.
+                share_sightings: { type: boolean }
+                spotting: { $ref: '#/components/schemas/Spotting' }
+                approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
+            - { type: 'null' }
         uav_ugv:
+          deprecated: true
+          description: 'Deprecated: `drone`.'
           oneOf:
             - type: object
               additionalProperties: false
@@ -2207,6 +2330,8 @@ components:
                 radio: { $ref: '#/components/schemas/RadioOptions' }
             - { type: 'null' }
         slam_ugv:
+          deprecated: true
+          description: 'Deprecated: `ground`.'
           oneOf:
             - type: object
               additionalProperties: false
@@ -2235,7 +2360,7 @@ components:
       type: object
       additionalProperties: false
       description: One scenario content, one simulation code (sim-core version and build), one protocol (results of different versions, builds, contents or protocols are never pooled).
-      required: [scenario, scenario_hash, version, sim_build, detector, protocol, teams, uav_slam_ratio, uav_slam_rmst, uav_sooner_a12, paired, warnings, verdict, layouts]
+      required: [scenario, scenario_hash, version, sim_build, detector, protocol, teams, drone_vs_ground_ratio, drone_vs_ground_rmst, drone_sooner_a12, uav_slam_ratio, uav_slam_rmst, uav_sooner_a12, paired, warnings, verdict, layouts]
       properties:
         scenario: { type: string }
         scenario_hash: { type: string, description: SHA-256 of the scenario's JSON; empty for results stored before it was recorded. }
@@ -2246,20 +2371,42 @@ components:
         teams:
           type: object
           additionalProperties: false
-          required: [uav_ugv, slam_ugv]
+          required: [drone, ground, uav_ugv, slam_ugv]
           properties:
-            uav_ugv: { $ref: '#/components/schemas/TeamSummary' }
-            slam_ugv: { $ref: '#/components/schemas/TeamSummary' }
+            drone: { $ref: '#/components/schemas/TeamSummary' }
+            ground: { $ref: '#/components/schemas/TeamSummary' }
+            uav_ugv: { $ref: '#/components/schemas/TeamSummary', deprecated: true, description: 'Deprecated: `drone`.' }
+            slam_ugv: { $ref: '#/components/schemas/TeamSummary', deprecated: true, description: 'Deprecated: `ground` (whatever its robots run).' }
+        drone_vs_ground_ratio:
+          description: Mean mission time of the drone team ÷ the ground team's, over the successful runs only.
+          oneOf:
+            - { $ref: '#/components/schemas/Ratio' }
+            - { type: 'null' }
+        drone_vs_ground_rmst:
+          description: The drone team's restricted mean time to full rescue − / ÷ the ground team's, failures counted.
+          oneOf:
+            - { $ref: '#/components/schemas/RmstComparison' }
+            - { type: 'null' }
+        drone_sooner_a12:
+          description: Probability that a drone-team run rescues everyone sooner than a ground-team run.
+          oneOf:
+            - { $ref: '#/components/schemas/EffectSize' }
+            - { type: 'null' }
         uav_slam_ratio:
-          description: Ratio of the mean mission times over the successful runs only.
+          deprecated: true
+          description: 'Deprecated: `drone_vs_ground_ratio`.'
           oneOf:
             - { $ref: '#/components/schemas/Ratio' }
             - { type: 'null' }
         uav_slam_rmst:
+          deprecated: true
+          description: 'Deprecated: `drone_vs_ground_rmst`.'
           oneOf:
             - { $ref: '#/components/schemas/RmstComparison' }
             - { type: 'null' }
         uav_sooner_a12:
+          deprecated: true
+          description: 'Deprecated: `drone_sooner_a12`.'
           oneOf:
             - { $ref: '#/components/schemas/EffectSize' }
             - { type: 'null' }

@@ -159,3 +159,12 @@ export async function listAll(path, params, max = 2000) {
   }
   return items;
 }
+
+/**
+ * Whether batch `id` is a sweep (`sweep`) or a batch (`batch`): the sweeps' listing (light:
+ * no requests, no figures) names every sweep.
+ */
+export async function batchKind(id) {
+  const r = await get('/api/sweeps');
+  return (r.items || []).some((s) => s.id === id) ? 'sweep' : 'batch';
+}

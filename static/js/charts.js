@@ -253,7 +253,8 @@ function drawStackedBars(rows) {
 }
 
 /**
- * A UAV/SLAM ratio with its CI against the line ratio = 1. `opts.bound`: `upper` (the
+ * A ratio of two teams' times (the drone team's ÷ the ground team's, or `opts.sides`
+ * `[first, second]` by name) with its CI against the line ratio = 1. `opts.bound`: `upper` (the
  * ratio is at most the value: an arrow towards 0 from it, labelled "≤"), `lower` (at least:
  * an arrow away from 0, "≥"), `both` (no ratio: a note), else a point with its interval.
  */
@@ -265,11 +266,12 @@ export function ratioChart(ratio, ci95, opts = {}) {
   const x = (v) => LEFT + (Math.min(v, x1) / x1) * (W - LEFT - RIGHT);
   const cy = 22;
   const bound = opts.bound && opts.bound !== 'value' ? opts.bound : null;
+  const [first, second] = opts.sides || ['drone team', 'ground team'];
   const g = svg(
     'svg',
-    { class: 'chart ratio-chart', 'data-bound': bound || 'value', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `UAV to SLAM ${opts.label || 'ratio'}${bound ? ` (a bound: ${bound})` : ' with 95 % confidence interval'}` },
-    axis(x, 38, ticks, '× (UAV time ÷ SLAM time; < 1: the drone team is sooner)', height),
-    svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, opts.label || 'UAV / SLAM'),
+    { class: 'chart ratio-chart', 'data-bound': bound || 'value', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `${first} to ${second} ${opts.label || 'ratio'}${bound ? ` (a bound: ${bound})` : ' with 95 % confidence interval'}` },
+    axis(x, 38, ticks, `× (${first} time ÷ ${second} time; < 1: ${first} is sooner)`, height),
+    svg('text', { x: LEFT - 8, y: cy + 4, 'text-anchor': 'end', 'font-weight': 600 }, opts.label || `${first} ÷ ${second}`),
     svg('line', { x1: x(1), x2: x(1), y1: 6, y2: 38, stroke: '#999', 'stroke-dasharray': '4 3' }),
   );
   if (bound === 'both') {
@@ -389,8 +391,11 @@ export function lineBandChart(series, xs, opts) {
   const height = 270;
   const top = 34;
   const y0 = height - 44;
-  const numeric = xs.every((v) => Number.isFinite(v));
-  const xv = numeric ? xs : xs.map((_, i) => i);
+  // Categories (`opts.categorical`, e.g. layout seeds, or values that are not numbers):
+  // evenly spaced, each series a dot with its interval, nothing joined — there is no
+  // trend between unrelated layouts to draw.
+  const categorical = !!opts.categorical || !xs.every((v) => Number.isFinite(v));
+  const xv = categorical ? xs.map((_, i) => i) : xs;
   const xlo = Math.min(...xv);
   const xhi = Math.max(...xv);
   const span = xhi - xlo || 1;
@@ -405,7 +410,7 @@ export function lineBandChart(series, xs, opts) {
   const y = (v) => y0 - ((v - t0) / (t1 - t0 || 1)) * (y0 - top);
   const g = svg(
     'svg',
-    { class: 'chart sweep-line', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `${opts.yLabel} against ${opts.xLabel}, one line per team with its 95 % band` },
+    { class: 'chart sweep-line', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `${opts.yLabel} against ${opts.xLabel}, ${categorical ? 'a dot per category and team with its 95 % interval' : 'one line per team with its 95 % band'}`, 'data-categorical': categorical ? 'true' : 'false' },
     ticks.map((t) => [
       svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(t), y2: y(t), stroke: '#e3e6ea' }),
       svg('text', { x: LEFT - 8, y: y(t) + 4, 'text-anchor': 'end' }, `${t}`),
@@ -418,7 +423,18 @@ export function lineBandChart(series, xs, opts) {
     g.append(svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(opts.reference), y2: y(opts.reference), stroke: '#999', 'stroke-dasharray': '4 3' }));
   }
   series.forEach((s, k) => {
-    const pts = s.points.map((p, i) => ({ ...p, x: x(xv[i]) }));
+    const shift = categorical && series.length > 1 ? (k - (series.length - 1) / 2) * 7 : 0;
+    const pts = s.points.map((p, i) => ({ ...p, x: x(xv[i]) + shift }));
+    const values = s.points.map((p) => (Number.isFinite(p.value) ? p.value : null));
+    if (categorical) {
+      const marks = svg('g', { class: 'dots', 'data-team': s.key, 'data-values': JSON.stringify(values) });
+      for (const p of pts) {
+        if (Array.isArray(p.ci95) && p.ci95.every(Number.isFinite)) marks.append(svg('line', { class: 'whisker', x1: p.x, x2: p.x, y1: y(p.ci95[0]), y2: y(p.ci95[1]), stroke: s.color, 'stroke-width': 2, 'stroke-opacity': 0.5 }));
+        if (Number.isFinite(p.value)) marks.append(svg('circle', { cx: p.x, cy: y(p.value), r: 4, fill: s.color }, svg('title', {}, `${s.label}: ${p.value.toFixed(3)}`)));
+      }
+      g.append(marks);
+      return;
+    }
     const banded = pts.filter((p) => Array.isArray(p.ci95) && p.ci95.every(Number.isFinite));
     if (banded.length) {
       const upper = banded.map((p) => `${p.x},${y(p.ci95[1])}`).join(' L');
@@ -436,7 +452,6 @@ export function lineBandChart(series, xs, opts) {
       d += `${pen ? ' L' : ' M'}${p.x},${y(p.value)}`;
       pen = true;
     }
-    const values = s.points.map((p) => (Number.isFinite(p.value) ? p.value : null));
     g.append(svg('path', { class: 'line', 'data-team': s.key, 'data-values': JSON.stringify(values), d: d.trim() || 'M0,0', fill: 'none', stroke: s.color, 'stroke-width': 2 }));
     for (const p of pts) {
       if (Number.isFinite(p.value)) g.append(svg('circle', { cx: p.x, cy: y(p.value), r: 3.5, fill: s.color }, svg('title', {}, `${s.label}: ${p.value.toFixed(3)}`)));
@@ -444,7 +459,7 @@ export function lineBandChart(series, xs, opts) {
   });
   g.append(legendRow([
     ...series.map((q) => ({ color: q.color, dash: '', label: q.label })),
-    ...(series.some((q) => q.points.some((p) => Array.isArray(p.ci95))) ? [{ color: '#555', opacity: 0.2, label: '95 % band' }] : []),
+    ...(series.some((q) => q.points.some((p) => Array.isArray(p.ci95))) ? [{ color: '#555', opacity: 0.2, label: categorical ? '95 % interval' : '95 % band' }] : []),
   ], LEFT, 18));
   // Hover: the values at the nearest x.
   hoverLayer(g, { left: LEFT, right: W - RIGHT, top, bottom: y0 }, (px) => {

@@ -1,7 +1,8 @@
 // Team compositions and their names as the API spells them (sim-core's `Team`): the
 // study's two teams keep theirs, `uav_ugv` (1 UAV + 1 UGV) and `slam_ugv` (1 SLAM UGV
 // alone); any other team of k UAVs (0–4) and m UGVs (1–4) is `{k}uav_{m}ugv` when drones
-// guide the ground robots and `slam_{m}ugv` when SLAM ground robots work alone.
+// guide the ground robots, `slam_{m}ugv` when SLAM ground robots work alone and
+// `explorer_ugv` / `explorer_{m}ugv` when exploring ground robots do.
 // A name the page does not know is shown as it is: names are just strings.
 
 import { COLORS, TEAM_LABEL } from './util.js';
@@ -20,9 +21,18 @@ export const COMMON_COMPOSITIONS = [
   [2, 2],
 ];
 
-/** The API name of a team of `uavs` UAVs and `ugvs` UGVs (0 UAVs: SLAM robots alone). */
-export function teamName(uavs, ugvs) {
-  if (uavs === 0) return ugvs === 1 ? 'slam_ugv' : `slam_${ugvs}ugv`;
+/** What a ground-only team's robots run: the study's SLAM robot or the explorer. */
+export const GROUND_CONTROLLERS = { slam: 'SLAM (the study’s ground robot)', explorer: 'explorer (frontier exploration, the strongest ground robot)' };
+
+/**
+ * The API name of a team of `uavs` UAVs and `ugvs` UGVs; with 0 UAVs the ground robots
+ * run `controller` (`slam`, the default, or `explorer`).
+ */
+export function teamName(uavs, ugvs, controller = 'slam') {
+  if (uavs === 0) {
+    const kind = controller === 'explorer' ? 'explorer' : 'slam';
+    return ugvs === 1 ? `${kind}_ugv` : `${kind}_${ugvs}ugv`;
+  }
   return uavs === 1 && ugvs === 1 ? 'uav_ugv' : `${uavs}uav_${ugvs}ugv`;
 }
 
@@ -34,15 +44,15 @@ export function parseTeam(team) {
   if (team && typeof team === 'object') {
     const uavs = Number(team.uavs ?? 0);
     const ugvs = Number(team.ugvs ?? 1);
-    return Number.isInteger(uavs) && Number.isInteger(ugvs) ? { uavs, ugvs } : null;
+    const controller = uavs > 0 ? 'drone_guided' : team.ugv_controller === 'explorer' ? 'explorer' : 'slam';
+    return Number.isInteger(uavs) && Number.isInteger(ugvs) ? { uavs, ugvs, controller } : null;
   }
   const s = String(team ?? '');
-  if (s === 'uav_ugv') return { uavs: 1, ugvs: 1 };
-  if (s === 'slam_ugv') return { uavs: 0, ugvs: 1 };
-  let m = /^slam_([1-9])ugv$/.exec(s);
-  if (m) return { uavs: 0, ugvs: Number(m[1]) };
+  if (s === 'uav_ugv') return { uavs: 1, ugvs: 1, controller: 'drone_guided' };
+  let m = /^(slam|explorer)_([1-9]?)ugv$/.exec(s);
+  if (m) return { uavs: 0, ugvs: m[2] ? Number(m[2]) : 1, controller: m[1] };
   m = /^([1-9])uav_([1-9])ugv$/.exec(s);
-  if (m) return { uavs: Number(m[1]), ugvs: Number(m[2]) };
+  if (m) return { uavs: Number(m[1]), ugvs: Number(m[2]), controller: 'drone_guided' };
   return null;
 }
 
@@ -50,16 +60,21 @@ export function parseTeam(team) {
 export function teamKey(team) {
   if (team && typeof team === 'object') {
     const c = parseTeam(team);
-    return c ? teamName(c.uavs, c.ugvs) : String(team);
+    return c ? teamName(c.uavs, c.ugvs, c.controller) : String(team);
   }
   return String(team ?? '');
 }
 
-/** Whether drones guide the team's ground robots (false for SLAM teams). */
+/** Whether drones guide the team's ground robots (false for SLAM and explorer teams). */
 export function isDroneTeam(team) {
   const c = parseTeam(team);
-  // Explorer teams (`explorer_ugv`, `explorer_{m}ugv`) are ground robots alone too.
-  return c ? c.uavs > 0 : teamKey(team) !== 'slam_ugv' && !teamKey(team).startsWith('explorer_');
+  return c ? c.uavs > 0 : false;
+}
+
+/** Whether the team's robots are explorers (ground robots alone, exploring). */
+export function isExplorerTeam(team) {
+  const c = parseTeam(team);
+  return !!c && c.controller === 'explorer';
 }
 
 /** Human name of a team: the study's two by their labels, others by their counts. */
@@ -69,13 +84,15 @@ export function teamLabel(team) {
   const c = parseTeam(name);
   if (!c) return name || '–';
   const n = (k, one) => `${k} ${one}${k === 1 ? '' : 's'}`;
-  return c.uavs === 0 ? n(c.ugvs, 'SLAM UGV') : `${n(c.uavs, 'UAV')} + ${n(c.ugvs, 'UGV')}`;
+  if (c.uavs === 0) return n(c.ugvs, c.controller === 'explorer' ? 'Explorer UGV' : 'SLAM UGV');
+  return `${n(c.uavs, 'UAV')} + ${n(c.ugvs, 'UGV')}`;
 }
 
 // Other compositions: drone-guided teams in blues and greens, SLAM teams in reds, so a
 // team's kind reads from its colour (the study's two keep theirs).
 const DRONE_COLORS = ['#56B4E9', '#009E73', '#332288', '#117733', '#88CCEE'];
 const SLAM_COLORS = ['#D55E00', '#882255', '#AA4499'];
+const EXPLORER_COLORS = ['#CC79A7', '#661100', '#999933', '#44AA99'];
 
 /** The colour of a team's dot in tables and legends. */
 export function teamColor(team) {
@@ -83,6 +100,7 @@ export function teamColor(team) {
   if (COLORS[name] && TEAM_LABEL[name]) return COLORS[name];
   const c = parseTeam(name);
   if (!c) return '#999';
+  if (c.controller === 'explorer') return EXPLORER_COLORS[(c.ugvs - 1) % EXPLORER_COLORS.length];
   const palette = c.uavs === 0 ? SLAM_COLORS : DRONE_COLORS;
   return palette[(c.uavs * MAX_UGVS + c.ugvs) % palette.length];
 }

@@ -108,11 +108,11 @@ export function shortId(id) {
  * @param {object} m a mission of the API (`id`, `batch_id`, `team`, `seed`, `request`)
  * @param {(team: string) => string} teamLabel
  */
-export function missionName(m, teamLabel) {
+export function missionName(m, teamLabel, kind = 'batch') {
   const req = m.request || {};
   const team = req.team ?? m.team;
   const seed = req.seed ?? m.seed;
-  const parts = [m.batch_id ? `batch ${shortId(m.batch_id)}` : shortId(m.id)];
+  const parts = [m.batch_id ? `${kind} ${shortId(m.batch_id)}` : shortId(m.id)];
   if (team !== undefined && team !== null) parts.push(teamLabel(team));
   if (seed !== undefined && seed !== null) parts.push(`seed ${seed}`);
   return parts.join(' · ');

@@ -25,7 +25,7 @@ export function censored(g) {
 }
 
 /**
- * The UAV/SLAM RMST ratio as the reader should take it: `{kind, ratio, text, short}`.
+ * The RMST ratio (the drone team's ÷ the ground team's) as the reader should take it: `{kind, ratio, text, short}`.
  * `kind`: `value` (both teams rescued everyone at least once), `upper` (the ground team
  * never did: the ratio is at most this), `lower` (the drone team never did: at least
  * this), `both` (neither did: no ratio can be read), or null without a ratio.
@@ -40,10 +40,10 @@ export function ratioReading(g, labels = { uav: 'the drone-assisted team', slam:
   }
   if (c.slam) {
     const faster = x > 0 ? 1 / x : Infinity;
-    return { kind: 'upper', ratio: x, short: `≤ ${fmtN(x)}`, text: `UAV/SLAM time to full rescue is at most ${fmtN(x)}: ${labels.slam} never rescued everyone within the limit (its time is at least the limit), so ${labels.uav} is ≥ ${fmtN(faster, 1)}× faster — a bound, not an estimate.` };
+    return { kind: 'upper', ratio: x, short: `≤ ${fmtN(x)}`, text: `The ratio of the times to full rescue (${labels.uav} ÷ ${labels.slam}) is at most ${fmtN(x)}: ${labels.slam} never rescued everyone within the limit (its time is at least the limit), so ${labels.uav} is ≥ ${fmtN(faster, 1)}× faster — a bound, not an estimate.` };
   }
   if (c.uav) {
-    return { kind: 'lower', ratio: x, short: `≥ ${fmtN(x)}`, text: `UAV/SLAM time to full rescue is at least ${fmtN(x)}: ${labels.uav} never rescued everyone within the limit (its time is at least the limit), so ${labels.slam} is ≥ ${fmtN(x, 1)}× faster — a bound, not an estimate.` };
+    return { kind: 'lower', ratio: x, short: `≥ ${fmtN(x)}`, text: `The ratio of the times to full rescue (${labels.uav} ÷ ${labels.slam}) is at least ${fmtN(x)}: ${labels.uav} never rescued everyone within the limit (its time is at least the limit), so ${labels.slam} is ≥ ${fmtN(x, 1)}× faster — a bound, not an estimate.` };
   }
   return { kind: 'value', ratio: x, short: fmtN(x), text: null };
 }
@@ -65,7 +65,8 @@ export function dashboardNotes(g) {
  * The verdict block of a comparison: the service's verdict and warnings when present,
  * then the dashboard's bound-aware reading of the ratio and its notes.
  * @param {object} g a normalised group (compare.js `normGroup`) or a sweep point shaped alike
- * @param {{labels?: object, headline?: ?string}} opts
+ * @param {{labels?: object, headline?: ?string, limit?: ?number}} opts  limit: the time limit, s
+ *   (default the group's protocol's), to tell a restriction from the latest finish
  */
 export function verdictBlock(g, opts = {}) {
   const reading = ratioReading(g, opts.labels);
@@ -84,7 +85,7 @@ export function verdictBlock(g, opts = {}) {
     box.append(el('p', { class: 'headline' }, opts.headline));
   }
   if (notes.length) box.append(el('ul', { class: 'notes' }, notes.map(([code, text]) => el('li', { 'data-note': code }, text))));
-  if (g.paired && typeof g.paired === 'object') box.append(pairedList(g.paired));
+  if (g.paired && typeof g.paired === 'object') box.append(pairedList(g.paired, opts.limit ?? (g.protocol ? g.protocol.time_limit_s : null)));
   return box.childElementCount ? box : null;
 }
 
@@ -95,7 +96,7 @@ export function verdictBlock(g, opts = {}) {
  * Each row is `[data-row=NAME]` with its number in `data-value`; rows whose fields the
  * service did not send are left out.
  */
-function pairedList(p) {
+function pairedList(p, limit = null) {
   const num = (x) => typeof x === 'number' && Number.isFinite(x);
   const ci = (c, f) => (Array.isArray(c) && c.length === 2 && c.every(num) ? ` (95 % CI ${f(c[0])} to ${f(c[1])})` : '');
   const rows = [];
@@ -105,7 +106,10 @@ function pairedList(p) {
     const counts = [num(p.drone_first) && `drone team ${p.drone_first}`, num(p.ground_first) && `ground team ${p.ground_first}`, num(p.ties) && `ties ${p.ties}`].filter(Boolean).join(', ');
     row('first', 'Rescued everyone first', p.drone_win_rate, `the drone team in ${fmtPct(p.drone_win_rate)} of pairs${ci(p.drone_win_rate_ci95, fmtPct)}${counts ? `: ${counts}` : ''}`);
   }
-  if (num(p.drone_mean_s) && num(p.ground_mean_s)) row('means', `Mean time to full rescue${num(p.tau_s) ? ` (restricted to ${fmtN(p.tau_s, 0)} s)` : ''}`, p.drone_mean_s - p.ground_mean_s, `drone team ${fmtS(p.drone_mean_s)}, ground team ${p.ground_never_done ? '≥ ' : ''}${fmtS(p.ground_mean_s)}`);
+  // τ is the time limit when a run stopped there; when every run rescued everyone it is
+  // only the latest finish, and nothing was restricted: say which.
+  const tauText = !num(p.tau_s) ? '' : num(limit) && p.tau_s < limit - 1e-9 ? ` (every run rescued everyone, the last by ${fmtN(p.tau_s, 0)} s: no time cut at the ${fmtN(limit, 0)} s limit)` : ` (restricted to ${num(limit) ? 'the time limit, ' : ''}${fmtN(p.tau_s, 0)} s)`;
+  if (num(p.drone_mean_s) && num(p.ground_mean_s)) row('means', `Mean time to full rescue${tauText}`, p.drone_mean_s - p.ground_mean_s, `drone team ${fmtS(p.drone_mean_s)}, ground team ${p.ground_never_done ? '≥ ' : ''}${fmtS(p.ground_mean_s)}`);
   if (num(p.difference_s)) row('difference', 'Difference, drone − ground', p.difference_s, `${p.difference_s > 0 ? '+' : ''}${fmtS(p.difference_s)}${ci(p.difference_ci95, fmtS)}${p.difference_s < 0 ? ': the drone team sooner' : p.difference_s > 0 ? ': the ground team sooner' : ''}`);
   if (num(p.ratio)) row('ratio', 'Ratio, drone ÷ ground', p.ratio, `${p.ground_never_done ? 'at most ' : ''}${fmtN(p.ratio)}${ci(p.ratio_ci95, fmtN)}${p.ground_never_done ? ' — a bound: the ground team never rescued everyone' : ''}`);
   const q = p.layout_ratios;

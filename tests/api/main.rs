@@ -11,6 +11,7 @@ mod bench_tools;
 mod health;
 mod missions;
 mod openapi;
+mod planner;
 mod recordings;
 mod schemathesis;
 mod sweeps;

@@ -172,6 +172,35 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         )
         .await;
     assert_eq!(s, 404);
+    // A generated floor as a scenario, and its bounds named.
+    let (s, g) = c
+        .call(
+            &app,
+            "post",
+            "/api/generator",
+            "/api/generator",
+            Some(&json!({"arena_size_m": 12.0, "rocks": 20, "victims": 3})),
+        )
+        .await;
+    assert_eq!(
+        (s, g["name"].as_str()),
+        (200, Some("generated-s0-r20-v3-a12")),
+        "{g}"
+    );
+    let (s, e) = c
+        .call(
+            &app,
+            "post",
+            "/api/generator",
+            "/api/generator",
+            Some(&json!({"arena_size_m": 500.0})),
+        )
+        .await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("arena_size_m")),
+        "{e}"
+    );
 
     // Missions: both teams, one inline scenario.
     let mut ids = Vec::new();

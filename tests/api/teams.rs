@@ -257,13 +257,18 @@ async fn a_sweep_over_ugvs_sets_every_teams_ground_robots() {
             "uav_ugv"
         ]
     );
-    // Two drone compositions in one sweep are refused: vary sizes with the axes.
-    let bad =
+    // Two drone compositions in one sweep: each compared with the first (the reference);
+    // but two teams an axis makes one are refused, naming the second.
+    let two =
         json!({"base": {"scenario": "scenario-1"}, "teams": ["uav_ugv", "2uav_1ugv"], "count": 1});
+    let (s, p) = app.post_json("/api/sweeps/preview", &two).await;
+    assert_eq!((s, p["mission_count"].as_u64()), (200, Some(2)), "{p}");
+    let bad = json!({"base": {"scenario": "scenario-1"}, "axes": {"uavs": [2]},
+                     "teams": ["uav_ugv", "2uav_1ugv"], "count": 1});
     let (s, e) = app.post_json("/api/sweeps", &bad).await;
     assert_eq!(
         (s, e["error"]["field"].as_str()),
-        (422, Some("teams")),
+        (422, Some("teams[1]")),
         "{e}"
     );
     let bad = json!({"base": {"scenario": "scenario-1"}, "axes": {"uavs": [0, 1]}, "count": 1});

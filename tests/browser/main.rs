@@ -3,7 +3,9 @@
 //! unless `SAR_REQUIRE_BROWSER=1` (CI). `dashboard`: the pages and their flows; `teams`:
 //! teams of several robots drawn robot by robot, with their per-robot figures; `explorer`:
 //! the exploring ground robot launched and its map layers drawn live and in replay; `planner`:
-//! what a planner decides from (distinct ids, plain-word errors, timelines, progress, bounds).
+//! what a planner decides from (distinct ids, plain-word errors, timelines, progress, bounds);
+//! `walk`: a planner's whole question asked from the dashboard (every team kind, the floor
+//! from the form, verdicts over layouts, the recording budget).
 
 #[path = "../support/mod.rs"]
 mod support;
@@ -13,3 +15,4 @@ mod dashboard;
 mod explorer;
 mod planner;
 mod teams;
+mod walk;

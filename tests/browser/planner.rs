@@ -37,7 +37,7 @@ window.fetch = async (input, init) => {
                {code: 'few_pairs', message: 'Only a few pairs of runs.'}],
     paired: {pairs: 2, difference_s: -80.5},
   });
-  if (groups) j.groups.forEach(add); else if (j.points.length) add(j.points[0]);
+  if (groups) j.groups.forEach(add); else if (j.points.length) { add(j.points[0]); (j.points[0].comparisons || []).forEach(add); }
   return new Response(JSON.stringify(j), {status: res.status, headers: {'content-type': 'application/json'}});
 };
 return true;

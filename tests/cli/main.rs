@@ -666,14 +666,15 @@ fn compare_on_two_seeds_prints_both_teams() {
         "60",
     ]);
     assert!(out.contains("uav_ugv") && out.contains("slam_ugv"), "{out}");
-    assert!(out.contains("UAV/SLAM ratio"), "{out}");
+    assert!(out.contains("Drone team / ground team ratio"), "{out}");
     for metric in ["mission", "search", "rescue"] {
         assert!(out.matches(metric).count() >= 2, "{metric} per team: {out}");
     }
 }
 
 /// The text report names the teams compared: against the exploring robot every line that
-/// speaks of the ground team says `explorer_ugv`, none `slam_ugv`.
+/// speaks of the ground team says `explorer_ugv`, none `slam_ugv`, and no line calls the
+/// explorer "SLAM" (the sides are the drone team and the ground team).
 #[test]
 fn compare_text_names_the_ground_team_it_compared() {
     let out = ok(&[
@@ -690,8 +691,9 @@ fn compare_text_names_the_ground_team_it_compared() {
         "120",
     ]);
     assert!(!out.contains("slam_ugv"), "{out}");
+    assert!(!out.contains("SLAM"), "the explorer is not SLAM: {out}");
     for line in [
-        "UAV/SLAM ratio (uav_ugv / explorer_ugv) of mean",
+        "Drone team / ground team ratio (uav_ugv / explorer_ugv) of mean",
         "time limit): uav_ugv ",
         "; explorer_ugv ",
         "a run of uav_ugv rescues everyone sooner than a run of explorer_ugv",

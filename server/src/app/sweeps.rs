@@ -29,6 +29,7 @@ pub async fn resolve_points(
         base: base.clone(),
         axes: axes.to_vec(),
         teams: Vec::new(),
+        reference: None,
         seeds: Vec::new(),
         until: UntilSpec::default(),
     };
@@ -71,7 +72,7 @@ pub async fn resolve_points(
                                 params.victims = base.victims.len().max(1);
                             }
                         }
-                        let s = generated(&params, floor.as_deref());
+                        let s = generated(&params, floor.as_deref(), g.arena_size_m.is_some());
                         if let Some((known, _)) = scenarios::lookup(store, &s.name).await?
                             && known != s
                         {

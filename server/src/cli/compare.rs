@@ -168,7 +168,8 @@ pub struct CompareReport {
     pub warnings: Vec<stats::verdict::Warning>,
     /// Both teams ran every seed: the paired statistics.
     pub paired: Option<stats::paired::Paired>,
-    /// Statistics of both teams and the UAV/SLAM ratio.
+    /// Statistics of both teams and the ratio of the drone team's times to the ground
+    /// team's (its JSON keeps the field names of [`TeamComparison`]).
     pub comparison: TeamComparison,
     /// Every run, by team then seed.
     pub runs: Vec<RunRow>,
@@ -444,7 +445,7 @@ pub fn format_report(r: &CompareReport) -> String {
         Some(q) => {
             let _ = writeln!(
                 s,
-                "UAV/SLAM ratio ({a} / {b}) of mean mission times: {:.3}, 95 % CI {} (delta method on the log scale); {}",
+                "Drone team / ground team ratio ({a} / {b}) of mean mission times: {:.3}, 95 % CI {} (delta method on the log scale); {}",
                 q.ratio,
                 interval(q.ci95, 3),
                 if q.ratio < 1.0 {
@@ -457,14 +458,14 @@ pub fn format_report(r: &CompareReport) -> String {
         None => {
             let _ = writeln!(
                 s,
-                "UAV/SLAM ratio ({a} / {b}) of mean mission times: — (a team has no successful run)"
+                "Drone team / ground team ratio ({a} / {b}) of mean mission times: — (a team has no successful run)"
             );
         }
     }
     if let Some(q) = &c.uav_slam_controller_done_ratio {
         let _ = writeln!(
             s,
-            "UAV/SLAM ratio ({a} / {b}) of mean controller-done times (the study's end point): {:.3}, 95 % CI {}",
+            "Drone team / ground team ratio ({a} / {b}) of mean controller-done times (the study's end point): {:.3}, 95 % CI {}",
             q.ratio,
             interval(q.ci95, 3)
         );
@@ -484,7 +485,7 @@ pub fn format_report(r: &CompareReport) -> String {
     if let Some(q) = &c.uav_slam_rmst {
         let _ = writeln!(
             s,
-            "UAV − SLAM ({a} − {b}) restricted mean: {:.2} s, 95 % CI {}; ratio {:.3}, 95 % CI {}",
+            "Drone team − ground team ({a} − {b}) restricted mean: {:.2} s, 95 % CI {}; ratio {:.3}, 95 % CI {}",
             q.difference,
             interval(Some(q.difference_ci95), 2),
             q.ratio,

@@ -206,7 +206,7 @@ pub fn format_grid(v: &SweepView) -> String {
         "RMST s",
         "RMST 95 % CI",
         "mean s",
-        "UAV/SLAM RMST ratio",
+        "RMST ratio vs reference",
         "A12"
     );
     for p in &v.points {
@@ -218,25 +218,44 @@ pub fn format_grid(v: &SweepView) -> String {
                 other => format!("{k}={other}"),
             })
             .collect();
-        for (i, (team, t)) in [
-            ("uav_ugv", &p.teams.uav_ugv),
-            ("slam_ugv", &p.teams.slam_ugv),
-        ]
-        .into_iter()
-        .enumerate()
+        for (i, t) in v
+            .request
+            .teams
+            .iter()
+            .filter_map(|name| p.teams.get(&name.to_string()).map(|t| (name, t)))
+            .enumerate()
         {
+            let (name, t) = t;
+            let team = t.team.to_string();
             if t.n == 0 {
                 continue;
             }
-            let (ratio, a12) = if i == 0 {
-                (
-                    p.uav_slam_rmst
-                        .map(|r| format!("{:.3} {}", r.ratio, interval(Some(r.ratio_ci95), 3)))
-                        .unwrap_or_else(|| "—".into()),
-                    num(p.uav_sooner_a12.map(|e| e.a12), 3),
-                )
-            } else {
-                (String::new(), String::new())
+            // A team's ratio against the reference, its own time divided.
+            let (ratio, a12) = match p.comparisons.iter().find(|c| c.team == *name) {
+                Some(c) => {
+                    let mine = c.first == *name;
+                    (
+                        c.rmst
+                            .map(|r| {
+                                let (q, [lo, hi]) = if mine {
+                                    (r.ratio, r.ratio_ci95)
+                                } else {
+                                    (
+                                        1.0 / r.ratio,
+                                        [1.0 / r.ratio_ci95[1], 1.0 / r.ratio_ci95[0]],
+                                    )
+                                };
+                                format!("{q:.3} {}", interval(Some([lo, hi]), 3))
+                            })
+                            .unwrap_or_else(|| "—".into()),
+                        num(
+                            c.first_sooner_a12
+                                .map(|e| if mine { e.a12 } else { 1.0 - e.a12 }),
+                            3,
+                        ),
+                    )
+                }
+                None => (String::new(), String::new()),
             };
             let _ = writeln!(
                 s,

@@ -119,6 +119,55 @@ impl RecordingBudget {
     }
 }
 
+/// `common` recording at `rate` Hz instead (for [`fitting_rate`]'s trials).
+pub fn at_rate(common: &CommonOptions, rate: f64) -> CommonOptions {
+    CommonOptions {
+        frame_rate_hz: rate,
+        ..common.clone()
+    }
+}
+
+/// The lowest frame rate [`fitting_rate`] offers, Hz.
+pub const MIN_FITTING_RATE_HZ: f64 = 0.001;
+
+/// The highest frame rate, Hz, at most `current` and rounded down to two significant
+/// digits, at which `fits(rate)` holds (`fits` is false above some rate and true below
+/// it: frame units grow with the rate); `None` when not even [`MIN_FITTING_RATE_HZ`]
+/// fits (a grid share or a time limit too large whatever the rate).
+pub fn fitting_rate(current: f64, fits: impl Fn(f64) -> bool) -> Option<f64> {
+    if !(current.is_finite() && current > 0.0) || !fits(MIN_FITTING_RATE_HZ) {
+        return None;
+    }
+    if fits(current) {
+        return Some(current);
+    }
+    let (mut lo, mut hi) = (MIN_FITTING_RATE_HZ, current);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if fits(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    // Two significant digits, rounded down (so it still fits).
+    let scale = 10f64.powi(1 - lo.log10().floor() as i32);
+    let nice = (lo * scale).floor() / scale;
+    Some(if fits(nice) { nice } else { lo }.max(MIN_FITTING_RATE_HZ))
+}
+
+/// `e` (a budget error) with the frame rate that would fit said in it, in a fixed form
+/// the dashboard reads: `…; frame_rate_hz ≤ 0.5 fits`.
+pub fn with_fitting_rate(e: DomainError, rate: Option<f64>) -> DomainError {
+    match (e, rate) {
+        (DomainError::Invalid { field, message }, Some(r)) => DomainError::Invalid {
+            field,
+            message: format!("{message}; frame_rate_hz ≤ {r} fits"),
+        },
+        (e, _) => e,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,6 +215,32 @@ mod tests {
             ))
             .unwrap_err();
         assert_eq!(e.field(), Some("frame_rate_hz"));
+    }
+
+    /// The rate offered is the highest of two significant digits that fits, and fits.
+    #[test]
+    fn the_fitting_rate_fits_and_is_the_highest_of_two_digits() {
+        let s = sim_core::scenario::builtin("scenario-1").unwrap();
+        let budget = RecordingBudget::default();
+        let fits = |r: f64| {
+            budget
+                .check_mission(mission_frame_units(&s, Team::SLAM_UGV, &options(1800.0, r)))
+                .is_ok()
+        };
+        let r = fitting_rate(125.0, fits).unwrap();
+        assert!(fits(r), "{r}");
+        // Two significant digits, and the next step up does not fit.
+        assert_eq!(
+            format!("{r}").trim_start_matches("0.").len() <= 3,
+            true,
+            "{r}"
+        );
+        let step = 10f64.powi(r.log10().floor() as i32 - 1);
+        assert!(!fits(r + step), "{r} + {step}");
+        assert_eq!(fitting_rate(10.0, fits), Some(10.0), "10 Hz fits as it is");
+        assert_eq!(fitting_rate(10.0, |_| false), None);
+        let e = with_fitting_rate(DomainError::invalid("frame_rate_hz", "too much"), Some(0.5));
+        assert!(e.to_string().ends_with("frame_rate_hz ≤ 0.5 fits"), "{e}");
     }
 
     #[test]

@@ -43,6 +43,9 @@ use crate::domain::stats::{Assessment, CurvePoint, Ratio, TeamStats, assess, com
 /// One team's figures in a comparison group.
 #[derive(Debug, Clone, Serialize)]
 pub struct TeamSummary {
+    /// The team's own name (`uav_ugv`, `explorer_2ugv`, …; the study's team of its kind
+    /// when the group has no run of that side).
+    pub team: Team,
     /// Finished runs (cancelled excluded).
     pub n: usize,
     /// Runs that reached every victim.
@@ -81,6 +84,7 @@ pub struct TeamSummary {
 impl From<&TeamStats> for TeamSummary {
     fn from(t: &TeamStats) -> Self {
         Self {
+            team: t.team,
             n: t.n,
             succeeded: t.successes,
             success_rate: t.success_rate,
@@ -103,10 +107,25 @@ impl From<&TeamStats> for TeamSummary {
 /// Both teams.
 #[derive(Debug, Clone, Serialize)]
 pub struct TeamsSummary {
-    /// Drone-assisted team.
+    /// The drone team (of any size).
+    pub drone: TeamSummary,
+    /// The ground team (SLAM or explorer robots, of any number).
+    pub ground: TeamSummary,
+    /// Deprecated: `drone`.
     pub uav_ugv: TeamSummary,
-    /// Ground robot alone.
+    /// Deprecated: `ground` (whatever its robots run).
     pub slam_ugv: TeamSummary,
+}
+
+impl TeamsSummary {
+    fn of(drone: TeamSummary, ground: TeamSummary) -> Self {
+        Self {
+            uav_ugv: drone.clone(),
+            slam_ugv: ground.clone(),
+            drone,
+            ground,
+        }
+    }
 }
 
 /// The options both teams read (see the module docs).
@@ -168,8 +187,12 @@ pub struct Protocol {
     #[serde(flatten)]
     pub shared: SharedProtocol,
     /// The drone team's own options.
+    pub drone: Option<DroneProtocol>,
+    /// The ground team's own options.
+    pub ground: Option<SlamProtocol>,
+    /// Deprecated: `drone`.
     pub uav_ugv: Option<DroneProtocol>,
-    /// The SLAM team's own options.
+    /// Deprecated: `ground`.
     pub slam_ugv: Option<SlamProtocol>,
 }
 
@@ -213,12 +236,20 @@ pub struct ComparisonGroup {
     pub protocol: Protocol,
     /// Per team.
     pub teams: TeamsSummary,
-    /// Mean mission time of `uav_ugv` / of `slam_ugv` over the successful runs only (< 1:
-    /// the drone team is faster), with its 95 % CI; null unless both teams have a success.
+    /// Mean mission time of the drone team ÷ the ground team's over the successful runs
+    /// only (< 1: the drone team is faster), with its 95 % CI; null unless both teams
+    /// have a success.
+    pub drone_vs_ground_ratio: Option<Ratio>,
+    /// Restricted mean times to full rescue compared (drone team − / ÷ ground team),
+    /// failures counted.
+    pub drone_vs_ground_rmst: Option<RmstComparison>,
+    /// Probability that a drone-team run rescues everyone sooner than a ground-team run.
+    pub drone_sooner_a12: Option<EffectSize>,
+    /// Deprecated: `drone_vs_ground_ratio`.
     pub uav_slam_ratio: Option<Ratio>,
-    /// Restricted mean times to full rescue compared, failures counted.
+    /// Deprecated: `drone_vs_ground_rmst`.
     pub uav_slam_rmst: Option<RmstComparison>,
-    /// Probability that a drone-team run rescues everyone sooner than a SLAM run.
+    /// Deprecated: `drone_sooner_a12`.
     pub uav_sooner_a12: Option<EffectSize>,
     /// The paired section: the teams on the same layouts with the same seeds (null when
     /// the group holds no such pair).
@@ -307,13 +338,15 @@ pub fn compare(results: Vec<RunResult>) -> Vec<ComparisonGroup> {
                     protocol: Protocol {
                         name: naming.protocol_name(),
                         shared: shared.clone(),
-                        uav_ugv: drone_protocol,
+                        uav_ugv: drone_protocol.clone(),
                         slam_ugv: s.first().map(|r| slam(&r.options)),
+                        drone: drone_protocol,
+                        ground: s.first().map(|r| slam(&r.options)),
                     },
-                    teams: TeamsSummary {
-                        uav_ugv: (&c.uav_ugv).into(),
-                        slam_ugv: (&c.slam_ugv).into(),
-                    },
+                    teams: TeamsSummary::of((&c.uav_ugv).into(), (&c.slam_ugv).into()),
+                    drone_vs_ground_ratio: c.uav_slam_ratio.clone(),
+                    drone_vs_ground_rmst: c.uav_slam_rmst,
+                    drone_sooner_a12: c.uav_sooner_a12,
                     uav_slam_ratio: c.uav_slam_ratio,
                     uav_slam_rmst: c.uav_slam_rmst,
                     uav_sooner_a12: c.uav_sooner_a12,

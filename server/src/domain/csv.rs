@@ -54,8 +54,8 @@ pub fn comparisons_csv(groups: &[ComparisonGroup]) -> String {
         let ratio = g.uav_slam_ratio.as_ref();
         let (rmst, a12) = (g.uav_slam_rmst, g.uav_sooner_a12);
         [
-            ("uav_ugv", &g.teams.uav_ugv),
-            ("slam_ugv", &g.teams.slam_ugv),
+            (g.teams.drone.team.to_string(), &g.teams.drone),
+            (g.teams.ground.team.to_string(), &g.teams.ground),
         ]
         .map(|(team, t)| {
             vec![

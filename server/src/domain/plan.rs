@@ -334,10 +334,22 @@ pub fn check_recording_budget(
     missions: &[(&Scenario, Team)],
     common: &CommonOptions,
 ) -> Result<(), DomainError> {
-    for &(scenario, team) in missions {
-        budget.check_mission(budget::mission_frame_units(scenario, team, common))?;
-    }
-    Ok(())
+    let units = |rate: f64| {
+        let at = budget::at_rate(common, rate);
+        missions
+            .iter()
+            .map(|&(s, t)| budget::mission_frame_units(s, t, &at))
+            .max()
+            .unwrap_or(0)
+    };
+    budget
+        .check_mission(units(common.frame_rate_hz))
+        .map_err(|e| {
+            let rate = budget::fitting_rate(common.frame_rate_hz, |r| {
+                budget.check_mission(units(r)).is_ok()
+            });
+            budget::with_fitting_rate(e, rate)
+        })
 }
 
 /// The budget of each mission of `pairs` (scenario × team, each run on every one of
@@ -349,14 +361,22 @@ pub fn check_budget_total(
     seeds: usize,
 ) -> Result<(), DomainError> {
     check_recording_budget(budget, pairs, common)?;
-    let per_seed_units: u64 = pairs
-        .iter()
-        .map(|&(s, t)| budget::mission_frame_units(s, t, common))
-        .sum();
-    budget.check_batch(
-        per_seed_units.saturating_mul(u64::try_from(seeds).unwrap_or(u64::MAX)),
-        seeds * pairs.len(),
-    )
+    let total = |rate: f64| {
+        let at = budget::at_rate(common, rate);
+        pairs
+            .iter()
+            .map(|&(s, t)| budget::mission_frame_units(s, t, &at))
+            .sum::<u64>()
+            .saturating_mul(u64::try_from(seeds).unwrap_or(u64::MAX))
+    };
+    budget
+        .check_batch(total(common.frame_rate_hz), seeds * pairs.len())
+        .map_err(|e| {
+            let rate = budget::fitting_rate(common.frame_rate_hz, |r| {
+                budget.check_batch(total(r), 0).is_ok()
+            });
+            budget::with_fitting_rate(e, rate)
+        })
 }
 
 #[cfg(test)]

@@ -21,7 +21,9 @@ use tower_http::trace::{DefaultOnResponse, TraceLayer};
 
 use crate::AppState;
 use crate::http::error::json_errors;
-use crate::http::routes::{batches, comparisons, live, missions, ops, scenarios, sweeps};
+use crate::http::routes::{
+    batches, comparisons, generator, live, missions, ops, scenarios, sweeps,
+};
 
 pub mod auth;
 pub mod error;
@@ -86,6 +88,7 @@ pub fn router(state: AppState) -> Router {
         )
         .route("/api/scenarios", get(scenarios::list).post(scenarios::create))
         .route("/api/scenarios/{name}", get(scenarios::get))
+        .route("/api/generator", post(generator::generate))
         .route("/healthz", get(ops::healthz))
         .route("/metrics", get(ops::metrics))
         .route("/openapi.yaml", get(ops::openapi))

@@ -3,7 +3,8 @@
 // runs with every victim, reached by time t, Kaplan–Meier with 95 % bands: failed runs
 // count), the restricted mean time to full rescue with its CI, A12, success rate, the
 // mission-time distribution of the successful runs (box + strip plot), mean search vs
-// rescue time, and the UAV/SLAM ratio of mean mission times of the successful runs.
+// rescue time, and the ratio of the drone team's mean mission time to the ground team's
+// over the successful runs. Every text names the teams by what they are (their labels).
 // Numbers come from GET /api/comparisons (computed by the service); the individual times
 // of the strip plot from GET /api/missions (the runs of each group's protocol).
 // With `?batch=ID` it follows that batch's progress and refreshes until it is done.
@@ -13,10 +14,10 @@
 // (`uav_ugv` the drone side, `slam_ugv` the ground side) and the cards name the
 // compositions.
 
-import { el, fmtN, fmtPct, fmtS, query, shortId, COLORS, DETECTOR_LABEL, TEAM_LABEL } from '../util.js';
-import { get, listAll, listScenarios } from '../api.js';
+import { el, fmtN, fmtPct, fmtS, query, shortId, COLORS, DETECTOR_LABEL } from '../util.js';
+import { ApiError, get, listAll, listScenarios } from '../api.js';
 import { curveChart, distributionChart, lineBandChart, ratioChart, setChartWidth, stackedBars } from '../charts.js';
-import { isDroneTeam, parseTeam, teamKey, teamLabel } from '../teams.js';
+import { isDroneTeam, isExplorerTeam, parseTeam, teamKey, teamLabel } from '../teams.js';
 import { censored, ratioReading, verdictBlock } from '../verdict.js';
 
 const TEAMS = ['uav_ugv', 'slam_ugv'];
@@ -108,14 +109,23 @@ export function normTeam(t) {
   };
 }
 
+/** The base and family of a layout's name (`scenario-1.L0a1b2c3d.4`), or null. */
+export function layoutFamily(name) {
+  const m = /^(.+)\.(L[0-9a-fA-F]{8})\.(\d+)$/.exec(String(name || ''));
+  return m ? { base: m[1], family: m[2], index: Number(m[3]) } : null;
+}
+
 /** Whether a finished mission belongs to a comparison group: its scenario content,
  * version, the shared options and its own team's options (as the service groups). */
 export function memberOf(g, m) {
   const r = m.result;
   const o = r && r.options;
   const p = g.protocol;
-  if (!o || !p || r.scenario !== g.scenario) return false;
-  if ((r.version || '') !== (g.version || '') || (r.scenario_hash || '') !== (g.scenario_hash || '')) return false;
+  if (!o || !p) return false;
+  // A layout's run (`{base}.L{8 hex}.{i}`) belongs to its base's group of that family.
+  const fam = layoutFamily(r.scenario);
+  const content = fam ? fam.base === g.scenario && fam.family === g.scenario_hash : r.scenario === g.scenario && (r.scenario_hash || '') === (g.scenario_hash || '');
+  if (!content || (r.version || '') !== (g.version || '')) return false;
   const same = (a, b) => JSON.stringify(a ?? null) === JSON.stringify(b ?? null);
   if (!['noise', 'time_limit_s', 'ugv_planner', 'visit_order', 'avoid_timeout_s'].every((k) => same(o[k], p[k]))) return false;
   const side = sideOf(r.team);
@@ -173,7 +183,7 @@ export function families(groups, along) {
     const p = JSON.parse(JSON.stringify(g.protocol || {}));
     delete p.name;
     const [head, tail] = along.split('.');
-    for (const holder of [p, p.uav_ugv, p.slam_ugv]) {
+    for (const holder of [p, p.uav_ugv, p.slam_ugv, p.drone, p.ground]) {
       if (!holder) continue;
       if (tail && holder[head]) delete holder[head][tail];
       else delete holder[head];
@@ -200,7 +210,7 @@ function familyCard(along, f) {
   const xs = f.values.map((v) => (v.value === null ? 'none' : v.value));
   const series = TEAMS.filter((t) => f.values.some((v) => v.group.teams[t] && v.group.teams[t].n > 0)).map((team) => ({
     key: team,
-    label: TEAM_LABEL[team],
+    label: teamLabel(compositionOf(g0, team)),
     color: COLORS[team],
     points: f.values.map((v) => ({ value: v.group.teams[team] ? v.group.teams[team].rmst : null, ci95: v.group.teams[team] ? v.group.teams[team].rmst_ci95 : null })),
   }));
@@ -210,7 +220,7 @@ function familyCard(along, f) {
     el('h2', {}, `${g0.scenario} · along ${along}`),
     el('p', { class: 'small muted' }, `Everything else as in: ${protocolText(g0)}`),
     el('div', { class: 'table-wrap' }, el('table', { class: 'data' },
-      el('thead', {}, el('tr', {}, el('th', {}, along), TEAMS.map((t) => [el('th', {}, `${TEAM_LABEL[t]} success`), el('th', {}, `${TEAM_LABEL[t]} RMST`)]), el('th', {}, 'UAV/SLAM RMST ratio'), el('th', {}, 'A12'))),
+      el('thead', {}, el('tr', {}, el('th', {}, along), TEAMS.map((t) => [el('th', {}, `${teamLabel(compositionOf(g0, t))} success`), el('th', {}, `${teamLabel(compositionOf(g0, t))} RMST`)]), el('th', {}, 'RMST ratio, drone team ÷ ground team'), el('th', {}, 'A12'))),
       el('tbody', {}, f.values.map((v) => el('tr', { 'data-value': JSON.stringify(v.value) },
         el('td', {}, v.value === null ? 'none' : String(v.value)),
         TEAMS.map((t) => {
@@ -240,7 +250,7 @@ export function normGroup(g) {
     if (Array.isArray(c)) return c.find((t) => t.team === team);
     return c[team];
   };
-  const r = g.uav_slam_ratio ?? g.ratio ?? c.uav_slam_ratio ?? null;
+  const r = g.drone_vs_ground_ratio ?? g.uav_slam_ratio ?? g.ratio ?? c.uav_slam_ratio ?? null;
   let ratio = null;
   if (r && typeof r === 'object') {
     const v = num(r.ratio ?? r.value ?? r.mean);
@@ -256,8 +266,8 @@ export function normGroup(g) {
     protocol: g.protocol || null,
     teams: Object.fromEntries(TEAMS.map((t) => [t, normTeam(pick(t))])),
     ratio,
-    rmst: g.uav_slam_rmst || null,
-    a12: g.uav_sooner_a12 || null,
+    rmst: g.drone_vs_ground_rmst || g.uav_slam_rmst || null,
+    a12: g.drone_sooner_a12 || g.uav_sooner_a12 || null,
     // The service's reading (absent until it sends them): a sentence, warnings, paired stats.
     verdict: typeof g.verdict === 'string' ? g.verdict : null,
     warnings: Array.isArray(g.warnings) ? g.warnings : null,
@@ -277,6 +287,7 @@ function outcomeText(counts) {
 
 function teamCard(team, s, outcomes, composition = team) {
   const color = COLORS[team];
+  const explores = isExplorerTeam(composition);
   const meanText = s && s.mean !== null ? fmtS(s.mean) : '–';
   // No run rescued everyone: the restricted mean is the limit, a lower bound of the time.
   const bound = !!(s && s.n > 0 && s.succeeded === 0);
@@ -289,8 +300,8 @@ function teamCard(team, s, outcomes, composition = team) {
   return el(
     'div',
     { class: 'cmp-team', style: `border-color:${color}`, 'data-bound': bound ? 'lower' : null, 'data-team': team, 'data-composition': composition, 'data-n': s ? s.n : 0, 'data-mean': s && s.mean !== null ? s.mean : '', 'data-rmst': s && s.rmst !== null ? s.rmst : '' },
-    el('h3', {}, el('span', { class: 'team-dot', style: `background:${color}` }), composition === team ? TEAM_LABEL[team] : `${teamLabel(composition)} (${composition})`),
-    el('div', { class: 'small muted' }, 'mean time to full rescue, every run (restricted to the limit)'),
+    el('h3', {}, el('span', { class: 'team-dot', style: `background:${color}` }), composition === team ? teamLabel(team) : `${teamLabel(composition)} (${composition})`),
+    el('div', { class: 'small muted' }, 'mean time to full rescue, every run (a run that did not rescue everyone counts as the time limit)'),
     el('div', { class: 'big rmst', 'aria-label': 'restricted mean time to full rescue' }, rmstText),
     el('div', { class: 'small muted' }, `mean of the successful runs only: ${meanText}; ${ciText}`),
     el(
@@ -306,44 +317,48 @@ function teamCard(team, s, outcomes, composition = team) {
       el('dd', {}, fmtS(s && s.median)),
       el('dt', {}, 'std'),
       el('dd', {}, fmtS(s && s.std)),
-      el('dt', {}, 'search (mean)'),
-      el('dd', {}, fmtS(s && s.search)),
-      el('dt', {}, 'rescue (mean)'),
-      el('dd', {}, fmtS(s && s.rescue)),
+      // An explorer searches and rescues at once: its "search" is its whole exploration
+      // (often longer than the mission), not a phase before the rescue.
+      explores ? el('dt', { title: 'The explorer breaks off exploring for each victim and may explore on after the last one is reached: this is its whole exploration, not a phase of the mission.' }, 'exploration (mean, not a phase)') : el('dt', {}, 'search phase (mean)'),
+      el('dd', { class: 'search' }, fmtS(s && s.search)),
+      explores ? null : el('dt', {}, 'rescue phase (mean)'),
+      explores ? null : el('dd', {}, fmtS(s && s.rescue)),
     ),
   );
 }
 
-function ratioText(ratio) {
-  if (!ratio) return 'UAV/SLAM ratio: needs at least one successful run of each team.';
+function ratioText(ratio, names) {
+  const pair = `${names.uav} ÷ ${names.slam}`;
+  if (!ratio) return `Mean mission time ratio (${pair}): needs at least one successful run of each team.`;
   const [lo, hi] = ratio.ci95 || [NaN, NaN];
   const ci = ratio.ci95 ? ` (95 % CI ${fmtN(lo)} – ${fmtN(hi)})` : ' (no CI: needs ≥ 2 successes per team)';
   let verdict = '';
   if (ratio.ci95) {
-    if (hi < 1) verdict = ': the drone-assisted team is faster.';
-    else if (lo > 1) verdict = ': the ground robot alone is faster.';
+    if (hi < 1) verdict = `: ${names.uav} is faster.`;
+    else if (lo > 1) verdict = `: ${names.slam} is faster.`;
     else verdict = ': no clear difference at this sample size.';
   }
-  return `UAV/SLAM mean mission time of the successful runs only = ${fmtN(ratio.value)}${ci}${verdict}`;
+  return `Mean mission time of the successful runs only, ${pair} = ${fmtN(ratio.value)}${ci}${verdict}`;
 }
 
 /** The RMST difference and ratio between the teams, failures counted (a bound when one
  * team never rescued everyone: then no "sooner" is claimed beyond the bound). */
-function rmstText(rmst, g) {
+function rmstText(rmst, g, names) {
   if (!rmst) return 'Restricted mean time to full rescue: needs runs of both teams.';
-  const reading = g ? ratioReading(g) : null;
-  if (reading && reading.kind !== 'value') return `UAV/SLAM restricted mean time to full rescue ${reading.short} (${reading.kind === 'both' ? 'both teams at the limit' : 'a bound'}; see above).`;
+  const pair = `${names.uav} ÷ ${names.slam}`;
+  const reading = g ? ratioReading(g, names) : null;
+  if (reading && reading.kind !== 'value') return `Restricted mean time to full rescue, ${pair}: ${reading.short} (${reading.kind === 'both' ? 'both teams at the limit' : 'a bound'}; see above).`;
   const [lo, hi] = rmst.ratio_ci95;
   let verdict = ': no clear difference at this sample size.';
-  if (hi < 1) verdict = ': the drone-assisted team rescues everyone sooner.';
-  else if (lo > 1) verdict = ': the ground robot alone rescues everyone sooner.';
-  return `UAV/SLAM restricted mean time to full rescue (every run counted) = ${fmtN(rmst.ratio)} (95 % CI ${fmtN(lo)} – ${fmtN(hi)}); difference ${fmtN(rmst.difference, 1)} s${verdict}`;
+  if (hi < 1) verdict = `: ${names.uav} rescues everyone sooner.`;
+  else if (lo > 1) verdict = `: ${names.slam} rescues everyone sooner.`;
+  return `Restricted mean time to full rescue (every run counted), ${pair} = ${fmtN(rmst.ratio)} (95 % CI ${fmtN(lo)} – ${fmtN(hi)}); difference ${fmtN(rmst.difference, 1)} s${verdict}`;
 }
 
-function a12Text(e) {
+function a12Text(e, names) {
   if (!e) return '';
   const ci = e.ci95 ? ` (95 % CI ${fmtN(e.ci95[0])} – ${fmtN(e.ci95[1])})` : '';
-  return `A12 = ${fmtN(e.a12)}${ci}: the probability that a drone-assisted run rescues everyone sooner than a ground-robot run (failed runs last; 0.5 = no difference).`;
+  return `A12 = ${fmtN(e.a12)}${ci}: the probability that a run of ${names.uav} rescues everyone sooner than a run of ${names.slam} (failed runs last; 0.5 = no difference).`;
 }
 
 /** The dashboard's one-line reading of a group whose ratio is an estimate. */
@@ -375,6 +390,7 @@ function groupCard(g, missions) {
   const anySuccess = TEAMS.some((t) => g.teams[t] && g.teams[t].succeeded > 0);
   const anySearch = TEAMS.some((t) => g.teams[t] && (g.teams[t].search !== null || g.teams[t].rescue !== null));
   const names = { uav: teamLabel(compositionOf(g, 'uav_ugv')), slam: teamLabel(compositionOf(g, 'slam_ugv')) };
+  const phased = TEAMS.filter((t) => !isExplorerTeam(compositionOf(g, t)));
   const reading = ratioReading(g, names);
   return el(
     'section',
@@ -389,9 +405,9 @@ function groupCard(g, missions) {
         'div',
         {},
         el('div', { class: 'cmp-teams' }, TEAMS.map((t) => teamCard(t, g.teams[t], outcomes.get(t), compositionOf(g, t)))),
-        el('p', { class: 'rmst-ratio', 'data-ratio': g.rmst ? g.rmst.ratio : '' }, rmstText(g.rmst, g)),
-        g.a12 ? el('p', { class: 'a12', 'data-a12': g.a12.a12 }, a12Text(g.a12)) : null,
-        el('p', { class: 'ratio small', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio)),
+        el('p', { class: 'rmst-ratio', 'data-ratio': g.rmst ? g.rmst.ratio : '' }, rmstText(g.rmst, g, names)),
+        g.a12 ? el('p', { class: 'a12', 'data-a12': g.a12.a12 }, a12Text(g.a12, names)) : null,
+        el('p', { class: 'ratio small', 'data-ratio': g.ratio ? g.ratio.value : '' }, ratioText(g.ratio, names)),
       ),
       el(
         'div',
@@ -402,12 +418,13 @@ function groupCard(g, missions) {
         anySuccess
           ? distributionChart(rows)
           : el('p', { class: 'muted' }, 'No run has reached every victim yet, so there is no mission time to plot. Runs that time out may need a longer time limit.'),
-        el('h3', {}, 'Search vs rescue time (means)'),
-        anySearch
-          ? stackedBars(TEAMS.map((team) => ({ team, label: label(team), search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue })))
-          : el('p', { class: 'muted' }, 'No run has finished its search phase yet.'),
-        g.rmst && reading ? [el('h3', {}, 'UAV/SLAM ratio of the restricted mean times (every run)'), ratioChart(g.rmst.ratio, reading.kind === 'value' ? g.rmst.ratio_ci95 : null, { bound: reading.kind, label: 'RMST ratio' })] : null,
-        g.ratio ? [el('h3', {}, 'UAV/SLAM ratio of mean mission times (successful runs)'), ratioChart(g.ratio.value, g.ratio.ci95)] : null,
+        el('h3', {}, 'Search phase vs rescue phase (means)'),
+        anySearch && phased.length
+          ? stackedBars(phased.map((team) => ({ team, label: label(team), search: g.teams[team] && g.teams[team].search, rescue: g.teams[team] && g.teams[team].rescue })))
+          : el('p', { class: 'muted' }, anySearch ? 'No team here has a search phase before its rescue.' : 'No run has finished its search phase yet.'),
+        TEAMS.filter((t) => !phased.includes(t) && g.teams[t] && g.teams[t].n > 0).map((t) => el('p', { class: 'small muted', 'data-note': 'no_phases', 'data-team': t }, `${teamLabel(compositionOf(g, t))} searches and rescues at once (it breaks off exploring for each victim), so it has no search phase to draw: its mean exploration, ${fmtS(g.teams[t].search)}, is how long it explored, and may outlast its mission.`)),
+        g.rmst && reading ? [el('h3', {}, `Ratio of the restricted mean times, ${names.uav} ÷ ${names.slam} (every run)`), ratioChart(g.rmst.ratio, reading.kind === 'value' ? g.rmst.ratio_ci95 : null, { bound: reading.kind, label: 'RMST ratio', sides: [names.uav, names.slam] })] : null,
+        g.ratio ? [el('h3', {}, `Ratio of mean mission times, ${names.uav} ÷ ${names.slam} (successful runs)`), ratioChart(g.ratio.value, g.ratio.ci95, { sides: [names.uav, names.slam] })] : null,
       ),
     ),
   );
@@ -444,8 +461,15 @@ export function mount(root, { params }) {
   const sizesBox = el('div', { id: 'team-sizes', class: 'stack' });
   root.append(el('h1', {}, 'Compare the teams'), el('section', { class: 'panel stack compact' }, form, batchBox, pooled), body, sizesBox);
 
+  // The scenarios offered: the built-in and stored ones, and every scenario the history's
+  // groups are on (generated floors, layouts' bases), as the comparisons name them.
+  const known = new Set(f.scenario ? [f.scenario] : []);
+  const offer = (names) => {
+    for (const n of names) if (n) known.add(n);
+    scenarioSel.replaceChildren(el('option', { value: '' }, 'all'), ...[...known].sort().map((n) => el('option', { value: n, selected: n === f.scenario }, n)));
+  };
   listScenarios()
-    .then((list) => scenarioSel.replaceChildren(el('option', { value: '' }, 'all'), list.map((s) => el('option', { value: s.name, selected: s.name === f.scenario }, s.name))))
+    .then((list) => offer(list.map((s) => s.name)))
     .catch(() => {});
 
   form.addEventListener('submit', (ev) => {
@@ -475,7 +499,12 @@ export function mount(root, { params }) {
       sizesBox.replaceChildren(...(sizes.length ? [el('section', { class: 'panel' }, ...sizes.map(teamSizesTable))] : []));
       return b.done ?? (total > 0 && done === total);
     } catch (e) {
-      batchBox.textContent = `Batch ${f.batch}: ${e.message}`;
+      // A sweep's id: its page, not an API path, is where to read it.
+      if (e instanceof ApiError && e.status === 404 && / is a sweep\b/.test(e.message)) {
+        batchBox.replaceChildren(`${shortId(f.batch)} is a sweep, not a batch: `, el('a', { href: `#/sweeps/${encodeURIComponent(f.batch)}`, id: 'sweep-link' }, 'open its page'), ' (its grid, verdicts and charts). Its runs are compared below all the same.');
+      } else {
+        batchBox.textContent = `Batch ${f.batch}: ${e.message}`;
+      }
       return true;
     }
   }
@@ -493,12 +522,15 @@ export function mount(root, { params }) {
       const [r, ms] = await Promise.all([
         get(`/api/comparisons${query(f)}`),
         refreshMissions
-          ? listAll('/api/missions', { ...(f.scenario && { scenario: f.scenario }), ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'finished' })
+          // No scenario filter here: a layout's runs carry the layout's own name, and each
+          // group keeps its own members (memberOf).
+          ? listAll('/api/missions', { ...(f.detector && { detector: f.detector }), ...(f.batch && { batch: f.batch }), status: 'finished' })
           : Promise.resolve(missions),
       ]);
       missions = ms;
       if (closed) return;
       const groups = groupsOf(r).filter((g) => TEAMS.some((t) => g.teams[t] && g.teams[t].n > 0));
+      offer(groups.map((g) => g.scenario));
       if (!groups.length) {
         body.replaceChildren(
           el(

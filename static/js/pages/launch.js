@@ -15,7 +15,8 @@ import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } fro
 import { ArenaView } from '../arena.js';
 import { legend } from './common.js';
 import { mountForm as mountSweepForm } from './sweeps.js';
-import { COMMON_COMPOSITIONS, MAX_UAVS, MAX_UGVS, teamLabel, teamName } from '../teams.js';
+import { COMMON_COMPOSITIONS, GROUND_CONTROLLERS, MAX_UAVS, MAX_UGVS, isDroneTeam, teamLabel, teamName } from '../teams.js';
+import { floorFields, recordingField } from '../forms.js';
 import { badJsonSentence, numberError, plainMessage, wholeNumberError } from '../words.js';
 
 
@@ -123,13 +124,19 @@ function compositionControls() {
     el('select', { name, id: `f-${name}` }, Array.from({ length: hi - lo + 1 }, (_, i) => lo + i).map((k) => el('option', { value: k, selected: k === value }, String(k))));
   const uavSel = count('uavs', 0, MAX_UAVS, 2);
   const ugvSel = count('ugvs', 1, MAX_UGVS, 2);
-  const nameOut = el('output', { id: 'team-name', for: 'f-uavs f-ugvs' });
-  const several = () => teamName(Number(uavSel.value), Number(ugvSel.value));
+  // Without drones, the ground robots run the study's SLAM controller or the explorer.
+  const ctlSel = el('select', { name: 'ugv_controller', id: 'f-ugv_controller' }, Object.entries(GROUND_CONTROLLERS).map(([v, t]) => el('option', { value: v }, t)));
+  const ctlField = el('div', { class: 'field' }, el('label', { for: 'f-ugv_controller' }, 'Ground robots run'), ctlSel);
+  const nameOut = el('output', { id: 'team-name', for: 'f-uavs f-ugvs f-ugv_controller' });
+  const several = () => teamName(Number(uavSel.value), Number(ugvSel.value), ctlSel.value);
   const showName = () => {
-    nameOut.replaceChildren(el('code', {}, several()), ` — ${teamLabel(several())}${Number(uavSel.value) === 0 ? ' (no drones: SLAM ground robots alone)' : ''}`);
+    const alone = Number(uavSel.value) === 0;
+    ctlField.hidden = !alone;
+    nameOut.replaceChildren(el('code', {}, several()), ` — ${teamLabel(several())}${alone ? ` (no drones: ${ctlSel.value === 'explorer' ? 'exploring' : 'SLAM'} ground robots alone)` : ''}`);
   };
   uavSel.addEventListener('change', showName);
   ugvSel.addEventListener('change', showName);
+  ctlSel.addEventListener('change', showName);
   showName();
   const severalBox = el(
     'div',
@@ -139,28 +146,35 @@ function compositionControls() {
       { class: 'row' },
       el('div', { class: 'field' }, el('label', { for: 'f-uavs' }, 'UAVs'), uavSel),
       el('div', { class: 'field' }, el('label', { for: 'f-ugvs' }, 'UGVs'), ugvSel),
+      ctlField,
     ),
     el('div', { class: 'hint', style: 'margin:-6px 0 12px' }, 'Team ', nameOut),
   );
-  const boxes = COMMON_COMPOSITIONS.map(([k, m]) => {
-    const name = teamName(k, m);
+  // Every kind: drone-guided, SLAM and exploring ground robots.
+  const offered = [...COMMON_COMPOSITIONS.map(([k, m]) => [k, m, 'slam']), [0, 1, 'explorer'], [0, 2, 'explorer']];
+  const boxes = offered.map(([k, m, c]) => {
+    const name = teamName(k, m, c);
     return el('input', { type: 'checkbox', name: 'composition', value: name, checked: name === 'uav_ugv' || name === '2uav_2ugv' });
   });
   const mixBox = el(
     'fieldset',
     { id: 'team-mix', hidden: true, style: 'border:0;padding:0;margin:0 0 12px' },
-    el('legend', { class: 'label', style: 'font-weight:600;padding:0' }, 'Compositions (UAVs + UGVs)'),
+    el('legend', { class: 'label', style: 'font-weight:600;padding:0' }, 'Compositions (drones + ground robots; each compared with the first checked)'),
     el(
       'div',
       { class: 'radios' },
-      boxes.map((b, i) => el('label', { title: teamLabel(b.value) }, b, `${COMMON_COMPOSITIONS[i][0]} + ${COMMON_COMPOSITIONS[i][1]}`, el('span', { class: 'small muted' }, ` ${b.value}`))),
+      boxes.map((b, i) => el('label', { title: teamLabel(b.value) }, b, `${offered[i][0]} + ${offered[i][1]}${offered[i][2] === 'explorer' ? ' explorer' : offered[i][0] === 0 ? ' SLAM' : ''}`, el('span', { class: 'small muted' }, ` ${b.value}`))),
     ),
   );
   return {
     severalBox,
     mixBox,
     several,
-    mix: () => boxes.filter((b) => b.checked).map((b) => b.value),
+    // The drone teams first: a batch over compositions compares every team with the first.
+    mix: () => {
+      const names = boxes.filter((b) => b.checked).map((b) => b.value);
+      return [...names.filter((n) => isDroneTeam(n)), ...names.filter((n) => !isDroneTeam(n))];
+    },
     show(team) {
       severalBox.hidden = team !== 'several';
       mixBox.hidden = team !== 'mix';
@@ -236,6 +250,8 @@ export function mount(root, { params } = {}) {
     el('option', { value: 'after_search', title: 'Explore until no frontier is left, then a shortest tour' }, 'after the search'),
   );
   const comps = compositionControls();
+  const floor = floorFields('f', () => updateSubmitLabel());
+  const recording = recordingField('f');
   const seedIn = el('input', { type: 'text', name: 'seed', inputmode: 'numeric', placeholder: 'random', autocomplete: 'off' });
   const repeatsIn = el('input', { type: 'number', name: 'repeats', min: 1, max: 1000, step: 1, value: 1 });
   const layoutsIn = el('input', { type: 'number', name: 'layouts', min: 0, max: 1000, step: 1, value: 0 });
@@ -263,6 +279,8 @@ export function mount(root, { params } = {}) {
     { class: 'panel', novalidate: true, 'aria-labelledby': 'launch-title' },
     el('h1', { id: 'launch-title' }, 'Launch a mission'),
     field('scenario', 'Scenario', scenarioSel),
+    floor.node,
+    el('div', { class: 'field-error', id: 'err-floor', role: 'alert', 'data-field': 'floor' }),
     specField,
     radioGroup(
       'team',
@@ -271,7 +289,7 @@ export function mount(root, { params } = {}) {
         ['uav_ugv', TEAM_LABEL.uav_ugv],
         ['slam_ugv', TEAM_LABEL.slam_ugv],
         ['explorer_ugv', TEAM_LABEL.explorer_ugv],
-        ['both', 'both (comparison batch)'],
+        ['both', 'drone team vs the study’s ground robot (uav_ugv vs slam_ugv, a comparison batch)'],
         ['several', 'team of several…'],
         ['mix', 'several compositions (batch)'],
       ],
@@ -311,6 +329,7 @@ export function mount(root, { params } = {}) {
       'div',
       { class: 'row' },
       field('time_limit_s', 'Time limit (simulated s)', limitIn),
+      recording.node,
       el(
         'div',
         { class: 'field', 'data-field': 'noise' },
@@ -357,11 +376,14 @@ export function mount(root, { params } = {}) {
 
   function clearErrors() {
     formError.textContent = '';
+    recording.clear();
     for (const e of form.querySelectorAll('.field-error')) e.textContent = '';
     for (const e of form.querySelectorAll('[aria-invalid]')) e.removeAttribute('aria-invalid');
   }
 
   function showError(err) {
+    // Over the recording budget: the rate that fits, offered.
+    if (err instanceof ApiError && /frame_rate_hz$/.test(String(err.field || '')) && recording.offer(err.message)) return;
     if (err instanceof ApiError && err.status === 401) {
       tokenField.hidden = false;
       form.querySelector('#err-api_token').textContent = apiToken()
@@ -409,8 +431,10 @@ export function mount(root, { params } = {}) {
     const layouts = Math.max(0, Math.floor(Number(layoutsIn.value) || 0));
     const ts = teams();
     comps.show(team());
-    const batch = n > 1 || ts.length > 1 || layouts > 0;
-    const total = n * ts.length * Math.max(1, layouts);
+    const made = floor.value();
+    const floors = made ? (made.layouts ? made.layouts.count : 1) : Math.max(1, layouts);
+    const batch = n > 1 || ts.length > 1 || layouts > 0 || floors > 1;
+    const total = n * ts.length * floors;
     submit.textContent = batch ? `Launch batch of ${total} missions` : 'Launch mission';
   }
 
@@ -554,8 +578,28 @@ export function mount(root, { params } = {}) {
       form.querySelector('#err-team').textContent = 'Choose at least one composition.';
       return;
     }
+    if (recording.value() !== null) body.frame_rate_hz = recording.value();
+    const made = floor.value();
+    if (made && made.problem) {
+      form.querySelector('#err-floor').textContent = made.problem[1];
+      return;
+    }
     submit.disabled = true;
     try {
+      if (made && (n > 1 || ts.length > 1 || made.layouts)) {
+        // A generated floor with several runs: a sweep without axes, one point over the
+        // floor's layouts, compared pair by pair (its page leads with the verdict).
+        const { pace: _pace, scenario: _scenario, scenario_spec: _spec, ...common } = body;
+        const base = { ...common, generator: made.generator, ...(made.layouts ? { layouts: made.layouts } : {}) };
+        const sweep = await post('/api/sweeps', { base, teams: ts, count: n, ...(seedText !== '' ? { seed_start: seed } : {}) });
+        location.hash = `#/sweeps/${sweep.id}`;
+        return;
+      }
+      if (made) {
+        // One mission on the generated floor: its scenario, sent inline.
+        delete body.scenario;
+        body.scenario_spec = await post('/api/generator', made.generator);
+      }
       if (n === 1 && ts.length === 1 && layouts === 0) {
         if (seedText !== '') body.seed = seed;
         const m = await post('/api/missions', { ...body, team: ts[0] });

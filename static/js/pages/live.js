@@ -11,7 +11,7 @@
 
 import { el, fmtN, missionName, shortId, DETECTOR_LABEL } from '../util.js';
 import { Timeline } from '../timeline.js';
-import { get, post, liveUrl, scenarioOfMission } from '../api.js';
+import { batchKind, get, post, liveUrl, scenarioOfMission } from '../api.js';
 import { ArenaView, overlayLabel } from '../arena.js';
 import { RobotKey } from '../robots.js';
 import { teamLabel } from '../teams.js';
@@ -112,6 +112,8 @@ export function mount(root, { arg: id }) {
       timeLimit = req.time_limit_s || 600;
       timeline.setLimit(timeLimit);
       title.textContent = `Mission ${missionName(m, teamLabel)}`;
+      // A sweep's mission says so (the name reads "sweep …", not "batch …").
+      if (m.batch_id) batchKind(m.batch_id).then((kind) => { if (kind !== 'batch') title.textContent = `Mission ${missionName(m, teamLabel, kind)}`; }).catch(() => {});
       title.title = `mission ${m.id}`;
       const scen = req.scenario || (req.scenario_spec && req.scenario_spec.name) || '';
       subtitle.replaceChildren(

@@ -13,7 +13,7 @@
 
 import { el, fmtS, missionName, shortId, DETECTOR_LABEL } from '../util.js';
 import { Timeline } from '../timeline.js';
-import { get, scenarioOfMission } from '../api.js';
+import { batchKind, get, scenarioOfMission } from '../api.js';
 import { ArenaView, overlayLabel } from '../arena.js';
 import { RobotKey, robotsOf } from '../robots.js';
 import { teamLabel } from '../teams.js';
@@ -194,6 +194,8 @@ export function mount(root, { arg: id, params }) {
       timeLimit = req.time_limit_s || 600;
       timeline.setLimit(timeLimit);
       title.textContent = `Replay of ${missionName(m, teamLabel)}`;
+      // A sweep's mission says so (the name reads "sweep …", not "batch …").
+      if (m.batch_id) batchKind(m.batch_id).then((kind) => { if (kind !== 'batch') title.textContent = `Replay of ${missionName(m, teamLabel, kind)}`; }).catch(() => {});
       title.title = `mission ${m.id}`;
       subtitle.replaceChildren(
         `${teamLabel(req.team)} · ${req.scenario || (req.scenario_spec && req.scenario_spec.name) || ''} · detector ${DETECTOR_LABEL[req.detector || 'frame'] || req.detector}`,

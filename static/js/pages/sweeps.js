@@ -7,31 +7,52 @@
 // curve ("have I run enough seeds?"), the grid as a table and as CSV, and batch control
 // (cancel, retry, extend, tags and note). It refreshes until the sweep is done.
 
-import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, COLORS, SERVICE_DEFAULTS, TEAM_LABEL } from '../util.js';
-import { teamLabel } from '../teams.js';
+import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, SERVICE_DEFAULTS } from '../util.js';
+import { floorFields, recordingField, teamPicker } from '../forms.js';
+import { isDroneTeam, teamColor, teamLabel } from '../teams.js';
 import { ApiError, get, listScenarios, patch, post } from '../api.js';
 import { heatMap, lineBandChart, setChartWidth } from '../charts.js';
 import { numberError, plainMessage, wholeNumberError } from '../words.js';
 import { dashboardNotes, ratioReading } from '../verdict.js';
 import { ratioCell } from './compare.js';
 
-const TEAMS = ['uav_ugv', 'slam_ugv'];
 const REFRESH_MS = 2000;
 
-/** The statistics a line can show: how to read each from a point. */
+/** Axes whose values are layout seeds: categories (unrelated floors), not quantities. */
+export const LAYOUT_SEED_AXES = ['generator.seed', 'layouts.seed'];
+
+/** A team's name at a point (what the `uavs`, `ugvs`, `ugv_controller` axes made it). */
+const teamAt = (p, t) => (p && p.teams && p.teams[t] && p.teams[t].team) || t;
+
+/** "A ÷ B" of a comparison (`first` ÷ `second`, the drone team first), at point `p`. */
+export function sidesOf(c, p) {
+  return [teamLabel(teamAt(p, c.first)), teamLabel(teamAt(p, c.second))];
+}
+
+/** The statistics a line can show: how to read each from a point's team (or comparison). */
 export const STATS = {
   rmst_s: { label: 'RMST to full rescue, s (failures counted)', short: 'RMST, s', team: true, get: (t) => [t.rmst_s, t.rmst_ci95] },
   success_rate: { label: 'success rate (Wilson 95 % CI)', short: 'success rate', team: true, get: (t) => [t.success_rate, t.success_ci95], yMin: 0, yMax: 1 },
   mean_s: { label: 'mean mission time, s (successful runs only)', short: 'mean time, s', team: true, get: (t) => [t.mean_s, t.ci95] },
-  ratio: { label: 'UAV / SLAM RMST ratio', short: 'ratio, ×', team: false, get: (p) => (p.uav_slam_rmst ? [p.uav_slam_rmst.ratio, p.uav_slam_rmst.ratio_ci95] : [null, null]), reference: 1 },
+  ratio: { label: 'RMST ratio of each team against the reference (drone team ÷ ground team)', short: 'ratio, ×', team: false, get: (c) => (c && c.rmst ? [c.rmst.ratio, c.rmst.ratio_ci95] : [null, null]), reference: 1 },
 };
 
-/** What a heat map can show per cell. */
-export const HEAT = {
-  ratio: { label: 'UAV / SLAM RMST ratio (< 1: the drone team is done sooner)', get: (p) => p.uav_slam_rmst?.ratio ?? null, center: 1 },
-  uav_success: { label: 'success rate, UAV + UGV', get: (p) => p.teams.uav_ugv.success_rate },
-  slam_success: { label: 'success rate, SLAM UGV', get: (p) => p.teams.slam_ugv.success_rate },
-};
+/** What a heat map can show per cell: each comparison's ratio, each team's success rate. */
+export function heatOptions(view) {
+  const p0 = view.points[0];
+  const out = {};
+  for (const c of (p0 && p0.comparisons) || []) {
+    const [a, b] = sidesOf(c, p0);
+    out[`ratio:${c.team}`] = { label: `RMST ratio ${a} ÷ ${b} (< 1: ${a} is done sooner)`, get: (p) => { const q = cmpOf(p, c.team); return q && q.rmst ? q.rmst.ratio : null; }, center: 1, cmp: c.team };
+  }
+  for (const t of view.request.teams) {
+    out[`success:${t}`] = { label: `success rate, ${teamLabel(t)}`, get: (p) => (p.teams[t] ? p.teams[t].success_rate : null) };
+  }
+  return out;
+}
+
+/** A point's comparison of `team` with the reference. */
+const cmpOf = (p, team) => ((p && p.comparisons) || []).find((c) => c.team === team) || null;
 
 // An axis value as shown: null (no limit) reads "none".
 const show = (v) => (v === null ? 'none' : typeof v === 'string' ? v : JSON.stringify(v));
@@ -131,73 +152,119 @@ function mountSweep(root, id, isCurrent) {
     );
   }
 
-  /** Verdict first: a line per point with something to say — the service's verdict and
-   * warnings when it sends them, else the dashboard's reading of a ratio that is a bound. */
+  /** One comparison's verdict cell: the service's sentence, the dashboard's bound reading. */
+  function verdictCell(g, c, p) {
+    const reading = ratioReading(g);
+    const bound = reading && reading.kind !== 'value';
+    const [a, b] = sidesOf(c, p);
+    return [
+      g.verdict ? el('div', { class: 'verdict', 'data-verdict': '', 'data-team': c.team }, g.verdict) : null,
+      bound ? el('div', { class: 'ratio-bound', 'data-bound': reading.kind, 'data-ratio': reading.ratio }, el('span', { class: 'bound-tag' }, reading.kind === 'both' ? 'no ratio' : 'bound'), ' ', reading.kind === 'both' ? 'neither team rescued everyone within the limit' : reading.kind === 'upper' ? `${a} ÷ ${b} ${reading.short}: ${b} never rescued everyone` : `${a} ÷ ${b} ${reading.short}: ${a} never rescued everyone`) : null,
+    ];
+  }
+
+  /** Verdict first: the pooled verdicts over a layout-seed axis (one experiment over many
+   * layouts), then a line per point and comparison with something to say — the service's
+   * verdict and warnings when it sends them, else the dashboard's reading of a ratio that
+   * is a bound. */
   function drawVerdicts() {
     const names = Object.fromEntries(view.request.axes.map((a) => [a.name, a]));
+    const label = (values) => Object.entries(values).filter(([k]) => names[k]).map(([k, v]) => `${k} = ${show(v)}`).join(', ') || 'the base';
     let flat = 0;
-    const rows = view.points.map((p) => {
-      const g = asGroup(p);
+    const pooled = (view.pooled || []).flatMap((q) => q.comparisons.map((c) => {
+      const p = { teams: q.teams };
+      const g = asGroup(c, p);
+      return el('tr', { class: 'sweep-pooled', 'data-pooled': q.points.join(','), 'data-team': c.team },
+        el('td', {}, `${q.points.length} layouts`),
+        el('td', {}, `${label(q.values) === 'the base' ? '' : `${label(q.values)}; `}${q.over} pooled`),
+        el('td', {}, verdictCell(g, c, p), g.paired ? el('div', { class: 'small muted', 'data-pairs': g.paired.pairs }, `${g.paired.pairs} pairs on ${g.paired.layouts} layouts; intervals resample layouts`) : null),
+        el('td', {}, (c.warnings || []).map((w) => el('div', { class: 'warning-line', 'data-warning': w.code || 'warning' }, `⚠ ${w.message || w.code}`))),
+      );
+    }));
+    const rows = view.points.flatMap((p) => (p.comparisons || []).map((c) => {
+      const g = asGroup(c, p);
       const reading = ratioReading(g);
       if (dashboardNotes(g).length) flat += 1;
       const bound = reading && reading.kind !== 'value';
       if (!g.verdict && !(g.warnings && g.warnings.length) && !bound) return null;
-      const label = Object.entries(p.values).filter(([k]) => names[k]).map(([k, v]) => `${k} = ${show(v)}`).join(', ') || 'the base';
-      return el('tr', { class: 'sweep-verdict', 'data-point': p.index },
+      return el('tr', { class: 'sweep-verdict', 'data-point': p.index, 'data-team': c.team },
         el('td', {}, `#${p.index}`),
-        el('td', {}, label),
-        el('td', {},
-          g.verdict ? el('div', { class: 'verdict', 'data-verdict': '' }, g.verdict) : null,
-          bound ? el('div', { class: 'ratio-bound', 'data-bound': reading.kind, 'data-ratio': reading.ratio }, el('span', { class: 'bound-tag' }, reading.kind === 'both' ? 'no ratio' : 'bound'), ' ', reading.kind === 'both' ? 'neither team rescued everyone within the limit' : reading.kind === 'upper' ? `UAV/SLAM ${reading.short}: the ground team never rescued everyone` : `UAV/SLAM ${reading.short}: the drone team never rescued everyone`) : null),
+        el('td', {}, label(p.values)),
+        el('td', {}, verdictCell(g, c, p)),
         el('td', {}, (g.warnings || []).map((w) => el('div', { class: 'warning-line', 'data-warning': w.code || 'warning' }, `⚠ ${w.message || w.code}`))),
       );
-    }).filter(Boolean);
+    })).filter(Boolean);
     const max = 12;
-    verdicts.hidden = !rows.length && !flat;
+    verdicts.hidden = !rows.length && !flat && !pooled.length;
     verdicts.replaceChildren(...[
-      el('h2', {}, 'Verdicts'),
+      pooled.length ? el('h2', {}, 'Verdict over the layouts') : null,
+      pooled.length ? el('p', { class: 'small muted' }, `The points differ only in ${view.pooled[0].over}, a layout seed: their runs are one experiment on as many layouts, compared pair by pair (same layout, same seed), with intervals from resampling layouts.`) : null,
+      pooled.length ? el('div', { class: 'table-wrap' }, el('table', { class: 'data verdicts', id: 'sweep-pooled' }, el('tbody', {}, pooled))) : null,
+      el('h2', {}, pooled.length ? 'Verdicts per layout' : 'Verdicts'),
       rows.length ? el('div', { class: 'table-wrap' }, el('table', { class: 'data verdicts' }, el('tbody', {}, rows.slice(0, max)))) : null,
-      rows.length > max ? el('p', { class: 'small muted' }, `… and ${rows.length - max} more points: see the grid below.`) : null,
-      flat ? el('p', { class: 'small muted', 'data-note': 'no_variation' }, `${flat} of ${view.points.length} points have intervals of zero width: their runs do not vary between seeds${view.request.base && view.request.base.noise ? '' : ' (sensor noise is off)'}, so more seeds add nothing there.`) : null,
+      rows.length > max ? el('p', { class: 'small muted' }, `… and ${rows.length - max} more: see the grid below.`) : null,
+      flat ? el('p', { class: 'small muted', 'data-note': 'no_variation' }, `${flat} comparisons at ${view.points.length} points have intervals of zero width: their runs do not vary between seeds${view.request.base && view.request.base.noise ? '' : ' (sensor noise is off)'}, so more seeds add nothing there.`) : null,
     ].filter(Boolean));
   }
 
   function drawCharts() {
     const axes = view.request.axes;
+    const teams = view.request.teams;
+    const p0 = view.points[0];
+    const comparisons = (p0 && p0.comparisons) || [];
     charts.replaceChildren();
     if (!axes.length) {
       charts.append(el('p', {}, 'A sweep without axes has one point: see the table below.'));
       return;
     }
-    if (!state.axis || !axes.some((a) => a.name === state.axis)) state.axis = axes[0].name;
+    // The default axis is one that varies (one value draws one dot).
+    if (!state.axis || !axes.some((a) => a.name === state.axis)) state.axis = (axes.find((a) => a.values.length > 1) || axes[0]).name;
     for (const a of axes) if (!(a.name in state.fixed)) state.fixed[a.name] = a.values[0];
-    const controls = el('div', { class: 'toolbar' },
-      select('stat', 'Show', Object.entries(STATS).map(([k, s]) => [k, s.label]), state.stat, (e) => { state.stat = e.target.value; redraw(); }),
-      select('axis', 'against', axes.map((a) => [a.name, a.name]), state.axis, (e) => { state.axis = e.target.value; redraw(); }),
-      axes.filter((a) => a.name !== state.axis).map((a) =>
-        select(`fix-${a.name}`, `at ${a.name} =`, a.values.map((v, i) => [String(i), show(v)]), String(a.values.findIndex((v) => same(v, state.fixed[a.name]))), (e) => { state.fixed[a.name] = a.values[Number(e.target.value)]; redraw(); }),
-      ),
+    const held = (except) => axes.filter((a) => !except.includes(a.name) && a.values.length > 1);
+    const fixers = (except) => held(except).map((a) =>
+      select(`fix-${a.name}`, `at ${a.name} =`, a.values.map((v, i) => [String(i), show(v)]), String(a.values.findIndex((v) => same(v, state.fixed[a.name]))), (e) => { state.fixed[a.name] = a.values[Number(e.target.value)]; redraw(); }),
     );
+    const heldText = (except) => {
+      const h = held(except);
+      return h.length ? el('p', { class: 'small muted held', 'data-held': h.map((a) => a.name).join(',') }, `The other axes are held at ${h.map((a) => `${a.name} = ${show(state.fixed[a.name])}`).join(', ')} (change them above).`) : null;
+    };
+    const controls = el('div', { class: 'toolbar' },
+      select('stat', 'Show', Object.entries(STATS).filter(([k]) => k !== 'ratio' || comparisons.length).map(([k, s]) => [k, s.label]), state.stat, (e) => { state.stat = e.target.value; redraw(); }),
+      select('axis', 'against', axes.map((a) => [a.name, a.name]), state.axis, (e) => { state.axis = e.target.value; redraw(); }),
+      fixers([state.axis]),
+    );
+    if (state.stat === 'ratio' && !comparisons.length) state.stat = 'rmst_s';
     const stat = STATS[state.stat];
     const xs = axes.find((a) => a.name === state.axis).values;
     const pts = slice(view, state.axis, state.fixed);
     const series = stat.team
-      ? view.request.teams.map((team) => ({
+      ? teams.map((team) => ({
         key: team,
-        label: TEAM_LABEL[team],
-        color: COLORS[team],
-        points: pts.map((p) => { const [value, ci95] = p ? stat.get(p.teams[team]) : [null, null]; return { value, ci95 }; }),
+        label: teamLabel(teamAt(p0, team)),
+        color: teamColor(team),
+        points: pts.map((p) => { const [value, ci95] = p && p.teams[team] ? stat.get(p.teams[team]) : [null, null]; return { value, ci95 }; }),
       }))
-      : [{ key: 'ratio', label: 'UAV / SLAM', color: '#333', points: pts.map((p) => { const [value, ci95] = p ? stat.get(p) : [null, null]; return { value, ci95 }; }) }];
+      : comparisons.map((c) => ({
+        key: `ratio:${c.team}`,
+        label: sidesOf(c, p0).join(' ÷ '),
+        color: teamColor(c.team === c.first ? c.second : c.team),
+        points: pts.map((p) => { const [value, ci95] = stat.get(cmpOf(p, c.team)); return { value, ci95 }; }),
+      }));
+    const categorical = LAYOUT_SEED_AXES.includes(state.axis);
     charts.append(
       el('h2', {}, 'Against one axis'),
       controls,
-      lineBandChart(series, xs, { xLabel: state.axis, yLabel: stat.label, yTitle: stat.short, yMin: stat.yMin, yMax: stat.yMax, reference: stat.reference }),
+      heldText([state.axis]),
+      categorical ? el('p', { class: 'small muted', 'data-note': 'categorical' }, `${state.axis} is a layout seed: each value is a different floor, so its points are not joined as a trend. The verdict over the layouts above pools them.`) : null,
+      lineBandChart(series, xs, { xLabel: state.axis, yLabel: stat.label, yTitle: stat.short, yMin: stat.yMin, yMax: stat.yMax, reference: stat.reference, categorical }),
     );
-    if (axes.length >= 2) {
-      if (!state.hx || !axes.some((a) => a.name === state.hx)) state.hx = axes[axes.length - 1].name;
-      if (!state.hy || state.hy === state.hx || !axes.some((a) => a.name === state.hy)) state.hy = axes.find((a) => a.name !== state.hx).name;
-      const h = HEAT[state.heat];
+    const two = axes.filter((a) => a.values.length > 1);
+    if (two.length >= 2) {
+      const heat = heatOptions(view);
+      if (!heat[state.heat]) state.heat = Object.keys(heat)[0];
+      if (!state.hx || !two.some((a) => a.name === state.hx)) state.hx = two[two.length - 1].name;
+      if (!state.hy || state.hy === state.hx || !two.some((a) => a.name === state.hy)) state.hy = two.find((a) => a.name !== state.hx).name;
+      const h = heat[state.heat];
       const xv = axes.find((a) => a.name === state.hx).values;
       const yv = axes.find((a) => a.name === state.hy).values;
       const pointAt = (i, j) => view.points.find((q) => same(q.values[state.hx], xv[i]) && same(q.values[state.hy], yv[j]) && axes.every((a) => a.name === state.hx || a.name === state.hy || same(q.values[a.name], state.fixed[a.name])));
@@ -208,21 +275,25 @@ function mountSweep(root, id, isCurrent) {
       // A ratio where a team never rescued everyone is a bound: say so in the cell.
       const mark = (i, j) => {
         const p = pointAt(i, j);
-        const r = p && state.heat === 'ratio' ? ratioReading(asGroup(p)) : null;
+        const c = p && h.cmp ? cmpOf(p, h.cmp) : null;
+        const r = c ? ratioReading(asGroup(c, p)) : null;
         return r ? ({ upper: '≤ ', lower: '≥ ', both: '? ' }[r.kind] || '') : '';
       };
       charts.append(
         el('h2', {}, 'Over two axes'),
         el('div', { class: 'toolbar' },
-          select('heat', 'Show', Object.entries(HEAT).map(([k, s]) => [k, s.label]), state.heat, (e) => { state.heat = e.target.value; redraw(); }),
-          select('hx', 'across', axes.map((a) => [a.name, a.name]), state.hx, (e) => { state.hx = e.target.value; redraw(); }),
-          select('hy', 'down', axes.filter((a) => a.name !== state.hx).map((a) => [a.name, a.name]), state.hy, (e) => { state.hy = e.target.value; redraw(); }),
+          select('heat', 'Show', Object.entries(heat).map(([k, q]) => [k, q.label]), state.heat, (e) => { state.heat = e.target.value; redraw(); }),
+          select('hx', 'across', two.map((a) => [a.name, a.name]), state.hx, (e) => { state.hx = e.target.value; redraw(); }),
+          select('hy', 'down', two.filter((a) => a.name !== state.hx).map((a) => [a.name, a.name]), state.hy, (e) => { state.hy = e.target.value; redraw(); }),
+          fixers([state.hx, state.hy]),
         ),
-        heatMap(xv.map(show), yv.map(show), cell, { xLabel: state.hx, yLabel: state.hy, label: `${h.label}${state.heat === 'ratio' ? '; ≤ / ≥: a bound (a team never rescued everyone), ?: neither did' : ''}`, center: h.center, mark }),
+        heldText([state.hx, state.hy]),
+        heatMap(xv.map(show), yv.map(show), cell, { xLabel: state.hx, yLabel: state.hy, label: `${h.label}${h.cmp ? '; ≤ / ≥: a bound (a team never rescued everyone), ?: neither did' : ''}`, center: h.center, mark }),
       );
     }
     const prec = view.precision.filter((p) => Number.isFinite(p.half_width));
     const widths = prec.map((p) => p.half_width);
+    const firstPair = comparisons.length ? sidesOf(comparisons[0], p0).join(' ÷ ') : 'the teams';
     // Flat (every run alike) or empty: nothing to read, so a sentence instead of a line.
     const flat = widths.length >= 2 && Math.max(...widths) - Math.min(...widths) < 1e-9;
     if (flat) {
@@ -230,34 +301,39 @@ function mountSweep(root, id, isCurrent) {
     } else if (prec.length >= 2) {
       charts.append(
         el('h2', {}, 'Have I run enough seeds?'),
-        el('p', { class: 'small muted' }, 'The widest half-width of the UAV/SLAM RMST ratio’s 95 % CI over the points, after the first n seeds.'),
-        lineBandChart([{ key: 'precision', label: 'half-width', color: '#333', points: prec.map((p) => ({ value: p.half_width, ci95: null })) }], prec.map((p) => p.seeds), { xLabel: 'seeds run', yLabel: 'widest CI half-width of the UAV/SLAM RMST ratio', yTitle: 'half-width, ×', yMin: 0 }),
+        el('p', { class: 'small muted' }, `The widest half-width over the points of the 95 % CI of the RMST ratio of the drone team ÷ the ground team (${firstPair}), after the first n seeds.`),
+        lineBandChart([{ key: 'precision', label: 'half-width', color: '#333', points: prec.map((p) => ({ value: p.half_width, ci95: null })) }], prec.map((p) => p.seeds), { xLabel: 'seeds run', yLabel: 'widest CI half-width of the RMST ratio', yTitle: 'half-width, ×', yMin: 0 }),
       );
     }
   }
 
   function drawTable() {
     const axes = view.request.axes.map((a) => a.name);
+    const teams = view.request.teams;
+    const p0 = view.points[0];
+    const comparisons = (p0 && p0.comparisons) || [];
     const rows = view.points.map((p) =>
       el('tr', { 'data-point': p.index },
         el('td', {}, p.index),
         axes.map((a) => el('td', {}, show(p.values[a]))),
         el('td', {}, p.scenario),
-        TEAMS.map((t) => {
+        teams.map((t) => {
           const x = p.teams[t];
-          return [el('td', {}, x.n ? `${x.succeeded}/${x.n} (${fmtPct(x.success_rate)})` : '–'), el('td', {}, fmtS(x.rmst_s))];
+          return [el('td', { 'data-team': t, title: x ? x.team : t }, x && x.n ? `${x.succeeded}/${x.n} (${fmtPct(x.success_rate)})` : '–'), el('td', {}, fmtS(x && x.rmst_s))];
         }),
-        el('td', {}, ratioCell({ ...asGroup(p), rmst: p.uav_slam_rmst })),
-        el('td', {}, p.uav_sooner_a12 ? fmtN(p.uav_sooner_a12.a12, 3) : '–'),
+        comparisons.map((c0) => {
+          const c = cmpOf(p, c0.team);
+          return [el('td', { 'data-ratio-of': c0.team }, c ? ratioCell(asGroup(c, p)) : '–'), el('td', {}, c && c.first_sooner_a12 ? fmtN(c.first_sooner_a12.a12, 3) : '–')];
+        }),
       ),
     );
     table.replaceChildren(
       el('h2', {}, 'Grid'),
-      el('p', { class: 'small muted' }, 'RMST: restricted mean time to full rescue up to the time limit, every run counted (one that did not rescue everyone counts as not done by the limit). A12: probability that a drone-team run rescues everyone sooner.'),
+      el('p', { class: 'small muted' }, `RMST: restricted mean time to full rescue up to the time limit, every run counted (one that did not rescue everyone counts as not done by the limit). Every team is compared with ${teamLabel(teams[refIndex(view.request)])}; a ratio divides the drone team's time by the ground team's. A12: probability that a run of the first team rescues everyone sooner than one of the second.`),
       el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'sweep-grid' },
         el('thead', {}, el('tr', {}, el('th', {}, '#'), axes.map((a) => el('th', {}, a)), el('th', {}, 'scenario'),
-          TEAMS.map((t) => [el('th', {}, `${TEAM_LABEL[t]} success`), el('th', {}, `${TEAM_LABEL[t]} RMST`)]),
-          el('th', {}, 'UAV/SLAM RMST ratio'), el('th', {}, 'A12'))),
+          teams.map((t) => [el('th', {}, `${teamLabel(teamAt(p0, t))} success`), el('th', {}, `${teamLabel(teamAt(p0, t))} RMST`)]),
+          comparisons.map((c) => { const n = sidesOf(c, p0).join(' ÷ '); return [el('th', {}, `${n} RMST ratio`), el('th', {}, `A12 (${n})`)]; }))),
         el('tbody', {}, rows))),
     );
   }
@@ -278,16 +354,26 @@ function mountSweep(root, id, isCurrent) {
   return () => clearTimeout(timer);
 }
 
-/** A sweep point in the shape of a comparison group (for the verdict block). */
-export function asGroup(p) {
+/** The index of a sweep request's reference team (as the service picks it). */
+export function refIndex(req) {
+  const teams = req.teams || [];
+  const r = req.reference ? teams.indexOf(req.reference) : -1;
+  if (r >= 0) return r;
+  const d = teams.findIndex((t) => isDroneTeam(t));
+  return d >= 0 ? d : 0;
+}
+
+/** A comparison of a sweep point (`c`, one of `p.comparisons`) in the shape of a
+ * comparison group (for the verdict block): its first side where the drone team is. */
+export function asGroup(c, p) {
   const team = (t) => t && { n: t.n, succeeded: t.succeeded, rmst: t.rmst_s, rmst_ci95: t.rmst_ci95 };
   return {
     protocol: null,
-    teams: { uav_ugv: team(p.teams.uav_ugv), slam_ugv: team(p.teams.slam_ugv) },
-    rmst: p.uav_slam_rmst || null,
-    verdict: typeof p.verdict === 'string' ? p.verdict : null,
-    warnings: Array.isArray(p.warnings) ? p.warnings : null,
-    paired: p.paired || null,
+    teams: { uav_ugv: team(p.teams[c.first]), slam_ugv: team(p.teams[c.second]) },
+    rmst: c.rmst || null,
+    verdict: typeof c.verdict === 'string' ? c.verdict : null,
+    warnings: Array.isArray(c.warnings) ? c.warnings : null,
+    paired: c.paired || null,
   };
 }
 
@@ -399,7 +485,11 @@ export function mountForm(root) {
       row: el('div', { class: 'field', 'data-field': `axis-${i}`, style: 'margin:0' }, el('div', { class: 'toolbar', style: 'margin:0' }, el('label', { class: 'inline' }, `Axis ${i + 1} `, name), el('label', { class: 'inline' }, 'values ', values)), slot(`axis-${i}`)),
     };
   });
-  const teamBoxes = TEAMS.map((t) => el('input', { type: 'checkbox', name: 'team', value: t, checked: true }));
+  // Any teams, by kind and count: the drone team, the study's SLAM robot and the explorer
+  // to start with.
+  const picker = teamPicker('sw', [[1, 1, 'slam'], [0, 1, 'slam'], [0, 1, 'explorer']]);
+  const floor = floorFields('sw');
+  const recording = recordingField('sw');
   const countIn = el('input', { type: 'number', name: 'count', id: 'sw-count', min: 1, value: 10, style: 'width:6em', 'aria-describedby': 'sw-err-count' });
   const seedIn = el('input', { type: 'text', name: 'seed_start', id: 'sw-seed-start', inputmode: 'numeric', placeholder: '0', autocomplete: 'off', style: 'width:7em', 'aria-describedby': 'sw-err-seed_start' });
   const tagsIn = el('input', { type: 'text', name: 'tags', id: 'sw-tags', placeholder: 'comma separated' });
@@ -411,17 +501,26 @@ export function mountForm(root) {
     const axes = {};
     for (const r of axisRows) if (r.name.value) axes[r.name.value] = parseAxis(r.values.value);
     const base = { time_limit_s: Number(limitIn.value), noise: noiseIn.checked };
-    if (!Object.keys(axes).some((a) => a === 'scenario' || a.startsWith('generator.'))) base.scenario = scenarioSel.value;
-    else if (Object.keys(axes).some((a) => a.startsWith('generator.'))) base.generator = {};
+    if (recording.value() !== null) base.frame_rate_hz = recording.value();
+    const generatedAxes = Object.keys(axes).some((a) => a.startsWith('generator.'));
+    const made = floor.value();
+    if (made) {
+      // The floor from the form: generated, with its layouts (an axis may vary it further).
+      base.generator = made.generator;
+      if (made.layouts && !Object.keys(axes).some((a) => a.startsWith('layouts.'))) base.layouts = made.layouts;
+    } else if (!Object.keys(axes).some((a) => a === 'scenario' || a.startsWith('generator.'))) base.scenario = scenarioSel.value;
+    else if (generatedAxes) base.generator = {};
     const tags = tagsIn.value.split(',').map((t) => t.trim()).filter(Boolean);
-    return { base, axes, teams: teamBoxes.filter((b) => b.checked).map((b) => b.value), count: Number(countIn.value), ...(seedIn.value.trim() ? { seed_start: Number(seedIn.value.trim()) } : {}), ...(tags.length ? { tags } : {}) };
+    const reference = picker.reference();
+    return { base, axes, teams: picker.teams(), ...(reference ? { reference } : {}), count: Number(countIn.value), ...(seedIn.value.trim() ? { seed_start: Number(seedIn.value.trim()) } : {}), ...(tags.length ? { tags } : {}) };
   };
-  const controlOf = { scenario: scenarioSel, time_limit_s: limitIn, count: countIn, seed_start: seedIn, tags: tagsIn, teams: teamBoxes[0], noise: noiseIn };
+  const controlOf = { scenario: scenarioSel, time_limit_s: limitIn, count: countIn, seed_start: seedIn, tags: tagsIn, teams: picker.node.querySelector('select'), reference: picker.node.querySelector('#sw-reference'), noise: noiseIn, floor: floor.controls.kind, frame_rate_hz: recording.input, generator: floor.controls.side, layouts: floor.controls.layouts };
   axisRows.forEach((r, i) => { controlOf[`axis-${i}`] = r.values; });
-  const LABELS = { scenario: 'Scenario', time_limit_s: 'Time limit', noise: 'Noise', count: 'Seeds', teams: 'Teams', tags: 'Tags' };
+  const LABELS = { scenario: 'Scenario', time_limit_s: 'Time limit', noise: 'Noise', count: 'Seeds', teams: 'Teams', reference: 'The reference team', tags: 'Tags', generator: 'The generated floor', layouts: 'Layouts', frame_rate_hz: 'The frame rate' };
   const clear = () => {
     error.textContent = '';
     for (const e of Object.values(errs)) e.textContent = '';
+    recording.clear();
     for (const c of form.querySelectorAll('[aria-invalid]')) c.removeAttribute('aria-invalid');
   };
   const mark = (name, message) => {
@@ -444,10 +543,15 @@ export function mountForm(root) {
     if (head === 'seed_start') return ['seed_start', 'First seed'];
     if (['seeds', 'count', 'max_count'].includes(head)) return ['count', 'Seeds'];
     if (head === 'teams') return ['teams', 'Teams'];
+    if (head === 'reference') return ['reference', 'The reference team'];
+    if (head === 'generator') return ['generator', 'The generated floor'];
+    if (head === 'layouts') return ['layouts', 'Layouts'];
     if (LABELS[head] && p !== 'base') return [head, LABELS[head]];
     return [null, null];
   };
   const fail = (e) => {
+    // Over the recording budget: the rate that fits, offered.
+    if (e instanceof ApiError && /frame_rate_hz$/.test(String(e.field || '')) && recording.offer(e.message)) return;
     const [name, label] = e instanceof ApiError ? fieldOf(e.field) : [null, null];
     if (name) mark(name, plainMessage(e.message, label));
     else error.textContent = e instanceof ApiError && e.field ? plainMessage(e.message, `The field ${e.field}`) : e.message;
@@ -458,7 +562,8 @@ export function mountForm(root) {
       ['time_limit_s', numberError(limitIn.value, 'Time limit', { min: 0, max: 3600, unit: 's' })],
       ['count', wholeNumberError(countIn.value, 'Seeds', { min: 1, max: 100000 })],
       ['seed_start', wholeNumberError(seedIn.value, 'First seed', { optional: true, max: 2 ** 53 })],
-      ['teams', teamBoxes.some((b) => b.checked) ? null : 'Teams: choose at least one team.'],
+      ['teams', picker.duplicates() ? 'Teams: two rows are the same team; change or remove one.' : null],
+      ['floor', floor.value() && floor.value().problem ? floor.value().problem[1] : null],
       ...axisRows.map((r, i) => [`axis-${i}`, r.name.value && !r.values.value.trim() ? `Axis ${i + 1} (${r.name.value}) needs values: a list such as 0, 0.5 or a range from:to:step.` : null]),
     ].filter(([, m]) => m);
     problems.reverse().forEach(([name, m]) => mark(name, m));
@@ -502,14 +607,16 @@ export function mountForm(root) {
     },
   },
   el('h1', {}, 'Launch a sweep'),
-  el('p', { class: 'small muted' }, 'A base mission, up to three axes to vary (a list such as 0, 0.2, 0.5 or a range from:to:step), teams and seeds. Every grid point runs every team on the same seeds. The defaults are the service’s, as on the mission form, so the runs pool with single missions of the same protocol.'),
+  el('p', { class: 'small muted' }, 'A base mission, up to three axes to vary (a list such as 0, 0.2, 0.5 or a range from:to:step), teams and seeds. Every grid point runs every team on the same seeds (and layouts). The defaults are the service’s, as on the mission form, so the runs pool with single missions of the same protocol. A generated floor with several layouts gives each point one verdict over its layouts, paired by layout and seed.'),
   el('div', { class: 'toolbar', style: 'align-items:flex-start' },
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Scenario ', scenarioSel), slot('scenario')),
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Time limit, s ', limitIn), slot('time_limit_s')),
-    el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, noiseIn, ' sensor noise'), slot('noise'))),
+    el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, noiseIn, ' sensor noise'), slot('noise')),
+    recording.node),
+  el('div', { class: 'stack', style: 'gap:4px' }, floor.node, slot('floor'), slot('generator'), slot('layouts')),
   axisRows.map((r) => r.row),
   el('div', { class: 'toolbar', style: 'align-items:flex-start' },
-    el('div', { class: 'field', style: 'margin:0' }, el('div', { class: 'toolbar', style: 'margin:0' }, TEAMS.map((t, i) => el('label', { class: 'inline' }, teamBoxes[i], ` ${TEAM_LABEL[t]}`))), slot('teams')),
+    el('div', { class: 'field', style: 'margin:0' }, el('div', { class: 'label' }, 'Teams (each compared with the reference; a ratio divides the drone team’s time by the ground team’s)'), picker.node, slot('teams'), slot('reference')),
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Seeds ', countIn), slot('count')),
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline', title: 'The seeds run are this one and the next ones' }, 'First seed ', seedIn), slot('seed_start')),
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Tags ', tagsIn), slot('tags'))),

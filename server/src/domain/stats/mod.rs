@@ -276,7 +276,8 @@ pub enum Curves {
     Skipped,
 }
 
-fn team_stats_with<'a>(
+/// [`team_stats`], drawing the rescue curves or not.
+pub fn team_stats_with<'a>(
     team: Team,
     results: impl IntoIterator<Item = &'a MissionResult>,
     curves: Curves,
@@ -408,6 +409,18 @@ pub fn compare_teams(results: &[MissionResult]) -> TeamComparison {
 /// [`compare_teams`], drawing the rescue curves or not.
 pub fn compare_teams_with(results: &[MissionResult], curves: Curves) -> TeamComparison {
     let (drone, ground) = pair_of(results);
+    compare_pair(results, drone, ground, curves)
+}
+
+/// Compare `drone` (the first side: ratios are its times over the other's) with
+/// `ground` over `results` (other teams' runs ignored). The sides need not be of
+/// different kinds: a sweep compares every team with its reference this way.
+pub fn compare_pair(
+    results: &[MissionResult],
+    drone: Team,
+    ground: Team,
+    curves: Curves,
+) -> TeamComparison {
     let times = |team: Team| -> Vec<f64> {
         results
             .iter()
@@ -487,6 +500,17 @@ pub struct Assessment {
 
 /// Assess the comparison `c` of `results` (its runs) on `scenario`.
 pub fn assess(scenario: &str, results: &[MissionResult], c: &TeamComparison) -> Assessment {
+    assess_with(scenario, results, c, verdict::DRONE_GROUND)
+}
+
+/// [`assess`], the sentences calling the two sides `sides` (e.g. a team of one kind
+/// against a reference of the same kind).
+pub fn assess_with(
+    scenario: &str,
+    results: &[MissionResult],
+    c: &TeamComparison,
+    sides: [&str; 2],
+) -> Assessment {
     let paired = paired::paired(&pairs_of(results, c.uav_ugv.team, c.slam_ugv.team));
     let e = verdict::Evidence {
         scenario,
@@ -495,6 +519,7 @@ pub fn assess(scenario: &str, results: &[MissionResult], c: &TeamComparison) -> 
         ground: &c.slam_ugv,
         rmst: c.uav_slam_rmst.as_ref(),
         paired: paired.as_ref(),
+        sides,
     };
     Assessment {
         warnings: verdict::warnings(&e),

@@ -61,7 +61,13 @@ pub struct Evidence<'a> {
     pub rmst: Option<&'a RmstComparison>,
     /// The paired section, when the runs form pairs.
     pub paired: Option<&'a Paired>,
+    /// What the sentences call the two sides: [`DRONE_GROUND`], or other words when
+    /// both sides are of one kind (a sweep's team against its reference).
+    pub sides: [&'a str; 2],
 }
+
+/// The sides' words of a drone team against a ground team.
+pub const DRONE_GROUND: [&str; 2] = ["drone team", "ground team"];
 
 fn pct(x: f64) -> String {
     format!("{:.0} %", 100.0 * x)
@@ -163,6 +169,7 @@ pub fn verdict(e: &Evidence<'_>) -> Option<String> {
     }
     let limit = limit(e);
     let (dn, gn) = (d.team.to_string(), g.team.to_string());
+    let [ds, gs] = e.sides;
     if d.successes == 0 && g.successes == 0 {
         return Some(format!(
             "Neither team rescued everyone within {limit:.0} s ({dn} 0/{}, {gn} 0/{}): this \
@@ -177,20 +184,20 @@ pub fn verdict(e: &Evidence<'_>) -> Option<String> {
     if g.successes == 0 {
         let bound = ratio.map_or(String::new(), |(r, _)| {
             format!(
-                ": the drone team's advantage is at least {:.1}×, bounded by the time limit",
+                ": the {ds}'s advantage is at least {:.1}×, bounded by the time limit",
                 1.0 / r
             )
         });
         return Some(format!(
-            "The ground team ({gn}) never rescued everyone within {limit:.0} s (0/{}){bound}; \
-             the drone team ({dn}) rescued everyone in {}/{}.",
+            "The {gs} ({gn}) never rescued everyone within {limit:.0} s (0/{}){bound}; \
+             the {ds} ({dn}) rescued everyone in {}/{}.",
             g.n, d.successes, d.n
         ));
     }
     if d.successes == 0 {
         return Some(format!(
-            "The drone team ({dn}) never rescued everyone within {limit:.0} s (0/{}), while \
-             the ground team ({gn}) did in {}/{}: the ground team is faster, by at least \
+            "The {ds} ({dn}) never rescued everyone within {limit:.0} s (0/{}), while \
+             the {gs} ({gn}) did in {}/{}: the {gs} is faster, by at least \
              the margin the time limit allows.",
             d.n, g.successes, g.n
         ));
@@ -198,16 +205,16 @@ pub fn verdict(e: &Evidence<'_>) -> Option<String> {
     let (r, ci) = ratio?;
     let ci_text = ci.map_or(String::new(), |[lo, hi]| format!(" ({lo:.2}–{hi:.2})"));
     let reading = match ci {
-        Some([_, hi]) if hi < 1.0 => "the drone team is faster",
-        Some([lo, _]) if lo > 1.0 => "the ground team is faster",
-        Some(_) => "no clear difference at this sample size",
-        None => "too few runs for an interval",
+        Some([_, hi]) if hi < 1.0 => format!("the {ds} is faster"),
+        Some([lo, _]) if lo > 1.0 => format!("the {gs} is faster"),
+        Some(_) => "no clear difference at this sample size".to_owned(),
+        None => "too few runs for an interval".to_owned(),
     };
     Some(match e.paired {
         Some(p) if p.layouts > 1 => format!(
-            "On {} layouts of {}'s floor ({} pairs) the drone team ({dn}) rescued everyone \
-             first in {} ({}–{}, 95 % CI); its time to full rescue was {r:.2}× the ground \
-             team's ({gn}){ci_text}: {reading}.",
+            "On {} layouts of {}'s floor ({} pairs) the {ds} ({dn}) rescued everyone \
+             first in {} ({}–{}, 95 % CI); its time to full rescue was {r:.2}× the \
+             {gs}'s ({gn}){ci_text}: {reading}.",
             p.layouts,
             e.scenario,
             p.pairs,
@@ -216,8 +223,8 @@ pub fn verdict(e: &Evidence<'_>) -> Option<String> {
             pct(p.drone_win_rate_ci95[1]),
         ),
         Some(p) => format!(
-            "On {} over {} paired seeds the drone team ({dn}) rescued everyone first in {} \
-             ({}–{}, 95 % CI); its time to full rescue was {r:.2}× the ground team's \
+            "On {} over {} paired seeds the {ds} ({dn}) rescued everyone first in {} \
+             ({}–{}, 95 % CI); its time to full rescue was {r:.2}× the {gs}'s \
              ({gn}){ci_text}: {reading}. One layout only: this says nothing about other \
              layouts.",
             e.scenario,
@@ -227,9 +234,9 @@ pub fn verdict(e: &Evidence<'_>) -> Option<String> {
             pct(p.drone_win_rate_ci95[1]),
         ),
         None => format!(
-            "On {} the drone team ({dn}) rescued everyone in {}/{} runs and the ground team \
-             ({gn}) in {}/{}; the drone team's restricted mean time to full rescue was \
-             {r:.2}× the ground team's{ci_text}: {reading}.",
+            "On {} the {ds} ({dn}) rescued everyone in {}/{} runs and the {gs} \
+             ({gn}) in {}/{}; the {ds}'s restricted mean time to full rescue was \
+             {r:.2}× the {gs}'s{ci_text}: {reading}.",
             e.scenario, d.successes, d.n, g.successes, g.n
         ),
     })
@@ -268,6 +275,7 @@ mod tests {
             ground: &c.slam_ugv,
             rmst: c.uav_slam_rmst.as_ref(),
             paired: p.as_ref(),
+            sides: DRONE_GROUND,
         };
         (warnings(&e), verdict(&e))
     }

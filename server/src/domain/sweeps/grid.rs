@@ -38,12 +38,25 @@ pub struct SweepSpec {
     pub teams: Vec<Team>,
     /// Every seed, run at every point for every team.
     pub seeds: Vec<u64>,
+    /// The team every other team is compared with (absent: the first drone team, else
+    /// the first team; see [`SweepSpec::reference_index`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Team>,
     /// Growth until a precision is reached (fields absent when not asked for).
     #[serde(flatten)]
     pub until: UntilSpec,
 }
 
 impl SweepSpec {
+    /// The index in `teams` of the team the others are compared with: `reference` when
+    /// given, else the first team with UAVs, else the first team.
+    pub fn reference_index(&self) -> usize {
+        self.reference
+            .and_then(|r| self.teams.iter().position(|&t| t == r))
+            .or_else(|| self.teams.iter().position(|t| t.has_uavs()))
+            .unwrap_or(0)
+    }
+
     /// Grid points.
     pub fn point_count(&self) -> usize {
         self.axes.iter().map(|a| a.values.len()).product()
@@ -114,19 +127,31 @@ impl Point {
     /// What `team` of the request is at this point: the `uavs` axis sets a drone team's
     /// UAV count (a SLAM team has none), the `ugvs` axis every team's UGV count.
     pub fn team_at(&self, team: Team) -> Team {
-        let uavs = match (team.has_uavs(), self.uavs) {
-            (true, Some(k)) => k,
-            _ => team.uavs,
-        };
-        let ugv_controller = match (team.has_uavs(), self.ugv_controller) {
-            (false, Some(c)) => c,
-            _ => team.ugv_controller,
-        };
-        Team {
-            uavs,
-            ugvs: self.ugvs.unwrap_or(team.ugvs),
-            ugv_controller,
-        }
+        team_at(team, self.uavs, self.ugvs, self.ugv_controller)
+    }
+}
+
+/// What `team` of a request is where the `uavs`, `ugvs` and `ugv_controller` axes hold
+/// these values: `uavs` sets a drone team's UAV count (a ground team has none), `ugvs`
+/// every team's UGV count, `ugv_controller` a ground team's robots.
+pub fn team_at(
+    team: Team,
+    uavs: Option<u8>,
+    ugvs: Option<u8>,
+    ugv_controller: Option<sim_core::UgvController>,
+) -> Team {
+    let uavs = match (team.has_uavs(), uavs) {
+        (true, Some(k)) => k,
+        _ => team.uavs,
+    };
+    let ugv_controller = match (team.has_uavs(), ugv_controller) {
+        (false, Some(c)) => c,
+        _ => team.ugv_controller,
+    };
+    Team {
+        uavs,
+        ugvs: ugvs.unwrap_or(team.ugvs),
+        ugv_controller,
     }
 }
 
@@ -138,23 +163,49 @@ pub fn check_budget(
     points: &[Point],
     seeds: usize,
 ) -> Result<(), DomainError> {
-    let mut per_seed: u64 = 0;
-    for p in points {
-        for &team in &spec.teams {
-            let units = p.units_of(team);
-            budget
-                .check_mission(units)
-                .map_err(|e| point_error(e, &spec.axes, &spec.point_values(p.index as usize)))?;
-            per_seed = per_seed.saturating_add(units.saturating_mul(p.layouts.len().max(1) as u64));
+    // Per mission at `rate`: the largest, the point it is at, and the sum per seed.
+    let at_rate = |rate: f64| {
+        let (mut largest, mut at, mut per_seed) = (0u64, 0usize, 0u64);
+        for (k, p) in points.iter().enumerate() {
+            let common = budget::at_rate(&p.common, rate);
+            for &team in &spec.teams {
+                let units = budget::mission_frame_units(&p.content, p.team_at(team), &common);
+                if units > largest {
+                    (largest, at) = (units, k);
+                }
+                per_seed =
+                    per_seed.saturating_add(units.saturating_mul(p.layouts.len().max(1) as u64));
+            }
         }
-    }
+        (largest, at, per_seed)
+    };
+    let seeds_u = u64::try_from(seeds).unwrap_or(u64::MAX);
     let floors: usize = points.iter().map(|p| p.layouts.len().max(1)).sum();
+    let missions = seeds * floors * spec.teams.len();
+    let fits = |rate: f64| {
+        let (largest, _, per_seed) = at_rate(rate);
+        budget.check_mission(largest).is_ok()
+            && budget
+                .check_batch(per_seed.saturating_mul(seeds_u), missions)
+                .is_ok()
+    };
+    // Every point runs at the base's rate (an axis cannot set it).
+    let rate = points.first().map_or(0.0, |p| p.common.frame_rate_hz);
+    let (largest, at, per_seed) = at_rate(rate);
+    let fitting = || budget::fitting_rate(rate, &fits);
+    if let Err(e) = budget.check_mission(largest) {
+        let values = points
+            .get(at)
+            .map(|p| spec.point_values(p.index as usize))
+            .unwrap_or_default();
+        return Err(budget::with_fitting_rate(
+            point_error(e, &spec.axes, &values),
+            fitting(),
+        ));
+    }
     budget
-        .check_batch(
-            per_seed.saturating_mul(u64::try_from(seeds).unwrap_or(u64::MAX)),
-            seeds * floors * spec.teams.len(),
-        )
-        .map_err(|e| point_error(e, &[], &Map::new()))
+        .check_batch(per_seed.saturating_mul(seeds_u), missions)
+        .map_err(|e| budget::with_fitting_rate(point_error(e, &[], &Map::new()), fitting()))
 }
 
 /// A value of a range or list, rounded to 12 significant digits (so `0.1 × 3` is 0.3).
@@ -316,11 +367,14 @@ pub fn point_error(e: DomainError, axes: &[Axis], values: &Map<String, Value>) -
     }
 }
 
-/// The generated scenario of `params`, under a name that spells them (and the scenario
-/// whose floor it fills, if any).
-pub fn generated(params: &GeneratorParams, floor: Option<&str>) -> Scenario {
+/// The generated scenario of `params`, under a name that spells them: the scenario whose
+/// floor it fills, if any and unless `own_arena` (a floor of its own size takes nothing
+/// of that scenario's but, perhaps, its victim count, which the name spells: so one
+/// content has one name, whichever way it was asked for, and two floors of different
+/// sizes never share one).
+pub fn generated(params: &GeneratorParams, floor: Option<&str>, own_arena: bool) -> Scenario {
     let mut s = sim_core::scenario::generate(params);
-    s.name = match floor {
+    s.name = match floor.filter(|_| !own_arena) {
         Some(base) => format!(
             "{base}-gen-s{}-r{}-v{}",
             params.seed, params.rocks, params.victims
@@ -506,14 +560,27 @@ pub fn plan_sweep(
     budget: RecordingBudget,
 ) -> Result<SweepPlan, DomainError> {
     let teams = teams_of(req.teams)?;
-    for kind in [true, false] {
-        if teams.iter().filter(|t| t.has_uavs() == kind).count() > 1 {
-            return Err(DomainError::invalid(
-                "teams",
-                "a sweep compares one drone team with one ground team at each point: list at \
-                 most one composition of each, and vary team sizes with the `uavs` and `ugvs` \
-                 axes",
-            ));
+    if let Some(r) = req.reference
+        && !teams.contains(&r)
+    {
+        return Err(DomainError::invalid(
+            "reference",
+            format!("{r} is not one of the sweep's teams"),
+        ));
+    }
+    for p in &points {
+        let here: Vec<Team> = teams.iter().map(|&t| p.team_at(t)).collect();
+        for (i, t) in here.iter().enumerate() {
+            if let Some(j) = here[..i].iter().position(|u| u == t) {
+                return Err(DomainError::invalid(
+                    format!("teams[{i}]"),
+                    format!(
+                        "at point {} both teams[{j}] and teams[{i}] are {t}: the `uavs`, \
+                         `ugvs` or `ugv_controller` axis makes them one team",
+                        p.index
+                    ),
+                ));
+            }
         }
     }
     for p in &points {
@@ -552,6 +619,7 @@ pub fn plan_sweep(
         base,
         axes,
         teams,
+        reference: req.reference,
         until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         seeds,
     };
@@ -626,6 +694,7 @@ mod tests {
             base: Map::new(),
             axes: axes(json!({"radio.loss": [0.0, 0.5], "noise": [false, true]})).unwrap(),
             teams: vec![],
+            reference: None,
             seeds: vec![],
             until: UntilSpec::default(),
         };

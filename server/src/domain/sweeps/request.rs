@@ -50,8 +50,11 @@ pub struct SweepRequest {
     pub base: Map<String, Value>,
     /// Axis name → a list of values or a range `{"from", "to", "step"}` (none: one point).
     pub axes: Option<Map<String, Value>>,
-    /// Teams (default both).
+    /// Teams (default both): any number of compositions of either kind.
     pub teams: Option<Vec<Team>>,
+    /// The team every other team is compared with (default: the first drone team, else
+    /// the first team).
+    pub reference: Option<Team>,
     /// Explicit seeds (or `seed_start` + `count`).
     pub seeds: Option<Vec<u64>>,
     /// First seed of a range (default 0).

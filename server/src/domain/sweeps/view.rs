@@ -12,7 +12,11 @@ use crate::domain::model::{
     BatchRecord, MissionBrief, RunProgress, RunResult, StatusCounts, current_missions, rfc3339,
 };
 use crate::domain::stats::survival::{EffectSize, RmstComparison};
-use crate::domain::stats::{Curves, Ratio, TeamStats, compare_teams_with, wilson};
+use std::collections::BTreeMap;
+
+use sim_core::Team;
+
+use crate::domain::stats::{Curves, Ratio, TeamStats, compare_pair, team_stats_with, wilson};
 
 /// `POST /api/sweeps/preview` answer: what a request expands into, before launch.
 #[derive(Debug, Serialize)]
@@ -62,6 +66,9 @@ impl SweepPreview {
 /// One team's figures at a point.
 #[derive(Debug, Clone, Serialize)]
 pub struct PointTeam {
+    /// The composition this team of the request is at this point (the `uavs`, `ugvs`
+    /// and `ugv_controller` axes set it).
+    pub team: Team,
     /// Finished runs.
     pub n: usize,
     /// Runs that reached every victim.
@@ -83,6 +90,7 @@ pub struct PointTeam {
 impl From<&TeamStats> for PointTeam {
     fn from(t: &TeamStats) -> Self {
         Self {
+            team: t.team,
             n: t.n,
             succeeded: t.successes,
             success_rate: t.success_rate,
@@ -95,13 +103,95 @@ impl From<&TeamStats> for PointTeam {
     }
 }
 
-/// Both teams at a point.
+/// One team of a sweep against its reference, over some runs (a point's, or the points
+/// pooled over a layout-seed axis).
 #[derive(Debug, Clone, Serialize)]
-pub struct PointTeams {
-    /// Drone-assisted team.
-    pub uav_ugv: PointTeam,
-    /// Ground robot alone.
-    pub slam_ugv: PointTeam,
+pub struct TeamVsReference {
+    /// The team compared (its name in the request).
+    pub team: Team,
+    /// The team it is compared with (the request's `reference`).
+    pub reference: Team,
+    /// The side whose times are divided (`team` or `reference`): the drone team when the
+    /// two are of different kinds, else `team`.
+    pub first: Team,
+    /// The other side.
+    pub second: Team,
+    /// RMST of `first` against `second` (difference `first − second`, ratio
+    /// `first ÷ second`), failures counted.
+    pub rmst: Option<RmstComparison>,
+    /// Probability that a run of `first` rescues everyone sooner than a run of `second`.
+    pub first_sooner_a12: Option<EffectSize>,
+    /// Mean mission times of `first` ÷ `second`, over the successful runs only.
+    pub mission_time_ratio: Option<Ratio>,
+    /// The paired section (both sides on the same layouts and seeds).
+    pub paired: Option<crate::domain::stats::paired::Paired>,
+    /// What the reader must know before trusting the figures.
+    pub warnings: Vec<crate::domain::stats::verdict::Warning>,
+    /// One sentence built from the numbers; null unless both sides have runs.
+    pub verdict: Option<String>,
+}
+
+/// The request's teams as they are at a point whose axis values are `values`.
+fn teams_at(spec: &SweepSpec, values: &Map<String, Value>) -> Vec<Team> {
+    let uavs = values.get("uavs").and_then(Value::as_u64).map(|n| n as u8);
+    let ugvs = values.get("ugvs").and_then(Value::as_u64).map(|n| n as u8);
+    let ctl = values
+        .get("ugv_controller")
+        .and_then(|v| serde_json::from_value(v.clone()).ok());
+    spec.teams
+        .iter()
+        .map(|&t| super::team_at(t, uavs, ugvs, ctl))
+        .collect()
+}
+
+/// Every team of the request but the reference against the reference, over `runs` (on
+/// `scenario`), the teams being `here` (the request's, as they are at these runs).
+fn against_reference(
+    spec: &SweepSpec,
+    here: &[Team],
+    scenario: &str,
+    runs: &[MissionResult],
+) -> Vec<TeamVsReference> {
+    let r = spec.reference_index();
+    (0..spec.teams.len())
+        .filter(|&k| k != r)
+        .map(|k| {
+            let (team, reference) = (here[k], here[r]);
+            let (first, second, sides) = if team.has_uavs() == reference.has_uavs() {
+                (team, reference, ["team", "reference team"])
+            } else if reference.has_uavs() {
+                (reference, team, crate::domain::stats::verdict::DRONE_GROUND)
+            } else {
+                (team, reference, crate::domain::stats::verdict::DRONE_GROUND)
+            };
+            let c = compare_pair(runs, first, second, Curves::Skipped);
+            let crate::domain::stats::Assessment {
+                paired,
+                warnings,
+                verdict,
+            } = crate::domain::stats::assess_with(scenario, runs, &c, sides);
+            TeamVsReference {
+                team: spec.teams[k],
+                reference: spec.teams[r],
+                first: if first == team {
+                    spec.teams[k]
+                } else {
+                    spec.teams[r]
+                },
+                second: if first == team {
+                    spec.teams[r]
+                } else {
+                    spec.teams[k]
+                },
+                rmst: c.uav_slam_rmst,
+                first_sooner_a12: c.uav_sooner_a12,
+                mission_time_ratio: c.uav_slam_ratio,
+                paired,
+                warnings,
+                verdict,
+            }
+        })
+        .collect()
 }
 
 /// One grid point of `GET /api/sweeps/{id}`.
@@ -115,21 +205,45 @@ pub struct SweepPoint {
     pub scenario: String,
     /// Its missions by status (retried attempts not counted).
     pub counts: StatusCounts,
-    /// Per team.
-    pub teams: PointTeams,
-    /// RMST of `uav_ugv` against `slam_ugv`, failures counted.
+    /// Per team of the request, by its name in the request.
+    pub teams: BTreeMap<String, PointTeam>,
+    /// Every team but the reference against the reference, in the request's order.
+    pub comparisons: Vec<TeamVsReference>,
+    /// Deprecated (the first comparison's `rmst`).
     pub uav_slam_rmst: Option<RmstComparison>,
-    /// Probability that a drone-team run rescues everyone sooner.
+    /// Deprecated (the first comparison's `first_sooner_a12`).
     pub uav_sooner_a12: Option<EffectSize>,
-    /// Mean mission times over the successful runs only.
+    /// Deprecated (the first comparison's `mission_time_ratio`).
     pub uav_slam_ratio: Option<Ratio>,
-    /// The paired section at this point (both teams on the same seeds).
+    /// The first comparison's paired section.
     pub paired: Option<crate::domain::stats::paired::Paired>,
-    /// What the reader must know before trusting this point's figures.
+    /// The first comparison's warnings.
     pub warnings: Vec<crate::domain::stats::verdict::Warning>,
-    /// One sentence built from this point's numbers; null unless both teams have runs.
+    /// The first comparison's verdict.
     pub verdict: Option<String>,
 }
+
+/// A sweep's points pooled over a layout-seed axis (`generator.seed`, `layouts.seed`):
+/// the points that agree on every other axis, their runs compared as one experiment on
+/// many layouts (paired, the bootstrap resampling layouts).
+#[derive(Debug, Clone, Serialize)]
+pub struct PooledPoints {
+    /// The layout-seed axis pooled over.
+    pub over: String,
+    /// The other axes' values.
+    pub values: Map<String, Value>,
+    /// The points pooled.
+    pub points: Vec<u32>,
+    /// What the layouts are of (the points' scenario with the seed as `*`).
+    pub scenario: String,
+    /// Per team of the request, over the pooled runs.
+    pub teams: BTreeMap<String, PointTeam>,
+    /// Every team but the reference against the reference.
+    pub comparisons: Vec<TeamVsReference>,
+}
+
+/// Axes whose values are layout seeds: categories, not quantities.
+pub const LAYOUT_SEED_AXES: &[&str] = &["generator.seed", "layouts.seed"];
 
 /// `GET /api/sweeps/{id}` answer.
 #[derive(Debug, Serialize)]
@@ -149,6 +263,9 @@ pub struct SweepView {
     pub run: RunProgress,
     /// Grid points, by index.
     pub points: Vec<SweepPoint>,
+    /// With a layout-seed axis: the points pooled over it, one entry per combination of
+    /// the other axes' values (empty without one).
+    pub pooled: Vec<PooledPoints>,
     /// The widest RMST-ratio CI half-width over the points after each number of seeds.
     pub precision: Vec<Precision>,
 }
@@ -185,41 +302,88 @@ impl SweepView {
                 v.push(m);
             }
         }
-        let points = (0..n_points)
+        let scenario_of = |i: usize| {
+            // On layouts, the point's scenario is their base.
+            briefs[i]
+                .first()
+                .map(|m| match sim_core::scenario::layout_family(&m.scenario) {
+                    Some((base, _)) => base.to_owned(),
+                    None => m.scenario.clone(),
+                })
+                .unwrap_or_default()
+        };
+        let team_map = |here: &[Team], runs: &[MissionResult]| -> BTreeMap<String, PointTeam> {
+            spec.teams
+                .iter()
+                .zip(here)
+                .map(|(t, &h)| {
+                    let st = team_stats_with(h, runs, Curves::Skipped);
+                    (t.to_string(), (&st).into())
+                })
+                .collect()
+        };
+        let points: Vec<SweepPoint> = (0..n_points)
             .map(|i| {
-                // The grid shows no curves (`…/points/{i}` serves them): not drawn here.
-                let c = compare_teams_with(&runs[i], Curves::Skipped);
-                // On layouts, the point's scenario is their base.
-                let scenario = briefs[i]
-                    .first()
-                    .map(|m| match sim_core::scenario::layout_family(&m.scenario) {
-                        Some((base, _)) => base.to_owned(),
-                        None => m.scenario.clone(),
-                    })
-                    .unwrap_or_default();
-                let crate::domain::stats::Assessment {
-                    paired,
-                    warnings,
-                    verdict,
-                } = crate::domain::stats::assess(&scenario, &runs[i], &c);
+                let values = spec.point_values(i);
+                let here = teams_at(&spec, &values);
+                let scenario = scenario_of(i);
+                let comparisons = against_reference(&spec, &here, &scenario, &runs[i]);
+                let first = comparisons.first();
                 SweepPoint {
                     index: i as u32,
-                    values: spec.point_values(i),
-                    scenario,
+                    teams: team_map(&here, &runs[i]),
+                    values,
                     counts: StatusCounts::of(briefs[i].iter().copied()),
-                    teams: PointTeams {
-                        uav_ugv: (&c.uav_ugv).into(),
-                        slam_ugv: (&c.slam_ugv).into(),
-                    },
-                    uav_slam_rmst: c.uav_slam_rmst,
-                    uav_sooner_a12: c.uav_sooner_a12,
-                    uav_slam_ratio: c.uav_slam_ratio,
-                    paired,
-                    warnings,
-                    verdict,
+                    uav_slam_rmst: first.and_then(|c| c.rmst),
+                    uav_sooner_a12: first.and_then(|c| c.first_sooner_a12),
+                    uav_slam_ratio: first.and_then(|c| c.mission_time_ratio.clone()),
+                    paired: first.and_then(|c| c.paired.clone()),
+                    warnings: first.map(|c| c.warnings.clone()).unwrap_or_default(),
+                    verdict: first.and_then(|c| c.verdict.clone()),
+                    comparisons,
+                    scenario,
                 }
             })
             .collect();
+        let mut pooled = Vec::new();
+        if let Some(over) = spec
+            .axes
+            .iter()
+            .find(|a| LAYOUT_SEED_AXES.contains(&a.name.as_str()))
+        {
+            let mut groups: Vec<(Map<String, Value>, Vec<u32>)> = Vec::new();
+            for p in &points {
+                let mut rest = p.values.clone();
+                rest.remove(&over.name);
+                match groups.iter_mut().find(|(v, _)| *v == rest) {
+                    Some((_, idx)) => idx.push(p.index),
+                    None => groups.push((rest, vec![p.index])),
+                }
+            }
+            for (values, idx) in groups {
+                let all: Vec<MissionResult> = idx
+                    .iter()
+                    .flat_map(|&i| runs[i as usize].iter().cloned())
+                    .collect();
+                let first = idx[0] as usize;
+                let here = teams_at(&spec, &points[first].values);
+                let scenario =
+                    match points[first].values.get(&over.name) {
+                        Some(v) if over.name == "generator.seed" => points[first]
+                            .scenario
+                            .replacen(&format!("-s{v}-"), "-s*-", 1),
+                        _ => points[first].scenario.clone(),
+                    };
+                pooled.push(PooledPoints {
+                    over: over.name.clone(),
+                    teams: team_map(&here, &all),
+                    comparisons: against_reference(&spec, &here, &scenario, &all),
+                    values,
+                    points: idx,
+                    scenario,
+                });
+            }
+        }
         let precision =
             comparisons::precision(&spec.seeds, &results, |(_, r)| r.seed, widest_over_points);
         Self {
@@ -229,6 +393,7 @@ impl SweepView {
             note: batch.note,
             run: counts.into(),
             points,
+            pooled,
             precision,
             request: spec,
         }
@@ -257,6 +422,7 @@ const SWEEP_CSV_TAIL: &[&str] = &[
     "uav_sooner_a12",
     "a12_ci95_low",
     "a12_ci95_high",
+    "ratio_of",
 ];
 
 /// The grid as CSV: one row per point × team, one column per axis (named by the axis).
@@ -275,19 +441,24 @@ pub fn sweep_csv(view: &SweepView) -> String {
         )
         .collect();
     let mut rows = vec![header];
+    let reference = view.request.reference_index();
     for p in &view.points {
-        let (rmst, a12) = (p.uav_slam_rmst, p.uav_sooner_a12);
-        for (team, t) in [
-            ("uav_ugv", &p.teams.uav_ugv),
-            ("slam_ugv", &p.teams.slam_ugv),
-        ] {
+        for (k, name) in view.request.teams.iter().enumerate() {
+            let t = &p.teams[&name.to_string()];
+            // A team's row carries its comparison with the reference; the reference's row
+            // the first comparison (a sweep of two teams: the same cells on both rows).
+            let c = if k == reference {
+                p.comparisons.first()
+            } else {
+                p.comparisons.iter().find(|c| c.team == *name)
+            };
             let mut row = vec![p.index.to_string(), p.scenario.clone()];
             row.extend(view.request.axes.iter().map(|a| match &p.values[&a.name] {
                 Value::String(s) => s.clone(),
                 v => v.to_string(),
             }));
             row.extend([
-                team.to_owned(),
+                t.team.to_string(),
                 t.n.to_string(),
                 t.succeeded.to_string(),
                 num(t.success_rate),
@@ -301,13 +472,17 @@ pub fn sweep_csv(view: &SweepView) -> String {
                 num(t.rmst_ci95.map(|c| c[1])),
             ]);
             row.extend(crate::domain::csv::ratio_a12_cells(
-                rmst.as_ref(),
-                a12.as_ref(),
+                c.and_then(|c| c.rmst.as_ref()),
+                c.and_then(|c| c.first_sooner_a12.as_ref()),
             ));
+            row.push(c.map_or(String::new(), |c| {
+                let of = |t: Team| p.teams[&t.to_string()].team;
+                format!("{}/{}", of(c.first), of(c.second))
+            }));
             row.extend(crate::domain::csv::paired_cells(
-                p.paired.as_ref(),
-                &p.warnings,
-                p.verdict.as_deref(),
+                c.and_then(|c| c.paired.as_ref()),
+                c.map_or(&[][..], |c| c.warnings.as_slice()),
+                c.and_then(|c| c.verdict.as_deref()),
             ));
             rows.push(row);
         }

@@ -39,10 +39,19 @@ fn filter(q: &QueryParams) -> Result<(ResultFilter, Versions), AppError> {
     ))
 }
 
-/// The comparison groups of the results the query selects.
+/// The comparison groups of the results the query selects. A `scenario` selects the
+/// groups of that name, the layouts of its floor among them (their runs are stored under
+/// the layouts' own names, `{scenario}.L…`, and grouped under the base's).
 async fn groups(state: &AppState, q: &QueryParams) -> Result<Vec<ComparisonGroup>, AppError> {
-    let (f, versions) = filter(q)?;
-    let results = state.store.results(&f).await?;
+    let (mut f, versions) = filter(q)?;
+    let scenario = f.scenario.take();
+    let mut results = state.store.results(&f).await?;
+    if let Some(name) = &scenario {
+        results.retain(|r| {
+            r.scenario == *name
+                || sim_core::scenario::layout_family(&r.scenario).is_some_and(|(b, _)| b == name)
+        });
+    }
     Ok(compare(versions.select(results)))
 }
 

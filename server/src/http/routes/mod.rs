@@ -6,6 +6,7 @@ use crate::http::error::AppError;
 
 pub mod batches;
 pub mod comparisons;
+pub mod generator;
 pub mod live;
 pub mod missions;
 pub mod ops;
