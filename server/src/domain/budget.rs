@@ -135,7 +135,7 @@ pub const MIN_FITTING_RATE_HZ: f64 = 0.001;
 /// it: frame units grow with the rate); `None` when not even [`MIN_FITTING_RATE_HZ`]
 /// fits (a grid share or a time limit too large whatever the rate).
 pub fn fitting_rate(current: f64, fits: impl Fn(f64) -> bool) -> Option<f64> {
-    if !(current.is_finite() && current > 0.0) || !fits(MIN_FITTING_RATE_HZ) {
+    if !(current.is_finite() && current > 0.0 && fits(MIN_FITTING_RATE_HZ)) {
         return None;
     }
     if fits(current) {
@@ -230,11 +230,7 @@ mod tests {
         let r = fitting_rate(125.0, fits).unwrap();
         assert!(fits(r), "{r}");
         // Two significant digits, and the next step up does not fit.
-        assert_eq!(
-            format!("{r}").trim_start_matches("0.").len() <= 3,
-            true,
-            "{r}"
-        );
+        assert!(format!("{r}").trim_start_matches("0.").len() <= 3, "{r}");
         let step = 10f64.powi(r.log10().floor() as i32 - 1);
         assert!(!fits(r + step), "{r} + {step}");
         assert_eq!(fitting_rate(10.0, fits), Some(10.0), "10 Hz fits as it is");

@@ -192,7 +192,7 @@ pub fn check_budget(
     // Every point runs at the base's rate (an axis cannot set it).
     let rate = points.first().map_or(0.0, |p| p.common.frame_rate_hz);
     let (largest, at, per_seed) = at_rate(rate);
-    let fitting = || budget::fitting_rate(rate, &fits);
+    let fitting = || budget::fitting_rate(rate, fits);
     if let Err(e) = budget.check_mission(largest) {
         let values = points
             .get(at)
