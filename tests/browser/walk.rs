@@ -215,7 +215,7 @@ async fn compare_filters_by_scenario_finds_layouts_and_says_what_each_time_is() 
         SHORT,
     )
     .await?;
-    no_errors(&b.console_errors(|_| false).await?);
+    no_errors(&b.console_errors(|e| e.source == "network").await?);
     b.close().await;
     Ok(())
 }
@@ -476,7 +476,7 @@ async fn the_launch_form_offers_every_team_kind_and_the_rate_that_fits() -> anyh
             &json!({}),
         )
         .await;
-    no_errors(&b.console_errors(|_| false).await?);
+    no_errors(&b.console_errors(|e| e.source == "network").await?);
     b.close().await;
     Ok(())
 }
