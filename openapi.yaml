@@ -845,6 +845,9 @@ paths:
     post:
       operationId: createScenario
       summary: Store a custom, validated scenario
+      description: >-
+        409 `name_taken` for a built-in's or a stored scenario's name, and for a name of the
+        form of a generated floor's (`generated-…`, `…-gen-s…`), which the generator gives.
       requestBody:
         required: true
         content:

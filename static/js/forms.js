@@ -137,7 +137,7 @@ export function floorFields(prefix, onchange = () => {}) {
   show();
   const whole = (v, [lo, hi]) => /^\d+$/.test(String(v).trim()) && Number(v) >= lo && Number(v) <= hi;
   return {
-    node: el('div', { class: 'field floor', 'data-field': `${prefix}-floor` }, el('label', { class: 'inline' }, 'Floor ', kind), box),
+    node: el('div', { class: 'field floor', 'data-field': `${prefix}-floor` }, el('label', { for: `${prefix}-floor` }, 'Floor'), kind, box),
     controls: { kind, side, vlo, vhi, rocks, layouts },
     value() {
       if (kind.value !== 'generate') return null;

@@ -793,6 +793,11 @@ async fn a_sweep_launched_from_the_form_draws_lines_bands_and_a_heat_map() -> an
     type_into(&b, "#sw-values-0", "0, 0.5").await?;
     type_into(&b, "#sw-values-1", "on_report, after_search").await?;
     type_into(&b, "#sw-count", "2").await?;
+    // The form offers the drone team and both ground teams: this sweep keeps two.
+    let teams = b
+        .js("const rows = document.querySelectorAll('#sw-teams .team-row'); rows[rows.length - 1].querySelector('button[aria-label=\"remove this team\"]').click(); return [...document.querySelectorAll('[data-team-name]')].map(o => o.dataset.teamName);")
+        .await?;
+    assert_eq!(teams, serde_json::json!(["uav_ugv", "slam_ugv"]));
     b.wait_css("#sweep-preview-btn", SHORT)
         .await?
         .click()

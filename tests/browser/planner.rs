@@ -892,7 +892,9 @@ async fn a_batch_on_layouts_is_launched_and_leads_with_its_verdict() -> anyhow::
     let shown = b
         .wait_js(
             "the verdict of the layouts",
-            "const g = document.querySelector('.cmp-group'); const v = g && g.querySelector('[data-verdict]'); return v && [v.textContent, !!g.querySelector('[data-paired]'), v.getBoundingClientRect().bottom <= 1000, [...g.querySelectorAll('[data-warning]')].map(w => w.dataset.warning)];",
+            // The launch left the page polling this batch: read it once its last poll
+            // (after the batch ended) is drawn.
+            &format!("const g = document.querySelector('.cmp-group'); const v = g && g.querySelector('[data-verdict]'); return v && v.textContent === {} && [v.textContent, !!g.querySelector('[data-paired]'), v.getBoundingClientRect().bottom <= 1000, [...g.querySelectorAll('[data-warning]')].map(w => w.dataset.warning)];", serde_json::Value::String(verdict.clone())),
             Duration::from_secs(60),
         )
         .await?;

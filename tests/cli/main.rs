@@ -1106,10 +1106,11 @@ fn sweep_runs_the_api_body_headless_and_agrees_with_itself() {
             .starts_with("point,scenario,radio.loss,team,n,")
     );
     let rows: Vec<&str> = lines.collect();
-    assert_eq!(
-        rows.len(),
-        4,
-        "two points × two teams (one without runs): {csv}"
+    // One row per point and team of the sweep: no row for a team it did not run.
+    assert_eq!(rows.len(), 2, "two points × the one team: {csv}");
+    assert!(
+        rows.iter().all(|r| r.split(',').nth(3) == Some("uav_ugv")),
+        "{csv}"
     );
     // Deterministic: the same body gives the same grid.
     let again = json(&["sweep", body, "--json"]);

@@ -171,6 +171,17 @@ pub async fn import(
         })?;
     let s = got.scenario;
     crate::domain::catalog::validate_client(&s, "")?;
+    if crate::domain::catalog::is_generated_name(&s.name) {
+        return Err(DomainError::Conflict {
+            code: "name_taken",
+            message: format!(
+                "'{}' has the form of a generated floor's name ('generated-…' or '…-gen-s…'): \
+                 give another name",
+                s.name
+            ),
+        }
+        .into());
+    }
     if builtin(&s.name).is_some() || store.scenario(&s.name).await?.is_some() {
         return Err(DomainError::Conflict {
             code: "name_taken",

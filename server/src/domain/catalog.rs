@@ -44,6 +44,15 @@ pub fn check_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Whether `name` has the form of a generated floor's name (`generated-…`, or
+/// `<scenario>-gen-s…` for a floor generated in a scenario's arena; see
+/// `domain::sweeps::generated`): those names are the generator's, so a stored scenario
+/// may not take one (a sweep's generated floor would otherwise meet a different content
+/// under its own name).
+pub fn is_generated_name(name: &str) -> bool {
+    name.starts_with("generated-") || name.contains("-gen-s")
+}
+
 /// Validate a scenario sent by a client; errors are 422 with the field prefixed by
 /// `prefix` (e.g. `scenario_spec`), so the client sees the path inside its own body.
 pub fn validate_client(s: &Scenario, prefix: &str) -> Result<(), DomainError> {
@@ -72,6 +81,14 @@ mod tests {
             validate(&builtin(n).unwrap()).unwrap();
         }
         assert!(builtin("no-such").is_none());
+    }
+
+    #[test]
+    fn the_generators_names_are_recognised() {
+        assert!(is_generated_name("generated-s0-r10-v3-a4"));
+        assert!(is_generated_name("scenario-1-gen-s0-r10-v3"));
+        assert!(!is_generated_name("my-generated-floor"));
+        assert!(!is_generated_name("scenario-1"));
     }
 
     #[test]

@@ -278,8 +278,7 @@ export function mount(root, { params } = {}) {
     'form',
     { class: 'panel', novalidate: true, 'aria-labelledby': 'launch-title' },
     el('h1', { id: 'launch-title' }, 'Launch a mission'),
-    field('scenario', 'Scenario', scenarioSel),
-    floor.node,
+    el('div', { class: 'row' }, field('scenario', 'Scenario', scenarioSel), floor.node),
     el('div', { class: 'field-error', id: 'err-floor', role: 'alert', 'data-field': 'floor' }),
     specField,
     radioGroup(

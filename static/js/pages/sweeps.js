@@ -217,8 +217,11 @@ function mountSweep(root, id, isCurrent) {
       charts.append(el('p', {}, 'A sweep without axes has one point: see the table below.'));
       return;
     }
-    // The default axis is one that varies (one value draws one dot).
-    if (!state.axis || !axes.some((a) => a.name === state.axis)) state.axis = (axes.find((a) => a.values.length > 1) || axes[0]).name;
+    // The default axis is one that varies (one value draws one dot), a quantity before a
+    // layout seed (a category: its points are floors, not a trend).
+    const varying = axes.filter((a) => a.values.length > 1);
+    const byKind = [...varying.filter((a) => !LAYOUT_SEED_AXES.includes(a.name)), ...varying.filter((a) => LAYOUT_SEED_AXES.includes(a.name))];
+    if (!state.axis || !axes.some((a) => a.name === state.axis)) state.axis = (byKind[0] || axes[0]).name;
     for (const a of axes) if (!(a.name in state.fixed)) state.fixed[a.name] = a.values[0];
     const held = (except) => axes.filter((a) => !except.includes(a.name) && a.values.length > 1);
     const fixers = (except) => held(except).map((a) =>
@@ -251,18 +254,20 @@ function mountSweep(root, id, isCurrent) {
         points: pts.map((p) => { const [value, ci95] = stat.get(cmpOf(p, c.team)); return { value, ci95 }; }),
       }));
     const categorical = LAYOUT_SEED_AXES.includes(state.axis);
-    charts.append(
+    // (`append` would write a null as the text "null": the absent parts are dropped.)
+    charts.append(...[
       el('h2', {}, 'Against one axis'),
       controls,
       heldText([state.axis]),
       categorical ? el('p', { class: 'small muted', 'data-note': 'categorical' }, `${state.axis} is a layout seed: each value is a different floor, so its points are not joined as a trend. The verdict over the layouts above pools them.`) : null,
       lineBandChart(series, xs, { xLabel: state.axis, yLabel: stat.label, yTitle: stat.short, yMin: stat.yMin, yMax: stat.yMax, reference: stat.reference, categorical }),
-    );
-    const two = axes.filter((a) => a.values.length > 1);
+    ].filter(Boolean));
+    // The heat map's two axes are quantities first; a layout seed is held (and pooled above).
+    const two = byKind;
     if (two.length >= 2) {
       const heat = heatOptions(view);
       if (!heat[state.heat]) state.heat = Object.keys(heat)[0];
-      if (!state.hx || !two.some((a) => a.name === state.hx)) state.hx = two[two.length - 1].name;
+      if (!state.hx || !two.some((a) => a.name === state.hx)) state.hx = two[Math.min(1, two.length - 1)].name;
       if (!state.hy || state.hy === state.hx || !two.some((a) => a.name === state.hy)) state.hy = two.find((a) => a.name !== state.hx).name;
       const h = heat[state.heat];
       const xv = axes.find((a) => a.name === state.hx).values;
@@ -279,7 +284,7 @@ function mountSweep(root, id, isCurrent) {
         const r = c ? ratioReading(asGroup(c, p)) : null;
         return r ? ({ upper: '≤ ', lower: '≥ ', both: '? ' }[r.kind] || '') : '';
       };
-      charts.append(
+      charts.append(...[
         el('h2', {}, 'Over two axes'),
         el('div', { class: 'toolbar' },
           select('heat', 'Show', Object.entries(heat).map(([k, q]) => [k, q.label]), state.heat, (e) => { state.heat = e.target.value; redraw(); }),
@@ -289,7 +294,7 @@ function mountSweep(root, id, isCurrent) {
         ),
         heldText([state.hx, state.hy]),
         heatMap(xv.map(show), yv.map(show), cell, { xLabel: state.hx, yLabel: state.hy, label: `${h.label}${h.cmp ? '; ≤ / ≥: a bound (a team never rescued everyone), ?: neither did' : ''}`, center: h.center, mark }),
-      );
+      ].filter(Boolean));
     }
     const prec = view.precision.filter((p) => Number.isFinite(p.half_width));
     const widths = prec.map((p) => p.half_width);

@@ -276,6 +276,9 @@ def _sweep(body):
     # A generated floor's grid (at most 6 m a side, above) is larger than the built-in's.
     side = 6.0 if generated else None
     _fit_budget(base, points * teams * seeds * floors, sizes, side)
+    if _given(body, "reference"):
+        # The reference is one of the sweep's teams (else 422 naming `reference`).
+        body["reference"] = (body.get("teams") or ["uav_ugv", "slam_ugv"])[0]
 
 
 def _extend(body):
@@ -308,6 +311,10 @@ def _scenario(body):
     for key in list(body):
         if key not in ARENA and key not in ("name", "description"):
             del body[key]
+    # Generated floors' names are the generator's (409 name_taken when stored).
+    name = body.get("name")
+    if isinstance(name, str) and (name.startswith("generated-") or "-gen-s" in name):
+        body["name"] = "s" + name.replace("-gen-s", "-g-s")[:63]
 
 
 REPAIRS = {

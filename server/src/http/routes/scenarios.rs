@@ -62,6 +62,16 @@ pub async fn create(
             message: format!("'{}' is a built-in scenario", s.name),
         });
     }
+    if catalog::is_generated_name(&s.name) {
+        return Err(AppError::Conflict {
+            code: "name_taken",
+            message: format!(
+                "'{}' has the form of a generated floor's name ('generated-…' or '…-gen-s…'), \
+                 which the generator gives: choose another name",
+                s.name
+            ),
+        });
+    }
     state.store.insert_scenario(&s).await?;
     Ok((
         StatusCode::CREATED,
