@@ -1512,9 +1512,9 @@ components:
           description: Real-time factor for watching (1 = real time); absent = as fast as possible.
         frame_rate_hz:
           type: [number, 'null']
-          exclusiveMinimum: 0
+          minimum: 0
           maximum: 125
-          description: Frame rate of the recording; default the server's `--frame-rate` (10). With `time_limit_s` it must fit the recording budget (`--max-frames-per-mission`; see `createMission`), else 422 naming this field.
+          description: Frame rate of the recording; default the server's `--frame-rate` (10); 0 records none (no replay, no MCAP; the result, events and comparisons as usual). With `time_limit_s` it must fit the recording budget (`--max-frames-per-mission`; see `createMission`), else 422 naming this field.
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:
@@ -1706,7 +1706,7 @@ components:
           anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
           description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
-        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125, description: 'With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
+        frame_rate_hz: { type: [number, 'null'], minimum: 0, maximum: 125, description: '0 records none. With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:
@@ -2021,7 +2021,7 @@ components:
           anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
           description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
         time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
-        frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
+        frame_rate_hz: { type: [number, 'null'], minimum: 0, maximum: 125, description: '0 records none.' }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
         ugv_planner:

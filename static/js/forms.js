@@ -173,21 +173,45 @@ export function fittingRate(message) {
  */
 export function recordingField(prefix) {
   const rate = el('input', { type: 'number', name: `${prefix}-frame-rate`, id: `${prefix}-frame-rate`, min: 0.001, max: 125, step: 'any', placeholder: 'server’s', style: 'width:6em', 'aria-describedby': `${prefix}-frame-rate-note` });
+  // Record none (`frame_rate_hz` 0): no replay, but any question fits the budget.
+  const none = el('input', { type: 'checkbox', name: `${prefix}-record-none`, id: `${prefix}-record-none` });
   const note = el('div', { class: 'field-error', id: `${prefix}-frame-rate-note`, role: 'alert' });
+  const sync = () => {
+    rate.disabled = none.checked;
+  };
+  none.addEventListener('change', () => {
+    sync();
+    note.replaceChildren();
+  });
   return {
-    node: el('div', { class: 'field', 'data-field': 'frame_rate_hz' }, el('label', { class: 'inline', title: 'Each mission records its robots this often for its replay; the server bounds a mission’s and a batch’s recording.' }, 'record at ', rate, ' Hz'), note),
+    node: el('div', { class: 'field', 'data-field': 'frame_rate_hz' },
+      el('label', { class: 'inline', title: 'Each mission records its robots this often for its replay; the server bounds a mission’s and a batch’s recording.' }, 'record at ', rate, ' Hz'),
+      el('label', { class: 'check', for: `${prefix}-record-none`, title: 'Record no frames: no replay or MCAP, the results and comparisons as usual; fits any recording budget.' }, none, 'record none'),
+      note),
     input: rate,
-    value: () => (rate.value.trim() === '' ? null : Number(rate.value)),
+    value: () => (none.checked ? 0 : rate.value.trim() === '' ? null : Number(rate.value)),
     clear: () => note.replaceChildren(),
     offer(message) {
       const r = fittingRate(message);
-      if (r === null) return false;
-      const apply = el('button', { type: 'button', id: `${prefix}-apply-rate`, 'data-rate': r }, `Record at ${r} Hz`);
-      apply.addEventListener('click', () => {
-        rate.value = String(r);
-        note.replaceChildren(`Frame rate set to ${r} Hz: launch again.`);
+      const off = el('button', { type: 'button', id: `${prefix}-record-none-btn` }, 'Record none');
+      off.addEventListener('click', () => {
+        none.checked = true;
+        sync();
+        note.replaceChildren('Recording off (no replay): launch again.');
       });
-      note.replaceChildren(`The recording would be larger than this server allows; at most ${r} Hz fits this question. `, apply);
+      if (r === null) {
+        if (!/frame_rate_hz/.test(String(message || ''))) return false;
+        note.replaceChildren('The recording would be larger than this server allows at any rate; without a replay it fits. ', off);
+      } else {
+        const apply = el('button', { type: 'button', id: `${prefix}-apply-rate`, 'data-rate': r }, `Record at ${r} Hz`);
+        apply.addEventListener('click', () => {
+          rate.value = String(r);
+          none.checked = false;
+          sync();
+          note.replaceChildren(`Frame rate set to ${r} Hz: launch again.`);
+        });
+        note.replaceChildren(`The recording would be larger than this server allows; at most ${r} Hz fits this question, or record none. `, apply, ' ', off);
+      }
       rate.setAttribute('aria-invalid', 'true');
       return true;
     },

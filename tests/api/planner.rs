@@ -350,3 +350,69 @@ async fn a_recording_over_the_budget_is_answered_with_the_rate_that_fits() {
         .await;
     assert_eq!(s, 200, "{p}");
 }
+
+/// Record none (`frame_rate_hz` 0): a question no rate fits is accepted, its result is the
+/// same as a recorded run's, and its recording is empty (no frames; an MCAP without
+/// robots' poses), said as such.
+#[tokio::test]
+async fn a_mission_recording_none_fits_any_budget_and_keeps_its_result() {
+    let app = spawn_app().await;
+    // The longest explorer question at the fastest rate: refused; recording none: accepted.
+    let (s, e) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario": "scenario-1", "team": "explorer_ugv", "time_limit_s": 3600.0, "frame_rate_hz": 125.0}),
+        )
+        .await;
+    assert_eq!(s, 422, "{e}");
+    assert!(
+        e["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("record none (frame_rate_hz 0)"),
+        "{e}"
+    );
+    let mut results = Vec::new();
+    for rate in [0.0, 10.0] {
+        let (s, m) = app
+            .post_json(
+                "/api/missions",
+                &json!({"scenario": "scenario-1", "team": "uav_ugv", "seed": 3, "time_limit_s": 120.0, "frame_rate_hz": rate}),
+            )
+            .await;
+        assert_eq!(s, 202, "{m}");
+        let id = m["id"].as_str().unwrap().to_owned();
+        let done = app.wait_finished(&id).await;
+        assert_eq!(done["status"], "finished", "{done}");
+        assert_eq!(done["request"]["frame_rate_hz"].as_f64(), Some(rate));
+        let (s, f) = app.get_json(&format!("/api/missions/{id}/frames")).await;
+        assert_eq!(s, 200, "{f}");
+        assert_eq!(
+            f["frames"].as_array().unwrap().is_empty(),
+            rate == 0.0,
+            "{rate} Hz"
+        );
+        let mcap = app
+            .client
+            .get(app.url(&format!("/api/missions/{id}/recording.mcap")))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(mcap.status(), 200, "{rate} Hz");
+        // The same run but for its speed and the rate it was asked for.
+        let mut r = done["result"].clone();
+        for k in ["real_time_factor", "wall_time_s"] {
+            r.as_object_mut().unwrap().remove(k);
+        }
+        r["options"]
+            .as_object_mut()
+            .unwrap()
+            .remove("frame_rate_hz");
+        results.push(r);
+    }
+    assert_eq!(results[0], results[1], "frames only observe");
+    // The events are kept: a replay without frames still says what happened.
+    let (s, missions) = app.get_json("/api/missions?status=finished").await;
+    assert_eq!(s, 200);
+    assert_eq!(missions["missions"].as_array().unwrap().len(), 2);
+}

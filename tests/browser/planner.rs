@@ -335,7 +335,7 @@ async fn a_negative_seed_is_refused_in_plain_words_on_the_mission_and_sweep_form
         ._app
         .post_json(
             "/api/sweeps",
-            &json!({"base": {"scenario": "scenario-1", "time_limit_s": 10.0}, "axes": {"radio.loss": [0, 0.5], "ugv_start": ["on_report", "after_search"]}, "teams": ["uav_ugv"], "count": 1}),
+            &json!({"base": {"scenario": "scenario-1", "time_limit_s": 10.0}, "axes": {"radio.loss": [0, 0.5], "ugv_start": ["on_report", "after_search"]}, "teams": ["uav_ugv", "slam_ugv"], "count": 1}),
         )
         .await;
     assert!(status < 300, "{status} {sweep}");
@@ -351,7 +351,8 @@ async fn a_negative_seed_is_refused_in_plain_words_on_the_mission_and_sweep_form
         swept,
         "radio.loss 0–0.5 (2 values) × ugv_start ∈ {on_report, after_search}"
     );
-    // A sweep point's verdict and warnings lead its page.
+    // A sweep point's verdict and warnings lead its page (a sweep of two teams: one
+    // comparison per point).
     let sweep_id = sweep["id"].as_str().expect("a sweep id");
     b.js(WITH_VERDICTS).await?;
     b.js(&format!(

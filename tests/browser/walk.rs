@@ -469,6 +469,13 @@ async fn the_launch_form_offers_every_team_kind_and_the_rate_that_fits() -> anyh
         .await?;
     let rate = rate.as_f64().unwrap();
     assert!(rate > 0.0 && rate < 60.0, "{rate}");
+    assert!(
+        b.js("return !!document.querySelector('#f-record-none-btn');")
+            .await?
+            .as_bool()
+            .unwrap_or(false),
+        "recording none is offered beside the rate"
+    );
     click("#f-apply-rate").await?;
     assert_eq!(
         b.js("return Number(document.querySelector('#f-frame-rate').value);")
@@ -490,6 +497,36 @@ async fn the_launch_form_offers_every_team_kind_and_the_rate_that_fits() -> anyh
         .get_json(&format!("/api/missions/{}", id.as_str().unwrap()))
         .await;
     assert_eq!(m["request"]["frame_rate_hz"].as_f64(), Some(rate), "{m}");
+    let _ = s
+        ._app
+        .post_json(
+            &format!("/api/missions/{}/cancel", id.as_str().unwrap()),
+            &json!({}),
+        )
+        .await;
+    // Or no replay at all: "record none" sends frame_rate_hz 0, which any budget fits.
+    crate::dashboard::open_launch(&b, &s).await?;
+    click("input[name=team][value=explorer_ugv]").await?;
+    type_into(&b, "input[name=time_limit_s]", "3600").await?;
+    click("#f-record-none").await?;
+    assert_eq!(
+        b.js("return document.querySelector('#f-frame-rate').disabled;")
+            .await?,
+        json!(true)
+    );
+    click("form button[type=submit]").await?;
+    let id = b
+        .wait_js(
+            "the live view of the mission recording none",
+            "const m = /^#\\/live\\/(.+)$/.exec(location.hash); return m && m[1];",
+            SHORT,
+        )
+        .await?;
+    let (_, m) = s
+        ._app
+        .get_json(&format!("/api/missions/{}", id.as_str().unwrap()))
+        .await;
+    assert_eq!(m["request"]["frame_rate_hz"].as_f64(), Some(0.0), "{m}");
     let _ = s
         ._app
         .post_json(

@@ -53,8 +53,12 @@ impl Default for RecordingBudget {
 /// Frame units a mission of `team` in `scenario` with `options` records at most: its
 /// frames (one at t = 0, then one per `1 / frame_rate_hz` up to the time limit; a frame of
 /// a team of more than two robots counts once per two robots, rounded up) and, for SLAM
-/// teams, the share of its grid snapshots.
+/// teams, the share of its grid snapshots. A mission recording none (`frame_rate_hz` 0)
+/// records nothing.
 pub fn mission_frame_units(scenario: &Scenario, team: Team, options: &CommonOptions) -> u64 {
+    if options.frame_rate_hz == 0.0 {
+        return 0;
+    }
     let frames = (options.time_limit_s * options.frame_rate_hz)
         .ceil()
         .max(0.0) as u64
@@ -93,7 +97,8 @@ impl RecordingBudget {
                 format!(
                     "frame_rate_hz × time_limit_s (with the occupancy grid's share) records up to \
                      {units} frame units, beyond this server's budget of {} per mission \
-                     (--max-frames-per-mission); lower frame_rate_hz or time_limit_s",
+                     (--max-frames-per-mission); lower frame_rate_hz or time_limit_s, or record \
+                     none (frame_rate_hz 0)",
                     self.per_mission
                 ),
             ));
@@ -110,7 +115,8 @@ impl RecordingBudget {
                 format!(
                     "{missions} missions record up to {total_units} frame units together, beyond \
                      this server's budget of {} per batch (--max-frames-per-batch); lower \
-                     frame_rate_hz or time_limit_s, or submit fewer missions",
+                     frame_rate_hz or time_limit_s, record none (frame_rate_hz 0), or submit \
+                     fewer missions",
                     self.per_batch
                 ),
             ));
@@ -215,6 +221,15 @@ mod tests {
             ))
             .unwrap_err();
         assert_eq!(e.field(), Some("frame_rate_hz"));
+    }
+
+    /// Recording none fits any question: an explorer on scenario-1 for the longest limit.
+    #[test]
+    fn a_mission_recording_none_records_nothing() {
+        let s = sim_core::scenario::builtin("scenario-1").unwrap();
+        let none = options(3600.0, 0.0);
+        assert_eq!(mission_frame_units(&s, Team::EXPLORER_UGV, &none), 0);
+        assert_eq!(mission_frame_units(&s, Team::SLAM_UGV, &none), 0);
     }
 
     /// The rate offered is the highest of two significant digits that fits, and fits.

@@ -40,7 +40,7 @@
 //!   `(lost)`; the counters keep them apart.
 //! - Frames: frame k is taken at the first step with t ≥ k / `frame_rate_hz` (so the
 //!   first at t = 0.104 s at 10 Hz); `slam_ugv` frames carry the grid on every 10th frame
-//!   (frames 0, 10, 20, …), `Mission::frame()` always does.
+//!   (frames 0, 10, 20, …), `Mission::frame()` always does. At 0 Hz none is taken.
 
 mod disturbance;
 mod explorer_team;

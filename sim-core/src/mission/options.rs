@@ -297,7 +297,8 @@ pub struct MissionOptions {
     pub field_noise: super::FieldNoise,
     /// Simulated-time limit, s (default 600).
     pub time_limit_s: f64,
-    /// Rate of recorded frames, Hz (default 10).
+    /// Rate of recorded frames, Hz (default 10); 0 records none (the outcome, events
+    /// and figures are the same: frames only observe).
     pub frame_rate_hz: f64,
     /// Radio link model.
     pub radio: RadioOptions,
@@ -369,12 +370,12 @@ impl MissionOptions {
         }
         let max_rate = 1.0 / crate::STEP_S;
         if !(self.frame_rate_hz.is_finite()
-            && self.frame_rate_hz > 0.0
+            && self.frame_rate_hz >= 0.0
             && self.frame_rate_hz <= max_rate)
         {
             return bad(
                 "frame_rate_hz",
-                format!("must be > 0 and at most {max_rate} (one frame per step)"),
+                format!("must be 0 (record none) to {max_rate} (one frame per step)"),
             );
         }
         crate::radio::check_options(&self.radio).map_err(|(f, m)| MissionError::Option(f, m))?;

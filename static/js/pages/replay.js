@@ -221,7 +221,10 @@ export function mount(root, { arg: id, params }) {
       if (closed) return;
       frames = Array.isArray(r) ? r : r.frames || [];
       if (!frames.length) {
-        banner.textContent = 'This mission recorded no frames.';
+        banner.textContent = req.frame_rate_hz === 0
+          ? 'This mission was run with recording off (record none): its result is below; it has no replay.'
+          : 'This mission recorded no frames.';
+        banner.dataset.noFrames = req.frame_rate_hz === 0 ? 'none' : 'empty';
         return;
       }
       // The recorded events (detections, radio messages, phase changes, arrivals), each
