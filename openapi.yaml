@@ -2566,12 +2566,13 @@ components:
       properties:
         code:
           type: string
-          enum: [no_variation, censored_at_limit, few_pairs, few_runs, mixed_versions]
+          enum: [no_variation, censored_at_limit, few_pairs, few_runs, mixed_versions, scan_path_blocked]
           description: |
             `no_variation`: a team rescued everyone in every run at the same time (noise off, one layout): zero-width intervals.
             `censored_at_limit`: a team never rescued everyone within the limit: its RMST is the limit and a ratio with it a bound.
             `few_pairs`: fewer than 10 pairs. `few_runs`: an unpaired team with fewer than 5 runs.
             `mixed_versions`: runs of different simulation builds.
+            `scan_path_blocked`: on an imported site, the walls block legs of the SLAM robot's fixed scan path (the faithful robot cannot follow it and fails as it would).
         message: { type: string }
     Comparisons:
       type: object

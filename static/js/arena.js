@@ -15,7 +15,8 @@
 //
 // The view zooms (mouse wheel, the + and − buttons of `zoomControls()`) about the pointer
 // and pans (drag); a double click or "Fit" shows the whole arena again. The zoom factor is
-// mirrored as `data-zoom` on the canvas.
+// mirrored as `data-zoom` on the canvas, the world point at its centre (m) as
+// `data-view-center` ("x,y") and the scale (canvas pixels per metre) as `data-px-per-m`.
 //
 // For tests and tools the last drawn poses of UAV 0 and UGV 0 are mirrored on the canvas
 // as data attributes (`data-uav-x`, `data-uav-y`, `data-ugv-x`, `data-ugv-y`, `data-t`,
@@ -171,6 +172,9 @@ export class ArenaView {
     const [cx, cy] = this.viewCenter();
     this.origin = [cx - this.canvas.width / 2 / this.pxPerM, cy + this.canvas.height / 2 / this.pxPerM];
     this.canvas.dataset.zoom = this.zoom.toFixed(3);
+    // The view for tests and tools: the world point at the canvas centre, m, and the scale.
+    this.canvas.dataset.viewCenter = `${cx.toFixed(4)},${cy.toFixed(4)}`;
+    this.canvas.dataset.pxPerM = this.pxPerM.toFixed(6);
   }
 
   /** Stop observing the layout (call when the page goes away). */

@@ -810,6 +810,110 @@ fn sar_run_writes_an_mcap_of_the_run() {
     assert!(err.contains("--mcap"), "{err}");
 }
 
+/// An imported site's recording carries its walls and unknown space as scene entities of
+/// their own (`site_walls`, `site_unknown`), one cube per box of the scenario with its
+/// centre and size, read back by the independent reader.
+#[test]
+fn an_imported_sites_recording_carries_its_walls_as_scene_entities() {
+    let dir = tempfile::tempdir().unwrap();
+    let map =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/sites/movingai/room-64-64-8.map");
+    let (status, out, err) = run_to_exit(&[
+        "scenario",
+        "import",
+        map.to_str().unwrap(),
+        "--victims",
+        "2",
+    ]);
+    assert!(status.success(), "{err}");
+    let site = dir.path().join("room.json");
+    std::fs::write(&site, &out).unwrap();
+    let spec: Value = serde_json::from_str(&out).unwrap();
+    let boxes_named = |name: &str| -> Vec<(Vec<f64>, Vec<f64>)> {
+        let mut v: Vec<(Vec<f64>, Vec<f64>)> = spec["obstacles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|o| o["name"] == name)
+            .map(|o| {
+                let f = |k: &str| -> Vec<f64> {
+                    o[k].as_array()
+                        .unwrap()
+                        .iter()
+                        .map(|x| x.as_f64().unwrap())
+                        .collect()
+                };
+                (f("position"), f("size"))
+            })
+            .collect();
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v
+    };
+    let walls = boxes_named("wall");
+    assert!(walls.len() > 10, "{}", walls.len());
+    let mcap = dir.path().join("room.mcap");
+    let (status, _, err) = run_to_exit(&[
+        "run",
+        "--scenario-file",
+        site.to_str().unwrap(),
+        "--team",
+        "uav_ugv",
+        "--time-limit",
+        "2",
+        "--json",
+        "--mcap",
+        mcap.to_str().unwrap(),
+    ]);
+    assert!(status.success(), "{err}");
+    let Some(r) = read_mcap(&mcap) else { return };
+    let scene = &r["first"]["/scene"]["message"];
+    let entity = |id: &str| {
+        scene["entities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["id"] == id)
+            .cloned()
+    };
+    for (id, name) in [("site_walls", "wall"), ("site_unknown", "unknown")] {
+        let want = boxes_named(name);
+        let Some(e) = entity(id) else {
+            assert!(want.is_empty(), "no {id} entity: {scene}");
+            continue;
+        };
+        assert_eq!(e["frame_id"], "world");
+        let mut got: Vec<(Vec<f64>, Vec<f64>)> = e["cubes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                let p = &c["pose"]["position"];
+                let z = &c["size"];
+                (
+                    vec![
+                        p["x"].as_f64().unwrap(),
+                        p["y"].as_f64().unwrap(),
+                        p["z"].as_f64().unwrap(),
+                    ],
+                    vec![
+                        z["x"].as_f64().unwrap(),
+                        z["y"].as_f64().unwrap(),
+                        z["z"].as_f64().unwrap(),
+                    ],
+                )
+            })
+            .collect();
+        got.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(got.len(), want.len(), "{id}: one cube per box");
+        for (g, w) in got.iter().zip(&want) {
+            for (a, b) in g.0.iter().chain(&g.1).zip(w.0.iter().chain(&w.1)) {
+                close(*a, *b, id);
+            }
+        }
+    }
+    assert!(entity("site_walls").is_some(), "the walls are in the scene");
+}
+
 type Socket =
     tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
 

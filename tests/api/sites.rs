@@ -256,3 +256,138 @@ async fn every_bad_upload_is_refused_by_name_and_nothing_is_stored() {
     let (s, _) = app.get_json("/healthz").await;
     assert_eq!(s, 200, "the server is unharmed");
 }
+
+/// A sweep over the layouts of a stored imported site runs every team on each layout with
+/// the same seeds (paired), every layout keeping the site's walls and unknown space while
+/// its victims are drawn anew, and different layout seeds draw different layouts.
+#[tokio::test]
+async fn a_sweep_over_layouts_of_an_imported_site_is_paired_and_keeps_the_walls() {
+    let app = spawn_app().await;
+    let (s, site) = upload(
+        &app,
+        &[("room.map", data("movingai/room-64-64-8.map"))],
+        &[("victims", "2"), ("seed", "3"), ("name", "room")],
+    )
+    .await;
+    assert_eq!(s, 201, "{site}");
+    let (_, spec) = app.get_json("/api/scenarios/room").await;
+    let body = json!({
+        "base": {"scenario": "room", "time_limit_s": 2.0,
+                 "layouts": {"count": 2, "rocks": [0, 1], "victims": [2, 3]}},
+        "axes": {"layouts.seed": [1, 2]},
+        "teams": ["uav_ugv", "slam_ugv"],
+        "count": 1,
+    });
+    let (s, accepted) = app.post_json("/api/sweeps", &body).await;
+    assert_eq!(s, 202, "{accepted}");
+    assert_eq!(
+        accepted["mission_count"], 8,
+        "points × layouts × teams × seeds"
+    );
+    let id = accepted["id"].as_str().unwrap().to_string();
+    let sweep = app.wait_sweep(&id).await;
+    let points = sweep["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2, "{sweep}");
+    for p in points {
+        assert_eq!(p["scenario"], "room", "a point on layouts names its site");
+        assert_eq!(p["paired"]["layouts"], 2, "{p}");
+        assert_eq!(p["paired"]["pairs"], 2, "2 layouts × 1 seed");
+    }
+    let (s, list) = app
+        .get_json(&format!("/api/missions?batch={id}&limit=100"))
+        .await;
+    assert_eq!(s, 200, "{list}");
+    let missions = list["missions"].as_array().unwrap();
+    assert_eq!(missions.len(), 8);
+    assert!(
+        missions.iter().all(|m| m["status"] == "finished"),
+        "{missions:?}"
+    );
+    let mut runs: std::collections::BTreeMap<String, Vec<String>> = Default::default();
+    for m in missions {
+        let name = m["scenario"].as_str().unwrap().to_owned();
+        let (base, _) = sim_core::scenario::layout_family(&name).expect("a layout's name");
+        assert_eq!(base, "room");
+        runs.entry(name).or_default().push(m["team"].to_string());
+    }
+    assert_eq!(runs.len(), 4, "four distinct layouts: {runs:?}");
+    for teams in runs.values() {
+        let mut t = teams.clone();
+        t.sort();
+        t.dedup();
+        assert_eq!(t.len(), 2, "each layout run by both teams: {runs:?}");
+    }
+    // The layouts run are the library's layouts of the site (a sweep's layouts are
+    // regenerated, not stored): each keeps the site's walls and unknown space and draws
+    // its own victims.
+    let fixed = |s: &sim_core::Scenario| {
+        s.obstacles
+            .iter()
+            .filter(|o| {
+                matches!(o, sim_core::scenario::Obstacle::Box(b)
+                    if matches!(b.name.as_deref(), Some("wall" | "unknown")))
+            })
+            .cloned()
+            .collect::<Vec<_>>()
+    };
+    let site: sim_core::Scenario = serde_json::from_value(spec.clone()).unwrap();
+    assert!(!fixed(&site).is_empty());
+    let mut victims = std::collections::BTreeSet::new();
+    let mut hashes = std::collections::BTreeSet::new();
+    for seed in [1, 2] {
+        let params = sim_core::scenario::LayoutParams {
+            count: 2,
+            rocks: [0, 1],
+            victims: [2, 3],
+            seed,
+        };
+        for i in 0..2 {
+            let l = sim_core::scenario::layout(&site, &params, i).unwrap();
+            assert_eq!(fixed(&l), fixed(&site), "walls kept");
+            assert!((2..=3).contains(&l.victims.len()));
+            victims.insert(format!("{:?}", l.victims));
+            hashes.insert(l.content_hash());
+        }
+    }
+    let ran: std::collections::BTreeSet<String> = missions
+        .iter()
+        .map(|m| m["result"]["scenario_hash"].as_str().unwrap().to_owned())
+        .collect();
+    assert_eq!(ran, hashes, "the missions ran on the site's layouts");
+    assert_eq!(victims.len(), 4, "victims drawn anew per layout");
+    // The room's walls cut the SLAM robot's fixed lanes: the comparisons say so in words,
+    // for the sweep's points and for the site's group.
+    let blocked = |groups: &Value| {
+        groups
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|g| g["warnings"].as_array().unwrap().clone())
+            .filter(|w| w["code"] == "scan_path_blocked")
+            .map(|w| w["message"].as_str().unwrap().to_owned())
+            .collect::<Vec<_>>()
+    };
+    let (s, point) = app.get_json(&format!("/api/sweeps/{id}/points/0")).await;
+    assert_eq!(s, 200, "{point}");
+    let said = blocked(&point["groups"]);
+    assert_eq!(said.len(), 1, "{point}");
+    assert!(
+        said[0].starts_with("slam_ugv's fixed scan path"),
+        "{}",
+        said[0]
+    );
+    let (s, cmp) = app.get_json("/api/comparisons?scenario=room").await;
+    assert_eq!(s, 200, "{cmp}");
+    assert!(!blocked(&cmp["groups"]).is_empty(), "{cmp}");
+    // Not on the study's floor.
+    let (s, b) = app
+        .post_json(
+            "/api/batches",
+            &json!({"scenario": "scenario-1", "teams": ["uav_ugv", "slam_ugv"], "seeds": [0], "time_limit_s": 2}),
+        )
+        .await;
+    assert_eq!(s, 202, "{b}");
+    let view = app.wait_batch(b["id"].as_str().unwrap()).await;
+    assert!(!view["comparison"].as_array().unwrap().is_empty(), "{view}");
+    assert!(blocked(&view["comparison"]).is_empty(), "{view}");
+}

@@ -37,6 +37,32 @@ pub async fn require(store: &dyn MissionStore, name: &str, field: &str) -> Resul
     }
 }
 
+/// The imported sites (`sim_core::scenario::import::is_site`) among the stored scenarios
+/// that `results` ran on, by name (a layout's result counts for its base): what
+/// [`crate::domain::comparisons::compare_on`] judges the SLAM robot's scan path on.
+pub async fn sites_of(
+    store: &dyn MissionStore,
+    results: &[crate::domain::model::RunResult],
+) -> Result<std::collections::BTreeMap<String, Scenario>, StoreError> {
+    let names: std::collections::BTreeSet<&str> = results
+        .iter()
+        .map(|r| {
+            sim_core::scenario::layout_family(&r.result.scenario)
+                .map_or(r.result.scenario.as_str(), |(base, _)| base)
+        })
+        .filter(|n| builtin(n).is_none())
+        .collect();
+    let mut sites = std::collections::BTreeMap::new();
+    for name in names {
+        if let Some(s) = store.scenario(name).await?
+            && sim_core::scenario::import::is_site(&s)
+        {
+            sites.insert(name.to_owned(), s);
+        }
+    }
+    Ok(sites)
+}
+
 /// The scenario mission `id` runs in: the inline one stored with it (`inline`), or the
 /// built-in or stored one its name `scenario` finds. `Ok(None)` when it no longer exists.
 pub async fn of_mission(

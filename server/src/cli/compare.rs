@@ -284,9 +284,12 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
     let comparison = stats::compare_teams(&results);
     let stats::Assessment {
         paired,
-        warnings,
+        mut warnings,
         verdict,
     } = stats::assess(&scenario.name, &results, &comparison);
+    // On a site, the faithful SLAM robot's fixed scan path may run into walls (its layouts
+    // keep the walls and the start, so the base scenario tells).
+    warnings.extend(stats::verdict::scan_path_blocked(&scenario, &results));
     let report = CompareReport {
         verdict,
         warnings,

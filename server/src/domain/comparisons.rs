@@ -267,6 +267,19 @@ pub struct ComparisonGroup {
 /// Group results by scenario content, version and protocol (module docs; sorted) and
 /// compare the teams in each.
 pub fn compare(results: Vec<RunResult>) -> Vec<ComparisonGroup> {
+    compare_on(results, &BTreeMap::new())
+}
+
+/// [`compare`], knowing the imported sites among the results' scenarios by name: a group
+/// on a site (or on its layouts, which keep its walls and start) also carries the
+/// `scan_path_blocked` warning when the site's walls block the SLAM robot's fixed scan
+/// path ([`crate::domain::stats::verdict::scan_path_blocked`]). A group run on a
+/// scenario as it is must have the site's content (an inline scenario of the same name is
+/// not judged by it).
+pub fn compare_on(
+    results: Vec<RunResult>,
+    sites: &BTreeMap<String, sim_core::Scenario>,
+) -> Vec<ComparisonGroup> {
     // (scenario, hash, version, build, shared options) → the runs of each team by its own
     // options.
     type Runs = BTreeMap<String, Vec<MissionResult>>;
@@ -319,9 +332,15 @@ pub fn compare(results: Vec<RunResult>) -> Vec<ComparisonGroup> {
                 let c = compare_teams(&rs);
                 let Assessment {
                     paired,
-                    warnings,
+                    mut warnings,
                     verdict,
                 } = assess(&scenario, &rs, &c);
+                if let Some(site) = sites.get(&scenario).filter(|site| {
+                    sim_core::scenario::layout_family(&first.scenario).is_some()
+                        || site.content_hash() == scenario_hash
+                }) {
+                    warnings.extend(crate::domain::stats::verdict::scan_path_blocked(site, &rs));
+                }
                 let mut naming = first.options.clone();
                 if let Some(r) = s.first() {
                     naming.spotting = r.options.spotting;

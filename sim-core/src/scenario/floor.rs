@@ -373,6 +373,61 @@ pub fn site_coverage_path(
     path
 }
 
+/// How much of the SLAM robot's fixed scan path a site's walls block: the legs of
+/// [`super::Scenario::ugv_scan_path`] (from the ground robot's start through each
+/// waypoint) and those of them whose straight line runs into a wall or unknown space
+/// (a point of it closer than the robot's footprint radius, [`FOOTPRINT_RADIUS`], to a
+/// wall, an unknown cell or the arena's edge, sampled every half cell of the site's floor
+/// map). `None` for a scenario that is not a site: the study's floors and their layouts
+/// are never judged. Pure: it changes no mission; comparisons use it to say in words why
+/// the faithful robot fails on a site (docs/sites.md).
+pub fn blocked_scan_legs(s: &super::Scenario) -> Option<ScanBlock> {
+    use super::import::{UNKNOWN_BOX, WALL_BOX};
+    let walls: Vec<Obstacle> = s
+        .obstacles
+        .iter()
+        .filter(|o| {
+            matches!(o, Obstacle::Box(b) if matches!(b.name.as_deref(), Some(WALL_BOX) | Some(UNKNOWN_BOX)))
+        })
+        .cloned()
+        .collect();
+    if walls.is_empty() {
+        return None;
+    }
+    let map = FloorMap::of(&s.arena, &walls, 0.0);
+    let mut at = s.ugv_start.position;
+    let path = s.ugv_scan_path();
+    let blocked = path
+        .iter()
+        .filter(|&&to| {
+            let from = std::mem::replace(&mut at, to);
+            let len = (to[0] - from[0]).hypot(to[1] - from[1]);
+            let n = ((len / (0.5 * map.cell)).ceil() as usize).max(1);
+            (0..=n).any(|k| {
+                let t = k as f64 / n as f64;
+                let p = [
+                    from[0] + t * (to[0] - from[0]),
+                    from[1] + t * (to[1] - from[1]),
+                ];
+                map.clearance_at(p) < FOOTPRINT_RADIUS
+            })
+        })
+        .count();
+    Some(ScanBlock {
+        legs: path.len(),
+        blocked,
+    })
+}
+
+/// The result of [`blocked_scan_legs`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScanBlock {
+    /// Legs of the scan path (one per waypoint).
+    pub legs: usize,
+    /// Legs whose straight line runs into a wall or unknown space.
+    pub blocked: usize,
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -433,5 +488,29 @@ mod tests {
         let p = site_coverage_path(&m, &arena, [0.5, 0.5], 4.0);
         assert!(p[1..].iter().all(|w| w[2] == 4.0));
         assert_eq!(p.len(), 2 * 5 + 1);
+    }
+
+    #[test]
+    fn a_wall_across_the_scan_path_blocks_its_legs_and_the_studys_floors_are_not_judged() {
+        for name in ["scenario-1", "scenario-2"] {
+            let s = crate::scenario::builtin(name).unwrap();
+            assert_eq!(blocked_scan_legs(&s), None, "{name}");
+        }
+        let mut s = crate::scenario::builtin("scenario-1").unwrap();
+        s.obstacles.clear();
+        s.victims.clear();
+        // A wall named as the importer names it, but away from every lane: nothing blocked.
+        let [x0, _, y0, _] = s.arena.bounds();
+        s.obstacles.push(wall(x0 + 0.1, y0 + 0.1, 0.05, 0.05));
+        let open = blocked_scan_legs(&s).unwrap();
+        assert_eq!(open.legs, s.ugv_scan_path().len());
+        assert_eq!(open.blocked, 0, "{open:?}");
+        // A wall across the middle of the arena (along y) cuts every lane (along x), not
+        // the short steps between lanes at the ends.
+        let c = s.arena.center;
+        s.obstacles
+            .push(wall(c[0], c[1], 0.1, s.arena.size[1] - 0.2));
+        let cut = blocked_scan_legs(&s).unwrap();
+        assert!(cut.blocked > 0 && cut.blocked < cut.legs, "{cut:?}");
     }
 }

@@ -25,7 +25,7 @@ mod paths;
 mod rock;
 mod validate;
 
-pub use floor::{FLOOR_CELL, FloorMap, site_coverage_path};
+pub use floor::{FLOOR_CELL, FloorMap, ScanBlock, blocked_scan_legs, site_coverage_path};
 pub use generate::{GeneratorParams, generate};
 pub use layouts::{
     LayoutError, LayoutParams, MAX_LAYOUTS, family, layout, layout_family, unreachable_victims,

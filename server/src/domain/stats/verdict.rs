@@ -10,6 +10,10 @@
 //! - `few_pairs`: a paired comparison of fewer than [`FEW_PAIRS`] pairs.
 //! - `few_runs`: a team with fewer than [`FEW_RUNS`] runs.
 //! - `mixed_versions`: the runs come from different builds of the simulation.
+//! - `scan_path_blocked`: on an imported site, the SLAM robot's fixed scan path (the
+//!   study's lawn-mower over the arena) runs into the site's walls, so the faithful robot
+//!   cannot follow it and fails as it would ([`scan_path_blocked`], added by the callers
+//!   that hold the scenario: `sar compare` and the service's comparison views).
 //!
 //! The verdict leads with the paired comparison when there is one (who rescued everyone
 //! first, the paired ratio), else with the restricted mean times; when the ground team
@@ -31,7 +35,8 @@ pub const FEW_RUNS: usize = 5;
 /// One warning: a stable code for tools and a sentence for people.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Warning {
-    /// `no_variation`, `censored_at_limit`, `few_pairs`, `few_runs` or `mixed_versions`.
+    /// `no_variation`, `censored_at_limit`, `few_pairs`, `few_runs`, `mixed_versions` or
+    /// `scan_path_blocked`.
     pub code: String,
     /// What it means, in words.
     pub message: String,
@@ -158,6 +163,53 @@ pub fn warnings(e: &Evidence<'_>) -> Vec<Warning> {
         ));
     }
     out
+}
+
+/// The `scan_path_blocked` warnings of `results` run on `scenario` (or on its layouts,
+/// which keep its walls and start): one per SLAM team among them when the site's walls
+/// block legs of its fixed scan path ([`sim_core::scenario::blocked_scan_legs`]); none
+/// on the study's floors or on a site whose walls leave the path clear. The sentence
+/// counts the blocked legs and the runs whose scan finished anyway.
+pub fn scan_path_blocked(scenario: &sim_core::Scenario, results: &[MissionResult]) -> Vec<Warning> {
+    let mut teams: Vec<sim_core::Team> = results
+        .iter()
+        .filter(|r| r.team.ugv_controller == sim_core::UgvController::Slam)
+        .map(|r| r.team)
+        .collect();
+    teams.sort_by_key(|t| t.to_string());
+    teams.dedup();
+    if teams.is_empty() {
+        return Vec::new();
+    }
+    let Some(block) = sim_core::scenario::blocked_scan_legs(scenario) else {
+        return Vec::new();
+    };
+    if block.blocked == 0 {
+        return Vec::new();
+    }
+    teams
+        .into_iter()
+        .map(|team| {
+            let runs: Vec<&MissionResult> = results
+                .iter()
+                .filter(|r| r.team == team && r.outcome != Outcome::Cancelled)
+                .collect();
+            let scanned = runs.iter().filter(|r| r.search_time_s.is_some()).count();
+            Warning::new(
+                "scan_path_blocked",
+                format!(
+                    "{team}'s fixed scan path (the study's lawn-mower over the arena) runs \
+                     into this site's walls on {} of its {} legs: the faithful robot cannot \
+                     follow it and fails as it would (its scan finished in {scanned} of {} \
+                     runs). Its times measure the study's robot on a site it was not made \
+                     for; explorer_ugv is the ground-only team that explores a site.",
+                    block.blocked,
+                    block.legs,
+                    runs.len()
+                ),
+            )
+        })
+        .collect()
 }
 
 /// The verdict: one sentence built from the numbers (module docs); `None` unless both

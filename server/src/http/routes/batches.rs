@@ -11,7 +11,7 @@ use uuid::Uuid;
 
 use crate::AppState;
 use crate::app::{self, submit};
-use crate::domain::comparisons::compare;
+use crate::domain::comparisons::compare_on;
 use crate::domain::control::{self, AnnotateRequest, ExtendRequest, Queued};
 use crate::domain::model::{
     BatchRequest, BatchSpec, BatchView, MissionBrief, NewBatch, NewMission, RunProgress,
@@ -112,10 +112,11 @@ pub async fn get(
         .await?;
     let precision = control::batch_precision(&spec, &results);
     let team_sizes = crate::domain::comparisons::team_sizes(&spec.teams, &results);
+    let sites = crate::app::scenarios::sites_of(state.store.as_ref(), &results).await?;
     Ok(Json(BatchView::new(
         batch,
         spec,
-        compare(results),
+        compare_on(results, &sites),
         precision,
         team_sizes,
     )))

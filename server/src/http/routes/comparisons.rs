@@ -7,7 +7,7 @@ use serde::Serialize;
 use sim_core::Detector;
 
 use crate::AppState;
-use crate::domain::comparisons::{ComparisonGroup, Versions, compare};
+use crate::domain::comparisons::{ComparisonGroup, Versions, compare_on};
 use crate::domain::csv::comparisons_csv;
 use crate::http::error::AppError;
 use crate::http::extract::QueryParams;
@@ -52,7 +52,9 @@ async fn groups(state: &AppState, q: &QueryParams) -> Result<Vec<ComparisonGroup
                 || sim_core::scenario::layout_family(&r.scenario).is_some_and(|(b, _)| b == name)
         });
     }
-    Ok(compare(versions.select(results)))
+    let results = versions.select(results);
+    let sites = crate::app::scenarios::sites_of(state.store.as_ref(), &results).await?;
+    Ok(compare_on(results, &sites))
 }
 
 /// `GET /api/comparisons` body.

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::AppState;
 use crate::app;
-use crate::domain::comparisons::{ComparisonGroup, compare};
+use crate::domain::comparisons::{ComparisonGroup, compare_on};
 use crate::domain::control::{AnnotateRequest, ExtendRequest, Queued};
 use crate::domain::model::{StoredSpec, rfc3339};
 use crate::domain::sweeps::{self, SweepPreview, SweepRequest, SweepView};
@@ -150,11 +150,12 @@ pub async fn point(
         .into_iter()
         .filter(|(p, _)| *p == index)
         .map(|(_, r)| r)
-        .collect();
+        .collect::<Vec<_>>();
+    let sites = crate::app::scenarios::sites_of(state.store.as_ref(), &results).await?;
     Ok(Json(PointDetail {
         index,
         values: spec.point_values(index as usize),
-        groups: compare(results),
+        groups: compare_on(results, &sites),
     }))
 }
 
