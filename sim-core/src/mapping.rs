@@ -125,6 +125,8 @@ impl OccupancyGrid {
             bounds: self.bounds,
             cells: self.cells.clone(),
             explorer: None,
+            patch: false,
+            tiles: Vec::new(),
         }
     }
 
@@ -265,7 +267,7 @@ impl OccupancyGrid {
 }
 
 /// Occupancy grid snapshot (`slam_ugv`), row-major by i then j... see `cells`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, PartialEq, Serialize, Deserialize)]
 pub struct GridFrame {
     /// Cells per side.
     pub n: usize,
@@ -277,6 +279,122 @@ pub struct GridFrame {
     /// teams only; absent in older recordings).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub explorer: Option<ExplorerLayers>,
+    /// A large grid's recorded frames carry only what changed (docs/recordings.md#grids):
+    /// `true` here means `cells` (and the explorer's `seen`) are empty and `tiles` holds
+    /// the squares of cells that changed since the previous grid frame, to be written
+    /// over it ([`GridFrame::apply`]). Absent (false): a whole grid.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub patch: bool,
+    /// With `patch`: the changed squares of cells (empty: nothing changed).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tiles: Vec<GridTile>,
+}
+
+/// A square (or, at the grid's far edges, a rectangle) of a grid's cells: cells
+/// `[i0, i0 + ni) × [j0, j0 + nj)`, with `cells[a * nj + b]` the cell `(i0 + a, j0 + b)`,
+/// as in [`GridFrame::cells`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GridTile {
+    /// First cell along x.
+    pub i0: u32,
+    /// First cell along y.
+    pub j0: u32,
+    /// Cells along x.
+    pub ni: u32,
+    /// Cells along y.
+    pub nj: u32,
+    /// The cells' values (−1 unknown, 0 free … 1 occupied).
+    pub cells: Vec<f32>,
+    /// The explorer's seen layer over the same cells (empty for other grids).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub seen: Vec<u8>,
+}
+
+/// As derived, but a whole grid's (`patch` false, no tiles) leaves those two fields out,
+/// so that a whole grid reads as it did before patches existed (the behaviour checkers
+/// hash the explorers' belief through this).
+impl std::fmt::Debug for GridFrame {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut d = f.debug_struct("GridFrame");
+        d.field("n", &self.n)
+            .field("bounds", &self.bounds)
+            .field("cells", &self.cells)
+            .field("explorer", &self.explorer);
+        if self.patch || !self.tiles.is_empty() {
+            d.field("patch", &self.patch).field("tiles", &self.tiles);
+        }
+        d.finish()
+    }
+}
+
+impl GridFrame {
+    /// Write a recorded grid frame over this one (the grid as of the previous grid
+    /// frame): a whole grid replaces it; a patch of the same grid (`n`) writes its tiles
+    /// and takes its frontiers and estimates. A patch of another shape, or a tile off the
+    /// grid, is ignored whole, so a reader never panics on a recording.
+    ///
+    /// ```
+    /// use sim_core::mapping::{GridFrame, GridTile};
+    /// let mut g = GridFrame { n: 2, bounds: [0.0, 1.0, 0.0, 1.0], cells: vec![-1.0; 4],
+    ///     explorer: None, patch: false, tiles: Vec::new() };
+    /// let p = GridFrame { cells: Vec::new(), patch: true, tiles: vec![GridTile {
+    ///     i0: 1, j0: 0, ni: 1, nj: 2, cells: vec![0.0, 1.0], seen: Vec::new() }], ..g.clone() };
+    /// g.apply(&p);
+    /// assert_eq!(g.cells, [-1.0, -1.0, 0.0, 1.0]);
+    /// assert!(!g.patch);
+    /// ```
+    pub fn apply(&mut self, next: &GridFrame) {
+        if !next.patch {
+            self.clone_from(next);
+            return;
+        }
+        let n = self.n;
+        let fits = |t: &GridTile| {
+            let (i1, j1) = (t.i0 as usize + t.ni as usize, t.j0 as usize + t.nj as usize);
+            i1 <= n
+                && j1 <= n
+                && t.cells.len() == t.ni as usize * t.nj as usize
+                && (t.seen.is_empty() || t.seen.len() == t.cells.len())
+        };
+        if next.n != n || self.cells.len() != n * n || !next.tiles.iter().all(fits) {
+            return;
+        }
+        for t in &next.tiles {
+            let nj = t.nj as usize;
+            for a in 0..t.ni as usize {
+                let row = (t.i0 as usize + a) * n + t.j0 as usize;
+                self.cells[row..row + nj].copy_from_slice(&t.cells[a * nj..(a + 1) * nj]);
+                if let Some(layers) = self.explorer.as_mut()
+                    && !t.seen.is_empty()
+                    && layers.seen.len() == n * n
+                {
+                    layers.seen[row..row + nj].copy_from_slice(&t.seen[a * nj..(a + 1) * nj]);
+                }
+            }
+        }
+        if let (Some(mine), Some(theirs)) = (self.explorer.as_mut(), next.explorer.as_ref()) {
+            mine.frontiers.clone_from(&theirs.frontiers);
+            mine.estimates.clone_from(&theirs.estimates);
+        }
+    }
+
+    /// An empty grid (every cell unknown, nothing seen) of `patch`'s shape, for a reader
+    /// whose first grid frame is a patch (a live viewer who joined late).
+    pub fn unknown_like(patch: &GridFrame) -> GridFrame {
+        let cells = patch.n.saturating_mul(patch.n).min(1 << 26);
+        GridFrame {
+            n: patch.n,
+            bounds: patch.bounds,
+            cells: vec![UNKNOWN; cells],
+            explorer: patch.explorer.as_ref().map(|e| ExplorerLayers {
+                seen: vec![0; cells],
+                frontiers: e.frontiers.clone(),
+                estimates: e.estimates.clone(),
+            }),
+            patch: false,
+            tiles: Vec::new(),
+        }
+    }
 }
 
 /// An explorer's belief beside its occupancy grid: what the dashboard and the recordings

@@ -44,6 +44,7 @@
 
 mod disturbance;
 mod explorer_team;
+mod grid_tiles;
 mod ground;
 mod options;
 mod record;
@@ -51,6 +52,10 @@ mod sensor_noise;
 mod teams;
 
 pub use disturbance::{FieldNoise, GUST_SIGMA_N, GUST_TAU_S, TRACK_SIGMA, TRACK_TAU_S};
+pub use grid_tiles::{
+    KEYFRAME_CELLS_PER_GRID, KEYFRAME_EVERY, LARGE_GRID_EVERY, PATCH_MAX_TILES, PATCH_MIN_CELLS,
+    TILE, keyframe_every,
+};
 pub use options::*;
 pub use record::*;
 pub use sensor_noise::{SensorNoise, noise};
@@ -230,6 +235,10 @@ pub struct Mission {
     frames: Vec<Frame>,
     /// Frames handed out by [`Mission::take_frames`] so far.
     frames_taken: u64,
+    /// Build frames at all ([`Mission::without_frames`]: a run for its result alone).
+    records_frames: bool,
+    /// A large grid's previous grid frame, to record only what changed.
+    grid_recorder: grid_tiles::GridRecorder,
     finished: Option<Outcome>,
     mission_time_s: Option<f64>,
     controller_done_s: Option<f64>,
@@ -353,6 +362,8 @@ impl Mission {
             named: !team.is_single(),
             frames: Vec::new(),
             frames_taken: 0,
+            records_frames: true,
+            grid_recorder: grid_tiles::GridRecorder::default(),
             finished: None,
             mission_time_s: None,
             controller_done_s: None,
@@ -540,9 +551,10 @@ impl Mission {
         let due =
             (self.steps as f64 * STEP_S * self.shared.options.frame_rate_hz + 1e-9).floor() as u64;
         let recorded = self.frames_taken + self.frames.len() as u64;
-        if due > recorded {
-            let with_grid = recorded.is_multiple_of(10);
-            let f = self.frame_with(with_grid);
+        if due > recorded && self.records_frames {
+            let with_grid = self.grid_recorder.due(recorded);
+            let mut f = self.frame_with(with_grid);
+            f.grid = f.grid.take().map(|g| self.grid_recorder.encode(g));
             self.frames.push(f);
         }
         let all_reached = self.reached_count == self.shared.tracks.len();
@@ -732,6 +744,24 @@ impl Mission {
         &self.frames
     }
 
+    /// This mission without its frames: none is built or kept (the result, events and
+    /// every robot's behaviour are the same; building a frame only reads the state). For
+    /// a run wanted for its result alone ([`run`], `sar run --json`), whose memory then
+    /// does not grow with the mission's length.
+    ///
+    /// ```
+    /// use sim_core::{Mission, MissionOptions};
+    /// let s = sim_core::scenario::builtin("scenario-1").unwrap();
+    /// let opts = MissionOptions { time_limit_s: 2.0, ..Default::default() };
+    /// let mut m = Mission::new(&s, &opts).unwrap().without_frames();
+    /// while m.step() {}
+    /// assert!(m.frames().is_empty());
+    /// ```
+    pub fn without_frames(mut self) -> Self {
+        self.records_frames = false;
+        self
+    }
+
     /// Hand out the frames recorded since the last call, so that a long mission need not
     /// hold all of its frames (a caller encoding them as they come, say). Recording goes
     /// on exactly as before: the frames taken and kept together are what
@@ -862,9 +892,10 @@ impl StepClock for NoClock {
     fn lap(&mut self, _part: StepPart) {}
 }
 
-/// Run a whole mission to its end.
+/// Run a whole mission to its end for its result: no frame is recorded
+/// ([`Mission::without_frames`]; the result is the same as with them).
 pub fn run(scenario: &Scenario, options: &MissionOptions) -> Result<MissionResult, MissionError> {
-    let mut m = Mission::new(scenario, options)?;
+    let mut m = Mission::new(scenario, options)?.without_frames();
     while m.step() {}
     Ok(m.result())
 }

@@ -517,9 +517,10 @@ pub fn explorer_benchmark_cases() -> Vec<MissionOptions> {
     ]
 }
 
-/// Longest `time_limit_s`, s: one simulated hour, ten times the study's default (longer
-/// runs are almost surely a typo, and would tie up a service's worker).
-pub const MAX_TIME_LIMIT_S: f64 = 3600.0;
+/// Longest `time_limit_s`, s: six simulated hours, time for a drone to cover a 64 × 64 m
+/// site with battery swaps and for a ground robot to sweep it (longer runs are almost
+/// surely a typo, and would tie up a service's worker).
+pub const MAX_TIME_LIMIT_S: f64 = 21_600.0;
 /// Largest `approach_limit_m`, m (the largest arena side).
 pub const MAX_LIMIT_M: f64 = crate::scenario::MAX_ARENA_SIDE;
 /// Largest `avoid_timeout_s`, s.

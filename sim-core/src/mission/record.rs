@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::options::{Detector, MissionOptions, Team};
-pub use crate::mapping::{EstimateFrame, ExplorerLayers, GridFrame};
+pub use crate::mapping::{EstimateFrame, ExplorerLayers, GridFrame, GridTile};
 pub use crate::radio::RadioStats;
 use crate::scenario::ScenarioError;
 
@@ -228,7 +228,8 @@ pub struct Frame {
     pub ugv: UgvFrame,
     /// Victims, in scenario order.
     pub victims: Vec<VictimFrame>,
-    /// Occupancy grid (`slam_ugv` only, every 10th frame).
+    /// Occupancy grid (SLAM and explorer teams, every 10th frame; a large grid as the
+    /// tiles that changed between key frames, [`GridFrame::patch`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub grid: Option<GridFrame>,
     /// UAVs 1, 2, … of a team of several (UAV 0 is `uav`).

@@ -29,11 +29,13 @@ pub struct LayoutParams {
 pub const MAX_LAYOUTS: u32 = 1000;
 /// Draws of one layout before it is given up (each redrawn after an unreachable victim).
 pub const MAX_REDRAWS: u32 = 64;
-/// Cell of the reachability grid, m (coarser on floors over 10 m a side, at most
+/// Cell of the reachability grid, m (coarser on floors over 64 m a side, at most
 /// [`REACH_GRID_MAX`] cells a side, so that a large arena's check stays bounded).
 pub const REACH_CELL: f64 = 0.025;
-/// Most cells of the reachability grid along a side.
-pub const REACH_GRID_MAX: f64 = 400.0;
+/// Most cells of the reachability grid along a side: a 64 × 64 m site keeps the 2.5 cm
+/// cells that resolve the 0.23 m gaps between the generator's rocks (400 until issue
+/// #37, which made floors over 10 m coarser than those gaps allow).
+pub const REACH_GRID_MAX: f64 = 2560.0;
 /// The ground robot's footprint radius for reachability, m: half its plan diagonal
 /// (0.114 × 0.0535 m body).
 pub const FOOTPRINT_RADIUS: f64 = 0.0634;
@@ -183,6 +185,70 @@ pub fn layout(base: &Scenario, params: &LayoutParams, index: u32) -> Result<Scen
     Err(LayoutError::Unreachable { index })
 }
 
+/// `base` on a square floor of `side` m that keeps its north-west corner (where the
+/// study's start poses and take-off pad are): the arena's centre moves, its walls keep
+/// their height and thickness, the boxes whose centres fall off the new floor are
+/// dropped, and the waypoint lists are left out (generated from the new arena on use).
+/// Rocks and victims are kept as they are: [`layout`] draws them anew. Errors name
+/// `layouts.arena_size_m` when a start pose falls off the floor.
+///
+/// ```
+/// use sim_core::scenario::{builtin, on_square_floor};
+/// let base = builtin("scenario-1").unwrap();
+/// let big = on_square_floor(&base, 16.0).unwrap();
+/// let ([x0, _, _, y1], [a0, _, _, b1]) = (base.arena.bounds(), big.arena.bounds());
+/// assert!((x0 - a0).abs() < 1e-12 && (y1 - b1).abs() < 1e-12);
+/// assert_eq!(big.arena.size, [16.0, 16.0]);
+/// assert_eq!(big.ugv_start, base.ugv_start);
+/// ```
+pub fn on_square_floor(base: &Scenario, side: f64) -> Result<Scenario, LayoutError> {
+    let [x0, _, _, y1] = base.arena.bounds();
+    let mut s = base.clone();
+    s.arena.size = [side, side];
+    s.arena.center = [x0 + 0.5 * side, y1 - 0.5 * side];
+    s.uav_waypoints = None;
+    s.ugv_scan_waypoints = None;
+    let arena = s.arena.clone();
+    s.obstacles.retain(|o| match o {
+        Obstacle::Box(b) => arena.contains([b.position[0], b.position[1]]),
+        Obstacle::Rock(r) => arena.contains([r.position[0], r.position[1]]),
+    });
+    s.victims
+        .retain(|v| arena.contains([v.position[0], v.position[1]]));
+    let starts_on_floor = std::iter::once(&s.ugv_start)
+        .chain(&s.ugv_starts)
+        .all(|p| arena.contains(p.position))
+        && std::iter::once(&s.uav_start)
+            .chain(&s.uav_starts)
+            .all(|p| arena.contains([p.position[0], p.position[1]]));
+    if !(side.is_finite() && side > 0.0 && starts_on_floor) {
+        return Err(LayoutError::Invalid {
+            field: "layouts.arena_size_m",
+            message: format!(
+                "{side} m: the scenario's start poses must lie on the square floor from its north-west corner"
+            ),
+        });
+    }
+    Ok(s)
+}
+
+/// How many objects a density asks for on `area_m2` m²: `density × area / per_m2`,
+/// rounded to the nearest whole object (`rocks_per_m2` with `per_m2` 1,
+/// `victims_per_100m2` with 100).
+///
+/// ```
+/// assert_eq!(sim_core::scenario::count_for_density(0.3, 64.0 * 64.0, 1.0), 1229);
+/// assert_eq!(sim_core::scenario::count_for_density(1.0, 16.0 * 16.0, 100.0), 3);
+/// ```
+pub fn count_for_density(density: f64, area_m2: f64, per_m2: f64) -> usize {
+    let n = (density * area_m2 / per_m2).round();
+    if n.is_finite() && n > 0.0 {
+        n as usize
+    } else {
+        0
+    }
+}
+
 /// What placed objects keep clear of on the base floor: every start pose, and every box
 /// (half its plan diagonal plus a rock's, or plus a victim's reach, as the generator
 /// keeps from the take-off pad).
@@ -266,18 +332,32 @@ pub fn unreachable_victims(s: &Scenario) -> Vec<usize> {
             }
         }
     }
-    let blocked: Vec<bool> = (0..nx * ny)
+    let mut blocked: Vec<bool> = (0..nx * ny)
         .map(|k| {
             let p = centre(k % nx, k / nx);
             p[0] - x0 < FOOTPRINT_RADIUS
                 || x1 - p[0] < FOOTPRINT_RADIUS
                 || p[1] - y0 < FOOTPRINT_RADIUS
                 || y1 - p[1] < FOOTPRINT_RADIUS
-                || rects
-                    .iter()
-                    .any(|&(c, h, yaw)| to_rectangle(p, c, h, yaw) < FOOTPRINT_RADIUS)
         })
         .collect();
+    // Each footprint tests only the cells within its circumscribed circle plus the
+    // radius (a cell farther away is farther than the radius from it), so the check
+    // costs the floor's cells plus the obstacles' own, not their product.
+    for &(c, h, yaw) in &rects {
+        let reach = h[0].hypot(h[1]) + FOOTPRINT_RADIUS + cell;
+        let lo = |v: f64, o: f64| (((v - reach - o) / cell).floor().max(0.0)) as usize;
+        let hi =
+            |v: f64, o: f64, n: usize| ((((v + reach - o) / cell).ceil().max(0.0)) as usize).min(n);
+        for j in lo(c[1], y0)..hi(c[1], y0, ny) {
+            for i in lo(c[0], x0)..hi(c[0], x0, nx) {
+                let k = j * nx + i;
+                if !blocked[k] && to_rectangle(centre(i, j), c, h, yaw) < FOOTPRINT_RADIUS {
+                    blocked[k] = true;
+                }
+            }
+        }
+    }
     let cell_of = |p: [f64; 2]| -> Option<usize> {
         let i = ((p[0] - x0) / cell).floor();
         let j = ((p[1] - y0) / cell).floor();

@@ -25,7 +25,8 @@ mod validate;
 
 pub use generate::{GeneratorParams, generate};
 pub use layouts::{
-    LayoutError, LayoutParams, MAX_LAYOUTS, family, layout, layout_family, unreachable_victims,
+    LayoutError, LayoutParams, MAX_LAYOUTS, count_for_density, family, layout, layout_family,
+    on_square_floor, unreachable_victims,
 };
 pub use model::*;
 pub use paths::{

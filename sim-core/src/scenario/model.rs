@@ -173,8 +173,10 @@ impl ScenarioError {
     }
 }
 
-/// Most objects (obstacles + victims) a scenario may hold.
-pub const MAX_OBJECTS: usize = 1000;
+/// Most objects (obstacles + victims) a scenario may hold: room for a 64 × 64 m site at
+/// the study's clutter and beyond (the cost table of docs/benchmarks.md goes to 5,000
+/// rocks).
+pub const MAX_OBJECTS: usize = 10_000;
 
 /// Height of the UGV body's centre above the floor, m (half its 0.045 m height plus
 /// clearance): a UGV start inside a box at this height is rejected.

@@ -26,7 +26,7 @@ impl Scenario {
     /// `victims[2].position`, …).
     ///
     /// Rejected: NaN or ±∞ anywhere; sizes and scales ≤ 0 (or absurdly large: an arena
-    /// side over 200 m, an object size over 100); more than 1,000 objects (obstacles + victims) or
+    /// side over 200 m, an object size over 100); more than 10,000 objects (obstacles + victims) or
     /// 10,000 waypoints; an empty or over-long name; empty, over-long or duplicate victim
     /// ids; shirt colour channels outside [0, 1]; a zero rotation axis; start poses,
     /// waypoints, obstacle centres and victims off the floor (the floor rectangle, edges
@@ -82,7 +82,7 @@ impl Scenario {
                     "victims".into()
                 }
             },
-            "too many objects: obstacles + victims must be at most 1000",
+            "too many objects: obstacles + victims must be at most 10000",
         )?;
 
         let on_floor = |p: [f64; 2]| a.contains(p);

@@ -233,20 +233,37 @@ impl IrCull {
         } else {
             (0, 0)
         };
-        let mut start = vec![0u32];
-        let mut solids = Vec::new();
         // A margin far above the rounding of the cull's arithmetic.
         const SLACK: f64 = 1e-6;
-        for i in 0..nx {
-            for j in 0..ny {
-                let (cx, cy) = (x0 + (i as f64 + 0.5) * side, y0 + (j as f64 + 0.5) * side);
-                let h = 0.5 * side;
-                for (k, s) in scene.solids.iter().enumerate() {
+        let h = 0.5 * side;
+        // Each solid is tested only against the squares near enough to pass the first
+        // (bounding-sphere) test, one square of margin each way; visited in ascending
+        // order, each square's list is ascending, as a scan of every solid gives.
+        let mut per_square: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
+        for (k, s) in scene.solids.iter().enumerate() {
+            let r = reach + s.radius + SLACK;
+            let span = |c: f64, o: f64, n: usize| {
+                let lo = ((c - r - h - o) / side - 0.5).floor() - 1.0;
+                let hi = ((c + r + h - o) / side - 0.5).ceil() + 1.0;
+                let lo = if lo.is_finite() {
+                    lo.max(0.0) as usize
+                } else {
+                    0
+                };
+                let hi = if hi.is_finite() {
+                    (hi.max(-1.0) + 1.0).min(n as f64) as usize
+                } else {
+                    n
+                };
+                lo..hi.max(lo)
+            };
+            for i in span(s.center.x, x0, nx) {
+                for j in span(s.center.y, y0, ny) {
+                    let (cx, cy) = (x0 + (i as f64 + 0.5) * side, y0 + (j as f64 + 0.5) * side);
                     // The floor distance from the square to the bounding sphere's centre
                     // is at most the 3-D one from any point of it at the sensors' height.
                     let dx = ((s.center.x - cx).abs() - h).max(0.0);
                     let dy = ((s.center.y - cy).abs() - h).max(0.0);
-                    let r = reach + s.radius + SLACK;
                     if dx * dx + dy * dy > r * r {
                         continue;
                     }
@@ -262,11 +279,17 @@ impl IrCull {
                         })
                         .fold(f64::NEG_INFINITY, f64::max);
                     if lower <= reach + SLACK {
-                        solids.push(k as u32);
+                        per_square[i * ny + j].push(k as u32);
                     }
                 }
-                start.push(solids.len() as u32);
             }
+        }
+        let mut start = Vec::with_capacity(nx * ny + 1);
+        start.push(0u32);
+        let mut solids = Vec::with_capacity(per_square.iter().map(Vec::len).sum());
+        for list in &per_square {
+            solids.extend_from_slice(list);
+            start.push(solids.len() as u32);
         }
         Self {
             origin: [x0, y0],

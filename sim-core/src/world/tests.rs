@@ -492,3 +492,46 @@ fn ir_rays_culled_by_square_equal_the_full_cull() {
         assert!(squares > 1000, "{name}: {squares} poses on the squares");
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(12))]
+    /// The IR rays' spatial index (solids per floor square) gives the same hits as the
+    /// brute-force cast over every solid, bit for bit, on random generated scenes of up to
+    /// a few hundred rocks, from random poses on and off the floor.
+    #[test]
+    fn ir_spatial_index_equals_brute_force_on_random_scenes(
+        seed in 0u64..1_000_000,
+        rocks in 20usize..300,
+        side in 4.0f64..14.0,
+        poses in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, -3.2f64..3.2), 200),
+    ) {
+        let s = crate::scenario::generate(&crate::scenario::GeneratorParams {
+            seed,
+            rocks,
+            victims: 1,
+            arena: crate::scenario::Arena {
+                center: [side / 2.0, side / 2.0],
+                size: [side, side],
+                wall_height: 0.6,
+                wall_thickness: 0.01,
+            },
+        });
+        let w = World::new(&s, false);
+        let mut full = World::new(&s, false);
+        full.ir_cull.of = usize::MAX; // never matches: every solid is culled
+        let mut hits = 0;
+        for (u, v, heading) in poses {
+            let pose = GroundPose {
+                position: [-0.2 + u * (side + 0.4), -0.2 + v * (side + 0.4)],
+                heading,
+            };
+            let (a, b) = (w.ir_rays(&pose), full.ir_rays(&pose));
+            for (ra, rb) in a.iter().flatten().zip(b.iter().flatten()) {
+                proptest::prop_assert_eq!(ra.distance.to_bits(), rb.distance.to_bits());
+                proptest::prop_assert_eq!(ra.reflectance.to_bits(), rb.reflectance.to_bits());
+                hits += usize::from(*ra != crate::ir::IrRay::MISS);
+            }
+        }
+        proptest::prop_assert!(hits > 0);
+    }
+}

@@ -602,6 +602,8 @@ impl ExplorerMap {
                     .collect()
             },
             explorer: None,
+            patch: false,
+            tiles: Vec::new(),
         }
     }
 }
