@@ -37,8 +37,10 @@ paths:
         Recording budget: `frame_rate_hz × time_limit_s` frames (plus, for `slam_ugv`, one
         frame unit per 100 cells of the occupancy-grid snapshot recorded with every 10th
         frame, which grows with the arena) must fit the server's per-mission budget
-        (`--max-frames-per-mission`, default 72,000 frame units: 3,600 s at 10 Hz with
-        room to spare); beyond it 422 naming `frame_rate_hz`.
+        (`--max-frames-per-mission`, default 400,000 frame units: 6 h at 10 Hz with
+        room to spare); beyond it 422 naming `frame_rate_hz`. A mission's memory bound
+        (docs/operations.md, `--max-mission-memory-mb`) beyond the server's is refused
+        with 422 naming the field that contributes most.
       requestBody:
         required: true
         content:
@@ -1381,7 +1383,7 @@ components:
         sensor_noise:
           anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
           description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
-        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600, default: 600 }
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 21600, default: 600 }
         pace:
           type: [number, 'null']
           exclusiveMinimum: 0
@@ -1524,14 +1526,17 @@ components:
           description: 'Rocks per layout, [low, high] inclusive (default [4, 12]).'
           minItems: 2
           maxItems: 2
-          items: { type: integer, minimum: 0, maximum: 500 }
+          items: { type: integer, minimum: 0, maximum: 5000 }
         victims:
           type: [array, 'null']
           description: 'Victims per layout, [low, high] inclusive, at least 1 (default: the scenario''s count).'
           minItems: 2
           maxItems: 2
-          items: { type: integer, minimum: 1, maximum: 500 }
+          items: { type: integer, minimum: 1, maximum: 5000 }
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, description: 'Seed of the draws (default 0).' }
+        arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 128, description: 'A square floor of this side, m, kept at the scenario''s north-west corner (its start poses and take-off pad; boxes off the floor dropped; waypoints generated from the new arena).' }
+        rocks_per_m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Rocks per m² of the floor instead of `rocks` (not both): every layout the same rounded count.' }
+        victims_per_100m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Victims per 100 m² of the floor instead of `victims` (not both): rounded, at least one.' }
     BatchRequest:
       type: object
       additionalProperties: false
@@ -1582,7 +1587,7 @@ components:
         sensor_noise:
           anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
           description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
-        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 21600 }
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125, description: 'With `time_limit_s` each mission must fit the per-mission budget and all together the per-batch budget (see `createBatch`), else 422 naming this field.' }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
@@ -1850,7 +1855,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.seed, generator.victims, layouts.count, layouts.rocks, layouts.seed, layouts.victims, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.rocks_per_m2, generator.seed, generator.victims, generator.victims_per_100m2, layouts.arena_size_m, layouts.count, layouts.rocks, layouts.rocks_per_m2, layouts.seed, layouts.victims, layouts.victims_per_100m2, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false
@@ -1866,9 +1871,11 @@ components:
       description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}` (or `{scenario}-gen-s{seed}-r{rocks}-v{victims}` on a named scenario's floor).
       properties:
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
-        rocks: { type: [integer, 'null'], minimum: 0, maximum: 500, default: 10 }
-        victims: { type: [integer, 'null'], minimum: 1, maximum: 500, default: 3 }
-        arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 50, description: Side of the square floor, m (default the study's 4 × 4 m). }
+        rocks: { type: [integer, 'null'], minimum: 0, maximum: 5000, default: 10 }
+        victims: { type: [integer, 'null'], minimum: 1, maximum: 5000, default: 3 }
+        arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 128, description: Side of the square floor, m (default the study's 4 × 4 m). }
+        rocks_per_m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Rocks per m² of the floor instead of `rocks` (not both), rounded to a whole rock; at most 5,000 rocks.' }
+        victims_per_100m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Victims per 100 m² of the floor instead of `victims` (not both), rounded, at least one.' }
     SweepBase:
       type: object
       additionalProperties: false
@@ -1897,7 +1904,7 @@ components:
         sensor_noise:
           anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
           description: 'Which sensor-noise sources act (default: all four; acting only with `noise` on).'
-        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 3600 }
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 21600 }
         frame_rate_hz: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 125 }
         radio:
           anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]

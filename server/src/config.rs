@@ -115,13 +115,18 @@ pub struct ServeConfig {
     /// Recording budget of one mission, in frame units (a recorded frame, or 100 cells of
     /// a `slam_ugv` occupancy-grid snapshot): `frame_rate_hz × time_limit_s` (with the
     /// grid's share) beyond it is refused with 422 naming `frame_rate_hz`. The default
-    /// holds the longest mission (3,600 s) at 10 Hz twice over.
+    /// holds the longest drone mission (6 h) at 10 Hz.
     #[arg(long, env = "SAR_MAX_FRAMES_PER_MISSION", default_value_t = budget::DEFAULT_MAX_FRAMES_PER_MISSION)]
     pub max_frames_per_mission: u64,
     /// Recording budget of one batch (all its missions together), in frame units; a batch
     /// beyond it is refused whole (422). The default holds 10,000 missions of 600 s at 10 Hz.
     #[arg(long, env = "SAR_MAX_FRAMES_PER_BATCH", default_value_t = budget::DEFAULT_MAX_FRAMES_PER_BATCH)]
     pub max_frames_per_batch: u64,
+    /// Memory bound of one mission, MB (world, maps and held recording: the formula of
+    /// docs/operations.md#memory); a mission beyond it is refused with 422 naming the
+    /// field that contributes most. A worker node stays below its base + workers × this.
+    #[arg(long, env = "SAR_MAX_MISSION_MEMORY_MB", default_value_t = budget::DEFAULT_MAX_MISSION_MEMORY_MB)]
+    pub max_mission_memory_mb: u64,
     /// Most heavy requests (replay frames, MCAP recordings, CSV exports) answered at once;
     /// beyond it they get 429 + Retry-After while light routes answer as usual.
     #[arg(long, env = "SAR_MAX_HEAVY_REQUESTS", default_value_t = 4)]
@@ -164,6 +169,7 @@ impl Default for ServeConfig {
             foxglove_port: None,
             max_frames_per_mission: budget::DEFAULT_MAX_FRAMES_PER_MISSION,
             max_frames_per_batch: budget::DEFAULT_MAX_FRAMES_PER_BATCH,
+            max_mission_memory_mb: budget::DEFAULT_MAX_MISSION_MEMORY_MB,
             max_heavy_requests: 4,
             max_recordings_bytes: DEFAULT_MAX_RECORDINGS_BYTES,
             max_recording_age_s: None,
@@ -327,6 +333,7 @@ impl ServeConfig {
         RecordingBudget {
             per_mission: self.max_frames_per_mission,
             per_batch: self.max_frames_per_batch,
+            memory_per_mission: self.max_mission_memory_mb.saturating_mul(1 << 20),
         }
     }
 

@@ -54,6 +54,77 @@ export function overlayLabel(grid) {
 }
 
 /** A canvas that shows one scenario and, optionally, the live state of a mission. */
+/**
+ * The whole grid after a recorded grid frame `g` over `prev` (the grid as of the previous
+ * grid frame, or null): a whole grid is itself; a large grid's patch (`patch: true`,
+ * `tiles` of changed cells, docs/recordings.md#grids) is written over a copy of `prev`
+ * (over an unknown grid when there is none, or it has another shape). Never mutates its
+ * arguments.
+ */
+export function applyGrid(prev, g) {
+  if (!g || !g.patch) return g;
+  const n = g.n;
+  const fits = prev && !prev.patch && prev.n === n && prev.cells.length === n * n;
+  const cells = fits ? prev.cells.slice() : new Array(n * n).fill(-1);
+  const hadSeen = fits && prev.explorer && prev.explorer.seen.length === n * n;
+  const seen = g.explorer ? (hadSeen ? prev.explorer.seen.slice() : new Array(n * n).fill(0)) : null;
+  for (const t of g.tiles || []) {
+    if (t.i0 + t.ni > n || t.j0 + t.nj > n || t.cells.length !== t.ni * t.nj) continue;
+    for (let a = 0; a < t.ni; a += 1) {
+      const row = (t.i0 + a) * n + t.j0;
+      for (let b = 0; b < t.nj; b += 1) {
+        cells[row + b] = t.cells[a * t.nj + b];
+        if (seen && t.seen && t.seen.length === t.cells.length) seen[row + b] = t.seen[a * t.nj + b];
+      }
+    }
+  }
+  const out = { n, bounds: g.bounds, cells };
+  if (g.explorer) out.explorer = { ...g.explorer, seen };
+  return out;
+}
+
+/**
+ * The whole grid at any grid frame of a replay whose large grids are recorded as patches:
+ * `at(k)` (k a frame index holding a grid) applies the grid frames in order from the last
+ * one asked for (or from the start when going back), so playing forward costs one patch
+ * per grid frame.
+ */
+export class GridHistory {
+  constructor(frames) {
+    this.frames = frames;
+    this.k = -1;
+    this.grid = null;
+  }
+
+  at(k) {
+    if (k < 0) return null;
+    if (!this.frames[k].grid.patch) {
+      this.k = k;
+      this.grid = this.frames[k].grid;
+      return this.grid;
+    }
+    if (k < this.k) {
+      this.k = -1;
+      this.grid = null;
+    }
+    // Start from the last whole grid at or before k when it is later than where we are.
+    let from = this.k + 1;
+    for (let i = k; i >= from; i -= 1) {
+      const g = this.frames[i].grid;
+      if (g && !g.patch) {
+        from = i;
+        break;
+      }
+    }
+    for (let i = from; i <= k; i += 1) {
+      const g = this.frames[i].grid;
+      if (g) this.grid = applyGrid(this.grid, g);
+    }
+    this.k = k;
+    return this.grid;
+  }
+}
+
 export class ArenaView {
   /**
    * @param {HTMLCanvasElement} canvas
@@ -221,7 +292,7 @@ export class ArenaView {
     if (appendPath) {
       for (const r of robotsOf(frame)) pushPoint(this.pathOf(r.name), r.pose.position);
     }
-    if (frame.grid) this.grid = frame.grid;
+    if (frame.grid) this.grid = applyGrid(this.grid, frame.grid);
     this.framesDrawn += 1;
     this.draw();
   }

@@ -558,6 +558,50 @@ fn scenario_file_runs_like_the_builtin() {
     );
 }
 
+/// `sar scenario generate` makes site-scale floors: a 64 × 64 m floor with 2,000 rocks,
+/// and clutter per m² (the count follows the floor's area); bad values name their flag.
+#[test]
+fn the_generator_makes_site_scale_floors_and_densities() {
+    let out = ok(&[
+        "scenario",
+        "generate",
+        "--seed",
+        "3",
+        "--arena-size",
+        "64",
+        "--rocks",
+        "2000",
+    ]);
+    let s = sim_core::scenario::from_json(&out).expect("a valid 64 m site");
+    assert_eq!(s.arena.size, [64.0, 64.0]);
+    assert_eq!(s.rocks().count(), 2000);
+    assert!(sim_core::scenario::unreachable_victims(&s).is_empty());
+    // 0.3 rocks per m² and 1.5 victims per 100 m² on 16 × 16 m: 77 rocks, 4 victims.
+    let d = sim_core::scenario::from_json(&ok(&[
+        "scenario",
+        "generate",
+        "--seed",
+        "3",
+        "--arena-size",
+        "16",
+        "--rocks-per-m2",
+        "0.3",
+        "--victims-per-100m2",
+        "1.5",
+    ]))
+    .unwrap();
+    assert_eq!((d.rocks().count(), d.victims.len()), (77, 4));
+    for (bad, flag) in [
+        (&["--arena-size", "500"][..], "--arena-size"),
+        (&["--rocks-per-m2", "-1"][..], "--rocks-per-m2"),
+        (&["--rocks", "6000"][..], "--rocks"),
+    ] {
+        let o = sar(&[&["scenario", "generate", "--seed", "1"][..], bad].concat());
+        assert!(!o.status.success(), "{bad:?}");
+        assert!(stderr(&o).contains(flag), "{bad:?}: {}", stderr(&o));
+    }
+}
+
 #[test]
 fn generated_scenario_validates_with_sim_core() {
     let out = ok(&[

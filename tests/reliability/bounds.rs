@@ -35,8 +35,9 @@ fn endless_search() -> Value {
     s
 }
 
-/// The largest mission the default budget (72,000 frame units) allows: 3,600 s at 19 Hz
-/// of `uav_ugv` (no grid), 68,401 frames, running to its time limit.
+/// A large mission the default budget allows: 3,600 s at 19 Hz of `uav_ugv` (no grid),
+/// 68,401 frames, running to its time limit (the largest under the 72,000 frame units
+/// the default was until issue #37).
 fn largest_mission() -> Value {
     json!({
         "scenario_spec": endless_search(),
@@ -121,14 +122,15 @@ async fn requests_beyond_the_recording_budget_are_refused_naming_the_field() {
         let (status, body) = server.post_json("/api/missions", &ok).await;
         assert_eq!(status, 202, "{body}");
     }
-    // A large arena's occupancy grid counts: 200 m × 200 m at the default 10 Hz.
+    // A large arena's occupancy grid counts: 200 m × 200 m at the default 10 Hz for 6 h
+    // (its key frames alone are 67 whole grids of 10,527 units).
     let mut big = endless_search();
     big["name"] = json!("big-arena");
     big["arena"]["size"] = json!([200.0, 200.0]);
     let (status, body) = server
         .post_json(
             "/api/missions",
-            &json!({"scenario_spec": big, "team": "slam_ugv"}),
+            &json!({"scenario_spec": big, "team": "slam_ugv", "time_limit_s": 21600}),
         )
         .await;
     assert_eq!(status, 422, "{body}");

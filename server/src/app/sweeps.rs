@@ -57,20 +57,17 @@ pub async fn resolve_points(
                         (name.clone(), None, Arc::new(content))
                     }
                     (floor, Some(g)) => {
-                        let mut params = g.params("generator").map_err(at_point)?;
                         // With a named scenario the generator fills that scenario's floor
                         // (and, unless told, with as many victims).
-                        if let Some(name) = floor {
-                            let base = scenarios::require(store, name, "scenario")
-                                .await
-                                .map_err(|e| e.map_domain(at_point))?;
-                            if g.arena_size_m.is_none() {
-                                params.arena = base.arena.clone();
-                            }
-                            if g.victims.is_none() {
-                                params.victims = base.victims.len().max(1);
-                            }
-                        }
+                        let base = match floor {
+                            Some(name) => Some(
+                                scenarios::require(store, name, "scenario")
+                                    .await
+                                    .map_err(|e| e.map_domain(at_point))?,
+                            ),
+                            None => None,
+                        };
+                        let params = g.params_on("generator", base.as_ref()).map_err(at_point)?;
                         let s = generated(&params, floor.as_deref());
                         if let Some((known, _)) = scenarios::lookup(store, &s.name).await?
                             && known != s

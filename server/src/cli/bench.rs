@@ -50,6 +50,20 @@ pub struct BenchArgs {
     /// Print the rows as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Instead of the study's rows, the site rows: a generated square floor of this side,
+    /// m, with `--rocks` rocks and 4 victims (seed 1), each of `uav_ugv`, `explorer_ugv`,
+    /// `slam_ugv` and `4uav_4ugv` whole to its end (docs/benchmarks.md#site-scale).
+    #[arg(long, value_name = "M")]
+    pub site: Option<f64>,
+    /// Rocks of the `--site` floor.
+    #[arg(long, value_name = "N", default_value_t = 2000, requires = "site")]
+    pub rocks: usize,
+    /// Time limit of the `--site` missions, s.
+    #[arg(long, value_name = "S", default_value_t = 21_600.0, requires = "site")]
+    pub time_limit: f64,
+    /// The `--site` teams (comma-separated names; default all four).
+    #[arg(long, value_name = "TEAMS", value_delimiter = ',', requires = "site")]
+    pub teams: Vec<Team>,
 }
 
 /// One row of the benchmark table.
@@ -89,6 +103,33 @@ pub struct BenchRow {
     pub ours_us_per_step: f64,
     /// `ours / rapier` (≤ 1 is the target); `None` if rapier took no measurable time.
     pub ours_over_rapier: Option<f64>,
+    /// Peak resident memory of the process over this case, MB (Linux: `VmHWM` after
+    /// resetting it with `/proc/self/clear_refs`); `None` where it cannot be read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_mb: Option<f64>,
+    /// Obstacles of the scenario (walls not counted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacles: Option<usize>,
+}
+
+/// Reset the process's peak resident memory (Linux `clear_refs` 5); false where it
+/// cannot be.
+pub fn reset_peak_memory() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// The process's peak resident memory since the last reset, MB (Linux `VmHWM`).
+pub fn peak_memory_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let kb: f64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kb / 1024.0)
 }
 
 /// A [`StepClock`] on [`Instant`]: each lap's time goes to the part that just ended.
@@ -138,6 +179,18 @@ pub fn bench_case(
     options: &MissionOptions,
     budget: Duration,
 ) -> Result<BenchRow, CliError> {
+    bench_case_with(scenario, options, budget, true)
+}
+
+/// [`bench_case`], the profiled pass only if `profile` (else the split reads 0). Frames
+/// are recorded and handed out a chunk at a time, as the workers do.
+pub fn bench_case_with(
+    scenario: &Scenario,
+    options: &MissionOptions,
+    budget: Duration,
+    profile: bool,
+) -> Result<BenchRow, CliError> {
+    let peak_reset = reset_peak_memory();
     let mut missions = 0u32;
     let mut steps = 0u64;
     let mut sim = 0.0f64;
@@ -146,7 +199,11 @@ pub fn bench_case(
     let start = Instant::now();
     while missions == 0 || (start.elapsed() < budget && missions < MAX_MISSIONS_PER_CASE) {
         let mut m = Mission::new(scenario, options).map_err(mission_error)?;
-        while m.step() {}
+        while m.step() {
+            if m.frames().len() >= CHUNK_FRAMES {
+                drop(m.take_frames());
+            }
+        }
         let r = m.result();
         steps += r.steps;
         sim += r.sim_time_s;
@@ -166,11 +223,17 @@ pub fn bench_case(
     let mut profiled_steps = 0u64;
     let mut profiled = 0u32;
     let start = Instant::now();
-    while profiled == 0 || (start.elapsed() < budget && profiled < MAX_MISSIONS_PER_CASE) {
+    while profile
+        && (profiled == 0 || (start.elapsed() < budget && profiled < MAX_MISSIONS_PER_CASE))
+    {
         let mut m = Mission::new(scenario, options).map_err(mission_error)?;
         // Set-up is not a step: start the laps at the first step.
         clock.last = Instant::now();
-        while m.step_profiled(&mut clock) {}
+        while m.step_profiled(&mut clock) {
+            if m.frames().len() >= CHUNK_FRAMES {
+                drop(m.take_frames());
+            }
+        }
         profiled_steps += m.result().steps;
         profiled += 1;
     }
@@ -194,14 +257,78 @@ pub fn bench_case(
         rapier_us_per_step: rapier,
         ours_us_per_step: ours,
         ours_over_rapier: (rapier > 0.0).then(|| ours / rapier),
+        peak_mb: peak_reset.then(peak_memory_mb).flatten(),
+        obstacles: Some(scenario.obstacles.len()),
     })
+}
+
+/// Frames held before they are handed out (the workers' chunk).
+const CHUNK_FRAMES: usize = crate::store::frames::CHUNK_FRAMES;
+
+/// The `--site` rows: a generated floor, each team whole once.
+fn site_rows(args: &BenchArgs, side: f64) -> Result<Vec<BenchRow>, CliError> {
+    let params = crate::domain::sweeps::GeneratorRequest {
+        seed: Some(1),
+        rocks: Some(args.rocks),
+        victims: Some(4),
+        arena_size_m: Some(side),
+        rocks_per_m2: None,
+        victims_per_100m2: None,
+    }
+    .params("")
+    .map_err(|e| CliError::input(format!("--site/--rocks: {e}")))?;
+    let mut scenario = sim_core::scenario::generate(&params);
+    scenario.name = format!("site-{side}m-{}r", scenario.rocks().count());
+    let teams = if args.teams.is_empty() {
+        vec![
+            Team::UAV_UGV,
+            Team::EXPLORER_UGV,
+            Team::SLAM_UGV,
+            Team {
+                uavs: 4,
+                ugvs: 4,
+                ugv_controller: sim_core::UgvController::DroneGuided,
+            },
+        ]
+    } else {
+        args.teams.clone()
+    };
+    let budget = Duration::from_secs_f64(args.seconds_per_case);
+    let mut rows = Vec::new();
+    for team in teams {
+        let options = MissionOptions {
+            team,
+            time_limit_s: args.time_limit,
+            ..MissionOptions::default()
+        };
+        let row = bench_case_with(&scenario, &options, budget, false)?;
+        if !args.json {
+            eprintln!(
+                "  {} {team}: {}x real time ({}x per CPU second), peak {} MB",
+                row.scenario,
+                num(Some(row.real_time_factor), 0),
+                num(row.cpu_real_time_factor, 0),
+                num(row.peak_mb, 0)
+            );
+        }
+        rows.push(row);
+    }
+    Ok(rows)
 }
 
 /// `sar bench`: every case on both built-in scenarios, as a table or JSON.
 pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     let budget = Duration::from_secs_f64(args.seconds_per_case);
     let mut rows = Vec::new();
-    for name in sim_core::scenario::builtin_names() {
+    let names: &[&str] = if args.site.is_some() {
+        &[]
+    } else {
+        sim_core::scenario::builtin_names()
+    };
+    if let Some(side) = args.site {
+        rows = site_rows(args, side)?;
+    }
+    for name in names {
         let scenario = super::scenarios::builtin(name)?;
         let cases = Team::ALL
             .iter()
@@ -232,7 +359,38 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
         s.push('\n');
         return Ok(s);
     }
+    if args.site.is_some() {
+        return Ok(format_site_table(&rows));
+    }
     Ok(format_table(&rows))
+}
+
+/// The `--site` table: per team, the outcome, simulated and wall time, real-time factors
+/// and the process's peak memory over the case.
+pub fn format_site_table(rows: &[BenchRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| scenario | obstacles | team | outcome | mission s | sim s | wall s | real-time factor | real-time factor (CPU) | peak MB |"
+    );
+    let _ = writeln!(s, "|---|--:|---|---|--:|--:|--:|--:|--:|--:|");
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:?} | {} | {:.0} | {:.2} | {:.0} | {} | {} |",
+            r.scenario,
+            r.obstacles.map_or_else(|| "—".into(), |n| n.to_string()),
+            r.team,
+            r.outcome,
+            num(r.mission_time_s, 1),
+            r.sim_time_s,
+            r.wall_time_s,
+            r.real_time_factor,
+            num(r.cpu_real_time_factor, 0),
+            num(r.peak_mb, 0)
+        );
+    }
+    s
 }
 
 /// The benchmark table (also pasted into the README).
@@ -321,6 +479,8 @@ mod tests {
             rapier_us_per_step: 4.0,
             ours_us_per_step: 2.0,
             ours_over_rapier: Some(0.5),
+            peak_mb: None,
+            obstacles: None,
         };
         let t = format_table(&[
             row(Team::UAV_UGV, Some(Detector::Supervisor)),

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Subcommand};
 use serde::Serialize;
 use sim_core::Scenario;
-use sim_core::scenario::{self, GeneratorParams, Obstacle};
+use sim_core::scenario::{self, Obstacle};
 
 use super::CliError;
 
@@ -88,12 +88,21 @@ pub struct GenerateArgs {
     /// Seed of the generator.
     #[arg(long)]
     pub seed: u64,
-    /// Number of rocks.
-    #[arg(long, default_value_t = GeneratorParams::default().rocks)]
-    pub rocks: usize,
-    /// Number of victims.
-    #[arg(long, default_value_t = GeneratorParams::default().victims)]
-    pub victims: usize,
+    /// Number of rocks (default 10).
+    #[arg(long, conflicts_with = "rocks_per_m2")]
+    pub rocks: Option<usize>,
+    /// Number of victims (default 3).
+    #[arg(long, conflicts_with = "victims_per_100m2")]
+    pub victims: Option<usize>,
+    /// Side of the square floor, m (default the study's 4 × 4 m floor).
+    #[arg(long)]
+    pub arena_size: Option<f64>,
+    /// Rocks per m² of floor instead of `--rocks` (rounded).
+    #[arg(long)]
+    pub rocks_per_m2: Option<f64>,
+    /// Victims per 100 m² of floor instead of `--victims` (rounded, at least one).
+    #[arg(long)]
+    pub victims_per_100m2: Option<f64>,
 }
 
 /// One line of `sar scenarios`.
@@ -169,16 +178,37 @@ pub fn list(args: &ListArgs) -> Result<String, CliError> {
     Ok(s)
 }
 
+/// A generator request's error naming its flag: `.arena_size_m` → `--arena-size`,
+/// `.rocks_per_m2` → `--rocks-per-m2`, ….
+fn flag_error(e: &crate::domain::error::DomainError) -> String {
+    match e {
+        crate::domain::error::DomainError::Invalid { field, message } => {
+            let name = field.trim_start_matches('.');
+            let flag = match name {
+                "arena_size_m" => "arena-size".to_owned(),
+                other => other.replace('_', "-"),
+            };
+            format!("--{flag}: {message}")
+        }
+        other => other.to_string(),
+    }
+}
+
 /// `sar scenario …`.
 pub fn execute(command: &ScenarioCommand) -> Result<String, CliError> {
     match command {
         ScenarioCommand::Generate(a) => {
-            let params = GeneratorParams {
-                seed: a.seed,
+            // The API's generator request, so that the ranges and their messages are one.
+            let params = crate::domain::sweeps::GeneratorRequest {
+                seed: Some(a.seed),
                 rocks: a.rocks,
                 victims: a.victims,
-                ..GeneratorParams::default()
-            };
+                arena_size_m: a.arena_size,
+                rocks_per_m2: a.rocks_per_m2,
+                victims_per_100m2: a.victims_per_100m2,
+            }
+            .params("")
+            .map_err(|e| CliError::input(flag_error(&e)))?;
             let s = scenario::generate(&params);
             // The generator promises validity; never print a scenario that is not.
             s.validate()
@@ -186,10 +216,10 @@ pub fn execute(command: &ScenarioCommand) -> Result<String, CliError> {
             // A crowded request yields fewer objects rather than an invalid scenario: say so
             // on stderr (stdout stays the scenario alone).
             let got = ScenarioInfo::of(&s);
-            if got.rocks < a.rocks || got.victims < a.victims {
+            if got.rocks < params.rocks || got.victims < params.victims {
                 eprintln!(
                     "warning: the floor is full: placed {} of {} rocks and {} of {} victims",
-                    got.rocks, a.rocks, got.victims, a.victims
+                    got.rocks, params.rocks, got.victims, params.victims
                 );
             }
             to_json(&s)

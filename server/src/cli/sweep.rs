@@ -77,10 +77,7 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
             .map_err(|e| CliError::input(format!("--db: {e:#}")))?;
         let planned = async {
             // `sar sweep` keeps no frames: no recording budget applies.
-            let unbounded = crate::domain::budget::RecordingBudget {
-                per_mission: u64::MAX,
-                per_batch: u64::MAX,
-            };
+            let unbounded = crate::domain::budget::RecordingBudget::UNBOUNDED;
             let plan = build_sweep(store.as_ref(), args.frame_rate, unbounded, req)
                 .await
                 .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;

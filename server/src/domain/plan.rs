@@ -326,8 +326,9 @@ pub fn until_of(
     }
 }
 
-/// The recording budget of one mission, checked for each (scenario, team) a request
-/// expands to (422 naming `frame_rate_hz` when one exceeds it; see [`budget`]). Batches
+/// The recording budget and the memory bound of one mission, checked for each (scenario,
+/// team) a request expands to (422 naming `frame_rate_hz`, or for memory the field that
+/// contributes most, when one exceeds it; see [`budget`]). Batches
 /// and sweeps then check their total with [`check_budget_total`].
 pub fn check_recording_budget(
     budget: RecordingBudget,
@@ -336,6 +337,7 @@ pub fn check_recording_budget(
 ) -> Result<(), DomainError> {
     for &(scenario, team) in missions {
         budget.check_mission(budget::mission_frame_units(scenario, team, common))?;
+        budget.check_memory(budget::mission_memory_bytes(scenario, team, common), team)?;
     }
     Ok(())
 }

@@ -295,6 +295,7 @@ pub fn stream_window(
         frame_rate_hz: None,
         in_window: 0,
         written: 0,
+        whole_grid: None,
     };
     let read = if blob.encoding == CHUNKED_ENCODING {
         sink.read_chunked(&mut de)
@@ -371,6 +372,10 @@ struct JsonSink<F> {
     in_window: usize,
     /// Items written into the current array (a comma before all but the first).
     written: usize,
+    /// With a window or a stride: the whole grid as of the latest grid frame read (a large
+    /// grid's frames carry only the tiles that changed since the previous grid frame,
+    /// which the window may leave out, so a kept frame's grid is written whole).
+    whole_grid: Option<sim_core::mission::GridFrame>,
 }
 
 impl<F: FnMut(Vec<u8>) -> bool> JsonSink<F> {
@@ -394,11 +399,24 @@ impl<F: FnMut(Vec<u8>) -> bool> JsonSink<F> {
 
     /// One stored frame: written if the window and the stride keep it.
     fn frame<E: serde::de::Error>(&mut self, f: &Frame) -> Result<(), E> {
+        let filtered = self.window != Window::default();
+        if filtered && let Some(g) = &f.grid {
+            let w = self
+                .whole_grid
+                .get_or_insert_with(|| sim_core::mission::GridFrame::unknown_like(g));
+            w.apply(g);
+        }
         if self.window.holds(f.t) {
             let keep = self.in_window.is_multiple_of(self.window.every.max(1));
             self.in_window += 1;
             if keep {
-                self.write(f)?;
+                if filtered && f.grid.as_ref().is_some_and(|g| g.patch) {
+                    let mut whole = f.clone();
+                    whole.grid.clone_from(&self.whole_grid);
+                    self.write(&whole)?;
+                } else {
+                    self.write(f)?;
+                }
             }
         }
         Ok(())

@@ -12,7 +12,7 @@
 import { el, fmtN, missionName, shortId, DETECTOR_LABEL } from '../util.js';
 import { Timeline } from '../timeline.js';
 import { get, post, liveUrl, scenarioOfMission } from '../api.js';
-import { ArenaView, overlayLabel } from '../arena.js';
+import { ArenaView, applyGrid, overlayLabel } from '../arena.js';
 import { RobotKey } from '../robots.js';
 import { teamLabel } from '../teams.js';
 import { EventLog, StatePanel, deriveEvents, describeEvent, legend, mcapLink, resultSummary } from './common.js';
@@ -210,7 +210,7 @@ export function mount(root, { arg: id }) {
         for (const f of list) {
           view.appendPaths(f);
           if (f.grid) {
-            view.grid = f.grid;
+            view.grid = applyGrid(view.grid, f.grid);
             showGridBar(f.grid);
           }
         }

@@ -14,7 +14,7 @@
 import { el, fmtS, missionName, shortId, DETECTOR_LABEL } from '../util.js';
 import { Timeline } from '../timeline.js';
 import { get, scenarioOfMission } from '../api.js';
-import { ArenaView, overlayLabel } from '../arena.js';
+import { ArenaView, GridHistory, overlayLabel } from '../arena.js';
 import { RobotKey, robotsOf } from '../robots.js';
 import { teamLabel } from '../teams.js';
 import { EventLog, StatePanel, deriveEvents, describeEvent, legend, mcapLink, resultSummary } from './common.js';
@@ -93,6 +93,7 @@ export function mount(root, { arg: id, params }) {
   // Per robot name, its position in each frame (null where the frame has no such robot).
   let robotPts = new Map();
   let gridAt = [];
+  let grids = new GridHistory([]);
   let shownIndex = -1;
   let timeLimit = 600;
   let playT = 0;
@@ -106,7 +107,7 @@ export function mount(root, { arg: id, params }) {
     const paths = new Map([...robotPts].map(([name, pts]) => [name, pts.slice(0, index + 1).filter(Boolean)]));
     view.setPaths(paths);
     state.trails = Object.fromEntries([...paths].map(([name, pts]) => [name, pts.length]));
-    view.grid = gridAt[index] >= 0 ? frames[gridAt[index]].grid : null;
+    view.grid = grids.at(gridAt[index]);
     // Reported positions (×) from the result, shown from the time each was reported.
     view.reports = reports.filter((r) => r.t <= f.t).map((r) => r.position);
     view.setFrame(f, false);
@@ -257,6 +258,7 @@ export function mount(root, { arg: id, params }) {
         if (f.grid) g = i;
         return g;
       });
+      grids = new GridHistory(frames);
       state.frames = frames.length;
       scrub.max = String(frames.length - 1);
       scrub.disabled = false;

@@ -2,6 +2,7 @@
 //! status, progress, and the view that is answered.
 
 use crate::domain::error::DomainError;
+use crate::domain::sweeps::{ARENA_SIDE_RANGE, MAX_DENSITY};
 use serde::{Deserialize, Serialize};
 use sim_core::mission::RadioOptions;
 use sim_core::{Detector, Spotting, Team, UgvPlanner, UgvStart, VisitOrder};
@@ -454,10 +455,18 @@ pub struct LayoutsRequest {
     pub victims: Option<[u32; 2]>,
     /// Seed of the draws (default 0).
     pub seed: Option<u64>,
+    /// A square floor of this side, m, from the scenario's north-west corner (its start
+    /// poses and pad kept; [`sim_core::scenario::on_square_floor`]).
+    pub arena_size_m: Option<f64>,
+    /// Rocks per m² of the floor instead of `rocks` (every layout the same count).
+    pub rocks_per_m2: Option<f64>,
+    /// Victims per 100 m² of the floor instead of `victims` (at least one).
+    pub victims_per_100m2: Option<f64>,
 }
 
 /// The layouts of a batch as stored: layout `i` of a scenario is a function of the
-/// scenario, these and `i` ([`sim_core::scenario::layout`]).
+/// scenario, these and `i` ([`sim_core::scenario::layout`]). The floor and density
+/// fields are absent when not used, so older stored specs read and write unchanged.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LayoutsSpec {
@@ -469,6 +478,15 @@ pub struct LayoutsSpec {
     pub victims: Option<[u32; 2]>,
     /// Seed of the draws.
     pub seed: u64,
+    /// The square floor's side, m; absent: each scenario's own floor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arena_size_m: Option<f64>,
+    /// Rocks per m² (then `rocks` is not used).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rocks_per_m2: Option<f64>,
+    /// Victims per 100 m² (then `victims` is not used).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub victims_per_100m2: Option<f64>,
 }
 
 /// Default rocks per layout.
@@ -476,16 +494,67 @@ pub const DEFAULT_LAYOUT_ROCKS: [u32; 2] = [4, 12];
 
 impl LayoutsRequest {
     /// Defaults filled in and the ranges checked against every scenario of the batch;
-    /// errors name `layouts.count`, `layouts.rocks`, `layouts.victims`.
+    /// errors name `layouts.count`, `layouts.rocks`, `layouts.victims`,
+    /// `layouts.arena_size_m`, `layouts.rocks_per_m2`, `layouts.victims_per_100m2`.
     pub fn spec(&self, scenarios: &[sim_core::Scenario]) -> Result<LayoutsSpec, DomainError> {
+        for (name, given, density) in [
+            ("rocks_per_m2", self.rocks.is_some(), self.rocks_per_m2),
+            (
+                "victims_per_100m2",
+                self.victims.is_some(),
+                self.victims_per_100m2,
+            ),
+        ] {
+            if let Some(d) = density {
+                let count = name.split('_').next().unwrap_or(name);
+                if given {
+                    return Err(DomainError::invalid(
+                        format!("layouts.{name}"),
+                        format!("give {count} or {name}, not both"),
+                    ));
+                }
+                if !(d.is_finite() && (0.0..=MAX_DENSITY).contains(&d)) {
+                    return Err(DomainError::invalid(
+                        format!("layouts.{name}"),
+                        format!("must be a number from 0 to {MAX_DENSITY}"),
+                    ));
+                }
+            }
+        }
+        if let Some(side) = self.arena_size_m {
+            let (lo, hi) = ARENA_SIDE_RANGE;
+            if !(side.is_finite() && (lo..=hi).contains(&side)) {
+                return Err(DomainError::invalid(
+                    "layouts.arena_size_m",
+                    format!("must be {lo} to {hi} m"),
+                ));
+            }
+        }
         let spec = LayoutsSpec {
             count: self.count,
             rocks: self.rocks.unwrap_or(DEFAULT_LAYOUT_ROCKS),
             victims: self.victims,
             seed: self.seed.unwrap_or(0),
+            arena_size_m: self.arena_size_m,
+            rocks_per_m2: self.rocks_per_m2,
+            victims_per_100m2: self.victims_per_100m2,
         };
         for s in scenarios {
-            spec.params(s).validate().map_err(layout_error)?;
+            let floor = spec.floor(s)?;
+            spec.params(&floor).validate().map_err(|e| match e {
+                // a density's count out of range names the density
+                sim_core::scenario::LayoutError::Invalid { field, message }
+                    if field == "layouts.rocks" && spec.rocks_per_m2.is_some() =>
+                {
+                    DomainError::invalid("layouts.rocks_per_m2", message)
+                }
+                sim_core::scenario::LayoutError::Invalid { field, message }
+                    if field == "layouts.victims" && spec.victims_per_100m2.is_some() =>
+                {
+                    DomainError::invalid("layouts.victims_per_100m2", message)
+                }
+                e => layout_error(e),
+            })?;
             // `{name}.L{8 hex}.{index}` must still be a scenario name (64 characters).
             let longest = s.name.len() + ".L00000000.".len() + (spec.count - 1).to_string().len();
             if longest > 64 {
@@ -503,13 +572,32 @@ impl LayoutsRequest {
 }
 
 impl LayoutsSpec {
-    /// sim-core's parameters for layouts of `base`.
-    pub fn params(&self, base: &sim_core::Scenario) -> sim_core::scenario::LayoutParams {
-        let n = base.victims.len().max(1) as u32;
+    /// The floor the layouts of `base` are drawn on: `base` itself, or with
+    /// `arena_size_m` `base` on that square floor.
+    pub fn floor(&self, base: &sim_core::Scenario) -> Result<sim_core::Scenario, DomainError> {
+        match self.arena_size_m {
+            None => Ok(base.clone()),
+            Some(side) => sim_core::scenario::on_square_floor(base, side).map_err(layout_error),
+        }
+    }
+
+    /// sim-core's parameters for layouts on `floor` (densities counted on its area).
+    pub fn params(&self, floor: &sim_core::Scenario) -> sim_core::scenario::LayoutParams {
+        let n = floor.victims.len().max(1) as u32;
+        let area = floor.arena.size[0] * floor.arena.size[1];
+        let count = |d: f64, per: f64, least: usize| {
+            let c = sim_core::scenario::count_for_density(d, area, per).max(least);
+            let c = u32::try_from(c).unwrap_or(u32::MAX);
+            [c, c]
+        };
         sim_core::scenario::LayoutParams {
             count: self.count,
-            rocks: self.rocks,
-            victims: self.victims.unwrap_or([n, n]),
+            rocks: self.rocks_per_m2.map_or(self.rocks, |d| count(d, 1.0, 0)),
+            victims: self
+                .victims_per_100m2
+                .map(|d| count(d, 100.0, 1))
+                .or(self.victims)
+                .unwrap_or([n, n]),
             seed: self.seed,
         }
     }
@@ -520,7 +608,8 @@ impl LayoutsSpec {
         base: &sim_core::Scenario,
         index: u32,
     ) -> Result<sim_core::Scenario, DomainError> {
-        sim_core::scenario::layout(base, &self.params(base), index).map_err(layout_error)
+        let floor = self.floor(base)?;
+        sim_core::scenario::layout(&floor, &self.params(&floor), index).map_err(layout_error)
     }
 }
 

@@ -142,9 +142,14 @@ pub fn check_budget(
     for p in points {
         for &team in &spec.teams {
             let units = p.units_of(team);
-            budget
-                .check_mission(units)
-                .map_err(|e| point_error(e, &spec.axes, &spec.point_values(p.index as usize)))?;
+            let at = |e| point_error(e, &spec.axes, &spec.point_values(p.index as usize));
+            budget.check_mission(units).map_err(at)?;
+            for floor in std::iter::once(&*p.content).chain(&p.layouts) {
+                let t = p.team_at(team);
+                budget
+                    .check_memory(budget::mission_memory_bytes(floor, t, &p.common), t)
+                    .map_err(at)?;
+            }
             per_seed = per_seed.saturating_add(units.saturating_mul(p.layouts.len().max(1) as u64));
         }
     }

@@ -16,12 +16,17 @@ use crate::domain::model::{MISSION_OPTIONS, explicit};
 const OTHER_AXES: &[&str] = &[
     "generator.arena_size_m",
     "generator.rocks",
+    "generator.rocks_per_m2",
     "generator.seed",
     "generator.victims",
+    "generator.victims_per_100m2",
+    "layouts.arena_size_m",
     "layouts.count",
     "layouts.rocks",
+    "layouts.rocks_per_m2",
     "layouts.seed",
     "layouts.victims",
+    "layouts.victims_per_100m2",
     "scenario",
     "ugv_controller",
     "uavs",
@@ -112,41 +117,84 @@ pub struct GeneratorRequest {
     pub victims: Option<usize>,
     /// Side of the square floor, m (default 4, the study's).
     pub arena_size_m: Option<f64>,
+    /// Rocks per m² of floor instead of a count (the study's floors hold about 0.3–0.75),
+    /// so that clutter stays constant as the floor grows; rounded to a whole rock.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rocks_per_m2: Option<f64>,
+    /// Victims per 100 m² of floor instead of a count; rounded, at least one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub victims_per_100m2: Option<f64>,
 }
 
-/// Most rocks or victims a generated scenario may ask for.
-pub const MAX_GENERATED: usize = 500;
+/// Most rocks or victims a generated scenario may ask for (a 64 × 64 m site at the
+/// study's clutter holds about 1,200 rocks; the cost table of docs/benchmarks.md goes to
+/// 5,000).
+pub const MAX_GENERATED: usize = 5000;
 /// The generator's floor sides, m.
-pub const ARENA_SIDE_RANGE: (f64, f64) = (2.0, 50.0);
+pub const ARENA_SIDE_RANGE: (f64, f64) = (2.0, 128.0);
+/// Most rocks per m² or victims per 100 m² a density may ask for (a scale-3 rock keeps
+/// 0.75 m from the next, so a floor holds under two per m²).
+pub const MAX_DENSITY: f64 = 100.0;
+
+/// A count given as a count or as a density per `per_m2` m² of a floor of `area_m2`:
+/// both given is an error naming the density; the result at most [`MAX_GENERATED`].
+/// `None`: neither was given.
+pub fn count_or_density(
+    field: &str,
+    (count_name, count): (&str, Option<usize>),
+    (density_name, density): (&str, Option<f64>),
+    area_m2: f64,
+    per_m2: f64,
+) -> Result<Option<usize>, DomainError> {
+    let n = match (count, density) {
+        (None, None) => return Ok(None),
+        (Some(_), Some(_)) => {
+            return Err(DomainError::invalid(
+                format!("{field}.{density_name}"),
+                format!("give {count_name} or {density_name}, not both"),
+            ));
+        }
+        (Some(n), None) => (n, count_name),
+        (None, Some(d)) => {
+            if !(d.is_finite() && (0.0..=MAX_DENSITY).contains(&d)) {
+                return Err(DomainError::invalid(
+                    format!("{field}.{density_name}"),
+                    format!("must be a number from 0 to {MAX_DENSITY}"),
+                ));
+            }
+            (
+                sim_core::scenario::count_for_density(d, area_m2, per_m2),
+                density_name,
+            )
+        }
+    };
+    if n.0 > MAX_GENERATED {
+        return Err(DomainError::invalid(
+            format!("{field}.{}", n.1),
+            format!("asks for {} objects: must be 0 to {MAX_GENERATED}", n.0),
+        ));
+    }
+    Ok(Some(n.0))
+}
 
 impl GeneratorRequest {
-    /// The generator's parameters, checked (errors name `{field}.rocks`, …).
+    /// The generator's parameters, checked (errors name `{field}.rocks`, …), on the
+    /// study's 4 × 4 m floor unless `arena_size_m` says otherwise.
     pub fn params(&self, field: &str) -> Result<GeneratorParams, DomainError> {
+        self.params_on(field, None)
+    }
+
+    /// The same on a named scenario's `floor`: its arena unless `arena_size_m` is given
+    /// (densities count on the floor used), its victim count the default.
+    pub fn params_on(
+        &self,
+        field: &str,
+        floor: Option<&sim_core::scenario::Scenario>,
+    ) -> Result<GeneratorParams, DomainError> {
         let mut p = GeneratorParams {
             seed: self.seed.unwrap_or(0),
             ..GeneratorParams::default()
         };
-        for (name, value) in [("rocks", self.rocks), ("victims", self.victims)] {
-            if let Some(n) = value {
-                if n > MAX_GENERATED {
-                    return Err(DomainError::invalid(
-                        format!("{field}.{name}"),
-                        format!("must be 0 to {MAX_GENERATED}"),
-                    ));
-                }
-                if name == "rocks" {
-                    p.rocks = n;
-                } else {
-                    p.victims = n;
-                }
-            }
-        }
-        if p.victims == 0 {
-            return Err(DomainError::invalid(
-                format!("{field}.victims"),
-                "a scenario needs at least one victim",
-            ));
-        }
         if let Some(side) = self.arena_size_m {
             let (lo, hi) = ARENA_SIDE_RANGE;
             if !(side.is_finite() && (lo..=hi).contains(&side)) {
@@ -157,6 +205,36 @@ impl GeneratorRequest {
             }
             p.arena.size = [side, side];
             p.arena.center = [side / 2.0, side / 2.0];
+        } else if let Some(base) = floor {
+            p.arena = base.arena.clone();
+        }
+        if let Some(base) = floor {
+            p.victims = base.victims.len().max(1);
+        }
+        let area = p.arena.size[0] * p.arena.size[1];
+        if let Some(n) = count_or_density(
+            field,
+            ("rocks", self.rocks),
+            ("rocks_per_m2", self.rocks_per_m2),
+            area,
+            1.0,
+        )? {
+            p.rocks = n;
+        }
+        if let Some(n) = count_or_density(
+            field,
+            ("victims", self.victims),
+            ("victims_per_100m2", self.victims_per_100m2),
+            area,
+            100.0,
+        )? {
+            p.victims = n.max(usize::from(self.victims.is_none()));
+        }
+        if p.victims == 0 {
+            return Err(DomainError::invalid(
+                format!("{field}.victims"),
+                "a scenario needs at least one victim",
+            ));
         }
         Ok(p)
     }

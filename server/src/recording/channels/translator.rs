@@ -111,6 +111,9 @@ pub struct Translator {
     /// grid: a file writes them when they changed, at most every [`GRID_PERIOD_S`]).
     layers: Option<ExplorerLayers>,
     layers_t: Option<f64>,
+    /// The whole grid as of the latest grid frame (a large grid's frames carry only the
+    /// tiles that changed: [`GridFrame::apply`]).
+    whole_grid: Option<GridFrame>,
     tf_batch: Option<TfBatch>,
     state_bucket: Option<i64>,
     /// The frame names of robots 1, 2, … (`uav1`, …; `ugv1`, …), made once each.
@@ -185,6 +188,7 @@ impl Translator {
             base64: String::new(),
             grid_bytes: Vec::new(),
             grid_cells: Vec::new(),
+            whole_grid: None,
             grid_t: None,
             layers: None,
             layers_t: None,
@@ -356,7 +360,15 @@ impl Translator {
         // /slam/grid: live, every grid; a file, a grid that changed, at most every
         // GRID_PERIOD_S (a robot stuck at a rock maps nothing new, and after a seek the
         // latest grid is still the map).
-        if let Some(g) = &f.grid
+        let whole = f.grid.as_ref().map(|g| {
+            let mut w = self
+                .whole_grid
+                .take()
+                .unwrap_or_else(|| GridFrame::unknown_like(g));
+            w.apply(g);
+            w
+        });
+        if let Some(g) = &whole
             && (self.mode == Mode::Live
                 || (g.cells != self.grid_cells
                     && self.grid_t.is_none_or(|t| f.t - t >= GRID_PERIOD_S - 1e-9)))
@@ -366,7 +378,7 @@ impl Translator {
             self.grid(g, ns, out);
         }
         // /explorer/seen, /explorer/frontiers, /explorer/estimates: as the grid.
-        if let Some(g) = &f.grid
+        if let Some(g) = &whole
             && let Some(layers) = &g.explorer
             && (self.mode == Mode::Live
                 || (self.layers.as_ref() != Some(layers)
@@ -377,6 +389,9 @@ impl Translator {
             self.write_layers(g, layers, ns, out);
             self.layers = Some(layers.clone());
             self.layers_t = Some(f.t);
+        }
+        if whole.is_some() {
+            self.whole_grid = whole;
         }
 
         // /scene
