@@ -76,6 +76,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: listMissions
       summary: List missions, newest first, with cursor pagination
@@ -191,6 +192,7 @@ paths:
         - { $ref: '#/components/parameters/id' }
       responses:
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
         '200':
           description: Cancelled.
           content:
@@ -374,6 +376,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: listBatches
       summary: Batches, newest first
@@ -427,6 +430,7 @@ paths:
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/batches/{id}/layouts/{index}:
     get:
       operationId: getBatchLayout
@@ -470,6 +474,7 @@ paths:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/batches/{id}/retry:
     post:
       operationId: retryBatch
@@ -494,6 +499,7 @@ paths:
         '409': { $ref: '#/components/responses/Conflict' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/batches/{id}/extend:
     post:
       operationId: extendBatch
@@ -526,6 +532,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps:
     post:
       operationId: createSweep
@@ -587,6 +594,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
     get:
       operationId: listSweeps
       summary: Sweeps, newest first
@@ -661,6 +669,7 @@ paths:
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps/{id}/points.csv:
     get:
       operationId: exportSweep
@@ -671,9 +680,14 @@ paths:
         '200':
           description: |
             Header `point,scenario`, then one column per axis (named by the axis, in grid
-            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,pairs,pair_layouts,drone_first,ground_first,ties,drone_win_rate,win_rate_ci95_low,win_rate_ci95_high,paired_difference_s,paired_difference_ci95_low,paired_difference_ci95_high,paired_ratio,paired_ratio_ci95_low,paired_ratio_ci95_high,warnings,verdict`
-            (the point's `paired` section, its warning codes separated by `;` and its verdict);
-            empty cells for values that cannot be computed.
+            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,ratio_of,pairs,pair_layouts,drone_first,ground_first,ties,drone_win_rate,win_rate_ci95_low,win_rate_ci95_high,paired_difference_s,paired_difference_ci95_low,paired_difference_ci95_high,paired_ratio,paired_ratio_ci95_low,paired_ratio_ci95_high,warnings,verdict`
+            `team` is the composition the row's team is at the point (its own name:
+            `explorer_ugv`, `explorer_2ugv`, …). A team's comparison cells (ratio, A12,
+            paired section, warning codes separated by `;`, verdict) are its comparison with
+            the reference, the reference's row those of the first comparison; `ratio_of`
+            names the two teams they compare, `first/second` (ratios divide `first`'s times:
+            the drone team's when the two are of different kinds; the column names keep
+            their old `uav_slam` words). Empty cells for values that cannot be computed.
           content:
             text/csv:
               schema: { type: string }
@@ -719,6 +733,7 @@ paths:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '404': { $ref: '#/components/responses/NotFound' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps/{id}/retry:
     post:
       operationId: retrySweep
@@ -743,6 +758,7 @@ paths:
         '409': { $ref: '#/components/responses/Conflict' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/sweeps/{id}/extend:
     post:
       operationId: extendSweep
@@ -775,6 +791,7 @@ paths:
         '422': { $ref: '#/components/responses/Invalid' }
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/comparisons:
     get:
       operationId: getComparisons
@@ -855,6 +872,65 @@ paths:
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/Invalid' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
+  /api/scenarios/import:
+    post:
+      operationId: importScenario
+      summary: Import a site (a ROS map, a Webots world, a MovingAI map) and store it as a scenario
+      description: |
+        The site's files as parts with a file name: one `.wbt` or `.map`, or a ROS
+        `map_server` YAML together with the image it names (PGM P5/P2, 8 or 16 bit, or
+        PNG; found among the parts by its name, which must be relative and inside the
+        upload: the server's file system is never read). Text parts are options. Walls
+        become boxes named `wall`, unknown space boxes named `unknown`; the stored scenario
+        is used by name in missions, batches (with `layouts`), sweeps and comparisons.
+        Refused (422, nothing stored): a file that is not a site, a truncated image,
+        dimensions over 4,000,000 cells (refused before allocating), maxval 0 or above
+        65535, a missing image or one named outside the upload, thresholds outside [0, 1]
+        or crossed, a resolution that is not a finite positive number, a rotated map, a
+        world with no floor, a Y-up (R2021 and older) world, unbalanced braces, a `USE` of
+        an unknown `DEF`, a map with no free cell or none with room for the start, victims
+        inside obstacles, a file without victims and no `victims`. The error's `field` is
+        the key, node field or option (`resolution`, `RectangleArena`, `victims`), or
+        `file`; its message names the file and line. See docs/sites.md.
+      requestBody:
+        required: true
+        content:
+          multipart/form-data:
+            schema:
+              type: object
+              properties:
+                file:
+                  type: array
+                  items: { type: string, format: binary }
+                  description: The site's files (parts with a file name).
+                victims: { type: integer, minimum: 1, maximum: 100, description: 'Place this many victims by seed on reachable floor instead of the file''s (needed when it has none).' }
+                seed: { type: integer, minimum: 0, maximum: 18446744073709551615, default: 0, description: Seed of the placement. }
+                name: { type: string, description: 'The scenario''s name (default: the main file''s stem; characters outside [A-Za-z0-9._-] become -).' }
+                wall_height: { type: number, exclusiveMinimum: 0, maximum: 50, default: 0.6, description: Height of walls made from occupied cells, m. }
+                cell_m: { type: number, exclusiveMinimum: 0, maximum: 100, default: 0.25, description: Cell side of a MovingAI map, m. }
+                start: { type: string, description: 'Start point of both robots, `x,y` in m (default: the file''s, or the free point nearest the map''s origin with 0.45 m clearance).' }
+      responses:
+        '201':
+          description: Imported and stored.
+          headers:
+            Location:
+              description: URL of the scenario.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ImportedSite' }
+          links:
+            GetScenario:
+              operationId: getScenario
+              parameters: { name: '$response.body#/name' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/scenarios/{name}:
     get:
       operationId: getScenario
@@ -873,16 +949,45 @@ paths:
             application/json:
               schema: { $ref: '#/components/schemas/Scenario' }
         '404': { $ref: '#/components/responses/NotFound' }
+  /api/generator:
+    post:
+      operationId: generateScenario
+      summary: A floor made by the generator, as a scenario (nothing stored)
+      description: |
+        The scenario a sweep's `generator` with these parameters runs on: the same content
+        and name (`generated-s{seed}-r{rocks}-v{victims}-a{side}`), for a form that
+        launches a mission on it inline (`scenario_spec`). Nothing is stored.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/GeneratorRequest' }
+      responses:
+        '200':
+          description: The generated scenario.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Scenario' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
   /healthz:
     get:
       operationId: healthz
       summary: Liveness and database check
       responses:
         '200':
-          description: The text `ok`.
+          description: |
+            The text `ok`; or, while database writes fail for a full disk or an I/O error,
+            one sentence starting `degraded: ` that says since when and why (the service
+            answers reads meanwhile and resumes writing by itself once space is freed, so
+            it is still 200: restarting frees no space).
           content:
             text/plain:
-              schema: { type: string, const: ok }
+              schema: { type: string, pattern: '^(ok|degraded: .+)$' }
         '503': { $ref: '#/components/responses/Unavailable' }
   /metrics:
     get:
@@ -935,6 +1040,7 @@ paths:
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
         '200':
           description: 'The whole file (`Accept-Ranges: bytes`).'
           content:
@@ -966,6 +1072,7 @@ components:
     scenario:
       name: scenario
       in: query
+      description: A scenario's name; on the comparisons it also selects the groups of that scenario's layouts (runs on `{scenario}.L…` layouts, grouped under the scenario).
       schema: { type: string }
     team:
       name: team
@@ -1063,7 +1170,20 @@ components:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
     Unavailable:
-      description: Shutting down, or the database is unavailable or locked beyond the busy timeout (then with `Retry-After`).
+      description: Shutting down, or the database is unavailable, locked beyond the busy timeout, or could not write its files (an I/O error; nothing was stored); with `Retry-After`.
+      content:
+        application/json:
+          schema: { $ref: '#/components/schemas/Error' }
+    InsufficientStorage:
+      description: |
+        The disk holding the database (or, for `recording.mcap`, the recordings' folder)
+        is full (code `insufficient_storage`): nothing of the request was stored, and
+        missions accepted before are kept and run once space is freed. Retry after
+        `Retry-After` seconds; `/healthz` says `degraded: …` meanwhile.
+      headers:
+        Retry-After:
+          description: Seconds to wait before trying again.
+          schema: { type: integer, minimum: 1 }
       content:
         application/json:
           schema: { $ref: '#/components/schemas/Error' }
@@ -1532,7 +1652,7 @@ components:
           description: 'Victims per layout, [low, high] inclusive, at least 1 (default: the scenario''s count).'
           minItems: 2
           maxItems: 2
-          items: { type: integer, minimum: 1, maximum: 5000 }
+          items: { type: integer, minimum: 1, maximum: 1000 }
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, description: 'Seed of the draws (default 0).' }
         arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 128, description: 'A square floor of this side, m, kept at the scenario''s north-west corner (its start poses and take-off pad; boxes off the floor dropped; waypoints generated from the new arena).' }
         rocks_per_m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Rocks per m² of the floor instead of `rocks` (not both): every layout the same rounded count.' }
@@ -1868,11 +1988,11 @@ components:
     GeneratorRequest:
       type: object
       additionalProperties: false
-      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}` (or `{scenario}-gen-s{seed}-r{rocks}-v{victims}` on a named scenario's floor).
+      description: A scenario made by sim-core's generator (seeded rocks and victims that overlap nothing), sent inline with the missions and named `generated-s{seed}-r{rocks}-v{victims}-a{side}` (or `{scenario}-gen-s{seed}-r{rocks}-v{victims}` filling a named scenario's floor; given `arena_size_m` as well, the floor is the generator's own of that side and is named `generated-…-a{side}` like one without a scenario, so one content has one name).
       properties:
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, default: 0 }
         rocks: { type: [integer, 'null'], minimum: 0, maximum: 5000, default: 10 }
-        victims: { type: [integer, 'null'], minimum: 1, maximum: 5000, default: 3 }
+        victims: { type: [integer, 'null'], minimum: 1, maximum: 1000, default: 3 }
         arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 128, description: Side of the square floor, m (default the study's 4 × 4 m). }
         rocks_per_m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Rocks per m² of the floor instead of `rocks` (not both), rounded to a whole rock; at most 5,000 rocks.' }
         victims_per_100m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Victims per 100 m² of the floor instead of `victims` (not both), rounded, at least one.' }
@@ -1954,7 +2074,11 @@ components:
           type: [array, 'null']
           minItems: 1
           uniqueItems: true
+          description: Any compositions of either kind (e.g. `uav_ugv`, `explorer_ugv`, `explorer_2ugv`); no two may be one composition at a point (422 naming `teams[i]`).
           items: { $ref: '#/components/schemas/Team' }
+        reference:
+          description: The team every other team is compared with (one of `teams`, else 422 naming `reference`); default the first drone team, else the first team.
+          oneOf: [{ $ref: '#/components/schemas/Team' }, { type: 'null' }]
         seeds:
           type: [array, 'null']
           minItems: 1
@@ -1985,6 +2109,7 @@ components:
           description: In grid order (by name); the last varies fastest.
           items: { $ref: '#/components/schemas/SweepAxis' }
         teams: { type: array, items: { $ref: '#/components/schemas/Team' } }
+        reference: { $ref: '#/components/schemas/Team' }
         seeds: { type: array, items: { type: integer, minimum: 0 } }
         until_ci_half_width: { type: number, exclusiveMinimum: 0 }
         max_count: { type: integer, minimum: 1 }
@@ -2024,8 +2149,9 @@ components:
     PointTeam:
       type: object
       additionalProperties: false
-      required: [n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95]
+      required: [team, n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95]
       properties:
+        team: { $ref: '#/components/schemas/Team', description: 'The composition this team of the request is at the point (the `uavs`, `ugvs` and `ugv_controller` axes set it).' }
         n: { type: integer, minimum: 0 }
         succeeded: { type: integer, minimum: 0 }
         success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
@@ -2041,7 +2167,7 @@ components:
     SweepPoint:
       type: object
       additionalProperties: false
-      required: [index, values, scenario, counts, teams, uav_slam_rmst, uav_sooner_a12, uav_slam_ratio, paired, warnings, verdict]
+      required: [index, values, scenario, counts, teams, comparisons, uav_slam_rmst, uav_sooner_a12, uav_slam_ratio, paired, warnings, verdict]
       properties:
         index: { type: integer, minimum: 0 }
         values: { type: object, description: Axis name → value. }
@@ -2049,27 +2175,80 @@ components:
         counts: { $ref: '#/components/schemas/StatusCounts' }
         teams:
           type: object
-          additionalProperties: false
-          required: [uav_ugv, slam_ugv]
-          properties:
-            uav_ugv: { $ref: '#/components/schemas/PointTeam' }
-            slam_ugv: { $ref: '#/components/schemas/PointTeam' }
+          description: Each team of the request by its name in the request (`request.teams`); its `team` says what it is at this point.
+          additionalProperties: { $ref: '#/components/schemas/PointTeam' }
+        comparisons:
+          type: array
+          description: Every team of the request but the reference, in the request's order, against the reference.
+          items: { $ref: '#/components/schemas/TeamVsReference' }
         uav_slam_rmst:
+          deprecated: true
+          description: 'Deprecated: `comparisons[0].rmst`.'
           oneOf: [{ $ref: '#/components/schemas/RmstComparison' }, { type: 'null' }]
         uav_sooner_a12:
+          deprecated: true
+          description: 'Deprecated: `comparisons[0].first_sooner_a12`.'
           oneOf: [{ $ref: '#/components/schemas/EffectSize' }, { type: 'null' }]
         uav_slam_ratio:
+          deprecated: true
+          description: 'Deprecated: `comparisons[0].mission_time_ratio`.'
+          oneOf: [{ $ref: '#/components/schemas/Ratio' }, { type: 'null' }]
+        paired:
+          description: The first comparison's.
+          oneOf: [{ $ref: '#/components/schemas/Paired' }, { type: 'null' }]
+        warnings:
+          type: array
+          description: The first comparison's.
+          items: { $ref: '#/components/schemas/Warning' }
+        verdict: { type: [string, 'null'], description: The first comparison's sentence (see ComparisonGroup). }
+    TeamVsReference:
+      type: object
+      additionalProperties: false
+      description: |
+        One team of a sweep against its reference. `first` and `second` are the two (`team`
+        and `reference` in some order): the drone team first when they are of different
+        kinds, else `team` first; every ratio divides `first`'s times by `second`'s.
+      required: [team, reference, first, second, rmst, first_sooner_a12, mission_time_ratio, paired, warnings, verdict]
+      properties:
+        team: { $ref: '#/components/schemas/Team' }
+        reference: { $ref: '#/components/schemas/Team' }
+        first: { $ref: '#/components/schemas/Team' }
+        second: { $ref: '#/components/schemas/Team' }
+        rmst:
+          description: '`first` − / ÷ `second`, failures counted.'
+          oneOf: [{ $ref: '#/components/schemas/RmstComparison' }, { type: 'null' }]
+        first_sooner_a12:
+          description: Probability that a run of `first` rescues everyone sooner than a run of `second`.
+          oneOf: [{ $ref: '#/components/schemas/EffectSize' }, { type: 'null' }]
+        mission_time_ratio:
+          description: Mean mission times of `first` ÷ `second`, successful runs only.
           oneOf: [{ $ref: '#/components/schemas/Ratio' }, { type: 'null' }]
         paired:
           oneOf: [{ $ref: '#/components/schemas/Paired' }, { type: 'null' }]
         warnings:
           type: array
           items: { $ref: '#/components/schemas/Warning' }
-        verdict: { type: [string, 'null'], description: One sentence built from this point's numbers (see ComparisonGroup). }
+        verdict: { type: [string, 'null'] }
+    PooledPoints:
+      type: object
+      additionalProperties: false
+      description: The points of a sweep that agree on every axis but a layout seed (`generator.seed`, `layouts.seed`), their runs compared as one experiment over as many layouts (paired; intervals by the bootstrap over layouts).
+      required: [over, values, points, scenario, teams, comparisons]
+      properties:
+        over: { type: string, description: The layout-seed axis pooled over. }
+        values: { type: object, description: The other axes' values. }
+        points: { type: array, items: { type: integer, minimum: 0 } }
+        scenario: { type: string, description: 'What the layouts are of: the points'' scenario, a generated one''s seed written `*`.' }
+        teams:
+          type: object
+          additionalProperties: { $ref: '#/components/schemas/PointTeam' }
+        comparisons:
+          type: array
+          items: { $ref: '#/components/schemas/TeamVsReference' }
     Sweep:
       type: object
       additionalProperties: false
-      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, precision]
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, pooled, precision]
       properties:
         id: { type: string, format: uuid }
         created_at: { $ref: '#/components/schemas/Timestamp' }
@@ -2083,6 +2262,10 @@ components:
         points:
           type: array
           items: { $ref: '#/components/schemas/SweepPoint' }
+        pooled:
+          type: array
+          description: With a layout-seed axis, the points pooled over it (one entry per combination of the other axes); empty without one.
+          items: { $ref: '#/components/schemas/PooledPoints' }
         precision:
           type: array
           items: { $ref: '#/components/schemas/Precision' }
@@ -2111,8 +2294,9 @@ components:
         whatever its outcome); `mean_s`,
         `median_s`, `std_s` and `ci95` are over the successful runs only (only they have a
         mission time); 95 % Student-t CI of the mean.
-      required: [n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95, rmst_s, rmst_ci95, victims_curve, runs_curve]
+      required: [team, n, succeeded, success_rate, mean_s, median_s, std_s, ci95, mean_search_s, mean_rescue_s, mean_controller_done_s, controller_done_ci95, rmst_s, rmst_ci95, victims_curve, runs_curve]
       properties:
+        team: { $ref: '#/components/schemas/Team', description: "The team's own name (the study's team of its kind when the group has no run of that side)." }
         n: { type: integer, minimum: 0 }
         succeeded: { type: integer, minimum: 0 }
         success_rate: { type: [number, 'null'], minimum: 0, maximum: 1 }
@@ -2186,9 +2370,10 @@ components:
       additionalProperties: false
       description: |
         Every option that changes what a team does. Both teams read the shared fields; only
-        the drone team reads `uav_ugv`'s, only the SLAM team `slam_ugv`'s (null when the
-        group has no run of that team).
-      required: [name, noise, field_noise, sensor_noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, uav_ugv, slam_ugv]
+        the drone team reads `drone`'s, only the ground team `ground`'s (null when the
+        group has no run of that team). `uav_ugv` and `slam_ugv` are deprecated copies of
+        `drone` and `ground`.
+      required: [name, noise, field_noise, sensor_noise, time_limit_s, ugv_planner, visit_order, avoid_timeout_s, drone, ground, uav_ugv, slam_ugv]
       properties:
         name: { type: string, description: '`reference`, or the improvements on, joined by `+`.' }
         noise: { type: boolean }
@@ -2202,7 +2387,34 @@ components:
         ugv_planner: { $ref: '#/components/schemas/UgvPlanner' }
         visit_order: { $ref: '#/components/schemas/VisitOrder' }
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
+        drone:
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [team, detector, ugv_start, radio]
+              properties:
+                team: { $ref: '#/components/schemas/Team' }
+                detector: { $ref: '#/components/schemas/Detector' }
+                ugv_start: { $ref: '#/components/schemas/UgvStart' }
+                radio: { $ref: '#/components/schemas/RadioOptions' }
+            - { type: 'null' }
+        ground:
+          oneOf:
+            - type: object
+              additionalProperties: false
+              required: [team, share_sightings, spotting, approach_limit_m]
+              properties:
+                team: { $ref: '#/components/schemas/Team' }
+                explorer:
+                  $ref: '#/components/schemas/ExplorerOptions'
+                  description: An explorer team's own options (absent for SLAM teams); explorers with different ones are not pooled.
+                share_sightings: { type: boolean }
+                spotting: { $ref: '#/components/schemas/Spotting' }
+                approach_limit_m: { $ref: '#/components/schemas/ApproachLimit' }
+            - { type: 'null' }
         uav_ugv:
+          deprecated: true
+          description: 'Deprecated: `drone`.'
           oneOf:
             - type: object
               additionalProperties: false
@@ -2214,6 +2426,8 @@ components:
                 radio: { $ref: '#/components/schemas/RadioOptions' }
             - { type: 'null' }
         slam_ugv:
+          deprecated: true
+          description: 'Deprecated: `ground`.'
           oneOf:
             - type: object
               additionalProperties: false
@@ -2242,7 +2456,7 @@ components:
       type: object
       additionalProperties: false
       description: One scenario content, one simulation code (sim-core version and build), one protocol (results of different versions, builds, contents or protocols are never pooled).
-      required: [scenario, scenario_hash, version, sim_build, detector, protocol, teams, uav_slam_ratio, uav_slam_rmst, uav_sooner_a12, paired, warnings, verdict, layouts]
+      required: [scenario, scenario_hash, version, sim_build, detector, protocol, teams, drone_vs_ground_ratio, drone_vs_ground_rmst, drone_sooner_a12, uav_slam_ratio, uav_slam_rmst, uav_sooner_a12, paired, warnings, verdict, layouts]
       properties:
         scenario: { type: string }
         scenario_hash: { type: string, description: SHA-256 of the scenario's JSON; empty for results stored before it was recorded. }
@@ -2253,20 +2467,42 @@ components:
         teams:
           type: object
           additionalProperties: false
-          required: [uav_ugv, slam_ugv]
+          required: [drone, ground, uav_ugv, slam_ugv]
           properties:
-            uav_ugv: { $ref: '#/components/schemas/TeamSummary' }
-            slam_ugv: { $ref: '#/components/schemas/TeamSummary' }
+            drone: { $ref: '#/components/schemas/TeamSummary' }
+            ground: { $ref: '#/components/schemas/TeamSummary' }
+            uav_ugv: { $ref: '#/components/schemas/TeamSummary', deprecated: true, description: 'Deprecated: `drone`.' }
+            slam_ugv: { $ref: '#/components/schemas/TeamSummary', deprecated: true, description: 'Deprecated: `ground` (whatever its robots run).' }
+        drone_vs_ground_ratio:
+          description: Mean mission time of the drone team ÷ the ground team's, over the successful runs only.
+          oneOf:
+            - { $ref: '#/components/schemas/Ratio' }
+            - { type: 'null' }
+        drone_vs_ground_rmst:
+          description: The drone team's restricted mean time to full rescue − / ÷ the ground team's, failures counted.
+          oneOf:
+            - { $ref: '#/components/schemas/RmstComparison' }
+            - { type: 'null' }
+        drone_sooner_a12:
+          description: Probability that a drone-team run rescues everyone sooner than a ground-team run.
+          oneOf:
+            - { $ref: '#/components/schemas/EffectSize' }
+            - { type: 'null' }
         uav_slam_ratio:
-          description: Ratio of the mean mission times over the successful runs only.
+          deprecated: true
+          description: 'Deprecated: `drone_vs_ground_ratio`.'
           oneOf:
             - { $ref: '#/components/schemas/Ratio' }
             - { type: 'null' }
         uav_slam_rmst:
+          deprecated: true
+          description: 'Deprecated: `drone_vs_ground_rmst`.'
           oneOf:
             - { $ref: '#/components/schemas/RmstComparison' }
             - { type: 'null' }
         uav_sooner_a12:
+          deprecated: true
+          description: 'Deprecated: `drone_sooner_a12`.'
           oneOf:
             - { $ref: '#/components/schemas/EffectSize' }
             - { type: 'null' }
@@ -2363,6 +2599,18 @@ components:
         victims: { type: integer, minimum: 0 }
         obstacles: { type: integer, minimum: 0 }
         arena_size: { $ref: '#/components/schemas/Vec2' }
+    ImportedSite:
+      type: object
+      additionalProperties: false
+      required: [name, format, skipped, scenario]
+      properties:
+        name: { type: string, description: The stored scenario's name. }
+        format: { type: string, enum: [ros_map, webots, movingai] }
+        skipped:
+          type: array
+          items: { type: string }
+          description: What the file held that was not imported, named (`Table (×6)`, `Sphere in Solid lamp`).
+        scenario: { $ref: '#/components/schemas/ScenarioBrief' }
     ScenarioList:
       type: object
       additionalProperties: false
@@ -2379,8 +2627,8 @@ components:
         `victims[1].position`). Beyond the limits stated here, the server refuses (422) what
         a schema cannot say: start poses, waypoints, obstacle centres and victims off the
         arena floor (the rectangle `arena.center` ± `arena.size` / 2, edges included); a
-        victim or the UGV start inside an obstacle; more than 1,000 obstacles and victims
-        together; duplicate victim ids; a rotation axis of length ≤ 1e-9; a name, id or
+        victim or the UGV start inside an obstacle; more than 50,000 obstacles and victims
+        together, or more than 1,000 victims; duplicate victim ids; a rotation axis of length ≤ 1e-9; a name, id or
         victim id that is blank after trimming.
       required: [name, arena, uav_start, ugv_start, victims]
       properties:
@@ -2455,7 +2703,7 @@ components:
           description: On the floor; omit it (or null) to have one generated.
         obstacles:
           type: array
-          maxItems: 1000
+          maxItems: 50000
           items:
             oneOf:
               - type: object

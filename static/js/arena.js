@@ -53,7 +53,6 @@ export function overlayLabel(grid) {
     : 'SLAM occupancy grid overlay';
 }
 
-/** A canvas that shows one scenario and, optionally, the live state of a mission. */
 /**
  * The whole grid after a recorded grid frame `g` over `prev` (the grid as of the previous
  * grid frame, or null): a whole grid is itself; a large grid's patch (`patch: true`,
@@ -125,6 +124,7 @@ export class GridHistory {
   }
 }
 
+/** A canvas that shows one scenario and, optionally, the live state of a mission. */
 export class ArenaView {
   /**
    * @param {HTMLCanvasElement} canvas

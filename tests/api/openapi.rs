@@ -172,6 +172,35 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         )
         .await;
     assert_eq!(s, 404);
+    // A generated floor as a scenario, and its bounds named.
+    let (s, g) = c
+        .call(
+            &app,
+            "post",
+            "/api/generator",
+            "/api/generator",
+            Some(&json!({"arena_size_m": 12.0, "rocks": 20, "victims": 3})),
+        )
+        .await;
+    assert_eq!(
+        (s, g["name"].as_str()),
+        (200, Some("generated-s0-r20-v3-a12")),
+        "{g}"
+    );
+    let (s, e) = c
+        .call(
+            &app,
+            "post",
+            "/api/generator",
+            "/api/generator",
+            Some(&json!({"arena_size_m": 500.0})),
+        )
+        .await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("arena_size_m")),
+        "{e}"
+    );
 
     // Missions: both teams, one inline scenario.
     let mut ids = Vec::new();
@@ -660,6 +689,38 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         &ct,
         &resp.bytes().await.unwrap(),
     );
+
+    // A site imported from an uploaded file, then refused under its taken name.
+    for status in [201, 409, 422] {
+        let map: &[u8] = if status == 422 {
+            b"type octile\nheight 1\n"
+        } else {
+            b"type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@....@\n@@@@@@\n"
+        };
+        let form = reqwest::multipart::Form::new()
+            .part(
+                "file",
+                reqwest::multipart::Part::bytes(map.to_vec()).file_name("contract-site.map"),
+            )
+            .text("victims", "1")
+            .text("cell_m", "1");
+        let resp = app
+            .client
+            .post(app.url("/api/scenarios/import"))
+            .multipart(form)
+            .send()
+            .await
+            .unwrap();
+        let ct = resp.headers()["content-type"].to_str().unwrap().to_string();
+        assert_eq!(resp.status().as_u16(), status);
+        c.check(
+            "/api/scenarios/import",
+            "post",
+            status,
+            &ct,
+            &resp.bytes().await.unwrap(),
+        );
+    }
 
     // Every documented operation was exercised (so each route exists).
     let seen = c.seen.lock().unwrap().clone();

@@ -927,3 +927,104 @@ async fn a_foxglove_client_receives_tf_in_time_order_until_the_mission_ends() {
     assert!(times[0] >= start);
     assert!(*times.last().unwrap() <= start + (sim_end * 1e9) as u64 + 1);
 }
+
+/// A large grid (issue #37) read back whole: an explorer on a generated 10 × 10 m floor
+/// (a 200 × 200-cell map) records key frames and patches of changed tiles; applied in
+/// order they give whole grids, the frames window writes each kept frame's grid whole and
+/// equal to them, and the MCAP file's `/slam/grid` and `/explorer/seen` messages are the
+/// rebuilt grid at their time, cell for cell (a reader that took a patch for the grid
+/// would fail all three).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_large_grid_recorded_as_patches_reads_back_whole() {
+    use base64::Engine;
+    use sim_core::mission::GridFrame;
+    let app = spawn_app().await;
+    let (s, site) = app
+        .post_json(
+            "/api/generator",
+            &json!({"seed": 2, "arena_size_m": 10, "rocks": 30, "victims": 3}),
+        )
+        .await;
+    assert_eq!(s, 200, "{site}");
+    let (s, m) = app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario_spec": site, "team": "explorer_ugv", "seed": 1,
+                    "time_limit_s": 130}),
+        )
+        .await;
+    assert_eq!(s, 202, "{m}");
+    let id = m["id"].as_str().unwrap().to_owned();
+    let mission = app.wait_finished(&id).await;
+    assert_eq!(mission["status"], "finished", "{mission}");
+    let (_, replay) = app.get_json(&format!("/api/missions/{id}/frames")).await;
+    let frames = replay["frames"].as_array().unwrap();
+
+    // Rebuilt in order: (t, whole grid) at each grid frame.
+    let (mut rebuilt, mut whole, mut patches) = (Vec::new(), None::<GridFrame>, 0);
+    for f in frames {
+        let Some(g) = f.get("grid") else { continue };
+        let g: GridFrame = serde_json::from_value(g.clone()).unwrap();
+        patches += usize::from(g.patch);
+        let w = whole.get_or_insert_with(|| GridFrame::unknown_like(&g));
+        w.apply(&g);
+        rebuilt.push((f["t"].as_f64().unwrap(), w.clone()));
+    }
+    let n = rebuilt[0].1.n;
+    assert_eq!(n, 200);
+    assert!(patches >= 20, "{patches} patches of {}", rebuilt.len());
+    assert!(rebuilt.len() - patches >= 2, "a key frame after the first");
+    let at = |t: f64| {
+        &rebuilt
+            .iter()
+            .rev()
+            .find(|(u, _)| *u <= t + 1e-9)
+            .expect("a grid by then")
+            .1
+    };
+
+    // The window (leaving out the first key frame) writes every kept grid whole.
+    let (_, window) = app
+        .get_json(&format!("/api/missions/{id}/frames?from_s=0.5"))
+        .await;
+    let mut kept = 0;
+    for f in window["frames"].as_array().unwrap() {
+        let Some(g) = f.get("grid") else { continue };
+        let g: GridFrame = serde_json::from_value(g.clone()).unwrap();
+        assert!(!g.patch && g.tiles.is_empty(), "t {}", f["t"]);
+        let want = at(f["t"].as_f64().unwrap());
+        assert!(g == *want, "the window's grid at t {} differs", f["t"]);
+        kept += 1;
+    }
+    assert_eq!(kept, rebuilt.len() - 1);
+
+    // The MCAP file: the last grid and seen layer, cell for cell.
+    let topics = rust_read(&download(&app, &id).await);
+    let started = started_ms(&mission);
+    let t_of = |ns: u64| (ns - started as u64 * 1_000_000) as f64 / 1e9;
+    for (topic, layer) in [("/slam/grid", false), ("/explorer/seen", true)] {
+        let (ns, msg) = topics[topic].1.last().unwrap();
+        let want = at(t_of(*ns));
+        assert_eq!(msg["column_count"], n as u64, "{topic}");
+        let data = base64::engine::general_purpose::STANDARD
+            .decode(msg["data"].as_str().unwrap())
+            .unwrap();
+        assert_eq!(data.len(), n * n * 4, "{topic}");
+        let mut known = 0;
+        for i in 0..n {
+            for j in 0..n {
+                // Foxglove: row j (along y), column i (along x).
+                let off = (j * n + i) * 4;
+                let v = f32::from_le_bytes(data[off..off + 4].try_into().unwrap());
+                let w = if layer {
+                    f32::from(want.explorer.as_ref().unwrap().seen[i * n + j])
+                } else {
+                    want.cells[i * n + j]
+                };
+                assert_eq!(v.to_bits(), w.to_bits(), "{topic} cell ({i}, {j})");
+                known += usize::from(w > 0.0);
+            }
+        }
+        assert!(known > 100, "{topic}: {known} cells known");
+    }
+}

@@ -23,7 +23,11 @@
 //! once per scenario, with the detector shown as `n/a`. Teams of several robots (2 + 2,
 //! 4 + 4, 2 and 4 SLAM robots) run once each with default options. Each team also runs (default
 //! detector) with every strong-baseline option alone and all together, the `protocol`
-//! column (`ranged` spotting only for `slam_ugv`, the only team that spots).
+//! column (`ranged` spotting only for `slam_ugv`, the only team that spots). `--site FILE`
+//! adds a row per team (default options) for each scenario file given, e.g. an imported
+//! site (docs/sites.md). `--arena-size M --rocks N` gives, instead of the built-ins' rows,
+//! the rows of a generated M × M m site, each team whole to its end with its peak memory
+//! (docs/benchmarks.md#site-scale).
 
 use std::fmt::Write;
 use std::time::{Duration, Instant};
@@ -50,20 +54,43 @@ pub struct BenchArgs {
     /// Print the rows as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Instead of the study's rows, the site rows: a generated square floor of this side,
-    /// m, with `--rocks` rocks and 4 victims (seed 1), each of `uav_ugv`, `explorer_ugv`,
-    /// `slam_ugv` and `4uav_4ugv` whole to its end (docs/benchmarks.md#site-scale).
+    /// Instead of the study's rows, the generated site's rows: a generated square floor of
+    /// this side, m, with `--rocks` rocks and 4 victims (seed 1), each of `uav_ugv`,
+    /// `explorer_ugv`, `slam_ugv` and `4uav_4ugv` whole to its end
+    /// (docs/benchmarks.md#site-scale).
     #[arg(long, value_name = "M")]
-    pub site: Option<f64>,
-    /// Rocks of the `--site` floor.
-    #[arg(long, value_name = "N", default_value_t = 2000, requires = "site")]
+    pub arena_size: Option<f64>,
+    /// Rocks of the `--arena-size` floor.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 2000,
+        requires = "arena_size"
+    )]
     pub rocks: usize,
-    /// Time limit of the `--site` missions, s.
-    #[arg(long, value_name = "S", default_value_t = 21_600.0, requires = "site")]
+    /// Time limit of the `--arena-size` missions, s.
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 21_600.0,
+        requires = "arena_size"
+    )]
     pub time_limit: f64,
-    /// The `--site` teams (comma-separated names; default all four).
-    #[arg(long, value_name = "TEAMS", value_delimiter = ',', requires = "site")]
+    /// The `--arena-size` teams (comma-separated names; default all four).
+    #[arg(
+        long,
+        value_name = "TEAMS",
+        value_delimiter = ',',
+        requires = "arena_size"
+    )]
     pub teams: Vec<Team>,
+    /// A scenario file (e.g. an imported site, `sar scenario import`) to add rows for:
+    /// each team once with default options, after the built-ins' rows. Repeatable.
+    #[arg(long = "site", value_name = "FILE")]
+    pub sites: Vec<std::path::PathBuf>,
+    /// Only the `--site` rows (not the built-ins').
+    #[arg(long, requires = "sites")]
+    pub sites_only: bool,
 }
 
 /// One row of the benchmark table.
@@ -265,7 +292,7 @@ pub fn bench_case_with(
 /// Frames held before they are handed out (the workers' chunk).
 const CHUNK_FRAMES: usize = crate::store::frames::CHUNK_FRAMES;
 
-/// The `--site` rows: a generated floor, each team whole once.
+/// The `--arena-size` rows: a generated floor, each team whole once.
 fn site_rows(args: &BenchArgs, side: f64) -> Result<Vec<BenchRow>, CliError> {
     let params = crate::domain::sweeps::GeneratorRequest {
         seed: Some(1),
@@ -276,7 +303,7 @@ fn site_rows(args: &BenchArgs, side: f64) -> Result<Vec<BenchRow>, CliError> {
         victims_per_100m2: None,
     }
     .params("")
-    .map_err(|e| CliError::input(format!("--site/--rocks: {e}")))?;
+    .map_err(|e| CliError::input(format!("--arena-size/--rocks: {e}")))?;
     let mut scenario = sim_core::scenario::generate(&params);
     scenario.name = format!("site-{side}m-{}r", scenario.rocks().count());
     let teams = if args.teams.is_empty() {
@@ -320,15 +347,15 @@ fn site_rows(args: &BenchArgs, side: f64) -> Result<Vec<BenchRow>, CliError> {
 pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
     let budget = Duration::from_secs_f64(args.seconds_per_case);
     let mut rows = Vec::new();
-    let names: &[&str] = if args.site.is_some() {
+    let builtins: &[&str] = if args.sites_only || args.arena_size.is_some() {
         &[]
     } else {
         sim_core::scenario::builtin_names()
     };
-    if let Some(side) = args.site {
+    if let Some(side) = args.arena_size {
         rows = site_rows(args, side)?;
     }
-    for name in names {
+    for name in builtins {
         let scenario = super::scenarios::builtin(name)?;
         let cases = Team::ALL
             .iter()
@@ -353,19 +380,39 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
             }
         }
     }
+    // Imported sites: each team once, default options (docs/sites.md).
+    for path in &args.sites {
+        let scenario = super::scenarios::load_file(path)?;
+        for team in [Team::UAV_UGV, Team::SLAM_UGV, Team::EXPLORER_UGV] {
+            let options = MissionOptions {
+                team,
+                ..MissionOptions::default()
+            };
+            let row = bench_case(&scenario, &options, budget)?;
+            if !args.json {
+                eprintln!(
+                    "  {} {team}: {}x real time ({}x per CPU second)",
+                    row.scenario,
+                    num(Some(row.real_time_factor), 0),
+                    num(row.cpu_real_time_factor, 0)
+                );
+            }
+            rows.push(row);
+        }
+    }
     if args.json {
         let mut s = serde_json::to_string_pretty(&rows)
             .map_err(|e| CliError::input(format!("serialising: {e}")))?;
         s.push('\n');
         return Ok(s);
     }
-    if args.site.is_some() {
+    if args.arena_size.is_some() {
         return Ok(format_site_table(&rows));
     }
     Ok(format_table(&rows))
 }
 
-/// The `--site` table: per team, the outcome, simulated and wall time, real-time factors
+/// The `--arena-size` table: per team, the outcome, simulated and wall time, real-time factors
 /// and the process's peak memory over the case.
 pub fn format_site_table(rows: &[BenchRow]) -> String {
     let mut s = String::new();

@@ -745,9 +745,8 @@ impl Mission {
     }
 
     /// This mission without its frames: none is built or kept (the result, events and
-    /// every robot's behaviour are the same; building a frame only reads the state). For
-    /// a run wanted for its result alone ([`run`], `sar run --json`), whose memory then
-    /// does not grow with the mission's length.
+    /// behaviour are the same: a frame only reads the state). For a run wanted for its
+    /// result alone ([`run`], `sar run --json`), whose memory does not grow with time.
     ///
     /// ```
     /// use sim_core::{Mission, MissionOptions};

@@ -173,10 +173,13 @@ impl ScenarioError {
     }
 }
 
-/// Most objects (obstacles + victims) a scenario may hold: room for a 64 × 64 m site at
-/// the study's clutter and beyond (the cost table of docs/benchmarks.md goes to 5,000
-/// rocks).
-pub const MAX_OBJECTS: usize = 10_000;
+/// Most objects (obstacles + victims) a scenario may hold: room for an imported site's
+/// walls (a 100 × 100 m site at 0.05 m merges into thousands of boxes, docs/sites.md).
+pub const MAX_OBJECTS: usize = 50_000;
+
+/// Most victims a scenario may hold (within [`MAX_OBJECTS`]): a site's walls need the
+/// room, its casualties do not; a placer asked for more is refused, not truncated.
+pub const MAX_VICTIMS: usize = 1_000;
 
 /// Height of the UGV body's centre above the floor, m (half its 0.045 m height plus
 /// clearance): a UGV start inside a box at this height is rejected.

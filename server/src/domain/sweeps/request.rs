@@ -55,8 +55,11 @@ pub struct SweepRequest {
     pub base: Map<String, Value>,
     /// Axis name → a list of values or a range `{"from", "to", "step"}` (none: one point).
     pub axes: Option<Map<String, Value>>,
-    /// Teams (default both).
+    /// Teams (default both): any number of compositions of either kind.
     pub teams: Option<Vec<Team>>,
+    /// The team every other team is compared with (default: the first drone team, else
+    /// the first team).
+    pub reference: Option<Team>,
     /// Explicit seeds (or `seed_start` + `count`).
     pub seeds: Option<Vec<u64>>,
     /// First seed of a range (default 0).
@@ -137,7 +140,8 @@ pub const ARENA_SIDE_RANGE: (f64, f64) = (2.0, 128.0);
 pub const MAX_DENSITY: f64 = 100.0;
 
 /// A count given as a count or as a density per `per_m2` m² of a floor of `area_m2`:
-/// both given is an error naming the density; the result at most [`MAX_GENERATED`].
+/// both given is an error naming the density; the result at most [`MAX_GENERATED`]
+/// (victims: [`sim_core::scenario::MAX_VICTIMS`]).
 /// `None`: neither was given.
 pub fn count_or_density(
     field: &str,
@@ -168,10 +172,16 @@ pub fn count_or_density(
             )
         }
     };
-    if n.0 > MAX_GENERATED {
+    // Victims are bounded by what a scenario may hold (sim-core's MAX_VICTIMS).
+    let max = if count_name == "victims" {
+        sim_core::scenario::MAX_VICTIMS
+    } else {
+        MAX_GENERATED
+    };
+    if n.0 > max {
         return Err(DomainError::invalid(
             format!("{field}.{}", n.1),
-            format!("asks for {} objects: must be 0 to {MAX_GENERATED}", n.0),
+            format!("asks for {} objects: must be 0 to {max}", n.0),
         ));
     }
     Ok(Some(n.0))
