@@ -36,6 +36,11 @@ AXIS_VALUES = {
     "generator.rocks": [0, 3],
     "generator.seed": [0, 7],
     "generator.victims": [1, 2],
+    "generator.rocks_per_m2": [0.0, 0.3],
+    "generator.victims_per_100m2": [5.0, 10.0],
+    "layouts.arena_size_m": [4, 5.5],
+    "layouts.rocks_per_m2": [0.0, 0.3],
+    "layouts.victims_per_100m2": [5.0, 10.0],
     "noise": [False, True],
     "radio.latency_steps": [0, 3],
     "radio.loss": [0.0, 0.25],
@@ -77,7 +82,7 @@ for _k, _v in EXPLORER_DEFAULTS.items():
     AXIS_VALUES[f"explorer.{_k}"] = [_v, _v + 1 if isinstance(_v, int) else round(_v * 1.1, 6)]
 # The server's default recording budgets (--max-frames-per-mission, --max-frames-per-batch),
 # in frame units (a frame per two robots, and a SLAM grid's share: `_units`).
-MAX_FRAMES_PER_MISSION = 72_000
+MAX_FRAMES_PER_MISSION = 400_000
 MAX_FRAMES_PER_BATCH = 100_000_000
 
 
@@ -172,11 +177,29 @@ def _explorer_options(body):
     return cell or 0.05
 
 
+def _floor_and_densities(d, least_side):
+    """A small square floor (`arena_size_m` within [least_side, 6] m) and densities given
+    instead of counts, not beside them (the server refuses both), small enough to fit."""
+    if d.get("arena_size_m") is not None:
+        d["arena_size_m"] = max(least_side, min(d["arena_size_m"], 6.0))
+    for count, density, most in (("rocks", "rocks_per_m2", 0.3),
+                                 ("victims", "victims_per_100m2", 10.0)):
+        if d.get(density) is not None:
+            d.pop(count, None)
+            d[density] = min(d[density], most)
+
+
+def _generator(body):
+    _floor_and_densities(body, 2.0)
+
+
 def _layouts(body):
     """Small layouts (a few rocks, ranges low to high); their count multiplies the missions."""
     lay = body.get("layouts")
     if not isinstance(lay, dict):
         return 1
+    # The scenario's start poses must stay on a floor kept at its north-west corner.
+    _floor_and_densities(lay, 4.0)
     lay["count"] = min(lay.get("count") or 1, 3)
     if lay.get("rocks") is not None:
         lay["rocks"] = sorted(min(r, 6) for r in lay["rocks"])
@@ -266,6 +289,15 @@ def _sweep(body):
     # The budget's grid share grows with the floor: keep generated floors small.
     if _given(base, "generator") and (base["generator"].get("arena_size_m") or 0) > 6:
         base["generator"]["arena_size_m"] = 6.0
+    if isinstance(base.get("generator"), dict):
+        _generator(base["generator"])
+    # A density axis replaces its count (in the base and as an axis).
+    for part in ("generator", "layouts"):
+        for count, density in (("rocks", "rocks_per_m2"), ("victims", "victims_per_100m2")):
+            if f"{part}.{density}" in axes:
+                axes.pop(f"{part}.{count}", None)
+                if isinstance(base.get(part), dict):
+                    base[part].pop(count, None)
     seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
     sizes = body.get("teams") or ["uav_ugv"]
     if "uavs" in axes or "ugvs" in axes:
@@ -274,7 +306,8 @@ def _sweep(body):
         # An explorer at some point: its finer grid's share.
         sizes = list(sizes) + ["explorer_ugv"]
     # A generated floor's grid (at most 6 m a side, above) is larger than the built-in's.
-    side = 6.0 if generated else None
+    side = 6.0 if generated or any(n.startswith("layouts.") for n in axes) or (
+        isinstance(base.get("layouts"), dict) and base["layouts"].get("arena_size_m")) else None
     _fit_budget(base, points * teams * seeds * floors, sizes, side)
 
 
@@ -297,7 +330,9 @@ def _batch(body):
     floors = scenarios * _layouts(body)
     _seeds(body, MAX_BATCH_MISSIONS // (floors * teams))
     seeds = len(body["seeds"]) if _given(body, "seeds") else (body.get("count") or 1)
-    _fit_budget(body, floors * teams * seeds, body.get("teams") or ["uav_ugv"])
+    lay = body.get("layouts")
+    side = 6.0 if isinstance(lay, dict) and lay.get("arena_size_m") else None
+    _fit_budget(body, floors * teams * seeds, body.get("teams") or ["uav_ugv"], side)
 
 
 def _scenario(body):
@@ -312,6 +347,7 @@ def _scenario(body):
 
 REPAIRS = {
     ("POST", "/api/missions"): _mission,
+    ("POST", "/api/generator"): _generator,
     ("POST", "/api/batches"): _batch,
     ("POST", "/api/scenarios"): _scenario,
     ("POST", "/api/sweeps"): _sweep,
