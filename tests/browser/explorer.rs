@@ -23,6 +23,35 @@ fn overlay_js(canvas: &str) -> String {
     )
 }
 
+/// The replay of mission `id` at its last frame (End on the scrubber): its overlay's
+/// mirror, as [`overlay_js`] reads it.
+async fn overlay_at_last_frame(b: &Browser, base: &str, id: &str) -> anyhow::Result<Value> {
+    b.goto(&format!("{base}/#/replay/{id}")).await?;
+    let n = b
+        .wait_js(
+            "the replay loaded",
+            "const r = window.sarReplay; return r && r.frames > 1 && r.frames;",
+            SHORT,
+        )
+        .await?;
+    b.wait_css("#replay-scrub", SHORT)
+        .await?
+        .send_keys(&Key::End)
+        .await?;
+    b.wait_js(
+        "the last frame after End",
+        &format!("return window.sarReplay.index === {n} - 1;"),
+        SHORT,
+    )
+    .await?;
+    b.wait_js(
+        "the explorer's map overlay in the replay",
+        &overlay_js("replay-canvas"),
+        SHORT,
+    )
+    .await
+}
+
 #[tokio::test]
 async fn an_explorer_launched_from_the_form_shows_its_grid_and_seen_floor_live_and_in_replay()
 -> anyhow::Result<()> {
@@ -100,31 +129,7 @@ async fn an_explorer_launched_from_the_form_shows_its_grid_and_seen_floor_live_a
         layers["frontiers"].as_array().unwrap().len(),
         layers["estimates"].as_array().unwrap().len(),
     ]);
-    b.goto(&format!("{}/#/replay/{id}", s.base)).await?;
-    let n = b
-        .wait_js(
-            "the replay loaded",
-            "const r = window.sarReplay; return r && r.frames > 1 && r.frames;",
-            SHORT,
-        )
-        .await?;
-    b.wait_css("#replay-scrub", SHORT)
-        .await?
-        .send_keys(&Key::End)
-        .await?;
-    b.wait_js(
-        "the last frame after End",
-        &format!("return window.sarReplay.index === {n} - 1;"),
-        SHORT,
-    )
-    .await?;
-    let drawn = b
-        .wait_js(
-            "the explorer's map overlay in the replay",
-            &overlay_js("replay-canvas"),
-            SHORT,
-        )
-        .await?;
+    let drawn = overlay_at_last_frame(&b, &s.base, &id).await?;
     assert_eq!(drawn, want, "replay overlay vs the last recorded grid");
     shot(&b, "replay-explorer_ugv").await?;
 
@@ -137,6 +142,66 @@ async fn an_explorer_launched_from_the_form_shows_its_grid_and_seen_floor_live_a
     )
     .await?;
 
+    no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}
+
+/// A large grid recorded as patches (issue #37): an explorer's mission on a generated
+/// 10 × 10 m floor (a 200 × 200-cell map, key frames and patches of changed tiles) replays
+/// at its last frame with the overlay of the grid rebuilt from all its grid frames in
+/// order — a replay that drew the last patch as the grid would show a few tiles at most.
+#[tokio::test]
+async fn a_replay_draws_a_large_grid_rebuilt_from_its_patches() -> anyhow::Result<()> {
+    use sim_core::mission::GridFrame;
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    let (status, site) = s
+        ._app
+        .post_json(
+            "/api/generator",
+            &json!({"seed": 2, "arena_size_m": 10, "rocks": 30, "victims": 3}),
+        )
+        .await;
+    assert_eq!(status, 200, "{site}");
+    let (status, m) = s
+        ._app
+        .post_json(
+            "/api/missions",
+            &json!({"scenario_spec": site, "team": "explorer_ugv", "seed": 1,
+                    "time_limit_s": 130}),
+        )
+        .await;
+    assert_eq!(status, 202, "{m}");
+    let id = m["id"].as_str().unwrap().to_owned();
+    s._app.wait_finished(&id).await;
+    let (_, replay) = s._app.get_json(&format!("/api/missions/{id}/frames")).await;
+    let (mut whole, mut patches) = (None::<GridFrame>, 0);
+    for f in replay["frames"].as_array().unwrap() {
+        let Some(g) = f.get("grid") else { continue };
+        let g: GridFrame = serde_json::from_value(g.clone())?;
+        patches += usize::from(g.patch);
+        whole
+            .get_or_insert_with(|| GridFrame::unknown_like(&g))
+            .apply(&g);
+    }
+    assert!(patches > 0, "the grid is recorded as patches");
+    let g = whole.expect("a recorded grid");
+    let layers = g.explorer.as_ref().unwrap();
+    let want = json!([
+        g.cells.iter().filter(|&&c| c >= 0.0).count(),
+        layers.seen.iter().filter(|&&v| v == 1).count(),
+        layers.frontiers.len(),
+        layers.estimates.len(),
+    ]);
+    let drawn = overlay_at_last_frame(&b, &s.base, &id).await?;
+    assert_eq!(
+        drawn, want,
+        "replay overlay vs the grid rebuilt from its patches"
+    );
     no_errors(&b.console_errors(|_| false).await?);
     b.close().await;
     Ok(())

@@ -326,8 +326,9 @@ pub fn until_of(
     }
 }
 
-/// The recording budget of one mission, checked for each (scenario, team) a request
-/// expands to (422 naming `frame_rate_hz` when one exceeds it; see [`budget`]). Batches
+/// The recording budget and the memory bound of one mission, checked for each (scenario,
+/// team) a request expands to (422 naming `frame_rate_hz`, or for memory the field that
+/// contributes most, when one exceeds it; see [`budget`]). Batches
 /// and sweeps then check their total with [`check_budget_total`].
 pub fn check_recording_budget(
     budget: RecordingBudget,
@@ -349,7 +350,11 @@ pub fn check_recording_budget(
                 budget.check_mission(units(r)).is_ok()
             });
             budget::with_fitting_rate(e, rate)
-        })
+        })?;
+    for &(scenario, team) in missions {
+        budget.check_memory(budget::mission_memory_bytes(scenario, team, common), team)?;
+    }
+    Ok(())
 }
 
 /// The budget of each mission of `pairs` (scenario × team, each run on every one of

@@ -119,9 +119,14 @@ impl Point {
 }
 
 impl Point {
-    /// Frame units one mission of `team` here records at most.
-    pub fn units_of(&self, team: Team) -> u64 {
-        budget::mission_frame_units(&self.content, self.team_at(team), &self.common)
+    /// The scenarios this point's missions run on, as the budget counts them: its
+    /// layouts, or its scenario's content.
+    pub fn budget_floors(&self) -> Vec<&Scenario> {
+        if self.layouts.is_empty() {
+            vec![&*self.content]
+        } else {
+            self.layouts.iter().collect()
+        }
     }
 
     /// What `team` of the request is at this point: the `uavs` axis sets a drone team's
@@ -169,12 +174,14 @@ pub fn check_budget(
         for (k, p) in points.iter().enumerate() {
             let common = budget::at_rate(&p.common, rate);
             for &team in &spec.teams {
-                let units = budget::mission_frame_units(&p.content, p.team_at(team), &common);
-                if units > largest {
-                    (largest, at) = (units, k);
+                // Each floor's own (a layout's `arena_size_m` makes it larger than the base).
+                for floor in p.budget_floors() {
+                    let units = budget::mission_frame_units(floor, p.team_at(team), &common);
+                    if units > largest {
+                        (largest, at) = (units, k);
+                    }
+                    per_seed = per_seed.saturating_add(units);
                 }
-                per_seed =
-                    per_seed.saturating_add(units.saturating_mul(p.layouts.len().max(1) as u64));
             }
         }
         (largest, at, per_seed)
@@ -202,6 +209,18 @@ pub fn check_budget(
             point_error(e, &spec.axes, &values),
             fitting(),
         ));
+    }
+    for p in points {
+        for &team in &spec.teams {
+            let t = p.team_at(team);
+            for floor in p.budget_floors() {
+                budget
+                    .check_memory(budget::mission_memory_bytes(floor, t, &p.common), t)
+                    .map_err(|e| {
+                        point_error(e, &spec.axes, &spec.point_values(p.index as usize))
+                    })?;
+            }
+        }
     }
     budget
         .check_batch(per_seed.saturating_mul(seeds_u), missions)
