@@ -337,21 +337,8 @@ async fn a_three_team_sweep_on_a_12_m_floor_launched_from_the_form_reads_its_poo
         .await?
         .click()
         .await?;
-    // An explorer's 12 m grid for 300 s at the server's rate is over the recording
-    // budget: the form offers the rate that fits, and the planner takes it.
-    let apply = b.wait_css("#sw-apply-rate", SHORT).await?;
-    let rate = apply.attr("data-rate").await?.unwrap_or_default();
-    assert!(rate.parse::<f64>().is_ok_and(|r| r > 0.0), "{rate}");
-    apply.click().await?;
-    assert_eq!(
-        b.js("return document.querySelector('#sw-frame-rate').value;")
-            .await?,
-        json!(rate)
-    );
-    b.wait_css("#sweep-preview-btn", SHORT)
-        .await?
-        .click()
-        .await?;
+    // The explorers' 12 m grids are recorded as changed tiles (#37): the server's rate
+    // fits the budget, so nothing is refused.
     let count = b.wait_css("#preview-count", SHORT).await?.text().await?;
     assert_eq!(count, "9 missions", "3 layouts × 3 teams × 1 seed");
     shot(&b, "sweep-form-three-teams").await?;
@@ -402,13 +389,7 @@ async fn a_three_team_sweep_on_a_12_m_floor_launched_from_the_form_reads_its_poo
         "#, scenario, two columns per team, two per comparison"
     );
     shot(&b, "sweep-three-teams").await?;
-    // The one network error provoked on purpose: the budget's 422 with the rate that fits.
-    no_errors(
-        &b.console_errors(|e| {
-            e.message.contains("/api/sweeps/preview") && e.message.contains("422")
-        })
-        .await?,
-    );
+    no_errors(&b.console_errors(|_| false).await?);
     b.close().await;
     Ok(())
 }
