@@ -766,6 +766,40 @@ async fn a_server_with_an_api_token_asks_for_it_and_then_launches() -> anyhow::R
     Ok(())
 }
 
+/// On the Launch page's Sweep mode, filled in: preview (its count must be `missions`),
+/// screenshot `shot_name`, launch, and wait (up to `wait`) until the sweep's page says
+/// every mission finished; returns the sweep's id.
+pub(crate) async fn preview_launch_and_wait(
+    b: &Browser,
+    missions: usize,
+    shot_name: &str,
+    wait: Duration,
+) -> anyhow::Result<String> {
+    b.wait_css("#sweep-preview-btn", SHORT)
+        .await?
+        .click()
+        .await?;
+    let count = b.wait_css("#preview-count", SHORT).await?.text().await?;
+    assert_eq!(count, format!("{missions} missions"));
+    shot(b, shot_name).await?;
+    b.wait_css("#sweep-launch", SHORT).await?.click().await?;
+    let id = b
+        .wait_js(
+            "the sweep's page",
+            "const m = location.hash.match(/^#\\/sweeps\\/([0-9a-f-]{36})$/); return m && m[1];",
+            SHORT,
+        )
+        .await?;
+    let id = id.as_str().unwrap_or_default().to_owned();
+    b.wait_js(
+        "the sweep done",
+        &format!("const c = document.querySelector('#sweep-counts'); return c && c.textContent.startsWith('{missions} finished');"),
+        wait,
+    )
+    .await?;
+    Ok(id)
+}
+
 /// A sweep launched from the Launch page's Sweep mode: the preview counts its missions,
 /// and its page draws one line per team with its band (checked against the API's numbers
 /// for the axis and the other axis's held value) and a heat map whose cells hold the
@@ -798,28 +832,7 @@ async fn a_sweep_launched_from_the_form_draws_lines_bands_and_a_heat_map() -> an
         .js("const rows = document.querySelectorAll('#sw-teams .team-row'); rows[rows.length - 1].querySelector('button[aria-label=\"remove this team\"]').click(); return [...document.querySelectorAll('[data-team-name]')].map(o => o.dataset.teamName);")
         .await?;
     assert_eq!(teams, serde_json::json!(["uav_ugv", "slam_ugv"]));
-    b.wait_css("#sweep-preview-btn", SHORT)
-        .await?
-        .click()
-        .await?;
-    let count = b.wait_css("#preview-count", SHORT).await?.text().await?;
-    assert_eq!(count, "16 missions");
-    shot(&b, "sweep-form").await?;
-    b.wait_css("#sweep-launch", SHORT).await?.click().await?;
-    let id = b
-        .wait_js(
-            "the sweep's page",
-            "const m = location.hash.match(/^#\\/sweeps\\/([0-9a-f-]{36})$/); return m && m[1];",
-            SHORT,
-        )
-        .await?;
-    let id = id.as_str().unwrap_or_default().to_owned();
-    b.wait_js(
-        "the sweep done",
-        "const c = document.querySelector('#sweep-counts'); return c && c.textContent.startsWith('16 finished');",
-        Duration::from_secs(120),
-    )
-    .await?;
+    let id = preview_launch_and_wait(&b, 16, "sweep-form", Duration::from_secs(120)).await?;
     let api: serde_json::Value = reqwest::get(format!("{}/api/sweeps/{id}", s.base))
         .await?
         .json()

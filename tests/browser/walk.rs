@@ -333,30 +333,10 @@ async fn a_three_team_sweep_on_a_12_m_floor_launched_from_the_form_reads_its_poo
     );
     type_into(&b, "#sw-limit", "300").await?;
     type_into(&b, "#sw-count", "1").await?;
-    b.wait_css("#sweep-preview-btn", SHORT)
-        .await?
-        .click()
-        .await?;
-    // The explorers' 12 m grids are recorded as changed tiles (#37): the server's rate
-    // fits the budget, so nothing is refused.
-    let count = b.wait_css("#preview-count", SHORT).await?.text().await?;
-    assert_eq!(count, "9 missions", "3 layouts × 3 teams × 1 seed");
-    shot(&b, "sweep-form-three-teams").await?;
-    b.wait_css("#sweep-launch", SHORT).await?.click().await?;
-    let id = b
-        .wait_js(
-            "the sweep's page",
-            "const m = location.hash.match(/^#\\/sweeps\\/([0-9a-f-]{36})$/); return m && m[1];",
-            SHORT,
-        )
-        .await?;
-    let id = id.as_str().unwrap_or_default().to_owned();
-    b.wait_js(
-        "the sweep done",
-        "const c = document.querySelector('#sweep-counts'); return c && c.textContent.startsWith('9 finished');",
-        LONG,
-    )
-    .await?;
+    // 3 layouts × 3 teams × 1 seed. The explorers' 12 m grids are recorded as changed
+    // tiles (#37): the server's rate fits the budget, so nothing is refused.
+    let id =
+        crate::dashboard::preview_launch_and_wait(&b, 9, "sweep-form-three-teams", LONG).await?;
     let sweep = s._app.wait_sweep(&id).await;
     assert_eq!(
         sweep["request"]["teams"],
