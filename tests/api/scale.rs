@@ -6,6 +6,18 @@
 use crate::support::{spawn_app, spawn_app_with};
 use serde_json::{Value, json};
 
+/// The scenario names of a sweep preview's examples (the preview must be answered 200).
+async fn preview_scenarios(app: &crate::support::TestApp, body: &Value) -> Vec<String> {
+    let (s, p) = app.post_json("/api/sweeps/preview", body).await;
+    assert_eq!(s, 200, "{p}");
+    p["examples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["scenario"].as_str().unwrap().to_owned())
+        .collect()
+}
+
 fn rocks_of(s: &Value) -> usize {
     s["obstacles"]
         .as_array()
@@ -61,24 +73,19 @@ async fn site_floors_and_densities_in_the_generator_layouts_and_axes() {
         "axes": {"generator.arena_size_m": [8, 16]},
         "teams": ["uav_ugv"], "seeds": [0]
     });
-    let (s, p) = app.post_json("/api/sweeps/preview", &body).await;
-    assert_eq!(s, 200, "{p}");
-    let names: Vec<&str> = p["examples"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e["scenario"].as_str().unwrap())
-        .collect();
-    assert_eq!(names, ["generated-s0-r19-v2-a8", "generated-s0-r77-v2-a16"]);
+    assert_eq!(
+        preview_scenarios(&app, &body).await,
+        ["generated-s0-r19-v2-a8", "generated-s0-r77-v2-a16"]
+    );
     let body = json!({
         "base": {"generator": {"arena_size_m": 16, "victims": 2}, "time_limit_s": 1.0},
         "axes": {"generator.rocks_per_m2": [0.1, 0.3]},
         "teams": ["uav_ugv"], "seeds": [0]
     });
-    let (s, p) = app.post_json("/api/sweeps/preview", &body).await;
-    assert_eq!(s, 200, "{p}");
-    assert_eq!(p["examples"][0]["scenario"], "generated-s0-r26-v2-a16");
-    assert_eq!(p["examples"][1]["scenario"], "generated-s0-r77-v2-a16");
+    assert_eq!(
+        preview_scenarios(&app, &body).await[..2],
+        ["generated-s0-r26-v2-a16", "generated-s0-r77-v2-a16"]
+    );
     let body = json!({
         "base": {"scenario": "scenario-1", "layouts": {"count": 1, "rocks_per_m2": 0.3},
                  "time_limit_s": 1.0},

@@ -34,10 +34,11 @@ fn the_studys_world_imports_with_its_rocks_victims_and_skipped_nodes() {
 fn a_ros_map_imports_validates_and_runs() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tb3.json");
-    let out = ok(&[
+    let map = data("turtlebot3_world/map.yaml");
+    let import = [
         "scenario",
         "import",
-        &data("turtlebot3_world/map.yaml"),
+        &map,
         "--victims",
         "2",
         "--seed",
@@ -46,26 +47,20 @@ fn a_ros_map_imports_validates_and_runs() {
         "tb3-world",
         "--wall-height",
         "0.5",
-    ]);
+    ];
+    let out = ok(&import);
     std::fs::write(&file, &out).unwrap();
     let file = file.to_str().unwrap();
     assert!(ok(&["scenario", "validate", file]).contains("valid scenario 'tb3-world'"));
     let s: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let walls = s["obstacles"]
+    let walls: Vec<&serde_json::Value> = s["obstacles"]
         .as_array()
         .unwrap()
         .iter()
         .filter(|o| o["name"] == "wall")
-        .count();
-    assert!(walls > 10, "{walls}");
-    assert!(
-        s["obstacles"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .filter(|o| o["name"] == "wall")
-            .all(|o| o["size"][2] == 0.5)
-    );
+        .collect();
+    assert!(walls.len() > 10, "{}", walls.len());
+    assert!(walls.iter().all(|o| o["size"][2] == 0.5));
     let r = json(&[
         "run",
         "--scenario-file",
@@ -78,22 +73,7 @@ fn a_ros_map_imports_validates_and_runs() {
     ]);
     assert_eq!(r["scenario"], "tb3-world");
     // The same import twice is the same scenario (the placement is seeded).
-    assert_eq!(
-        ok(&[
-            "scenario",
-            "import",
-            &data("turtlebot3_world/map.yaml"),
-            "--victims",
-            "2",
-            "--seed",
-            "5",
-            "--name",
-            "tb3-world",
-            "--wall-height",
-            "0.5"
-        ]),
-        out
-    );
+    assert_eq!(ok(&import), out);
 }
 
 #[test]
