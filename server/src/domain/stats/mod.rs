@@ -20,6 +20,7 @@
 //!   fewer than two, the ratio when either side has no values or a mean ≤ 0.
 //! - Non-finite inputs (NaN, ±∞) are ignored: they are not measurements.
 
+pub mod crossover;
 pub mod deadline;
 pub mod paired;
 pub mod survival;

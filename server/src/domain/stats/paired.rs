@@ -156,8 +156,29 @@ fn quartiles(mut v: Vec<f64>) -> Option<Quartiles> {
 /// Per layout: (sum of drone restricted times, sum of ground's, pairs).
 type Sums = (f64, f64, usize);
 
-fn restricted(o: Observation, tau: f64) -> f64 {
+/// A run's restricted time `min(T, τ)` (τ when not done).
+pub(super) fn restricted(o: Observation, tau: f64) -> f64 {
     if o.event { o.time.min(tau) } else { tau }
+}
+
+/// The restriction τ of `pairs` (module docs): censored runs sit at their own limits and
+/// the shortest is τ (a run done after it counts as τ, like every run not done by then);
+/// with every run done, the latest time (no restriction binds).
+pub(super) fn restriction(pairs: &[Pair]) -> f64 {
+    let tau = pairs
+        .iter()
+        .flat_map(|p| [p.drone, p.ground])
+        .filter(|o| !o.event)
+        .map(|o| o.time)
+        .fold(f64::INFINITY, f64::min);
+    if tau.is_finite() {
+        tau
+    } else {
+        pairs
+            .iter()
+            .flat_map(|p| [p.drone.time, p.ground.time])
+            .fold(0.0, f64::max)
+    }
 }
 
 /// The paired statistics of `pairs` (module docs); `None` without pairs or with a
@@ -170,23 +191,7 @@ pub fn paired(pairs: &[Pair]) -> Option<Paired> {
     {
         return None;
     }
-    // Censored runs sit at their own limits; the shortest is the restriction (a run done
-    // after it counts as τ, like every run not done by then).
-    let tau = pairs
-        .iter()
-        .flat_map(|p| [p.drone, p.ground])
-        .filter(|o| !o.event)
-        .map(|o| o.time)
-        .fold(f64::INFINITY, f64::min);
-    let tau = if tau.is_finite() {
-        tau
-    } else {
-        // Every run done: no restriction binds; the latest time is as good as any.
-        pairs
-            .iter()
-            .flat_map(|p| [p.drone.time, p.ground.time])
-            .fold(0.0, f64::max)
-    };
+    let tau = restriction(pairs);
     let (mut drone_first, mut ground_first, mut ties) = (0, 0, 0);
     let mut by_layout: BTreeMap<&str, Sums> = BTreeMap::new();
     for p in pairs {
