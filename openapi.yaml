@@ -680,14 +680,18 @@ paths:
         '200':
           description: |
             Header `point,scenario`, then one column per axis (named by the axis, in grid
-            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,ratio_of,pairs,pair_layouts,drone_first,ground_first,ties,drone_win_rate,win_rate_ci95_low,win_rate_ci95_high,paired_difference_s,paired_difference_ci95_low,paired_difference_ci95_high,paired_ratio,paired_ratio_ci95_low,paired_ratio_ci95_high,warnings,verdict`
+            order), then `team,n,succeeded,success_rate,success_ci95_low,success_ci95_high,mean_s,ci95_low,ci95_high,rmst_s,rmst_ci95_low,rmst_ci95_high,uav_slam_rmst_ratio,rmst_ratio_ci95_low,rmst_ratio_ci95_high,uav_sooner_a12,a12_ci95_low,a12_ci95_high,ratio_of,pairs,pair_layouts,drone_first,ground_first,ties,drone_win_rate,win_rate_ci95_low,win_rate_ci95_high,paired_difference_s,paired_difference_ci95_low,paired_difference_ci95_high,paired_ratio,paired_ratio_ci95_low,paired_ratio_ci95_high,warnings,verdict,deadline_s,p_within_deadline,p_within_deadline_ci95_low,p_within_deadline_ci95_high,crossover_axis,crossover_value,crossover_ci95_low,crossover_ci95_high,crossover_no_crossing_share,deadline_crossover_value`
             `team` is the composition the row's team is at the point (its own name:
             `explorer_ugv`, `explorer_2ugv`, …). A team's comparison cells (ratio, A12,
             paired section, warning codes separated by `;`, verdict) are its comparison with
             the reference, the reference's row those of the first comparison; `ratio_of`
             names the two teams they compare, `first/second` (ratios divide `first`'s times:
             the drone team's when the two are of different kinds; the column names keep
-            their old `uav_slam` words). Empty cells for values that cannot be computed.
+            their old `uav_slam` words). `deadline_s` and `p_within_deadline*`: the row's
+            team's probability of reaching everyone within the deadline; `crossover_*`: the
+            crossover of the row's comparison along the first numeric axis through this
+            point (the same on every row of its curve; `crossover_value` empty without a
+            single crossing). Empty cells for values that cannot be computed.
           content:
             text/csv:
               schema: { type: string }
@@ -2092,6 +2096,13 @@ components:
         count: { type: [integer, 'null'], minimum: 1, maximum: 100000 }
         until_ci_half_width: { $ref: '#/components/schemas/UntilHalfWidth' }
         max_count: { type: [integer, 'null'], minimum: 1, maximum: 100000, description: With `until_ci_half_width` - seeds at the most. }
+        deadline_s:
+          type: [number, 'null']
+          exclusiveMinimum: 0
+          description: The deadline of the deadline view (the probability of reaching everyone within it), s; default each point's time limit. At most the smallest time limit of the points (422 naming `deadline_s`).
+        crossover_axis:
+          type: [string, 'null']
+          description: The axis to find the crossover along (`crossovers`); default every numeric axis with at least two values. It must be an axis of the sweep whose values are numbers, at least two, and not a layout seed (422 naming `crossover_axis`).
         tags: { $ref: '#/components/schemas/TagsOrNull' }
         note: { $ref: '#/components/schemas/NoteOrNull' }
     SweepAxis:
@@ -2113,6 +2124,8 @@ components:
           items: { $ref: '#/components/schemas/SweepAxis' }
         teams: { type: array, items: { $ref: '#/components/schemas/Team' } }
         reference: { $ref: '#/components/schemas/Team' }
+        deadline_s: { type: number, exclusiveMinimum: 0 }
+        crossover_axis: { type: string }
         seeds: { type: array, items: { type: integer, minimum: 0 } }
         until_ci_half_width: { type: number, exclusiveMinimum: 0 }
         max_count: { type: integer, minimum: 1 }
@@ -2152,7 +2165,7 @@ components:
     PointTeam:
       type: object
       additionalProperties: false
-      required: [team, n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95]
+      required: [team, n, succeeded, success_rate, success_ci95, mean_s, ci95, rmst_s, rmst_ci95, within_deadline]
       properties:
         team: { $ref: '#/components/schemas/Team', description: 'The composition this team of the request is at the point (the `uavs`, `ugvs` and `ugv_controller` axes set it).' }
         n: { type: integer, minimum: 0 }
@@ -2167,6 +2180,79 @@ components:
         rmst_s: { type: [number, 'null'], description: Restricted mean time to full rescue, failures counted. }
         rmst_ci95:
           oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+        within_deadline:
+          description: The probability of reaching everyone within the sweep's deadline; null without runs.
+          oneOf: [{ $ref: '#/components/schemas/WithinDeadline' }, { type: 'null' }]
+    WithinDeadline:
+      type: object
+      additionalProperties: false
+      description: |
+        The probability of full rescue within a deadline: 1 − S(deadline) of the
+        Kaplan–Meier curve of the runs' times to full rescue (a run not done is censored at
+        its time limit), with the curve's 95 % band (log(−log), Greenwood), or the Wilson
+        interval of the count where that band is undefined (none or every run done).
+      required: [deadline_s, n, done, probability, ci95, beyond_limits]
+      properties:
+        deadline_s: { type: number, exclusiveMinimum: 0 }
+        n: { type: integer, minimum: 1 }
+        done: { type: integer, minimum: 0, description: Runs that reached everyone by the deadline. }
+        probability: { type: number, minimum: 0, maximum: 1 }
+        ci95: { $ref: '#/components/schemas/Interval' }
+        beyond_limits: { type: boolean, description: Some run stopped before the deadline without reaching everyone. }
+    Crossing:
+      type: object
+      additionalProperties: false
+      description: Where a curve crosses along the axis (docs/experiments.md#the-crossover).
+      required: [value, ci95, direction, crossings, no_crossing_share]
+      properties:
+        value: { type: [number, 'null'], description: The axis value of the crossing when the estimate crosses exactly once in the range. }
+        ci95:
+          description: 95 % layout-bootstrap interval of that value.
+          oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+        direction:
+          description: The side of the crossing on which `first` is better (faster; likelier within the deadline).
+          oneOf: [{ type: string, enum: [above, below] }, { type: 'null' }]
+        crossings: { type: array, items: { type: number }, description: Every crossing of the estimate in the range, ascending. }
+        no_crossing_share: { type: [number, 'null'], minimum: 0, maximum: 1, description: Share of the layout resamples with no crossing. }
+    CrossoverPoint:
+      type: object
+      additionalProperties: false
+      required: [x, pairs, layouts, ratio, ratio_ci95, second_never_done, first_within, second_within]
+      properties:
+        x: { type: number, description: The axis value. }
+        pairs: { type: integer, minimum: 0 }
+        layouts: { type: integer, minimum: 0 }
+        ratio: { type: [number, 'null'], description: Paired RMST ratio `first` ÷ `second`. }
+        ratio_ci95:
+          oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+        second_never_done: { type: boolean, description: No run of `second` rescued everyone (the ratio is a bound). }
+        first_within:
+          oneOf: [{ $ref: '#/components/schemas/WithinDeadline' }, { type: 'null' }]
+        second_within:
+          oneOf: [{ $ref: '#/components/schemas/WithinDeadline' }, { type: 'null' }]
+    SweepCrossover:
+      type: object
+      additionalProperties: false
+      description: One team against its reference along one numeric axis, the other axes held at `values` (a layout-seed axis pooled).
+      required: [axis, values, points_along, team, reference, first, second, points, rmst_ratio, deadline_s, deadline, warnings, sentence]
+      properties:
+        axis: { type: string }
+        values: { type: object, description: The other axes' values held. }
+        points_along: { type: array, items: { type: integer, minimum: 0 }, description: The sweep's points along the axis, in its order. }
+        team: { $ref: '#/components/schemas/Team' }
+        reference: { $ref: '#/components/schemas/Team' }
+        first: { $ref: '#/components/schemas/Team' }
+        second: { $ref: '#/components/schemas/Team' }
+        points:
+          type: array
+          items: { $ref: '#/components/schemas/CrossoverPoint' }
+        rmst_ratio: { $ref: '#/components/schemas/Crossing' }
+        deadline_s: { type: number }
+        deadline: { $ref: '#/components/schemas/Crossing' }
+        warnings:
+          type: array
+          items: { $ref: '#/components/schemas/CrossoverWarning' }
+        sentence: { type: string, description: The finding in words. }
     SweepPoint:
       type: object
       additionalProperties: false
@@ -2251,7 +2337,7 @@ components:
     Sweep:
       type: object
       additionalProperties: false
-      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, pooled, precision]
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, points, pooled, crossovers, precision]
       properties:
         id: { type: string, format: uuid }
         created_at: { $ref: '#/components/schemas/Timestamp' }
@@ -2269,6 +2355,10 @@ components:
           type: array
           description: With a layout-seed axis, the points pooled over it (one entry per combination of the other axes); empty without one.
           items: { $ref: '#/components/schemas/PooledPoints' }
+        crossovers:
+          type: array
+          description: Along each numeric axis (at least two values; not a layout seed), per combination of the other axes and per team against its reference, where the paired RMST ratio and the deadline probabilities cross; empty without such an axis.
+          items: { $ref: '#/components/schemas/SweepCrossover' }
         precision:
           type: array
           items: { $ref: '#/components/schemas/Precision' }
@@ -2569,6 +2659,20 @@ components:
             - { type: 'null' }
         ground_never_done: { type: boolean, description: No ground run of any pair rescued everyone. }
         drone_never_done: { type: boolean }
+    CrossoverWarning:
+      type: object
+      additionalProperties: false
+      required: [code, message]
+      properties:
+        code:
+          type: string
+          enum: [no_crossover, several_crossovers, crossover_uncertain, points_without_ratio, ratio_is_a_bound]
+          description: |
+            `no_crossover`: the ratio stays on one side of 1 over the range (or fewer than two points have one).
+            `several_crossovers`: it crosses more than once; each crossing is listed and none chosen.
+            `crossover_uncertain`: both points beside the crossing have ratio intervals that include 1.
+            `points_without_ratio`: some axis values have no pairs yet. `ratio_is_a_bound`: at some values the second side never rescued everyone.
+        message: { type: string }
     Warning:
       type: object
       additionalProperties: false

@@ -532,3 +532,79 @@ export function heatMap(xs, ys, value, opts) {
   g.append(svg('text', { x: 12, y: top + 12, fill: '#555', transform: `rotate(-90 12 ${top + 12})`, 'text-anchor': 'end' }, opts.yLabel));
   return g;
 }
+
+/**
+ * The crossover chart of a sweep: a paired RMST ratio (first ÷ second) against a numeric
+ * axis on a log scale, with its 95 % band, the line at 1 and, where the ratio crosses 1
+ * once, the crossing and its interval marked (`data-crossover`, `data-ci95`).
+ * @param {{x: number, ratio: ?number, ratio_ci95: ?number[]}[]} points ascending x
+ * @param {{value: ?number, ci95: ?number[], crossings: number[]}} crossing
+ * @param {{xLabel: string, label: string, color: string}} opts
+ */
+export function crossoverChart(points, crossing, opts) {
+  const height = 270;
+  const top = 34;
+  const y0 = height - 44;
+  const xs = points.map((p) => p.x);
+  const xlo = Math.min(...xs);
+  const xhi = Math.max(...xs);
+  const span = xhi - xlo || 1;
+  const x = (v) => LEFT + 14 + ((v - xlo) / span) * (W - LEFT - RIGHT - 28);
+  const vals = points.flatMap((p) => [p.ratio, ...(p.ratio_ci95 || [])]).filter((v) => Number.isFinite(v) && v > 0);
+  vals.push(1);
+  // Log scale: ticks at 1, 2, 5 × powers of ten within the range (at least 0.5–2).
+  const lo = Math.min(0.5, ...vals) / 1.1;
+  const hi = Math.max(2, ...vals) * 1.1;
+  const ticks = [];
+  for (let e = Math.floor(Math.log10(lo)); e <= Math.ceil(Math.log10(hi)); e++) {
+    for (const m of [1, 2, 5]) {
+      const t = m * 10 ** e;
+      if (t >= lo && t <= hi) ticks.push(+t.toPrecision(3));
+    }
+  }
+  const y = (v) => y0 - ((Math.log(v) - Math.log(lo)) / (Math.log(hi) - Math.log(lo))) * (y0 - top);
+  const g = svg(
+    'svg',
+    { class: 'chart crossover', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `${opts.label} against ${opts.xLabel} on a log scale, with its 95 % band and the line at 1`, 'data-crossover': Number.isFinite(crossing.value) ? String(crossing.value) : '' },
+    ticks.map((t) => [
+      svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(t), y2: y(t), stroke: '#e3e6ea' }),
+      svg('text', { x: LEFT - 8, y: y(t) + 4, 'text-anchor': 'end' }, `${t}`),
+    ]),
+    xs.map((v) => svg('text', { x: x(v), y: y0 + 16, 'text-anchor': 'middle' }, String(v))),
+    svg('text', { class: 'axis-title', x: LEFT + (W - LEFT - RIGHT) / 2, y: y0 + 34, 'text-anchor': 'middle', fill: '#555' }, opts.xLabel),
+    yTitle('RMST ratio (log scale)', top, y0),
+  );
+  if (Array.isArray(crossing.ci95) && crossing.ci95.every(Number.isFinite)) {
+    const [a, b] = crossing.ci95.map((v) => Math.max(xlo, Math.min(xhi, v)));
+    g.append(svg('rect', { class: 'crossover-ci', 'data-ci95': JSON.stringify(crossing.ci95), x: x(a), y: top, width: Math.max(1, x(b) - x(a)), height: y0 - top, fill: '#e69f00', 'fill-opacity': 0.18 }));
+  }
+  g.append(svg('line', { class: 'one', x1: LEFT, x2: W - RIGHT, y1: y(1), y2: y(1), stroke: '#555', 'stroke-dasharray': '4 3' }));
+  const banded = points.filter((p) => Array.isArray(p.ratio_ci95) && p.ratio_ci95.every((v) => Number.isFinite(v) && v > 0));
+  if (banded.length > 1) {
+    const upper = banded.map((p) => `${x(p.x)},${y(p.ratio_ci95[1])}`).join(' L');
+    const lower = [...banded].reverse().map((p) => `${x(p.x)},${y(p.ratio_ci95[0])}`).join(' L');
+    g.append(svg('path', { class: 'band', d: `M${upper} L${lower} Z`, fill: opts.color, 'fill-opacity': 0.15, stroke: 'none' }));
+  }
+  let d = '';
+  let pen = false;
+  for (const p of points) {
+    if (!(Number.isFinite(p.ratio) && p.ratio > 0)) { pen = false; continue; }
+    d += `${pen ? ' L' : ' M'}${x(p.x)},${y(p.ratio)}`;
+    pen = true;
+  }
+  g.append(svg('path', { class: 'line', 'data-values': JSON.stringify(points.map((p) => p.ratio)), d: d.trim() || 'M0,0', fill: 'none', stroke: opts.color, 'stroke-width': 2 }));
+  for (const p of points) {
+    if (Number.isFinite(p.ratio) && p.ratio > 0) g.append(svg('circle', { cx: x(p.x), cy: y(p.ratio), r: 3.5, fill: opts.color }, svg('title', {}, `${opts.xLabel} = ${p.x}: ${p.ratio.toFixed(3)}`)));
+  }
+  for (const c of crossing.crossings || []) {
+    g.append(svg('line', { class: 'crossing', 'data-x': String(c), x1: x(c), x2: x(c), y1: top, y2: y0, stroke: '#d55e00', 'stroke-width': 2 }),
+      svg('text', { x: x(c) + 4, y: top + 12, fill: '#d55e00' }, `${+c.toPrecision(3)}`));
+  }
+  g.append(legendRow([
+    { color: opts.color, dash: '', label: opts.label },
+    { color: '#555', opacity: 0.2, label: '95 % band' },
+    ...(crossing.crossings && crossing.crossings.length ? [{ color: '#d55e00', dash: '', label: 'crosses 1' }] : []),
+    ...(Array.isArray(crossing.ci95) ? [{ color: '#e69f00', opacity: 0.35, label: 'its 95 % interval' }] : []),
+  ], LEFT, 18));
+  return g;
+}

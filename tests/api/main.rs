@@ -8,6 +8,7 @@ mod support;
 
 mod batches;
 mod bench_tools;
+mod crossover;
 mod health;
 mod missions;
 mod openapi;

@@ -530,9 +530,10 @@ async fn a_sweep_varies_the_layouts() {
     let mut rows = csv::Reader::from_reader(csv.as_bytes());
     let header: Vec<String> = rows.headers().unwrap().iter().map(str::to_owned).collect();
     assert!(
-        header
-            .join(",")
-            .ends_with(sar_server::domain::csv::PAIRED_CSV_COLUMNS),
+        header.join(",").contains(&format!(
+            ",{},deadline_s,",
+            sar_server::domain::csv::PAIRED_CSV_COLUMNS
+        )),
         "{header:?}"
     );
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();

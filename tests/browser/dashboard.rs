@@ -840,12 +840,12 @@ async fn a_sweep_launched_from_the_form_draws_lines_bands_and_a_heat_map() -> an
     // One line and one band per team; the line's values are the API's RMSTs along
     // radio.loss at ugv_start = on_report (the first value given).
     let lines = b
-        .js("return [...document.querySelectorAll('svg.sweep-line path.line')].map(p => [p.dataset.team, JSON.parse(p.dataset.values)]);")
+        .js("return [...document.querySelectorAll('#sweep-charts svg.sweep-line path.line')].map(p => [p.dataset.team, JSON.parse(p.dataset.values)]);")
         .await?;
     let lines = lines.as_array().cloned().unwrap_or_default();
     assert_eq!(lines.len(), 2, "{lines:?}");
     let bands = b
-        .js("return [...document.querySelectorAll('svg.sweep-line path.band')].map(p => p.dataset.team).sort();")
+        .js("return [...document.querySelectorAll('#sweep-charts svg.sweep-line path.band')].map(p => p.dataset.team).sort();")
         .await?;
     assert_eq!(bands, serde_json::json!(["slam_ugv", "uav_ugv"]));
     for line in &lines {

@@ -11,6 +11,7 @@
 mod support;
 
 mod chromium;
+mod crossover;
 mod dashboard;
 mod explorer;
 mod planner;

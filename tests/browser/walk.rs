@@ -57,7 +57,7 @@ async fn the_sweep_page_of_an_explorer_sweep_draws_everything_and_never_says_sla
     // One line per team, the explorer's under its own name; the default axis is the one
     // that varies (radio.loss, not detector's single value).
     let lines = b
-        .js("return [...document.querySelectorAll('svg.sweep-line path.line')].map(p => p.dataset.team).sort();")
+        .js("return [...document.querySelectorAll('#sweep-charts svg.sweep-line path.line')].map(p => p.dataset.team).sort();")
         .await?;
     assert_eq!(lines, json!(["explorer_ugv", "uav_ugv"]));
     assert_eq!(
@@ -271,7 +271,7 @@ async fn the_heat_map_names_its_held_axes_and_a_layout_seed_is_a_category() -> a
     let drawn = b
         .wait_js(
             "the chart against the layout seed",
-            "const s = document.querySelector('svg.sweep-line'); return s && s.dataset.categorical === 'true' && [s.querySelectorAll('path.line').length, s.querySelectorAll('g.dots circle').length];",
+            "const s = document.querySelector('#sweep-charts svg.sweep-line'); return s && s.dataset.categorical === 'true' && [s.querySelectorAll('path.line').length, s.querySelectorAll('g.dots circle').length];",
             SHORT,
         )
         .await?;

@@ -1173,6 +1173,88 @@ fn sweep_runs_the_api_body_headless_and_agrees_with_itself() {
     assert!(err.contains("/no/such/file.json"), "{err}");
 }
 
+/// `sar sweep` with layouts in its base runs each mission on its own layout (it ran the
+/// base scenario for all of them before: every "layout" alike), and prints the crossover
+/// along its numeric axis after the grid, the same as the API's view; `sar compare
+/// --deadline` gives each team's probability of reaching everyone within it.
+#[test]
+fn sweep_runs_each_layout_and_prints_the_crossover_and_compare_the_deadline() {
+    let body = r#"{"base": {"scenario": "scenario-1", "time_limit_s": 300.0, "frame_rate_hz": 0,
+        "layouts": {"count": 3, "rocks": [4, 8], "victims": [2, 2], "seed": 3}},
+        "axes": {"layouts.arena_size_m": [4.0, 6.0]}, "teams": ["uav_ugv", "explorer_ugv"],
+        "seeds": [0], "deadline_s": 200.0}"#;
+    let view = json(&["sweep", body, "--json"]);
+    for p in view["points"].as_array().unwrap() {
+        assert_eq!(p["paired"]["layouts"], 3, "{p}");
+        assert_eq!(
+            p["teams"]["uav_ugv"]["within_deadline"]["deadline_s"],
+            200.0
+        );
+    }
+    let c = &view["crossovers"][0];
+    assert_eq!(c["axis"], "layouts.arena_size_m");
+    assert_eq!(c["points"].as_array().map(Vec::len), Some(2));
+    let table = ok(&["sweep", body]);
+    assert!(
+        table.contains("crossover of uav_ugv ÷ explorer_ugv along layouts.arena_size_m:"),
+        "{table}"
+    );
+    assert!(table.contains(c["sentence"].as_str().unwrap()), "{table}");
+    assert!(table.contains("P(all by deadline)"), "{table}");
+
+    let out = json(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..3",
+        "--time-limit",
+        "120",
+        "--deadline",
+        "60",
+        "--json",
+    ]);
+    let w = out["within_deadline"].as_array().unwrap();
+    assert_eq!(w.len(), 2, "{out}");
+    for (w, team) in w.iter().zip(["uav_ugv", "slam_ugv"]) {
+        assert_eq!(
+            (w["team"].as_str(), w["deadline_s"].as_f64()),
+            (Some(team), Some(60.0))
+        );
+        assert_eq!(w["n"], 3);
+    }
+    let text = ok(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..3",
+        "--time-limit",
+        "120",
+        "--deadline",
+        "60",
+    ]);
+    assert!(
+        text.contains("Everyone reached within 60 s (uav_ugv, Kaplan–Meier)"),
+        "{text}"
+    );
+    let err = one_line_error(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..2",
+        "--time-limit",
+        "120",
+        "--deadline",
+        "121",
+    ]);
+    assert!(
+        err.contains("--deadline") && err.contains("time limit"),
+        "{err}"
+    );
+}
+
 /// `sar compare` counts a run that stopped without rescuing everyone as not done by its
 /// time limit: run again with the arguments recorded in the lifelines fixture, it
 /// reproduces the fixture's runs and agrees with lifelines' RMSTs, curves and A₁₂ to 1e-9.

@@ -30,6 +30,8 @@ pub async fn resolve_points(
         axes: axes.to_vec(),
         teams: Vec::new(),
         reference: None,
+        deadline_s: None,
+        crossover_axis: None,
         seeds: Vec::new(),
         until: UntilSpec::default(),
     };

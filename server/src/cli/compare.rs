@@ -58,6 +58,10 @@ pub struct CompareArgs {
         default_value = "uav_ugv,slam_ugv"
     )]
     pub teams: Vec<Team>,
+    /// The deadline of the deadline view, s (default the time limit; e.g. 3600 for the
+    /// golden hour): each team's probability of reaching everyone within it.
+    #[arg(long, value_name = "S")]
+    pub deadline: Option<f64>,
 }
 
 /// Parse a count range `A..B` (both ends included) or a single count `N`.
@@ -168,11 +172,24 @@ pub struct CompareReport {
     pub warnings: Vec<stats::verdict::Warning>,
     /// Both teams ran every seed: the paired statistics.
     pub paired: Option<stats::paired::Paired>,
+    /// Each team's probability of reaching everyone within the deadline (`--deadline`,
+    /// default the time limit), drone team first.
+    pub within_deadline: Vec<TeamWithin>,
     /// Statistics of both teams and the ratio of the drone team's times to the ground
     /// team's (its JSON keeps the field names of [`TeamComparison`]).
     pub comparison: TeamComparison,
     /// Every run, by team then seed.
     pub runs: Vec<RunRow>,
+}
+
+/// One team's probability of reaching everyone within the deadline.
+#[derive(Debug, Clone, Serialize)]
+pub struct TeamWithin {
+    /// The team.
+    pub team: Team,
+    /// The probability with its interval (`stats::deadline`).
+    #[serde(flatten)]
+    pub within: stats::deadline::Within,
 }
 
 /// The layouts of a comparison, as run.
@@ -242,6 +259,13 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
             )));
         }
     };
+    let deadline = args.deadline.unwrap_or(args.mission.time_limit);
+    if !(deadline.is_finite() && deadline > 0.0 && deadline <= args.mission.time_limit) {
+        return Err(CliError::input(format!(
+            "--deadline: must be > 0 s and at most the time limit ({} s); got {deadline}",
+            args.mission.time_limit
+        )));
+    }
     let (floors, layouts) = floors(&scenario, args)?;
     let runs_wanted = (args.seeds.end - args.seeds.start)
         .saturating_mul(2)
@@ -290,10 +314,22 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
     // On a site, the faithful SLAM robot's fixed scan path may run into walls (its layouts
     // keep the walls and the start, so the base scenario tells).
     warnings.extend(stats::verdict::scan_path_blocked(&scenario, &results));
+    let within_deadline = teams
+        .iter()
+        .filter_map(|&team| {
+            let obs: Vec<_> = results
+                .iter()
+                .filter(|r| r.team == team)
+                .map(stats::full_rescue)
+                .collect();
+            stats::deadline::within(&obs, deadline).map(|within| TeamWithin { team, within })
+        })
+        .collect();
     let report = CompareReport {
         verdict,
         warnings,
         paired,
+        within_deadline,
         scenario: scenario.name.clone(),
         detector: args.mission.detector,
         ugv_start: args.mission.ugv_start,
@@ -493,6 +529,18 @@ pub fn format_report(r: &CompareReport) -> String {
             interval(Some(q.difference_ci95), 2),
             q.ratio,
             interval(Some(q.ratio_ci95), 3)
+        );
+    }
+    for w in &r.within_deadline {
+        let _ = writeln!(
+            s,
+            "Everyone reached within {} s ({}, Kaplan–Meier): {:.3}, 95 % CI {} ({} of {} runs)",
+            w.within.deadline_s,
+            w.team,
+            w.within.probability,
+            interval(Some(w.within.ci95), 3),
+            w.within.done,
+            w.within.n
         );
     }
     if let Some(p) = &r.paired {

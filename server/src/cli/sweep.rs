@@ -120,7 +120,12 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
         .par_iter()
         .map(|m| {
             let point = m.sweep_point.unwrap_or(0);
-            let r = run_mission(&scenarios[point as usize], &m.spec.options());
+            // A layout travels with its mission; otherwise the point's scenario.
+            let scenario = m
+                .scenario_spec
+                .as_ref()
+                .unwrap_or(&scenarios[point as usize]);
+            let r = run_mission(scenario, &m.spec.options());
             bar.inc(1);
             r.map(|r| (point, RunResult::of_this_build(r)))
         })
@@ -195,7 +200,7 @@ pub fn format_grid(v: &SweepView) -> String {
     );
     let _ = writeln!(
         s,
-        "{:>5}  {:<40} {:<9} {:>7} {:>9} {:<20} {:>9}  {:<24} {:>6}",
+        "{:>5}  {:<40} {:<9} {:>7} {:>9} {:<20} {:>9}  {:<24} {:>6}  {:<22}",
         "point",
         "values",
         "team",
@@ -204,7 +209,8 @@ pub fn format_grid(v: &SweepView) -> String {
         "RMST 95 % CI",
         "mean s",
         "RMST ratio vs reference",
-        "A12"
+        "A12",
+        "P(all by deadline)"
     );
     for p in &v.points {
         let values: Vec<String> = p
@@ -256,7 +262,7 @@ pub fn format_grid(v: &SweepView) -> String {
             };
             let _ = writeln!(
                 s,
-                "{:>5}  {:<40} {:<9} {:>7} {:>9} {:<20} {:>9}  {:<24} {:>6}",
+                "{:>5}  {:<40} {:<9} {:>7} {:>9} {:<20} {:>9}  {:<24} {:>6}  {:<22}",
                 if i == 0 {
                     p.index.to_string()
                 } else {
@@ -273,7 +279,76 @@ pub fn format_grid(v: &SweepView) -> String {
                 interval(t.rmst_ci95, 1),
                 num(t.mean_s, 1),
                 ratio,
-                a12
+                a12,
+                within(t.within_deadline.as_ref())
+            );
+        }
+    }
+    s.push_str(&format_crossovers(v));
+    s
+}
+
+/// A probability within the deadline and its interval, e.g. `0.85 [0.70, 0.93]`.
+pub fn within(w: Option<&crate::domain::stats::deadline::Within>) -> String {
+    w.map_or_else(
+        || "—".into(),
+        |w| format!("{:.2} {}", w.probability, interval(Some(w.ci95), 2)),
+    )
+}
+
+/// The crossovers of a sweep: per team against its reference along each numeric axis,
+/// the sentence first, its warnings, then the curve point by point.
+pub fn format_crossovers(v: &SweepView) -> String {
+    let mut s = String::new();
+    for c in &v.crossovers {
+        let held: Vec<String> = c.values.iter().map(|(k, x)| format!("{k}={x}")).collect();
+        let _ = writeln!(
+            s,
+            "\ncrossover of {} ÷ {} along {}{}:",
+            c.first,
+            c.second,
+            c.axis,
+            if held.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", held.join(" "))
+            }
+        );
+        let _ = writeln!(s, "  {}", c.crossover.sentence);
+        for w in &c.crossover.warnings {
+            let _ = writeln!(s, "  warning {}: {}", w.code, w.message);
+        }
+        let r = &c.crossover.rmst_ratio;
+        let _ = writeln!(
+            s,
+            "  RMST ratio crosses 1 at {} 95 % CI {} (resamples without a crossing: {}); deadline {:.0} s: probabilities cross at {} 95 % CI {}",
+            num(r.value, 2),
+            interval(r.ci95, 2),
+            num(r.no_crossing_share, 3),
+            c.crossover.deadline_s,
+            num(c.crossover.deadline.value, 2),
+            interval(c.crossover.deadline.ci95, 2)
+        );
+        let _ = writeln!(
+            s,
+            "  {:>10} {:>6} {:>8} {:<18} {:<22} {:<22}",
+            "value",
+            "pairs",
+            "ratio",
+            "ratio 95 % CI",
+            format!("P {}", c.first),
+            format!("P {}", c.second)
+        );
+        for p in &c.crossover.points {
+            let _ = writeln!(
+                s,
+                "  {:>10} {:>6} {:>8} {:<18} {:<22} {:<22}",
+                p.x,
+                p.pairs,
+                num(p.ratio, 3),
+                interval(p.ratio_ci95, 3),
+                within(p.first_within.as_ref()),
+                within(p.second_within.as_ref())
             );
         }
     }

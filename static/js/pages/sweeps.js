@@ -11,7 +11,7 @@ import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, SERVICE_DEFAULTS } from '../u
 import { floorFields, recordingField, teamPicker } from '../forms.js';
 import { isDroneTeam, teamColor, teamLabel } from '../teams.js';
 import { ApiError, get, listScenarios, patch, post } from '../api.js';
-import { heatMap, lineBandChart, setChartWidth } from '../charts.js';
+import { crossoverChart, heatMap, lineBandChart, setChartWidth } from '../charts.js';
 import { numberError, plainMessage, wholeNumberError } from '../words.js';
 import { dashboardNotes, ratioReading } from '../verdict.js';
 import { ratioCell } from './compare.js';
@@ -76,10 +76,11 @@ function select(name, label, options, value, onchange) {
 function mountSweep(root, id, isCurrent) {
   const head = el('div', { class: 'panel stack' });
   const verdicts = el('div', { class: 'panel stack', id: 'sweep-verdicts', hidden: true });
+  const crossing = el('div', { class: 'panel stack', id: 'sweep-crossovers', hidden: true });
   const charts = el('div', { class: 'panel stack', id: 'sweep-charts' });
   const table = el('div', { class: 'panel', id: 'sweep-table' });
-  root.append(el('div', { class: 'stack' }, head, verdicts, charts, table));
-  const state = { stat: 'rmst_s', axis: null, fixed: {}, heat: 'ratio', hx: null, hy: null };
+  root.append(el('div', { class: 'stack' }, head, crossing, verdicts, charts, table));
+  const state = { stat: 'rmst_s', axis: null, fixed: {}, heat: 'ratio', hx: null, hy: null, crossover: 0 };
   let view = null;
   let timer = null;
 
@@ -87,6 +88,7 @@ function mountSweep(root, id, isCurrent) {
     if (!view) return;
     setChartWidth(charts.clientWidth - 32);
     drawHead();
+    drawCrossovers();
     drawVerdicts();
     drawCharts();
     drawTable();
@@ -150,6 +152,40 @@ function mountSweep(root, id, isCurrent) {
       ),
       el('div', { class: 'toolbar' }, el('label', { class: 'inline' }, 'Tags ', tagsIn), el('label', { class: 'inline' }, 'Note ', noteIn), save, message),
     );
+  }
+
+  /** The crossover first: where the drone pays off along a numeric axis, the sentence
+   * leading, its warnings, the ratio on a log scale with the crossing and its interval,
+   * and beside it the probabilities of reaching everyone within the deadline. */
+  function drawCrossovers() {
+    const all = view.crossovers || [];
+    crossing.hidden = !all.length;
+    if (!all.length) return;
+    if (state.crossover >= all.length) state.crossover = 0;
+    const c = all[state.crossover];
+    const held = Object.entries(c.values || {}).map(([k, v]) => `${k} = ${show(v)}`).join(', ');
+    const name = (x) => `${teamLabel(x.first)} ÷ ${teamLabel(x.second)} along ${x.axis}${Object.keys(x.values || {}).length ? ` (${Object.entries(x.values).map(([k, v]) => `${k} = ${show(v)}`).join(', ')})` : ''}`;
+    const pick = all.length > 1
+      ? select('crossover', 'Crossover of', all.map((x, i) => [String(i), name(x)]), String(state.crossover), (e) => { state.crossover = Number(e.target.value); redraw(); })
+      : null;
+    const within = (side) => c.points.map((p) => { const w = p[side]; return { value: w ? w.probability : null, ci95: w ? w.ci95 : null }; });
+    const r = c.rmst_ratio;
+    const fmtX = (v) => (Number.isFinite(v) ? `${+v.toPrecision(3)}` : '—');
+    crossing.replaceChildren(...[
+      el('h2', {}, 'Where the drone pays off'),
+      el('p', { class: 'verdict crossover-sentence', 'data-crossover': Number.isFinite(r.value) ? String(r.value) : '', 'data-team': c.team }, c.sentence),
+      ...c.warnings.map((w) => el('p', { class: 'warning small', 'data-warning': w.code }, w.message)),
+      pick,
+      held ? el('p', { class: 'small muted crossover-held' }, `The other axes are held at ${held}.`) : null,
+      el('p', { class: 'small muted' }, `Paired RMST ratio of ${teamLabel(c.first)} ÷ ${teamLabel(c.second)} (failures counted; below 1: ${teamLabel(c.first)} sooner) with its 95 % layout-bootstrap band. ${Number.isFinite(r.value) ? `It crosses 1 at ${c.axis} = ${fmtX(r.value)}${Array.isArray(r.ci95) ? ` (95 % interval ${fmtX(r.ci95[0])}–${fmtX(r.ci95[1])})` : ''}; ${fmtPct(r.no_crossing_share)} of layout resamples do not cross.` : ''}`),
+      crossoverChart(c.points, r, { xLabel: c.axis, label: `${teamLabel(c.first)} ÷ ${teamLabel(c.second)}`, color: teamColor(c.first) }),
+      el('h3', {}, `Everyone reached within ${fmtS(c.deadline_s, 0)}`),
+      el('p', { class: 'small muted' }, `Per axis value, the Kaplan–Meier probability that a run reaches every victim within the deadline, with its 95 % interval.${Number.isFinite(c.deadline.value) ? ` The two cross at ${c.axis} = ${fmtX(c.deadline.value)}${Array.isArray(c.deadline.ci95) ? ` (95 % interval ${fmtX(c.deadline.ci95[0])}–${fmtX(c.deadline.ci95[1])})` : ''}.` : ''}`),
+      lineBandChart([
+        { key: `within:${c.first}`, label: teamLabel(c.first), color: teamColor(c.first), points: within('first_within') },
+        { key: `within:${c.second}`, label: teamLabel(c.second), color: teamColor(c.second), points: within('second_within') },
+      ], c.points.map((p) => p.x), { xLabel: c.axis, yLabel: `P(everyone within ${fmtS(c.deadline_s, 0)})`, yTitle: 'probability', yMin: 0, yMax: 1 }),
+    ].filter(Boolean));
   }
 
   /** One comparison's verdict cell: the service's sentence, the dashboard's bound reading. */

@@ -42,6 +42,12 @@ pub struct SweepSpec {
     /// the first team; see [`SweepSpec::reference_index`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<Team>,
+    /// The deadline of the deadline view, s (absent: each point's time limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deadline_s: Option<f64>,
+    /// The one axis to find the crossover along (absent: every numeric axis).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub crossover_axis: Option<String>,
     /// Growth until a precision is reached (fields absent when not asked for).
     #[serde(flatten)]
     pub until: UntilSpec,
@@ -587,6 +593,46 @@ pub fn plan_sweep(
             format!("{r} is not one of the sweep's teams"),
         ));
     }
+    if let Some(d) = req.deadline_s {
+        let limit = points
+            .iter()
+            .map(|p| p.common.time_limit_s)
+            .fold(f64::INFINITY, f64::min);
+        if !(d.is_finite() && d > 0.0) {
+            return Err(DomainError::invalid("deadline_s", "must be a number > 0 s"));
+        }
+        if d > limit {
+            return Err(DomainError::invalid(
+                "deadline_s",
+                format!(
+                    "must be at most the time limit ({limit} s): a run says nothing about \
+                     times after it stopped"
+                ),
+            ));
+        }
+    }
+    if let Some(name) = &req.crossover_axis {
+        let field = |m: String| Err(DomainError::invalid("crossover_axis", m));
+        match axes.iter().find(|a| a.name == *name) {
+            None => return field(format!("{name} is not an axis of this sweep")),
+            Some(_) if super::view::LAYOUT_SEED_AXES.contains(&name.as_str()) => {
+                return field(format!(
+                    "{name} is a layout seed, a category: a crossover needs a quantity"
+                ));
+            }
+            Some(a) if !a.values.iter().all(Value::is_number) => {
+                return field(format!(
+                    "{name} is not a numeric axis: a crossover needs numbers to interpolate"
+                ));
+            }
+            Some(a) if a.values.len() < 2 => {
+                return field(format!(
+                    "{name} has one value: a crossover needs at least two points"
+                ));
+            }
+            Some(_) => {}
+        }
+    }
     for p in &points {
         let here: Vec<Team> = teams.iter().map(|&t| p.team_at(t)).collect();
         for (i, t) in here.iter().enumerate() {
@@ -639,6 +685,8 @@ pub fn plan_sweep(
         axes,
         teams,
         reference: req.reference,
+        deadline_s: req.deadline_s,
+        crossover_axis: req.crossover_axis,
         until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         seeds,
     };
@@ -714,6 +762,8 @@ mod tests {
             axes: axes(json!({"radio.loss": [0.0, 0.5], "noise": [false, true]})).unwrap(),
             teams: vec![],
             reference: None,
+            deadline_s: None,
+            crossover_axis: None,
             seeds: vec![],
             until: UntilSpec::default(),
         };

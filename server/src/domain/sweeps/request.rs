@@ -70,6 +70,12 @@ pub struct SweepRequest {
     pub until_ci_half_width: Option<f64>,
     /// With `until_ci_half_width`: seeds at the most.
     pub max_count: Option<u64>,
+    /// The deadline of the deadline view, s (default each point's time limit; at most
+    /// the smallest time limit of the points).
+    pub deadline_s: Option<f64>,
+    /// The axis to find the crossover along (default: every numeric axis with at least
+    /// two values); it must be such an axis.
+    pub crossover_axis: Option<String>,
     /// Labels.
     pub tags: Option<Vec<String>>,
     /// Free text.

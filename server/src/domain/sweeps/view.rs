@@ -11,12 +11,17 @@ use crate::domain::comparisons::{self, Precision};
 use crate::domain::model::{
     BatchRecord, MissionBrief, RunProgress, RunResult, StatusCounts, current_missions, rfc3339,
 };
+use crate::domain::stats::crossover::{Crossover, Words, crossover};
+use crate::domain::stats::deadline::{Within, within};
 use crate::domain::stats::survival::{EffectSize, RmstComparison};
 use std::collections::BTreeMap;
 
 use sim_core::Team;
 
-use crate::domain::stats::{Curves, Ratio, TeamStats, compare_pair, team_stats_with, wilson};
+use crate::domain::stats::{
+    Curves, Ratio, TeamStats, compare_pair, full_rescue, pairs_of, restriction, team_stats_with,
+    wilson,
+};
 
 /// `POST /api/sweeps/preview` answer: what a request expands into, before launch.
 #[derive(Debug, Serialize)]
@@ -85,6 +90,9 @@ pub struct PointTeam {
     pub rmst_s: Option<f64>,
     /// Its 95 % CI.
     pub rmst_ci95: Option<[f64; 2]>,
+    /// The probability of reaching everyone within the sweep's deadline (`deadline_s`,
+    /// default the time limit), Kaplan–Meier, with its interval; null without runs.
+    pub within_deadline: Option<Within>,
 }
 
 impl From<&TeamStats> for PointTeam {
@@ -99,6 +107,7 @@ impl From<&TeamStats> for PointTeam {
             ci95: t.mission_time_s.ci95,
             rmst_s: t.full_rescue_rmst.map(|r| r.value),
             rmst_ci95: t.full_rescue_rmst.map(|r| r.ci95),
+            within_deadline: None,
         }
     }
 }
@@ -144,6 +153,19 @@ fn teams_at(spec: &SweepSpec, values: &Map<String, Value>) -> Vec<Team> {
         .collect()
 }
 
+/// Which of a team and its reference is divided by the other (`first ÷ second`) and what
+/// the sentences call them: the drone team first when the two are of different kinds,
+/// else the team first.
+fn orientation(team: Team, reference: Team) -> (Team, Team, [&'static str; 2]) {
+    if team.has_uavs() == reference.has_uavs() {
+        (team, reference, ["team", "reference team"])
+    } else if reference.has_uavs() {
+        (reference, team, crate::domain::stats::verdict::DRONE_GROUND)
+    } else {
+        (team, reference, crate::domain::stats::verdict::DRONE_GROUND)
+    }
+}
+
 /// Every team of the request but the reference against the reference, over `runs` (on
 /// `scenario`), the teams being `here` (the request's, as they are at these runs).
 fn against_reference(
@@ -157,13 +179,7 @@ fn against_reference(
         .filter(|&k| k != r)
         .map(|k| {
             let (team, reference) = (here[k], here[r]);
-            let (first, second, sides) = if team.has_uavs() == reference.has_uavs() {
-                (team, reference, ["team", "reference team"])
-            } else if reference.has_uavs() {
-                (reference, team, crate::domain::stats::verdict::DRONE_GROUND)
-            } else {
-                (team, reference, crate::domain::stats::verdict::DRONE_GROUND)
-            };
+            let (first, second, sides) = orientation(team, reference);
             let c = compare_pair(runs, first, second, Curves::Skipped);
             let crate::domain::stats::Assessment {
                 paired,
@@ -242,6 +258,171 @@ pub struct PooledPoints {
     pub comparisons: Vec<TeamVsReference>,
 }
 
+/// The crossover of one team against its reference along one numeric axis.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepCrossover {
+    /// The axis.
+    pub axis: String,
+    /// The other axes' values held (a layout-seed axis is pooled, not held).
+    pub values: Map<String, Value>,
+    /// The points along the axis, in its order.
+    pub points_along: Vec<u32>,
+    /// The team compared (its name in the request).
+    pub team: Team,
+    /// Its reference.
+    pub reference: Team,
+    /// The side whose times are divided (the drone team when one side flies drones).
+    pub first: Team,
+    /// The other side.
+    pub second: Team,
+    /// The figures, the crossings, the warnings and the sentence.
+    #[serde(flatten)]
+    pub crossover: Crossover,
+}
+
+/// An axis in the sentences' words, and its unit.
+pub fn axis_words(axis: &str) -> (&'static str, &'static str) {
+    let leaf = axis.rsplit('.').next().unwrap_or(axis);
+    match leaf {
+        "arena_size_m" => ("arena side", "m"),
+        "rocks_per_m2" => ("rocks per m²", ""),
+        "rocks" => ("rock count", ""),
+        "victims" => ("victim count", ""),
+        "victims_per_100m2" => ("victims per 100 m²", ""),
+        "time_limit_s" => ("time limit", "s"),
+        "loss" => ("radio loss", ""),
+        "uavs" => ("drone count", ""),
+        "ugvs" => ("ground robot count", ""),
+        "count" => ("layout count", ""),
+        _ => ("axis value", ""),
+    }
+}
+
+/// A team's observations of full rescue among `runs` (cancelled runs left out).
+fn observations(
+    team: Team,
+    runs: &[MissionResult],
+) -> Vec<crate::domain::stats::survival::Observation> {
+    runs.iter()
+        .filter(|r| r.team == team && r.outcome != sim_core::Outcome::Cancelled)
+        .map(full_rescue)
+        .collect()
+}
+
+/// The crossovers of a sweep (see [`SweepView::crossovers`]): along every axis whose
+/// values are all numbers (at least two of them; not a layout seed), grouped by the other
+/// axes' values.
+fn crossovers(
+    spec: &SweepSpec,
+    points: &[SweepPoint],
+    runs: &[Vec<MissionResult>],
+) -> Vec<SweepCrossover> {
+    let mut out = Vec::new();
+    let r = spec.reference_index();
+    for axis in &spec.axes {
+        if spec
+            .crossover_axis
+            .as_ref()
+            .is_some_and(|a| *a != axis.name)
+            || LAYOUT_SEED_AXES.contains(&axis.name.as_str())
+            || axis.values.len() < 2
+            || !axis.values.iter().all(Value::is_number)
+        {
+            continue;
+        }
+        let mut groups: Vec<(Map<String, Value>, Vec<u32>)> = Vec::new();
+        for p in points {
+            let mut rest = p.values.clone();
+            rest.retain(|k, _| *k != axis.name && !LAYOUT_SEED_AXES.contains(&k.as_str()));
+            match groups.iter_mut().find(|(v, _)| *v == rest) {
+                Some((_, idx)) => idx.push(p.index),
+                None => groups.push((rest, vec![p.index])),
+            }
+        }
+        let (axis_label, unit) = axis_words(&axis.name);
+        for (values, idx) in groups {
+            // Per axis value, the group's points there (several with a layout-seed axis).
+            let mut along: Vec<(f64, Vec<u32>)> = Vec::new();
+            for &i in &idx {
+                let x = points[i as usize].values[&axis.name]
+                    .as_f64()
+                    .unwrap_or(f64::NAN);
+                match along.iter_mut().find(|(v, _)| *v == x) {
+                    Some((_, v)) => v.push(i),
+                    None => along.push((x, vec![i])),
+                }
+            }
+            for k in (0..spec.teams.len()).filter(|&k| k != r) {
+                let mut sides = None;
+                let mut deadline = spec.deadline_s.unwrap_or(f64::INFINITY);
+                let at: Vec<(f64, Vec<crate::domain::stats::paired::Pair>)> = along
+                    .iter()
+                    .map(|(x, pts)| {
+                        let here = teams_at(spec, &points[pts[0] as usize].values);
+                        let (first, second, words) = orientation(here[k], here[r]);
+                        let first_is_team = first == here[k];
+                        sides.get_or_insert((first_is_team, words));
+                        let all: Vec<MissionResult> = pts
+                            .iter()
+                            .flat_map(|&i| runs[i as usize].iter().cloned())
+                            .collect();
+                        if spec.deadline_s.is_none() && !all.is_empty() {
+                            deadline = deadline.min(restriction(&all));
+                        }
+                        (*x, pairs_of(&all, first, second))
+                    })
+                    .collect();
+                let Some((first_is_team, words)) = sides else {
+                    continue;
+                };
+                let (team, reference) = (spec.teams[k], spec.teams[r]);
+                let (first, second) = if first_is_team {
+                    (team, reference)
+                } else {
+                    (reference, team)
+                };
+                let names = [
+                    format!("the {} ({first})", words[0]),
+                    format!("the {} ({second})", words[1]),
+                ];
+                let deadline = if deadline.is_finite() {
+                    deadline
+                } else {
+                    spec.base
+                        .get("time_limit_s")
+                        .and_then(Value::as_f64)
+                        .unwrap_or(sim_core::MissionOptions::default().time_limit_s)
+                };
+                let crossover = crossover(
+                    &at,
+                    deadline,
+                    Words {
+                        sides: [&names[0], &names[1]],
+                        axis: axis_label,
+                        unit,
+                    },
+                );
+                let mut points_along: Vec<(f64, u32)> = along
+                    .iter()
+                    .flat_map(|(x, v)| v.iter().map(move |&i| (*x, i)))
+                    .collect();
+                points_along.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                out.push(SweepCrossover {
+                    axis: axis.name.clone(),
+                    values: values.clone(),
+                    points_along: points_along.into_iter().map(|(_, i)| i).collect(),
+                    team,
+                    reference,
+                    first,
+                    second,
+                    crossover,
+                });
+            }
+        }
+    }
+    out
+}
+
 /// Axes whose values are layout seeds: categories, not quantities.
 pub const LAYOUT_SEED_AXES: &[&str] = &["generator.seed", "layouts.seed"];
 
@@ -266,6 +447,10 @@ pub struct SweepView {
     /// With a layout-seed axis: the points pooled over it, one entry per combination of
     /// the other axes' values (empty without one).
     pub pooled: Vec<PooledPoints>,
+    /// Along each numeric axis, for each combination of the other axes' values (a
+    /// layout-seed axis pooled) and each team against its reference: where the RMST ratio
+    /// and the deadline probabilities cross (`stats::crossover`).
+    pub crossovers: Vec<SweepCrossover>,
     /// The widest RMST-ratio CI half-width over the points after each number of seeds.
     pub precision: Vec<Precision>,
 }
@@ -313,12 +498,15 @@ impl SweepView {
                 .unwrap_or_default()
         };
         let team_map = |here: &[Team], runs: &[MissionResult]| -> BTreeMap<String, PointTeam> {
+            let deadline = spec.deadline_s.unwrap_or_else(|| restriction(runs));
             spec.teams
                 .iter()
                 .zip(here)
                 .map(|(t, &h)| {
                     let st = team_stats_with(h, runs, Curves::Skipped);
-                    (t.to_string(), (&st).into())
+                    let mut row: PointTeam = (&st).into();
+                    row.within_deadline = within(&observations(h, runs), deadline);
+                    (t.to_string(), row)
                 })
                 .collect()
         };
@@ -384,6 +572,7 @@ impl SweepView {
                 });
             }
         }
+        let crossovers = crossovers(&spec, &points, &runs);
         let precision =
             comparisons::precision(&spec.seeds, &results, |(_, r)| r.seed, widest_over_points);
         Self {
@@ -394,6 +583,7 @@ impl SweepView {
             run: counts.into(),
             points,
             pooled,
+            crossovers,
             precision,
             request: spec,
         }
@@ -424,6 +614,20 @@ const SWEEP_CSV_TAIL: &[&str] = &[
     "a12_ci95_high",
     "ratio_of",
 ];
+/// Header of `GET /api/sweeps/{id}.csv` after the paired columns: the deadline view and
+/// the crossover of the row's comparison.
+const SWEEP_CSV_CROSSOVER: &[&str] = &[
+    "deadline_s",
+    "p_within_deadline",
+    "p_within_deadline_ci95_low",
+    "p_within_deadline_ci95_high",
+    "crossover_axis",
+    "crossover_value",
+    "crossover_ci95_low",
+    "crossover_ci95_high",
+    "crossover_no_crossing_share",
+    "deadline_crossover_value",
+];
 
 /// The grid as CSV: one row per point × team, one column per axis (named by the axis).
 pub fn sweep_csv(view: &SweepView) -> String {
@@ -439,6 +643,7 @@ pub fn sweep_csv(view: &SweepView) -> String {
                 .split(',')
                 .map(str::to_owned),
         )
+        .chain(SWEEP_CSV_CROSSOVER.iter().map(|s| s.to_string()))
         .collect();
     let mut rows = vec![header];
     let reference = view.request.reference_index();
@@ -484,6 +689,28 @@ pub fn sweep_csv(view: &SweepView) -> String {
                 c.map_or(&[][..], |c| c.warnings.as_slice()),
                 c.and_then(|c| c.verdict.as_deref()),
             ));
+            let w = t.within_deadline.as_ref();
+            row.extend([
+                num(w.map(|w| w.deadline_s)),
+                num(w.map(|w| w.probability)),
+                num(w.map(|w| w.ci95[0])),
+                num(w.map(|w| w.ci95[1])),
+            ]);
+            // The crossover of this row's comparison through this point (the first axis's).
+            let x = c.and_then(|c| {
+                view.crossovers
+                    .iter()
+                    .find(|x| x.team == c.team && x.points_along.contains(&p.index))
+            });
+            let r = x.map(|x| &x.crossover.rmst_ratio);
+            row.extend([
+                x.map_or(String::new(), |x| x.axis.clone()),
+                num(r.and_then(|r| r.value)),
+                num(r.and_then(|r| r.ci95).map(|c| c[0])),
+                num(r.and_then(|r| r.ci95).map(|c| c[1])),
+                num(r.and_then(|r| r.no_crossing_share)),
+                num(x.and_then(|x| x.crossover.deadline.value)),
+            ]);
             rows.push(row);
         }
     }
