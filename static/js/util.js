@@ -17,6 +17,9 @@ export const COLORS = {
  * The service's defaults (openapi.yaml `MissionRequest`: `time_limit_s` 600, `noise`
  * true): the mission and sweep forms start from them, so their runs pool.
  */
+/** The longest time limit the service accepts, s (6 h: a site-scale mission). */
+export const MAX_TIME_LIMIT_S = 21600;
+
 export const SERVICE_DEFAULTS = Object.freeze({ time_limit_s: 600, noise: true });
 
 /** Human names of the teams and detectors, used in every select, legend and table. */

@@ -6,7 +6,7 @@
 use std::time::Duration;
 
 use crate::chromium::Browser;
-use crate::dashboard::{ONE_BROWSER, no_errors, service, shot};
+use crate::dashboard::{ONE_BROWSER, SHORT, no_errors, service, shot, type_into};
 use serde_json::json;
 
 const LONG: Duration = Duration::from_secs(400);
@@ -87,6 +87,65 @@ async fn the_sweep_page_leads_with_the_crossover_and_marks_it() -> anyhow::Resul
     assert_eq!(within, json!(["within:uav_ugv", "within:explorer_ugv"]));
     shot(&b, "sweep-crossover").await?;
     no_errors(&b.console_errors(|_| false).await?);
+    b.close().await;
+    Ok(())
+}
+
+/// The sweep form asks for the deadline (checked against the time limit before the API
+/// is asked) and takes a time limit beyond an hour (the service's limit is 6 h).
+#[tokio::test]
+async fn the_sweep_form_takes_a_deadline_and_a_two_hour_limit() -> anyhow::Result<()> {
+    let _one = ONE_BROWSER.lock().await;
+    let Some(b) = Browser::start().await? else {
+        return Ok(());
+    };
+    let s = service().await;
+    b.goto(&format!("{}/#/launch?mode=sweep", s.base)).await?;
+    b.wait_css("#sw-deadline", SHORT).await?;
+    type_into(&b, "#sw-limit", "7200").await?;
+    type_into(&b, "#sw-count", "1").await?;
+    type_into(&b, "#sw-deadline", "8000").await?;
+    b.wait_css("#sweep-preview-btn", SHORT)
+        .await?
+        .click()
+        .await?;
+    b.wait_js(
+        "the deadline's error",
+        "return document.querySelector('#sw-err-deadline_s').textContent.includes('at most 7200 s');",
+        SHORT,
+    )
+    .await?;
+    type_into(&b, "#sw-deadline", "3600").await?;
+    // Two hours at the default rate are beyond the recording budget: record none.
+    b.wait_css("#sweep-preview-btn", SHORT)
+        .await?
+        .click()
+        .await?;
+    b.wait_css("#sw-record-none-btn", SHORT)
+        .await?
+        .click()
+        .await?;
+    b.wait_css("#sweep-preview-btn", SHORT)
+        .await?
+        .click()
+        .await?;
+    b.wait_js(
+        "the preview or an error",
+        "return !!document.querySelector('#preview-count') || [...document.querySelectorAll('.field-error, #sweep-error')].some(e => e.textContent);",
+        SHORT,
+    )
+    .await?;
+    let errors = b
+        .js("return [...document.querySelectorAll('.field-error, #sweep-error')].map(e => e.textContent).filter(Boolean);")
+        .await?;
+    assert_eq!(errors, json!([]));
+    // The budget's refusal is a 422 the form answered; nothing else went wrong.
+    no_errors(
+        &b.console_errors(|e| {
+            e.message.contains("/api/sweeps/preview") && e.message.contains("422")
+        })
+        .await?,
+    );
     b.close().await;
     Ok(())
 }

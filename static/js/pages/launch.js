@@ -10,7 +10,7 @@
 // JSON says its line and column. The defaults are the service's (openapi.yaml:
 // `time_limit_s` 600, `noise` true), the same as the sweep form's.
 
-import { el, DETECTOR_LABEL, SERVICE_DEFAULTS, TEAM_LABEL } from '../util.js';
+import { el, DETECTOR_LABEL, MAX_TIME_LIMIT_S, SERVICE_DEFAULTS, TEAM_LABEL } from '../util.js';
 import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } from '../api.js';
 import { ArenaView } from '../arena.js';
 import { legend } from './common.js';
@@ -255,7 +255,7 @@ export function mount(root, { params } = {}) {
   const seedIn = el('input', { type: 'text', name: 'seed', inputmode: 'numeric', placeholder: 'random', autocomplete: 'off' });
   const repeatsIn = el('input', { type: 'number', name: 'repeats', min: 1, max: 1000, step: 1, value: 1 });
   const layoutsIn = el('input', { type: 'number', name: 'layouts', min: 0, max: 1000, step: 1, value: 0 });
-  const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, max: 3600, step: 'any', value: SERVICE_DEFAULTS.time_limit_s });
+  const limitIn = el('input', { type: 'number', name: 'time_limit_s', min: 1, max: MAX_TIME_LIMIT_S, step: 'any', value: SERVICE_DEFAULTS.time_limit_s });
   const noiseIn = el('input', { type: 'checkbox', name: 'noise', id: 'f-noise', checked: SERVICE_DEFAULTS.noise });
   // Field noise (openapi.yaml `FieldNoise`): each source on by default, acting with noise.
   const FIELD_SOURCES = [['tracks', 'track speed'], ['gusts', 'UAV gusts'], ['camera', 'camera pixels']];
@@ -414,7 +414,7 @@ export function mount(root, { params } = {}) {
       ['seed', wholeNumberError(seedIn.value, 'Seed', { optional: true, max: 2 ** 53 })],
       ['repeats', wholeNumberError(repeatsIn.value, 'Repeats', { min: 1, max: 1000 })],
       ['layouts', wholeNumberError(layoutsIn.value, 'Layouts', { min: 0, max: 1000 })],
-      ['time_limit_s', limitIn.value.trim() === '' ? null : numberError(limitIn.value, 'Time limit', { min: 0, max: 3600, unit: 's' })],
+      ['time_limit_s', limitIn.value.trim() === '' ? null : numberError(limitIn.value, 'Time limit', { min: 0, max: MAX_TIME_LIMIT_S, unit: 's' })],
     ].filter(([, m]) => m);
     for (const [name, message] of problems) {
       const slot = form.querySelector(`#err-${name}`);

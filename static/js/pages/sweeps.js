@@ -7,7 +7,7 @@
 // curve ("have I run enough seeds?"), the grid as a table and as CSV, and batch control
 // (cancel, retry, extend, tags and note). It refreshes until the sweep is done.
 
-import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, SERVICE_DEFAULTS } from '../util.js';
+import { el, fmtN, fmtPct, fmtS, fmtTime, shortId, SERVICE_DEFAULTS, MAX_TIME_LIMIT_S } from '../util.js';
 import { floorFields, recordingField, teamPicker } from '../forms.js';
 import { isDroneTeam, teamColor, teamLabel } from '../teams.js';
 import { ApiError, get, listScenarios, patch, post } from '../api.js';
@@ -515,7 +515,7 @@ export function mountForm(root) {
   const errs = {};
   const slot = (name) => (errs[name] = errs[name] || errSlot(name));
   const scenarioSel = el('select', { name: 'scenario', id: 'sw-scenario', 'aria-describedby': 'sw-err-scenario' });
-  const limitIn = el('input', { type: 'number', name: 'time_limit_s', id: 'sw-limit', min: 1, max: 3600, step: 'any', value: SERVICE_DEFAULTS.time_limit_s, 'aria-describedby': 'sw-err-time_limit_s' });
+  const limitIn = el('input', { type: 'number', name: 'time_limit_s', id: 'sw-limit', min: 1, max: MAX_TIME_LIMIT_S, step: 'any', value: SERVICE_DEFAULTS.time_limit_s, 'aria-describedby': 'sw-err-time_limit_s' });
   const noiseIn = el('input', { type: 'checkbox', name: 'noise', id: 'sw-noise', checked: SERVICE_DEFAULTS.noise });
   const axisRows = [0, 1, 2].map((i) => {
     const name = el('select', { name: `axis-${i}`, id: `sw-axis-${i}` }, el('option', { value: '' }, '—'), AXIS_NAMES.map((a) => el('option', { value: a }, a)));
@@ -534,6 +534,7 @@ export function mountForm(root) {
   const countIn = el('input', { type: 'number', name: 'count', id: 'sw-count', min: 1, value: 10, style: 'width:6em', 'aria-describedby': 'sw-err-count' });
   const seedIn = el('input', { type: 'text', name: 'seed_start', id: 'sw-seed-start', inputmode: 'numeric', placeholder: '0', autocomplete: 'off', style: 'width:7em', 'aria-describedby': 'sw-err-seed_start' });
   const tagsIn = el('input', { type: 'text', name: 'tags', id: 'sw-tags', placeholder: 'comma separated' });
+  const deadlineIn = el('input', { type: 'number', name: 'deadline_s', id: 'sw-deadline', min: 1, step: 'any', placeholder: 'the time limit', style: 'width:8em', 'aria-describedby': 'sw-err-deadline_s', title: 'The deadline of the deadline view: the probability that everyone is reached within it (e.g. 3600 for the golden hour); at most the time limit' });
   const out = el('div', { class: 'small', role: 'status', id: 'sweep-preview' });
   const error = el('div', { class: 'form-error', role: 'alert', id: 'sweep-error' });
   listScenarios().then((list) => scenarioSel.replaceChildren(...list.map((s) => el('option', { value: s.name }, s.name)))).catch(() => {});
@@ -553,11 +554,12 @@ export function mountForm(root) {
     else if (generatedAxes) base.generator = {};
     const tags = tagsIn.value.split(',').map((t) => t.trim()).filter(Boolean);
     const reference = picker.reference();
-    return { base, axes, teams: picker.teams(), ...(reference ? { reference } : {}), count: Number(countIn.value), ...(seedIn.value.trim() ? { seed_start: Number(seedIn.value.trim()) } : {}), ...(tags.length ? { tags } : {}) };
+    const deadline = deadlineIn.value.trim() ? { deadline_s: Number(deadlineIn.value) } : {};
+    return { base, axes, teams: picker.teams(), ...(reference ? { reference } : {}), ...deadline, count: Number(countIn.value), ...(seedIn.value.trim() ? { seed_start: Number(seedIn.value.trim()) } : {}), ...(tags.length ? { tags } : {}) };
   };
-  const controlOf = { scenario: scenarioSel, time_limit_s: limitIn, count: countIn, seed_start: seedIn, tags: tagsIn, teams: picker.node.querySelector('select'), reference: picker.node.querySelector('#sw-reference'), noise: noiseIn, floor: floor.controls.kind, frame_rate_hz: recording.input, generator: floor.controls.side, layouts: floor.controls.layouts };
+  const controlOf = { scenario: scenarioSel, time_limit_s: limitIn, deadline_s: deadlineIn, count: countIn, seed_start: seedIn, tags: tagsIn, teams: picker.node.querySelector('select'), reference: picker.node.querySelector('#sw-reference'), noise: noiseIn, floor: floor.controls.kind, frame_rate_hz: recording.input, generator: floor.controls.side, layouts: floor.controls.layouts };
   axisRows.forEach((r, i) => { controlOf[`axis-${i}`] = r.values; });
-  const LABELS = { scenario: 'Scenario', time_limit_s: 'Time limit', noise: 'Noise', count: 'Seeds', teams: 'Teams', reference: 'The reference team', tags: 'Tags', generator: 'The generated floor', layouts: 'Layouts', frame_rate_hz: 'The frame rate' };
+  const LABELS = { scenario: 'Scenario', time_limit_s: 'Time limit', deadline_s: 'The deadline', noise: 'Noise', count: 'Seeds', teams: 'Teams', reference: 'The reference team', tags: 'Tags', generator: 'The generated floor', layouts: 'Layouts', frame_rate_hz: 'The frame rate' };
   const clear = () => {
     error.textContent = '';
     for (const e of Object.values(errs)) e.textContent = '';
@@ -600,7 +602,8 @@ export function mountForm(root) {
   /** The form's own checks: true when something was wrong (and said so). */
   const checkTyped = () => {
     const problems = [
-      ['time_limit_s', numberError(limitIn.value, 'Time limit', { min: 0, max: 3600, unit: 's' })],
+      ['time_limit_s', numberError(limitIn.value, 'Time limit', { min: 0, max: MAX_TIME_LIMIT_S, unit: 's' })],
+      ['deadline_s', deadlineIn.value.trim() === '' ? null : numberError(deadlineIn.value, 'The deadline', { min: 0, max: Number(limitIn.value) || MAX_TIME_LIMIT_S, unit: 's' })],
       ['count', wholeNumberError(countIn.value, 'Seeds', { min: 1, max: 100000 })],
       ['seed_start', wholeNumberError(seedIn.value, 'First seed', { optional: true, max: 2 ** 53 })],
       ['teams', picker.duplicates() ? 'Teams: two rows are the same team; change or remove one.' : null],
@@ -652,6 +655,7 @@ export function mountForm(root) {
   el('div', { class: 'toolbar', style: 'align-items:flex-start' },
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Scenario ', scenarioSel), slot('scenario')),
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Time limit, s ', limitIn), slot('time_limit_s')),
+    el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, 'Deadline, s ', deadlineIn), slot('deadline_s')),
     el('div', { class: 'field', style: 'margin:0' }, el('label', { class: 'inline' }, noiseIn, ' sensor noise'), slot('noise')),
     recording.node),
   el('div', { class: 'stack', style: 'gap:4px' }, floor.node, slot('floor'), slot('generator'), slot('layouts')),
