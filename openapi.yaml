@@ -1662,8 +1662,8 @@ components:
           items: { type: integer, minimum: 1, maximum: 1000 }
         seed: { type: [integer, 'null'], minimum: 0, maximum: 18446744073709551615, description: 'Seed of the draws (default 0).' }
         arena_size_m: { type: [number, 'null'], minimum: 2, maximum: 128, description: 'A square floor of this side, m, kept at the scenario''s north-west corner (its start poses and take-off pad; boxes off the floor dropped; waypoints generated from the new arena).' }
-        rocks_per_m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Rocks per m² of the floor instead of `rocks` (not both): every layout the same rounded count.' }
-        victims_per_100m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Victims per 100 m² of the floor instead of `victims` (not both): rounded, at least one.' }
+        rocks_per_m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Rocks per m² of the floor instead of `rocks` (not both): every layout the same rounded count. The floor is the whole arena when it is open (rocks alone); on a floor with walls (an imported site) the floor the ground robot can reach from its start.' }
+        victims_per_100m2: { type: [number, 'null'], minimum: 0, maximum: 100, description: 'Victims per 100 m² of the floor instead of `victims` (not both): rounded, at least one; the floor counted as for `rocks_per_m2`.' }
     BatchRequest:
       type: object
       additionalProperties: false

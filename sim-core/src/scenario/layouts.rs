@@ -382,6 +382,58 @@ fn to_rectangle(p: [f64; 2], c: [f64; 2], h: [f64; 2], yaw: f64) -> f64 {
 /// (8-neighbours) to the start's is within the reach radius (0.25 m) of it, less half a
 /// cell's diagonal.
 pub fn unreachable_victims(s: &Scenario) -> Vec<usize> {
+    let ReachGrid {
+        x0,
+        y0,
+        cell,
+        nx,
+        ny,
+        seen,
+    } = reach_grid(s);
+    let centre = |i: usize, j: usize| [x0 + (i as f64 + 0.5) * cell, y0 + (j as f64 + 0.5) * cell];
+    let reach = super::REACH_RADIUS - 0.5 * cell * std::f64::consts::SQRT_2;
+    let span = (reach / cell).ceil() as i64 + 1;
+    s.victims
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| {
+            let p = [v.position[0], v.position[1]];
+            let (ci, cj) = (
+                ((p[0] - x0) / cell).floor() as i64,
+                ((p[1] - y0) / cell).floor() as i64,
+            );
+            // The cells within `span` of the victim's, on the floor.
+            let near = (cj - span..=cj + span)
+                .filter(|j| (0..ny as i64).contains(j))
+                .flat_map(|j| {
+                    (ci - span..=ci + span)
+                        .filter(|i| (0..nx as i64).contains(i))
+                        .map(move |i| (i as usize, j as usize))
+                });
+            !near.into_iter().any(|(i, j)| {
+                seen[j * nx + i] && {
+                    let c = centre(i, j);
+                    (c[0] - p[0]).hypot(c[1] - p[1]) <= reach
+                }
+            })
+        })
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// The floor's cells the ground robot can reach from its start (module docs of
+/// [`unreachable_victims`] for the grid).
+struct ReachGrid {
+    x0: f64,
+    y0: f64,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    /// Per cell (row-major from the south-west corner): reachable.
+    seen: Vec<bool>,
+}
+
+fn reach_grid(s: &Scenario) -> ReachGrid {
     let [x0, x1, y0, y1] = s.arena.bounds();
     let cell = REACH_CELL.max((x1 - x0).max(y1 - y0) / REACH_GRID_MAX);
     let nx = ((x1 - x0) / cell).ceil().max(1.0) as usize;
@@ -449,34 +501,45 @@ pub fn unreachable_victims(s: &Scenario) -> Vec<usize> {
             .then(|| j as usize * nx + i as usize)
     };
     let seen = super::floor::flood_fill(nx, ny, cell_of(s.ugv_start.position), |k| !blocked[k]);
-    let reach = super::REACH_RADIUS - 0.5 * cell * std::f64::consts::SQRT_2;
-    let span = (reach / cell).ceil() as i64 + 1;
-    s.victims
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| {
-            let p = [v.position[0], v.position[1]];
-            let (ci, cj) = (
-                ((p[0] - x0) / cell).floor() as i64,
-                ((p[1] - y0) / cell).floor() as i64,
-            );
-            // The cells within `span` of the victim's, on the floor.
-            let near = (cj - span..=cj + span)
-                .filter(|j| (0..ny as i64).contains(j))
-                .flat_map(|j| {
-                    (ci - span..=ci + span)
-                        .filter(|i| (0..nx as i64).contains(i))
-                        .map(move |i| (i as usize, j as usize))
-                });
-            !near.into_iter().any(|(i, j)| {
-                seen[j * nx + i] && {
-                    let c = centre(i, j);
-                    (c[0] - p[0]).hypot(c[1] - p[1]) <= reach
-                }
-            })
-        })
-        .map(|(i, _)| i)
-        .collect()
+    ReachGrid {
+        x0,
+        y0,
+        cell,
+        nx,
+        ny,
+        seen,
+    }
+}
+
+/// The floor area a clutter density is counted on (`layouts.rocks_per_m2`,
+/// `victims_per_100m2`), m²: on a floor with walls or boxes that block the ground robot
+/// (an imported site, the study's boxes), the floor it can reach from its start with no
+/// rocks on it (the cells of [`unreachable_victims`]' grid connected to the start, each a
+/// cell's area); on an open floor (rocks alone, as the generator's square floors), the
+/// whole arena, so a density means the same on every open floor of any size.
+pub fn density_area_m2(s: &Scenario) -> f64 {
+    let walled = s.obstacles.iter().any(|o| match o {
+        Obstacle::Box(b) => {
+            b.position[2] - 0.5 * b.size[2] < CLEARANCE_HEIGHT
+                && b.name.as_deref() != Some("takeoff_pad")
+        }
+        Obstacle::Rock(_) => false,
+    });
+    if !walled {
+        return s.arena.size[0] * s.arena.size[1];
+    }
+    let bare = Scenario {
+        obstacles: s
+            .obstacles
+            .iter()
+            .filter(|o| matches!(o, Obstacle::Box(_)))
+            .cloned()
+            .collect(),
+        victims: Vec::new(),
+        ..s.clone()
+    };
+    let g = reach_grid(&bare);
+    g.seen.iter().filter(|&&r| r).count() as f64 * g.cell * g.cell
 }
 
 #[cfg(test)]

@@ -28,8 +28,8 @@ mod validate;
 pub use floor::{FLOOR_CELL, FloorMap, ScanBlock, blocked_scan_legs, site_coverage_path};
 pub use generate::{GeneratorParams, generate};
 pub use layouts::{
-    LayoutError, LayoutParams, MAX_LAYOUTS, count_for_density, family, layout, layout_family,
-    on_square_floor, unreachable_victims,
+    LayoutError, LayoutParams, MAX_LAYOUTS, count_for_density, density_area_m2, family, layout,
+    layout_family, on_square_floor, unreachable_victims,
 };
 pub use model::*;
 pub use paths::{

@@ -292,3 +292,28 @@ fn rock_mesh_is_the_reference_one() {
     assert!(in_rock_footprint(&r, [1.0 - 0.2, 1.0]));
     assert!(!in_rock_footprint(&r, [1.0 + 0.199, 1.0]));
 }
+
+/// A density counts on the floor the ground robot can reach: an open floor (rocks and the
+/// floating pad alone) is its whole arena; a wall across the floor leaves the start's side,
+/// about half of it, and a wall-enclosed room beyond the start's reach does not count.
+#[test]
+fn the_density_area_is_the_reachable_floor_on_a_walled_site() {
+    let s = s1();
+    assert_eq!(density_area_m2(&s), s.arena.size[0] * s.arena.size[1]);
+    let [x0, x1, y0, y1] = s.arena.bounds();
+    let mut walled = s.clone();
+    // A wall along y = the middle, from edge to edge: the start (north-west) keeps the north half.
+    walled.obstacles.push(Obstacle::Box(BoxObstacle {
+        position: [0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.25],
+        size: [x1 - x0, 0.1, 0.5],
+        name: Some("wall".into()),
+        yaw: 0.0,
+    }));
+    let half = 0.5 * s.arena.size[0] * s.arena.size[1];
+    let a = density_area_m2(&walled);
+    assert!(a < 0.95 * half && a > 0.6 * half, "{a} of a half of {half}");
+    // Rocks do not count against it: the layouts draw their own.
+    let mut rocky = walled.clone();
+    rocky.obstacles.retain(|o| !matches!(o, Obstacle::Rock(_)));
+    assert_eq!(density_area_m2(&rocky), a);
+}

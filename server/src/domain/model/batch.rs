@@ -584,7 +584,7 @@ impl LayoutsSpec {
     /// sim-core's parameters for layouts on `floor` (densities counted on its area).
     pub fn params(&self, floor: &sim_core::Scenario) -> sim_core::scenario::LayoutParams {
         let n = floor.victims.len().max(1) as u32;
-        let area = floor.arena.size[0] * floor.arena.size[1];
+        let area = sim_core::scenario::density_area_m2(floor);
         let count = |d: f64, per: f64, least: usize| {
             let c = sim_core::scenario::count_for_density(d, area, per).max(least);
             let c = u32::try_from(c).unwrap_or(u32::MAX);
