@@ -1213,7 +1213,7 @@ components:
             field: { type: [string, 'null'] }
     Team:
       type: string
-      pattern: '^(uav_ugv|slam_ugv|slam_[2-4]ugv|explorer_ugv|explorer_[2-4]ugv|1uav_[2-4]ugv|[2-4]uav_[1-4]ugv)$'
+      pattern: '^(uav_ugv|slam_ugv|slam_[2-4]ugv|explorer_ugv|explorer_[2-4]ugv|1uav_[2-4]ugv|[2-4]uav_[1-4]ugv|uav_explorer_ugv|1uav_explorer_[2-4]ugv|[2-4]uav_explorer_[1-4]ugv)$'
       description: |
         A team, by name: the study's `uav_ugv` (one UAV, one drone-guided UGV) and
         `slam_ugv` (one SLAM UGV alone), or a composition `{k}uav_{m}ugv` (k = 1–4 UAVs,
@@ -1221,14 +1221,19 @@ components:
         strong ground-only baseline (not the study's, issue #25) `explorer_ugv` /
         `explorer_{m}ugv` (m = 2–4): exploring UGVs alone on the study's hardware
         (frontier exploration, whole-image detection, fused estimates; see
-        `docs/baselines.md`). Either ground-only kind is the other side of a comparison
-        with the drone team.
+        `docs/baselines.md`); or the drone team whose ground robots are that explorer
+        (issue #36) `uav_explorer_ugv` / `{k}uav_explorer_{m}ugv` (k = 1–4 UAVs flying and
+        reporting as in `uav_ugv`, m = 1–4 explorers driving to the reports and exploring
+        on their own while none is pending; names other than 1 + 1 keep both digits).
+        Either drone kind is the drone side of a comparison, either ground-only kind the
+        other side.
     TeamRequest:
       description: |
         A team by name (`Team`; `1uav_1ugv`, `slam_1ugv`, `explorer_1ugv` and `k+m` are
         read too), or a composition: `uavs` 0–4, `ugvs` 1–4, `ugv_controller`
-        `drone_guided` (needs a UAV), `slam` or `explorer` (no UAVs), implied by `uavs`
-        (`drone_guided` or `slam`) when absent. A composition without room to
+        `drone_guided` (needs a UAV), `slam` (no UAVs) or `explorer` (with UAVs or
+        without), implied by `uavs` (`drone_guided` or `slam`) when absent; e.g.
+        `{"uavs": 1, "ugvs": 1, "ugv_controller": "explorer"}` is `uav_explorer_ugv`. A composition without room to
         start every robot clear of obstacles, victims and each other on the scenario is
         refused (422 naming the field).
       oneOf:
@@ -1239,7 +1244,7 @@ components:
           properties:
             uavs: { type: integer, minimum: 1, maximum: 4 }
             ugvs: { type: integer, minimum: 1, maximum: 4 }
-            ugv_controller: { const: drone_guided }
+            ugv_controller: { enum: [drone_guided, explorer] }
         - type: object
           additionalProperties: false
           required: [uavs, ugvs]
@@ -2400,6 +2405,9 @@ components:
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
+                explorer:
+                  $ref: '#/components/schemas/ExplorerOptions'
+                  description: A drone team's explorers' own options (`uav_explorer_ugv`, …; absent for drone-guided teams); such teams with different ones are not pooled.
             - { type: 'null' }
         ground:
           oneOf:
@@ -2427,6 +2435,9 @@ components:
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
+                explorer:
+                  $ref: '#/components/schemas/ExplorerOptions'
+                  description: A drone team's explorers' own options (`uav_explorer_ugv`, …; absent for drone-guided teams); such teams with different ones are not pooled.
             - { type: 'null' }
         slam_ugv:
           deprecated: true

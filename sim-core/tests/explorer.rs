@@ -103,14 +103,10 @@ fn names_and_compositions() {
         serde_json::to_string(&Team::EXPLORER_UGV).unwrap(),
         r#""explorer_ugv""#
     );
-    let bad = serde_json::from_str::<MissionOptions>(
-        r#"{"team": {"uavs": 1, "ugvs": 1, "ugv_controller": "explorer"}}"#,
-    )
-    .unwrap();
-    let Err(MissionError::Option(field, _)) = bad.validate() else {
-        panic!("explorer with a UAV accepted")
-    };
-    assert_eq!(field, "team.ugv_controller");
+    // With UAVs it is the drone team whose ground robots explore (tests/drone_explorer.rs).
+    let with_uav: Team =
+        serde_json::from_str(r#"{"uavs": 1, "ugvs": 1, "ugv_controller": "explorer"}"#).unwrap();
+    assert_eq!(with_uav.to_string(), "uav_explorer_ugv");
     assert!("explorer_5ugv".parse::<Team>().is_err());
 }
 

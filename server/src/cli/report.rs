@@ -38,6 +38,7 @@ pub fn detector_label(detector: Detector, team: Team) -> String {
     };
     match team.ugv_controller {
         sim_core::UgvController::DroneGuided => base,
+        sim_core::UgvController::Explorer if team.has_uavs() => base,
         sim_core::UgvController::Slam => format!("{base}, unused by slam_ugv"),
         sim_core::UgvController::Explorer => format!("{base}, unused by {team}"),
     }

@@ -57,11 +57,12 @@ impl RunArgs {
     /// The team of `--team`, `--uavs`, `--ugvs` (the counts override the team's).
     pub fn team(&self) -> Result<Team, CliError> {
         let base = self.team.unwrap_or(Team::UAV_UGV);
-        let team = if base.ugv_controller == sim_core::UgvController::Explorer
-            && self.uavs.is_none_or(|k| k == 0)
-        {
-            // --ugvs sets an explorer team's size; --uavs > 0 falls through to the check.
-            Team::explorer(self.ugvs.unwrap_or(base.ugvs))
+        let team = if base.ugv_controller == sim_core::UgvController::Explorer {
+            // --uavs and --ugvs size an explorer team, with drones or without.
+            Team::drone_explorer(
+                self.uavs.unwrap_or(base.uavs),
+                self.ugvs.unwrap_or(base.ugvs),
+            )
         } else if self.uavs.is_some() || self.ugvs.is_some() {
             Team::new(
                 self.uavs.unwrap_or(base.uavs),

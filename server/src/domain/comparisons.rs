@@ -158,6 +158,10 @@ pub struct DroneProtocol {
     pub ugv_start: UgvStart,
     /// Radio link.
     pub radio: RadioOptions,
+    /// The explorer's own parameters (a drone team whose ground robots explore only), so
+    /// that such teams run with different options are not pooled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub explorer: Option<sim_core::ExplorerOptions>,
 }
 
 /// The options only the SLAM team reads, and its composition.
@@ -302,13 +306,13 @@ pub fn compare_on(
                 key(&shared),
             ))
             .or_insert_with(|| (shared, Runs::new(), Runs::new()));
-        let (own, side) = match r.team.ugv_controller {
-            sim_core::UgvController::DroneGuided => (key(&drone(&r.options)), &mut entry.1),
-            // Either ground-only kind is the other side; its key holds its team, so
-            // `slam_ugv` and `explorer_ugv` runs are two ground sides of one group.
-            sim_core::UgvController::Slam | sim_core::UgvController::Explorer => {
-                (key(&slam(&r.options)), &mut entry.2)
-            }
+        // Either drone kind is the drone side and either ground-only kind the other;
+        // each key holds its team, so `uav_ugv` and `uav_explorer_ugv` runs are two drone
+        // sides of one group, `slam_ugv` and `explorer_ugv` runs two ground sides.
+        let (own, side) = if r.team.has_uavs() {
+            (key(&drone(&r.options)), &mut entry.1)
+        } else {
+            (key(&slam(&r.options)), &mut entry.2)
         };
         side.entry(own).or_default().push(r.result);
     }
@@ -391,7 +395,13 @@ fn drone(o: &MissionOptions) -> DroneProtocol {
         detector: o.detector,
         ugv_start: o.ugv_start,
         radio: o.radio.clone(),
+        explorer: explorer_of(o),
     }
+}
+
+/// The explorer's own parameters, for a team whose ground robots explore.
+fn explorer_of(o: &MissionOptions) -> Option<sim_core::ExplorerOptions> {
+    (o.team.ugv_controller == sim_core::UgvController::Explorer).then(|| o.explorer.clone())
 }
 
 fn slam(o: &MissionOptions) -> SlamProtocol {
@@ -401,8 +411,7 @@ fn slam(o: &MissionOptions) -> SlamProtocol {
         share_sightings: o.share_sightings || o.team.ugvs == 1,
         spotting: o.spotting,
         approach_limit_m: o.approach_limit_m,
-        explorer: (o.team.ugv_controller == sim_core::UgvController::Explorer)
-            .then(|| o.explorer.clone()),
+        explorer: explorer_of(o),
     }
 }
 
@@ -579,13 +588,10 @@ fn group_runs<'a>(
                 key(&SharedProtocol::of(&r.options)),
             ))
             .or_default();
-        match r.team.ugv_controller {
-            sim_core::UgvController::DroneGuided => {
-                entry.0.entry(key(&drone(&r.options))).or_default().push(r)
-            }
-            sim_core::UgvController::Slam | sim_core::UgvController::Explorer => {
-                entry.1.entry(key(&slam(&r.options))).or_default().push(r)
-            }
+        if r.team.has_uavs() {
+            entry.0.entry(key(&drone(&r.options))).or_default().push(r)
+        } else {
+            entry.1.entry(key(&slam(&r.options))).or_default().push(r)
         }
     }
     let mut out = Vec::new();

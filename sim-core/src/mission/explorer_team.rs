@@ -24,16 +24,14 @@ use super::disturbance::CameraStream;
 use super::ground::{GroundRobot, GroundTeam};
 use super::{MissionOptions, Shared};
 use crate::camera::{FrontCamera, FrontView, ImageBlob, PixelNoise, VIEW_COLUMNS};
-use crate::claims::{PEER_CHANNEL, PeerKind};
+use crate::claims::PeerKind;
 use crate::radio::RadioLink;
 use crate::scenario::{Pose2, Scenario};
 use crate::ugv::UgvSensors;
 use crate::ugv::explorer::{ExplorerController, ExplorerSnapshot};
 use crate::world::{GroundPose, World};
 
-use super::teams::{
-    Broadcast, FrameParts, UgvParts, broadcast, hear_peers, robot_name, robot_seed,
-};
+use super::teams::{Broadcast, FrameParts, UgvParts, broadcast, hear_peers, peer_link, robot_name};
 
 /// One exploring ground robot.
 pub(super) struct ExplorerUgv {
@@ -67,7 +65,11 @@ pub(super) struct ExplorerTeam {
     /// Floor ranges are cast this far, m.
     max_range: f64,
     min_blob_px: f64,
+    /// Radio own finds (`SEEN`): several robots and `share_sightings`.
     share: bool,
+    /// Radio exploration goals (`CLAIM`) when sharing; off where `CLAIM` means a
+    /// victim claim (`claims.rs`, the drone team whose ground robots explore).
+    goal_claims: bool,
     done_at: Option<f64>,
     raw: Vec<Option<Vec<u8>>>,
     outbox: Vec<Broadcast>,
@@ -108,11 +110,7 @@ impl ExplorerTeam {
                 view: FrontView::new(),
                 floor: [o.seen_range_m; VIEW_COLUMNS],
                 blobs: Vec::with_capacity(scenario.victims.len()),
-                peer: RadioLink::new(
-                    &options.radio,
-                    robot_seed(options.seed, i) ^ 0x7065_6572_0000_0003,
-                )
-                .listening_on(PEER_CHANNEL),
+                peer: peer_link(options, i),
                 looked_from: None,
                 mapped_from: None,
                 noise: options.field_noise.camera_noise(
@@ -130,6 +128,7 @@ impl ExplorerTeam {
             max_range: o.seen_range_m,
             min_blob_px: o.min_blob_px,
             share: starts.len() > 1 && options.share_sightings,
+            goal_claims: true,
             done_at: None,
             raw: Vec::new(),
             outbox: Vec::new(),
@@ -149,93 +148,148 @@ impl ExplorerTeam {
     ) {
         for (i, (pose, s)) in poses.iter().zip(sensors).enumerate() {
             if self.share {
-                let g = &mut self.ugvs[i];
-                hear_peers(
-                    sh,
-                    t,
-                    step,
-                    &mut g.peer,
-                    pose.position,
-                    &self.names[i],
-                    &mut self.raw,
-                    |m| match m.kind {
-                        PeerKind::Seen => g.ctl.add_visited_by_teammate(m.at),
-                        PeerKind::Claim => g.ctl.teammate_goal(m.robot, m.at),
-                        PeerKind::Done | PeerKind::Free => {}
-                    },
-                );
-            }
-            let g = &mut self.ugvs[i];
-            let look = step.is_multiple_of(self.look_steps);
-            // A look detects when the robot has moved since the last, and updates the map
-            // every `map_looks` looks when it has moved since the last update.
-            let detect = look && g.looked_from != Some(*pose);
-            let map = look
-                && (step / self.look_steps).is_multiple_of(self.map_looks)
-                && g.mapped_from != Some(*pose);
-            if detect || map {
-                g.view.set_noise(g.noise.map(|n| n.frame(step)));
-                let cam = g.camera.pose(pose.position, pose.heading);
-                if map {
-                    g.mapped_from = Some(*pose);
-                    g.view.floor_ranges(
-                        &world.scene,
-                        &cam,
-                        pose.heading,
-                        self.max_range,
-                        &mut g.floor,
-                    );
-                }
-                g.blobs.clear();
-                if detect {
-                    g.looked_from = Some(*pose);
-                    g.view.blobs(
-                        &cam,
-                        &sh.render_scene(world),
-                        self.min_blob_px,
-                        &mut g.blobs,
-                    );
-                }
-                g.ctl.look_with(
-                    s,
-                    map.then_some(&g.floor),
-                    &g.blobs,
-                    Some(g.view.column_dirs()),
-                );
-            }
-            let cmd = g.ctl.step(s);
-            world.drive_ugv_of(i, cmd.left, cmd.right);
-            if let Some(goal) = g.ctl.take_new_goal()
-                && self.share
-            {
-                self.outbox.push(Broadcast {
-                    from: i,
-                    at: pose.position,
-                    bytes: crate::claims::format_peer(PeerKind::Claim, i as u8, goal),
+                self.hear(sh, t, step, i, pose.position, |ctl, m| match m.kind {
+                    PeerKind::Seen => ctl.add_visited_by_teammate(m.at),
+                    PeerKind::Claim => ctl.teammate_goal(m.robot, m.at),
+                    PeerKind::Done | PeerKind::Free => {}
                 });
             }
-            for c in g.ctl.take_confirmed() {
-                if sh.tracks[c.owner].detected_at_s.is_some() {
-                    continue;
-                }
-                sh.detect(t, "ugv", Some(c.owner), c.position);
-                if self.share {
-                    self.outbox.push(Broadcast {
-                        from: i,
-                        at: pose.position,
-                        bytes: crate::claims::format_peer(PeerKind::Seen, i as u8, c.position),
-                    });
-                }
-            }
+            self.look_and_drive(sh, world, t, step, i, pose, s);
         }
         if sh.search_time_s.is_none() && self.ugvs.iter().all(|g| g.ctl.search_finished()) {
             sh.search_time_s = Some(t);
         }
+        self.send(sh, t, step);
+    }
+
+    /// Robot `i`'s teammates' messages due at `step`, each handed to `on` with its
+    /// controller.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn hear(
+        &mut self,
+        sh: &mut Shared,
+        t: f64,
+        step: u64,
+        i: usize,
+        at: [f64; 2],
+        mut on: impl FnMut(&mut ExplorerController, &crate::claims::PeerMessage),
+    ) {
+        let g = &mut self.ugvs[i];
+        hear_peers(
+            sh,
+            t,
+            step,
+            &mut g.peer,
+            at,
+            &self.names[i],
+            &mut self.raw,
+            |m| on(&mut g.ctl, m),
+        );
+    }
+
+    /// Robot `i`'s camera look (every `look_steps`), its controller's step and command,
+    /// and the record (and, sharing, the radio) of its newly believed victims and new
+    /// exploration goals.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn look_and_drive(
+        &mut self,
+        sh: &mut Shared,
+        world: &mut World,
+        t: f64,
+        step: u64,
+        i: usize,
+        pose: &GroundPose,
+        s: &UgvSensors,
+    ) {
+        let g = &mut self.ugvs[i];
+        let look = step.is_multiple_of(self.look_steps);
+        // A look detects when the robot has moved since the last, and updates the map
+        // every `map_looks` looks when it has moved since the last update.
+        let detect = look && g.looked_from != Some(*pose);
+        let map = look
+            && (step / self.look_steps).is_multiple_of(self.map_looks)
+            && g.mapped_from != Some(*pose);
+        if detect || map {
+            g.view.set_noise(g.noise.map(|n| n.frame(step)));
+            let cam = g.camera.pose(pose.position, pose.heading);
+            if map {
+                g.mapped_from = Some(*pose);
+                g.view.floor_ranges(
+                    &world.scene,
+                    &cam,
+                    pose.heading,
+                    self.max_range,
+                    &mut g.floor,
+                );
+            }
+            g.blobs.clear();
+            if detect {
+                g.looked_from = Some(*pose);
+                g.view.blobs(
+                    &cam,
+                    &sh.render_scene(world),
+                    self.min_blob_px,
+                    &mut g.blobs,
+                );
+            }
+            g.ctl.look_with(
+                s,
+                map.then_some(&g.floor),
+                &g.blobs,
+                Some(g.view.column_dirs()),
+            );
+        }
+        let cmd = g.ctl.step(s);
+        world.drive_ugv_of(i, cmd.left, cmd.right);
+        if let Some(goal) = g.ctl.take_new_goal()
+            && self.share
+            && self.goal_claims
+        {
+            self.outbox.push(Broadcast {
+                from: i,
+                at: pose.position,
+                bytes: crate::claims::format_peer(PeerKind::Claim, i as u8, goal),
+            });
+        }
+        for c in g.ctl.take_confirmed() {
+            if sh.tracks[c.owner].detected_at_s.is_some() {
+                continue;
+            }
+            sh.detect(t, "ugv", Some(c.owner), c.position);
+            if self.share {
+                self.outbox.push(Broadcast {
+                    from: i,
+                    at: pose.position,
+                    bytes: crate::claims::format_peer(PeerKind::Seen, i as u8, c.position),
+                });
+            }
+        }
+    }
+
+    /// Queue robot `i`'s message for this step's broadcast.
+    pub(super) fn queue(&mut self, b: Broadcast) {
+        self.outbox.push(b);
+    }
+
+    /// This step's broadcasts, delivered into the other robots' peer links.
+    pub(super) fn send(&mut self, sh: &mut Shared, t: f64, step: u64) {
         if !self.outbox.is_empty() {
             let mut peers: Vec<&mut RadioLink> =
                 self.ugvs.iter_mut().map(|g| &mut g.peer).collect();
             broadcast(sh, t, step, &mut self.outbox, &self.names, &mut peers);
         }
+    }
+
+    /// Robot `i`'s controller, to hand it reports.
+    pub(super) fn ctl_mut(&mut self, i: usize) -> &mut ExplorerController {
+        &mut self.ugvs[i].ctl
+    }
+
+    /// These robots radio no exploration goals (their teammates' `CLAIM`s are victim
+    /// claims).
+    pub(super) fn without_goal_claims(mut self) -> Self {
+        self.goal_claims = false;
+        self
     }
 
     /// Robot `i`'s belief: grid, seen layer, frontiers, fused estimates.

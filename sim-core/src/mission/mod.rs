@@ -43,6 +43,7 @@
 //!   (frames 0, 10, 20, …), `Mission::frame()` always does. At 0 Hz none is taken.
 
 mod disturbance;
+mod drone_explorer_team;
 mod explorer_team;
 mod grid_tiles;
 mod ground;
@@ -180,6 +181,8 @@ enum TeamAgents {
     Slam(Box<teams::SlamTeam>),
     /// Exploring UGVs alone (docs/model.md §5.7).
     Explorer(Box<explorer_team::ExplorerTeam>),
+    /// Quadrotors + exploring UGVs (docs/model.md §5.8).
+    DroneExplorer(Box<drone_explorer_team::DroneExplorerTeam>),
 }
 
 /// One ground robot's ground truth and bookkeeping.
@@ -312,6 +315,15 @@ impl Mission {
             .collect();
         let truth: Vec<[f64; 2]> = tracks.iter().map(|t| t.position).collect();
         let agents = match team.ugv_controller {
+            UgvController::Explorer if team.has_uavs() => {
+                TeamAgents::DroneExplorer(Box::new(drone_explorer_team::DroneExplorerTeam::new(
+                    scenario,
+                    options,
+                    &truth,
+                    &uav_starts,
+                    &ugv_starts,
+                )))
+            }
             UgvController::DroneGuided => TeamAgents::Drone(teams::DroneTeam::new(
                 scenario,
                 options,
@@ -497,6 +509,14 @@ impl Mission {
                 &self.poses,
                 &self.sensors,
             ),
+            TeamAgents::DroneExplorer(team) => team.step(
+                &mut self.shared,
+                &mut self.world,
+                t,
+                self.steps,
+                &self.poses,
+                &self.sensors,
+            ),
         }
     }
 
@@ -522,7 +542,7 @@ impl Mission {
             TeamAgents::Drone(team) => {
                 team.record(&self.world);
                 for (i, busy) in self.uav_busy_steps.iter_mut().enumerate() {
-                    *busy += u64::from(team.uav_busy(i));
+                    *busy += u64::from(team.drones().uav_busy(i));
                 }
                 for (i, book) in self.ugvs.iter_mut().enumerate() {
                     book.busy_steps += u64::from(team.ugv_busy(i));
@@ -540,6 +560,16 @@ impl Mission {
                     book.busy_steps += u64::from(team.ugv_busy(i));
                 }
                 team.controller_done(t)
+            }
+            TeamAgents::DroneExplorer(team) => {
+                team.record(&self.world);
+                for (i, busy) in self.uav_busy_steps.iter_mut().enumerate() {
+                    *busy += u64::from(team.drones().uav_busy(i));
+                }
+                for (i, book) in self.ugvs.iter_mut().enumerate() {
+                    book.busy_steps += u64::from(team.ground().ugv_busy(i));
+                }
+                team.controller_done(&self.shared, t)
             }
         };
         if self.named {
@@ -647,10 +677,10 @@ impl Mission {
     /// Phase-change events of the controllers (agent `uav`, `uav1`, …, `ugv`, `ugv1`, …).
     fn record_phases(&mut self, t: f64) {
         for i in 0..self.uav_state_names.len() {
-            let TeamAgents::Drone(team) = &self.team else {
+            let Some(drones) = self.drones() else {
                 break;
             };
-            let name = team.uav_state_name(i);
+            let name = drones.uav_state_name(i);
             if name != self.uav_state_names[i] {
                 self.uav_state_names[i] = name;
                 self.shared.events.push(Event::PhaseChanged {
@@ -665,6 +695,7 @@ impl Mission {
                 TeamAgents::Drone(team) => team.ugv_state_name(i),
                 TeamAgents::Slam(team) => team.ugv_state_name(i),
                 TeamAgents::Explorer(team) => team.ugv_state_name(i),
+                TeamAgents::DroneExplorer(team) => team.ground().ugv_state_name(i),
             };
             let book = &mut self.ugvs[i];
             if name != book.state_name {
@@ -675,6 +706,15 @@ impl Mission {
                     phase: name.into(),
                 });
             }
+        }
+    }
+
+    /// The UAVs of a team with drones.
+    fn drones(&self) -> Option<&teams::Drones> {
+        match &self.team {
+            TeamAgents::Drone(team) => Some(team.drones()),
+            TeamAgents::DroneExplorer(team) => Some(team.drones()),
+            TeamAgents::Slam(_) | TeamAgents::Explorer(_) => None,
         }
     }
 
@@ -689,6 +729,7 @@ impl Mission {
     pub fn explorer_snapshot(&self, i: usize) -> Option<crate::ugv::explorer::ExplorerSnapshot> {
         match &self.team {
             TeamAgents::Explorer(team) => team.snapshot(i),
+            TeamAgents::DroneExplorer(team) => team.ground().snapshot(i),
             TeamAgents::Drone(_) | TeamAgents::Slam(_) => None,
         }
     }
@@ -703,6 +744,7 @@ impl Mission {
             TeamAgents::Drone(team) => team.frame_parts(&self.world),
             TeamAgents::Slam(team) => team.frame_parts(with_grid),
             TeamAgents::Explorer(team) => team.frame_parts(with_grid),
+            TeamAgents::DroneExplorer(team) => team.frame_parts(&self.world, with_grid),
         };
         let mut ugvs = parts.ugvs.into_iter().enumerate().map(|(i, p)| {
             let pose = self.world.ugv_pose_of(i);
@@ -782,9 +824,9 @@ impl Mission {
         let secs = |steps: u64| steps as f64 * STEP_S;
         let total = secs(self.steps);
         let mut robots = Vec::with_capacity(self.uav_busy_steps.len() + self.ugvs.len());
-        if let TeamAgents::Drone(team) = &self.team {
+        if let Some(drones) = self.drones() {
             for (i, &busy) in self.uav_busy_steps.iter().enumerate() {
-                let (victims, path_m) = team.uav_figures(i);
+                let (victims, path_m) = drones.uav_figures(i);
                 robots.push(RobotSummary {
                     robot: teams::robot_name("uav", i),
                     path_m,
@@ -819,7 +861,11 @@ impl Mission {
         let (radio, peer_radio, uav_path_m) = match &self.team {
             TeamAgents::Drone(team) => {
                 let (reports, peers) = team.radio_stats();
-                (reports, peers, team.uav_path_m())
+                (reports, peers, team.drones().uav_path_m())
+            }
+            TeamAgents::DroneExplorer(team) => {
+                let (reports, peers) = team.radio_stats();
+                (reports, peers, team.drones().uav_path_m())
             }
             TeamAgents::Slam(team) => (RadioStats::default(), team.peer_stats(), 0.0),
             TeamAgents::Explorer(team) => (RadioStats::default(), team.peer_stats(), 0.0),

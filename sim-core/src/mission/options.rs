@@ -28,7 +28,8 @@ pub enum UgvController {
     /// Not the study's: a strong ground-only baseline on the same hardware — frontier
     /// exploration on a "seen floor" layer, whole-image victim detection with fused
     /// ground-plane estimates, and a travel-minimising rescue order (`ugv/explorer/`,
-    /// options [`ExplorerOptions`], docs/baselines.md). Ground robots alone (`uavs: 0`).
+    /// options [`ExplorerOptions`], docs/baselines.md). Alone (`uavs: 0`), or with UAVs
+    /// whose reports it drives to while exploring on its own (docs/model.md §5.8).
     Explorer,
 }
 
@@ -36,7 +37,9 @@ pub enum UgvController {
 ///
 /// The study's two teams keep their names: `uav_ugv` (one UAV, one drone-guided UGV) and
 /// `slam_ugv` (one SLAM UGV alone). Other compositions are named `{k}uav_{m}ugv`
-/// (drone-guided) and `slam_{m}ugv`: `2uav_1ugv`, `1uav_2ugv`, `slam_2ugv`. In JSON a team
+/// (drone-guided) and `slam_{m}ugv`: `2uav_1ugv`, `1uav_2ugv`, `slam_2ugv`; the explorer
+/// teams `explorer_ugv`, `explorer_{m}ugv` alone and `uav_explorer_ugv`,
+/// `{k}uav_explorer_{m}ugv` with drones. In JSON a team
 /// is its name, or an object `{"uavs": 2, "ugvs": 2, "ugv_controller": "drone_guided"}`
 /// (`ugv_controller` may be left out: `drone_guided` with UAVs, `slam` without); it is
 /// always written as its name.
@@ -52,7 +55,8 @@ pub enum UgvController {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Team {
-    /// UAVs, 0–[`MAX_UAVS`] (0 with `slam`, at least 1 with `drone_guided`).
+    /// UAVs, 0–[`MAX_UAVS`] (0 with `slam`, at least 1 with `drone_guided`, any with
+    /// `explorer`).
     pub uavs: u8,
     /// UGVs, 1–[`MAX_UGVS`].
     pub ugvs: u8,
@@ -67,6 +71,39 @@ const EXPLORER_NAMES: [&str; 5] = [
     "explorer_2ugv",
     "explorer_3ugv",
     "explorer_4ugv",
+];
+
+/// Names of the drone teams whose ground robots explore, by `[uavs][ugvs]` (`uavs` ≥ 1).
+const DRONE_EXPLORER_NAMES: [[&str; 5]; 5] = [
+    ["", "", "", "", ""],
+    [
+        "",
+        "uav_explorer_ugv",
+        "1uav_explorer_2ugv",
+        "1uav_explorer_3ugv",
+        "1uav_explorer_4ugv",
+    ],
+    [
+        "",
+        "2uav_explorer_1ugv",
+        "2uav_explorer_2ugv",
+        "2uav_explorer_3ugv",
+        "2uav_explorer_4ugv",
+    ],
+    [
+        "",
+        "3uav_explorer_1ugv",
+        "3uav_explorer_2ugv",
+        "3uav_explorer_3ugv",
+        "3uav_explorer_4ugv",
+    ],
+    [
+        "",
+        "4uav_explorer_1ugv",
+        "4uav_explorer_2ugv",
+        "4uav_explorer_3ugv",
+        "4uav_explorer_4ugv",
+    ],
 ];
 
 /// Team names by `[uavs][ugvs]` (drone-guided with UAVs, SLAM without).
@@ -95,11 +132,24 @@ impl Team {
     pub const ALL: &'static [Team] = &[Team::UAV_UGV, Team::SLAM_UGV];
     /// The strong ground-only baseline: one exploring ground robot alone (docs/model.md §5.7).
     pub const EXPLORER_UGV: Team = Team::explorer(1);
+    /// One UAV and one exploring ground robot (docs/model.md §5.8): the explorer with the
+    /// drone's reports.
+    pub const UAV_EXPLORER_UGV: Team = Team::drone_explorer(1, 1);
 
     /// `ugvs` exploring ground robots alone (`explorer_ugv`, `explorer_2ugv`, …).
     pub const fn explorer(ugvs: u8) -> Team {
         Team {
             uavs: 0,
+            ugvs,
+            ugv_controller: UgvController::Explorer,
+        }
+    }
+
+    /// `uavs` UAVs and `ugvs` exploring ground robots (`uav_explorer_ugv`,
+    /// `2uav_explorer_1ugv`, …; with `uavs` 0 the explorer team alone).
+    pub const fn drone_explorer(uavs: u8, ugvs: u8) -> Team {
+        Team {
+            uavs,
             ugvs,
             ugv_controller: UgvController::Explorer,
         }
@@ -128,9 +178,10 @@ impl Team {
         (0..=MAX_UAVS).flat_map(|k| (1..=MAX_UGVS).map(move |m| Team::new(k, m)))
     }
 
-    /// Does this team fly drones (its UGVs are drone-guided)?
+    /// Does this team fly drones (its UGVs drone-guided, or explorers with drones)? The
+    /// drone team of a comparison, against a ground-only one ([`Team::is_ground_only`]).
     pub fn has_uavs(self) -> bool {
-        self.ugv_controller == UgvController::DroneGuided
+        self.uavs > 0
     }
 
     /// One robot of each kind at most: the study's own teams.
@@ -161,10 +212,6 @@ impl Team {
                 "team.ugv_controller".into(),
                 "slam is for ground robots alone (uavs: 0); with UAVs use drone_guided".into(),
             )),
-            (UgvController::Explorer, k) if k > 0 => Err((
-                "team.ugv_controller".into(),
-                "explorer is for ground robots alone (uavs: 0); with UAVs use drone_guided".into(),
-            )),
             _ => Ok(()),
         }
     }
@@ -176,7 +223,10 @@ impl Team {
             return "invalid_team";
         }
         if self.ugv_controller == UgvController::Explorer {
-            return EXPLORER_NAMES[usize::from(self.ugvs)];
+            return match self.uavs {
+                0 => EXPLORER_NAMES[usize::from(self.ugvs)],
+                k => DRONE_EXPLORER_NAMES[usize::from(k)][usize::from(self.ugvs)],
+            };
         }
         TEAM_NAMES[usize::from(self.uavs)][usize::from(self.ugvs)]
     }
@@ -196,7 +246,8 @@ impl std::str::FromStr for Team {
             format!(
                 "unknown team '{s}', expected uav_ugv, slam_ugv, a composition such as \
                  2uav_1ugv or slam_2ugv, the explorer baseline explorer_ugv or \
-                 explorer_2ugv, or k+m (0–{MAX_UAVS} UAVs + 1–{MAX_UGVS} UGVs)"
+                 explorer_2ugv, the drone team whose ground robots explore uav_explorer_ugv \
+                 or 2uav_explorer_1ugv, or k+m (0–{MAX_UAVS} UAVs + 1–{MAX_UGVS} UGVs)"
             )
         };
         let digit = |d: &str| d.parse::<u8>().ok().filter(|_| d.len() == 1);
@@ -213,6 +264,14 @@ impl std::str::FromStr for Team {
             Team::explorer(m.ok_or_else(bad)?)
         } else if s == "uav_ugv" {
             Team::UAV_UGV
+        } else if s == "uav_explorer_ugv" {
+            Team::UAV_EXPLORER_UGV
+        } else if let Some((k, m)) = s
+            .strip_suffix("ugv")
+            .and_then(|r| r.split_once("uav_explorer_"))
+        {
+            let k = digit(k).filter(|&k| k > 0).ok_or_else(bad)?;
+            Team::drone_explorer(k, digit(m).ok_or_else(bad)?)
         } else {
             let (k, m) = s
                 .strip_suffix("ugv")

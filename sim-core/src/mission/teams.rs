@@ -149,8 +149,6 @@ struct Uav {
 /// One drone-guided ground robot.
 struct DroneUgv {
     ctl: DroneGuidedController,
-    /// The UAVs' reports to this robot.
-    link: RadioLink,
     /// Its teammates' messages to it (teams of several UGVs).
     peer: RadioLink,
     /// Who goes where (teams of several UGVs).
@@ -159,18 +157,28 @@ struct DroneUgv {
     arrivals: usize,
 }
 
-/// Quadrotors + drone-guided UGVs (`uav_ugv` and its larger compositions).
-pub(super) struct DroneTeam {
+/// The air side of a team with drones: k quadrotors flying their strips, detecting, and
+/// radioing each victim's coordinates (`"X, Y\0"`, channel 1) to every ground robot's own
+/// receiver. The drone-guided team ([`DroneTeam`]) and the drone team whose ground robots
+/// explore ([`super::drone_explorer_team::DroneExplorerTeam`]) both fly it.
+pub(super) struct Drones {
     uavs: Vec<Uav>,
-    ugvs: Vec<DroneUgv>,
-    names: Vec<String>,
+    /// Per UGV: the UAVs' reports to it.
+    links: Vec<RadioLink>,
     /// Reports and events carry robot names (a team of several robots).
     named: bool,
-    start: UgvStart,
     /// This step's sightings (reused buffer).
     sightings: Vec<Sighting>,
-    /// This step's deliveries (reused buffers).
+    /// This step's deliveries (reused buffer).
     deliveries: Vec<Delivery>,
+}
+
+/// Quadrotors + drone-guided UGVs (`uav_ugv` and its larger compositions).
+pub(super) struct DroneTeam {
+    drones: Drones,
+    ugvs: Vec<DroneUgv>,
+    names: Vec<String>,
+    start: UgvStart,
     raw: Vec<Option<Vec<u8>>>,
     outbox: Vec<Broadcast>,
     /// The time of the last arrival of any UGV's controller.
@@ -179,20 +187,18 @@ pub(super) struct DroneTeam {
     arrived_at: Vec<Option<[f64; 2]>>,
 }
 
-impl DroneTeam {
+impl Drones {
+    /// The quadrotors at `uav_starts` (each its strip of the coverage path; the whole path
+    /// for one) and one report receiver per ground robot (`ugvs` of them), seeded as the
+    /// drone-guided team's always were. `named`: reports carry robot names.
     pub(super) fn new(
         scenario: &Scenario,
         options: &MissionOptions,
         truth: &[[f64; 2]],
         uav_starts: &[Pose3],
-        ugv_starts: &[Pose2],
+        ugvs: usize,
+        named: bool,
     ) -> Self {
-        let config = DroneGuidedConfig {
-            obstacle: obstacle_check(options),
-            visit_order: options.visit_order,
-            ..DroneGuidedConfig::default()
-        };
-        let several = ugv_starts.len() > 1;
         let paths = if uav_starts.len() == 1 {
             vec![scenario.uav_path()]
         } else {
@@ -217,38 +223,268 @@ impl DroneTeam {
                 victims: 0,
             })
             .collect();
+        let links = (0..ugvs)
+            .map(|i| RadioLink::new(&options.radio, robot_seed(options.seed, i)))
+            .collect();
+        Self {
+            uavs,
+            links,
+            named,
+            sightings: Vec::with_capacity(8),
+            deliveries: Vec::with_capacity(8),
+        }
+    }
+
+    /// Every UAV flies, looks and reports (in id order). `true` on the step the last
+    /// strip is flown: the search is over (`sh.search_time_s` is set then).
+    pub(super) fn fly(&mut self, sh: &mut Shared, world: &mut World, t: f64, step: u64) -> bool {
+        let mut finished = false;
+        for i in 0..self.uavs.len() {
+            finished |= self.fly_and_report(sh, world, t, step, i);
+        }
+        finished
+    }
+
+    /// UAV `i`'s sensors, camera and detector, its reports over the radio to every UGV,
+    /// and its flight controller's wrench; `true` if the search ended with it.
+    fn fly_and_report(
+        &mut self,
+        sh: &mut Shared,
+        world: &mut World,
+        t: f64,
+        step: u64,
+        i: usize,
+    ) -> bool {
+        let Some(st) = world.uav_state_of(i) else {
+            return false;
+        };
+        let (roll, pitch, yaw) = st.rotation.euler_angles();
+        let mut fs = FlightSensors {
+            position: st.position.into(),
+            rpy: [roll, pitch, yaw],
+            rates: [st.body_rates.x, st.body_rates.y],
+        };
+        if sh.options.noise {
+            // A switched-off source still draws (`sensor_noise.rs`).
+            let on = sh.options.sensor_noise;
+            for p in &mut fs.position {
+                *p += kept(on.gps, sh.gauss(noise::UAV_GPS));
+            }
+            for a in &mut fs.rpy {
+                *a += kept(on.imu, sh.gauss(noise::UAV_IMU));
+            }
+            for r in &mut fs.rates {
+                *r += kept(on.imu, sh.gauss(noise::UAV_GYRO));
+            }
+        }
+        let uav = &mut self.uavs[i];
+        // Camera (ground-truth pose: the gimbal is mechanically stabilised).
+        let cam = crate::camera::down_camera_pose(&st.position, yaw);
+        self.sightings.clear();
+        uav.detector
+            .update(&cam, &sh.render_scene(world), &mut self.sightings);
+        for s in &self.sightings {
+            sh.tagged[s.victim] = true;
+            let Some(p) = s.report else { continue };
+            if sh.tracks[s.victim].detected_at_s.is_none() {
+                uav.victims += 1;
+            }
+            sh.detect(t, "uav", Some(s.victim), p);
+            let msg = crate::radio::format_message(p[0], p[1]);
+            for link in &mut self.links {
+                link.send(
+                    step,
+                    &msg,
+                    [st.position.x, st.position.y],
+                    crate::radio::RECEIVER_CHANNEL,
+                );
+            }
+            let text = msg.strip_suffix(b"\0").unwrap_or(&msg);
+            sh.events.push(Event::MessageSent {
+                t,
+                text: String::from_utf8_lossy(text).into_owned(),
+                robot: self.named.then(|| robot_name("uav", i)),
+            });
+        }
+        let (f, tq, finished) = uav.flight.step(&fs);
+        if finished {
+            uav.done = true;
+        }
+        let mut search_ended = false;
+        if sh.search_time_s.is_none() && self.uavs.iter().all(|u| u.done) {
+            sh.search_time_s = Some(t);
+            search_ended = true;
+        }
+        world.apply_uav_wrench_of(i, f, tq);
+        search_ended
+    }
+
+    /// The UAVs' reports due at `step` for UGV `i` at `at`: each accepted one is handed to
+    /// `accept`, and every delivery logged under `robot` (the receiver's name, `None` in a
+    /// team of one of each).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn deliver(
+        &mut self,
+        sh: &mut Shared,
+        t: f64,
+        step: u64,
+        i: usize,
+        at: [f64; 2],
+        robot: impl Fn() -> Option<String>,
+        mut accept: impl FnMut([f64; 2]),
+    ) {
+        self.deliveries.clear();
+        self.links[i].deliver(step, at, &mut self.deliveries);
+        for d in self.deliveries.drain(..) {
+            match d {
+                Delivery::Accepted { x, y, text } => {
+                    accept([x, y]);
+                    sh.events.push(Event::MessageReceived {
+                        t,
+                        text,
+                        robot: robot(),
+                    });
+                }
+                Delivery::Rejected { text } => sh.events.push(Event::MessageRejected {
+                    t,
+                    text,
+                    robot: robot(),
+                }),
+                Delivery::Dropped => sh.events.push(Event::MessageRejected {
+                    t,
+                    text: "(lost)".into(),
+                    robot: robot(),
+                }),
+            }
+        }
+    }
+
+    /// Reports and events carry robot names.
+    pub(super) fn named(&self) -> bool {
+        self.named
+    }
+
+    /// Reports still on their way to UGV `i`.
+    pub(super) fn in_flight(&self, i: usize) -> usize {
+        self.links[i].in_flight()
+    }
+
+    /// After rapier's step: the UAVs' path lengths.
+    pub(super) fn record(&mut self, world: &World) {
+        for (i, uav) in self.uavs.iter_mut().enumerate() {
+            if let Some(st) = world.uav_state_of(i) {
+                let p: [f64; 3] = st.position.into();
+                uav.path_m += ((p[0] - uav.last[0]).powi(2)
+                    + (p[1] - uav.last[1]).powi(2)
+                    + (p[2] - uav.last[2]).powi(2))
+                .sqrt();
+                uav.last = p;
+            }
+        }
+    }
+
+    pub(super) fn uav_state_name(&self, i: usize) -> &'static str {
+        self.uavs[i].flight.follower.state_name()
+    }
+
+    /// UAV `i` is flying its strip.
+    pub(super) fn uav_busy(&self, i: usize) -> bool {
+        !self.uavs[i].done
+    }
+
+    /// Victims UAV `i` reported first, and its path length, m.
+    pub(super) fn uav_figures(&self, i: usize) -> (u32, f64) {
+        (self.uavs[i].victims, self.uavs[i].path_m)
+    }
+
+    /// The reports' counters, summed over the receiving UGVs.
+    pub(super) fn report_stats(&self) -> RadioStats {
+        let mut reports = RadioStats::default();
+        for link in &self.links {
+            reports.add(link.stats());
+        }
+        reports
+    }
+
+    pub(super) fn uav_path_m(&self) -> f64 {
+        self.uavs.iter().map(|u| u.path_m).sum()
+    }
+
+    /// The UAVs as frames.
+    pub(super) fn frames(&self, world: &World) -> Vec<UavFrame> {
+        self.uavs
+            .iter()
+            .enumerate()
+            .filter_map(|(i, uav)| {
+                let camera: &DownCamera = uav.detector.camera();
+                world.uav_state_of(i).map(|st| {
+                    let (r, p, y) = st.rotation.euler_angles();
+                    UavFrame {
+                        position: st.position.into(),
+                        rpy: [r, p, y],
+                        waypoint: uav.flight.follower.index(),
+                        state: uav.flight.follower.state_name().into(),
+                        footprint_half: camera.footprint_half(st.position.z.max(0.0)),
+                    }
+                })
+            })
+            .collect()
+    }
+}
+
+impl DroneTeam {
+    pub(super) fn new(
+        scenario: &Scenario,
+        options: &MissionOptions,
+        truth: &[[f64; 2]],
+        uav_starts: &[Pose3],
+        ugv_starts: &[Pose2],
+    ) -> Self {
+        let config = DroneGuidedConfig {
+            obstacle: obstacle_check(options),
+            visit_order: options.visit_order,
+            ..DroneGuidedConfig::default()
+        };
+        let several = ugv_starts.len() > 1;
+        let named = uav_starts.len() > 1 || several;
         let ugvs = (0..ugv_starts.len())
             .map(|i| {
                 let mut ctl = DroneGuidedController::with_config(options.ugv_start, config);
                 if options.ugv_planner == UgvPlanner::GridAstar {
                     ctl = ctl.with_planner(scenario.arena.bounds());
                 }
-                let seed = robot_seed(options.seed, i);
                 DroneUgv {
                     ctl,
-                    link: RadioLink::new(&options.radio, seed),
-                    peer: RadioLink::new(&options.radio, seed ^ 0x7065_6572_0000_0003)
-                        .listening_on(PEER_CHANNEL),
+                    peer: peer_link(options, i),
                     alloc: several.then(|| Allocator::new(i as u8, options.visit_order)),
                     arrivals: 0,
                 }
             })
             .collect();
         Self {
-            uavs,
+            drones: Drones::new(
+                scenario,
+                options,
+                truth,
+                uav_starts,
+                ugv_starts.len(),
+                named,
+            ),
             ugvs,
             names: (0..ugv_starts.len())
                 .map(|i| robot_name("ugv", i))
                 .collect(),
-            named: uav_starts.len() > 1 || several,
             start: options.ugv_start,
-            sightings: Vec::with_capacity(8),
-            deliveries: Vec::with_capacity(8),
             raw: Vec::with_capacity(8),
             outbox: Vec::new(),
             last_arrival_s: None,
             arrived_at: vec![None; ugv_starts.len()],
         }
+    }
+
+    /// The UAVs.
+    pub(super) fn drones(&self) -> &Drones {
+        &self.drones
     }
 
     /// One step: fly and look, report over the radio, deliver, allocate, drive the UGVs.
@@ -261,8 +497,10 @@ impl DroneTeam {
         poses: &[GroundPose],
         sensors: &[UgvSensors],
     ) {
-        for i in 0..self.uavs.len() {
-            self.fly_and_report(sh, world, t, step, i);
+        if self.drones.fly(sh, world, t, step) {
+            for g in &mut self.ugvs {
+                g.ctl.search_finished();
+            }
         }
         let search_over = sh.search_time_s.is_some();
         for (i, (pose, sensors)) in poses.iter().zip(sensors).enumerate() {
@@ -311,107 +549,18 @@ impl DroneTeam {
         }
     }
 
-    /// UAV `i`'s sensors, camera and detector, its reports over the radio to every UGV,
-    /// and its flight controller's wrench.
-    fn fly_and_report(&mut self, sh: &mut Shared, world: &mut World, t: f64, step: u64, i: usize) {
-        let Some(st) = world.uav_state_of(i) else {
-            return;
-        };
-        let (roll, pitch, yaw) = st.rotation.euler_angles();
-        let mut fs = FlightSensors {
-            position: st.position.into(),
-            rpy: [roll, pitch, yaw],
-            rates: [st.body_rates.x, st.body_rates.y],
-        };
-        if sh.options.noise {
-            // A switched-off source still draws (`sensor_noise.rs`).
-            let on = sh.options.sensor_noise;
-            for p in &mut fs.position {
-                *p += kept(on.gps, sh.gauss(noise::UAV_GPS));
-            }
-            for a in &mut fs.rpy {
-                *a += kept(on.imu, sh.gauss(noise::UAV_IMU));
-            }
-            for r in &mut fs.rates {
-                *r += kept(on.imu, sh.gauss(noise::UAV_GYRO));
-            }
-        }
-        let uav = &mut self.uavs[i];
-        // Camera (ground-truth pose: the gimbal is mechanically stabilised).
-        let cam = crate::camera::down_camera_pose(&st.position, yaw);
-        self.sightings.clear();
-        uav.detector
-            .update(&cam, &sh.render_scene(world), &mut self.sightings);
-        for s in &self.sightings {
-            sh.tagged[s.victim] = true;
-            let Some(p) = s.report else { continue };
-            if sh.tracks[s.victim].detected_at_s.is_none() {
-                uav.victims += 1;
-            }
-            sh.detect(t, "uav", Some(s.victim), p);
-            let msg = crate::radio::format_message(p[0], p[1]);
-            for g in &mut self.ugvs {
-                g.link.send(
-                    step,
-                    &msg,
-                    [st.position.x, st.position.y],
-                    crate::radio::RECEIVER_CHANNEL,
-                );
-            }
-            let text = msg.strip_suffix(b"\0").unwrap_or(&msg);
-            sh.events.push(Event::MessageSent {
-                t,
-                text: String::from_utf8_lossy(text).into_owned(),
-                robot: self.named.then(|| robot_name("uav", i)),
-            });
-        }
-        let (f, tq, finished) = uav.flight.step(&fs);
-        if finished {
-            uav.done = true;
-        }
-        if sh.search_time_s.is_none() && self.uavs.iter().all(|u| u.done) {
-            sh.search_time_s = Some(t);
-            for g in &mut self.ugvs {
-                g.ctl.search_finished();
-            }
-        }
-        world.apply_uav_wrench_of(i, f, tq);
-    }
-
     /// Radio deliveries to UGV `i` at `at`: the UAVs' reports, then its teammates'
     /// messages.
     fn deliver(&mut self, sh: &mut Shared, t: f64, step: u64, i: usize, at: [f64; 2]) {
         // The receiver's name, made only for an event (no allocation on a quiet step).
-        let (named, names) = (self.named, &self.names);
+        let (named, names) = (self.drones.named, &self.names);
         let robot = || named.then(|| names[i].clone());
         let g = &mut self.ugvs[i];
-        self.deliveries.clear();
-        g.link.deliver(step, at, &mut self.deliveries);
-        for d in self.deliveries.drain(..) {
-            match d {
-                Delivery::Accepted { x, y, text } => {
-                    match &mut g.alloc {
-                        Some(alloc) => alloc.report([x, y]),
-                        None => g.ctl.receive(x, y),
-                    }
-                    sh.events.push(Event::MessageReceived {
-                        t,
-                        text,
-                        robot: robot(),
-                    });
-                }
-                Delivery::Rejected { text } => sh.events.push(Event::MessageRejected {
-                    t,
-                    text,
-                    robot: robot(),
-                }),
-                Delivery::Dropped => sh.events.push(Event::MessageRejected {
-                    t,
-                    text: "(lost)".into(),
-                    robot: robot(),
-                }),
-            }
-        }
+        self.drones
+            .deliver(sh, t, step, i, at, robot, |p| match &mut g.alloc {
+                Some(alloc) => alloc.report(p),
+                None => g.ctl.receive(p[0], p[1]),
+            });
         let Some(alloc) = &mut g.alloc else { return };
         hear_peers(
             sh,
@@ -427,16 +576,7 @@ impl DroneTeam {
 
     /// After rapier's step: the UAVs' path lengths.
     pub(super) fn record(&mut self, world: &World) {
-        for (i, uav) in self.uavs.iter_mut().enumerate() {
-            if let Some(st) = world.uav_state_of(i) {
-                let p: [f64; 3] = st.position.into();
-                uav.path_m += ((p[0] - uav.last[0]).powi(2)
-                    + (p[1] - uav.last[1]).powi(2)
-                    + (p[2] - uav.last[2]).powi(2))
-                .sqrt();
-                uav.last = p;
-            }
-        }
+        self.drones.record(world);
     }
 
     /// `Some(controller_done_s)` once the UGVs' controllers are done for good: the search
@@ -445,8 +585,8 @@ impl DroneTeam {
     /// it received (`None` if none ever arrived).
     pub(super) fn controller_done(&self, sh: &Shared) -> Option<Option<f64>> {
         let done = sh.search_time_s.is_some()
-            && self.ugvs.iter().all(|g| {
-                g.link.in_flight() == 0
+            && self.ugvs.iter().enumerate().all(|(i, g)| {
+                self.drones.in_flight(i) == 0
                     && g.peer.in_flight() == 0
                     && g.ctl.is_idle()
                     && g.ctl.queued() == 0
@@ -460,17 +600,8 @@ impl DroneTeam {
         self.arrived_at[i]
     }
 
-    pub(super) fn uav_state_name(&self, i: usize) -> &'static str {
-        self.uavs[i].flight.follower.state_name()
-    }
-
     pub(super) fn ugv_state_name(&self, i: usize) -> &'static str {
         self.ugvs[i].ctl.state_name()
-    }
-
-    /// UAV `i` is flying its strip.
-    pub(super) fn uav_busy(&self, i: usize) -> bool {
-        !self.uavs[i].done
     }
 
     /// UGV `i` has a target.
@@ -478,48 +609,19 @@ impl DroneTeam {
         self.ugvs[i].ctl.target().is_some()
     }
 
-    /// Victims UAV `i` reported first, and its path length, m.
-    pub(super) fn uav_figures(&self, i: usize) -> (u32, f64) {
-        (self.uavs[i].victims, self.uavs[i].path_m)
-    }
-
     /// The UAV reports' counters (summed over the receiving UGVs) and the ground robots'
     /// own.
     pub(super) fn radio_stats(&self) -> (RadioStats, RadioStats) {
-        let mut reports = RadioStats::default();
         let mut peers = RadioStats::default();
         for g in &self.ugvs {
-            reports.add(g.link.stats());
             peers.add(g.peer.stats());
         }
-        (reports, peers)
-    }
-
-    pub(super) fn uav_path_m(&self) -> f64 {
-        self.uavs.iter().map(|u| u.path_m).sum()
+        (self.drones.report_stats(), peers)
     }
 
     pub(super) fn frame_parts(&self, world: &World) -> FrameParts {
-        let uavs = self
-            .uavs
-            .iter()
-            .enumerate()
-            .filter_map(|(i, uav)| {
-                let camera: &DownCamera = uav.detector.camera();
-                world.uav_state_of(i).map(|st| {
-                    let (r, p, y) = st.rotation.euler_angles();
-                    UavFrame {
-                        position: st.position.into(),
-                        rpy: [r, p, y],
-                        waypoint: uav.flight.follower.index(),
-                        state: uav.flight.follower.state_name().into(),
-                        footprint_half: camera.footprint_half(st.position.z.max(0.0)),
-                    }
-                })
-            })
-            .collect();
         FrameParts {
-            uavs,
+            uavs: self.drones.frames(world),
             ugvs: self
                 .ugvs
                 .iter()
@@ -532,6 +634,16 @@ impl DroneTeam {
             grid: None,
         }
     }
+}
+
+/// Ground robot `i`'s receiver of its teammates' messages (channel 2), seeded from its own
+/// stream as every team's always was.
+pub(super) fn peer_link(options: &MissionOptions, i: usize) -> RadioLink {
+    RadioLink::new(
+        &options.radio,
+        robot_seed(options.seed, i) ^ 0x7065_6572_0000_0003,
+    )
+    .listening_on(PEER_CHANNEL)
 }
 
 /// One SLAM ground robot.
@@ -625,8 +737,7 @@ impl SlamTeam {
                     ),
                     sighting: None,
                     ranged: None,
-                    peer: RadioLink::new(&options.radio, seed ^ 0x7065_6572_0000_0003)
-                        .listening_on(PEER_CHANNEL),
+                    peer: peer_link(options, i),
                 }
             })
             .collect();

@@ -149,6 +149,20 @@ impl Topic {
     /// without a map, the seen layer, frontiers and estimates for explorers only).
     pub fn for_team(team: Team) -> &'static [Topic] {
         match team.ugv_controller {
+            // The explorer's channels and the UAV's path.
+            sim_core::UgvController::Explorer if team.has_uavs() => &[
+                Self::Tf,
+                Self::Scene,
+                Self::UavPath,
+                Self::UgvPath,
+                Self::UgvTarget,
+                Self::Grid,
+                Self::ExplorerSeen,
+                Self::ExplorerFrontiers,
+                Self::ExplorerEstimates,
+                Self::Events,
+                Self::State,
+            ],
             sim_core::UgvController::DroneGuided => &[
                 Self::Tf,
                 Self::Scene,

@@ -126,28 +126,28 @@ pub(super) fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> 
             )
         })
         .flatten();
+    // The UAVs' coverage paths (either drone kind) or the SLAM robots' scan lanes; the
+    // explorer follows no fixed path.
     let paths: Vec<Vec<V3>> = match (team.ugv_controller, starts) {
-        (sim_core::UgvController::DroneGuided, Some((uavs, _))) => {
+        (_, Some((uavs, _))) if team.has_uavs() => {
             sim_core::scenario::fleet::uav_paths(scenario, &uavs)
                 .iter()
                 .map(|p| p.iter().map(|q| v3(q[0], q[1], q[2])).collect())
                 .collect()
         }
-        (sim_core::UgvController::Slam, Some((_, ugvs))) => {
-            sim_core::scenario::fleet::ugv_scan_paths(scenario, &ugvs)
-                .iter()
-                .map(|p| p.iter().map(|q| v3(q[0], q[1], 0.01)).collect())
-                .collect()
-        }
-        (sim_core::UgvController::DroneGuided, None) => vec![
+        (_, None) if team.has_uavs() => vec![
             scenario
                 .uav_path()
                 .iter()
                 .map(|p| v3(p[0], p[1], p[2]))
                 .collect(),
         ],
-        // The explorer follows no fixed path.
-        (sim_core::UgvController::Explorer, _) => Vec::new(),
+        (sim_core::UgvController::Slam, Some((_, ugvs))) => {
+            sim_core::scenario::fleet::ugv_scan_paths(scenario, &ugvs)
+                .iter()
+                .map(|p| p.iter().map(|q| v3(q[0], q[1], 0.01)).collect())
+                .collect()
+        }
         (sim_core::UgvController::Slam, None) => vec![
             scenario
                 .ugv_scan_path()
@@ -155,6 +155,7 @@ pub(super) fn static_world(scenario: &Scenario, team: Team, ns: u64) -> Vec<u8> 
                 .map(|p| v3(p[0], p[1], 0.01))
                 .collect(),
         ],
+        (sim_core::UgvController::DroneGuided | sim_core::UgvController::Explorer, _) => Vec::new(),
     };
     for points in paths {
         coverage.lines.push(Line {

@@ -280,6 +280,26 @@ impl VictimFusion {
         }
     }
 
+    /// A victim another robot (a drone) reports at `position` (σ `sigma` m) for this robot
+    /// to drive to: joins an estimate of this robot's own, or begins one; either is
+    /// believed (at least `min_sightings`) and left unvisited. Its detection is the
+    /// reporter's, so it is marked recorded.
+    pub fn add_report(&mut self, position: [f64; 2], sigma: f64, min_sightings: u32) {
+        let s = Sighting {
+            origin: [position[0], position[1] - 1.0],
+            dir: [0.0, 1.0],
+            ground: Some(position),
+            sigma_perp: sigma,
+            sigma_along: sigma,
+            owner: usize::MAX,
+        };
+        if let Some(k) = self.add(&s, 0) {
+            let e = &mut self.estimates[k];
+            e.reported = true;
+            e.sightings = e.sightings.max(min_sightings);
+        }
+    }
+
     /// Merge every estimate the same as estimate `k` into it (or it into an older one);
     /// returns where `k`'s sightings ended up.
     fn merge_into(&mut self, mut k: usize) -> usize {

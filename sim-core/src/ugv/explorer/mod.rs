@@ -50,6 +50,9 @@ const VIEWPOINT_RADIUS: f64 = 0.3;
 const GOAL_RADIUS: f64 = 0.15;
 /// Progress that resets the stuck timer, m.
 const PROGRESS_M: f64 = 0.05;
+/// The standard deviation given to a position radioed by another robot (a teammate's
+/// find, a drone's report): the two decimals it is sent with, m.
+const RADIOED_SIGMA_M: f64 = 0.05;
 
 /// The explorer's states.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,6 +189,8 @@ pub struct ExplorerController {
     /// Most frontier cells one look can see: the seen footprint's width at its far end,
     /// in cells.
     gain_cap: u32,
+    /// A drone's report arrived: a robot that is done decides again.
+    woken: bool,
 }
 
 impl ExplorerController {
@@ -235,6 +240,7 @@ impl ExplorerController {
                 / opts.cell_m)
                 .ceil()
                 .max(1.0) as u32,
+            woken: false,
         }
     }
 
@@ -280,7 +286,40 @@ impl ExplorerController {
     /// decimals: σ 0.05 m).
     pub fn add_visited_by_teammate(&mut self, position: [f64; 2]) {
         self.fusion
-            .add_teammates(position, 0.05, self.opts.min_sightings);
+            .add_teammates(position, RADIOED_SIGMA_M, self.opts.min_sightings);
+    }
+
+    /// A drone reports a victim at `position` (radioed to two decimals: σ 0.05 m): a
+    /// believed estimate to drive to, by the same rescue rule as the robot's own finds
+    /// (`visit`: the nearest by path cost first, or on the tour after the search). A
+    /// robot that was done is woken to go there.
+    pub fn add_report(&mut self, position: [f64; 2]) {
+        self.fusion
+            .add_report(position, RADIOED_SIGMA_M, self.opts.min_sightings);
+        self.woken = true;
+    }
+
+    /// Leave the victim at `position` to a teammate: the unvisited estimate nearest it
+    /// within `radius` m, if any, is held as visited.
+    pub fn leave_to_teammate(&mut self, position: [f64; 2], radius: f64) {
+        let nearest = self
+            .fusion
+            .estimates
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| !e.visited && dist(e.position, position) < radius)
+            .min_by(|a, b| dist(a.1.position, position).total_cmp(&dist(b.1.position, position)));
+        if let Some((k, _)) = nearest {
+            self.fusion.estimates[k].visit();
+        }
+    }
+
+    /// The robot has visited an estimate within `radius` m of `position`.
+    pub fn visited_near(&self, position: [f64; 2], radius: f64) -> bool {
+        self.fusion
+            .estimates
+            .iter()
+            .any(|e| e.visited && dist(e.position, position) < radius)
     }
 
     /// Teammate `robot` is exploring towards `goal` (teams of several): frontiers within
@@ -510,7 +549,12 @@ impl ExplorerController {
                     }
                 }
             }
-            State::Done => TrackCommand::STOP,
+            State::Done => {
+                if std::mem::take(&mut self.woken) {
+                    self.decide(s);
+                }
+                TrackCommand::STOP
+            }
         }
     }
 
