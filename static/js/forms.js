@@ -13,10 +13,24 @@
 //   as a button that applies it.
 
 import { el } from './util.js';
-import { GROUND_CONTROLLERS, MAX_UAVS, MAX_UGVS, isDroneTeam, teamLabel, teamName } from './teams.js';
+import { MAX_UAVS, MAX_UGVS, controllersFor, isDroneTeam, teamLabel, teamName } from './teams.js';
 
 const count = (name, lo, hi, value, label) =>
   el('select', { name, 'aria-label': label }, Array.from({ length: hi - lo + 1 }, (_, i) => lo + i).map((k) => el('option', { value: k, selected: k === value }, String(k))));
+
+/**
+ * Fill a "ground robots run" select with the controllers a team of `uavs` drones offers,
+ * `controller` chosen (its kind's own when it is not offered there); unchanged when it
+ * already offers them.
+ */
+export function fillControllers(select, uavs, controller) {
+  const { choices, value } = controllersFor(uavs, controller);
+  const have = [...select.options].map((o) => o.value);
+  if (have.join() !== Object.keys(choices).join()) {
+    select.replaceChildren(...Object.entries(choices).map(([v, t]) => el('option', { value: v }, t)));
+  }
+  select.value = value;
+}
 
 /**
  * Teams chosen by kind and count. `initial`: `[[drones, ground robots, controller], …]`;
@@ -44,7 +58,8 @@ export function teamPicker(prefix, initial, { max = 6, onchange = () => {} } = {
   const addRow = ([uavs, ugvs, controller] = [0, 1, 'slam']) => {
     const uavSel = count('', 0, MAX_UAVS, uavs, 'drones');
     const ugvSel = count('', 1, MAX_UGVS, ugvs, 'ground robots');
-    const ctlSel = el('select', { 'aria-label': 'ground robots run' }, Object.entries(GROUND_CONTROLLERS).map(([v, t]) => el('option', { value: v, selected: v === controller }, t)));
+    const ctlSel = el('select', { 'aria-label': 'ground robots run' });
+    fillControllers(ctlSel, uavs, controller);
     const out = el('output', { 'data-team-name': '' });
     const remove = el('button', { type: 'button', class: 'small', 'aria-label': 'remove this team', hidden: max < 2 }, '×');
     const name = () => teamName(Number(uavSel.value), Number(ugvSel.value), ctlSel.value);
@@ -60,10 +75,9 @@ export function teamPicker(prefix, initial, { max = 6, onchange = () => {} } = {
         uavSel.name = `${prefix}-uavs-${i}`;
         ugvSel.name = `${prefix}-ugvs-${i}`;
         ctlSel.name = `${prefix}-controller-${i}`;
-        const drones = Number(uavSel.value) > 0;
-        // Drones guide the ground robots: the controller is the drone team's own.
-        ctlSel.disabled = drones;
-        ctlSel.closest('.ctl').hidden = drones;
+        // With drones the ground robots are drone-guided or explorers; without, SLAM or
+        // explorers.
+        fillControllers(ctlSel, Number(uavSel.value), ctlSel.value);
         out.dataset.teamName = name();
         out.replaceChildren(el('code', {}, name()), ` — ${teamLabel(name())}`);
         remove.disabled = rows.length < 2;

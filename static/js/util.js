@@ -20,7 +20,7 @@ export const COLORS = {
 export const SERVICE_DEFAULTS = Object.freeze({ time_limit_s: 600, noise: true });
 
 /** Human names of the teams and detectors, used in every select, legend and table. */
-export const TEAM_LABEL = { uav_ugv: 'UAV + UGV', slam_ugv: 'SLAM UGV', explorer_ugv: 'Explorer UGV' };
+export const TEAM_LABEL = { uav_ugv: 'UAV + UGV', slam_ugv: 'SLAM UGV', explorer_ugv: 'Explorer UGV', uav_explorer_ugv: 'UAV + Explorer UGV' };
 export const DETECTOR_LABEL = {
   frame: 'frame (all pixels)',
   center_pixel: 'centre pixel',

@@ -322,15 +322,6 @@ async fn explorer_teams_run_and_are_the_other_side_of_the_drone_team() {
     });
     let (s, m) = app.post_json("/api/missions", &body).await;
     assert_eq!((s, m["team"].as_str()), (202, Some("explorer_2ugv")), "{m}");
-    let body = json!({
-        "scenario": "scenario-1", "team": {"uavs": 1, "ugvs": 1, "ugv_controller": "explorer"}
-    });
-    let (s, e) = app.post_json("/api/missions", &body).await;
-    assert_eq!(
-        (s, e["error"]["field"].as_str()),
-        (422, Some("team.ugv_controller")),
-        "{e}"
-    );
 
     let body = json!({
         "scenario": "scenario-1", "teams": ["uav_ugv", "slam_ugv", "explorer_ugv"],
@@ -352,6 +343,69 @@ async fn explorer_teams_run_and_are_the_other_side_of_the_drone_team() {
             ("uav_ugv".to_string(), "explorer_ugv".to_string()),
             ("uav_ugv".to_string(), "slam_ugv".to_string())
         ],
+        "{}",
+        done["comparison"]
+    );
+}
+
+/// Issue #36: the drone team whose ground robot is the explorer, as a composition and by
+/// name, runs to a finished result, is refused with too many UAVs naming the field, and
+/// comparisons put it on the drone side against a ground-only team.
+#[tokio::test]
+async fn the_drone_explorer_team_runs_and_is_the_drone_side() {
+    let app = spawn_app().await;
+    for team in [
+        json!({"uavs": 1, "ugvs": 1, "ugv_controller": "explorer"}),
+        json!("uav_explorer_ugv"),
+    ] {
+        let body = json!({"scenario": "scenario-1", "team": team, "time_limit_s": 30.0});
+        let (s, m) = app.post_json("/api/missions", &body).await;
+        assert_eq!(
+            (s, m["team"].as_str()),
+            (202, Some("uav_explorer_ugv")),
+            "{m}"
+        );
+        let done = app.wait_finished(m["id"].as_str().unwrap()).await;
+        assert_eq!(done["status"], "finished", "{done}");
+        assert_eq!(done["result"]["team"], "uav_explorer_ugv", "{done}");
+        assert!(
+            done["result"]["uav_path_m"].as_f64().unwrap_or(0.0) > 1.0,
+            "the UAV flew: {done}"
+        );
+        let reached = done["result"]["victims"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|v| v["reached_at_s"].is_number())
+            .count();
+        assert!(reached > 0, "someone reached in 30 s: {done}");
+    }
+    let body = json!({
+        "scenario": "scenario-1", "team": {"uavs": 5, "ugvs": 1, "ugv_controller": "explorer"}
+    });
+    let (s, e) = app.post_json("/api/missions", &body).await;
+    assert_eq!(
+        (s, e["error"]["field"].as_str()),
+        (422, Some("team.uavs")),
+        "{e}"
+    );
+
+    let body = json!({
+        "scenario": "scenario-1", "teams": ["uav_explorer_ugv", "explorer_ugv"],
+        "count": 1, "time_limit_s": 10.0
+    });
+    let (s, b) = app.post_json("/api/batches", &body).await;
+    assert_eq!(s, 202, "{b}");
+    let done = app.wait_batch(b["id"].as_str().unwrap()).await;
+    let pairs: Vec<(String, String)> = done["comparison"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(group_teams)
+        .collect();
+    assert_eq!(
+        pairs,
+        [("uav_explorer_ugv".to_string(), "explorer_ugv".to_string())],
         "{}",
         done["comparison"]
     );

@@ -409,11 +409,35 @@ async fn the_launch_form_offers_every_team_kind_and_the_rate_that_fits() -> anyh
             .await?,
         "explorer_2ugv"
     );
+    // With drones the explorer stays chosen: the drone team whose ground robot explores.
+    for (css, v) in [("select[name=uavs]", "1"), ("select[name=ugvs]", "1")] {
+        b.wait_css(css, SHORT).await?.select_by_value(v).await?;
+    }
+    assert_eq!(
+        b.js("return [document.querySelector('#team-name code').textContent, [...document.querySelectorAll('select[name=ugv_controller] option')].map(o => o.value)];")
+            .await?,
+        json!(["uav_explorer_ugv", ["drone_guided", "explorer"]])
+    );
+    b.wait_css("select[name=ugv_controller]", SHORT)
+        .await?
+        .select_by_value("drone_guided")
+        .await?;
+    assert_eq!(
+        b.js("return document.querySelector('#team-name code').textContent;")
+            .await?,
+        "uav_ugv"
+    );
     click("input[name=team][value=mix]").await?;
     let offered = b
         .js("return [...document.querySelectorAll('input[name=composition]')].map(c => c.value);")
         .await?;
-    for t in ["explorer_ugv", "explorer_2ugv", "slam_ugv", "uav_ugv"] {
+    for t in [
+        "explorer_ugv",
+        "explorer_2ugv",
+        "slam_ugv",
+        "uav_ugv",
+        "uav_explorer_ugv",
+    ] {
         assert!(offered.as_array().unwrap().contains(&json!(t)), "{offered}");
     }
     // The recording budget: 1,800 s at 60 Hz is refused with the rate that fits.

@@ -396,6 +396,10 @@ fn a_team_of_several_runs_headless_and_teams_compares_compositions() {
         md.contains("### scenario-2") && md.contains("| uav_ugv | 1 |"),
         "{md}"
     );
+    assert!(
+        md.starts_with("sar teams, protocol: service defaults (sensor + field noise on"),
+        "{md}"
+    );
     let err = one_line_error(&["teams", "--seeds", "0", "--teams", "uav_ugv,1+1"]);
     assert!(err.contains("listed twice"), "{err}");
 }
@@ -713,9 +717,65 @@ fn compare_on_two_seeds_prints_both_teams() {
     ]);
     assert!(out.contains("uav_ugv") && out.contains("slam_ugv"), "{out}");
     assert!(out.contains("Drone team / ground team ratio"), "{out}");
+    // The table's title says its protocol: the service's defaults but for the time limit.
+    assert!(
+        out.lines().next().is_some_and(|l| l
+            .starts_with("sar compare, protocol: service defaults (sensor + field noise on")
+            && l.ends_with("except time_limit_s 60.0")),
+        "{out}"
+    );
     for metric in ["mission", "search", "rescue"] {
         assert!(out.matches(metric).count() >= 2, "{metric} per team: {out}");
     }
+}
+
+/// Issue #36: the drone team whose ground robot explores runs from `sar run --team` (and
+/// as `--team explorer_ugv --uavs 1`), and `sar compare` takes it as the drone team.
+#[test]
+fn the_drone_explorer_team_runs_and_compares() {
+    for args in [
+        &[
+            "run",
+            "--scenario",
+            "scenario-1",
+            "--team",
+            "uav_explorer_ugv",
+            "--time-limit",
+            "20",
+            "--json",
+        ][..],
+        &[
+            "run",
+            "--scenario",
+            "scenario-1",
+            "--team",
+            "explorer_ugv",
+            "--uavs",
+            "1",
+            "--time-limit",
+            "20",
+            "--json",
+        ],
+    ] {
+        let r = json(args);
+        assert_eq!(r["team"], "uav_explorer_ugv", "{r}");
+        assert!(r["uav_path_m"].as_f64().unwrap() > 1.0, "{r}");
+    }
+    let out = ok(&[
+        "compare",
+        "--scenario",
+        "scenario-1",
+        "--seeds",
+        "0..1",
+        "--teams",
+        "uav_explorer_ugv,explorer_ugv",
+        "--time-limit",
+        "60",
+    ]);
+    assert!(
+        out.contains("Drone team / ground team ratio (uav_explorer_ugv / explorer_ugv)"),
+        "{out}"
+    );
 }
 
 /// The text report names the teams compared: against the exploring robot every line that

@@ -1,8 +1,11 @@
-//! `sar baselines` (issue #25): the drone team against each ground-only baseline — the
-//! study's faithful `slam_ugv` and the strong `explorer_ugv` — on both built-in scenarios
-//! and on generated layouts, with noise on: success, restricted mean time to full rescue
-//! with its 95 % interval, their ratio and Vargha–Delaney A₁₂, as Markdown
-//! (`docs/baselines.md`). Runs go in parallel across cores (rayon).
+//! `sar baselines` (issues #25, #36): each drone team — the study's `uav_ugv` and
+//! `uav_explorer_ugv`, whose ground robot is the explorer — against each ground-only
+//! baseline — the study's faithful `slam_ugv` and the strong `explorer_ugv` — on both
+//! built-in scenarios and on generated layouts, under the service's defaults
+//! ([`service_defaults`]: sensor and field noise on): success, restricted mean time to
+//! full rescue with its 95 % interval, their ratio and Vargha–Delaney A₁₂, as Markdown
+//! (`docs/baselines.md`) whose title names the protocol. Runs go in parallel across
+//! cores (rayon).
 
 use std::fmt::Write;
 use std::ops::Range;
@@ -10,11 +13,12 @@ use std::ops::Range;
 use clap::Args;
 use rayon::prelude::*;
 use sim_core::scenario::{GeneratorParams, Scenario};
-use sim_core::{MissionOptions, MissionResult, Team};
+use sim_core::{MissionResult, Team};
 
 use super::CliError;
 use super::compare::parse_seeds;
 use super::run::run_mission;
+use crate::domain::model::{protocol_title, service_defaults};
 use crate::domain::stats::{self, TeamStats};
 
 /// Flags of `sar baselines`.
@@ -30,8 +34,10 @@ pub struct BaselinesArgs {
     pub layouts: Range<u64>,
 }
 
-/// The teams compared: the drone team first, then each ground-only baseline.
-const TEAMS: [Team; 3] = [Team::UAV_UGV, Team::SLAM_UGV, Team::EXPLORER_UGV];
+/// The drone teams, each compared with every ground-only baseline.
+const DRONE_TEAMS: [Team; 2] = [Team::UAV_UGV, Team::UAV_EXPLORER_UGV];
+/// The ground-only baselines.
+const GROUND_TEAMS: [Team; 2] = [Team::SLAM_UGV, Team::EXPLORER_UGV];
 
 /// Generated layout `seed`: the built-in floor, 3 victims, 5 + seed mod 11 rocks.
 pub fn layout(seed: u64) -> Scenario {
@@ -65,7 +71,8 @@ pub fn execute(args: &BaselinesArgs) -> Result<String, CliError> {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "`sar baselines --seeds {}..{} --layouts {}..{}` (noise on, default options and time limit, sim-core {}).\n",
+        "**Drone teams against ground-only baselines, {}** — `sar baselines --seeds {}..{} --layouts {}..{}`, sim-core {}.\n",
+        protocol_title(&service_defaults(Team::UAV_UGV, 0)),
         args.seeds.start,
         args.seeds.end,
         args.layouts.start,
@@ -74,37 +81,36 @@ pub fn execute(args: &BaselinesArgs) -> Result<String, CliError> {
     );
     let _ = writeln!(
         out,
-        "| scenario | team | runs | success (95 % CI) | RMST full rescue, s (95 % CI) | controller done, mean s | RMST ratio drone / this (95 % CI) | A12 drone sooner (95 % CI) |"
+        "| scenario | team | runs | success (95 % CI) | RMST full rescue, s (95 % CI) | controller done, mean s | RMST ratio, the drone team above / this (95 % CI) | A12 that drone team sooner (95 % CI) |"
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
     for (label, jobs) in &groups {
         let runs: Vec<(Scenario, u64, Team)> = jobs
             .iter()
-            .flat_map(|(s, k)| TEAMS.iter().map(move |&t| (s.clone(), *k, t)))
+            .flat_map(|(s, k)| {
+                DRONE_TEAMS
+                    .iter()
+                    .chain(&GROUND_TEAMS)
+                    .map(move |&t| (s.clone(), *k, t))
+            })
             .collect();
         let results: Vec<MissionResult> = runs
             .par_iter()
-            .map(|(s, seed, team)| {
-                let options = MissionOptions {
-                    team: *team,
-                    seed: *seed,
-                    noise: true,
-                    ..MissionOptions::default()
-                };
-                run_mission(s, &options)
-            })
+            .map(|(s, seed, team)| run_mission(s, &service_defaults(*team, *seed)))
             .collect::<Result<_, _>>()?;
         let of = |t: Team| -> Vec<MissionResult> {
             results.iter().filter(|r| r.team == t).cloned().collect()
         };
-        let drone = of(Team::UAV_UGV);
-        let drone_stats = stats::team_stats(Team::UAV_UGV, &drone);
-        row(&mut out, label, &drone_stats, None);
-        for ground in [Team::SLAM_UGV, Team::EXPLORER_UGV] {
-            let mut both = drone.clone();
-            both.extend(of(ground));
-            let c = stats::compare_teams_with(&both, stats::Curves::Skipped);
-            row(&mut out, label, &c.slam_ugv, Some(&c));
+        for drone_team in DRONE_TEAMS {
+            let drone = of(drone_team);
+            let drone_stats = stats::team_stats(drone_team, &drone);
+            row(&mut out, label, &drone_stats, None);
+            for ground in GROUND_TEAMS {
+                let mut both = drone.clone();
+                both.extend(of(ground));
+                let c = stats::compare_teams_with(&both, stats::Curves::Skipped);
+                row(&mut out, label, &c.slam_ugv, Some(&c));
+            }
         }
     }
     Ok(out)

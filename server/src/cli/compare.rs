@@ -14,6 +14,7 @@ use super::CliError;
 use super::report::{detector_label, interval, num};
 use super::run::{MissionFlags, run_mission};
 use super::scenarios::ScenarioSource;
+use crate::domain::model::protocol_title;
 use crate::domain::stats::{self, Summary, TeamComparison, TeamStats};
 
 /// Most missions one `sar compare` may run (both teams together), to keep a typo such as
@@ -159,6 +160,10 @@ pub struct CompareReport {
     pub time_limit_s: f64,
     /// Seeds run, half-open `[start, end)`.
     pub seeds: [u64; 2],
+    /// The protocol as the table's title says it ([`protocol_title`]; not in the JSON,
+    /// whose fields say it one by one).
+    #[serde(skip)]
+    pub protocol: String,
     /// The layouts run (with `--layouts`): their count, ranges and seed.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub layouts: Option<LayoutsRun>,
@@ -305,6 +310,7 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
         avoid_timeout_s: args.mission.avoid_timeout.0,
         time_limit_s: args.mission.time_limit,
         seeds: [args.seeds.start, args.seeds.end],
+        protocol: protocol_title(&args.mission.options(teams[0], args.seeds.start)),
         layouts,
         comparison,
         runs: results
@@ -404,6 +410,7 @@ fn team_rows(s: &mut String, t: &TeamStats) {
 pub fn format_report(r: &CompareReport) -> String {
     let mut s = String::new();
     let c = &r.comparison;
+    let _ = writeln!(s, "sar compare, {}", r.protocol);
     let _ = writeln!(
         s,
         "sar compare: {}; detector {}; ugv_start {}; noise {}; seeds {}..{} ({} per team)",

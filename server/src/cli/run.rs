@@ -410,6 +410,48 @@ mod option_flags {
         assert!(s("ir,sonar").unwrap_err().contains("'sonar'"));
     }
 
+    /// One protocol: the CLI's flags left out give the service's defaults
+    /// ([`crate::domain::model::service_defaults`]: sensor and field noise on), for every
+    /// kind of team, so `sar run`, `sar compare`, `sar teams` and `sar baselines` publish
+    /// tables of the protocol the API runs.
+    #[test]
+    fn the_flags_default_to_the_services_defaults() {
+        use clap::FromArgMatches;
+        let m = MissionFlags::augment_args(Command::new("sar"))
+            .try_get_matches_from(["sar"])
+            .unwrap();
+        let flags = MissionFlags::from_arg_matches(&m).unwrap();
+        for team in [
+            sim_core::Team::UAV_UGV,
+            sim_core::Team::SLAM_UGV,
+            sim_core::Team::EXPLORER_UGV,
+            sim_core::Team::UAV_EXPLORER_UGV,
+        ] {
+            let cli = flags.options(team, 3);
+            assert_eq!(
+                cli,
+                crate::domain::model::service_defaults(team, 3),
+                "{team}"
+            );
+            assert!(cli.noise && cli.field_noise == sim_core::FieldNoise::ALL);
+            let title = crate::domain::model::protocol_title(&cli);
+            assert!(
+                title.starts_with("protocol: service defaults (sensor + field noise on")
+                    && !title.contains("except"),
+                "{title}"
+            );
+        }
+        let quiet = sim_core::MissionOptions {
+            field_noise: sim_core::FieldNoise::NONE,
+            ..flags.options(sim_core::Team::UAV_UGV, 0)
+        };
+        assert!(
+            crate::domain::model::protocol_title(&quiet).ends_with("except field_noise none"),
+            "{}",
+            crate::domain::model::protocol_title(&quiet)
+        );
+    }
+
     /// Every mission option has the flags its declaration names, and every flag of the
     /// mission options is declared by one.
     #[test]

@@ -25,6 +25,7 @@ use super::compare::parse_seeds;
 use super::report::{interval, num};
 use super::run::{MissionFlags, run_mission};
 use crate::domain::comparisons::{TeamSize, team_size};
+use crate::domain::model::protocol_title;
 use crate::domain::stats::survival::{self, RmstComparison};
 use crate::domain::stats::{self, TeamStats};
 
@@ -242,8 +243,9 @@ pub fn format_markdown(args: &TeamsArgs, figures: &[ScenarioTeams]) -> String {
     let seeds = args.seeds.end - args.seeds.start;
     let _ = writeln!(
         s,
-        "Seeds {}..{} ({seeds} per team and scenario), noise {}, time limit {} s, detector {}, \
-         protocol {}.\n",
+        "sar teams, {}.\n\nSeeds {}..{} ({seeds} per team and scenario), noise {}, time limit {} s, \
+         detector {}, protocol {}.\n",
+        protocol_title(&args.mission.options(Team::UAV_UGV, 0)),
         args.seeds.start,
         args.seeds.end,
         if args.mission.noise { "on" } else { "off" },

@@ -206,11 +206,13 @@ impl Team {
         match (self.ugv_controller, self.uavs) {
             (UgvController::DroneGuided, 0) => Err((
                 "team.ugv_controller".into(),
-                "drone_guided needs at least one UAV (use slam for ground robots alone)".into(),
+                "drone_guided needs at least one UAV (use slam or explorer for ground robots alone)"
+                    .into(),
             )),
             (UgvController::Slam, k) if k > 0 => Err((
                 "team.ugv_controller".into(),
-                "slam is for ground robots alone (uavs: 0); with UAVs use drone_guided".into(),
+                "slam is for ground robots alone (uavs: 0); with UAVs use drone_guided or explorer"
+                    .into(),
             )),
             _ => Ok(()),
         }

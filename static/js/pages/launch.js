@@ -15,8 +15,8 @@ import { ApiError, apiToken, getScenario, listScenarios, post, setApiToken } fro
 import { ArenaView } from '../arena.js';
 import { legend } from './common.js';
 import { mountForm as mountSweepForm } from './sweeps.js';
-import { COMMON_COMPOSITIONS, GROUND_CONTROLLERS, MAX_UAVS, MAX_UGVS, isDroneTeam, teamLabel, teamName } from '../teams.js';
-import { floorFields, recordingField } from '../forms.js';
+import { COMMON_COMPOSITIONS, MAX_UAVS, MAX_UGVS, isDroneTeam, teamLabel, teamName } from '../teams.js';
+import { fillControllers, floorFields, recordingField } from '../forms.js';
 import { badJsonSentence, numberError, plainMessage, wholeNumberError } from '../words.js';
 
 
@@ -124,14 +124,16 @@ function compositionControls() {
     el('select', { name, id: `f-${name}` }, Array.from({ length: hi - lo + 1 }, (_, i) => lo + i).map((k) => el('option', { value: k, selected: k === value }, String(k))));
   const uavSel = count('uavs', 0, MAX_UAVS, 2);
   const ugvSel = count('ugvs', 1, MAX_UGVS, 2);
-  // Without drones, the ground robots run the study's SLAM controller or the explorer.
-  const ctlSel = el('select', { name: 'ugv_controller', id: 'f-ugv_controller' }, Object.entries(GROUND_CONTROLLERS).map(([v, t]) => el('option', { value: v }, t)));
+  // Without drones, the ground robots run the study's SLAM controller or the explorer;
+  // with drones, the study's drone-guided controller or the explorer.
+  const ctlSel = el('select', { name: 'ugv_controller', id: 'f-ugv_controller' });
+  fillControllers(ctlSel, Number(uavSel.value), 'drone_guided');
   const ctlField = el('div', { class: 'field' }, el('label', { for: 'f-ugv_controller' }, 'Ground robots run'), ctlSel);
   const nameOut = el('output', { id: 'team-name', for: 'f-uavs f-ugvs f-ugv_controller' });
   const several = () => teamName(Number(uavSel.value), Number(ugvSel.value), ctlSel.value);
   const showName = () => {
     const alone = Number(uavSel.value) === 0;
-    ctlField.hidden = !alone;
+    fillControllers(ctlSel, Number(uavSel.value), ctlSel.value);
     nameOut.replaceChildren(el('code', {}, several()), ` — ${teamLabel(several())}${alone ? ` (no drones: ${ctlSel.value === 'explorer' ? 'exploring' : 'SLAM'} ground robots alone)` : ''}`);
   };
   uavSel.addEventListener('change', showName);
@@ -151,7 +153,7 @@ function compositionControls() {
     el('div', { class: 'hint', style: 'margin:-6px 0 12px' }, 'Team ', nameOut),
   );
   // Every kind: drone-guided, SLAM and exploring ground robots.
-  const offered = [...COMMON_COMPOSITIONS.map(([k, m]) => [k, m, 'slam']), [0, 1, 'explorer'], [0, 2, 'explorer']];
+  const offered = [...COMMON_COMPOSITIONS.map(([k, m]) => [k, m, 'slam']), [0, 1, 'explorer'], [0, 2, 'explorer'], [1, 1, 'explorer']];
   const boxes = offered.map(([k, m, c]) => {
     const name = teamName(k, m, c);
     return el('input', { type: 'checkbox', name: 'composition', value: name, checked: name === 'uav_ugv' || name === '2uav_2ugv' });

@@ -421,6 +421,74 @@ impl CommonOptions {
     }
 }
 
+/// The service's defaults: the options of a mission request that sets none of them
+/// (sensor and field noise on, the study's controllers with the default limits), for
+/// `team` and `seed`. The one protocol of every published table: `sar run`, `sar compare`,
+/// `sar teams` and `sar baselines` default to it (the CLI's flags are checked against it
+/// by a test in `cli/run.rs`), and so does the API.
+pub fn service_defaults(team: Team, seed: u64) -> MissionOptions {
+    let common = CommonOptions::parse(
+        OptionsRequest::default(),
+        MissionOptions::default().frame_rate_hz,
+    )
+    .expect("the service's defaults are valid");
+    MissionSpec::new(String::new(), team, seed, &common, None).options()
+}
+
+/// The protocol of missions run with `options` (any team or seed), for a table's title:
+/// `protocol: service defaults (sensor + field noise on, …)`, or the service's defaults
+/// and the options that differ from them (`protocol: service defaults except
+/// field_noise none, …`). The frame rate is not named (it changes no outcome).
+pub fn protocol_title(options: &MissionOptions) -> String {
+    let defaults = service_defaults(options.team, options.seed);
+    let d = &defaults;
+    let base = format!(
+        "service defaults (sensor + field noise on, detector {}, ugv_start {}, planner {}, \
+         visit order {}, time limit {} s)",
+        d.detector, d.ugv_start, d.ugv_planner, d.visit_order, d.time_limit_s
+    );
+    let (Ok(serde_json::Value::Object(a)), Ok(serde_json::Value::Object(b))) = (
+        serde_json::to_value(options),
+        serde_json::to_value(&defaults),
+    ) else {
+        return format!("protocol: {base}");
+    };
+    let differs: Vec<String> = a
+        .iter()
+        .filter(|(k, v)| k.as_str() != "frame_rate_hz" && b.get(k.as_str()) != Some(v))
+        .map(|(k, v)| match (k.as_str(), v) {
+            ("noise", serde_json::Value::Bool(false)) => "noise off".to_owned(),
+            ("field_noise" | "sensor_noise", v) => format!("{k} {}", sources(v)),
+            (_, serde_json::Value::String(s)) => format!("{k} {s}"),
+            (_, v) => format!("{k} {v}"),
+        })
+        .collect();
+    if differs.is_empty() {
+        format!("protocol: {base}")
+    } else {
+        format!("protocol: {base} except {}", differs.join(", "))
+    }
+}
+
+/// A noise-sources object (`{"tracks": true, …}`) as the CLI writes it: `tracks,gusts`
+/// or `none`.
+fn sources(v: &serde_json::Value) -> String {
+    let on: Vec<&str> = v
+        .as_object()
+        .map(|o| {
+            o.iter()
+                .filter(|(_, on)| on.as_bool() == Some(true))
+                .map(|(k, _)| k.as_str())
+                .collect()
+        })
+        .unwrap_or_default();
+    if on.is_empty() {
+        "none".into()
+    } else {
+        on.join(",")
+    }
+}
+
 /// Check an optional `pace`.
 pub fn parse_pace(pace: Option<f64>) -> Result<Option<f64>, DomainError> {
     match pace {
