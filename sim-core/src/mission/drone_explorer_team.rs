@@ -54,9 +54,7 @@ impl DroneExplorerTeam {
         uav_starts: &[Pose3],
         ugv_starts: &[Pose2],
     ) -> Self {
-        let several = ugv_starts.len() > 1;
-        let named = uav_starts.len() > 1 || several;
-        let allocs = if several {
+        let allocs = if ugv_starts.len() > 1 {
             (0..ugv_starts.len())
                 .map(|i| Allocator::new(i as u8, options.visit_order))
                 .collect()
@@ -64,14 +62,7 @@ impl DroneExplorerTeam {
             Vec::new()
         };
         Self {
-            drones: Drones::new(
-                scenario,
-                options,
-                truth,
-                uav_starts,
-                ugv_starts.len(),
-                named,
-            ),
+            drones: Drones::new(scenario, options, truth, uav_starts, ugv_starts.len()),
             ground: ExplorerTeam::new(scenario, options, ugv_starts).without_goal_claims(),
             allocs,
             names: (0..ugv_starts.len())

@@ -190,15 +190,16 @@ pub(super) struct DroneTeam {
 impl Drones {
     /// The quadrotors at `uav_starts` (each its strip of the coverage path; the whole path
     /// for one) and one report receiver per ground robot (`ugvs` of them), seeded as the
-    /// drone-guided team's always were. `named`: reports carry robot names.
+    /// drone-guided team's always were. Reports and events carry robot names in a team
+    /// of several robots of either kind.
     pub(super) fn new(
         scenario: &Scenario,
         options: &MissionOptions,
         truth: &[[f64; 2]],
         uav_starts: &[Pose3],
         ugvs: usize,
-        named: bool,
     ) -> Self {
+        let named = uav_starts.len() > 1 || ugvs > 1;
         let paths = if uav_starts.len() == 1 {
             vec![scenario.uav_path()]
         } else {
@@ -446,7 +447,6 @@ impl DroneTeam {
             ..DroneGuidedConfig::default()
         };
         let several = ugv_starts.len() > 1;
-        let named = uav_starts.len() > 1 || several;
         let ugvs = (0..ugv_starts.len())
             .map(|i| {
                 let mut ctl = DroneGuidedController::with_config(options.ugv_start, config);
@@ -462,14 +462,7 @@ impl DroneTeam {
             })
             .collect();
         Self {
-            drones: Drones::new(
-                scenario,
-                options,
-                truth,
-                uav_starts,
-                ugv_starts.len(),
-                named,
-            ),
+            drones: Drones::new(scenario, options, truth, uav_starts, ugv_starts.len()),
             ugvs,
             names: (0..ugv_starts.len())
                 .map(|i| robot_name("ugv", i))

@@ -148,21 +148,22 @@ impl Topic {
     /// The channels a mission of `team` records (no UAV path without a UAV, no grid
     /// without a map, the seen layer, frontiers and estimates for explorers only).
     pub fn for_team(team: Team) -> &'static [Topic] {
+        // The explorer's grid goes out on the SLAM grid's channel, the rest of its belief
+        // on channels of its own; with drones, the UAV's path last.
+        const EXPLORER: &[Topic] = &[
+            Topic::Tf,
+            Topic::Scene,
+            Topic::UgvPath,
+            Topic::UgvTarget,
+            Topic::Grid,
+            Topic::ExplorerSeen,
+            Topic::ExplorerFrontiers,
+            Topic::ExplorerEstimates,
+            Topic::Events,
+            Topic::State,
+            Topic::UavPath,
+        ];
         match team.ugv_controller {
-            // The explorer's channels and the UAV's path.
-            sim_core::UgvController::Explorer if team.has_uavs() => &[
-                Self::Tf,
-                Self::Scene,
-                Self::UavPath,
-                Self::UgvPath,
-                Self::UgvTarget,
-                Self::Grid,
-                Self::ExplorerSeen,
-                Self::ExplorerFrontiers,
-                Self::ExplorerEstimates,
-                Self::Events,
-                Self::State,
-            ],
             sim_core::UgvController::DroneGuided => &[
                 Self::Tf,
                 Self::Scene,
@@ -181,20 +182,8 @@ impl Topic {
                 Self::Events,
                 Self::State,
             ],
-            // The explorer's grid goes out on the SLAM grid's channel; the rest of its
-            // belief on channels of its own.
-            sim_core::UgvController::Explorer => &[
-                Self::Tf,
-                Self::Scene,
-                Self::UgvPath,
-                Self::UgvTarget,
-                Self::Grid,
-                Self::ExplorerSeen,
-                Self::ExplorerFrontiers,
-                Self::ExplorerEstimates,
-                Self::Events,
-                Self::State,
-            ],
+            sim_core::UgvController::Explorer if team.has_uavs() => EXPLORER,
+            sim_core::UgvController::Explorer => &EXPLORER[..EXPLORER.len() - 1],
         }
     }
 }
@@ -259,5 +248,31 @@ impl Outbox {
         write(&mut self.data);
         self.messages
             .push((topic, log_time, start..self.data.len()));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Topic;
+    use sim_core::Team;
+
+    /// Each team records the channels of its robots: the UAV's path with drones (either
+    /// kind), the explorer's belief with explorers (with drones or without), and the
+    /// explorer team alone keeps its channels in their order.
+    #[test]
+    fn each_team_records_its_robots_channels() {
+        let has = |t: Team, topic: Topic| Topic::for_team(t).contains(&topic);
+        for t in [Team::UAV_UGV, Team::UAV_EXPLORER_UGV] {
+            assert!(has(t, Topic::UavPath), "{t}");
+        }
+        for t in [Team::EXPLORER_UGV, Team::UAV_EXPLORER_UGV] {
+            assert!(has(t, Topic::ExplorerSeen) && has(t, Topic::Grid), "{t}");
+        }
+        assert!(!has(Team::EXPLORER_UGV, Topic::UavPath));
+        assert!(!has(Team::UAV_UGV, Topic::ExplorerSeen));
+        assert_eq!(
+            Topic::for_team(Team::EXPLORER_UGV),
+            &Topic::for_team(Team::UAV_EXPLORER_UGV)[..10]
+        );
     }
 }

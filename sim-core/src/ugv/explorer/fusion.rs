@@ -111,6 +111,19 @@ impl VictimEstimate {
     }
 }
 
+/// A position radioed by another robot as a sighting: a ground point with σ `sigma` m
+/// both ways, of no victim of this robot's own images.
+fn radioed(position: [f64; 2], sigma: f64) -> Sighting {
+    Sighting {
+        origin: [position[0], position[1] - 1.0],
+        dir: [0.0, 1.0],
+        ground: Some(position),
+        sigma_perp: sigma,
+        sigma_along: sigma,
+        owner: usize::MAX,
+    }
+}
+
 /// `w · d dᵀ` as [xx, xy, yy].
 fn outer(d: [f64; 2], w: f64) -> [f64; 3] {
     [w * d[0] * d[0], w * d[0] * d[1], w * d[1] * d[1]]
@@ -262,15 +275,7 @@ impl VictimFusion {
     /// held as visited. An estimate this robot already believes is left to it (both robots
     /// then go: a duplicate visit, never a victim left out).
     pub fn add_teammates(&mut self, position: [f64; 2], sigma: f64, min_sightings: u32) {
-        let s = Sighting {
-            origin: [position[0], position[1] - 1.0],
-            dir: [0.0, 1.0],
-            ground: Some(position),
-            sigma_perp: sigma,
-            sigma_along: sigma,
-            owner: usize::MAX,
-        };
-        if let Some(k) = self.add(&s, 0) {
+        if let Some(k) = self.add(&radioed(position, sigma), 0) {
             let e = &mut self.estimates[k];
             if !e.reported {
                 e.visit();
@@ -285,15 +290,7 @@ impl VictimFusion {
     /// believed (at least `min_sightings`) and left unvisited. Its detection is the
     /// reporter's, so it is marked recorded.
     pub fn add_report(&mut self, position: [f64; 2], sigma: f64, min_sightings: u32) {
-        let s = Sighting {
-            origin: [position[0], position[1] - 1.0],
-            dir: [0.0, 1.0],
-            ground: Some(position),
-            sigma_perp: sigma,
-            sigma_along: sigma,
-            owner: usize::MAX,
-        };
-        if let Some(k) = self.add(&s, 0) {
+        if let Some(k) = self.add(&radioed(position, sigma), 0) {
             let e = &mut self.estimates[k];
             e.reported = true;
             e.sightings = e.sightings.max(min_sightings);
