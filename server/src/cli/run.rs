@@ -57,11 +57,12 @@ impl RunArgs {
     /// The team of `--team`, `--uavs`, `--ugvs` (the counts override the team's).
     pub fn team(&self) -> Result<Team, CliError> {
         let base = self.team.unwrap_or(Team::UAV_UGV);
-        let team = if base.ugv_controller == sim_core::UgvController::Explorer
-            && self.uavs.is_none_or(|k| k == 0)
-        {
-            // --ugvs sets an explorer team's size; --uavs > 0 falls through to the check.
-            Team::explorer(self.ugvs.unwrap_or(base.ugvs))
+        let team = if base.ugv_controller == sim_core::UgvController::Explorer {
+            // --uavs and --ugvs size an explorer team, with drones or without.
+            Team::drone_explorer(
+                self.uavs.unwrap_or(base.uavs),
+                self.ugvs.unwrap_or(base.ugvs),
+            )
         } else if self.uavs.is_some() || self.ugvs.is_some() {
             Team::new(
                 self.uavs.unwrap_or(base.uavs),
@@ -407,6 +408,48 @@ mod option_flags {
         assert_eq!(s("ir,gps,compass,imu").unwrap(), sim_core::SensorNoise::ALL);
         assert_eq!(s("none").unwrap(), sim_core::SensorNoise::NONE);
         assert!(s("ir,sonar").unwrap_err().contains("'sonar'"));
+    }
+
+    /// One protocol: the CLI's flags left out give the service's defaults
+    /// ([`crate::domain::model::service_defaults`]: sensor and field noise on), for every
+    /// kind of team, so `sar run`, `sar compare`, `sar teams` and `sar baselines` publish
+    /// tables of the protocol the API runs.
+    #[test]
+    fn the_flags_default_to_the_services_defaults() {
+        use clap::FromArgMatches;
+        let m = MissionFlags::augment_args(Command::new("sar"))
+            .try_get_matches_from(["sar"])
+            .unwrap();
+        let flags = MissionFlags::from_arg_matches(&m).unwrap();
+        for team in [
+            sim_core::Team::UAV_UGV,
+            sim_core::Team::SLAM_UGV,
+            sim_core::Team::EXPLORER_UGV,
+            sim_core::Team::UAV_EXPLORER_UGV,
+        ] {
+            let cli = flags.options(team, 3);
+            assert_eq!(
+                cli,
+                crate::domain::model::service_defaults(team, 3),
+                "{team}"
+            );
+            assert!(cli.noise && cli.field_noise == sim_core::FieldNoise::ALL);
+            let title = crate::domain::model::protocol_title(&cli);
+            assert!(
+                title.starts_with("protocol: service defaults (sensor + field noise on")
+                    && !title.contains("except"),
+                "{title}"
+            );
+        }
+        let quiet = sim_core::MissionOptions {
+            field_noise: sim_core::FieldNoise::NONE,
+            ..flags.options(sim_core::Team::UAV_UGV, 0)
+        };
+        assert!(
+            crate::domain::model::protocol_title(&quiet).ends_with("except field_noise none"),
+            "{}",
+            crate::domain::model::protocol_title(&quiet)
+        );
     }
 
     /// Every mission option has the flags its declaration names, and every flag of the
