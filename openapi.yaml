@@ -792,6 +792,224 @@ paths:
         '429': { $ref: '#/components/responses/QueueFull' }
         '503': { $ref: '#/components/responses/Unavailable' }
         '507': { $ref: '#/components/responses/InsufficientStorage' }
+  /api/reports:
+    post:
+      operationId: createReport
+      summary: Submit a site report (compositions × layouts × seeds on one site)
+      description: |
+        For one site — a built-in or stored `scenario`, an inline `scenario_spec`, or a
+        `generator` floor — every composition of `compositions` runs every layout of
+        `layouts` with the same `seeds` (paired). The report is a batch (kind `report`):
+        batch control, progress, the recording budget (see `createBatch`) and durability
+        are the batches'. Every field is checked and a bad one refused 422 naming it:
+        `compositions[i]` (a composition above the team limits or without room to start on
+        the site), `compositions` (empty), `deadline_s` (≤ 0 or beyond the time limit),
+        `level` (outside (0, 1)), `costs.uav` / `costs.ugv` (negative), and any mission
+        option as in `createBatch`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/ReportRequest' }
+      responses:
+        '202':
+          description: Accepted; every mission is queued.
+          headers:
+            Location:
+              description: URL of the report.
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ReportAccepted' }
+          links:
+            GetReport:
+              operationId: getReport
+              parameters: { id: '$response.body#/id' }
+            GetReportSite:
+              operationId: getReportSite
+              parameters: { id: '$response.body#/id' }
+            AnnotateReport:
+              operationId: annotateReport
+              parameters: { id: '$response.body#/id' }
+            CancelReport:
+              operationId: cancelReport
+              parameters: { id: '$response.body#/id' }
+            RetryReport:
+              operationId: retryReport
+              parameters: { id: '$response.body#/id' }
+            ExtendReport:
+              operationId: extendReport
+              parameters: { id: '$response.body#/id' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
+    get:
+      operationId: listReports
+      summary: Site reports, newest first
+      parameters:
+        - { $ref: '#/components/parameters/tag' }
+      responses:
+        '200':
+          description: The reports (those with the tag only, when given).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchList' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/reports/preview:
+    post:
+      operationId: previewReport
+      summary: What a report request would run, before launch (nothing is queued)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/ReportRequest' }
+      responses:
+        '200':
+          description: The plan.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/ReportPreview' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/reports/{id}:
+    get:
+      operationId: getReport
+      summary: A report's progress, its ranked table and verdict
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: The report (partial while its missions run).
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Report' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+    patch:
+      operationId: annotateReport
+      summary: Replace a report's tags and/or note
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/AnnotateRequest' }
+      responses:
+        '200':
+          description: The tags and note now.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Annotations' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
+  /api/reports/{id}/site:
+    get:
+      operationId: getReportSite
+      summary: The report's site as its missions run it (its first layout, or the scenario itself)
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: The site.
+          content:
+            application/json:
+              schema:
+                type: object
+                additionalProperties: false
+                required: [index, base, scenario_hash, scenario]
+                properties:
+                  index: { type: integer, minimum: 0, description: 'The layout shown (0).' }
+                  base: { type: string, description: The site's scenario name. }
+                  scenario_hash: { type: string, description: The content hash its missions' results record. }
+                  scenario: { $ref: '#/components/schemas/Scenario' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+  /api/reports/{id}/cancel:
+    post:
+      operationId: cancelReport
+      summary: Cancel a report's queued missions and stop its running ones
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '200':
+          description: What was cancelled.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/BatchCancel' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
+  /api/reports/{id}/retry:
+    post:
+      operationId: retryReport
+      summary: Queue a report's failed and cancelled missions again, as new attempts
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      responses:
+        '202':
+          description: Queued.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Queued' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
+  /api/reports/{id}/extend:
+    post:
+      operationId: extendReport
+      summary: Add seeds to a report (every composition on every layout)
+      parameters:
+        - { $ref: '#/components/parameters/id' }
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/ExtendRequest' }
+      responses:
+        '202':
+          description: Queued.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Queued' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '409': { $ref: '#/components/responses/Conflict' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/Invalid' }
+        '429': { $ref: '#/components/responses/QueueFull' }
+        '503': { $ref: '#/components/responses/Unavailable' }
+        '507': { $ref: '#/components/responses/InsufficientStorage' }
   /api/comparisons:
     get:
       operationId: getComparisons
@@ -1923,7 +2141,7 @@ components:
       required: [id, kind, created_at, tags, note, mission_count, counts, progress, done]
       properties:
         id: { type: string, format: uuid }
-        kind: { type: string, enum: [batch, sweep] }
+        kind: { type: string, enum: [batch, sweep, report] }
         created_at: { $ref: '#/components/schemas/Timestamp' }
         tags: { $ref: '#/components/schemas/Tags' }
         note: { $ref: '#/components/schemas/Note' }
@@ -2282,6 +2500,216 @@ components:
         groups:
           type: array
           items: { $ref: '#/components/schemas/ComparisonGroup' }
+    ReportCosts:
+      type: object
+      additionalProperties: false
+      description: What a robot of each kind costs (default one each, so robots are the cost).
+      properties:
+        uav: { type: number, minimum: 0, default: 1 }
+        ugv: { type: number, minimum: 0, default: 1 }
+    ReportRequest:
+      type: object
+      additionalProperties: false
+      description: |
+        The site (`scenario`, `scenario_spec` or `generator`; `generator` with a `scenario`
+        fills that scenario's floor, as a sweep's base does), `layouts` on it, the
+        compositions and seeds, the deadline, level and costs, and any mission option as
+        in `BatchRequest`. An optional field that is null is taken as absent.
+      properties:
+        scenario:
+          anyOf: [{ $ref: '#/components/schemas/ScenarioName' }, { type: 'null' }]
+        scenario_spec:
+          description: The site inline (not with `scenario`); its name must not be another scenario's.
+          anyOf: [{ $ref: '#/components/schemas/Scenario' }, { type: 'null' }]
+        generator:
+          anyOf: [{ $ref: '#/components/schemas/GeneratorRequest' }, { type: 'null' }]
+        layouts:
+          description: Victim layouts on the site's floor, every composition on each with the same seeds; on an imported site victims are placed on its reachable floor. Without it, the site as it is.
+          anyOf: [{ $ref: '#/components/schemas/LayoutsRequest' }, { type: 'null' }]
+        compositions:
+          type: [array, 'null']
+          minItems: 1
+          uniqueItems: true
+          description: 'The teams a planner can field (default `["explorer_ugv", "explorer_2ugv", "uav_ugv", "2uav_1ugv", "2uav_2ugv"]`); each must have room to start on the site.'
+          items: { $ref: '#/components/schemas/Team' }
+        seeds:
+          type: [array, 'null']
+          minItems: 1
+          maxItems: 100000
+          uniqueItems: true
+          description: Seeds every composition runs on every layout (default `[0]`).
+          items: { type: integer, minimum: 0, maximum: 18446744073709551615 }
+        deadline_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 21600, description: 'The deadline, s (default the time limit; at most the time limit).' }
+        level: { type: [number, 'null'], exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: The probability within the deadline a composition must reach. }
+        costs:
+          anyOf: [{ $ref: '#/components/schemas/ReportCosts' }, { type: 'null' }]
+        detector:
+          anyOf: [{ $ref: '#/components/schemas/Detector' }, { type: 'null' }]
+        ugv_start:
+          anyOf: [{ $ref: '#/components/schemas/UgvStart' }, { type: 'null' }]
+        noise: { type: [boolean, 'null'] }
+        field_noise:
+          anyOf: [{ $ref: '#/components/schemas/FieldNoise' }, { type: 'null' }]
+        sensor_noise:
+          anyOf: [{ $ref: '#/components/schemas/SensorNoise' }, { type: 'null' }]
+        time_limit_s: { type: [number, 'null'], exclusiveMinimum: 0, maximum: 21600 }
+        frame_rate_hz: { type: [number, 'null'], minimum: 0, maximum: 125, description: '0 records none.' }
+        radio:
+          anyOf: [{ $ref: '#/components/schemas/RadioOptions' }, { type: 'null' }]
+        ugv_planner:
+          anyOf: [{ $ref: '#/components/schemas/UgvPlanner' }, { type: 'null' }]
+        spotting:
+          anyOf: [{ $ref: '#/components/schemas/Spotting' }, { type: 'null' }]
+        visit_order:
+          anyOf: [{ $ref: '#/components/schemas/VisitOrder' }, { type: 'null' }]
+        approach_limit_m:
+          $ref: '#/components/schemas/ApproachLimit'
+        avoid_timeout_s:
+          $ref: '#/components/schemas/AvoidTimeout'
+        share_sightings: { type: [boolean, 'null'], default: true }
+        explorer:
+          anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
+        tags: { $ref: '#/components/schemas/TagsOrNull' }
+        note: { $ref: '#/components/schemas/NoteOrNull' }
+    ReportSite:
+      type: object
+      additionalProperties: false
+      required: [name, arena_m, victims, layouts]
+      properties:
+        name: { type: string, description: The site's scenario name (the base of its layouts). }
+        arena_m:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: { type: number, minimum: 0 }
+          description: The arena's size [x, y], m.
+        victims:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: { type: integer, minimum: 0 }
+          description: Victims per layout, [fewest, most].
+        layouts: { type: integer, minimum: 0, description: 'Layouts run (0: the scenario as it is).' }
+    ReportSpec:
+      type: object
+      additionalProperties: false
+      required: [base, compositions, seeds, deadline_s, level, costs, site]
+      properties:
+        base: { type: object, description: 'The site and mission options as given (`scenario` the inline site''s name; `frame_rate_hz` filled in).' }
+        compositions: { type: array, minItems: 1, items: { $ref: '#/components/schemas/Team' } }
+        seeds: { type: array, minItems: 1, items: { type: integer, minimum: 0 } }
+        deadline_s: { type: number, exclusiveMinimum: 0 }
+        level: { type: number, exclusiveMinimum: 0, exclusiveMaximum: 1 }
+        costs:
+          type: object
+          additionalProperties: false
+          required: [uav, ugv]
+          properties:
+            uav: { type: number, minimum: 0 }
+            ugv: { type: number, minimum: 0 }
+        scenario_spec: { $ref: '#/components/schemas/Scenario' }
+        site: { $ref: '#/components/schemas/ReportSite' }
+    ReportAccepted:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, mission_count, request, tags, note]
+      properties:
+        id: { type: string, format: uuid }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        mission_count: { type: integer, minimum: 1 }
+        request: { $ref: '#/components/schemas/ReportSpec' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+    ReportPreview:
+      type: object
+      additionalProperties: false
+      required: [mission_count, request, site]
+      properties:
+        mission_count: { type: integer, minimum: 1 }
+        request: { $ref: '#/components/schemas/ReportSpec' }
+        site: { $ref: '#/components/schemas/ReportSite' }
+    Within:
+      type: object
+      additionalProperties: false
+      required: [deadline_s, n, done, probability, ci95, beyond_limits]
+      description: The Kaplan–Meier probability of reaching everyone within the deadline, with its 95 % interval (the curve's log(−log) band; Wilson's where the band is undefined, at 0 and 1).
+      properties:
+        deadline_s: { type: number, exclusiveMinimum: 0 }
+        n: { type: integer, minimum: 1 }
+        done: { type: integer, minimum: 0, description: Runs that reached everyone by the deadline. }
+        probability: { type: number, minimum: 0, maximum: 1 }
+        ci95: { $ref: '#/components/schemas/Interval' }
+        beyond_limits: { type: boolean, description: Some run stopped (its time limit) before the deadline without reaching everyone. }
+    ReportRow:
+      type: object
+      additionalProperties: false
+      required: [team, uavs, ugvs, cost, n, succeeded, rmst_s, rmst_ci95, within_deadline, meets_level]
+      properties:
+        team: { $ref: '#/components/schemas/Team' }
+        uavs: { type: integer, minimum: 0, maximum: 4 }
+        ugvs: { type: integer, minimum: 1, maximum: 4 }
+        cost: { type: number, minimum: 0 }
+        n: { type: integer, minimum: 0, description: Finished runs (cancelled excluded). }
+        succeeded: { type: integer, minimum: 0 }
+        rmst_s: { type: [number, 'null'], description: Restricted mean time to full rescue up to the time limit, failures counted, s. }
+        rmst_ci95:
+          oneOf: [{ $ref: '#/components/schemas/Interval' }, { type: 'null' }]
+        within_deadline:
+          oneOf: [{ $ref: '#/components/schemas/Within' }, { type: 'null' }]
+        meets_level: { type: boolean, description: The probability's point estimate is at least the level. }
+    ReportWarning:
+      type: object
+      additionalProperties: false
+      required: [code, message]
+      properties:
+        code:
+          type: string
+          enum: [few_layouts, censored_at_limit, runs_unfinished, runs_missing]
+          description: |
+            `few_layouts`: fewer than 10 victim layouts. `censored_at_limit`: some runs of a composition did not reach everyone by the time limit (counted as not done; the RMST a bound).
+            `runs_unfinished`: missions still queued or running (the table is partial). `runs_missing`: missions failed or cancelled (retry them).
+        message: { type: string }
+    ReportCurve:
+      type: object
+      additionalProperties: false
+      required: [team, curve]
+      properties:
+        team: { $ref: '#/components/schemas/Team' }
+        curve:
+          type: array
+          description: Fraction of runs with everyone reached by t (Kaplan–Meier over runs).
+          items: { $ref: '#/components/schemas/CurvePoint' }
+    Report:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, request, tags, note, mission_count, counts, progress, done, site, deadline_s, level, table, cheapest, verdict, curves, warnings]
+      properties:
+        id: { type: string, format: uuid }
+        created_at: { $ref: '#/components/schemas/Timestamp' }
+        request: { $ref: '#/components/schemas/ReportSpec' }
+        tags: { $ref: '#/components/schemas/Tags' }
+        note: { $ref: '#/components/schemas/Note' }
+        mission_count: { type: integer, minimum: 0 }
+        counts: { $ref: '#/components/schemas/StatusCounts' }
+        progress: { type: number, minimum: 0, maximum: 1 }
+        done: { type: boolean }
+        site: { $ref: '#/components/schemas/ReportSite' }
+        deadline_s: { type: number, exclusiveMinimum: 0 }
+        level: { type: number, exclusiveMinimum: 0, exclusiveMaximum: 1 }
+        table:
+          type: array
+          description: Ranked by the probability within the deadline (descending; rows without runs last), then RMST (ascending), then cost, then name.
+          items: { $ref: '#/components/schemas/ReportRow' }
+        cheapest:
+          description: The cheapest composition whose probability is at least the level (ties by probability, then RMST); null when none is.
+          oneOf: [{ $ref: '#/components/schemas/Team' }, { type: 'null' }]
+        verdict: { type: string, description: One sentence led by the numbers (partial runs and no composition meeting the level said plainly). }
+        curves:
+          type: array
+          items: { $ref: '#/components/schemas/ReportCurve' }
+        warnings:
+          type: array
+          items: { $ref: '#/components/schemas/ReportWarning' }
     Interval:
       type: array
       items: { type: number }

@@ -42,7 +42,9 @@ fn main() {
     match parsed.command {
         Some(Command::Cli(command)) => {
             // Logs to stderr, quiet by default: stdout carries the results (`--json`).
-            logging::init(LogFormat::Text, LogStream::Stderr, "warn");
+            // sqlx's slow-statement warnings (a loaded machine's scratch store) are not
+            // the command's business: errors keep to one line.
+            logging::init(LogFormat::Text, LogStream::Stderr, "warn,sqlx::query=error");
             if let Err(e) = command.execute() {
                 cli::exit_with(&e);
             }

@@ -532,3 +532,51 @@ export function heatMap(xs, ys, value, opts) {
   g.append(svg('text', { x: 12, y: top + 12, fill: '#555', transform: `rotate(-90 12 ${top + 12})`, 'text-anchor': 'end' }, opts.yLabel));
   return g;
 }
+
+/**
+ * The deadline chart of a site report: per composition the fraction of runs with everyone
+ * reached by time t (the service's Kaplan–Meier steps `{t, fraction, ci95}`, a step
+ * function from (0, 0)), and a vertical line at the deadline. Each path carries
+ * `data-team` and `data-last`; the deadline line `data-deadline`.
+ * @param {{team: string, label: string, color: string, curve: {t: number, fraction: number}[]}[]} series
+ * @param {number} deadline s
+ * @param {number} limit the time limit, s (the axis' end)
+ */
+export function deadlineChart(series, deadline, limit) {
+  const height = 260;
+  const top = 40;
+  const y0 = height - 44;
+  const tEnd = Math.max(1, deadline, limit || 0) * 1.03;
+  const ticks = niceTicks(0, tEnd, 6);
+  const x1 = ticks[ticks.length - 1];
+  const x = (t) => LEFT + (Math.min(t, x1) / x1) * (W - LEFT - RIGHT);
+  const y = (f) => y0 - f * (y0 - top);
+  const g = svg(
+    'svg',
+    { class: 'chart curves deadline', viewBox: `0 0 ${W} ${height}`, role: 'img', 'aria-label': `Fraction of runs with everyone reached by time t, per composition, with the deadline at ${deadline} s` },
+    axis(x, y0, ticks, 'time since launch, s', height, top),
+    [0, 0.25, 0.5, 0.75, 1].map((f) => [
+      svg('line', { x1: LEFT, x2: W - RIGHT, y1: y(f), y2: y(f), stroke: f === 0 ? '#aab2bd' : '#e3e6ea' }),
+      svg('text', { x: LEFT - 8, y: y(f) + 4, 'text-anchor': 'end' }, `${Math.round(f * 100)} %`),
+    ]),
+    yTitle('everyone reached by t, %', top, y0),
+    svg('line', { class: 'deadline', 'data-deadline': deadline, x1: x(deadline), x2: x(deadline), y1: top - 4, y2: y0, stroke: '#b8430a', 'stroke-width': 1.5, 'stroke-dasharray': '5 3' }),
+    svg('text', { x: x(deadline) - 4, y: top - 6, 'text-anchor': 'end', fill: '#b8430a' }, `deadline ${deadline} s`),
+  );
+  for (const s of series) {
+    let d = `M${x(0)},${y(0)}`;
+    for (const p of s.curve) d += ` H${x(p.t)} V${y(p.fraction)}`;
+    d += ` H${x(x1)}`;
+    const last = s.curve.length ? s.curve[s.curve.length - 1].fraction : 0;
+    g.append(svg('path', { class: 'curve', 'data-team': s.team, 'data-last': last, d, fill: 'none', stroke: s.color, 'stroke-width': 2 }));
+  }
+  g.append(legendRow(series.map((s) => ({ color: s.color, dash: '', label: s.label })), 8, 16));
+  const at = (pts, t) => {
+    let f = 0;
+    for (const p of pts) if (p.t <= t) f = p.fraction;
+    return f;
+  };
+  hoverLayer(g, { left: LEFT, right: W - RIGHT, top, bottom: y0 }, (px) => ((px - LEFT) / (W - LEFT - RIGHT)) * x1, (t) =>
+    `t = ${t.toFixed(0)} s: ${series.map((s) => `${s.label} ${Math.round(at(s.curve, t) * 100)} %`).join('; ')}`);
+  return g;
+}

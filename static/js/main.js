@@ -1,5 +1,5 @@
 // Hash router of the dashboard: #/launch, #/live/{id}, #/replay/{id}, #/missions, #/compare,
-// #/sweeps, #/sweeps/{id}, #/sites, #/sites/{name}.
+// #/sweeps, #/sweeps/{id}, #/sites, #/sites/{name}, #/report, #/reports/{id}.
 // Each page module exports `mount(root, {arg, params})` returning a cleanup function that
 // closes its sockets and timers when the user navigates away.
 
@@ -11,9 +11,10 @@ import * as missions from './pages/missions.js';
 import * as compare from './pages/compare.js';
 import * as sweeps from './pages/sweeps.js';
 import * as sites from './pages/sites.js';
+import * as reports from './pages/reports.js';
 
-const PAGES = { launch, live, replay, missions, compare, sweeps, sites };
-const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare', sweeps: 'sweeps', sites: 'sites' };
+const PAGES = { launch, live, replay, missions, compare, sweeps, sites, report: reports, reports };
+const NAV_OF = { launch: 'launch', live: 'missions', replay: 'missions', missions: 'missions', compare: 'compare', sweeps: 'sweeps', sites: 'sites', report: 'report', reports: 'report' };
 
 let cleanup = null;
 let generation = 0;

@@ -13,6 +13,7 @@ mod missions;
 mod openapi;
 mod planner;
 mod recordings;
+mod reports;
 mod scale;
 mod schemathesis;
 mod sites;

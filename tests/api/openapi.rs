@@ -560,6 +560,90 @@ async fn every_route_exists_and_every_answer_matches_the_contract() {
         assert_eq!(s, want, "{method} {path}: {e}");
     }
 
+    // Site reports.
+    let report = json!({"scenario": "scenario-1", "time_limit_s": 1.0,
+        "compositions": ["uav_ugv", "explorer_ugv"], "layouts": {"count": 2, "seed": 1},
+        "tags": ["r"]});
+    let (s, p) = c
+        .call(
+            &app,
+            "post",
+            "/api/reports/preview",
+            "/api/reports/preview",
+            Some(&report),
+        )
+        .await;
+    assert_eq!((s, p["mission_count"].as_u64()), (200, Some(4)), "{p}");
+    let (s, rep) = c
+        .call(&app, "post", "/api/reports", "/api/reports", Some(&report))
+        .await;
+    assert_eq!(s, 202, "{rep}");
+    let rid = rep["id"].as_str().unwrap().to_string();
+    app.wait_done(&format!("/api/reports/{rid}")).await;
+    let rpath = format!("/api/reports/{rid}");
+    for (method, template, path, body, want) in [
+        (
+            "get",
+            "/api/reports",
+            "/api/reports?tag=r".to_string(),
+            None,
+            200,
+        ),
+        ("get", "/api/reports/{id}", rpath.clone(), None, 200),
+        (
+            "get",
+            "/api/reports/{id}/site",
+            format!("{rpath}/site"),
+            None,
+            200,
+        ),
+        (
+            "patch",
+            "/api/reports/{id}",
+            rpath.clone(),
+            Some(json!({"note": "read"})),
+            200,
+        ),
+        (
+            "post",
+            "/api/reports/{id}/retry",
+            format!("{rpath}/retry"),
+            None,
+            409,
+        ),
+        (
+            "post",
+            "/api/reports/{id}/extend",
+            format!("{rpath}/extend"),
+            Some(json!({"count": 1})),
+            202,
+        ),
+        (
+            "post",
+            "/api/reports/{id}/cancel",
+            format!("{rpath}/cancel"),
+            None,
+            200,
+        ),
+        (
+            "get",
+            "/api/reports/{id}",
+            format!("/api/reports/{sid}"),
+            None,
+            404,
+        ),
+        (
+            "post",
+            "/api/reports",
+            "/api/reports".to_string(),
+            Some(json!({"scenario": "scenario-1", "level": 1.5})),
+            422,
+        ),
+    ] {
+        let (s, e) = c.call(&app, method, template, &path, body.as_ref()).await;
+        assert_eq!(s, want, "{method} {path}: {e}");
+    }
+
     // Operations.
     for path in ["/healthz", "/metrics", "/openapi.yaml"] {
         let (s, _) = c.call(&app, "get", path, path, None).await;
@@ -761,6 +845,7 @@ fn the_contract_carries_every_declared_option() {
         "MissionRequest",
         "BatchRequest",
         "SweepBase",
+        "ReportRequest",
         "MissionSpec",
         "BatchSpec",
     ] {

@@ -5,6 +5,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod reports;
 mod sites;
 
 use std::process::{Command, Output};

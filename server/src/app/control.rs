@@ -1,4 +1,4 @@
-//! Batch control over the store, for batches and sweeps alike: the batch by id, a retry
+//! Batch control over the store, for batches, sweeps and reports alike: the batch by id, a retry
 //! or an extension planned on what is stored, and the growth of a batch run
 //! `until_ci_half_width` after each of its missions (the rules: [`crate::domain::control`]).
 
@@ -21,7 +21,7 @@ use crate::domain::plan;
 use crate::domain::sweeps::{SweepSpec, check_budget, sweep_missions, widest_over_points};
 use crate::store::{MissionStore, ResultFilter};
 
-/// The batch `id` of kind `kind` (`batch` or `sweep`), or 404 saying where it is.
+/// The batch `id` of kind `kind` (`batch`, `sweep` or `report`), or 404 saying where it is.
 pub async fn require_batch(
     store: &dyn MissionStore,
     id: Uuid,
@@ -98,10 +98,27 @@ async fn plan_seeds(
         }
         StoredSpec::Sweep(spec) => {
             let mut spec: SweepSpec = spec.clone();
-            let points = sweeps::resolve_points(store, &spec.base, &spec.axes).await?;
+            let points = sweeps::resolve_points(store, &spec.base, &spec.axes, None).await?;
             spec.seeds.extend(&seeds);
             check_budget(budget, &spec, &points, spec.seeds.len())?;
             let nb = extending(batch, StoredSpec::Sweep(spec.clone()));
+            let missions = sweep_missions(&points, &spec.teams, &seeds, &nb);
+            Ok((nb, missions))
+        }
+        StoredSpec::Report(report) => {
+            let mut report = report.clone();
+            let mut spec = report.sweep();
+            let points = sweeps::resolve_points(
+                store,
+                &spec.base,
+                &spec.axes,
+                report.scenario_spec.as_ref(),
+            )
+            .await?;
+            spec.seeds.extend(&seeds);
+            check_budget(budget, &spec, &points, spec.seeds.len())?;
+            report.seeds = spec.seeds;
+            let nb = extending(batch, StoredSpec::Report(report));
             let missions = sweep_missions(&points, &spec.teams, &seeds, &nb);
             Ok((nb, missions))
         }
@@ -178,7 +195,7 @@ pub async fn after_mission(
                 .await?;
             comparisons::widest_half_width(&results.iter().collect::<Vec<_>>())
         }
-        StoredSpec::Sweep(_) => {
+        StoredSpec::Sweep(_) | StoredSpec::Report(_) => {
             let results = store.sweep_results(id).await?;
             widest_over_points(&results.iter().collect::<Vec<_>>())
         }

@@ -6,6 +6,7 @@
 //!   runs in.
 //! - [`submit`]: a mission or batch request planned against the stored scenarios.
 //! - [`sweeps`]: a sweep request planned, its points' scenarios resolved.
+//! - [`reports`]: a site report planned, its site resolved; the picture of its site.
 //! - [`cancel`]: a mission, or every mission of a batch or sweep, cancelled.
 //! - [`control`]: batch control (retry, extend) and the growth of adaptive batches.
 //!
@@ -13,6 +14,7 @@
 
 pub mod cancel;
 pub mod control;
+pub mod reports;
 pub mod scenarios;
 pub mod submit;
 pub mod sweeps;

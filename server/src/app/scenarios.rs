@@ -37,6 +37,30 @@ pub async fn require(store: &dyn MissionStore, name: &str, field: &str) -> Resul
     }
 }
 
+/// An inline scenario (a request's `scenario_spec`) checked as a client's scenario is
+/// (errors name `field`), and refused naming `{field}.name` when its name is that of
+/// another built-in or stored scenario (so that results of two contents are not mixed).
+pub async fn check_inline(
+    store: &dyn MissionStore,
+    spec: &Scenario,
+    field: &str,
+) -> Result<(), Error> {
+    crate::domain::catalog::validate_client(spec, field)?;
+    if let Some((known, _)) = lookup(store, &spec.name).await?
+        && known != *spec
+    {
+        return Err(DomainError::invalid(
+            format!("{field}.name"),
+            format!(
+                "'{}' names another scenario; rename the inline one so results are not mixed",
+                spec.name
+            ),
+        )
+        .into());
+    }
+    Ok(())
+}
+
 /// The imported sites (`sim_core::scenario::import::is_site`) among the stored scenarios
 /// that `results` ran on, by name (a layout's result counts for its base): what
 /// [`crate::domain::comparisons::compare_on`] judges the SLAM robot's scan path on.

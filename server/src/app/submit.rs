@@ -7,7 +7,6 @@ use uuid::Uuid;
 
 use crate::app::{Error, scenarios};
 use crate::domain::budget::RecordingBudget;
-use crate::domain::catalog;
 use crate::domain::error::DomainError;
 use crate::domain::model::{
     BatchRequest, BatchSpec, MAX_BATCH_MISSIONS, MissionRequest, MissionSpec, NewBatch, NewMission,
@@ -49,18 +48,7 @@ pub async fn build_mission(
             (name, None)
         }
         (None, Some(spec)) => {
-            catalog::validate_client(&spec, "scenario_spec")?;
-            if let Some((known, _)) = scenarios::lookup(store, &spec.name).await?
-                && known != spec
-            {
-                return Err(DomainError::invalid(
-                    "scenario_spec.name",
-                    format!(
-                        "'{}' names another scenario; rename the inline one so results are not mixed",
-                        spec.name
-                    ),
-                ).into());
-            }
+            scenarios::check_inline(store, &spec, "scenario_spec").await?;
             check_team(req.team, "team", Some(&spec))?;
             check_recording_budget(budget, &[(&spec, req.team)], &common)?;
             (spec.name.clone(), Some(spec))

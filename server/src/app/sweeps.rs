@@ -19,12 +19,21 @@ use crate::domain::sweeps::{
 use crate::store::MissionStore;
 
 /// Resolve every point of `base` × `axes` (see [`crate::domain::sweeps`]); the base's
-/// frame rate is filled in already.
+/// frame rate is filled in already. `inline`: a scenario sent with the request (a site
+/// report's `scenario_spec`, checked already), found by its name before the store and
+/// sent inline with the missions.
 pub async fn resolve_points(
     store: &dyn MissionStore,
     base: &Map<String, Value>,
     axes: &[Axis],
+    inline: Option<&Scenario>,
 ) -> Result<Vec<Point>, Error> {
+    let named = async |name: &str| -> Result<(Scenario, bool), Error> {
+        match inline.filter(|s| s.name == name) {
+            Some(s) => Ok((s.clone(), true)),
+            None => Ok((scenarios::require(store, name, "scenario").await?, false)),
+        }
+    };
     let spec = SweepSpec {
         base: base.clone(),
         axes: axes.to_vec(),
@@ -52,20 +61,21 @@ pub async fn resolve_points(
                         .into());
                     }
                     (Some(name), None) => {
-                        let content = scenarios::require(store, name, "scenario")
-                            .await
-                            .map_err(|e| e.map_domain(at_point))?;
-                        (name.clone(), None, Arc::new(content))
+                        let (content, sent) =
+                            named(name).await.map_err(|e| e.map_domain(at_point))?;
+                        (
+                            name.clone(),
+                            sent.then(|| content.clone()),
+                            Arc::new(content),
+                        )
                     }
                     (floor, Some(g)) => {
                         // With a named scenario the generator fills that scenario's floor
                         // (and, unless told, with as many victims).
                         let base = match floor {
-                            Some(name) => Some(
-                                scenarios::require(store, name, "scenario")
-                                    .await
-                                    .map_err(|e| e.map_domain(at_point))?,
-                            ),
+                            Some(name) => {
+                                Some(named(name).await.map_err(|e| e.map_domain(at_point))?.0)
+                            }
                             None => None,
                         };
                         let params = g.params_on("generator", base.as_ref()).map_err(at_point)?;
@@ -123,6 +133,6 @@ pub async fn build_sweep(
     req: SweepRequest,
 ) -> Result<SweepPlan, Error> {
     let (base, axes) = sweep_base(&req, default_frame_rate)?;
-    let points = resolve_points(store, &base, &axes).await?;
+    let points = resolve_points(store, &base, &axes, None).await?;
     Ok(plan_sweep(req, base, axes, points, budget)?)
 }

@@ -1,4 +1,4 @@
-//! The headless commands of the `sar` binary: `run`, `compare`, `sweep`, `bench`, `export`, `scenarios` and
+//! The headless commands of the `sar` binary: `run`, `compare`, `sweep`, `report`, `bench`, `export`, `scenarios` and
 //! `scenario generate|validate|show`.
 //!
 //! # Layout
@@ -7,6 +7,7 @@
 //! - [`compare`]: both teams over a seed range in parallel, with statistics
 //!   ([`crate::domain::stats`]).
 //! - [`sweep`]: a parameter sweep, expanded by the API's own code, run in parallel.
+//! - [`site_report`]: a site report (`sar report`), planned by the API's own code.
 //! - [`bench`]: real-time factor, steps/s and the rapier-vs-ours split of a step.
 //! - [`scenarios`]: listing, generating, validating and loading scenarios.
 //! - [`export`]: a stored mission as an MCAP file (`sar export`; `sar run --mcap`).
@@ -33,6 +34,7 @@ pub mod export;
 pub mod report;
 pub mod run;
 pub mod scenarios;
+pub mod site_report;
 pub mod sweep;
 pub mod teams;
 
@@ -45,6 +47,9 @@ pub enum Command {
     Compare(compare::CompareArgs),
     /// Run a parameter sweep (the body of `POST /api/sweeps`) and print its grid.
     Sweep(sweep::SweepArgs),
+    /// A site report: the compositions a planner can field on one site's victim layouts,
+    /// ranked by their chance of reaching everyone within a deadline, with a verdict.
+    Report(Box<site_report::ReportArgs>),
     /// Compare team compositions (0 + 1 … 2 + 2) over seeds and scenarios: the team-size
     /// question, as Markdown (docs/team-size.md) or JSON.
     Teams(teams::TeamsArgs),
@@ -107,6 +112,7 @@ impl Command {
             Command::Run(a) => run::execute(&a)?,
             Command::Compare(a) => compare::execute(&a)?,
             Command::Sweep(a) => sweep::execute(&a)?,
+            Command::Report(a) => site_report::execute(&a)?,
             Command::Teams(a) => teams::execute(&a)?,
             Command::Bench(a) => bench::execute(&a)?,
             Command::Baselines(a) => baselines::execute(&a)?,

@@ -15,7 +15,9 @@ use super::CliError;
 use super::report::{interval, num};
 use super::run::run_mission;
 use crate::app::sweeps::build_sweep;
-use crate::domain::model::{BatchRecord, MissionBrief, MissionStatus, RunResult};
+use crate::domain::model::{
+    BatchRecord, MissionBrief, MissionStatus, NewBatch, NewMission, RunResult,
+};
 use crate::domain::sweeps::{SweepRequest, SweepView, sweep_csv};
 use crate::store::{DbLocation, LeasePolicy};
 
@@ -44,7 +46,7 @@ pub struct SweepArgs {
     pub csv: bool,
 }
 
-fn read_request(arg: &str) -> Result<String, CliError> {
+pub(crate) fn read_request(arg: &str) -> Result<String, CliError> {
     if arg.trim_start().starts_with('{') {
         return Ok(arg.to_owned());
     }
@@ -62,43 +64,15 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
     let text = read_request(&args.request)?;
     let req: SweepRequest = crate::domain::json::parse_json(text.as_bytes())
         .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;
-    let runtime = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .map_err(|e| CliError::input(format!("starting the runtime: {e}")))?;
-    let plan = runtime.block_on(async {
-        let scratch = tempfile_dir()?;
-        let db = args
-            .db
-            .clone()
-            .unwrap_or_else(|| DbLocation::Sqlite(scratch.join("scenarios.db")));
-        let store = crate::store::open(&db, LeasePolicy::default())
+    let (plan, scenarios) = with_store(args.db.as_ref(), async |store| {
+        // `sar sweep` keeps no frames: no recording budget applies.
+        let unbounded = crate::domain::budget::RecordingBudget::UNBOUNDED;
+        let plan = build_sweep(store, args.frame_rate, unbounded, req)
             .await
-            .map_err(|e| CliError::input(format!("--db: {e:#}")))?;
-        let planned = async {
-            // `sar sweep` keeps no frames: no recording budget applies.
-            let unbounded = crate::domain::budget::RecordingBudget::UNBOUNDED;
-            let plan = build_sweep(store.as_ref(), args.frame_rate, unbounded, req)
-                .await
-                .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;
-            // Each point's scenario content: generated ones travel with the plan.
-            let mut scenarios = Vec::with_capacity(plan.points.len());
-            for p in &plan.points {
-                scenarios.push(match &p.scenario_spec {
-                    Some(s) => s.clone(),
-                    None => crate::app::scenarios::require(store.as_ref(), &p.scenario, "scenario")
-                        .await
-                        .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?,
-                });
-            }
-            Ok::<_, CliError>((plan, scenarios))
-        }
-        .await;
-        store.close().await;
-        let _ = std::fs::remove_dir_all(&scratch);
-        planned
+            .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?;
+        let scenarios = point_scenarios(store, &plan.points).await?;
+        Ok((plan, scenarios))
     })?;
-    let (plan, scenarios): (_, Vec<Scenario>) = plan;
     if args.dry_run {
         let preview = crate::domain::sweeps::SweepPreview::of(&plan);
         let mut s = serde_json::to_string_pretty(&preview)
@@ -106,42 +80,8 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
         s.push('\n');
         return Ok(s);
     }
-    let bar = ProgressBar::with_draw_target(
-        Some(plan.missions.len() as u64),
-        ProgressDrawTarget::stderr(),
-    );
-    if let Ok(style) = ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} missions ({eta} left)",
-    ) {
-        bar.set_style(style);
-    }
-    let results: Vec<(u32, RunResult)> = plan
-        .missions
-        .par_iter()
-        .map(|m| {
-            let point = m.sweep_point.unwrap_or(0);
-            let r = run_mission(&scenarios[point as usize], &m.spec.options());
-            bar.inc(1);
-            r.map(|r| (point, RunResult::of_this_build(r)))
-        })
-        .collect::<Result<_, _>>()?;
-    bar.finish_and_clear();
-    let batch = BatchRecord {
-        id: plan.batch.id,
-        request: plan.batch.request.clone(),
-        created_at: plan.batch.created_at,
-        mission_count: plan.missions.len() as i64,
-        tags: plan.batch.tags.clone(),
-        note: plan.batch.note.clone(),
-        missions: plan
-            .missions
-            .iter()
-            .map(|m| MissionBrief {
-                status: MissionStatus::Finished,
-                ..MissionBrief::queued(m)
-            })
-            .collect(),
-    };
+    let results = run_all(&plan.missions, &scenarios)?;
+    let batch = finished_batch(&plan.batch, &plan.missions);
     let view = SweepView::new(batch, plan.spec, results);
     if args.csv {
         return Ok(sweep_csv(&view));
@@ -153,6 +93,99 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
         return Ok(s);
     }
     Ok(format_grid(&view))
+}
+
+/// Run `f` over a scenario store: the database of `db` (its stored scenarios may be
+/// named), or a scratch one removed afterwards (built-ins and generated scenarios need
+/// none). `sar sweep` and `sar report` plan through it.
+pub(crate) fn with_store<T>(
+    db: Option<&DbLocation>,
+    f: impl AsyncFnOnce(&dyn crate::store::MissionStore) -> Result<T, CliError>,
+) -> Result<T, CliError> {
+    let runtime = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| CliError::input(format!("starting the runtime: {e}")))?;
+    runtime.block_on(async {
+        let scratch = tempfile_dir()?;
+        let db = db
+            .cloned()
+            .unwrap_or_else(|| DbLocation::Sqlite(scratch.join("scenarios.db")));
+        let store = crate::store::open(&db, LeasePolicy::default())
+            .await
+            .map_err(|e| CliError::input(format!("--db: {e:#}")))?;
+        let done = f(store.as_ref()).await;
+        store.close().await;
+        let _ = std::fs::remove_dir_all(&scratch);
+        done
+    })
+}
+
+/// Each point's scenario content: generated and inline ones travel with the plan, named
+/// ones are read from the store.
+pub(crate) async fn point_scenarios(
+    store: &dyn crate::store::MissionStore,
+    points: &[crate::domain::sweeps::Point],
+) -> Result<Vec<Scenario>, CliError> {
+    let mut scenarios = Vec::with_capacity(points.len());
+    for p in points {
+        scenarios.push(match &p.scenario_spec {
+            Some(s) => s.clone(),
+            None => crate::app::scenarios::require(store, &p.scenario, "scenario")
+                .await
+                .map_err(|e| CliError::input(format!("REQUEST: {}", field_message(&e))))?,
+        });
+    }
+    Ok(scenarios)
+}
+
+/// Run every mission on every core (rayon) with a progress bar on stderr: each in its
+/// own inline scenario (a layout) or its point's (`scenarios`, by point index).
+pub(crate) fn run_all(
+    missions: &[NewMission],
+    scenarios: &[Scenario],
+) -> Result<Vec<(u32, RunResult)>, CliError> {
+    let bar =
+        ProgressBar::with_draw_target(Some(missions.len() as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} missions ({eta} left)",
+    ) {
+        bar.set_style(style);
+    }
+    let results = missions
+        .par_iter()
+        .map(|m| {
+            let point = m.sweep_point.unwrap_or(0);
+            let scenario = m
+                .scenario_spec
+                .as_ref()
+                .unwrap_or(&scenarios[point as usize]);
+            let r = run_mission(scenario, &m.spec.options());
+            bar.inc(1);
+            r.map(|r| (point, RunResult::of_this_build(r)))
+        })
+        .collect::<Result<_, _>>()?;
+    bar.finish_and_clear();
+    Ok(results)
+}
+
+/// The batch record of `batch` with every one of its `missions` finished.
+pub(crate) fn finished_batch(batch: &NewBatch, missions: &[NewMission]) -> BatchRecord {
+    BatchRecord {
+        id: batch.id,
+        request: batch.request.clone(),
+        created_at: batch.created_at,
+        mission_count: missions.len() as i64,
+        tags: batch.tags.clone(),
+        note: batch.note.clone(),
+        missions: missions
+            .iter()
+            .map(|m| MissionBrief {
+                status: MissionStatus::Finished,
+                ..MissionBrief::queued(m)
+            })
+            .collect(),
+    }
 }
 
 /// A fresh scratch directory for the scenario store when no `--db` is given.
@@ -168,7 +201,7 @@ fn tempfile_dir() -> Result<PathBuf, CliError> {
 }
 
 /// An API error as the CLI says it (`field: message`, as the error displays itself).
-fn field_message(e: &impl std::fmt::Display) -> String {
+pub(crate) fn field_message(e: &impl std::fmt::Display) -> String {
     e.to_string()
 }
 

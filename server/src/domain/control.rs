@@ -1,4 +1,4 @@
-//! Batch control, for batches and sweeps alike: cancel, retry, extend, annotate, and the
+//! Batch control, for batches, sweeps and reports alike: cancel, retry, extend, annotate, and the
 //! automatic extension of a batch run `until_ci_half_width`.
 //!
 //! - **Cancel**: queued missions are cancelled at once; running ones are asked to stop
@@ -99,6 +99,7 @@ fn shape(request: &StoredSpec) -> (usize, usize, &'static str) {
             MAX_SWEEP_MISSIONS,
             "point-team pairs",
         ),
+        StoredSpec::Report(r) => (r.per_seed(), MAX_SWEEP_MISSIONS, "layout-composition pairs"),
     }
 }
 

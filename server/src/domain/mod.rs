@@ -14,6 +14,7 @@
 //!   seeds, growth rules, tags and notes, the recording budget).
 //! - [`budget`]: the recording budget a mission or a batch must fit.
 //! - [`sweeps`]: sweep requests, their grid of points, and the answered grid of figures.
+//! - [`reports`]: site reports — compositions on a site's layouts, ranked, with a verdict.
 //! - [`control`]: batch control's requests and rules (retry, extend, annotate, growth
 //!   until a precision is reached).
 //! - [`comparisons`]: results grouped like with like and the teams compared in each.
@@ -29,5 +30,6 @@ pub mod error;
 pub mod json;
 pub mod model;
 pub mod plan;
+pub mod reports;
 pub mod stats;
 pub mod sweeps;

@@ -22,7 +22,7 @@ use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use crate::AppState;
 use crate::http::error::json_errors;
 use crate::http::routes::{
-    batches, comparisons, generator, live, missions, ops, scenarios, sweeps,
+    batches, comparisons, generator, live, missions, ops, reports, scenarios, sweeps,
 };
 
 pub mod auth;
@@ -81,6 +81,13 @@ pub fn router(state: AppState) -> Router {
         .route("/api/sweeps/{id}/cancel", post(sweeps::cancel))
         .route("/api/sweeps/{id}/retry", post(sweeps::retry))
         .route("/api/sweeps/{id}/extend", post(sweeps::extend))
+        .route("/api/reports", post(reports::create).get(reports::list))
+        .route("/api/reports/preview", post(reports::preview))
+        .route("/api/reports/{id}", get(reports::get).patch(reports::annotate))
+        .route("/api/reports/{id}/site", get(reports::site))
+        .route("/api/reports/{id}/cancel", post(reports::cancel))
+        .route("/api/reports/{id}/retry", post(reports::retry))
+        .route("/api/reports/{id}/extend", post(reports::extend))
         .route("/api/comparisons", get(comparisons::get))
         .route(
             "/api/comparisons.csv",

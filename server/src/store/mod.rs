@@ -362,7 +362,7 @@ pub trait MissionStore: Send + Sync + 'static {
     /// A sweep's finished results with their grid points.
     fn sweep_results(&self, id: Uuid) -> BoxFuture<'_, Result<Vec<(u32, RunResult)>, StoreError>>;
 
-    /// Batches and sweeps (`kind`: only `batch` or only `sweep`), newest first.
+    /// Batches, sweeps and reports (`kind`: only `batch`, `sweep` or `report`), newest first.
     fn batches<'a>(
         &'a self,
         kind: Option<&'a str>,

@@ -180,6 +180,7 @@ pub(crate) fn stored_spec(kind: &str, request: &str) -> Result<StoredSpec, Store
     match kind {
         "batch" => Ok(StoredSpec::Batch(doc("batch", request)?)),
         "sweep" => Ok(StoredSpec::Sweep(doc("sweep", request)?)),
+        "report" => Ok(StoredSpec::Report(doc("report", request)?)),
         other => Err(corrupt("batch kind", other)),
     }
 }

@@ -1,4 +1,4 @@
-//! Batches of missions: the request, the stored spec (a batch's or a sweep's), counts by
+//! Batches of missions: the request, the stored spec (a batch's, a sweep's or a report's), counts by
 //! status, progress, and the view that is answered.
 
 use crate::domain::error::DomainError;
@@ -41,14 +41,24 @@ pub enum StoredSpec {
     Batch(BatchSpec),
     /// Grid points × teams × seeds.
     Sweep(crate::domain::sweeps::SweepSpec),
+    /// A site report: compositions × layouts × seeds.
+    Report(crate::domain::reports::ReportSpec),
 }
 
+/// The growth of a kind that never grows by itself (a report).
+const NO_GROWTH: &UntilSpec = &UntilSpec {
+    until_ci_half_width: None,
+    max_count: None,
+    until_step: None,
+};
+
 impl StoredSpec {
-    /// `batch` or `sweep`: the stored kind.
+    /// `batch`, `sweep` or `report`: the stored kind.
     pub fn kind(&self) -> &'static str {
         match self {
             StoredSpec::Batch(_) => "batch",
             StoredSpec::Sweep(_) => "sweep",
+            StoredSpec::Report(_) => "report",
         }
     }
 
@@ -57,6 +67,7 @@ impl StoredSpec {
         match self {
             StoredSpec::Batch(b) => &b.seeds,
             StoredSpec::Sweep(s) => &s.seeds,
+            StoredSpec::Report(r) => &r.seeds,
         }
     }
 
@@ -65,6 +76,7 @@ impl StoredSpec {
         match self {
             StoredSpec::Batch(b) => &b.until,
             StoredSpec::Sweep(s) => &s.until,
+            StoredSpec::Report(_) => NO_GROWTH,
         }
     }
 }

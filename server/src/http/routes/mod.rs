@@ -10,6 +10,7 @@ pub mod generator;
 pub mod live;
 pub mod missions;
 pub mod ops;
+pub mod reports;
 pub mod scenarios;
 pub mod sweeps;
 

@@ -1,0 +1,187 @@
+//! `/api/reports…`: site reports (see [`crate::domain::reports`]) — the compositions a
+//! planner can field on a site, ranked with a verdict — and the batch control they share
+//! with batches and sweeps.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+
+use crate::AppState;
+use crate::app;
+use crate::domain::control::{AnnotateRequest, ExtendRequest, Queued};
+use crate::domain::model::{StoredSpec, rfc3339};
+use crate::domain::reports::{ReportPlan, ReportRequest, ReportSpec, ReportView, Site};
+use crate::http::error::AppError;
+use crate::http::extract::{ApiJson, QueryParams, parse_id};
+use crate::http::routes::batches::{
+    Annotations, BatchList, LayoutView, annotate_kind, cancel_kind, extend_kind, list_kind, queue,
+    retry_kind,
+};
+use crate::http::routes::ensure_accepting;
+use crate::store::BatchCancel;
+
+/// `POST /api/reports` answer.
+#[derive(Serialize)]
+pub struct ReportAccepted {
+    /// Report id.
+    pub id: uuid::Uuid,
+    /// RFC 3339.
+    pub created_at: String,
+    /// Missions queued.
+    pub mission_count: usize,
+    /// The normalised request.
+    pub request: ReportSpec,
+    /// Labels.
+    pub tags: Vec<String>,
+    /// Free text.
+    pub note: String,
+}
+
+/// `POST /api/reports/preview` answer: what a request would run, before launch.
+#[derive(Serialize)]
+pub struct ReportPreview {
+    /// Missions it would queue.
+    pub mission_count: usize,
+    /// The normalised request.
+    pub request: ReportSpec,
+    /// The site.
+    pub site: Site,
+}
+
+/// A report request planned with this server's defaults and recording budget.
+async fn plan(state: &AppState, req: ReportRequest) -> Result<ReportPlan, AppError> {
+    app::reports::build_report(
+        state.store.as_ref(),
+        state.config.frame_rate,
+        state.config.recording_budget(),
+        req,
+    )
+    .await
+    .map_err(AppError::from)
+}
+
+/// `POST /api/reports` → 202 + `Location`: planned, checked and queued in one
+/// transaction.
+pub async fn create(
+    State(state): State<AppState>,
+    ApiJson(req): ApiJson<ReportRequest>,
+) -> Result<Response, AppError> {
+    ensure_accepting(&state)?;
+    let plan = plan(&state, req).await?;
+    queue(&state, &plan.batch, &plan.missions).await?;
+    let body = ReportAccepted {
+        id: plan.batch.id,
+        created_at: rfc3339(plan.batch.created_at),
+        mission_count: plan.missions.len(),
+        request: plan.spec,
+        tags: plan.batch.tags,
+        note: plan.batch.note,
+    };
+    Ok((
+        StatusCode::ACCEPTED,
+        [(header::LOCATION, format!("/api/reports/{}", body.id))],
+        Json(body),
+    )
+        .into_response())
+}
+
+/// `POST /api/reports/preview`: what the body would run; nothing is queued.
+pub async fn preview(
+    State(state): State<AppState>,
+    ApiJson(req): ApiJson<ReportRequest>,
+) -> Result<Json<ReportPreview>, AppError> {
+    let plan = plan(&state, req).await?;
+    Ok(Json(ReportPreview {
+        mission_count: plan.missions.len(),
+        site: plan.spec.site.clone(),
+        request: plan.spec,
+    }))
+}
+
+/// The stored report `id` and its spec.
+async fn stored(
+    state: &AppState,
+    id: &str,
+) -> Result<(crate::domain::model::BatchRecord, ReportSpec), AppError> {
+    let id = parse_id(id)?;
+    let batch = app::control::require_batch(state.store.as_ref(), id, "report").await?;
+    let StoredSpec::Report(spec) = batch.request.clone() else {
+        unreachable!("require_batch checked the kind")
+    };
+    Ok((batch, spec))
+}
+
+/// `GET /api/reports/{id}`: progress, the ranked table, the verdict, the curves.
+pub async fn get(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<ReportView>, AppError> {
+    let (batch, spec) = stored(&state, &id).await?;
+    let runs = state
+        .store
+        .sweep_results(batch.id)
+        .await?
+        .into_iter()
+        .map(|(_, r)| r.result)
+        .collect();
+    Ok(Json(ReportView::new(batch, spec, runs)))
+}
+
+/// `GET /api/reports/{id}/site`: the site's picture — its first layout, or its scenario.
+pub async fn site(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<LayoutView>, AppError> {
+    let (_, spec) = stored(&state, &id).await?;
+    let scenario = app::reports::site_picture(state.store.as_ref(), &spec).await?;
+    Ok(Json(LayoutView {
+        index: 0,
+        base: spec.site.name.clone(),
+        scenario_hash: scenario.content_hash(),
+        scenario,
+    }))
+}
+
+/// `GET /api/reports?tag=`.
+pub async fn list(
+    State(state): State<AppState>,
+    q: QueryParams,
+) -> Result<Json<BatchList>, AppError> {
+    list_kind(&state, &q, "report").await
+}
+
+/// `POST /api/reports/{id}/cancel`.
+pub async fn cancel(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<BatchCancel>, AppError> {
+    cancel_kind(&state, &id, "report").await
+}
+
+/// `POST /api/reports/{id}/retry`.
+pub async fn retry(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    retry_kind(&state, &id, "report").await
+}
+
+/// `POST /api/reports/{id}/extend`: more seeds, every composition on every layout.
+pub async fn extend(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiJson(req): ApiJson<ExtendRequest>,
+) -> Result<(StatusCode, Json<Queued>), AppError> {
+    extend_kind(&state, &id, "report", req).await
+}
+
+/// `PATCH /api/reports/{id}`.
+pub async fn annotate(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    ApiJson(req): ApiJson<AnnotateRequest>,
+) -> Result<Json<Annotations>, AppError> {
+    annotate_kind(&state, &id, "report", req).await
+}
