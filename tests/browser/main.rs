@@ -4,7 +4,7 @@
 //! teams of several robots drawn robot by robot, with their per-robot figures; `explorer`:
 //! the exploring ground robot launched and its map layers drawn live and in replay; `planner`:
 //! what a planner decides from (distinct ids, plain-word errors, timelines, progress, bounds);
-//! `walk`: a planner's whole question asked from the dashboard (every team kind, the floor
+//! `reports`: the Report page leading with its verdict; `walk`: a planner's whole question asked from the dashboard (every team kind, the floor
 //! from the form, verdicts over layouts, the recording budget).
 
 #[path = "../support/mod.rs"]
@@ -14,6 +14,7 @@ mod chromium;
 mod dashboard;
 mod explorer;
 mod planner;
+mod reports;
 mod sites;
 mod teams;
 mod walk;
