@@ -401,10 +401,7 @@ pub fn execute(args: &BenchArgs) -> Result<String, CliError> {
         }
     }
     if args.json {
-        let mut s = serde_json::to_string_pretty(&rows)
-            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
-        s.push('\n');
-        return Ok(s);
+        return super::scenarios::to_json(&rows);
     }
     if args.arena_size.is_some() {
         return Ok(format_site_table(&rows));

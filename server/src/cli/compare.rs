@@ -326,10 +326,7 @@ pub fn execute(args: &CompareArgs) -> Result<String, CliError> {
             .collect(),
     };
     if args.json {
-        let mut s = serde_json::to_string_pretty(&report)
-            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
-        s.push('\n');
-        return Ok(s);
+        return super::scenarios::to_json(&report);
     }
     Ok(format_report(&report))
 }

@@ -227,7 +227,8 @@ impl ScenarioInfo {
     }
 }
 
-fn to_json<T: Serialize>(value: &T) -> Result<String, CliError> {
+/// `value` as pretty JSON with a final newline: what every command's `--json` prints.
+pub(crate) fn to_json<T: Serialize>(value: &T) -> Result<String, CliError> {
     let mut s = serde_json::to_string_pretty(value)
         .map_err(|e| CliError::input(format!("serialising: {e}")))?;
     s.push('\n');

@@ -199,10 +199,7 @@ pub fn execute(args: &ReportArgs) -> Result<String, CliError> {
         results.into_iter().map(|(_, r)| r.result).collect(),
     );
     if args.json {
-        let mut s = serde_json::to_string_pretty(&view)
-            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
-        s.push('\n');
-        return Ok(s);
+        return super::scenarios::to_json(&view);
     }
     Ok(format_report(&view))
 }

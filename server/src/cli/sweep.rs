@@ -75,10 +75,7 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
     })?;
     if args.dry_run {
         let preview = crate::domain::sweeps::SweepPreview::of(&plan);
-        let mut s = serde_json::to_string_pretty(&preview)
-            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
-        s.push('\n');
-        return Ok(s);
+        return super::scenarios::to_json(&preview);
     }
     let results = run_all(&plan.missions, &scenarios)?;
     let batch = finished_batch(&plan.batch, &plan.missions);
@@ -87,10 +84,7 @@ pub fn execute(args: &SweepArgs) -> Result<String, CliError> {
         return Ok(sweep_csv(&view));
     }
     if args.json {
-        let mut s = serde_json::to_string_pretty(&view)
-            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
-        s.push('\n');
-        return Ok(s);
+        return super::scenarios::to_json(&view);
     }
     Ok(format_grid(&view))
 }

@@ -157,10 +157,7 @@ pub fn execute(args: &TeamsArgs) -> Result<String, CliError> {
         })
         .collect();
     if args.json {
-        let mut out = serde_json::to_string_pretty(&figures)
-            .map_err(|e| CliError::input(format!("serialising: {e}")))?;
-        out.push('\n');
-        return Ok(out);
+        return super::scenarios::to_json(&figures);
     }
     Ok(format_markdown(args, &figures))
 }

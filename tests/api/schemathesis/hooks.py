@@ -352,6 +352,37 @@ def _scenario(body):
         body["name"] = "s" + name.replace("-gen-s", "-g-s")[:63]
 
 
+def _report(body):
+    """A report's site (one of `scenario`, `scenario_spec`, `generator`; a built-in name or
+    the built-in itself), distinct compositions with room to start, a deadline within the
+    time limit, small layouts, seeds and the budget as for a sweep."""
+    if _given(body, "scenario_spec"):
+        body.pop("scenario", None)
+        body["scenario_spec"] = json.loads(json.dumps(ARENA))
+    elif _given(body, "scenario") or not _given(body, "generator"):
+        body["scenario"] = _builtin(body.get("scenario"))
+    generated = _given(body, "generator")
+    if generated:
+        if (body["generator"].get("arena_size_m") or 0) > 6:
+            body["generator"]["arena_size_m"] = 6.0
+        _generator(body["generator"])
+    if _given(body, "compositions"):
+        holder = {"teams": body["compositions"]}
+        _distinct_teams(holder, most_robots=4 if generated else 8)
+        body["compositions"] = holder["teams"] or ["uav_ugv"]
+    limit = body.get("time_limit_s") or 600.0
+    if _given(body, "deadline_s"):
+        body["deadline_s"] = min(body["deadline_s"], limit)
+    floors = _layouts(body)
+    teams = len(body["compositions"]) if _given(body, "compositions") else 5
+    _seeds(body, MAX_SWEEP_MISSIONS // (floors * teams))
+    seeds = len(body["seeds"]) if _given(body, "seeds") else 1
+    lay = body.get("layouts")
+    side = 6.0 if generated or (isinstance(lay, dict) and lay.get("arena_size_m")) else None
+    sizes = body.get("compositions") or ["2uav_2ugv", "explorer_2ugv"]
+    _fit_budget(body, floors * teams * seeds, sizes, side)
+
+
 REPAIRS = {
     ("POST", "/api/missions"): _mission,
     ("POST", "/api/generator"): _generator,
@@ -361,6 +392,9 @@ REPAIRS = {
     ("POST", "/api/sweeps/preview"): _sweep,
     ("POST", "/api/batches/{id}/extend"): _extend,
     ("POST", "/api/sweeps/{id}/extend"): _extend,
+    ("POST", "/api/reports"): _report,
+    ("POST", "/api/reports/preview"): _report,
+    ("POST", "/api/reports/{id}/extend"): _extend,
 }
 
 

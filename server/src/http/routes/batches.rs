@@ -216,14 +216,6 @@ pub(crate) async fn list_kind(
     Ok(Json(BatchList { items }))
 }
 
-/// `GET /api/batches?tag=`.
-pub async fn list(
-    State(state): State<AppState>,
-    q: QueryParams,
-) -> Result<Json<BatchList>, AppError> {
-    list_kind(&state, &q, "batch").await
-}
-
 /// `POST …/{id}/cancel` of `kind`.
 pub(crate) async fn cancel_kind(
     state: &AppState,
@@ -237,14 +229,6 @@ pub(crate) async fn cancel_kind(
         state.workers.signal_cancel(m);
     }
     Ok(Json(done))
-}
-
-/// `POST /api/batches/{id}/cancel`.
-pub async fn cancel(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<Json<BatchCancel>, AppError> {
-    cancel_kind(&state, &id, "batch").await
 }
 
 /// `POST …/{id}/retry` of `kind` → 202.
@@ -265,14 +249,6 @@ pub(crate) async fn retry_kind(
             seeds: Vec::new(),
         }),
     ))
-}
-
-/// `POST /api/batches/{id}/retry`.
-pub async fn retry(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<(StatusCode, Json<Queued>), AppError> {
-    retry_kind(&state, &id, "batch").await
 }
 
 /// `POST …/{id}/extend` of `kind` → 202.
@@ -301,15 +277,6 @@ pub(crate) async fn extend_kind(
             seeds: nb.request.seeds()[before..].to_vec(),
         }),
     ))
-}
-
-/// `POST /api/batches/{id}/extend`.
-pub async fn extend(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    ApiJson(req): ApiJson<ExtendRequest>,
-) -> Result<(StatusCode, Json<Queued>), AppError> {
-    extend_kind(&state, &id, "batch", req).await
 }
 
 /// Tags and note after a `PATCH`.
@@ -348,11 +315,66 @@ pub(crate) async fn annotate_kind(
     }))
 }
 
-/// `PATCH /api/batches/{id}`.
-pub async fn annotate(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    ApiJson(req): ApiJson<AnnotateRequest>,
-) -> Result<Json<Annotations>, AppError> {
-    annotate_kind(&state, &id, "batch", req).await
+/// The batch-control handlers of one kind (`list`, `cancel`, `retry`, `extend`,
+/// `annotate`), each the `*_kind` function above for `$kind` under `$path`: batches,
+/// sweeps and reports share them.
+macro_rules! batch_control_handlers {
+    ($kind:literal, $path:literal) => {
+        #[doc = concat!("`GET ", $path, "?tag=`.")]
+        pub async fn list(
+            axum::extract::State(state): axum::extract::State<crate::AppState>,
+            q: crate::http::extract::QueryParams,
+        ) -> Result<axum::Json<crate::http::routes::batches::BatchList>, crate::http::error::AppError>
+        {
+            crate::http::routes::batches::list_kind(&state, &q, $kind).await
+        }
+
+        #[doc = concat!("`POST ", $path, "/{id}/cancel`.")]
+        pub async fn cancel(
+            axum::extract::State(state): axum::extract::State<crate::AppState>,
+            axum::extract::Path(id): axum::extract::Path<String>,
+        ) -> Result<axum::Json<crate::store::BatchCancel>, crate::http::error::AppError> {
+            crate::http::routes::batches::cancel_kind(&state, &id, $kind).await
+        }
+
+        #[doc = concat!("`POST ", $path, "/{id}/retry`.")]
+        pub async fn retry(
+            axum::extract::State(state): axum::extract::State<crate::AppState>,
+            axum::extract::Path(id): axum::extract::Path<String>,
+        ) -> Result<
+            (axum::http::StatusCode, axum::Json<crate::domain::control::Queued>),
+            crate::http::error::AppError,
+        > {
+            crate::http::routes::batches::retry_kind(&state, &id, $kind).await
+        }
+
+        #[doc = concat!("`POST ", $path, "/{id}/extend`: more seeds.")]
+        pub async fn extend(
+            axum::extract::State(state): axum::extract::State<crate::AppState>,
+            axum::extract::Path(id): axum::extract::Path<String>,
+            crate::http::extract::ApiJson(req): crate::http::extract::ApiJson<
+                crate::domain::control::ExtendRequest,
+            >,
+        ) -> Result<
+            (axum::http::StatusCode, axum::Json<crate::domain::control::Queued>),
+            crate::http::error::AppError,
+        > {
+            crate::http::routes::batches::extend_kind(&state, &id, $kind, req).await
+        }
+
+        #[doc = concat!("`PATCH ", $path, "/{id}`: tags and note.")]
+        pub async fn annotate(
+            axum::extract::State(state): axum::extract::State<crate::AppState>,
+            axum::extract::Path(id): axum::extract::Path<String>,
+            crate::http::extract::ApiJson(req): crate::http::extract::ApiJson<
+                crate::domain::control::AnnotateRequest,
+            >,
+        ) -> Result<axum::Json<crate::http::routes::batches::Annotations>, crate::http::error::AppError>
+        {
+            crate::http::routes::batches::annotate_kind(&state, &id, $kind, req).await
+        }
+    };
 }
+pub(crate) use batch_control_handlers;
+
+batch_control_handlers!("batch", "/api/batches");

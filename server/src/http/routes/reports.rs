@@ -10,17 +10,12 @@ use serde::Serialize;
 
 use crate::AppState;
 use crate::app;
-use crate::domain::control::{AnnotateRequest, ExtendRequest, Queued};
 use crate::domain::model::{StoredSpec, rfc3339};
 use crate::domain::reports::{ReportPlan, ReportRequest, ReportSpec, ReportView, Site};
 use crate::http::error::AppError;
-use crate::http::extract::{ApiJson, QueryParams, parse_id};
-use crate::http::routes::batches::{
-    Annotations, BatchList, LayoutView, annotate_kind, cancel_kind, extend_kind, list_kind, queue,
-    retry_kind,
-};
+use crate::http::extract::{ApiJson, parse_id};
+use crate::http::routes::batches::{LayoutView, queue};
 use crate::http::routes::ensure_accepting;
-use crate::store::BatchCancel;
 
 /// `POST /api/reports` answer.
 #[derive(Serialize)]
@@ -144,44 +139,4 @@ pub async fn site(
     }))
 }
 
-/// `GET /api/reports?tag=`.
-pub async fn list(
-    State(state): State<AppState>,
-    q: QueryParams,
-) -> Result<Json<BatchList>, AppError> {
-    list_kind(&state, &q, "report").await
-}
-
-/// `POST /api/reports/{id}/cancel`.
-pub async fn cancel(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<Json<BatchCancel>, AppError> {
-    cancel_kind(&state, &id, "report").await
-}
-
-/// `POST /api/reports/{id}/retry`.
-pub async fn retry(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<(StatusCode, Json<Queued>), AppError> {
-    retry_kind(&state, &id, "report").await
-}
-
-/// `POST /api/reports/{id}/extend`: more seeds, every composition on every layout.
-pub async fn extend(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    ApiJson(req): ApiJson<ExtendRequest>,
-) -> Result<(StatusCode, Json<Queued>), AppError> {
-    extend_kind(&state, &id, "report", req).await
-}
-
-/// `PATCH /api/reports/{id}`.
-pub async fn annotate(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    ApiJson(req): ApiJson<AnnotateRequest>,
-) -> Result<Json<Annotations>, AppError> {
-    annotate_kind(&state, &id, "report", req).await
-}
+crate::http::routes::batches::batch_control_handlers!("report", "/api/reports");

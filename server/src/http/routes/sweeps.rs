@@ -10,17 +10,13 @@ use serde::Serialize;
 use crate::AppState;
 use crate::app;
 use crate::domain::comparisons::{ComparisonGroup, compare_on};
-use crate::domain::control::{AnnotateRequest, ExtendRequest, Queued};
 use crate::domain::model::{StoredSpec, rfc3339};
 use crate::domain::sweeps::{self, SweepPreview, SweepRequest, SweepView};
 use crate::http::error::AppError;
-use crate::http::extract::{ApiJson, QueryParams, parse_id};
-use crate::http::routes::batches::{
-    Annotations, BatchList, annotate_kind, cancel_kind, extend_kind, list_kind, queue, retry_kind,
-};
+use crate::http::extract::{ApiJson, parse_id};
+use crate::http::routes::batches::queue;
 use crate::http::routes::ensure_accepting;
 use crate::http::routes::missions::csv_response;
-use crate::store::BatchCancel;
 
 /// `POST /api/sweeps` answer.
 #[derive(Serialize)]
@@ -159,44 +155,4 @@ pub async fn point(
     }))
 }
 
-/// `GET /api/sweeps?tag=`.
-pub async fn list(
-    State(state): State<AppState>,
-    q: QueryParams,
-) -> Result<Json<BatchList>, AppError> {
-    list_kind(&state, &q, "sweep").await
-}
-
-/// `POST /api/sweeps/{id}/cancel`.
-pub async fn cancel(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<Json<BatchCancel>, AppError> {
-    cancel_kind(&state, &id, "sweep").await
-}
-
-/// `POST /api/sweeps/{id}/retry`.
-pub async fn retry(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<(StatusCode, Json<Queued>), AppError> {
-    retry_kind(&state, &id, "sweep").await
-}
-
-/// `POST /api/sweeps/{id}/extend`.
-pub async fn extend(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    ApiJson(req): ApiJson<ExtendRequest>,
-) -> Result<(StatusCode, Json<Queued>), AppError> {
-    extend_kind(&state, &id, "sweep", req).await
-}
-
-/// `PATCH /api/sweeps/{id}`.
-pub async fn annotate(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-    ApiJson(req): ApiJson<AnnotateRequest>,
-) -> Result<Json<Annotations>, AppError> {
-    annotate_kind(&state, &id, "sweep", req).await
-}
+crate::http::routes::batches::batch_control_handlers!("sweep", "/api/sweeps");
