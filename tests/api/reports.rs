@@ -2,11 +2,22 @@
 //! layouts, one seed) runs to its end, every composition on the same layouts; its table
 //! is ranked, each row's probability within the deadline equals the one recomputed here
 //! from its missions' stored results, the cheapest row is the one the rule picks, the
-//! verdict leads with the site; bad report bodies are refused 422 naming their field.
+//! verdict leads with the site; a report runs on an imported (stored) site, a generated
+//! floor and an inline scenario alike, and an extension adds a seed for every composition
+//! on every layout; bad report bodies are refused 422 naming their field.
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::support::spawn_app;
+
+/// A public test site's bytes (`tests/data/sites/`).
+fn site_file(rel: &str) -> Vec<u8> {
+    std::fs::read(format!(
+        "{}/../tests/data/sites/{rel}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
 use sar_server::domain::stats::deadline::within;
 use sar_server::domain::stats::full_rescue;
 use serde_json::{Value, json};
@@ -168,4 +179,104 @@ async fn bad_report_bodies_are_refused_naming_the_field() {
     }
     let (_, none) = app.get_json("/api/reports").await;
     assert_eq!(none["items"], json!([]), "nothing refused was queued");
+}
+
+#[tokio::test]
+async fn a_report_runs_on_an_imported_site_a_generated_floor_and_an_inline_scenario() {
+    let app = spawn_app().await;
+    let form = reqwest::multipart::Form::new()
+        .part(
+            "file",
+            reqwest::multipart::Part::bytes(site_file("movingai/room-64-64-8.map"))
+                .file_name("room.map"),
+        )
+        .text("victims", "2")
+        .text("seed", "3")
+        .text("name", "room");
+    let resp = app
+        .client
+        .post(app.url("/api/scenarios/import"))
+        .multipart(form)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(resp.status().as_u16(), 201);
+    let (_, room) = app.get_json("/api/scenarios/room").await;
+    let inline = {
+        let (_, s1) = app.get_json("/api/scenarios/scenario-1").await;
+        let mut s = s1.get("scenario").cloned().unwrap_or(s1);
+        s["name"] = json!("inline-site");
+        s
+    };
+    for (site, name, arena) in [
+        (
+            json!({"scenario": "room"}),
+            "room",
+            room["arena"]["size"].clone(),
+        ),
+        (
+            json!({"generator": {"seed": 2, "rocks": 3, "victims": 2, "arena_size_m": 6}}),
+            "generated-s2-r3-v2-a6",
+            json!([6.0, 6.0]),
+        ),
+        (
+            json!({"scenario_spec": inline}),
+            "inline-site",
+            json!([4.0, 4.0]),
+        ),
+    ] {
+        let mut body = json!({"time_limit_s": 5.0, "compositions": ["uav_ugv", "explorer_ugv"],
+            "layouts": {"count": 2, "rocks": [0, 1], "victims": [2, 2]}});
+        for (k, v) in site.as_object().unwrap() {
+            body[k] = v.clone();
+        }
+        let (s, accepted) = app.post_json("/api/reports", &body).await;
+        assert_eq!(s, 202, "{name}: {accepted}");
+        assert_eq!(accepted["mission_count"], 4, "{name}");
+        let id = accepted["id"].as_str().unwrap().to_string();
+        let report = app.wait_done(&format!("/api/reports/{id}")).await;
+        assert_eq!(
+            report["counts"]["finished"], 4,
+            "{name}: {}",
+            report["counts"]
+        );
+        assert_eq!(report["site"]["name"], name, "{report}");
+        assert_eq!(report["site"]["arena_m"], arena, "{name}");
+        assert!(
+            report["verdict"]
+                .as_str()
+                .unwrap()
+                .starts_with(&format!("On {name} (")),
+            "{}",
+            report["verdict"]
+        );
+        let (s, pic) = app.get_json(&format!("/api/reports/{id}/site")).await;
+        assert_eq!(s, 200, "{pic}");
+        let (base, _) =
+            sim_core::scenario::layout_family(pic["scenario"]["name"].as_str().unwrap())
+                .expect("a layout's name");
+        assert_eq!(base, name);
+    }
+    // An extension: one more seed for every composition on every layout, the table
+    // then counting both seeds.
+    let (_, list) = app.get_json("/api/reports").await;
+    let id = list["items"][0]["id"].as_str().unwrap().to_string();
+    let (s, q) = app
+        .post_json(&format!("/api/reports/{id}/extend"), &json!({"count": 1}))
+        .await;
+    assert_eq!(s, 202, "{q}");
+    assert_eq!(
+        (q["queued"].as_u64(), q["seeds"].clone()),
+        (Some(4), json!([1]))
+    );
+    let report = app.wait_done(&format!("/api/reports/{id}")).await;
+    assert_eq!(report["request"]["seeds"], json!([0, 1]));
+    assert!(
+        report["table"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["n"] == 4),
+        "{report}"
+    );
 }

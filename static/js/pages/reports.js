@@ -4,6 +4,7 @@
 // (`data-verdict`), the ranked table (the recommended row `data-cheapest`), the deadline
 // chart (each composition's rescue curve with a line at the deadline) and the site's
 // picture (its first layout, from GET /api/reports/{id}/site). It refreshes until done.
+// The form records no replays unless asked (`frame_rate_hz: 0`; the table is the same).
 
 import { el, fmtPct, fmtS, fmtTime, shortId } from '../util.js';
 import { ArenaView } from '../arena.js';
@@ -39,6 +40,9 @@ function mountForm(root, isCurrent) {
   const limitIn = el('input', { type: 'number', name: 'time_limit_s', id: 'r-limit', min: 1, step: 'any', value: 600 });
   const deadlineIn = el('input', { type: 'number', name: 'deadline_s', id: 'r-deadline', min: 1, step: 'any', placeholder: 'the time limit' });
   const levelIn = el('input', { type: 'number', name: 'level', id: 'r-level', min: 1, max: 99, step: 'any', value: 90 });
+  // A report is read as its table: its missions record no frames unless asked (a large
+  // site's replays would not fit the recording budget).
+  const recordIn = el('input', { type: 'checkbox', name: 'record', id: 'r-record' });
   const formError = el('p', { class: 'field-error', id: 'err-form', role: 'alert' });
   const submit = el('button', { type: 'submit', id: 'r-submit' }, 'Launch report');
   const form = el(
@@ -55,6 +59,8 @@ function mountForm(root, isCurrent) {
     field('Time limit, s', limitIn, 'time_limit_s'),
     field('Deadline, s', deadlineIn, 'deadline_s'),
     field('Level, %', levelIn, 'level'),
+    el('label', { class: 'check', for: 'r-record' }, recordIn, 'record replays (at the server’s frame rate)'),
+    el('div', { class: 'field-error', id: 'err-frame_rate_hz', role: 'alert' }),
     el('div', { class: 'submit-bar' }, formError, submit),
   );
   const previewCanvas = el('canvas', { class: 'arena', role: 'img', 'aria-label': 'Map preview of the selected site' });
@@ -103,6 +109,7 @@ function mountForm(root, isCurrent) {
     if (v !== null) b.layouts.victims = [v, v];
     if (num(deadlineIn) !== null) b.deadline_s = num(deadlineIn);
     if (num(levelIn) !== null) b.level = num(levelIn) / 100;
+    if (!recordIn.checked) b.frame_rate_hz = 0;
     return b;
   }
 
