@@ -14,6 +14,7 @@ mod missions;
 mod openapi;
 mod planner;
 mod recordings;
+mod reports;
 mod scale;
 mod schemathesis;
 mod sites;
