@@ -135,6 +135,8 @@ impl ReportSpec {
             teams: self.compositions.clone(),
             seeds: self.seeds.clone(),
             reference: None,
+            deadline_s: None,
+            crossover_axis: None,
             until: UntilSpec::default(),
         }
     }
@@ -271,6 +273,8 @@ pub fn split(req: ReportRequest) -> Result<ReportParts, DomainError> {
             count: None,
             until_ci_half_width: None,
             max_count: None,
+            deadline_s: None,
+            crossover_axis: None,
             tags,
             note,
         },
