@@ -606,7 +606,10 @@ export function crossoverChart(points, crossing, opts) {
     ...(crossing.crossings && crossing.crossings.length ? [{ color: '#d55e00', dash: '', label: 'crosses 1' }] : []),
     ...(Array.isArray(crossing.ci95) ? [{ color: '#e69f00', opacity: 0.35, label: 'its 95 % interval' }] : []),
   ], LEFT, 18));
+  return g;
+}
 
+/**
  * The deadline chart of a site report: per composition the fraction of runs with everyone
  * reached by time t (the service's Kaplan–Meier steps `{t, fraction, ci95}`, a step
  * function from (0, 0)), and a vertical line at the deadline. Each path carries

@@ -135,6 +135,8 @@ impl ReportSpec {
             teams: self.compositions.clone(),
             seeds: self.seeds.clone(),
             reference: None,
+            deadline_s: Some(self.deadline_s),
+            crossover_axis: None,
             until: UntilSpec::default(),
         }
     }
@@ -152,8 +154,6 @@ pub struct ReportParts {
     pub sweep: SweepRequest,
     /// The site sent inline.
     pub scenario_spec: Option<Scenario>,
-    /// The deadline asked for, s (checked against the time limit once it is known).
-    pub deadline_s: Option<f64>,
     /// The level, checked.
     pub level: f64,
     /// The costs, checked.
@@ -217,15 +217,8 @@ pub fn split(req: ReportRequest) -> Result<ReportParts, DomainError> {
         ));
     }
     let seeds: Vec<u64> = take(&mut base, "seeds")?.unwrap_or_else(|| vec![0]);
+    // Checked by the sweep's planner (> 0 and at most the time limit).
     let deadline_s: Option<f64> = take(&mut base, "deadline_s")?;
-    if let Some(d) = deadline_s
-        && !(d.is_finite() && d > 0.0)
-    {
-        return Err(DomainError::invalid(
-            "deadline_s",
-            "must be > 0 s and at most the time limit",
-        ));
-    }
     let level: f64 = take(&mut base, "level")?.unwrap_or(DEFAULT_LEVEL);
     if !(level > 0.0 && level < 1.0) {
         return Err(DomainError::invalid(
@@ -271,11 +264,12 @@ pub fn split(req: ReportRequest) -> Result<ReportParts, DomainError> {
             count: None,
             until_ci_half_width: None,
             max_count: None,
+            deadline_s,
+            crossover_axis: None,
             tags,
             note,
         },
         scenario_spec,
-        deadline_s,
         level,
         costs,
     })
@@ -316,8 +310,8 @@ pub struct ReportPlan {
 }
 
 /// The second half of planning a report, once the site is resolved into its one
-/// `point` (the base's frame rate filled in): compositions, seeds and the recording
-/// budget checked by the sweep's planner, the deadline against the time limit.
+/// `point` (the base's frame rate filled in): compositions, seeds, the deadline (> 0, at
+/// most the time limit) and the recording budget checked by the sweep's planner.
 pub fn plan_report(
     parts: ReportParts,
     base: Map<String, Value>,
@@ -325,23 +319,16 @@ pub fn plan_report(
     budget: RecordingBudget,
 ) -> Result<ReportPlan, DomainError> {
     let limit = point.common.time_limit_s;
-    let deadline_s = parts.deadline_s.unwrap_or(limit);
-    if deadline_s > limit {
-        return Err(DomainError::invalid(
-            "deadline_s",
-            format!("must be at most the time limit ({limit} s): a run says nothing after it"),
-        ));
-    }
     let plan =
         plan_sweep(parts.sweep, base, Vec::new(), vec![point], budget).map_err(report_error)?;
     let point = plan.points.into_iter().next().ok_or_else(|| {
         DomainError::invalid("scenario", "the site resolved to no point (unexpected)")
     })?;
     let spec = ReportSpec {
+        deadline_s: plan.spec.deadline_s.unwrap_or(limit),
         base: plan.spec.base,
         compositions: plan.spec.teams,
         seeds: plan.spec.seeds,
-        deadline_s,
         level: parts.level,
         costs: parts.costs,
         scenario_spec: parts.scenario_spec,
@@ -384,7 +371,7 @@ mod tests {
         );
         assert_eq!(p.sweep.seeds, Some(vec![0]));
         assert_eq!(
-            (p.level, p.deadline_s, p.costs),
+            (p.level, p.sweep.deadline_s, p.costs),
             (0.9, None, Costs::default())
         );
         assert_eq!(
@@ -404,8 +391,7 @@ mod tests {
             field(s(json!({"compositions": ["uav_ugv", "9uav_1ugv"]}))),
             "compositions[1]"
         );
-        assert_eq!(field(s(json!({"deadline_s": 0}))), "deadline_s");
-        assert_eq!(field(s(json!({"deadline_s": -5}))), "deadline_s");
+        assert_eq!(field(s(json!({"deadline_s": "soon"}))), "deadline_s");
         assert_eq!(field(s(json!({"level": 1}))), "level");
         assert_eq!(field(s(json!({"level": 0.0}))), "level");
         assert_eq!(field(s(json!({"level": "high"}))), "level");
