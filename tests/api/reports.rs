@@ -10,14 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::support::spawn_app;
 
-/// A public test site's bytes (`tests/data/sites/`).
-fn site_file(rel: &str) -> Vec<u8> {
-    std::fs::read(format!(
-        "{}/../tests/data/sites/{rel}",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
+use crate::sites::{data, upload};
 use sar_server::domain::stats::deadline::within;
 use sar_server::domain::stats::full_rescue;
 use serde_json::{Value, json};
@@ -184,23 +177,13 @@ async fn bad_report_bodies_are_refused_naming_the_field() {
 #[tokio::test]
 async fn a_report_runs_on_an_imported_site_a_generated_floor_and_an_inline_scenario() {
     let app = spawn_app().await;
-    let form = reqwest::multipart::Form::new()
-        .part(
-            "file",
-            reqwest::multipart::Part::bytes(site_file("movingai/room-64-64-8.map"))
-                .file_name("room.map"),
-        )
-        .text("victims", "2")
-        .text("seed", "3")
-        .text("name", "room");
-    let resp = app
-        .client
-        .post(app.url("/api/scenarios/import"))
-        .multipart(form)
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(resp.status().as_u16(), 201);
+    let (s, site) = upload(
+        &app,
+        &[("room.map", data("movingai/room-64-64-8.map"))],
+        &[("victims", "2"), ("seed", "3"), ("name", "room")],
+    )
+    .await;
+    assert_eq!(s, 201, "{site}");
     let (_, room) = app.get_json("/api/scenarios/room").await;
     let inline = {
         let (_, s1) = app.get_json("/api/scenarios/scenario-1").await;

@@ -7,7 +7,8 @@ use serde_json::{Value, json};
 
 use crate::support::{TestApp, spawn_app};
 
-fn data(rel: &str) -> Vec<u8> {
+/// A public test site's bytes (`tests/data/sites/`).
+pub(crate) fn data(rel: &str) -> Vec<u8> {
     std::fs::read(format!(
         "{}/../tests/data/sites/{rel}",
         env!("CARGO_MANIFEST_DIR")
@@ -15,7 +16,12 @@ fn data(rel: &str) -> Vec<u8> {
     .unwrap()
 }
 
-async fn upload(app: &TestApp, files: &[(&str, Vec<u8>)], fields: &[(&str, &str)]) -> (u16, Value) {
+/// `POST /api/scenarios/import` of `files` with the form's `fields`: status and body.
+pub(crate) async fn upload(
+    app: &TestApp,
+    files: &[(&str, Vec<u8>)],
+    fields: &[(&str, &str)],
+) -> (u16, Value) {
     let mut form = reqwest::multipart::Form::new();
     for (name, bytes) in files {
         form = form.part(

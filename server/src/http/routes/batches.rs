@@ -4,8 +4,8 @@
 
 use axum::Json;
 use axum::extract::{Path, State};
-use axum::http::{StatusCode, header};
-use axum::response::{IntoResponse, Response};
+use axum::http::StatusCode;
+use axum::response::Response;
 use serde::Serialize;
 use uuid::Uuid;
 
@@ -85,12 +85,10 @@ pub async fn create(
         tags: batch.tags,
         note: batch.note,
     };
-    Ok((
-        StatusCode::ACCEPTED,
-        [(header::LOCATION, format!("/api/batches/{}", body.id))],
-        Json(body),
-    )
-        .into_response())
+    Ok(crate::http::routes::accepted(
+        format!("/api/batches/{}", body.id),
+        body,
+    ))
 }
 
 /// `GET /api/batches/{id}`.

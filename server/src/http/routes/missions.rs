@@ -63,12 +63,10 @@ pub async fn create(
     state.metrics.accepted.inc();
     state.workers.wake();
     let location = format!("/api/missions/{}", mission.id);
-    Ok((
-        StatusCode::ACCEPTED,
-        [(header::LOCATION, location)],
-        Json(MissionView::from(plan::queued_record(&mission))),
-    )
-        .into_response())
+    Ok(crate::http::routes::accepted(
+        location,
+        MissionView::from(plan::queued_record(&mission)),
+    ))
 }
 
 /// `GET /api/missions/{id}`: the store's JSON answer (finished missions' answers are kept

@@ -23,3 +23,15 @@ pub(crate) fn ensure_accepting(state: &AppState) -> Result<(), AppError> {
     }
     Ok(())
 }
+
+/// 202 Accepted with `Location: location` and `body`: what every create answers (a
+/// mission, a batch, a sweep, a report), stored before the answer.
+pub(crate) fn accepted(location: String, body: impl serde::Serialize) -> axum::response::Response {
+    use axum::response::IntoResponse;
+    (
+        axum::http::StatusCode::ACCEPTED,
+        [(axum::http::header::LOCATION, location)],
+        axum::Json(body),
+    )
+        .into_response()
+}

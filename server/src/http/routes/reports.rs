@@ -4,8 +4,7 @@
 
 use axum::Json;
 use axum::extract::{Path, State};
-use axum::http::{StatusCode, header};
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use serde::Serialize;
 
 use crate::AppState;
@@ -74,12 +73,10 @@ pub async fn create(
         tags: plan.batch.tags,
         note: plan.batch.note,
     };
-    Ok((
-        StatusCode::ACCEPTED,
-        [(header::LOCATION, format!("/api/reports/{}", body.id))],
-        Json(body),
-    )
-        .into_response())
+    Ok(crate::http::routes::accepted(
+        format!("/api/reports/{}", body.id),
+        body,
+    ))
 }
 
 /// `POST /api/reports/preview`: what the body would run; nothing is queued.

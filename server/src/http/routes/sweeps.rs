@@ -3,8 +3,7 @@
 
 use axum::Json;
 use axum::extract::{Path, State};
-use axum::http::{StatusCode, header};
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use serde::Serialize;
 
 use crate::AppState;
@@ -67,12 +66,10 @@ pub async fn create(
         tags: plan.batch.tags,
         note: plan.batch.note,
     };
-    Ok((
-        StatusCode::ACCEPTED,
-        [(header::LOCATION, format!("/api/sweeps/{}", body.id))],
-        Json(body),
-    )
-        .into_response())
+    Ok(crate::http::routes::accepted(
+        format!("/api/sweeps/{}", body.id),
+        body,
+    ))
 }
 
 /// `POST /api/sweeps/preview`: what the body would expand into; nothing is queued.
