@@ -96,6 +96,10 @@ def _robots(team):
     m = re.fullmatch(r"(?:slam|explorer)_(\d?)ugv", team or "")
     if m:
         return 0, int(m.group(1) or 1)
+    m = re.fullmatch(r"(\d)uav_explorer_(\d)ugv", team or "")
+    if m:
+        # A drone team whose ground robots are explorers (`1uav_explorer_3ugv`).
+        return int(m.group(1)), int(m.group(2))
     m = re.fullmatch(r"(\d)uav_(\d)ugv", team or "")
     return (int(m.group(1)), int(m.group(2))) if m else (1, 1)
 
@@ -104,7 +108,7 @@ def _explorer(team):
     """Whether the team's ground robots are explorers."""
     if isinstance(team, dict):
         return team.get("ugv_controller") == "explorer"
-    return isinstance(team, str) and team.startswith("explorer_")
+    return isinstance(team, str) and (team.startswith("explorer_") or "uav_explorer_" in team)
 
 
 def _name(team):
@@ -309,6 +313,16 @@ def _sweep(body):
     side = 6.0 if generated or any(n.startswith("layouts.") for n in axes) or (
         isinstance(base.get("layouts"), dict) and base["layouts"].get("arena_size_m")) else None
     _fit_budget(base, points * teams * seeds * floors, sizes, side)
+    if _given(body, "crossover_axis"):
+        # The crossover's axis is one of the sweep's numeric axes with two values or more,
+        # not a layout seed (else 422 naming `crossover_axis`); none such: no axis asked.
+        numeric = [n for n, v in axes.items()
+                   if n not in ("generator.seed", "layouts.seed") and len(v) >= 2
+                   and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)]
+        if numeric:
+            body["crossover_axis"] = sorted(numeric)[0]
+        else:
+            body.pop("crossover_axis")
     if _given(body, "reference"):
         # The reference is one of the sweep's teams (else 422 naming `reference`).
         body["reference"] = (body.get("teams") or ["uav_ugv", "slam_ugv"])[0]
