@@ -98,10 +98,16 @@ pub fn cheapest(rows: &[ReportRow]) -> Option<Team> {
         .map(|r| r.team)
 }
 
-/// A team in words: "1 drone + 1 ground robot", "2 explorers", "1 SLAM robot".
+/// A team in words: "1 drone + 1 ground robot", "2 explorers", "1 drone + 1 explorer",
+/// "1 SLAM robot".
 pub fn team_words(team: Team) -> String {
     let n = |k: u8, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
     match team.ugv_controller {
+        sim_core::UgvController::Explorer if team.uavs > 0 => format!(
+            "{} + {}",
+            n(team.uavs, "drone", "drones"),
+            n(team.ugvs, "explorer", "explorers")
+        ),
         sim_core::UgvController::DroneGuided => format!(
             "{} + {}",
             n(team.uavs, "drone", "drones"),
@@ -577,5 +583,11 @@ mod tests {
             "2 drones + 2 ground robots"
         );
         assert_eq!(team_words(Team::SLAM_UGV), "1 SLAM robot");
+        // The explorer with a drone is not the explorer alone, nor the drone-guided robot.
+        assert_eq!(
+            team_words("uav_explorer_ugv".parse().unwrap()),
+            "1 drone + 1 explorer"
+        );
+        assert_eq!(team_words(Team::EXPLORER_UGV), "1 explorer");
     }
 }
