@@ -55,6 +55,23 @@ fn several_ground_robots_share_the_reports_and_rescue_everyone() {
     assert!(fleet.peer_radio.sent > 0, "the ground robots talked");
 }
 
+/// Frames carry the UAV and, every grid frame, the explorer's map with its seen layer,
+/// frontiers and estimates; the belief is exposed as for the explorer team.
+#[test]
+fn frames_carry_the_uav_and_the_explorers_map() {
+    let s = builtin("scenario-1").unwrap();
+    let o = MissionOptions {
+        time_limit_s: 10.0,
+        ..drone_explorer(Team::UAV_EXPLORER_UGV, 0)
+    };
+    let mut m = sim_core::Mission::new(&s, &o).unwrap();
+    while m.step() {}
+    assert!(m.frames().iter().all(|f| f.uav.is_some()));
+    let grids: Vec<_> = m.frames().iter().filter_map(|f| f.grid.as_ref()).collect();
+    assert!(grids.len() >= 2 && grids.iter().all(|g| g.explorer.is_some()));
+    assert!(m.explorer_snapshot(0).is_some());
+}
+
 #[test]
 fn same_seed_same_result_bit_for_bit() {
     let s = builtin("scenario-1").unwrap();

@@ -460,6 +460,17 @@ mod tests {
         );
         let e = mission_memory_bytes(&s, Team::EXPLORER_UGV, &options(600.0, 10.0));
         assert_eq!(e.maps, 80 * 80 * EXPLORER_BYTES_PER_CELL);
+        // The explorer with drones keeps each ground robot's map too (and records the
+        // UAV): one map per explorer, with drones or without.
+        let d = mission_memory_bytes(&s, Team::UAV_EXPLORER_UGV, &options(600.0, 10.0));
+        assert_eq!(d.maps, e.maps);
+        assert!(d.recording > e.recording, "{d:?} against {e:?}");
+        let two = mission_memory_bytes(
+            &s,
+            "2uav_explorer_2ugv".parse().unwrap(),
+            &options(600.0, 10.0),
+        );
+        assert_eq!(two.maps, 2 * e.maps);
         // A 64 × 64 m site: every team of one robot each fits the default.
         s.arena.size = [64.0, 64.0];
         s.arena.center = [32.0, 32.0];
