@@ -64,7 +64,19 @@ fn read_mcap(file: &Path) -> Option<Value> {
     Some(serde_json::from_slice(&out.stdout).expect("reader output is JSON"))
 }
 
+/// The team flies a UAV (either drone kind).
+fn has_uav(team: &str) -> bool {
+    team.starts_with("uav_")
+}
+
 fn topics_of(team: &str) -> Vec<&'static str> {
+    if team == "uav_explorer_ugv" {
+        // The explorer's channels and the UAV's path.
+        let mut t = topics_of("explorer_ugv");
+        t.push("/uav/path");
+        t.sort();
+        return t;
+    }
     let mut t = match team {
         "uav_ugv" => vec![
             "/tf",
@@ -238,7 +250,7 @@ fn check_file(
     // Every frame's transforms, each stamped with its frame's time, none before the
     // message that carries it is logged.
     let mut children = vec!["ugv"];
-    if team == "uav_ugv" {
+    if has_uav(team) {
         children.push("uav");
     }
     for child in &children {
@@ -291,7 +303,7 @@ fn check_file(
             1.0,
             "world → map",
         );
-        if team == "uav_ugv" {
+        if has_uav(team) {
             let uav = &r["tf"]["uav"][end];
             assert_eq!(stamp(uav), stamp(ugv));
             for (k, axis) in ["x", "y", "z"].into_iter().enumerate() {
@@ -455,6 +467,7 @@ async fn exported_recordings_read_back_with_an_independent_reader() {
         ("uav_ugv", 60.0),
         ("slam_ugv", 60.0),
         ("explorer_ugv", 30.0),
+        ("uav_explorer_ugv", 30.0),
     ] {
         let (id, mission) = run_mission(&app, team, limit).await;
         let bytes = download(&app, &id).await;

@@ -91,8 +91,11 @@ def _robots(team):
     if isinstance(team, dict):
         # JSON numbers: 3.0 is the integer 3 (the server reads it so).
         return int(team.get("uavs", 1)), int(team.get("ugvs", 1))
-    if team == "uav_ugv":
+    if team in ("uav_ugv", "uav_explorer_ugv"):
         return 1, 1
+    m = re.fullmatch(r"(\d)uav_explorer_(\d)ugv", team or "")
+    if m:
+        return int(m.group(1)), int(m.group(2))
     m = re.fullmatch(r"(?:slam|explorer)_(\d?)ugv", team or "")
     if m:
         return 0, int(m.group(1) or 1)
@@ -101,10 +104,10 @@ def _robots(team):
 
 
 def _explorer(team):
-    """Whether the team's ground robots are explorers."""
+    """Whether the team's ground robots are explorers (with drones or without)."""
     if isinstance(team, dict):
         return team.get("ugv_controller") == "explorer"
-    return isinstance(team, str) and team.startswith("explorer_")
+    return isinstance(team, str) and "explorer_" in team
 
 
 def _name(team):
@@ -115,6 +118,8 @@ def _name(team):
     if k == 0:
         kind = "explorer" if _explorer(team) else "slam"
         return f"{kind}_ugv" if m == 1 else f"{kind}_{m}ugv"
+    if _explorer(team):
+        return "uav_explorer_ugv" if (k, m) == (1, 1) else f"{k}uav_explorer_{m}ugv"
     return f"{k}uav_{m}ugv"
 
 
