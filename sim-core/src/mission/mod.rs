@@ -42,6 +42,7 @@
 //!   first at t = 0.104 s at 10 Hz); `slam_ugv` frames carry the grid on every 10th frame
 //!   (frames 0, 10, 20, …), `Mission::frame()` always does. At 0 Hz none is taken.
 
+mod agents;
 mod disturbance;
 mod drone_explorer_team;
 mod explorer_team;
@@ -64,6 +65,7 @@ pub use sensor_noise::{SensorNoise, noise};
 use crate::scenario::Scenario;
 /// Physics step, s (docs/model.md §1.2): every body and controller advances by it.
 pub use crate::world::STEP_S;
+use agents::TeamAgents;
 use ground::GroundTeam;
 
 /// Which part of a step just ended, for [`Mission::step_profiled`].
@@ -170,19 +172,6 @@ impl Shared {
             tagged: &self.tagged,
         }
     }
-}
-
-/// The team in the field: one agent type per kind of team, each with its own step.
-#[allow(clippy::large_enum_variant)]
-enum TeamAgents {
-    /// Quadrotors + drone-guided UGVs.
-    Drone(teams::DroneTeam),
-    /// SLAM UGVs alone.
-    Slam(Box<teams::SlamTeam>),
-    /// Exploring UGVs alone (docs/model.md §5.7).
-    Explorer(Box<explorer_team::ExplorerTeam>),
-    /// Quadrotors + exploring UGVs (docs/model.md §5.8).
-    DroneExplorer(Box<drone_explorer_team::DroneExplorerTeam>),
 }
 
 /// One ground robot's ground truth and bookkeeping.
@@ -484,40 +473,14 @@ impl Mission {
             self.poses.push(pose);
             self.sensors.push(sensors);
         }
-        match &mut self.team {
-            TeamAgents::Drone(team) => team.step(
-                &mut self.shared,
-                &mut self.world,
-                t,
-                self.steps,
-                &self.poses,
-                &self.sensors,
-            ),
-            TeamAgents::Slam(team) => team.step(
-                &mut self.shared,
-                &mut self.world,
-                t,
-                self.steps,
-                &self.poses,
-                &self.sensors,
-            ),
-            TeamAgents::Explorer(team) => team.step(
-                &mut self.shared,
-                &mut self.world,
-                t,
-                self.steps,
-                &self.poses,
-                &self.sensors,
-            ),
-            TeamAgents::DroneExplorer(team) => team.step(
-                &mut self.shared,
-                &mut self.world,
-                t,
-                self.steps,
-                &self.poses,
-                &self.sensors,
-            ),
-        }
+        self.team.step(
+            &mut self.shared,
+            &mut self.world,
+            t,
+            self.steps,
+            &self.poses,
+            &self.sensors,
+        );
     }
 
     /// Second part of a step: ground truth, events, frames, outcome.
@@ -677,7 +640,7 @@ impl Mission {
     /// Phase-change events of the controllers (agent `uav`, `uav1`, …, `ugv`, `ugv1`, …).
     fn record_phases(&mut self, t: f64) {
         for i in 0..self.uav_state_names.len() {
-            let Some(drones) = self.drones() else {
+            let Some(drones) = self.team.drones() else {
                 break;
             };
             let name = drones.uav_state_name(i);
@@ -706,15 +669,6 @@ impl Mission {
                     phase: name.into(),
                 });
             }
-        }
-    }
-
-    /// The UAVs of a team with drones.
-    fn drones(&self) -> Option<&teams::Drones> {
-        match &self.team {
-            TeamAgents::Drone(team) => Some(team.drones()),
-            TeamAgents::DroneExplorer(team) => Some(team.drones()),
-            TeamAgents::Slam(_) | TeamAgents::Explorer(_) => None,
         }
     }
 
@@ -824,7 +778,7 @@ impl Mission {
         let secs = |steps: u64| steps as f64 * STEP_S;
         let total = secs(self.steps);
         let mut robots = Vec::with_capacity(self.uav_busy_steps.len() + self.ugvs.len());
-        if let Some(drones) = self.drones() {
+        if let Some(drones) = self.team.drones() {
             for (i, &busy) in self.uav_busy_steps.iter().enumerate() {
                 let (victims, path_m) = drones.uav_figures(i);
                 robots.push(RobotSummary {
