@@ -1263,18 +1263,28 @@ fn sweep_runs_each_layout_and_prints_the_crossover_and_compare_the_deadline() {
     assert!(table.contains(c["sentence"].as_str().unwrap()), "{table}");
     assert!(table.contains("P(all by deadline)"), "{table}");
 
-    let out = json(&[
-        "compare",
-        "--scenario",
-        "scenario-1",
-        "--seeds",
-        "0..3",
-        "--time-limit",
-        "120",
-        "--deadline",
-        "60",
-        "--json",
-    ]);
+    // Three seeds of both teams with a 120 s limit, the deadline last (`extra` after it).
+    let compare = |deadline: &str, extra: &[&str]| -> Vec<String> {
+        [
+            "compare",
+            "--scenario",
+            "scenario-1",
+            "--seeds",
+            "0..3",
+            "--time-limit",
+            "120",
+            "--deadline",
+            deadline,
+        ]
+        .iter()
+        .chain(extra)
+        .map(|s| s.to_string())
+        .collect()
+    };
+    fn args(v: &[String]) -> Vec<&str> {
+        v.iter().map(String::as_str).collect()
+    }
+    let out = json(&args(&compare("60", &["--json"])));
     let w = out["within_deadline"].as_array().unwrap();
     assert_eq!(w.len(), 2, "{out}");
     for (w, team) in w.iter().zip(["uav_ugv", "slam_ugv"]) {
@@ -1284,32 +1294,12 @@ fn sweep_runs_each_layout_and_prints_the_crossover_and_compare_the_deadline() {
         );
         assert_eq!(w["n"], 3);
     }
-    let text = ok(&[
-        "compare",
-        "--scenario",
-        "scenario-1",
-        "--seeds",
-        "0..3",
-        "--time-limit",
-        "120",
-        "--deadline",
-        "60",
-    ]);
+    let text = ok(&args(&compare("60", &[])));
     assert!(
         text.contains("Everyone reached within 60 s (uav_ugv, Kaplan–Meier)"),
         "{text}"
     );
-    let err = one_line_error(&[
-        "compare",
-        "--scenario",
-        "scenario-1",
-        "--seeds",
-        "0..2",
-        "--time-limit",
-        "120",
-        "--deadline",
-        "121",
-    ]);
+    let err = one_line_error(&args(&compare("121", &[])));
     assert!(
         err.contains("--deadline") && err.contains("time limit"),
         "{err}"
