@@ -266,6 +266,26 @@ pub fn paired(pairs: &[Pair]) -> Option<Paired> {
     })
 }
 
+/// The pairs of a fixture (`[{"layout", "seed", "drone": [time, done], "ground": …}]`, as
+/// the numpy scripts write them), for the tests of this module and `super::crossover`.
+#[cfg(test)]
+pub(super) fn pairs_of_fixture(v: &serde_json::Value) -> Vec<Pair> {
+    let o = |v: &serde_json::Value| Observation {
+        time: v[0].as_f64().unwrap(),
+        event: v[1].as_bool().unwrap(),
+    };
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|p| Pair {
+            layout: p["layout"].as_str().unwrap().into(),
+            seed: p["seed"].as_u64().unwrap(),
+            drone: o(&p["drone"]),
+            ground: o(&p["ground"]),
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -414,23 +434,7 @@ mod tests {
         };
         for c in cases {
             let name = c["name"].as_str().unwrap();
-            let pairs: Vec<Pair> = c["pairs"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|p| {
-                    let o = |v: &serde_json::Value| Observation {
-                        time: v[0].as_f64().unwrap(),
-                        event: v[1].as_bool().unwrap(),
-                    };
-                    Pair {
-                        layout: p["layout"].as_str().unwrap().into(),
-                        seed: p["seed"].as_u64().unwrap(),
-                        drone: o(&p["drone"]),
-                        ground: o(&p["ground"]),
-                    }
-                })
-                .collect();
+            let pairs = pairs_of_fixture(&c["pairs"]);
             let got = paired(&pairs).unwrap();
             let w = &c["expected"];
             let count = |k: &str| w[k].as_u64().unwrap() as usize;

@@ -229,22 +229,10 @@ fn agree_with_numpy() {
             .unwrap()
             .iter()
             .map(|p| {
-                let o = |v: &serde_json::Value| Observation {
-                    time: v[0].as_f64().unwrap(),
-                    event: v[1].as_bool().unwrap(),
-                };
-                let pairs = p["pairs"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|q| Pair {
-                        layout: q["layout"].as_str().unwrap().into(),
-                        seed: q["seed"].as_u64().unwrap(),
-                        drone: o(&q["drone"]),
-                        ground: o(&q["ground"]),
-                    })
-                    .collect();
-                (p["x"].as_f64().unwrap(), pairs)
+                (
+                    p["x"].as_f64().unwrap(),
+                    crate::domain::stats::paired::pairs_of_fixture(&p["pairs"]),
+                )
             })
             .collect();
         let got = crossover(&pts, deadline, WORDS);
