@@ -130,9 +130,8 @@ pub struct Wavefront {
     /// largest first: those that may be unclaimed, and all.
     by_free: Vec<(f64, u32)>,
     by_all: Vec<(f64, u32)>,
-    /// Frontier flags per cell of the last [`Wavefront::best_frontier`] call.
-    is_frontier: Vec<bool>,
-    /// Frontier cells of the last [`Wavefront::best_frontier`] call.
+    /// Frontier cells of the last [`Wavefront::best_frontier`] call, in cell order (the
+    /// only cells whose `label` is not 0).
     pub frontier_cells: Vec<u32>,
     /// Teammates' exploration goals (teams of several), m, and the radius within which a
     /// frontier counts as theirs.
@@ -144,6 +143,9 @@ pub struct Wavefront {
     /// start. `cost` and `parent` then hold its result.
     order: Vec<u32>,
     complete: Option<((usize, u64), usize)>,
+    /// The cells whose cost the last search set (each once): the next search resets
+    /// only these, so a search's cost follows the cells it reached, not the map's area.
+    touched: Vec<u32>,
     /// Cells whose cost a targeted search ([`Wavefront::run_near`]) must settle, and how
     /// many of them are not settled yet (0: an untargeted search).
     target: Vec<bool>,
@@ -168,12 +170,12 @@ impl Wavefront {
             least: Vec::with_capacity(n * n + 1),
             by_free: Vec::with_capacity(n * n + 1),
             by_all: Vec::with_capacity(n * n + 1),
-            is_frontier: vec![false; n * n],
             frontier_cells: Vec::with_capacity(n * n),
             claims: Vec::with_capacity(8),
             claim_radius: 0.0,
             order: Vec::with_capacity(n * n),
             complete: None,
+            touched: Vec::with_capacity(n * n),
             target: vec![false; n * n],
             target_cells: Vec::with_capacity(n * n),
             targets_left: 0,
@@ -256,13 +258,17 @@ impl Wavefront {
         let (occupied, blocked) = (map.occupied_cells(), map.blocked_cells());
         self.complete = None;
         self.order.clear();
-        self.cost.fill(UNREACHED);
+        for &c in &self.touched {
+            self.cost[c as usize] = UNREACHED;
+        }
+        self.touched.clear();
         for b in &mut self.buckets {
             b.clear();
         }
         // A power of two above the largest move cost: a circular bucket queue.
         let mask = self.buckets.len() as u32 - 1;
         self.cost[start] = 0;
+        self.touched.push(start as u32);
         self.parent[start] = start as u32;
         self.buckets[0].push(start as u32);
         let mut pending = 1usize;
@@ -348,6 +354,9 @@ impl Wavefront {
                     };
                     let nd = d + w;
                     if nd < self.cost[k] {
+                        if self.cost[k] == UNREACHED {
+                            self.touched.push(k as u32);
+                        }
                         self.cost[k] = nd;
                         self.parent[k] = c as u32;
                         self.buckets[(nd & mask) as usize].push(k as u32);
@@ -598,21 +607,17 @@ impl Wavefront {
     /// Label the frontier cells' 8-connected clusters (`label`, `sizes`).
     fn label_clusters(&mut self, map: &ExplorerMap) {
         let n = map.size();
-        self.frontier_cells.clear();
-        self.label.fill(0);
+        // Only the last call's frontier cells carry labels.
+        for &c in &self.frontier_cells {
+            self.label[c as usize] = 0;
+        }
         self.sizes.clear();
         self.sizes.push(0); // label 0: no cluster
         self.reached.clear();
         self.reached.push(false);
         self.maybe_free.clear();
         self.maybe_free.push(false);
-        self.is_frontier.resize(n * n, false);
-        map.frontier_mask(&mut self.is_frontier);
-        for (c, &f) in self.is_frontier.iter().enumerate() {
-            if f {
-                self.frontier_cells.push(c as u32);
-            }
-        }
+        map.frontier_cells(&mut self.frontier_cells);
         for idx in 0..self.frontier_cells.len() {
             let seed = self.frontier_cells[idx] as usize;
             if self.label[seed] != 0 {
@@ -642,7 +647,7 @@ impl Wavefront {
                         continue;
                     }
                     let k = (a as usize) * n + b as usize;
-                    if self.label[k] == 0 && self.is_frontier[k] {
+                    if self.label[k] == 0 && map.is_frontier(k) {
                         self.label[k] = l;
                         self.stack.push(k as u32);
                     }
@@ -727,7 +732,7 @@ mod tests {
         let mut m = ExplorerMap::new([0.0, 1.0, 0.0, 1.0], 0.1, 0.0);
         for c in 0..100 {
             if m.centre(c)[0] < 0.5 {
-                m.seen[c] = true;
+                m.mark_seen(c);
             }
         }
         m
@@ -822,7 +827,7 @@ mod tests {
                 for c in 0..n * n {
                     let p = m.centre(c);
                     if (p[0] - cx).hypot(p[1] - cy) < r {
-                        m.seen[c] = true;
+                        m.mark_seen(c);
                     }
                 }
             }

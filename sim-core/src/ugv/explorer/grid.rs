@@ -60,6 +60,11 @@ pub struct ExplorerMap {
     inert: Vec<bool>,
     /// Frontier cells given up (looked at from nearby and still not seen).
     pub(super) dead: Vec<bool>,
+    /// [`ExplorerMap::is_frontier`] of every cell as bits (cell `c` is bit `c % 64` of
+    /// word `c / 64`), kept with every change of the seen layer, the occupancy and the
+    /// given-up cells (a cell's test reads only itself and its four neighbours): a plan
+    /// reads the frontier without testing the whole map.
+    frontier: Vec<u64>,
     /// Occupancy changed since [`ExplorerMap::take_changed`].
     changed: bool,
     /// Counts occupancy changes (so inflation's too): a wavefront over the same version
@@ -99,6 +104,8 @@ impl ExplorerMap {
             seen: vec![false; n * n],
             inert: vec![false; n * n],
             dead: vec![false; n * n],
+            // Nothing is seen yet, so no cell is a frontier.
+            frontier: vec![0; (n * n).div_ceil(64)],
             changed: false,
             version: 0,
             // A chunk of samples; a longer beam is done in several.
@@ -143,9 +150,43 @@ impl ExplorerMap {
 
     /// Mark cell `c`'s floor seen.
     #[inline]
-    fn mark_seen(&mut self, c: usize) {
-        self.seen[c] = true;
+    pub(super) fn mark_seen(&mut self, c: usize) {
+        if !self.seen[c] {
+            self.seen[c] = true;
+            self.refresh_frontier_around(c);
+        }
         self.refresh_inert(c);
+    }
+
+    /// Recompute the frontier bit of cell `c`.
+    #[inline]
+    fn refresh_frontier(&mut self, c: usize) {
+        let (w, b) = (c / 64, c % 64);
+        if self.frontier_test(c) {
+            self.frontier[w] |= 1 << b;
+        } else {
+            self.frontier[w] &= !(1 << b);
+        }
+    }
+
+    /// Recompute the frontier bits of cell `c` and its four neighbours, after a change of
+    /// `c`'s seen or occupied state (the only cells whose test reads them).
+    fn refresh_frontier_around(&mut self, c: usize) {
+        let n = self.n;
+        let (i, j) = (c / n, c % n);
+        self.refresh_frontier(c);
+        if i > 0 {
+            self.refresh_frontier(c - n);
+        }
+        if i + 1 < n {
+            self.refresh_frontier(c + n);
+        }
+        if j > 0 {
+            self.refresh_frontier(c - 1);
+        }
+        if j + 1 < n {
+            self.refresh_frontier(c + 1);
+        }
     }
 
     /// Cells per side.
@@ -220,6 +261,7 @@ impl ExplorerMap {
         self.occupied[c] = occ;
         self.changed = true;
         self.version += 1;
+        self.refresh_frontier_around(c);
         let n = self.n as i32;
         let (i, j) = ((c / self.n) as i32, (c % self.n) as i32);
         for &(dx, dy) in &self.stencil {
@@ -483,8 +525,15 @@ impl ExplorerMap {
     }
 
     /// Is cell `c` a frontier: seen, free, not given up, with a 4-neighbour on the floor
-    /// that is neither seen nor occupied (Yamauchi 1997, on the seen layer)?
+    /// that is neither seen nor occupied (Yamauchi 1997, on the seen layer)? Read from
+    /// the kept bits.
+    #[inline]
     pub fn is_frontier(&self, c: usize) -> bool {
+        self.frontier[c / 64] & (1 << (c % 64)) != 0
+    }
+
+    /// [`ExplorerMap::is_frontier`] computed from the layers.
+    fn frontier_test(&self, c: usize) -> bool {
         if !self.seen[c] || self.occupied[c] || self.dead[c] {
             return false;
         }
@@ -497,33 +546,16 @@ impl ExplorerMap {
             || (j + 1 < n && unseen(c + 1))
     }
 
-    /// [`ExplorerMap::is_frontier`] of every cell, into `out` (`n × n`), row by row.
-    pub fn frontier_mask(&self, out: &mut [bool]) {
-        let n = self.n;
-        let (seen, occ, dead) = (
-            &self.seen[..n * n],
-            &self.occupied[..n * n],
-            &self.dead[..n * n],
-        );
-        let out = &mut out[..n * n];
-        for i in 0..n {
-            let row = i * n;
-            if i == 0 || i + 1 == n || n < 3 {
-                for j in 0..n {
-                    out[row + j] = self.is_frontier(row + j);
-                }
-                continue;
-            }
-            out[row] = self.is_frontier(row);
-            out[row + n - 1] = self.is_frontier(row + n - 1);
-            // Inside the edge ring every cell has its four neighbours: the same test
-            // without branches (`&`, `|` on booleans evaluate both sides).
-            for c in row + 1..row + n - 1 {
-                let unseen = |k: usize| !seen[k] & !occ[k];
-                out[c] = seen[c]
-                    & !occ[c]
-                    & !dead[c]
-                    & (unseen(c - n) | unseen(c + n) | unseen(c - 1) | unseen(c + 1));
+    /// The frontier cells in cell order, into `out` (cleared first): the set bits, word by
+    /// word, so the cost follows the map's size / 64 and the frontier's length.
+    pub fn frontier_cells(&self, out: &mut Vec<u32>) {
+        out.clear();
+        for (w, &bits) in self.frontier.iter().enumerate() {
+            let mut bits = bits;
+            while bits != 0 {
+                let b = bits.trailing_zeros() as usize;
+                out.push((w * 64 + b) as u32);
+                bits &= bits - 1;
             }
         }
     }
@@ -566,6 +598,7 @@ impl ExplorerMap {
                 return;
             };
             self.dead[c] = true;
+            self.refresh_frontier(c);
         }
     }
 
@@ -675,7 +708,7 @@ mod tests {
             ExplorerMap::new(floor, 0.05, 0.08),
             ExplorerMap::new(floor, 0.05, 0.08),
         );
-        let mut left_out = 0;
+        let (mut left_out, mut frontiers_met) = (0, 0);
         for round in 0..400 {
             // Short moves about a few places, so the floor is seen again and again.
             let lens = [
@@ -716,7 +749,26 @@ mod tests {
                 let inert = fast.outside[c] || (fast.seen[c] && fast.logodds[c] == L_MIN);
                 assert_eq!(fast.inert[c], inert, "cell {c} round {round}");
             }
+            // Now and then give up the frontier about a random place.
+            if round % 13 == 0 {
+                let p = [rng.random_range(0.0..3.0), rng.random_range(0.0..2.5)];
+                fast.kill_frontier_near(p, 0.3);
+            }
+            // The kept frontier bits are the test's, cell for cell, and its list their
+            // cells in order.
+            let mut listed = Vec::new();
+            fast.frontier_cells(&mut listed);
+            let tested: Vec<u32> = (0..fast.n * fast.n)
+                .filter(|&c| fast.frontier_test(c))
+                .map(|c| c as u32)
+                .collect();
+            assert_eq!(listed, tested, "round {round}");
+            frontiers_met += tested.len();
         }
         assert!(left_out > 100_000, "only {left_out} inert cells met");
+        assert!(
+            frontiers_met > 2_000,
+            "only {frontiers_met} frontier cells met"
+        );
     }
 }

@@ -794,12 +794,11 @@ impl ExplorerController {
 
     /// The centres of the frontier cells, in cell order (allocates; for frames).
     fn frontier_centres(&self) -> Vec<[f64; 2]> {
-        let n = self.map.size();
-        let mut frontier = vec![false; n * n];
-        self.map.frontier_mask(&mut frontier);
-        (0..n * n)
-            .filter(|&c| frontier[c])
-            .map(|c| self.map.centre(c))
+        let mut cells = Vec::new();
+        self.map.frontier_cells(&mut cells);
+        cells
+            .into_iter()
+            .map(|c| self.map.centre(c as usize))
             .collect()
     }
 
