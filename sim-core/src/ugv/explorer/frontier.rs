@@ -282,7 +282,7 @@ impl Wavefront {
         // The clusters of at least the minimum size not reached yet, and those of them
         // that may be unclaimed: once none is left, nothing later can change the choice.
         let mut left = match frontier {
-            Some((offset, min, cap)) => self.unreached(map, start, offset, min, cap),
+            Some((offset, min, cap)) => self.unreached(map, offset, min, cap),
             None => Left::NONE,
         };
         'search: while pending > 0 {
@@ -386,19 +386,14 @@ impl Wavefront {
     /// same costs in the same order, so the same choice (its stop tested at each new
     /// cost instead of each cost: the bound only falls as the cost grows, and no cell
     /// lies between).
-    fn replay(
-        &mut self,
-        map: &ExplorerMap,
-        start: usize,
-        frontier: (f64, u32, u32),
-    ) -> Option<FrontierChoice> {
+    fn replay(&mut self, map: &ExplorerMap, frontier: (f64, u32, u32)) -> Option<FrontierChoice> {
         let (offset, min, cap) = frontier;
         let max_size = self.largest_cluster(min, cap);
         let mut best: Option<(f64, FrontierChoice)> = None;
         let mut any: Option<(f64, FrontierChoice)> = None;
         let per_cost = map.cell / f64::from(STRAIGHT);
         let order = std::mem::take(&mut self.order);
-        let mut left = self.unreached(map, start, offset, min, cap);
+        let mut left = self.unreached(map, offset, min, cap);
         let mut last_d = None;
         for &c in &order {
             let c = c as usize;
@@ -522,28 +517,12 @@ impl Wavefront {
     }
 
     /// What is left of a frontier search's clusters of at least `min` cells before it
-    /// settles any (`left_sizes` filled).
-    fn unreached(
-        &mut self,
-        map: &ExplorerMap,
-        start: usize,
-        offset: f64,
-        min: u32,
-        cap: u32,
-    ) -> Left {
+    /// settles any (`left_sizes` filled; `least` from [`Wavefront::label_clusters`]'s
+    /// start, the search's).
+    fn unreached(&mut self, map: &ExplorerMap, offset: f64, min: u32, cap: u32) -> Left {
         let mut left = Left::NONE;
         self.left_sizes.clear();
         self.left_sizes.resize(cap as usize + 1, 0);
-        let n = map.size();
-        let (i0, j0) = (start / n, start % n);
-        self.least.clear();
-        self.least.resize(self.sizes.len(), u32::MAX);
-        for &c in &self.frontier_cells {
-            let (c, l) = (c as usize, self.label[c as usize] as usize);
-            let (di, dj) = ((c / n).abs_diff(i0) as u32, (c % n).abs_diff(j0) as u32);
-            let k = DIAGONAL * di.min(dj) + STRAIGHT * (di.max(dj) - di.min(dj));
-            self.least[l] = self.least[l].min(k);
-        }
         self.by_free.clear();
         self.by_all.clear();
         let per_cost = map.cell / f64::from(STRAIGHT);
@@ -604,8 +583,9 @@ impl Wavefront {
             .map_or(f64::NEG_INFINITY, |e| e.0);
     }
 
-    /// Label the frontier cells' 8-connected clusters (`label`, `sizes`).
-    fn label_clusters(&mut self, map: &ExplorerMap) {
+    /// Label the frontier cells' 8-connected clusters (`label`, `sizes`, `maybe_free`),
+    /// with each cluster's least cost from `start` (`least`).
+    fn label_clusters(&mut self, map: &ExplorerMap, start: usize) {
         let n = map.size();
         // Only the last call's frontier cells carry labels.
         for &c in &self.frontier_cells {
@@ -617,7 +597,13 @@ impl Wavefront {
         self.reached.push(false);
         self.maybe_free.clear();
         self.maybe_free.push(false);
+        self.least.clear();
+        self.least.push(u32::MAX);
         map.frontier_cells(&mut self.frontier_cells);
+        let (i0, j0) = (start / n, start % n);
+        // The eight neighbours' offsets: a frontier cell is never on the edge ring (its
+        // cells are off the floor, occupied for good), so all eight are on the grid.
+        let offsets = MOVES.map(|(dx, dy, _)| dx as isize * n as isize + dy as isize);
         for idx in 0..self.frontier_cells.len() {
             let seed = self.frontier_cells[idx] as usize;
             if self.label[seed] != 0 {
@@ -629,8 +615,10 @@ impl Wavefront {
             self.stack.push(seed as u32);
             let mut size = 0u32;
             let mut free = false;
+            let mut least = u32::MAX;
             while let Some(c) = self.stack.pop() {
                 let c = c as usize;
+                debug_assert!(!on_edge(c, n), "a frontier cell on the edge ring");
                 size += 1;
                 // As `settle_frontier` tests its candidate.
                 if !free {
@@ -640,13 +628,12 @@ impl Wavefront {
                         .iter()
                         .any(|q| (q[0] - p[0]).hypot(q[1] - p[1]) < self.claim_radius);
                 }
-                let (i, j) = ((c / n) as i64, (c % n) as i64);
-                for (dx, dy, _) in MOVES {
-                    let (a, b) = (i + i64::from(dx), j + i64::from(dy));
-                    if a < 0 || b < 0 || a >= n as i64 || b >= n as i64 {
-                        continue;
-                    }
-                    let k = (a as usize) * n + b as usize;
+                // The octile distance from the start: every move costs at least its
+                // straight or diagonal cost.
+                let (di, dj) = ((c / n).abs_diff(i0) as u32, (c % n).abs_diff(j0) as u32);
+                least = least.min(DIAGONAL * di.min(dj) + STRAIGHT * (di.max(dj) - di.min(dj)));
+                for o in offsets {
+                    let k = c.wrapping_add_signed(o);
                     if self.label[k] == 0 && map.is_frontier(k) {
                         self.label[k] = l;
                         self.stack.push(k as u32);
@@ -656,6 +643,7 @@ impl Wavefront {
             self.sizes.push(size);
             self.reached.push(false);
             self.maybe_free.push(free);
+            self.least.push(least);
         }
     }
 
@@ -674,13 +662,13 @@ impl Wavefront {
         cap: u32,
         offset_m: f64,
     ) -> Option<FrontierChoice> {
-        self.label_clusters(map);
+        self.label_clusters(map, start);
         if !self.sizes.iter().any(|&s| s >= min_cells) {
             return None;
         }
         let frontier = (offset_m, min_cells, cap);
         if self.complete == Some((map.occupancy_version(), start)) {
-            return self.replay(map, start, frontier);
+            return self.replay(map, frontier);
         }
         self.search(map, start, Some(frontier))
     }
@@ -785,7 +773,7 @@ mod tests {
         (offset, min, cap): (f64, u32, u32),
     ) -> Option<FrontierChoice> {
         w.run(m, start);
-        w.label_clusters(m);
+        w.label_clusters(m, start);
         let max_size = w.largest_cluster(min, cap);
         let (mut best, mut any) = (None, None);
         let per_cost = m.cell / f64::from(STRAIGHT);
