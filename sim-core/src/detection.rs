@@ -305,10 +305,7 @@ mod tests {
     }
 
     fn empty_scene() -> StaticScene {
-        StaticScene {
-            solids: Vec::new(),
-            floor_color: crate::world::FLOOR_COLOR,
-        }
+        StaticScene::indexed(Vec::new(), crate::world::FLOOR_COLOR)
     }
 
     fn look(

@@ -57,6 +57,8 @@ pub struct FrontView {
     noise: Option<FrameNoise>,
     /// The solids a look's floor-range rays can meet (reused).
     near: Vec<usize>,
+    /// The scene index's candidates for a cull (reused).
+    candidates: Vec<u32>,
     /// The heading of the last [`FrontView::floor_ranges`] and its columns' directions
     /// `[cos, sin]` of heading + bearing, for a map update at the same heading.
     dirs_heading: f64,
@@ -77,6 +79,7 @@ impl FrontView {
             solids: Vec::with_capacity(64),
             noise: None,
             near: Vec::with_capacity(64),
+            candidates: Vec::with_capacity(256),
             dirs_heading: f64::NAN,
             dirs: [[0.0; 2]; VIEW_COLUMNS],
         }
@@ -135,7 +138,16 @@ impl FrontView {
         let [ax, ay] = self.dirs[VIEW_COLUMNS / 2];
         let ahead = Vector3::new(ax, ay, 0.0);
         self.near.clear();
-        for (i, s) in scene.solids.iter().enumerate() {
+        // Only the index's candidates within the rays' reach can pass (the same ones, in
+        // order).
+        scene.index.near(
+            scene.solids.len(),
+            [o.x, o.y],
+            max_range,
+            &mut self.candidates,
+        );
+        for &i in &self.candidates {
+            let (i, s) = (i as usize, &scene.solids[i as usize]);
             let oc = s.center - o;
             let reach = max_range + s.radius + 1e-6;
             if oc.norm_squared() > reach * reach || oc.dot(&ahead) < -(s.radius + 1e-6) {
@@ -217,7 +229,18 @@ impl FrontView {
             solids.clear();
             let len = rel.norm();
             let axis = rel / len;
-            for (i, so) in scene.statics.solids.iter().enumerate() {
+            // A solid within `radius + r` of the segment is within `len / 2 + radius + r`
+            // of its middle: only the index's candidates about it can pass, in order.
+            let mid = pose.origin + rel * 0.5;
+            let statics = &scene.statics;
+            statics.index.near(
+                statics.solids.len(),
+                [mid.x, mid.y],
+                0.5 * len + r,
+                &mut self.candidates,
+            );
+            for &i in &self.candidates {
+                let (i, so) = (i as usize, &statics.solids[i as usize]);
                 let q = so.center - pose.origin;
                 let along = q.dot(&axis).clamp(0.0, len);
                 if (q - axis * along).norm() <= so.radius + r {

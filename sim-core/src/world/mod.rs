@@ -555,10 +555,7 @@ impl World {
                 robot_contacts: AtomicU32::new(0),
             },
             ugvs,
-            scene: StaticScene {
-                solids,
-                floor_color: FLOOR_COLOR,
-            },
+            scene: StaticScene::indexed(solids, FLOOR_COLOR),
             ir_cull: IrCull {
                 origin: [0.0; 2],
                 side: IrCull::SIDE,

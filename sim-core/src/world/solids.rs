@@ -283,6 +283,147 @@ pub struct StaticScene {
     pub solids: Vec<ConvexSolid>,
     /// Floor colour (dark asphalt grey).
     pub floor_color: [f64; 3],
+    /// The solids by where they stand, for the sensors' culls ([`StaticScene::indexed`];
+    /// empty: every query answers with every solid).
+    pub index: SolidIndex,
+}
+
+/// The solids of a scene in squares of the floor by their bounding spheres' centres, with
+/// the large ones apart (a wall's sphere spans the arena): a query for the solids whose
+/// bounding sphere may come within a distance of a floor point reads only the squares
+/// about it, so a sensor's cull costs what it can reach, not the scene's size.
+#[derive(Debug, Clone, Default)]
+pub struct SolidIndex {
+    /// Corner (x, y) of square (0, 0), m.
+    origin: [f64; 2],
+    /// Side of a square, m (0: no squares).
+    side: f64,
+    /// Squares along x and y.
+    nx: usize,
+    ny: usize,
+    /// Square `i * ny + j`'s small solids (ascending): `small[start[k]..start[k + 1]]`.
+    start: Vec<u32>,
+    small: Vec<u32>,
+    /// The largest bounding radius among the small solids, m.
+    small_radius: f64,
+    /// The solids with a bounding radius above the square's side (ascending): candidates
+    /// of every query.
+    large: Vec<u32>,
+    /// Solids in the scene the index was built for.
+    of: usize,
+}
+
+impl SolidIndex {
+    /// Side of a square, m.
+    pub const SIDE: f64 = 1.0;
+
+    /// The index of `solids`.
+    pub fn new(solids: &[ConvexSolid]) -> Self {
+        let side = Self::SIDE;
+        let (mut x0, mut x1, mut y0, mut y1) = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
+        let (mut large, mut small_radius) = (Vec::new(), 0.0f64);
+        for (k, s) in solids.iter().enumerate() {
+            if s.radius > side {
+                large.push(k as u32);
+            } else {
+                x0 = x0.min(s.center.x);
+                x1 = x1.max(s.center.x);
+                y0 = y0.min(s.center.y);
+                y1 = y1.max(s.center.y);
+                small_radius = small_radius.max(s.radius);
+            }
+        }
+        let finite = x0 <= x1 && y0 <= y1 && (x1 - x0).max(y1 - y0) < 1e4;
+        let (nx, ny) = if finite {
+            (
+                ((x1 - x0) / side).floor() as usize + 1,
+                ((y1 - y0) / side).floor() as usize + 1,
+            )
+        } else {
+            (0, 0)
+        };
+        if !finite {
+            // Small solids nowhere (or too far apart for squares): all are large.
+            large = (0..solids.len() as u32).collect();
+        }
+        let mut counts = vec![0u32; nx * ny + 1];
+        let square = |c: &Vector3<f64>| {
+            let i = (((c.x - x0) / side).floor() as usize).min(nx - 1);
+            let j = (((c.y - y0) / side).floor() as usize).min(ny - 1);
+            i * ny + j
+        };
+        if finite {
+            for s in solids.iter().filter(|s| s.radius <= side) {
+                counts[square(&s.center) + 1] += 1;
+            }
+        }
+        for k in 1..counts.len() {
+            counts[k] += counts[k - 1];
+        }
+        let start = counts.clone();
+        let mut small = vec![0u32; start.last().map_or(0, |&n| n as usize)];
+        if finite {
+            // In ascending order, so each square's list is ascending.
+            for (k, s) in solids.iter().enumerate().filter(|(_, s)| s.radius <= side) {
+                let q = square(&s.center);
+                small[counts[q] as usize] = k as u32;
+                counts[q] += 1;
+            }
+        }
+        Self {
+            origin: [x0, y0],
+            side: if finite { side } else { 0.0 },
+            nx,
+            ny,
+            start,
+            small,
+            small_radius,
+            large,
+            of: solids.len(),
+        }
+    }
+
+    /// Into `out` (cleared first), in ascending order, the solids of a scene of `count`
+    /// solids whose bounding sphere may come within `reach` m of the floor point `p` (its
+    /// centre's floor distance at most `reach` + its radius): a superset of them, so a
+    /// cull run over these alone keeps the same solids in the same order as over all.
+    /// Every solid when the index is not the scene's.
+    pub fn near(&self, count: usize, p: [f64; 2], reach: f64, out: &mut Vec<u32>) {
+        out.clear();
+        if self.of != count || !reach.is_finite() || !(p[0].is_finite() && p[1].is_finite()) {
+            out.extend(0..count as u32);
+            return;
+        }
+        out.extend_from_slice(&self.large);
+        if self.nx > 0 {
+            // A micrometre of margin covers rounding.
+            let r = reach + self.small_radius + 1e-6;
+            let span = |c: f64, o: f64, n: usize| {
+                let lo = ((c - r - o) / self.side).floor().max(0.0);
+                let hi = ((c + r - o) / self.side).floor();
+                if hi < 0.0 || lo > (n - 1) as f64 {
+                    return 0..0;
+                }
+                lo as usize..(hi as usize).min(n - 1) + 1
+            };
+            let cols = span(p[1], self.origin[1], self.ny);
+            for i in span(p[0], self.origin[0], self.nx) {
+                let row = i * self.ny;
+                let (a, b) = (
+                    self.start[row + cols.start] as usize,
+                    self.start[row + cols.end] as usize,
+                );
+                out.extend_from_slice(&self.small[a..b]);
+            }
+        }
+        // The squares' lists and the large ones, merged in ascending order.
+        out.sort_unstable();
+    }
 }
 
 /// Rock colour (grey).
@@ -295,6 +436,16 @@ pub const WALL_COLOR: [f64; 3] = [0.75, 0.75, 0.75];
 pub const FLOOR_COLOR: [f64; 3] = [0.22, 0.22, 0.23];
 
 impl StaticScene {
+    /// The scene of `solids` with its index.
+    pub fn indexed(solids: Vec<ConvexSolid>, floor_color: [f64; 3]) -> Self {
+        let index = SolidIndex::new(&solids);
+        Self {
+            solids,
+            floor_color,
+            index,
+        }
+    }
+
     /// Nearest hit of a ray against the solids (not the floor) within `t_max`, with the
     /// solid's index and outward normal. `dir` must be a unit vector.
     #[inline]

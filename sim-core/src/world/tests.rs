@@ -534,4 +534,61 @@ proptest::proptest! {
         }
         proptest::prop_assert!(hits > 0);
     }
+
+    /// The scene index's candidates about a floor point are ascending, each once, and
+    /// include every solid whose bounding sphere's centre lies within the reach plus its
+    /// radius on the floor; and the explorer camera's floor ranges through the index
+    /// equal those over every solid, bit for bit, on random generated scenes of up to
+    /// 1,500 rocks on floors up to 30 m, from random poses on and off the floor.
+    #[test]
+    fn the_solid_index_gives_what_every_solid_gives_on_random_scenes(
+        seed in 0u64..1_000_000,
+        rocks in 20usize..1500,
+        side in 4.0f64..30.0,
+        poses in proptest::collection::vec(
+            (0.0f64..1.0, 0.0f64..1.0, -3.2f64..3.2, 0.0f64..6.0),
+            100,
+        ),
+    ) {
+        use crate::camera::{FrontCamera, FrontView, VIEW_COLUMNS};
+        let s = crate::scenario::generate(&crate::scenario::GeneratorParams {
+            seed,
+            rocks,
+            victims: 1,
+            arena: crate::scenario::Arena {
+                center: [side / 2.0, side / 2.0],
+                size: [side, side],
+                wall_height: 0.6,
+                wall_thickness: 0.01,
+            },
+        });
+        let w = World::new(&s, false);
+        let scene = &w.scene;
+        let mut brute = scene.clone();
+        brute.index = SolidIndex::default(); // not the scene's: every solid
+        let (camera, mut view, mut full_view) =
+            (FrontCamera::new(), FrontView::new(), FrontView::new());
+        let mut near = Vec::new();
+        let mut met = 0;
+        for (u, v, heading, reach) in poses {
+            let p = [-0.5 + u * (side + 1.0), -0.5 + v * (side + 1.0)];
+            scene.index.near(scene.solids.len(), p, reach, &mut near);
+            proptest::prop_assert!(near.windows(2).all(|w| w[0] < w[1]), "not ascending");
+            for (k, so) in scene.solids.iter().enumerate() {
+                let d = (so.center.x - p[0]).hypot(so.center.y - p[1]);
+                if d <= reach + so.radius {
+                    met += 1;
+                    proptest::prop_assert!(near.binary_search(&(k as u32)).is_ok(), "{k} left out");
+                }
+            }
+            let pose = camera.pose(p, heading);
+            let (mut a, mut b) = ([0.0; VIEW_COLUMNS], [0.0; VIEW_COLUMNS]);
+            view.floor_ranges(scene, &pose, heading, reach.max(0.5), &mut a);
+            full_view.floor_ranges(&brute, &pose, heading, reach.max(0.5), &mut b);
+            for (x, y) in a.iter().zip(&b) {
+                proptest::prop_assert_eq!(x.to_bits(), y.to_bits());
+            }
+        }
+        proptest::prop_assert!(met > 0);
+    }
 }
