@@ -1546,6 +1546,51 @@ components:
           minimum: 0
           maximum: 1
           description: Probability a message is lost (default 0).
+    Endurance:
+      description: |
+        The UAVs' batteries (docs/model.md §3.5; read by teams with UAVs only): `"none"`,
+        an unlimited battery (the study's model), or a battery, each member optional in
+        requests with the default shown (the DJI Mavic 2 Pro's published 31 min maximum
+        flight time, a 20 % reserve, a 120 s swap); answers and stored specs give all of
+        them. A UAV returns to its take-off pad when the battery left above the reserve
+        falls to its time home, lands, swaps and resumes where it broke off. A value out
+        of range is refused naming `endurance.<member>`, and a path whose farthest
+        waypoint one battery cannot reach and come back from with the reserve left is
+        refused naming `endurance.flight_s`.
+      oneOf:
+        - const: none
+        - type: object
+          additionalProperties: false
+          properties:
+            flight_s:
+              type: number
+              exclusiveMinimum: 0
+              maximum: 21600
+              default: 1860
+              description: Flight time of a full battery, s.
+            reserve_fraction:
+              type: number
+              minimum: 0
+              maximum: 0.9
+              default: 0.2
+              description: Share of a battery kept for landing.
+            swap_s:
+              type: number
+              minimum: 0
+              maximum: 3600
+              default: 120
+              description: Time on the pad to swap the battery, s.
+    BatterySummary:
+      type: object
+      additionalProperties: false
+      description: What a UAV's batteries did (absent with `endurance` `"none"` and for UGVs).
+      required: [swaps, batteries, pad_s, min_soc, soc]
+      properties:
+        swaps: { type: integer, minimum: 0, description: Battery swaps on the pad. }
+        batteries: { type: integer, minimum: 1, description: 'Batteries used: the swaps plus the first.' }
+        pad_s: { type: number, minimum: 0, description: Time on the pad for the swaps, s. }
+        min_soc: { type: number, minimum: 0, maximum: 1, description: The lowest state of charge in flight. }
+        soc: { type: number, minimum: 0, maximum: 1, description: State of charge at the end. }
     ExplorerOptions:
       type: object
       additionalProperties: false
@@ -1762,6 +1807,8 @@ components:
           description: SLAM teams of several UGVs radio the victims they store, and a robot does not store one a teammate reported.
         explorer:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
+        endurance:
+          anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
     MissionSpec:
       type: object
       additionalProperties: false
@@ -1786,6 +1833,7 @@ components:
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
         share_sightings: { type: boolean }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
+        endurance: { $ref: '#/components/schemas/Endurance' }
         pace: { type: [number, 'null'] }
     RadioOptionsFull:
       type: object
@@ -1957,6 +2005,8 @@ components:
           description: SLAM teams of several UGVs radio the victims they store, and a robot does not store one a teammate reported.
         explorer:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
+        endurance:
+          anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
         layouts:
           description: |
             Run every team on this many layouts of each scenario's floor, with the same seeds
@@ -2029,6 +2079,7 @@ components:
         avoid_timeout_s: { $ref: '#/components/schemas/AvoidTimeout' }
         share_sightings: { type: boolean }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
+        endurance: { $ref: '#/components/schemas/Endurance' }
         layouts:
           type: object
           additionalProperties: false
@@ -2205,7 +2256,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.rocks_per_m2, generator.seed, generator.victims, generator.victims_per_100m2, layouts.arena_size_m, layouts.count, layouts.rocks, layouts.rocks_per_m2, layouts.seed, layouts.victims, layouts.victims_per_100m2, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, endurance, endurance.flight_s, endurance.reserve_fraction, endurance.swap_s, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.rocks_per_m2, generator.seed, generator.victims, generator.victims_per_100m2, layouts.arena_size_m, layouts.count, layouts.rocks, layouts.rocks_per_m2, layouts.seed, layouts.victims, layouts.victims_per_100m2, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false
@@ -2274,6 +2325,8 @@ components:
           description: SLAM teams of several UGVs radio the victims they store, and a robot does not store one a teammate reported.
         explorer:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
+        endurance:
+          anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
     SweepRequest:
       type: object
       additionalProperties: false
@@ -2664,6 +2717,8 @@ components:
         share_sightings: { type: [boolean, 'null'], default: true }
         explorer:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
+        endurance:
+          anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
         tags: { $ref: '#/components/schemas/TagsOrNull' }
         note: { $ref: '#/components/schemas/NoteOrNull' }
     ReportSite:
@@ -2917,12 +2972,13 @@ components:
           oneOf:
             - type: object
               additionalProperties: false
-              required: [team, detector, ugv_start, radio]
+              required: [team, detector, ugv_start, radio, endurance]
               properties:
                 team: { $ref: '#/components/schemas/Team' }
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
+                endurance: { $ref: '#/components/schemas/Endurance' }
                 explorer:
                   $ref: '#/components/schemas/ExplorerOptions'
                   description: A drone team's explorers' own options (`uav_explorer_ugv`, …; absent for drone-guided teams); such teams with different ones are not pooled.
@@ -2947,12 +3003,13 @@ components:
           oneOf:
             - type: object
               additionalProperties: false
-              required: [team, detector, ugv_start, radio]
+              required: [team, detector, ugv_start, radio, endurance]
               properties:
                 team: { $ref: '#/components/schemas/Team' }
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
+                endurance: { $ref: '#/components/schemas/Endurance' }
                 explorer:
                   $ref: '#/components/schemas/ExplorerOptions'
                   description: A drone team's explorers' own options (`uav_explorer_ugv`, …; absent for drone-guided teams); such teams with different ones are not pooled.
@@ -3325,6 +3382,7 @@ components:
         field_noise: { $ref: '#/components/schemas/FieldNoise' }
         sensor_noise: { $ref: '#/components/schemas/SensorNoise' }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
+        endurance: { $ref: '#/components/schemas/Endurance' }
     SensorNoise:
       type: object
       additionalProperties: false
@@ -3386,6 +3444,7 @@ components:
         victims: { type: integer, minimum: 0, description: 'UGVs: victims it reached first; UAVs: victims it reported first.' }
         busy_s: { type: number, minimum: 0 }
         idle_s: { type: number, minimum: 0 }
+        battery: { $ref: '#/components/schemas/BatterySummary' }
     FleetSummary:
       type: object
       additionalProperties: false
@@ -3455,8 +3514,15 @@ components:
         position: { $ref: '#/components/schemas/Vec3' }
         rpy: { $ref: '#/components/schemas/Vec3' }
         waypoint: { type: integer, minimum: 0 }
-        state: { type: string }
+        state:
+          type: string
+          description: The controller's state (`flying`, `hovering`), or its battery cycle's phase (`returning`, `landing`, `swapping`, `taking_off`, `resuming`, `landed`).
         footprint_half: { $ref: '#/components/schemas/Vec2' }
+        battery:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: State of charge of its battery (absent with `endurance` `"none"`).
     UgvFrame:
       type: object
       required: [position, yaw, state, target, detour]
@@ -3523,13 +3589,16 @@ components:
         `position`), `message_sent` / `message_received` / `message_rejected` (`text`),
         `victim_reached` (`victim_id`), `victim_passed_undetected` (`victim_id`),
         `target_abandoned` (`target`, `reason`), `phase_changed` (`agent`: `uav`, `uav1`, …,
-        `ugv`, `ugv1`, …; `phase`), `collision`, `duplicate_visit` (`victim_id`, `robot`).
-        In teams of several robots, messages, `victim_reached` and `collision` carry `robot`.
+        `ugv`, `ugv1`, …; `phase`), `collision`, `duplicate_visit` (`victim_id`, `robot`),
+        `battery_low_return` (`battery`: state of charge, `position`: where the UAV broke
+        off), `landed_for_swap` (`battery`), `swap_done` (`swaps`: so far).
+        In teams of several robots, messages, `victim_reached`, `collision` and the battery
+        events carry `robot`.
       required: [kind, t]
       properties:
         kind:
           type: string
-          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, victim_passed_undetected, target_abandoned, phase_changed, collision, duplicate_visit]
+          enum: [victim_detected, message_sent, message_received, message_rejected, victim_reached, victim_passed_undetected, target_abandoned, phase_changed, collision, duplicate_visit, battery_low_return, landed_for_swap, swap_done]
         t: { type: number, minimum: 0 }
     Replay:
       type: object

@@ -76,11 +76,11 @@ pub mod ugv;
 pub mod world;
 
 pub use mission::{
-    Detector, Event, ExplorerOptions, ExplorerVisit, FieldNoise, Frame, Mission, MissionError,
-    MissionOptions, MissionResult, Outcome, RadioOptions, RadioStats, STEP_S, SensorNoise,
-    Spotting, StepClock, StepPart, Team, UavFrame, UgvController, UgvFrame, UgvPlanner, UgvStart,
-    VictimFrame, VictimSummary, VisitOrder, benchmark_cases, explorer_benchmark_cases, run,
-    team_benchmark_cases,
+    Battery, Detector, Endurance, Event, ExplorerOptions, ExplorerVisit, FieldNoise, Frame,
+    Mission, MissionError, MissionOptions, MissionResult, Outcome, RadioOptions, RadioStats,
+    STEP_S, SensorNoise, Spotting, StepClock, StepPart, Team, UavFrame, UgvController, UgvFrame,
+    UgvPlanner, UgvStart, VictimFrame, VictimSummary, VisitOrder, benchmark_cases,
+    explorer_benchmark_cases, run, team_benchmark_cases,
 };
 pub use radio::{Delivery, RadioLink};
 pub use scenario::{Scenario, ScenarioError};

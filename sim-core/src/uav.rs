@@ -15,6 +15,8 @@
 
 use nalgebra::Vector3;
 
+pub mod endurance;
+
 /// Hover base speed of the mixer, rad/s.
 pub const K_VERTICAL_THRUST: f64 = 68.5;
 /// Offset added to the altitude error.
@@ -35,6 +37,14 @@ pub const MAX_OMEGA: f64 = 576.0;
 pub const REACHED_XY: f64 = 0.20;
 /// Altitude tolerance of the waypoint-reached test, m.
 pub const REACHED_Z: f64 = 0.10;
+
+/// Velocity gain of the horizontal error when stopping at a point ([`FlightController::fly_to`]),
+/// s: critical damping of the linearised loop, whose acceleration per metre of error is
+/// g · 2 / 30 = 0.654 s⁻² against rapier's damping 0.5 s⁻¹: (2·√0.654 − 0.5) / 0.654.
+pub const K_DAMP_XY: f64 = 1.71;
+/// Velocity gain of the altitude error when stopping at a point, s: the same for the
+/// vertical loop (about 0.92 s⁻² per metre at hover): (2·√0.92 − 0.5) / 0.92.
+pub const K_DAMP_Z: f64 = 1.54;
 
 /// Thrust centres in the reference's body coordinates (FL, FR, RL, RR), m.
 pub const THRUST_CENTRES: [[f64; 3]; 4] = [
@@ -252,6 +262,37 @@ impl FlightController {
         self.omega = mix(&c);
         let (f, t) = wrench(&self.omega, &self.arms);
         (f, t, finished)
+    }
+
+    /// One control step towards `target` with the waypoint follower paused (the flights
+    /// home and back of [`endurance`]), damped by the velocity `v` (m/s, world frame):
+    /// the body-frame force and torque. The reference's law is proportional in the
+    /// position error alone, and so underdamped (it passes its waypoints, and overshoots
+    /// a point it must stop at by about a third of its approach); to stop over a pad the
+    /// error is taken as `E − K·v` ([`K_DAMP_XY`], [`K_DAMP_Z`]: critical damping of the
+    /// linearised loops), a PD position loop. The velocity is the airframe's own (ground
+    /// truth: a real flight controller's fused GPS and inertial estimate; the study's
+    /// waypoint legs do not read it).
+    pub fn fly_to(
+        &mut self,
+        target: [f64; 3],
+        s: &FlightSensors,
+        v: [f64; 3],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let damped = [
+            target[0] - K_DAMP_XY * v[0],
+            target[1] - K_DAMP_XY * v[1],
+            target[2] - K_DAMP_Z * v[2],
+        ];
+        let c = control_inputs(damped, s);
+        self.omega = mix(&c);
+        wrench(&self.omega, &self.arms)
+    }
+
+    /// Motors off (on the pad): no force, no torque.
+    pub fn motors_off(&mut self) -> (Vector3<f64>, Vector3<f64>) {
+        self.omega = [0.0; 4];
+        (Vector3::zeros(), Vector3::zeros())
     }
 }
 

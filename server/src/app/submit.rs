@@ -13,8 +13,8 @@ use crate::domain::model::{
     StoredSpec, UntilSpec, now_ms, parse_pace, random_seed,
 };
 use crate::domain::plan::{
-    batch_floors, batch_missions, check_budget_total, check_recording_budget, check_team,
-    new_batch, seeds_of, teams_of, until_of,
+    batch_floors, batch_missions, check_budget_total, check_endurance, check_recording_budget,
+    check_team, new_batch, seeds_of, teams_of, until_of,
 };
 use crate::store::MissionStore;
 
@@ -44,12 +44,14 @@ pub async fn build_mission(
         (Some(name), None) => {
             let scenario = scenarios::require(store, &name, "scenario").await?;
             check_team(req.team, "team", Some(&scenario))?;
+            check_endurance(&scenario, req.team, &common)?;
             check_recording_budget(budget, &[(&scenario, req.team)], &common)?;
             (name, None)
         }
         (None, Some(spec)) => {
             scenarios::check_inline(store, &spec, "scenario_spec").await?;
             check_team(req.team, "team", Some(&spec))?;
+            check_endurance(&spec, req.team, &common)?;
             check_recording_budget(budget, &[(&spec, req.team)], &common)?;
             (spec.name.clone(), Some(spec))
         }
@@ -112,6 +114,7 @@ pub async fn build_batch(
     for (i, &team) in teams.iter().enumerate() {
         for s in &resolved {
             check_team(team, &format!("teams[{i}]"), Some(s))?;
+            check_endurance(s, team, &common)?;
         }
     }
     let layouts = req
@@ -156,6 +159,7 @@ pub async fn build_batch(
         avoid_timeout_s: common.avoid_timeout_s,
         share_sightings: common.share_sightings,
         explorer: common.explorer.clone(),
+        endurance: common.endurance,
         until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         layouts,
         seeds,

@@ -156,6 +156,20 @@ pub struct MissionFlags {
     /// teams only.
     #[arg(long, value_name = "JSON", default_value = "{}", value_parser = parse_explorer)]
     pub explorer: sim_core::ExplorerOptions,
+    /// The UAVs' batteries: `none` (unlimited, the study's model) or a JSON object, each
+    /// member optional (e.g. `{"flight_s":600,"swap_s":60}`; default the DJI Mavic 2 Pro's
+    /// 31 min, a 20 % reserve and a 120 s swap: docs/model.md §3.5).
+    #[arg(long, value_name = "none|JSON", default_value = "{}", value_parser = parse_endurance)]
+    pub endurance: sim_core::Endurance,
+}
+
+/// Parse `--endurance`: `none`, or a JSON object of the battery's members (absent members:
+/// defaults).
+pub fn parse_endurance(s: &str) -> Result<sim_core::Endurance, String> {
+    if s == "none" {
+        return Ok(sim_core::Endurance::Unlimited);
+    }
+    serde_json::from_str(s).map_err(|e| format!("not none or an endurance object: {e}"))
 }
 
 /// Parse `--explorer`: a JSON object of the explorer's options (absent members: defaults).
@@ -243,6 +257,7 @@ impl MissionFlags {
             avoid_timeout_s: self.avoid_timeout.0,
             share_sightings: self.share_sightings,
             explorer: self.explorer.clone(),
+            endurance: self.endurance,
             ..MissionOptions::default()
         }
     }
@@ -277,6 +292,9 @@ fn flag_of(field: &str) -> String {
         // An explorer member is a key of --explorer's JSON object.
         other if other.starts_with("explorer.") => {
             format!("--explorer {}", &other["explorer.".len()..])
+        }
+        other if other.starts_with("endurance.") => {
+            format!("--endurance {}", &other["endurance.".len()..])
         }
         other => format!("--{}", other.replace('_', "-")),
     }

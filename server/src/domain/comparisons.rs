@@ -15,7 +15,8 @@
 //! sources and data that [`RunResult::sim_build`] records), and one protocol: every option
 //! that changes what a team does.
 //! Both teams read `noise`, `time_limit_s`, `ugv_planner`, `visit_order` and
-//! `avoid_timeout_s`; only the drone team reads `detector`, `ugv_start` and `radio`; only
+//! `avoid_timeout_s`; only the drone team reads `detector`, `ugv_start`, `radio` and
+//! `endurance`; only
 //! the SLAM team reads `spotting`, `approach_limit_m` and (with several robots)
 //! `share_sightings` (sim-core's `mission/teams.rs`); an explorer team (on the ground side)
 //! also reads its own `explorer` options, so explorers run with different ones are not
@@ -162,6 +163,9 @@ pub struct DroneProtocol {
     /// that such teams run with different options are not pooled.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub explorer: Option<sim_core::ExplorerOptions>,
+    /// The UAVs' batteries, so that runs on different batteries (or unlimited ones) are
+    /// not pooled.
+    pub endurance: sim_core::Endurance,
 }
 
 /// The options only the SLAM team reads, and its composition.
@@ -396,6 +400,7 @@ fn drone(o: &MissionOptions) -> DroneProtocol {
         ugv_start: o.ugv_start,
         radio: o.radio.clone(),
         explorer: explorer_of(o),
+        endurance: o.endurance,
     }
 }
 

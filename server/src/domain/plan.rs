@@ -195,6 +195,21 @@ pub fn check_team(team: Team, field: &str, scenario: Option<&Scenario>) -> Resul
     Ok(())
 }
 
+/// Check that every UAV of `team` can fly its path on `scenario` with `common`'s
+/// battery (`endurance`): a battery too short for the farthest waypoint is refused naming
+/// `endurance.flight_s` (sim-core's `endurance_fits`), before the mission is accepted.
+pub fn check_endurance(
+    scenario: &Scenario,
+    team: Team,
+    common: &CommonOptions,
+) -> Result<(), DomainError> {
+    let options = MissionSpec::new(String::new(), team, 0, common, None).options();
+    sim_core::mission::endurance_fits(scenario, &options).map_err(|e| match e {
+        sim_core::MissionError::Option(field, msg) => DomainError::invalid(&field, msg),
+        sim_core::MissionError::Scenario(e) => DomainError::invalid("scenario", e.to_string()),
+    })
+}
+
 /// The teams of a batch or sweep request (default both), each named once.
 pub fn teams_of(teams: Option<Vec<Team>>) -> Result<Vec<Team>, DomainError> {
     let teams = teams.unwrap_or_else(|| Team::ALL.to_vec());

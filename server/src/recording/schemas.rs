@@ -133,6 +133,7 @@ impl SchemaKind {
                     "t": number(),
                     "ugv": agent_state(),
                     "uav": agent_state(),
+                    "uav_batteries": array(number()),
                     "victims_total": uint(),
                     "victims_tagged": uint(),
                     "victims_reached": uint(),
@@ -286,6 +287,7 @@ fn agent_state() -> Value {
             "yaw": number(),
             "speed_mps": number(),
             "distance_m": number(),
+            "battery": number(),
         }),
     )
 }

@@ -280,6 +280,7 @@ impl Mission {
                 )
             })?
         };
+        check_endurance(scenario, options, &uav_starts)?;
         let mut world = crate::world::World::with_fleet(scenario, &uav_starts, &ugv_starts);
         world.set_solver_iterations(crate::world::SOLVER_ITERATIONS);
         let victims: Vec<crate::camera::VictimModel> = scenario
@@ -788,6 +789,7 @@ impl Mission {
                     victims,
                     busy_s: secs(busy),
                     idle_s: total - secs(busy),
+                    battery: drones.uav_battery(i),
                 });
             }
         }
@@ -799,6 +801,7 @@ impl Mission {
                 victims: b.victims,
                 busy_s: secs(b.busy_steps),
                 idle_s: total - secs(b.busy_steps),
+                battery: None,
             });
         }
         FleetSummary {
@@ -881,6 +884,75 @@ impl Mission {
             options: options.clone(),
         }
     }
+}
+
+/// Can every UAV of `options.team` fly its path on `options.endurance`'s battery on
+/// `scenario`? `Err` naming `endurance.flight_s` when a waypoint is too far to reach on a
+/// fresh battery and come back with the reserve left ([`crate::uav::endurance::check_path`]);
+/// `Ok` with no battery or no UAV. [`Mission::new`] checks it; a service checks it before
+/// it accepts a mission.
+///
+/// ```
+/// use sim_core::{Battery, Endurance, MissionOptions};
+/// let s = sim_core::scenario::builtin("scenario-1").unwrap();
+/// let short = Endurance::Battery(Battery { flight_s: 20.0, ..Battery::MAVIC_2_PRO });
+/// let o = MissionOptions { endurance: short, ..Default::default() };
+/// let e = sim_core::mission::endurance_fits(&s, &o).unwrap_err();
+/// assert!(e.to_string().starts_with("endurance.flight_s: "), "{e}");
+/// assert!(sim_core::mission::endurance_fits(&s, &MissionOptions::default()).is_ok());
+/// ```
+pub fn endurance_fits(scenario: &Scenario, options: &MissionOptions) -> Result<(), MissionError> {
+    let team = options.team;
+    if options.endurance.battery().is_none() || !team.has_uavs() {
+        return Ok(());
+    }
+    let uav_starts = if team.is_single() {
+        vec![scenario.uav_start.clone()]
+    } else {
+        // No room to start the team is the team's error, reported by `Mission::new`.
+        let Some((uavs, _)) = crate::scenario::fleet::start_poses(
+            scenario,
+            usize::from(team.uavs),
+            usize::from(team.ugvs),
+        ) else {
+            return Ok(());
+        };
+        uavs
+    };
+    check_endurance(scenario, options, &uav_starts)
+}
+
+/// [`endurance_fits`] for the UAVs starting at `uav_starts`.
+fn check_endurance(
+    scenario: &Scenario,
+    options: &MissionOptions,
+    uav_starts: &[crate::scenario::Pose3],
+) -> Result<(), MissionError> {
+    let Some(battery) = options.endurance.battery() else {
+        return Ok(());
+    };
+    if uav_starts.is_empty() {
+        return Ok(());
+    }
+    for (i, (start, path)) in uav_starts
+        .iter()
+        .zip(teams::uav_paths(scenario, uav_starts))
+        .enumerate()
+    {
+        let pad = teams::landing_point(scenario, start.position);
+        crate::uav::endurance::check_path(&battery, pad, &path).map_err(|m| {
+            let who = if uav_starts.len() > 1 {
+                format!("{}: ", teams::robot_name("uav", i))
+            } else {
+                String::new()
+            };
+            MissionError::Option(
+                "endurance.flight_s".into(),
+                format!("{who}{m} (scenario '{}')", scenario.name),
+            )
+        })?;
+    }
+    Ok(())
 }
 
 /// A clock that ignores laps ([`Mission::step`]).

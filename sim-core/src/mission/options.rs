@@ -9,6 +9,7 @@ use super::MissionError;
 pub use crate::detection::Detector;
 pub use crate::radio::RadioOptions;
 pub use crate::scenario::{MAX_UAVS, MAX_UGVS};
+pub use crate::uav::endurance::{Battery, Endurance};
 pub use crate::ugv::explorer::{ExplorerOptions, ExplorerVisit};
 pub use crate::ugv::planner::UgvPlanner;
 pub use crate::ugv::{
@@ -386,6 +387,10 @@ pub struct MissionOptions {
     /// The `explorer` controller's parameters (read by no other team; defaults documented
     /// on [`ExplorerOptions`] and in `docs/baselines.md`).
     pub explorer: ExplorerOptions,
+    /// The UAVs' batteries (default the Mavic 2 Pro's: 31 min, a 20 % reserve, a 120 s
+    /// swap; `"none"`: unlimited, the study's model). Read by teams with UAVs only; the
+    /// study's flights of about 71 s never reach it (docs/model.md §3.5).
+    pub endurance: Endurance,
 }
 
 impl Default for MissionOptions {
@@ -408,6 +413,7 @@ impl Default for MissionOptions {
             avoid_timeout_s: Some(DEFAULT_AVOID_TIMEOUT_S),
             share_sightings: true,
             explorer: ExplorerOptions::default(),
+            endurance: Endurance::default(),
         }
     }
 }
@@ -441,6 +447,9 @@ impl MissionOptions {
         }
         crate::radio::check_options(&self.radio).map_err(|(f, m)| MissionError::Option(f, m))?;
         self.explorer
+            .check()
+            .map_err(|(f, m)| MissionError::Option(f, m))?;
+        self.endurance
             .check()
             .map_err(|(f, m)| MissionError::Option(f, m))?;
         if let Some(m) = self.approach_limit_m

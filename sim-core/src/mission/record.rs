@@ -81,6 +81,25 @@ pub struct RobotSummary {
     pub busy_s: f64,
     /// Seconds without (waiting, or done), until the mission ended.
     pub idle_s: f64,
+    /// A UAV's batteries (absent for UGVs, and with `endurance: "none"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery: Option<BatterySummary>,
+}
+
+/// What a UAV's batteries did (docs/model.md §3.5).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BatterySummary {
+    /// Battery swaps on the pad.
+    pub swaps: u32,
+    /// Batteries used: the swaps plus the first.
+    pub batteries: u32,
+    /// Time on the pad for the swaps, s.
+    pub pad_s: f64,
+    /// The lowest state of charge in flight, 0–1 (at least the reserve when every flight
+    /// home went as planned).
+    pub min_soc: f64,
+    /// State of charge at the end, 0–1.
+    pub soc: f64,
 }
 
 /// What a team did as a team (every team records it; a team of one robot of each kind
@@ -189,6 +208,11 @@ pub struct UavFrame {
     pub state: String,
     /// Camera footprint on the ground: half-extents (x, y) in the body-yawed frame, m.
     pub footprint_half: [f64; 2],
+    /// State of charge of its battery, 0–1 (absent with `endurance: "none"`, and in
+    /// frames recorded before batteries were modelled). Its phase is `state`:
+    /// `returning`, `landing`, `swapping`, `taking_off`, `resuming`, `landed`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub battery: Option<f64>,
 }
 
 /// UGV state in a frame.
@@ -329,6 +353,39 @@ pub enum Event {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         robot: Option<String>,
     },
+    /// A UAV's battery left above its reserve fell to its time home: it breaks off its
+    /// path for its take-off point.
+    BatteryLowReturn {
+        /// Time, s.
+        t: f64,
+        /// State of charge, 0–1.
+        battery: f64,
+        /// Where it broke off (its GPS position), m.
+        position: [f64; 3],
+        /// The UAV (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
+    },
+    /// A UAV landed on its take-off point with its motors off, for a battery swap.
+    LandedForSwap {
+        /// Time, s.
+        t: f64,
+        /// State of charge on landing, 0–1.
+        battery: f64,
+        /// The UAV (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
+    },
+    /// A UAV's battery swap is done: it takes off again to resume its path.
+    SwapDone {
+        /// Time, s.
+        t: f64,
+        /// Its swaps so far.
+        swaps: u32,
+        /// The UAV (teams of several robots only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        robot: Option<String>,
+    },
     /// A drone-guided UGV arrived at a victim another had already arrived at.
     DuplicateVisit {
         /// Time, s.
@@ -364,6 +421,9 @@ impl Event {
             | Event::TargetAbandoned { t, .. }
             | Event::PhaseChanged { t, .. }
             | Event::DuplicateVisit { t, .. }
+            | Event::BatteryLowReturn { t, .. }
+            | Event::LandedForSwap { t, .. }
+            | Event::SwapDone { t, .. }
             | Event::Collision { t, .. } => *t,
         }
     }

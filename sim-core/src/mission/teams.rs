@@ -15,6 +15,7 @@ use crate::claims::{Allocator, Order, PEER_CHANNEL, PeerKind};
 use crate::detection::{Sighting, UavDetector};
 use crate::radio::{Delivery, RadioLink};
 use crate::scenario::{Pose2, Pose3, Scenario};
+use crate::uav::endurance::{BatteryCycle, Command, Transition};
 use crate::uav::{FlightController, FlightSensors};
 use crate::ugv::{
     DroneGuidedConfig, DroneGuidedController, FrontObstacleCheck, SlamConfig, SlamController,
@@ -144,6 +145,8 @@ struct Uav {
     done: bool,
     /// Victims it reported first.
     victims: u32,
+    /// Its battery (`None`: `endurance: "none"`, unlimited).
+    battery: Option<BatteryCycle>,
 }
 
 /// One drone-guided ground robot.
@@ -155,6 +158,35 @@ struct DroneUgv {
     alloc: Option<Allocator>,
     /// Arrivals of its controller seen so far.
     arrivals: usize,
+}
+
+/// Where a UAV taking off at `start` lands for a battery swap: over the centre of the box
+/// it took off from (the take-off pad; its start may be near the pad's edge, and a
+/// landing is only as precise as the hover under gusts), at the start's height; else
+/// its start.
+pub(super) fn landing_point(scenario: &Scenario, start: [f64; 3]) -> [f64; 3] {
+    scenario
+        .obstacles
+        .iter()
+        .find_map(|o| match o {
+            crate::scenario::Obstacle::Box(b)
+                if crate::scenario::fleet::on_box(b, [start[0], start[1]])
+                    && start[2] > b.position[2] =>
+            {
+                Some([b.position[0], b.position[1], start[2]])
+            }
+            _ => None,
+        })
+        .unwrap_or(start)
+}
+
+/// Each UAV's path: its strip of the coverage path (the whole path for one).
+pub(super) fn uav_paths(scenario: &Scenario, uav_starts: &[Pose3]) -> Vec<Vec<[f64; 3]>> {
+    if uav_starts.len() == 1 {
+        vec![scenario.uav_path()]
+    } else {
+        crate::scenario::fleet::uav_paths(scenario, uav_starts)
+    }
 }
 
 /// The air side of a team with drones: k quadrotors flying their strips, detecting, and
@@ -200,11 +232,7 @@ impl Drones {
         ugvs: usize,
     ) -> Self {
         let named = uav_starts.len() > 1 || ugvs > 1;
-        let paths = if uav_starts.len() == 1 {
-            vec![scenario.uav_path()]
-        } else {
-            crate::scenario::fleet::uav_paths(scenario, uav_starts)
-        };
+        let paths = uav_paths(scenario, uav_starts);
         let uavs = uav_starts
             .iter()
             .zip(paths)
@@ -222,6 +250,10 @@ impl Drones {
                 last: start.position,
                 path_m: 0.0,
                 victims: 0,
+                battery: options
+                    .endurance
+                    .battery()
+                    .map(|b| BatteryCycle::new(b, landing_point(scenario, start.position))),
             })
             .collect();
         let links = (0..ugvs)
@@ -279,11 +311,14 @@ impl Drones {
             }
         }
         let uav = &mut self.uavs[i];
-        // Camera (ground-truth pose: the gimbal is mechanically stabilised).
+        // Camera (ground-truth pose: the gimbal is mechanically stabilised); off on the
+        // pad with the motors off.
         let cam = crate::camera::down_camera_pose(&st.position, yaw);
         self.sightings.clear();
-        uav.detector
-            .update(&cam, &sh.render_scene(world), &mut self.sightings);
+        if !uav.battery.as_ref().is_some_and(BatteryCycle::grounded) {
+            uav.detector
+                .update(&cam, &sh.render_scene(world), &mut self.sightings);
+        }
         for s in &self.sightings {
             sh.tagged[s.victim] = true;
             let Some(p) = s.report else { continue };
@@ -307,10 +342,34 @@ impl Drones {
                 robot: self.named.then(|| robot_name("uav", i)),
             });
         }
-        let (f, tq, finished) = uav.flight.step(&fs);
-        if finished {
-            uav.done = true;
-        }
+        let command = match &mut uav.battery {
+            None => Command::Follow,
+            Some(battery) => {
+                let target = (!uav.done).then(|| uav.flight.follower.target());
+                let (command, transition) = battery.step(fs.position, target);
+                if let Some(tr) = transition {
+                    let robot = self.named.then(|| robot_name("uav", i));
+                    sh.events
+                        .push(battery_event(tr, t, battery, fs.position, robot));
+                }
+                command
+            }
+        };
+        let (f, tq) = match command {
+            Command::Follow => {
+                let (f, tq, finished) = uav.flight.step(&fs);
+                if finished {
+                    uav.done = true;
+                }
+                (f, tq)
+            }
+            Command::FlyTo(target) => uav.flight.fly_to(target, &fs, st.velocity.into()),
+            Command::MotorsOff => {
+                // On the pad: the airframe rests on its legs, the wind does not move it.
+                world.set_uav_gust(i, None);
+                uav.flight.motors_off()
+            }
+        };
         let mut search_ended = false;
         if sh.search_time_s.is_none() && self.uavs.iter().all(|u| u.done) {
             sh.search_time_s = Some(t);
@@ -384,8 +443,27 @@ impl Drones {
         }
     }
 
+    /// UAV `i`'s state: its battery cycle's phase off its path, else the follower's.
     pub(super) fn uav_state_name(&self, i: usize) -> &'static str {
-        self.uavs[i].flight.follower.state_name()
+        let uav = &self.uavs[i];
+        uav.battery
+            .as_ref()
+            .and_then(BatteryCycle::state_name)
+            .unwrap_or_else(|| uav.flight.follower.state_name())
+    }
+
+    /// What UAV `i`'s batteries did (`None`: unlimited).
+    pub(super) fn uav_battery(&self, i: usize) -> Option<super::BatterySummary> {
+        self.uavs[i]
+            .battery
+            .as_ref()
+            .map(|b| super::BatterySummary {
+                swaps: b.swaps(),
+                batteries: b.swaps() + 1,
+                pad_s: b.pad_s(),
+                min_soc: b.min_soc(),
+                soc: b.soc(),
+            })
     }
 
     /// UAV `i` is flying its strip.
@@ -424,12 +502,41 @@ impl Drones {
                         position: st.position.into(),
                         rpy: [r, p, y],
                         waypoint: uav.flight.follower.index(),
-                        state: uav.flight.follower.state_name().into(),
+                        state: self.uav_state_name(i).into(),
                         footprint_half: camera.footprint_half(st.position.z.max(0.0)),
+                        battery: uav.battery.as_ref().map(BatteryCycle::soc),
                     }
                 })
             })
             .collect()
+    }
+}
+
+/// The event of a battery cycle's transition at `t`, the UAV at `p`.
+fn battery_event(
+    tr: Transition,
+    t: f64,
+    battery: &BatteryCycle,
+    p: [f64; 3],
+    robot: Option<String>,
+) -> Event {
+    match tr {
+        Transition::LowReturn => Event::BatteryLowReturn {
+            t,
+            battery: battery.soc(),
+            position: p,
+            robot,
+        },
+        Transition::LandedForSwap => Event::LandedForSwap {
+            t,
+            battery: battery.soc(),
+            robot,
+        },
+        Transition::SwapDone => Event::SwapDone {
+            t,
+            swaps: battery.swaps(),
+            robot,
+        },
     }
 }
 

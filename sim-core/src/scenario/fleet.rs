@@ -259,7 +259,7 @@ fn free_spot(scenario: &Scenario, p: [f64; 2], reach: f64) -> bool {
 }
 
 /// Is the plan point `p` over box `b`'s footprint?
-fn on_box(b: &super::BoxObstacle, p: [f64; 2]) -> bool {
+pub(crate) fn on_box(b: &super::BoxObstacle, p: [f64; 2]) -> bool {
     let (dx, dy) = (p[0] - b.position[0], p[1] - b.position[1]);
     let (s, c) = b.yaw.sin_cos();
     let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);

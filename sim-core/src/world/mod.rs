@@ -155,6 +155,8 @@ pub struct UavState {
     pub rotation: UnitQuaternion<f64>,
     /// Angular velocity in the body frame, rad/s.
     pub body_rates: Vector3<f64>,
+    /// Linear velocity of the centre of mass, world frame, m/s.
+    pub velocity: Vector3<f64>,
 }
 
 /// The rapier world plus our analytic static scene.
@@ -673,6 +675,7 @@ impl World {
             position: n3(rb.translation()),
             rotation,
             body_rates: rotation.inverse() * w,
+            velocity: n3(rb.linvel()),
         })
     }
 

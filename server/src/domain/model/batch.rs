@@ -123,6 +123,8 @@ pub struct BatchRequest {
     pub share_sightings: Option<bool>,
     /// The explorer's own parameters (each member optional, with sim-core's default).
     pub explorer: Option<sim_core::ExplorerOptions>,
+    /// The UAVs' batteries (`"none"`: unlimited; each member optional, with sim-core's default).
+    pub endurance: Option<sim_core::Endurance>,
     /// Run every team on this many layouts of each scenario's floor (the study's design).
     pub layouts: Option<LayoutsRequest>,
     /// Explicit seeds (or use `seed_start` + `count`).
@@ -187,6 +189,9 @@ pub struct BatchSpec {
     /// The explorer's own parameters (stored specs from before the option: defaults).
     #[serde(default)]
     pub explorer: sim_core::ExplorerOptions,
+    /// The UAVs' batteries (stored specs from before the option: the Mavic 2 Pro's).
+    #[serde(default)]
+    pub endurance: sim_core::Endurance,
     /// The layouts every team runs on (none: each scenario as it is).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layouts: Option<LayoutsSpec>,
@@ -244,6 +249,7 @@ impl BatchSpec {
             avoid_timeout_s: self.avoid_timeout_s,
             share_sightings: self.share_sightings,
             explorer: self.explorer.clone(),
+            endurance: self.endurance,
         }
     }
 }

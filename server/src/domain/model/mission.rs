@@ -56,6 +56,8 @@ pub struct MissionRequest {
     pub share_sightings: Option<bool>,
     /// The explorer's own parameters (each member optional, with sim-core's default).
     pub explorer: Option<sim_core::ExplorerOptions>,
+    /// The UAVs' batteries (`"none"`: unlimited; each member optional, with sim-core's default).
+    pub endurance: Option<sim_core::Endurance>,
 }
 
 /// The normalised, stored request of one mission: every default filled in, so that the
@@ -108,6 +110,9 @@ pub struct MissionSpec {
     /// The explorer's own parameters (stored specs from before the option: defaults).
     #[serde(default)]
     pub explorer: sim_core::ExplorerOptions,
+    /// The UAVs' batteries (stored specs from before the option: the Mavic 2 Pro's).
+    #[serde(default)]
+    pub endurance: sim_core::Endurance,
     /// Real-time factor; `null` = as fast as possible.
     pub pace: Option<f64>,
 }
@@ -153,6 +158,7 @@ impl MissionSpec {
             avoid_timeout_s: common.avoid_timeout_s,
             share_sightings: common.share_sightings,
             explorer: common.explorer.clone(),
+            endurance: common.endurance,
             pace,
         }
     }
@@ -177,6 +183,7 @@ impl MissionSpec {
             avoid_timeout_s: self.avoid_timeout_s,
             share_sightings: self.share_sightings,
             explorer: self.explorer.clone(),
+            endurance: self.endurance,
         }
     }
 }

@@ -4,8 +4,8 @@
 use serde::Deserialize;
 use sim_core::mission::RadioOptions;
 use sim_core::{
-    Detector, ExplorerOptions, MissionError, MissionOptions, Spotting, Team, UgvPlanner, UgvStart,
-    VisitOrder,
+    Detector, Endurance, ExplorerOptions, MissionError, MissionOptions, Spotting, Team, UgvPlanner,
+    UgvStart, VisitOrder,
 };
 use uuid::Uuid;
 
@@ -228,6 +228,21 @@ pub const MISSION_OPTIONS: &[OptionDecl] = &[
             "explorer.visit_tolerance_m",
         ],
     },
+    OptionDecl {
+        name: "endurance",
+        kind: "Endurance",
+        default: "{\"flight_s\":1860.0,\"reserve_fraction\":0.2,\"swap_s\":120.0}",
+        range: "\"none\" (unlimited), or flight_s > 0 to 21600, reserve_fraction 0 to 0.9, swap_s 0 to 3600 (each optional); a path out of one battery's reach is refused",
+        doc: "the UAVs' batteries: flight time per battery (the DJI Mavic 2 Pro's 31 min), the reserve kept for landing, the swap on the pad (docs/model.md §3.5); read by teams with UAVs only",
+        changes_behaviour: true,
+        cli: &["--endurance"],
+        axes: &[
+            "endurance",
+            "endurance.flight_s",
+            "endurance.reserve_fraction",
+            "endurance.swap_s",
+        ],
+    },
 ];
 
 /// Options whose default in a request (the study's protocol: Webots always applies its
@@ -269,6 +284,8 @@ pub struct ProtocolRequest {
     pub share_sightings: Option<bool>,
     /// `explorer` (absent members take sim-core's defaults).
     pub explorer: Option<ExplorerOptions>,
+    /// `endurance` (absent members take sim-core's defaults).
+    pub endurance: Option<Endurance>,
 }
 
 /// The mission-option fields of a request as sent (absent: the service's defaults), for
@@ -328,6 +345,8 @@ pub struct CommonOptions {
     pub share_sightings: bool,
     /// The explorer's own parameters.
     pub explorer: ExplorerOptions,
+    /// The UAVs' batteries.
+    pub endurance: Endurance,
 }
 
 /// What single-mission and batch requests share: their mission-option fields, parsed by
@@ -345,6 +364,7 @@ macro_rules! request_options {
                     avoid_timeout_s: self.avoid_timeout_s,
                     share_sightings: self.share_sightings,
                     explorer: self.explorer.clone(),
+                    endurance: self.endurance,
                 }
             }
 
@@ -410,6 +430,7 @@ impl CommonOptions {
             avoid_timeout_s: protocol.avoid_timeout_s.unwrap_or(defaults.avoid_timeout_s),
             share_sightings: protocol.share_sightings.unwrap_or(defaults.share_sightings),
             explorer: protocol.explorer.unwrap_or_default(),
+            endurance: protocol.endurance.unwrap_or_default(),
         };
         // sim-core's validator is the one check of every mission option.
         let probe = MissionSpec::new(String::new(), Team::UAV_UGV, 0, &common, None);

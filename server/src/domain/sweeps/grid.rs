@@ -492,6 +492,7 @@ pub(crate) fn point_request(
                 avoid_timeout_s: req.avoid_timeout_s,
                 share_sightings: req.share_sightings,
                 explorer: req.explorer.clone(),
+                endurance: req.endurance,
             },
         },
         // Filled in by `sweep_base` before resolving.

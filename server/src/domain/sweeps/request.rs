@@ -106,6 +106,8 @@ pub(crate) struct PointRequest {
     pub(crate) avoid_timeout_s: Option<Option<f64>>,
     pub(crate) share_sightings: Option<bool>,
     pub(crate) explorer: Option<sim_core::ExplorerOptions>,
+    /// The UAVs' batteries (`"none"`: unlimited; each member optional, with sim-core's default).
+    pub(crate) endurance: Option<sim_core::Endurance>,
     /// The drone team's UAVs at this point (an axis; the base cannot set it).
     pub(crate) uavs: Option<u8>,
     /// Every team's UGVs at this point.

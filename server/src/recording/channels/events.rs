@@ -7,6 +7,7 @@ pub(super) fn describe(e: &Event) -> (u8, &'static str, String) {
     const INFO: u8 = 2;
     const WARNING: u8 = 3;
     let pos = |p: &[f64; 2]| format!("({:.3}, {:.3})", p[0], p[1]);
+    let uav = |robot: &Option<String>| robot.as_deref().unwrap_or("uav").to_uppercase();
     match e {
         Event::VictimDetected {
             by,
@@ -47,6 +48,29 @@ pub(super) fn describe(e: &Event) -> (u8, &'static str, String) {
             format!("{} → {phase}", agent.to_uppercase()),
         ),
         Event::Collision { .. } => (WARNING, "ugv", "UGV collision".to_string()),
+        Event::BatteryLowReturn { battery, robot, .. } => (
+            WARNING,
+            "uav",
+            format!(
+                "{} battery low ({:.0} %): returning to its pad",
+                uav(robot),
+                battery * 100.0
+            ),
+        ),
+        Event::LandedForSwap { battery, robot, .. } => (
+            INFO,
+            "uav",
+            format!(
+                "{} landed for a battery swap ({:.0} % left)",
+                uav(robot),
+                battery * 100.0
+            ),
+        ),
+        Event::SwapDone { swaps, robot, .. } => (
+            INFO,
+            "uav",
+            format!("{} battery swapped (swap {swaps}): taking off", uav(robot)),
+        ),
         Event::DuplicateVisit {
             victim_id, robot, ..
         } => (

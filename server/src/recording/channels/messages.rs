@@ -270,6 +270,9 @@ pub(super) struct AgentState<'a> {
     pub(super) yaw: f64,
     pub(super) speed_mps: f64,
     pub(super) distance_m: f64,
+    /// A UAV's state of charge, 0–1 (absent for the UGV and an unlimited battery).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(super) battery: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -278,6 +281,10 @@ pub(super) struct MissionState<'a> {
     pub(super) ugv: AgentState<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) uav: Option<AgentState<'a>>,
+    /// Every UAV's state of charge in id order (`uav`, `uav1`, …; absent with an
+    /// unlimited battery).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub(super) uav_batteries: Vec<f64>,
     pub(super) victims_total: usize,
     pub(super) victims_tagged: usize,
     pub(super) victims_reached: usize,

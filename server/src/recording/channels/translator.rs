@@ -339,6 +339,7 @@ impl Translator {
                         yaw: milli(f.ugv.yaw),
                         speed_mps: milli(ugv_speed),
                         distance_m: milli(self.ugv.distance_m),
+                        battery: None,
                     },
                     uav: uav.map(|(u, speed)| AgentState {
                         state: &u.state,
@@ -348,7 +349,14 @@ impl Translator {
                         yaw: milli(u.rpy[2]),
                         speed_mps: milli(speed),
                         distance_m: milli(self.uav.distance_m),
+                        battery: u.battery.map(milli),
                     }),
+                    uav_batteries: f
+                        .uav
+                        .iter()
+                        .chain(&f.other_uavs)
+                        .filter_map(|u| u.battery.map(milli))
+                        .collect(),
                     victims_total: f.victims.len(),
                     victims_tagged: tagged,
                     victims_reached: reached,
