@@ -9,6 +9,7 @@ mod support;
 mod batches;
 mod bench_tools;
 mod crossover;
+mod endurance;
 mod health;
 mod missions;
 mod openapi;

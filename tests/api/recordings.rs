@@ -35,7 +35,7 @@ fn python() -> PathBuf {
 
 /// The independent reader's view of `file`; `None` (after saying why) when the reader
 /// is not installed and not required.
-fn read_mcap(file: &Path) -> Option<Value> {
+pub(crate) fn read_mcap(file: &Path) -> Option<Value> {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/support/read_mcap.py");
     let out = Command::new(python())
         .arg(&script)
@@ -441,7 +441,7 @@ fn started_ms(mission: &Value) -> i64 {
     (t.unix_timestamp_nanos() / 1_000_000) as i64
 }
 
-async fn download(app: &TestApp, id: &str) -> Vec<u8> {
+pub(crate) async fn download(app: &TestApp, id: &str) -> Vec<u8> {
     let resp = app
         .client
         .get(app.url(&format!("/api/missions/{id}/recording.mcap")))
