@@ -19,7 +19,8 @@
 // `data-view-center` ("x,y") and the scale (canvas pixels per metre) as `data-px-per-m`.
 //
 // For tests and tools the last drawn poses of UAV 0 and UGV 0 are mirrored on the canvas
-// as data attributes (`data-uav-x`, `data-uav-y`, `data-ugv-x`, `data-ugv-y`, `data-t`,
+// as data attributes (`data-uav-x`, `data-uav-y`, `data-uav-battery` (each UAV's state of
+// charge, 0–1, in id order), `data-ugv-x`, `data-ugv-y`, `data-t`,
 // `data-frames`), what the map overlay shows (`data-grid-known`, `data-seen-cells`,
 // `data-frontier-cells`, `data-estimates`), the names of the robots drawn as
 // `data-robots`, and each robot drawn is an element with `data-robot` in the optional `RobotKey`.
@@ -439,6 +440,10 @@ export class ArenaView {
       delete this.canvas.dataset.uavX;
       delete this.canvas.dataset.uavY;
     }
+    // Every UAV's state of charge as drawn, in id order (absent: unlimited batteries).
+    const socs = uavs.filter((r) => Number.isFinite(r.pose.battery)).map((r) => r.pose.battery.toFixed(3));
+    if (socs.length) this.canvas.dataset.uavBattery = socs.join(' ');
+    else delete this.canvas.dataset.uavBattery;
     if (f) {
       this.canvas.dataset.robots = robots.map((r) => r.name).join(' ');
       if (this.key) this.key.update(robots, several);
@@ -499,6 +504,33 @@ export class ArenaView {
     }
     this.drawUav(uav.position, yaw, r.color);
     if (labelled) this.drawLabel(uav.position, r.name, r.color);
+    if (Number.isFinite(uav.battery)) this.drawBattery(uav.position, uav.battery, uav.state);
+  }
+
+  /** A UAV's battery under it: a bar filled to its state of charge, and the percentage
+   * (with its phase while it is off its path: returning, swapping, …). */
+  drawBattery(p, soc, state) {
+    const ctx = this.ctx;
+    const d = this.dpr;
+    const [x, y] = this.px(p[0], p[1]);
+    const w = 26 * d;
+    const h = 5 * d;
+    const left = x - w / 2;
+    const top = y + 10 * d;
+    ctx.fillStyle = 'rgba(0,0,0,0.6)';
+    ctx.fillRect(left - d, top - d, w + 2 * d, h + 2 * d);
+    ctx.fillStyle = soc > 0.5 ? '#3CB44B' : soc > 0.25 ? '#F2B233' : '#E6194B';
+    ctx.fillRect(left, top, w * Math.max(0, Math.min(1, soc)), h);
+    const phase = ['returning', 'landing', 'swapping', 'taking_off', 'resuming', 'landed'].includes(state) ? ` ${state.replace('_', ' ')}` : '';
+    const text = `${Math.round(soc * 100)} %${phase}`;
+    ctx.font = `${10 * d}px system-ui, sans-serif`;
+    ctx.textAlign = 'center';
+    ctx.textBaseline = 'top';
+    ctx.lineWidth = 3 * d;
+    ctx.strokeStyle = 'rgba(0,0,0,0.8)';
+    ctx.strokeText(text, x, top + h + 2 * d);
+    ctx.fillStyle = '#fff';
+    ctx.fillText(text, x, top + h + 2 * d);
   }
 
   /** A robot's name beside it, dark-outlined so it reads on any floor. */

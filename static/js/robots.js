@@ -60,7 +60,8 @@ export function withAlpha(hex, a) {
 function poseText(r) {
   const p = r.pose.position;
   const alt = r.kind === 'uav' ? `, alt ${fmtN(p[2])} m` : '';
-  return `${r.pose.state} at (${fmtN(p[0])}, ${fmtN(p[1])})${alt}`;
+  const battery = Number.isFinite(r.pose.battery) ? `, battery ${Math.round(r.pose.battery * 100)} %` : '';
+  return `${r.pose.state} at (${fmtN(p[0])}, ${fmtN(p[1])})${alt}${battery}`;
 }
 
 /** The list of robots drawn in an arena view, kept in step with each frame drawn. */

@@ -19,6 +19,7 @@ export const LANES = {
   arrival: ['arrivals', COLORS.tagged],
   detour: ['detours', COLORS.detour],
   collision: ['collisions', '#555'],
+  battery: ['battery swaps', '#2A88C8'],
 };
 
 /** The lane of a recorded event (`kind` of the live stream / `…/events`), or null. */
@@ -36,6 +37,8 @@ export function laneOf(e) {
       return e.phase === 'avoid_obstacle' ? 'detour' : null;
     case 'collision':
       return 'collision';
+    case 'landed_for_swap':
+      return 'battery';
     default:
       return null;
   }

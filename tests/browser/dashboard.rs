@@ -1,5 +1,6 @@
 //! The dashboard works in a real browser against the real server: a `uav_ugv` mission
-//! launched from the form streams live frames (the drawn UAV moves) and shows its result;
+//! launched from the form streams live frames (the drawn UAV moves) and shows its result,
+//! and its replay draws the UAV's battery;
 //! a small two-team batch fills the Compare page with both teams' numbers; a bad seed gets
 //! the API's message next to the seed field (submitted with the keyboard only); no page
 //! logs a console error.
@@ -220,6 +221,16 @@ async fn launch_form_starts_a_live_mission_that_ends_with_a_result() -> anyhow::
         SHORT,
     )
     .await?;
+    // The UAV's battery is drawn with it (the default Mavic battery, nearly full).
+    let soc = b
+        .js("const c = document.querySelector('canvas[data-uav-battery]'); return c ? c.dataset.uavBattery : '';")
+        .await?;
+    let soc: f64 = soc
+        .as_str()
+        .unwrap_or_default()
+        .parse()
+        .expect("the replay shows the UAV's battery");
+    assert!(soc > 0.9 && soc <= 1.0, "battery {soc}");
     // Its timeline is the mission's recorded events, every one of them.
     let recorded: serde_json::Value = reqwest::get(format!("{}/api/missions/{id}/events", s.base))
         .await?

@@ -14,6 +14,8 @@ export function describeEvent(e, victimName = (id) => id) {
   const pos = (p) => (p ? `(${fmtN(p[0])}, ${fmtN(p[1])})` : '');
   const who = e.robot ? String(e.robot).toUpperCase() : 'UGV';
   const by = e.robot ? ` by ${String(e.robot).toUpperCase()}` : '';
+  const uavName = (ev) => String(ev.robot || 'uav').toUpperCase();
+  const pct = (soc) => (Number.isFinite(soc) ? `${Math.round(soc * 100)} %` : '?');
   switch (e.kind) {
     case 'victim_detected':
       return `${(e.by || '?').toUpperCase()} detected ${e.victim_id ? victimName(e.victim_id) : 'a victim'} at ${pos(e.position)}`;
@@ -33,6 +35,12 @@ export function describeEvent(e, victimName = (id) => id) {
       return `${(e.agent || '?').toUpperCase()} → ${e.phase}`;
     case 'collision':
       return `${who} collision`;
+    case 'battery_low_return':
+      return `${uavName(e)} battery low (${pct(e.battery)}): returning to its pad`;
+    case 'landed_for_swap':
+      return `${uavName(e)} landed for a battery swap (${pct(e.battery)} left)`;
+    case 'swap_done':
+      return `${uavName(e)} battery swapped (swap ${e.swaps}): taking off`;
     case 'duplicate_visit':
       return `${who} DUPLICATE visit of ${victimName(e.victim_id)} (another UGV was already there)`;
     default:

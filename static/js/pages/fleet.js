@@ -1,6 +1,6 @@
 // What each robot of a team did and what the team did as a team, from a result's
 // `fleet` (absent in results stored before teams of several robots): a table with a row
-// per robot (path, collisions, victims, busy and idle time) and the team's figures
+// per robot (path, collisions, victims, busy and idle time, a UAV's battery swaps) and the team's figures
 // (robot-seconds, duplicate visits, contacts between ground robots, and the counters of
 // the ground robots' own radio messages: claims, DONE, FREE, SEEN).
 
@@ -14,7 +14,14 @@ const COLUMNS = [
   ['victims', 'num'],
   ['busy', 'num'],
   ['idle', 'num'],
+  ['battery swaps', 'num'],
 ];
+
+/** A UAV's batteries: swaps, time on the pad, lowest charge (`–`: a UGV, or unlimited). */
+function batteryText(b) {
+  if (!b) return '–';
+  return `${b.swaps} (pad ${fmtS(b.pad_s)}, lowest ${Math.round(b.min_soc * 100)} %)`;
+}
 
 function robotCell(name) {
   const r = parseRobot(name);
@@ -35,6 +42,7 @@ export function fleetSummary(fleet) {
       el('td', { class: 'num' }, count(r.victims)),
       el('td', { class: 'num' }, fmtS(r.busy_s)),
       el('td', { class: 'num' }, fmtS(r.idle_s)),
+      el('td', { class: 'num', 'data-swaps': r.battery ? r.battery.swaps : '' }, batteryText(r.battery)),
     ),
   );
   const peer = fleet.peer_radio || {};
