@@ -1618,7 +1618,7 @@ components:
           minimum: 1
           maximum: 100
           default: 2
-          description: Sightings before an estimate is believed.
+          description: Sightings before an estimate is driven to (believed once also localised within 0.125 m).
         bearing_sigma_rad:
           type: number
           minimum: 0.001
@@ -1630,25 +1630,25 @@ components:
           minimum: 0.01
           maximum: 2.0
           default: 0.25
-          description: Standard deviation of a ground-plane range, fraction of the range.
+          description: Standard deviation of a sighting's range prior, fraction of its range interval's width.
         extent_sigma_m:
           type: number
           minimum: 0.0
           maximum: 1.0
           default: 0.05
-          description: Size term added to both standard deviations, m.
+          description: Size term added to the standard deviation across the ray, m.
         near_edge_offset_m:
           type: number
           minimum: 0.0
           maximum: 0.5
           default: 0.04
-          description: A ground point is moved this much past the shirt's near edge, m.
+          description: The farthest a victim can be is this much past its lowest green row's ground point, m.
         bearing_prior_m:
           type: number
           minimum: 0.1
           maximum: 5.0
           default: 0.6
-          description: Range prior of a bearing-only estimate, m.
+          description: Range prior of a sighting without a range interval, m.
         bearing_prior_sigma_m:
           type: number
           minimum: 0.1

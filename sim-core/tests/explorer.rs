@@ -157,3 +157,30 @@ fn a_team_of_two_explorers_reaches_everyone() {
     let r = sim_core::run(&s, &o).unwrap();
     assert_eq!(r.outcome, Outcome::Success, "{:?}", r.victims);
 }
+
+/// Issue #37: with the service's noise (sensor and field), the estimate the explorer
+/// believes when it detects a victim on scenario-1 is centimetres off, not metres (before
+/// the range intervals and the belief gate, 1.0–2.3 m for two of the three victims: a
+/// far blob joined a near victim's estimate, and a bearing-only estimate sat 0.6 m ahead
+/// of the lens).
+#[test]
+fn victim_estimates_at_detection_are_within_a_reach_on_scenario_1() {
+    let s = builtin("scenario-1").unwrap();
+    let mut errors = Vec::new();
+    for seed in 1..=3 {
+        let o = MissionOptions {
+            field_noise: sim_core::FieldNoise::ALL,
+            ..explorer(seed)
+        };
+        let r = sim_core::run(&s, &o).unwrap();
+        assert_eq!(r.outcome, Outcome::Success, "seed {seed}");
+        errors.extend(
+            r.victims
+                .iter()
+                .map(|v| v.report_error_m.expect("detected")),
+        );
+    }
+    errors.sort_by(f64::total_cmp);
+    let median = errors[errors.len() / 2];
+    assert!(median <= 0.3, "median report error {median} m: {errors:?}");
+}

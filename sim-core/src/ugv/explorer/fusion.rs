@@ -1,14 +1,39 @@
 //! Victim estimates fused over repeated sightings, in information form (a static-target
-//! Kalman filter: Thrun, Burgard & Fox 2005, ch. 3.5): each sighting is a ray from the
-//! lens along the blob's bearing with a tight perpendicular and — when its lowest green
-//! row meets the floor — a looser along-ray constraint at the ground-plane point; a raised
-//! victim's sighting constrains the bearing only (triangulated over views, with a weak
-//! range prior from the latest view so an estimate always exists).
+//! Kalman filter: Thrun, Burgard & Fox 2005, ch. 3.5): each camera sighting is a ray from
+//! the lens along the blob's bearing, whose perpendicular σ grows with the range it is
+//! evaluated at (σ_bearing · range + an extent term, linearised at the estimate it joins),
+//! and a bound on how far along it the victim can be (issue #37: the blob's size, and
+//! where its lowest green row meets the floor — the shirt's lowest point is above the
+//! floor, so that point is a *farthest*, not a range). The bound's range cue errs alike
+//! from every view of one victim (the same shirt, the same height above the floor), so it
+//! is never summed as independent evidence: each estimate keeps the tightest one as its
+//! along-ray prior, and its range comes from triangulating the bearings of views apart.
+//! A radioed position is a point fix, summed as it is.
+//!
+//! An estimate is *believed* (detected, [`VictimEstimate::believed`]) once it has
+//! `min_sightings` and its largest σ is at most [`BELIEVE_SIGMA_M`].
 //!
 //! A sighting joins the estimate with the smallest Mahalanobis distance inside the
 //! chi-squared gate (nearest-neighbour data association: Bar-Shalom & Fortmann 1988);
 //! otherwise it starts a new one. Two estimates whose difference is inside the gate of
 //! their summed covariances are the same victim and are merged. No fixed radius anywhere.
+
+/// The largest area a victim's shirt shows the front camera, m²: a sitting victim of the
+/// built-in scale 0.25 facing the lens (torso and arms 0.145 m wide, 0.125 m tall:
+/// 0.018 m², rounded up). A blob of `px` reference pixels is no farther than
+/// `focal · √(SHIRT_AREA_MAX_M2 / px)`.
+pub const SHIRT_AREA_MAX_M2: f64 = 0.02;
+
+/// The smallest area an unoccluded victim's shirt shows the front camera, m²: a lying
+/// victim of scale 0.25 seen edge-on from the lens 0.037 m up shows about 0.0023 m²
+/// (measured); half of it, for a shirt partly hidden. A blob of `px` reference pixels is
+/// no nearer than `focal · √(SHIRT_AREA_MIN_M2 / px)`.
+pub const SHIRT_AREA_MIN_M2: f64 = 0.001;
+
+/// An estimate is believed once its largest σ is at most this, m: the 0.25 m within which
+/// a robot reaches a victim, at two σ (issue #37: an estimate reported before it is
+/// localised is metres off at range).
+pub const BELIEVE_SIGMA_M: f64 = 0.125;
 
 /// One sighting of a green blob, in the world frame of the robot's belief.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,17 +42,24 @@ pub struct Sighting {
     pub origin: [f64; 2],
     /// Unit bearing from the lens towards the blob.
     pub dir: [f64; 2],
-    /// Ground-plane point of the blob (lowest green row), when that row looks down.
+    /// A point fix (a radioed position): pinned with `sigma_perp` across and
+    /// `sigma_along` along the ray.
     pub ground: Option<[f64; 2]>,
-    /// Standard deviation across the ray, m.
+    /// Standard deviation across the ray at the lens (the extent term), m.
     pub sigma_perp: f64,
-    /// Standard deviation along the ray at `ground`, m.
+    /// Standard deviation along the ray of a point fix, or of the range prior, m.
     pub sigma_along: f64,
+    /// The nearest and farthest along the ray the victim can be, m (camera sightings): the
+    /// range prior is their midpoint with σ `sigma_along`, and an estimate outside them (by
+    /// three of its own σ) is not this victim.
+    pub range: Option<[f64; 2]>,
+    /// The bearing's standard deviation, rad: σ across the ray grows by this per metre.
+    pub bearing_sigma: f64,
     /// The victim it shows (renderer ground truth; for the record only).
     pub owner: usize,
 }
 
-/// The weak range prior of a bearing-only estimate: `point` ahead of the lens along `dir`.
+/// The range prior of an estimate without a point fix: `point` ahead of the lens along `dir`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Prior {
     point: [f64; 2],
@@ -42,7 +74,7 @@ pub struct VictimEstimate {
     info: [f64; 3],
     /// Information vector.
     vec: [f64; 2],
-    /// Latest range prior (bearing-only estimates).
+    /// The tightest range prior of its sightings (used until a point fix).
     prior: Option<Prior>,
     /// Has a ground-plane sighting (the prior is no longer used).
     ranged: bool,
@@ -65,6 +97,13 @@ pub struct VictimEstimate {
     pub visited_at: Option<[f64; 2]>,
     /// The look that last updated it (two blobs of one image are two victims).
     last_look: u64,
+}
+
+impl VictimEstimate {
+    /// Believed: `min_sightings` fused and its largest σ at most [`BELIEVE_SIGMA_M`].
+    pub fn believed(&self, min_sightings: u32) -> bool {
+        self.sightings >= min_sightings && self.sigma_max() <= BELIEVE_SIGMA_M
+    }
 }
 
 /// A visited estimate that moves farther than this from where it was visited must be
@@ -120,6 +159,8 @@ fn radioed(position: [f64; 2], sigma: f64) -> Sighting {
         ground: Some(position),
         sigma_perp: sigma,
         sigma_along: sigma,
+        range: None,
+        bearing_sigma: 0.0,
         owner: usize::MAX,
     }
 }
@@ -145,14 +186,36 @@ fn mahalanobis2(r: [f64; 2], s: [f64; 3]) -> f64 {
 }
 
 impl Sighting {
-    /// Its information matrix and the point it pulls towards.
-    fn information(&self) -> ([f64; 3], [f64; 2]) {
+    /// Its σ across the ray at `range` m from the lens.
+    fn sigma_across(&self, range: f64) -> f64 {
+        self.sigma_perp + self.bearing_sigma * range.max(0.0)
+    }
+
+    /// The range at which a bearing is linearised against an estimate at `along` m down
+    /// the ray (its prior's, half the bound, for a new one), within the bound.
+    fn range_at(&self, along: Option<f64>) -> f64 {
+        match (along, self.range) {
+            (Some(a), Some([lo, hi])) => a.clamp(lo, hi),
+            (Some(a), None) => a.max(0.0),
+            (None, Some([lo, hi])) => 0.5 * (lo + hi),
+            (None, None) => 0.0,
+        }
+    }
+
+    /// Its information matrix and the point it pulls towards, linearised at `range`.
+    fn information(&self, range: f64) -> ([f64; 3], [f64; 2]) {
         let perp = [-self.dir[1], self.dir[0]];
-        let jp = outer(perp, self.sigma_perp.powi(-2));
+        let jp = outer(perp, self.sigma_across(range).powi(-2));
         match self.ground {
             Some(g) => (add(jp, outer(self.dir, self.sigma_along.powi(-2))), g),
             None => (jp, self.origin),
         }
+    }
+
+    /// How far down the ray estimate `e` lies, m.
+    fn along(&self, e: &VictimEstimate) -> f64 {
+        (e.position[0] - self.origin[0]) * self.dir[0]
+            + (e.position[1] - self.origin[1]) * self.dir[1]
     }
 
     /// Its squared Mahalanobis distance from estimate `e`.
@@ -167,18 +230,28 @@ impl Sighting {
                 mahalanobis2([e.position[0] - g[0], e.position[1] - g[1]], add(r, e.cov))
             }
             None => {
+                let along = self.along(e);
+                if along <= 0.0 {
+                    return f64::INFINITY; // behind the lens
+                }
+                let c = e.cov;
+                let var_of = |u: [f64; 2]| {
+                    u[0] * (c[0] * u[0] + c[1] * u[1]) + u[1] * (c[1] * u[0] + c[2] * u[1])
+                };
+                // Nearer or farther than this blob can be (by three of the estimate's own σ
+                // along the ray): another victim on the same bearing.
+                if let Some([lo, hi]) = self.range {
+                    let slack = 3.0 * var_of(self.dir).sqrt();
+                    if along > hi + slack || along < lo - slack {
+                        return f64::INFINITY;
+                    }
+                }
                 let rel = [
                     e.position[0] - self.origin[0],
                     e.position[1] - self.origin[1],
                 ];
-                if rel[0] * self.dir[0] + rel[1] * self.dir[1] <= 0.0 {
-                    return f64::INFINITY; // behind the lens
-                }
                 let off = rel[0] * perp[0] + rel[1] * perp[1];
-                let c = e.cov;
-                let var = perp[0] * (c[0] * perp[0] + c[1] * perp[1])
-                    + perp[1] * (c[1] * perp[0] + c[2] * perp[1])
-                    + self.sigma_perp.powi(2);
+                let var = var_of(perp) + self.sigma_across(self.range_at(Some(along))).powi(2);
                 off * off / var
             }
         }
@@ -221,6 +294,7 @@ impl VictimFusion {
             .map(|(k, e)| (k, s.distance2(e)))
             .filter(|&(_, d)| d < self.gate)
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        let joined = best.map(|(k, _)| k);
         let k = match best {
             Some((k, _)) => k,
             None => {
@@ -245,7 +319,8 @@ impl VictimFusion {
                 self.estimates.len() - 1
             }
         };
-        let (j, m) = s.information();
+        let along = joined.map(|k| s.along(&self.estimates[k]));
+        let (j, m) = s.information(s.range_at(along));
         let e = &mut self.estimates[k];
         e.info = add(e.info, j);
         e.vec = [
@@ -257,14 +332,24 @@ impl VictimFusion {
         if s.ground.is_some() {
             e.ranged = true;
         } else {
-            e.prior = Some(Prior {
+            // The range cue: half the bound, σ `sigma_along` (without a bound, the
+            // `prior_m` ahead with σ `prior_sigma`). The tightest one is kept: the cues of
+            // one victim err alike, so they are not summed.
+            let (ahead, sigma) = match s.range {
+                Some([lo, hi]) => (0.5 * (lo + hi), s.sigma_along),
+                None => (self.prior_m, self.prior_sigma),
+            };
+            let prior = Prior {
                 point: [
-                    s.origin[0] + self.prior_m * s.dir[0],
-                    s.origin[1] + self.prior_m * s.dir[1],
+                    s.origin[0] + ahead * s.dir[0],
+                    s.origin[1] + ahead * s.dir[1],
                 ],
                 dir: s.dir,
-                info: self.prior_sigma.powi(-2),
-            });
+                info: sigma.max(1e-3).powi(-2),
+            };
+            if e.prior.is_none_or(|p| prior.info >= p.info) {
+                e.prior = Some(prior);
+            }
         }
         e.solve();
         Some(self.merge_into(k))
@@ -327,8 +412,10 @@ impl VictimFusion {
             e.visited |= g.visited;
             e.reported |= g.reported;
             e.last_look = e.last_look.max(g.last_look);
-            if e.prior.is_none() {
-                e.prior = g.prior;
+            if let Some(p) = g.prior
+                && e.prior.is_none_or(|q| p.info > q.info)
+            {
+                e.prior = Some(p);
             }
             e.solve();
             k = keep;
@@ -349,8 +436,88 @@ mod tests {
             ground: Some(ground),
             sigma_perp: 0.05,
             sigma_along: 0.2,
+            range: None,
+            bearing_sigma: 0.0,
             owner: 0,
         }
+    }
+
+    /// A bearing-only sighting of `target` from `o` (σ 0.03 m across, no range).
+    fn bearing(o: [f64; 2], target: [f64; 2]) -> Sighting {
+        let (dx, dy) = (target[0] - o[0], target[1] - o[1]);
+        let l = dx.hypot(dy);
+        Sighting {
+            origin: o,
+            dir: [dx / l, dy / l],
+            ground: None,
+            sigma_perp: 0.03,
+            sigma_along: f64::INFINITY,
+            range: None,
+            bearing_sigma: 0.0,
+            owner: 0,
+        }
+    }
+
+    /// A camera sighting of `target` from `o`: its bearing, and the range interval
+    /// `[lo, hi]` a blob gives.
+    fn camera(o: [f64; 2], target: [f64; 2], range: [f64; 2], owner: usize) -> Sighting {
+        Sighting {
+            sigma_perp: 0.05,
+            sigma_along: 0.25 * (range[1] - range[0]),
+            range: Some(range),
+            bearing_sigma: 0.03,
+            owner,
+            ..bearing(o, target)
+        }
+    }
+
+    #[test]
+    fn a_far_blob_on_the_bearing_of_a_near_estimate_is_another_victim() {
+        // Issue #37: victim A 0.6 m ahead, well localised; victim B 2.6 m ahead on almost
+        // the same bearing makes a small blob whose range interval (1.7–4 m) excludes A.
+        // Before the range interval a bearing-only sighting joined whatever estimate lay on
+        // its ray, and B was recorded at A's position, 2 m off.
+        let mut f = VictimFusion::new(8, 9.21, 0.6, 1.0);
+        let a = [1.6, 1.0];
+        for k in 0..4u32 {
+            let o = [1.0 + 0.01 * f64::from(k), 0.8 - 0.1 * f64::from(k)];
+            f.add(&camera(o, a, [0.3, 0.9], 0), u64::from(k) + 1);
+        }
+        assert_eq!(f.estimates.len(), 1);
+        let b = [3.6, 1.05];
+        let k = f.add(&camera([1.0, 1.0], b, [1.7, 4.0], 1), 10).unwrap();
+        assert_eq!((k, f.estimates.len()), (1, 2), "a new estimate for B");
+        // and B's estimate lies within its interval, on its bearing
+        let e = f.estimates[1];
+        let r = (e.position[0] - 1.0).hypot(e.position[1] - 1.0);
+        assert!((1.7..=4.0).contains(&r), "{r}");
+    }
+
+    #[test]
+    fn an_estimate_is_believed_only_once_triangulated() {
+        // One view after another from the same place: the bearings pin the victim across
+        // the ray, but only the range interval (0.5–3 m, σ 0.6 m) along it — not believed,
+        // however many. Views up to 2 m to the side triangulate it: believed, within 0.1 m.
+        let mut f = VictimFusion::new(8, 9.21, 0.6, 1.0);
+        let target = [2.0, 3.0];
+        for k in 0..20 {
+            f.add(&camera([2.0, 1.0], target, [0.5, 3.0], 0), k + 1);
+        }
+        assert_eq!(f.estimates.len(), 1);
+        assert!(
+            !f.estimates[0].believed(2),
+            "σ {}",
+            f.estimates[0].sigma_max()
+        );
+        for k in 0..10 {
+            let x = 2.2 + 0.2 * k as f64;
+            f.add(&camera([x, 1.0], target, [0.5, 3.0], 0), 30 + k);
+        }
+        assert_eq!(f.estimates.len(), 1);
+        let e = f.estimates[0];
+        assert!(e.believed(2), "σ {}", e.sigma_max());
+        let err = (e.position[0] - target[0]).hypot(e.position[1] - target[1]);
+        assert!(err < 0.1, "{:?}", e.position);
     }
 
     #[test]
@@ -410,6 +577,8 @@ mod tests {
             ground: None,
             sigma_perp: 0.02,
             sigma_along: f64::INFINITY,
+            range: None,
+            bearing_sigma: 0.0,
             owner: 0,
         };
         assert_eq!(f.add(&through, 0), Some(0));
@@ -420,18 +589,7 @@ mod tests {
     fn bearing_only_sightings_triangulate_a_raised_victim() {
         let mut f = VictimFusion::new(8, 9.21, 0.6, 1.0);
         let target = [2.0, 2.0];
-        let from = |o: [f64; 2]| {
-            let (dx, dy) = (target[0] - o[0], target[1] - o[1]);
-            let l = dx.hypot(dy);
-            Sighting {
-                origin: o,
-                dir: [dx / l, dy / l],
-                ground: None,
-                sigma_perp: 0.03,
-                sigma_along: f64::INFINITY,
-                owner: 0,
-            }
-        };
+        let from = |o: [f64; 2]| bearing(o, target);
         f.add(&from([1.0, 1.0]), 0);
         // one bearing: the estimate sits on the ray at the prior's 0.6 m
         let e = f.estimates[0];

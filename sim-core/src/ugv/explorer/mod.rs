@@ -402,35 +402,35 @@ impl ExplorerController {
             let d = self.view.pixel_ray(&self.body_cam, b.u, b.v);
             let h = d.x.hypot(d.y);
             let dir = to_world([d.x / h, d.y / h]);
+            // How far the victim can be along the bearing: no farther than a shirt of the
+            // largest size makes a blob this large, nor — when the lowest green row looks
+            // down — than where that row meets the floor (the shirt's lowest point is on or
+            // above the floor, so nearer than that; its centre half a torso beyond).
+            let px = b.px.max(1.0);
+            let near = self.view.focal * (fusion::SHIRT_AREA_MIN_M2 / px).sqrt();
+            let mut bound = self.view.focal * (fusion::SHIRT_AREA_MAX_M2 / px).sqrt();
             let low = self.view.pixel_ray(&self.body_cam, b.u, b.v_low);
-            // The lowest row's ground point, if that row looks down enough to range
-            // within twice the seen range (farther, a pixel row spans metres of floor).
-            let t = -self.body_cam.origin.z / low.z;
-            // The row shows the shirt's near edge: the victim's centre lies
-            // `near_edge_offset_m` farther along the bearing.
-            let ground =
-                (low.z < -1e-3 && t * low.x.hypot(low.y) < 2.0 * o.seen_range_m).then(|| {
-                    let p = self.body_cam.origin + low * t;
-                    let w = to_world([p.x, p.y]);
-                    [
-                        s.position[0] + w[0] + o.near_edge_offset_m * dir[0],
-                        s.position[1] + w[1] + o.near_edge_offset_m * dir[1],
-                    ]
-                });
-            let range = ground.map_or(o.bearing_prior_m, |g| dist(g, lens));
+            if low.z < -1e-3 {
+                let t = -self.body_cam.origin.z / low.z;
+                let p = self.body_cam.origin + low * t;
+                let ground = dist([p.x, p.y], [FRONT_OFFSET[0], FRONT_OFFSET[1]]);
+                bound = bound.min(ground + o.near_edge_offset_m);
+            }
             let sighting = Sighting {
                 origin: lens,
                 dir,
-                ground,
-                sigma_perp: range * o.bearing_sigma_rad + o.extent_sigma_m,
-                sigma_along: range * o.range_sigma_frac + o.extent_sigma_m,
+                ground: None,
+                sigma_perp: o.extent_sigma_m,
+                sigma_along: o.range_sigma_frac * (bound - near.min(bound)),
+                range: Some([near.min(bound), bound]),
+                bearing_sigma: o.bearing_sigma_rad,
                 owner: b.owner,
             };
             let Some(k) = self.fusion.add(&sighting, self.looks) else {
                 continue;
             };
             let e = &mut self.fusion.estimates[k];
-            if e.sightings >= o.min_sightings {
+            if e.believed(o.min_sightings) {
                 e.reported = true;
                 if self.confirmed.len() < self.confirmed.capacity() {
                     self.confirmed.push(Confirmed {
@@ -604,7 +604,7 @@ impl ExplorerController {
         self.fusion
             .estimates
             .iter()
-            .filter(|e| e.sightings >= self.opts.min_sightings)
+            .filter(|e| e.believed(self.opts.min_sightings))
             .count()
     }
 
@@ -819,7 +819,7 @@ impl ExplorerController {
                     position: e.position,
                     sigma_m: e.sigma_max(),
                     sightings: e.sightings,
-                    confirmed: e.sightings >= self.opts.min_sightings,
+                    confirmed: e.believed(self.opts.min_sightings),
                     visited: e.visited,
                 })
                 .collect(),
@@ -842,7 +842,7 @@ impl ExplorerController {
                     position: e.position,
                     sigma_m: e.sigma_max(),
                     sightings: e.sightings,
-                    confirmed: e.sightings >= self.opts.min_sightings,
+                    confirmed: e.believed(self.opts.min_sightings),
                     visited: e.visited,
                 })
                 .collect(),

@@ -72,20 +72,22 @@ pub struct ExplorerOptions {
     /// Chi-squared gate (2 degrees of freedom) of associating a sighting with a victim
     /// estimate, and of merging two estimates (default 9.21: 99 %). Range 0.1–100.
     pub gate_chi2: f64,
-    /// Sightings before a victim estimate is believed (default 2). Range 1–100.
+    /// Sightings before a victim estimate is driven to, and believed once it is also
+    /// localised ([`super::fusion::BELIEVE_SIGMA_M`]) (default 2). Range 1–100.
     pub min_sightings: u32,
     /// Standard deviation of a blob's bearing, rad (default 0.03: about half a victim's
     /// width at 1 m). Range 0.001–1.
     pub bearing_sigma_rad: f64,
-    /// Standard deviation of a ground-plane range, as a fraction of the range (default
-    /// 0.25: the lowest green row is the shirt's near edge, up to a few cm above the
-    /// floor). Range 0.01–2.
+    /// Standard deviation of a sighting's range prior (the middle of its range interval:
+    /// the blob's size and its lowest green row's ground point bound it), as a fraction
+    /// of the interval's width (default 0.25: the interval spans ± 2 σ). Range 0.01–2.
     pub range_sigma_frac: f64,
-    /// Size term added to both standard deviations, m (default 0.05: half a victim's
-    /// torso length at scale 0.25). Range 0–1.
+    /// Size term added to the standard deviation across the ray, m (default 0.05: half a
+    /// victim's torso length at scale 0.25). Range 0–1.
     pub extent_sigma_m: f64,
-    /// A sighting whose lowest row looks up (a raised victim) carries its bearing only,
-    /// with a weak range prior this far ahead of the lens, m (default 0.6). Range 0.1–5.
+    /// A sighting without a range interval carries a weak range prior this far ahead of
+    /// the lens, m (default 0.6; camera sightings have an interval since issue #37).
+    /// Range 0.1–5.
     pub bearing_prior_m: f64,
     /// Standard deviation of that prior, m (default 1.0). Range 0.1–10.
     pub bearing_prior_sigma_m: f64,
@@ -107,9 +109,9 @@ pub struct ExplorerOptions {
     /// estimate, m (default 0.05, the drive law's arrival tolerance; the ground-truth rule
     /// is 0.25 m). Range 0.02–0.25.
     pub visit_tolerance_m: f64,
-    /// A blob's lowest green row shows the shirt's near edge: its ground point is moved
-    /// this much farther along the bearing, m (default 0.04: half the torso's 0.075 m
-    /// width at the built-in scale 0.25). Range 0–0.5.
+    /// A blob's lowest green row shows the shirt's near edge, on or above the floor: the
+    /// victim's centre is at most this much beyond that row's ground point, m (default
+    /// 0.04: half the torso's 0.075 m width at the built-in scale 0.25). Range 0–0.5.
     pub near_edge_offset_m: f64,
 }
 
