@@ -1605,7 +1605,7 @@ components:
           type: number
           minimum: 0.0
           maximum: 0.5
-          default: 0.08
+          default: 0.12
           description: Obstacle inflation for planning, m.
         gate_chi2:
           type: number

@@ -197,7 +197,7 @@ pub const MISSION_OPTIONS: &[OptionDecl] = &[
     OptionDecl {
         name: "explorer",
         kind: "ExplorerOptions",
-        default: "{\"visit\":\"immediate\",\"cell_m\":0.05,\"seen_range_m\":2.0,\"seen_min_m\":0.2,\"fov_margin_rad\":0.1,\"min_blob_px\":100.0,\"look_period_s\":0.1,\"map_period_s\":0.2,\"inflation_m\":0.08,\"gate_chi2\":9.21,\"min_sightings\":2,\"bearing_sigma_rad\":0.03,\"range_sigma_frac\":0.25,\"extent_sigma_m\":0.05,\"near_edge_offset_m\":0.04,\"bearing_prior_m\":0.6,\"bearing_prior_sigma_m\":1.0,\"min_frontier_cells\":3,\"cost_offset_m\":0.5,\"replan_s\":2.0,\"replan_min_s\":0.5,\"stuck_s\":15.0,\"visit_tolerance_m\":0.05}",
+        default: "{\"visit\":\"immediate\",\"cell_m\":0.05,\"seen_range_m\":2.0,\"seen_min_m\":0.2,\"fov_margin_rad\":0.1,\"min_blob_px\":100.0,\"look_period_s\":0.1,\"map_period_s\":0.2,\"inflation_m\":0.12,\"gate_chi2\":9.21,\"min_sightings\":2,\"bearing_sigma_rad\":0.03,\"range_sigma_frac\":0.25,\"extent_sigma_m\":0.05,\"near_edge_offset_m\":0.04,\"bearing_prior_m\":0.6,\"bearing_prior_sigma_m\":1.0,\"min_frontier_cells\":3,\"cost_offset_m\":0.5,\"replan_s\":2.0,\"replan_min_s\":0.5,\"stuck_s\":15.0,\"visit_tolerance_m\":0.05}",
         range: "each member optional, with its range (docs/baselines.md); visit: immediate, after_search",
         doc: "the explorer ground robot's own parameters (read by explorer teams only)",
         changes_behaviour: true,

@@ -34,8 +34,9 @@ use super::{DriveLaw, TrackCommand, UgvSensors, dist, normalize_angle};
 use crate::camera::{CameraPose, FRONT_OFFSET, FrontCamera, FrontView, ImageBlob, VIEW_COLUMNS};
 use crate::mapping::{EstimateFrame, ExplorerLayers, GridFrame};
 
-/// Look-ahead along the path, m.
-const LOOKAHEAD: f64 = 0.15;
+/// Look-ahead along the path, m (0.15 before issue #37: its corner cutting brought the
+/// body into rocks' inflation).
+const LOOKAHEAD: f64 = 0.08;
 /// Track speed of a look-around pivot, m/s (1.5 rad/s: a look every 0.1 s sees a new
 /// tenth of the field of view, no gaps).
 const LOOK_PIVOT: f64 = 0.06;

@@ -66,8 +66,10 @@ pub struct ExplorerOptions {
     /// costmaps, a cell's width of travel at full speed; chosen for speed, its effect
     /// measured in `docs/baselines.md`). Range 0.008–2.
     pub map_period_s: f64,
-    /// Obstacles are inflated by this radius for planning, m (default 0.08: the body's
-    /// half-diagonal 0.063 m plus a margin for the map's error). Range 0–0.5.
+    /// Obstacles are inflated by this radius for planning, m (default 0.12: the body's
+    /// half-diagonal 0.063 m, a cell for where in its cell the obstacle's surface is, and
+    /// a margin for tracking; 0.08 before issue #37 touched rocks 10–70 times a mission).
+    /// Range 0–0.5.
     pub inflation_m: f64,
     /// Chi-squared gate (2 degrees of freedom) of associating a sighting with a victim
     /// estimate, and of merging two estimates (default 9.21: 99 %). Range 0.1–100.
@@ -126,7 +128,7 @@ impl Default for ExplorerOptions {
             min_blob_px: 100.0,
             look_period_s: 0.1,
             map_period_s: 0.2,
-            inflation_m: 0.08,
+            inflation_m: 0.12,
             gate_chi2: 9.21,
             min_sightings: 2,
             bearing_sigma_rad: 0.03,
