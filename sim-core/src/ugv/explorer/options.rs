@@ -66,26 +66,30 @@ pub struct ExplorerOptions {
     /// costmaps, a cell's width of travel at full speed; chosen for speed, its effect
     /// measured in `docs/baselines.md`). Range 0.008–2.
     pub map_period_s: f64,
-    /// Obstacles are inflated by this radius for planning, m (default 0.08: the body's
-    /// half-diagonal 0.063 m plus a margin for the map's error). Range 0–0.5.
+    /// Obstacles are inflated by this radius for planning, m (default 0.12: the body's
+    /// half-diagonal 0.063 m, a cell for where in its cell the obstacle's surface is, and
+    /// a margin for tracking; 0.08 before issue #37 touched rocks 10–70 times a mission).
+    /// Range 0–0.5.
     pub inflation_m: f64,
     /// Chi-squared gate (2 degrees of freedom) of associating a sighting with a victim
     /// estimate, and of merging two estimates (default 9.21: 99 %). Range 0.1–100.
     pub gate_chi2: f64,
-    /// Sightings before a victim estimate is believed (default 2). Range 1–100.
+    /// Sightings before a victim estimate is driven to, and believed once it is also
+    /// localised ([`super::fusion::BELIEVE_SIGMA_M`]) (default 2). Range 1–100.
     pub min_sightings: u32,
     /// Standard deviation of a blob's bearing, rad (default 0.03: about half a victim's
     /// width at 1 m). Range 0.001–1.
     pub bearing_sigma_rad: f64,
-    /// Standard deviation of a ground-plane range, as a fraction of the range (default
-    /// 0.25: the lowest green row is the shirt's near edge, up to a few cm above the
-    /// floor). Range 0.01–2.
+    /// Standard deviation of a sighting's range prior (the middle of its range interval:
+    /// the blob's size and its lowest green row's ground point bound it), as a fraction
+    /// of the interval's width (default 0.25: the interval spans ± 2 σ). Range 0.01–2.
     pub range_sigma_frac: f64,
-    /// Size term added to both standard deviations, m (default 0.05: half a victim's
-    /// torso length at scale 0.25). Range 0–1.
+    /// Size term added to the standard deviation across the ray, m (default 0.05: half a
+    /// victim's torso length at scale 0.25). Range 0–1.
     pub extent_sigma_m: f64,
-    /// A sighting whose lowest row looks up (a raised victim) carries its bearing only,
-    /// with a weak range prior this far ahead of the lens, m (default 0.6). Range 0.1–5.
+    /// A sighting without a range interval carries a weak range prior this far ahead of
+    /// the lens, m (default 0.6; camera sightings have an interval since issue #37).
+    /// Range 0.1–5.
     pub bearing_prior_m: f64,
     /// Standard deviation of that prior, m (default 1.0). Range 0.1–10.
     pub bearing_prior_sigma_m: f64,
@@ -107,9 +111,9 @@ pub struct ExplorerOptions {
     /// estimate, m (default 0.05, the drive law's arrival tolerance; the ground-truth rule
     /// is 0.25 m). Range 0.02–0.25.
     pub visit_tolerance_m: f64,
-    /// A blob's lowest green row shows the shirt's near edge: its ground point is moved
-    /// this much farther along the bearing, m (default 0.04: half the torso's 0.075 m
-    /// width at the built-in scale 0.25). Range 0–0.5.
+    /// A blob's lowest green row shows the shirt's near edge, on or above the floor: the
+    /// victim's centre is at most this much beyond that row's ground point, m (default
+    /// 0.04: half the torso's 0.075 m width at the built-in scale 0.25). Range 0–0.5.
     pub near_edge_offset_m: f64,
 }
 
@@ -124,7 +128,7 @@ impl Default for ExplorerOptions {
             min_blob_px: 100.0,
             look_period_s: 0.1,
             map_period_s: 0.2,
-            inflation_m: 0.08,
+            inflation_m: 0.12,
             gate_chi2: 9.21,
             min_sightings: 2,
             bearing_sigma_rad: 0.03,
