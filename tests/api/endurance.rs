@@ -83,6 +83,9 @@ async fn a_bad_endurance_is_refused_naming_the_field() {
         ),
         // Too short to reach scenario-1's farthest waypoint and come back.
         (json!({"flight_s": 30}), "endurance.flight_s"),
+        // Not the option's form: the error names the option (or a member of it).
+        (json!("off"), "endurance"),
+        (json!({"flight": 60}), "endurance"),
     ] {
         let (status, body) = app
             .post_json(
@@ -91,18 +94,12 @@ async fn a_bad_endurance_is_refused_naming_the_field() {
             )
             .await;
         assert_eq!(status, 422, "{endurance}: {body}");
-        assert_eq!(body["error"]["field"], field, "{endurance}: {body}");
-    }
-    for endurance in [json!("off"), json!({"flight": 60})] {
-        let (status, body) = app
-            .post_json(
-                "/api/missions",
-                &json!({"scenario": "scenario-1", "team": "uav_ugv", "endurance": endurance}),
-            )
-            .await;
-        assert_eq!(status, 422, "{endurance}: {body}");
         let f = body["error"]["field"].as_str().unwrap_or_default();
-        assert!(f.starts_with("endurance"), "{endurance}: {body}");
+        if field == "endurance" {
+            assert!(f.starts_with("endurance"), "{endurance}: {body}");
+        } else {
+            assert_eq!(f, field, "{endurance}: {body}");
+        }
     }
     // "none" and a ground team with any battery are accepted.
     for (team, endurance) in [

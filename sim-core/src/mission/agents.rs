@@ -39,7 +39,7 @@ impl TeamAgents {
     }
 
     /// The UAVs of a team with drones.
-    pub(super) fn drones(&self) -> Option<&teams::Drones> {
+    pub(super) fn drones(&self) -> Option<&super::drones::Drones> {
         match self {
             TeamAgents::Drone(team) => Some(team.drones()),
             TeamAgents::DroneExplorer(team) => Some(team.drones()),

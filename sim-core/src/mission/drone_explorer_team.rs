@@ -27,8 +27,9 @@
 //!   in flight, every claim is settled and every explorer is done; `controller_done_s`
 //!   is then that time, as for the explorer team.
 
+use super::drones::Drones;
 use super::ground::{GroundRobot, GroundTeam};
-use super::teams::{Broadcast, Drones, FrameParts};
+use super::teams::{Broadcast, FrameParts};
 use super::{MissionOptions, RadioStats, Shared};
 use crate::claims::{Allocator, MATCH_RADIUS, Order, PeerKind};
 use crate::scenario::{Pose2, Pose3, Scenario};

@@ -43,8 +43,10 @@
 //!   (frames 0, 10, 20, …), `Mission::frame()` always does. At 0 Hz none is taken.
 
 mod agents;
+mod clock;
 mod disturbance;
 mod drone_explorer_team;
+mod drones;
 mod explorer_team;
 mod grid_tiles;
 mod ground;
@@ -53,7 +55,11 @@ mod record;
 mod sensor_noise;
 mod teams;
 
+use clock::NoClock;
+pub use clock::StepClock;
+pub use clock::StepPart;
 pub use disturbance::{FieldNoise, GUST_SIGMA_N, GUST_TAU_S, TRACK_SIGMA, TRACK_TAU_S};
+pub use drones::endurance_fits;
 pub use grid_tiles::{
     KEYFRAME_CELLS_PER_GRID, KEYFRAME_EVERY, LARGE_GRID_EVERY, PATCH_MAX_TILES, PATCH_MIN_CELLS,
     TILE, keyframe_every,
@@ -67,21 +73,6 @@ use crate::scenario::Scenario;
 pub use crate::world::STEP_S;
 use agents::TeamAgents;
 use ground::GroundTeam;
-
-/// Which part of a step just ended, for [`Mission::step_profiled`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepPart {
-    /// Our sensors, cameras, detection, radio and controllers.
-    Ours,
-    /// rapier's own `PhysicsPipeline::step`.
-    Physics,
-}
-
-/// Receives a lap mark after each part of a profiled step.
-pub trait StepClock {
-    /// The part that just ended.
-    fn lap(&mut self, part: StepPart);
-}
 
 pub use crate::scenario::REACH_RADIUS;
 
@@ -280,7 +271,7 @@ impl Mission {
                 )
             })?
         };
-        check_endurance(scenario, options, &uav_starts)?;
+        drones::check_endurance(scenario, options, &uav_starts)?;
         let mut world = crate::world::World::with_fleet(scenario, &uav_starts, &ugv_starts);
         world.set_solver_iterations(crate::world::SOLVER_ITERATIONS);
         let victims: Vec<crate::camera::VictimModel> = scenario
@@ -884,83 +875,6 @@ impl Mission {
             options: options.clone(),
         }
     }
-}
-
-/// Can every UAV of `options.team` fly its path on `options.endurance`'s battery on
-/// `scenario`? `Err` naming `endurance.flight_s` when a waypoint is too far to reach on a
-/// fresh battery and come back with the reserve left ([`crate::uav::endurance::check_path`]);
-/// `Ok` with no battery or no UAV. [`Mission::new`] checks it; a service checks it before
-/// it accepts a mission.
-///
-/// ```
-/// use sim_core::{Battery, Endurance, MissionOptions};
-/// let s = sim_core::scenario::builtin("scenario-1").unwrap();
-/// let short = Endurance::Battery(Battery { flight_s: 20.0, ..Battery::MAVIC_2_PRO });
-/// let o = MissionOptions { endurance: short, ..Default::default() };
-/// let e = sim_core::mission::endurance_fits(&s, &o).unwrap_err();
-/// assert!(e.to_string().starts_with("endurance.flight_s: "), "{e}");
-/// assert!(sim_core::mission::endurance_fits(&s, &MissionOptions::default()).is_ok());
-/// ```
-pub fn endurance_fits(scenario: &Scenario, options: &MissionOptions) -> Result<(), MissionError> {
-    let team = options.team;
-    if options.endurance.battery().is_none() || !team.has_uavs() {
-        return Ok(());
-    }
-    let uav_starts = if team.is_single() {
-        vec![scenario.uav_start.clone()]
-    } else {
-        // No room to start the team is the team's error, reported by `Mission::new`.
-        let Some((uavs, _)) = crate::scenario::fleet::start_poses(
-            scenario,
-            usize::from(team.uavs),
-            usize::from(team.ugvs),
-        ) else {
-            return Ok(());
-        };
-        uavs
-    };
-    check_endurance(scenario, options, &uav_starts)
-}
-
-/// [`endurance_fits`] for the UAVs starting at `uav_starts`.
-fn check_endurance(
-    scenario: &Scenario,
-    options: &MissionOptions,
-    uav_starts: &[crate::scenario::Pose3],
-) -> Result<(), MissionError> {
-    let Some(battery) = options.endurance.battery() else {
-        return Ok(());
-    };
-    if uav_starts.is_empty() {
-        return Ok(());
-    }
-    for (i, (start, path)) in uav_starts
-        .iter()
-        .zip(teams::uav_paths(scenario, uav_starts))
-        .enumerate()
-    {
-        let pad = teams::landing_point(scenario, start.position);
-        crate::uav::endurance::check_path(&battery, pad, &path).map_err(|m| {
-            let who = if uav_starts.len() > 1 {
-                format!("{}: ", teams::robot_name("uav", i))
-            } else {
-                String::new()
-            };
-            MissionError::Option(
-                "endurance.flight_s".into(),
-                format!("{who}{m} (scenario '{}')", scenario.name),
-            )
-        })?;
-    }
-    Ok(())
-}
-
-/// A clock that ignores laps ([`Mission::step`]).
-struct NoClock;
-
-impl StepClock for NoClock {
-    #[inline]
-    fn lap(&mut self, _part: StepPart) {}
 }
 
 /// Run a whole mission to its end for its result: no frame is recorded

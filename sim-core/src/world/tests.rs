@@ -493,6 +493,21 @@ fn ir_rays_culled_by_square_equal_the_full_cull() {
     }
 }
 
+/// A generated square floor of `side` m with `rocks` rocks and one victim.
+fn random_scene(seed: u64, rocks: usize, side: f64) -> crate::scenario::Scenario {
+    crate::scenario::generate(&crate::scenario::GeneratorParams {
+        seed,
+        rocks,
+        victims: 1,
+        arena: crate::scenario::Arena {
+            center: [side / 2.0, side / 2.0],
+            size: [side, side],
+            wall_height: 0.6,
+            wall_thickness: 0.01,
+        },
+    })
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(12))]
     /// The IR rays' spatial index (solids per floor square) gives the same hits as the
@@ -505,17 +520,7 @@ proptest::proptest! {
         side in 4.0f64..14.0,
         poses in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0, -3.2f64..3.2), 200),
     ) {
-        let s = crate::scenario::generate(&crate::scenario::GeneratorParams {
-            seed,
-            rocks,
-            victims: 1,
-            arena: crate::scenario::Arena {
-                center: [side / 2.0, side / 2.0],
-                size: [side, side],
-                wall_height: 0.6,
-                wall_thickness: 0.01,
-            },
-        });
+        let s = random_scene(seed, rocks, side);
         let w = World::new(&s, false);
         let mut full = World::new(&s, false);
         full.ir_cull.of = usize::MAX; // never matches: every solid is culled
@@ -551,17 +556,7 @@ proptest::proptest! {
         ),
     ) {
         use crate::camera::{FrontCamera, FrontView, VIEW_COLUMNS};
-        let s = crate::scenario::generate(&crate::scenario::GeneratorParams {
-            seed,
-            rocks,
-            victims: 1,
-            arena: crate::scenario::Arena {
-                center: [side / 2.0, side / 2.0],
-                size: [side, side],
-                wall_height: 0.6,
-                wall_thickness: 0.01,
-            },
-        });
+        let s = random_scene(seed, rocks, side);
         let w = World::new(&s, false);
         let scene = &w.scene;
         let mut brute = scene.clone();

@@ -67,6 +67,10 @@ AXIS_VALUES = {
     "layouts.victims": [[1, 1], [1, 2]],
     "explorer.visit": ["immediate", "after_search"],
     "ugv_controller": ["slam", "explorer"],
+    "endurance": ["none", {"flight_s": 1860}],
+    "endurance.flight_s": [1860, 900],
+    "endurance.reserve_fraction": [0.2, 0.3],
+    "endurance.swap_s": [120, 60],
 }
 # Each explorer parameter's axis: its default and a value 10 % above it (within range;
 # `seen_min_m` stays below `seen_range_m`'s default and its own).
@@ -213,12 +217,27 @@ def _layouts(body):
     return lay["count"]
 
 
+def _endurance(body):
+    """A battery that reaches every waypoint of the small floors used here and comes back
+    with its reserve (else 422 naming `endurance.flight_s`): at least 600 s, at most half
+    kept in reserve."""
+    e = body.get("endurance")
+    if isinstance(e, dict):
+        if e.get("flight_s") is not None:
+            e["flight_s"] = max(e["flight_s"], 600.0)
+        if e.get("reserve_fraction") is not None:
+            e["reserve_fraction"] = min(e["reserve_fraction"], 0.5)
+
+
 def _fit_budget(body, missions, teams=(), side=None):
-    """Lower `frame_rate_hz` (only if need be) so that `missions` such missions fit."""
+    """Lower `frame_rate_hz` (only if need be) so that `missions` such missions fit (with a
+    percent of room for the server's rounding); the battery kept in reach (every body
+    with mission options passes here)."""
+    _endurance(body)
     limit = body.get("time_limit_s") or 600.0
     per_mission = min(MAX_FRAMES_PER_MISSION, MAX_FRAMES_PER_BATCH / max(missions, 1))
     cell = min(_explorer_options(body), 0.05)
-    most_frames = per_mission / _units(teams, side, cell) - 2
+    most_frames = 0.99 * per_mission / _units(teams, side, cell) - 2
     rate = body.get("frame_rate_hz") or 10.0
     if rate * limit > most_frames:
         body["frame_rate_hz"] = most_frames / limit
@@ -245,6 +264,8 @@ def _mission(body):
 
 def _seeds(body, max_seeds):
     """Seeds within `max_seeds` (and 64 bits), and a `max_count` that holds them."""
+    # JSON numbers: a count of 3.0 is the integer 3, and so is what it divides.
+    max_seeds = int(max_seeds)
     if _given(body, "seeds"):
         body["seeds"] = body["seeds"][:max_seeds]
     if _given(body, "count"):
@@ -314,6 +335,10 @@ def _sweep(body):
     side = 6.0 if generated or any(n.startswith("layouts.") for n in axes) or (
         isinstance(base.get("layouts"), dict) and base["layouts"].get("arena_size_m")) else None
     _fit_budget(base, points * teams * seeds * floors, sizes, side)
+    if _given(body, "deadline_s"):
+        # At most the smallest time limit of the sweep's points (else 422 naming it).
+        limits = [base.get("time_limit_s") or 600.0] + list(axes.get("time_limit_s") or [])
+        body["deadline_s"] = min(body["deadline_s"], min(limits))
     if _given(body, "crossover_axis"):
         # The crossover's axis is one of the sweep's numeric axes with two values or more,
         # not a layout seed (else 422 naming `crossover_axis`); none such: no axis asked.
