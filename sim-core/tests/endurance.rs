@@ -173,16 +173,7 @@ fn a_short_battery_returns_swaps_and_resumes_and_still_covers_everything() {
 #[test]
 fn each_drone_of_a_team_swaps_its_own_battery() {
     // An 8 m floor, each UAV's strip longer than one battery.
-    let floor = sim_core::scenario::generate(&sim_core::scenario::GeneratorParams {
-        seed: 2,
-        rocks: 6,
-        victims: 2,
-        arena: sim_core::scenario::Arena {
-            center: [4.0, 4.0],
-            size: [8.0, 8.0],
-            ..sim_core::scenario::GeneratorParams::default().arena
-        },
-    });
+    let floor = square_floor(2, 6, 2, 8.0);
     let battery = Endurance::Battery(Battery {
         flight_s: 110.0,
         swap_s: 10.0,
@@ -278,16 +269,7 @@ fn a_battery_too_short_for_the_path_is_refused_naming_the_field() {
 /// the planning speeds alone give (before the margin): the estimate errs long.
 #[test]
 fn the_time_home_it_plans_with_errs_long() {
-    let s = sim_core::scenario::generate(&sim_core::scenario::GeneratorParams {
-        seed: 1,
-        rocks: 0,
-        victims: 1,
-        arena: sim_core::scenario::Arena {
-            center: [16.0, 16.0],
-            size: [32.0, 32.0],
-            ..sim_core::scenario::GeneratorParams::default().arena
-        },
-    });
+    let s = square_floor(1, 0, 1, 32.0);
     let mut w = World::new(&s, true);
     let pad = s.uav_start.position;
     let far = [pad[0] + 25.0, pad[1], 2.0];
@@ -335,4 +317,23 @@ fn the_time_home_it_plans_with_errs_long() {
         t < planned / RETURN_MARGIN,
         "home in {t} s, planned {planned} s with the margin"
     );
+}
+
+/// A generated square floor of `side` m (the generator's other defaults).
+fn square_floor(
+    seed: u64,
+    rocks: usize,
+    victims: usize,
+    side: f64,
+) -> sim_core::scenario::Scenario {
+    sim_core::scenario::generate(&sim_core::scenario::GeneratorParams {
+        seed,
+        rocks,
+        victims,
+        arena: sim_core::scenario::Arena {
+            center: [side / 2.0, side / 2.0],
+            size: [side, side],
+            ..sim_core::scenario::GeneratorParams::default().arena
+        },
+    })
 }
