@@ -1485,6 +1485,10 @@ components:
       type: string
       enum: [reference, grid_astar]
       description: '`reference`: the study''s straight drive and blind detours; `grid_astar`: an improvement, A* over the robot''s own IR map (docs/fidelity.md).'
+    UavFlight:
+      type: string
+      enum: [reference, lane]
+      description: 'How the UAVs follow their coverage paths. `reference`: the study''s law, which seeks each waypoint and passes it (on a long lane it swings wide of the next lane and flies a straight line from there, metres off the lane on a 64 m site); `lane`: an improvement, a point 3 m ahead on the lane, velocity-damped, stopping at each waypoint (docs/model.md §3.3). Read by teams with UAVs only.'
     Spotting:
       type: string
       enum: [reference, ranged]
@@ -1809,6 +1813,8 @@ components:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
         endurance:
           anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
+        uav_flight:
+          anyOf: [{ $ref: '#/components/schemas/UavFlight' }, { type: 'null' }]
     MissionSpec:
       type: object
       additionalProperties: false
@@ -1834,6 +1840,7 @@ components:
         share_sightings: { type: boolean }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
         endurance: { $ref: '#/components/schemas/Endurance' }
+        uav_flight: { $ref: '#/components/schemas/UavFlight' }
         pace: { type: [number, 'null'] }
     RadioOptionsFull:
       type: object
@@ -2007,6 +2014,8 @@ components:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
         endurance:
           anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
+        uav_flight:
+          anyOf: [{ $ref: '#/components/schemas/UavFlight' }, { type: 'null' }]
         layouts:
           description: |
             Run every team on this many layouts of each scenario's floor, with the same seeds
@@ -2080,6 +2089,7 @@ components:
         share_sightings: { type: boolean }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
         endurance: { $ref: '#/components/schemas/Endurance' }
+        uav_flight: { $ref: '#/components/schemas/UavFlight' }
         layouts:
           type: object
           additionalProperties: false
@@ -2256,7 +2266,7 @@ components:
         note: { $ref: '#/components/schemas/Note' }
     SweepAxisName:
       type: string
-      enum: [approach_limit_m, avoid_timeout_s, detector, endurance, endurance.flight_s, endurance.reserve_fraction, endurance.swap_s, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.rocks_per_m2, generator.seed, generator.victims, generator.victims_per_100m2, layouts.arena_size_m, layouts.count, layouts.rocks, layouts.rocks_per_m2, layouts.seed, layouts.victims, layouts.victims_per_100m2, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
+      enum: [approach_limit_m, avoid_timeout_s, detector, endurance, endurance.flight_s, endurance.reserve_fraction, endurance.swap_s, explorer.bearing_prior_m, explorer.bearing_prior_sigma_m, explorer.bearing_sigma_rad, explorer.cell_m, explorer.cost_offset_m, explorer.extent_sigma_m, explorer.fov_margin_rad, explorer.gate_chi2, explorer.inflation_m, explorer.look_period_s, explorer.map_period_s, explorer.min_blob_px, explorer.min_frontier_cells, explorer.min_sightings, explorer.near_edge_offset_m, explorer.range_sigma_frac, explorer.replan_min_s, explorer.replan_s, explorer.seen_min_m, explorer.seen_range_m, explorer.stuck_s, explorer.visit, explorer.visit_tolerance_m, field_noise.camera, field_noise.gusts, field_noise.tracks, generator.arena_size_m, generator.rocks, generator.rocks_per_m2, generator.seed, generator.victims, generator.victims_per_100m2, layouts.arena_size_m, layouts.count, layouts.rocks, layouts.rocks_per_m2, layouts.seed, layouts.victims, layouts.victims_per_100m2, noise, radio.latency_steps, radio.loss, radio.range_m, scenario, sensor_noise.compass, sensor_noise.gps, sensor_noise.imu, sensor_noise.ir, share_sightings, spotting, time_limit_s, uav_flight, uavs, ugv_controller, ugv_planner, ugv_start, ugvs, visit_order]
     AxisRange:
       type: object
       additionalProperties: false
@@ -2327,6 +2337,8 @@ components:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
         endurance:
           anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
+        uav_flight:
+          anyOf: [{ $ref: '#/components/schemas/UavFlight' }, { type: 'null' }]
     SweepRequest:
       type: object
       additionalProperties: false
@@ -2719,6 +2731,8 @@ components:
           anyOf: [{ $ref: '#/components/schemas/ExplorerOptions' }, { type: 'null' }]
         endurance:
           anyOf: [{ $ref: '#/components/schemas/Endurance' }, { type: 'null' }]
+        uav_flight:
+          anyOf: [{ $ref: '#/components/schemas/UavFlight' }, { type: 'null' }]
         tags: { $ref: '#/components/schemas/TagsOrNull' }
         note: { $ref: '#/components/schemas/NoteOrNull' }
     ReportSite:
@@ -2972,13 +2986,14 @@ components:
           oneOf:
             - type: object
               additionalProperties: false
-              required: [team, detector, ugv_start, radio, endurance]
+              required: [team, detector, ugv_start, radio, endurance, uav_flight]
               properties:
                 team: { $ref: '#/components/schemas/Team' }
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
                 endurance: { $ref: '#/components/schemas/Endurance' }
+                uav_flight: { $ref: '#/components/schemas/UavFlight' }
                 explorer:
                   $ref: '#/components/schemas/ExplorerOptions'
                   description: A drone team's explorers' own options (`uav_explorer_ugv`, …; absent for drone-guided teams); such teams with different ones are not pooled.
@@ -3003,13 +3018,14 @@ components:
           oneOf:
             - type: object
               additionalProperties: false
-              required: [team, detector, ugv_start, radio, endurance]
+              required: [team, detector, ugv_start, radio, endurance, uav_flight]
               properties:
                 team: { $ref: '#/components/schemas/Team' }
                 detector: { $ref: '#/components/schemas/Detector' }
                 ugv_start: { $ref: '#/components/schemas/UgvStart' }
                 radio: { $ref: '#/components/schemas/RadioOptions' }
                 endurance: { $ref: '#/components/schemas/Endurance' }
+                uav_flight: { $ref: '#/components/schemas/UavFlight' }
                 explorer:
                   $ref: '#/components/schemas/ExplorerOptions'
                   description: A drone team's explorers' own options (`uav_explorer_ugv`, …; absent for drone-guided teams); such teams with different ones are not pooled.
@@ -3383,6 +3399,7 @@ components:
         sensor_noise: { $ref: '#/components/schemas/SensorNoise' }
         explorer: { $ref: '#/components/schemas/ExplorerOptions' }
         endurance: { $ref: '#/components/schemas/Endurance' }
+        uav_flight: { $ref: '#/components/schemas/UavFlight' }
     SensorNoise:
       type: object
       additionalProperties: false

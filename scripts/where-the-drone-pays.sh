@@ -2,6 +2,7 @@
 # The runs behind docs/where-the-drone-pays.md, one command each:
 #   scripts/where-the-drone-pays.sh size           # (a) along arena side, 4–40 m, vs explorer_ugv and slam_ugv
 #   scripts/where-the-drone-pays.sh size-explorer  # (a) the explorer with and without the drone
+#   scripts/where-the-drone-pays.sh size-lane      # (a) the drone team on the UAV lane law (uav_flight: lane)
 #   scripts/where-the-drone-pays.sh clutter        # (b) along rocks per m² at 16 m
 #   scripts/where-the-drone-pays.sh sites          # (c) site reports on three imported public sites
 # Each writes its JSON view to $OUT (default a temporary directory) and prints the text.
@@ -10,9 +11,9 @@ cd "$(dirname "$0")/.."
 SAR=${SAR:-target/release/sar}
 OUT=${OUT:-$(mktemp -d)}
 mkdir -p "$OUT"
-what=${1:?usage: $0 size|size-explorer|clutter|sites}
+what=${1:?usage: $0 size|size-explorer|size-lane|clutter|sites}
 case "$what" in
-  size|size-explorer|clutter)
+  size|size-explorer|size-lane|clutter)
     "$SAR" sweep "scripts/drone-pays/$what.json" --json >"$OUT/$what.json"
     python3 - "$OUT/$what.json" <<'PY'
 import json, sys
@@ -39,5 +40,5 @@ PY
         --level 0.9 ${JSON:+--json} | tee "$OUT/$name.report.txt"
     done
     ;;
-  *) echo "usage: $0 size|size-explorer|clutter|sites" >&2; exit 2 ;;
+  *) echo "usage: $0 size|size-explorer|size-lane|clutter|sites" >&2; exit 2 ;;
 esac

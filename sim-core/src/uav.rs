@@ -83,6 +83,19 @@ pub struct FlightSensors {
     pub rates: [f64; 2],
 }
 
+impl FlightSensors {
+    /// The exact readings of the airframe's state `st` (no noise): GPS at its centre of
+    /// mass, the Z-Y-X Euler angles, the body rates about x and y.
+    pub fn exact(st: &crate::world::UavState) -> Self {
+        let (roll, pitch, yaw) = st.rotation.euler_angles();
+        Self {
+            position: st.position.into(),
+            rpy: [roll, pitch, yaw],
+            rates: [st.body_rates.x, st.body_rates.y],
+        }
+    }
+}
+
 /// The intermediate quantities of the cascaded controller (kept for tests and frames).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlInputs {
@@ -154,6 +167,35 @@ pub fn wrench(omega: &[f64; 4], arms: &[Vector3<f64>; 4]) -> (Vector3<f64>, Vect
     (force, torque)
 }
 
+/// How a UAV follows its coverage path: the mission option `uav_flight`
+/// (docs/model.md §3.3).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum UavFlight {
+    /// The study's: the position law seeks the waypoint itself, so the UAV flies straight
+    /// at it from wherever it is and, underdamped, passes it. At a lane's end it swings
+    /// wide of the next lane and then flies a straight line from there to that lane's far
+    /// end: on the study's 3 m lanes a few centimetres, on a 64 m site's lanes metres off
+    /// the lane, leaving strips of floor its camera never sees.
+    #[default]
+    Reference,
+    /// An improvement: the target is a point [`LANE_LOOKAHEAD_M`] ahead on the segment
+    /// from the last waypoint to the next (the waypoint itself within that distance of
+    /// it), and the error is damped by the airframe's velocity as on the flights home
+    /// ([`K_DAMP_XY`], [`K_DAMP_Z`]): the UAV converges onto the lane, cruises along it at
+    /// the same saturated tilt and stops at each waypoint instead of passing it.
+    Lane,
+}
+
+snake_enum!(UavFlight { Reference => "reference", Lane => "lane" });
+
+/// How far ahead on its lane a [`UavFlight::Lane`] UAV aims, m: far enough that the
+/// damped along-track error still saturates the tilt at the study's cruise speed
+/// (`2 · (3 − 1.71 s · 0.8 m/s) > 2`), so it cruises as fast as the reference law.
+pub const LANE_LOOKAHEAD_M: f64 = 3.0;
+
 /// The waypoint follower's state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FlightPhase {
@@ -168,6 +210,9 @@ pub enum FlightPhase {
 pub struct WaypointFollower {
     waypoints: Vec<[f64; 3]>,
     phase: FlightPhase,
+    /// Where the current leg starts: the last waypoint reached (the start position before
+    /// the first).
+    from: [f64; 3],
 }
 
 impl WaypointFollower {
@@ -178,7 +223,32 @@ impl WaypointFollower {
         } else {
             (waypoints, FlightPhase::Flying(0))
         };
-        Self { waypoints, phase }
+        Self {
+            waypoints,
+            phase,
+            from: hover,
+        }
+    }
+
+    /// The point [`LANE_LOOKAHEAD_M`] ahead of `p`'s projection on the current leg (from
+    /// the last waypoint to the target, horizontally; the altitude interpolated along it),
+    /// the target itself when that is nearer; the target when hovering.
+    pub fn lane_target(&self, p: [f64; 3]) -> [f64; 3] {
+        let (a, b) = (self.from, self.target());
+        if self.phase == FlightPhase::Hovering {
+            return b;
+        }
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let len = d[0].hypot(d[1]);
+        if len < 1e-9 {
+            return b;
+        }
+        let along = ((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len;
+        let u = ((along.max(0.0) + LANE_LOOKAHEAD_M) / len).min(1.0);
+        if u >= 1.0 {
+            return b;
+        }
+        [a[0] + u * d[0], a[1] + u * d[1], a[2] + u * (b[2] - a[2])]
     }
 
     /// Current target.
@@ -219,6 +289,7 @@ impl WaypointFollower {
                 let t = self.waypoints[i];
                 let dxy = ((t[0] - p[0]).powi(2) + (t[1] - p[1]).powi(2)).sqrt();
                 if dxy < REACHED_XY && (t[2] - p[2]).abs() < REACHED_Z {
+                    self.from = t;
                     if i + 1 < self.waypoints.len() {
                         self.phase = FlightPhase::Flying(i + 1);
                         false
@@ -262,6 +333,26 @@ impl FlightController {
         self.omega = mix(&c);
         let (f, t) = wrench(&self.omega, &self.arms);
         (f, t, finished)
+    }
+
+    /// One control step along the path in the `flight` mode: [`Self::step`] for the
+    /// study's law (which reads no velocity), else the lane law of [`UavFlight::Lane`],
+    /// damped by the velocity `v` (m/s, world frame, as [`Self::fly_to`]).
+    pub fn follow(
+        &mut self,
+        flight: UavFlight,
+        s: &FlightSensors,
+        v: [f64; 3],
+    ) -> (Vector3<f64>, Vector3<f64>, bool) {
+        match flight {
+            UavFlight::Reference => self.step(s),
+            UavFlight::Lane => {
+                let finished = self.follower.update(s.position);
+                let target = self.follower.lane_target(s.position);
+                let (f, t) = self.fly_to(target, s, v);
+                (f, t, finished)
+            }
+        }
     }
 
     /// One control step towards `target` with the waypoint follower paused (the flights

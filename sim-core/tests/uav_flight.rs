@@ -17,12 +17,8 @@ fn uav_completes_the_builtin_coverage_path() {
     let mut last = nalgebra::Vector3::from(p0);
     for step in 0..(200.0 / DT) as u64 {
         let st = w.uav_state().unwrap();
-        let (roll, pitch, yaw) = st.rotation.euler_angles();
-        let sensors = FlightSensors {
-            position: st.position.into(),
-            rpy: [roll, pitch, yaw],
-            rates: [st.body_rates.x, st.body_rates.y],
-        };
+        let sensors = FlightSensors::exact(&st);
+        let [roll, pitch, _] = sensors.rpy;
         let (f, t, done) = fc.step(&sensors);
         if done {
             finished_at = Some(step as f64 * DT);

@@ -21,3 +21,4 @@ mod schemathesis;
 mod sites;
 mod sweeps;
 mod teams;
+mod uav_flight;

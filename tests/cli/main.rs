@@ -945,6 +945,7 @@ fn bad_strong_baseline_flags_exit_2_naming_the_flag() {
         (vec!["--visit-order", "random"], "--visit-order"),
         (vec!["--approach-limit", "-1"], "--approach-limit"),
         (vec!["--avoid-timeout", "zero"], "--avoid-timeout"),
+        (vec!["--uav-flight", "straight"], "--uav-flight"),
     ] {
         let mut all = vec!["run", "--scenario", "scenario-1", "--team", "slam_ugv"];
         all.extend(args);
@@ -979,6 +980,26 @@ fn bad_strong_baseline_flags_exit_2_naming_the_flag() {
     assert_eq!(r["options"]["approach_limit_m"], serde_json::Value::Null);
     assert_eq!(r["options"]["ugv_planner"], "grid_astar");
     assert!(r.get("controller_done_s").is_some());
+    // The UAVs' lane law runs and is recorded in the options (the study's law by default).
+    for (flag, want) in [(None, "reference"), (Some("lane"), "lane")] {
+        let mut all = vec![
+            "run",
+            "--scenario",
+            "scenario-1",
+            "--team",
+            "uav_ugv",
+            "--time-limit",
+            "5",
+            "--json",
+        ];
+        if let Some(f) = flag {
+            all.extend(["--uav-flight", f]);
+        }
+        let o = sar(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(r["options"]["uav_flight"], want, "{r}");
+    }
 }
 
 #[test]

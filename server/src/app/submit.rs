@@ -160,6 +160,7 @@ pub async fn build_batch(
         share_sightings: common.share_sightings,
         explorer: common.explorer.clone(),
         endurance: common.endurance,
+        uav_flight: common.uav_flight,
         until: UntilSpec::new(until_ci_half_width, max_count, seeds.len()),
         layouts,
         seeds,

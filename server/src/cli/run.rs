@@ -161,6 +161,11 @@ pub struct MissionFlags {
     /// 31 min, a 20 % reserve and a 120 s swap: docs/model.md §3.5).
     #[arg(long, value_name = "none|JSON", default_value = "{}", value_parser = parse_endurance)]
     pub endurance: sim_core::Endurance,
+    /// How the UAVs follow their coverage paths: reference (the study's law, which passes
+    /// each waypoint and at a long lane's end swings wide of the next) or lane (an
+    /// improvement: holds the lane and stops at each waypoint; docs/model.md §3.3).
+    #[arg(long, default_value_t = sim_core::uav::UavFlight::Reference)]
+    pub uav_flight: sim_core::uav::UavFlight,
 }
 
 /// Parse `--endurance`: `none`, or a JSON object of the battery's members (absent members:
@@ -258,6 +263,7 @@ impl MissionFlags {
             share_sightings: self.share_sightings,
             explorer: self.explorer.clone(),
             endurance: self.endurance,
+            uav_flight: self.uav_flight,
             ..MissionOptions::default()
         }
     }

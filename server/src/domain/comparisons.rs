@@ -16,7 +16,7 @@
 //! that changes what a team does.
 //! Both teams read `noise`, `time_limit_s`, `ugv_planner`, `visit_order` and
 //! `avoid_timeout_s`; only the drone team reads `detector`, `ugv_start`, `radio` and
-//! `endurance`; only
+//! `endurance` and `uav_flight`; only
 //! the SLAM team reads `spotting`, `approach_limit_m` and (with several robots)
 //! `share_sightings` (sim-core's `mission/teams.rs`); an explorer team (on the ground side)
 //! also reads its own `explorer` options, so explorers run with different ones are not
@@ -166,6 +166,9 @@ pub struct DroneProtocol {
     /// The UAVs' batteries, so that runs on different batteries (or unlimited ones) are
     /// not pooled.
     pub endurance: sim_core::Endurance,
+    /// How the UAVs follow their paths, so that runs of the study's law and the lane law
+    /// are not pooled.
+    pub uav_flight: sim_core::uav::UavFlight,
 }
 
 /// The options only the SLAM team reads, and its composition.
@@ -401,6 +404,7 @@ fn drone(o: &MissionOptions) -> DroneProtocol {
         radio: o.radio.clone(),
         explorer: explorer_of(o),
         endurance: o.endurance,
+        uav_flight: o.uav_flight,
     }
 }
 

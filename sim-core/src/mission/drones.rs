@@ -11,7 +11,7 @@ use crate::detection::{Sighting, UavDetector};
 use crate::radio::{Delivery, RadioLink};
 use crate::scenario::{Pose3, Scenario};
 use crate::uav::endurance::{BatteryCycle, Command, Transition};
-use crate::uav::{FlightController, FlightSensors};
+use crate::uav::{FlightController, FlightSensors, UavFlight};
 use crate::world::World;
 
 /// One quadrotor of a drone team.
@@ -71,6 +71,8 @@ pub(super) struct Drones {
     sightings: Vec<Sighting>,
     /// This step's deliveries (reused buffer).
     deliveries: Vec<Delivery>,
+    /// How the UAVs follow their paths (`MissionOptions::uav_flight`).
+    flight: UavFlight,
 }
 
 impl Drones {
@@ -119,6 +121,7 @@ impl Drones {
             named,
             sightings: Vec::with_capacity(8),
             deliveries: Vec::with_capacity(8),
+            flight: options.uav_flight,
         }
     }
 
@@ -145,12 +148,9 @@ impl Drones {
         let Some(st) = world.uav_state_of(i) else {
             return false;
         };
-        let (roll, pitch, yaw) = st.rotation.euler_angles();
-        let mut fs = FlightSensors {
-            position: st.position.into(),
-            rpy: [roll, pitch, yaw],
-            rates: [st.body_rates.x, st.body_rates.y],
-        };
+        let mut fs = FlightSensors::exact(&st);
+        // The camera's yaw is the airframe's own (before the inertial unit's noise).
+        let yaw = fs.rpy[2];
         if sh.options.noise {
             // A switched-off source still draws (`sensor_noise.rs`).
             let on = sh.options.sensor_noise;
@@ -211,7 +211,7 @@ impl Drones {
         };
         let (f, tq) = match command {
             Command::Follow => {
-                let (f, tq, finished) = uav.flight.step(&fs);
+                let (f, tq, finished) = uav.flight.follow(self.flight, &fs, st.velocity.into());
                 if finished {
                     uav.done = true;
                 }

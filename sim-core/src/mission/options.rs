@@ -391,6 +391,10 @@ pub struct MissionOptions {
     /// swap; `"none"`: unlimited, the study's model). Read by teams with UAVs only; the
     /// study's flights of about 71 s never reach it (docs/model.md §3.5).
     pub endurance: Endurance,
+    /// How the UAVs follow their coverage paths (default: the study's `reference` law,
+    /// which passes each waypoint; `lane`, an improvement, holds the lane: `uav.rs`,
+    /// docs/model.md §3.3). Read by teams with UAVs only.
+    pub uav_flight: crate::uav::UavFlight,
 }
 
 impl Default for MissionOptions {
@@ -414,6 +418,7 @@ impl Default for MissionOptions {
             share_sightings: true,
             explorer: ExplorerOptions::default(),
             endurance: Endurance::default(),
+            uav_flight: crate::uav::UavFlight::Reference,
         }
     }
 }
@@ -478,13 +483,19 @@ impl MissionOptions {
 
 impl MissionOptions {
     /// The name of the protocol beside the study's: `reference`, or the improvements that
-    /// are on, joined by `+` (`grid_astar+ranged+nearest`).
+    /// are on, joined by `+` (`grid_astar+ranged+nearest`; `lane_flight` for UAVs on the
+    /// lane law).
     pub fn protocol_name(&self) -> String {
+        let lane = self.team.uavs > 0 && self.uav_flight == crate::uav::UavFlight::Lane;
         if self.team.ugv_controller == UgvController::Explorer {
             // The explorer is not the study's protocol with improvements: name its rule.
-            return format!("explorer+{}", self.explorer.visit.as_str());
+            let rule = format!("explorer+{}", self.explorer.visit.as_str());
+            return if lane { rule + "+lane_flight" } else { rule };
         }
         let mut on = Vec::new();
+        if lane {
+            on.push("lane_flight");
+        }
         if self.ugv_planner != UgvPlanner::Reference {
             on.push(self.ugv_planner.as_str());
         }

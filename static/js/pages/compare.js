@@ -130,7 +130,7 @@ export function memberOf(g, m) {
   if (!['noise', 'time_limit_s', 'ugv_planner', 'visit_order', 'avoid_timeout_s'].every((k) => same(o[k], p[k]))) return false;
   const side = sideOf(r.team);
   if (!p[side] || teamKey(r.team) !== compositionOf(g, side)) return false;
-  if (side === 'uav_ugv') return ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k]));
+  if (side === 'uav_ugv') return ['detector', 'ugv_start', 'radio'].every((k) => same(o[k], p.uav_ugv[k])) && (o.uav_flight || 'reference') === (p.uav_ugv.uav_flight || 'reference');
   // Sharing sightings is read only by SLAM teams of several robots (as the service keys it).
   const c = parseTeam(r.team);
   const share = !!o.share_sightings || !c || c.ugvs === 1;

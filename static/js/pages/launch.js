@@ -28,6 +28,7 @@ const LABEL = {
   detector: 'The UAV victim detector',
   ugv_start: 'When the UGV sets off',
   ugv_planner: 'The UGV planner',
+  uav_flight: 'The UAV flight',
   spotting: 'SLAM spotting',
   visit_order: 'Visit order',
   explorer_visit: 'When the explorer rescues',
@@ -56,6 +57,7 @@ function fieldOf(apiField) {
       detector: 'detector',
       ugv_start: 'ugv_start',
       ugv_planner: 'ugv_planner',
+      uav_flight: 'uav_flight',
       spotting: 'spotting',
       visit_order: 'visit_order',
       explorer: 'explorer_visit',
@@ -231,6 +233,12 @@ export function mount(root, { params } = {}) {
     el('option', { value: 'reference', title: 'The study: straight drive, blind detours' }, 'reference (study)'),
     el('option', { value: 'grid_astar', title: 'Grid A* over its own IR map' }, 'grid A* (better)'),
   );
+  const flightSel = el(
+    'select',
+    { name: 'uav_flight' },
+    el('option', { value: 'reference', title: 'The study: seeks each waypoint and passes it (swings off long lanes)' }, 'reference (study)'),
+    el('option', { value: 'lane', title: 'Holds each lane, stops at each waypoint' }, 'lane (better)'),
+  );
   const spottingSel = el(
     'select',
     { name: 'spotting' },
@@ -304,6 +312,7 @@ export function mount(root, { params } = {}) {
       'div',
       { class: 'row' },
       field('ugv_planner', 'UGV planner', plannerSel),
+      field('uav_flight', 'UAV flight', flightSel),
       field('spotting', 'SLAM spotting', spottingSel),
       field('visit_order', 'Visit order', visitSel),
       field('explorer_visit', 'Explorer rescues', explorerVisitSel),
@@ -559,6 +568,7 @@ export function mount(root, { params } = {}) {
     body.detector = detectorSel.value;
     if (ugvStartSel.value !== 'on_report') body.ugv_start = ugvStartSel.value;
     if (plannerSel.value !== 'reference') body.ugv_planner = plannerSel.value;
+    if (flightSel.value !== 'reference') body.uav_flight = flightSel.value;
     if (spottingSel.value !== 'reference') body.spotting = spottingSel.value;
     if (visitSel.value !== 'fifo') body.visit_order = visitSel.value;
     if (explorerVisitSel.value !== 'immediate') body.explorer = { visit: explorerVisitSel.value };

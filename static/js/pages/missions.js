@@ -23,6 +23,7 @@ export function protocolNote(req) {
   const parts = [];
   if (req.ugv_start === 'after_search') parts.push('after search');
   if (req.ugv_planner && req.ugv_planner !== 'reference') parts.push(req.ugv_planner);
+  if (req.uav_flight && req.uav_flight !== 'reference') parts.push(`UAV ${req.uav_flight}`);
   if (req.spotting && req.spotting !== 'reference') parts.push(`${req.spotting} spotting`);
   if (req.visit_order && req.visit_order !== 'fifo') parts.push(`${req.visit_order} first`);
   if (req.radio && req.radio.loss > 0) parts.push(`radio loss ${Math.round(req.radio.loss * 100)} %`);

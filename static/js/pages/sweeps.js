@@ -492,7 +492,7 @@ export function mount(root, { arg, params, isCurrent }) {
 
 // ---- the form (Launch page, Sweep mode) ----
 
-const AXIS_NAMES = ['radio.loss', 'radio.latency_steps', 'radio.range_m', 'detector', 'ugv_start', 'noise', 'time_limit_s', 'ugv_planner', 'spotting', 'visit_order', 'approach_limit_m', 'avoid_timeout_s', 'scenario', 'generator.rocks', 'generator.victims', 'generator.seed', 'generator.arena_size_m'];
+const AXIS_NAMES = ['radio.loss', 'radio.latency_steps', 'radio.range_m', 'detector', 'ugv_start', 'noise', 'time_limit_s', 'ugv_planner', 'uav_flight', 'spotting', 'visit_order', 'approach_limit_m', 'avoid_timeout_s', 'scenario', 'generator.rocks', 'generator.victims', 'generator.seed', 'generator.arena_size_m'];
 
 /** Parse an axis's text: `a, b, c` (numbers, true/false, null or words) or `from:to:step`. */
 export function parseAxis(text) {

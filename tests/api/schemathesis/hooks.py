@@ -49,6 +49,7 @@ AXIS_VALUES = {
     "spotting": ["reference", "ranged"],
     "time_limit_s": [0.5, 1.0],
     "ugv_planner": ["reference", "grid_astar"],
+    "uav_flight": ["reference", "lane"],
     "ugv_start": ["on_report", "after_search"],
     "visit_order": ["fifo", "nearest"],
     "share_sightings": [True, False],

@@ -125,6 +125,8 @@ pub struct BatchRequest {
     pub explorer: Option<sim_core::ExplorerOptions>,
     /// The UAVs' batteries (`"none"`: unlimited; each member optional, with sim-core's default).
     pub endurance: Option<sim_core::Endurance>,
+    /// How the UAVs follow their paths (default `reference`; `lane` is an improvement).
+    pub uav_flight: Option<sim_core::uav::UavFlight>,
     /// Run every team on this many layouts of each scenario's floor (the study's design).
     pub layouts: Option<LayoutsRequest>,
     /// Explicit seeds (or use `seed_start` + `count`).
@@ -192,6 +194,9 @@ pub struct BatchSpec {
     /// The UAVs' batteries (stored specs from before the option: the Mavic 2 Pro's).
     #[serde(default)]
     pub endurance: sim_core::Endurance,
+    /// How the UAVs follow their paths (stored specs from before the option: the study's).
+    #[serde(default)]
+    pub uav_flight: sim_core::uav::UavFlight,
     /// The layouts every team runs on (none: each scenario as it is).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layouts: Option<LayoutsSpec>,
@@ -250,6 +255,7 @@ impl BatchSpec {
             share_sightings: self.share_sightings,
             explorer: self.explorer.clone(),
             endurance: self.endurance,
+            uav_flight: self.uav_flight,
         }
     }
 }

@@ -58,6 +58,8 @@ pub struct MissionRequest {
     pub explorer: Option<sim_core::ExplorerOptions>,
     /// The UAVs' batteries (`"none"`: unlimited; each member optional, with sim-core's default).
     pub endurance: Option<sim_core::Endurance>,
+    /// How the UAVs follow their paths (default `reference`; `lane` is an improvement).
+    pub uav_flight: Option<sim_core::uav::UavFlight>,
 }
 
 /// The normalised, stored request of one mission: every default filled in, so that the
@@ -113,6 +115,9 @@ pub struct MissionSpec {
     /// The UAVs' batteries (stored specs from before the option: the Mavic 2 Pro's).
     #[serde(default)]
     pub endurance: sim_core::Endurance,
+    /// How the UAVs follow their paths (stored specs from before the option: the study's).
+    #[serde(default)]
+    pub uav_flight: sim_core::uav::UavFlight,
     /// Real-time factor; `null` = as fast as possible.
     pub pace: Option<f64>,
 }
@@ -159,6 +164,7 @@ impl MissionSpec {
             share_sightings: common.share_sightings,
             explorer: common.explorer.clone(),
             endurance: common.endurance,
+            uav_flight: common.uav_flight,
             pace,
         }
     }
@@ -184,6 +190,7 @@ impl MissionSpec {
             share_sightings: self.share_sightings,
             explorer: self.explorer.clone(),
             endurance: self.endurance,
+            uav_flight: self.uav_flight,
         }
     }
 }

@@ -243,6 +243,16 @@ pub const MISSION_OPTIONS: &[OptionDecl] = &[
             "endurance.swap_s",
         ],
     },
+    OptionDecl {
+        name: "uav_flight",
+        kind: "UavFlight",
+        default: "\"reference\"",
+        range: "reference, lane",
+        doc: "how the UAVs follow their coverage paths: the study's law (passes each waypoint; on long lanes it swings wide of the next lane and flies off it) or lane (an improvement: holds the lane, stops at each waypoint; docs/model.md §3.3); read by teams with UAVs only",
+        changes_behaviour: true,
+        cli: &["--uav-flight"],
+        axes: &["uav_flight"],
+    },
 ];
 
 /// Options whose default in a request (the study's protocol: Webots always applies its
@@ -286,6 +296,8 @@ pub struct ProtocolRequest {
     pub explorer: Option<ExplorerOptions>,
     /// `endurance` (absent members take sim-core's defaults).
     pub endurance: Option<Endurance>,
+    /// `uav_flight`.
+    pub uav_flight: Option<sim_core::uav::UavFlight>,
 }
 
 /// The mission-option fields of a request as sent (absent: the service's defaults), for
@@ -347,6 +359,8 @@ pub struct CommonOptions {
     pub explorer: ExplorerOptions,
     /// The UAVs' batteries.
     pub endurance: Endurance,
+    /// How the UAVs follow their paths.
+    pub uav_flight: sim_core::uav::UavFlight,
 }
 
 /// What single-mission and batch requests share: their mission-option fields, parsed by
@@ -365,6 +379,7 @@ macro_rules! request_options {
                     share_sightings: self.share_sightings,
                     explorer: self.explorer.clone(),
                     endurance: self.endurance,
+                    uav_flight: self.uav_flight,
                 }
             }
 
@@ -431,6 +446,7 @@ impl CommonOptions {
             share_sightings: protocol.share_sightings.unwrap_or(defaults.share_sightings),
             explorer: protocol.explorer.unwrap_or_default(),
             endurance: protocol.endurance.unwrap_or_default(),
+            uav_flight: protocol.uav_flight.unwrap_or_default(),
         };
         // sim-core's validator is the one check of every mission option.
         let probe = MissionSpec::new(String::new(), Team::UAV_UGV, 0, &common, None);

@@ -493,6 +493,7 @@ pub(crate) fn point_request(
                 share_sightings: req.share_sightings,
                 explorer: req.explorer.clone(),
                 endurance: req.endurance,
+                uav_flight: req.uav_flight,
             },
         },
         // Filled in by `sweep_base` before resolving.

@@ -108,6 +108,8 @@ pub(crate) struct PointRequest {
     pub(crate) explorer: Option<sim_core::ExplorerOptions>,
     /// The UAVs' batteries (`"none"`: unlimited; each member optional, with sim-core's default).
     pub(crate) endurance: Option<sim_core::Endurance>,
+    /// How the UAVs follow their paths (default `reference`; `lane` is an improvement).
+    pub(crate) uav_flight: Option<sim_core::uav::UavFlight>,
     /// The drone team's UAVs at this point (an axis; the base cannot set it).
     pub(crate) uavs: Option<u8>,
     /// Every team's UGVs at this point.
