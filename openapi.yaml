@@ -3558,10 +3558,70 @@ components:
         cells:
           type: array
           items: { type: number }
-          description: '`cells[i * n + j]`, i along x; -1 unknown, 0 free … 1 occupied.'
+          description: |
+            `cells[i * n + j]`, i along x; -1 unknown, 0 free … 1 occupied. Empty in a
+            `patch`.
+        explorer:
+          type: object
+          description: |
+            An explorer's belief beside its grid (explorer teams only). In a `patch`,
+            `seen` and `frontiers` are empty: the tiles carry them.
+          required: [seen, frontiers, estimates]
+          properties:
+            seen:
+              type: array
+              items: { type: integer, minimum: 0, maximum: 1 }
+              description: '`seen[i * n + j]`: 1 where the camera has seen the floor well enough.'
+            frontiers:
+              type: array
+              description: Centres of the frontier cells (seen floor next to unseen), m, in row-major cell order.
+              items: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
+            estimates:
+              type: array
+              items:
+                type: object
+                required: [position, sigma_m, sightings, confirmed, visited]
+                properties:
+                  position: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
+                  sigma_m: { type: number, minimum: 0 }
+                  sightings: { type: integer, minimum: 0 }
+                  confirmed: { type: boolean }
+                  visited: { type: boolean }
+        patch:
+          type: boolean
+          description: |
+            A large grid's changes since the previous grid frame (docs/recordings.md#grids):
+            write `tiles` over the grid as of that frame. Absent: a whole grid.
+        tiles:
+          type: array
+          description: With `patch`, the squares that changed.
+          items:
+            type: object
+            required: [i0, j0, ni, nj, cells]
+            properties:
+              i0: { type: integer, minimum: 0 }
+              j0: { type: integer, minimum: 0 }
+              ni: { type: integer, minimum: 1 }
+              nj: { type: integer, minimum: 1 }
+              cells:
+                type: array
+                items: { type: number }
+                description: '`cells[a * nj + b]` is cell `(i0 + a, j0 + b)`.'
+              seen:
+                type: array
+                items: { type: integer, minimum: 0, maximum: 1 }
+                description: The explorer's seen layer over the same cells.
+              frontiers:
+                type: array
+                description: |
+                  The explorer's frontier cells within the tile (centres, m, row-major):
+                  they replace those the tile's square had.
+                items: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
     Frame:
       type: object
-      description: One recorded frame (occupancy `grid` only for `slam_ugv`, every 10th frame).
+      description: |
+        One recorded frame (occupancy `grid` only for SLAM and explorer teams: every 10th
+        frame; a large grid every 50th, as key frames and patches, docs/recordings.md#grids).
       required: [t, uav, ugv, victims]
       properties:
         t: { type: number, minimum: 0 }

@@ -7,6 +7,7 @@
 use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use sar_server::recording::export::RecordingHead;
 use sar_server::recording::{MissionRecording, mcap_bytes};
 use sar_server::store::frames::{Encoder, Replay};
 use sim_core::{MissionOptions, Spotting, Team};
@@ -31,10 +32,12 @@ fn recording(c: &mut Criterion) {
         while m.step() {}
         let result = m.result();
         let rec = MissionRecording {
-            mission_id: Some(Uuid::nil()),
-            scenario: &scenario,
-            options: &options,
-            started_at_ms: 1_765_000_000_000,
+            head: RecordingHead {
+                mission_id: Some(Uuid::nil()),
+                scenario: &scenario,
+                options: &options,
+                started_at_ms: 1_765_000_000_000,
+            },
             frames: m.frames(),
             events: m.events(),
             result: Some(&result),

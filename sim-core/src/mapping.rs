@@ -308,6 +308,11 @@ pub struct GridTile {
     /// The explorer's seen layer over the same cells (empty for other grids).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub seen: Vec<u8>,
+    /// The explorer's frontier cells within the tile, their centres in row-major cell
+    /// order, m (empty: none there, or not an explorer's grid). In a patch they replace
+    /// the frontiers the tile's squares had ([`ExplorerLayers::frontiers`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub frontiers: Vec<[f64; 2]>,
 }
 
 /// As derived, but a whole grid's (`patch` false, no tiles) leaves those two fields out,
@@ -330,7 +335,8 @@ impl std::fmt::Debug for GridFrame {
 impl GridFrame {
     /// Write a recorded grid frame over this one (the grid as of the previous grid
     /// frame): a whole grid replaces it; a patch of the same grid (`n`) writes its tiles
-    /// and takes its frontiers and estimates. A patch of another shape, or a tile off the
+    /// (cells, seen layer, and the frontiers within each tile in place of those it had)
+    /// and takes its estimates. A patch of another shape, or a tile off the
     /// grid, is ignored whole, so a reader never panics on a recording.
     ///
     /// ```
@@ -338,7 +344,8 @@ impl GridFrame {
     /// let mut g = GridFrame { n: 2, bounds: [0.0, 1.0, 0.0, 1.0], cells: vec![-1.0; 4],
     ///     explorer: None, patch: false, tiles: Vec::new() };
     /// let p = GridFrame { cells: Vec::new(), patch: true, tiles: vec![GridTile {
-    ///     i0: 1, j0: 0, ni: 1, nj: 2, cells: vec![0.0, 1.0], seen: Vec::new() }], ..g.clone() };
+    ///     i0: 1, j0: 0, ni: 1, nj: 2, cells: vec![0.0, 1.0], seen: Vec::new(),
+    ///     frontiers: Vec::new() }], ..g.clone() };
     /// g.apply(&p);
     /// assert_eq!(g.cells, [-1.0, -1.0, 0.0, 1.0]);
     /// assert!(!g.patch);
@@ -372,10 +379,35 @@ impl GridFrame {
                 }
             }
         }
+        let bounds = self.bounds;
         if let (Some(mine), Some(theirs)) = (self.explorer.as_mut(), next.explorer.as_ref()) {
-            mine.frontiers.clone_from(&theirs.frontiers);
+            // The frontiers: a patch's tiles carry those within them (a patch of an older
+            // recording carried the whole list instead, which replaces them all).
+            if !theirs.frontiers.is_empty() {
+                mine.frontiers.clone_from(&theirs.frontiers);
+            } else if !next.tiles.is_empty() {
+                let cell = |p: &[f64; 2]| cell_of_point(n, bounds, *p);
+                let inside = |t: &GridTile, (i, j): (usize, usize)| {
+                    (t.i0 as usize..(t.i0 + t.ni) as usize).contains(&i)
+                        && (t.j0 as usize..(t.j0 + t.nj) as usize).contains(&j)
+                };
+                mine.frontiers
+                    .retain(|p| !next.tiles.iter().any(|t| inside(t, cell(p))));
+                for t in &next.tiles {
+                    mine.frontiers.extend_from_slice(&t.frontiers);
+                }
+                mine.frontiers.sort_by_key(|p| {
+                    let (i, j) = cell(p);
+                    i * n + j
+                });
+            }
             mine.estimates.clone_from(&theirs.estimates);
         }
+    }
+
+    /// The cell `(i, j)` whose square holds `p` (clamped to the grid).
+    pub fn cell_of(&self, p: [f64; 2]) -> (usize, usize) {
+        cell_of_point(self.n, self.bounds, p)
     }
 
     /// An empty grid (every cell unknown, nothing seen) of `patch`'s shape, for a reader
@@ -395,6 +427,20 @@ impl GridFrame {
             tiles: Vec::new(),
         }
     }
+}
+
+/// The cell `(i, j)` of an `n` × `n` grid over `bounds` whose square holds `p` (clamped).
+fn cell_of_point(n: usize, [x0, x1, y0, y1]: [f64; 4], p: [f64; 2]) -> (usize, usize) {
+    let n = n.max(1);
+    let at = |v: f64, lo: f64, hi: f64| {
+        let k = ((v - lo) / (hi - lo) * n as f64).floor();
+        if k.is_finite() {
+            (k.max(0.0) as usize).min(n - 1)
+        } else {
+            0
+        }
+    };
+    (at(p[0], x0, x1), at(p[1], y0, y1))
 }
 
 /// An explorer's belief beside its occupancy grid: what the dashboard and the recordings

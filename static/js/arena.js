@@ -80,8 +80,34 @@ export function applyGrid(prev, g) {
     }
   }
   const out = { n, bounds: g.bounds, cells };
-  if (g.explorer) out.explorer = { ...g.explorer, seen };
+  if (g.explorer) out.explorer = { ...g.explorer, seen, frontiers: patchFrontiers(prev, g, fits) };
   return out;
+}
+
+/** The cell [i, j] of an n × n grid over `bounds` whose square holds point `p` (clamped). */
+function cellOf(n, [x0, x1, y0, y1], [x, y]) {
+  const at = (v, lo, hi) => Math.min(n - 1, Math.max(0, Math.floor(((v - lo) / (hi - lo)) * n)));
+  return [at(x, x0, x1), at(y, y0, y1)];
+}
+
+/**
+ * The frontiers after patch `g` over `prev`: each tile's frontiers replace those within its
+ * square, the rest are kept, in row-major cell order (a patch of an older recording carried
+ * the whole list, which replaces them).
+ */
+function patchFrontiers(prev, g, fits) {
+  if (g.explorer.frontiers && g.explorer.frontiers.length) return g.explorer.frontiers;
+  const kept = fits && prev.explorer ? prev.explorer.frontiers || [] : [];
+  const tiles = (g.tiles || []).filter((t) => t.i0 + t.ni <= g.n && t.j0 + t.nj <= g.n);
+  if (!tiles.length) return kept;
+  const inside = (t, [i, j]) => i >= t.i0 && i < t.i0 + t.ni && j >= t.j0 && j < t.j0 + t.nj;
+  const out = kept.filter((p) => !tiles.some((t) => inside(t, cellOf(g.n, g.bounds, p))));
+  for (const t of tiles) out.push(...(t.frontiers || []));
+  const key = (p) => {
+    const [i, j] = cellOf(g.n, g.bounds, p);
+    return i * g.n + j;
+  };
+  return out.sort((a, b) => key(a) - key(b));
 }
 
 /**

@@ -319,6 +319,52 @@ pub fn run_mission(
     Ok(result)
 }
 
+/// Frames a recording run holds before writing them to its MCAP file.
+const MCAP_FRAMES_HELD: usize = 500;
+
+/// `sar run --mcap FILE` without `--trace`: run the mission while writing its MCAP file
+/// (a chunk of frames at a time, so a long mission never holds its frames), then the
+/// result. The file is the one written of the whole recording at the end.
+fn record_mcap(
+    path: &std::path::Path,
+    scenario: &Scenario,
+    options: &MissionOptions,
+) -> Result<MissionResult, CliError> {
+    let started_at_ms = crate::domain::model::now_ms();
+    let start = Instant::now();
+    let mut m = sim_core::Mission::new(scenario, options).map_err(mission_error)?;
+    let head = crate::recording::export::RecordingHead {
+        mission_id: None,
+        scenario,
+        options,
+        started_at_ms,
+    };
+    let mut stream = super::export::create_stream(path, &head)?;
+    // The time spent writing is not the simulation's (as without --mcap).
+    let mut writing = std::time::Duration::ZERO;
+    let mut events = 0;
+    loop {
+        let going = m.step();
+        if !going || m.frames().len() >= MCAP_FRAMES_HELD {
+            let t0 = Instant::now();
+            // The events so far before the frames recorded with them.
+            stream.push_events(&m.events()[events..]);
+            events = m.events().len();
+            stream
+                .push_frames(&m.take_frames())
+                .map_err(|e| super::export::mcap_error(path, e))?;
+            writing += t0.elapsed();
+        }
+        if !going {
+            break;
+        }
+    }
+    let mut result = m.result();
+    result.set_wall_time(start.elapsed().saturating_sub(writing).as_secs_f64());
+    super::export::close_stream(path, stream, Some(&result))?;
+    Ok(result)
+}
+
 /// `sar run`: the report or JSON text to print.
 pub fn execute(args: &RunArgs) -> Result<String, CliError> {
     let scenario = args.source.load()?;
@@ -328,6 +374,8 @@ pub fn execute(args: &RunArgs) -> Result<String, CliError> {
     };
     let result = if args.trace.is_none() && args.mcap.is_none() {
         run_mission(&scenario, &options)?
+    } else if let (None, Some(path)) = (&args.trace, &args.mcap) {
+        record_mcap(path, &scenario, &options)?
     } else {
         let started_at_ms = crate::domain::model::now_ms();
         let start = Instant::now();
@@ -354,10 +402,12 @@ pub fn execute(args: &RunArgs) -> Result<String, CliError> {
         }
         if let Some(path) = &args.mcap {
             let rec = crate::recording::MissionRecording {
-                mission_id: None,
-                scenario: &scenario,
-                options: &options,
-                started_at_ms,
+                head: crate::recording::export::RecordingHead {
+                    mission_id: None,
+                    scenario: &scenario,
+                    options: &options,
+                    started_at_ms,
+                },
                 frames: m.frames(),
                 events: m.events(),
                 result: Some(&result),

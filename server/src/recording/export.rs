@@ -6,7 +6,7 @@
 //! merged in time order; metadata records carry the scenario, the options, the mission
 //! (id, seed, code versions, start time) and the result.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::io::{Seek, Write};
 
 use mcap::records::{MessageHeader, Metadata};
@@ -24,14 +24,8 @@ pub const ZSTD_LEVEL: u32 = 1;
 /// Everything a recording is made of.
 #[derive(Debug, Clone, Copy)]
 pub struct MissionRecording<'a> {
-    /// The mission (`None` for a `sar run` outside the service).
-    pub mission_id: Option<Uuid>,
-    /// Its scenario.
-    pub scenario: &'a Scenario,
-    /// Its options (team, seed, …).
-    pub options: &'a MissionOptions,
-    /// Wall-clock start, ms since the Unix epoch: log times are this plus simulated time.
-    pub started_at_ms: i64,
+    /// What it is about: the mission, its scenario, options and start.
+    pub head: RecordingHead<'a>,
     /// Frames, in time order.
     pub frames: &'a [Frame],
     /// Events, in time order.
@@ -49,43 +43,130 @@ pub enum ExportError {
     /// A metadata document did not serialise.
     #[error("serialising metadata: {0}")]
     Json(#[from] serde_json::Error),
+    /// The stored frames did not decode.
+    #[error("decoding the stored frames: {0}")]
+    Frames(std::io::Error),
 }
 
-/// Write `rec` as an MCAP file into `w`; returns `w`.
+/// Write `rec` as an MCAP file into `w`; returns `w` (a [`McapStream`] given every
+/// event and frame at once).
 pub fn write_mcap<W: Write + Seek>(rec: &MissionRecording<'_>, w: W) -> Result<W, ExportError> {
-    let mut writer = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Zstd))
-        .compression_level(ZSTD_LEVEL)
-        // One thread: the caller is a request or a CLI run, the other cores simulate.
-        .compression_threads(0)
-        .chunk_size(Some(CHUNK_BYTES))
-        .profile("")
-        .library(format!("sar-mission-control/{}", env!("CARGO_PKG_VERSION")))
-        .create(w)?;
+    let mut stream = McapStream::start(&rec.head, w)?;
+    stream.push_events(rec.events);
+    stream.push_frames(rec.frames)?;
+    stream.finish(rec.result)
+}
 
-    let start_ns = u64::try_from(rec.started_at_ms).unwrap_or(0) * 1_000_000;
-    let mut translator = Translator::new(Mode::Recording, rec.scenario, rec.options.team, start_ns);
-    let mut channels = HashMap::new();
-    for &topic in translator.topics() {
-        let schema = topic.schema();
-        let schema_id = writer.add_schema(schema.name(), "jsonschema", schema.text().as_bytes())?;
-        let id = writer.add_channel(schema_id, topic.name(), "json", &BTreeMap::new())?;
-        channels.insert(topic, id);
-    }
-    for m in metadata(rec)? {
-        writer.write_metadata(&m)?;
+/// What a recording is about, known before its first frame.
+#[derive(Debug, Clone, Copy)]
+pub struct RecordingHead<'a> {
+    /// The mission (`None` for a `sar run` outside the service).
+    pub mission_id: Option<Uuid>,
+    /// Its scenario.
+    pub scenario: &'a Scenario,
+    /// Its options (team, seed, …).
+    pub options: &'a MissionOptions,
+    /// Wall-clock start, ms since the Unix epoch: log times are this plus simulated time.
+    pub started_at_ms: i64,
+}
+
+/// An MCAP file written as its mission's frames and events come (a mission running, or
+/// a stored recording decoded a chunk at a time), so that neither is ever held whole:
+/// memory is one chunk of the file, the [`Translator`]'s state (the paths so far and, for
+/// a grid, its latest whole copy) and the events not yet written. Give it every event
+/// recorded so far before the frames recorded with them ([`Self::push_events`], then
+/// [`Self::push_frames`]), then [`Self::finish`]: the file is the one [`write_mcap`]
+/// writes of the same frames and events.
+pub struct McapStream<'a, W: Write + Seek> {
+    writer: mcap::Writer<W>,
+    head: RecordingHead<'a>,
+    translator: Translator,
+    channels: HashMap<Topic, u16>,
+    sequences: HashMap<Topic, u32>,
+    out: Outbox,
+    /// Events given and not yet written (they go before the first frame at or after
+    /// their time).
+    pending: VecDeque<Event>,
+    frames: u64,
+    events: u64,
+}
+
+impl<'a, W: Write + Seek> McapStream<'a, W> {
+    /// Start the file of `head`'s mission in `w`: header, schemas, channels and the
+    /// scenario's and options' metadata.
+    pub fn start(head: &RecordingHead<'a>, w: W) -> Result<Self, ExportError> {
+        let mut writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(ZSTD_LEVEL)
+            // One thread: the caller is a request or a CLI run, the other cores simulate.
+            .compression_threads(0)
+            .chunk_size(Some(CHUNK_BYTES))
+            .profile("")
+            .library(format!("sar-mission-control/{}", env!("CARGO_PKG_VERSION")))
+            .create(w)?;
+        let start_ns = u64::try_from(head.started_at_ms).unwrap_or(0) * 1_000_000;
+        let translator =
+            Translator::new(Mode::Recording, head.scenario, head.options.team, start_ns);
+        let mut channels = HashMap::new();
+        for &topic in translator.topics() {
+            let schema = topic.schema();
+            let schema_id =
+                writer.add_schema(schema.name(), "jsonschema", schema.text().as_bytes())?;
+            let id = writer.add_channel(schema_id, topic.name(), "json", &BTreeMap::new())?;
+            channels.insert(topic, id);
+        }
+        for m in head_metadata(head)? {
+            writer.write_metadata(&m)?;
+        }
+        Ok(Self {
+            writer,
+            head: *head,
+            translator,
+            channels,
+            sequences: HashMap::new(),
+            out: Outbox::default(),
+            pending: VecDeque::new(),
+            frames: 0,
+            events: 0,
+        })
     }
 
-    let mut sequences: HashMap<Topic, u32> = HashMap::new();
-    let mut out = Outbox::default();
-    let mut flush = |writer: &mut mcap::Writer<W>, out: &mut Outbox| -> Result<(), ExportError> {
-        for (topic, log_time, data) in out.iter() {
-            let Some(&channel_id) = channels.get(&topic) else {
+    /// The next events, in time order (each is written before the first frame at or
+    /// after its time).
+    pub fn push_events(&mut self, events: &[Event]) {
+        self.pending.extend(events.iter().cloned());
+    }
+
+    /// The next frames, in time order.
+    pub fn push_frames(&mut self, frames: &[Frame]) -> Result<(), ExportError> {
+        for f in frames {
+            while let Some(e) = self.pending.front()
+                && event_time(e) <= f.t
+            {
+                self.translator.event(e, &mut self.out);
+                self.pending.pop_front();
+                self.events += 1;
+            }
+            self.translator.frame(f, &mut self.out);
+            self.frames += 1;
+            // A `/tf` batch is logged at its window's start, before the window's other
+            // messages: write once it is out, sorted, so that the file is in time order.
+            if self.out.iter().any(|(topic, _, _)| topic == Topic::Tf) {
+                self.out.sort_by_time();
+                self.flush()?;
+            }
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), ExportError> {
+        for (topic, log_time, data) in self.out.iter() {
+            let Some(&channel_id) = self.channels.get(&topic) else {
                 continue;
             };
-            let seq = sequences.entry(topic).or_insert(0);
+            let seq = self.sequences.entry(topic).or_insert(0);
             *seq += 1;
-            writer.write_to_known_channel(
+            self.writer.write_to_known_channel(
                 &MessageHeader {
                     channel_id,
                     sequence: *seq,
@@ -95,30 +176,26 @@ pub fn write_mcap<W: Write + Seek>(rec: &MissionRecording<'_>, w: W) -> Result<W
                 data,
             )?;
         }
-        out.clear();
+        self.out.clear();
         Ok(())
-    };
-    let mut events = rec.events.iter().peekable();
-    for f in rec.frames {
-        while let Some(e) = events.next_if(|e| event_time(e) <= f.t) {
-            translator.event(e, &mut out);
-        }
-        translator.frame(f, &mut out);
-        // A `/tf` batch is logged at its window's start, before the window's other
-        // messages: write once it is out, sorted, so that the file is in time order.
-        if out.iter().any(|(topic, _, _)| topic == Topic::Tf) {
-            out.sort_by_time();
-            flush(&mut writer, &mut out)?;
-        }
     }
-    for e in events {
-        translator.event(e, &mut out);
+
+    /// Write the events left, the last paths, the mission's metadata (and the result's,
+    /// when there is one) and the summary; returns the output.
+    pub fn finish(mut self, result: Option<&MissionResult>) -> Result<W, ExportError> {
+        while let Some(e) = self.pending.pop_front() {
+            self.translator.event(&e, &mut self.out);
+            self.events += 1;
+        }
+        self.translator.finish(&mut self.out);
+        self.out.sort_by_time();
+        self.flush()?;
+        for m in tail_metadata(&self.head, self.frames, self.events, result)? {
+            self.writer.write_metadata(&m)?;
+        }
+        self.writer.finish()?;
+        Ok(self.writer.into_inner())
     }
-    translator.finish(&mut out);
-    out.sort_by_time();
-    flush(&mut writer, &mut out)?;
-    writer.finish()?;
-    Ok(writer.into_inner())
 }
 
 /// Write `rec` as MCAP bytes.
@@ -126,21 +203,24 @@ pub fn mcap_bytes(rec: &MissionRecording<'_>) -> Result<Vec<u8>, ExportError> {
     Ok(write_mcap(rec, std::io::Cursor::new(Vec::new()))?.into_inner())
 }
 
-/// The metadata records: `scenario`, `options`, `mission`, and `result` when there is one.
-/// Each has its document as JSON under `json`, plus its main fields as plain strings so
-/// that a player's metadata panel shows them at a glance.
-fn metadata(rec: &MissionRecording<'_>) -> Result<Vec<Metadata>, serde_json::Error> {
-    let record = |name: &str, fields: Vec<(&str, String)>| Metadata {
+fn record(name: &str, fields: Vec<(&str, String)>) -> Metadata {
+    Metadata {
         name: name.into(),
         metadata: fields.into_iter().map(|(k, v)| (k.to_owned(), v)).collect(),
-    };
-    let o = rec.options;
-    let mut out = vec![
+    }
+}
+
+/// The metadata records written first: `scenario` and `options`. Each has its document
+/// as JSON under `json`, plus its main fields as plain strings so that a player's
+/// metadata panel shows them at a glance.
+fn head_metadata(head: &RecordingHead<'_>) -> Result<Vec<Metadata>, serde_json::Error> {
+    let o = head.options;
+    Ok(vec![
         record(
             "scenario",
             vec![
-                ("name", rec.scenario.name.clone()),
-                ("json", serde_json::to_string(rec.scenario)?),
+                ("name", head.scenario.name.clone()),
+                ("json", serde_json::to_string(head.scenario)?),
             ],
         ),
         record(
@@ -156,23 +236,34 @@ fn metadata(rec: &MissionRecording<'_>) -> Result<Vec<Metadata>, serde_json::Err
                 ("json", serde_json::to_string(o)?),
             ],
         ),
-        record(
-            "mission",
-            vec![
-                (
-                    "id",
-                    rec.mission_id.map(|id| id.to_string()).unwrap_or_default(),
-                ),
-                ("seed", o.seed.to_string()),
-                ("sim_core_version", sim_core::VERSION.to_string()),
-                ("server_version", env!("CARGO_PKG_VERSION").to_string()),
-                ("started_at_ms", rec.started_at_ms.to_string()),
-                ("frames", rec.frames.len().to_string()),
-                ("events", rec.events.len().to_string()),
-            ],
-        ),
-    ];
-    if let Some(r) = rec.result {
+    ])
+}
+
+/// The metadata records written last: `mission` (with its counts of frames and events),
+/// and `result` when there is one.
+fn tail_metadata(
+    head: &RecordingHead<'_>,
+    frames: u64,
+    events: u64,
+    result: Option<&MissionResult>,
+) -> Result<Vec<Metadata>, serde_json::Error> {
+    let o = head.options;
+    let mut out = vec![record(
+        "mission",
+        vec![
+            (
+                "id",
+                head.mission_id.map(|id| id.to_string()).unwrap_or_default(),
+            ),
+            ("seed", o.seed.to_string()),
+            ("sim_core_version", sim_core::VERSION.to_string()),
+            ("server_version", env!("CARGO_PKG_VERSION").to_string()),
+            ("started_at_ms", head.started_at_ms.to_string()),
+            ("frames", frames.to_string()),
+            ("events", events.to_string()),
+        ],
+    )];
+    if let Some(r) = result {
         let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
         out.push(record(
             "result",
@@ -213,6 +304,54 @@ mod tests {
         (scenario, options, m)
     }
 
+    /// A file written as the mission runs (events so far, then the frames recorded with
+    /// them, a few at a time) is the file of the whole recording written at the end, byte
+    /// for byte: streaming changes no message and no order.
+    #[test]
+    fn a_file_written_as_the_mission_runs_is_the_whole_recordings() {
+        for team in [Team::UAV_UGV, Team::SLAM_UGV, Team::EXPLORER_UGV] {
+            let scenario = sim_core::scenario::builtin("scenario-2").unwrap();
+            let options = MissionOptions {
+                team,
+                time_limit_s: 40.0,
+                ..Default::default()
+            };
+            let head = RecordingHead {
+                mission_id: Some(Uuid::nil()),
+                scenario: &scenario,
+                options: &options,
+                started_at_ms: 1_700_000_000_000,
+            };
+            let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+            let mut stream = McapStream::start(&head, std::io::Cursor::new(Vec::new())).unwrap();
+            let (mut all, mut events) = (Vec::new(), 0);
+            loop {
+                let going = m.step();
+                if !going || m.frames().len() >= 7 {
+                    stream.push_events(&m.events()[events..]);
+                    events = m.events().len();
+                    let frames = m.take_frames();
+                    stream.push_frames(&frames).unwrap();
+                    all.extend(frames);
+                }
+                if !going {
+                    break;
+                }
+            }
+            let result = m.result();
+            let streamed = stream.finish(Some(&result)).unwrap().into_inner();
+            let whole = mcap_bytes(&MissionRecording {
+                head,
+                frames: &all,
+                events: m.events(),
+                result: Some(&result),
+            })
+            .unwrap();
+            assert!(all.len() > 300 && m.events().len() > 2, "{team}");
+            assert!(streamed == whole, "{team}: the streamed file differs");
+        }
+    }
+
     /// The crate's own reader (a second implementation is the Python test) reads the
     /// file back: summary channels, counts per channel, time order, metadata.
     #[test]
@@ -221,10 +360,12 @@ mod tests {
             let (scenario, options, m) = run(team, 30.0);
             let result = m.result();
             let rec = MissionRecording {
-                mission_id: Some(Uuid::nil()),
-                scenario: &scenario,
-                options: &options,
-                started_at_ms: 1_700_000_000_000,
+                head: RecordingHead {
+                    mission_id: Some(Uuid::nil()),
+                    scenario: &scenario,
+                    options: &options,
+                    started_at_ms: 1_700_000_000_000,
+                },
                 frames: m.frames(),
                 events: m.events(),
                 result: Some(&result),

@@ -88,7 +88,7 @@ fn write_atomically(
     ));
     let result = (|| -> anyhow::Result<()> {
         let file = std::fs::File::create(&tmp)?;
-        let file = super::write_mcap(&mission.recording(), std::io::BufWriter::new(file))?;
+        let file = mission.write_mcap(std::io::BufWriter::new(file))?;
         file.into_inner()
             .map_err(|e| anyhow::anyhow!("flushing: {}", e.error()))?
             .sync_all()?;

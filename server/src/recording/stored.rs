@@ -1,16 +1,19 @@
-//! A finished mission's recording read back from the store: its record, scenario, frames
-//! and events, owned, ready for [`super::export`].
+//! A finished mission's recording read back from the store: its record, scenario, events
+//! and compressed frames, owned, written as MCAP ([`StoredMission::write_mcap`]) with its
+//! frames decoded a chunk at a time, so that a long recording is never held decoded.
 
-use sim_core::{Event, Frame, MissionOptions, Scenario};
+use std::io::{Seek, Write};
+
+use sim_core::{Event, MissionOptions, Scenario};
 use uuid::Uuid;
 
 use crate::app::scenarios;
 use crate::domain::model::MissionRecord;
 use crate::http::error::AppError;
-use crate::store::MissionStore;
 use crate::store::frames;
+use crate::store::{FramesBlob, MissionStore};
 
-use super::MissionRecording;
+use super::export::{ExportError, McapStream, RecordingHead};
 
 /// Everything stored about one finished mission that its recording needs.
 pub struct StoredMission {
@@ -20,26 +23,47 @@ pub struct StoredMission {
     pub scenario: Scenario,
     /// Its options.
     pub options: MissionOptions,
-    /// Recorded frames.
-    pub frames: Vec<Frame>,
+    /// Recorded frames, as stored (compressed).
+    pub frames: FramesBlob,
     /// Recorded events.
     pub events: Vec<Event>,
 }
 
 impl StoredMission {
-    /// The recording to write.
-    pub fn recording(&self) -> MissionRecording<'_> {
-        MissionRecording {
+    /// What the recording is about.
+    pub fn head(&self) -> RecordingHead<'_> {
+        RecordingHead {
             mission_id: Some(self.record.id),
             scenario: &self.scenario,
             options: &self.options,
             // A finished mission has started; `created_at` is the fallback for rows of
             // older versions that did not keep it.
             started_at_ms: self.record.started_at.unwrap_or(self.record.created_at),
-            frames: &self.frames,
-            events: &self.events,
-            result: self.record.result.as_deref(),
         }
+    }
+
+    /// Frames recorded.
+    pub fn frame_count(&self) -> u64 {
+        u64::try_from(self.frames.frame_count).unwrap_or(0)
+    }
+
+    /// Write the recording as an MCAP file into `w`, decoding the stored frames a chunk
+    /// at a time; returns `w`.
+    pub fn write_mcap<W: Write + Seek>(&self, w: W) -> Result<W, ExportError> {
+        let mut stream = McapStream::start(&self.head(), w)?;
+        stream.push_events(&self.events);
+        let mut failed = None;
+        let decoded = frames::for_each_frames(&self.frames, |chunk| {
+            stream.push_frames(&chunk).map_err(|e| {
+                failed = Some(e);
+                std::io::Error::other("writing MCAP")
+            })
+        });
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        decoded.map_err(ExportError::Frames)?;
+        stream.finish(self.record.result.as_deref())
     }
 }
 
@@ -77,10 +101,12 @@ pub async fn load(store: &dyn MissionStore, id: Uuid) -> Result<StoredMission, A
                 record.spec.scenario
             ))
         })?;
-    let (frames, events) = tokio::task::spawn_blocking(move || frames::decode_parts(&blob))
-        .await
-        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?
-        .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
+    let (blob, events) = tokio::task::spawn_blocking(move || {
+        frames::decode_events(&blob).map(|events| (blob, events))
+    })
+    .await
+    .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?
+    .map_err(|e| AppError::Internal(anyhow::anyhow!("decoding frames of {id}: {e}")))?;
     let options = record
         .result
         .as_ref()
@@ -90,7 +116,7 @@ pub async fn load(store: &dyn MissionStore, id: Uuid) -> Result<StoredMission, A
         record,
         scenario,
         options,
-        frames,
+        frames: blob,
         events,
     })
 }

@@ -555,25 +555,39 @@ impl<'de, F: FnMut(Vec<u8>) -> bool> serde::de::Visitor<'de> for Items<'_, F> {
     }
 }
 
-/// Decode a stored blob to its frames and events (for the MCAP export, which needs the
-/// values rather than the JSON text).
+/// Decode a stored blob's frames and events (all of them held: for tests and small
+/// recordings; [`for_each_frames`] hands them out a chunk at a time).
 pub fn decode_parts(blob: &FramesBlob) -> std::io::Result<(Vec<Frame>, Vec<Event>)> {
+    let mut frames = Vec::new();
+    let events = for_each_frames(blob, |chunk| {
+        frames.extend(chunk);
+        Ok(())
+    })?;
+    Ok((frames, events))
+}
+
+/// Decode a stored blob's frames in order, handing them to `each` a chunk at a time as
+/// they were recorded (a whole, [`ENCODING`], blob: all at once), then return its
+/// events: memory is the compressed blob plus one chunk. An error of `each` stops it.
+pub fn for_each_frames(
+    blob: &FramesBlob,
+    mut each: impl FnMut(Vec<Frame>) -> std::io::Result<()>,
+) -> std::io::Result<Vec<Event>> {
     if blob.encoding == CHUNKED_ENCODING {
         let mut de = rmp_serde::Deserializer::new(blob_reader(blob)?);
-        let parts = (|| {
-            ChunkedHead::deserialize(&mut de)?;
-            let mut frames = Vec::new();
-            while let Some(chunk) = Option::<Vec<Frame>>::deserialize(&mut de)? {
-                frames.extend(chunk);
-            }
-            Ok::<_, rmp_serde::decode::Error>((frames, Vec::<Event>::deserialize(&mut de)?))
-        })()
-        .map_err(std::io::Error::other)?;
+        ChunkedHead::deserialize(&mut de).map_err(std::io::Error::other)?;
+        while let Some(chunk) =
+            Option::<Vec<Frame>>::deserialize(&mut de).map_err(std::io::Error::other)?
+        {
+            each(chunk)?;
+        }
+        let events = Vec::<Event>::deserialize(&mut de).map_err(std::io::Error::other)?;
         check_length(blob, de.into_inner())?;
-        return Ok(parts);
+        return Ok(events);
     }
     let r = unpack(blob)?;
-    Ok((r.frames, r.events))
+    each(r.frames)?;
+    Ok(r.events)
 }
 
 /// An error unless `blob` is of one of the two encodings there are ([`ENCODING`], whole;
@@ -705,6 +719,97 @@ mod tests {
             );
             assert_eq!(decode(&blob).unwrap(), direct, "{team:?}");
         }
+    }
+
+    /// A long explorer mission on a large floor (16 × 16 m at the study's clutter: a
+    /// 320² map; 600 s at 10 Hz) stores and streams a bounded recording: each patch holds
+    /// at most PATCH_MAX_TILES tiles and no whole layer (cells, seen floor, frontiers), whole
+    /// grids come every `keyframe_every`-th grid frame only, and the MessagePack stored and
+    /// the JSON streamed stay within what that allows — under a tenth of what whole
+    /// grids with every 10th frame (as before patches) would store.
+    #[test]
+    fn a_long_explorer_mission_on_a_large_floor_records_boundedly() {
+        use sim_core::mission::{PATCH_MAX_TILES, TILE, keyframe_every};
+        let side = 16.0;
+        let scenario = sim_core::scenario::generate(&sim_core::scenario::GeneratorParams {
+            seed: 1,
+            rocks: 77,
+            victims: 4,
+            arena: sim_core::scenario::Arena {
+                center: [side / 2.0, side / 2.0],
+                size: [side, side],
+                ..sim_core::scenario::GeneratorParams::default().arena
+            },
+        });
+        let options = MissionOptions {
+            team: Team::EXPLORER_UGV,
+            time_limit_s: 600.0,
+            ..Default::default()
+        };
+        let mut m = sim_core::Mission::new(&scenario, &options).unwrap();
+        let mut encoder = Encoder::new().unwrap();
+        let mut chunked = encoder.chunked(Uuid::nil(), 10.0).unwrap();
+        let (mut frames, mut grids, mut keys, mut json, mut cells) = (0u64, 0u64, 0u64, 0u64, 0);
+        let mut frontiers = 0u64;
+        loop {
+            let going = m.step();
+            if !going || m.frames().len() >= CHUNK_FRAMES {
+                let chunk = m.take_frames();
+                for f in &chunk {
+                    frames += 1;
+                    json += serde_json::to_vec(f).unwrap().len() as u64;
+                    let Some(g) = &f.grid else { continue };
+                    grids += 1;
+                    cells = g.n * g.n;
+                    let e = g.explorer.as_ref().expect("the explorer's layers");
+                    frontiers += (e.frontiers.len()
+                        + g.tiles.iter().map(|t| t.frontiers.len()).sum::<usize>())
+                        as u64;
+                    if g.patch {
+                        assert!(g.cells.is_empty() && e.seen.is_empty() && e.frontiers.is_empty());
+                        assert!(g.tiles.len() <= PATCH_MAX_TILES, "{}", g.tiles.len());
+                    } else {
+                        keys += 1;
+                    }
+                }
+                chunked.push_frames(&chunk).unwrap();
+            }
+            if !going {
+                break;
+            }
+        }
+        let blob = chunked.finish(m.events()).unwrap();
+        let sim_s = m.time_s();
+        assert!(sim_s > 599.0, "the mission ran its 600 s ({sim_s})");
+        assert_eq!(cells, 320 * 320);
+        let cells = cells as u64;
+        assert!(
+            keys <= grids.div_ceil(keyframe_every(cells)),
+            "{keys} of {grids}"
+        );
+        // A frame without its grid ≤ 400 B; a cell ≤ 6 B with its seen flag, a frontier
+        // point ≤ 20 B (MessagePack), a grid's estimates and tile headers ≤ 4 kB.
+        let tile_cells = (PATCH_MAX_TILES * TILE * TILE) as u64;
+        let bound = frames * 400
+            + keys * cells * 6
+            + (grids - keys) * tile_cells * 6
+            + frontiers * 20
+            + grids * 4096;
+        assert!(
+            (blob.raw_bytes as u64) <= bound,
+            "{} B stored, bound {bound}",
+            blob.raw_bytes
+        );
+        assert!(
+            json <= 3 * bound,
+            "{json} B of live JSON, bound {}",
+            3 * bound
+        );
+        let whole_every_tenth = frames.div_ceil(10) * cells * 6;
+        assert!(
+            10 * bound < whole_every_tenth,
+            "{bound} vs {whole_every_tenth}"
+        );
     }
 
     /// A mission encoded in chunks as it runs decodes to the very bytes, frames and

@@ -50,6 +50,10 @@ pub(super) struct GridRecorder {
     /// Its cells and seen layer (empty for a grid without one).
     last: Vec<f32>,
     last_seen: Vec<u8>,
+    /// Its frontier cells as flags, cell by cell (empty for a grid without the explorer's
+    /// layers), and the current grid's (scratch).
+    last_frontier: Vec<bool>,
+    frontier: Vec<bool>,
     /// Grid frames recorded so far.
     grids: u64,
     /// The grid is large (known from the first grid frame).
@@ -78,6 +82,15 @@ impl GridRecorder {
             || (seen_len != 0 && seen_len != n * n)
             || self.last_seen.len() != seen_len;
         self.grids += 1;
+        // The frontier cells as flags (their centres are in row-major cell order).
+        self.frontier.clear();
+        if let Some(e) = &g.explorer {
+            self.frontier.resize(n * n, false);
+            for p in &e.frontiers {
+                let (i, j) = g.cell_of(*p);
+                self.frontier[i * n + j] = true;
+            }
+        }
         if key {
             self.n = n;
             self.last.clone_from(&g.cells);
@@ -86,9 +99,12 @@ impl GridRecorder {
                 .as_ref()
                 .map(|e| e.seen.clone())
                 .unwrap_or_default();
+            std::mem::swap(&mut self.last_frontier, &mut self.frontier);
             return g;
         }
         let seen: &[u8] = g.explorer.as_ref().map_or(&[], |e| &e.seen);
+        let frontiers: &[[f64; 2]] = g.explorer.as_ref().map_or(&[], |e| &e.frontiers);
+        let layered = self.frontier.len() == n * n && self.last_frontier.len() == n * n;
         let per_side = n.div_ceil(TILE);
         let count = per_side * per_side;
         let mut tiles = Vec::new();
@@ -105,7 +121,8 @@ impl GridRecorder {
                     .iter()
                     .zip(&self.last[r.clone()])
                     .any(|(a, b)| a.to_bits() != b.to_bits())
-                    || (!seen.is_empty() && seen[r.clone()] != self.last_seen[r])
+                    || (!seen.is_empty() && seen[r.clone()] != self.last_seen[r.clone()])
+                    || (layered && self.frontier[r.clone()] != self.last_frontier[r])
             });
             if !changed {
                 continue;
@@ -117,14 +134,24 @@ impl GridRecorder {
                 nj: nj as u32,
                 cells: Vec::with_capacity(ni * nj),
                 seen: Vec::with_capacity(if seen.is_empty() { 0 } else { ni * nj }),
+                frontiers: Vec::new(),
             };
             for r in rows() {
                 tile.cells.extend_from_slice(&g.cells[r.clone()]);
                 self.last[r.clone()].copy_from_slice(&g.cells[r.clone()]);
                 if !seen.is_empty() {
                     tile.seen.extend_from_slice(&seen[r.clone()]);
-                    self.last_seen[r.clone()].copy_from_slice(&seen[r]);
+                    self.last_seen[r.clone()].copy_from_slice(&seen[r.clone()]);
                 }
+                if layered {
+                    self.last_frontier[r.clone()].copy_from_slice(&self.frontier[r]);
+                }
+            }
+            if layered {
+                tile.frontiers.extend(frontiers.iter().filter(|p| {
+                    let (i, j) = g.cell_of(**p);
+                    (i0..i0 + ni).contains(&i) && (j0..j0 + nj).contains(&j)
+                }));
             }
             tiles.push(tile);
             if tiles.len() == PATCH_MAX_TILES {
@@ -134,6 +161,7 @@ impl GridRecorder {
         g.cells = Vec::new();
         if let Some(e) = g.explorer.as_mut() {
             e.seen = Vec::new();
+            e.frontiers = Vec::new();
         }
         g.patch = true;
         g.tiles = tiles;
@@ -219,6 +247,37 @@ mod tests {
         }
         assert_eq!(frames, 7);
         assert!(rec.encode(all_free.clone()).tiles.is_empty());
+    }
+
+    /// The explorer's frontiers go in the tiles of a patch (the patch's own list is
+    /// empty), and read back as the whole list, in row-major cell order, at every grid
+    /// frame: also when a frontier cell changes alone, in a tile whose cells did not.
+    #[test]
+    fn frontiers_travel_in_their_tiles() {
+        let n = 150;
+        let centre =
+            |i: usize, j: usize| [(i as f64 + 0.5) / n as f64, (j as f64 + 0.5) / n as f64];
+        let mut rec = GridRecorder::default();
+        let mut read: Option<GridFrame> = None;
+        for step in 0..40usize {
+            let mut g = grid(n, |c| if c / n < step { 0.0 } else { -1.0 });
+            // the front row, and a far cell that is a frontier on odd steps only
+            let mut frontiers: Vec<[f64; 2]> = (0..n).map(|j| centre(step, j)).collect();
+            if step % 2 == 1 {
+                frontiers.push(centre(140, 140));
+            }
+            frontiers.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            g.explorer.as_mut().unwrap().frontiers = frontiers;
+            let out = rec.encode(g.clone());
+            if out.patch {
+                let e = out.explorer.as_ref().unwrap();
+                assert!(e.frontiers.is_empty() && e.seen.is_empty(), "step {step}");
+                assert!(out.tiles.iter().any(|t| !t.frontiers.is_empty()));
+            }
+            let r = read.get_or_insert_with(|| GridFrame::unknown_like(&out));
+            r.apply(&out);
+            assert_eq!(r, &g, "step {step}");
+        }
     }
 
     #[test]

@@ -9,7 +9,7 @@
 //! | `/scene` | `foxglove.SceneUpdate` | first frame, then whenever the victims' states or the estimates change |
 //! | `/ugv/target` | `foxglove.SceneUpdate` | the UGV's current target and detour point: first frame, then whenever either changes |
 //! | `/uav/path`, `/ugv/path` | `foxglove.PosesInFrame` | every [`PATH_PERIOD_S`] of simulated time while moving, and at the last frame |
-//! | `/slam/grid` | `foxglove.Grid` | live: every frame that carries the occupancy grid (`slam_ugv`); file: a grid that changed, at most every [`GRID_PERIOD_S`] |
+//! | `/slam/grid` | `foxglove.Grid` | live: every frame that carries the occupancy grid (`slam_ugv`); file: a grid that changed, at most every [`GRID_PERIOD_S`]; a large grid, live and in a file, at most every [`grid_period_s`] (a file ends with its last grid) |
 //! | `/explorer/seen` | `foxglove.Grid` | an explorer's seen layer (field `seen`: 1 seen, 0 not), on the frames carrying its grid; file: when it changed, at most every [`GRID_PERIOD_S`] |
 //! | `/explorer/frontiers` | `foxglove.SceneUpdate` | its frontier cells as cubes, as `/explorer/seen` |
 //! | `/explorer/estimates` | `foxglove.SceneUpdate` | its fused victim estimates (a 2σ disc and the sightings), as `/explorer/seen` |
@@ -37,6 +37,11 @@
 //! - Paths keep a pose each [`PATH_STEP_M`] travelled or [`PATH_TURN_RAD`] turned, plus the
 //!   current pose: a `PosesInFrame` is the whole path so far, so its size grows with the
 //!   mission and its rate is kept low.
+//! - A grid is a whole `foxglove.Grid` each time (the players keep the latest message of
+//!   a topic, not a history of patches), so a large one goes at most every
+//!   [`grid_period_s`]: its cells over [`LARGE_GRID_CELLS_PER_S`] (a 64 × 64 m explorer's
+//!   1,280² map every 50 s), bounding the file's and a live client's grid bytes per
+//!   simulated second whatever the site's area.
 //! - Coordinates are rounded to 0.1 mm and quaternion components to 1e-5 (0.001°): the players draw
 //!   them in f32, and shorter numbers are less to write and to compress.
 //!
@@ -52,7 +57,7 @@ mod messages;
 mod scene;
 mod translator;
 
-pub use translator::Translator;
+pub use translator::{Translator, grid_period_s};
 
 use std::ops::Range;
 
@@ -72,6 +77,9 @@ pub const PATH_TURN_RAD: f64 = 0.35;
 pub const TF_WINDOW_S: f64 = 1.0;
 /// Fewest simulated seconds between two `/slam/grid` messages of a file.
 pub const GRID_PERIOD_S: f64 = 2.0;
+/// Cells of whole `foxglove.Grid` messages per simulated second a large grid is written
+/// at, at most (file and live): see [`grid_period_s`].
+pub const LARGE_GRID_CELLS_PER_S: f64 = 32_768.0;
 /// Simulated seconds between two `/state` messages of a file.
 pub const STATE_PERIOD_S: f64 = 1.0;
 

@@ -9,8 +9,8 @@ use super::events::describe;
 use super::messages::*;
 use super::scene::{label, push_scene, static_world};
 use super::{
-    GRID_PERIOD_S, Mode, Outbox, PATH_PERIOD_S, PATH_STEP_M, PATH_TURN_RAD, STATE_PERIOD_S,
-    TF_WINDOW_S, Topic, event_time, log_time_ns,
+    GRID_PERIOD_S, LARGE_GRID_CELLS_PER_S, Mode, Outbox, PATH_PERIOD_S, PATH_STEP_M, PATH_TURN_RAD,
+    STATE_PERIOD_S, TF_WINDOW_S, Topic, event_time, log_time_ns,
 };
 
 /// A victim's position report, drawn with its error.
@@ -69,6 +69,17 @@ impl Trail {
         }
         speed
     }
+}
+
+/// Fewest simulated seconds between two messages of a grid of `n` × `n` cells (and of
+/// its explorer layers): [`GRID_PERIOD_S`], or for a grid over
+/// [`GRID_PERIOD_S`] × [`LARGE_GRID_CELLS_PER_S`] cells its cells over
+/// [`LARGE_GRID_CELLS_PER_S`] (a 64 × 64 m explorer's 1,280² cells: 50 s), so that a
+/// recording's and a live stream's whole grids cost a bounded number of cells per
+/// simulated second whatever the site's area.
+pub fn grid_period_s(n: usize) -> f64 {
+    let cells = n.saturating_mul(n) as f64;
+    GRID_PERIOD_S.max(cells / LARGE_GRID_CELLS_PER_S)
 }
 
 pub(super) fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -367,7 +378,8 @@ impl Translator {
 
         // /slam/grid: live, every grid; a file, a grid that changed, at most every
         // GRID_PERIOD_S (a robot stuck at a rock maps nothing new, and after a seek the
-        // latest grid is still the map).
+        // latest grid is still the map). A large grid, in either, at most every
+        // `grid_period_s` (its cells' share of LARGE_GRID_CELLS_PER_S).
         let whole = f.grid.as_ref().map(|g| {
             let mut w = self
                 .whole_grid
@@ -376,27 +388,26 @@ impl Translator {
             w.apply(g);
             w
         });
-        if let Some(g) = &whole
-            && (self.mode == Mode::Live
-                || (g.cells != self.grid_cells
-                    && self.grid_t.is_none_or(|t| f.t - t >= GRID_PERIOD_S - 1e-9)))
-        {
-            self.grid_cells.clone_from(&g.cells);
-            self.grid_t = Some(f.t);
-            self.grid(g, ns, out);
-        }
-        // /explorer/seen, /explorer/frontiers, /explorer/estimates: as the grid.
-        if let Some(g) = &whole
-            && let Some(layers) = &g.explorer
-            && (self.mode == Mode::Live
-                || (self.layers.as_ref() != Some(layers)
-                    && self
-                        .layers_t
-                        .is_none_or(|t| f.t - t >= GRID_PERIOD_S - 1e-9)))
-        {
-            self.write_layers(g, layers, ns, out);
-            self.layers = Some(layers.clone());
-            self.layers_t = Some(f.t);
+        if let Some(g) = &whole {
+            let period = grid_period_s(g.n);
+            let spaced = |at: Option<f64>| at.is_none_or(|at| f.t - at >= period - 1e-9);
+            let live_every = self.mode == Mode::Live && period <= GRID_PERIOD_S;
+            if (live_every || spaced(self.grid_t))
+                && (self.mode == Mode::Live || g.cells != self.grid_cells)
+            {
+                self.grid_cells.clone_from(&g.cells);
+                self.grid_t = Some(f.t);
+                self.grid(g, ns, out);
+            }
+            // /explorer/seen, /explorer/frontiers, /explorer/estimates: as the grid.
+            if let Some(layers) = &g.explorer
+                && (live_every || spaced(self.layers_t))
+                && (self.mode == Mode::Live || self.layers.as_ref() != Some(layers))
+            {
+                self.write_layers(g, layers, ns, out);
+                self.layers = Some(layers.clone());
+                self.layers_t = Some(f.t);
+            }
         }
         if whole.is_some() {
             self.whole_grid = whole;
@@ -444,6 +455,21 @@ impl Translator {
         if let Some(last) = self.last.take() {
             let ns = log_time_ns(self.start_ns, last.t);
             self.write_paths(ns, last.ugv.0, last.ugv.1, last.uav, out);
+            // A file's large grid (written at most every `grid_period_s`) as it ended,
+            // if it changed since: logged at the last frame, so the file stays in order.
+            if let Some(g) = self.whole_grid.take()
+                && self.mode == Mode::Recording
+                && grid_period_s(g.n) > GRID_PERIOD_S
+            {
+                if g.cells != self.grid_cells {
+                    self.grid(&g, ns, out);
+                }
+                if let Some(layers) = &g.explorer
+                    && self.layers.as_ref() != Some(layers)
+                {
+                    self.write_layers(&g, layers, ns, out);
+                }
+            }
         }
     }
 
@@ -839,6 +865,65 @@ mod tests {
                     "{team} {mode:?}"
                 );
             }
+        }
+    }
+
+    /// A large grid goes out at most every `grid_period_s` (its cells over
+    /// LARGE_GRID_CELLS_PER_S) in a file and live alike, and a file ends with the grid as
+    /// it was last, so its bytes per simulated second are bounded whatever its area.
+    #[test]
+    fn a_large_grid_goes_out_at_a_bounded_rate() {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        let n = 600; // 360,000 cells: at most every 11 s
+        let period = grid_period_s(n);
+        assert!((period - 360_000.0 / LARGE_GRID_CELLS_PER_S).abs() < 1e-12);
+        assert_eq!(grid_period_s(80), GRID_PERIOD_S);
+        let frames: Vec<Frame> = (0..=550)
+            .map(|k| Frame {
+                t: k as f64 / 10.0,
+                uav: None,
+                ugv: sim_core::UgvFrame {
+                    position: [1.0, 1.0],
+                    yaw: 0.0,
+                    state: "idle".into(),
+                    target: None,
+                    detour: None,
+                },
+                victims: Vec::new(),
+                // a grid every 5 s, one more cell known each time
+                grid: (k % 50 == 0).then(|| GridFrame {
+                    n,
+                    bounds: [0.0, 6.0, 0.0, 6.0],
+                    cells: (0..n * n)
+                        .map(|c| if c <= k { 0.0 } else { -1.0 })
+                        .collect(),
+                    explorer: None,
+                    patch: false,
+                    tiles: Vec::new(),
+                }),
+                other_uavs: Vec::new(),
+                other_ugvs: Vec::new(),
+            })
+            .collect();
+        for mode in [Mode::Recording, Mode::Live] {
+            let mut tr = Translator::new(mode, &scenario, Team::SLAM_UGV, 0);
+            let mut out = Outbox::default();
+            for f in &frames {
+                tr.frame(f, &mut out);
+            }
+            tr.finish(&mut out);
+            let times: Vec<f64> = out
+                .iter()
+                .filter(|(topic, _, _)| *topic == Topic::Grid)
+                .map(|(_, ns, _)| ns as f64 / 1e9)
+                .collect();
+            // grids every 5 s up to 55 s: out at 0, 15, 30, 45 s (5 and 10 s are too soon
+            // after 0, …); a file also ends with the 55 s grid, the last.
+            let want: &[f64] = match mode {
+                Mode::Recording => &[0.0, 15.0, 30.0, 45.0, 55.0],
+                Mode::Live => &[0.0, 15.0, 30.0, 45.0],
+            };
+            assert_eq!(times, want, "{mode:?}");
         }
     }
 
