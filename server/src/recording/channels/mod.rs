@@ -8,7 +8,7 @@
 //! | `/tf` | `foxglove.FrameTransforms` | every frame's `world → ugv`, `world → uav`, and `world → map`, and for a team of several `world → uav1`, `world → ugv1`, …; live: one message per frame; file: one per [`TF_WINDOW_S`] |
 //! | `/scene` | `foxglove.SceneUpdate` | first frame, then whenever the victims' states or the estimates change |
 //! | `/ugv/target` | `foxglove.SceneUpdate` | the UGV's current target and detour point: first frame, then whenever either changes |
-//! | `/uav/path`, `/ugv/path` | `foxglove.PosesInFrame` | every [`PATH_PERIOD_S`] of simulated time while moving, and at the last frame |
+//! | `/uav/path`, `/ugv/path` | `foxglove.PosesInFrame` | every [`PATH_PERIOD_S`] of simulated time while moving (a path over 2,000 poses at most every [`path_period_s`]), and at the last frame |
 //! | `/slam/grid` | `foxglove.Grid` | live: every frame that carries the occupancy grid (`slam_ugv`); file: a grid that changed, at most every [`GRID_PERIOD_S`]; a large grid, live and in a file, at most every [`grid_period_s`] (a file ends with its last grid) |
 //! | `/explorer/seen` | `foxglove.Grid` | an explorer's seen layer (field `seen`: 1 seen, 0 not), on the frames carrying its grid; file: when it changed, at most every [`GRID_PERIOD_S`] |
 //! | `/explorer/frontiers` | `foxglove.SceneUpdate` | its frontier cells as cubes, as `/explorer/seen` |
@@ -57,7 +57,7 @@ mod messages;
 mod scene;
 mod translator;
 
-pub use translator::{Translator, grid_period_s};
+pub use translator::{Translator, grid_period_s, path_period_s};
 
 use std::ops::Range;
 
@@ -68,6 +68,9 @@ use super::schemas::SchemaKind;
 
 /// Seconds of simulated time between two path messages.
 pub const PATH_PERIOD_S: f64 = 10.0;
+/// Poses of whole path messages per simulated second a long path is written at, at most
+/// (file and live): see [`path_period_s`].
+pub const PATH_POSES_PER_S: f64 = 200.0;
 /// Distance travelled that adds a pose to a path, m.
 pub const PATH_STEP_M: f64 = 0.2;
 /// Heading change that adds a pose to a path, rad.

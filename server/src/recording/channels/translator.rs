@@ -9,8 +9,8 @@ use super::events::describe;
 use super::messages::*;
 use super::scene::{label, push_scene, static_world};
 use super::{
-    GRID_PERIOD_S, LARGE_GRID_CELLS_PER_S, Mode, Outbox, PATH_PERIOD_S, PATH_STEP_M, PATH_TURN_RAD,
-    STATE_PERIOD_S, TF_WINDOW_S, Topic, event_time, log_time_ns,
+    GRID_PERIOD_S, LARGE_GRID_CELLS_PER_S, Mode, Outbox, PATH_PERIOD_S, PATH_POSES_PER_S,
+    PATH_STEP_M, PATH_TURN_RAD, STATE_PERIOD_S, TF_WINDOW_S, Topic, event_time, log_time_ns,
 };
 
 /// A victim's position report, drawn with its error.
@@ -82,6 +82,14 @@ pub fn grid_period_s(n: usize) -> f64 {
     GRID_PERIOD_S.max(cells / LARGE_GRID_CELLS_PER_S)
 }
 
+/// Fewest simulated seconds between two path messages of a path of `poses` poses:
+/// [`PATH_PERIOD_S`], or for a path over [`PATH_PERIOD_S`] × [`PATH_POSES_PER_S`] poses its
+/// poses over [`PATH_POSES_PER_S`]: each message is the whole path, so a long mission's
+/// path bytes per simulated second stay bounded instead of growing with its length.
+pub fn path_period_s(poses: usize) -> f64 {
+    PATH_PERIOD_S.max(poses as f64 / PATH_POSES_PER_S)
+}
+
 pub(super) fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
@@ -111,6 +119,8 @@ pub struct Translator {
     ugv: Trail,
     uav: Trail,
     path_bucket: Option<i64>,
+    /// When the paths were last written.
+    path_t: Option<f64>,
     last: Option<LastFrame>,
     base64: String,
     grid_bytes: Vec<u8>,
@@ -195,6 +205,7 @@ impl Translator {
             ugv: Trail::default(),
             uav: Trail::default(),
             path_bucket: None,
+            path_t: None,
             last: None,
             base64: String::new(),
             grid_bytes: Vec::new(),
@@ -429,10 +440,14 @@ impl Translator {
             self.target = Some(target);
         }
 
-        // paths
+        // paths: every PATH_PERIOD_S, a long one at most every `path_period_s`
         let bucket = (f.t / PATH_PERIOD_S).floor() as i64;
-        if self.path_bucket != Some(bucket) {
+        let period = path_period_s(self.ugv.poses.len().max(self.uav.poses.len()));
+        if self.path_bucket != Some(bucket)
+            && (period <= PATH_PERIOD_S || self.path_t.is_none_or(|at| f.t - at >= period - 1e-9))
+        {
             self.path_bucket = Some(bucket);
+            self.path_t = Some(f.t);
             self.write_paths(
                 ns,
                 ugv_p,
@@ -925,6 +940,52 @@ mod tests {
             };
             assert_eq!(times, want, "{mode:?}");
         }
+    }
+
+    /// A long path goes out at most every `path_period_s`, so the poses a recording
+    /// writes over a long mission grow with its time, not with its time squared.
+    #[test]
+    fn a_long_path_goes_out_at_a_bounded_rate() {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        // a UGV 0.3 m further every frame: a pose a frame, 20,000 in 2,000 s
+        let frames = (0..20_000).map(|k| Frame {
+            t: k as f64 / 10.0,
+            uav: None,
+            ugv: sim_core::UgvFrame {
+                position: [0.3 * k as f64, 1.0],
+                yaw: 0.0,
+                state: "navigate".into(),
+                target: None,
+                detour: None,
+            },
+            victims: Vec::new(),
+            grid: None,
+            other_uavs: Vec::new(),
+            other_ugvs: Vec::new(),
+        });
+        let mut tr = Translator::new(Mode::Recording, &scenario, Team::UAV_UGV, 0);
+        let mut out = Outbox::default();
+        let (mut messages, mut poses) = (0usize, 0usize);
+        for f in frames {
+            tr.frame(&f, &mut out);
+            for (topic, _, json) in out.iter() {
+                if topic == Topic::UgvPath {
+                    let msg: serde_json::Value = serde_json::from_slice(json).unwrap();
+                    messages += 1;
+                    poses += msg["poses"].as_array().unwrap().len();
+                }
+            }
+            out.clear();
+        }
+        let short = (PATH_PERIOD_S * PATH_POSES_PER_S) as usize; // 2,000 poses
+        assert_eq!(path_period_s(short), PATH_PERIOD_S);
+        // every 10 s while short (20 messages to 200 s), then each after poses ÷ 200 s
+        assert!((40..80).contains(&messages), "{messages} messages");
+        let bound = 2_000.0 * PATH_POSES_PER_S + 21.0 * short as f64 + 20_001.0;
+        assert!(
+            (poses as f64) <= bound,
+            "{poses} poses written, bound {bound}"
+        );
     }
 
     #[test]
