@@ -9,8 +9,8 @@ use super::events::describe;
 use super::messages::*;
 use super::scene::{label, push_scene, static_world};
 use super::{
-    GRID_PERIOD_S, Mode, Outbox, PATH_PERIOD_S, PATH_STEP_M, PATH_TURN_RAD, STATE_PERIOD_S,
-    TF_WINDOW_S, Topic, event_time, log_time_ns,
+    GRID_PERIOD_S, LARGE_GRID_CELLS_PER_S, Mode, Outbox, PATH_PERIOD_S, PATH_POSES_PER_S,
+    PATH_STEP_M, PATH_TURN_RAD, STATE_PERIOD_S, TF_WINDOW_S, Topic, event_time, log_time_ns,
 };
 
 /// A victim's position report, drawn with its error.
@@ -71,6 +71,25 @@ impl Trail {
     }
 }
 
+/// Fewest simulated seconds between two messages of a grid of `n` × `n` cells (and of
+/// its explorer layers): [`GRID_PERIOD_S`], or for a grid over
+/// [`GRID_PERIOD_S`] × [`LARGE_GRID_CELLS_PER_S`] cells its cells over
+/// [`LARGE_GRID_CELLS_PER_S`] (a 64 × 64 m explorer's 1,280² cells: 50 s), so that a
+/// recording's and a live stream's whole grids cost a bounded number of cells per
+/// simulated second whatever the site's area.
+pub fn grid_period_s(n: usize) -> f64 {
+    let cells = n.saturating_mul(n) as f64;
+    GRID_PERIOD_S.max(cells / LARGE_GRID_CELLS_PER_S)
+}
+
+/// Fewest simulated seconds between two path messages of a path of `poses` poses:
+/// [`PATH_PERIOD_S`], or for a path over [`PATH_PERIOD_S`] × [`PATH_POSES_PER_S`] poses its
+/// poses over [`PATH_POSES_PER_S`]: each message is the whole path, so a long mission's
+/// path bytes per simulated second stay bounded instead of growing with its length.
+pub fn path_period_s(poses: usize) -> f64 {
+    PATH_PERIOD_S.max(poses as f64 / PATH_POSES_PER_S)
+}
+
 pub(super) fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
@@ -100,6 +119,8 @@ pub struct Translator {
     ugv: Trail,
     uav: Trail,
     path_bucket: Option<i64>,
+    /// When the paths were last written.
+    path_t: Option<f64>,
     last: Option<LastFrame>,
     base64: String,
     grid_bytes: Vec<u8>,
@@ -184,6 +205,7 @@ impl Translator {
             ugv: Trail::default(),
             uav: Trail::default(),
             path_bucket: None,
+            path_t: None,
             last: None,
             base64: String::new(),
             grid_bytes: Vec::new(),
@@ -367,7 +389,8 @@ impl Translator {
 
         // /slam/grid: live, every grid; a file, a grid that changed, at most every
         // GRID_PERIOD_S (a robot stuck at a rock maps nothing new, and after a seek the
-        // latest grid is still the map).
+        // latest grid is still the map). A large grid, in either, at most every
+        // `grid_period_s` (its cells' share of LARGE_GRID_CELLS_PER_S).
         let whole = f.grid.as_ref().map(|g| {
             let mut w = self
                 .whole_grid
@@ -376,27 +399,26 @@ impl Translator {
             w.apply(g);
             w
         });
-        if let Some(g) = &whole
-            && (self.mode == Mode::Live
-                || (g.cells != self.grid_cells
-                    && self.grid_t.is_none_or(|t| f.t - t >= GRID_PERIOD_S - 1e-9)))
-        {
-            self.grid_cells.clone_from(&g.cells);
-            self.grid_t = Some(f.t);
-            self.grid(g, ns, out);
-        }
-        // /explorer/seen, /explorer/frontiers, /explorer/estimates: as the grid.
-        if let Some(g) = &whole
-            && let Some(layers) = &g.explorer
-            && (self.mode == Mode::Live
-                || (self.layers.as_ref() != Some(layers)
-                    && self
-                        .layers_t
-                        .is_none_or(|t| f.t - t >= GRID_PERIOD_S - 1e-9)))
-        {
-            self.write_layers(g, layers, ns, out);
-            self.layers = Some(layers.clone());
-            self.layers_t = Some(f.t);
+        if let Some(g) = &whole {
+            let period = grid_period_s(g.n);
+            let spaced = |at: Option<f64>| at.is_none_or(|at| f.t - at >= period - 1e-9);
+            let live_every = self.mode == Mode::Live && period <= GRID_PERIOD_S;
+            if (live_every || spaced(self.grid_t))
+                && (self.mode == Mode::Live || g.cells != self.grid_cells)
+            {
+                self.grid_cells.clone_from(&g.cells);
+                self.grid_t = Some(f.t);
+                self.grid(g, ns, out);
+            }
+            // /explorer/seen, /explorer/frontiers, /explorer/estimates: as the grid.
+            if let Some(layers) = &g.explorer
+                && (live_every || spaced(self.layers_t))
+                && (self.mode == Mode::Live || self.layers.as_ref() != Some(layers))
+            {
+                self.write_layers(g, layers, ns, out);
+                self.layers = Some(layers.clone());
+                self.layers_t = Some(f.t);
+            }
         }
         if whole.is_some() {
             self.whole_grid = whole;
@@ -418,10 +440,14 @@ impl Translator {
             self.target = Some(target);
         }
 
-        // paths
+        // paths: every PATH_PERIOD_S, a long one at most every `path_period_s`
         let bucket = (f.t / PATH_PERIOD_S).floor() as i64;
-        if self.path_bucket != Some(bucket) {
+        let period = path_period_s(self.ugv.poses.len().max(self.uav.poses.len()));
+        if self.path_bucket != Some(bucket)
+            && (period <= PATH_PERIOD_S || self.path_t.is_none_or(|at| f.t - at >= period - 1e-9))
+        {
             self.path_bucket = Some(bucket);
+            self.path_t = Some(f.t);
             self.write_paths(
                 ns,
                 ugv_p,
@@ -444,6 +470,21 @@ impl Translator {
         if let Some(last) = self.last.take() {
             let ns = log_time_ns(self.start_ns, last.t);
             self.write_paths(ns, last.ugv.0, last.ugv.1, last.uav, out);
+            // A file's large grid (written at most every `grid_period_s`) as it ended,
+            // if it changed since: logged at the last frame, so the file stays in order.
+            if let Some(g) = self.whole_grid.take()
+                && self.mode == Mode::Recording
+                && grid_period_s(g.n) > GRID_PERIOD_S
+            {
+                if g.cells != self.grid_cells {
+                    self.grid(&g, ns, out);
+                }
+                if let Some(layers) = &g.explorer
+                    && self.layers.as_ref() != Some(layers)
+                {
+                    self.write_layers(&g, layers, ns, out);
+                }
+            }
         }
     }
 
@@ -840,6 +881,111 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A large grid goes out at most every `grid_period_s` (its cells over
+    /// LARGE_GRID_CELLS_PER_S) in a file and live alike, and a file ends with the grid as
+    /// it was last, so its bytes per simulated second are bounded whatever its area.
+    #[test]
+    fn a_large_grid_goes_out_at_a_bounded_rate() {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        let n = 600; // 360,000 cells: at most every 11 s
+        let period = grid_period_s(n);
+        assert!((period - 360_000.0 / LARGE_GRID_CELLS_PER_S).abs() < 1e-12);
+        assert_eq!(grid_period_s(80), GRID_PERIOD_S);
+        let frames: Vec<Frame> = (0..=550)
+            .map(|k| Frame {
+                t: k as f64 / 10.0,
+                uav: None,
+                ugv: sim_core::UgvFrame {
+                    position: [1.0, 1.0],
+                    yaw: 0.0,
+                    state: "idle".into(),
+                    target: None,
+                    detour: None,
+                },
+                victims: Vec::new(),
+                // a grid every 5 s, one more cell known each time
+                grid: (k % 50 == 0).then(|| GridFrame {
+                    n,
+                    bounds: [0.0, 6.0, 0.0, 6.0],
+                    cells: (0..n * n)
+                        .map(|c| if c <= k { 0.0 } else { -1.0 })
+                        .collect(),
+                    explorer: None,
+                    patch: false,
+                    tiles: Vec::new(),
+                }),
+                other_uavs: Vec::new(),
+                other_ugvs: Vec::new(),
+            })
+            .collect();
+        for mode in [Mode::Recording, Mode::Live] {
+            let mut tr = Translator::new(mode, &scenario, Team::SLAM_UGV, 0);
+            let mut out = Outbox::default();
+            for f in &frames {
+                tr.frame(f, &mut out);
+            }
+            tr.finish(&mut out);
+            let times: Vec<f64> = out
+                .iter()
+                .filter(|(topic, _, _)| *topic == Topic::Grid)
+                .map(|(_, ns, _)| ns as f64 / 1e9)
+                .collect();
+            // grids every 5 s up to 55 s: out at 0, 15, 30, 45 s (5 and 10 s are too soon
+            // after 0, …); a file also ends with the 55 s grid, the last.
+            let want: &[f64] = match mode {
+                Mode::Recording => &[0.0, 15.0, 30.0, 45.0, 55.0],
+                Mode::Live => &[0.0, 15.0, 30.0, 45.0],
+            };
+            assert_eq!(times, want, "{mode:?}");
+        }
+    }
+
+    /// A long path goes out at most every `path_period_s`, so the poses a recording
+    /// writes over a long mission grow with its time, not with its time squared.
+    #[test]
+    fn a_long_path_goes_out_at_a_bounded_rate() {
+        let scenario = sim_core::scenario::builtin("scenario-1").unwrap();
+        // a UGV 0.3 m further every frame: a pose a frame, 20,000 in 2,000 s
+        let frames = (0..20_000).map(|k| Frame {
+            t: k as f64 / 10.0,
+            uav: None,
+            ugv: sim_core::UgvFrame {
+                position: [0.3 * k as f64, 1.0],
+                yaw: 0.0,
+                state: "navigate".into(),
+                target: None,
+                detour: None,
+            },
+            victims: Vec::new(),
+            grid: None,
+            other_uavs: Vec::new(),
+            other_ugvs: Vec::new(),
+        });
+        let mut tr = Translator::new(Mode::Recording, &scenario, Team::UAV_UGV, 0);
+        let mut out = Outbox::default();
+        let (mut messages, mut poses) = (0usize, 0usize);
+        for f in frames {
+            tr.frame(&f, &mut out);
+            for (topic, _, json) in out.iter() {
+                if topic == Topic::UgvPath {
+                    let msg: serde_json::Value = serde_json::from_slice(json).unwrap();
+                    messages += 1;
+                    poses += msg["poses"].as_array().unwrap().len();
+                }
+            }
+            out.clear();
+        }
+        let short = (PATH_PERIOD_S * PATH_POSES_PER_S) as usize; // 2,000 poses
+        assert_eq!(path_period_s(short), PATH_PERIOD_S);
+        // every 10 s while short (20 messages to 200 s), then each after poses ÷ 200 s
+        assert!((40..80).contains(&messages), "{messages} messages");
+        let bound = 2_000.0 * PATH_POSES_PER_S + 21.0 * short as f64 + 20_001.0;
+        assert!(
+            (poses as f64) <= bound,
+            "{poses} poses written, bound {bound}"
+        );
     }
 
     #[test]
