@@ -244,7 +244,7 @@ impl WaypointFollower {
             return b;
         }
         let along = ((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len;
-        let u = ((along.max(0.0) + LANE_LOOKAHEAD_M) / len).min(1.0);
+        let u = (along.max(0.0) + LANE_LOOKAHEAD_M) / len;
         if u >= 1.0 {
             return b;
         }
